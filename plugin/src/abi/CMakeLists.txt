@@ -1,0 +1,1 @@
+snowfx_plugin_area(abi DEPS core)

@@ -1,0 +1,1 @@
+snowfx_plugin_area(grains DEPS abi core mold LIBS OpenVDB::openvdb)

@@ -1,0 +1,1 @@
+snowfx_plugin_area(mold DEPS abi core cover LIBS OpenVDB::openvdb)

@@ -1,0 +1,1 @@
+snowfx_plugin_area(snowfall DEPS abi core flakes)

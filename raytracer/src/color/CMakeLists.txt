@@ -1,0 +1,1 @@
+snowfx_area(color LIBS PkgConfig::OCIO PkgConfig::OIIO)

@@ -1,0 +1,1 @@
+snowfx_area(frames)

@@ -1,0 +1,1 @@
+snowfx_area(host DEPS scene LIBS ${CMAKE_DL_LIBS})

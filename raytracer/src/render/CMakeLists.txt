@@ -1,0 +1,1 @@
+snowfx_area(render DEPS scene color LIBS embree PkgConfig::OIIO)

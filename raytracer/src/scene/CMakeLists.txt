@@ -1,0 +1,1 @@
+snowfx_area(scene LIBS nlohmann_json::nlohmann_json)

@@ -1,0 +1,53 @@
+// Typed parameter tables: one description (name, type, default, range, doc)
+// drives parsing, validation, --help and docs. Used for material, light and
+// texture types here, and filled from the plugin's published schema for
+// generators, so every parameter in a scene file is checked the same way.
+#pragma once
+
+#include <glm/glm.hpp>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace snowfx {
+
+enum class ParamType { Bool, Int, Float, Vec3, Color, Enum, String, Path };
+
+struct ParamSpec {
+    std::string name;
+    ParamType type = ParamType::Float;
+    double default_number[3] = {0, 0, 0};
+    std::string default_string;
+    double min_value = -1e300;  // inclusive, each component
+    double max_value = 1e300;
+    std::vector<std::string> enum_values;
+    std::string unit;
+    std::string doc;
+    bool required = false;
+};
+
+using ParamTable = std::vector<ParamSpec>;
+
+// A validated set of values: every spec in its table has a value (given or default).
+class ParamSet {
+public:
+    using Value = std::variant<bool, int64_t, double, glm::dvec3, std::string>;
+
+    void set(const std::string& name, Value v) { values_[name] = std::move(v); }
+    bool has(const std::string& name) const { return values_.count(name) != 0; }
+    bool get_bool(const std::string& name) const;
+    int64_t get_int(const std::string& name) const;
+    double get_float(const std::string& name) const;
+    glm::dvec3 get_vec3(const std::string& name) const;  // Vec3 and Color
+    const std::string& get_string(const std::string& name) const;  // Enum, String, Path
+    const std::map<std::string, Value>& values() const { return values_; }
+    // Names given explicitly in the scene (not defaulted), for caching/hashing.
+    std::vector<std::string> explicit_names;
+
+private:
+    std::map<std::string, Value> values_;
+};
+
+}  // namespace snowfx

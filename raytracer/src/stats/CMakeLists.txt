@@ -1,0 +1,1 @@
+snowfx_area(stats LIBS PkgConfig::OIIO nlohmann_json::nlohmann_json)
