@@ -1,1 +1,1 @@
-snowfx_area(host DEPS scene LIBS ${CMAKE_DL_LIBS})
+snowfx_area(host DEPS scene cache LIBS ${CMAKE_DL_LIBS})

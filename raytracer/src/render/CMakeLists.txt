@@ -1,1 +1,1 @@
-snowfx_area(render DEPS scene color LIBS embree PkgConfig::OIIO)
+snowfx_area(render DEPS scene color media LIBS embree PkgConfig::OIIO)

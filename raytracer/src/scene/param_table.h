@@ -13,7 +13,21 @@
 
 namespace snowfx {
 
-enum class ParamType { Bool, Int, Float, Vec3, Color, Enum, String, Path };
+// Texture: a number, an [r,g,b] colour, or an object
+//   {"image": "file.exr", "colorspace": "sRGB"}  or  {"noise": {...}} (see TextureDesc).
+enum class ParamType { Bool, Int, Float, Vec3, Color, Enum, String, Path, Texture };
+
+struct TextureDesc {
+    std::string kind = "constant";   // constant | image | noise
+    glm::dvec3 value{0.8};           // constant colour
+    std::string path;                // image: resolved against the scene folder
+    std::string colorspace = "sRGB"; // image: OCIO colour space of the file
+    // noise (the seed's Perlin colour): lerp(color_a, color_b, fbm(p * frequency))
+    glm::dvec3 color_a{0.25, 0.22, 0.2}, color_b{0.45, 0.42, 0.38};
+    double frequency = 1.0;
+    int octaves = 4;
+    uint64_t seed = 0;
+};
 
 struct ParamSpec {
     std::string name;
@@ -33,7 +47,7 @@ using ParamTable = std::vector<ParamSpec>;
 // A validated set of values: every spec in its table has a value (given or default).
 class ParamSet {
 public:
-    using Value = std::variant<bool, int64_t, double, glm::dvec3, std::string>;
+    using Value = std::variant<bool, int64_t, double, glm::dvec3, std::string, TextureDesc>;
 
     void set(const std::string& name, Value v) { values_[name] = std::move(v); }
     bool has(const std::string& name) const { return values_.count(name) != 0; }
@@ -42,6 +56,7 @@ public:
     double get_float(const std::string& name) const;
     glm::dvec3 get_vec3(const std::string& name) const;  // Vec3 and Color
     const std::string& get_string(const std::string& name) const;  // Enum, String, Path
+    const TextureDesc& get_texture(const std::string& name) const;
     const std::map<std::string, Value>& values() const { return values_; }
     // Names given explicitly in the scene (not defaulted), for caching/hashing.
     std::vector<std::string> explicit_names;

@@ -1,0 +1,1 @@
+snowfx_area(media DEPS scene)
