@@ -1,2 +1,9 @@
+// The snow plugin's one exported symbol. Everything else is hidden; the
+// boundary logic lives in src/abi/c_api.cpp.
+#include "abi/c_api.h"
 #include "snowfx/plugin.h"
-extern "C" SNOWFX_EXPORT snowfx_status snowfx_plugin_entry(uint32_t, uint32_t, const snowfx_plugin_api** api, const char** error) { if (api) *api = nullptr; if (error) *error = "not implemented"; return SNOWFX_ERROR_INTERNAL; }
+
+extern "C" SNOWFX_EXPORT snowfx_status snowfx_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor,
+                                                           const snowfx_plugin_api** api, const char** error) {
+    return snowfx::plugin::plugin_entry(host_abi_major, host_abi_minor, api, error);
+}

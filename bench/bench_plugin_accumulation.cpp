@@ -1,0 +1,66 @@
+// Accumulation benchmark: simulation steps per second at 1M particles on a
+// 1024^2 heightfield, stabilisation off and on (target: on <= 1.3x off), and
+// the cost of meshing a frame. Plain timing, printed.
+//   bench_plugin_accumulation [particles=1000000] [resolution=1024] [steps=24]
+#include "accumulation/meshing.h"
+#include "accumulation/simulation.h"
+#include "accumulation/terrain.h"
+
+#include <tbb/info.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace snowfx::accumulation;
+using Clock = std::chrono::steady_clock;
+
+static double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+int main(int argc, char** argv) {
+    const int64_t particles = argc > 1 ? std::atoll(argv[1]) : 1000000;
+    const int resolution = argc > 2 ? std::atoi(argv[2]) : 1024;
+    const int steps = argc > 3 ? std::atoi(argv[3]) : 24;
+    std::printf("accumulation bench: %lld particles, %d^2 heightfield, %d steps, %d threads\n",
+                (long long)particles, resolution, steps, tbb::info::default_concurrency());
+    TerrainSettings terrain;
+    terrain.resolution = resolution;
+    SimulationSettings s;
+    s.pool = particles;
+    s.wind.enabled = true;  // gusts on: the most expensive particle path
+
+    double per_step[2] = {0, 0};
+    for (int stab = 0; stab < 2; ++stab) {
+        s.stabilisation = stab == 1;
+        Simulation sim(s, make_perlin_terrain(terrain, 1), 1);
+        sim.advance_to(48);  // warm up: one second of snowfall so the field has snow to move
+        const auto t0 = Clock::now();
+        sim.advance_to(sim.steps_done() + uint64_t(steps));
+        per_step[stab] = seconds_since(t0) / steps;
+        std::printf("  stabilisation %-3s: %8.2f ms/step  %7.2f steps/s  (deposits so far %lld)\n",
+                    stab ? "on" : "off", 1e3 * per_step[stab], 1.0 / per_step[stab],
+                    (long long)sim.totals().deposits);
+        if (stab == 1) {
+            const auto t1 = Clock::now();
+            for (int k = 0; k < 5; ++k) sim.stabilise();
+            std::printf("  one stabilisation pass (every %d steps, %d repose sweeps + %d drift): %.2f ms\n",
+                        s.stabilise_every, s.repose_sweeps, s.drift_sweeps, 1e3 * seconds_since(t1) / 5);
+            const auto t2 = Clock::now();
+            const auto snow = snow_mesh(sim.field(), 0.002, 4.0);
+            const double t_snow = seconds_since(t2);
+            const auto t3 = Clock::now();
+            const auto ground = terrain_mesh(sim.field(), terrain_colors(terrain, sim.field(), 1), 4.0);
+            const double t_terrain = seconds_since(t3);
+            const auto t4 = Clock::now();
+            const auto points = particle_points(sim.particles().pool(), 0.006, 1, sim.steps_done());
+            const double t_points = seconds_since(t4);
+            std::printf("  meshing a frame: snow %.1f ms (%zu tris), terrain %.1f ms, points %.1f ms (%zu)\n",
+                        1e3 * t_snow, snow.indices.size() / 3, 1e3 * t_terrain, 1e3 * t_points, points.xyzr.size());
+            (void)ground;
+        }
+    }
+    std::printf("  ratio on/off: %.3f (target <= 1.30)\n", per_step[1] / per_step[0]);
+    return 0;
+}

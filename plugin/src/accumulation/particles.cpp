@@ -1,0 +1,133 @@
+#include "accumulation/particles.h"
+
+#include "accumulation/random.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace snowfx::accumulation {
+namespace {
+constexpr double kGravity = 9.81;
+constexpr size_t kGrain = 4096;
+
+StepCounters operator+(StepCounters a, const StepCounters& b) {
+    a.births += b.births; a.deposits += b.deposits; a.expired += b.expired; a.lost += b.lost;
+    return a;
+}
+}  // namespace
+
+ParticleSystem::ParticleSystem(const ParticleSettings& settings, uint64_t seed)
+    : settings_(settings), seed_(seed), pool_(size_t(std::max<int64_t>(settings.pool, 0))) {}
+
+void ParticleSystem::spawn(size_t i, uint64_t step, const WindField& wind) {
+    const ParticleSettings& s = settings_;
+    StreamRng rng(seed_ ^ 0x5350415750ull, i, step);
+    const double y0 = step == 0 ? s.prewarm_y0 : s.spawn_y0;
+    pool_.pos[i] = glm::vec3(float(s.spawn_x0 + (s.spawn_x1 - s.spawn_x0) * rng.uniform()),
+                             float(y0 + (s.spawn_y1 - y0) * rng.uniform()),
+                             float(s.spawn_z0 + (s.spawn_z1 - s.spawn_z0) * rng.uniform()));
+    const glm::vec2 w = wind.mean();
+    pool_.vel[i] = glm::vec3(w.x, -float(s.terminal_speed), w.y);
+    pool_.age[i] = 0.0f;
+    pool_.life[i] = float(s.lifespan * (0.5 + 0.5 * rng.uniform()));
+    pool_.alive[i] = 1;
+}
+
+StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& wind, Heightfield& field) {
+    const ParticleSettings& s = settings_;
+    const float t = float(double(step) * dt);
+    const float tau = float(s.terminal_speed / kGravity);
+    const float decay = std::exp(-float(dt) / tau);
+    const float jitter = float(s.flurry) * std::sqrt(std::max(0.0f, 1.0f - decay * decay));
+    const float max_sub_len = float(0.5 * field.dx());
+    const float eps = float(s.epsilon);
+    const float floor_y = field.min_top();
+    const uint64_t n = pool_.size();
+    const double birth_steps_per_particle = n ? s.birth_ramp / dt / double(n) : 0.0;
+
+    auto move = [&](size_t i, StepCounters& c) {
+        pool_.hit[i] = 0;
+        if (!pool_.alive[i]) {
+            if (double(step) >= std::floor(double(i) * birth_steps_per_particle)) {
+                spawn(i, step, wind);
+                ++c.births;
+            }
+            return;
+        }
+        pool_.age[i] += float(dt);
+        if (pool_.age[i] > pool_.life[i]) {
+            pool_.alive[i] = 0;
+            ++c.expired;
+            return;
+        }
+        StreamRng rng(seed_, i, step);
+        const glm::vec3 p = pool_.pos[i], v = pool_.vel[i];
+        const glm::vec3 target = wind.velocity(p.x, p.y, p.z, t) - glm::vec3(0.0f, float(s.terminal_speed), 0.0f);
+        glm::vec3 v1 = target + (v - target) * decay;
+        v1.x += jitter * rng.normal();
+        v1.z += jitter * rng.normal();
+        const glm::vec3 disp = 0.5f * (v + v1) * float(dt);
+        const int subs = std::clamp(int(std::ceil(glm::length(disp) / max_sub_len)), 1, s.max_substeps);
+        const float inf = std::numeric_limits<float>::infinity();
+        glm::vec3 p0 = p;
+        float f0 = field.contains(p0.x, p0.z) ? p0.y - field.surface_at(p0.x, p0.z) - eps : inf;
+        for (int k = 1; k <= subs; ++k) {
+            const glm::vec3 p1 = p + disp * (float(k) / float(subs));
+            if (!field.contains(p1.x, p1.z)) {
+                if (p1.y < floor_y) {  // outside the grid and below everything: it can never land
+                    pool_.alive[i] = 0;
+                    ++c.lost;
+                    return;
+                }
+                p0 = p1; f0 = inf;
+                continue;
+            }
+            const float f1 = p1.y - field.surface_at(p1.x, p1.z) - eps;
+            if (f1 <= 0.0f) {
+                // Where the segment crosses the surface (linear in the height gap).
+                const float u = (f0 == inf || f0 <= 0.0f) ? 1.0f : f0 / (f0 - f1);
+                const glm::vec3 h = p0 + (p1 - p0) * u;
+                pool_.pos[i] = h;
+                pool_.hit_xz[i] = glm::vec2(h.x, h.z);
+                pool_.hit[i] = 1;
+                pool_.alive[i] = 0;
+                ++c.deposits;
+                return;
+            }
+            p0 = p1; f0 = f1;
+        }
+        pool_.pos[i] = p + disp;
+        pool_.vel[i] = v1;
+    };
+
+    const StepCounters counters = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, n, kGrain), StepCounters{},
+        [&](const tbb::blocked_range<size_t>& r, StepCounters c) {
+            for (size_t i = r.begin(); i != r.end(); ++i) move(i, c);
+            return c;
+        },
+        [](const StepCounters& a, const StepCounters& b) { return a + b; });
+
+    if (counters.deposits > 0) {
+        // Deposits after every particle has moved: integer atomic adds commute.
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i)
+                if (pool_.hit[i]) {
+                    field.deposit(pool_.hit_xz[i].x, pool_.hit_xz[i].y, s.deposit_quanta);
+                    field.add_hit(pool_.hit_xz[i].x, pool_.hit_xz[i].y);
+                }
+        });
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i)
+                if (pool_.hit[i]) field.refresh_top_around(pool_.hit_xz[i].x, pool_.hit_xz[i].y);
+        });
+    }
+    return counters;
+}
+
+}  // namespace snowfx::accumulation

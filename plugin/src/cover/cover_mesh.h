@@ -1,0 +1,16 @@
+// The snow layer of a covered surface as a closed triangle mesh: the covered
+// triangles offset along the normal by the local thickness (top), the host
+// surface itself (bottom, reversed) and side walls along the boundary of the
+// covered region. Watertight and consistently oriented (outward).
+#pragma once
+
+#include "cover/coverage.h"
+
+namespace snowfx::plugin::cover {
+
+// Triangles are kept when all three vertices have thickness > min_thickness.
+// Per-vertex attribute "snow_depth": the local slope-normal thickness (m),
+// on the top and the bottom vertex of a column alike.
+OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness);
+
+}  // namespace snowfx::plugin::cover

@@ -1,0 +1,60 @@
+// Coverage: where the snow lies and how thick, on the resampled surface of
+// every target mesh. The result of the cover pipeline, and the input of the
+// mold (mold/mold.h) and of anything else that needs the snow layer.
+#pragma once
+
+#include "abi/generator.h"
+#include "core/ray_scene.h"
+#include "cover/settings.h"
+
+namespace snowfx::plugin::cover {
+
+// One target's covered surface: the target, welded and resampled so that no
+// edge is longer than the sample spacing, with the snow on every vertex.
+struct CoveredSurface {
+    std::string name;
+    uint32_t object_id = 0;
+    std::vector<glm::vec3> positions, normals;  // world space, unit normals
+    std::vector<uint32_t> indices;
+    std::vector<double> area;        // per-vertex area (m^2)
+    std::vector<float> mask;         // feathered paint mask, 0..1
+    std::vector<float> exposure;     // flux factor: visible fall flux relative to an open surface facing the fall
+    std::vector<double> deposit;     // slope-normal thickness deposited, before stability (m)
+    std::vector<double> thickness;   // final slope-normal thickness (m)
+};
+
+struct Coverage {
+    std::vector<CoveredSurface> surfaces;
+    double sample_spacing = 0;     // used (m)
+    double mass_deposited_kg = 0;  // after occlusion, mask and wind, before stability
+    double mass_retained_kg = 0;   // on the targets at the end
+    double mass_lost_kg = 0;       // slid or fell off every target
+    double horizontal_area_m2 = 0; // horizontal projection of the upward-facing target area
+};
+
+// The whole deployment: resampling, mask, occlusion and flux, wind, stability.
+// `ctx` (may be null) gives progress and cancel.
+Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSettings& s, const Context* ctx);
+
+// --- the steps, exposed for tests ---------------------------------------------
+// Welds and resamples every SNOWFX_MESH_TARGET mesh; reads and feathers its mask.
+std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshes, const CoverSettings& s,
+                                             double& spacing_used);
+// The ray scene: every resampled target (geometry i = surfaces[i]), then every
+// other mesh flagged SNOWFX_MESH_OCCLUDER.
+void build_occluder_scene(core::RayScene& scene, const std::vector<CoveredSurface>& surfaces,
+                          const std::vector<InputMesh>& meshes);
+// Flux factor per vertex (writes `exposure`), by ray casting when s.occlusion.
+void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                      double scene_scale, const Context* ctx);
+// Wind drift: rescales `deposit`, conserving its mass exactly.
+void apply_wind(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                double scene_scale);
+// Angle of repose: fills `thickness` from `deposit`; returns the mass lost (kg).
+double apply_stability(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                       double spacing, double scene_scale, const Context* ctx);
+
+// Snow mass (kg) of per-vertex thicknesses on a surface.
+double surface_mass(const CoveredSurface& c, const std::vector<double>& thickness, double density);
+
+}  // namespace snowfx::plugin::cover

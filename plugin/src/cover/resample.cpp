@@ -1,0 +1,126 @@
+// Deployment, step 1: the covered surface of every target, welded and
+// resampled finely enough that occlusion penumbrae are resolved, with its
+// paint mask read and feathered.
+#include "core/mesh.h"
+#include "cover/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace snowfx::plugin::cover {
+namespace {
+
+// Mask per input vertex: 1 component (0..1) or a colour (max channel, so
+// only black means no snow). Absent: everything gets snow.
+std::vector<float> read_mask(const InputMesh& m) {
+    const auto* a = m.attribute("mask");
+    if (!a) return std::vector<float>(m.positions.size(), 1.0f);
+    const std::string where = "mesh '" + m.name + "': attribute 'mask'";
+    if (a->components != 1 && a->components != 3)
+        throw InvalidArgument(where + ": expected 1 or 3 components, got " + std::to_string(a->components));
+    if (a->data.size() != m.positions.size() * a->components)
+        throw InvalidArgument(where + ": expected " + std::to_string(m.positions.size() * a->components) +
+                              " values (one per vertex), got " + std::to_string(a->data.size()));
+    std::vector<float> out(m.positions.size());
+    for (size_t v = 0; v < out.size(); ++v) {
+        float x = a->data[v * a->components];
+        for (uint32_t c = 1; c < a->components; ++c) x = std::max(x, a->data[v * a->components + c]);
+        if (!std::isfinite(x)) throw InvalidArgument(where + ": value " + std::to_string(v) + " is not finite");
+        out[v] = std::clamp(x, 0.0f, 1.0f);
+    }
+    return out;
+}
+
+// Tent-kernel blur of the mask over the surface's vertices within `radius`
+// (Euclidean): deep inside a black region (farther than radius from any
+// snow) the result stays exactly 0.
+std::vector<float> feather(const std::vector<glm::vec3>& p, const std::vector<float>& mask,
+                           const std::vector<double>& area, double radius) {
+    if (!(radius > 0)) return mask;
+    auto cell_of = [&](const glm::vec3& q) {
+        return glm::ivec3(glm::floor(glm::dvec3(q) / radius));
+    };
+    auto key = [](glm::ivec3 c) {
+        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
+               uint64_t(uint32_t(c.z) & 0x1fffff);
+    };
+    std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
+    for (uint32_t i = 0; i < p.size(); ++i) grid[key(cell_of(p[i]))].push_back(i);
+    std::vector<float> out(p.size());
+    for (size_t i = 0; i < p.size(); ++i) {
+        glm::ivec3 c = cell_of(p[i]);
+        double sw = 0, sm = 0;
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    auto it = grid.find(key(c + glm::ivec3(dx, dy, dz)));
+                    if (it == grid.end()) continue;
+                    for (uint32_t j : it->second) {
+                        double d = glm::length(glm::dvec3(p[i]) - glm::dvec3(p[j]));
+                        if (d >= radius) continue;
+                        double w = (1.0 - d / radius) * std::max(area[j], 1e-30);
+                        sw += w, sm += w * mask[j];
+                    }
+                }
+        out[i] = sw > 0 ? float(sm / sw) : mask[i];
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshes, const CoverSettings& s,
+                                             double& spacing_used) {
+    glm::dvec3 lo(1e300), hi(-1e300);
+    size_t target_area_tris = 0;
+    double total_area = 0;
+    for (const auto& m : meshes) {
+        if (!(m.flags & SNOWFX_MESH_TARGET)) continue;
+        for (const auto& q : m.positions) lo = glm::min(lo, glm::dvec3(q)), hi = glm::max(hi, glm::dvec3(q));
+        for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+            glm::dvec3 a = m.positions[m.indices[f]], b = m.positions[m.indices[f + 1]], c = m.positions[m.indices[f + 2]];
+            total_area += 0.5 * glm::length(glm::cross(b - a, c - a));
+            ++target_area_tris;
+        }
+    }
+    std::vector<CoveredSurface> out;
+    if (target_area_tris == 0) return out;
+    double spacing = s.sample_spacing > 0 ? s.sample_spacing : glm::length(hi - lo) / 256.0;
+    // Respect the vertex budget: an equilateral mesh of edge L has about 2.3 A / L^2 vertices.
+    double budget_spacing = std::sqrt(2.3 * total_area / double(std::max<int64_t>(s.max_samples, 3)));
+    spacing = std::max(spacing, budget_spacing);
+    spacing_used = spacing;
+
+    for (const auto& m : meshes) {
+        if (!(m.flags & SNOWFX_MESH_TARGET)) continue;
+        core::TriMesh tm;
+        tm.positions = m.positions;
+        tm.indices = m.indices;
+        tm.channels.push_back(read_mask(m));
+        core::weld_exact(tm);
+        core::subdivide_to_edge_length(tm, float(spacing), size_t(std::max<int64_t>(s.max_samples, 3)));
+        CoveredSurface c;
+        c.name = m.name;
+        c.object_id = m.object_id;
+        c.positions = std::move(tm.positions);
+        c.indices = std::move(tm.indices);
+        c.normals = core::vertex_normals(c.positions, c.indices);
+        c.area = core::vertex_areas(c.positions, c.indices);
+        c.mask = feather(c.positions, tm.channels[0], c.area, s.mask_feather);
+        const size_t n = c.positions.size();
+        c.exposure.assign(n, 0.0f);
+        c.deposit.assign(n, 0.0);
+        c.thickness.assign(n, 0.0);
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+double surface_mass(const CoveredSurface& c, const std::vector<double>& t, double density) {
+    double m = 0;
+    for (size_t i = 0; i < t.size(); ++i) m += t[i] * c.area[i];
+    return m * density;
+}
+
+}  // namespace snowfx::plugin::cover

@@ -1,0 +1,137 @@
+// Parameters of the cover pipeline ("cover" generator; "mold" extends them).
+//
+//   depth           m     h0: snow depth on an open surface facing the fall (flat ground for a
+//                         vertical fall). Slope-normal thickness is depth * cos(tilt) (flux-correct).
+//   fall_direction  -     direction snow falls in (normalised; not zero).
+//   spread          deg   half-angle of the cone of fall directions around fall_direction (0..90);
+//                         gives the soft penumbra of occluders (about H * tan(spread) wide).
+//   rays            -     stratified occlusion rays per surface sample inside the cone.
+//   sample_spacing  m     longest edge of the resampled covered surface; 0 = auto (1/256 of the
+//                         targets' bounding-box diagonal), capped by max_samples.
+//   max_samples     -     cap on the number of covered-surface vertices.
+//   occlusion       bool  cast rays against all occluders (targets included); off = normals only.
+//   mask_feather    m     blur radius of the per-vertex "mask" attribute (0 = black, 1 = full snow;
+//                         3 components: colour, black = no snow). No snow farther than this inside black.
+//   stability       bool  angle-of-repose step: snow on faces steeper than repose slides downhill,
+//                         or falls over edges onto what lies below (mass conserved, losses reported).
+//   snow_type       enum  repose preset: fluffy 50, fine 48.5, granular 42, coarse 39 degrees.
+//   repose_angle    deg   overrides the preset when > 0.
+//   dusting         -     fraction of the deposit kept on faces steeper than repose.
+//   wind_bias       -     0 = no wind; > 0: windward faces and exposed ground get less, leeward faces
+//                         and sheltered ground more (mass conserved).
+//   wind_direction  -     direction the wind blows toward (its horizontal part is used).
+//   wind_fetch      m     distance upwind within which an obstacle shelters; 0 = auto (10 * depth).
+//   density         kg/m3 snow density, for the reported snow_mass_kg and swe_mm.
+#include "cover/settings.h"
+
+#include <cmath>
+
+namespace snowfx::plugin::cover {
+namespace {
+
+ParamDef num(const char* name, snowfx_param_type type, double def, double lo, double hi, const char* unit,
+             const char* doc) {
+    ParamDef d;
+    d.name = name;
+    d.type = type;
+    d.default_number[0] = def;
+    d.min_value = lo;
+    d.max_value = hi;
+    d.unit = unit;
+    d.doc = doc;
+    return d;
+}
+
+ParamDef vec3(const char* name, glm::dvec3 def, const char* doc) {
+    ParamDef d = num(name, SNOWFX_PARAM_VEC3, 0, -1e6, 1e6, "", doc);
+    d.default_number[0] = def.x, d.default_number[1] = def.y, d.default_number[2] = def.z;
+    return d;
+}
+
+glm::dvec3 unit_vector(const Params& p, const char* name, bool horizontal) {
+    glm::dvec3 v = p.get_vec3(name);
+    if (horizontal) v.y = 0;
+    double len = glm::length(v);
+    if (!(len > 1e-12) || !std::isfinite(len))
+        throw InvalidArgument(std::string(name) + (horizontal ? ": expected a vector with a non-zero horizontal part"
+                                                              : ": expected a non-zero vector") + ", got (" +
+                              std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")");
+    return v / len;
+}
+
+}  // namespace
+
+double repose_preset(const std::string& t) {
+    if (t == "fluffy") return 50.0;
+    if (t == "fine") return 48.5;
+    if (t == "granular") return 42.0;
+    if (t == "coarse") return 39.0;
+    throw InvalidArgument("snow_type: expected fluffy|fine|granular|coarse, got '" + t + "'");
+}
+
+std::vector<ParamDef> cover_params() {
+    using P = std::vector<ParamDef>;
+    P t;
+    t.push_back(num("depth", SNOWFX_PARAM_FLOAT, 0.1, 0, 1000, "m",
+                    "Snow depth on an open surface facing the fall (flat ground for a vertical fall); "
+                    "slope-normal thickness is depth*cos(tilt)."));
+    t.push_back(vec3("fall_direction", {0, -1, 0}, "Direction the snow falls in (normalised; must not be zero)."));
+    t.push_back(num("spread", SNOWFX_PARAM_FLOAT, 5, 0, 90, "deg",
+                    "Half-angle of the cone of fall directions; occluders cast a penumbra about H*tan(spread) wide."));
+    t.push_back(num("rays", SNOWFX_PARAM_INT, 64, 1, 4096, "",
+                    "Stratified occlusion rays per surface sample inside the fall cone."));
+    t.push_back(num("sample_spacing", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m",
+                    "Longest edge of the resampled covered surface; 0 = 1/256 of the targets' bounding-box diagonal."));
+    t.push_back(num("max_samples", SNOWFX_PARAM_INT, 4000000, 3, 1e9, "",
+                    "Cap on the number of covered-surface vertices (the spacing grows to respect it)."));
+    t.push_back(num("occlusion", SNOWFX_PARAM_BOOL, 1, 0, 1, "",
+                    "Cast rays against every occluder (targets included): no snow where the sky is hidden."));
+    t.push_back(num("mask_feather", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m",
+                    "Blur radius of the per-vertex 'mask' attribute (0 = no snow .. 1; 3 components: black = no snow)."));
+    t.push_back(num("stability", SNOWFX_PARAM_BOOL, 1, 0, 1, "",
+                    "Angle-of-repose step: snow on faces steeper than repose slides downhill or falls over edges "
+                    "(mass conserved; losses reported as mass_lost_kg)."));
+    ParamDef type;
+    type.name = "snow_type";
+    type.type = SNOWFX_PARAM_ENUM;
+    type.default_string = "fluffy";
+    type.enum_values = "fluffy|fine|granular|coarse";
+    type.doc = "Repose angle preset: fluffy 50, fine 48.5, granular 42, coarse 39 degrees.";
+    t.push_back(type);
+    t.push_back(num("repose_angle", SNOWFX_PARAM_FLOAT, 0, 0, 90, "deg", "Overrides the snow_type preset when > 0."));
+    t.push_back(num("dusting", SNOWFX_PARAM_FLOAT, 0.1, 0, 1, "",
+                    "Fraction of the deposit kept on faces steeper than the repose angle."));
+    t.push_back(num("wind_bias", SNOWFX_PARAM_FLOAT, 0, 0, 1, "",
+                    "Wind drift strength: windward faces and exposed ground get less, leeward and sheltered more "
+                    "(mass conserved); 0 = no wind."));
+    t.push_back(vec3("wind_direction", {1, 0, 0}, "Direction the wind blows toward (horizontal part used)."));
+    t.push_back(num("wind_fetch", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m",
+                    "Distance upwind within which an obstacle shelters the snow; 0 = 10*depth."));
+    t.push_back(num("density", SNOWFX_PARAM_FLOAT, 100, 1, 917, "kg/m^3",
+                    "Snow density, for the reported snow_mass_kg and swe_mm (fresh snow 50-150)."));
+    return t;
+}
+
+CoverSettings cover_settings(const Params& p, uint64_t seed) {
+    CoverSettings s;
+    s.depth = p.get_float("depth");
+    s.fall_direction = unit_vector(p, "fall_direction", false);
+    s.spread_deg = p.get_float("spread");
+    s.rays = static_cast<int>(p.get_int("rays"));
+    s.sample_spacing = p.get_float("sample_spacing");
+    s.max_samples = p.get_int("max_samples");
+    s.occlusion = p.get_bool("occlusion");
+    s.mask_feather = p.get_float("mask_feather");
+    s.stability = p.get_bool("stability");
+    s.repose_deg = repose_preset(p.get_string("snow_type"));
+    if (p.get_float("repose_angle") > 0) s.repose_deg = p.get_float("repose_angle");
+    s.dusting = p.get_float("dusting");
+    s.wind_bias = p.get_float("wind_bias");
+    if (s.wind_bias > 0) s.wind_direction = unit_vector(p, "wind_direction", true);
+    s.wind_fetch = p.get_float("wind_fetch");
+    s.density = p.get_float("density");
+    s.seed = seed;
+    return s;
+}
+
+}  // namespace snowfx::plugin::cover

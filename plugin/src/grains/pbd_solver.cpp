@@ -1,0 +1,221 @@
+// The PBD grain solver (see pbd_solver.h for the algorithm and references).
+#include "grains/pbd_solver.h"
+
+#include "abi/generator.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+namespace snowfx::grains {
+namespace {
+
+using plugin::InvalidArgument;
+
+std::string str(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+void require(bool ok, const char* name, const char* expected, double got) {
+    if (!ok) throw InvalidArgument(std::string(name) + ": expected " + expected + ", got " + str(got));
+}
+
+template <class F>
+void for_grains(size_t n, F&& f) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 2048), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i < r.end(); ++i) f(i);
+    });
+}
+
+// Friction as a position correction (Macklin et al. 2014, eq. 24-25): the
+// tangential part `t` of the relative displacement over the substep is
+// removed entirely while it is inside the static cone (|t| < μs d, d the
+// penetration depth), and by at most μk d otherwise.
+glm::vec3 friction_correction(const glm::vec3& t, float depth, float mu_s, float mu_k) {
+    float len = glm::length(t);
+    if (len <= 0) return glm::vec3(0.0f);
+    if (len < mu_s * depth) return -t;
+    return -t * std::min(mu_k * depth / len, 1.0f);
+}
+
+}  // namespace
+
+void validate(const SolverSettings& s) {
+    auto finite = [](float v) { return std::isfinite(v); };
+    require(finite(s.gravity.x) && finite(s.gravity.y) && finite(s.gravity.z), "gravity", "a finite vector",
+            double(s.gravity.x + s.gravity.y + s.gravity.z));
+    require(s.iterations >= 1, "iterations", "an integer >= 1", s.iterations);
+    require(finite(s.static_friction) && s.static_friction >= 0, "static_friction", "a finite number >= 0",
+            s.static_friction);
+    require(finite(s.kinetic_friction) && s.kinetic_friction >= 0, "kinetic_friction", "a finite number >= 0",
+            s.kinetic_friction);
+    require(s.kinetic_friction <= s.static_friction, "kinetic_friction", "a value <= static_friction",
+            s.kinetic_friction);
+    require(finite(s.cohesion) && s.cohesion >= 0 && s.cohesion <= 1, "cohesion", "a number in [0, 1]",
+            s.cohesion);
+    require(finite(s.cohesion_range) && s.cohesion_range >= 0 && s.cohesion_range <= 1, "cohesion_range",
+            "a number in [0, 1]", s.cohesion_range);
+    require(finite(s.damping) && s.damping >= 0, "damping", "a finite number >= 0 (1/s)", s.damping);
+    require(finite(s.sleep_velocity) && s.sleep_velocity >= 0, "sleep_threshold", "a finite number >= 0 (m/s)",
+            s.sleep_velocity);
+    require(finite(s.relaxation) && s.relaxation > 0 && s.relaxation < 2, "relaxation", "a number in (0, 2)",
+            s.relaxation);
+}
+
+GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host)
+    : s_(settings), host_(std::move(host)) {
+    validate(s_);
+}
+
+void GrainSolver::reserve(size_t n) {
+    for (auto* v : {&x_, &p_, &v_, &delta_}) v->reserve(n);
+    r_.reserve(n), w_.reserve(n), count_.reserve(n), touching_.reserve(n);
+}
+
+void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::vec3& velocity) {
+    require(std::isfinite(radius) && radius > 0, "radius", "a finite number > 0 (m)", radius);
+    require(std::isfinite(position.x) && std::isfinite(position.y) && std::isfinite(position.z), "position",
+            "finite coordinates", double(position.x + position.y + position.z));
+    x_.push_back(position);
+    p_.push_back(position);
+    v_.push_back(velocity);
+    delta_.push_back(glm::vec3(0.0f));
+    r_.push_back(radius);
+    w_.push_back(1.0f / (radius * radius * radius));  // one density: mass ∝ r³
+    count_.push_back(0);
+    touching_.push_back(0);
+}
+
+void GrainSolver::predict(float dt) {
+    const float keep = std::max(0.0f, 1.0f - s_.damping * dt);
+    for_grains(size(), [&](size_t i) {
+        glm::vec3 v = (v_[i] + s_.gravity * dt) * keep;
+        glm::vec3 step = v * dt;
+        float len = glm::length(step);
+        if (len > r_[i]) step *= r_[i] / len;  // tunnelling guard
+        p_[i] = x_[i] + step;
+        touching_[i] = 0;
+    });
+}
+
+// Gather: grain i sums the corrections of all its active contacts.
+void GrainSolver::solve_contacts() {
+    const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction;
+    const float cohesion = s_.cohesion, range = s_.cohesion_range;
+    for_grains(size(), [&](size_t i) {
+        const glm::vec3 pi = p_[i], moved_i = p_[i] - x_[i];
+        const float ri = r_[i], wi = w_[i];
+        glm::vec3 sum(0.0f);
+        uint32_t n = 0;
+        for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
+            const uint32_t j = nbr_.list[k];
+            glm::vec3 d = pi - p_[j];
+            float dist2 = glm::dot(d, d);
+            float rest = ri + r_[j];
+            float reach = cohesion > 0 ? rest * (1 + range) : rest;
+            if (dist2 >= reach * reach) continue;
+            float dist = std::sqrt(dist2);
+            // Coincident centres: separate along a fixed, index-derived axis.
+            glm::vec3 nrm = dist > 1e-9f * rest ? d / dist : glm::vec3(0, i < j ? 1.0f : -1.0f, 0);
+            float share = wi / (wi + w_[j]);
+            float depth = rest - dist;
+            glm::vec3 c(0.0f);
+            if (depth > 0) {
+                c += share * depth * nrm;
+                glm::vec3 rel = moved_i - (p_[j] - x_[j]);
+                glm::vec3 t = rel - glm::dot(rel, nrm) * nrm;
+                c += share * friction_correction(t, depth, mu_s, mu_k);
+            } else {
+                c += share * cohesion * depth * nrm;  // depth < 0: pull back to touching
+            }
+            sum += c;
+            ++n;
+        }
+        delta_[i] = sum;
+        count_[i] = n;
+    });
+}
+
+void GrainSolver::apply_and_collide() {
+    const float omega = s_.relaxation;
+    const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction;
+    for_grains(size(), [&](size_t i) {
+        glm::vec3 p = p_[i];
+        if (count_[i]) {
+            p += delta_[i] * (omega / float(count_[i]));
+            touching_[i] = 1;
+        }
+        if (host_) {
+            float depth = r_[i] - host_->distance(p);
+            if (depth > 0) {
+                glm::vec3 nrm = host_->normal(p);
+                p += depth * nrm;
+                glm::vec3 moved = p - x_[i];
+                glm::vec3 t = moved - glm::dot(moved, nrm) * nrm;
+                p += friction_correction(t, depth, mu_s, mu_k);
+                touching_[i] = 1;
+            }
+        }
+        p_[i] = p;
+    });
+}
+
+SubstepStats GrainSolver::finish(float dt) {
+    const float sleep2 = s_.sleep_velocity * s_.sleep_velocity;
+    const float inv_dt = 1.0f / dt;
+    for_grains(size(), [&](size_t i) {
+        glm::vec3 v = (p_[i] - x_[i]) * inv_dt;
+        if (touching_[i] && glm::dot(v, v) < sleep2) {
+            v_[i] = glm::vec3(0.0f);
+            touching_[i] = 2;  // asleep: keeps x
+            return;
+        }
+        v_[i] = v;
+        x_[i] = p_[i];
+    });
+    SubstepStats st;
+    for (size_t i = 0; i < size(); ++i) {
+        st.sleeping += touching_[i] == 2;
+        st.contacts += count_[i];
+        st.max_speed = std::max(st.max_speed, glm::length(v_[i]));
+    }
+    return st;
+}
+
+SubstepStats GrainSolver::substep(float dt) {
+    require(std::isfinite(dt) && dt > 0, "dt", "a finite time step > 0 (s)", dt);
+    if (size() == 0) return {};
+    predict(dt);
+    float r_max = *std::max_element(r_.begin(), r_.end());
+    // Neighbours once per substep (Macklin §4): the margin covers cohesion's
+    // reach and the corrections made during the iterations.
+    float margin = 2 * r_max * s_.cohesion_range * (s_.cohesion > 0) + 0.5f * r_max;
+    find_neighbours(p_, r_, margin, hash_, nbr_);
+    for (int it = 0; it < s_.iterations; ++it) {
+        solve_contacts();
+        apply_and_collide();
+    }
+    return finish(dt);
+}
+
+size_t GrainSolver::remove_below(float y) {
+    size_t out = 0;
+    for (size_t i = 0; i < size(); ++i) {
+        if (x_[i].y < y) continue;
+        x_[out] = x_[i], p_[out] = p_[i], v_[out] = v_[i], delta_[out] = delta_[i];
+        r_[out] = r_[i], w_[out] = w_[i], count_[out] = count_[i], touching_[out] = touching_[i];
+        ++out;
+    }
+    size_t removed = size() - out;
+    for (auto* v : {&x_, &p_, &v_, &delta_}) v->resize(out);
+    r_.resize(out), w_.resize(out), count_.resize(out), touching_.resize(out);
+    return removed;
+}
+
+}  // namespace snowfx::grains

@@ -1,0 +1,95 @@
+// Position-based dynamics for snow grains.
+//
+// Müller et al. 2007 (the seed's pseudo-code) with the granular constraints
+// of Macklin et al. 2014, "Unified particle physics for real-time
+// applications":
+//   per substep: v += g dt, damp, predict p = x + v dt, find neighbours once;
+//   per iteration: every grain gathers the corrections of its contacts
+//   (non-penetration, static/kinetic friction as position corrections,
+//   optional cohesion) from the current predictions, averages them
+//   (Jacobi with averaging and over-relaxation, Macklin §4.2), applies them,
+//   then projects itself out of the host SDF with friction;
+//   v = (p - x) / dt; grains in contact moving slower than the sleep
+//   threshold keep their old position (Macklin §5.4's particle sleeping).
+//
+// Gather-style Jacobi: grain i computes its own correction from its
+// neighbours in increasing index order and writes only its own entries, so
+// results are bit-identical whatever the thread count.
+//
+// Grains are spheres of one density (mass ∝ r³) that do not rotate, so a
+// contact's friction also stands for rolling resistance.
+#pragma once
+
+#include "grains/host_collision.h"
+#include "grains/spatial_hash.h"
+
+#include <glm/glm.hpp>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace snowfx::grains {
+
+struct SolverSettings {
+    glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s²
+    int iterations = 4;                     // constraint iterations per substep, >= 1
+    float static_friction = 0.6f;           // μs >= 0 (grain-grain and grain-host)
+    float kinetic_friction = 0.5f;          // μk >= 0, <= μs
+    float cohesion = 0.0f;                  // 0..1: stiffness of the pull between nearly touching grains
+    float cohesion_range = 0.1f;            // gap (fraction of the contact distance) cohesion reaches across
+    float damping = 0.0f;                   // 1/s, velocity decay rate
+    float sleep_velocity = 0.0f;            // m/s; grains in contact slower than this do not move
+    float relaxation = 1.5f;                // SOR factor ω of the averaged Jacobi corrections, (0, 2)
+};
+
+// Throws plugin::InvalidArgument naming the first bad setting
+// (e.g. "static_friction: expected a finite number >= 0, got -1").
+void validate(const SolverSettings& s);
+
+struct SubstepStats {
+    size_t sleeping = 0;      // grains that kept their position this substep
+    size_t contacts = 0;      // grain-grain and grain-host contacts in the last iteration
+    float max_speed = 0;      // m/s after the substep
+};
+
+class GrainSolver {
+public:
+    // host may be null (no host collision).
+    GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host);
+
+    // radius > 0 (throws InvalidArgument "radius: ...").
+    void add_grain(const glm::vec3& position, float radius, const glm::vec3& velocity = glm::vec3(0.0f));
+    void reserve(size_t n);
+
+    // One PBD step of dt seconds (dt > 0). Each grain moves at most its own
+    // radius per substep, which keeps it from tunnelling through thin hosts
+    // and out of its neighbour list; choose dt so that |v| dt < r normally.
+    SubstepStats substep(float dt);
+
+    // Removes grains below height y (fallen off the host); keeps the order of
+    // the others. Returns how many were removed.
+    size_t remove_below(float y);
+
+    size_t size() const { return x_.size(); }
+    const std::vector<glm::vec3>& positions() const { return x_; }
+    const std::vector<glm::vec3>& velocities() const { return v_; }
+    const std::vector<float>& radii() const { return r_; }
+    const SolverSettings& settings() const { return s_; }
+
+private:
+    void predict(float dt);
+    void solve_contacts();
+    void apply_and_collide();
+    SubstepStats finish(float dt);
+
+    SolverSettings s_;
+    std::shared_ptr<const HostSdf> host_;
+    std::vector<glm::vec3> x_, p_, v_, delta_;
+    std::vector<float> r_, w_;
+    std::vector<uint32_t> count_;
+    std::vector<uint8_t> touching_;
+    SpatialHash hash_;
+    NeighbourLists nbr_;
+};
+
+}  // namespace snowfx::grains

@@ -1,0 +1,129 @@
+#include "snowfall/snowfall_motion.h"
+
+#include "abi/generator.h"
+#include "core/rng.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace snowfx::plugin::snowfall {
+
+namespace {
+constexpr double kG = 9.81;  // m/s²
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+std::string num(double v) { return std::to_string(v); }
+
+glm::dmat3 axis_angle(const glm::dvec3& axis, double angle) {
+    return glm::dmat3(glm::rotate(glm::dmat4(1.0), angle, axis));
+}
+}  // namespace
+
+void validate(const SnowfallSettings& s) {
+    for (int k = 0; k < 3; ++k)
+        if (!(s.box_max[k] > s.box_min[k])) throw InvalidArgument("box_max: expected every component > box_min");
+    if (!s.rate_mode && s.count < 0) throw InvalidArgument("count: expected >= 0, got " + std::to_string(s.count));
+    if (s.rate_mode && !(s.rate > 0)) throw InvalidArgument("rate: expected > 0 particles/s, got " + num(s.rate));
+    if (!(s.fall_speed_min > 0) || !(s.fall_speed_max >= s.fall_speed_min))
+        throw InvalidArgument("fall_speed_max: expected 0 < fall_speed_min <= fall_speed_max, got " + num(s.fall_speed_min) +
+                              ".." + num(s.fall_speed_max));
+    if (!(s.scale_min > 0) || !(s.scale_max >= s.scale_min))
+        throw InvalidArgument("scale_max: expected 0 < scale_min <= scale_max, got " + num(s.scale_min) + ".." + num(s.scale_max));
+    if (!(s.gust_period > 0)) throw InvalidArgument("gust_period: expected > 0 s, got " + num(s.gust_period));
+    if (s.prototype_count == 0) throw InvalidArgument("flake_count: expected >= 1");
+}
+
+SnowfallMotion::SnowfallMotion(const SnowfallSettings& s) : s_(s) {
+    validate(s_);
+    const glm::dvec3 horizontal(s_.wind.x, 0, s_.wind.z);
+    gust_dir_ = glm::length(horizontal) > 0 ? glm::normalize(horizontal) : glm::dvec3(1, 0, 0);
+    if (s_.rate_mode && s_.preroll < 0) s_.preroll = (s_.box_max.y - s_.box_min.y) / s_.fall_speed_min;
+}
+
+Particle SnowfallMotion::particle(uint64_t id) const {
+    core::Rng rng(s_.seed, core::kStreamSnowfall, id);
+    Particle p;
+    p.id = id;
+    const glm::dvec3 size = s_.box_max - s_.box_min;
+    p.start = s_.box_min + glm::dvec3(rng.uniform_double(), rng.uniform_double(), rng.uniform_double()) * size;
+    if (s_.rate_mode) {
+        p.start.y = s_.box_max.y;
+        p.birth = double(id) / s_.rate - s_.preroll;
+    }
+    p.fall_speed = s_.fall_speed_min + (s_.fall_speed_max - s_.fall_speed_min) * rng.uniform_double();
+    p.flutter_phase = 2 * kPi * rng.uniform_double();
+    p.flutter_frequency = s_.flutter_frequency * (0.7 + 0.6 * rng.uniform_double());
+    p.flutter_angle = 2 * kPi * rng.uniform_double();
+    // Uniform direction on the sphere.
+    const double z = 2 * rng.uniform_double() - 1, phi = 2 * kPi * rng.uniform_double();
+    const double rxy = std::sqrt(std::max(0.0, 1 - z * z));
+    p.tumble_axis = {rxy * std::cos(phi), z, rxy * std::sin(phi)};
+    p.tumble_rate = s_.tumble_rate * kDeg * (2 * rng.uniform_double() - 1);
+    p.tumble_phase = 2 * kPi * rng.uniform_double();
+    p.scale = s_.scale_min + (s_.scale_max - s_.scale_min) * rng.uniform_double();
+    p.prototype = rng.below(s_.prototype_count);
+    return p;
+}
+
+ParticleState SnowfallMotion::state(const Particle& p, double t) const {
+    ParticleState st;
+    const double age = t - p.birth;
+    const double tau = p.fall_speed / kG;
+    const glm::dvec3 drift = s_.wind - glm::dvec3(0, p.fall_speed, 0);
+    // Gust response of the first-order drag (steady state), integrated from birth.
+    const double omega = 2 * kPi / s_.gust_period;
+    const double gain = s_.gust / std::sqrt(1 + omega * tau * omega * tau), lag = std::atan(omega * tau);
+    const double gust_v = gain * std::sin(omega * t - lag);
+    const double gust_x = -gain / omega * (std::cos(omega * t - lag) - std::cos(omega * p.birth - lag));
+    // Flutter: horizontal zig-zag, started from the spawn point.
+    const double wf = 2 * kPi * p.flutter_frequency, ph = wf * age + p.flutter_phase;
+    const glm::dvec3 fdir(std::cos(p.flutter_angle), 0, std::sin(p.flutter_angle));
+    const double fx = s_.flutter_amplitude * (std::sin(ph) - std::sin(p.flutter_phase));
+    const double fv = s_.flutter_amplitude * wf * std::cos(ph);
+    st.position = p.start + drift * age + gust_dir_ * gust_x + fdir * fx;
+    st.velocity = drift + gust_dir_ * gust_v + fdir * fv;
+    // Orientation: flat plate (prototype z → world +Y), rocking with the
+    // zig-zag about the horizontal axis across it, then tumbling.
+    const glm::dmat3 flat(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0));  // columns
+    const glm::dvec3 rock_axis(-fdir.z, 0, fdir.x);
+    const glm::dmat3 rock = axis_angle(rock_axis, s_.tilt * kDeg * std::cos(ph));
+    const glm::dmat3 tumble = axis_angle(p.tumble_axis, p.tumble_phase + p.tumble_rate * age);
+    st.rotation = tumble * rock * flat;
+    return st;
+}
+
+bool SnowfallMotion::alive_at(const Particle& p, double t) const {
+    if (!s_.rate_mode) return true;
+    if (t < p.birth) return false;
+    return p.start.y - p.fall_speed * (t - p.birth) >= s_.box_min.y;
+}
+
+std::vector<uint64_t> SnowfallMotion::alive(double t) const {
+    std::vector<uint64_t> ids;
+    if (!s_.rate_mode) {
+        ids.resize(size_t(s_.count));
+        for (size_t i = 0; i < ids.size(); ++i) ids[i] = i;
+        return ids;
+    }
+    // Born in [t − longest lifetime, t]: id = (birth + preroll)·rate.
+    const double longest = (s_.box_max.y - s_.box_min.y) / s_.fall_speed_min;
+    const double first = std::max(0.0, std::ceil((t - longest + s_.preroll) * s_.rate));
+    const double last = std::floor((t + s_.preroll) * s_.rate);
+    for (double i = first; i <= last; ++i) {
+        const Particle p = particle(uint64_t(i));
+        if (alive_at(p, t)) ids.push_back(uint64_t(i));
+    }
+    return ids;
+}
+
+glm::dvec3 SnowfallMotion::wrap_offset(const glm::dvec3& x) const {
+    if (s_.rate_mode) return glm::dvec3(0);
+    const glm::dvec3 size = s_.box_max - s_.box_min;
+    return -glm::floor((x - s_.box_min) / size) * size;
+}
+
+}  // namespace snowfx::plugin::snowfall

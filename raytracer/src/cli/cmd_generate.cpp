@@ -1,0 +1,117 @@
+// snowfx generate SCENE --export FILE.ply|obj: runs the scene's generators
+// only and writes their geometry as one mesh, for other tools.
+#include "cli/signals.h"
+#include "cli/support.h"
+#include "host/frame_builder.h"
+#include "scene/errors.h"
+#include "scene/mesh_io.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace snowfx::cli {
+
+namespace {
+
+const char* kUsage =
+    R"(usage: snowfx generate SCENE --export FILE.ply|FILE.obj [--frame N] [--seed S] [-D PATH=VALUE]...
+
+Runs only the generators of SCENE (no rendering) and writes their geometry,
+in world space, as one mesh: every output mesh and every instanced
+prototype, merged. Binary PLY keeps the per-vertex attributes (snow_depth
+...; vertices of outputs without an attribute get 0); OBJ keeps positions,
+normals and uvs. Sphere points are not exported (PLY/OBJ hold meshes).
+
+options:
+  --export FILE   output file (.ply or .obj), written via a temporary file
+  --frame N       frame whose time animated generators use (default: the
+                  scene's first frame)
+  --seed S        random seed (overrides render/seed)
+  -D PATH=VALUE   override a scene value (see snowfx render --help)
+)";
+
+// Appends `m` transformed by `xf` to `out`, keeping attribute columns aligned.
+void append(TriangleMesh& out, const TriangleMesh& m, const glm::mat4& xf) {
+    size_t base = out.positions.size(), n = m.positions.size();
+    glm::mat3 nxf = glm::transpose(glm::inverse(glm::mat3(xf)));
+    bool normals = m.normals.size() == n;
+    if (!out.normals.empty() || (normals && base == 0)) out.normals.resize(base, glm::vec3(0, 1, 0));
+    for (size_t i = 0; i < n; ++i) {
+        out.positions.push_back(glm::vec3(xf * glm::vec4(m.positions[i], 1.0f)));
+        if (base == 0 || !out.normals.empty())
+            if (normals) out.normals.push_back(glm::normalize(nxf * m.normals[i]));
+    }
+    if (!out.normals.empty() && out.normals.size() != out.positions.size()) out.normals.clear();  // mixed: drop
+    for (auto& a : m.attributes) {
+        VertexAttribute* dst = nullptr;
+        for (auto& d : out.attributes)
+            if (d.name == a.name && d.components == a.components) dst = &d;
+        if (!dst) {
+            out.attributes.push_back({a.name, a.components, std::vector<float>(base * a.components, 0.0f)});
+            dst = &out.attributes.back();
+        }
+        dst->data.insert(dst->data.end(), a.data.begin(), a.data.end());
+    }
+    for (auto& d : out.attributes) d.data.resize(out.positions.size() * d.components, 0.0f);
+    for (uint32_t idx : m.indices) out.indices.push_back(uint32_t(base) + idx);
+}
+
+int run(const std::vector<std::string>& args) {
+    return run_reporting_errors("generate", [&] {
+        ArgReader r("generate", args);
+        std::vector<Override> overrides;
+        std::vector<std::string> positional;
+        std::string export_path;
+        std::optional<int> frame;
+        std::optional<uint64_t> seed;
+        while (!r.done()) {
+            std::string a = r.next();
+            if (take_override(r, a, overrides)) continue;
+            if (a == "--export" || a == "-o") export_path = r.value(a);
+            else if (a == "--frame") frame = r.int_value(a, -1000000, 1000000);
+            else if (a == "--seed") seed = uint64_t(r.int_value(a, 0, 2147483647));
+            else if (!a.empty() && a[0] == '-') r.fail("unknown option " + a);
+            else positional.push_back(a);
+        }
+        if (positional.size() != 1) r.fail(positional.empty() ? "missing SCENE" : "expected one SCENE");
+        if (export_path.empty()) r.fail("missing --export FILE.ply|FILE.obj");
+        std::string ext = std::filesystem::path(export_path).extension().string();
+        if (ext != ".ply" && ext != ".obj") r.fail("--export expects a .ply or .obj file, got \"" + export_path + "\"");
+
+        const std::atomic<bool>& cancel = install_cancel_handlers();
+        host::PluginRegistry plugins;
+        Scene scene = load_cli_scene(positional[0], overrides, plugins);
+        if (seed) scene.render.seed = *seed;
+        if (scene.generators.empty()) throw InputError(positional[0] + ": /generators: the scene has no generators to run");
+        host::HostServices services;
+        services.cancel = &cancel;
+        host::FrameBuilder builder(scene, plugins, services);
+        FrameGeometry g;
+        try {
+            g = builder.generated(frame ? *frame : scene.render.frame_start);
+        } catch (const host::GeneratorCancelled&) {
+            return 128 + (cancel_signal() ? cancel_signal() : 15);
+        }
+        TriangleMesh merged;
+        merged.name = "snow";
+        for (auto& m : g.meshes) append(merged, *m.mesh, m.placement.xf);
+        for (auto& set : g.instances)
+            for (size_t i = 0; i < set.prototype_ids.size(); ++i)
+                append(merged, *set.prototypes[set.prototype_ids[i]].mesh, set.transforms[i * set.motion_steps]);
+        size_t points = 0;
+        for (auto& s : g.spheres) points += s.xyzr.size();
+        if (points) std::fprintf(stderr, "snowfx generate: %zu sphere points not exported (PLY/OBJ hold meshes)\n", points);
+        auto parent = std::filesystem::path(export_path).parent_path();
+        std::error_code ec;
+        if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+        write_mesh(merged, export_path);
+        std::fprintf(stderr, "snowfx generate: %zu vertices, %zu triangles\n", merged.positions.size(), merged.triangle_count());
+        std::printf("wrote %s\n", export_path.c_str());
+        return int(kExitOk);
+    });
+}
+
+const CommandRegistrar reg({"generate", "run the generators only and export their geometry (PLY/OBJ)", kUsage, &run});
+
+}  // namespace
+}  // namespace snowfx::cli

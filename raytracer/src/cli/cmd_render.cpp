@@ -1,0 +1,225 @@
+// snowfx render SCENE [options]: renders frames of a scene to EXR (+ PNG preview).
+#include "cli/render_command.h"
+
+#include "cli/signals.h"
+#include "cli/support.h"
+#include "frames/frames.h"
+#include "host/frame_builder.h"
+#include "render/api.h"
+#include "scene/errors.h"
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+
+namespace snowfx::cli {
+
+namespace {
+
+const char* kUsage =
+    R"(usage: snowfx render SCENE [options]
+
+Renders the frames of SCENE (a snowfx scene file, version 1) to linear float
+EXR files with an 8-bit PNG preview beside each (through the scene's OCIO
+view). Each file is written to a temporary name and renamed when complete,
+so an output that exists is a finished frame. Output paths are printed on
+stdout ("wrote out/default_0001.exr"); logs go to stderr.
+
+options:
+  --spp N              samples per pixel (overrides render/spp)
+  --frames SPEC        frames to render: N, A-B, A-BxS (step) or comma lists
+                       ("1-120x10,200"); frames outside the scene's range are
+                       dropped. ':' is rejected (interleave in OpenCue, step
+                       in Deadline Cloud).
+  -o, --output PATTERN output EXR pattern; the last run of '#' becomes the
+                       zero-padded frame number (out/shot_####.exr)
+  --seed S             random seed (overrides render/seed)
+  --threads N          worker threads (0: all cores; the image does not depend
+                       on it)
+  -D PATH=VALUE        override a scene value before validation, e.g.
+                       -D render/spp=64 -D /objects/0/transform/scale=[2,2,2]
+                       (VALUE is JSON, or else a string); repeatable
+  --progress MODE      bar | line | json | none (default: bar on a terminal,
+                       line otherwise: "PROGRESS frame=.. frame_pct=..
+                       total_pct=.. elapsed=..s eta=..s" and "ALF_PROGRESS n%")
+  --skip-existing      do not render frames whose EXR already exists
+
+SIGINT, SIGTERM and SIGUSR1 stop the render: the partial frame is written to
+NAME.partial.exr (never under the final name) and snowfx exits 128+signal.
+Exit codes: 0 ok, 1 a frame failed, 2 usage, 3 scene/input, 4 output, 5 runtime.
+)";
+
+bool ends_with_exr(const std::string& s) {
+    if (s.size() < 4) return false;
+    std::string e = s.substr(s.size() - 4);
+    for (auto& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return e == ".exr";
+}
+
+void make_parent_dirs(const std::string& path) {
+    auto parent = std::filesystem::path(path).parent_path();
+    if (parent.empty()) return;
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) throw OutputError(path + ": cannot create folder " + parent.string() + ": " + ec.message());
+}
+
+int run(const std::vector<std::string>& args) {
+    return run_reporting_errors("render", [&] {
+        RenderOptions o;
+        o.progress = default_progress_mode();
+        ArgReader r("render", args);
+        std::vector<std::string> positional;
+        while (!r.done()) {
+            std::string a = r.next();
+            std::string inline_value;
+            if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos) {
+                inline_value = a.substr(a.find('=') + 1);
+                a = a.substr(0, a.find('='));
+            }
+            auto val = [&](const std::string& opt) { return inline_value.empty() ? r.value(opt) : inline_value; };
+            if (take_override(r, a, o.overrides)) continue;
+            if (a == "--spp") {
+                std::string v = val(a);
+                long long x = 0;
+                auto res = std::from_chars(v.data(), v.data() + v.size(), x);
+                if (res.ec != std::errc() || res.ptr != v.data() + v.size() || x < 1 || x > (1 << 24))
+                    r.fail("--spp expects an integer in [1, 16777216], got \"" + v + "\"");
+                o.spp = int(x);
+            } else if (a == "--frames") {
+                o.frames = val(a);
+            } else if (a == "-o" || a == "--output") {
+                o.output = val(a);
+            } else if (a == "--seed") {
+                std::string v = val(a);
+                uint64_t s = 0;
+                auto res = std::from_chars(v.data(), v.data() + v.size(), s);
+                if (res.ec != std::errc() || res.ptr != v.data() + v.size())
+                    r.fail("--seed expects a non-negative integer, got \"" + v + "\"");
+                o.seed = s;
+            } else if (a == "--threads") {
+                std::string v = val(a);
+                int t = -1;
+                auto res = std::from_chars(v.data(), v.data() + v.size(), t);
+                if (res.ec != std::errc() || res.ptr != v.data() + v.size() || t < 0 || t > 4096)
+                    r.fail("--threads expects an integer in [0, 4096], got \"" + v + "\"");
+                o.threads = t;
+            } else if (a == "--progress") {
+                o.progress = parse_progress_mode(val(a));
+            } else if (a == "--skip-existing") {
+                o.skip_existing = true;
+            } else if (!a.empty() && a[0] == '-' && a != "-") {
+                r.fail("unknown option " + a);
+            } else {
+                positional.push_back(a);
+            }
+        }
+        if (positional.size() != 1) r.fail(positional.empty() ? "missing SCENE" : "expected one SCENE, got " + std::to_string(positional.size()));
+        o.scene_file = positional[0];
+        if (o.output && !ends_with_exr(*o.output)) r.fail("-o expects an .exr pattern, got \"" + *o.output + "\"");
+        return render_frames(o);
+    });
+}
+
+const CommandRegistrar reg({"render", "render frames of a scene to EXR + PNG preview", kUsage, &run});
+
+}  // namespace
+
+std::string preview_path(const std::string& exr) { return exr.substr(0, exr.size() - 4) + ".png"; }
+std::string partial_path(const std::string& exr) { return exr.substr(0, exr.size() - 4) + ".partial.exr"; }
+
+int render_frames(const RenderOptions& o) {
+    const std::atomic<bool>& cancel = install_cancel_handlers();
+    host::PluginRegistry plugins;
+    Scene scene = load_cli_scene(o.scene_file, o.overrides, plugins);
+    if (o.spp) scene.render.spp = *o.spp;
+    if (o.seed) scene.render.seed = *o.seed;
+    std::string pattern = o.output ? *o.output : scene.render.output;
+    if (!ends_with_exr(pattern))
+        throw InputError(o.scene_file + ": /render/output: expected an .exr file pattern, got \"" + pattern + "\"");
+
+    const int first = scene.render.frame_start, last = scene.render.frame_end;
+    std::vector<int> frames;
+    if (o.frames) {
+        std::vector<int> asked = parse_frame_spec(*o.frames);
+        frames = clamp_frames(asked, first, last);
+        if (frames.size() != asked.size())
+            std::fprintf(stderr, "snowfx render: %zu of the requested frames lie outside the scene's range %d-%d and are skipped\n",
+                         asked.size() - frames.size(), first, last);
+        if (frames.empty())
+            throw UsageError("--frames " + *o.frames + ": no requested frame lies in the scene's range " +
+                             std::to_string(first) + "-" + std::to_string(last));
+    } else {
+        for (int f = first; f <= last; ++f) frames.push_back(f);
+    }
+    const bool multi_frame = last > first || frames.size() > 1;
+
+    Progress progress(o.progress, frames.size());
+    host::HostServices services;
+    services.cancel = &cancel;
+    host::FrameBuilder builder(scene, plugins, services);
+    int failed = 0, first_failure_code = kExitOk;
+    auto signal_exit = [&] { return 128 + (cancel_signal() ? cancel_signal() : 15); };
+
+    for (size_t i = 0; i < frames.size(); ++i) {
+        if (cancel.load()) return signal_exit();
+        const int frame = frames[i];
+        const std::string out = expand_output_pattern(pattern, frame, multi_frame);
+        if (o.skip_existing && std::filesystem::exists(out)) {
+            std::fprintf(stderr, "snowfx render: frame %d: %s exists, skipped\n", frame, out.c_str());
+            continue;
+        }
+        try {
+            progress.begin_frame(frame, i);
+            FrameGeometry geometry = builder.build(frame);
+            render::FrameJob job;
+            job.scene = &scene;
+            job.geometry = &geometry;
+            job.camera = builder.camera(frame);
+            job.frame = frame;
+            job.spp = scene.render.spp;
+            job.seed = scene.render.seed;
+            job.threads = o.threads;
+            job.progress = [&progress](double f) { progress.update(f); };
+            job.cancel = &cancel;
+            render::Film film = render::render_frame(job);
+            film.metadata["snowfx:scene"] = o.scene_file;
+            film.metadata["snowfx:frame"] = std::to_string(frame);
+            film.metadata["snowfx:seed"] = std::to_string(scene.render.seed);
+            make_parent_dirs(out);
+            if (film.partial || cancel.load()) {
+                film.partial = true;
+                std::string p = partial_path(out);
+                render::write_exr(film, p);
+                progress.wrote(p);
+                std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d in %s\n", cancel_signal(),
+                             frame, p.c_str());
+                return signal_exit();
+            }
+            render::write_exr(film, out);
+            render::write_png(film, preview_path(out), scene.render.view, scene.render.exposure);
+            progress.end_frame();
+            std::fprintf(stderr, "snowfx render: frame %d: %dx%d at %d spp in %.2fs\n", frame, film.width, film.height,
+                         scene.render.spp, film.seconds);
+            progress.wrote(out);
+            progress.wrote(preview_path(out));
+        } catch (const host::GeneratorCancelled&) {
+            std::fprintf(stderr, "snowfx render: stopped by signal %d while generating frame %d\n", cancel_signal(), frame);
+            return signal_exit();
+        } catch (const InputError&) {
+            throw;  // the scene or an input file is wrong: every frame would fail
+        } catch (const std::exception& e) {
+            if (cancel.load()) return signal_exit();
+            std::fprintf(stderr, "snowfx render: frame %d failed: %s\n", frame, e.what());
+            ++failed;
+            if (!first_failure_code) first_failure_code = dynamic_cast<const OutputError*>(&e) ? kExitOutput : kExitRuntime;
+        }
+    }
+    if (failed) {
+        std::fprintf(stderr, "snowfx render: %d of %zu frames failed\n", failed, frames.size());
+        return frames.size() == 1 ? first_failure_code : kExitFailed;
+    }
+    return kExitOk;
+}
+
+}  // namespace snowfx::cli

@@ -1,0 +1,43 @@
+// Render progress for people and for farms. `bar`: a redrawn bar with
+// elapsed time and ETA on stderr (for terminals). `line`: flushed records
+// on stdout that farm software parses,
+//   PROGRESS frame=12 frame_pct=42.0 total_pct=10.3 elapsed=12.3s eta=17.0s
+//   ALF_PROGRESS 10%
+// `json`: one JSON object per line on stdout. `none`: silent. The default
+// is `bar` when stderr is a terminal, `line` otherwise.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace snowfx::cli {
+
+enum class ProgressMode { Bar, Line, Json, None };
+
+// Parses "bar|line|json|none"; throws UsageError.
+ProgressMode parse_progress_mode(const std::string& s);
+ProgressMode default_progress_mode();
+
+class Progress {
+public:
+    Progress(ProgressMode mode, size_t frame_count);
+    void begin_frame(int frame, size_t index);
+    void update(double frame_fraction);  // from one thread
+    void end_frame();
+    // Output lines ("wrote PATH") in the mode's format on stdout.
+    void wrote(const std::string& path);
+    ProgressMode mode() const { return mode_; }
+
+private:
+    void emit(bool force);
+    using Clock = std::chrono::steady_clock;
+    ProgressMode mode_;
+    size_t frames_, index_ = 0;
+    int frame_ = 0;
+    double fraction_ = 0;
+    Clock::time_point start_, last_;
+    bool bar_drawn_ = false;
+    int last_alf_ = -1;
+};
+
+}  // namespace snowfx::cli

@@ -1,0 +1,143 @@
+#include "host/frame_builder.h"
+
+#include "host/turntable.h"
+#include "scene/mesh_io.h"
+#include "scene/primitives.h"
+
+namespace snowfx::host {
+
+FrameBuilder::FrameBuilder(const Scene& scene, PluginRegistry& plugins, HostServices services)
+    : scene_(scene), plugins_(plugins), services_(std::move(services)), meshes_(scene.objects.size()) {
+    const TurntableDesc& t = scene.turntable;
+    if (t.enabled && t.target != "camera")
+        for (auto& o : scene.objects)
+            if (o.name == t.target) turntable_object_id_ = o.object_id;
+}
+
+CameraDesc FrameBuilder::camera(int frame) const { return turntable_camera(scene_, frame); }
+
+std::shared_ptr<const TriangleMesh> FrameBuilder::object_mesh(size_t i) {
+    if (meshes_[i]) return meshes_[i];
+    const ObjectDesc& o = scene_.objects[i];
+    if (o.kind == "mesh") {
+        auto& shared = files_[o.file];
+        if (!shared) shared = std::make_shared<TriangleMesh>(read_mesh(o.file));
+        meshes_[i] = shared;
+    } else {
+        auto m = std::make_shared<TriangleMesh>(make_primitive(o.kind, o.shape));
+        m->name = o.name;
+        meshes_[i] = m;
+    }
+    return meshes_[i];
+}
+
+Placement FrameBuilder::turntable_placement(const glm::mat4& xf, int frame) const {
+    const TurntableDesc& t = scene_.turntable;
+    const CameraDesc& c = scene_.camera;
+    int start = scene_.render.frame_start;
+    Placement p;
+    p.xf = glm::mat4(turntable_rotation(t, turntable_angle(t, start, frame, c.shutter_open))) * xf;
+    if (c.shutter_close > c.shutter_open) {  // two motion samples over the shutter
+        p.motion.push_back(p.xf);
+        p.motion.push_back(glm::mat4(turntable_rotation(t, turntable_angle(t, start, frame, c.shutter_close))) * xf);
+    }
+    return p;
+}
+
+std::vector<MeshObject> FrameBuilder::place_objects(int frame, bool rest_pose) {
+    std::vector<MeshObject> out;
+    for (size_t i = 0; i < scene_.objects.size(); ++i) {
+        const ObjectDesc& o = scene_.objects[i];
+        MeshObject m;
+        m.name = o.name;
+        m.mesh = object_mesh(i);
+        m.material = o.material;
+        m.object_id = o.object_id;
+        m.visible = o.visible;
+        m.placement.xf = o.transform.matrix();
+        if (!rest_pose && o.object_id == turntable_object_id_) m.placement = turntable_placement(m.placement.xf, frame);
+        out.push_back(std::move(m));
+    }
+    return out;
+}
+
+std::vector<GeneratorMesh> FrameBuilder::generator_inputs(size_t g, const std::vector<MeshObject>& placed) const {
+    const GeneratorDesc& gd = scene_.generators[g];
+    auto named = [](const std::vector<std::string>& names, const std::string& n) {
+        for (auto& x : names)
+            if (x == "*" || x == n) return true;
+        return false;
+    };
+    std::vector<GeneratorMesh> in;
+    for (size_t i = 0; i < placed.size(); ++i) {
+        const ObjectDesc& o = scene_.objects[i];
+        uint32_t flags = 0;
+        if (named(gd.targets, o.name)) flags |= SNOWFX_MESH_TARGET;
+        if (gd.occluders.empty() ? o.visible : named(gd.occluders, o.name)) flags |= SNOWFX_MESH_OCCLUDER;
+        if (flags) in.push_back({&placed[i], flags, o.mask_attribute});
+    }
+    return in;
+}
+
+GeneratorTime FrameBuilder::time_of(int frame) const {
+    GeneratorTime t;
+    t.frame = frame;
+    t.fps = scene_.render.fps;
+    t.time = (frame - scene_.render.frame_start + scene_.camera.shutter_open) / t.fps;
+    t.shutter = (scene_.camera.shutter_close - scene_.camera.shutter_open) / t.fps;
+    return t;
+}
+
+GeneratorRun FrameBuilder::run(size_t g, int frame, bool rest_pose) {
+    const GeneratorDesc& gd = scene_.generators[g];
+    auto plugin = plugins_.get(gd.plugin);
+    std::vector<MeshObject> placed = place_objects(frame, rest_pose);
+    uint32_t id = uint32_t(scene_.objects.size() + 1 + g);
+    return run_generator(*plugin, scene_, g, generator_inputs(g, placed), time_of(frame), id, services_);
+}
+
+// Static generators: computed once per process, on the rest pose. This is
+// the single call site for the on-disk cache (key: generator_output_hash()).
+const GeneratorRun& FrameBuilder::static_output(size_t g) {
+    auto it = static_runs_.find(g);
+    if (it != static_runs_.end()) return it->second;
+    return static_runs_[g] = run(g, scene_.render.frame_start, true);
+}
+
+void FrameBuilder::add_generator(size_t g, int frame, FrameGeometry& out) {
+    const GeneratorDesc& gd = scene_.generators[g];
+    const GeneratorInfo* info = plugins_.get(gd.plugin)->find(gd.generator);
+    if (!info) throw PluginError("generator " + gd.name + ": no generator \"" + gd.generator + "\" in plugin " + gd.plugin);
+    GeneratorRun animated;
+    const GeneratorRun& r = info->animated() ? (animated = run(g, frame, false)) : static_output(g);
+    for (size_t i = 0; i < r.geometry.meshes.size(); ++i) {
+        MeshObject m = r.geometry.meshes[i];
+        // Snow made on the rest pose of a turntable object turns with it.
+        if (!info->animated() && turntable_object_id_ && r.mesh_sources[i] == int32_t(turntable_object_id_))
+            m.placement = turntable_placement(glm::mat4(1.0f), frame);
+        out.meshes.push_back(std::move(m));
+    }
+    out.spheres.insert(out.spheres.end(), r.geometry.spheres.begin(), r.geometry.spheres.end());
+    out.instances.insert(out.instances.end(), r.geometry.instances.begin(), r.geometry.instances.end());
+}
+
+FrameGeometry FrameBuilder::build(int frame) {
+    FrameGeometry f;
+    f.meshes = place_objects(frame, false);
+    for (const GeneratorDesc& gd : scene_.generators) {
+        if (!gd.hide_targets) continue;
+        for (auto& m : f.meshes)
+            for (auto& t : gd.targets)
+                if (t == "*" || t == m.name) m.visible = false;
+    }
+    for (size_t g = 0; g < scene_.generators.size(); ++g) add_generator(g, frame, f);
+    return f;
+}
+
+FrameGeometry FrameBuilder::generated(int frame) {
+    FrameGeometry f;
+    for (size_t g = 0; g < scene_.generators.size(); ++g) add_generator(g, frame, f);
+    return f;
+}
+
+}  // namespace snowfx::host

@@ -1,0 +1,52 @@
+// Assembles one frame's FrameGeometry: scene objects (primitives tessellated
+// and mesh files loaded once, shared across frames) placed for the frame
+// (turntable applied), plus generator outputs. Generators flagged
+// SNOWFX_GENERATOR_ANIMATED run every frame with the frame's time; the
+// others run once per process on the rest pose (static_output() is the one
+// place the on-disk cache plugs in) and follow the turntable object they
+// came from.
+#pragma once
+
+#include "host/generator_run.h"
+#include "host/plugin_host.h"
+#include "scene/scene.h"
+
+#include <map>
+#include <memory>
+#include <optional>
+
+namespace snowfx::host {
+
+class FrameBuilder {
+public:
+    FrameBuilder(const Scene& scene, PluginRegistry& plugins, HostServices services = {});
+
+    CameraDesc camera(int frame) const;
+    // Everything the renderer draws at `frame`.
+    FrameGeometry build(int frame);
+    // Only the generators' outputs at `frame` (for `snowfx generate`).
+    FrameGeometry generated(int frame);
+    // The scene object meshes, in object space (loaded on first use).
+    std::shared_ptr<const TriangleMesh> object_mesh(size_t index);
+
+private:
+    // Objects placed at `frame`; rest_pose ignores the turntable.
+    std::vector<MeshObject> place_objects(int frame, bool rest_pose);
+    std::vector<GeneratorMesh> generator_inputs(size_t g, const std::vector<MeshObject>& placed) const;
+    GeneratorTime time_of(int frame) const;
+    const GeneratorRun& static_output(size_t g);
+    GeneratorRun run(size_t g, int frame, bool rest_pose);
+    // Appends generator g's outputs at `frame` to `out`.
+    void add_generator(size_t g, int frame, FrameGeometry& out);
+    Placement turntable_placement(const glm::mat4& xf, int frame) const;
+
+    const Scene& scene_;
+    PluginRegistry& plugins_;
+    HostServices services_;
+    std::vector<std::shared_ptr<const TriangleMesh>> meshes_;
+    std::map<std::string, std::shared_ptr<const TriangleMesh>> files_;  // one load per file
+    std::map<size_t, GeneratorRun> static_runs_;
+    uint32_t turntable_object_id_ = 0;  // 0: the turntable moves the camera (or is off)
+};
+
+}  // namespace snowfx::host

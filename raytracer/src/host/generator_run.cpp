@@ -1,0 +1,236 @@
+#include "host/generator_run.h"
+
+#include <cstdio>
+#include <memory>
+
+namespace snowfx::host {
+
+namespace {
+
+void to_3x4(const glm::mat4& m, float out[12]) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 3; ++r) out[c * 3 + r] = m[c][r];
+}
+
+glm::mat4 from_3x4(const float* t) {
+    glm::mat4 m(1.0f);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 3; ++r) m[c][r] = t[c * 3 + r];
+    return m;
+}
+
+// The C input structs and the storage they point into.
+struct CInputs {
+    std::vector<snowfx_param_value> params;
+    std::vector<std::vector<snowfx_attribute>> attributes;
+    std::vector<snowfx_mesh_in> meshes;
+    snowfx_host host{};
+    snowfx_generate_input in{};
+};
+
+void host_log(void*, snowfx_log_level level, const char* message) {
+    static const char* names[] = {"debug", "info", "warning", "error"};
+    if (level == SNOWFX_LOG_DEBUG) return;
+    std::fprintf(stderr, "plugin %s: %s\n", names[level <= SNOWFX_LOG_ERROR ? level : SNOWFX_LOG_ERROR],
+                 message ? message : "");
+}
+void host_progress(void* user, const char* stage, double fraction) {
+    auto* s = static_cast<const HostServices*>(user);
+    if (s->progress) s->progress(stage ? stage : "", fraction);
+}
+int host_cancelled(void* user) {
+    auto* s = static_cast<const HostServices*>(user);
+    return s->cancel && s->cancel->load() ? 1 : 0;
+}
+
+std::unique_ptr<CInputs> make_inputs(const GeneratorInfo& info, const GeneratorDesc& g, const Scene& scene,
+                                     const std::vector<GeneratorMesh>& meshes, const GeneratorTime& time,
+                                     const HostServices* services) {
+    auto c = std::make_unique<CInputs>();
+    for (const ParamSpec& s : info.params) {
+        snowfx_param_value v{};
+        v.struct_size = sizeof v;
+        v.name = s.name.c_str();
+        switch (s.type) {
+        case ParamType::Bool: v.type = SNOWFX_PARAM_BOOL; v.number[0] = g.params.get_bool(s.name) ? 1 : 0; break;
+        case ParamType::Int: v.type = SNOWFX_PARAM_INT; v.number[0] = double(g.params.get_int(s.name)); break;
+        case ParamType::Float: v.type = SNOWFX_PARAM_FLOAT; v.number[0] = g.params.get_float(s.name); break;
+        case ParamType::Vec3: {
+            v.type = SNOWFX_PARAM_VEC3;
+            glm::dvec3 x = g.params.get_vec3(s.name);
+            v.number[0] = x.x, v.number[1] = x.y, v.number[2] = x.z;
+            break;
+        }
+        case ParamType::Enum: v.type = SNOWFX_PARAM_ENUM; v.string = g.params.get_string(s.name).c_str(); break;
+        default: v.type = SNOWFX_PARAM_STRING; v.string = g.params.get_string(s.name).c_str(); break;
+        }
+        c->params.push_back(v);
+    }
+    c->attributes.resize(meshes.size());
+    for (size_t i = 0; i < meshes.size(); ++i) {
+        const MeshObject& o = *meshes[i].object;
+        const TriangleMesh& m = *o.mesh;
+        if (!meshes[i].mask_attribute.empty()) {
+            const VertexAttribute* a = m.attribute(meshes[i].mask_attribute);
+            if (!a || a->components != 1)
+                throw PluginError("generator " + g.name + ": object " + o.name + " has no 1-component vertex attribute \"" +
+                                  meshes[i].mask_attribute + "\" for its mask_attribute");
+            snowfx_attribute ca{};
+            ca.struct_size = sizeof ca;
+            ca.name = "mask";
+            ca.components = 1;
+            ca.data = a->data.data();
+            c->attributes[i].push_back(ca);
+        }
+        snowfx_mesh_in mi{};
+        mi.struct_size = sizeof mi;
+        mi.name = o.name.c_str();
+        mi.object_id = o.object_id;
+        mi.flags = meshes[i].flags;
+        to_3x4(o.placement.xf, mi.transform);
+        mi.vertex_count = uint32_t(m.positions.size());
+        mi.positions = &m.positions[0].x;
+        mi.normals = m.normals.size() == m.positions.size() && !m.normals.empty() ? &m.normals[0].x : nullptr;
+        mi.uvs = m.uvs.size() == m.positions.size() && !m.uvs.empty() ? &m.uvs[0].x : nullptr;
+        mi.triangle_count = uint32_t(m.triangle_count());
+        mi.indices = m.indices.data();
+        mi.attribute_count = uint32_t(c->attributes[i].size());
+        mi.attributes = c->attributes[i].empty() ? nullptr : c->attributes[i].data();
+        c->meshes.push_back(mi);
+    }
+    c->host.struct_size = sizeof c->host;
+    c->host.user = const_cast<HostServices*>(services);
+    c->host.log = host_log;
+    c->host.progress = services ? host_progress : nullptr;
+    c->host.cancelled = services ? host_cancelled : nullptr;
+    snowfx_generate_input& in = c->in;
+    in.struct_size = sizeof in;
+    in.mesh_count = uint32_t(c->meshes.size());
+    in.meshes = c->meshes.data();
+    in.param_count = uint32_t(c->params.size());
+    in.params = c->params.data();
+    in.seed = scene.render.seed;
+    in.frame = time.frame;
+    in.time = time.time;
+    in.shutter = time.shutter;
+    in.fps = time.fps;
+    in.host = services ? &c->host : nullptr;
+    return c;
+}
+
+std::shared_ptr<TriangleMesh> copy_mesh(const snowfx_mesh_out& o, const std::string& where) {
+    auto m = std::make_shared<TriangleMesh>();
+    m->name = o.name ? o.name : "";
+    size_t n = o.vertex_count;
+    if (n && !o.positions) throw PluginError(where + ": a mesh without positions");
+    m->positions.resize(n);
+    for (size_t i = 0; i < n; ++i) m->positions[i] = {o.positions[3 * i], o.positions[3 * i + 1], o.positions[3 * i + 2]};
+    if (o.normals) {
+        m->normals.resize(n);
+        for (size_t i = 0; i < n; ++i) m->normals[i] = {o.normals[3 * i], o.normals[3 * i + 1], o.normals[3 * i + 2]};
+    }
+    if (o.uvs) {
+        m->uvs.resize(n);
+        for (size_t i = 0; i < n; ++i) m->uvs[i] = {o.uvs[2 * i], o.uvs[2 * i + 1]};
+    }
+    m->indices.assign(o.indices, o.indices + size_t(o.triangle_count) * 3);
+    for (uint32_t idx : m->indices)
+        if (idx >= n) throw PluginError(where + ": mesh " + m->name + " has a vertex index out of range");
+    for (uint32_t a = 0; a < o.attribute_count; ++a) {
+        const snowfx_attribute& at = o.attributes[a];
+        VertexAttribute va{at.name ? at.name : "", at.components, {}};
+        va.data.assign(at.data, at.data + n * at.components);
+        m->attributes.push_back(std::move(va));
+    }
+    return m;
+}
+
+}  // namespace
+
+GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t index, const std::vector<GeneratorMesh>& meshes,
+                           const GeneratorTime& time, uint32_t object_id, const HostServices& services) {
+    const GeneratorDesc& g = scene.generators[index];
+    std::string where = "generator " + g.name + " (" + g.generator + ")";
+    const GeneratorInfo* info = plugin.find(g.generator);
+    if (!info) throw PluginError(where + ": not in plugin " + plugin.path());
+    auto c = make_inputs(*info, g, scene, meshes, time, &services);
+    const snowfx_plugin_api& api = plugin.api();
+    snowfx_result* result = nullptr;
+    snowfx_status st = api.generate(g.generator.c_str(), &c->in, &result);
+    if (st == SNOWFX_ERROR_CANCELLED) throw GeneratorCancelled(where + ": cancelled");
+    if (st != SNOWFX_OK || !result) {
+        const char* e = api.last_error();
+        throw PluginError(where + ": " + (e && *e ? e : "failed with status " + std::to_string(int(st))));
+    }
+    std::unique_ptr<snowfx_result, void (*)(snowfx_result*)> owned(result, api.release);
+    const snowfx_output* out = api.result_output(result);
+    if (!out) throw PluginError(where + ": no output");
+
+    auto material_for = [&](const char* suggested) {
+        std::string m = !g.material.empty() ? g.material : suggested ? suggested : "";
+        if (!scene.material(m))
+            throw PluginError(where + ": its output material \"" + m + "\" is not defined in the scene (add it to "
+                              "/materials or set /generators/" + std::to_string(index) + "/material)");
+        return m;
+    };
+
+    GeneratorRun run;
+    for (uint32_t i = 0; i < out->mesh_count; ++i) {
+        const snowfx_mesh_out& o = out->meshes[i];
+        MeshObject mo;
+        mo.mesh = copy_mesh(o, where);
+        mo.name = g.name + ":" + mo.mesh->name;
+        mo.material = material_for(o.material);
+        mo.object_id = object_id;
+        run.geometry.meshes.push_back(std::move(mo));
+        run.mesh_sources.push_back(o.source_object);
+    }
+    for (uint32_t i = 0; i < out->points_count; ++i) {
+        const snowfx_points_out& p = out->points[i];
+        SphereSet s;
+        s.name = g.name + ":" + (p.name ? p.name : "points");
+        s.material = material_for(p.material);
+        s.object_id = object_id;
+        s.xyzr.resize(p.count);
+        for (size_t k = 0; k < p.count; ++k) s.xyzr[k] = {p.xyzr[4 * k], p.xyzr[4 * k + 1], p.xyzr[4 * k + 2], p.xyzr[4 * k + 3]};
+        run.geometry.spheres.push_back(std::move(s));
+    }
+    std::vector<Prototype> prototypes;
+    for (uint32_t i = 0; i < out->prototype_count; ++i)
+        prototypes.push_back({copy_mesh(out->prototypes[i], where), material_for(out->prototypes[i].material)});
+    for (uint32_t i = 0; i < out->instances_count; ++i) {
+        const snowfx_instances_out& o = out->instances[i];
+        InstanceSet s;
+        s.name = g.name + ":" + (o.name ? o.name : "instances");
+        s.prototypes = prototypes;
+        s.motion_steps = std::max(1u, o.motion_steps);
+        s.prototype_ids.assign(o.prototype_ids, o.prototype_ids + o.count);
+        for (uint32_t id : s.prototype_ids)
+            if (id >= prototypes.size()) throw PluginError(where + ": an instance names prototype " + std::to_string(id) + " of " + std::to_string(prototypes.size()));
+        size_t nt = size_t(o.count) * s.motion_steps;
+        s.transforms.reserve(nt);
+        for (size_t k = 0; k < nt; ++k) s.transforms.push_back(from_3x4(o.transforms + 12 * k));
+        s.object_id = object_id;
+        run.geometry.instances.push_back(std::move(s));
+    }
+    for (uint32_t i = 0; i < out->stat_count; ++i) {
+        const snowfx_stat& s = out->stats[i];
+        run.stats.emplace_back(s.name ? s.name : "", s.value);
+        std::fprintf(stderr, "%s: %s = %g %s\n", where.c_str(), s.name ? s.name : "", s.value, s.unit ? s.unit : "");
+    }
+    return run;
+}
+
+uint64_t generator_output_hash(const Plugin& plugin, const Scene& scene, size_t index,
+                               const std::vector<GeneratorMesh>& meshes, const GeneratorTime& time) {
+    const GeneratorDesc& g = scene.generators[index];
+    const GeneratorInfo* info = plugin.find(g.generator);
+    if (!info) throw PluginError("generator " + g.name + ": not in plugin " + plugin.path());
+    auto c = make_inputs(*info, g, scene, meshes, time, nullptr);
+    uint64_t h = 0;
+    if (plugin.api().output_hash(g.generator.c_str(), &c->in, &h) != SNOWFX_OK)
+        throw PluginError("generator " + g.name + ": " + plugin.api().last_error());
+    return h;
+}
+
+}  // namespace snowfx::host

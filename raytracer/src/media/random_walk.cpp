@@ -1,0 +1,117 @@
+#include "media/random_walk.h"
+
+#include "media/henyey_greenstein.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace snowfx::media {
+
+namespace {
+
+// Per-channel weight of the walk so far: 3 W_c exp(l_c) / sum_k exp(l_k),
+// with l_c = log(p_c / p_hero) and W_c the product of albedos (and roulette).
+glm::dvec3 channel_weight(const glm::dvec3& albedo_product, const glm::dvec3& log_ratio) {
+    double m = std::max({log_ratio.x, log_ratio.y, log_ratio.z});
+    glm::dvec3 e(std::exp(log_ratio.x - m), std::exp(log_ratio.y - m), std::exp(log_ratio.z - m));
+    return albedo_product * (3.0 / (e.x + e.y + e.z)) * e;
+}
+
+double max3(const glm::dvec3& v) { return std::max({v.x, v.y, v.z}); }
+
+}  // namespace
+
+WalkResult random_walk(const MediumCoefficients& medium, const WalkSettings& settings,
+                       const glm::dvec3& entry, const glm::dvec3& dir,
+                       const WalkBoundary& boundary, Rng& rng) {
+    // Full and similarity-reduced coefficients.
+    const glm::dvec3 sigma_t = medium.sigma_t, albedo = medium.albedo;
+    const double g = medium.g;
+    const glm::dvec3 sigma_t_reduced = sigma_t * (1.0 - g * albedo);
+    const glm::dvec3 albedo_reduced = albedo * (1.0 - g) / (1.0 - g * albedo);
+
+    const int hero = std::min(int(rng.uniform() * 3.0), 2);
+    // log(sigma_t,c / sigma_t,hero) per phase: constant along the walk.
+    const glm::dvec3 log_st_full = glm::log(sigma_t / sigma_t[hero]);
+    const glm::dvec3 log_st_reduced = glm::log(sigma_t_reduced / sigma_t_reduced[hero]);
+
+    glm::dvec3 albedo_product(1.0), log_ratio(0.0);
+    glm::dvec3 p = entry, w = dir;
+
+    WalkResult r;
+    for (;;) {
+        const bool reduced = settings.similarity_after >= 0 && r.bounces >= settings.similarity_after;
+        const glm::dvec3& st = reduced ? sigma_t_reduced : sigma_t;
+        const glm::dvec3& alb = reduced ? albedo_reduced : albedo;
+        const glm::dvec3& log_st = reduced ? log_st_reduced : log_st_full;
+        const double st_hero = st[hero];
+
+        double t = -std::log1p(-rng.uniform()) / st_hero;
+        BoundaryHit hit = boundary.intersect(p, w, t);
+        if (hit.hit) {
+            // Passed the boundary: probability exp(-sigma_t,c t) per channel.
+            log_ratio -= (st - st_hero) * hit.t;
+            r.length += hit.t;
+            r.exited = true;
+            r.point = hit.point;
+            r.direction = w;
+            r.normal = hit.normal;
+            r.weight = channel_weight(albedo_product, log_ratio);
+            return r;
+        }
+        if (r.bounces >= settings.max_bounces) {
+            r.capped = true;
+            r.capped_weight = channel_weight(albedo_product, log_ratio);
+            return r;
+        }
+        // Scattering event at distance t: density sigma_t,c exp(-sigma_t,c t).
+        log_ratio += log_st - (st - st_hero) * t;
+        albedo_product *= alb;
+        p += t * w;
+        r.length += t;
+        ++r.bounces;
+
+        // Roulette only when a channel weight may be low: the largest channel
+        // weight is at least the smallest albedo product (weights sum to 3 x
+        // a convex combination of the products).
+        if (std::min({albedo_product.x, albedo_product.y, albedo_product.z}) < settings.roulette_below) {
+            double m = max3(channel_weight(albedo_product, log_ratio));
+            if (m < settings.roulette_below) {
+                double survive = m / settings.roulette_below;
+                if (rng.uniform() >= survive) return r;  // absorbed
+                albedo_product /= survive;
+            }
+        }
+        // The direction of the next segment: HG for the first events, then
+        // isotropic (the reduced medium's phase function).
+        double u1 = rng.uniform(), u2 = rng.uniform();
+        const bool next_reduced = settings.similarity_after >= 0 && r.bounces > settings.similarity_after;
+        w = next_reduced ? sample_uniform_sphere(u1, u2) : hg_sample_direction(w, g, u1, u2);
+    }
+}
+
+void WalkStats::add(const WalkResult& r) {
+    ++walks;
+    exited += r.exited ? 1 : 0;
+    capped += r.capped ? 1 : 0;
+    bounces += uint64_t(r.bounces);
+    length += r.length;
+    exit_weight += r.weight;
+    capped_weight += r.capped_weight;
+}
+
+void WalkStats::merge(const WalkStats& o) {
+    walks += o.walks; exited += o.exited; capped += o.capped; bounces += o.bounces;
+    length += o.length; exit_weight += o.exit_weight; capped_weight += o.capped_weight;
+}
+
+glm::dvec3 WalkStats::cap_loss_fraction() const {
+    glm::dvec3 f(0.0);
+    for (int c = 0; c < 3; ++c) {
+        double total = exit_weight[c] + capped_weight[c];
+        f[c] = total > 0.0 ? capped_weight[c] / total : 0.0;
+    }
+    return f;
+}
+
+}  // namespace snowfx::media

@@ -1,0 +1,80 @@
+// The frame's geometry in Embree (one level of instancing):
+//   - static meshes: triangles baked into world space in the top scene;
+//   - moving meshes (Placement.motion): own scene + one instance with time steps;
+//   - sphere sets: RTC_GEOMETRY_TYPE_SPHERE_POINT in the top scene;
+//   - instance sets: one scene per prototype, one instance geometry each
+//     (motion_steps time steps). Commit order: prototypes, instances, top.
+// Hits are rebuilt from barycentrics with error bounds (hit.h), normals
+// through the instance's inverse transpose. Objects whose material has a
+// subsurface hook get an object-only RTC_SCENE_FLAG_ROBUST scene for walks.
+#pragma once
+
+#include "render/hit.h"
+#include "render/subsurface.h"
+#include "scene/geometry.h"
+
+#include <embree3/rtcore.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace snowfx::render {
+
+struct RenderObject {
+    enum class Kind { Mesh, Spheres, Instances } kind = Kind::Mesh;
+    std::string name;
+    const TriangleMesh* mesh = nullptr;           // Mesh
+    std::vector<glm::vec3> world_positions;       // Mesh, static: baked vertices
+    std::vector<glm::mat4> motion;                // Mesh, moving: object->world per time step
+    const SphereSet* spheres = nullptr;           // Spheres
+    const InstanceSet* instances = nullptr;       // Instances
+    std::vector<int> prototype_material;          // Instances: material per prototype
+    int material = -1;                            // Mesh / Spheres
+    uint32_t object_id = 0;
+    int area_light = -1;                          // emissive static mesh -> light index
+    RTCScene local = nullptr;                     // Mesh (moving or subsurface): object-space scene
+};
+
+class RenderGeometry {
+public:
+    // material_of(name, object) -> index; has_subsurface(index) -> needs a walk scene.
+    RenderGeometry(const FrameGeometry& g, const std::function<int(const std::string&, const std::string&)>& material_of,
+                   const std::function<bool(int)>& has_subsurface);
+    ~RenderGeometry();
+    RenderGeometry(const RenderGeometry&) = delete;
+    RenderGeometry& operator=(const RenderGeometry&) = delete;
+
+    bool intersect(const Ray& ray, SurfaceHit* hit) const;
+    bool occluded(const Ray& ray) const;
+    const std::vector<RenderObject>& objects() const { return objects_; }
+    std::vector<RenderObject>& objects() { return objects_; }
+    // Tracer for walks inside the object of `hit` (nullptr if it has none).
+    std::unique_ptr<ObjectTracer> object_tracer(const SurfaceHit& hit) const;
+    RTCScene scene() const { return top_; }
+    RTCDevice device() const { return device_; }
+    size_t triangle_count() const { return triangles_; }
+
+private:
+    struct GeomRef { int object; uint32_t instance; uint32_t prototype; };
+    friend class LocalTracer;
+    void hit_from_ray(const RTCRayHit& rh, const Ray& ray, SurfaceHit* hit) const;
+
+    RTCDevice device_ = nullptr;
+    RTCScene top_ = nullptr;
+    std::vector<RTCScene> owned_scenes_;
+    std::vector<RenderObject> objects_;
+    std::vector<GeomRef> top_refs_;                       // by top-level geomID
+    std::vector<std::vector<RTCScene>> prototype_scenes_; // per object (Instances)
+    size_t triangles_ = 0;
+};
+
+// Interpolated object->world matrix at time t over evenly spaced steps (as Embree does).
+glm::mat4 interpolate_transform(const glm::mat4* steps, uint32_t count, float t);
+
+// Fills p/p_error/ng/ns/uv of a triangle hit given object->world matrix (identity = world).
+void triangle_hit(const TriangleMesh& mesh, const glm::vec3* positions, uint32_t prim, float u, float v,
+                  const glm::mat4* xf, SurfaceHit* hit);
+
+}  // namespace snowfx::render

@@ -1,0 +1,50 @@
+#include "render/filter.h"
+
+#include "render/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace snowfx::render {
+
+Filter::Filter(const std::string& name, float radius) : name_(name), radius_(radius) {
+    if (name != "box" && name != "gaussian" && name != "blackman_harris")
+        throw std::invalid_argument("unknown pixel filter '" + name + "' (expected box, gaussian or blackman_harris)");
+    if (!(radius > 0)) throw std::invalid_argument("pixel filter radius must be > 0");
+    const int n = 512;
+    cdf_.resize(n + 1);
+    cdf_[0] = 0;
+    for (int i = 0; i < n; ++i) {
+        const float x = -radius_ + 2 * radius_ * (i + 0.5f) / n;
+        cdf_[i + 1] = cdf_[i] + std::max(0.0f, evaluate(x));
+    }
+    for (float& c : cdf_) c /= cdf_[n];
+}
+
+float Filter::evaluate(float x) const {
+    const float r = radius_;
+    if (std::abs(x) > r) return 0;
+    if (name_ == "box") return 1;
+    if (name_ == "gaussian") {
+        const float s = r / 3;
+        return std::exp(-x * x / (2 * s * s)) - std::exp(-r * r / (2 * s * s));
+    }
+    // Blackman-Harris window on [-r, r]: t in [0, 1].
+    const float t = (x + r) / (2 * r);
+    return 0.35875f - 0.48829f * std::cos(2 * kPi * t) + 0.14128f * std::cos(4 * kPi * t) -
+           0.01168f * std::cos(6 * kPi * t);
+}
+
+float Filter::sample1d(float u) const {
+    const int n = int(cdf_.size()) - 1;
+    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
+    const int i = std::clamp(int(it - cdf_.begin()) - 1, 0, n - 1);
+    const float w = cdf_[i + 1] - cdf_[i];
+    const float f = w > 0 ? (u - cdf_[i]) / w : 0.5f;
+    return -radius_ + 2 * radius_ * (i + f) / n;
+}
+
+glm::vec2 Filter::sample(glm::vec2 u) const { return {sample1d(u.x), sample1d(u.y)}; }
+
+}  // namespace snowfx::render

@@ -1,0 +1,42 @@
+// Rays and surface hits as the integrator, materials and lights see them
+// (world space, metres). A hit carries a conservative bound on the error of
+// its position so that rays leaving it can be offset just enough to never
+// re-hit the same surface, at any scale (pbrt-v4, "Robust spawned rays").
+#pragma once
+
+#include <glm/glm.hpp>
+#include <cstdint>
+
+namespace snowfx::render {
+
+struct Ray {
+    glm::vec3 o{0.0f}, d{0.0f, 0.0f, 1.0f};  // d need not be unit
+    float tmax = 1e30f;
+    float time = 0.0f;  // fraction of the shutter interval, [0, 1]
+};
+
+struct SurfaceHit {
+    glm::vec3 p{0.0f};        // world position
+    glm::vec3 p_error{0.0f};  // per-axis absolute error bound of p
+    glm::vec3 ng{0.0f, 0.0f, 1.0f};  // unit geometric normal (world; winding side, not flipped)
+    glm::vec3 ns{0.0f, 0.0f, 1.0f};  // unit shading normal, same side as ng
+    glm::vec2 uv{0.0f};
+    float t = 0.0f;           // ray parameter of the hit
+    float time = 0.0f;        // ray time
+    uint32_t prim_id = 0;
+    uint32_t object_id = 0;   // for the object-id AOV
+    int object = -1;          // index of the render object (RenderGeometry::objects)
+    int material = -1;        // index into the frame's material list
+    uint32_t instance = 0;    // instance index within an instance set
+    uint32_t prototype = 0;   // prototype index within an instance set
+};
+
+// Origin for a ray leaving `h` in direction w: p pushed along ng, to the side
+// of w, by the projected error bound, then rounded away from p.
+glm::vec3 offset_ray_origin(const SurfaceHit& h, const glm::vec3& w);
+
+// Ray from h towards direction w / towards point q (shadow rays stop short of q).
+Ray spawn_ray(const SurfaceHit& h, const glm::vec3& w);
+Ray spawn_ray_to(const SurfaceHit& h, const glm::vec3& q);
+
+}  // namespace snowfx::render

@@ -1,0 +1,156 @@
+#include "render/integrator.h"
+
+#include "render/sampling.h"
+
+#include <cmath>
+
+namespace snowfx::render {
+namespace {
+
+// Lambertian transmission out of a subsurface exit (local z = outward normal).
+class ExitLambert : public Material {
+public:
+    glm::vec3 eval(const SurfaceHit&, const glm::vec3&, const glm::vec3& wi) const override {
+        return wi.z > 0 ? glm::vec3(kInvPi) : glm::vec3(0);
+    }
+    float pdf(const SurfaceHit&, const glm::vec3&, const glm::vec3& wi) const override {
+        return wi.z > 0 ? wi.z * kInvPi : 0;
+    }
+    bool sample(const SurfaceHit&, const glm::vec3&, float, glm::vec2 u, BSDFSample* s) const override {
+        s->wi = sample_cosine_hemisphere(u);
+        s->pdf = s->wi.z * kInvPi;
+        s->f = glm::vec3(kInvPi);
+        s->weight = glm::vec3(1);
+        s->specular = false;
+        return s->pdf > 0;
+    }
+    glm::vec3 albedo(const SurfaceHit&) const override { return glm::vec3(1); }
+};
+
+const ExitLambert kExitLambert;
+
+bool is_black(const glm::vec3& v) { return !(v.x > 0 || v.y > 0 || v.z > 0); }
+
+}  // namespace
+
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth) {
+    PathResult r;
+    const RenderGeometry& geo = *fs.geometry;
+    const int n_lights = int(fs.lights.size());
+    const float p_select = n_lights > 0 ? 1.0f / n_lights : 0.0f;
+
+    glm::vec3 beta(1.0f);
+    Ray ray = camera_ray;
+    bool specular = true;       // previous scattering was a delta lobe (or the camera)
+    float prev_pdf = 0;         // solid-angle pdf of the previous BSDF sample
+    glm::vec3 prev_p(0.0f);
+    SurfaceHit hit;
+    const Material* mat = nullptr;
+    glm::vec3 wo(0.0f);
+    bool at_exit = false;       // current vertex is a subsurface exit (already found)
+
+    for (int depth = 0;; ++depth) {
+        if (!at_exit) {
+            ++r.rays;
+            const glm::vec3 dir = glm::normalize(ray.d);
+            if (!geo.intersect(ray, &hit)) {
+                for (const Light* l : fs.infinite_lights) {
+                    const glm::vec3 Le = l->le(dir);
+                    if (is_black(Le)) continue;
+                    const float w = specular ? 1.0f : power_heuristic(prev_pdf, p_select * l->pdf(dir));
+                    r.L += beta * w * Le;
+                }
+                break;
+            }
+            wo = -dir;
+            mat = fs.materials[hit.material].get();
+            if (depth == 0) {
+                r.hit = true;
+                r.albedo = mat->albedo(hit);
+                r.normal = hit.ns;
+                r.depth = hit.t * glm::length(ray.d);
+                r.object_id = hit.object_id;
+            }
+            const glm::vec3 Le = mat->emission();
+            if (!is_black(Le) && glm::dot(wo, hit.ng) > 0) {
+                float w = 1;
+                const AreaLight* al = fs.object_area_light[hit.object];
+                if (!specular && al) w = power_heuristic(prev_pdf, p_select * al->pdf_hit(prev_p, hit));
+                r.L += beta * w * Le;
+            }
+        }
+        at_exit = false;
+        if (depth >= max_depth) break;
+
+        const Frame frame(hit.ns);
+        const glm::vec3 wo_l = frame.to_local(wo);
+        const float wo_side = glm::dot(wo, hit.ng);
+
+        // Next-event estimation.
+        if (n_lights > 0 && !mat->is_specular(hit)) {
+            const float ul = sampler.get1d();
+            const glm::vec2 u2 = sampler.get2d();
+            const Light* light = fs.lights[std::min(int(ul * n_lights), n_lights - 1)].get();
+            LightSample ls;
+            if (light->sample(hit, u2, &ls) && ls.pdf > 0 && !is_black(ls.L)) {
+                const glm::vec3 wi_l = frame.to_local(ls.wi);
+                glm::vec3 f = mat->eval(hit, wo_l, wi_l) * std::abs(wi_l.z);
+                // Shading and geometric normals must agree on the side of wi (no leaks).
+                const bool reflect_geo = glm::dot(ls.wi, hit.ng) * wo_side > 0;
+                const bool reflect_sh = wi_l.z * wo_l.z > 0;
+                if (reflect_geo != reflect_sh) f = glm::vec3(0);
+                if (!is_black(f)) {
+                    Ray shadow = ls.infinite ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p);
+                    ++r.rays;
+                    if (!geo.occluded(shadow)) {
+                        const float w = ls.delta ? 1.0f : power_heuristic(p_select * ls.pdf, mat->pdf(hit, wo_l, wi_l));
+                        r.L += beta * f * ls.L * (w / (p_select * ls.pdf));
+                    }
+                }
+            }
+        }
+
+        // BSDF sampling.
+        const float uc = sampler.get1d();
+        const glm::vec2 u = sampler.get2d();
+        BSDFSample bs;
+        if (!mat->sample(hit, wo_l, uc, u, &bs)) break;
+        const glm::vec3 wi = glm::normalize(frame.to_world(bs.wi));
+        if ((glm::dot(wi, hit.ng) * wo_side > 0) != (bs.wi.z * wo_l.z > 0)) break;
+        beta *= bs.weight;
+        specular = bs.specular;
+        prev_pdf = bs.pdf;
+        prev_p = hit.p;
+        if (is_black(beta)) break;
+
+        // Entering an object with a random walk inside.
+        if (const Subsurface* ss = mat->subsurface(); ss && glm::dot(wi, hit.ng) * wo_side < 0) {
+            auto tracer = geo.object_tracer(hit);
+            if (tracer) {
+                SurfaceHit entry = hit;
+                if (wo_side < 0) { entry.ng = -entry.ng; entry.ns = -entry.ns; }
+                const SubsurfaceExit ex = ss->walk(entry, wi, sampler, *tracer);
+                r.rays += uint64_t(ex.bounces) + 1;
+                if (!ex.exited) break;
+                beta *= ex.weight;
+                if (is_black(beta)) break;
+                hit = ex.hit;
+                mat = ex.exit_lobe ? ex.exit_lobe : &kExitLambert;
+                wo = hit.ng;
+                at_exit = true;
+                specular = false;
+                continue;
+            }
+        }
+
+        if (depth >= 2) {
+            const float q = std::max(0.0f, 1 - max_component(beta));
+            if (sampler.get1d() < q) break;
+            beta /= 1 - q;
+        }
+        ray = spawn_ray(hit, wi);
+    }
+    return r;
+}
+
+}  // namespace snowfx::render

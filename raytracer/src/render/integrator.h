@@ -1,0 +1,24 @@
+// Unidirectional path tracer: next-event estimation with one uniformly
+// chosen light per vertex, BSDF sampling, both combined by MIS with the
+// power heuristic for every non-delta light (infinite, sun, area); Russian
+// roulette from the third vertex; subsurface walks through the material hook
+// (subsurface.h).
+#pragma once
+
+#include "render/frame_scene.h"
+#include "render/sampler.h"
+
+namespace snowfx::render {
+
+struct PathResult {
+    glm::vec3 L{0.0f};
+    bool hit = false;             // camera ray hit geometry
+    glm::vec3 albedo{0.0f}, normal{0.0f};
+    float depth = 0;              // distance camera -> first hit (m)
+    uint32_t object_id = 0;
+    uint64_t rays = 0;            // rays cast (closest-hit + shadow)
+};
+
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth);
+
+}  // namespace snowfx::render

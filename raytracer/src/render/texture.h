@@ -1,0 +1,53 @@
+// Textures (scene TextureDesc): constant colour; image (OpenImageIO, bilinear,
+// repeat, converted to linear Rec.709 through OpenColorIO from its colour
+// space; looked up by the hit's uv, v up); procedural noise: Perlin fBm of the
+// world position, lerp(color_a, color_b, 0.5 + 0.5·fbm(p·frequency)).
+#pragma once
+
+#include "render/hit.h"
+#include "scene/param_table.h"
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace snowfx::render {
+
+class Texture {
+public:
+    virtual ~Texture() = default;
+    virtual glm::vec3 eval(const SurfaceHit& h) const = 0;
+    virtual bool is_constant() const { return false; }
+};
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<float> rgb;  // linear Rec.709, row 0 = top
+    glm::vec3 texel(int x, int y) const {
+        const size_t i = 3 * (size_t(y) * width + x);
+        return {rgb[i], rgb[i + 1], rgb[i + 2]};
+    }
+};
+
+// Loads an image as linear RGB (grey replicated, alpha dropped). Throws
+// std::runtime_error naming the file on failure.
+Image load_image_linear(const std::string& path, const std::string& colorspace);
+
+// Shares decoded images between materials of one frame.
+class TextureCache {
+public:
+    std::shared_ptr<const Image> image(const std::string& path, const std::string& colorspace);
+
+private:
+    std::mutex mutex_;
+    std::map<std::string, std::shared_ptr<const Image>> images_;
+};
+
+std::shared_ptr<const Texture> make_texture(const TextureDesc& desc, TextureCache* cache);
+
+// Perlin fBm in about [-1, 1] (octaves of gradient noise, lacunarity 2, gain 0.5).
+float perlin_fbm(const glm::vec3& p, int octaves, uint64_t seed);
+
+}  // namespace snowfx::render

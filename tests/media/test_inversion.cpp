@@ -1,0 +1,59 @@
+// Artist mode: the van de Hulst / d'Eon inversion must give a medium whose
+// measured diffuse albedo (index-matched half-space, uniform illumination)
+// is the target colour. Tolerance: 3 standard errors of the estimate plus
+// the fit's documented accuracy of 5e-4 (Hitchhiker's Guide Eq. 53.7 at
+// g = 0..0.89), plus the energy measured lost at the bounce cap. Chromatic
+// mean free paths exercise the hero-channel MIS: the half-space albedo does
+// not depend on d, so every channel must still land on its c.
+#include "walk_estimators.h"
+#include "media/analytic_boundary.h"
+
+#include <gtest/gtest.h>
+
+using namespace snowfx::media;
+using namespace snowfx::media::testing;
+
+namespace {
+constexpr double kFitAccuracy = 5e-4;
+
+void check(const glm::dvec3& color, const glm::dvec3& mfp, double g, int n, uint64_t seed) {
+    MediumCoefficients m = artist_coefficients({color, mfp, g});
+    HalfSpaceBoundary half;
+    WalkSettings settings;
+    settings.max_bounces = 1 << 16;  // c = 0.99 walks are long; keep the cap loss below the se
+    Estimate e = estimate_albedo(m, settings, half, Incidence::Diffuse, n, seed);
+    for (int c = 0; c < 3; ++c) {
+        double lo = e.mean[c] - 3.0 * e.se[c] - kFitAccuracy;
+        double hi = e.mean[c] + e.lost()[c] + 3.0 * e.se[c] + kFitAccuracy;
+        EXPECT_GE(color[c], lo) << "g=" << g << " c=" << color[c] << " measured " << e.mean[c] << " se " << e.se[c];
+        EXPECT_LE(color[c], hi) << "g=" << g << " c=" << color[c] << " measured " << e.mean[c] << " se " << e.se[c];
+        EXPECT_LT(e.lost()[c], 1e-3) << "cap loss too large for the test to mean anything";
+        EXPECT_LT(e.se[c], 1.5e-3) << "too few samples for the test to mean anything";
+    }
+}
+}  // namespace
+
+TEST(ArtistInversion, MeasuredAlbedoIsTargetColourIsotropic) {
+    check({0.5, 0.8, 0.95}, {1e-3, 1e-3, 1e-3}, 0.0, 200000, 1);
+}
+
+TEST(ArtistInversion, MeasuredAlbedoIsTargetColourForwardScattering) {
+    check({0.6, 0.9, 0.99}, {1e-3, 1e-3, 1e-3}, 0.5, 200000, 2);
+    check({0.5, 0.8, 0.95}, {1e-3, 1e-3, 1e-3}, 0.89, 200000, 3);
+}
+
+TEST(ArtistInversion, ChromaticMeanFreePathsStillGiveTargetColour) {
+    check({0.7, 0.9, 0.99}, {4e-3, 1e-3, 0.25e-3}, 0.85, 200000, 4);
+    check({0.99, 0.8, 0.5}, {0.5e-3, 2e-3, 1e-3}, 0.3, 200000, 5);
+}
+
+TEST(ArtistInversion, FitRoundTripAndIsotropicReference) {
+    // The fit reproduces the exact isotropic half-space albedos (its own accuracy claim).
+    const double omega[] = {0.9, 0.99, 0.999}, exact[] = {0.478024, 0.794564, 0.929713};
+    for (int i = 0; i < 3; ++i) {
+        MediumCoefficients m = artist_coefficients({glm::dvec3(exact[i]), glm::dvec3(1.0), 0.0});
+        EXPECT_NEAR(m.albedo.x, omega[i], 2e-3) << "c=" << exact[i];
+    }
+    for (double c : {0.3, 0.5, 0.8, 0.95, 0.999})
+        EXPECT_NEAR(albedo_from_vdh_s(vdh_s_from_albedo(c)), c, 1e-12);
+}

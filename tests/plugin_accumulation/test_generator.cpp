@@ -1,0 +1,156 @@
+// The "accumulation" generator through the internal generator interface:
+// outputs, closed snow mesh, frame independence, parameter errors.
+#include "accumulation/accumulation_generator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+using namespace snowfx;
+using namespace snowfx::accumulation;
+
+namespace {
+
+snowfx_param_value number(const char* name, snowfx_param_type type, double v) {
+    snowfx_param_value p{};
+    p.struct_size = sizeof p;
+    p.name = name;
+    p.type = type;
+    p.number[0] = v;
+    return p;
+}
+
+std::vector<snowfx_param_value> small_params() {
+    return {number("pool", SNOWFX_PARAM_INT, 3000), number("resolution", SNOWFX_PARAM_INT, 40),
+            number("terrain_size", SNOWFX_PARAM_FLOAT, 4.0), number("spawn_height", SNOWFX_PARAM_FLOAT, 1.0),
+            number("accumulation_rate", SNOWFX_PARAM_FLOAT, 0.05)};
+}
+
+plugin::Output generate(std::vector<snowfx_param_value> params, int frame, uint64_t seed = 11) {
+    snowfx_generate_input in{};
+    in.struct_size = sizeof in;
+    in.params = params.data();
+    in.param_count = uint32_t(params.size());
+    in.seed = seed;
+    in.frame = frame;
+    in.fps = 24;
+    in.time = frame / 24.0;
+    const plugin::Generator& g = accumulation_generator();
+    const plugin::Context ctx(in);
+    plugin::Output out;
+    g.run(ctx, plugin::Params::from_input(g.params, in), out);
+    return out;
+}
+
+std::string error_of(std::vector<snowfx_param_value> params) {
+    try {
+        generate(std::move(params), 1);
+    } catch (const plugin::InvalidArgument& e) {
+        return e.what();
+    }
+    return "";
+}
+
+const plugin::OutMesh& mesh(const plugin::Output& o, const std::string& name) {
+    for (const auto& m : o.meshes)
+        if (m.name == name) return m;
+    throw std::runtime_error("no mesh " + name);
+}
+
+}  // namespace
+
+TEST(Generator, IsAnimatedAndEmitsSnowTerrainAndParticles) {
+    const plugin::Generator& g = accumulation_generator();
+    EXPECT_EQ(g.id, "accumulation");
+    EXPECT_TRUE(g.flags & SNOWFX_GENERATOR_ANIMATED);
+    clear_accumulation_cache();
+    const plugin::Output o = generate(small_params(), 24);
+    const plugin::OutMesh& snow = mesh(o, "snow");
+    const plugin::OutMesh& terrain = mesh(o, "terrain");
+    EXPECT_EQ(snow.material, "snow");
+    EXPECT_EQ(terrain.material, "terrain");
+    ASSERT_EQ(snow.attributes.size(), 2u);
+    EXPECT_EQ(snow.attributes[0].name, "snow_depth");
+    EXPECT_EQ(snow.attributes[0].data.size(), snow.positions.size());
+    ASSERT_EQ(terrain.attributes.size(), 1u);
+    EXPECT_EQ(terrain.attributes[0].name, "color");
+    EXPECT_EQ(terrain.attributes[0].data.size(), 3 * terrain.positions.size());
+    double depth_max = 0;
+    for (float d : snow.attributes[0].data) depth_max = std::max(depth_max, double(d));
+    EXPECT_GT(depth_max, 0.0) << "no snow after one second";
+    ASSERT_EQ(o.points.size(), 1u);
+    EXPECT_GT(o.points[0].xyzr.size(), 1000u);
+    for (const auto& p : o.points[0].xyzr) ASSERT_GT(p.w, 0.0f);
+}
+
+TEST(Generator, SnowMeshIsClosedAndConsistentlyOriented) {
+    clear_accumulation_cache();
+    const plugin::Output o = generate(small_params(), 12);
+    const plugin::OutMesh& m = mesh(o, "snow");
+    // Every directed edge appears once and its reverse once: watertight,
+    // 2-manifold, consistently oriented.
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (size_t t = 0; t < m.indices.size(); t += 3)
+        for (int e = 0; e < 3; ++e) ++directed[{m.indices[t + e], m.indices[t + (e + 1) % 3]}];
+    for (const auto& [edge, count] : directed) {
+        ASSERT_EQ(count, 1) << "edge used twice in the same direction";
+        ASSERT_EQ(directed.count({edge.second, edge.first}), 1u) << "open edge";
+    }
+    // Outward orientation: the signed volume is positive.
+    double volume = 0;
+    for (size_t t = 0; t < m.indices.size(); t += 3) {
+        const glm::dvec3 a(m.positions[m.indices[t]]), b(m.positions[m.indices[t + 1]]), c(m.positions[m.indices[t + 2]]);
+        volume += glm::dot(a, glm::cross(b, c)) / 6.0;
+    }
+    EXPECT_GT(volume, 0.0);
+    // The enclosed volume is the snow (trapezoidal integral of the top
+    // vertices' snow_depth over the grid) plus the bias layer under it.
+    const size_t n = m.positions.size() / 2;
+    const int side = int(std::lround(std::sqrt(double(n))));
+    ASSERT_EQ(size_t(side) * size_t(side), n);
+    const double dx = double(m.positions[1].x - m.positions[0].x);
+    const std::vector<float>& depth = m.attributes[0].data;
+    double snow = 0;
+    for (int j = 0; j + 1 < side; ++j)
+        for (int i = 0; i + 1 < side; ++i) {
+            const size_t k = size_t(j) * side + i;
+            snow += 0.25 * (depth[k] + depth[k + 1] + depth[k + side] + depth[k + side + 1]) * dx * dx;
+        }
+    ASSERT_GT(snow, 0.01);
+    const double extent = dx * (side - 1);
+    EXPECT_NEAR(volume, snow + 0.002 * extent * extent, 1e-4 * volume);
+}
+
+TEST(Generator, AFrameComputedAloneEqualsTheSameFrameOfAFullRun) {
+    clear_accumulation_cache();
+    plugin::Output sequential;
+    for (int f = 1; f <= 8; ++f) sequential = generate(small_params(), f);
+    clear_accumulation_cache();
+    const plugin::Output alone = generate(small_params(), 8);
+    generate(small_params(), 12);                                   // checkpoint past frame 8 ...
+    const plugin::Output replayed = generate(small_params(), 8);   // ... so this replays from zero
+    EXPECT_TRUE(mesh(sequential, "snow").positions == mesh(alone, "snow").positions);
+    EXPECT_TRUE(mesh(sequential, "snow").positions == mesh(replayed, "snow").positions);
+    EXPECT_TRUE(sequential.points[0].xyzr == alone.points[0].xyzr);
+    EXPECT_TRUE(sequential.points[0].xyzr == replayed.points[0].xyzr);
+    const plugin::Output later = generate(small_params(), 9);
+    EXPECT_FALSE(mesh(later, "snow").positions == mesh(alone, "snow").positions) << "frames do not change";
+}
+
+TEST(Generator, BadParametersGiveAnErrorNamingTheParameter) {
+    EXPECT_EQ(error_of({number("pool", SNOWFX_PARAM_INT, -5)}).rfind("pool:", 0), 0u);
+    EXPECT_EQ(error_of({number("time_step", SNOWFX_PARAM_FLOAT, 0)}).rfind("time_step:", 0), 0u);
+    EXPECT_EQ(error_of({number("time_step", SNOWFX_PARAM_FLOAT, -1)}).rfind("time_step:", 0), 0u);
+    snowfx_param_value nan_wind{};
+    nan_wind.struct_size = sizeof nan_wind;
+    nan_wind.name = "wind_direction";
+    nan_wind.type = SNOWFX_PARAM_VEC3;
+    nan_wind.number[0] = std::numeric_limits<double>::quiet_NaN();
+    const std::string e = error_of({nan_wind});
+    EXPECT_EQ(e.rfind("wind_direction:", 0), 0u) << e;
+}

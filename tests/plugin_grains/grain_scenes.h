@@ -1,0 +1,123 @@
+// Test helpers: small grain scenes (a poured pile) and their measurements.
+#pragma once
+
+#include "grains/pbd_solver.h"
+
+#include <glm/glm.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace grains_test {
+
+inline uint64_t hash64(uint64_t h) {
+    h += 0x9e3779b97f4a7c15ull;
+    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+    return h ^ (h >> 31);
+}
+inline float unit(uint64_t h) { return float(hash64(h) >> 40) * (1.0f / float(1ull << 24)); }
+
+// Pours `count` grains of radius r, one at a time, onto the point (0, 0) of
+// the ground plane y = 0 from just above the pile's top, then lets the pile
+// settle. Pouring (not collapsing a column) is how a repose angle is
+// measured (snow-physics.md check 6: "depositing on a point until steady").
+inline void pour_pile(snowfx::grains::GrainSolver& solver, int count, float r, float dt, float settle_s,
+                      uint64_t seed = 1) {
+    int poured = 0;
+    float top = 0;
+    for (int step = 0; poured < count; ++step) {
+        // A small hopper: seven spots (a centre and a ring of six) just
+        // above the pile's top; a spot emits when it is free.
+        for (int spot = 0; spot < 7 && poured < count; ++spot) {
+            float a = float(spot) * float(M_PI) / 3, ring = spot == 0 ? 0.0f : 2.3f * r;
+            uint64_t key = seed * 1000003ull + uint64_t(step) * 7 + uint64_t(spot);
+            glm::vec3 spout(ring * std::cos(a) + 0.3f * r * (unit(key * 3) - 0.5f), top + 4 * r,
+                            ring * std::sin(a) + 0.3f * r * (unit(key * 3 + 1) - 0.5f));
+            bool free = true;
+            for (auto& p : solver.positions())
+                if (glm::length(p - spout) < 2.2f * r) free = false;
+            if (free) solver.add_grain(spout, r, glm::vec3(0, -0.5f, 0)), ++poured;
+        }
+        solver.substep(dt);
+        if (step % 20 == 0) {
+            top = 0;
+            for (size_t i = 0; i < solver.size(); ++i) {  // resting grains under the hopper
+                const glm::vec3 p = solver.positions()[i];
+                if (std::hypot(p.x, p.z) < 4 * r && glm::length(solver.velocities()[i]) < 0.1f)
+                    top = std::max(top, p.y + r);
+            }
+        }
+    }
+    for (int k = 0; k < int(settle_s / dt); ++k) solver.substep(dt);
+}
+
+struct PileAngle {
+    double mean_deg = 0, stderr_deg = 0, peak = 0;
+    int sectors = 0;
+};
+
+// Flank angle of a pile around the y axis: in each of `sectors` azimuthal
+// sectors, the top surface (highest grain top per radial bin one diameter
+// wide) is fitted by a least-squares line over the flank (where the surface
+// is between 20 % and 80 % of the peak height, which leaves out the rounded
+// apex and the toe). Returns the mean over sectors and its standard error.
+inline PileAngle pile_angle(const std::vector<glm::vec3>& pos, float r, int sectors = 8) {
+    PileAngle out;
+    double peak = 0, reach = 0;
+    for (auto& p : pos) peak = std::max(peak, double(p.y + r)), reach = std::max(reach, double(std::hypot(p.x, p.z)));
+    out.peak = peak;
+    const double bin = 2 * r;
+    const int bins = int(reach / bin) + 1;
+    std::vector<double> angles;
+    for (int s = 0; s < sectors; ++s) {
+        std::vector<double> top(size_t(bins), 0.0);
+        for (auto& p : pos) {
+            double a = std::atan2(double(p.z), double(p.x)) + M_PI;
+            int sec = std::min(sectors - 1, int(a / (2 * M_PI) * sectors));
+            if (sec != s) continue;
+            int b = std::min(bins - 1, int(std::hypot(p.x, p.z) / bin));
+            top[size_t(b)] = std::max(top[size_t(b)], double(p.y + r));
+        }
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        int n = 0;
+        for (int b = 0; b < bins; ++b) {
+            double h = top[size_t(b)];
+            if (h < 0.2 * peak || h > 0.8 * peak) continue;
+            double x = (b + 0.5) * bin;
+            sx += x, sy += h, sxx += x * x, sxy += x * h, ++n;
+        }
+        if (n < 3) {
+            angles.push_back(0.0);  // no flank: flat
+            continue;
+        }
+        double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+        angles.push_back(std::atan(std::max(0.0, -slope)) * 180 / M_PI);
+    }
+    double m = 0;
+    for (double a : angles) m += a;
+    m /= double(angles.size());
+    double v = 0;
+    for (double a : angles) v += (a - m) * (a - m);
+    v /= double(angles.size() - 1);
+    out.mean_deg = m;
+    out.stderr_deg = std::sqrt(v / double(angles.size()));
+    out.sectors = sectors;
+    return out;
+}
+
+// Smallest centre distance over the sum of radii, minus one (negative: the
+// worst overlap as a fraction of the contact distance). Brute force: small
+// test scenes only.
+inline double worst_overlap_fraction(const std::vector<glm::vec3>& pos, const std::vector<float>& rad) {
+    double worst = 0;
+    for (size_t i = 0; i < pos.size(); ++i)
+        for (size_t j = i + 1; j < pos.size(); ++j) {
+            double d = glm::length(pos[i] - pos[j]), rest = rad[i] + rad[j];
+            worst = std::max(worst, (rest - d) / rest);
+        }
+    return worst;
+}
+
+}  // namespace grains_test

@@ -1,0 +1,200 @@
+// BSDF sampling: χ² goodness-of-fit of sampled directions against the
+// pdf (merged low-count bins), pdf/eval consistency of samples, energy of
+// smooth and rough dielectrics.
+#include "render/material_registry.h"
+#include "render/microfacet.h"
+#include "scene/param_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace snowfx;
+using namespace snowfx::render;
+
+namespace {
+
+std::unique_ptr<Material> make(const std::string& type, std::function<void(ParamSet&)> set = nullptr) {
+    const MaterialType* t = find_material_type(type);
+    EXPECT_TRUE(t) << type;
+    ParamSet p = default_params(t->params);
+    if (set) set(p);
+    return t->create(p, MaterialContext{});
+}
+
+// Regularised upper incomplete gamma Q(a, x) (Numerical Recipes).
+double gamma_q(double a, double x) {
+    if (x < a + 1) {
+        double sum = 1 / a, term = sum;
+        for (int n = 1; n < 1000; ++n) { term *= x / (a + n); sum += term; if (term < sum * 1e-15) break; }
+        return 1 - sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+    }
+    double b = x + 1 - a, c = 1e300, d = 1 / b, h = d;
+    for (int i = 1; i < 1000; ++i) {
+        const double an = -i * (i - a);
+        b += 2;
+        d = an * d + b; if (std::abs(d) < 1e-300) d = 1e-300;
+        c = b + an / c; if (std::abs(c) < 1e-300) c = 1e-300;
+        d = 1 / d;
+        const double del = d * c;
+        h *= del;
+        if (std::abs(del - 1) < 1e-15) break;
+    }
+    return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+}
+
+glm::vec3 dir(float cos_theta, float phi) {
+    const float s = std::sqrt(std::max(0.0f, 1 - cos_theta * cos_theta));
+    return {s * std::cos(phi), s * std::sin(phi), cos_theta};
+}
+
+// p-value of the χ² test of `m` sampled from wo.
+double chi2_pvalue(const Material& m, const glm::vec3& wo, int n_samples, uint32_t seed) {
+    const int nt = 20, np = 40;  // bins in cos θ ∈ [-1, 1] and φ
+    std::vector<double> observed(nt * np, 0), expected(nt * np, 0);
+    SurfaceHit h;
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (int i = 0; i < n_samples; ++i) {
+        BSDFSample s;
+        if (!m.sample(h, wo, U(rng), {U(rng), U(rng)}, &s) || s.specular) continue;
+        const glm::vec3 w = glm::normalize(s.wi);
+        float phi = std::atan2(w.y, w.x);
+        if (phi < 0) phi += 2 * float(M_PI);
+        const int it = std::min(nt - 1, int((w.z + 1) / 2 * nt)), ip = std::min(np - 1, int(phi / (2 * M_PI) * np));
+        observed[it * np + ip] += 1;
+    }
+    const int sub = 8;
+    for (int it = 0; it < nt; ++it)
+        for (int ip = 0; ip < np; ++ip) {
+            double sum = 0;
+            for (int a = 0; a < sub; ++a)
+                for (int b = 0; b < sub; ++b) {
+                    const float c = -1 + 2 * (it + (a + 0.5f) / sub) / nt;
+                    const float ph = 2 * float(M_PI) * (ip + (b + 0.5f) / sub) / np;
+                    sum += m.pdf(h, wo, dir(c, ph));
+                }
+            const double area = (2.0 / nt) * (2 * M_PI / np);
+            expected[it * np + ip] = sum / (sub * sub) * area * n_samples;
+        }
+    // Merge bins with expected < 5 into one pooled bin.
+    double chi2 = 0, pool_o = 0, pool_e = 0;
+    int dof = -1;
+    for (size_t i = 0; i < observed.size(); ++i) {
+        if (expected[i] < 5) { pool_o += observed[i]; pool_e += expected[i]; continue; }
+        chi2 += (observed[i] - expected[i]) * (observed[i] - expected[i]) / expected[i];
+        ++dof;
+    }
+    if (pool_e >= 5) { chi2 += (pool_o - pool_e) * (pool_o - pool_e) / pool_e; ++dof; }
+    else if (pool_o > 10) return 0;  // samples where the pdf says there should be none
+    return gamma_q(dof / 2.0, chi2 / 2.0);
+}
+
+struct Case { std::string type; float roughness; float cos_o; };
+
+}  // namespace
+
+TEST(BsdfSampling, ChiSquareGoodnessOfFit) {
+    const std::vector<Case> cases = {{"conductor", 0.3f, 0.9f}, {"conductor", 0.6f, 0.3f}, {"conductor", 0.2f, 0.5f},
+                                     {"dielectric", 0.4f, 0.8f}, {"dielectric", 0.6f, -0.5f}, {"dielectric", 0.3f, 0.2f},
+                                     {"coated_diffuse", 0.4f, 0.7f}, {"diffuse", 0.0f, 0.5f}};
+    const double alpha = 0.01 / cases.size();  // Šidák-like correction over the cases
+    uint32_t seed = 1;
+    for (const Case& c : cases) {
+        auto m = make(c.type, [&](ParamSet& p) {
+            if (p.has("roughness")) p.set("roughness", double(c.roughness));
+            if (c.type == "dielectric") p.set("ior", 1.31);
+        });
+        const glm::vec3 wo = dir(c.cos_o, 0.7f);
+        const double pv = chi2_pvalue(*m, wo, 200000, seed++);
+        EXPECT_GT(pv, alpha) << c.type << " roughness " << c.roughness << " cos_o " << c.cos_o;
+    }
+}
+
+TEST(BsdfSampling, SampledPdfAndValueMatchEvalAndPdf) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (const char* type : {"conductor", "dielectric", "coated_diffuse", "diffuse"}) {
+        auto m = make(type, [](ParamSet& p) { if (p.has("roughness")) p.set("roughness", 0.5); });
+        SurfaceHit h;
+        int checked = 0;
+        for (int i = 0; i < 2000; ++i) {
+            const glm::vec3 wo = dir(2 * U(rng) - 1, 6.28f * U(rng));
+            BSDFSample s;
+            if (!m->sample(h, wo, U(rng), {U(rng), U(rng)}, &s) || s.specular) continue;
+            const float pdf = m->pdf(h, wo, s.wi);
+            const glm::vec3 f = m->eval(h, wo, s.wi);
+            ASSERT_NEAR(pdf, s.pdf, 1e-3f * s.pdf + 1e-6f) << type;
+            ASSERT_NEAR(f.x, s.f.x, 1e-3f * s.f.x + 1e-6f) << type;
+            ASSERT_NEAR(s.weight.y, s.f.y * std::abs(s.wi.z) / s.pdf, 1e-3f * s.weight.y + 1e-6f) << type;
+            ++checked;
+        }
+        EXPECT_GT(checked, 500) << type;
+    }
+}
+
+TEST(Dielectric, SmoothConservesEnergyAndMatchesFresnel) {
+    EXPECT_NEAR(fresnel_dielectric(1.0f, 1.31f), 0.01801f, 2e-5f);
+    // Critical angle from inside: 49.76°.
+    EXPECT_LT(fresnel_dielectric(-std::cos(49.7f * float(M_PI) / 180), 1.31f), 1.0f);
+    EXPECT_EQ(fresnel_dielectric(-std::cos(49.85f * float(M_PI) / 180), 1.31f), 1.0f);
+    auto m = make("dielectric", [](ParamSet& p) { p.set("ior", 1.31); });
+    SurfaceHit h;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (float c : {0.95f, 0.5f, 0.1f, -0.9f, -0.5f}) {
+        const glm::vec3 wo = dir(c, 0.3f);
+        double energy = 0, reflected = 0;
+        const int n = 4000;
+        for (int i = 0; i < n; ++i) {
+            BSDFSample s;
+            ASSERT_TRUE(m->sample(h, wo, U(rng), {U(rng), U(rng)}, &s));
+            ASSERT_TRUE(s.specular);
+            const bool refl = s.wi.z * wo.z > 0;
+            // Radiance transport scales transmission by 1/η'²: undo it for energy.
+            const double etap = wo.z > 0 ? 1.31 : 1 / 1.31;
+            energy += refl ? s.weight.x : s.weight.x * etap * etap;
+            reflected += refl;
+        }
+        EXPECT_NEAR(energy / n, 1.0, 1e-5) << "cos " << c;
+        const double R = fresnel_dielectric(c, 1.31f);
+        EXPECT_NEAR(reflected / n, R, 4 * std::sqrt(R * (1 - R) / n) + 1e-9) << "cos " << c;
+    }
+}
+
+TEST(Dielectric, RoughLosesOnlyWhatSingleScatteringLoses) {
+    // Energy of a rough dielectric (R + η'²T) vs the single-scattering albedo
+    // of a perfect GGX mirror (F = 1) of the same roughness: the missing
+    // energy is multiple scattering between microfacets in both.
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (float r : {0.2f, 0.5f, 0.8f}) {
+        auto d = make("dielectric", [&](ParamSet& p) { p.set("ior", 1.31); p.set("roughness", double(r)); });
+        auto mirror = make("conductor", [&](ParamSet& p) {
+            p.set("roughness", double(r));
+            p.set("eta", glm::dvec3(1.0));
+            p.set("k", glm::dvec3(100.0));  // F ≈ 0.9996
+        });
+        SurfaceHit h;
+        const glm::vec3 wo = dir(0.7f, 0.0f);
+        const int n = 200000;
+        double e = 0, e2 = 0, m = 0, m2 = 0;
+        for (int i = 0; i < n; ++i) {
+            BSDFSample s;
+            double v = 0;
+            if (d->sample(h, wo, U(rng), {U(rng), U(rng)}, &s))
+                v = s.wi.z * wo.z > 0 ? s.weight.x : s.weight.x * 1.31 * 1.31;
+            e += v; e2 += v * v;
+            double w = 0;
+            if (mirror->sample(h, wo, U(rng), {U(rng), U(rng)}, &s)) w = s.weight.x;
+            m += w; m2 += w * w;
+        }
+        e /= n; m /= n;
+        const double se_e = std::sqrt((e2 / n - e * e) / n), se_m = std::sqrt((m2 / n - m * m) / n);
+        EXPECT_LE(e, 1 + 4 * se_e) << "roughness " << r;
+        EXPECT_LT(m, 1.0) << "roughness " << r;
+        // Loss of the dielectric no larger than the mirror's (plus 1 % for the Fresnel weighting).
+        EXPECT_GE(e, m - 4 * std::sqrt(se_e * se_e + se_m * se_m) - 0.01) << "roughness " << r;
+    }
+}

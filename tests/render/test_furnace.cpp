@@ -1,0 +1,97 @@
+// White-furnace tests (rendering-references.md): exact answers of 1.
+#include "render_fixture.h"
+
+using namespace snowfx;
+using namespace snowfx::test;
+
+namespace {
+void expect_one(const render::Film& f) {
+    for (int c = 0; c < 3; ++c) {
+        const ImageStat s = image_stat(f, c);
+        ASSERT_GT(s.se, 0) << "no variance measured";
+        EXPECT_NEAR(s.mean, 1.0, 4 * s.se) << "channel " << c << " se " << s.se;
+    }
+    EXPECT_EQ(f.nan_samples + f.inf_samples, 0u);
+}
+}  // namespace
+
+TEST(Furnace, AlbedoOneSphereUnderUniformEnvironmentRendersOne) {
+    TestScene t(24, 24);
+    t.scene.camera.position = {0, 0, 3};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.fov = 0.5;
+    t.scene.render.max_depth = 64;
+    t.material("white", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(1)});
+    t.mesh(uv_sphere(1, 48), "white");
+    t.light("sky");  // constant radiance 1
+    expect_one(t.render(16));
+}
+
+TEST(Furnace, InsideEmissiveClosedSphereRendersOne) {
+    // Kd = 0.5, emission 0.5: L = 0.5 + 0.5 L  =>  L = 1.
+    TestScene t(16, 16);
+    t.scene.camera.position = {0, 0, 0.3};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.fov = 1.2;
+    t.scene.render.max_depth = 100;
+    ParamSet& m = t.material("wall", "diffuse");
+    m.set("color", TextureDesc{"constant", glm::dvec3(0.5)});
+    m.set("emission", glm::dvec3(0.5));
+    t.mesh(uv_sphere(1, 48, /*inward=*/true), "wall");
+    expect_one(t.render(32));
+}
+
+TEST(Furnace, PointLightOfIntensityPiAtCentreOfUnitSphereRendersOne) {
+    // E = π / r² on the wall, Kd = 0.5: direct 0.5, geometric series -> 1.
+    // The tessellated sphere is slightly smaller than r = 1: use a fine mesh.
+    TestScene t(16, 16);
+    t.scene.camera.position = {0, 0, 0.3};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.fov = 1.2;
+    t.scene.render.max_depth = 100;
+    t.material("wall", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(0.5)});
+    t.mesh(uv_sphere(1, 256, true), "wall");
+    ParamSet& p = t.light("point");
+    p.set("position", glm::dvec3(0));
+    p.set("intensity", M_PI);
+    const render::Film f = t.render(32);
+    // Tessellation: vertices on r = 1, face centres at r >= cos²(π/256): < 2e-4 relative.
+    for (int c = 0; c < 3; ++c) {
+        const ImageStat s = image_stat(f, c);
+        EXPECT_NEAR(s.mean, 1.0, 4 * s.se + 5e-4) << "se " << s.se;
+    }
+}
+
+TEST(Furnace, InstancedAndFlattenedGeometryAgree) {
+    // Same sphere as a static mesh and as an instance of a prototype scaled 2x.
+    auto proto = uv_sphere(0.5f, 32);
+    TestScene a(24, 24), b(24, 24);
+    for (TestScene* t : {&a, &b}) {
+        t->scene.camera.position = {0, 1, 4};
+        t->scene.camera.look_at = {0, 0.5, 0};
+        t->scene.camera.fov = 0.6;
+        t->material("m", "diffuse");
+        t->mesh(quad(50), "m");
+        t->light("sky");
+        t->light("sun");
+    }
+    const glm::mat4 xf = glm::scale(glm::translate(glm::mat4(1), glm::vec3(0, 1, 0)), glm::vec3(2));
+    a.mesh(proto, "m", xf, 2);
+    InstanceSet is;
+    is.name = "inst";
+    is.prototypes.push_back({proto, "m"});
+    is.prototype_ids = {0};
+    is.transforms = {xf};
+    is.object_id = 2;
+    b.geometry.instances.push_back(is);
+    const render::Film fa = a.render(16), fb = b.render(16);
+    for (int c = 0; c < 3; ++c) {
+        const ImageStat sa = image_stat(fa, c), sb = image_stat(fb, c);
+        EXPECT_NEAR(sa.mean, sb.mean, 4 * std::sqrt(sa.se * sa.se + sb.se * sb.se));
+    }
+    // Same normals and depths (geometry identical up to float rounding).
+    const auto &na = layer(fa, "normal"), &nb = layer(fb, "normal");
+    double diff = 0;
+    for (size_t i = 0; i < na.size(); ++i) diff = std::max(diff, double(std::abs(na[i] - nb[i])));
+    EXPECT_LT(diff, 1e-3);
+}
