@@ -9,6 +9,7 @@
 #include <tbb/info.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 
@@ -18,6 +19,9 @@ using Clock = std::chrono::steady_clock;
 static double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+// Process CPU time: on a shared machine wall time depends on the other load,
+// CPU time (summed over our threads) does not.
+static double cpu_since(std::clock_t c0) { return double(std::clock() - c0) / CLOCKS_PER_SEC; }
 
 int main(int argc, char** argv) {
     const int64_t particles = argc > 1 ? std::atoll(argv[1]) : 1000000;
@@ -31,22 +35,26 @@ int main(int argc, char** argv) {
     s.pool = particles;
     s.wind.enabled = true;  // gusts on: the most expensive particle path
 
-    double per_step[2] = {0, 0};
+    double per_step[2] = {0, 0}, cpu_per_step[2] = {0, 0};
     for (int stab = 0; stab < 2; ++stab) {
         s.stabilisation = stab == 1;
         Simulation sim(s, make_perlin_terrain(terrain, 1), 1);
         sim.advance_to(48);  // warm up: one second of snowfall so the field has snow to move
         const auto t0 = Clock::now();
+        const std::clock_t c0 = std::clock();
         sim.advance_to(sim.steps_done() + uint64_t(steps));
         per_step[stab] = seconds_since(t0) / steps;
-        std::printf("  stabilisation %-3s: %8.2f ms/step  %7.2f steps/s  (deposits so far %lld)\n",
-                    stab ? "on" : "off", 1e3 * per_step[stab], 1.0 / per_step[stab],
-                    (long long)sim.totals().deposits);
+        cpu_per_step[stab] = cpu_since(c0) / steps;
+        std::printf("  stabilisation %-3s: wall %8.2f ms/step (%6.2f steps/s), cpu %8.2f ms/step (%6.2f steps/s per core)"
+                    "  deposits so far %lld\n",
+                    stab ? "on" : "off", 1e3 * per_step[stab], 1.0 / per_step[stab], 1e3 * cpu_per_step[stab],
+                    1.0 / cpu_per_step[stab], (long long)sim.totals().deposits);
         if (stab == 1) {
-            const auto t1 = Clock::now();
+            const std::clock_t c1 = std::clock();
             for (int k = 0; k < 5; ++k) sim.stabilise();
-            std::printf("  one stabilisation pass (every %d steps, %d repose sweeps + %d drift): %.2f ms\n",
-                        s.stabilise_every, s.repose_sweeps, s.drift_sweeps, 1e3 * seconds_since(t1) / 5);
+            std::printf("  one stabilisation pass (every %d steps, %d repose sweeps + %d drift): cpu %.2f ms\n",
+                        s.stabilise_every, s.repose_sweeps, s.drift_sweeps, 1e3 * cpu_since(c1) / 5);
+            const std::clock_t c2 = std::clock();
             const auto t2 = Clock::now();
             const auto snow = snow_mesh(sim.field(), 0.002, 4.0);
             const double t_snow = seconds_since(t2);
@@ -56,11 +64,14 @@ int main(int argc, char** argv) {
             const auto t4 = Clock::now();
             const auto points = particle_points(sim.particles().pool(), 0.006, 1, sim.steps_done());
             const double t_points = seconds_since(t4);
-            std::printf("  meshing a frame: snow %.1f ms (%zu tris), terrain %.1f ms, points %.1f ms (%zu)\n",
-                        1e3 * t_snow, snow.indices.size() / 3, 1e3 * t_terrain, 1e3 * t_points, points.xyzr.size());
+            std::printf("  meshing a frame (wall): snow %.1f ms (%zu tris), terrain %.1f ms, points %.1f ms (%zu); "
+                        "cpu total %.1f ms\n",
+                        1e3 * t_snow, snow.indices.size() / 3, 1e3 * t_terrain, 1e3 * t_points, points.xyzr.size(),
+                        1e3 * cpu_since(c2));
             (void)ground;
         }
     }
-    std::printf("  ratio on/off: %.3f (target <= 1.30)\n", per_step[1] / per_step[0]);
+    std::printf("  ratio on/off: cpu %.3f, wall %.3f (target <= 1.30)\n", cpu_per_step[1] / cpu_per_step[0],
+                per_step[1] / per_step[0]);
     return 0;
 }

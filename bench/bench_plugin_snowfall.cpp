@@ -4,6 +4,7 @@
 // renderer's BVH build, peak memory and samples per second are measured in
 // the renderer's own benchmark.
 #include "abi/generator.h"
+#include "snowfall/generator_snowfall.h"
 
 #include <sys/resource.h>
 
@@ -15,11 +16,8 @@
 using namespace snowfx::plugin;
 
 int main() {
-    const Generator* g = find_generator("snowfall");
-    if (!g) {
-        std::fprintf(stderr, "generator 'snowfall' not registered\n");
-        return 1;
-    }
+    const Generator gen = snowfall::make_snowfall();
+    const Generator* g = &gen;
     std::printf("%-9s %-10s %-12s %-14s %-16s %-10s\n", "flakes", "frame s", "instances MB", "B/instance",
                 "flattened MB", "ratio");
     for (double count : {1e4, 1e5, 1e6}) {

@@ -176,6 +176,7 @@ fi
 # ---- 3. the turntable ---------------------------------------------------------
 frames=1-12
 chunk=3
+spp="${SLURM_TEST_SPP:-160}"   # ~1 s per frame: long enough to cancel a task mid-chunk
 local_dir="$tmp/local"
 farm_dir="$tmp/farm"
 mkdir -p "$local_dir" "$farm_dir"
@@ -183,51 +184,53 @@ pattern="frame.####.exr"
 
 log "rendering $frames locally"
 t0=$(date +%s.%N)
-"$snowfx" render "$scene" --frames "$frames" -o "$local_dir/$pattern" >"$tmp/log/local.log" 2>&1 ||
+"$snowfx" render "$scene" --frames "$frames" --spp "$spp" --progress none -o "$local_dir/$pattern" >"$tmp/log/local.log" 2>&1 ||
     { tail -n 20 "$tmp/log/local.log" >&2; die "local render failed"; }
 t_local=$(echo "$(date +%s.%N) - $t0" | bc)
 
 t0=$(date +%s.%N)
 submit() {
     "$snowfx" farm submit "$scene" --frames "$frames" --chunk "$chunk" --partition snowfx \
-        --log-dir "$tmp/log" -o "$farm_dir/$pattern"
+        --spp "$spp" --log-dir "$tmp/log" -o "$farm_dir/$pattern"
 }
 job="$(submit)" || die "snowfx farm submit failed"
 [[ "$job" =~ ^[0-9]+$ ]] || die "farm submit printed '$job', expected a job id"
 log "submitted job $job"
 
-# Cancel task 2 (frames 4-6) once it is running, so the kill lands mid-chunk.
-victim="${job}_2"
-for _ in $(seq 600); do
+# Cancel the second task (frames 4-6; its task id is its first frame) once
+# it has written its first frame, so the kill lands in the middle of a chunk.
+victim="${job}_4"
+st=""
+for _ in $(seq 1200); do
     st="$(scontrol show job "$victim" 2>/dev/null | grep -o 'JobState=[A-Z]*' | head -1 || true)"
-    [[ "$st" == JobState=RUNNING || "$st" == JobState=COMPLETED ]] && break
+    [[ -f "$farm_dir/frame.0004.exr" || "$st" == JobState=COMPLETED || "$st" == JobState=FAILED ]] && break
     sleep 0.1
 done
-[[ "$st" == JobState=RUNNING ]] || die "task $victim never seen running (state '$st')"
-sleep 0.5
+[[ "$st" == JobState=RUNNING ]] || die "task $victim not running when its first frame appeared (state '$st')"
 scancel "$victim"
-log "cancelled $victim"
+log "cancelled $victim (running, frame 4 written)"
 wait_job "$job"
 
-"$snowfx" farm status "$job" >"$tmp/status1.txt" 2>&1 || true
+"$snowfx" farm status "$job" --wait --timeout 600 >"$tmp/status1.txt" 2>&1 && die "farm status exits 0 for a job with a cancelled task"
 cat "$tmp/status1.txt" >&2
-grep -Eq 'CANCELLED|FAILED' "$tmp/status1.txt" || die "farm status does not show the cancelled task"
+grep -Eq 'task 4 +CANCELLED' "$tmp/status1.txt" || die "farm status does not show the cancelled task"
 
 # No partial file under a final name: every frame present must be complete.
 declare -A before
 present=0
-for f in "$farm_dir"/frame.*.exr; do
+for f in "$farm_dir"/frame.[0-9][0-9][0-9][0-9].exr; do
     [[ -e "$f" ]] || continue
     present=$((present + 1))
     before["$f"]="$(stat -c %Y.%i "$f")"
 done
 missing=$((12 - present))
 (( missing > 0 )) || die "the cancelled task had already written all its frames; nothing to resume"
+partials="$(find "$farm_dir" -name '*.partial.exr' | wc -l)"
 log "$missing frame(s) missing after the kill; resubmitting"
 
 job2="$(submit)" || die "resubmission failed"
 wait_job "$job2"
-"$snowfx" farm status "$job2" >"$tmp/status2.txt" 2>&1 || { cat "$tmp/status2.txt" >&2; die "resubmitted job $job2 did not complete"; }
+"$snowfx" farm status "$job2" --wait --timeout 600 >"$tmp/status2.txt" 2>&1 || { cat "$tmp/status2.txt" >&2; die "resubmitted job $job2 did not complete"; }
 cat "$tmp/status2.txt" >&2
 t_farm=$(echo "$(date +%s.%N) - $t0" | bc)
 
@@ -246,8 +249,8 @@ for i in $(seq 1 12); do
         rerendered=$((rerendered + 1))
     fi
 done
-leftover="$(find "$farm_dir" -type f ! -name 'frame.[0-9][0-9][0-9][0-9].exr' | head -5)"
+leftover="$(find "$farm_dir" -type f ! -name 'frame.[0-9][0-9][0-9][0-9].exr' ! -name 'frame.[0-9][0-9][0-9][0-9].png' ! -name '*.partial.exr' | head -5)"
 [[ -z "$leftover" ]] || die "temporary files left behind: $leftover"
 
-printf 'slurm-test: PASS: 12 frames, chunks of %d, task %s cancelled, %d frame(s) re-rendered on resubmit; wall time farm %.1fs (local %.1fs)\n' \
-    "$chunk" "$victim" "$rerendered" "$t_farm" "$t_local"
+printf 'slurm-test: PASS: 12 frames at %s spp, chunks of %d, task %s cancelled mid-chunk (%d partial frame flushed aside), %d frame(s) re-rendered on resubmit, %d kept; wall time farm %.1fs incl. resubmit (local %.1fs)\n' \
+    "$spp" "$chunk" "$victim" "$partials" "$rerendered" "$((12 - rerendered))" "$t_farm" "$t_local"

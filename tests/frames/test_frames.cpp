@@ -122,3 +122,22 @@ TEST(OutputPattern, NoHashes) {
     EXPECT_EQ(expand_output_pattern("image", 42, true), "image_0042");
     EXPECT_EQ(expand_output_pattern(".hidden", 1, true), ".hidden_0001");
 }
+
+TEST(FormatFrameSpec, CompactRuns) {
+    using snowfx::format_frame_spec;
+    EXPECT_EQ(format_frame_spec({1, 2, 3, 4}), "1-4");
+    EXPECT_EQ(format_frame_spec({1, 4, 7, 10}), "1-10x3");
+    EXPECT_EQ(format_frame_spec({1, 5}), "1,5");
+    EXPECT_EQ(format_frame_spec({1, 2}), "1-2");
+    EXPECT_EQ(format_frame_spec({7}), "7");
+    EXPECT_EQ(format_frame_spec({}), "");
+    EXPECT_EQ(format_frame_spec({-3, -2, -1}), "-3--1");
+    EXPECT_EQ(format_frame_spec({5, 4, 3}), "5,4,3");  // descending stays a list
+}
+
+TEST(FormatFrameSpec, RoundTripsThroughTheParser) {
+    for (const char* spec : {"1-10x2,20-30", "1,2,3", "1-120", "3,9,27,81", "-5--1,0,10-20x5,100", "10-1"}) {
+        const auto frames = parse_frame_spec(spec);
+        EXPECT_EQ(parse_frame_spec(snowfx::format_frame_spec(frames)), frames) << spec;
+    }
+}

@@ -20,7 +20,7 @@ TEST(Furnace, ConservativeSphereEverySampleIsOneUpToTheCap) {
     WalkSettings settings;
     settings.max_bounces = 1024;
     for (double g : {0.0, 0.85}) {
-        MediumCoefficients m = isotropic(1.0, 40.0);  // optical radius 40: long walks, some capped
+        MediumCoefficients m = isotropic(1.0, 200.0);  // optical radius 200: long walks, some capped
         m.g = g;
         const int n = 20000;
         WalkStats stats;

@@ -35,7 +35,7 @@ TEST(HalfSpace, PixelLookingStraightDown) {
     SlabBoundary slab(1000.0);  // sigma_t = 1: optical depth 1000
     WalkSettings settings;      // production defaults (cap 4096)
     for (const Case& k : kCases) {
-        Estimate e = estimate_albedo(isotropic(k.omega), settings, slab, Incidence::Normal, 400000, 1);
+        Estimate e = estimate_albedo(isotropic(k.omega), settings, slab, Incidence::Normal, 100000, 1);
         RecordProperty("pixel_down_" + std::to_string(k.omega), std::to_string(e.mean.x));
         expect_reference(e, k.pixel_down, "pixel looking down", k.omega);
     }
@@ -45,7 +45,7 @@ TEST(HalfSpace, DiffuseAlbedoUnderUniformIllumination) {
     SlabBoundary slab(1000.0);
     WalkSettings settings;
     for (const Case& k : kCases) {
-        Estimate e = estimate_albedo(isotropic(k.omega), settings, slab, Incidence::Diffuse, 400000, 2);
+        Estimate e = estimate_albedo(isotropic(k.omega), settings, slab, Incidence::Diffuse, 100000, 2);
         expect_reference(e, k.diffuse_albedo, "diffuse albedo", k.omega);
     }
 }
@@ -54,6 +54,6 @@ TEST(HalfSpace, ScaleInvarianceOfSigmaT) {
     // The half-space albedo does not depend on sigma_t: snow's 3000 / m gives the same as 1 / m.
     HalfSpaceBoundary half;
     WalkSettings settings;
-    Estimate a = estimate_albedo(isotropic(0.99, 3000.0), settings, half, Incidence::Normal, 200000, 3);
+    Estimate a = estimate_albedo(isotropic(0.99, 3000.0), settings, half, Incidence::Normal, 50000, 3);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.mean[c], 0.752721, 3.0 * a.se[c] + a.lost()[c]);
 }

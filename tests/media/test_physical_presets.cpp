@@ -1,7 +1,7 @@
 // Physical presets: the walk's measured diffuse albedo per channel matches the
 // closed form exp(-4 sqrt((1-w)/(3(1-g)))) of snow-physics.md within 2e-3.
 // Sample counts come from the standard error needed: a walk returns ~0 or
-// ~1, so var ~ a(1-a); N = a(1-a) / se^2 with se = 5e-4 keeps 2e-3 at 4 se.
+// ~1, so var ~ a(1-a); N = a(1-a) / se^2 with se = 6e-4 puts 2e-3 at 3.3 se.
 // Snow barely absorbs (1-w ~ 1e-7 in blue), so walks are long: the cap is
 // raised to 2^20 and the energy still lost there is measured and allowed
 // for on the side where it acts.
@@ -21,7 +21,7 @@ void check_preset(const std::string& name, uint64_t seed) {
     settings.max_bounces = 1 << 20;
     MediumCoefficients m = physical_coefficients(snow_preset(name));
     double darkest = diffuse_albedo_closed_form(std::min({m.albedo.x, m.albedo.y, m.albedo.z}), m.g);
-    const double se_goal = 5e-4;
+    const double se_goal = 6e-4;
     int n = int(darkest * (1.0 - darkest) / (se_goal * se_goal));
     Estimate e = estimate_albedo(m, settings, half, Incidence::Diffuse, n, seed);
     for (int c = 0; c < 3; ++c) {

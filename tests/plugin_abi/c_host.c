@@ -80,12 +80,15 @@ int main(int argc, char **argv) {
     plane.triangle_count = 2;
     plane.indices = indices;
 
-    snowfx_param_value depth;
-    memset(&depth, 0, sizeof depth);
-    depth.struct_size = sizeof depth;
-    depth.name = "depth";
-    depth.type = SNOWFX_PARAM_FLOAT;
-    depth.number[0] = 0.2;
+    snowfx_param_value params[2];
+    memset(params, 0, sizeof params);
+    params[0].struct_size = params[1].struct_size = sizeof params[0];
+    params[0].name = "depth";
+    params[0].type = SNOWFX_PARAM_FLOAT;
+    params[0].number[0] = 0.2;
+    params[1].name = "sample_spacing";
+    params[1].type = SNOWFX_PARAM_FLOAT;
+    params[1].number[0] = 0.1;
 
     snowfx_host host;
     memset(&host, 0, sizeof host);
@@ -97,8 +100,8 @@ int main(int argc, char **argv) {
     in.struct_size = sizeof in;
     in.mesh_count = 1;
     in.meshes = &plane;
-    in.param_count = 1;
-    in.params = &depth;
+    in.param_count = 2;
+    in.params = params;
     in.seed = 1;
     in.host = &host;
 

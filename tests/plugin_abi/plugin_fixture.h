@@ -103,17 +103,23 @@ inline snowfx_param_value string_param(const char* name, snowfx_param_type type,
     return v;
 }
 
-inline snowfx_generate_input make_input(const std::vector<snowfx_mesh_in>& meshes,
-                                        const std::vector<snowfx_param_value>& params, uint64_t seed = 1) {
+// A generate input that owns its arrays (the C struct points into them).
+struct Input {
+    std::vector<snowfx_mesh_in> meshes;
+    std::vector<snowfx_param_value> params;
     snowfx_generate_input in{};
-    in.struct_size = sizeof in;
-    in.mesh_count = uint32_t(meshes.size());
-    in.meshes = meshes.empty() ? nullptr : meshes.data();
-    in.param_count = uint32_t(params.size());
-    in.params = params.empty() ? nullptr : params.data();
-    in.seed = seed;
-    in.fps = 24;
-    return in;
-}
+    Input(std::vector<snowfx_mesh_in> m, std::vector<snowfx_param_value> p, uint64_t seed = 1)
+        : meshes(std::move(m)), params(std::move(p)) {
+        in.struct_size = sizeof in;
+        in.mesh_count = uint32_t(meshes.size());
+        in.meshes = meshes.empty() ? nullptr : meshes.data();
+        in.param_count = uint32_t(params.size());
+        in.params = params.empty() ? nullptr : params.data();
+        in.seed = seed;
+        in.fps = 24;
+    }
+    Input(const Input&) = delete;
+    Input& operator=(const Input&) = delete;
+};
 
 }  // namespace snowfx::test

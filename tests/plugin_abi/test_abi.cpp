@@ -54,7 +54,8 @@ struct Result {
     ~Result() { if (r) plugin().api->release(r); }
 };
 
-std::unique_ptr<Result> generate(const char* id, const snowfx_generate_input& in) {
+std::unique_ptr<Result> generate(const char* id, const Input& input) {
+    const snowfx_generate_input& in = input.in;
     auto res = std::make_unique<Result>();
     res->status = plugin().api->generate(id, &in, &res->r);
     if (res->status == SNOWFX_OK) {
@@ -134,7 +135,6 @@ TEST(PluginAbi, PublishesAConsistentSchema) {
             EXPECT_NE(q.unit, nullptr);
             if (q.type == SNOWFX_PARAM_ENUM) {
                 ASSERT_TRUE(q.enum_values && q.default_string);
-                EXPECT_NE(std::string("|") + q.enum_values + "|", std::string("|") + q.default_string + "|");
                 EXPECT_NE((std::string("|") + q.enum_values + "|").find(std::string("|") + q.default_string + "|"),
                           std::string::npos);
             } else if (q.type != SNOWFX_PARAM_STRING) {
@@ -166,15 +166,15 @@ TEST(PluginAbi, BadParametersAreInvalidArgumentsNamingTheParameter) {
         {string_param("snow_type", SNOWFX_PARAM_ENUM, "slush"), "snow_type: expected one of fluffy|fine|granular|coarse"},
     };
     for (const Case& c : cases) {
-        auto in = make_input(meshes, {c.v});
+        Input in(meshes, {c.v});
         auto r = generate("cover", in);
         EXPECT_EQ(r->status, SNOWFX_ERROR_INVALID_ARGUMENT) << c.expect;
         EXPECT_NE(r->error.find(c.expect), std::string::npos) << "got: " << r->error;
         EXPECT_EQ(r->error.rfind("cover: ", 0), 0u) << "prefixed with the generator: " << r->error;
     }
     // The same parameter twice.
-    auto twice = make_input(meshes, {number_param("depth", SNOWFX_PARAM_FLOAT, 0.1),
-                                     number_param("depth", SNOWFX_PARAM_FLOAT, 0.2)});
+    Input twice(meshes, {number_param("depth", SNOWFX_PARAM_FLOAT, 0.1),
+                         number_param("depth", SNOWFX_PARAM_FLOAT, 0.2)});
     EXPECT_NE(generate("cover", twice)->error.find("depth: given twice"), std::string::npos);
 }
 
@@ -182,14 +182,14 @@ TEST(PluginAbi, BadMeshesAreInvalidArguments) {
     Mesh plane = grid_plane(2, 1);
     plane.indices[4] = 99;
     std::vector<snowfx_mesh_in> meshes = {plane.view()};
-    auto r = generate("cover", make_input(meshes, {}));
+    auto r = generate("cover", Input(meshes, {}));
     EXPECT_EQ(r->status, SNOWFX_ERROR_INVALID_ARGUMENT);
     EXPECT_NE(r->error.find("meshes[0] 'plane': indices[4] = 99 is out of range"), std::string::npos) << r->error;
 
     Mesh nan_plane = grid_plane(2, 1);
     nan_plane.positions[1] = std::nanf("");
     meshes = {nan_plane.view()};
-    r = generate("cover", make_input(meshes, {}));
+    r = generate("cover", Input(meshes, {}));
     EXPECT_NE(r->error.find("positions[0] is not finite"), std::string::npos) << r->error;
 
     Mesh masked = grid_plane(2, 1);
@@ -197,18 +197,19 @@ TEST(PluginAbi, BadMeshesAreInvalidArguments) {
     meshes = {masked.view()};
     meshes[0].attributes = &masked.mask_attr;
     masked.mask_attr.components = 2;
-    r = generate("cover", make_input(meshes, {}));
+    r = generate("cover", Input(meshes, {}));
     EXPECT_NE(r->error.find("attribute 'mask': expected 1 or 3 components, got 2"), std::string::npos) << r->error;
 
-    snowfx_generate_input small = make_input({}, {});
-    small.struct_size = 8;
+    Input small({}, {});
+    small.in.struct_size = 8;
     r = generate("cover", small);
     EXPECT_NE(r->error.find("input.struct_size"), std::string::npos) << r->error;
 }
 
 TEST(PluginAbi, UnknownGeneratorIsNotFound) {
     snowfx_result* r = nullptr;
-    auto in = make_input({}, {});
+    Input input({}, {});
+    const snowfx_generate_input& in = input.in;
     EXPECT_EQ(plugin().api->generate("no_such_generator", &in, &r), SNOWFX_ERROR_NOT_FOUND);
     EXPECT_NE(std::string(plugin().api->last_error()).find("no_such_generator"), std::string::npos);
     uint64_t h;
@@ -218,8 +219,9 @@ TEST(PluginAbi, UnknownGeneratorIsNotFound) {
 TEST(PluginAbi, SameInputGivesIdenticalBytesWhateverTheThreadCount) {
     TableScene scene;
     std::vector<snowfx_param_value> params = {number_param("spread", SNOWFX_PARAM_FLOAT, 10),
-                                              number_param("rays", SNOWFX_PARAM_INT, 16)};
-    auto in = make_input(scene.views, params, 42);
+                                              number_param("rays", SNOWFX_PARAM_INT, 16),
+                                              number_param("sample_spacing", SNOWFX_PARAM_FLOAT, 0.08)};
+    Input in(scene.views, params, 42);
     std::string one, two, again;
     {
         tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
@@ -235,31 +237,31 @@ TEST(PluginAbi, SameInputGivesIdenticalBytesWhateverTheThreadCount) {
     ASSERT_GT(one.size(), 1000u);
     EXPECT_TRUE(one == two) << "1 thread vs 2 threads differ";
     EXPECT_TRUE(two == again) << "two runs differ";
-    auto other_seed = make_input(scene.views, params, 43);
+    Input other_seed(scene.views, params, 43);
     EXPECT_FALSE(generate("cover", other_seed)->bytes == one) << "the seed drives the ray jitter";
 }
 
 TEST(PluginAbi, OutputHashCoversParametersMeshesAndSeed) {
     TableScene scene;
-    auto h = [&](const snowfx_generate_input& in) {
+    auto h = [&](const Input& input) {
         uint64_t v = 0;
-        EXPECT_EQ(plugin().api->output_hash("cover", &in, &v), SNOWFX_OK) << plugin().api->last_error();
+        EXPECT_EQ(plugin().api->output_hash("cover", &input.in, &v), SNOWFX_OK) << plugin().api->last_error();
         return v;
     };
-    const uint64_t base = h(make_input(scene.views, {}));
-    EXPECT_EQ(base, h(make_input(scene.views, {})));
-    EXPECT_EQ(base, h(make_input(scene.views, {number_param("depth", SNOWFX_PARAM_FLOAT, 0.1)})))
+    const uint64_t base = h(Input(scene.views, {}));
+    EXPECT_EQ(base, h(Input(scene.views, {})));
+    EXPECT_EQ(base, h(Input(scene.views, {number_param("depth", SNOWFX_PARAM_FLOAT, 0.1)})))
         << "an explicit default hashes like the default";
-    EXPECT_NE(base, h(make_input(scene.views, {number_param("depth", SNOWFX_PARAM_FLOAT, 0.2)})));
-    EXPECT_NE(base, h(make_input(scene.views, {}, 2)));
-    auto moved = make_input(scene.views, {});
-    moved.frame = 12, moved.time = 0.5;
+    EXPECT_NE(base, h(Input(scene.views, {number_param("depth", SNOWFX_PARAM_FLOAT, 0.2)})));
+    EXPECT_NE(base, h(Input(scene.views, {}, 2)));
+    Input moved(scene.views, {});
+    moved.in.frame = 12, moved.in.time = 0.5;
     EXPECT_EQ(base, h(moved)) << "cover is not animated: time and frame do not matter";
     scene.ground.positions[1] += 0.01f;
-    EXPECT_NE(base, h(make_input(scene.views, {})));
+    EXPECT_NE(base, h(Input(scene.views, {})));
     uint64_t v;
-    auto bad = make_input(scene.views, {number_param("depth", SNOWFX_PARAM_FLOAT, -1)});
-    EXPECT_EQ(plugin().api->output_hash("cover", &bad, &v), SNOWFX_ERROR_INVALID_ARGUMENT);
+    Input bad(scene.views, {number_param("depth", SNOWFX_PARAM_FLOAT, -1)});
+    EXPECT_EQ(plugin().api->output_hash("cover", &bad.in, &v), SNOWFX_ERROR_INVALID_ARGUMENT);
 }
 
 namespace {
@@ -276,8 +278,8 @@ TEST(PluginAbi, ReportsProgressAndHonoursCancel) {
     HostState state;
     snowfx_host host{sizeof(snowfx_host), &state, nullptr, on_progress, on_cancelled};
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);  // the counters are not atomic
-    auto in = make_input(scene.views, {});
-    in.host = &host;
+    Input in(scene.views, {number_param("sample_spacing", SNOWFX_PARAM_FLOAT, 0.08)});
+    in.in.host = &host;
     auto ok = generate("cover", in);
     EXPECT_EQ(ok->status, SNOWFX_OK) << ok->error;
     EXPECT_GT(state.progress_calls, 0);

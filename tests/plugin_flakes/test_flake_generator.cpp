@@ -1,6 +1,7 @@
 // The "flakes" generator through the internal generator interface: prototypes,
 // images, stats, parameter errors.
 #include "abi/generator.h"
+#include "flakes/generator_flakes.h"
 
 #include <gtest/gtest.h>
 
@@ -29,12 +30,11 @@ struct FlakesRun {
         in.param_count = uint32_t(values.size());
         in.params = values.data();
         in.seed = seed;
-        const Generator* g = find_generator("flakes");
-        if (!g) throw std::runtime_error("generator 'flakes' not registered");
-        Params p = Params::from_input(g->params, in);
+        static const Generator g = flakes::make_flakes();
+        Params p = Params::from_input(g.params, in);
         Context ctx(in);
         Output out;
-        g->run(ctx, p, out);
+        g.run(ctx, p, out);
         return out;
     }
 };
@@ -68,6 +68,13 @@ TEST(FlakesGenerator, OutputsPrototypesImagesAndStats) {
     // Deterministic.
     Output again = r.run();
     EXPECT_EQ(again.prototypes[2].positions, out.prototypes[2].positions);
+}
+
+TEST(FlakesGenerator, IsRegistered) {
+    flakes::make_flakes();  // links the generator's object file (and its Registrar)
+    const Generator* g = find_generator("flakes");
+    ASSERT_NE(g, nullptr);
+    EXPECT_EQ(g->flags, 0u);
 }
 
 TEST(FlakesGenerator, RejectsUnstableAlphaNamingIt) {

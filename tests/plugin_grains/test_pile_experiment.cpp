@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 
 using namespace snowfx::grains;
 
@@ -12,13 +14,20 @@ TEST(PileExperiment, Angles) {
     float omega = std::getenv("OMEGA") ? std::atof(std::getenv("OMEGA")) : 1.0f;
     int n = std::getenv("NG") ? std::atoi(std::getenv("NG")) : 800;
     int iters = std::getenv("IT") ? std::atoi(std::getenv("IT")) : 4;
-    for (float mu : {0.0f, 0.3f, 0.6f, 1.0f}) {
+    std::vector<float> mus = {0.0f, 0.3f, 0.6f, 1.0f};
+    if (std::getenv("MUS")) {
+        mus.clear();
+        for (char* t = std::strtok(std::getenv("MUS"), ","); t; t = std::strtok(nullptr, ",")) mus.push_back(std::atof(t));
+    }
+    float stack = std::getenv("STACK") ? std::atof(std::getenv("STACK")) : 1.0f;
+    for (float mu : mus) {
         SolverSettings s;
         s.static_friction = mu;
         s.kinetic_friction = mu;
         s.damping = 1.0f;
         s.relaxation = omega;
         s.iterations = iters;
+        s.stacking = stack;
         auto ground = std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f);
         GrainSolver solver(s, ground);
         auto t0 = std::chrono::steady_clock::now();

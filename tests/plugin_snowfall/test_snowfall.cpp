@@ -1,6 +1,7 @@
 // Snowfall: instance counts, prototype choice (χ²), scales, determinism by
 // frame, streaks = velocity × shutter, memory per instance.
 #include "abi/generator.h"
+#include "snowfall/generator_snowfall.h"
 #include "snowfall/snowfall_motion.h"
 
 #include <gtest/gtest.h>
@@ -45,12 +46,11 @@ struct SnowRun {
         in.shutter = shutter;
         in.fps = 24;
         in.frame = int(std::lround(time * 24));
-        const Generator* g = find_generator("snowfall");
-        if (!g) throw std::runtime_error("generator 'snowfall' not registered");
-        Params p = Params::from_input(g->params, in);
+        static const Generator g = snowfall::make_snowfall();
+        Params p = Params::from_input(g.params, in);
         Context ctx(in);
         Output out;
-        g->run(ctx, p, out);
+        g.run(ctx, p, out);
         return out;
     }
 };
@@ -258,6 +258,13 @@ TEST(Snowfall, BytesPerInstanceBounded) {
         EXPECT_EQ(out.prototypes.size(), 6u);
         EXPECT_LE(stat(out, "prototype_triangles"), 6.0 * budget);
     }
+}
+
+TEST(Snowfall, RegisteredAsAnimated) {
+    snowfall::make_snowfall();
+    const Generator* g = find_generator("snowfall");
+    ASSERT_NE(g, nullptr);
+    EXPECT_EQ(g->flags & SNOWFX_GENERATOR_ANIMATED, SNOWFX_GENERATOR_ANIMATED);
 }
 
 TEST(Snowfall, RejectsBadRanges) {

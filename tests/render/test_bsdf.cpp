@@ -65,7 +65,7 @@ double chi2_pvalue(const Material& m, const glm::vec3& wo, int n_samples, uint32
         const int it = std::min(nt - 1, int((w.z + 1) / 2 * nt)), ip = std::min(np - 1, int(phi / (2 * M_PI) * np));
         observed[it * np + ip] += 1;
     }
-    const int sub = 8;
+    const int sub = 24;
     for (int it = 0; it < nt; ++it)
         for (int ip = 0; ip < np; ++ip) {
             double sum = 0;

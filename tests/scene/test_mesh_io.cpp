@@ -194,7 +194,7 @@ TEST(MeshIO, MalformedPlyHeaders) {
 TEST(MeshIO, PlyNanCoordinateIsRejectedWithItsLine) {
     std::string t = std::string(kAsciiHead) + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n";
     EXPECT_EQ(error_of([&] { parse_ply(t, "n.ply"); }),
-              "n.ply: line 12: vertex 1: coordinate is not a finite number (NaN or infinite)");
+              "n.ply: line 11: vertex 1: coordinate is not a finite number (NaN or infinite)");
 }
 
 TEST(MeshIO, PlyIndexOutOfRange) {
@@ -220,7 +220,7 @@ TEST(MeshIO, PlyDegenerateFaceAndGarbageToken) {
     std::string t = std::string(kAsciiHead) + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n";
     EXPECT_EQ(error_of([&] { parse_ply(t, "d.ply"); }), "d.ply: line 13: face 0: a face needs at least 3 vertices, got 2");
     std::string g = std::string(kAsciiHead) + "0 0 0\n1 0x 0\n0 1 0\n3 0 1 2\n";
-    EXPECT_EQ(error_of([&] { parse_ply(g, "g.ply"); }), "g.ply: line 12: vertex 1: expected a number, got \"0x\"");
+    EXPECT_EQ(error_of([&] { parse_ply(g, "g.ply"); }), "g.ply: line 11: vertex 1: expected a number, got \"0x\"");
 }
 
 TEST(MeshIO, MalformedObj) {

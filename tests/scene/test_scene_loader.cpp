@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string data(const std::string& name) { return std::string(SNOWFX_TEST_DATA) + "/" + name; }
+std::string data(const std::string& name) { return std::string(SNOWFX_TEST_DATA) + "/scenes/" + name; }
 
 std::string read_text(const std::string& path) {
     std::ifstream in(path);
@@ -55,7 +55,7 @@ TEST(SceneLoader, GoodMinimalSceneLoads) {
 // Every data/bad_*.json fails with exactly the text of its .expected file.
 TEST(SceneLoader, MalformedScenesGiveExactErrors) {
     int checked = 0;
-    for (auto& entry : fs::directory_iterator(SNOWFX_TEST_DATA)) {
+    for (auto& entry : fs::directory_iterator(std::string(SNOWFX_TEST_DATA) + "/scenes")) {
         std::string name = entry.path().filename().string();
         if (name.rfind("bad_", 0) != 0 || entry.path().extension() != ".json") continue;
         std::string file = entry.path().string();

@@ -14,6 +14,55 @@ namespace snowfx::accumulation {
 namespace {
 constexpr double kGravity = 9.81;
 constexpr size_t kGrain = 4096;
+constexpr int kTile = 16;  // nodes per side of a ceiling tile
+
+// Highest surface over each kTile x kTile block of cells (its border nodes
+// included, so it bounds the bilinear surface inside the block). A step whose
+// segment stays above the ceilings it crosses cannot hit anything, and skips
+// the per-substep surface lookups (most of the sky is far above the ground).
+struct Ceiling {
+    int tx = 0, tz = 0;
+    std::vector<float> max;
+    float min_top = 0;
+    explicit Ceiling(const Heightfield& f) : tx((f.nx() - 2) / kTile + 1), tz((f.nz() - 2) / kTile + 1) {
+        max.assign(size_t(tx) * size_t(tz), -std::numeric_limits<float>::infinity());
+        const std::vector<float>& top = f.top();
+        std::vector<float> row_min(size_t(tz), std::numeric_limits<float>::infinity());
+        tbb::parallel_for(tbb::blocked_range<int>(0, tz), [&](const tbb::blocked_range<int>& r) {
+            for (int b = r.begin(); b != r.end(); ++b) {
+                const int j1 = std::min(f.nz() - 1, (b + 1) * kTile);
+                for (int j = b * kTile; j <= j1; ++j)
+                    for (int i = 0; i < f.nx(); ++i) {
+                        const float h = top[f.index(i, j)];
+                        row_min[size_t(b)] = std::min(row_min[size_t(b)], h);
+                        const int a0 = std::min(i / kTile, tx - 1);
+                        float& m0 = max[size_t(b) * size_t(tx) + size_t(a0)];
+                        m0 = std::max(m0, h);
+                        if (i % kTile == 0 && i > 0) {  // a border node also bounds the block to its left
+                            float& m1 = max[size_t(b) * size_t(tx) + size_t(a0 - 1)];
+                            m1 = std::max(m1, h);
+                        }
+                    }
+            }
+        });
+        // Rows shared by two blocks were scanned by both: nothing else to merge.
+        min_top = *std::min_element(row_min.begin(), row_min.end());
+    }
+    // Highest surface under the x-z bounding box of a segment (clamped to the grid).
+    float over(const Heightfield& f, glm::vec3 a, glm::vec3 b) const {
+        auto tile = [&](float x, float z, int& i, int& j) {
+            i = std::clamp(int((x - float(f.x0())) / float(f.dx())) / kTile, 0, tx - 1);
+            j = std::clamp(int((z - float(f.z0())) / float(f.dx())) / kTile, 0, tz - 1);
+        };
+        int ia, ja, ib, jb;
+        tile(std::min(a.x, b.x), std::min(a.z, b.z), ia, ja);
+        tile(std::max(a.x, b.x), std::max(a.z, b.z), ib, jb);
+        float m = -std::numeric_limits<float>::infinity();
+        for (int j = ja; j <= jb; ++j)
+            for (int i = ia; i <= ib; ++i) m = std::max(m, max[size_t(j) * size_t(tx) + size_t(i)]);
+        return m;
+    }
+};
 
 StepCounters operator+(StepCounters a, const StepCounters& b) {
     a.births += b.births; a.deposits += b.deposits; a.expired += b.expired; a.lost += b.lost;
@@ -46,7 +95,14 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
     const float jitter = float(s.flurry) * std::sqrt(std::max(0.0f, 1.0f - decay * decay));
     const float max_sub_len = float(0.5 * field.dx());
     const float eps = float(s.epsilon);
-    const float floor_y = field.min_top();
+    const Ceiling ceiling(field);
+    // The air of this step on a lattice over the grid and the spawn volume.
+    const WindLattice air(wind, t,
+                          glm::vec3(float(std::min(s.spawn_x0, field.x0())), ceiling.min_top,
+                                    float(std::min(s.spawn_z0, field.z0()))),
+                          glm::vec3(float(std::max(s.spawn_x1, field.x1())), float(s.spawn_y1),
+                                    float(std::max(s.spawn_z1, field.z1()))));
+    const float floor_y = ceiling.min_top;
     const uint64_t n = pool_.size();
     const double birth_steps_per_particle = n ? s.birth_ramp / dt / double(n) : 0.0;
 
@@ -67,11 +123,17 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
         }
         StreamRng rng(seed_, i, step);
         const glm::vec3 p = pool_.pos[i], v = pool_.vel[i];
-        const glm::vec3 target = wind.velocity(p.x, p.y, p.z, t) - glm::vec3(0.0f, float(s.terminal_speed), 0.0f);
+        const glm::vec3 target = air.at(p) - glm::vec3(0.0f, float(s.terminal_speed), 0.0f);
         glm::vec3 v1 = target + (v - target) * decay;
         v1.x += jitter * rng.normal();
         v1.z += jitter * rng.normal();
         const glm::vec3 disp = 0.5f * (v + v1) * float(dt);
+        const glm::vec3 end = p + disp;
+        if (std::min(p.y, end.y) - eps > ceiling.over(field, p, end)) {  // clear of the surface
+            pool_.pos[i] = end;
+            pool_.vel[i] = v1;
+            return;
+        }
         const int subs = std::clamp(int(std::ceil(glm::length(disp) / max_sub_len)), 1, s.max_substeps);
         const float inf = std::numeric_limits<float>::infinity();
         glm::vec3 p0 = p;

@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 #include <cstdint>
+#include <vector>
 
 namespace snowfx::accumulation {
 
@@ -26,12 +27,30 @@ public:
     WindField(const WindSettings& settings, uint64_t seed);
     glm::vec3 velocity(float x, float y, float z, float t) const;
     bool enabled() const { return enabled_; }
+    bool gusty() const { return enabled_ && gust_ > 0; }
+    float gust_scale() const { return 1.0f / inv_scale_; }
     glm::vec2 mean() const { return enabled_ ? dir_ * speed_ : glm::vec2(0.0f); }
 private:
     bool enabled_;
     glm::vec2 dir_;
     float speed_, gust_, inv_scale_, inv_period_;
     PerlinNoise noise_;
+};
+
+// The wind of one instant sampled on a regular lattice over a box and
+// interpolated trilinearly: gusts are smooth at the gust scale, so a lattice
+// at a quarter of it replaces several noise evaluations per particle by one
+// cheap lookup. Points outside the box take the value at the nearest face.
+class WindLattice {
+public:
+    WindLattice(const WindField& wind, float t, glm::vec3 lo, glm::vec3 hi);
+    glm::vec3 at(glm::vec3 p) const;
+private:
+    bool gusty_;
+    glm::vec2 mean_;
+    glm::vec3 lo_, inv_h_;
+    int nx_ = 0, ny_ = 0, nz_ = 0;
+    std::vector<glm::vec2> v_;  // x-z velocity per node
 };
 
 }  // namespace snowfx::accumulation

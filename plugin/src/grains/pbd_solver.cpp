@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -64,6 +65,7 @@ void validate(const SolverSettings& s) {
     require(finite(s.damping) && s.damping >= 0, "damping", "a finite number >= 0 (1/s)", s.damping);
     require(finite(s.sleep_velocity) && s.sleep_velocity >= 0, "sleep_threshold", "a finite number >= 0 (m/s)",
             s.sleep_velocity);
+    require(finite(s.stacking) && s.stacking >= 0, "stacking", "a finite number >= 0", s.stacking);
     require(finite(s.relaxation) && s.relaxation > 0 && s.relaxation < 2, "relaxation", "a number in (0, 2)",
             s.relaxation);
 }
@@ -74,8 +76,8 @@ GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const H
 }
 
 void GrainSolver::reserve(size_t n) {
-    for (auto* v : {&x_, &p_, &v_, &delta_}) v->reserve(n);
-    r_.reserve(n), w_.reserve(n), count_.reserve(n), touching_.reserve(n);
+    for (auto* v : {&x_, &p_, &d_, &v_, &delta_}) v->reserve(n);
+    r_.reserve(n), w_.reserve(n), w_stack_.reserve(n), count_.reserve(n), touching_.reserve(n);
 }
 
 void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::vec3& velocity) {
@@ -84,10 +86,12 @@ void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::
             "finite coordinates", double(position.x + position.y + position.z));
     x_.push_back(position);
     p_.push_back(position);
+    d_.push_back(glm::vec3(0.0f));
     v_.push_back(velocity);
     delta_.push_back(glm::vec3(0.0f));
     r_.push_back(radius);
     w_.push_back(1.0f / (radius * radius * radius));  // one density: mass ∝ r³
+    w_stack_.push_back(w_.back());
     count_.push_back(0);
     touching_.push_back(0);
 }
@@ -99,6 +103,7 @@ void GrainSolver::predict(float dt) {
         glm::vec3 step = v * dt;
         float len = glm::length(step);
         if (len > r_[i]) step *= r_[i] / len;  // tunnelling guard
+        d_[i] = step;
         p_[i] = x_[i] + step;
         touching_[i] = 0;
     });
@@ -109,13 +114,15 @@ void GrainSolver::solve_contacts() {
     const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction;
     const float cohesion = s_.cohesion, range = s_.cohesion_range;
     for_grains(size(), [&](size_t i) {
-        const glm::vec3 pi = p_[i], moved_i = p_[i] - x_[i];
-        const float ri = r_[i], wi = w_[i];
+        const glm::vec3 xi = x_[i], moved_i = d_[i];
+        const float ri = r_[i], wi = w_stack_[i];
         glm::vec3 sum(0.0f);
         uint32_t n = 0;
         for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
             const uint32_t j = nbr_.list[k];
-            glm::vec3 d = pi - p_[j];
+            // Differences of nearby positions plus small displacements: no
+            // cancellation however far from the origin the grains are.
+            glm::vec3 d = (xi - x_[j]) + (moved_i - d_[j]);
             float dist2 = glm::dot(d, d);
             float rest = ri + r_[j];
             float reach = cohesion > 0 ? rest * (1 + range) : rest;
@@ -123,12 +130,12 @@ void GrainSolver::solve_contacts() {
             float dist = std::sqrt(dist2);
             // Coincident centres: separate along a fixed, index-derived axis.
             glm::vec3 nrm = dist > 1e-9f * rest ? d / dist : glm::vec3(0, i < j ? 1.0f : -1.0f, 0);
-            float share = wi / (wi + w_[j]);
+            float share = wi / (wi + w_stack_[j]);
             float depth = rest - dist;
             glm::vec3 c(0.0f);
             if (depth > 0) {
                 c += share * depth * nrm;
-                glm::vec3 rel = moved_i - (p_[j] - x_[j]);
+                glm::vec3 rel = moved_i - d_[j];
                 glm::vec3 t = rel - glm::dot(rel, nrm) * nrm;
                 c += share * friction_correction(t, depth, mu_s, mu_k);
             } else {
@@ -146,23 +153,23 @@ void GrainSolver::apply_and_collide() {
     const float omega = s_.relaxation;
     const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction;
     for_grains(size(), [&](size_t i) {
-        glm::vec3 p = p_[i];
+        glm::vec3 d = d_[i];
         if (count_[i]) {
-            p += delta_[i] * (omega / float(count_[i]));
+            d += delta_[i] * (omega / float(count_[i]));
             touching_[i] = 1;
         }
         if (host_) {
+            glm::vec3 p = x_[i] + d;
             float depth = r_[i] - host_->distance(p);
             if (depth > 0) {
                 glm::vec3 nrm = host_->normal(p);
-                p += depth * nrm;
-                glm::vec3 moved = p - x_[i];
-                glm::vec3 t = moved - glm::dot(moved, nrm) * nrm;
-                p += friction_correction(t, depth, mu_s, mu_k);
+                d += depth * nrm;
+                glm::vec3 t = d - glm::dot(d, nrm) * nrm;
+                d += friction_correction(t, depth, mu_s, mu_k);
                 touching_[i] = 1;
             }
         }
-        p_[i] = p;
+        d_[i] = d;
     });
 }
 
@@ -170,14 +177,14 @@ SubstepStats GrainSolver::finish(float dt) {
     const float sleep2 = s_.sleep_velocity * s_.sleep_velocity;
     const float inv_dt = 1.0f / dt;
     for_grains(size(), [&](size_t i) {
-        glm::vec3 v = (p_[i] - x_[i]) * inv_dt;
+        glm::vec3 v = d_[i] * inv_dt;
         if (touching_[i] && glm::dot(v, v) < sleep2) {
             v_[i] = glm::vec3(0.0f);
             touching_[i] = 2;  // asleep: keeps x
             return;
         }
         v_[i] = v;
-        x_[i] = p_[i];
+        x_[i] += d_[i];
     });
     SubstepStats st;
     for (size_t i = 0; i < size(); ++i) {
@@ -186,6 +193,21 @@ SubstepStats GrainSolver::finish(float dt) {
         st.max_speed = std::max(st.max_speed, glm::length(v_[i]));
     }
     return st;
+}
+
+void GrainSolver::scale_masses(float r_max) {
+    if (s_.stacking == 0 || glm::length(s_.gravity) == 0) {
+        w_stack_ = w_;
+        return;
+    }
+    const glm::vec3 up = -glm::normalize(s_.gravity);
+    float low = std::numeric_limits<float>::max();
+    for (auto& p : p_) low = std::min(low, glm::dot(p, up));
+    const float k = s_.stacking / r_max;
+    for_grains(size(), [&](size_t i) {
+        // Inverse mass grows with height; capped so floats stay finite.
+        w_stack_[i] = w_[i] * std::exp(std::min(k * (glm::dot(p_[i], up) - low), 60.0f));
+    });
 }
 
 SubstepStats GrainSolver::substep(float dt) {
@@ -197,6 +219,7 @@ SubstepStats GrainSolver::substep(float dt) {
     // reach and the corrections made during the iterations.
     float margin = 2 * r_max * s_.cohesion_range * (s_.cohesion > 0) + 0.5f * r_max;
     find_neighbours(p_, r_, margin, hash_, nbr_);
+    scale_masses(r_max);
     for (int it = 0; it < s_.iterations; ++it) {
         solve_contacts();
         apply_and_collide();
@@ -208,13 +231,13 @@ size_t GrainSolver::remove_below(float y) {
     size_t out = 0;
     for (size_t i = 0; i < size(); ++i) {
         if (x_[i].y < y) continue;
-        x_[out] = x_[i], p_[out] = p_[i], v_[out] = v_[i], delta_[out] = delta_[i];
-        r_[out] = r_[i], w_[out] = w_[i], count_[out] = count_[i], touching_[out] = touching_[i];
+        x_[out] = x_[i], p_[out] = p_[i], d_[out] = d_[i], v_[out] = v_[i], delta_[out] = delta_[i];
+        r_[out] = r_[i], w_[out] = w_[i], w_stack_[out] = w_stack_[i], count_[out] = count_[i], touching_[out] = touching_[i];
         ++out;
     }
     size_t removed = size() - out;
-    for (auto* v : {&x_, &p_, &v_, &delta_}) v->resize(out);
-    r_.resize(out), w_.resize(out), count_.resize(out), touching_.resize(out);
+    for (auto* v : {&x_, &p_, &d_, &v_, &delta_}) v->resize(out);
+    r_.resize(out), w_.resize(out), w_stack_.resize(out), count_.resize(out), touching_.resize(out);
     return removed;
 }
 

@@ -16,6 +16,11 @@
 // neighbours in increasing index order and writes only its own entries, so
 // results are bit-identical whatever the thread count.
 //
+// Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
+// masses are scaled by exp(-k h / r_max), h the height above the lowest
+// grain, so a grain rests on the ones below it almost as on the ground and
+// piles do not creep down under the Jacobi iterations' slow convergence.
+//
 // Grains are spheres of one density (mass ∝ r³) that do not rotate, so a
 // contact's friction also stands for rolling resistance.
 #pragma once
@@ -39,7 +44,8 @@ struct SolverSettings {
     float cohesion_range = 0.1f;            // gap (fraction of the contact distance) cohesion reaches across
     float damping = 0.0f;                   // 1/s, velocity decay rate
     float sleep_velocity = 0.0f;            // m/s; grains in contact slower than this do not move
-    float relaxation = 1.5f;                // SOR factor ω of the averaged Jacobi corrections, (0, 2)
+    float relaxation = 1.0f;                // SOR factor ω of the averaged Jacobi corrections, (0, 2)
+    float stacking = 1.0f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting
@@ -78,14 +84,18 @@ public:
 
 private:
     void predict(float dt);
+    void scale_masses(float r_max);
     void solve_contacts();
     void apply_and_collide();
     SubstepStats finish(float dt);
 
     SolverSettings s_;
     std::shared_ptr<const HostSdf> host_;
-    std::vector<glm::vec3> x_, p_, v_, delta_;
-    std::vector<float> r_, w_;
+    // x: positions; d: displacement over the current substep (the
+    // prediction minus x, corrected by the iterations); p = x + d, used only
+    // for the neighbour search and mass scaling.
+    std::vector<glm::vec3> x_, p_, d_, v_, delta_;
+    std::vector<float> r_, w_, w_stack_;
     std::vector<uint32_t> count_;
     std::vector<uint8_t> touching_;
     SpatialHash hash_;

@@ -179,6 +179,8 @@ void run_snowfall(const Context& ctx, const Params& p, Output& out) {
     ctx.progress("snowfall", 1.0);
 }
 
+}  // namespace
+
 Generator make_snowfall() {
     Generator g;
     g.id = "snowfall";

@@ -128,3 +128,30 @@ std::string expand_output_pattern(const std::string& pattern, int frame, bool mu
 }
 
 }  // namespace snowfx
+
+namespace snowfx {
+
+std::string format_frame_spec(const std::vector<int>& frames) {
+    std::string out;
+    size_t i = 0;
+    while (i < frames.size()) {
+        // The longest run from i with a constant positive step (at least 3
+        // frames, else two singles read better: "1,5" not "1-5x4").
+        size_t j = i + 1;
+        const long long step = j < frames.size() ? (long long)frames[j] - frames[i] : 0;
+        if (step > 0)
+            while (j + 1 < frames.size() && (long long)frames[j + 1] - frames[j] == step) ++j;
+        if (!out.empty()) out += ',';
+        if (step > 0 && (j - i >= 2 || step == 1) && j < frames.size()) {
+            out += std::to_string(frames[i]) + "-" + std::to_string(frames[j]);
+            if (step > 1) out += "x" + std::to_string(step);
+            i = j + 1;
+        } else {
+            out += std::to_string(frames[i]);
+            i = i + 1;
+        }
+    }
+    return out;
+}
+
+}  // namespace snowfx

@@ -25,3 +25,12 @@ std::vector<int> clamp_frames(const std::vector<int>& frames, int first, int las
 std::string expand_output_pattern(const std::string& pattern, int frame, bool multi_frame);
 
 }  // namespace snowfx
+
+namespace snowfx {
+
+// The shortest spec of `frames` in the grammar above: runs with a constant
+// step become "A-B" or "A-BxS", the rest single frames ("1-10x3,20-22,40").
+// parse_frame_spec(format_frame_spec(f)) == f for any list without duplicates.
+std::string format_frame_spec(const std::vector<int>& frames);
+
+}  // namespace snowfx

@@ -83,6 +83,17 @@ void validate(const ArtistSnow& a) {
     if (!(a.g > -1.0 && a.g < 1.0)) reject("g", "in (-1, 1)", a.g);
 }
 
+void validate(const MediumCoefficients& m) {
+    for (int c = 0; c < 3; ++c) {
+        require_finite("sigma_t", m.sigma_t[c]);
+        if (!(m.sigma_t[c] > 0.0)) reject("sigma_t", "> 0 1/m per channel", m.sigma_t[c]);
+        require_finite("albedo", m.albedo[c]);
+        if (!(m.albedo[c] >= 0.0 && m.albedo[c] <= 1.0)) reject("albedo", "in [0, 1] per channel", m.albedo[c]);
+    }
+    require_finite("g", m.g);
+    if (!(m.g > -1.0 && m.g < 1.0)) reject("g", "in (-1, 1)", m.g);
+}
+
 MediumCoefficients physical_coefficients(const PhysicalSnow& p) {
     validate(p);
     double ssa = p.grain_radius > 0.0 ? 3.0 / (kIceDensity * p.grain_radius) : p.ssa;

@@ -59,6 +59,7 @@ struct ArtistSnow {
 // Throws std::invalid_argument("snow: <param> must be ... (got ...)").
 void validate(const PhysicalSnow& p);
 void validate(const ArtistSnow& a);
+void validate(const MediumCoefficients& m);  // sigma_t > 0, albedo in [0, 1], g in (-1, 1)
 
 MediumCoefficients physical_coefficients(const PhysicalSnow& p);
 MediumCoefficients artist_coefficients(const ArtistSnow& a);

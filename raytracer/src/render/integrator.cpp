@@ -33,6 +33,8 @@ bool is_black(const glm::vec3& v) { return !(v.x > 0 || v.y > 0 || v.z > 0); }
 
 }  // namespace
 
+std::vector<RecordedRay>* g_ray_log = nullptr;
+
 PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth) {
     PathResult r;
     const RenderGeometry& geo = *fs.geometry;
@@ -52,6 +54,7 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
     for (int depth = 0;; ++depth) {
         if (!at_exit) {
             ++r.rays;
+            if (g_ray_log) g_ray_log->push_back({ray, false});
             const glm::vec3 dir = glm::normalize(ray.d);
             if (!geo.intersect(ray, &hit)) {
                 for (const Light* l : fs.infinite_lights) {
@@ -102,6 +105,7 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
                 if (!is_black(f)) {
                     Ray shadow = ls.infinite ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p);
                     ++r.rays;
+                    if (g_ray_log) g_ray_log->push_back({shadow, true});
                     if (!geo.occluded(shadow)) {
                         const float w = ls.delta ? 1.0f : power_heuristic(p_select * ls.pdf, mat->pdf(hit, wo_l, wi_l));
                         r.L += beta * f * ls.L * (w / (p_select * ls.pdf));

@@ -8,6 +8,8 @@
 #include "render/frame_scene.h"
 #include "render/sampler.h"
 
+#include <vector>
+
 namespace snowfx::render {
 
 struct PathResult {
@@ -18,6 +20,11 @@ struct PathResult {
     uint32_t object_id = 0;
     uint64_t rays = 0;            // rays cast (closest-hit + shadow)
 };
+
+// Benchmark hook: when set, every ray the integrator casts is appended here
+// (occlusion rays with shadow = true). Single-threaded renders only.
+struct RecordedRay { Ray ray; bool shadow; };
+extern std::vector<RecordedRay>* g_ray_log;
 
 PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth);
 

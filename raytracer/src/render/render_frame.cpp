@@ -46,6 +46,7 @@ Film render_frame(const FrameJob& job) {
     std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry);
     const Camera camera(job.camera, W, H);
     const Filter filter(rs.filter, float(rs.filter_radius));
+    const auto t_built = std::chrono::steady_clock::now();
 
     Film film;
     film.width = W;
@@ -151,6 +152,9 @@ Film render_frame(const FrameJob& job) {
     film.metadata["snowfx:inf_samples"] = std::to_string(film.inf_samples);
     film.metadata["snowfx:rays"] = std::to_string(rays.load());
     film.metadata["snowfx:seconds"] = std::to_string(film.seconds);
+    film.metadata["snowfx:build_seconds"] = std::to_string(std::chrono::duration<double>(t_built - t0).count());
+    film.metadata["snowfx:render_seconds"] =
+        std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_built).count());
     film.metadata["snowfx:filter"] = rs.filter;
     film.metadata["snowfx:max_depth"] = std::to_string(rs.max_depth);
     return film;

@@ -1,0 +1,221 @@
+// Path-tracer throughput on the Stanford Dragon (871,414 triangles) on a
+// ground plane under sun + Preetham sky at 1280×720:
+//   1. raw Embree: rtcIntersect1 / rtcOccluded1 replaying the exact rays the
+//      path tracer cast (recorded during a 1-thread render);
+//   2. the path tracer's rays/s and samples/s, in the same run;
+// ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up.
+// Usage: bench_render [--spp N] [--images DIR]   (DIR: also renders preview
+// PNGs of the dragon under sun + sky and under a procedural HDR environment).
+#include "render/api.h"
+#include "render/embree_scene.h"
+#include "render/integrator.h"
+#include "scene/mesh_io.h"
+#include "scene/param_reader.h"
+
+#include <OpenImageIO/imageio.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <xmmintrin.h>
+#include <pmmintrin.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+using namespace snowfx;
+
+namespace {
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+std::shared_ptr<TriangleMesh> ground(float half) {
+    auto m = std::make_shared<TriangleMesh>();
+    m->positions = {{-half, 0, -half}, {half, 0, -half}, {half, 0, half}, {-half, 0, half}};
+    m->indices = {0, 2, 1, 0, 3, 2};
+    return m;
+}
+
+ParamSet defaults_of(const ParamTable* t) { return default_params(*t); }
+
+struct Bench {
+    Scene scene;
+    FrameGeometry geo;
+};
+
+void setup(Bench& b, std::shared_ptr<TriangleMesh> dragon, int w, int h) {
+    b.scene.path = "bench.json";
+    b.scene.render.width = w;
+    b.scene.render.height = h;
+    b.scene.render.max_depth = 8;
+    b.scene.camera.position = {0.2, 0.55, 1.6};
+    b.scene.camera.look_at = {0, 0.3, 0};
+    b.scene.camera.fov = 40 * M_PI / 180;
+    MaterialDesc md{"dragon", "coated_diffuse", defaults_of(render::material_params("coated_diffuse"))};
+    md.params.set("color", TextureDesc{"constant", glm::dvec3(0.65, 0.55, 0.4)});
+    md.params.set("roughness", 0.3);
+    MaterialDesc mg{"ground", "diffuse", defaults_of(render::material_params("diffuse"))};
+    mg.params.set("color", TextureDesc{"constant", glm::dvec3(0.35)});
+    b.scene.materials = {md, mg};
+    MeshObject d;
+    d.name = "dragon";
+    d.mesh = dragon;
+    d.material = "dragon";
+    d.object_id = 1;
+    MeshObject g;
+    g.name = "ground";
+    g.mesh = ground(50);
+    g.material = "ground";
+    g.object_id = 2;
+    b.geo.meshes = {d, g};
+}
+
+void sun_and_sky(Scene& s) {
+    LightDesc sun{"sun", defaults_of(render::light_params("sun"))};
+    sun.params.set("elevation", 35.0);
+    sun.params.set("azimuth", 60.0);
+    LightDesc sky{"sky", defaults_of(render::light_params("sky"))};
+    sky.params.set("model", std::string("preetham"));
+    sky.params.set("ground", glm::dvec3(0.02));
+    s.lights = {sun, sky};
+}
+
+// Procedural HDR latitude-longitude map: blue gradient sky, a small very
+// bright sun-like spot, darker ground.
+std::string write_env_map(const std::string& dir) {
+    const int W = 512, H = 256;
+    std::vector<float> px(W * H * 3);
+    const glm::vec3 spot = glm::normalize(glm::vec3(-0.6f, 0.45f, 0.5f));
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const float th = float(M_PI) * (y + 0.5f) / H, ph = 2 * float(M_PI) * (x + 0.5f) / W;
+            const glm::vec3 d{std::sin(th) * std::sin(ph), std::cos(th), std::sin(th) * std::cos(ph)};
+            glm::vec3 c = d.y > 0 ? glm::mix(glm::vec3(0.9f, 0.95f, 1.0f), glm::vec3(0.25f, 0.45f, 0.9f), d.y)
+                                  : glm::vec3(0.15f, 0.12f, 0.1f);
+            if (glm::dot(d, spot) > std::cos(0.05f)) c = glm::vec3(400.0f, 360.0f, 300.0f);
+            for (int k = 0; k < 3; ++k) px[3 * (y * W + x) + k] = c[k];
+        }
+    const std::string path = dir + "/bench_env.exr";
+    auto out = OIIO::ImageOutput::create(path);
+    OIIO::ImageSpec spec(W, H, 3, OIIO::TypeDesc::FLOAT);
+    out->open(path, spec);
+    out->write_image(OIIO::TypeDesc::FLOAT, px.data());
+    out->close();
+    return path;
+}
+
+render::Film render_bench(const Bench& b, int spp, int threads) {
+    render::FrameJob job;
+    job.scene = &b.scene;
+    job.geometry = &b.geo;
+    job.camera = b.scene.camera;
+    job.spp = spp;
+    job.seed = 1;
+    job.threads = threads;
+    return render::render_frame(job);
+}
+
+double replay(const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& rays, int threads) {
+    tbb::task_arena arena(threads);
+    const double t0 = now();
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+            _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+            _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                const render::Ray& ray = rays[i].ray;
+                RTCRayHit rh;
+                rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
+                rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
+                rh.ray.tnear = 0; rh.ray.tfar = ray.tmax; rh.ray.time = ray.time;
+                rh.ray.mask = 0xFFFFFFFFu; rh.ray.id = 0; rh.ray.flags = 0;
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                if (rays[i].shadow) rtcOccluded1(rg.scene(), &ctx, &rh.ray);
+                else rtcIntersect1(rg.scene(), &ctx, &rh);
+            }
+        });
+    });
+    return now() - t0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int spp = 2;
+    std::string images;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--spp" && i + 1 < argc) spp = std::atoi(argv[++i]);
+        else if (a == "--images" && i + 1 < argc) images = argv[++i];
+        else { std::cerr << "usage: bench_render [--spp N] [--images DIR]\n"; return 2; }
+    }
+    const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
+    if (!std::filesystem::exists(path)) {
+        std::cerr << "bench_render: missing " << path << "\n  fetch it with: scripts/fetch-assets.sh\n";
+        return 1;
+    }
+    double t0 = now();
+    auto dragon = std::make_shared<TriangleMesh>(read_mesh(path));
+    std::printf("dragon: %zu triangles, loaded in %.2f s\n", dragon->triangle_count(), now() - t0);
+    // Scale to 1 m long, standing on y = 0.
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (auto& p : dragon->positions) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
+    const float s = 1.0f / (hi.x - lo.x);
+    for (auto& p : dragon->positions) p = (p - glm::vec3(0.5f * (lo.x + hi.x), lo.y, 0.5f * (lo.z + hi.z))) * s;
+    dragon->normals.clear();
+
+    Bench b;
+    setup(b, dragon, 1280, 720);
+    sun_and_sky(b.scene);
+
+    // Record the rays of a 1-thread, 1-spp render.
+    std::vector<render::RecordedRay> log;
+    log.reserve(20'000'000);
+    render::g_ray_log = &log;
+    render_bench(b, 1, 1);
+    render::g_ray_log = nullptr;
+    size_t n_shadow = 0;
+    for (auto& r : log) n_shadow += r.shadow;
+    std::printf("recorded %zu rays (%zu shadow) from 1 spp\n", log.size(), n_shadow);
+
+    render::RenderGeometry rg(b.geo, [](const std::string&, const std::string&) { return 0; },
+                              [](int) { return false; });
+    double raw[3] = {0, 0, 0}, pt_rays[3] = {0, 0, 0}, pt_samples[3] = {0, 0, 0};
+    for (int threads : {1, 2}) {
+        const double t = replay(rg, log, threads);
+        raw[threads] = log.size() / t;
+        const render::Film f = render_bench(b, spp, threads);
+        const double rays = std::stod(f.metadata.at("snowfx:rays"));
+        const double secs = std::stod(f.metadata.at("snowfx:render_seconds"));
+        pt_rays[threads] = rays / secs;
+        pt_samples[threads] = double(f.width) * f.height * spp / secs;
+        std::printf("threads %d: raw Embree %.2f Mrays/s | path tracer %.2f Mrays/s, %.3f Msamples/s (%d spp, %.2f s "
+                    "+ %.2f s scene build) | ratio %.2f\n",
+                    threads, raw[threads] / 1e6, pt_rays[threads] / 1e6, pt_samples[threads] / 1e6, spp, secs, std::stod(f.metadata.at("snowfx:build_seconds")),
+                    pt_rays[threads] / raw[threads]);
+    }
+    std::printf("speed-up 1 -> 2 threads: raw %.2fx, path tracer %.2fx\n", raw[2] / raw[1], pt_samples[2] / pt_samples[1]);
+
+    if (!images.empty()) {
+        std::filesystem::create_directories(images);
+        Bench p;
+        setup(p, dragon, 640, 360);
+        sun_and_sky(p.scene);
+        render::Film f = render_bench(p, 64, 0);
+        render::write_png(f, images + "/dragon_sun_sky.png", "ACES 1.0 SDR", 3.0);
+        render::write_exr(f, images + "/dragon_sun_sky.exr");
+        std::printf("dragon sun+sky: %.1f s, nan %llu\n", f.seconds, (unsigned long long)f.nan_samples);
+        LightDesc env{"environment", defaults_of(render::light_params("environment"))};
+        env.params.set("file", write_env_map(images));
+        p.scene.lights = {env};
+        f = render_bench(p, 64, 0);
+        render::write_png(f, images + "/dragon_env.png", "ACES 1.0 SDR", 0.0);
+        std::printf("dragon environment: %.1f s\n", f.seconds);
+    }
+    return 0;
+}

@@ -1,0 +1,216 @@
+// Generator "grains": fills a snow volume with grains and lets them settle
+// on the host under PBD (grains/pbd_solver.h).
+//
+// Inputs (this version; see "source" below):
+//   TARGET meshes    closed snow meshes (e.g. the mold generator's output)
+//                    whose inside is filled with grains;
+//   OCCLUDER meshes  the host objects the grains collide with (an OpenVDB
+//                    level set of their union). Grains that fall more than
+//                    four radii below the host's lowest point are removed
+//                    (stat grains_lost).
+//
+// Parameters:
+//   source            "mesh": the target meshes are the snow volume (the only
+//                     source for now; building the mold here from a covered
+//                     object is left to the mold generator's output).
+//   grain_radius      m, > 0. Grain count ≈ 0.39 V / (4/3 π r³) (seeding on
+//                     a jittered cubic lattice of spacing 2.2 r).
+//   material          "snow" or "ice": the material the grain points carry.
+//   static_friction   μs >= 0, grain-grain and grain-host; with kinetic_friction
+//                     it sets how steep the settled snow stands.
+//   kinetic_friction  μk >= 0, <= static_friction: friction while sliding.
+//   cohesion          0..1: pull between nearly touching grains (wet snow).
+//   frames            frames simulated (at the host's fps) before output.
+//   substeps          PBD substeps per frame (>= 1); keep the fastest grain
+//                     under one radius per substep.
+//   iterations        constraint iterations per substep (>= 1).
+//   damping           1/s, velocity decay.
+//   sleep_threshold   m/s: grains in contact slower than this stay put.
+//   stacking          shock-propagation strength (0 = off), keeps piles from
+//                     creeping under the Jacobi iterations.
+//   host_voxel_size   m; 0 = half the grain radius. Voxel of the host's and
+//                     the snow volume's level sets.
+//   max_grains        refuse radii that would need more grains than this.
+//   fuse_mesh         also output the settled grains re-fused into a mesh
+//                     (level set of the grains, closed by half a radius,
+//                     voxel half a radius) with per-vertex snow_depth.
+//   seed              the host's seed (jitter of the seeding lattice).
+// Outputs: points "grains" (x, y, z, r); optionally mesh "grains:fused".
+// Stats: grain_count, grains_lost, sleeping_fraction, simulated_time_s,
+// settled_time_s (first frame end with every grain slower than
+// 2 sleep_threshold, or -1), max_speed, grain_volume_m3.
+#include "abi/generator.h"
+#include "grains/grain_fusion.h"
+#include "grains/grain_seeding.h"
+#include "grains/host_collision.h"
+#include "grains/pbd_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+namespace snowfx::grains {
+namespace {
+
+using namespace snowfx::plugin;
+
+ParamDef number(const std::string& name, snowfx_param_type type, double def, double lo, double hi,
+                const std::string& unit, const std::string& doc) {
+    ParamDef d;
+    d.name = name, d.type = type, d.default_number[0] = def, d.min_value = lo, d.max_value = hi;
+    d.unit = unit, d.doc = doc;
+    return d;
+}
+
+ParamDef choice(const std::string& name, const std::string& def, const std::string& values, const std::string& doc) {
+    ParamDef d;
+    d.name = name, d.type = SNOWFX_PARAM_ENUM, d.default_string = def, d.enum_values = values, d.doc = doc;
+    return d;
+}
+
+std::vector<ParamDef> grains_params() {
+    return {
+        choice("source", "mesh", "mesh", "Where the snow volume comes from: the TARGET meshes (closed)."),
+        number("grain_radius", SNOWFX_PARAM_FLOAT, 0.005, 0, 1, "m", "Grain radius (> 0)."),
+        choice("material", "snow", "snow|ice", "Material of the grain points."),
+        number("static_friction", SNOWFX_PARAM_FLOAT, 0.7, 0, 10, "", "Static friction coefficient."),
+        number("kinetic_friction", SNOWFX_PARAM_FLOAT, 0.6, 0, 10, "", "Kinetic friction (<= static_friction)."),
+        number("cohesion", SNOWFX_PARAM_FLOAT, 0.0, 0, 1, "", "Wet-snow cohesion, 0..1."),
+        number("frames", SNOWFX_PARAM_INT, 48, 0, 1e6, "", "Frames simulated before output."),
+        number("substeps", SNOWFX_PARAM_INT, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
+        number("iterations", SNOWFX_PARAM_INT, 4, 1, 1000, "", "Constraint iterations per substep."),
+        number("damping", SNOWFX_PARAM_FLOAT, 1.0, 0, 1000, "1/s", "Velocity decay rate."),
+        number("sleep_threshold", SNOWFX_PARAM_FLOAT, 0.005, 0, 100, "m/s",
+               "Grains in contact slower than this do not move."),
+        number("stacking", SNOWFX_PARAM_FLOAT, 1.0, 0, 100, "", "Shock-propagation strength (0 = off)."),
+        number("host_voxel_size", SNOWFX_PARAM_FLOAT, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
+        number("max_grains", SNOWFX_PARAM_INT, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
+        number("fuse_mesh", SNOWFX_PARAM_BOOL, 0, 0, 1, "", "Also output the grains re-fused into a mesh."),
+    };
+}
+
+std::string str(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+// Union of the meshes with `flag`, as one triangle soup.
+void gather(const std::vector<InputMesh>& meshes, uint32_t flag, std::vector<glm::vec3>& pos,
+            std::vector<uint32_t>& idx) {
+    for (auto& m : meshes) {
+        if (!(m.flags & flag)) continue;
+        uint32_t base = uint32_t(pos.size());
+        pos.insert(pos.end(), m.positions.begin(), m.positions.end());
+        for (uint32_t i : m.indices) idx.push_back(base + i);
+    }
+}
+
+void run_grains(const Context& ctx, const Params& p, Output& out) {
+    const float radius = float(p.get_float("grain_radius"));
+    if (!(radius > 0)) throw InvalidArgument("grain_radius: expected a number > 0 (m), got " + str(radius));
+    SolverSettings s;
+    s.static_friction = float(p.get_float("static_friction"));
+    s.kinetic_friction = float(p.get_float("kinetic_friction"));
+    s.cohesion = float(p.get_float("cohesion"));
+    s.iterations = int(p.get_int("iterations"));
+    s.damping = float(p.get_float("damping"));
+    s.sleep_velocity = float(p.get_float("sleep_threshold"));
+    s.stacking = float(p.get_float("stacking"));
+    validate(s);
+    const int frames = int(p.get_int("frames")), substeps = int(p.get_int("substeps"));
+    if (substeps < 1) throw InvalidArgument("substeps: expected an integer >= 1, got " + str(substeps));
+    const float voxel = p.get_float("host_voxel_size") > 0 ? float(p.get_float("host_voxel_size")) : 0.5f * radius;
+
+    std::vector<glm::vec3> snow_pos, host_pos;
+    std::vector<uint32_t> snow_idx, host_idx;
+    gather(ctx.meshes(), SNOWFX_MESH_TARGET, snow_pos, snow_idx);
+    gather(ctx.meshes(), SNOWFX_MESH_OCCLUDER, host_pos, host_idx);
+    if (snow_idx.empty())
+        throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
+
+    // Bands wide enough for a grain plus a substep's motion (one radius).
+    const float band_voxels = std::max(3.0f, std::ceil(2.5f * radius / voxel) + 1);
+    ctx.progress("grains: level sets", 0.0);
+    LevelSetSdf snow(snow_pos, snow_idx, voxel, band_voxels);
+    std::shared_ptr<const LevelSetSdf> host;
+    if (!host_idx.empty()) host = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
+
+    glm::vec3 lo, hi;
+    snow.bounds(lo, hi);
+    auto seeds = seed_grains(snow, lo, hi, radius, ctx.seed(), size_t(p.get_int("max_grains")));
+    ctx.log(SNOWFX_LOG_INFO, "grains: seeded " + std::to_string(seeds.size()) + " grains of radius " + str(radius));
+
+    GrainSolver solver(s, host);
+    solver.reserve(seeds.size());
+    for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
+
+    float floor_y = -std::numeric_limits<float>::max();
+    if (host) {
+        glm::vec3 hlo, hhi;
+        host->bounds(hlo, hhi);
+        floor_y = hlo.y - 4 * radius;
+    }
+    const float dt = float(1.0 / (ctx.fps() * substeps));
+    size_t lost = 0;
+    double settled = -1;
+    SubstepStats last;
+    for (int f = 0; f < frames; ++f) {
+        for (int k = 0; k < substeps; ++k) {
+            ctx.check_cancel();
+            last = solver.substep(dt);
+        }
+        lost += solver.remove_below(floor_y);
+        if (settled < 0 && last.max_speed < 2 * s.sleep_velocity) settled = (f + 1) / ctx.fps();
+        ctx.progress("grains: settling", double(f + 1) / frames);
+    }
+
+    OutPoints pts;
+    pts.name = "grains";
+    pts.material = p.get_string("material");
+    pts.xyzr.reserve(solver.size());
+    double volume = 0;
+    for (size_t i = 0; i < solver.size(); ++i) {
+        float r = solver.radii()[i];
+        pts.xyzr.emplace_back(solver.positions()[i], r);
+        volume += 4.0 / 3.0 * M_PI * double(r) * r * r;
+    }
+    if (p.get_bool("fuse_mesh")) {
+        ctx.progress("grains: fusing", 0.0);
+        FusedMesh fused = fuse_grains(pts.xyzr, 0.5f * radius, 0.5f * radius, host.get());
+        OutMesh m;
+        m.name = "grains:fused";
+        m.material = "snow";
+        m.positions = std::move(fused.positions);
+        m.normals = std::move(fused.normals);
+        m.indices = std::move(fused.indices);
+        m.attributes.push_back({"snow_depth", 1, std::move(fused.snow_depth)});
+        out.meshes.push_back(std::move(m));
+    }
+    const size_t count = pts.xyzr.size();
+    out.points.push_back(std::move(pts));
+    out.stats.push_back({"grain_count", double(count), ""});
+    out.stats.push_back({"grains_seeded", double(seeds.size()), ""});
+    out.stats.push_back({"grains_lost", double(lost), ""});
+    out.stats.push_back({"sleeping_fraction", count ? double(last.sleeping) / double(count) : 0.0, ""});
+    out.stats.push_back({"simulated_time_s", frames / ctx.fps(), "s"});
+    out.stats.push_back({"settled_time_s", settled, "s"});
+    out.stats.push_back({"max_speed", double(last.max_speed), "m/s"});
+    out.stats.push_back({"grain_volume_m3", volume, "m^3"});
+}
+
+Generator make_grains_generator() {
+    Generator g;
+    g.id = "grains";
+    g.doc = "Fills a closed snow volume with grains and settles them on the host with position-based dynamics.";
+    g.params = grains_params();
+    g.run = run_grains;
+    return g;
+}
+
+const Registrar registrar(make_grains_generator());
+
+}  // namespace
+}  // namespace snowfx::grains

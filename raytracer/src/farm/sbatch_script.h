@@ -1,0 +1,49 @@
+// A Slurm job array that renders a frame list in chunks (docs/farm.md).
+//
+// A contiguous frame range A-B(xS) inside Slurm's array index range becomes
+// `--array=A-B:K` with K = chunk * S: the task id is the first frame of its
+// chunk and the task computes its last frame from SLURM_ARRAY_TASK_STEP.
+// Any other list (several ranges, frames past the index limit, negative
+// frames) becomes `--array=0-(n-1)` with the chunks' frame specs written
+// into the script, indexed by SLURM_ARRAY_TASK_ID. Either way every task runs
+//   snowfx render SCENE --frames CHUNK --skip-existing ...
+// so a resubmitted job renders only the frames that are missing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace snowfx::farm {
+
+struct ArrayPlan {
+    std::string array;                    // the --array value
+    bool contiguous = false;              // task id = first frame of its chunk
+    int first = 0, last = 0, frame_step = 1, chunk = 1;
+    std::vector<int> task_ids;
+    std::vector<std::string> chunk_specs; // frame spec per task, in task order
+};
+
+// `frames` as given (after clamping to the scene); chunk >= 1. Slurm's
+// default MaxArraySize is 1001, so task ids must stay <= 1000.
+ArrayPlan plan_array(const std::vector<int>& frames, int chunk, int max_array_index = 1000);
+
+struct JobOptions {
+    std::string job_name = "snowfx";
+    std::string snowfx;                   // absolute path of the snowfx executable
+    std::string scene;
+    std::vector<std::string> render_args; // extra: -o PATTERN, --spp N, -D k=v ...
+    std::string workdir;                  // --chdir (relative paths resolve as at submit)
+    std::string log_dir;                  // task logs: LOG_DIR/NAME-%A_%a.log
+    std::string partition;                // "" = the cluster default
+    int cpus_per_task = 0;                // 0 = not requested
+    std::string time_limit;               // "" = none, else Slurm syntax "01:00:00"
+    std::string frames_description;       // for the comment at the top
+};
+
+// The complete sbatch script.
+std::string sbatch_script(const ArrayPlan& plan, const JobOptions& options);
+
+// `s` quoted for bash (single quotes).
+std::string shell_quote(const std::string& s);
+
+}  // namespace snowfx::farm

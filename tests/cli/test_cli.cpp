@@ -1,0 +1,206 @@
+// The snowfx command as a user and a farm see it: help, exit codes, bad
+// scenes, outputs, progress records, signals.
+#include "scene/mesh_io.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int code = -1;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+std::string tmp(const std::string& name) { return std::string(SNOWFX_TEST_TMP) + "/" + name; }
+std::string scenes(const std::string& name) { return std::string(SNOWFX_TEST_DATA) + "/scenes/" + name; }
+
+Result run(const std::string& args) {
+    static int n = 0;
+    std::string o = tmp("stdout" + std::to_string(++n)), e = tmp("stderr" + std::to_string(n));
+    std::string cmd = std::string(SNOWFX_BIN) + " " + args + " >" + o + " 2>" + e;
+    int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(o);
+    r.err = slurp(e);
+    return r;
+}
+
+fs::path fresh_dir(const std::string& name) {
+    fs::path d = tmp(name);
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+size_t file_count(const fs::path& d) {
+    size_t n = 0;
+    for (auto& e : fs::recursive_directory_iterator(d)) n += e.is_regular_file();
+    return n;
+}
+
+}  // namespace
+
+TEST(Cli, HelpAndUnknownCommands) {
+    Result h = run("--help");
+    EXPECT_EQ(h.code, 0);
+    for (const char* c : {"render", "generate", "generators", "exit codes"}) EXPECT_NE(h.out.find(c), std::string::npos) << c;
+    Result a = run("help render"), b = run("render --help");
+    EXPECT_EQ(a.code, 0);
+    EXPECT_EQ(a.out, b.out);
+    EXPECT_NE(a.out.find("--frames SPEC"), std::string::npos);
+    EXPECT_NE(run("generate --help").out.find("--export"), std::string::npos);
+    Result u = run("rendr x.json");
+    EXPECT_EQ(u.code, 2);
+    EXPECT_NE(u.err.find("unknown command \"rendr\""), std::string::npos);
+    EXPECT_EQ(run("").code, 2);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+    Result none = run("render");
+    EXPECT_EQ(none.code, 2);
+    EXPECT_NE(none.err.find("missing SCENE"), std::string::npos);
+    EXPECT_EQ(run("render " + scenes("good_minimal.json") + " --sp 3").code, 2);
+    EXPECT_EQ(run("render " + scenes("good_minimal.json") + " --spp zero").code, 2);
+    Result colon = run("render " + scenes("good_minimal.json") + " --frames 1-10:2");
+    EXPECT_EQ(colon.code, 2);
+    EXPECT_NE(colon.err.find("':' is ambiguous"), std::string::npos) << colon.err;
+    EXPECT_EQ(run("render " + scenes("good_minimal.json") + " -o out.png").code, 2);
+    EXPECT_EQ(run("render " + scenes("good_minimal.json") + " --progress loud").code, 2);
+    Result outside = run("render " + scenes("good_minimal.json") + " --frames 5-9 -o " + tmp("never_####.exr"));
+    EXPECT_EQ(outside.code, 2);
+    EXPECT_NE(outside.err.find("no requested frame lies in the scene's range 1-1"), std::string::npos) << outside.err;
+}
+
+// Every malformed scene: exit 3, the JSON path in the message, no output.
+TEST(Cli, MalformedScenesExitThreeAndWriteNothing) {
+    int n = 0;
+    for (auto& e : fs::directory_iterator(std::string(SNOWFX_TEST_DATA) + "/scenes")) {
+        std::string name = e.path().filename().string();
+        if (name.rfind("bad_", 0) != 0 || e.path().extension() != ".json") continue;
+        fs::path out = fresh_dir("bad_out");
+        Result r = run("render " + e.path().string() + " --progress none -o " + (out / "x_####.exr").string());
+        EXPECT_EQ(r.code, 3) << name << ": " << r.err;
+        fs::path expected = e.path().parent_path() / (e.path().stem().string() + ".expected");
+        if (fs::exists(expected)) {
+            std::string exp = slurp(expected.string());
+            std::string json_path = exp.substr(0, exp.find(": "));
+            EXPECT_NE(r.err.find(e.path().string() + ": " + json_path + ": "), std::string::npos) << name << ": " << r.err;
+        }
+        EXPECT_EQ(file_count(out), 0u) << name;
+        EXPECT_TRUE(r.out.empty()) << name;
+        ++n;
+    }
+    EXPECT_GE(n, 10);
+}
+
+TEST(Cli, RenderWritesExrAndPngAndSkipsExisting) {
+    fs::path out = fresh_dir("render");
+    std::string pattern = (out / "shot_####.exr").string();
+    Result r = run("render " + scenes("good_minimal.json") + " --progress none -D render/spp=2 -o " + pattern);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "wrote " + (out / "shot_0001.exr").string() + "\nwrote " + (out / "shot_0001.png").string() + "\n");
+    EXPECT_TRUE(fs::exists(out / "shot_0001.exr"));
+    EXPECT_TRUE(fs::exists(out / "shot_0001.png"));
+    EXPECT_EQ(file_count(out), 2u);  // no temporary files left
+    Result again = run("render " + scenes("good_minimal.json") + " --progress none --skip-existing -o " + pattern);
+    EXPECT_EQ(again.code, 0);
+    EXPECT_EQ(again.out, "");
+    EXPECT_NE(again.err.find("exists, skipped"), std::string::npos);
+}
+
+TEST(Cli, FrameListsAndProgressRecords) {
+    fs::path out = fresh_dir("frames");
+    Result r = run("render " + scenes("good_minimal.json") + " -D render/frames=[1,6] --frames 2-6x2,9 --progress line -o " +
+                   (out / "f_##.exr").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"f_02.exr", "f_04.exr", "f_06.exr"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_EQ(file_count(out), 6u);  // 3 EXR + 3 PNG; frame 9 lies outside the scene's range
+    EXPECT_NE(r.err.find("1 of the requested frames lie outside"), std::string::npos);
+    EXPECT_NE(r.out.find("PROGRESS frame=2 frame_pct=0.0 total_pct=0.0 elapsed="), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("PROGRESS frame=6 frame_pct=100.0 total_pct=100.0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ALF_PROGRESS 100%"), std::string::npos);
+    Result j = run("render " + scenes("good_minimal.json") + " --progress json -o " + (out / "j_#.exr").string());
+    ASSERT_EQ(j.code, 0);
+    EXPECT_NE(j.out.find("{\"event\":\"wrote\",\"path\":\"" + (out / "j_1.exr").string() + "\"}"), std::string::npos) << j.out;
+}
+
+TEST(Cli, UnwritableOutputExitsFour) {
+    fs::path ro = fresh_dir("readonly");
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+    Result r = run("render " + scenes("good_minimal.json") + " --progress none -o " + (ro / "sub" / "x_#.exr").string());
+    fs::permissions(ro, fs::perms::owner_all);
+    if (geteuid() == 0) {
+        EXPECT_EQ(r.code, 0);  // root ignores permissions: nothing to check here but success
+    } else {
+        EXPECT_EQ(r.code, 4) << r.err;
+    }
+    Result p = run("render " + scenes("good_minimal.json") + " --progress none -o /proc/snowfx/x_#.exr");
+    EXPECT_EQ(p.code, 4) << p.err;
+}
+
+TEST(Cli, GenerateExportsSnowWithDepth) {
+    fs::path out = fresh_dir("generate");
+    Result r = run("generate " + scenes("good_minimal.json") + " --export " + (out / "snow.ply").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "wrote " + (out / "snow.ply").string() + "\n");
+    snowfx::TriangleMesh m = snowfx::read_mesh((out / "snow.ply").string());
+    EXPECT_GT(m.triangle_count(), 0u);
+    ASSERT_NE(m.attribute("snow_depth"), nullptr);
+    Result obj = run("generate " + scenes("good_minimal.json") + " --export " + (out / "snow.obj").string());
+    ASSERT_EQ(obj.code, 0) << obj.err;
+    EXPECT_EQ(snowfx::read_mesh((out / "snow.obj").string()).triangle_count(), m.triangle_count());
+    EXPECT_EQ(run("generate " + scenes("good_minimal.json")).code, 2);  // --export is required
+}
+
+TEST(Cli, GeneratorsPrintsTheSchema) {
+    Result r = run("generators");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("generator cover"), std::string::npos);
+    EXPECT_NE(r.out.find("depth"), std::string::npos);
+    EXPECT_NE(r.out.find("name"), std::string::npos);
+    EXPECT_EQ(run("plugin-info").out, r.out);
+}
+
+// SIGTERM during a frame: the partial frame goes to NAME.partial.exr, the
+// final name is never written, and the exit code is 128 + 15.
+TEST(Cli, SigtermFlushesAPartialFrame) {
+    fs::path out = fresh_dir("signal");
+    std::string exr = (out / "s_1.exr").string();
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        std::string o = tmp("signal.out"), e = tmp("signal.err");
+        freopen(o.c_str(), "w", stdout);
+        freopen(e.c_str(), "w", stderr);
+        execl(SNOWFX_BIN, SNOWFX_BIN, "render", scenes("good_minimal.json").c_str(), "--progress", "none", "-D",
+              "render/width=640", "-D", "render/height=360", "--spp", "100000", "-o", (out / "s_#.exr").c_str(), nullptr);
+        _exit(127);
+    }
+    // Wait until the render runs (the generator is done), then stop it.
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << slurp(tmp("signal.err"));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << slurp(tmp("signal.err"));
+    EXPECT_FALSE(fs::exists(exr));
+    EXPECT_TRUE(fs::exists(out / "s_1.partial.exr")) << slurp(tmp("signal.err"));
+    EXPECT_EQ(slurp(tmp("signal.out")), "wrote " + (out / "s_1.partial.exr").string() + "\n");
+}

@@ -1,0 +1,80 @@
+// The emitted snow mesh: closed, oriented, consistent with the coverage;
+// scale invariance and determinism (snow-physics.md 9, 10).
+#include "cover/cover_mesh.h"
+#include "cover_scenes.h"
+
+#include <gtest/gtest.h>
+
+using namespace snowfx;
+using namespace snowfx::test;
+using plugin::cover::CoverSettings;
+using plugin::cover::compute_coverage;
+
+namespace {
+std::vector<InputMesh> lantern_like(float k = 1) {
+    std::vector<InputMesh> s = {plane(4, 8), box({-0.3f, 0, -0.3f}, {0.3f, 0.8f, 0.3f}, "post", 2),
+                                box({-0.6f, 0.8f, -0.6f}, {0.6f, 0.9f, 0.6f}, "roof", 3)};
+    for (auto& m : s) scale_mesh(m, k), m.normals = plugin::core::vertex_normals(m.positions, m.indices);
+    return s;
+}
+CoverSettings base(double depth = 0.1) {
+    CoverSettings s;
+    s.depth = depth;
+    s.spread_deg = 10;
+    s.rays = 32;
+    return s;
+}
+}  // namespace
+
+TEST(CoverMesh, IsWatertightOrientedAndHoldsTheCoveredVolume) {
+    auto cov = compute_coverage(lantern_like(), base(), nullptr);
+    double volume = 0;
+    for (const auto& c : cov.surfaces) {
+        auto m = plugin::cover::closed_cover_mesh(c, 1e-5);
+        if (m.indices.empty()) continue;
+        SCOPED_TRACE(m.name);
+        auto r = plugin::core::check_closed_mesh(m.positions, m.indices);
+        EXPECT_TRUE(r.watertight()) << r.boundary_edges << " boundary, " << r.nonmanifold_edges << " non-manifold edges";
+        EXPECT_TRUE(r.oriented()) << r.misoriented_edges << " misoriented edges";
+        EXPECT_EQ(r.degenerate_triangles, 0u);
+        EXPECT_GT(r.volume, 0) << "outward oriented";
+        volume += r.volume;
+        ASSERT_EQ(m.attributes.size(), 1u);
+        EXPECT_EQ(m.attributes[0].name, "snow_depth");
+        EXPECT_EQ(m.attributes[0].data.size(), m.positions.size());
+        EXPECT_EQ(m.source_object, int32_t(c.object_id));
+    }
+    // The prism volume equals sum(thickness * area) up to the dropped thin edge
+    // and the curvature of the offset (a few percent here).
+    EXPECT_NEAR(volume, cov.mass_retained_kg / 100.0, 0.05 * cov.mass_retained_kg / 100.0);
+}
+
+TEST(CoverMesh, ScalingSceneAndDepthScalesTheResult) {
+    const float k = 3.0f;
+    auto a = compute_coverage(lantern_like(1), base(0.1), nullptr);
+    auto b = compute_coverage(lantern_like(k), base(0.1 * k), nullptr);
+    ASSERT_EQ(a.surfaces.size(), b.surfaces.size());
+    EXPECT_NEAR(b.mass_retained_kg, a.mass_retained_kg * k * k * k, 1e-3 * b.mass_retained_kg);
+    for (size_t i = 0; i < a.surfaces.size(); ++i) {
+        ASSERT_EQ(a.surfaces[i].positions.size(), b.surfaces[i].positions.size()) << "same resampling";
+        double worst = 0;
+        for (size_t v = 0; v < a.surfaces[i].positions.size(); ++v)
+            worst = std::max(worst, std::abs(b.surfaces[i].thickness[v] - k * a.surfaces[i].thickness[v]));
+        EXPECT_LT(worst, 1e-4 * k * 0.1) << a.surfaces[i].name;
+    }
+}
+
+TEST(CoverMesh, SameSeedSameOutputOtherSeedOtherJitter) {
+    CoverSettings s = base();
+    s.seed = 5;
+    auto a = compute_coverage(lantern_like(), s, nullptr);
+    auto b = compute_coverage(lantern_like(), s, nullptr);
+    s.seed = 6;
+    auto c = compute_coverage(lantern_like(), s, nullptr);
+    bool any_diff = false;
+    for (size_t i = 0; i < a.surfaces.size(); ++i) {
+        EXPECT_TRUE(a.surfaces[i].thickness == b.surfaces[i].thickness);
+        any_diff |= a.surfaces[i].thickness != c.surfaces[i].thickness;
+    }
+    EXPECT_TRUE(any_diff);
+}

@@ -1,0 +1,131 @@
+// The depth model: flat-plane depth and volume, the cos(theta) law on tilted
+// planes, repose stability and its mass bookkeeping (snow-physics.md 1-3, 7).
+#include "cover/cover_mesh.h"
+#include "cover_scenes.h"
+
+#include <gtest/gtest.h>
+
+using namespace snowfx;
+using namespace snowfx::test;
+using plugin::cover::CoverSettings;
+using plugin::cover::compute_coverage;
+
+namespace {
+CoverSettings settings(double depth = 0.1, double spread = 0, bool stability = false) {
+    CoverSettings s;
+    s.depth = depth;
+    s.spread_deg = spread;
+    s.stability = stability;
+    s.rays = 32;
+    s.sample_spacing = 0.25;
+    return s;
+}
+auto all = [](const glm::vec3&) { return true; };
+}  // namespace
+
+TEST(CoverDepth, FlatPlaneGetsDepthAndVolume) {
+    for (double spread : {0.0, 15.0}) {
+        SCOPED_TRACE(spread);
+        std::vector<InputMesh> scene = {plane(4, 4)};
+        auto cov = compute_coverage(scene, settings(0.1, spread, true), nullptr);
+        ASSERT_EQ(cov.surfaces.size(), 1u);
+        const auto& c = cov.surfaces[0];
+        EXPECT_NEAR(mean_over(c, c.thickness, all), 0.1, 0.001);
+        auto mesh = plugin::cover::closed_cover_mesh(c, 1e-6);
+        auto report = plugin::core::check_closed_mesh(mesh.positions, mesh.indices);
+        EXPECT_NEAR(report.volume, 0.1 * 16.0, 0.01 * 0.1 * 16.0) << "volume = h0 * area within 1 %";
+        EXPECT_NEAR(cov.mass_retained_kg, 100 * 0.1 * 16.0, 0.01 * 160);
+        EXPECT_NEAR(cov.horizontal_area_m2, 16.0, 1e-3);
+        // Every snow_depth value is the local thickness: h0 everywhere on an open plane.
+        for (float d : mesh.attributes[0].data) EXPECT_NEAR(d, 0.1, 1e-3);
+    }
+}
+
+TEST(CoverDepth, TiltedPlanesFollowTheCosineLawWithoutStability) {
+    for (double deg : {0.0, 20.0, 35.0, 50.0, 65.0, 80.0})
+        for (double spread : {0.0, 8.0}) {
+            SCOPED_TRACE("tilt " + std::to_string(deg) + " spread " + std::to_string(spread));
+            std::vector<InputMesh> scene = {tilted_plane(2, 2, deg)};
+            auto cov = compute_coverage(scene, settings(0.1, spread, false), nullptr);
+            const auto& c = cov.surfaces[0];
+            const double expect = 0.1 * std::cos(deg * M_PI / 180.0);
+            // Zero cone: exact. A symmetric cone: E[n.d] = cos(theta) E[a.d] (theta + spread < 90);
+            // tolerance from the stratified estimate's spread over samples (measured < 0.5 %).
+            EXPECT_NEAR(mean_over(c, c.thickness, all), expect, spread == 0 ? 1e-6 : 0.01 * 0.1);
+            // Vertical depth (thickness / cos) stays h0: mass per horizontal area is constant.
+            EXPECT_NEAR(cov.mass_retained_kg / cov.horizontal_area_m2, 100 * 0.1, spread == 0 ? 1e-4 : 0.15);
+        }
+}
+
+TEST(CoverDepth, RetentionFallsPastTheReposeAngle) {
+    for (const char* type : {"fluffy", "coarse"}) {
+        SCOPED_TRACE(type);
+        const double repose = plugin::cover::repose_preset(type);
+        double previous = 2;
+        for (double deg = 0; deg <= 85; deg += 5) {
+            std::vector<InputMesh> scene = {tilted_plane(2, 2, deg)};
+            CoverSettings s = settings(0.1, 0, true);
+            s.repose_deg = repose;
+            s.dusting = 0.1;
+            auto cov = compute_coverage(scene, s, nullptr);
+            const double retained = cov.mass_retained_kg / cov.mass_deposited_kg;
+            if (deg <= repose - 5) EXPECT_NEAR(retained, 1.0, 1e-9) << deg;
+            if (deg >= repose) EXPECT_NEAR(retained, 0.1, 1e-9) << deg << ": the dusting floor";
+            EXPECT_LE(retained, previous + 1e-12) << "monotone in the tilt";
+            previous = retained;
+            // Nothing below catches what slides off an isolated slope: it is lost, and accounted for.
+            EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
+        }
+    }
+}
+
+TEST(CoverDepth, StabilityConservesMassAndDropsRoofSnowOnTheGround) {
+    // A gable roof (two 60-degree slopes) over a ground plane.
+    InputMesh roof;
+    const float h = 1.0f, w = 0.6f, rise = w * std::tan(60.0f * float(M_PI) / 180.0f);
+    roof.positions = {{-w, h, -1}, {0, h + rise, -1}, {w, h, -1}, {-w, h, 1}, {0, h + rise, 1}, {w, h, 1}};
+    roof.indices = {0, 3, 4, 0, 4, 1, 1, 4, 5, 1, 5, 2};
+    roof = finish(roof, "roof", 2);
+    std::vector<InputMesh> scene = {plane(6, 6), roof};
+    CoverSettings s = settings(0.1, 5, true);
+    s.sample_spacing = 0.1;
+    auto cov = compute_coverage(scene, s, nullptr);
+    ASSERT_EQ(cov.surfaces.size(), 2u);
+    EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
+    EXPECT_LT(cov.mass_lost_kg, 1e-9) << "all roof snow lands on the ground";
+    const auto& ground = cov.surfaces[0];
+    const auto& roof_c = cov.surfaces[1];
+    double roof_deposit = plugin::cover::surface_mass(roof_c, roof_c.deposit, s.density);
+    double roof_final = plugin::cover::surface_mass(roof_c, roof_c.thickness, s.density);
+    double ground_deposit = plugin::cover::surface_mass(ground, ground.deposit, s.density);
+    double ground_final = plugin::cover::surface_mass(ground, ground.thickness, s.density);
+    EXPECT_NEAR(roof_final, 0.1 * roof_deposit, 1e-6 * roof_deposit) << "60 deg > repose: dusting only";
+    EXPECT_NEAR(ground_final - ground_deposit, roof_deposit - roof_final, 1e-6 * roof_deposit);
+    // It lands beside the eaves, not under the roof.
+    for (size_t v = 0; v < ground.positions.size(); ++v) {
+        const glm::vec3 p = ground.positions[v];
+        if (std::abs(p.x) < w - 0.15f && std::abs(p.z) < 0.9f) EXPECT_LT(ground.thickness[v], 1e-9) << p.x;
+    }
+}
+
+TEST(CoverDepth, WindMovesSnowToTheLeeAndConservesMass) {
+    std::vector<InputMesh> scene = {plane(6, 12), box({-0.5f, 0, -0.5f}, {0.5f, 1, 0.5f})};
+    CoverSettings calm = settings(0.1, 5, false);
+    calm.sample_spacing = 0.1;
+    CoverSettings windy = calm;
+    windy.wind_bias = 0.5;
+    windy.wind_direction = {1, 0, 0};
+    windy.wind_fetch = 2.0;
+    auto c0 = compute_coverage(scene, calm, nullptr);
+    auto c1 = compute_coverage(scene, windy, nullptr);
+    EXPECT_NEAR(c1.mass_deposited_kg, c0.mass_deposited_kg, 1e-9 * c0.mass_deposited_kg);
+    const auto& g0 = c0.surfaces[0];
+    const auto& g1 = c1.surfaces[0];
+    auto windward = [](const glm::vec3& p) { return p.x > -1.5f && p.x < -0.6f && std::abs(p.z) < 0.4f; };
+    auto leeward = [](const glm::vec3& p) { return p.x > 0.6f && p.x < 1.5f && std::abs(p.z) < 0.4f; };
+    const double w1 = mean_over(g1, g1.thickness, windward), l1 = mean_over(g1, g1.thickness, leeward);
+    EXPECT_LT(w1, 0.1);
+    EXPECT_GT(l1, 0.1);
+    const double w0 = mean_over(g0, g0.thickness, windward), l0 = mean_over(g0, g0.thickness, leeward);
+    EXPECT_NEAR(w0, l0, 0.01 * w0) << "no wind: symmetric";
+}

@@ -1,0 +1,226 @@
+// The PBD grain solver against analytic results: free fall, Coulomb sliding
+// on slopes, host contact, overlap, cohesion, determinism, bad settings.
+#include "grain_scenes.h"
+#include "splat_png.h"
+
+#include "abi/generator.h"
+#include "grains/host_collision.h"
+#include "grains/pbd_solver.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <limits>
+#include <cstring>
+#include <functional>
+#include <memory>
+
+using namespace snowfx::grains;
+using snowfx::plugin::InvalidArgument;
+
+namespace {
+
+constexpr float kG = 9.81f;
+
+std::shared_ptr<PlaneSdf> ground() { return std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f); }
+
+// Plane through the origin tilted by `deg` about z (downhill is +x).
+std::shared_ptr<PlaneSdf> slope(float deg) {
+    float a = glm::radians(deg);
+    return std::make_shared<PlaneSdf>(glm::vec3(std::sin(a), std::cos(a), 0), 0.0f);
+}
+
+// A closed box mesh (12 triangles, outward winding).
+void box_mesh(const glm::vec3& c, const glm::vec3& h, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
+    pos.clear();
+    for (int i = 0; i < 8; ++i)
+        pos.push_back(c + h * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+    idx = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
+           2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+}
+
+}  // namespace
+
+// Symplectic Euler from rest: y_n = y_0 - g dt² n(n+1)/2, i.e. ½gt² plus the
+// method's known first-order error ½ g t dt.
+TEST(GrainSolver, FreeFallMatchesHalfGTSquared) {
+    SolverSettings s;
+    s.damping = 0;
+    GrainSolver solver(s, nullptr);
+    const float y0 = 10.0f, r = 0.05f, dt = 1.0f / 1000;
+    solver.add_grain({0, y0, 0}, r);
+    const int n = 500;
+    for (int k = 0; k < n; ++k) solver.substep(dt);
+    const double t = n * dt, fall = y0 - solver.positions()[0].y;
+    const double discrete = 0.5 * kG * dt * dt * n * (n + 1.0);
+    // Rounding of the float position: at most half an ulp of y0 per step.
+    const double rounding = n * 0.5 * double(std::nextafter(y0, 2 * y0) - y0);
+    EXPECT_NEAR(fall, discrete, rounding);
+    EXPECT_NEAR(fall, 0.5 * kG * t * t, 0.5 * kG * t * dt * 1.001 + rounding);
+    EXPECT_NEAR(solver.velocities()[0].y, -kG * t, 1e-3 * kG * t);
+}
+
+// Coulomb: a grain on a slope stays when tan θ < μs and otherwise slides with
+// a = g (sin θ − μk cos θ); the position-based friction reproduces this
+// exactly per substep, so the slide distance is a dt² n(n+1)/2.
+TEST(GrainSolver, GrainsStayOnTenDegreeSlope) {
+    SolverSettings s;
+    s.static_friction = 0.5f, s.kinetic_friction = 0.4f, s.damping = 0;
+    GrainSolver solver(s, slope(10));
+    const float r = 0.01f, a = glm::radians(10.0f);
+    const glm::vec3 n(std::sin(a), std::cos(a), 0), down(std::cos(a), -std::sin(a), 0);
+    std::vector<glm::vec3> start;
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) {
+            glm::vec3 p = n * r + down * (2.0f * r * float(i)) + glm::vec3(0, 0, 2.0f * r * float(k));
+            solver.add_grain(p, r);
+            start.push_back(p);
+        }
+    for (int k = 0; k < 400; ++k) solver.substep(1.0f / 400);
+    for (size_t i = 0; i < start.size(); ++i)
+        EXPECT_LT(glm::length(solver.positions()[i] - start[i]), 0.01f * r) << "grain " << i;
+}
+
+TEST(GrainSolver, GrainSlidesOffSeventyDegreeSlopeAtKineticRate) {
+    SolverSettings s;
+    s.static_friction = 0.5f, s.kinetic_friction = 0.4f, s.damping = 0;
+    GrainSolver solver(s, slope(70));
+    const float r = 0.01f, a = glm::radians(70.0f), dt = 1.0f / 400;
+    const glm::vec3 n(std::sin(a), std::cos(a), 0), down(std::cos(a), -std::sin(a), 0);
+    solver.add_grain(n * r, r);
+    const int steps = 200;
+    for (int k = 0; k < steps; ++k) solver.substep(dt);
+    const double acc = kG * (std::sin(a) - s.kinetic_friction * std::cos(a));
+    const double expected = acc * dt * dt * steps * (steps + 1.0) / 2;
+    const glm::vec3 p = solver.positions()[0];
+    EXPECT_NEAR(glm::dot(p, down), expected, 1e-3 * expected);
+    EXPECT_NEAR(glm::dot(p, n), r, 1e-3 * r);  // stays on the surface
+}
+
+// Grains poured on a box host (an OpenVDB level set of its mesh) standing
+// on the ground: none ends inside the box (true distance >= r minus a
+// tolerance of the level set's resolution) nor deeply overlaps another.
+TEST(GrainSolver, NoGrainInsideLevelSetHostOrOverlapping) {
+    std::vector<glm::vec3> pos;
+    std::vector<uint32_t> idx;
+    const glm::vec3 c(0, 0.05f, 0), h(0.06f, 0.05f, 0.06f);
+    box_mesh(c, h, pos, idx);
+    const float r = 0.01f, voxel = 0.004f;
+    auto box = std::make_shared<LevelSetSdf>(pos, idx, voxel, 6.0f);
+    auto host = std::make_shared<UnionSdf>(std::vector<std::shared_ptr<const HostSdf>>{box, ground()});
+    SolverSettings s;
+    s.static_friction = s.kinetic_friction = 0.4f;
+    s.damping = 1.0f;
+    GrainSolver solver(s, host);
+    for (int y = 0; y < 6; ++y)  // a block of grains above the box
+        for (int z = 0; z < 5; ++z)
+            for (int x = 0; x < 5; ++x)
+                solver.add_grain(glm::vec3(-0.045f + 0.0225f * x + 0.001f * (y % 2), 0.13f + 0.0225f * y,
+                                           -0.045f + 0.0225f * z + 0.001f * (x % 2)),
+                                 r);
+    for (int k = 0; k < 600; ++k) solver.substep(1.0f / 400);
+    BoxSdf exact(c, h);
+    float worst_exact = std::numeric_limits<float>::max(), worst_ls = worst_exact;
+    for (size_t i = 0; i < solver.size(); ++i) {
+        worst_exact = std::min(worst_exact, exact.distance(solver.positions()[i]) - r);
+        worst_ls = std::min(worst_ls, host->distance(solver.positions()[i]) - r);
+        EXPECT_GE(solver.positions()[i].y, r * 0.98f) << "grain " << i << " below the ground";
+    }
+    EXPECT_GE(worst_ls, -0.02f * r);          // the solver's own view of the host
+    EXPECT_GE(worst_exact, -0.5f * voxel);    // the level set is exact to within half a voxel
+    EXPECT_LT(grains_test::worst_overlap_fraction(solver.positions(), solver.radii()), 0.05);
+    grains_test::splat_grains(std::string(SNOWFX_TEST_TMP) + "/box_host.png", solver.positions(), solver.radii(), 2);
+}
+
+// A wall 3 grains thick and 12 high on the loose seeding lattice (gaps of
+// 0.2 r): without cohesion the lattice collapses and the wall slumps; with
+// cohesion the gaps pull shut and the wall stands.
+static float wall_height_after(float cohesion) {
+    SolverSettings s;
+    s.static_friction = s.kinetic_friction = 0.3f;
+    s.cohesion = cohesion;
+    s.damping = 1.0f;
+    GrainSolver solver(s, ground());
+    const float r = 0.01f, spacing = 2.2f * r;
+    for (int y = 0; y < 12; ++y)
+        for (int z = 0; z < 6; ++z)
+            for (int x = 0; x < 3; ++x) {
+                uint64_t key = uint64_t(x + 3 * (z + 6 * y));
+                glm::vec3 j(grains_test::unit(key * 3) - 0.5f, grains_test::unit(key * 3 + 1) - 0.5f,
+                            grains_test::unit(key * 3 + 2) - 0.5f);
+                solver.add_grain(glm::vec3(x, y, z) * spacing + glm::vec3(0, r, 0) + j * (0.1f * r), r);
+            }
+    for (int k = 0; k < 800; ++k) solver.substep(1.0f / 400);
+    float top = 0;
+    for (auto& p : solver.positions()) top = std::max(top, p.y + r);
+    grains_test::splat_grains(std::string(SNOWFX_TEST_TMP) + "/wall_cohesion" + std::to_string(int(cohesion * 10)) +
+                                  ".png",
+                              solver.positions(), solver.radii(), 2);
+    return top;
+}
+
+TEST(GrainSolver, CohesionLetsAWallStand) {
+    const float initial = 11 * 2.2f * 0.01f + 2 * 0.01f;
+    float dry = wall_height_after(0.0f), wet = wall_height_after(0.5f);
+    EXPECT_LT(dry, 0.6f * initial) << "a dry wall should fall";
+    EXPECT_GT(wet, 0.9f * initial) << "a cohesive wall should stand";
+}
+
+// Same inputs, different thread counts: bit-identical positions.
+TEST(GrainSolver, DeterministicAcrossThreadCounts) {
+    auto run = [](int threads) {
+        tbb::task_arena arena(threads);
+        std::vector<glm::vec3> out;
+        arena.execute([&] {
+            SolverSettings s;
+            s.cohesion = 0.2f;
+            s.damping = 0.5f;
+            s.sleep_velocity = 0.002f;
+            GrainSolver solver(s, ground());
+            for (int i = 0; i < 6000; ++i) {
+                glm::vec3 p(grains_test::unit(3 * i), grains_test::unit(3 * i + 1), grains_test::unit(3 * i + 2));
+                solver.add_grain(p * glm::vec3(0.4f, 0.3f, 0.4f) + glm::vec3(0, 0.02f, 0), 0.005f);
+            }
+            for (int k = 0; k < 60; ++k) solver.substep(1.0f / 400);
+            out = solver.positions();
+        });
+        return out;
+    };
+    auto one = run(1), two = run(2), four = run(4);
+    ASSERT_EQ(one.size(), two.size());
+    EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(glm::vec3)));
+    EXPECT_EQ(0, std::memcmp(one.data(), four.data(), one.size() * sizeof(glm::vec3)));
+}
+
+static std::string message_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InvalidArgument& e) {
+        return e.what();
+    }
+    return "(no InvalidArgument thrown)";
+}
+
+TEST(GrainSolver, BadSettingsAreRejectedNamingTheParameter) {
+    auto with = [](auto edit) {
+        SolverSettings s;
+        edit(s);
+        return message_of([&] { validate(s); });
+    };
+    EXPECT_NE(with([](SolverSettings& s) { s.static_friction = -0.1f; }).find("static_friction"), std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.kinetic_friction = std::nanf(""); }).find("kinetic_friction"),
+              std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.kinetic_friction = 2 * s.static_friction + 1; }).find("kinetic_friction"),
+              std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.iterations = 0; }).find("iterations"), std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.cohesion = 1.5f; }).find("cohesion"), std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.damping = -1; }).find("damping"), std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.sleep_velocity = std::nanf(""); }).find("sleep_threshold"),
+              std::string::npos);
+    GrainSolver solver(SolverSettings{}, nullptr);
+    EXPECT_NE(message_of([&] { solver.add_grain({0, 0, 0}, 0.0f); }).find("radius"), std::string::npos);
+    EXPECT_NE(message_of([&] { solver.add_grain({0, 0, 0}, -1.0f); }).find("radius"), std::string::npos);
+    EXPECT_NE(message_of([&] { solver.add_grain({0, 0, 0}, std::nanf("")); }).find("radius"), std::string::npos);
+    EXPECT_NE(message_of([&] { solver.substep(0.0f); }).find("dt"), std::string::npos);
+}
