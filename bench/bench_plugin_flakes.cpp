@@ -23,6 +23,12 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// Process CPU time (user + system): robust to other jobs sharing the cores.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 long peak_rss_kb() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
@@ -41,12 +47,13 @@ int64_t disc_cells(int R) {
     return n;
 }
 
-struct WedgeRun { double seconds; int steps; int64_t updates; double fill; };
+struct WedgeRun { double seconds, cpu; int steps; int64_t updates; double fill; };
 WedgeRun run_wedge(int R) {
     const auto t0 = Clock::now();
+    const double c0 = cpu_seconds();
     FlakeGrowth g(dendrite(R));
     g.run();
-    return {seconds_since(t0), g.field().steps(), g.cell_updates(), g.field().fill_fraction()};
+    return {seconds_since(t0), cpu_seconds() - c0, g.field().steps(), g.cell_updates(), g.field().fill_fraction()};
 }
 
 }  // namespace
@@ -58,6 +65,7 @@ int main(int argc, char** argv) {
     // 1. Variations first, so the process's peak RSS is theirs.
     {
         const long rss0 = peak_rss_kb();
+        const double cpu0 = cpu_seconds();
         auto t0 = Clock::now();
         size_t grid = 0;
         int64_t triangles = 0;
@@ -71,10 +79,10 @@ int main(int argc, char** argv) {
             render_flake_image(FlakeRaster(f), 256);
             tg = Clock::now();
         });
-        const double total = seconds_since(t0);
+        const double total = seconds_since(t0), cpu = cpu_seconds() - cpu0;
         std::printf("10 variations, radius 200 (alpha 1 +- 0.002, beta 0.4 +- 0.002, gamma 0.001 +- 10 %%):\n");
-        std::printf("  growth %.2f s (%.3f s per flake), growth + mesh (4k budget) + 256 px image %.2f s\n", grow_s,
-                    grow_s / 10, total);
+        std::printf("  growth %.2f s (%.3f s per flake), growth + mesh (4k budget) + 256 px image %.2f s wall, %.2f s CPU\n",
+                    grow_s, grow_s / 10, total, cpu);
         std::printf("  peak RSS %.1f MB (was %.1f MB before), wedge grid %.2f MB, %lld triangles in all\n\n",
                     peak_rss_kb() / 1024.0, rss0 / 1024.0, grid / 1048576.0, (long long)triangles);
     }
@@ -85,25 +93,30 @@ int main(int argc, char** argv) {
     for (int R : {100, 200, 400}) {
         const WedgeRun w = run_wedge(R);
         // Single-threaded wedge, for the share of the speed-up that is not threads.
-        double w1;
+        WedgeRun w1;
         {
             tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-            w1 = run_wedge(R).seconds;
+            w1 = run_wedge(R);
         }
-        double os = -1, ons = -1;
+        double os = -1, ons = -1, ocpu = -1;
         const int64_t disc = disc_cells(R);
         if (R <= 200 || oracle400) {
             snowfx::test::FullGridFlake o(dendrite(R));
             const auto t0 = Clock::now();
+            const double c0 = cpu_seconds();
             const int steps = o.run();
             os = seconds_since(t0);
+            ocpu = cpu_seconds() - c0;
             ons = os * 1e9 / (double(steps) * double(disc));
             if (steps != w.steps) std::printf("  !! oracle took %d steps, wedge %d\n", steps, w.steps);
         }
         std::printf("%-7d %-6d %-10.4f %-12.3f %-12.2f ", R, w.steps, w.fill, w.seconds, w.seconds * 1e9 / double(w.updates));
         if (os >= 0) std::printf("%-12.2f %-12.2f %-9.1f", os, ons, os / w.seconds);
         else std::printf("%-12s %-12s %-9s", "(skipped)", "", "");
-        std::printf("  [1 thread: %.3f s; wedge updates %.1f %% of steps x disc]\n", w1,
+        std::printf("  [1 thread: %.3f s wall, %.3f s CPU = %.2f ns/upd; oracle CPU %.2f s = %.2f ns/upd; CPU speed-up 1 thread %.1f;"
+                    " wedge updates %.1f %% of steps x disc]\n",
+                    w1.seconds, w1.cpu, w1.cpu * 1e9 / double(w1.updates), ocpu,
+                    ocpu > 0 ? ocpu * 1e9 / (double(w.steps) * double(disc)) : -1.0, ocpu > 0 ? ocpu / w1.cpu : -1.0,
                     100.0 * double(w.updates) / (double(w.steps) * double(disc)));
     }
     std::printf("\nns/upd: wall time per cell actually computed (wedge: 1/12 of the disc and only the\n"

@@ -38,6 +38,24 @@ std::shared_ptr<TriangleMesh> ground(float half) {
     return m;
 }
 
+std::shared_ptr<TriangleMesh> sphere(float r, int seg) {
+    auto m = std::make_shared<TriangleMesh>();
+    const int rings = seg / 2;
+    for (int j = 0; j <= rings; ++j)
+        for (int i = 0; i <= seg; ++i) {
+            const float th = float(M_PI) * j / rings, ph = 2 * float(M_PI) * i / seg;
+            const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+            m->positions.push_back(r * n);
+            m->normals.push_back(n);
+        }
+    for (int j = 0; j < rings; ++j)
+        for (int i = 0; i < seg; ++i) {
+            const uint32_t a = j * (seg + 1) + i, b = a + 1, c = a + seg + 2, d = a + seg + 1;
+            for (uint32_t k : {a, c, b, a, d, c}) m->indices.push_back(k);
+        }
+    return m;
+}
+
 ParamSet defaults_of(const ParamTable* t) { return default_params(*t); }
 
 struct Bench {
@@ -216,6 +234,47 @@ int main(int argc, char** argv) {
         f = render_bench(p, 64, 0);
         render::write_png(f, images + "/dragon_env.png", "ACES 1.0 SDR", 0.0);
         std::printf("dragon environment: %.1f s\n", f.seconds);
+
+        // Material spheres: diffuse, coated diffuse, gold, ice; sun + sky.
+        Bench m;
+        m.scene.path = "materials.json";
+        m.scene.render.width = 480;
+        m.scene.render.height = 200;
+        m.scene.render.max_depth = 12;
+        m.scene.camera.position = {0, 0.9, 4.2};
+        m.scene.camera.look_at = {0, 0.45, 0};
+        m.scene.camera.fov = 30 * M_PI / 180;
+        auto mat = [&](const std::string& name, const std::string& type) -> ParamSet& {
+            m.scene.materials.push_back({name, type, defaults_of(render::material_params(type))});
+            return m.scene.materials.back().params;
+        };
+        mat("ground", "diffuse").set("color", TextureDesc{"noise", glm::dvec3(0), "", "", glm::dvec3(0.25, 0.22, 0.2),
+                                                          glm::dvec3(0.45, 0.42, 0.38), 2.0, 4, 1});
+        mat("diffuse", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(0.7, 0.2, 0.15)});
+        mat("coated", "coated_diffuse").set("color", TextureDesc{"constant", glm::dvec3(0.1, 0.3, 0.6)});
+        mat("gold", "conductor");
+        mat("ice", "dielectric").set("ior", 1.31);
+        const char* names[] = {"diffuse", "coated", "gold", "ice"};
+        for (int i = 0; i < 4; ++i) {
+            MeshObject o;
+            o.name = names[i];
+            o.mesh = sphere(0.4f, 96);
+            o.material = names[i];
+            o.placement.xf = glm::mat4(1);
+            o.placement.xf[3] = glm::vec4(-1.35f + 0.9f * i, 0.4f, 0, 1);
+            o.object_id = uint32_t(i + 2);
+            m.geo.meshes.push_back(o);
+        }
+        MeshObject g;
+        g.name = "ground";
+        g.mesh = ground(50);
+        g.material = "ground";
+        g.object_id = 1;
+        m.geo.meshes.push_back(g);
+        sun_and_sky(m.scene);
+        f = render_bench(m, 128, 0);
+        render::write_png(f, images + "/materials_sun_sky.png", "ACES 1.0 SDR", 3.0);
+        std::printf("materials sun+sky: %.1f s, nan %llu\n", f.seconds, (unsigned long long)f.nan_samples);
     }
     return 0;
 }

@@ -83,22 +83,29 @@ function(snowfx_add_image_test)
   # 1. the test render, through a generated script: it removes a stale
   # image first (so an old image never passes) and renders the reference
   # when REFERENCE_SPP is given and the reference does not exist yet.
+  # Rendered into a folder of its own with a '#' pattern (the frame number
+  # is always in the name then), and the one EXR moved to <name>.exr.
+  set(work ${dir}/${T_NAME}.frames)
   set(render_cmd ${_snowfx_image_test_exe} render ${scene} --spp ${T_SPP} --seed ${T_SEED} ${frame_args}
-                 --progress none -o ${out} ${T_ARGS})
-  set(body "file(REMOVE [=[${out}]=])\n")
+                 --progress none -o "${work}/image_####.exr" ${T_ARGS})
+  set(body "file(REMOVE [=[${out}]=])\nfile(REMOVE_RECURSE [=[${work}]=])\n")
   if(T_REFERENCE AND T_REFERENCE_SPP)
     get_filename_component(ref ${T_REFERENCE} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_BINARY_DIR})
     math(EXPR ref_seed "${T_SEED} + 1000")
     set(ref_cmd ${_snowfx_image_test_exe} render ${scene} --spp ${T_REFERENCE_SPP} --seed ${ref_seed} ${frame_args}
-                --progress none -o ${ref} ${T_ARGS})
+                --progress none -o "${work}.ref/image_####.exr" ${T_ARGS})
     _snowfx_image_test_quote(q ${ref_cmd})
-    string(APPEND body "if(NOT EXISTS [=[${ref}]=])\n  execute_process(COMMAND ${q} RESULT_VARIABLE rc)\n"
+    string(APPEND body "if(NOT EXISTS [=[${ref}]=])\n  file(REMOVE_RECURSE [=[${work}.ref]=])\n"
+           "  execute_process(COMMAND ${q} RESULT_VARIABLE rc)\n"
            "  if(NOT rc EQUAL 0)\n    message(FATAL_ERROR \"rendering the reference failed (exit \${rc})\")\n"
-           "  endif()\nendif()\n")
+           "  endif()\n  file(GLOB exrs [=[${work}.ref/*.exr]=])\n  file(RENAME \${exrs} [=[${ref}]=])\nendif()\n")
   endif()
   _snowfx_image_test_quote(q ${render_cmd})
   string(APPEND body "execute_process(COMMAND ${q} RESULT_VARIABLE rc)\n"
-         "if(NOT rc EQUAL 0)\n  message(FATAL_ERROR \"snowfx render failed (exit \${rc})\")\nendif()\n")
+         "if(NOT rc EQUAL 0)\n  message(FATAL_ERROR \"snowfx render failed (exit \${rc})\")\nendif()\n"
+         "file(GLOB exrs [=[${work}/*.exr]=])\nlist(LENGTH exrs n)\n"
+         "if(NOT n EQUAL 1)\n  message(FATAL_ERROR \"expected one rendered frame, got \${n}: give FRAME\")\nendif()\n"
+         "file(RENAME \${exrs} [=[${out}]=])\n")
   set(script ${dir}/${T_NAME}.render.cmake)
   file(GENERATE OUTPUT ${script} CONTENT "${body}")
   add_test(NAME ${T_NAME}.render COMMAND ${CMAKE_COMMAND} -P ${script})

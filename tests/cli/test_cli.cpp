@@ -183,18 +183,25 @@ TEST(Cli, GeneratorsPrintsTheSchema) {
 TEST(Cli, SigtermFlushesAPartialFrame) {
     fs::path out = fresh_dir("signal");
     std::string exr = (out / "s_1.exr").string();
+    fs::remove(tmp("signal.out"));
+    fs::remove(tmp("signal.err"));
     pid_t pid = fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
         std::string o = tmp("signal.out"), e = tmp("signal.err");
         freopen(o.c_str(), "w", stdout);
         freopen(e.c_str(), "w", stderr);
-        execl(SNOWFX_BIN, SNOWFX_BIN, "render", scenes("good_minimal.json").c_str(), "--progress", "none", "-D",
+        execl(SNOWFX_BIN, SNOWFX_BIN, "render", scenes("good_minimal.json").c_str(), "--progress", "line", "-D",
               "render/width=640", "-D", "render/height=360", "--spp", "100000", "-o", (out / "s_#.exr").c_str(), nullptr);
         _exit(127);
     }
-    // Wait until the render runs (the generator is done), then stop it.
-    std::this_thread::sleep_for(std::chrono::seconds(3));
+    // Wait until the frame's rendering started (its first progress record), then stop it.
+    auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < std::chrono::seconds(120)) {
+        std::string o = slurp(tmp("signal.out"));
+        if (o.find("PROGRESS frame=1 frame_pct=") != std::string::npos) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
     kill(pid, SIGTERM);
     int status = 0;
     waitpid(pid, &status, 0);
@@ -202,5 +209,35 @@ TEST(Cli, SigtermFlushesAPartialFrame) {
     EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << slurp(tmp("signal.err"));
     EXPECT_FALSE(fs::exists(exr));
     EXPECT_TRUE(fs::exists(out / "s_1.partial.exr")) << slurp(tmp("signal.err"));
-    EXPECT_EQ(slurp(tmp("signal.out")), "wrote " + (out / "s_1.partial.exr").string() + "\n");
+    EXPECT_NE(slurp(tmp("signal.out")).find("wrote " + (out / "s_1.partial.exr").string() + "\n"), std::string::npos);
+}
+
+// The shipped scenes validate against the real renderer and plugin tables
+// (a frame outside their range stops the command right after loading).
+TEST(Cli, ShippedScenesValidate) {
+    std::string dir = std::string(SNOWFX_SOURCE_DIR) + "/scenes/";
+    Result d = run("render " + dir + "default.json --frames 999");
+    EXPECT_EQ(d.code, 2) << d.err;
+    EXPECT_NE(d.err.find("no requested frame lies in the scene's range 1-1"), std::string::npos) << d.err;
+    for (const char* scan : {"dragon.json", "bunny.json"}) {
+        Result r = run("render " + dir + scan + " --frames 999");
+        bool have_assets = fs::exists(std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply") &&
+                           fs::exists(std::string(SNOWFX_ASSETS_DIR) + "/bunny/bunny.ply");
+        if (have_assets) {
+            EXPECT_EQ(r.code, 2) << scan << ": " << r.err;
+        } else {  // the scan is missing: the message says how to fetch it
+            EXPECT_EQ(r.code, 3) << scan;
+            EXPECT_NE(r.err.find("run scripts/fetch-assets.sh"), std::string::npos) << r.err;
+        }
+    }
+    Result s = run("schema objects");
+    EXPECT_EQ(s.code, 0);
+    EXPECT_NE(s.out.find("object terrain"), std::string::npos);
+}
+
+// A scanned mesh that is missing names the fetch script.
+TEST(Cli, MissingAssetNamesTheFetchScript) {
+    Result r = run("render " + scenes("bad_mesh_missing.json") + " --progress none -o " + tmp("m_#.exr"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("run scripts/fetch-assets.sh"), std::string::npos) << r.err;
 }

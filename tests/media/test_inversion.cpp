@@ -54,8 +54,10 @@ TEST(ArtistInversion, ChromaticMeanFreePathsStillGiveTargetColour) {
     // One-sample MIS over channels: in long walks the per-channel path-pdf
     // ratios drift apart and single weights spread (up to 3x the mean), so
     // the standard error is ~2.5x that of grey extinction for the same N.
-    check({0.7, 0.9, 0.99}, {2e-3, 1e-3, 0.5e-3}, 0.85, 4, 4e-3);
-    check({0.99, 0.8, 0.5}, {0.5e-3, 2e-3, 1e-3}, 0.3, 5, 4e-3);
+    // (c up to 0.95 here: c = 0.99 walks are covered with grey extinction above
+    // and would make this test take minutes.)
+    check({0.7, 0.9, 0.95}, {2e-3, 1e-3, 0.5e-3}, 0.85, 4, 4e-3);
+    check({0.95, 0.8, 0.5}, {0.5e-3, 2e-3, 1e-3}, 0.3, 5, 4e-3);
 }
 
 TEST(ArtistInversion, FitRoundTripAndIsotropicReference) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -140,6 +141,74 @@ TEST(Generator, AFrameComputedAloneEqualsTheSameFrameOfAFullRun) {
     EXPECT_TRUE(sequential.points[0].xyzr == replayed.points[0].xyzr);
     const plugin::Output later = generate(small_params(), 9);
     EXPECT_FALSE(mesh(later, "snow").positions == mesh(alone, "snow").positions) << "frames do not change";
+}
+
+TEST(Generator, RasterisesTargetMeshesIntoTheHeightfield) {
+    // A 4 m ground quad with a 1 m box-like plateau (a raised quad at 0.5 m)
+    // as one target mesh; snow falls on it, no terrain mesh is emitted.
+    const std::vector<float> pos{-2, 0, -2, 2, 0, -2, 2, 0, 2, -2, 0, 2,
+                                 -0.5f, 0.5f, -0.5f, 0.5f, 0.5f, -0.5f, 0.5f, 0.5f, 0.5f, -0.5f, 0.5f, 0.5f};
+    const std::vector<uint32_t> idx{0, 2, 1, 0, 3, 2, 4, 6, 5, 4, 7, 6};
+    snowfx_mesh_in mesh_in{};
+    mesh_in.struct_size = sizeof mesh_in;
+    mesh_in.name = "ground";
+    mesh_in.object_id = 1;
+    mesh_in.flags = SNOWFX_MESH_TARGET;
+    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    std::copy(identity, identity + 12, mesh_in.transform);
+    mesh_in.vertex_count = 8;
+    mesh_in.positions = pos.data();
+    mesh_in.triangle_count = 4;
+    mesh_in.indices = idx.data();
+    auto params = small_params();
+    snowfx_param_value terrain{};
+    terrain.struct_size = sizeof terrain;
+    terrain.name = "terrain";
+    terrain.type = SNOWFX_PARAM_ENUM;
+    terrain.string = "meshes";
+    params.push_back(terrain);
+    snowfx_generate_input in{};
+    in.struct_size = sizeof in;
+    in.params = params.data();
+    in.param_count = uint32_t(params.size());
+    in.meshes = &mesh_in;
+    in.mesh_count = 1;
+    in.seed = 3;
+    in.frame = 48;
+    in.fps = 24;
+    clear_accumulation_cache();
+    const plugin::Generator& g = accumulation_generator();
+    const plugin::Context ctx(in);
+    plugin::Output out;
+    g.run(ctx, plugin::Params::from_input(g.params, in), out);
+    ASSERT_EQ(out.meshes.size(), 1u);
+    const plugin::OutMesh& snow = out.meshes[0];
+    EXPECT_EQ(snow.name, "snow");
+    // The top vertices follow the rasterised ground plus snow: the plateau
+    // at 0.5 m, the ground at 0 m.
+    const size_t n = snow.positions.size() / 2;
+    int on_plateau = 0, on_ground = 0;
+    for (size_t k = 0; k < n; ++k) {
+        const glm::vec3 p = snow.positions[k];
+        const float ground = (std::fabs(p.x) < 0.49f && std::fabs(p.z) < 0.49f) ? 0.5f : 0.0f;
+        if (std::fabs(p.x) > 0.45f && std::fabs(p.x) < 0.55f) continue;  // the plateau edge
+        if (std::fabs(p.z) > 0.45f && std::fabs(p.z) < 0.55f) continue;
+        const float depth = snow.attributes[0].data[k];
+        ASSERT_NEAR(p.y, ground + depth - 0.002f, 1e-4f);
+        (ground > 0 ? on_plateau : on_ground)++;
+    }
+    EXPECT_GT(on_plateau, 10);
+    EXPECT_GT(on_ground, 100);
+    // Without target meshes, 'meshes' is an error naming the parameter.
+    in.mesh_count = 0;
+    const plugin::Context empty(in);
+    plugin::Output none;
+    try {
+        g.run(empty, plugin::Params::from_input(g.params, in), none);
+        ADD_FAILURE() << "expected an error";
+    } catch (const plugin::InvalidArgument& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("terrain:", 0), 0u) << e.what();
+    }
 }
 
 TEST(Generator, BadParametersGiveAnErrorNamingTheParameter) {

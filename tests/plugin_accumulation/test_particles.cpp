@@ -100,6 +100,11 @@ TEST(Particles, WindCarriesFlakesDownwind) {
     p.spawn_x0 = p.spawn_z0 = -1;
     p.spawn_x1 = p.spawn_z1 = 1;
     p.spawn_y0 = p.spawn_y1 = p.prewarm_y0 = 5.0;
+    // Every flake, including those born at step 0, starts over [-1, 1]^2
+    // (no upwind shift of the prewarmed sky: zero remaining fall to account for).
+    p.grid_x0 = p.grid_z0 = -1;
+    p.grid_x1 = p.grid_z1 = 1;
+    p.ground_mean = 5.0;
     ParticleSystem ps(p, 3);
     WindSettings w;
     w.enabled = true;

@@ -69,8 +69,13 @@ TEST(CoverDepth, RetentionFallsPastTheReposeAngle) {
             s.dusting = 0.1;
             auto cov = compute_coverage(scene, s, nullptr);
             const double retained = cov.mass_retained_kg / cov.mass_deposited_kg;
-            if (deg <= repose - 5) EXPECT_NEAR(retained, 1.0, 1e-9) << deg;
-            if (deg >= repose) EXPECT_NEAR(retained, 0.1, 1e-9) << deg << ": the dusting floor";
+            // (Away from the two break angles, where float normals decide either way.)
+            if (deg < repose - 5.5) {
+                EXPECT_NEAR(retained, 1.0, 1e-9) << deg;
+            }
+            if (deg > repose + 0.5) {
+                EXPECT_NEAR(retained, 0.1, 1e-9) << deg << ": the dusting floor";
+            }
             EXPECT_LE(retained, previous + 1e-12) << "monotone in the tilt";
             previous = retained;
             // Nothing below catches what slides off an isolated slope: it is lost, and accounted for.
@@ -80,15 +85,13 @@ TEST(CoverDepth, RetentionFallsPastTheReposeAngle) {
 }
 
 TEST(CoverDepth, StabilityConservesMassAndDropsRoofSnowOnTheGround) {
-    // A gable roof (two 60-degree slopes) over a ground plane.
-    InputMesh roof;
-    const float h = 1.0f, w = 0.6f, rise = w * std::tan(60.0f * float(M_PI) / 180.0f);
-    roof.positions = {{-w, h, -1}, {0, h + rise, -1}, {w, h, -1}, {-w, h, 1}, {0, h + rise, 1}, {w, h, 1}};
-    roof.indices = {0, 3, 4, 0, 4, 1, 1, 4, 5, 1, 5, 2};
+    // A 60-degree shed roof (x in [-0.3, 0.3], rising toward +x, 0.5 to 1.5 m high) over the ground.
+    InputMesh roof = tilted_plane(1.2f, 4, 60.0);
+    for (auto& p : roof.positions) p.y += 1.0f;
     roof = finish(roof, "roof", 2);
     std::vector<InputMesh> scene = {plane(6, 6), roof};
     CoverSettings s = settings(0.1, 5, true);
-    s.sample_spacing = 0.1;
+    s.sample_spacing = 0.05;
     auto cov = compute_coverage(scene, s, nullptr);
     ASSERT_EQ(cov.surfaces.size(), 2u);
     EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
@@ -101,11 +104,18 @@ TEST(CoverDepth, StabilityConservesMassAndDropsRoofSnowOnTheGround) {
     double ground_final = plugin::cover::surface_mass(ground, ground.thickness, s.density);
     EXPECT_NEAR(roof_final, 0.1 * roof_deposit, 1e-6 * roof_deposit) << "60 deg > repose: dusting only";
     EXPECT_NEAR(ground_final - ground_deposit, roof_deposit - roof_final, 1e-6 * roof_deposit);
-    // It lands beside the eaves, not under the roof.
+    // It lands beyond the low eave (x < -0.3), not under the roof (beyond the 5-degree
+    // penumbra: up to 0.13 m wide under the high eave).
+    double landed_beyond_eave = 0;
     for (size_t v = 0; v < ground.positions.size(); ++v) {
         const glm::vec3 p = ground.positions[v];
-        if (std::abs(p.x) < w - 0.15f && std::abs(p.z) < 0.9f) EXPECT_LT(ground.thickness[v], 1e-9) << p.x;
+        const double extra = ground.thickness[v] - ground.deposit[v];
+        if (p.x > -0.25f && p.x < 0.15f && std::abs(p.z) < 0.45f) {
+            EXPECT_EQ(ground.thickness[v], 0.0) << p.x << " " << p.z;
+        }
+        if (p.x < -0.3f && p.x > -0.45f) landed_beyond_eave += extra * ground.area[v] * s.density;
     }
+    EXPECT_NEAR(landed_beyond_eave, roof_deposit - roof_final, 1e-6 * roof_deposit);
 }
 
 TEST(CoverDepth, WindMovesSnowToTheLeeAndConservesMass) {

@@ -34,8 +34,14 @@ TEST(CoverMask, NoSnowInBlackBeyondTheFeatherRadius) {
             int black = 0, white = 0;
             for (size_t v = 0; v < c.positions.size(); ++v) {
                 const double x = c.positions[v].x;
-                if (x < -feather - cell) EXPECT_EQ(c.thickness[v], 0.0) << x, ++black;
-                if (x > feather + cell) EXPECT_NEAR(c.thickness[v], s.depth, 1e-6) << x, ++white;
+                if (x < -feather - cell) {
+                    EXPECT_EQ(c.thickness[v], 0.0) << x;
+                    ++black;
+                }
+                if (x > feather + cell) {
+                    EXPECT_NEAR(c.thickness[v], s.depth, 1e-6) << x;
+                    ++white;
+                }
             }
             EXPECT_GT(black, 100);
             EXPECT_GT(white, 100);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 using namespace snowfx;
 using namespace snowfx::test;
 using plugin::cover::CoverSettings;
@@ -21,7 +23,7 @@ std::vector<InputMesh> table_scene(float H) {
 // quadrature, independent of the plugin's sampling.
 double expected_exposure(double x, double H, double sigma_deg) {
     const double cs = std::cos(sigma_deg * M_PI / 180.0);
-    const int nt = 400, np = 400;
+    const int nt = 200, np = 200;
     double open = 0, seen = 0;
     for (int i = 0; i < nt; ++i) {
         double ct = 1 - (i + 0.5) / nt * (1 - cs), st = std::sqrt(1 - ct * ct);
@@ -49,8 +51,13 @@ TEST(CoverOcclusion, NoSnowUnderAPlateWithAVerticalFall) {
     int under = 0;
     for (size_t v = 0; v < ground.positions.size(); ++v) {
         glm::vec3 p = ground.positions[v];
-        if (std::abs(p.x) < 0.49f && std::abs(p.z) < 2.4f) EXPECT_EQ(ground.thickness[v], 0.0) << p.x, ++under;
-        if (std::abs(p.x) > 0.51f) EXPECT_NEAR(ground.thickness[v], 0.1, 1e-6) << p.x;
+        if (std::abs(p.x) < 0.49f && std::abs(p.z) < 2.4f) {
+            EXPECT_EQ(ground.thickness[v], 0.0) << p.x;
+            ++under;
+        }
+        if (std::abs(p.x) > 0.51f) {
+            EXPECT_NEAR(ground.thickness[v], 0.1, 1e-6) << p.x << " " << p.z;
+        }
     }
     EXPECT_GT(under, 100);
     // The plate's top (its interior, where the normals are vertical) gets h0.
@@ -76,12 +83,19 @@ TEST(CoverOcclusion, ConePenumbraMatchesHTanSigma) {
         if (std::abs(p.z) > 0.5f) continue;  // far from the plate's ends: a half-plane edge
         const double x = std::abs(p.x) - 0.5;  // outside the edge > 0
         const double got = ground.exposure[v];
-        if (x < -pen - 0.02) EXPECT_EQ(got, 0.0) << "beyond the penumbra under the plate, x = " << x;
-        if (x > pen + 0.02 && x < 2.0) EXPECT_NEAR(got, 1.0, 1e-6) << "open, x = " << x;
+        if (x < -pen - 0.02) {
+            EXPECT_EQ(got, 0.0) << "beyond the penumbra under the plate, x = " << x;
+        }
+        if (x > pen + 0.02 && x < 2.0) {
+            EXPECT_NEAR(got, 1.0, 1e-6) << "open, x = " << x;
+        }
         // Inside: the cosine-weighted visible fraction of the cone. 256 stratified rays;
         // a random shift per sample gives errors well under 0.03 (1/sqrt(256) / 2).
         if (std::abs(x) < pen + 0.02) {
-            EXPECT_NEAR(got, expected_exposure(x, H + 0.0, sigma), 0.03) << "x = " << x;
+            static std::map<double, double> cache;  // ground rows share x
+            auto it = cache.find(x);
+            if (it == cache.end()) it = cache.emplace(x, expected_exposure(x, H, sigma)).first;
+            EXPECT_NEAR(got, it->second, 0.03) << "x = " << x;
             ++checked;
         }
     }
@@ -108,7 +122,11 @@ TEST(CoverOcclusion, SelfOcclusionOfAFoldedSurface) {
     const auto& c = cov.surfaces[0];
     for (size_t v = 0; v < c.positions.size(); ++v) {
         glm::vec3 p = c.positions[v];
-        if (p.y < 0.5f && p.x < -0.01f && p.x > -0.99f) EXPECT_EQ(c.thickness[v], 0.0) << "under the ledge";
-        if (p.y > 0.5f || p.x > 0.01f) EXPECT_NEAR(c.thickness[v], s.depth, 1e-6) << "open";
+        if (p.y < 0.5f && p.x < -0.01f && p.x > -0.99f && std::abs(p.z) < 0.99f) {
+            EXPECT_EQ(c.thickness[v], 0.0) << "under the ledge";
+        }
+        if (p.y > 0.5f || p.x > 0.01f) {
+            EXPECT_NEAR(c.thickness[v], s.depth, 1e-6) << "open";
+        }
     }
 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,32 @@ TEST(FlakesGenerator, OutputsPrototypesImagesAndStats) {
     // Deterministic.
     Output again = r.run();
     EXPECT_EQ(again.prototypes[2].positions, out.prototypes[2].positions);
+}
+
+TEST(FlakesGenerator, ArrangeEmitsOneInstancePerPrototype) {
+    FlakesRun r;
+    r.set("radius", 20);
+    r.set("flake_count", 3);
+    r.set("triangle_budget", 500);
+    r.set("image_size", 0);
+    Output plain = r.run();
+    EXPECT_TRUE(plain.instances.empty());
+    EXPECT_TRUE(plain.images.empty());
+    r.names.push_back("arrange");
+    snowfx_param_value pv{};
+    pv.struct_size = sizeof pv;
+    pv.type = SNOWFX_PARAM_BOOL;
+    pv.number[0] = 1;
+    r.values.push_back(pv);
+    Output out = r.run();
+    ASSERT_EQ(out.instances.size(), 1u);
+    const OutInstances& in = out.instances[0];
+    ASSERT_EQ(in.prototype_ids, (std::vector<uint32_t>{0, 1, 2}));
+    ASSERT_EQ(in.motion_steps, 1u);
+    ASSERT_EQ(in.transforms.size(), 3u * 12u);
+    // Flakes lie flat (prototype z → world ±Y within the 8° tilt), 1.2 diameters apart.
+    for (int i = 0; i < 3; ++i) EXPECT_GT(in.transforms[i * 12 + 7], std::cos(9.0 * 3.14159265 / 180.0));
+    EXPECT_NEAR(in.transforms[12 + 9] - in.transforms[9], 1.2 * 0.003, 1e-7);
 }
 
 TEST(FlakesGenerator, IsRegistered) {

@@ -6,6 +6,7 @@
 #include "flakes/flake_growth.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <string>
@@ -195,6 +196,18 @@ TEST(FlakeGrowth, ThreadedWedgeEqualsFullGrid) {
     o.run();
     FlakeField w = grow_flake(p);
     expect_identical(w, o);
+}
+
+TEST(FlakeGrowth, BitIdenticalWhateverTheThreadCount) {
+    GrowthParams p = params(1.0, 0.4, 0.001, 170);
+    p.noise = 0.01; p.seed = 8; p.max_steps = 150;
+    FlakeField many = grow_flake(p);
+    FlakeField one = [&] {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        return grow_flake(p);
+    }();
+    for (int q = -200; q <= 200; ++q)
+        for (int r = -200; r <= 200; ++r) ASSERT_EQ(many.s(q, r), one.s(q, r));
 }
 
 TEST(FlakeGrowth, FreezeStepRecordsWhenCellBecameIce) {

@@ -73,7 +73,8 @@ TEST(FlakeMesh, ContourOfHexPlateIsItsHexagon) {
 TEST(FlakeMesh, WatertightWithinBudgetAndOfPhysicalSize) {
     struct Case { double alpha, beta, gamma; int radius; int64_t budget; };
     for (const Case& c : {Case{1.0, 0.4, 0.001, 60, 4000}, Case{1.0, 0.6, 0.01, 60, 2000},
-                          Case{1.0, 0.95, 0.0, 50, 3000}, Case{1.0, 0.35, 0.001, 80, 10000}}) {
+                          Case{1.0, 0.95, 0.0, 50, 3000}, Case{1.0, 0.35, 0.001, 80, 10000},
+                          Case{1.0, 0.4, 0.001, 200, 4000} /* the snowfx flake default */}) {
         FlakeField f = grow_flake(params(c.alpha, c.beta, c.gamma, c.radius));
         FlakeMeshParams mp;
         mp.triangle_budget = c.budget;

@@ -4,6 +4,7 @@
 #include "splat_png.h"
 
 #include "abi/generator.h"
+#include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
 
@@ -133,24 +134,23 @@ TEST(GrainSolver, NoGrainInsideLevelSetHostOrOverlapping) {
     grains_test::splat_grains(std::string(SNOWFX_TEST_TMP) + "/box_host.png", solver.positions(), solver.radii(), 2);
 }
 
-// A wall 3 grains thick and 12 high on the loose seeding lattice (gaps of
-// 0.2 r): without cohesion the lattice collapses and the wall slumps; with
-// cohesion the gaps pull shut and the wall stands.
+// A wall 3 grains thick, 12 rows high and 6 long, stacked like bricks
+// (rows alternate by one radius across the wall, so every row has a grain
+// overhanging each face, resting on a single grain below it with its
+// contact normal 30° off vertical). With μ = 0.1 < tan 30° such a grain
+// slides off and the wall crumbles; cohesion ties it to its row and the
+// wall stands.
 static float wall_height_after(float cohesion) {
     SolverSettings s;
-    s.static_friction = s.kinetic_friction = 0.3f;
+    s.static_friction = s.kinetic_friction = 0.1f;
     s.cohesion = cohesion;
     s.damping = 1.0f;
     GrainSolver solver(s, ground());
-    const float r = 0.01f, spacing = 2.2f * r;
+    const float r = 0.01f;
     for (int y = 0; y < 12; ++y)
         for (int z = 0; z < 6; ++z)
-            for (int x = 0; x < 3; ++x) {
-                uint64_t key = uint64_t(x + 3 * (z + 6 * y));
-                glm::vec3 j(grains_test::unit(key * 3) - 0.5f, grains_test::unit(key * 3 + 1) - 0.5f,
-                            grains_test::unit(key * 3 + 2) - 0.5f);
-                solver.add_grain(glm::vec3(x, y, z) * spacing + glm::vec3(0, r, 0) + j * (0.1f * r), r);
-            }
+            for (int x = 0; x < 3; ++x)
+                solver.add_grain(glm::vec3((2 * x + (y % 2)) * r, r + y * std::sqrt(3.0f) * r, 2 * z * r), r);
     for (int k = 0; k < 800; ++k) solver.substep(1.0f / 400);
     float top = 0;
     for (auto& p : solver.positions()) top = std::max(top, p.y + r);
@@ -161,7 +161,7 @@ static float wall_height_after(float cohesion) {
 }
 
 TEST(GrainSolver, CohesionLetsAWallStand) {
-    const float initial = 11 * 2.2f * 0.01f + 2 * 0.01f;
+    const float initial = 11 * std::sqrt(3.0f) * 0.01f + 2 * 0.01f;
     float dry = wall_height_after(0.0f), wet = wall_height_after(0.5f);
     EXPECT_LT(dry, 0.6f * initial) << "a dry wall should fall";
     EXPECT_GT(wet, 0.9f * initial) << "a cohesive wall should stand";
@@ -178,11 +178,10 @@ TEST(GrainSolver, DeterministicAcrossThreadCounts) {
             s.damping = 0.5f;
             s.sleep_velocity = 0.002f;
             GrainSolver solver(s, ground());
-            for (int i = 0; i < 6000; ++i) {
-                glm::vec3 p(grains_test::unit(3 * i), grains_test::unit(3 * i + 1), grains_test::unit(3 * i + 2));
-                solver.add_grain(p * glm::vec3(0.4f, 0.3f, 0.4f) + glm::vec3(0, 0.02f, 0), 0.005f);
-            }
-            for (int k = 0; k < 60; ++k) solver.substep(1.0f / 400);
+            BoxSdf block({0, 0.1f, 0}, {0.06f, 0.05f, 0.06f});
+            for (auto& g : seed_grains(block, {-0.06f, 0.05f, -0.06f}, {0.06f, 0.15f, 0.06f}, 0.005f, 11))
+                solver.add_grain(glm::vec3(g), g.w);
+            for (int k = 0; k < 100; ++k) solver.substep(1.0f / 400);
             out = solver.positions();
         });
         return out;

@@ -107,7 +107,8 @@ TEST(GrainSeeding, RejectsBadRadius) {
 }
 
 // Fusing a ball of grains gives a closed, outward-wound surface enclosing
-// about the ball's volume (the closing fills the voids between grains).
+// about the ball's volume (a closing by one radius fills the seeding
+// lattice's voids, whose largest inscribed sphere has radius 0.9 r).
 TEST(GrainFusion, FusedBallIsClosedOutwardAndOfTheRightSize) {
     BoxSdf box({0, 0, 0}, glm::vec3(0.05f));
     const float r = 0.005f;
@@ -115,7 +116,7 @@ TEST(GrainFusion, FusedBallIsClosedOutwardAndOfTheRightSize) {
     for (auto& g : seed_grains(box, glm::vec3(-0.05f), glm::vec3(0.05f), r, 1))
         if (glm::length(glm::vec3(g)) < 0.04f) grains.push_back(g);
     PlaneSdf floor(glm::vec3(0, 1, 0), -0.1f);
-    FusedMesh m = fuse_grains(grains, 0.5f * r, 0.5f * r, &floor);
+    FusedMesh m = fuse_grains(grains, 0.5f * r, r, &floor);
     ASSERT_GT(m.indices.size(), 300u);
     double vol = signed_volume(m.positions, m.indices);
     // The envelope of the grains: the ball of grain centres (radius ~0.04 − r

@@ -95,3 +95,32 @@ TEST(Furnace, InstancedAndFlattenedGeometryAgree) {
     for (size_t i = 0; i < na.size(); ++i) diff = std::max(diff, double(std::abs(na[i] - nb[i])));
     EXPECT_LT(diff, 1e-3);
 }
+
+TEST(Furnace, MillimetreInstancedFlakeAndHundredMetreTerrainInOneScene) {
+    // Self-intersection offsets must work at both scales at once: a 1 mm
+    // albedo-1 sphere (instance of a unit prototype scaled by 1e-3, 30 m from
+    // the origin) renders 1 under a uniform sky, beside a 100 m plane below it.
+    TestScene t(16, 16);
+    const glm::vec3 c(30.0f, 5.0f, -20.0f);
+    t.scene.camera.position = glm::dvec3(c) + glm::dvec3(0, 0, 0.004);
+    t.scene.camera.look_at = glm::dvec3(c);
+    t.scene.camera.fov = 0.2;
+    t.scene.render.max_depth = 64;
+    t.material("white", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(1)});
+    t.mesh(quad(100), "white", glm::translate(glm::mat4(1), glm::vec3(0, -1000, 0)));  // far below: not seen
+    InstanceSet is;
+    is.name = "flake";
+    is.prototypes.push_back({uv_sphere(1.0f, 32), "white"});
+    is.prototype_ids = {0};
+    is.transforms = {glm::scale(glm::translate(glm::mat4(1), c), glm::vec3(1e-3f))};
+    t.geometry.instances.push_back(is);
+    t.light("sky");
+    const render::Film f = t.render(16);
+    for (int c2 = 0; c2 < 3; ++c2) {
+        const ImageStat s = image_stat(f, c2);
+        EXPECT_NEAR(s.mean, 1.0, 4 * s.se + 1e-6) << "se " << s.se;
+    }
+    // The flake fills the centre of the image.
+    EXPECT_EQ(layer(f, "object_id")[8 * 16 + 8], 0.0f);  // instance set object_id 0
+    EXPECT_LT(layer(f, "depth")[8 * 16 + 8], 0.004f);
+}

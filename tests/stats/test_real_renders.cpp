@@ -23,13 +23,13 @@ std::string render(int spp, int seed) {
     const std::string scene = std::string(SNOWFX_TEST_DATA) + "/farm_turntable.json";
     const std::string base = std::string(SNOWFX_TEST_TMP) + "/real_" + std::to_string(spp) + "spp_seed" +
                              std::to_string(seed);
-    const std::string out = base + ".exr";
+    const std::string out = base + "_0001.exr";  // frame 1 of the pattern below
     std::error_code ec;
     if (fs::exists(out) && fs::last_write_time(out, ec) > fs::last_write_time(SNOWFX_BIN, ec)) return out;
     const std::string cmd = std::string("'") + SNOWFX_BIN + "' render '" + scene + "' --frames 1 --spp " +
                             std::to_string(spp) + " --seed " + std::to_string(seed) + " -D render/width=" +
                             std::to_string(kWidth) + " -D render/height=" + std::to_string(kHeight) +
-                            " --progress none -o '" + base + ".exr' > '" + base + ".log' 2>&1";
+                            " --progress none -o '" + base + "_####.exr' > '" + base + ".log' 2>&1";
     const int rc = std::system(cmd.c_str());
     EXPECT_EQ(rc, 0) << "render failed: " << cmd << " (see " << base << ".log)";
     return out;
@@ -93,8 +93,9 @@ TEST(RealRenders, TwoPercentBrighterRegionIsDetected) {
     bool located = false;
     for (const auto& m : r.mean_tests) {
         if (m.where == "region 0,24,32,48" && !m.pass) located = true;
-        if (m.where.rfind("region", 0) == 0 && m.where != "region 0,24,32,48")
+        if (m.where.rfind("region", 0) == 0 && m.where != "region 0,24,32,48") {
             EXPECT_TRUE(m.pass) << m.where << " " << m.channel << " z " << m.z;
+        }
     }
     EXPECT_TRUE(located);
 

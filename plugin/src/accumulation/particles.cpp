@@ -76,11 +76,17 @@ ParticleSystem::ParticleSystem(const ParticleSettings& settings, uint64_t seed)
 void ParticleSystem::spawn(size_t i, uint64_t step, const WindField& wind) {
     const ParticleSettings& s = settings_;
     StreamRng rng(seed_ ^ 0x5350415750ull, i, step);
-    const double y0 = step == 0 ? s.prewarm_y0 : s.spawn_y0;
-    pool_.pos[i] = glm::vec3(float(s.spawn_x0 + (s.spawn_x1 - s.spawn_x0) * rng.uniform()),
-                             float(y0 + (s.spawn_y1 - y0) * rng.uniform()),
-                             float(s.spawn_z0 + (s.spawn_z1 - s.spawn_z0) * rng.uniform()));
     const glm::vec2 w = wind.mean();
+    if (step == 0) {
+        const double y = s.prewarm_y0 + (s.spawn_y1 - s.prewarm_y0) * rng.uniform();
+        const double fall = std::max(0.0, y - s.ground_mean) / s.terminal_speed;
+        pool_.pos[i] = glm::vec3(float(s.grid_x0 + (s.grid_x1 - s.grid_x0) * rng.uniform() - w.x * fall), float(y),
+                                 float(s.grid_z0 + (s.grid_z1 - s.grid_z0) * rng.uniform() - w.y * fall));
+    } else {
+        pool_.pos[i] = glm::vec3(float(s.spawn_x0 + (s.spawn_x1 - s.spawn_x0) * rng.uniform()),
+                                 float(s.spawn_y0 + (s.spawn_y1 - s.spawn_y0) * rng.uniform()),
+                                 float(s.spawn_z0 + (s.spawn_z1 - s.spawn_z0) * rng.uniform()));
+    }
     pool_.vel[i] = glm::vec3(w.x, -float(s.terminal_speed), w.y);
     pool_.age[i] = 0.0f;
     pool_.life[i] = float(s.lifespan * (0.5 + 0.5 * rng.uniform()));

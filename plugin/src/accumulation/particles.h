@@ -35,7 +35,10 @@ struct ParticleSettings {
     double epsilon = 1e-3;        // m, collision tolerance above the surface
     double spawn_x0 = -1, spawn_x1 = 1, spawn_z0 = -1, spawn_z1 = 1;
     double spawn_y0 = 4, spawn_y1 = 5;  // respawn height range
-    double prewarm_y0 = 0;        // particles born at step 0 fill [prewarm_y0, spawn_y1]
+    double prewarm_y0 = 0;        // particles born at step 0 fill [prewarm_y0, spawn_y1] ...
+    // ... over the grid shifted upwind by the drift of their remaining fall
+    // (to `ground_mean`), so the wind spreads the first snow evenly too.
+    double grid_x0 = -1, grid_x1 = 1, grid_z0 = -1, grid_z1 = 1, ground_mean = 0;
     double birth_ramp = 0.0;      // s; particle i is first born at (i / pool) * birth_ramp
     int max_substeps = 256;
 };

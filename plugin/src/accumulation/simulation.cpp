@@ -73,6 +73,8 @@ ParticleSettings derive_particle_settings(const SimulationSettings& s, const Hei
     const glm::dvec2 drift = s.wind.enabled && glm::length(s.wind.direction) > 0
                                  ? glm::normalize(s.wind.direction) * s.wind.speed * fall_time
                                  : glm::dvec2(0.0);
+    p.grid_x0 = g.x0(); p.grid_x1 = g.x1(); p.grid_z0 = g.z0(); p.grid_z1 = g.z1();
+    p.ground_mean = ground_mean;
     p.spawn_x0 = g.x0() - drift.x; p.spawn_x1 = g.x1() - drift.x;
     p.spawn_z0 = g.z0() - drift.y; p.spawn_z1 = g.z1() - drift.y;
     // Steady state: pool / fall_time deposits per second spread over the grid.

@@ -14,7 +14,11 @@ namespace snowfx::plugin::cover {
 struct CoveredSurface {
     std::string name;
     uint32_t object_id = 0;
-    std::vector<glm::vec3> positions, normals;  // world space, unit normals
+    std::vector<glm::vec3> positions, normals;  // world space, unit (area-weighted) vertex normals
+    // Per vertex, the normal of the incident face that faces up the most: the
+    // face the snow rests on. At a sharp rim (a plate's top edge) that is the
+    // top, not the 45-degree average; flux and repose use it.
+    std::vector<glm::vec3> support;
     std::vector<uint32_t> indices;
     std::vector<double> area;        // per-vertex area (m^2)
     std::vector<float> mask;         // feathered paint mask, 0..1

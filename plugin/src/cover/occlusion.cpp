@@ -52,12 +52,12 @@ void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScen
         tbb::parallel_for(tbb::blocked_range<size_t>(0, c.positions.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
             if (ctx) ctx->check_cancel();
             for (size_t v = r.begin(); v != r.end(); ++v) {
-                const glm::dvec3 n = c.normals[v];
+                const glm::dvec3 n = c.support[v];  // the face the snow rests on
                 if (c.mask[v] <= 0 || glm::length(n) == 0) { c.exposure[v] = 0; continue; }
                 core::Rng rng(s.seed, core::kStreamOcclusion, (uint64_t(si) << 40) ^ v);
                 const double shift1 = rng.uniform_double(), shift2 = rng.uniform_double();
                 double open = 0, reached = 0;
-                const glm::vec3 origin = c.positions[v] + glm::vec3(n) * offset;
+                const glm::vec3 origin = c.positions[v] + c.normals[v] * offset;
                 for (int k = 0; k < rays; ++k) {
                     double u1 = std::fmod((k + 0.5) / rays + shift1, 1.0);
                     double u2 = std::fmod(k * golden + shift2, 1.0);

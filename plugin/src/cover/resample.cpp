@@ -107,6 +107,17 @@ std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshe
         c.indices = std::move(tm.indices);
         c.normals = core::vertex_normals(c.positions, c.indices);
         c.area = core::vertex_areas(c.positions, c.indices);
+        c.support.assign(c.positions.size(), glm::vec3(0));
+        std::vector<float> best_y(c.positions.size(), -2.0f);
+        for (size_t f = 0; f + 2 < c.indices.size(); f += 3) {
+            const uint32_t* t = &c.indices[f];
+            glm::vec3 n = glm::cross(c.positions[t[1]] - c.positions[t[0]], c.positions[t[2]] - c.positions[t[0]]);
+            float len = glm::length(n);
+            if (!(len > 0)) continue;
+            n /= len;
+            for (int k = 0; k < 3; ++k)
+                if (n.y > best_y[t[k]]) best_y[t[k]] = n.y, c.support[t[k]] = n;
+        }
         c.mask = feather(c.positions, tm.channels[0], c.area, s.mask_feather);
         const size_t n = c.positions.size();
         c.exposure.assign(n, 0.0f);

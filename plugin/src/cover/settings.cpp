@@ -49,13 +49,15 @@ ParamDef vec3(const char* name, glm::dvec3 def, const char* doc) {
 }
 
 glm::dvec3 unit_vector(const Params& p, const char* name, bool horizontal) {
-    glm::dvec3 v = p.get_vec3(name);
+    const glm::dvec3 given = p.get_vec3(name);
+    glm::dvec3 v = given;
     if (horizontal) v.y = 0;
     double len = glm::length(v);
     if (!(len > 1e-12) || !std::isfinite(len))
         throw InvalidArgument(std::string(name) + (horizontal ? ": expected a vector with a non-zero horizontal part"
                                                               : ": expected a non-zero vector") + ", got (" +
-                              std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")");
+                              std::to_string(given.x) + ", " + std::to_string(given.y) + ", " +
+                              std::to_string(given.z) + ")");
     return v / len;
 }
 

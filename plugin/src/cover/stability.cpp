@@ -70,7 +70,7 @@ double apply_stability(std::vector<CoveredSurface>& surfaces, const core::RaySce
     for (const auto& c : surfaces) adj.push_back(adjacency(c));
 
     auto stable = [&](size_t si, uint32_t v) {
-        return surfaces[si].area[v] > 0 && tilt_deg(surfaces[si].normals[v]) <= stable_deg;
+        return surfaces[si].area[v] > 0 && tilt_deg(surfaces[si].support[v]) <= stable_deg;
     };
     const int kMaxHops = 1 << 20, kMaxFalls = 32;
     const float lift = float(1e-5 * scene_scale);
@@ -122,7 +122,7 @@ double apply_stability(std::vector<CoveredSurface>& surfaces, const core::RaySce
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
             if (ctx) ctx->check_cancel();
             for (size_t v = r.begin(); v != r.end(); ++v) {
-                double keep = retained(tilt_deg(c.normals[v]));
+                double keep = retained(tilt_deg(c.support[v]));
                 c.thickness[v] = c.deposit[v] * keep;
                 moving[v] = (c.deposit[v] - c.thickness[v]) * c.area[v] * s.density;
                 if (moving[v] > 0) moves[v] = trace(si, uint32_t(v));

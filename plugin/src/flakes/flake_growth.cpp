@@ -13,8 +13,8 @@
 namespace snowfx::plugin::flakes {
 
 namespace {
-// Steps with fewer wedge cells than this run on one thread: below it the
-// oneTBB fork/join costs more than it saves (measured in bench_plugin_flakes).
+// Steps with fewer wedge cells than this run on one thread: at ~6 ns per
+// cell that is ~35 µs of work, well above oneTBB's few-µs fork/join cost.
 constexpr int64_t kParallelCells = 6000;
 constexpr uint64_t kGammaStream = 0x67616d6d61ull;  // "gamma"
 
@@ -222,8 +222,8 @@ bool FlakeGrowth::step() {
     std::swap(f.s_, next_);
     for (auto [g, src] : ghosts_) receptive_[src] |= receptive_[g];
     refresh_ghosts();
-    // Keep the freeze map of ghosts meaningless but the wedge exact; the
-    // buffer being written next step must carry the same fixed/inactive values.
+    // next_ (the old state) still holds β on fixed and not-yet-active cells,
+    // which is all the next step reads there besides the rows it rewrites.
     f.steps_ = t;
     if (touched) f.reached_boundary_ = true;
     if (touched || t >= f.params_.max_steps) finished_ = true;

@@ -32,7 +32,7 @@
 //                     the snow volume's level sets.
 //   max_grains        refuse radii that would need more grains than this.
 //   fuse_mesh         also output the settled grains re-fused into a mesh
-//                     (level set of the grains, closed by half a radius,
+//                     (level set of the grains, closed by one radius,
 //                     voxel half a radius) with per-vertex snow_depth.
 //   seed              the host's seed (jitter of the seeding lattice).
 // Outputs: points "grains" (x, y, z, r); optionally mesh "grains:fused".
@@ -84,7 +84,7 @@ std::vector<ParamDef> grains_params() {
         number("damping", SNOWFX_PARAM_FLOAT, 1.0, 0, 1000, "1/s", "Velocity decay rate."),
         number("sleep_threshold", SNOWFX_PARAM_FLOAT, 0.005, 0, 100, "m/s",
                "Grains in contact slower than this do not move."),
-        number("stacking", SNOWFX_PARAM_FLOAT, 1.0, 0, 100, "", "Shock-propagation strength (0 = off)."),
+        number("stacking", SNOWFX_PARAM_FLOAT, 0.3, 0, 100, "", "Shock-propagation strength (0 = off)."),
         number("host_voxel_size", SNOWFX_PARAM_FLOAT, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
         number("max_grains", SNOWFX_PARAM_INT, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
         number("fuse_mesh", SNOWFX_PARAM_BOOL, 0, 0, 1, "", "Also output the grains re-fused into a mesh."),
@@ -179,7 +179,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     }
     if (p.get_bool("fuse_mesh")) {
         ctx.progress("grains: fusing", 0.0);
-        FusedMesh fused = fuse_grains(pts.xyzr, 0.5f * radius, 0.5f * radius, host.get());
+        FusedMesh fused = fuse_grains(pts.xyzr, 0.5f * radius, radius, host.get());
         OutMesh m;
         m.name = "grains:fused";
         m.material = "snow";

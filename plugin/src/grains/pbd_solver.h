@@ -45,7 +45,7 @@ struct SolverSettings {
     float damping = 0.0f;                   // 1/s, velocity decay rate
     float sleep_velocity = 0.0f;            // m/s; grains in contact slower than this do not move
     float relaxation = 1.0f;                // SOR factor ω of the averaged Jacobi corrections, (0, 2)
-    float stacking = 1.0f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
+    float stacking = 0.3f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting

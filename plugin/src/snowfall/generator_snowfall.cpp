@@ -29,6 +29,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <cstdio>
 #include <mutex>
 
 namespace snowfx::plugin::snowfall {
@@ -128,11 +129,18 @@ std::vector<OutMesh> cached_prototypes(const flakes::FlakeSettings& fs, const Co
     return cached;  // a copy, made under the lock
 }
 
+// Only the flake parameters (and seed, count) decide the prototypes.
 std::string flake_key(const Params& p, uint64_t seed, uint32_t count) {
+    static const std::vector<ParamDef> flake_table = flakes::flake_params(6, 0.010);
     std::string key = std::to_string(seed) + "|" + std::to_string(count);
-    for (const auto& [name, v] : p.values())
-        key += "|" + name + "=" + std::to_string(v.number[0]) + "," + std::to_string(v.number[1]) + "," +
-               std::to_string(v.number[2]) + v.string;
+    for (const auto& [name, v] : p.values()) {
+        bool is_flake = false;
+        for (const ParamDef& d : flake_table) is_flake |= d.name == name;
+        if (!is_flake) continue;
+        char buf[96];  // %a: exact, so no two parameter values share a key
+        std::snprintf(buf, sizeof buf, "%a,%a,%a", v.number[0], v.number[1], v.number[2]);
+        key += "|" + name + "=" + buf + v.string;
+    }
     return key;
 }
 

@@ -151,6 +151,8 @@ int run(const std::vector<std::string>& args) {
         const int n = int(out.image_count), cols = int(std::ceil(std::sqrt(double(n)))), rows = (n + cols - 1) / cols;
         const int S = o.size, W = cols * S, H = rows * S;
         std::vector<float> sheet(size_t(W) * H * 3, 0.0f);
+        if (n > 0)  // empty cells of the sheet take the images' background colour
+            for (size_t i = 0; i < sheet.size(); ++i) sheet[i] = out.images[0].pixels[i % 3];
         for (int k = 0; k < n; ++k) {
             const snowfx_image_out& im = out.images[k];
             if (int(im.width) != S || int(im.height) != S || im.channels != 3)

@@ -170,8 +170,8 @@ int render_frames(const RenderOptions& o) {
             continue;
         }
         try {
-            progress.begin_frame(frame, i);
             FrameGeometry geometry = builder.build(frame);
+            progress.begin_frame(frame, i);  // the first record means the frame's rendering started
             render::FrameJob job;
             job.scene = &scene;
             job.geometry = &geometry;

@@ -39,16 +39,20 @@ glm::vec3 EnvironmentMap::radiance(const glm::vec3& dir) const {
     return img_.texel(x, y);
 }
 
-glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf) const {
+glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
     if (!importance_) {
         *pdf = 1 / (4 * kPi);
         const glm::vec3 d = sample_uniform_sphere(u);
+        *L = radiance(d);
         return d;
     }
     float map_pdf;
     const glm::vec2 uv = dist_->sample(u, &map_pdf);
     const float s = std::sin(kPi * uv.y);
     *pdf = s > 0 ? map_pdf / (2 * kPi * kPi * s) : 0;
+    const int x = std::min(int(uv.x * img_.width), img_.width - 1);
+    const int y = std::min(int(uv.y * img_.height), img_.height - 1);
+    *L = img_.texel(x, y);
     return from_uv(uv);
 }
 

@@ -18,7 +18,7 @@ public:
     EnvironmentMap(Image img, float rotation, bool importance_sampling);
     glm::vec3 radiance(const glm::vec3& dir) const;
     // Direction with density *pdf (solid angle).
-    glm::vec3 sample(glm::vec2 u, float* pdf) const;
+    glm::vec3 sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const;
     float pdf(const glm::vec3& dir) const;
 
 private:

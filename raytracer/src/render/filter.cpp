@@ -20,6 +20,11 @@ Filter::Filter(const std::string& name, float radius) : name_(name), radius_(rad
         cdf_[i + 1] = cdf_[i] + std::max(0.0f, evaluate(x));
     }
     for (float& c : cdf_) c /= cdf_[n];
+    // Inverse CDF tabulated finely enough that linear interpolation is exact
+    // to well below a thousandth of a pixel.
+    const int m = 4096;
+    inverse_.resize(m + 1);
+    for (int i = 0; i <= m; ++i) inverse_[i] = sample1d(std::min(float(i) / m, 0x1.fffffep-1f));
 }
 
 float Filter::evaluate(float x) const {
@@ -45,6 +50,15 @@ float Filter::sample1d(float u) const {
     return -radius_ + 2 * radius_ * (i + f) / n;
 }
 
-glm::vec2 Filter::sample(glm::vec2 u) const { return {sample1d(u.x), sample1d(u.y)}; }
+glm::vec2 Filter::sample(glm::vec2 u) const {
+    if (name_ == "box") return {(2 * u.x - 1) * radius_, (2 * u.y - 1) * radius_};
+    auto inv = [&](float x) {
+        const float f = x * float(inverse_.size() - 1);
+        const int i = std::min(int(f), int(inverse_.size()) - 2);
+        const float w = f - float(i);
+        return inverse_[i] + w * (inverse_[i + 1] - inverse_[i]);
+    };
+    return {inv(u.x), inv(u.y)};
+}
 
 }  // namespace snowfx::render

@@ -27,7 +27,8 @@ private:
     float sample1d(float u) const;
     std::string name_;
     float radius_;
-    std::vector<float> cdf_;  // tabulated over [-r, r]
+    std::vector<float> cdf_;      // tabulated over [-r, r]
+    std::vector<float> inverse_;  // inverse CDF at evenly spaced u, for O(1) sampling
 };
 
 }  // namespace snowfx::render

@@ -30,6 +30,7 @@ public:
 const ExitLambert kExitLambert;
 
 bool is_black(const glm::vec3& v) { return !(v.x > 0 || v.y > 0 || v.z > 0); }
+bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace
 
@@ -122,6 +123,9 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
         const glm::vec3 wi = glm::normalize(frame.to_world(bs.wi));
         if ((glm::dot(wi, hit.ng) * wo_side > 0) != (bs.wi.z * wo_l.z > 0)) break;
         beta *= bs.weight;
+        // A NaN/Inf weight poisons the sample: hand it to the film, which counts
+        // it and keeps it out of the image (never hide it as black).
+        if (!is_finite(beta)) { r.L = beta; break; }
         specular = bs.specular;
         prev_pdf = bs.pdf;
         prev_p = hit.p;
@@ -137,6 +141,7 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
                 r.rays += uint64_t(ex.bounces) + 1;
                 if (!ex.exited) break;
                 beta *= ex.weight;
+                if (!is_finite(beta)) { r.L = beta; break; }
                 if (is_black(beta)) break;
                 hit = ex.hit;
                 mat = ex.exit_lobe ? ex.exit_lobe : &kExitLambert;

@@ -17,9 +17,8 @@ class EnvironmentLight : public Light {
 public:
     explicit EnvironmentLight(std::unique_ptr<EnvironmentMap> m) : map_(std::move(m)) {}
     bool sample(const SurfaceHit&, glm::vec2 u, LightSample* s) const override {
-        s->wi = map_->sample(u, &s->pdf);
+        s->wi = map_->sample(u, &s->pdf, &s->L);
         if (s->pdf <= 0) return false;
-        s->L = map_->radiance(s->wi);
         s->infinite = true;
         return true;
     }

@@ -7,7 +7,7 @@
 // The Preetham model (Preetham, Shirley, Smits 1999) takes the sun direction
 // from the scene's first "sun" light (elevation 45° if none), so sky and sun
 // agree. Its luminance in kcd/m² is divided by 100 so that 1.0 ≈ 100 klux
-// matches the sun's irradiance scale. The sky is baked into a 512×256
+// matches the sun's irradiance scale. The sky is baked into a 256×128
 // latitude-longitude map and importance sampled like an environment map.
 #include "render/env_map.h"
 #include "render/light.h"
@@ -41,9 +41,8 @@ class MapSky : public Light {
 public:
     explicit MapSky(std::unique_ptr<EnvironmentMap> m) : map_(std::move(m)) {}
     bool sample(const SurfaceHit&, glm::vec2 u, LightSample* s) const override {
-        s->wi = map_->sample(u, &s->pdf);
+        s->wi = map_->sample(u, &s->pdf, &s->L);
         if (s->pdf <= 0) return false;
-        s->L = map_->radiance(s->wi);
         s->infinite = true;
         return true;
     }
@@ -79,8 +78,8 @@ Image preetham_image(const glm::vec3& sun, float T, float scale, glm::vec3 groun
                      T * (-0.04214f * t3 + 0.08970f * t2 - 0.04153f * ts + 0.00516f) +
                      (0.15346f * t3 - 0.26756f * t2 + 0.06670f * ts + 0.26688f);
     Image img;
-    img.width = 512;
-    img.height = 256;
+    img.width = 256;
+    img.height = 128;
     img.rgb.resize(size_t(img.width) * img.height * 3);
     for (int j = 0; j < img.height; ++j) {
         const float theta = kPi * (j + 0.5f) / img.height;

@@ -3,6 +3,12 @@
 // only on (pixel, sample, seed), so the film is bit-identical for any thread
 // count. Camera samples use filter importance sampling (filter.h): per-pixel
 // means and variances are those of independent samples.
+// Film layers: beauty R,G,B = mean of the finite samples; variance R,G,B =
+// their sample variance divided by n (variance of the mean: the standard
+// error² statistics tests need); spp.count = n; albedo, normal (first-hit
+// shading normal), depth (distance from the camera to the first hit, +inf
+// where nothing was hit) averaged over the samples that hit; object_id of
+// the first sample that hit. NaN/Inf samples are counted, not accumulated.
 #include "render/api.h"
 #include "render/camera.h"
 #include "render/filter.h"
@@ -46,7 +52,6 @@ Film render_frame(const FrameJob& job) {
     std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry);
     const Camera camera(job.camera, W, H);
     const Filter filter(rs.filter, float(rs.filter_radius));
-    const auto t_built = std::chrono::steady_clock::now();
 
     Film film;
     film.width = W;
@@ -61,6 +66,8 @@ Film render_frame(const FrameJob& job) {
              layer("albedo", {"R", "G", "B"}), layer("normal", {"X", "Y", "Z"}), layer("depth", {"Z"}),
              layer("object_id", {"id"})};
 
+    // Setup ends here: "render_seconds" below is the tracing time alone.
+    const auto t_built = std::chrono::steady_clock::now();
     const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
     const int n_tiles = tiles_x * tiles_y;
     std::atomic<uint64_t> nan_count{0}, inf_count{0}, rays{0};

@@ -29,11 +29,28 @@ uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
 
 // First two Sobol dimensions (a (0,2)-sequence in base 2).
 uint32_t sobol0(uint32_t i) { return reverse_bits(i); }
+// Second dimension: XOR of direction vectors v_k (v_0 = 2^31, v_k = v_{k-1} ^ v_{k-1} >> 1)
+// for the set bits of i, via four byte-indexed tables.
+struct Sobol1Tables {
+    uint32_t t[4][256];
+    Sobol1Tables() {
+        uint32_t v[32];
+        v[0] = 1u << 31;
+        for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+        for (int b = 0; b < 4; ++b)
+            for (int x = 0; x < 256; ++x) {
+                uint32_t r = 0;
+                for (int k = 0; k < 8; ++k)
+                    if (x & (1 << k)) r ^= v[8 * b + k];
+                t[b][x] = r;
+            }
+    }
+};
+const Sobol1Tables kSobol1;
+
 uint32_t sobol1(uint32_t i) {
-    uint32_t v = 1u << 31, r = 0;
-    for (; i; i >>= 1, v ^= v >> 1)
-        if (i & 1) r ^= v;
-    return r;
+    return kSobol1.t[0][i & 255] ^ kSobol1.t[1][(i >> 8) & 255] ^ kSobol1.t[2][(i >> 16) & 255] ^
+           kSobol1.t[3][i >> 24];
 }
 
 float to_unit(uint32_t x) {

@@ -64,7 +64,6 @@ TriangleMesh parse_obj(std::string_view data, const std::string& name) {
     std::vector<Corner> corners;  // one face
     std::vector<Corner> face_corners;  // all faces' corners, resolved after reading
     std::vector<uint32_t> face_sizes;
-    std::vector<size_t> face_lines;
     size_t pos = 0, line_no = 0;
     while (pos < data.size()) {
         size_t e = data.find('\n', pos);
@@ -124,7 +123,6 @@ TriangleMesh parse_obj(std::string_view data, const std::string& name) {
             }
             if (count < 3) L.fail("a face needs at least 3 vertices, got " + std::to_string(count));
             face_sizes.push_back(count);
-            face_lines.push_back(line_no);
         }
         // Other statements (o, g, s, usemtl, mtllib, l, p, vp ...) carry nothing we render.
     }

@@ -1,0 +1,109 @@
+// Generator "mold": the cover pipeline (every "cover" parameter, see
+// cover/settings.cpp) followed by the OpenVDB volume mold (mold.h):
+//
+//   voxel_size       m     level-set voxel size (> 0): the detail of the snow surface.
+//   adaptivity       -     0..1, volumeToMesh adaptivity: fewer triangles on flat snow.
+//   points           -     spheres scattered on the covered surface; 0 = from point_density.
+//   point_density    1/m2  spheres per square metre of covered surface; 0 = one per (2 voxels)^2.
+//   point_radius     -     sphere radius as a fraction of the local snow depth (0 = no spheres).
+//   point_jitter     -     each sphere's top rises by U[0, jitter] * local depth (lumps).
+//   smoothing        m     Gaussian smoothing radius of the level set; 0 = depth / 4.
+//   noise_amplitude  m     fBm displacement of the snow surface (0 = off).
+//   noise_frequency  1/m   fBm base frequency.
+//   clump_amplitude  m     Worley "clump" displacement (0 = off).
+//   clump_frequency  1/m   clump cells per metre.
+//   noise_seed       -     mixed with the generate seed for the scatter and the noise.
+//
+// Output: one mesh "mold:snow" (material "snow"), watertight, 2-manifold,
+// outward, with per-vertex snow_depth (the local cover depth, m). Stats: the
+// cover's (mass_deposited_kg, mass_lost_kg ...) plus the mold's snow_volume_m3,
+// snow_mass_kg and swe_mm (from the mesh volume), mold_points, mold_triangles.
+#include "mold/mold.h"
+
+namespace snowfx::plugin::mold {
+namespace {
+
+ParamDef num(const char* name, snowfx_param_type type, double def, double lo, double hi, const char* unit,
+             const char* doc) {
+    ParamDef d;
+    d.name = name;
+    d.type = type;
+    d.default_number[0] = def;
+    d.min_value = lo;
+    d.max_value = hi;
+    d.unit = unit;
+    d.doc = doc;
+    return d;
+}
+
+}  // namespace
+
+std::vector<ParamDef> mold_params() {
+    std::vector<ParamDef> t;
+    t.push_back(num("voxel_size", SNOWFX_PARAM_FLOAT, 0.01, 0, 100, "m", "Level-set voxel size (> 0): the detail of the snow surface."));
+    t.push_back(num("adaptivity", SNOWFX_PARAM_FLOAT, 0, 0, 1, "", "volumeToMesh adaptivity: fewer triangles where the snow is flat."));
+    t.push_back(num("points", SNOWFX_PARAM_INT, 0, 0, 1e9, "", "Spheres scattered on the covered surface; 0 = from point_density."));
+    t.push_back(num("point_density", SNOWFX_PARAM_FLOAT, 0, 0, 1e12, "1/m^2", "Spheres per square metre of covered surface; 0 = one per (2 voxels)^2."));
+    t.push_back(num("point_radius", SNOWFX_PARAM_FLOAT, 0.5, 0, 1, "", "Sphere radius as a fraction of the local snow depth (0 = no spheres)."));
+    t.push_back(num("point_jitter", SNOWFX_PARAM_FLOAT, 0.1, 0, 1, "", "Each sphere's top rises by a random fraction (up to this) of the local depth."));
+    t.push_back(num("smoothing", SNOWFX_PARAM_FLOAT, 0, 0, 100, "m", "Gaussian smoothing radius of the snow level set; 0 = a quarter of depth."));
+    t.push_back(num("noise_amplitude", SNOWFX_PARAM_FLOAT, 0, 0, 100, "m", "fBm displacement of the snow surface (0 = off)."));
+    t.push_back(num("noise_frequency", SNOWFX_PARAM_FLOAT, 10, 0, 1e6, "1/m", "fBm base frequency."));
+    t.push_back(num("clump_amplitude", SNOWFX_PARAM_FLOAT, 0, 0, 100, "m", "Worley clump displacement (0 = off)."));
+    t.push_back(num("clump_frequency", SNOWFX_PARAM_FLOAT, 5, 0, 1e6, "1/m", "Worley clump cells per metre."));
+    t.push_back(num("noise_seed", SNOWFX_PARAM_INT, 0, 0, 1e9, "", "Mixed with the generate seed for the scatter and the noise."));
+    return t;
+}
+
+MoldSettings mold_settings(const Params& p, uint64_t seed) {
+    MoldSettings s;
+    s.voxel_size = p.get_float("voxel_size");
+    if (!(s.voxel_size > 0)) throw InvalidArgument("voxel_size: expected > 0, got " + std::to_string(s.voxel_size));
+    s.adaptivity = p.get_float("adaptivity");
+    s.points = p.get_int("points");
+    s.point_density = p.get_float("point_density");
+    s.point_radius = p.get_float("point_radius");
+    s.point_jitter = p.get_float("point_jitter");
+    s.smoothing = p.get_float("smoothing");
+    s.noise_amplitude = p.get_float("noise_amplitude");
+    s.noise_frequency = p.get_float("noise_frequency");
+    s.clump_amplitude = p.get_float("clump_amplitude");
+    s.clump_frequency = p.get_float("clump_frequency");
+    s.seed = seed ^ (uint64_t(p.get_int("noise_seed")) * 0x9e3779b97f4a7c15ull);
+    return s;
+}
+
+namespace {
+
+void run_mold(const Context& ctx, const Params& p, Output& out) {
+    cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
+    MoldSettings ms = mold_settings(p, ctx.seed());
+    cover::Coverage cov = cover::compute_coverage(ctx.meshes(), cs, &ctx);
+    MoldResult r = build_mold(cov, ctx.meshes(), ms, cs.depth, &ctx);
+    const double mass = r.volume_m3 * cs.density;
+    out.stats.push_back({"snow_volume_m3", r.volume_m3, "m^3"});
+    out.stats.push_back({"snow_mass_kg", mass, "kg"});
+    out.stats.push_back({"swe_mm", cov.horizontal_area_m2 > 0 ? mass / cov.horizontal_area_m2 : 0.0, "mm"});
+    out.stats.push_back({"cover_mass_kg", cov.mass_retained_kg, "kg"});
+    out.stats.push_back({"mass_deposited_kg", cov.mass_deposited_kg, "kg"});
+    out.stats.push_back({"mass_lost_kg", cov.mass_lost_kg, "kg"});
+    out.stats.push_back({"mold_points", double(r.point_count), ""});
+    out.stats.push_back({"mold_triangles", double(r.mesh.indices.size() / 3), ""});
+    if (!r.mesh.indices.empty()) out.meshes.push_back(std::move(r.mesh));
+}
+
+Generator make_mold() {
+    Generator g;
+    g.id = "mold";
+    g.doc = "Snow cover (every 'cover' parameter) molded into a watertight volume with OpenVDB: snow prisms and "
+            "scattered spheres fused, the host subtracted, smoothed, fBm/Worley noise, meshed with snow_depth.";
+    g.params = cover::cover_params();
+    for (auto& d : mold_params()) g.params.push_back(d);
+    g.run = run_mold;
+    return g;
+}
+
+const Registrar registrar(make_mold());
+
+}  // namespace
+}  // namespace snowfx::plugin::mold

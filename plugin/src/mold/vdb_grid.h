@@ -1,0 +1,31 @@
+// OpenVDB types behind mold::Sdf. Included only by mold/*.cpp (OpenVDB's
+// headers are slow to compile: keep them out of headers others include).
+#pragma once
+
+#include "mold/mold.h"
+
+#include <openvdb/openvdb.h>
+
+namespace snowfx::plugin::mold {
+
+struct Sdf::Impl {
+    openvdb::FloatGrid::Ptr grid;
+    double band = 0;  // m
+};
+
+// openvdb::initialize(), once.
+void ensure_openvdb();
+
+// A level-set grid's transform for a voxel size (cell-centred at the origin).
+openvdb::math::Transform::Ptr voxel_transform(double voxel_size);
+
+}  // namespace snowfx::plugin::mold
+
+namespace snowfx::plugin::mold {
+// Narrow-band level set of a triangle mesh (world space): signed by OpenVDB
+// when `closed`, otherwise by the side of the closest triangle.
+// `closest_triangle` (optional) receives the closest triangle per band voxel.
+openvdb::FloatGrid::Ptr mesh_level_set(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices,
+                                       double voxel, float band_voxels, bool closed,
+                                       openvdb::Int32Grid* closest_triangle);
+}  // namespace snowfx::plugin::mold

@@ -1,0 +1,137 @@
+// Sampler stratification and determinism; pixel filter distributions;
+// textures (image through OCIO, Perlin noise).
+#include "render/filter.h"
+#include "render/sampler.h"
+#include "render/texture.h"
+
+#include <gtest/gtest.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <set>
+
+using namespace snowfx;
+using namespace snowfx::render;
+
+TEST(Sampler, OwenScrambledSobolPairsAreZeroTwoNets) {
+    // Any 16 consecutive samples from index 0: every elementary interval of
+    // area 1/16 (1×16, 2×8, 4×4, 8×2, 16×1) holds exactly one point.
+    for (uint32_t dim_pairs = 0; dim_pairs < 5; ++dim_pairs) {
+        std::vector<glm::vec2> pts;
+        for (uint32_t i = 0; i < 16; ++i) {
+            Sampler s(3, 5, i, 42);
+            for (uint32_t d = 0; d < dim_pairs; ++d) s.get2d();
+            pts.push_back(s.get2d());
+        }
+        for (int bx = 1; bx <= 16; bx *= 2) {
+            const int by = 16 / bx;
+            std::set<int> cells;
+            for (auto& p : pts) cells.insert(int(p.x * bx) * by + int(p.y * by));
+            EXPECT_EQ(cells.size(), 16u) << "dimension pair " << dim_pairs << " intervals " << bx << "x" << by;
+        }
+    }
+}
+
+TEST(Sampler, DeterministicAndDecorrelatedAcrossPixels) {
+    Sampler a(10, 20, 7, 1), b(10, 20, 7, 1), c(11, 20, 7, 1);
+    for (int i = 0; i < 50; ++i) {
+        const float x = a.get1d();
+        EXPECT_EQ(x, b.get1d());
+        EXPECT_GE(x, 0.0f);
+        EXPECT_LT(x, 1.0f);
+    }
+    // Mean over many pixels of one dimension is uniform.
+    double sum = 0, sum2 = 0;
+    const int n = 20000;
+    for (int p = 0; p < n; ++p) {
+        Sampler s(uint32_t(p % 200), uint32_t(p / 200), 0, 9);
+        const float u = s.get1d();
+        sum += u;
+        sum2 += u * u;
+    }
+    EXPECT_NEAR(sum / n, 0.5, 4 * std::sqrt(1.0 / 12 / n));
+    EXPECT_NEAR(sum2 / n, 1.0 / 3, 4 * std::sqrt(4.0 / 45 / n));
+    bool differs = false;
+    Sampler a2(10, 20, 7, 1);
+    for (int i = 0; i < 8; ++i) differs |= a2.get1d() != c.get1d();
+    EXPECT_TRUE(differs);
+}
+
+TEST(Filter, OffsetsFollowTheFilterProfile) {
+    const int n = 100000;
+    for (const char* name : {"box", "gaussian", "blackman_harris"}) {
+        const Filter f(name, 1.5f);
+        // Second moment of the normalised 1D profile, by quadrature.
+        double w = 0, m2 = 0;
+        for (int i = 0; i < 3000; ++i) {
+            const double x = -1.5 + 3.0 * (i + 0.5) / 3000;
+            w += f.evaluate(float(x));
+            m2 += f.evaluate(float(x)) * x * x;
+        }
+        const double var = m2 / w;
+        double s2 = 0, s4 = 0;
+        Sampler s(0, 0, 0, 3);
+        for (int i = 0; i < n; ++i) {
+            s.start_sample(uint32_t(i));
+            const glm::vec2 o = f.sample(s.get2d());
+            ASSERT_LE(std::abs(o.x), 1.5f);
+            ASSERT_LE(std::abs(o.y), 1.5f);
+            s2 += o.x * o.x;
+            s4 += double(o.x) * o.x * o.x * o.x;
+        }
+        const double mean2 = s2 / n, se = std::sqrt((s4 / n - mean2 * mean2) / n);
+        EXPECT_NEAR(mean2, var, 4 * se + 1e-4) << name;
+    }
+    EXPECT_THROW(Filter("mitchell", 1), std::invalid_argument);
+}
+
+TEST(Texture, ImageIsDecodedToLinearThroughOcio) {
+    // 2×1 sRGB PNG: 118 -> ~0.18 linear, 255 -> 1.
+    const std::string path = std::string(SNOWFX_TEST_TMP) + "/tex.png";
+    const uint8_t px[6] = {118, 118, 118, 255, 255, 255};
+    auto out = OIIO::ImageOutput::create(path);
+    OIIO::ImageSpec spec(2, 1, 3, OIIO::TypeDesc::UINT8);
+    ASSERT_TRUE(out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, px) && out->close());
+    TextureDesc d;
+    d.kind = "image";
+    d.path = path;
+    d.colorspace = "sRGB";
+    auto tex = make_texture(d, nullptr);
+    SurfaceHit h;
+    h.uv = {0.25f, 0.5f};  // centre of texel 0
+    EXPECT_NEAR(tex->eval(h).x, 0.1812f, 2e-3f);
+    h.uv = {0.75f, 0.5f};
+    EXPECT_NEAR(tex->eval(h).y, 1.0f, 1e-4f);
+    d.path = "/nonexistent.png";
+    try {
+        make_texture(d, nullptr);
+        FAIL();
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent.png"), std::string::npos);
+    }
+}
+
+TEST(Texture, PerlinNoiseColourStaysBetweenItsColoursAndVaries) {
+    TextureDesc d;
+    d.kind = "noise";
+    d.frequency = 3;
+    d.seed = 5;
+    auto tex = make_texture(d, nullptr);
+    SurfaceHit h;
+    float lo = 1, hi = 0;
+    for (int i = 0; i < 1000; ++i) {
+        h.p = glm::vec3(i * 0.037f, 0.3f, i * 0.011f);
+        const glm::vec3 c = tex->eval(h);
+        ASSERT_GE(c.x, float(std::min(d.color_a.x, d.color_b.x)) - 1e-6f);
+        ASSERT_LE(c.x, float(std::max(d.color_a.x, d.color_b.x)) + 1e-6f);
+        lo = std::min(lo, c.x);
+        hi = std::max(hi, c.x);
+    }
+    EXPECT_GT(hi - lo, 0.3f * float(std::abs(d.color_b.x - d.color_a.x)));
+    // Deterministic for a seed; a different seed gives a different field.
+    h.p = glm::vec3(0.3f, 0.7f, 0.1f);
+    TextureDesc d2 = d;
+    d2.seed = 6;
+    EXPECT_EQ(tex->eval(h).x, make_texture(d, nullptr)->eval(h).x);
+    EXPECT_NE(tex->eval(h).x, make_texture(d2, nullptr)->eval(h).x);
+}
