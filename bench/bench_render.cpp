@@ -56,6 +56,12 @@ std::shared_ptr<TriangleMesh> sphere(float r, int seg) {
     return m;
 }
 
+TextureDesc constant_texture(glm::dvec3 v) {
+    TextureDesc t;
+    t.value = v;
+    return t;
+}
+
 ParamSet defaults_of(const ParamTable* t) { return default_params(*t); }
 
 struct Bench {
@@ -72,10 +78,10 @@ void setup(Bench& b, std::shared_ptr<TriangleMesh> dragon, int w, int h) {
     b.scene.camera.look_at = {0, 0.3, 0};
     b.scene.camera.fov = 40 * M_PI / 180;
     MaterialDesc md{"dragon", "coated_diffuse", defaults_of(render::material_params("coated_diffuse"))};
-    md.params.set("color", TextureDesc{"constant", glm::dvec3(0.65, 0.55, 0.4)});
+    md.params.set("color", constant_texture(glm::dvec3(0.65, 0.55, 0.4)));
     md.params.set("roughness", 0.3);
     MaterialDesc mg{"ground", "diffuse", defaults_of(render::material_params("diffuse"))};
-    mg.params.set("color", TextureDesc{"constant", glm::dvec3(0.35)});
+    mg.params.set("color", constant_texture(glm::dvec3(0.35)));
     b.scene.materials = {md, mg};
     MeshObject d;
     d.name = "dragon";
@@ -248,10 +254,13 @@ int main(int argc, char** argv) {
             m.scene.materials.push_back({name, type, defaults_of(render::material_params(type))});
             return m.scene.materials.back().params;
         };
-        mat("ground", "diffuse").set("color", TextureDesc{"noise", glm::dvec3(0), "", "", glm::dvec3(0.25, 0.22, 0.2),
-                                                          glm::dvec3(0.45, 0.42, 0.38), 2.0, 4, 1});
-        mat("diffuse", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(0.7, 0.2, 0.15)});
-        mat("coated", "coated_diffuse").set("color", TextureDesc{"constant", glm::dvec3(0.1, 0.3, 0.6)});
+        TextureDesc noise;
+        noise.kind = "noise";
+        noise.frequency = 2.0;
+        noise.seed = 1;
+        mat("ground", "diffuse").set("color", noise);
+        mat("diffuse", "diffuse").set("color", constant_texture(glm::dvec3(0.7, 0.2, 0.15)));
+        mat("coated", "coated_diffuse").set("color", constant_texture(glm::dvec3(0.1, 0.3, 0.6)));
         mat("gold", "conductor");
         mat("ice", "dielectric").set("ior", 1.31);
         const char* names[] = {"diffuse", "coated", "gold", "ice"};

@@ -45,8 +45,11 @@ TEST(ArtistInversion, MeasuredAlbedoIsTargetColourIsotropic) {
     check({0.5, 0.8, 0.95}, {1e-3, 1e-3, 1e-3}, 0.0, 1);
 }
 
-TEST(ArtistInversion, MeasuredAlbedoIsTargetColourForwardScattering) {
-    check({0.6, 0.9, 0.99}, {1e-3, 1e-3, 1e-3}, 0.5, 2);
+TEST(ArtistInversion, MeasuredAlbedoIsTargetColourBrightSnowG05) {
+    check({0.85, 0.93, 0.99}, {1e-3, 1e-3, 1e-3}, 0.5, 2);
+}
+
+TEST(ArtistInversion, MeasuredAlbedoIsTargetColourG089) {
     check({0.5, 0.8, 0.95}, {1e-3, 1e-3, 1e-3}, 0.89, 3);
 }
 

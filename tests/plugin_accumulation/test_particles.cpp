@@ -127,3 +127,21 @@ TEST(Particles, WindCarriesFlakesDownwind) {
     EXPECT_NEAR(mean_x, 10.0, 4 * sd / std::sqrt(double(n)) + 0.05);
     EXPECT_NEAR(sum_z / n, 0.0, 4 * sd / std::sqrt(double(n)) + 0.05);
 }
+
+TEST(Particles, FlakesBelowTheBorderSurfaceDoNotBlowInAndPileAtTheBorder) {
+    // Ground at 0.5 m; a flake just outside the grid at 0.2 m (it would have
+    // landed beyond the grid) blown inwards must be lost, not deposited.
+    Heightfield f = flat_field(32, 0.05, 0.5);
+    ParticleSystem ps(one_particle(1.0), 1);
+    const WindField calm(WindSettings{}, 1);
+    place(ps, {float(f.x1()) + 0.02f, 0.2f, 0.0f}, {-5.0f, 0.0f, 0.0f});
+    const StepCounters c = ps.step(1, 0.05, calm, f);
+    EXPECT_EQ(c.lost, 1);
+    EXPECT_EQ(c.deposits, 0);
+    EXPECT_EQ(f.total_snow(), 0);
+    // The same flake above the surface blows in and flies on.
+    place(ps, {float(f.x1()) + 0.02f, 0.9f, 0.0f}, {-5.0f, 0.0f, 0.0f});
+    const StepCounters d = ps.step(2, 0.05, calm, f);
+    EXPECT_EQ(d.lost + d.deposits, 0);
+    EXPECT_EQ(ps.pool().alive[0], 1);
+}

@@ -260,6 +260,20 @@ TEST(Snowfall, BytesPerInstanceBounded) {
     }
 }
 
+// Prototypes are kept between frames; any change of a flake parameter must
+// regrow them (and a tiny one too).
+TEST(Snowfall, PrototypeCacheFollowsFlakeParameters) {
+    SnowRun a = small_run(10);
+    a.set("gamma", 0.001);
+    SnowRun b = small_run(10);
+    b.set("gamma", 0.0010000001);
+    const Output oa = a.run(), ob = b.run(), oa2 = a.run();
+    EXPECT_EQ(oa.prototypes[0].positions, oa2.prototypes[0].positions);
+    bool differs = false;
+    for (size_t k = 0; k < oa.prototypes.size(); ++k) differs |= oa.prototypes[k].positions != ob.prototypes[k].positions;
+    EXPECT_TRUE(differs) << "stale prototypes after a gamma change";
+}
+
 TEST(Snowfall, RegisteredAsAnimated) {
     snowfall::make_snowfall();
     const Generator* g = find_generator("snowfall");

@@ -16,6 +16,12 @@
 
 namespace snowfx::test {
 
+inline TextureDesc constant_texture(glm::dvec3 v) {
+    TextureDesc t;
+    t.value = v;
+    return t;
+}
+
 inline std::shared_ptr<TriangleMesh> quad(float half, bool facing_up = true) {
     auto m = std::make_shared<TriangleMesh>();
     m->name = "quad";

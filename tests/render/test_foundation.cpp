@@ -18,7 +18,7 @@ TestScene plane_scene(double albedo) {
     t.scene.camera.look_at = {0, 0, 0};
     t.scene.camera.up = {0, 0, -1};
     t.scene.camera.fov = 0.5;
-    t.material("ground", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(albedo)});
+    t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(albedo)));
     t.mesh(quad(1000), "ground");
     return t;
 }

@@ -38,7 +38,7 @@ TestScene sphere_on_ground() {
     t.scene.camera.look_at = {0, 0.4, 0};
     t.scene.camera.fov = 0.6;
     t.scene.render.max_depth = 6;
-    t.material("m", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(0.7)});
+    t.material("m", "diffuse").set("color", constant_texture(glm::dvec3(0.7)));
     t.mesh(quad(20), "m");
     t.mesh(uv_sphere(0.5f, 32), "m", glm::translate(glm::mat4(1), glm::vec3(0, 0.5f, 0)), 2);
     return t;
@@ -93,7 +93,7 @@ std::vector<double> streak_row(bool instanced, float d, float w, int W) {
     t.scene.camera.shutter_open = 0;
     t.scene.camera.shutter_close = 0.5;
     t.scene.render.max_depth = 1;
-    t.material("black", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(0)});
+    t.material("black", "diffuse").set("color", constant_texture(glm::dvec3(0)));
     t.light("sky");
     auto sq = std::make_shared<TriangleMesh>();
     const float h = w / 2;
@@ -153,7 +153,7 @@ TEST(ThinLens, DefocusBlurMatchesCircleOfConfusion) {
         t.scene.camera.aperture = aperture;
         t.scene.camera.focus_distance = focus;
         t.scene.render.max_depth = 1;
-        t.material("black", "diffuse").set("color", TextureDesc{"constant", glm::dvec3(0)});
+        t.material("black", "diffuse").set("color", constant_texture(glm::dvec3(0)));
         t.light("sky");
         auto m = std::make_shared<TriangleMesh>();
         m->positions = {{-10, -10, 0}, {0, -10, 0}, {0, 10, 0}, {-10, 10, 0}};

@@ -19,6 +19,7 @@ inline SceneSchemas fake_schemas() {
     static const ParamTable cover = {
         make_spec("depth", ParamType::Float, {0.1}, 0, 1000, "m", "depth"),
         make_spec("rays", ParamType::Int, {64}, 1, 4096, "", "rays"),
+        make_spec("sample_spacing", ParamType::Float, {0}, 0, 1e6, "m", "spacing"),
         make_spec("fall_direction", ParamType::Vec3, {0, -1, 0}, -1e6, 1e6, "", "direction")};
     SceneSchemas s;
     s.material_types = [] { return std::vector<std::string>{"diffuse"}; };

@@ -46,8 +46,9 @@ TEST(SceneLoader, GoodMinimalSceneLoads) {
     ASSERT_EQ(s.generators.size(), 1u);
     EXPECT_EQ(s.generators[0].plugin, "snow");
     EXPECT_DOUBLE_EQ(s.generators[0].params.get_float("depth"), 0.05);
-    EXPECT_EQ(s.generators[0].params.get_int("rays"), 64);
-    EXPECT_EQ(s.generators[0].params.explicit_names, std::vector<std::string>{"depth"});
+    EXPECT_EQ(s.generators[0].params.get_int("rays"), 8);
+    EXPECT_EQ(s.generators[0].params.get_vec3("fall_direction"), glm::dvec3(0, -1, 0));  // the table's default
+    EXPECT_EQ(s.generators[0].params.explicit_names, (std::vector<std::string>{"depth", "rays", "sample_spacing"}));
     ASSERT_EQ(s.materials.size(), 1u);
     EXPECT_EQ(s.materials[0].params.get_texture("color").value, glm::dvec3(0.5));
 }

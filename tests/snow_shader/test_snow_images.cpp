@@ -175,3 +175,19 @@ TEST(SnowSurface, FacetLobeSamplingMatchesEvalAndConservesEnergy) {
         }
     }
 }
+
+// Walk random numbers come from the pixel sampler: the image is bit-identical
+// for any thread count, and a different seed changes it.
+TEST(SnowImages, DeterministicAcrossThreadCounts) {
+    TestScene t(8, 8);
+    t.scene.camera.position = {0, 1.2, 1.5};
+    t.scene.camera.look_at = {0, 0.3, 0};
+    ParamSet& m = t.material("snow", "snow");
+    set(m, "preset", std::string("fresh"));
+    set(m, "sparkle", 0.2);
+    t.light("sky");
+    t.mesh(box({1.0, 0.6, 1.0}), "snow");
+    const render::Film a = t.render(8, 11, 1), b = t.render(8, 11, 2), c = t.render(8, 12, 2);
+    EXPECT_EQ(layer(a, "beauty"), layer(b, "beauty"));
+    EXPECT_NE(layer(a, "beauty"), layer(c, "beauty"));
+}

@@ -147,7 +147,10 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
         for (int k = 1; k <= subs; ++k) {
             const glm::vec3 p1 = p + disp * (float(k) / float(subs));
             if (!field.contains(p1.x, p1.z)) {
-                if (p1.y < floor_y) {  // outside the grid and below everything: it can never land
+                // Outside the grid and below the border's surface (clamped
+                // lookup): it would have landed on ground beyond the grid,
+                // so it must not blow in at the border and pile up there.
+                if (p1.y < floor_y || p1.y < field.surface_at(p1.x, p1.z)) {
                     pool_.alive[i] = 0;
                     ++c.lost;
                     return;
@@ -157,8 +160,13 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
             }
             const float f1 = p1.y - field.surface_at(p1.x, p1.z) - eps;
             if (f1 <= 0.0f) {
+                if (f0 == inf) {  // came in from outside the grid below the surface: see above
+                    pool_.alive[i] = 0;
+                    ++c.lost;
+                    return;
+                }
                 // Where the segment crosses the surface (linear in the height gap).
-                const float u = (f0 == inf || f0 <= 0.0f) ? 1.0f : f0 / (f0 - f1);
+                const float u = f0 <= 0.0f ? 1.0f : f0 / (f0 - f1);
                 const glm::vec3 h = p0 + (p1 - p0) * u;
                 pool_.pos[i] = h;
                 pool_.hit_xz[i] = glm::vec2(h.x, h.z);

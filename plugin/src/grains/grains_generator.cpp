@@ -39,7 +39,8 @@
 // Stats: grain_count, grains_lost, sleeping_fraction, simulated_time_s,
 // settled_time_s (first frame end with every grain slower than
 // 2 sleep_threshold, or -1), max_speed, grain_volume_m3.
-#include "abi/generator.h"
+#include "grains/grains_generator.h"
+
 #include "grains/grain_fusion.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
@@ -131,6 +132,20 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     if (snow_idx.empty())
         throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
 
+    // Refuse before any level set is built: the lattice holds one grain per
+    // (2.2 r)³ of the snow volume (the mesh's signed volume).
+    double volume_m3 = 0;
+    for (size_t i = 0; i + 2 < snow_idx.size(); i += 3)
+        volume_m3 += glm::dot(glm::dvec3(snow_pos[snow_idx[i]]),
+                              glm::cross(glm::dvec3(snow_pos[snow_idx[i + 1]]), glm::dvec3(snow_pos[snow_idx[i + 2]]))) /
+                     6;
+    const double estimate = std::abs(volume_m3) / std::pow(double(kSeedSpacing) * radius, 3);
+    if (estimate > double(p.get_int("max_grains")))
+        throw InvalidArgument("grain_radius: " + str(radius) + " m would need about " + str(std::round(estimate)) +
+                              " grains, more than max_grains = " + str(double(p.get_int("max_grains"))));
+    if (voxel < 1e-5f)
+        throw InvalidArgument("host_voxel_size: expected >= 1e-5 m (or 0 with grain_radius >= 2e-5 m), got " +
+                              str(voxel));
     // Bands wide enough for a grain plus a substep's motion (one radius).
     const float band_voxels = std::max(3.0f, std::ceil(2.5f * radius / voxel) + 1);
     ctx.progress("grains: level sets", 0.0);
@@ -201,6 +216,8 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     out.stats.push_back({"grain_volume_m3", volume, "m^3"});
 }
 
+}  // namespace
+
 Generator make_grains_generator() {
     Generator g;
     g.id = "grains";
@@ -210,7 +227,6 @@ Generator make_grains_generator() {
     return g;
 }
 
-const Registrar registrar(make_grains_generator());
+static const Registrar registrar(make_grains_generator());
 
-}  // namespace
 }  // namespace snowfx::grains

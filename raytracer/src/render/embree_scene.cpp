@@ -7,6 +7,15 @@
 namespace snowfx::render {
 namespace {
 
+float bbox_diagonal(const glm::vec3* p, size_t n) {
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (size_t i = 0; i < n; ++i) {
+        lo = glm::min(lo, p[i]);
+        hi = glm::max(hi, p[i]);
+    }
+    return n ? glm::length(hi - lo) : 0.0f;
+}
+
 constexpr float kMachEps = std::numeric_limits<float>::epsilon() * 0.5f;
 constexpr float gamma(int n) { return (n * kMachEps) / (1 - n * kMachEps); }
 
@@ -145,11 +154,13 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
                 o.world_positions[i] = glm::vec3(mo.placement.xf * glm::vec4(mo.mesh->positions[i], 1));
             attach_top(make_triangles(device_, *o.mesh, o.world_positions.data()), {index, 0, 0});
             if (walk) {
+                o.extent = bbox_diagonal(o.world_positions.data(), o.world_positions.size());
                 o.local = mesh_scene(device_, *o.mesh, o.world_positions.data(), true);
                 owned_scenes_.push_back(o.local);
             }
         } else {
             o.motion = mo.placement.motion;
+            o.extent = bbox_diagonal(o.mesh->positions.data(), o.mesh->positions.size());
             o.local = mesh_scene(device_, *o.mesh, o.mesh->positions.data(), walk);
             owned_scenes_.push_back(o.local);
             RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
@@ -196,6 +207,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
             validate_mesh(*p.mesh, is.name);
             const int mat = material_of(p.material, is.name);
             o.prototype_material.push_back(mat);
+            o.prototype_extent.push_back(bbox_diagonal(p.mesh->positions.data(), p.mesh->positions.size()));
             RTCScene s = mesh_scene(device_, *p.mesh, p.mesh->positions.data(), has_subsurface(mat));
             owned_scenes_.push_back(s);
             protos.push_back(s);
@@ -360,22 +372,20 @@ private:
 std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hit) const {
     if (hit.object < 0) return nullptr;
     const RenderObject& o = objects_[hit.object];
-    auto extent_of = [](const TriangleMesh& m, const glm::mat4* xf) {
-        glm::vec3 lo(1e30f), hi(-1e30f);
-        for (const glm::vec3& p : m.positions) {
-            const glm::vec3 q = xf ? glm::vec3(*xf * glm::vec4(p, 1)) : p;
-            lo = glm::min(lo, q);
-            hi = glm::max(hi, q);
-        }
-        return glm::length(hi - lo);
+    // A transform scales lengths by at most its largest column norm: bounds the extent without
+    // touching the vertices.
+    auto scaled = [](float extent, const glm::mat4& xf) {
+        const float k = std::max({glm::length(glm::vec3(xf[0])), glm::length(glm::vec3(xf[1])),
+                                  glm::length(glm::vec3(xf[2]))});
+        return extent * k;
     };
     if (o.kind == RenderObject::Kind::Mesh && o.local) {
         if (o.motion.empty())
             return std::make_unique<LocalTracer>(o.local, o.mesh, o.world_positions.data(), false, glm::mat4(1),
-                                                 extent_of(*o.mesh, nullptr), hit);
+                                                 o.extent, hit);
         const glm::mat4 xf = interpolate_transform(o.motion.data(), uint32_t(o.motion.size()), hit.time);
         return std::make_unique<LocalTracer>(o.local, o.mesh, o.mesh->positions.data(), true, xf,
-                                             extent_of(*o.mesh, &xf), hit);
+                                             scaled(o.extent, xf), hit);
     }
     if (o.kind == RenderObject::Kind::Instances) {
         const InstanceSet& is = *o.instances;
@@ -383,7 +393,7 @@ std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hi
         const glm::mat4 xf = interpolate_transform(&is.transforms[size_t(hit.instance) * steps], steps, hit.time);
         const TriangleMesh& m = *is.prototypes[hit.prototype].mesh;
         return std::make_unique<LocalTracer>(prototype_scenes_[hit.object][hit.prototype], &m, m.positions.data(),
-                                             true, xf, extent_of(m, &xf), hit);
+                                             true, xf, scaled(o.prototype_extent[hit.prototype], xf), hit);
     }
     return nullptr;
 }

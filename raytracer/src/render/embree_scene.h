@@ -35,6 +35,10 @@ struct RenderObject {
     uint32_t object_id = 0;
     int area_light = -1;                          // emissive static mesh -> light index
     RTCScene local = nullptr;                     // Mesh (moving or subsurface): object-space scene
+    // Bounding-box diagonal of the vertices `local` was built from (world for static meshes,
+    // object space otherwise); per prototype for instances. Computed once: walks ask per entry.
+    float extent = 0;
+    std::vector<float> prototype_extent;
 };
 
 class RenderGeometry {
