@@ -34,15 +34,19 @@ foreach(dir ${SNOWFX_PLUGIN_DIRS})
   endif()
 endforeach()
 
+# Every area inside one --whole-archive group, each exactly once (so the
+# generators' static Registrars are kept); their transitive dependencies
+# follow as usual. ($<LINK_LIBRARY:WHOLE_ARCHIVE> cannot be used: areas also
+# link each other normally, and CMake refuses one item with two features.)
 get_property(areas GLOBAL PROPERTY SNOWFX_PLUGIN_AREAS)
 set(whole "")
 foreach(a ${areas})
-  list(APPEND whole "$<LINK_LIBRARY:WHOLE_ARCHIVE,snowfx_plugin_${a}>")
+  list(APPEND whole snowfx_plugin_${a})
 endforeach()
 
 add_library(snowfx_snow MODULE ${CMAKE_CURRENT_SOURCE_DIR}/entry.cpp)
 target_include_directories(snowfx_snow PRIVATE ${SNOWFX_PLUGIN_INCLUDE} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(snowfx_snow PRIVATE ${whole})
+target_link_libraries(snowfx_snow PRIVATE "-Wl,--whole-archive" ${whole} "-Wl,--no-whole-archive")
 target_compile_options(snowfx_snow PRIVATE ${SNOWFX_WARNINGS})
 set_target_properties(snowfx_snow PROPERTIES
   PREFIX "" OUTPUT_NAME "snowfx_snow"

@@ -49,9 +49,17 @@ fs::path fresh_dir(const std::string& name) {
     return d;
 }
 
+// Files a render left in `d`, outside the generator cache folder (.snowfx-cache/,
+// which `render` keeps beside its outputs on purpose).
 size_t file_count(const fs::path& d) {
     size_t n = 0;
-    for (auto& e : fs::recursive_directory_iterator(d)) n += e.is_regular_file();
+    for (auto it = fs::recursive_directory_iterator(d); it != fs::recursive_directory_iterator(); ++it) {
+        if (it->is_directory() && it->path().filename() == ".snowfx-cache") {
+            it.disable_recursion_pending();
+            continue;
+        }
+        n += it->is_regular_file();
+    }
     return n;
 }
 

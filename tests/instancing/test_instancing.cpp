@@ -192,6 +192,11 @@ TEST(Instancing, InstancedAndFlattenedRendersAgree) {
     // The flakes are lit and cover part of the frame: a mean well above its error.
     ASSERT_GT(ma.mean, 10 * std::sqrt(ma.var_of_mean)) << "instanced render is black or pure noise";
     const double z = max_abs_z(a, b);
+    std::printf("mean G instanced %.5f ± %.5f, flattened %.5f; max |z| over 19 tests %.2f\n", ma.mean,
+                std::sqrt(ma.var_of_mean), region(b, 1, 0, 0, b.width, b.height).mean, z);
+    // For looking at: both renders beside the test's scratch files.
+    render::write_png(a, std::string(SNOWFX_TEST_TMP) + "/instanced.png", s.render.view, 0);
+    render::write_png(b, std::string(SNOWFX_TEST_TMP) + "/flattened.png", s.render.view, 0);
     EXPECT_LT(z, kZ) << "instanced mean " << ma.mean << " vs flattened " << region(b, 1, 0, 0, b.width, b.height).mean;
 
     // Power of the same test: flattening without the last 20 instances must be detected.
@@ -201,6 +206,7 @@ TEST(Instancing, InstancedAndFlattenedRendersAgree) {
     FrameGeometry less;
     less.meshes.push_back(flatten(fewer));
     const render::Film c = render(s, less, 3, 8);
+    std::printf("with 10%% of the flakes missing: max |z| %.1f\n", max_abs_z(a, c));
     EXPECT_GT(max_abs_z(a, c), kZ) << "the comparison cannot see 10% of the flakes missing";
 }
 

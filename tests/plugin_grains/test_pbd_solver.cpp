@@ -99,6 +99,38 @@ TEST(GrainSolver, GrainSlidesOffSeventyDegreeSlopeAtKineticRate) {
     EXPECT_NEAR(glm::dot(p, n), r, 1e-3 * r);  // stays on the surface
 }
 
+// Calibration of the Coulomb part of the friction model: for several μ a
+// grain rests on a slope 2° shallower than atan(μs) and slides on one 2°
+// steeper (the position-based static cone |Δx_t| < μs d is exactly Coulomb's
+// tan θ < μs for one contact). This is the "friction-implied" angle of a
+// single contact; a pile's angle is a different, collective property (see
+// test_pile.cpp).
+TEST(GrainSolver, SlidingStartsAtTheCoulombAngle) {
+    const float r = 0.01f, dt = 1.0f / 400;
+    for (float mu : {0.3f, 0.6f, 1.0f}) {
+        const float onset = glm::degrees(std::atan(mu));
+        for (float off : {-2.0f, 2.0f}) {
+            SolverSettings s;
+            s.static_friction = s.kinetic_friction = mu, s.damping = 0;
+            const float deg = onset + off, a = glm::radians(deg);
+            GrainSolver solver(s, slope(deg));
+            const glm::vec3 n(std::sin(a), std::cos(a), 0), down(std::cos(a), -std::sin(a), 0);
+            solver.add_grain(n * r, r);
+            for (int k = 0; k < 200; ++k) solver.substep(dt);
+            const double slid = glm::dot(solver.positions()[0], down);
+            if (off < 0) {
+                EXPECT_LT(std::abs(slid), 1e-3 * r) << "mu " << mu << " at " << deg << " deg";
+            } else {
+                // a = g (sin θ - μ cos θ), symplectic Euler: a dt² n(n+1)/2.
+                const double acc = kG * (std::sin(a) - mu * std::cos(a));
+                const double expected = acc * dt * dt * 200 * 201 / 2;
+                EXPECT_NEAR(slid, expected, 1e-2 * expected)
+                    << "mu " << mu << " at " << deg << " deg";
+            }
+        }
+    }
+}
+
 // Grains poured on a box host (an OpenVDB level set of its mesh) standing
 // on the ground: none ends inside the box (true distance >= r minus a
 // tolerance of the level set's resolution) nor deeply overlaps another.

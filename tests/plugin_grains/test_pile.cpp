@@ -1,16 +1,22 @@
 // Piles poured on the ground: frictionless grains spread flat; frictional
 // ones hold a flank angle.
 //
-// Known limitation (see the report of issue 9): the flank angle is NOT
-// atan(μs) within a few degrees. Poured piles of 800-1200 grains measured
-// (stacking 0.3, 4 iterations, dt 1/400 s, r 1 cm):
-//   μ = 0.3 (atan 16.7°): 21.6° ± 4.3°;  μ = 1.0 (atan 45°): 31.2° ± 4.9°;
-// and the angle depends on the solver's stacking (shock propagation)
-// strength (stacking 0: ~16° for every μ >= 0.3, the Jacobi iterations let
-// the pile creep; stacking 1: 46-55°, interlocking of non-rotating grains).
-// So this test asserts only what the model guarantees: no friction, no pile;
-// friction, a pile whose angle is clearly above flat and below the
-// steepest measured value.
+// Known gap (issue 9): the pile angle does NOT follow the friction
+// coefficient. The Coulomb part of the model is exact (a single grain starts
+// sliding at atan(μs): test_pbd_solver's SlidingStartsAtTheCoulombAngle), but
+// a pile's angle is set by the interlocking of non-rotating grains (PBD
+// spheres do not roll, i.e. infinite rolling resistance), not by atan(μ).
+// Survey, 1000 grains poured (stacking 0.3, 4 iterations, dt 1/400 s, r 1 cm,
+// damping 1/s), angle per seed 1/2/3 (± sector standard error):
+//   μ = 0.3 (atan 16.7°): 32.5 ± 2.8, 30.3 ± 1.8, 34.4 ± 2.3  → 32.4 ± 2.0 (sd over seeds)
+//   μ = 0.6 (atan 31.0°): 33.2 ± 4.6, 33.0 ± 1.9, 29.9 ± 4.8  → 32.0 ± 1.9
+//   μ = 1.0 (atan 45.0°): 60.5 ± 4.6, 46.5 ± 5.0, 30.1 ± 13.5 → 45.7 ± 15 (lock-up, erratic)
+// (600-grain piles: seed-to-seed sd ≈ 10°, too small to measure anything.)
+// The angle is flat in μ over 0.3-0.6 and erratic above: no monotone relation can be asserted,
+// and it also depends on the solver's stacking strength (stacking 0: ~16°,
+// stacking 1: 46-55°). So this test asserts only what the model guarantees:
+// no friction, no pile (< 3°); friction, a pile clearly above flat (> 10°
+// at 3 sector standard errors) and below 65°.
 #include "grain_scenes.h"
 #include "splat_png.h"
 
@@ -46,3 +52,4 @@ TEST(GrainPile, FrictionalGrainsHoldAFlankAngle) {
     EXPECT_GT(a.mean_deg - 3 * a.stderr_deg, 10.0);
     EXPECT_LT(a.mean_deg + 3 * a.stderr_deg, 65.0);
 }
+

@@ -123,6 +123,41 @@ TEST(SceneLoader, TexturesAcceptNumberColourImageAndNoise) {
     }
 }
 
+TEST(SceneLoader, AttributeTexturesNameAVertexAttributeWithAFallback) {
+    std::string text = R"({"snowfx": 1, "materials": {
+        "a": {"type": "diffuse", "color": {"attribute": "color"}},
+        "b": {"type": "diffuse", "color": {"attribute": "snow_depth", "fallback": [0.1, 0.2, 0.3]}},
+        "c": {"type": "diffuse", "color": {"attribute": "whiteness", "fallback": 0.5}}},
+        "objects": [{"type": "box", "material": "a"}]})";
+    Scene s = load_scene_text(text, "t.json", "", test::fake_schemas());
+    const TextureDesc& a = s.material("a")->params.get_texture("color");
+    EXPECT_EQ(a.kind, "attribute");
+    EXPECT_EQ(a.attribute, "color");
+    // Without "fallback" the value is the parameter's own default (diffuse color 0.8).
+    EXPECT_EQ(a.value, glm::dvec3(0.8));
+    EXPECT_EQ(s.material("b")->params.get_texture("color").attribute, "snow_depth");
+    EXPECT_EQ(s.material("b")->params.get_texture("color").value, glm::dvec3(0.1, 0.2, 0.3));
+    EXPECT_EQ(s.material("c")->params.get_texture("color").value, glm::dvec3(0.5));
+
+    auto error = [](const std::string& color) {
+        std::string t = R"({"snowfx": 1, "materials": {"a": {"type": "diffuse", "color": )" + color +
+                        R"(}}, "objects": [{"type": "box", "material": "a"}]})";
+        try {
+            load_scene_text(t, "t.json", "", test::fake_schemas());
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    EXPECT_EQ(error(R"({"attribute": "color", "scale": 2})"),
+              "t.json: /materials/a/color/scale: unknown key (expected one of: attribute, fallback)");
+    EXPECT_EQ(error(R"({"attribute": ""})"), "t.json: /materials/a/color/attribute: expected an attribute name, got an empty string");
+    EXPECT_EQ(error(R"({"attribute": "color", "fallback": [0, 2, 0]})"),
+              "t.json: /materials/a/color/fallback/1: expected a number in [0, 1], got 2");
+    EXPECT_EQ(error(R"({"attribute": "color", "noise": {}})"),
+              "t.json: /materials/a/color: expected a texture object with exactly one of \"image\", \"noise\" or \"attribute\"");
+}
+
 TEST(SceneLoader, TurntableWithoutFramesRendersOneCycle) {
     std::string text = R"({"snowfx": 1, "render": {}, "turntable": {"frames": 48, "degrees": 360, "target": "b"},
         "materials": {"m": {"type": "diffuse"}}, "objects": [{"name": "b", "type": "box", "material": "m"}]})";

@@ -4,6 +4,7 @@
 #include "cli/signals.h"
 #include "cli/support.h"
 #include "frames/frames.h"
+#include "cache/generator_cache.h"
 #include "host/frame_builder.h"
 #include "render/api.h"
 #include "scene/errors.h"
@@ -157,6 +158,9 @@ int render_frames(const RenderOptions& o) {
     Progress progress(o.progress, frames.size());
     host::HostServices services;
     services.cancel = &cancel;
+    // Static snow (cover, mold, grains) is cached on disk by its parameter
+    // hash, so farm chunks and re-renders don't recompute it.
+    services.cache_dir = cache::GeneratorCache::default_dir(pattern);
     host::FrameBuilder builder(scene, plugins, services);
     int failed = 0, first_failure_code = kExitOk;
     auto signal_exit = [&] { return 128 + (cancel_signal() ? cancel_signal() : 15); };
@@ -198,6 +202,9 @@ int render_frames(const RenderOptions& o) {
             }
             render::write_exr(film, out);
             render::write_png(film, preview_path(out), scene.render.view, scene.render.exposure);
+            // A complete frame supersedes the partial one an interrupted run left.
+            std::error_code ignored;
+            std::filesystem::remove(partial_path(out), ignored);
             progress.end_frame();
             std::fprintf(stderr, "snowfx render: frame %d: %dx%d at %d spp in %.2fs\n", frame, film.width, film.height,
                          scene.render.spp, film.seconds);

@@ -4,10 +4,13 @@
 #include "scene/mesh_io.h"
 #include "scene/primitives.h"
 
+#include <cstdio>
+
 namespace snowfx::host {
 
 FrameBuilder::FrameBuilder(const Scene& scene, PluginRegistry& plugins, HostServices services)
-    : scene_(scene), plugins_(plugins), services_(std::move(services)), meshes_(scene.objects.size()) {
+    : scene_(scene), plugins_(plugins), services_(std::move(services)), meshes_(scene.objects.size()),
+      cache_(services_.cache_dir, [](const std::string& w) { std::fprintf(stderr, "warning: %s\n", w.c_str()); }) {
     const TurntableDesc& t = scene.turntable;
     if (t.enabled && t.target != "camera")
         for (auto& o : scene.objects)
@@ -101,7 +104,26 @@ GeneratorRun FrameBuilder::run(size_t g, int frame, bool rest_pose) {
 const GeneratorRun& FrameBuilder::static_output(size_t g) {
     auto it = static_runs_.find(g);
     if (it != static_runs_.end()) return it->second;
-    return static_runs_[g] = run(g, scene_.render.frame_start, true);
+    const int f0 = scene_.render.frame_start;
+    if (!cache_.enabled()) return static_runs_[g] = run(g, f0, true);
+
+    const GeneratorDesc& gd = scene_.generators[g];
+    auto plugin = plugins_.get(gd.plugin);
+    const std::vector<MeshObject> placed = place_objects(f0, true);
+    const uint64_t h = generator_output_hash(*plugin, scene_, g, generator_inputs(g, placed), time_of(f0));
+    // The host assigns material and object id after the plugin runs, so the
+    // plugin's hash does not cover them: they go into the salt.
+    const std::string salt = plugin->name() + " " + plugin->version() + "|" + gd.name + "|" + gd.material + "|" +
+                             std::to_string(scene_.objects.size() + 1 + g);
+    if (auto hit = cache_.load(h, salt)) {
+        std::fprintf(stderr, "generator %s: cached output %s\n", gd.name.c_str(),
+                     cache_.path_of(cache_.key(h, salt)).c_str());
+        return static_runs_[g] = GeneratorRun{std::move(hit->geometry), std::move(hit->mesh_sources),
+                                              std::move(hit->stats), h};
+    }
+    GeneratorRun r = run(g, f0, true);
+    cache_.store(h, salt, {r.geometry, r.mesh_sources, r.stats});
+    return static_runs_[g] = std::move(r);
 }
 
 void FrameBuilder::add_generator(size_t g, int frame, FrameGeometry& out) {

@@ -7,6 +7,8 @@
 // came from.
 #pragma once
 
+#include "cache/generator_cache.h"
+
 #include "host/generator_run.h"
 #include "host/plugin_host.h"
 #include "scene/scene.h"
@@ -46,6 +48,7 @@ private:
     std::vector<std::shared_ptr<const TriangleMesh>> meshes_;
     std::map<std::string, std::shared_ptr<const TriangleMesh>> files_;  // one load per file
     std::map<size_t, GeneratorRun> static_runs_;
+    cache::GeneratorCache cache_;  // static outputs across processes (farm chunks)
     uint32_t turntable_object_id_ = 0;  // 0: the turntable moves the camera (or is off)
 };
 

@@ -19,6 +19,9 @@ struct HostServices {
     std::function<void(const std::string& stage, double fraction)> progress;  // may be null
     const std::atomic<bool>* cancel = nullptr;
     bool log_debug = false;
+    // Folder of the on-disk cache of static generator outputs ("" = no cache);
+    // see cache/generator_cache.h. The CLI passes GeneratorCache::default_dir(output).
+    std::string cache_dir;
 };
 
 struct GeneratorMesh {

@@ -121,6 +121,8 @@ void triangle_hit(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, fl
     h->ns = ns;
     h->uv = m.uvs.empty() ? glm::vec2(u, v) : b0 * m.uvs[i0] + u * m.uvs[i1] + v * m.uvs[i2];
     h->prim_id = prim;
+    h->mesh = &m;
+    h->bary = {u, v};
 }
 
 RenderGeometry::RenderGeometry(const FrameGeometry& g,
@@ -281,6 +283,7 @@ void RenderGeometry::hit_from_ray(const RTCRayHit& rh, const Ray& ray, SurfaceHi
         h->ng = h->ns = n;
         h->uv = {std::atan2(n.x, n.z) / (2 * 3.14159265f) + 0.5f, std::acos(std::clamp(n.y, -1.0f, 1.0f)) / 3.14159265f};
         h->prim_id = rh.hit.primID;
+        h->mesh = nullptr;
         h->material = o.material;
         break;
     }

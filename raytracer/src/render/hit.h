@@ -7,6 +7,8 @@
 #include <glm/glm.hpp>
 #include <cstdint>
 
+namespace snowfx { struct TriangleMesh; }
+
 namespace snowfx::render {
 
 struct Ray {
@@ -29,6 +31,10 @@ struct SurfaceHit {
     int material = -1;        // index into the frame's material list
     uint32_t instance = 0;    // instance index within an instance set
     uint32_t prototype = 0;   // prototype index within an instance set
+    // Triangle hits: the mesh and barycentrics (b1, b2) of prim_id, for
+    // vertex-attribute textures; nullptr for non-mesh hits (spheres).
+    const TriangleMesh* mesh = nullptr;
+    glm::vec2 bary{0.0f};
 };
 
 // Origin for a ray leaving `h` in direction w: p pushed along ng, to the side

@@ -1,6 +1,7 @@
 #include "render/texture.h"
 
 #include "color/ocio.h"
+#include "scene/geometry.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -56,6 +57,31 @@ private:
     float freq_;
     int octaves_;
     uint64_t seed_;
+};
+
+// Per-vertex mesh attribute, interpolated with the hit's barycentrics.
+class AttributeTexture : public Texture {
+public:
+    AttributeTexture(std::string name, const glm::vec3& fallback) : name_(std::move(name)), fallback_(fallback) {}
+    glm::vec3 eval(const SurfaceHit& h) const override {
+        if (!h.mesh) return fallback_;
+        const VertexAttribute* a = h.mesh->attribute(name_);
+        if (!a || (a->components != 1 && a->components != 3)) return fallback_;
+        const size_t nc = a->components;
+        if (a->data.size() < h.mesh->positions.size() * nc) return fallback_;  // malformed: never read past it
+        const uint32_t* tri = &h.mesh->indices[3 * size_t(h.prim_id)];
+        const float w[3] = {1 - h.bary.x - h.bary.y, h.bary.x, h.bary.y};
+        glm::vec3 c(0.0f);
+        for (int k = 0; k < 3; ++k) {
+            const float* v = &a->data[tri[k] * nc];
+            c += w[k] * (nc == 1 ? glm::vec3(v[0]) : glm::vec3(v[0], v[1], v[2]));
+        }
+        return c;
+    }
+
+private:
+    std::string name_;
+    glm::vec3 fallback_;
 };
 
 uint32_t hash3(int x, int y, int z, uint64_t seed) {
@@ -145,7 +171,8 @@ std::shared_ptr<const Texture> make_texture(const TextureDesc& d, TextureCache* 
         return std::make_shared<ImageTexture>(img);
     }
     if (d.kind == "noise") return std::make_shared<NoiseTexture>(d);
-    throw std::runtime_error("unknown texture kind '" + d.kind + "' (expected constant, image or noise)");
+    if (d.kind == "attribute") return std::make_shared<AttributeTexture>(d.attribute, glm::vec3(d.value));
+    throw std::runtime_error("unknown texture kind '" + d.kind + "' (expected constant, image, noise or attribute)");
 }
 
 }  // namespace snowfx::render

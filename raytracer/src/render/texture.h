@@ -1,7 +1,11 @@
 // Textures (scene TextureDesc): constant colour; image (OpenImageIO, bilinear,
 // repeat, converted to linear Rec.709 through OpenColorIO from its colour
 // space; looked up by the hit's uv, v up); procedural noise: Perlin fBm of the
-// world position, lerp(color_a, color_b, 0.5 + 0.5·fbm(p·frequency)).
+// world position, lerp(color_a, color_b, 0.5 + 0.5·fbm(p·frequency));
+// attribute: a per-vertex mesh attribute ("color", "snow_depth" ...) interpolated
+// with the hit's barycentrics, 1 component -> grey, 3 -> RGB; where the hit mesh
+// lacks it (or it has another component count, or the hit is not a mesh) the
+// texture's constant `value` (scene key "fallback") is returned.
 #pragma once
 
 #include "render/hit.h"

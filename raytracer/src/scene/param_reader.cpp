@@ -122,16 +122,28 @@ TextureDesc read_texture(const JsonSource& src, const json& j, const std::string
         return t;
     }
     if (!j.is_object())
-        src.fail(path, "expected a texture (a number, [r, g, b], {\"image\": ...} or {\"noise\": {...}}), got " +
-                           describe_json(j));
+        src.fail(path, "expected a texture (a number, [r, g, b], {\"image\": ...}, {\"noise\": {...}} or "
+                       "{\"attribute\": ...}), got " + describe_json(j));
     ObjectReader r(src, j, path);
-    if (r.has("image") == r.has("noise"))
-        src.fail(path, "expected a texture object with exactly one of \"image\" or \"noise\"");
+    if (int(r.has("image")) + int(r.has("noise")) + int(r.has("attribute")) != 1)
+        src.fail(path, "expected a texture object with exactly one of \"image\", \"noise\" or \"attribute\"");
     if (r.has("image")) {
         t.kind = "image";
         t.path = resolve_path(base_dir, r.string("image", ""));
         if (t.path.empty()) src.fail(r.path_of("image"), "expected a file name, got an empty string");
         t.colorspace = r.string("colorspace", t.colorspace);
+    } else if (r.has("attribute")) {
+        // Per-vertex mesh attribute; "fallback" (default: the parameter's default)
+        // is used on meshes that lack it.
+        t.kind = "attribute";
+        t.attribute = r.string("attribute", "");
+        if (t.attribute.empty()) src.fail(r.path_of("attribute"), "expected an attribute name, got an empty string");
+        t.value = glm::dvec3(s.default_number[0], s.default_number[1], s.default_number[2]);
+        if (const json* f = r.child("fallback")) {
+            const std::string fp = r.path_of("fallback");
+            t.value = f->is_number() ? glm::dvec3(json_number(src, *f, fp, s.min_value, s.max_value))
+                                     : json_vec3(src, *f, fp, s.min_value, s.max_value);
+        }
     } else {
         t.kind = "noise";
         ObjectReader n(src, *r.child("noise"), r.path_of("noise"));

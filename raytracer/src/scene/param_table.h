@@ -14,12 +14,13 @@
 namespace snowfx {
 
 // Texture: a number, an [r,g,b] colour, or an object
-//   {"image": "file.exr", "colorspace": "sRGB"}  or  {"noise": {...}} (see TextureDesc).
+//   {"image": "file.exr", "colorspace": "sRGB"}, {"noise": {...}} or
+//   {"attribute": "color", "fallback": 0.8} (see TextureDesc).
 enum class ParamType { Bool, Int, Float, Vec3, Color, Enum, String, Path, Texture };
 
 struct TextureDesc {
-    std::string kind = "constant";   // constant | image | noise
-    glm::dvec3 value{0.8};           // constant colour
+    std::string kind = "constant";   // constant | image | noise | attribute
+    glm::dvec3 value{0.8};           // constant colour; attribute: used where the mesh lacks it
     std::string path;                // image: resolved against the scene folder
     std::string colorspace = "sRGB"; // image: OCIO colour space of the file
     // noise (the seed's Perlin colour): lerp(color_a, color_b, fbm(p * frequency))
@@ -27,6 +28,10 @@ struct TextureDesc {
     double frequency = 1.0;
     int octaves = 4;
     uint64_t seed = 0;
+    // attribute: per-vertex mesh attribute interpolated over the hit triangle
+    // (1 component -> grey, 3 -> RGB; meshes without it, with another component
+    // count, or non-mesh hits give `value`).
+    std::string attribute;
 };
 
 struct ParamSpec {
