@@ -27,7 +27,10 @@ void run_cover(const Context& ctx, const Params& p, Output& out) {
     CoverSettings s = cover_settings(p, ctx.seed());
     Coverage cov = compute_coverage(ctx.meshes(), s, &ctx);
     for (const auto& c : cov.surfaces) {
-        OutMesh m = closed_cover_mesh(c, 1e-4 * s.depth);
+        // Faces thinner than 1 % of the flat-ground depth (vertical walls, where
+        // h0*cos(tilt) -> 0) are left out of the mesh: a layer that thin lies on
+        // the host within ray offsets and z-fights; its mass is still reported.
+        OutMesh m = closed_cover_mesh(c, 1e-2 * s.depth);
         if (!m.indices.empty()) out.meshes.push_back(std::move(m));
     }
     add_coverage_stats(cov, s, out);

@@ -5,6 +5,7 @@
 #include "scene/primitives.h"
 
 #include <cstdio>
+#include <filesystem>
 
 namespace snowfx::host {
 
@@ -113,7 +114,13 @@ const GeneratorRun& FrameBuilder::static_output(size_t g) {
     const uint64_t h = generator_output_hash(*plugin, scene_, g, generator_inputs(g, placed), time_of(f0));
     // The host assigns material and object id after the plugin runs, so the
     // plugin's hash does not cover them: they go into the salt.
-    const std::string salt = plugin->name() + " " + plugin->version() + "|" + gd.name + "|" + gd.material + "|" +
+    // The library's size and time stamp too: a rebuilt plugin with the same
+    // version string must not read the old build's snow.
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(plugin->path(), ec);
+    const auto stamp = std::filesystem::last_write_time(plugin->path(), ec).time_since_epoch().count();
+    const std::string salt = plugin->name() + " " + plugin->version() + " " + std::to_string(bytes) + " " +
+                             std::to_string(stamp) + "|" + gd.name + "|" + gd.material + "|" +
                              std::to_string(scene_.objects.size() + 1 + g);
     if (auto hit = cache_.load(h, salt)) {
         std::fprintf(stderr, "generator %s: cached output %s\n", gd.name.c_str(),
