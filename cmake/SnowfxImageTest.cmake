@@ -98,7 +98,9 @@ function(snowfx_add_image_test)
     string(APPEND body "if(NOT EXISTS [=[${ref}]=])\n  file(REMOVE_RECURSE [=[${work}.ref]=])\n"
            "  execute_process(COMMAND ${q} RESULT_VARIABLE rc)\n"
            "  if(NOT rc EQUAL 0)\n    message(FATAL_ERROR \"rendering the reference failed (exit \${rc})\")\n"
-           "  endif()\n  file(GLOB exrs [=[${work}.ref/*.exr]=])\n  file(RENAME \${exrs} [=[${ref}]=])\nendif()\n")
+           "  endif()\n  file(GLOB exrs [=[${work}.ref/*.exr]=])\n"
+           "  get_filename_component(ref_dir [=[${ref}]=] DIRECTORY)\n  file(MAKE_DIRECTORY \${ref_dir})\n"
+           "  file(RENAME \${exrs} [=[${ref}]=])\nendif()\n")
   endif()
   _snowfx_image_test_quote(q ${render_cmd})
   string(APPEND body "execute_process(COMMAND ${q} RESULT_VARIABLE rc)\n"
