@@ -76,7 +76,9 @@ TEST(Mold, FlatGroundIsAClosedSlabOfTheRightVolume) {
     ASSERT_EQ(depth.name, "snow_depth");
     for (size_t v = 0; v < m.mold.mesh.positions.size(); ++v) {
         glm::vec3 p = m.mold.mesh.positions[v];
-        if (std::abs(p.x) < 0.7f && std::abs(p.z) < 0.7f) EXPECT_NEAR(depth.data[v], 0.1, 0.005);
+        if (std::abs(p.x) < 0.7f && std::abs(p.z) < 0.7f) {
+            EXPECT_NEAR(depth.data[v], 0.1, 0.005);
+        }
         EXPECT_GT(p.y, -0.02f) << "never a voxel below the ground";
     }
 }

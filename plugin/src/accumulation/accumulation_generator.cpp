@@ -36,6 +36,7 @@
 // Outputs: mesh "snow" (closed; "snow_depth", "whiteness"), mesh "terrain"
 // (perlin only; "color"), points "falling_snow", stats.
 #include "accumulation/accumulation_generator.h"
+#include "abi/param_defs.h"
 
 #include "accumulation/meshing.h"
 #include "accumulation/simulation.h"
@@ -51,25 +52,9 @@ namespace {
 
 using plugin::ParamDef;
 
-ParamDef num(const char* name, snowfx_param_type type, double def, double lo, double hi, const char* unit,
-             const char* doc) {
-    ParamDef d;
-    d.name = name; d.type = type; d.default_number[0] = def; d.min_value = lo; d.max_value = hi;
-    d.unit = unit; d.doc = doc;
-    return d;
-}
-ParamDef vec(const char* name, glm::dvec3 def, const char* unit, const char* doc) {
-    ParamDef d;
-    d.name = name; d.type = SNOWFX_PARAM_VEC3;
-    d.default_number[0] = def.x; d.default_number[1] = def.y; d.default_number[2] = def.z;
-    d.unit = unit; d.doc = doc;
-    return d;
-}
-ParamDef choice(const char* name, const char* def, const char* values, const char* doc) {
-    ParamDef d;
-    d.name = name; d.type = SNOWFX_PARAM_ENUM; d.default_string = def; d.enum_values = values; d.doc = doc;
-    return d;
-}
+constexpr auto& num = plugin::number_param;
+constexpr auto& vec = plugin::vec3_param;
+constexpr auto& choice = plugin::enum_param;
 
 constexpr double kInf = 1e300;
 constexpr auto F = SNOWFX_PARAM_FLOAT;

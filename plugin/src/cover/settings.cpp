@@ -23,24 +23,14 @@
 //   wind_fetch      m     distance upwind within which an obstacle shelters; 0 = auto (10 * depth).
 //   density         kg/m3 snow density, for the reported snow_mass_kg and swe_mm.
 #include "cover/settings.h"
+#include "abi/param_defs.h"
 
 #include <cmath>
 
 namespace snowfx::plugin::cover {
 namespace {
 
-ParamDef num(const char* name, snowfx_param_type type, double def, double lo, double hi, const char* unit,
-             const char* doc) {
-    ParamDef d;
-    d.name = name;
-    d.type = type;
-    d.default_number[0] = def;
-    d.min_value = lo;
-    d.max_value = hi;
-    d.unit = unit;
-    d.doc = doc;
-    return d;
-}
+constexpr auto& num = number_param;
 
 ParamDef vec3(const char* name, glm::dvec3 def, const char* doc) {
     ParamDef d = num(name, SNOWFX_PARAM_VEC3, 0, -1e6, 1e6, "", doc);

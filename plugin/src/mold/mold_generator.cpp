@@ -19,22 +19,12 @@
 // cover's (mass_deposited_kg, mass_lost_kg ...) plus the mold's snow_volume_m3,
 // snow_mass_kg and swe_mm (from the mesh volume), mold_points, mold_triangles.
 #include "mold/mold.h"
+#include "abi/param_defs.h"
 
 namespace snowfx::plugin::mold {
 namespace {
 
-ParamDef num(const char* name, snowfx_param_type type, double def, double lo, double hi, const char* unit,
-             const char* doc) {
-    ParamDef d;
-    d.name = name;
-    d.type = type;
-    d.default_number[0] = def;
-    d.min_value = lo;
-    d.max_value = hi;
-    d.unit = unit;
-    d.doc = doc;
-    return d;
-}
+constexpr auto& num = number_param;
 
 }  // namespace
 

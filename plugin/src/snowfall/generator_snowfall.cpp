@@ -23,6 +23,7 @@
 // bytes_per_instance (4-byte prototype id + 2 × 12 floats = 100 B: instances reference prototypes by id,
 // geometry is never copied), prototype_triangles.
 #include "snowfall/generator_snowfall.h"
+#include "abi/param_defs.h"
 
 #include "flakes/flake_prototypes.h"
 #include "snowfall/snowfall_motion.h"
@@ -35,25 +36,9 @@
 namespace snowfx::plugin::snowfall {
 namespace {
 
-ParamDef number(const char* name, snowfx_param_type type, double def, double lo, double hi, const char* unit,
-                const char* doc) {
-    ParamDef d;
-    d.name = name; d.type = type; d.default_number[0] = def;
-    d.min_value = lo; d.max_value = hi; d.unit = unit; d.doc = doc;
-    return d;
-}
-ParamDef vec3(const char* name, glm::dvec3 def, const char* unit, const char* doc) {
-    ParamDef d;
-    d.name = name; d.type = SNOWFX_PARAM_VEC3;
-    d.default_number[0] = def.x; d.default_number[1] = def.y; d.default_number[2] = def.z;
-    d.unit = unit; d.doc = doc;
-    return d;
-}
-ParamDef choice(const char* name, const char* def, const char* values, const char* doc) {
-    ParamDef d;
-    d.name = name; d.type = SNOWFX_PARAM_ENUM; d.default_string = def; d.enum_values = values; d.doc = doc;
-    return d;
-}
+constexpr auto& number = number_param;
+constexpr auto& vec3 = vec3_param;
+constexpr auto& choice = enum_param;
 
 std::vector<ParamDef> snowfall_params() {
     const auto F = SNOWFX_PARAM_FLOAT, I = SNOWFX_PARAM_INT;
