@@ -1,5 +1,6 @@
 #include "flakes/flake_prototypes.h"
 
+#include "abi/param_defs.h"
 #include "flakes/flake_image.h"
 
 #include <algorithm>
@@ -7,13 +8,7 @@
 namespace snowfx::plugin::flakes {
 
 std::vector<ParamDef> flake_params(int count_default, double diameter_default) {
-    auto num = [](const char* name, snowfx_param_type type, double def, double lo, double hi, const char* unit,
-                  const char* doc) {
-        ParamDef d;
-        d.name = name; d.type = type; d.default_number[0] = def;
-        d.min_value = lo; d.max_value = hi; d.unit = unit; d.doc = doc;
-        return d;
-    };
+    const auto num = number_param;
     const auto F = SNOWFX_PARAM_FLOAT, I = SNOWFX_PARAM_INT;
     std::vector<ParamDef> t = {
         num("alpha", F, 1.0, 0.0, 1e9, "", "Diffusion rate alpha of Reiter's automaton; stable up to 8/3 (rejected above), warns above 2."),
@@ -33,11 +28,8 @@ std::vector<ParamDef> flake_params(int count_default, double diameter_default) {
         num("triangle_budget", I, 4000, 100, 1e7, "triangles", "Upper bound on each prototype's triangle count (outline and relief simplified to fit)."),
         num("image_size", I, 256, 0, 8192, "px", "Side of each crystal image output (0: no images)."),
     };
-    ParamDef relief;
-    relief.name = "relief"; relief.type = SNOWFX_PARAM_ENUM; relief.default_string = "auto";
-    relief.enum_values = "auto|age|freeze";
-    relief.doc = "Thickness relief source: age map s-1 (auto when gamma > 0), or freeze time (auto when gamma = 0).";
-    t.push_back(relief);
+    t.push_back(enum_param("relief", "auto", "auto|age|freeze",
+                           "Thickness relief source: age map s-1 (auto when gamma > 0), or freeze time (auto when gamma = 0)."));
     return t;
 }
 
