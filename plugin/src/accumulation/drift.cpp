@@ -46,20 +46,7 @@ int64_t DriftSolver::sweep(Heightfield& f, const DriftSettings& s) {
         [](int64_t a, int64_t b) { return a + b; });
     if (moved == 0) return 0;
 
-    int64_t* snow_w = f.snow().data();
-    tbb::parallel_for(tbb::blocked_range<int>(0, nz, 8), [&](const tbb::blocked_range<int>& r) {
-        for (int j = r.begin(); j != r.end(); ++j) {
-            for (int i = 0; i < nx; ++i) {
-                const size_t k = f.index(i, j);
-                int64_t d = -out_x_[k] - out_z_[k];
-                const int iu = i - sx, ju = j - sz;  // upwind neighbours feed this node
-                if (iu >= 0 && iu < nx) d += out_x_[f.index(iu, j)];
-                if (ju >= 0 && ju < nz) d += out_z_[f.index(i, ju)];
-                snow_w[k] += d;
-            }
-            f.refresh_top_row(j);
-        }
-    });
+    f.transfer(out_x_, out_z_, sx, sz);
     return moved;
 }
 

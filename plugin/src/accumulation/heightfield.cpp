@@ -106,4 +106,20 @@ int64_t Heightfield::total_snow() const {
 float Heightfield::max_top() const { return *std::max_element(top_.begin(), top_.end()); }
 float Heightfield::min_top() const { return *std::min_element(top_.begin(), top_.end()); }
 
+void Heightfield::transfer(const std::vector<int64_t>& out_x, const std::vector<int64_t>& out_z, int sx, int sz) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, nz_, 8), [&](const tbb::blocked_range<int>& r) {
+        for (int j = r.begin(); j != r.end(); ++j) {
+            for (int i = 0; i < nx_; ++i) {
+                const size_t k = index(i, j);
+                int64_t d = -out_x[k] - out_z[k];
+                const int iu = i - sx, ju = j - sz;  // the neighbours that send to this node
+                if (iu >= 0 && iu < nx_) d += out_x[index(iu, j)];
+                if (ju >= 0 && ju < nz_) d += out_z[index(i, ju)];
+                snow_[k] += d;
+            }
+            refresh_top_row(j);
+        }
+    });
+}
+
 }  // namespace snowfx::accumulation

@@ -60,6 +60,11 @@ public:
     void refresh_top();                            // whole grid, parallel rows
     void refresh_top_row(int j);
 
+    // Moves snow between neighbours, exactly (integer quanta): node (i, j)
+    // sends out_x[k] to (i + sx, j) and out_z[k] to (i, j + sz), sx, sz = +-1;
+    // flows off the grid must be 0. Refreshes top(). Parallel over rows.
+    void transfer(const std::vector<int64_t>& out_x, const std::vector<int64_t>& out_z, int sx, int sz);
+
     int64_t total_snow() const;                   // quanta
     double snow_volume() const { return double(total_snow()) * kQuantum * cell_area(); }
     float max_top() const;

@@ -90,19 +90,7 @@ int64_t ReposeSolver::sweep(Heightfield& f, const ReposeSettings& s) {
     if (moved == 0) return 0;
 
     // Pass 2: apply (each node sums its four edges; integer, exact).
-    int64_t* snow_w = f.snow().data();
-    tbb::parallel_for(tbb::blocked_range<int>(0, nz, 8), [&](const tbb::blocked_range<int>& r) {
-        for (int j = r.begin(); j != r.end(); ++j) {
-            for (int i = 0; i < nx; ++i) {
-                const size_t k = f.index(i, j);
-                int64_t d = -flux_x_[k] - flux_z_[k];
-                if (i > 0) d += flux_x_[k - 1];
-                if (j > 0) d += flux_z_[k - size_t(nx)];
-                snow_w[k] += d;
-            }
-            f.refresh_top_row(j);
-        }
-    });
+    f.transfer(flux_x_, flux_z_, 1, 1);
     return moved;
 }
 
