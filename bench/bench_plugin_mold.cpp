@@ -1,16 +1,29 @@
-// Benchmark: the full-resolution Stanford Dragon scaled x10 (about 2 m long)
-// under 10 cm of snow: time and peak memory of deployment + occlusion + mold
-// at voxel sizes 10, 5 and 2.5 mm, and the mold's triangle count.
-//   bench_plugin_mold [voxel_mm ...]      (default: 10 5 2.5)
+// Benchmark (issue 5): the full-resolution Stanford Dragon (871,414 triangles)
+// scaled x10 (about 2 m long) under 10 cm of snow: time and peak memory of
+// deployment + occlusion + mold at voxel sizes 10, 5 and 2.5 mm, and the
+// mold's triangle count.
+//
+//   bench_plugin_mold [--stability on|off] [--timeout S] [voxel_mm ...]   (default: on, 900 s, 10 5 2.5)
+//
+// Each voxel size runs in its own child process (this program re-executed
+// with --one MM), so each row's peak memory is that run's own high-water mark
+// (the child's VmHWM, and the kernel's ru_maxrss from wait4 as a check). A
+// child past the timeout is killed and reported. The machine's load average
+// is printed with each row: other work on the 2 cores slows the figures.
 // Needs assets/stanford-dragon/dragon_vrip.ply (run scripts/fetch-assets.sh).
 #include "core/mesh.h"
 #include "cover/coverage.h"
 #include "mold/mold.h"
 
+#include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -24,7 +37,7 @@ bool read_ascii_ply(const std::string& path, std::vector<glm::vec3>& pos, std::v
     std::ifstream f(path);
     if (!f) return false;
     std::string line;
-    size_t nv = 0, nf = 0, vprops = 0;
+    size_t nv = 0, nf = 0;
     bool in_vertex = false;
     while (std::getline(f, line)) {
         std::istringstream s(line);
@@ -37,8 +50,6 @@ bool read_ascii_ply(const std::string& path, std::vector<glm::vec3>& pos, std::v
             s >> what >> n;
             in_vertex = what == "vertex";
             if (in_vertex) nv = n; else if (what == "face") nf = n;
-        } else if (w == "property" && in_vertex) {
-            ++vprops;
         } else if (w == "end_header") {
             break;
         }
@@ -58,19 +69,31 @@ bool read_ascii_ply(const std::string& path, std::vector<glm::vec3>& pos, std::v
         for (auto& v : poly) s >> v;
         for (size_t t = 1; t + 1 < k; ++t) idx.insert(idx.end(), {poly[0], poly[t], poly[t + 1]});
     }
-    (void)vprops;
     return bool(f);
 }
 
-double peak_mb() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_maxrss / 1024.0;
+// This process's peak resident set (VmHWM), GB.
+double vm_hwm_gb() {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    while (std::getline(f, line))
+        if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0 / 1024.0;
+    return 0;
 }
 
-}  // namespace
+std::string load_average() {
+    std::ifstream f("/proc/loadavg");
+    std::string a, b, c;
+    f >> a >> b >> c;
+    return a + " " + b + " " + c;
+}
 
-int main(int argc, char** argv) {
+double seconds_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Child: one voxel size; prints one "RESULT ..." line.
+int run_one(double mm, bool stability, const std::string& vdb) {
     const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
     InputMesh dragon;
     auto t0 = std::chrono::steady_clock::now();
@@ -79,39 +102,141 @@ int main(int argc, char** argv) {
         return 1;
     }
     for (auto& p : dragon.positions) p *= 10.0f;  // ~2 m long
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (auto& p : dragon.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     dragon.name = "dragon";
     dragon.flags = SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER;
     dragon.normals = core::vertex_normals(dragon.positions, dragon.indices);
-    double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("dragon: %zu triangles, %.2f x %.2f x %.2f m, loaded in %.1f s\n", dragon.indices.size() / 3,
-                hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, load_s);
-    std::vector<InputMesh> scene = {dragon};
-    std::vector<double> voxels_mm = {10, 5, 2.5};
-    if (argc > 1) {
-        voxels_mm.clear();
-        for (int i = 1; i < argc; ++i) voxels_mm.push_back(std::atof(argv[i]));
+    const double load_s = seconds_since(t0);
+    std::vector<InputMesh> scene = {std::move(dragon)};
+
+    cover::CoverSettings cs;
+    cs.depth = 0.10;
+    cs.spread_deg = 10;
+    cs.rays = 64;
+    cs.sample_spacing = 0.004;  // the scan's own resolution (~2 mm edges) is kept where finer
+    cs.stability = stability;
+    mold::MoldSettings ms;
+    ms.voxel_size = mm / 1000.0;
+    ms.vdb_path = vdb;
+    ms.memory_limit_gb = 0;  // measure, do not refuse
+    auto a = std::chrono::steady_clock::now();
+    auto cov = cover::compute_coverage(scene, cs, nullptr);
+    const double cover_s = seconds_since(a);
+    const double cover_gb = vm_hwm_gb();
+    std::printf("DEPLOYED %.1f s, %.2f GB\n", cover_s, cover_gb);
+    std::fflush(stdout);
+    size_t samples = 0;
+    std::vector<double> depths;
+    for (const auto& c : cov.surfaces) {
+        samples += c.positions.size();
+        for (double t : c.thickness) if (t > 0) depths.push_back(t);
     }
-    std::printf("%8s %10s %10s %10s %10s %12s %12s\n", "voxel", "cover_s", "mold_s", "total_s", "peak_MB", "triangles",
-                "volume_m3");
+    std::sort(depths.begin(), depths.end());
+    const double p99 = depths.empty() ? 0 : depths[size_t(0.99 * double(depths.size() - 1))];
+    const double dmax = depths.empty() ? 0 : depths.back();
+    auto b = std::chrono::steady_clock::now();
+    auto r = mold::build_mold(cov, scene, ms, cs.depth, nullptr);
+    const double mold_s = seconds_since(b);
+    std::string stages;
+    for (const auto& [name, sec] : r.stage_seconds) stages += " " + name + "=" + std::to_string(int(std::lround(sec)));
+    std::printf("STAGES%s\n", stages.c_str());
+    std::printf("RESULT %g %.1f %.1f %.1f %.3f %.3f %zu %zu %d %.5f %.3f %zu %zu %.4f %.4f\n", mm, load_s, cover_s,
+                mold_s, cover_gb, vm_hwm_gb(), r.mesh.indices.size() / 3, r.point_count, r.band_voxels, r.volume_m3,
+                r.estimated_bytes / 1e9, r.clamped_vertices, samples, p99, dmax);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    bool stability = true;
+    double timeout_s = 900;
+    std::vector<double> voxels_mm;
+    double one = 0;
+    std::string vdb;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--stability" && i + 1 < argc) stability = std::string(argv[++i]) != "off";
+        else if (a == "--timeout" && i + 1 < argc) timeout_s = std::atof(argv[++i]);
+        else if (a == "--one" && i + 1 < argc) one = std::atof(argv[++i]);
+        else if (a == "--vdb" && i + 1 < argc) vdb = argv[++i];
+        else voxels_mm.push_back(std::atof(a.c_str()));
+    }
+    if (one > 0) return run_one(one, stability, vdb);
+    if (voxels_mm.empty()) voxels_mm = {10, 5, 2.5};
+
+    std::printf("Stanford dragon (871,414 triangles) x10, 10 cm of snow, spread 10 deg, 64 rays, sample spacing 4 mm, "
+                "stability %s; each row its own process; 2 cores shared\n",
+                stability ? "on" : "off");
+    std::printf("%7s %9s %8s %8s %8s %8s %11s %8s %5s %9s %7s %8s  %s\n", "voxel", "deploy_s", "mold_s", "total_s",
+                "peak_GB", "est_GB", "triangles", "spheres", "band", "volume", "clamped", "max_d_m", "load avg before");
+    std::fflush(stdout);
     for (double mm : voxels_mm) {
-        cover::CoverSettings cs;
-        cs.depth = 0.10;
-        cs.spread_deg = 10;
-        cs.rays = 64;
-        cs.sample_spacing = 0.004;  // the scan's own resolution (~2 mm edges) is kept where finer
-        mold::MoldSettings ms;
-        ms.voxel_size = mm / 1000.0;
-        auto a = std::chrono::steady_clock::now();
-        auto cov = cover::compute_coverage(scene, cs, nullptr);
-        auto b = std::chrono::steady_clock::now();
-        auto r = mold::build_mold(cov, scene, ms, cs.depth, nullptr);
-        auto c = std::chrono::steady_clock::now();
-        double ts = std::chrono::duration<double>(b - a).count(), tm = std::chrono::duration<double>(c - b).count();
-        std::printf("%6.1fmm %10.1f %10.1f %10.1f %10.0f %12zu %12.4f\n", mm, ts, tm, ts + tm, peak_mb(),
-                    r.mesh.indices.size() / 3, r.volume_m3);
+        const std::string load = load_average();
+        int out[2];
+        if (pipe(out) != 0) return 1;
+        const pid_t pid = fork();
+        if (pid == 0) {
+            dup2(out[1], STDOUT_FILENO);
+            close(out[0]), close(out[1]);
+            const std::string mm_s = std::to_string(mm);
+            execl("/proc/self/exe", argv[0], "--one", mm_s.c_str(), "--stability", stability ? "on" : "off",
+                  (char*)nullptr);
+            _exit(127);
+        }
+        close(out[1]);
+        auto start = std::chrono::steady_clock::now();
+        std::string text;
+        bool killed = false;
+        int status = 0;
+        rusage ru{};
+        for (;;) {
+            fd_set fds;
+            FD_ZERO(&fds);
+            FD_SET(out[0], &fds);
+            timeval tv{1, 0};
+            if (select(out[0] + 1, &fds, nullptr, nullptr, &tv) > 0) {
+                char buf[4096];
+                const ssize_t n = read(out[0], buf, sizeof buf);
+                if (n > 0) text.append(buf, size_t(n));
+                if (n == 0) break;
+            }
+            if (!killed && seconds_since(start) > timeout_s) kill(pid, SIGKILL), killed = true;
+        }
+        close(out[0]);
+        wait4(pid, &status, 0, &ru);
+        const double wall = seconds_since(start);
+        const double kernel_peak_gb = ru.ru_maxrss / 1024.0 / 1024.0;
+        const double cpu_s = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                             1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+        const size_t at = text.find("RESULT ");
+        if (killed || at == std::string::npos) {
+            std::printf("%5.1fmm  did not finish: %s after %.0f s, %.0f CPU s (peak so far %.2f GB)%s  %s\n", mm,
+                        killed ? "killed at the timeout" : "failed", wall, cpu_s, kernel_peak_gb,
+                        WIFSIGNALED(status) ? (std::string(" signal ") + std::to_string(WTERMSIG(status))).c_str() : "",
+                        load.c_str());
+            const size_t dep = text.find("DEPLOYED ");
+            if (dep != std::string::npos)
+                std::printf("        (deployment had finished: %s)\n", text.substr(dep + 9, text.find('\n', dep) - dep - 9).c_str());
+            std::fflush(stdout);
+            continue;
+        }
+        double v, load_s, cover_s, mold_s, cover_gb, peak_gb, vol, est;
+        size_t tris, spheres, clamped, samples;
+        int band;
+        double p99, dmax;
+        std::sscanf(text.c_str() + at, "RESULT %lf %lf %lf %lf %lf %lf %zu %zu %d %lf %lf %zu %zu %lf %lf", &v, &load_s,
+                    &cover_s, &mold_s, &cover_gb, &peak_gb, &tris, &spheres, &band, &vol, &est, &clamped, &samples,
+                    &p99, &dmax);
+        std::printf("%5.1fmm %9.1f %8.1f %8.1f %8.2f %8.2f %11zu %8zu %5d %9.4f %7zu %8.3f  %s\n", mm, cover_s, mold_s,
+                    cover_s + mold_s, std::max(peak_gb, kernel_peak_gb), est, tris, spheres, band, vol, clamped, dmax,
+                    load.c_str());
+        const size_t st = text.find("STAGES");
+        const std::string stages = st == std::string::npos ? "" : text.substr(st + 6, text.find('\n', st) - st - 6);
+        std::printf("        (CPU %.0f s of the child, load included; load %.1f s not counted; peak after deployment %.2f GB; %zu covered samples; depth p99 "
+                    "%.3f m; mold stages, s:%s)\n",
+                    cpu_s, load_s, cover_gb, samples, p99, stages.c_str());
         std::fflush(stdout);
     }
+    std::printf("load average after: %s\n", load_average().c_str());
     return 0;
 }

@@ -4,8 +4,10 @@
 //      path tracer cast (recorded during a 1-thread render);
 //   2. the path tracer's rays/s and samples/s, in the same run;
 // ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up.
-// Usage: bench_render [--spp N] [--images DIR]   (DIR: also renders preview
-// PNGs of the dragon under sun + sky and under a procedural HDR environment).
+// Usage: bench_render [--spp N] [--images DIR] [--render-only THREADS]
+//   --images DIR: also renders preview PNGs of the dragon under sun + sky and
+//   under a procedural HDR environment; --render-only: only the path-tracer
+//   render (no recording, no replay), for profiling with perf.
 #include "render/api.h"
 #include "render/embree_scene.h"
 #include "render/integrator.h"
@@ -172,11 +174,13 @@ double replay(const render::RenderGeometry& rg, const std::vector<render::Record
 int main(int argc, char** argv) {
     int spp = 2;
     std::string images;
+    int render_only = 0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--spp" && i + 1 < argc) spp = std::atoi(argv[++i]);
         else if (a == "--images" && i + 1 < argc) images = argv[++i];
-        else { std::cerr << "usage: bench_render [--spp N] [--images DIR]\n"; return 2; }
+        else if (a == "--render-only" && i + 1 < argc) render_only = std::atoi(argv[++i]);
+        else { std::cerr << "usage: bench_render [--spp N] [--images DIR] [--render-only THREADS]\n"; return 2; }
     }
     const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
     if (!std::filesystem::exists(path)) {
@@ -196,6 +200,14 @@ int main(int argc, char** argv) {
     Bench b;
     setup(b, dragon, 1280, 720);
     sun_and_sky(b.scene);
+    if (render_only > 0) {
+        const render::Film f = render_bench(b, spp, render_only);
+        const double rays = std::stod(f.metadata.at("snowfx:rays"));
+        const double secs = std::stod(f.metadata.at("snowfx:render_seconds"));
+        std::printf("threads %d: path tracer %.2f Mrays/s, %.3f Msamples/s (%d spp, %.2f s)\n", render_only,
+                    rays / secs / 1e6, double(f.width) * f.height * spp / secs / 1e6, spp, secs);
+        return 0;
+    }
 
     // Record the rays of a 1-thread, 1-spp render.
     std::vector<render::RecordedRay> log;

@@ -129,8 +129,18 @@ TEST(SbatchScript, EachContiguousTaskRendersItsChunk) {
         EXPECT_EQ(args[1], "/scenes/turn table.json");
         EXPECT_EQ(parse_frame_spec(frames_arg(args)), parse_frame_spec(p.chunk_specs[i])) << frames_arg(args);
         EXPECT_NE(std::find(args.begin(), args.end(), "--skip-existing"), args.end());
+        // A killed or requeued task continues its frame from the checkpoint.
+        EXPECT_NE(std::find(args.begin(), args.end(), "--resume"), args.end());
+        auto ck = std::find(args.begin(), args.end(), "--checkpoint");
+        ASSERT_NE(ck, args.end());
+        ASSERT_NE(ck + 1, args.end());
+        EXPECT_EQ(*(ck + 1), "60");
         EXPECT_EQ(args[args.size() - 3], "out/frame_####.exr");
     }
+    o.checkpoint_seconds = 0;  // only the SIGTERM flush: no periodic checkpoints
+    auto args = run_task(p, o, p.task_ids[0]);
+    EXPECT_EQ(std::find(args.begin(), args.end(), "--checkpoint"), args.end());
+    EXPECT_NE(std::find(args.begin(), args.end(), "--resume"), args.end());
 }
 
 TEST(SbatchScript, SteppedAndTableTasksRenderTheirChunks) {

@@ -59,10 +59,21 @@ TEST(CoverMesh, ScalingSceneAndDepthScalesTheResult) {
     for (size_t i = 0; i < a.surfaces.size(); ++i) {
         ASSERT_EQ(a.surfaces[i].positions.size(), b.surfaces[i].positions.size()) << "same resampling";
         // Samples exactly on a contact line (the post standing on the ground) may go
-        // either way with float rounding; every other one scales exactly.
+        // either way with float rounding; every other one scales exactly, except the
+        // snow that slid and settled: its resting place depends on the order of tiny
+        // moves (slopes settle anywhere within +-0.5 % of the repose slope), so it is
+        // compared within a quarter of the sample spacing (check 10: within a voxel).
         size_t off = 0, n = a.surfaces[i].positions.size();
-        for (size_t v = 0; v < n; ++v)
-            off += std::abs(b.surfaces[i].thickness[v] - k * a.surfaces[i].thickness[v]) > 1e-4 * k * 0.1;
+        const double settled_tol = 0.25 * b.sample_spacing;
+        for (size_t v = 0; v < n; ++v) {
+            const auto &sa = a.surfaces[i], &sb = b.surfaces[i];
+            const double diff = std::abs(sb.thickness[v] - k * sa.thickness[v]);
+            if (sa.thickness[v] > sa.deposit[v] * (1 + 1e-6) || sb.thickness[v] > sb.deposit[v] * (1 + 1e-6)) {
+                EXPECT_LT(diff, settled_tol) << sa.name << " vertex " << v;
+            } else {
+                off += diff > 1e-4 * k * 0.1;
+            }
+        }
         EXPECT_LT(double(off), 0.005 * double(n)) << a.surfaces[i].name << ": " << off << " of " << n;
     }
 }

@@ -105,7 +105,12 @@ TEST(CoverDepth, StabilityConservesMassAndDropsRoofSnowOnTheGround) {
     EXPECT_NEAR(roof_final, 0.1 * roof_deposit, 1e-6 * roof_deposit) << "60 deg > repose: dusting only";
     EXPECT_NEAR(ground_final - ground_deposit, roof_deposit - roof_final, 1e-6 * roof_deposit);
     // It lands beyond the low eave (x < -0.3), not under the roof (beyond the 5-degree
-    // penumbra: up to 0.13 m wide under the high eave).
+    // penumbra: up to 0.13 m wide under the high eave), and rests there as a pile at
+    // the repose slope s against the roof's shadow: its toe is within h / s of the
+    // eave, h = sqrt(2 s V), V the slid volume per metre of eave (test_repose.cpp).
+    const double slope = std::tan(s.repose_deg * M_PI / 180.0);
+    const double V = (roof_deposit - roof_final) / s.density / 1.2;
+    const double reach = std::sqrt(2 * slope * V) / slope + 3 * s.sample_spacing;
     double landed_beyond_eave = 0;
     for (size_t v = 0; v < ground.positions.size(); ++v) {
         const glm::vec3 p = ground.positions[v];
@@ -113,7 +118,8 @@ TEST(CoverDepth, StabilityConservesMassAndDropsRoofSnowOnTheGround) {
         if (p.x > -0.25f && p.x < 0.15f && std::abs(p.z) < 0.45f) {
             EXPECT_EQ(ground.thickness[v], 0.0) << p.x << " " << p.z;
         }
-        if (p.x < -0.3f && p.x > -0.45f) landed_beyond_eave += extra * ground.area[v] * s.density;
+        // Within the toe's reach of the eave (a segment: the pile wraps its ends).
+        if (std::hypot(std::max(0.0, -0.3 - p.x), std::max(0.0, std::abs(p.z) - 0.6)) < reach) landed_beyond_eave += extra * ground.area[v] * s.density;
     }
     EXPECT_NEAR(landed_beyond_eave, roof_deposit - roof_final, 1e-6 * roof_deposit);
 }

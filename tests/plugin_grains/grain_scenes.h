@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
 namespace grains_test {
@@ -105,6 +107,34 @@ inline PileAngle pile_angle(const std::vector<glm::vec3>& pos, float r, int sect
     out.stderr_deg = std::sqrt(v / double(angles.size()));
     out.sectors = sectors;
     return out;
+}
+
+// An icosphere of radius R (subdivided `levels` times), outward winding.
+inline void icosphere(float R, int levels, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
+    const float t = (1 + std::sqrt(5.0f)) / 2;
+    pos = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    idx = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
+           3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+    for (auto& p : pos) p = glm::normalize(p);
+    for (int l = 0; l < levels; ++l) {
+        std::vector<uint32_t> next;
+        std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+        auto midpoint = [&](uint32_t a, uint32_t b) {
+            auto key = std::minmax(a, b);
+            auto it = mid.find(key);
+            if (it != mid.end()) return it->second;
+            pos.push_back(glm::normalize(pos[a] + pos[b]));
+            return mid[key] = uint32_t(pos.size() - 1);
+        };
+        for (size_t i = 0; i < idx.size(); i += 3) {
+            uint32_t a = idx[i], b = idx[i + 1], c = idx[i + 2];
+            uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+            next.insert(next.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+        }
+        idx = next;
+    }
+    for (auto& p : pos) p *= R;
 }
 
 // Smallest centre distance over the sum of radii, minus one (negative: the

@@ -246,6 +246,8 @@ TEST(GrainSolver, BadSettingsAreRejectedNamingTheParameter) {
               std::string::npos);
     EXPECT_NE(with([](SolverSettings& s) { s.iterations = 0; }).find("iterations"), std::string::npos);
     EXPECT_NE(with([](SolverSettings& s) { s.cohesion = 1.5f; }).find("cohesion"), std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.rolling_resistance = -0.1f; }).find("rolling_resistance"),
+              std::string::npos);
     EXPECT_NE(with([](SolverSettings& s) { s.damping = -1; }).find("damping"), std::string::npos);
     EXPECT_NE(with([](SolverSettings& s) { s.sleep_velocity = std::nanf(""); }).find("sleep_threshold"),
               std::string::npos);

@@ -1,6 +1,6 @@
 // The volume mold: closed 2-manifold oriented mesh, contact with the host,
 // volume, determinism, scale, bad parameters (snow-physics.md 9, 10).
-#include "../plugin_cover/cover_scenes.h"
+#include "mold_run.h"
 #include "core/ray_scene.h"
 #include "core/rng.h"
 #include "mold/mold.h"
@@ -14,40 +14,6 @@ using plugin::cover::CoverSettings;
 using plugin::mold::MoldSettings;
 
 namespace {
-
-struct Molded {
-    plugin::cover::Coverage cov;
-    plugin::mold::MoldResult mold;
-};
-
-Molded run(const std::vector<InputMesh>& scene, double depth, double voxel, double noise = 0) {
-    CoverSettings cs;
-    cs.depth = depth;
-    cs.spread_deg = 5;
-    cs.rays = 16;
-    cs.sample_spacing = 2 * voxel;
-    MoldSettings ms;
-    ms.voxel_size = voxel;
-    ms.noise_amplitude = noise;
-    ms.clump_amplitude = noise;
-    ms.noise_frequency = 4 / depth;
-    ms.seed = 3;
-    Molded m;
-    m.cov = plugin::cover::compute_coverage(scene, cs, nullptr);
-    m.mold = plugin::mold::build_mold(m.cov, scene, ms, depth, nullptr);
-    return m;
-}
-
-void expect_closed(const plugin::OutMesh& m) {
-    auto r = plugin::core::check_closed_mesh(m.positions, m.indices);
-    EXPECT_GT(m.indices.size(), 0u);
-    EXPECT_EQ(r.boundary_edges, 0u) << "watertight";
-    EXPECT_EQ(r.nonmanifold_edges, 0u) << "2-manifold edges";
-    EXPECT_EQ(r.nonmanifold_vertices, 0u) << "2-manifold vertices";
-    EXPECT_EQ(r.misoriented_edges, 0u) << "consistently oriented";
-    EXPECT_EQ(r.degenerate_triangles, 0u);
-    EXPECT_GT(r.volume, 0) << "outward";
-}
 
 // Inside test by ray parity (every crossing along +x counted).
 bool inside(const plugin::core::RayScene& s, glm::vec3 p) {
@@ -208,4 +174,22 @@ TEST(Mold, BadVoxelSizeNamesTheParameter) {
     } catch (const plugin::InvalidArgument& e) {
         EXPECT_EQ(std::string(e.what()), "voxel_size: expected a value in [0, 100], got -1");
     }
+}
+
+TEST(Mold, StackedBlocksKeepTheSnowOnTheLowerStep) {
+    // A lantern's plinth: a wide block under a narrower one, both targets.
+    std::vector<InputMesh> scene = {box({-0.475f, -0.155f, -0.475f}, {0.475f, 0.195f, 0.475f}, "plinth", 1),
+                                    box({-0.3f, 0.195f, -0.3f}, {0.3f, 0.355f, 0.3f}, "base", 2)};
+    auto m = run(scene, 0.06, 0.01);
+    expect_closed(m.mold.mesh);
+    int ring = 0, top = 0;
+    for (size_t v = 0; v < m.mold.mesh.positions.size(); ++v) {
+        const glm::vec3 p = m.mold.mesh.positions[v];
+        if (m.mold.mesh.normals[v].y < 0.9f) continue;
+        const float r = std::max(std::abs(p.x), std::abs(p.z));
+        if (r > 0.33f && r < 0.44f && p.y > 0.2f && p.y < 0.3f) ++ring;
+        if (r < 0.25f && p.y > 0.36f) ++top;
+    }
+    EXPECT_GT(top, 100) << "snow on the upper block";
+    EXPECT_GT(ring, 100) << "snow on the lower block's exposed ring";
 }

@@ -171,7 +171,9 @@ TEST(SnowSurface, FacetLobeSamplingMatchesEvalAndConservesEnergy) {
             EXPECT_NEAR(frac, mean, 4 * std::sqrt(se_frac * se_frac + se * se)) << "roughness " << roughness << " cos " << cos_o;
             EXPECT_GT(frac, 0.005) << "the facet lobe should reflect something";
             // Low weight near normal incidence (ice R0 = 0.018): snow is not plastic.
-            if (cos_o > 0.9f) EXPECT_LT(frac, 0.05) << "roughness " << roughness;
+            if (cos_o > 0.9f) {
+                EXPECT_LT(frac, 0.05) << "roughness " << roughness;
+            }
         }
     }
 }

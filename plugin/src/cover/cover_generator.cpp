@@ -7,9 +7,12 @@
 // Outputs: one mesh "cover:<target name>" per covered target (material
 // "snow"); stats snow_mass_kg, swe_mm (mass over the horizontal projection of
 // the targets' upward faces), snow_volume_m3, mass_deposited_kg, mass_lost_kg
-// (slid or fell off every target), sample_spacing_m.
+// (slid or fell off every target), sample_spacing_m, max_thickness_m (the
+// largest slope-normal snow thickness on any vertex).
 #include "cover/cover_mesh.h"
 #include "cover/coverage.h"
+
+#include <algorithm>
 
 namespace snowfx::plugin::cover {
 namespace {
@@ -21,6 +24,10 @@ void add_coverage_stats(const Coverage& cov, const CoverSettings& s, Output& out
     out.stats.push_back({"mass_deposited_kg", cov.mass_deposited_kg, "kg"});
     out.stats.push_back({"mass_lost_kg", cov.mass_lost_kg, "kg"});
     out.stats.push_back({"sample_spacing_m", cov.sample_spacing, "m"});
+    double deepest = 0;
+    for (const auto& c : cov.surfaces)
+        for (double t : c.thickness) deepest = std::max(deepest, t);
+    out.stats.push_back({"max_thickness_m", deepest, "m"});
 }
 
 void run_cover(const Context& ctx, const Params& p, Output& out) {

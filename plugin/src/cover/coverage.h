@@ -58,6 +58,15 @@ void apply_wind(std::vector<CoveredSurface>& surfaces, const core::RayScene& sce
 double apply_stability(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
                        double spacing, double scene_scale, const Context* ctx);
 
+// The redistribution half of apply_stability (settle.cpp). `loose_kg[i][v]`
+// is mobile snow (kg) at vertex v of surfaces[i], lying on top of the fixed
+// `thickness`; it slides down steep faces, falls over free edges onto the
+// targets below and settles at the angle of repose; the settled snow is added
+// to `thickness`. Returns the mass (kg) that left every target.
+double settle_loose_snow(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                         double spacing, double scene_scale, std::vector<std::vector<double>> loose_kg,
+                         const Context* ctx);
+
 // Snow mass (kg) of per-vertex thicknesses on a surface.
 double surface_mass(const CoveredSurface& c, const std::vector<double>& thickness, double density);
 

@@ -1,4 +1,4 @@
-snowfx_plugin_area(grains DEPS abi core mold LIBS OpenVDB::openvdb)
+snowfx_plugin_area(grains DEPS abi core cover mold LIBS OpenVDB::openvdb)
 # OpenVDB's headers break under -fvisibility=hidden (openvdb::initialize()
 # crashes); see mold/CMakeLists.txt. The module's --exclude-libs,ALL keeps
 # these symbols out of its dynamic table anyway.

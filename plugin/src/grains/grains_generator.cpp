@@ -1,24 +1,32 @@
 // Generator "grains": fills a snow volume with grains and lets them settle
 // on the host under PBD (grains/pbd_solver.h).
 //
-// Inputs (this version; see "source" below):
-//   TARGET meshes    closed snow meshes (e.g. the mold generator's output)
-//                    whose inside is filled with grains;
-//   OCCLUDER meshes  the host objects the grains collide with (an OpenVDB
-//                    level set of their union). Grains that fall more than
-//                    four radii below the host's lowest point are removed
-//                    (stat grains_lost).
+// Inputs, by "source":
+//   source = "mold"   TARGET meshes are the objects to cover: the cover and
+//                     mold pipelines (every "cover" and "mold" parameter, see
+//                     cover/settings.cpp and mold/mold_generator.cpp) build
+//                     the snow volume, whose level set is filled with grains;
+//                     the grains collide with the TARGET and OCCLUDER meshes
+//                     (an OpenVDB level set of their union: closed meshes).
+//   source = "mesh"   TARGET meshes are closed snow meshes (e.g. a saved
+//                     mold) whose inside is filled with grains; the grains
+//                     collide with the OCCLUDER meshes (an OpenVDB level set
+//                     of their union, closed meshes).
+//   Grains that fall more than four radii below the host's lowest point are
+//   removed (stat grains_lost).
 //
-// Parameters:
-//   source            "mesh": the target meshes are the snow volume (the only
-//                     source for now; building the mold here from a covered
-//                     object is left to the mold generator's output).
-//   grain_radius      m, > 0. Grain count ≈ 0.39 V / (4/3 π r³) (seeding on
-//                     a jittered cubic lattice of spacing 2.2 r).
+// Parameters (plus the cover's and the mold's for source = "mold"):
+//   source            "mold" or "mesh" (above).
+//   grain_radius      m, > 0. Grain count ≈ 0.39 V' / (4/3 π r³), V' the
+//                     snow volume shrunk by one radius (seeding on a jittered
+//                     cubic lattice of spacing 2.2 r, packing fraction 0.39).
 //   material          "snow" or "ice": the material the grain points carry.
 //   static_friction   μs >= 0, grain-grain and grain-host; with kinetic_friction
 //                     it sets how steep the settled snow stands.
 //   kinetic_friction  μk >= 0, <= static_friction: friction while sliding.
+//   rolling_resistance μr >= 0: friction of a grain-grain contact that a grain
+//                     rests on alone (it could roll over it); caps the pile
+//                     angle near 30° for μs above ~0.5 (test_pile.cpp).
 //   cohesion          0..1: pull between nearly touching grains (wet snow).
 //   frames            frames simulated (at the host's fps) before output.
 //   substeps          PBD substeps per frame (>= 1); keep the fastest grain
@@ -36,7 +44,8 @@
 //                     voxel half a radius) with per-vertex snow_depth.
 //   seed              the host's seed (jitter of the seeding lattice).
 // Outputs: points "grains" (x, y, z, r); optionally mesh "grains:fused".
-// Stats: grain_count, grains_lost, sleeping_fraction, simulated_time_s,
+// Stats: snow_volume_m3 and snow_area_m2 (the mold's mesh, source = "mold"),
+// grain_count, grains_lost, sleeping_fraction, simulated_time_s,
 // settled_time_s (first frame end with every grain slower than
 // 2 sleep_threshold, or -1), max_speed, grain_volume_m3.
 #include "grains/grains_generator.h"
@@ -45,6 +54,7 @@
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
+#include "mold/mold.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,11 +83,15 @@ ParamDef choice(const std::string& name, const std::string& def, const std::stri
 
 std::vector<ParamDef> grains_params() {
     return {
-        choice("source", "mesh", "mesh", "Where the snow volume comes from: the TARGET meshes (closed)."),
+        choice("source", "mesh", "mold|mesh",
+               "Snow volume: 'mold' builds cover + mold on the TARGET meshes; 'mesh': the TARGET meshes are the "
+               "closed snow volume."),
         number("grain_radius", SNOWFX_PARAM_FLOAT, 0.005, 0, 1, "m", "Grain radius (> 0)."),
         choice("material", "snow", "snow|ice", "Material of the grain points."),
         number("static_friction", SNOWFX_PARAM_FLOAT, 0.7, 0, 10, "", "Static friction coefficient."),
         number("kinetic_friction", SNOWFX_PARAM_FLOAT, 0.6, 0, 10, "", "Kinetic friction (<= static_friction)."),
+        number("rolling_resistance", SNOWFX_PARAM_FLOAT, 0.1, 0, 10, "",
+               "Friction of a contact a grain could roll over (held by that contact alone)."),
         number("cohesion", SNOWFX_PARAM_FLOAT, 0.0, 0, 1, "", "Wet-snow cohesion, 0..1."),
         number("frames", SNOWFX_PARAM_INT, 48, 0, 1e6, "", "Frames simulated before output."),
         number("substeps", SNOWFX_PARAM_INT, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
@@ -90,6 +104,37 @@ std::vector<ParamDef> grains_params() {
         number("max_grains", SNOWFX_PARAM_INT, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
         number("fuse_mesh", SNOWFX_PARAM_BOOL, 0, 0, 1, "", "Also output the grains re-fused into a mesh."),
     };
+}
+
+std::vector<ParamDef> all_params() {
+    std::vector<ParamDef> t = grains_params();
+    for (auto& d : cover::cover_params()) t.push_back(d);
+    for (auto& d : mold::mold_params()) t.push_back(d);
+    return t;
+}
+
+// A mold level set (narrow band, unnormalised gradient) as a collision /
+// seeding region.
+class MoldRegion final : public HostSdf {
+public:
+    explicit MoldRegion(std::shared_ptr<const mold::Sdf> sdf) : sdf_(std::move(sdf)) {}
+    float distance(const glm::vec3& p) const override { return sdf_->distance(p); }
+    glm::vec3 normal(const glm::vec3& p) const override {
+        glm::vec3 g = sdf_->gradient(p);
+        float len = glm::length(g);
+        return len > 0 ? g / len : glm::vec3(0.0f);
+    }
+private:
+    std::shared_ptr<const mold::Sdf> sdf_;
+};
+
+double mesh_area(const OutMesh& m) {
+    double a = 0;
+    for (size_t i = 0; i + 2 < m.indices.size(); i += 3) {
+        glm::dvec3 p0 = m.positions[m.indices[i]], p1 = m.positions[m.indices[i + 1]], p2 = m.positions[m.indices[i + 2]];
+        a += 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0));
+    }
+    return a;
 }
 
 std::string str(double v) {
@@ -115,6 +160,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     SolverSettings s;
     s.static_friction = float(p.get_float("static_friction"));
     s.kinetic_friction = float(p.get_float("kinetic_friction"));
+    s.rolling_resistance = float(p.get_float("rolling_resistance"));
     s.cohesion = float(p.get_float("cohesion"));
     s.iterations = int(p.get_int("iterations"));
     s.damping = float(p.get_float("damping"));
@@ -125,49 +171,85 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     if (substeps < 1) throw InvalidArgument("substeps: expected an integer >= 1, got " + str(substeps));
     const float voxel = p.get_float("host_voxel_size") > 0 ? float(p.get_float("host_voxel_size")) : 0.5f * radius;
 
-    std::vector<glm::vec3> snow_pos, host_pos;
-    std::vector<uint32_t> snow_idx, host_idx;
-    gather(ctx.meshes(), SNOWFX_MESH_TARGET, snow_pos, snow_idx);
-    gather(ctx.meshes(), SNOWFX_MESH_OCCLUDER, host_pos, host_idx);
-    if (snow_idx.empty())
-        throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
-
-    // Refuse before any level set is built: the lattice holds one grain per
-    // (2.2 r)³ of the snow volume (the mesh's signed volume).
-    double volume_m3 = 0;
-    for (size_t i = 0; i + 2 < snow_idx.size(); i += 3)
-        volume_m3 += glm::dot(glm::dvec3(snow_pos[snow_idx[i]]),
-                              glm::cross(glm::dvec3(snow_pos[snow_idx[i + 1]]), glm::dvec3(snow_pos[snow_idx[i + 2]]))) /
-                     6;
-    const double estimate = std::abs(volume_m3) / std::pow(double(kSeedSpacing) * radius, 3);
-    if (estimate > double(p.get_int("max_grains")))
-        throw InvalidArgument("grain_radius: " + str(radius) + " m would need about " + str(std::round(estimate)) +
-                              " grains, more than max_grains = " + str(double(p.get_int("max_grains"))));
-    if (voxel < 1e-5f)
-        throw InvalidArgument("host_voxel_size: expected >= 1e-5 m (or 0 with grain_radius >= 2e-5 m), got " +
-                              str(voxel));
+    const double max_grains = double(p.get_int("max_grains"));
+    // Refuse before any level set is built.
+    auto too_many = [&](double estimate) {
+        if (estimate > max_grains)
+            throw InvalidArgument("grain_radius: " + str(radius) + " m would need about " + str(std::round(estimate)) +
+                                  " grains, more than max_grains = " + str(max_grains));
+        if (voxel < 1e-5f)
+            throw InvalidArgument("host_voxel_size: expected >= 1e-5 m (or 0 with grain_radius >= 2e-5 m), got " +
+                                  str(voxel));
+    };
     // Bands wide enough for a grain plus a substep's motion (one radius).
     const float band_voxels = std::max(3.0f, std::ceil(2.5f * radius / voxel) + 1);
-    ctx.progress("grains: level sets", 0.0);
-    LevelSetSdf snow(snow_pos, snow_idx, voxel, band_voxels);
-    std::shared_ptr<const LevelSetSdf> host;
-    if (!host_idx.empty()) host = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
 
+    std::shared_ptr<const HostSdf> host, region;
+    float host_floor = -std::numeric_limits<float>::max();
     glm::vec3 lo, hi;
-    snow.bounds(lo, hi);
-    auto seeds = seed_grains(snow, lo, hi, radius, ctx.seed(), size_t(p.get_int("max_grains")));
+    if (p.get_string("source") == "mold") {
+        cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
+        mold::MoldSettings ms = mold::mold_settings(p, ctx.seed());
+        if (!std::any_of(ctx.meshes().begin(), ctx.meshes().end(),
+                         [](const InputMesh& m) { return (m.flags & SNOWFX_MESH_TARGET) != 0; }))
+            throw InvalidArgument("meshes: source 'mold' expects at least one TARGET mesh (the object to cover)");
+        ctx.progress("grains: cover and mold", 0.0);
+        cover::Coverage cov = cover::compute_coverage(ctx.meshes(), cs, &ctx);
+        mold::MoldResult mr = mold::build_mold(cov, ctx.meshes(), ms, cs.depth, &ctx);
+        if (!mr.snow || mr.mesh.indices.empty())
+            throw InvalidArgument("meshes: the cover left no snow on the TARGET meshes (nothing to fill with grains)");
+        out.stats.push_back({"snow_volume_m3", mr.volume_m3, "m^3"});
+        out.stats.push_back({"snow_area_m2", mesh_area(mr.mesh), "m^2"});
+        too_many(mr.volume_m3 / std::pow(double(kSeedSpacing) * radius, 3));
+        mr.snow->bounds(lo, hi);
+        region = std::make_shared<MoldRegion>(mr.snow);
+        // The host as our own level set (lock-free reads): mold::Sdf's
+        // reads register an OpenVDB accessor per call, which serialises the
+        // solver's threads. Needs closed TARGET / OCCLUDER meshes.
+        std::vector<glm::vec3> host_pos;
+        std::vector<uint32_t> host_idx;
+        gather(ctx.meshes(), SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, host_pos, host_idx);
+        auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
+        glm::vec3 hlo, hhi;
+        ls->bounds(hlo, hhi);
+        host_floor = hlo.y;
+        host = ls;
+    } else {
+        std::vector<glm::vec3> snow_pos, host_pos;
+        std::vector<uint32_t> snow_idx, host_idx;
+        gather(ctx.meshes(), SNOWFX_MESH_TARGET, snow_pos, snow_idx);
+        gather(ctx.meshes(), SNOWFX_MESH_OCCLUDER, host_pos, host_idx);
+        if (snow_idx.empty())
+            throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
+        // The lattice holds one grain per (2.2 r)³ of the snow volume (the
+        // mesh's signed volume).
+        double volume_m3 = 0;
+        for (size_t i = 0; i + 2 < snow_idx.size(); i += 3)
+            volume_m3 += glm::dot(glm::dvec3(snow_pos[snow_idx[i]]), glm::cross(glm::dvec3(snow_pos[snow_idx[i + 1]]),
+                                                                                glm::dvec3(snow_pos[snow_idx[i + 2]]))) /
+                         6;
+        too_many(std::abs(volume_m3) / std::pow(double(kSeedSpacing) * radius, 3));
+        ctx.progress("grains: level sets", 0.0);
+        auto snow = std::make_shared<LevelSetSdf>(snow_pos, snow_idx, voxel, band_voxels);
+        snow->bounds(lo, hi);
+        region = snow;
+        if (!host_idx.empty()) {
+            auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
+            glm::vec3 hlo, hhi;
+            ls->bounds(hlo, hhi);
+            host_floor = hlo.y;
+            host = ls;
+        }
+    }
+
+    auto seeds = seed_grains(*region, lo, hi, radius, ctx.seed(), size_t(max_grains));
     ctx.log(SNOWFX_LOG_INFO, "grains: seeded " + std::to_string(seeds.size()) + " grains of radius " + str(radius));
 
     GrainSolver solver(s, host);
     solver.reserve(seeds.size());
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
 
-    float floor_y = -std::numeric_limits<float>::max();
-    if (host) {
-        glm::vec3 hlo, hhi;
-        host->bounds(hlo, hhi);
-        floor_y = hlo.y - 4 * radius;
-    }
+    const float floor_y = host ? host_floor - 4 * radius : -std::numeric_limits<float>::max();
     const float dt = float(1.0 / (ctx.fps() * substeps));
     size_t lost = 0;
     double settled = -1;
@@ -222,7 +304,7 @@ Generator make_grains_generator() {
     Generator g;
     g.id = "grains";
     g.doc = "Fills a closed snow volume with grains and settles them on the host with position-based dynamics.";
-    g.params = grains_params();
+    g.params = all_params();
     g.run = run_grains;
     return g;
 }

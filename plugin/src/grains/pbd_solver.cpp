@@ -34,16 +34,9 @@ void for_grains(size_t n, F&& f) {
     });
 }
 
-// Friction as a position correction (Macklin et al. 2014, eq. 24-25): the
-// tangential part `t` of the relative displacement over the substep is
-// removed entirely while it is inside the static cone (|t| < μs d, d the
-// penetration depth), and by at most μk d otherwise.
-glm::vec3 friction_correction(const glm::vec3& t, float depth, float mu_s, float mu_k) {
-    float len = glm::length(t);
-    if (len <= 0) return glm::vec3(0.0f);
-    if (len < mu_s * depth) return -t;
-    return -t * std::min(mu_k * depth / len, 1.0f);
-}
+// Gap (fraction of the contact distance) within which a contact still
+// counts as touching for friction.
+constexpr float kTouch = 0.01f;
 
 }  // namespace
 
@@ -65,6 +58,8 @@ void validate(const SolverSettings& s) {
     require(finite(s.damping) && s.damping >= 0, "damping", "a finite number >= 0 (1/s)", s.damping);
     require(finite(s.sleep_velocity) && s.sleep_velocity >= 0, "sleep_threshold", "a finite number >= 0 (m/s)",
             s.sleep_velocity);
+    require(finite(s.rolling_resistance) && s.rolling_resistance >= 0, "rolling_resistance", "a finite number >= 0",
+            s.rolling_resistance);
     require(finite(s.stacking) && s.stacking >= 0, "stacking", "a finite number >= 0", s.stacking);
     require(finite(s.relaxation) && s.relaxation > 0 && s.relaxation < 2, "relaxation", "a number in (0, 2)",
             s.relaxation);
@@ -76,8 +71,7 @@ GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const H
 }
 
 void GrainSolver::reserve(size_t n) {
-    for (auto* v : {&x_, &p_, &d_, &v_, &delta_}) v->reserve(n);
-    r_.reserve(n), w_.reserve(n), w_stack_.reserve(n), count_.reserve(n), touching_.reserve(n);
+    x_.reserve(n), v_.reserve(n), r_.reserve(n), w_.reserve(n);
 }
 
 void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::vec3& velocity) {
@@ -85,20 +79,18 @@ void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::
     require(std::isfinite(position.x) && std::isfinite(position.y) && std::isfinite(position.z), "position",
             "finite coordinates", double(position.x + position.y + position.z));
     x_.push_back(position);
-    p_.push_back(position);
-    d_.push_back(glm::vec3(0.0f));
     v_.push_back(velocity);
-    delta_.push_back(glm::vec3(0.0f));
     r_.push_back(radius);
     w_.push_back(1.0f / (radius * radius * radius));  // one density: mass ∝ r³
-    w_stack_.push_back(w_.back());
-    count_.push_back(0);
-    touching_.push_back(0);
 }
 
 void GrainSolver::predict(float dt) {
+    const size_t n = size();
+    // Per-substep scratch (grains may have been added or removed).
+    p_.resize(n), d_.resize(n), delta_.resize(n), w_stack_.resize(n), count_.resize(n), friction_count_.resize(n);
+    touching_.resize(n), host_normal_.resize(n), host_depth_.resize(n), host_lambda_.resize(n), host_spent_.resize(n);
     const float keep = std::max(0.0f, 1.0f - s_.damping * dt);
-    for_grains(size(), [&](size_t i) {
+    for_grains(n, [&](size_t i) {
         glm::vec3 v = (v_[i] + s_.gravity * dt) * keep;
         glm::vec3 step = v * dt;
         float len = glm::length(step);
@@ -106,12 +98,14 @@ void GrainSolver::predict(float dt) {
         d_[i] = step;
         p_[i] = x_[i] + step;
         touching_[i] = 0;
+        host_lambda_[i] = host_spent_[i] = 0;
     });
 }
 
-// Gather: grain i sums the corrections of all its active contacts.
+// Pass 1, gather: grain i sums the non-penetration (and cohesion)
+// corrections of its contacts; each slot remembers its penetration
+// (-1: not in contact).
 void GrainSolver::solve_contacts() {
-    const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction;
     const float cohesion = s_.cohesion, range = s_.cohesion_range;
     for_grains(size(), [&](size_t i) {
         const glm::vec3 xi = x_[i], moved_i = d_[i];
@@ -126,22 +120,20 @@ void GrainSolver::solve_contacts() {
             float dist2 = glm::dot(d, d);
             float rest = ri + r_[j];
             float reach = cohesion > 0 ? rest * (1 + range) : rest;
+            depth_[k] = -1;
             if (dist2 >= reach * reach) continue;
             float dist = std::sqrt(dist2);
             // Coincident centres: separate along a fixed, index-derived axis.
             glm::vec3 nrm = dist > 1e-9f * rest ? d / dist : glm::vec3(0, i < j ? 1.0f : -1.0f, 0);
             float share = wi / (wi + w_stack_[j]);
             float depth = rest - dist;
-            glm::vec3 c(0.0f);
-            if (depth > 0) {
-                c += share * depth * nrm;
-                glm::vec3 rel = moved_i - d_[j];
-                glm::vec3 t = rel - glm::dot(rel, nrm) * nrm;
-                c += share * friction_correction(t, depth, mu_s, mu_k);
-            } else {
-                c += share * cohesion * depth * nrm;  // depth < 0: pull back to touching
-            }
-            sum += c;
+            // Resting contacts end an iteration just touching: a 1 % gap
+            // still counts as contact for friction.
+            if (depth > -kTouch * rest) depth_[k] = std::max(depth, 0.0f);
+            if (depth > 0)
+                sum += share * depth * nrm;
+            else
+                sum += share * cohesion * depth * nrm;  // depth < 0: pull back to touching
             ++n;
         }
         delta_[i] = sum;
@@ -151,25 +143,111 @@ void GrainSolver::solve_contacts() {
 
 void GrainSolver::apply_and_collide() {
     const float omega = s_.relaxation;
-    const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction;
     for_grains(size(), [&](size_t i) {
         glm::vec3 d = d_[i];
         if (count_[i]) {
             d += delta_[i] * (omega / float(count_[i]));
             touching_[i] = 1;
         }
+        host_depth_[i] = -1;
         if (host_) {
             glm::vec3 p = x_[i] + d;
             float depth = r_[i] - host_->distance(p);
-            if (depth > 0) {
+            if (depth > -kTouch * r_[i]) {
                 glm::vec3 nrm = host_->normal(p);
-                d += depth * nrm;
-                glm::vec3 t = d - glm::dot(d, nrm) * nrm;
-                d += friction_correction(t, depth, mu_s, mu_k);
+                if (depth > 0) {
+                    d += depth * nrm;
+                    host_lambda_[i] += depth;  // the host takes no share: applied in full
+                }
+                host_depth_[i] = std::max(depth, 0.0f);
+                host_normal_[i] = nrm;
                 touching_[i] = 1;
             }
         }
         d_[i] = d;
+    });
+}
+
+// Pass 2, friction (Macklin et al. 2014 §6, eq. 24-25) on the relative
+// tangential displacement t over the substep, per contact:
+//   static  while spent + |t| <= μs λ: t is cancelled entirely;
+//   kinetic otherwise: at most μk λ in total over the substep;
+// λ is the normal correction this contact has applied so far in the substep
+// (the displacement analogue of the normal impulse). The Jacobi averaging
+// divides each contact's correction by the grain's frictional contact count;
+// the budget is charged with what was actually applied, so whatever the
+// averaging leaves is corrected by the next iteration within the same
+// Coulomb bound instead of being lost.
+void GrainSolver::solve_friction() {
+    const float omega = s_.relaxation;
+    const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction;
+    if (mu_s == 0) return;
+    // (a) λ of every contact from the corrections just applied, and each
+    // grain's number of frictional contacts.
+    for_grains(size(), [&](size_t i) {
+        const float wi = w_stack_[i];
+        uint32_t nf = 0;
+        for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
+            if (depth_[k] > 0) {
+                const uint32_t j = nbr_.list[k];
+                const float wj = w_stack_[j], sum = wi + wj;
+                // Both ends evaluate the same terms (addition commutes).
+                lambda_[k] += depth_[k] * omega * ((wi / sum) / float(count_[i]) + (wj / sum) / float(count_[j]));
+            }
+            nf += depth_[k] >= 0 && lambda_[k] > 0;
+        }
+        nf += host_depth_[i] >= 0 && host_lambda_[i] > 0;
+        friction_count_[i] = nf;
+    });
+    // (b) corrections, gathered from the displacements after pass 1.
+    const float mu_r = s_.rolling_resistance;
+    auto budgeted = [](float len, float lambda, float spent, float ms, float mk) {
+        if (spent + len <= ms * lambda) return len;
+        return std::clamp(mk * lambda - spent, 0.0f, len);
+    };
+    for_grains(size(), [&](size_t i) {
+        const uint32_t nf_i = friction_count_[i];
+        if (nf_i == 0) return;
+        const glm::vec3 xi = x_[i], di = d_[i];
+        const float wi = w_stack_[i];
+        glm::vec3 sum(0.0f);
+        for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
+            if (!(depth_[k] >= 0 && lambda_[k] > 0)) continue;
+            const uint32_t j = nbr_.list[k];
+            glm::vec3 sep = (xi - x_[j]) + (di - d_[j]);
+            float dist = glm::length(sep);
+            if (!(dist > 0)) continue;
+            glm::vec3 nrm = sep / dist;
+            glm::vec3 rel = di - d_[j];
+            glm::vec3 t = rel - glm::dot(rel, nrm) * nrm;
+            float len = glm::length(t);
+            if (!(len > 0)) continue;
+            const float wj = w_stack_[j], total = wi + wj;
+            const float share_i = (wi / total) / float(nf_i), share_j = (wj / total) / float(friction_count_[j]);
+            // Rolling: a grain held by this one contact only (or holding only
+            // this grain) could roll over it instead of sliding; rolling is
+            // resisted by μr alone. Two or more contacts frustrate rolling.
+            const bool rolls = nf_i == 1 || friction_count_[j] == 1;
+            const float ms = rolls ? std::min(mu_s, mu_r) : mu_s, mk = rolls ? std::min(mu_k, mu_r) : mu_k;
+            const float a = budgeted(len, lambda_[k], spent_[k], ms, mk);
+            spent_[k] += a * (share_i + share_j);
+            sum -= (share_i * a / len) * t;
+        }
+        if (host_depth_[i] >= 0 && host_lambda_[i] > 0) {
+            const glm::vec3 nrm = host_normal_[i];
+            glm::vec3 t = di - glm::dot(di, nrm) * nrm;
+            float len = glm::length(t);
+            if (len > 0) {
+                const float share = 1.0f / float(nf_i);
+                const float a = budgeted(len, host_lambda_[i], host_spent_[i], mu_s, mu_k);
+                host_spent_[i] += a * share;
+                sum -= (share * a / len) * t;
+            }
+        }
+        delta_[i] = sum;
+    });
+    for_grains(size(), [&](size_t i) {
+        if (friction_count_[i]) d_[i] += delta_[i];
     });
 }
 
@@ -219,10 +297,15 @@ SubstepStats GrainSolver::substep(float dt) {
     // reach and the corrections made during the iterations.
     float margin = 2 * r_max * s_.cohesion_range * (s_.cohesion > 0) + 0.5f * r_max;
     find_neighbours(p_, r_, margin, hash_, nbr_);
+    const size_t slots = nbr_.list.size();
+    depth_.resize(slots);
+    lambda_.assign(slots, 0.0f);
+    spent_.assign(slots, 0.0f);
     scale_masses(r_max);
     for (int it = 0; it < s_.iterations; ++it) {
         solve_contacts();
         apply_and_collide();
+        solve_friction();
     }
     return finish(dt);
 }
@@ -231,13 +314,11 @@ size_t GrainSolver::remove_below(float y) {
     size_t out = 0;
     for (size_t i = 0; i < size(); ++i) {
         if (x_[i].y < y) continue;
-        x_[out] = x_[i], p_[out] = p_[i], d_[out] = d_[i], v_[out] = v_[i], delta_[out] = delta_[i];
-        r_[out] = r_[i], w_[out] = w_[i], w_stack_[out] = w_stack_[i], count_[out] = count_[i], touching_[out] = touching_[i];
+        x_[out] = x_[i], v_[out] = v_[i], r_[out] = r_[i], w_[out] = w_[i];
         ++out;
     }
     size_t removed = size() - out;
-    for (auto* v : {&x_, &p_, &d_, &v_, &delta_}) v->resize(out);
-    r_.resize(out), w_.resize(out), w_stack_.resize(out), count_.resize(out), touching_.resize(out);
+    x_.resize(out), v_.resize(out), r_.resize(out), w_.resize(out);
     return removed;
 }
 

@@ -3,17 +3,27 @@
 // Müller et al. 2007 (the seed's pseudo-code) with the granular constraints
 // of Macklin et al. 2014, "Unified particle physics for real-time
 // applications":
-//   per substep: v += g dt, damp, predict p = x + v dt, find neighbours once;
-//   per iteration: every grain gathers the corrections of its contacts
-//   (non-penetration, static/kinetic friction as position corrections,
-//   optional cohesion) from the current predictions, averages them
-//   (Jacobi with averaging and over-relaxation, Macklin §4.2), applies them,
-//   then projects itself out of the host SDF with friction;
+//   per substep: v += g dt, damp, predict p = x + v dt, find neighbours once
+//   (the lists are reused by every iteration);
+//   per iteration: (1) every grain gathers the non-penetration (and optional
+//   cohesion) corrections of its contacts from the current predictions,
+//   averages them (Jacobi with averaging and over-relaxation, Macklin §4.2),
+//   applies them and projects itself out of the host SDF; (2) a separate
+//   friction pass (Macklin §6) works per contact on the relative tangential
+//   displacement over the substep: it is cancelled entirely while it stays
+//   inside the static cone μs λ, λ the normal correction this contact has
+//   actually applied over the substep, and reduced by at most μk λ once it
+//   slides. Each contact's budget is kept across iterations (an accumulated,
+//   clamped correction, as in sequential-impulse solvers), and its
+//   correction is scaled back up by the averaging it goes through, so a
+//   grain with many contacts gets the same Coulomb friction as one with a
+//   single contact (friction is not "averaged away");
 //   v = (p - x) / dt; grains in contact moving slower than the sleep
 //   threshold keep their old position (Macklin §5.4's particle sleeping).
 //
 // Gather-style Jacobi: grain i computes its own correction from its
-// neighbours in increasing index order and writes only its own entries, so
+// neighbours in a fixed order and writes only its own entries (the per-contact
+// budgets are stored on both ends of a contact and evolve identically), so
 // results are bit-identical whatever the thread count.
 //
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
@@ -21,8 +31,15 @@
 // grain, so a grain rests on the ones below it almost as on the ground and
 // piles do not creep down under the Jacobi iterations' slow convergence.
 //
-// Grains are spheres of one density (mass ∝ r³) that do not rotate, so a
-// contact's friction also stands for rolling resistance.
+// Grains are spheres of one density (mass ∝ r³) that do not rotate: a
+// contact in the static cone moves its two grains together, so without more
+// a grain could neither slide nor roll (infinite rolling resistance; single
+// grains then stack into towers). Rolling resistance: a grain-grain contact
+// that one of its grains rests on alone (its only frictional contact) is one
+// that grain could roll over, so its friction is min(μ, μr); with two or
+// more contacts rolling is frustrated and sliding friction applies. The pile
+// angle this gives (tan θ = μ up to μ ≈ 0.4, then saturating near 30° for
+// μr = 0.1) is measured in tests/plugin_grains/test_pile.cpp.
 #pragma once
 
 #include "grains/host_collision.h"
@@ -40,6 +57,7 @@ struct SolverSettings {
     int iterations = 4;                     // constraint iterations per substep, >= 1
     float static_friction = 0.6f;           // μs >= 0 (grain-grain and grain-host)
     float kinetic_friction = 0.5f;          // μk >= 0, <= μs
+    float rolling_resistance = 0.1f;        // μr >= 0: friction of a grain-grain contact a grain could roll over
     float cohesion = 0.0f;                  // 0..1: stiffness of the pull between nearly touching grains
     float cohesion_range = 0.1f;            // gap (fraction of the contact distance) cohesion reaches across
     float damping = 0.0f;                   // 1/s, velocity decay rate
@@ -87,6 +105,7 @@ private:
     void scale_masses(float r_max);
     void solve_contacts();
     void apply_and_collide();
+    void solve_friction();
     SubstepStats finish(float dt);
 
     SolverSettings s_;
@@ -96,7 +115,14 @@ private:
     // for the neighbour search and mass scaling.
     std::vector<glm::vec3> x_, p_, d_, v_, delta_;
     std::vector<float> r_, w_, w_stack_;
-    std::vector<uint32_t> count_;
+    std::vector<uint32_t> count_, friction_count_;
+    // Per neighbour slot (parallel to nbr_.list): this iteration's
+    // penetration, the normal correction applied over the substep (λ) and
+    // the tangential correction spent from the friction budget.
+    std::vector<float> depth_, lambda_, spent_;
+    // Per grain: the host contact's normal, λ and spent friction budget.
+    std::vector<glm::vec3> host_normal_;
+    std::vector<float> host_depth_, host_lambda_, host_spent_;
     std::vector<uint8_t> touching_;
     SpatialHash hash_;
     NeighbourLists nbr_;

@@ -1,10 +1,11 @@
-// Hashed grid build (counting sort) and neighbour lists.
+// Grid build (counting sort over cell keys) and neighbour lists.
 #include "grains/spatial_hash.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 
 namespace snowfx::grains {
 
@@ -12,24 +13,46 @@ void SpatialHash::build(const std::vector<glm::vec3>& positions, float cell_size
     cell_ = cell_size;
     inv_cell_ = 1.0f / cell_size;
     const size_t n = positions.size();
-    uint32_t buckets = 1024;
-    while (buckets < 2 * n) buckets <<= 1;
-    mask_ = buckets - 1;
-
-    std::vector<uint32_t> key(n);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    glm::ivec3 lo(std::numeric_limits<int>::max()), hi(std::numeric_limits<int>::min());
+    for (auto& p : positions) {
+        glm::ivec3 c = cell(p);
+        lo = glm::min(lo, c), hi = glm::max(hi, c);
+    }
+    // Dense when the box of cells is at most a few cells per grain.
+    const double cells = n ? double(hi.x - lo.x + 1) * double(hi.y - lo.y + 1) * double(hi.z - lo.z + 1) : 0.0;
+    dense_ = cells <= 8.0 * double(n) + 4096.0;
+    size_t keys;
+    if (dense_) {
+        lo_ = lo;
+        dim_ = n ? hi - lo + 1 : glm::ivec3(0);
+        keys = size_t(cells);
+    } else {
+        uint32_t buckets = 1024;
+        while (buckets < 2 * n) buckets <<= 1;
+        mask_ = buckets - 1;
+        keys = buckets;
+    }
+    key_.resize(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i < r.end(); ++i) {
             glm::ivec3 c = cell(positions[i]);
-            key[i] = bucket(c.x, c.y, c.z);
+            if (dense_) {
+                glm::ivec3 q = c - lo_;
+                key_[i] = (uint32_t(q.z) * uint32_t(dim_.y) + uint32_t(q.y)) * uint32_t(dim_.x) + uint32_t(q.x);
+            } else {
+                key_[i] = bucket(c.x, c.y, c.z);
+            }
         }
     });
-    // Counting sort (sequential and stable: indices stay increasing per bucket).
-    start_.assign(size_t(buckets) + 1, 0);
-    for (size_t i = 0; i < n; ++i) ++start_[key[i] + 1];
-    for (size_t b = 0; b < buckets; ++b) start_[b + 1] += start_[b];
+    // Counting sort (sequential and stable: indices stay increasing per key).
+    start_.assign(keys + 1, 0);
+    for (size_t i = 0; i < n; ++i) ++start_[key_[i] + 1];
+    for (size_t b = 0; b < keys; ++b) start_[b + 1] += start_[b];
     sorted_.resize(n);
-    std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (size_t i = 0; i < n; ++i) sorted_[fill[key[i]]++] = uint32_t(i);
+    for (size_t i = 0; i < n; ++i) sorted_[start_[key_[i]]++] = uint32_t(i);
+    // start_[k] now holds the end of key k: shift back by one key.
+    for (size_t b = keys; b > 0; --b) start_[b] = start_[b - 1];
+    start_[0] = 0;
 }
 
 void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<float>& radii, float margin,
@@ -39,33 +62,32 @@ void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<
     for (float r : radii) r_max = std::max(r_max, r);
     hash.build(positions, std::max(2 * r_max + margin, 1e-6f));
 
-    auto visit = [&](size_t i, auto&& emit) {
-        const glm::vec3 p = positions[i];
-        const float ri = radii[i];
-        hash.for_each_candidate(p, [&](uint32_t j) {
-            if (j == i) return;
-            glm::vec3 d = p - positions[j];
-            float reach = ri + radii[j] + margin;
-            if (glm::dot(d, d) < reach * reach) emit(j);
-        });
-    };
+    // One pass over fixed chunks of grains, each into its own buffer, then
+    // concatenated: the result does not depend on how chunks meet threads.
+    constexpr size_t kChunk = 4096;
+    const size_t chunks = (n + kChunk - 1) / kChunk;
+    std::vector<std::vector<uint32_t>> local(chunks);
     out.offset.assign(n + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i) {
-            uint32_t count = 0;
-            visit(i, [&](uint32_t) { ++count; });
-            out.offset[i + 1] = count;
+    tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
+        auto& buf = local[c];
+        buf.clear();
+        for (size_t i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
+            const glm::vec3 p = positions[i];
+            const float ri = radii[i] + margin;
+            hash.for_each_candidate(p, [&](uint32_t j) {
+                glm::vec3 d = p - positions[j];
+                float reach = ri + radii[j];
+                if (j != i && glm::dot(d, d) < reach * reach) buf.push_back(j);
+            });
+            out.offset[i + 1] = uint32_t(buf.size());  // chunk-local end, fixed below
         }
     });
-    for (size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-    out.list.resize(out.offset[n]);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1024), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i < r.end(); ++i) {
-            uint32_t* dst = out.list.data() + out.offset[i];
-            uint32_t* begin = dst;
-            visit(i, [&](uint32_t j) { *dst++ = j; });
-            std::sort(begin, dst);  // bucket order is not index order
-        }
+    std::vector<uint32_t> base(chunks + 1, 0);
+    for (size_t c = 0; c < chunks; ++c) base[c + 1] = base[c] + uint32_t(local[c].size());
+    out.list.resize(base[chunks]);
+    tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
+        std::copy(local[c].begin(), local[c].end(), out.list.begin() + base[c]);
+        for (size_t i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) out.offset[i + 1] += base[c];
     });
 }
 

@@ -1,14 +1,18 @@
-// Neighbour search for grains: a hashed uniform grid with sorted cell lists
+// Neighbour search for grains: a uniform grid with sorted cell lists
 // (Green, "Particle simulation using CUDA"; Macklin et al. 2014, section 4).
 //
-// Grains are counting-sorted by the hash of their cell, so each bucket's
-// grains are contiguous and in increasing index order; a query visits the
-// distinct buckets of the 27 cells around a point in increasing bucket
-// order. Everything is a pure function of the positions, so the neighbour
-// lists, and the solver using them, do not depend on the thread count.
+// Grains are counting-sorted by cell key, so each cell's grains are
+// contiguous and in increasing index order. The key is the cell's linear
+// index in the grains' bounding box of cells when that box is small (at most
+// a few cells per grain: the usual case), so a query reads nine contiguous
+// runs of three cells; a sparse scene (grains scattered far apart) falls back
+// to a well-mixed hash of the cell coordinates. Everything is a pure function
+// of the positions, so the neighbour lists, and the solver using them, do not
+// depend on the thread count.
 #pragma once
 
 #include <glm/glm.hpp>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -26,22 +30,30 @@ public:
     void for_each_candidate(const glm::vec3& p, F&& f) const;
 
     float cell_size() const { return cell_; }
+    bool dense() const { return dense_; }
 
 private:
-    uint32_t bucket(int x, int y, int z) const {
-        uint32_t h = uint32_t(x) * 73856093u ^ uint32_t(y) * 19349663u ^ uint32_t(z) * 83492791u;
-        return h & mask_;
+    static uint32_t mix(int x, int y, int z) {
+        uint64_t h = uint64_t(uint32_t(x)) * 0x9e3779b97f4a7c15ull ^ uint64_t(uint32_t(y)) * 0xc2b2ae3d27d4eb4full ^
+                     uint64_t(uint32_t(z)) * 0x165667b19e3779f9ull;
+        h ^= h >> 29;
+        h *= 0xbf58476d1ce4e5b9ull;
+        return uint32_t(h ^ (h >> 32));
     }
     glm::ivec3 cell(const glm::vec3& p) const { return glm::ivec3(glm::floor(p * inv_cell_)); }
+    uint32_t bucket(int x, int y, int z) const { return mix(x, y, z) & mask_; }
 
     float cell_ = 1, inv_cell_ = 1;
-    uint32_t mask_ = 0;
-    std::vector<uint32_t> start_;   // bucket -> first slot in sorted_, size buckets + 1
-    std::vector<uint32_t> sorted_;  // grain indices grouped by bucket
+    bool dense_ = true;
+    glm::ivec3 lo_{0}, dim_{0};     // dense: the box of cells
+    uint32_t mask_ = 0;             // hashed: buckets - 1
+    std::vector<uint32_t> key_;     // per grain
+    std::vector<uint32_t> start_;   // key -> first slot in sorted_, size keys + 1
+    std::vector<uint32_t> sorted_;  // grain indices grouped by key
 };
 
 // Compressed neighbour lists: for grain i, neighbours are
-// list[offset[i] .. offset[i + 1]), in increasing index order.
+// list[offset[i] .. offset[i + 1]), in a fixed (position-determined) order.
 struct NeighbourLists {
     std::vector<uint32_t> offset;
     std::vector<uint32_t> list;
@@ -54,7 +66,19 @@ void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<
 
 template <class F>
 void SpatialHash::for_each_candidate(const glm::vec3& p, F&& f) const {
-    glm::ivec3 c = cell(p);
+    const glm::ivec3 c = cell(p);
+    if (dense_) {
+        const glm::ivec3 q = c - lo_;
+        const int x0 = std::max(q.x - 1, 0), x1 = std::min(q.x + 1, dim_.x - 1);
+        if (x0 > x1) return;
+        for (int z = std::max(q.z - 1, 0); z <= std::min(q.z + 1, dim_.z - 1); ++z)
+            for (int y = std::max(q.y - 1, 0); y <= std::min(q.y + 1, dim_.y - 1); ++y) {
+                const uint32_t row = (uint32_t(z) * uint32_t(dim_.y) + uint32_t(y)) * uint32_t(dim_.x);
+                for (uint32_t s = start_[row + uint32_t(x0)], e = start_[row + uint32_t(x1) + 1]; s < e; ++s)
+                    f(sorted_[s]);
+            }
+        return;
+    }
     uint32_t buckets[27];
     int n = 0;
     for (int dz = -1; dz <= 1; ++dz)

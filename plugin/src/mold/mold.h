@@ -12,6 +12,9 @@
 #include "cover/coverage.h"
 
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace snowfx::plugin::mold {
 
@@ -43,7 +46,7 @@ struct MoldSettings {
     double voxel_size = 0.01;     // m
     double adaptivity = 0.0;      // 0..1, volumeToMesh adaptivity
     int64_t points = 0;           // scattered points; 0 = from point_density
-    double point_density = 0;     // points per m^2 of covered surface; 0 = one per (2 voxels)^2
+    double point_density = 0;     // points per m^2 of covered surface; 0 = 4 / (pi r^2), r = point_radius * mean depth
     double point_radius = 0.5;    // sphere radius as a fraction of the local depth
     double point_jitter = 0.1;    // each sphere's top rises by U[0, jitter] * local depth
     double smoothing = 0;         // m; 0 = a quarter of the cover depth
@@ -52,6 +55,10 @@ struct MoldSettings {
     double clump_amplitude = 0;   // m, Worley clumps
     double clump_frequency = 5;   // 1/m
     uint64_t seed = 0;
+    // Appended (keep the order above for source compatibility).
+    double depth_limit = 0;         // m, cap on the depth the mold builds (bad cover input); 0 = 10 * cover depth
+    double memory_limit_gb = 16;    // refuse (InvalidArgument) when the estimated peak exceeds this; 0 = no limit
+    std::string vdb_path;           // if not empty: the final snow level set is written there (.vdb)
 };
 
 struct MoldResult {
@@ -60,6 +67,11 @@ struct MoldResult {
     std::shared_ptr<const Sdf> host;   // the host level set it was cut by
     size_t point_count = 0;
     double volume_m3 = 0;              // of the mesh
+    // Appended.
+    size_t clamped_vertices = 0;       // covered-surface vertices deeper than depth_limit (clamped)
+    double estimated_bytes = 0;        // the memory estimate checked against memory_limit_gb
+    int band_voxels = 0;               // narrow-band half-width used
+    std::vector<std::pair<std::string, double>> stage_seconds;  // wall time per stage (for bench/)
 };
 
 // `cover_depth` is the cover's h0 (used for the automatic smoothing radius).
@@ -71,6 +83,12 @@ MoldResult build_mold(const cover::Coverage& coverage, const std::vector<InputMe
 struct SnowPoint { glm::vec3 position, normal; float thickness; };
 std::vector<SnowPoint> scatter_points(const cover::Coverage& coverage, size_t count, uint64_t seed,
                                       double min_thickness);
+
+// Writes a level set (e.g. MoldResult::snow) as one FloatGrid named `grid_name`
+// (class level set) to an OpenVDB file: a temporary file beside it, then
+// renamed. Throws InvalidArgument naming `param` when it cannot be written.
+void write_vdb(const Sdf& sdf, const std::string& path, const std::string& grid_name = "snow",
+               const std::string& param = "vdb_path");
 
 // The mold's parameter table (appended to cover::cover_params() by the "mold" generator).
 std::vector<ParamDef> mold_params();

@@ -4,7 +4,8 @@
 //   voxel_size       m     level-set voxel size (> 0): the detail of the snow surface.
 //   adaptivity       -     0..1, volumeToMesh adaptivity: fewer triangles on flat snow.
 //   points           -     spheres scattered on the covered surface; 0 = from point_density.
-//   point_density    1/m2  spheres per square metre of covered surface; 0 = one per (2 voxels)^2.
+//   point_density    1/m2  spheres per square metre of covered surface; 0 = four per sphere
+//                          footprint (4 / (pi r^2), r = point_radius * mean depth), whatever the voxel.
 //   point_radius     -     sphere radius as a fraction of the local snow depth (0 = no spheres).
 //   point_jitter     -     each sphere's top rises by U[0, jitter] * local depth (lumps).
 //   smoothing        m     Gaussian smoothing radius of the level set; 0 = depth / 4.
@@ -13,6 +14,12 @@
 //   clump_amplitude  m     Worley "clump" displacement (0 = off).
 //   clump_frequency  1/m   clump cells per metre.
 //   noise_seed       -     mixed with the generate seed for the scatter and the noise.
+//   depth_limit      m     depths beyond this (a bad cover) are clamped, with a warning; 0 = 10 * depth.
+//   memory_limit_gb  GB    refuse a mold whose estimated peak memory exceeds this (0 = no limit).
+//   vdb_path         -     if set, the final snow level set is also written there: an OpenVDB file
+//                          with one level-set FloatGrid "snow" (voxel_size, metres, world space;
+//                          temporary file + rename). Relative paths are from the working directory.
+//                          Written when the generator runs (not on a host cache hit).
 //
 // Output: one mesh "mold:snow" (material "snow"), watertight, 2-manifold,
 // outward, with per-vertex snow_depth (the local cover depth, m). Stats: the
@@ -33,7 +40,7 @@ std::vector<ParamDef> mold_params() {
     t.push_back(num("voxel_size", SNOWFX_PARAM_FLOAT, 0.01, 0, 100, "m", "Level-set voxel size (> 0): the detail of the snow surface."));
     t.push_back(num("adaptivity", SNOWFX_PARAM_FLOAT, 0, 0, 1, "", "volumeToMesh adaptivity: fewer triangles where the snow is flat."));
     t.push_back(num("points", SNOWFX_PARAM_INT, 0, 0, 1e9, "", "Spheres scattered on the covered surface; 0 = from point_density."));
-    t.push_back(num("point_density", SNOWFX_PARAM_FLOAT, 0, 0, 1e12, "1/m^2", "Spheres per square metre of covered surface; 0 = one per (2 voxels)^2."));
+    t.push_back(num("point_density", SNOWFX_PARAM_FLOAT, 0, 0, 1e12, "1/m^2", "Spheres per square metre of covered surface; 0 = four per sphere footprint (pi r^2 at the mean depth)."));
     t.push_back(num("point_radius", SNOWFX_PARAM_FLOAT, 0.5, 0, 1, "", "Sphere radius as a fraction of the local snow depth (0 = no spheres)."));
     t.push_back(num("point_jitter", SNOWFX_PARAM_FLOAT, 0.1, 0, 1, "", "Each sphere's top rises by a random fraction (up to this) of the local depth."));
     t.push_back(num("smoothing", SNOWFX_PARAM_FLOAT, 0, 0, 100, "m", "Gaussian smoothing radius of the snow level set; 0 = a quarter of depth."));
@@ -42,6 +49,14 @@ std::vector<ParamDef> mold_params() {
     t.push_back(num("clump_amplitude", SNOWFX_PARAM_FLOAT, 0, 0, 100, "m", "Worley clump displacement (0 = off)."));
     t.push_back(num("clump_frequency", SNOWFX_PARAM_FLOAT, 5, 0, 1e6, "1/m", "Worley clump cells per metre."));
     t.push_back(num("noise_seed", SNOWFX_PARAM_INT, 0, 0, 1e9, "", "Mixed with the generate seed for the scatter and the noise."));
+    t.push_back(num("depth_limit", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m", "Depths beyond this (a bad cover) are clamped with a warning; 0 = 10 x depth."));
+    t.push_back(num("memory_limit_gb", SNOWFX_PARAM_FLOAT, 16, 0, 1e6, "GB", "Refuse a mold whose estimated peak memory exceeds this (0 = no limit)."));
+    ParamDef vdb;
+    vdb.name = "vdb_path";
+    vdb.type = SNOWFX_PARAM_STRING;
+    vdb.doc = "If set, also write the snow level set there: an OpenVDB file with one level-set FloatGrid 'snow' "
+              "(voxel_size, metres; temp file + rename). Not written on a host cache hit.";
+    t.push_back(vdb);
     return t;
 }
 
@@ -60,6 +75,9 @@ MoldSettings mold_settings(const Params& p, uint64_t seed) {
     s.clump_amplitude = p.get_float("clump_amplitude");
     s.clump_frequency = p.get_float("clump_frequency");
     s.seed = seed ^ (uint64_t(p.get_int("noise_seed")) * 0x9e3779b97f4a7c15ull);
+    s.depth_limit = p.get_float("depth_limit");
+    s.memory_limit_gb = p.get_float("memory_limit_gb");
+    s.vdb_path = p.get_string("vdb_path");
     return s;
 }
 
@@ -79,6 +97,7 @@ void run_mold(const Context& ctx, const Params& p, Output& out) {
     out.stats.push_back({"mass_lost_kg", cov.mass_lost_kg, "kg"});
     out.stats.push_back({"mold_points", double(r.point_count), ""});
     out.stats.push_back({"mold_triangles", double(r.mesh.indices.size() / 3), ""});
+    out.stats.push_back({"mold_clamped_vertices", double(r.clamped_vertices), ""});
     if (!r.mesh.indices.empty()) out.meshes.push_back(std::move(r.mesh));
 }
 

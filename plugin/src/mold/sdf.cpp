@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 
 #include <mutex>
+#include <unordered_set>
 
 namespace snowfx::plugin::mold {
 
@@ -115,20 +116,84 @@ openvdb::FloatGrid::Ptr mesh_level_set(const std::vector<glm::vec3>& positions, 
     return grid;
 }
 
-std::shared_ptr<const Sdf> host_sdf(const std::vector<InputMesh>& meshes, uint32_t flag_mask, double voxel_size,
-                                    double band_m) {
+namespace {
+
+// Leaf-node cells (8^3 voxels) holding active voxels of a grid.
+struct LeafCells {
+    std::unordered_set<uint64_t> cells;
+    openvdb::CoordBBox bounds;  // in cells
+    static uint64_t key(int x, int y, int z) {
+        return (uint64_t(uint32_t(x) & 0x1fffff) << 42) | (uint64_t(uint32_t(y) & 0x1fffff) << 21) | (uint32_t(z) & 0x1fffff);
+    }
+    explicit LeafCells(const openvdb::FloatGrid& g) {
+        for (auto it = g.tree().cbeginLeaf(); it; ++it) {
+            const openvdb::Coord c = it->origin() >> 3;
+            cells.insert(key(c.x(), c.y(), c.z()));
+            bounds.expand(c);
+        }
+    }
+    // Any active cell within `margin` cells of the index-space box [lo, hi]?
+    // Boxes spanning more than max_cells are kept (answered true).
+    bool near(const openvdb::Vec3d& lo, const openvdb::Vec3d& hi, int margin, size_t max_cells = 1 << 20) const {
+        if (cells.empty()) return false;
+        openvdb::Coord a = openvdb::Coord::floor(lo) >> 3, b = openvdb::Coord::floor(hi) >> 3;
+        a -= openvdb::Coord(margin), b += openvdb::Coord(margin);
+        a.maxComponent(bounds.min()), b.minComponent(bounds.max());
+        if (a.x() > b.x() || a.y() > b.y() || a.z() > b.z()) return false;
+        const double n = double(b.x() - a.x() + 1) * double(b.y() - a.y() + 1) * double(b.z() - a.z() + 1);
+        if (n > double(max_cells)) return true;
+        for (int x = a.x(); x <= b.x(); ++x)
+            for (int y = a.y(); y <= b.y(); ++y)
+                for (int z = a.z(); z <= b.z(); ++z)
+                    if (cells.count(key(x, y, z))) return true;
+        return false;
+    }
+};
+
+std::shared_ptr<const Sdf> host_level_set(const std::vector<InputMesh>& meshes, uint32_t flag_mask, double voxel_size,
+                                          double band_m, const openvdb::FloatGrid* near) {
     if (!(voxel_size > 0)) throw InvalidArgument("voxel_size: expected > 0, got " + std::to_string(voxel_size));
     ensure_openvdb();
-    const float band_vox = float(std::max(3.0, std::ceil(band_m / voxel_size)));
+    const float band_vox = float(std::max(3.0, std::ceil(band_m / voxel_size - 1e-6)));
+    std::unique_ptr<LeafCells> cells;
+    if (near) cells = std::make_unique<LeafCells>(*near);
+    const int margin = int(std::ceil(band_vox / 8.0)) + 1;
+    auto xform = voxel_transform(voxel_size);
+    auto index_box = [&](const glm::vec3* p, size_t n, openvdb::Vec3d& lo, openvdb::Vec3d& hi) {
+        lo = openvdb::Vec3d(1e300), hi = openvdb::Vec3d(-1e300);
+        for (size_t i = 0; i < n; ++i) {
+            const openvdb::Vec3d q = xform->worldToIndex(openvdb::Vec3d(p[i].x, p[i].y, p[i].z));
+            lo = openvdb::math::minComponent(lo, q), hi = openvdb::math::maxComponent(hi, q);
+        }
+    };
     openvdb::FloatGrid::Ptr all;
     for (const auto& m : meshes) {
         if (!(m.flags & flag_mask) || m.indices.empty()) continue;
+        openvdb::Vec3d lo, hi;
+        if (cells) {
+            index_box(m.positions.data(), m.positions.size(), lo, hi);
+            if (!cells->near(lo, hi, margin, size_t(-1))) continue;  // nowhere near the snow
+        }
         core::TriMesh tm;
         tm.positions = m.positions;
         tm.indices = m.indices;
         core::weld_exact(tm);
         auto r = core::check_closed_mesh(tm.positions, tm.indices);
         const bool closed = r.watertight() && r.oriented() && r.volume > 0;
+        if (cells && !closed) {
+            // An open mesh (a ground, a terrain) has no inside to keep consistent:
+            // keep only its triangles near the snow, split small enough to tell.
+            core::subdivide_to_edge_length(tm, float(32 * voxel_size), 8000000);
+            std::vector<uint32_t> kept;
+            for (size_t f = 0; f + 2 < tm.indices.size(); f += 3) {
+                const glm::vec3 t[3] = {tm.positions[tm.indices[f]], tm.positions[tm.indices[f + 1]],
+                                        tm.positions[tm.indices[f + 2]]};
+                index_box(t, 3, lo, hi);
+                if (cells->near(lo, hi, margin)) kept.insert(kept.end(), {tm.indices[f], tm.indices[f + 1], tm.indices[f + 2]});
+            }
+            tm.indices.swap(kept);
+            if (tm.indices.empty()) continue;
+        }
         auto g = mesh_level_set(tm.positions, tm.indices, voxel_size, band_vox, closed, nullptr);
         if (!all) all = g;
         else openvdb::tools::csgUnion(*all, *g);
@@ -142,6 +207,18 @@ std::shared_ptr<const Sdf> host_sdf(const std::vector<InputMesh>& meshes, uint32
     impl->grid = all;
     impl->band = band_vox * voxel_size;
     return std::make_shared<Sdf>(std::move(impl));
+}
+
+}  // namespace
+
+std::shared_ptr<const Sdf> host_sdf(const std::vector<InputMesh>& meshes, uint32_t flag_mask, double voxel_size,
+                                    double band_m) {
+    return host_level_set(meshes, flag_mask, voxel_size, band_m, nullptr);
+}
+
+std::shared_ptr<const Sdf> host_sdf_near(const std::vector<InputMesh>& meshes, uint32_t flag_mask, double voxel_size,
+                                         double band_m, const openvdb::FloatGrid& near) {
+    return host_level_set(meshes, flag_mask, voxel_size, band_m, &near);
 }
 
 }  // namespace snowfx::plugin::mold

@@ -29,3 +29,13 @@ openvdb::FloatGrid::Ptr mesh_level_set(const std::vector<glm::vec3>& positions, 
                                        double voxel, float band_voxels, bool closed,
                                        openvdb::Int32Grid* closest_triangle);
 }  // namespace snowfx::plugin::mold
+
+namespace snowfx::plugin::mold {
+// host_sdf limited to the neighbourhood of `near` (the snow's level set):
+// meshes whose bounds are more than the band from its active leaves are left
+// out, and open meshes (a ground, a terrain) keep only the triangles within
+// the band of them, so a large ground under a small object costs only the
+// patch under the snow. Closed meshes are kept whole (their sign needs it).
+std::shared_ptr<const Sdf> host_sdf_near(const std::vector<InputMesh>& meshes, uint32_t flag_mask, double voxel_size,
+                                         double band_m, const openvdb::FloatGrid& near);
+}  // namespace snowfx::plugin::mold

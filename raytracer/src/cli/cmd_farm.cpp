@@ -23,19 +23,23 @@ const char* kUsage =
     R"(usage: snowfx farm submit SCENE [--frames SPEC] [--chunk N] [--partition P] [--dry-run]
                           [-o PATTERN] [--spp N] [--seed S] [--threads N] [-D PATH=VALUE]...
                           [--log-dir DIR] [--cpus-per-task N] [--time LIMIT] [--job-name NAME]
-                          [--snowfx PATH]
+                          [--snowfx PATH] [--checkpoint SECONDS]
        snowfx farm status JOBID [--wait] [--timeout SECONDS]
 
 submit  writes an `sbatch --array` script that renders SCENE's frames (default:
         the scene's range; frames outside it are dropped) in chunks of N
         (default 10) and submits it with sbatch; prints the job id on stdout.
-        Each task runs `snowfx render SCENE --frames CHUNK --skip-existing`,
-        so submitting the same command again renders only missing frames.
+        Each task runs `snowfx render SCENE --frames CHUNK --skip-existing
+        --resume --checkpoint 60`, so submitting the same command again
+        renders only missing frames, and a killed or requeued task continues
+        its interrupted frame from NAME.partial.exr.
         A contiguous range becomes --array=FIRST-LAST:CHUNK (task id = first
         frame of its chunk); other lists index a table of chunks.
         --dry-run prints the script and submits nothing.
         --log-dir   script and task logs (default ./snowfx-farm)
         --snowfx    the snowfx the nodes run (default: this executable)
+        --checkpoint seconds between checkpoints of a frame (default 60;
+                    0: only SIGTERM/scancel flushes the partial frame)
         -o/--spp/--seed/--threads/-D are passed to every render.
 status  summarises the job's tasks from `scontrol show job` (state, exit code
         or signal, run time, node). --wait polls until no task is pending or
@@ -80,6 +84,7 @@ int submit(const std::vector<std::string>& args) {
         else if (a == "--time") job.time_limit = r.value(a);
         else if (a == "--job-name") job.job_name = r.value(a);
         else if (a == "--snowfx") job.snowfx = r.value(a);
+        else if (a == "--checkpoint") job.checkpoint_seconds = r.int_value(a, 0, 86400);
         else if (a == "-D" || a == "--define") {
             const std::string v = r.value(a);
             overrides.push_back(parse_override(v));

@@ -1,6 +1,7 @@
 // snowfx render SCENE [options]: renders frames of a scene to EXR (+ PNG preview).
 #include "cli/render_command.h"
 
+#include "cli/checkpoint.h"
 #include "cli/signals.h"
 #include "cli/support.h"
 #include "frames/frames.h"
@@ -12,6 +13,8 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <optional>
 
 namespace snowfx::cli {
 
@@ -44,9 +47,21 @@ options:
                        line otherwise: "PROGRESS frame=.. frame_pct=..
                        total_pct=.. elapsed=..s eta=..s" and "ALF_PROGRESS n%")
   --skip-existing      do not render frames whose EXR already exists
+  --checkpoint SECONDS while a frame renders, write its completed pixels to
+                       NAME.partial.exr every SECONDS (0: off, the default;
+                       farm scripts use 60), so a hard kill (SIGKILL, node
+                       loss) loses at most that much work (writes are spaced
+                       to take at most ~5% of the time)
+  --resume             continue a frame from NAME.partial.exr when it is a
+                       checkpoint of this same render (scene content, frame,
+                       spp, seed, resolution, filter, max_depth, snowfx and
+                       plugin builds); the result is bit-identical to an
+                       uninterrupted render. A checkpoint of another render
+                       is ignored with a warning naming the differing key.
 
 SIGINT, SIGTERM and SIGUSR1 stop the render: the partial frame is written to
-NAME.partial.exr (never under the final name) and snowfx exits 128+signal.
+NAME.partial.exr (never under the final name; --resume continues it) and
+snowfx exits 128+signal. NAME.partial.exr is removed once NAME.exr is written.
 Exit codes: 0 ok, 1 a frame failed, 2 usage, 3 scene/input, 4 output, 5 runtime.
 )";
 
@@ -109,6 +124,15 @@ int run(const std::vector<std::string>& args) {
                 o.progress = parse_progress_mode(val(a));
             } else if (a == "--skip-existing") {
                 o.skip_existing = true;
+            } else if (a == "--resume") {
+                o.resume = true;
+            } else if (a == "--checkpoint") {
+                std::string v = val(a);
+                int secs = -1;
+                auto res = std::from_chars(v.data(), v.data() + v.size(), secs);
+                if (res.ec != std::errc() || res.ptr != v.data() + v.size() || secs < 0 || secs > 86400)
+                    r.fail("--checkpoint expects whole seconds in [0, 86400], got \"" + v + "\"");
+                o.checkpoint_seconds = secs;
             } else if (!a.empty() && a[0] == '-' && a != "-") {
                 r.fail("unknown option " + a);
             } else {
@@ -162,6 +186,9 @@ int render_frames(const RenderOptions& o) {
     // hash, so farm chunks and re-renders don't recompute it.
     services.cache_dir = cache::GeneratorCache::default_dir(pattern);
     host::FrameBuilder builder(scene, plugins, services);
+    // Written into every frame and checkpoint; a checkpoint resumes only with these.
+    // (Always: a frame interrupted by Ctrl-C without --checkpoint can still be resumed.)
+    const std::map<std::string, std::string> identity = render_identity(scene, o.overrides, plugins);
     int failed = 0, first_failure_code = kExitOk;
     auto signal_exit = [&] { return 128 + (cancel_signal() ? cancel_signal() : 15); };
 
@@ -175,7 +202,6 @@ int render_frames(const RenderOptions& o) {
         }
         try {
             FrameGeometry geometry = builder.build(frame);
-            progress.begin_frame(frame, i);  // the first record means the frame's rendering started
             render::FrameJob job;
             job.scene = &scene;
             job.geometry = &geometry;
@@ -186,25 +212,45 @@ int render_frames(const RenderOptions& o) {
             job.threads = o.threads;
             job.progress = [&progress](double f) { progress.update(f); };
             job.cancel = &cancel;
-            render::Film film = render::render_frame(job);
-            film.metadata["snowfx:scene"] = o.scene_file;
-            film.metadata["snowfx:frame"] = std::to_string(frame);
-            film.metadata["snowfx:seed"] = std::to_string(scene.render.seed);
+            job.metadata = identity;
+            job.metadata["snowfx:scene"] = o.scene_file;
+            const std::string partial = partial_path(out);
             make_parent_dirs(out);
-            if (film.partial || cancel.load()) {
-                film.partial = true;
-                std::string p = partial_path(out);
-                render::write_exr(film, p);
-                progress.wrote(p);
+            std::optional<render::Film> checkpoint;
+            if (o.resume) checkpoint = load_checkpoint(partial, checkpoint_keys(job));
+            const size_t resumed = checkpoint ? done_pixels(*checkpoint) : 0;
+            const double resumed_fraction = double(resumed) / (double(scene.render.width) * scene.render.height);
+            if (checkpoint) {
+                job.resume = &*checkpoint;
+                std::fprintf(stderr, "snowfx render: frame %d: resuming from %s (%.1f%% of the pixels done)\n", frame,
+                             partial.c_str(), 100 * resumed_fraction);
+            }
+            if (o.checkpoint_seconds > 0) {
+                job.checkpoint_seconds = o.checkpoint_seconds;
+                job.checkpoint = [&partial, frame](const render::Film& snapshot) {
+                    try {
+                        render::write_exr(snapshot, partial);  // temp + rename: never half-written
+                    } catch (const std::exception& e) {
+                        std::fprintf(stderr, "snowfx render: warning: frame %d: checkpoint not written: %s\n", frame, e.what());
+                    }
+                };
+            }
+            // The first record means the frame's rendering started.
+            progress.begin_frame(frame, i, resumed_fraction);
+            render::Film film = render::render_frame(job);
+            checkpoint.reset();
+            if (film.partial) {
+                render::write_exr(film, partial);
+                progress.wrote(partial);
                 std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d in %s\n", cancel_signal(),
-                             frame, p.c_str());
+                             frame, partial.c_str());
                 return signal_exit();
             }
             render::write_exr(film, out);
             render::write_png(film, preview_path(out), scene.render.view, scene.render.exposure);
             // A complete frame supersedes the partial one an interrupted run left.
             std::error_code ignored;
-            std::filesystem::remove(partial_path(out), ignored);
+            std::filesystem::remove(partial, ignored);
             progress.end_frame();
             std::fprintf(stderr, "snowfx render: frame %d: %dx%d at %d spp in %.2fs\n", frame, film.width, film.height,
                          scene.render.spp, film.seconds);
@@ -222,6 +268,9 @@ int render_frames(const RenderOptions& o) {
             if (!first_failure_code) first_failure_code = dynamic_cast<const OutputError*>(&e) ? kExitOutput : kExitRuntime;
         }
     }
+    // A signal after the last frame completed: that frame is written, but the
+    // run was still stopped.
+    if (cancel.load()) return signal_exit();
     if (failed) {
         std::fprintf(stderr, "snowfx render: %d of %zu frames failed\n", failed, frames.size());
         return frames.size() == 1 ? first_failure_code : kExitFailed;

@@ -20,10 +20,11 @@ ProgressMode default_progress_mode() { return isatty(STDERR_FILENO) ? ProgressMo
 Progress::Progress(ProgressMode mode, size_t frame_count)
     : mode_(mode), frames_(frame_count ? frame_count : 1), start_(Clock::now()), last_(start_) {}
 
-void Progress::begin_frame(int frame, size_t index) {
+void Progress::begin_frame(int frame, size_t index, double resumed) {
     frame_ = frame;
     index_ = index;
-    fraction_ = 0;
+    fraction_ = resumed < 0 ? 0 : resumed > 1 ? 1 : resumed;
+    not_rendered_ += fraction_ / double(frames_);
     emit(true);
 }
 
@@ -66,7 +67,8 @@ void Progress::emit(bool force) {
     last_ = now;
     double elapsed = std::chrono::duration<double>(now - start_).count();
     double total = (double(index_) + fraction_) / double(frames_);
-    double eta = total > 1e-6 ? elapsed * (1 - total) / total : -1;
+    const double rendered = total - not_rendered_;  // by this run: the rate's base
+    double eta = rendered > 1e-6 ? elapsed * (1 - total) / rendered : -1;
     char eta_text[32];
     if (eta >= 0) std::snprintf(eta_text, sizeof eta_text, "%.1fs", eta);
     else std::snprintf(eta_text, sizeof eta_text, "?");

@@ -21,7 +21,9 @@ ProgressMode default_progress_mode();
 class Progress {
 public:
     Progress(ProgressMode mode, size_t frame_count);
-    void begin_frame(int frame, size_t index);
+    // `resumed`: the fraction of the frame a checkpoint already holds (it
+    // counts as done, but not as work done by this run in the ETA).
+    void begin_frame(int frame, size_t index, double resumed = 0);
     void update(double frame_fraction);  // from one thread
     void end_frame();
     // Output lines ("wrote PATH") in the mode's format on stdout.
@@ -35,6 +37,7 @@ private:
     size_t frames_, index_ = 0;
     int frame_ = 0;
     double fraction_ = 0;
+    double not_rendered_ = 0;  // of the total: resumed, so excluded from the rate
     Clock::time_point start_, last_;
     bool bar_drawn_ = false;
     int last_alf_ = -1;

@@ -21,6 +21,8 @@ struct RenderOptions {
     int threads = 0;
     ProgressMode progress = ProgressMode::Line;
     bool skip_existing = false;
+    bool resume = false;            // continue from NAME.partial.exr when it matches (cli/checkpoint.h)
+    int checkpoint_seconds = 0;     // > 0: write NAME.partial.exr that often while rendering
 };
 
 // Renders every requested frame; returns the exit code (command.h).

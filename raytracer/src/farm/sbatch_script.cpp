@@ -73,7 +73,8 @@ std::string sbatch_script(const ArrayPlan& p, const JobOptions& o) {
     s += "#\n# Written by `snowfx farm submit` (see docs/farm.md).\n";
     s += "# Frames " + o.frames_description + " in chunks of " + std::to_string(p.chunk) + ": " +
          std::to_string(p.task_ids.size()) + " array task(s). Each renders its chunk with --skip-existing,\n"
-         "# so resubmitting this script renders only the frames still missing.\n";
+         "# so resubmitting this script renders only the frames still missing; --resume continues a frame\n"
+         "# a killed or requeued task left in NAME.partial.exr (its checkpoint).\n";
     s += "set -u\n";
     if (p.contiguous) {
         s += "# The task id is the first frame of the chunk; Slurm's step is chunk x frame step.\n";
@@ -94,7 +95,8 @@ std::string sbatch_script(const ArrayPlan& p, const JobOptions& o) {
     // exec: scancel's SIGTERM reaches snowfx itself, which flushes the partial
     // frame and exits 143; the task's exit code is snowfx's.
     s += "exec " + shell_quote(o.snowfx) + " render " + shell_quote(o.scene) +
-         " --frames \"$frames\" --skip-existing --progress line";
+         " --frames \"$frames\" --skip-existing --resume --progress line";
+    if (o.checkpoint_seconds > 0) s += " --checkpoint " + std::to_string(o.checkpoint_seconds);
     for (const auto& a : o.render_args) s += " " + shell_quote(a);
     s += "\n";
     return s;

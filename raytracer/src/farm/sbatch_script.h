@@ -6,8 +6,10 @@
 // Any other list (several ranges, frames past the index limit, negative
 // frames) becomes `--array=0-(n-1)` with the chunks' frame specs written
 // into the script, indexed by SLURM_ARRAY_TASK_ID. Either way every task runs
-//   snowfx render SCENE --frames CHUNK --skip-existing ...
-// so a resubmitted job renders only the frames that are missing.
+//   snowfx render SCENE --frames CHUNK --skip-existing --resume --checkpoint N ...
+// so a resubmitted job renders only the frames that are missing, and a
+// killed or requeued task continues its interrupted frame from the
+// checkpoint NAME.partial.exr it wrote at most N seconds before.
 #pragma once
 
 #include <string>
@@ -38,6 +40,7 @@ struct JobOptions {
     int cpus_per_task = 0;                // 0 = not requested
     std::string time_limit;               // "" = none, else Slurm syntax "01:00:00"
     std::string frames_description;       // for the comment at the top
+    int checkpoint_seconds = 60;          // --checkpoint for every render; 0: only SIGTERM flushes
 };
 
 // The complete sbatch script.

@@ -23,6 +23,8 @@ const ParamTable* material_params(const std::string& type);  // nullptr: unknown
 std::vector<std::string> light_types();
 const ParamTable* light_params(const std::string& type);
 
+struct Film;  // below; FrameJob::resume refers to it
+
 struct FrameJob {
     const Scene* scene = nullptr;          // materials, lights, render settings
     const FrameGeometry* geometry = nullptr;
@@ -33,6 +35,19 @@ struct FrameJob {
     int threads = 0;                       // 0: all cores
     std::function<void(double fraction)> progress;  // may be null; called from one thread
     const std::atomic<bool>* cancel = nullptr;      // set: stop soon, film is partial
+    // Checkpoint/resume (docs/farm.md). A partial film of this same job (the
+    // caller checks its metadata): pixels its "checkpoint" layer marks done
+    // are copied verbatim, the others rendered; the result is bit-identical
+    // to an uninterrupted render.
+    const Film* resume = nullptr;
+    // When > 0 and `checkpoint` is set: every checkpoint_seconds a background
+    // thread passes `checkpoint` a snapshot of the completed pixels (a partial
+    // film with its "checkpoint" layer), while the render goes on.
+    double checkpoint_seconds = 0;
+    std::function<void(const Film& snapshot)> checkpoint;
+    // Copied into the metadata of the film and of every snapshot (e.g. what
+    // identifies the scene, so a checkpoint is only resumed by its own job).
+    std::map<std::string, std::string> metadata;
 };
 
 // Film: per-pixel beauty plus AOVs and what statistics tests need.

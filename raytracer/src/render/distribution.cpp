@@ -5,25 +5,37 @@
 
 namespace snowfx::render {
 
-Distribution1D::Distribution1D(std::vector<float> f) : f_(std::move(f)), cdf_(f_.size() + 1) {
+Distribution1D::Distribution1D(std::vector<float> f) : f_(std::move(f)), entries_(f_.size() + 1) {
     const size_t n = f_.size();
-    cdf_[0] = 0;
-    for (size_t i = 0; i < n; ++i) cdf_[i + 1] = cdf_[i] + std::abs(f_[i]) / n;
-    integral_ = cdf_[n];
+    std::vector<float> cdf(n + 1);
+    cdf[0] = 0;
+    for (size_t i = 0; i < n; ++i) cdf[i + 1] = cdf[i] + std::abs(f_[i]) / n;
+    integral_ = cdf[n];
     if (integral_ == 0)
-        for (size_t i = 1; i <= n; ++i) cdf_[i] = float(i) / n;
+        for (size_t i = 1; i <= n; ++i) cdf[i] = float(i) / n;
     else
-        for (size_t i = 1; i <= n; ++i) cdf_[i] /= integral_;
+        for (size_t i = 1; i <= n; ++i) cdf[i] /= integral_;
+    size_t bin = 0;
+    for (size_t k = 0; k <= n; ++k) {
+        const float u = float(k) / float(n);
+        while (bin + 1 <= n && cdf[bin + 1] <= u) ++bin;
+        entries_[k] = {cdf[k], int(bin)};
+    }
 }
 
 float Distribution1D::sample(float u, float* pdf, int* offset) const {
     const int n = int(f_.size());
-    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-    const int o = std::clamp(int(it - cdf_.begin()) - 1, 0, n - 1);
+    const Entry* e = entries_.data();
+    // Last i with cdf[i] <= u (what upper_bound - 1 gives), from the guide:
+    // step back in case u * n rounded up into the next bucket, then forward.
+    int i = e[std::clamp(int(u * float(n)), 0, n)].guide;
+    while (i > 0 && e[i].cdf > u) --i;
+    while (i < n && e[i + 1].cdf <= u) ++i;
+    const int o = std::clamp(i, 0, n - 1);
     if (offset) *offset = o;
-    float du = u - cdf_[o];
-    if (cdf_[o + 1] - cdf_[o] > 0) du /= cdf_[o + 1] - cdf_[o];
-    if (pdf) *pdf = integral_ > 0 ? std::abs(f_[o]) / integral_ : 1.0f;
+    const float step = e[o + 1].cdf - e[o].cdf;  // = |f[o]| / (n integral)
+    const float du = step > 0 ? (u - e[o].cdf) / step : u - e[o].cdf;
+    if (pdf) *pdf = step * float(n);
     return std::min((o + du) / n, 0x1.fffffep-1f);
 }
 
@@ -51,12 +63,16 @@ glm::vec2 Distribution2D::sample(glm::vec2 u, float* pdf) const {
     return {d0, d1};
 }
 
+float Distribution2D::bin_pdf(int iu, int iv) const {
+    if (marginal_.integral() == 0) return 1.0f;
+    return std::abs(conditional_[iv].value(iu)) / marginal_.integral();
+}
+
 float Distribution2D::pdf(glm::vec2 p) const {
     const int nu = conditional_[0].size(), nv = marginal_.size();
     const int iu = std::clamp(int(p.x * nu), 0, nu - 1);
     const int iv = std::clamp(int(p.y * nv), 0, nv - 1);
-    if (marginal_.integral() == 0) return 1.0f;
-    return conditional_[iv].value(iu) / marginal_.integral();
+    return bin_pdf(iu, iv);
 }
 
 }  // namespace snowfx::render

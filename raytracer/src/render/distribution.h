@@ -1,5 +1,12 @@
 // Piecewise-constant 1D and 2D distributions (pbrt's marginal/conditional
 // CDF construction), for environment-map importance sampling.
+// Sampling inverts the CDF through a guide table (the cutpoint method,
+// Chen & Asau 1974): bucket k of u holds the last bin whose CDF is <= k/n,
+// so the search is a step or two instead of a binary search with its
+// mispredicted branches; it returns exactly the bin a binary search would.
+// CDF and guide entries share one array and the density comes from the CDF
+// step: a sample touches one or two cache lines (the sky is sampled at every
+// bounce, and its tables do not stay in cache).
 #pragma once
 
 #include <glm/glm.hpp>
@@ -17,7 +24,12 @@ public:
     float value(int i) const { return f_[i]; }
 
 private:
-    std::vector<float> f_, cdf_;
+    struct Entry {
+        float cdf;  // CDF at the start of bin i (entry n: 1)
+        int guide;  // last bin whose CDF is <= i / n
+    };
+    std::vector<float> f_;
+    std::vector<Entry> entries_;  // n + 1
     float integral_;
 };
 
@@ -27,6 +39,8 @@ public:
     Distribution2D(const std::vector<float>& f, int nu, int nv);
     glm::vec2 sample(glm::vec2 u, float* pdf) const;
     float pdf(glm::vec2 uv) const;
+    // pdf(uv) for the bin (iu, iv), as a flat table a caller can store next to its data.
+    float bin_pdf(int iu, int iv) const;
 
 private:
     std::vector<Distribution1D> conditional_;

@@ -90,16 +90,20 @@ glm::mat4 interpolate_transform(const glm::mat4* steps, uint32_t count, float t)
     return steps[i] * (1 - w) + steps[i + 1] * w;
 }
 
-void triangle_hit(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, float u, float v, const glm::mat4* xf,
-                  SurfaceHit* h) {
-    const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
-    const glm::vec3 p0 = pos[i0], p1 = pos[i1], p2 = pos[i2];
+namespace {
+
+// Hit on triangle `prim` with corners p0..p2 (object space when xf is given)
+// and vertex indices i0..i2 (for normals and uvs).
+void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i2, const glm::vec3& p0,
+                     const glm::vec3& p1, const glm::vec3& p2, uint32_t prim, float u, float v, const glm::mat4* xf,
+                     SurfaceHit* h) {
     const float b0 = 1 - u - v;
     glm::vec3 p = b0 * p0 + u * p1 + v * p2;
     glm::vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(u * p1) + glm::abs(v * p2));
     glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
+    const bool has_normals = !m.normals.empty();
     glm::vec3 ns = ng;
-    if (!m.normals.empty()) ns = b0 * m.normals[i0] + u * m.normals[i1] + v * m.normals[i2];
+    if (has_normals) ns = b0 * m.normals[i0] + u * m.normals[i1] + v * m.normals[i2];
     if (xf) {
         glm::vec3 e2;
         p = transform_point_error(*xf, p, err, &e2);
@@ -109,7 +113,7 @@ void triangle_hit(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, fl
         ns = nt * ns;
     }
     ng = glm::normalize(ng);
-    if (!m.normals.empty() && glm::dot(ns, ns) > 0) {
+    if (has_normals && glm::dot(ns, ns) > 0) {
         ns = glm::normalize(ns);
         if (glm::dot(ng, ns) < 0) ng = -ng;  // vertex normals define the outside
     } else {
@@ -123,6 +127,18 @@ void triangle_hit(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, fl
     h->prim_id = prim;
     h->mesh = &m;
     h->bary = {u, v};
+}
+
+}  // namespace
+
+void triangle_hit(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, float u, float v, const glm::mat4* xf,
+                  SurfaceHit* h) {
+    const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
+    triangle_hit_at(m, i0, i1, i2, pos[i0], pos[i1], pos[i2], prim, u, v, xf, h);
+}
+
+void triangle_hit(const TriangleMesh& m, const HitTriangle& t, uint32_t prim, float u, float v, SurfaceHit* h) {
+    triangle_hit_at(m, t.i0, t.i1, t.i2, t.p0, t.p1, t.p2, prim, u, v, nullptr, h);
 }
 
 RenderGeometry::RenderGeometry(const FrameGeometry& g,
@@ -155,6 +171,12 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
             for (size_t i = 0; i < o.world_positions.size(); ++i)
                 o.world_positions[i] = glm::vec3(mo.placement.xf * glm::vec4(mo.mesh->positions[i], 1));
             attach_top(make_triangles(device_, *o.mesh, o.world_positions.data()), {index, 0, 0});
+            o.hit_triangles.resize(mo.mesh->triangle_count());
+            for (size_t t = 0; t < o.hit_triangles.size(); ++t) {
+                const uint32_t* i = &mo.mesh->indices[3 * t];
+                const auto& w = o.world_positions;
+                o.hit_triangles[t] = {w[i[0]], i[0], w[i[1]], i[1], w[i[2]], i[2]};
+            }
             if (walk) {
                 o.extent = bbox_diagonal(o.world_positions.data(), o.world_positions.size());
                 o.local = mesh_scene(device_, *o.mesh, o.world_positions.data(), true);
@@ -253,7 +275,7 @@ void RenderGeometry::hit_from_ray(const RTCRayHit& rh, const Ray& ray, SurfaceHi
     case RenderObject::Kind::Mesh:
         h->material = o.material;
         if (o.motion.empty()) {
-            triangle_hit(*o.mesh, o.world_positions.data(), rh.hit.primID, rh.hit.u, rh.hit.v, nullptr, h);
+            triangle_hit(*o.mesh, o.hit_triangles[rh.hit.primID], rh.hit.primID, rh.hit.u, rh.hit.v, h);
         } else {
             const glm::mat4 xf = interpolate_transform(o.motion.data(), uint32_t(o.motion.size()), ray.time);
             triangle_hit(*o.mesh, o.mesh->positions.data(), rh.hit.primID, rh.hit.u, rh.hit.v, &xf, h);

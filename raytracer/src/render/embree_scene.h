@@ -22,11 +22,22 @@
 
 namespace snowfx::render {
 
+// A static triangle's world-space corners and vertex indices in one 48-byte
+// record: rebuilding a hit reads one or two cache lines instead of the index
+// triple and three scattered vertices (the hit is a cache miss otherwise,
+// Embree keeps its own copy of the triangles in the BVH leaves).
+struct HitTriangle {
+    glm::vec3 p0; uint32_t i0;
+    glm::vec3 p1; uint32_t i1;
+    glm::vec3 p2; uint32_t i2;
+};
+
 struct RenderObject {
     enum class Kind { Mesh, Spheres, Instances } kind = Kind::Mesh;
     std::string name;
     const TriangleMesh* mesh = nullptr;           // Mesh
     std::vector<glm::vec3> world_positions;       // Mesh, static: baked vertices
+    std::vector<HitTriangle> hit_triangles;       // Mesh, static: per triangle, for hits
     std::vector<glm::mat4> motion;                // Mesh, moving: object->world per time step
     const SphereSet* spheres = nullptr;           // Spheres
     const InstanceSet* instances = nullptr;       // Instances
@@ -80,5 +91,7 @@ glm::mat4 interpolate_transform(const glm::mat4* steps, uint32_t count, float t)
 // Fills p/p_error/ng/ns/uv of a triangle hit given object->world matrix (identity = world).
 void triangle_hit(const TriangleMesh& mesh, const glm::vec3* positions, uint32_t prim, float u, float v,
                   const glm::mat4* xf, SurfaceHit* hit);
+// The same from a static mesh's packed triangle (world space).
+void triangle_hit(const TriangleMesh& mesh, const HitTriangle& tri, uint32_t prim, float u, float v, SurfaceHit* hit);
 
 }  // namespace snowfx::render

@@ -1,6 +1,8 @@
 // Latitude-longitude radiance map over the sphere with importance sampling
-// by a marginal/conditional CDF of luminance·sin θ. Texels are piecewise
-// constant, so lookup and pdf are exactly consistent.
+// by a marginal/conditional CDF of max-component·sin θ. Texels are piecewise
+// constant, so lookup and pdf are exactly consistent. Each texel keeps its
+// radiance and its sampling density side by side: an escaped ray reads one
+// cache line for both.
 // Mapping (Y up): θ = acos(y) ∈ [0, π] is the row (v = θ/π, row 0 = zenith),
 // φ = atan2(x, z) ∈ [0, 2π) the column (u = φ/2π); `rotation` turns the map
 // about +Y.
@@ -10,22 +12,35 @@
 #include "render/texture.h"
 
 #include <memory>
+#include <vector>
 
 namespace snowfx::render {
 
 class EnvironmentMap {
 public:
-    EnvironmentMap(Image img, float rotation, bool importance_sampling);
+    // sampling_block > 1: the sampling density is piecewise constant over
+    // blocks of sampling_block² texels (their mean), for smooth maps (the sky):
+    // its tables then stay in cache. It must divide the width and height.
+    EnvironmentMap(Image img, float rotation, bool importance_sampling, int sampling_block = 1);
     glm::vec3 radiance(const glm::vec3& dir) const;
     // Direction with density *pdf (solid angle).
     glm::vec3 sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const;
     float pdf(const glm::vec3& dir) const;
+    // radiance(dir) and pdf(dir) from one lookup (escaped rays need both).
+    glm::vec3 radiance_pdf(const glm::vec3& dir, float* pdf) const;
+    // Solid-angle mean of the luminance over the sphere.
+    float mean_luminance() const { return mean_luminance_; }
 
 private:
+    struct Texel { glm::vec3 L; float pdf; };  // pdf: per unit (u, v) area
     glm::vec2 to_uv(const glm::vec3& d) const;
-    glm::vec3 from_uv(glm::vec2 uv) const;
-    Image img_;
+    const Texel& texel(glm::vec2 uv) const;
+    // Solid-angle density from a texel's (u, v) density and sin θ of the direction.
+    float pdf_uv(float bin_pdf, float sin_theta) const;
+    int width_, height_;
+    std::vector<Texel> texels_;
     float rotation_;
+    float mean_luminance_ = 0;
     bool importance_;
     std::unique_ptr<Distribution2D> dist_;
 };

@@ -8,7 +8,7 @@
 
 namespace snowfx::render {
 
-Filter::Filter(const std::string& name, float radius) : name_(name), radius_(radius) {
+Filter::Filter(const std::string& name, float radius) : name_(name), box_(name == "box"), radius_(radius) {
     if (name != "box" && name != "gaussian" && name != "blackman_harris")
         throw std::invalid_argument("unknown pixel filter '" + name + "' (expected box, gaussian or blackman_harris)");
     if (!(radius > 0)) throw std::invalid_argument("pixel filter radius must be > 0");
@@ -51,7 +51,7 @@ float Filter::sample1d(float u) const {
 }
 
 glm::vec2 Filter::sample(glm::vec2 u) const {
-    if (name_ == "box") return {(2 * u.x - 1) * radius_, (2 * u.y - 1) * radius_};
+    if (box_) return {(2 * u.x - 1) * radius_, (2 * u.y - 1) * radius_};
     auto inv = [&](float x) {
         const float f = x * float(inverse_.size() - 1);
         const int i = std::min(int(f), int(inverse_.size()) - 2);

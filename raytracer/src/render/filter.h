@@ -26,6 +26,7 @@ public:
 private:
     float sample1d(float u) const;
     std::string name_;
+    bool box_;  // name_ == "box", tested per camera sample
     float radius_;
     std::vector<float> cdf_;      // tabulated over [-r, r]
     std::vector<float> inverse_;  // inverse CDF at evenly spaced u, for O(1) sampling

@@ -3,6 +3,8 @@
 #include "render/material_registry.h"
 #include "scene/param_reader.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -60,7 +62,38 @@ std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeo
     }
     for (auto& l : fs->lights)
         if (l->is_infinite()) fs->infinite_lights.push_back(l.get());
+
+    // Bounding sphere of the geometry (a unit sphere if the scene is empty).
+    RTCBounds b;
+    rtcGetSceneBounds(fs->geometry->scene(), &b);
+    float radius = 0.5f * glm::length(glm::vec3(b.upper_x - b.lower_x, b.upper_y - b.lower_y, b.upper_z - b.lower_z));
+    if (!(radius > 0) || !std::isfinite(radius)) radius = 1;
+    std::vector<float> power;
+    for (const auto& l : fs->lights) power.push_back(std::max(0.0f, l->power(radius)));
+    set_light_selection(*fs, power);
     return fs;
+}
+
+void set_light_selection(FrameScene& fs, const std::vector<float>& weights) {
+    const size_t n = fs.lights.size();
+    if (weights.size() != n) throw std::invalid_argument("set_light_selection: one weight per light expected");
+    double total = 0;
+    for (float w : weights) total += std::isfinite(w) ? std::max(0.0f, w) : 0.0f;
+    fs.light_pmf.assign(n, n ? 1.0f / float(n) : 0.0f);
+    if (total > 0)
+        for (size_t i = 0; i < n; ++i)
+            fs.light_pmf[i] = std::isfinite(weights[i]) ? float(std::max(0.0f, weights[i]) / total) : 0.0f;
+    fs.light_selection = n ? std::make_unique<Distribution1D>(fs.light_pmf) : nullptr;
+    auto pmf_of = [&](const Light* l) {
+        for (size_t i = 0; i < n; ++i)
+            if (fs.lights[i].get() == l) return fs.light_pmf[i];
+        return 0.0f;
+    };
+    fs.infinite_light_pmf.clear();
+    for (const Light* l : fs.infinite_lights) fs.infinite_light_pmf.push_back(pmf_of(l));
+    fs.object_area_light_pmf.assign(fs.object_area_light.size(), 0.0f);
+    for (size_t o = 0; o < fs.object_area_light.size(); ++o)
+        if (fs.object_area_light[o]) fs.object_area_light_pmf[o] = pmf_of(fs.object_area_light[o]);
 }
 
 }  // namespace snowfx::render

@@ -21,11 +21,23 @@ struct FrameScene {
     std::vector<std::unique_ptr<Light>> lights;        // all lights, area lights last
     std::vector<const Light*> infinite_lights;
     std::vector<const AreaLight*> object_area_light;   // per render object (nullptr: none)
+    // Next-event estimation picks light i with probability light_pmf[i] ∝ its
+    // power (Light::power over the scene's bounding sphere; uniform if no light
+    // has any). The MIS weights of escaped rays and emissive hits use the
+    // same probabilities, kept per infinite light and per render object.
+    std::vector<float> light_pmf;                      // per lights[i]
+    std::unique_ptr<Distribution1D> light_selection;   // over light_pmf
+    std::vector<float> infinite_light_pmf;             // per infinite_lights[i]
+    std::vector<float> object_area_light_pmf;          // per render object (0: none)
     std::unique_ptr<RenderGeometry> geometry;
     TextureCache textures;
 };
 
 // Throws std::runtime_error naming the material / light / object on bad input.
 std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeometry& geometry);
+
+// (Re)computes the light selection tables of `fs` from per-light weights
+// (one per fs.lights entry, >= 0; all zero: uniform).
+void set_light_selection(FrameScene& fs, const std::vector<float>& weights);
 
 }  // namespace snowfx::render

@@ -39,8 +39,7 @@ std::vector<RecordedRay>* g_ray_log = nullptr;
 PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth) {
     PathResult r;
     const RenderGeometry& geo = *fs.geometry;
-    const int n_lights = int(fs.lights.size());
-    const float p_select = n_lights > 0 ? 1.0f / n_lights : 0.0f;
+    const bool has_lights = !fs.lights.empty();
 
     glm::vec3 beta(1.0f);
     Ray ray = camera_ray;
@@ -58,10 +57,12 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
             if (g_ray_log) g_ray_log->push_back({ray, false});
             const glm::vec3 dir = glm::normalize(ray.d);
             if (!geo.intersect(ray, &hit)) {
-                for (const Light* l : fs.infinite_lights) {
-                    const glm::vec3 Le = l->le(dir);
+                for (size_t i = 0; i < fs.infinite_lights.size(); ++i) {
+                    float light_pdf;
+                    const glm::vec3 Le = fs.infinite_lights[i]->le_pdf(dir, &light_pdf);
                     if (is_black(Le)) continue;
-                    const float w = specular ? 1.0f : power_heuristic(prev_pdf, p_select * l->pdf(dir));
+                    const float w =
+                        specular ? 1.0f : power_heuristic(prev_pdf, fs.infinite_light_pmf[i] * light_pdf);
                     r.L += beta * w * Le;
                 }
                 break;
@@ -79,7 +80,8 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
             if (!is_black(Le) && glm::dot(wo, hit.ng) > 0) {
                 float w = 1;
                 const AreaLight* al = fs.object_area_light[hit.object];
-                if (!specular && al) w = power_heuristic(prev_pdf, p_select * al->pdf_hit(prev_p, hit));
+                if (!specular && al)
+                    w = power_heuristic(prev_pdf, fs.object_area_light_pmf[hit.object] * al->pdf_hit(prev_p, hit));
                 r.L += beta * w * Le;
             }
         }
@@ -91,12 +93,15 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
         const float wo_side = glm::dot(wo, hit.ng);
 
         // Next-event estimation.
-        if (n_lights > 0 && !mat->is_specular(hit)) {
+        if (has_lights && !mat->is_specular(hit)) {
             const float ul = sampler.get1d();
             const glm::vec2 u2 = sampler.get2d();
-            const Light* light = fs.lights[std::min(int(ul * n_lights), n_lights - 1)].get();
+            int chosen;
+            fs.light_selection->sample(ul, nullptr, &chosen);
+            const Light* light = fs.lights[chosen].get();
+            const float p_select = fs.light_pmf[chosen];
             LightSample ls;
-            if (light->sample(hit, u2, &ls) && ls.pdf > 0 && !is_black(ls.L)) {
+            if (p_select > 0 && light->sample(hit, u2, &ls) && ls.pdf > 0 && !is_black(ls.L)) {
                 const glm::vec3 wi_l = frame.to_local(ls.wi);
                 glm::vec3 f = mat->eval(hit, wo_l, wi_l) * std::abs(wi_l.z);
                 // Shading and geometric normals must agree on the side of wi (no leaks).

@@ -1,6 +1,7 @@
-// Unidirectional path tracer: next-event estimation with one uniformly
-// chosen light per vertex, BSDF sampling, both combined by MIS with the
-// power heuristic for every non-delta light (infinite, sun, area); Russian
+// Unidirectional path tracer: next-event estimation with one light per
+// vertex chosen in proportion to its power (FrameScene::light_pmf), BSDF
+// sampling, both combined by MIS with the power heuristic for every
+// non-delta light (infinite, sun, area); Russian
 // roulette from the third vertex; subsurface walks through the material hook
 // (subsurface.h).
 #pragma once

@@ -33,7 +33,17 @@ public:
     // from the scene), and the solid-angle pdf sample() would have for it.
     virtual glm::vec3 le(const glm::vec3& /*dir*/) const { return glm::vec3(0); }
     virtual float pdf(const glm::vec3& /*dir*/) const { return 0; }
+    // Both of the above at once (escaped rays need both; one map lookup).
+    virtual glm::vec3 le_pdf(const glm::vec3& dir, float* pdf) const {
+        *pdf = this->pdf(dir);
+        return le(dir);
+    }
     virtual bool is_infinite() const { return false; }
+    // Estimated power (luminance) reaching a scene bounded by a sphere of
+    // radius scene_radius (pbrt-v4's Light::Phi): next-event estimation picks
+    // lights in proportion to it. Distant and infinite lights scale with the
+    // scene's cross-section (sun: π R² E; sky: its mean radiance · 4π² R²).
+    virtual float power(float scene_radius) const = 0;
     virtual bool is_delta() const { return false; }
 };
 

@@ -48,6 +48,8 @@ bool AreaLight::sample(const SurfaceHit& ref, glm::vec2 u, LightSample* s) const
     return true;
 }
 
+float AreaLight::power(float) const { return kPi * luminance(emission_) * area_; }
+
 float AreaLight::pdf_hit(const glm::vec3& ref_p, const SurfaceHit& hit) const {
     const glm::vec3 d = hit.p - ref_p;
     const float d2 = glm::dot(d, d);

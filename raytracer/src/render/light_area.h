@@ -16,6 +16,8 @@ public:
     // Solid-angle pdf of sample() producing the point `hit` seen from ref_p.
     float pdf_hit(const glm::vec3& ref_p, const SurfaceHit& hit) const;
     float area() const { return area_; }
+    // Lambertian emitter, one side: π L A.
+    float power(float) const override;
 
 private:
     const RenderObject& obj_;

@@ -24,7 +24,9 @@ public:
     }
     glm::vec3 le(const glm::vec3& d) const override { return map_->radiance(d); }
     float pdf(const glm::vec3& d) const override { return map_->pdf(d); }
+    glm::vec3 le_pdf(const glm::vec3& d, float* pdf) const override { return map_->radiance_pdf(d, pdf); }
     bool is_infinite() const override { return true; }
+    float power(float R) const override { return 4 * kPi * kPi * R * R * map_->mean_luminance(); }
 
 private:
     std::unique_ptr<EnvironmentMap> map_;

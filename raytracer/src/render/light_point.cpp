@@ -4,6 +4,7 @@
 //   color      Color  tint                            default 1
 #include "render/light.h"
 #include "render/param_helpers.h"
+#include "render/sampling.h"
 
 namespace snowfx::render {
 namespace {
@@ -23,6 +24,7 @@ public:
         return true;
     }
     bool is_delta() const override { return true; }
+    float power(float) const override { return 4 * kPi * luminance(I_); }
 
 private:
     glm::vec3 p_, I_;

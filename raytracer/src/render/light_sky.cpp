@@ -8,7 +8,8 @@
 // from the scene's first "sun" light (elevation 45° if none), so sky and sun
 // agree. Its luminance in kcd/m² is divided by 100 so that 1.0 ≈ 100 klux
 // matches the sun's irradiance scale. The sky is baked into a 256×128
-// latitude-longitude map and importance sampled like an environment map.
+// latitude-longitude map and importance sampled like an environment map
+// (by 4×4-texel blocks).
 #include "render/env_map.h"
 #include "render/light.h"
 #include "render/param_helpers.h"
@@ -32,6 +33,7 @@ public:
     glm::vec3 le(const glm::vec3&) const override { return L_; }
     float pdf(const glm::vec3&) const override { return 1 / (4 * kPi); }
     bool is_infinite() const override { return true; }
+    float power(float R) const override { return 4 * kPi * kPi * R * R * luminance(L_); }
 
 private:
     glm::vec3 L_;
@@ -48,7 +50,9 @@ public:
     }
     glm::vec3 le(const glm::vec3& d) const override { return map_->radiance(d); }
     float pdf(const glm::vec3& d) const override { return map_->pdf(d); }
+    glm::vec3 le_pdf(const glm::vec3& d, float* pdf) const override { return map_->radiance_pdf(d, pdf); }
     bool is_infinite() const override { return true; }
+    float power(float R) const override { return 4 * kPi * kPi * R * R * map_->mean_luminance(); }
 
 private:
     std::unique_ptr<EnvironmentMap> map_;
@@ -125,7 +129,9 @@ std::unique_ptr<Light> make(const ParamSet& p, const LightContext& ctx) {
             if (l.type == "sun") { sun = sun_direction(l.params); break; }
     Image img = preetham_image(sun, float(p.get_float("turbidity")), float(p.get_float("intensity")),
                                glm::vec3(p.get_vec3("ground")));
-    return std::make_unique<MapSky>(std::make_unique<EnvironmentMap>(std::move(img), 0.0f, true));
+    // The sky is smooth (the sun is its own light): sampling by 4×4-texel blocks
+    // loses little and keeps the sampling tables (64×32) in cache.
+    return std::make_unique<MapSky>(std::make_unique<EnvironmentMap>(std::move(img), 0.0f, true, 4));
 }
 
 LightRegistrar reg{"sky", params(), make};

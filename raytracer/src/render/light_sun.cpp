@@ -23,9 +23,10 @@ namespace {
 
 class Sun : public Light {
 public:
-    Sun(glm::vec3 dir, glm::vec3 irradiance, float half_angle) : dir_(dir), frame_(dir) {
+    Sun(glm::vec3 dir, glm::vec3 irradiance, float half_angle) : dir_(dir), frame_(dir), irradiance_(irradiance) {
         cos_max_ = std::cos(half_angle);
         delta_ = half_angle <= 0;
+        cone_pdf_ = delta_ ? 0 : 1 / (2 * kPi * (1 - cos_max_));
         const float s = std::sin(half_angle);
         radiance_ = delta_ ? irradiance : irradiance / (kPi * s * s);
     }
@@ -35,7 +36,7 @@ public:
             s->pdf = 1;
         } else {
             s->wi = glm::normalize(frame_.to_world(sample_uniform_cone(u, cos_max_)));
-            s->pdf = 1 / (2 * kPi * (1 - cos_max_));
+            s->pdf = cone_pdf_;
         }
         s->L = radiance_;
         s->infinite = true;
@@ -46,17 +47,25 @@ public:
         return !delta_ && glm::dot(d, dir_) >= cos_max_ ? radiance_ : glm::vec3(0);
     }
     float pdf(const glm::vec3& d) const override {
-        return !delta_ && glm::dot(d, dir_) >= cos_max_ ? 1 / (2 * kPi * (1 - cos_max_)) : 0;
+        return !delta_ && glm::dot(d, dir_) >= cos_max_ ? cone_pdf_ : 0;
+    }
+    glm::vec3 le_pdf(const glm::vec3& d, float* pdf) const override {
+        const bool in_disc = !delta_ && glm::dot(d, dir_) >= cos_max_;
+        *pdf = in_disc ? cone_pdf_ : 0;
+        return in_disc ? radiance_ : glm::vec3(0);
     }
     bool is_infinite() const override { return true; }
     bool is_delta() const override { return delta_; }
+    float power(float R) const override { return kPi * R * R * luminance(irradiance_); }
 
 private:
     glm::vec3 dir_;
     Frame frame_;
     float cos_max_;
+    float cone_pdf_;  // solid-angle density of a uniform direction in the disc
     bool delta_;
     glm::vec3 radiance_;
+    glm::vec3 irradiance_;  // on a plane facing the sun
 };
 
 ParamTable params() {

@@ -9,6 +9,16 @@
 // shading normal), depth (distance from the camera to the first hit, +inf
 // where nothing was hit) averaged over the samples that hit; object_id of
 // the first sample that hit. NaN/Inf samples are counted, not accumulated.
+//
+// Checkpoint/resume: a (tile, row) segment of 16 pixels is the unit of
+// completion. A worker writes the segment's pixels, then marks it done with a
+// release store; a snapshot (periodic checkpoint, or the partial film after a
+// cancel) copies only segments it sees done with an acquire load, so it never
+// reads a pixel being written. Snapshots carry a "checkpoint" layer: done
+// (1: the pixel is complete) and nan (its NaN sample count; its Inf count is
+// spp - spp.count - nan). Resuming copies the done pixels verbatim and renders
+// the rest; pixels are independent and deterministic, so the resumed film is
+// bit-identical to an uninterrupted one.
 #include "render/api.h"
 #include "render/camera.h"
 #include "render/filter.h"
@@ -23,16 +33,134 @@
 #include <xmmintrin.h>
 #include <pmmintrin.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace snowfx::render {
 namespace {
 
 constexpr int kTile = 16;
+
+// The film's layers, in one table so rendering, snapshots and resuming agree.
+struct LayerSpec { const char* name; std::vector<std::string> channels; };
+const std::vector<LayerSpec>& film_layers() {
+    static const std::vector<LayerSpec> specs = {
+        {"beauty", {"R", "G", "B"}}, {"variance", {"R", "G", "B"}}, {"spp", {"count"}},   {"albedo", {"R", "G", "B"}},
+        {"normal", {"X", "Y", "Z"}}, {"depth", {"Z"}},              {"object_id", {"id"}}};
+    return specs;
+}
+
+Film empty_film(int W, int H) {
+    Film film;
+    film.width = W;
+    film.height = H;
+    for (const LayerSpec& s : film_layers()) {
+        Film::Layer& l = film.layers[s.name];
+        l.channels = s.channels;
+        l.data.assign(size_t(W) * H * l.channels.size(), 0.0f);
+    }
+    return film;
+}
+
+// Index of `channel` in `layer` of `film`; throws naming what is missing.
+int channel_index(const Film& film, const std::string& layer, const std::string& channel) {
+    auto it = film.layers.find(layer);
+    if (it == film.layers.end()) throw std::runtime_error("render_frame: resume film has no layer \"" + layer + "\"");
+    const auto& ch = it->second.channels;
+    for (size_t i = 0; i < ch.size(); ++i)
+        if (ch[i] == channel) return int(i);
+    throw std::runtime_error("render_frame: resume film has no channel " + layer + "." + channel);
+}
+
+// Copies whole pixels of every film layer from `src` (any channel order) to
+// `dst` (film_layers() order); the channel mapping is looked up once.
+class PixelCopier {
+public:
+    PixelCopier(const Film& src, Film& dst) {
+        for (const LayerSpec& s : film_layers()) {
+            const Film::Layer& from = src.layers.at(s.name);
+            Film::Layer& to = dst.layers.at(s.name);
+            const bool same = from.channels == to.channels;
+            for (size_t c = 0; c < to.channels.size(); ++c)
+                channels_.push_back({from.data.data(), from.channels.size(), size_t(channel_index(src, s.name, to.channels[c])),
+                                     to.data.data(), to.channels.size(), c, same});
+        }
+    }
+    // Pixels [p, p + count).
+    void copy(size_t p, size_t count = 1) const {
+        for (const Channel& c : channels_) {
+            if (c.same_layout) {  // whole layer rows at once when both sides agree
+                if (c.to_index == 0) std::copy_n(c.from + p * c.from_stride, count * c.from_stride, c.to + p * c.to_stride);
+                continue;
+            }
+            for (size_t q = p; q < p + count; ++q) c.to[q * c.to_stride + c.to_index] = c.from[q * c.from_stride + c.from_index];
+        }
+    }
+
+private:
+    struct Channel {
+        const float* from; size_t from_stride, from_index;
+        float* to; size_t to_stride, to_index;
+        bool same_layout;  // the layer's channels in the same order on both sides
+    };
+    std::vector<Channel> channels_;
+};
+
+// What identifies the frame a film belongs to (checked before resuming).
+void identity_metadata(const FrameJob& job, Film& film) {
+    for (const auto& [k, v] : job.metadata) film.metadata[k] = v;
+    film.metadata["snowfx:spp"] = std::to_string(job.spp);
+    film.metadata["snowfx:seed"] = std::to_string(job.seed);
+    film.metadata["snowfx:frame"] = std::to_string(job.frame);
+    film.metadata["snowfx:filter"] = job.scene->render.filter;
+    film.metadata["snowfx:max_depth"] = std::to_string(job.scene->render.max_depth);
+}
+
+// Calls `write` every `seconds` from its own thread until destroyed (also
+// when the render throws), so a hard kill loses at most that much work.
+// Writing competes with the render for the cores (a zip-compressed 640x360
+// checkpoint costs ~0.17 CPU s, bench_farm_checkpoint), so the wait after a
+// write is at least 20x that write's duration: checkpoints never take more
+// than ~5 % of the time, whatever the period asked and the image size.
+class PeriodicCheckpoint {
+public:
+    PeriodicCheckpoint(double seconds, std::function<void()> write) {
+        if (seconds <= 0 || !write) return;
+        thread_ = std::thread([this, seconds, write = std::move(write)] {
+            std::unique_lock<std::mutex> lock(mutex_);
+            std::chrono::duration<double> wait(seconds);
+            while (!wake_.wait_for(lock, wait, [this] { return finished_; })) {
+                lock.unlock();
+                const auto t0 = std::chrono::steady_clock::now();
+                write();
+                const std::chrono::duration<double> took = std::chrono::steady_clock::now() - t0;
+                wait = std::max(std::chrono::duration<double>(seconds), 20 * took);
+                lock.lock();
+            }
+        });
+    }
+    ~PeriodicCheckpoint() {
+        if (!thread_.joinable()) return;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            finished_ = true;
+        }
+        wake_.notify_one();
+        thread_.join();
+    }
+
+private:
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool finished_ = false;
+    std::thread thread_;
+};
 
 struct Layers {
     std::vector<float>* beauty; std::vector<float>* variance; std::vector<float>* spp;
@@ -48,46 +176,116 @@ Film render_frame(const FrameJob& job) {
     if (W <= 0 || H <= 0) throw std::runtime_error("render_frame: image size must be positive");
     if (job.spp <= 0) throw std::runtime_error("render_frame: spp must be positive");
     const auto t0 = std::chrono::steady_clock::now();
+    const size_t n_pixels = size_t(W) * H;
 
     std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry);
     const Camera camera(job.camera, W, H);
     const Filter filter(rs.filter, float(rs.filter_radius));
 
-    Film film;
-    film.width = W;
-    film.height = H;
-    auto layer = [&](const std::string& name, std::vector<std::string> ch) {
-        Film::Layer& l = film.layers[name];
-        l.channels = std::move(ch);
-        l.data.assign(size_t(W) * H * l.channels.size(), 0.0f);
-        return &l.data;
-    };
-    Layers L{layer("beauty", {"R", "G", "B"}), layer("variance", {"R", "G", "B"}), layer("spp", {"count"}),
-             layer("albedo", {"R", "G", "B"}), layer("normal", {"X", "Y", "Z"}), layer("depth", {"Z"}),
-             layer("object_id", {"id"})};
+    Film film = empty_film(W, H);
+    Layers L{&film.layers["beauty"].data, &film.layers["variance"].data, &film.layers["spp"].data,
+             &film.layers["albedo"].data, &film.layers["normal"].data, &film.layers["depth"].data,
+             &film.layers["object_id"].data};
+    std::vector<float> nan_per_pixel(n_pixels, 0.0f);
+
+    // Resume: copy the checkpoint's done pixels; they are never rendered.
+    std::vector<uint8_t> resumed(job.resume ? n_pixels : 0, 0);
+    size_t resumed_pixels = 0;
+    uint64_t resumed_nan = 0, resumed_inf = 0;
+    if (job.resume) {
+        const Film& r = *job.resume;
+        if (r.width != W || r.height != H)
+            throw std::runtime_error("render_frame: resume film is " + std::to_string(r.width) + "x" +
+                                     std::to_string(r.height) + ", the frame " + std::to_string(W) + "x" +
+                                     std::to_string(H));
+        for (const LayerSpec& s : film_layers())
+            for (const std::string& c : s.channels) channel_index(r, s.name, c);
+        const int done_c = channel_index(r, "checkpoint", "done"), nan_c = channel_index(r, "checkpoint", "nan");
+        const int count_c = channel_index(r, "spp", "count");
+        const Film::Layer& ck = r.layers.at("checkpoint");
+        const Film::Layer& counts = r.layers.at("spp");
+        for (const auto& [name, l] : r.layers)
+            if (l.data.size() != n_pixels * l.channels.size())
+                throw std::runtime_error("render_frame: resume film layer \"" + name + "\" has the wrong size");
+        const PixelCopier copier(r, film);
+        for (size_t p = 0; p < n_pixels; ++p) {
+            const size_t nc = ck.channels.size();
+            if (ck.data[p * nc + size_t(done_c)] != 1.0f) continue;
+            copier.copy(p);
+            const float nan = std::max(0.0f, ck.data[p * nc + size_t(nan_c)]);
+            const float n = counts.data[p * counts.channels.size() + size_t(count_c)];
+            nan_per_pixel[p] = nan;
+            resumed[p] = 1;
+            ++resumed_pixels;
+            resumed_nan += uint64_t(nan);
+            resumed_inf += uint64_t(std::max(0.0f, float(job.spp) - n - nan));
+        }
+    }
 
     // Setup ends here: "render_seconds" below is the tracing time alone.
     const auto t_built = std::chrono::steady_clock::now();
     const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
     const int n_tiles = tiles_x * tiles_y;
+    // One flag per (tile column, row) segment: set (release) once its pixels are written.
+    std::unique_ptr<std::atomic<uint8_t>[]> segment_done(new std::atomic<uint8_t>[size_t(H) * tiles_x]);
+    for (size_t i = 0; i < size_t(H) * tiles_x; ++i) segment_done[i].store(0, std::memory_order_relaxed);
     std::atomic<uint64_t> nan_count{0}, inf_count{0}, rays{0};
-    std::atomic<int> tiles_done{0};
+    std::atomic<size_t> pixels_done{resumed_pixels};
     std::atomic<bool> cancelled{false};
     std::mutex progress_mutex;
+
+    // The completed pixels only (resumed ones, and segments seen done),
+    // with the "checkpoint" layer. Safe to call while workers run.
+    auto snapshot = [&]() {
+        Film snap = empty_film(W, H);
+        const PixelCopier copier(film, snap);
+        Film::Layer& ck = snap.layers["checkpoint"];
+        ck.channels = {"done", "nan"};
+        ck.data.assign(n_pixels * 2, 0.0f);
+        size_t done = 0;
+        auto take = [&](size_t p, size_t count) {
+            copier.copy(p, count);
+            for (size_t q = p; q < p + count; ++q) {
+                ck.data[2 * q] = 1.0f;
+                ck.data[2 * q + 1] = nan_per_pixel[q];
+            }
+            done += count;
+        };
+        for (int y = 0; y < H; ++y)
+            for (int tx = 0; tx < tiles_x; ++tx) {
+                const size_t p0 = size_t(y) * W + size_t(tx) * kTile;
+                const size_t count = size_t(std::min(kTile, W - tx * kTile));
+                if (segment_done[size_t(y) * tiles_x + tx].load(std::memory_order_acquire)) {
+                    take(p0, count);
+                } else if (job.resume) {
+                    for (size_t p = p0; p < p0 + count; ++p)
+                        if (resumed[p]) take(p, 1);
+                }
+            }
+        identity_metadata(job, snap);
+        snap.partial = true;
+        snap.metadata["snowfx:partial"] = "1";
+        snap.metadata["snowfx:done_pixels"] = std::to_string(done);
+        return snap;
+    };
 
     auto render_tile = [&](int tile) {
         // Denormals are slow and never needed: flush them in every render thread.
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-        const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+        const int tx = tile % tiles_x;
+        const int x0 = tx * kTile, y0 = (tile / tiles_x) * kTile;
         uint64_t tile_nan = 0, tile_inf = 0, tile_rays = 0;
+        size_t tile_pixels = 0;
         for (int y = y0; y < std::min(y0 + kTile, H); ++y) {
             if (job.cancel && job.cancel->load()) { cancelled = true; break; }
             for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
+                const size_t p = size_t(y) * W + x;
+                if (job.resume && resumed[p]) continue;
                 Sampler sampler(uint32_t(x), uint32_t(y), 0, job.seed);
                 double mean[3] = {0, 0, 0}, m2[3] = {0, 0, 0};
                 double alb[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, depth_sum = 0;
-                int n = 0, n_hit = 0;
+                int n = 0, n_hit = 0, n_nan = 0;
                 uint32_t object_id = 0;
                 for (int s = 0; s < job.spp; ++s) {
                     sampler.start_sample(uint32_t(s));
@@ -98,12 +296,13 @@ Film render_frame(const FrameJob& job) {
                     const PathResult pr = trace_path(*fs, ray, sampler, rs.max_depth);
                     tile_rays += pr.rays;
                     const glm::vec3 v = pr.L;
-                    if (std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z)) { ++tile_nan; continue; }
+                    if (std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z)) { ++n_nan; continue; }
                     if (std::isinf(v.x) || std::isinf(v.y) || std::isinf(v.z)) { ++tile_inf; continue; }
                     ++n;
+                    const double inv_n = 1.0 / n;  // one division per sample, not three
                     for (int c = 0; c < 3; ++c) {  // Welford: stable mean and sum of squares
                         const double d = v[c] - mean[c];
-                        mean[c] += d / n;
+                        mean[c] += d * inv_n;
                         m2[c] += d * (v[c] - mean[c]);
                     }
                     if (pr.hit) {
@@ -113,7 +312,6 @@ Film render_frame(const FrameJob& job) {
                         depth_sum += pr.depth;
                     }
                 }
-                const size_t p = size_t(y) * W + x;
                 for (int c = 0; c < 3; ++c) {
                     (*L.beauty)[3 * p + c] = float(mean[c]);
                     (*L.variance)[3 * p + c] = n > 1 ? float(m2[c] / (n - 1) / n) : 0.0f;  // variance of the mean
@@ -125,45 +323,64 @@ Film render_frame(const FrameJob& job) {
                 (*L.depth)[p] = n_hit ? float(depth_sum / n_hit) : INFINITY;
                 (*L.spp)[p] = float(n);
                 (*L.id)[p] = float(object_id);
+                nan_per_pixel[p] = float(n_nan);
+                tile_nan += uint64_t(n_nan);
+                ++tile_pixels;
             }
+            segment_done[size_t(y) * tiles_x + tx].store(1, std::memory_order_release);
         }
         nan_count += tile_nan;
         inf_count += tile_inf;
         rays += tile_rays;
-        const int done = ++tiles_done;
+        const size_t done = pixels_done += tile_pixels;
         if (job.progress) {
             std::lock_guard<std::mutex> lock(progress_mutex);
-            job.progress(double(done) / n_tiles);
+            job.progress(double(done) / double(n_pixels));
         }
     };
 
-    tbb::task_arena arena(job.threads > 0 ? job.threads : tbb::task_arena::automatic);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
-            for (int t = r.begin(); t != r.end(); ++t) {
-                if (job.cancel && job.cancel->load()) { cancelled = true; return; }
-                render_tile(t);
+    if (job.progress && resumed_pixels) job.progress(double(resumed_pixels) / double(n_pixels));
+    {
+        // Only a snapshot with new pixels is passed on. A failing checkpoint
+        // never fails the render: the callback reports its own errors.
+        size_t last_written = resumed_pixels;
+        PeriodicCheckpoint periodic(job.checkpoint ? job.checkpoint_seconds : 0, [&] {
+            Film snap = snapshot();
+            const size_t done = std::stoull(snap.metadata["snowfx:done_pixels"]);
+            if (done == last_written) return;
+            try {
+                job.checkpoint(snap);
+                last_written = done;
+            } catch (...) {
             }
         });
-    });
+        tbb::task_arena arena(job.threads > 0 ? job.threads : tbb::task_arena::automatic);
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<int>(0, n_tiles, 1), [&](const tbb::blocked_range<int>& r) {
+                for (int t = r.begin(); t != r.end(); ++t) {
+                    if (job.cancel && job.cancel->load()) { cancelled = true; return; }
+                    render_tile(t);
+                }
+            });
+        });
+    }  // the checkpoint thread has stopped here
 
+    // Cancelled: the completed pixels only, resumable (workers have all joined).
+    if (cancelled.load()) film = snapshot();
     film.partial = cancelled.load();
-    film.nan_samples = nan_count;
-    film.inf_samples = inf_count;
+    film.nan_samples = resumed_nan + nan_count;
+    film.inf_samples = resumed_inf + inf_count;
     film.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    film.metadata["snowfx:spp"] = std::to_string(job.spp);
-    film.metadata["snowfx:seed"] = std::to_string(job.seed);
-    film.metadata["snowfx:frame"] = std::to_string(job.frame);
+    identity_metadata(job, film);
     film.metadata["snowfx:partial"] = film.partial ? "1" : "0";
     film.metadata["snowfx:nan_samples"] = std::to_string(film.nan_samples);
     film.metadata["snowfx:inf_samples"] = std::to_string(film.inf_samples);
-    film.metadata["snowfx:rays"] = std::to_string(rays.load());
+    film.metadata["snowfx:rays"] = std::to_string(rays.load());  // traced by this call (not the resumed pixels)
+    film.metadata["snowfx:resumed_pixels"] = std::to_string(resumed_pixels);
     film.metadata["snowfx:seconds"] = std::to_string(film.seconds);
     film.metadata["snowfx:build_seconds"] = std::to_string(std::chrono::duration<double>(t_built - t0).count());
     film.metadata["snowfx:render_seconds"] =
         std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_built).count());
-    film.metadata["snowfx:filter"] = rs.filter;
-    film.metadata["snowfx:max_depth"] = std::to_string(rs.max_depth);
     return film;
 }
 

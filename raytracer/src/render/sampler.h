@@ -4,6 +4,13 @@
 // seed), never on the thread or the order of tiles: images are bit-identical
 // for any thread count. Dimensions are consumed in order by get1d/get2d; any
 // number of dimensions is available (long random walks included).
+//
+// Speed: called several times per bounce, so the draws are inline and use
+// the identity scramble(x) = reverse(lk(reverse(x))) to cancel the bit
+// reversals that meet: reverse(sobol0(i)) = i, and the second dimension's
+// direction vectors are tabulated already reversed. The sample index is
+// reversed once per sample. The values are those of the plain formulation
+// (reverse_bits / nested_uniform_scramble / sobol0 / sobol1 below).
 #pragma once
 
 #include <glm/glm.hpp>
@@ -11,22 +18,97 @@
 
 namespace snowfx::render {
 
+// 64-bit mixing hash (splitmix64 finaliser), for seeds.
+inline uint64_t mix64(uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+
+namespace sobol {
+
+constexpr uint32_t reverse_bits(uint32_t x) {
+    x = (x << 16) | (x >> 16);
+    x = ((x & 0x00ff00ffu) << 8) | ((x >> 8) & 0x00ff00ffu);  // with the line above: a byte swap
+    x = ((x & 0x0f0f0f0fu) << 4) | ((x >> 4) & 0x0f0f0f0fu);
+    x = ((x & 0x33333333u) << 2) | ((x >> 2) & 0x33333333u);
+    x = ((x & 0x55555555u) << 1) | ((x >> 1) & 0x55555555u);
+    return x;
+}
+
+// Laine-Karras style permutation with Burley's improved constants (acts on
+// bit-reversed values: carries run towards the less significant output bits).
+inline uint32_t lk_permutation(uint32_t x, uint32_t seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+// Owen scrambling of a 32-bit fixed-point value in [0, 1).
+inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
+    return reverse_bits(lk_permutation(reverse_bits(x), seed));
+}
+
+// The first two Sobol dimensions (a (0,2)-sequence in base 2): sobol0(i) is
+// the radical inverse; sobol1 XORs the direction vectors
+// v_0 = 2^31, v_k = v_{k-1} ^ v_{k-1} >> 1 of the set bits of i.
+inline uint32_t sobol0(uint32_t i) { return reverse_bits(i); }
+uint32_t sobol1(uint32_t i);
+
+// reverse_bits(sobol1(i)), from byte-indexed tables of reversed direction vectors.
+struct Sobol1ReversedTables { uint32_t t[4][256]; };
+extern const Sobol1ReversedTables kSobol1Reversed;
+inline uint32_t sobol1_reversed(uint32_t i) {
+    const auto& t = kSobol1Reversed.t;
+    return t[0][i & 255] ^ t[1][(i >> 8) & 255] ^ t[2][(i >> 16) & 255] ^ t[3][i >> 24];
+}
+
+// 24 bits: exactly representable, strictly below 1.
+inline float to_unit(uint32_t x) { return float(x >> 8) * 0x1p-24f; }
+
+}  // namespace sobol
+
 class Sampler {
 public:
-    Sampler(uint32_t px, uint32_t py, uint32_t sample_index, uint64_t seed);
+    Sampler(uint32_t px, uint32_t py, uint32_t sample_index, uint64_t seed)
+        : pixel_seed_(mix64(mix64(seed) ^ (uint64_t(px) << 32 | py))) {
+        start_sample(sample_index);
+    }
     // Restart at dimension 0 for another sample of the same pixel.
-    void start_sample(uint32_t sample_index);
-    float get1d();
-    glm::vec2 get2d();
+    void start_sample(uint32_t sample_index) {
+        index_reversed_ = sobol::reverse_bits(sample_index);
+        dimension_ = 0;
+    }
+
+    // nested_uniform_scramble(sobol0(shuffled index), h_hi) with
+    // shuffled index = nested_uniform_scramble(index, h_lo).
+    float get1d() {
+        using namespace sobol;
+        const uint64_t h = dimension_hash(dimension_++);
+        const uint32_t idx = reverse_bits(lk_permutation(index_reversed_, uint32_t(h)));
+        return to_unit(reverse_bits(lk_permutation(idx, uint32_t(h >> 32))));
+    }
+    glm::vec2 get2d() {
+        using namespace sobol;
+        const uint64_t h = dimension_hash(dimension_);
+        dimension_ += 2;
+        const uint32_t idx = reverse_bits(lk_permutation(index_reversed_, uint32_t(h)));
+        const uint32_t h2 = uint32_t(mix64(h));
+        return {to_unit(reverse_bits(lk_permutation(idx, uint32_t(h >> 32)))),
+                to_unit(reverse_bits(lk_permutation(sobol1_reversed(idx), h2)))};
+    }
     uint32_t dimension() const { return dimension_; }
 
 private:
+    uint64_t dimension_hash(uint32_t d) const { return mix64(pixel_seed_ ^ (uint64_t(d) * 0x100000001b3ull)); }
+
     uint64_t pixel_seed_;
-    uint32_t index_ = 0;
+    uint32_t index_reversed_ = 0;
     uint32_t dimension_ = 0;
 };
-
-// 64-bit mixing hash (splitmix64 finaliser), for seeds.
-uint64_t mix64(uint64_t x);
 
 }  // namespace snowfx::render

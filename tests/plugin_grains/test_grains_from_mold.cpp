@@ -1,0 +1,153 @@
+// source = "mold": the grains generator builds the cover and the mold on a
+// covered object and fills the mold's level set with grains.
+#include "grain_scenes.h"
+
+#include "abi/generator.h"
+#include "grains/grain_seeding.h"
+#include "grains/grains_generator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace snowfx::plugin;
+
+namespace {
+
+const glm::vec3 kCentre(0, 0.15f, 0);
+constexpr float kRadius = 0.15f;
+
+struct Run {
+    Output out;
+    std::string error;
+};
+
+snowfx_param_value num(const char* name, double v, snowfx_param_type t = SNOWFX_PARAM_FLOAT) {
+    snowfx_param_value p{};
+    p.struct_size = sizeof p;
+    p.name = name;
+    p.type = t;
+    p.number[0] = v;
+    return p;
+}
+
+snowfx_param_value text(const char* name, const char* v) {
+    snowfx_param_value p{};
+    p.struct_size = sizeof p;
+    p.name = name;
+    p.type = SNOWFX_PARAM_ENUM;
+    p.string = v;
+    return p;
+}
+
+// A ball of radius 15 cm resting on y = 0, the only (TARGET) mesh.
+Run run(std::vector<snowfx_param_value> params) {
+    static const Generator g = snowfx::grains::make_grains_generator();
+    std::vector<glm::vec3> pos;
+    std::vector<uint32_t> idx;
+    grains_test::icosphere(kRadius, 4, pos, idx);
+    std::vector<float> flat;
+    for (auto& p : pos) flat.insert(flat.end(), {p.x + kCentre.x, p.y + kCentre.y, p.z + kCentre.z});
+    snowfx_mesh_in m{};
+    m.struct_size = sizeof m;
+    m.name = "ball";
+    m.flags = SNOWFX_MESH_TARGET;
+    const float id[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    std::memcpy(m.transform, id, sizeof id);
+    m.vertex_count = uint32_t(pos.size());
+    m.positions = flat.data();
+    m.triangle_count = uint32_t(idx.size() / 3);
+    m.indices = idx.data();
+    params.push_back(text("source", "mold"));
+    snowfx_generate_input in{};
+    in.struct_size = sizeof in;
+    in.mesh_count = 1;
+    in.meshes = &m;
+    in.param_count = uint32_t(params.size());
+    in.params = params.data();
+    in.seed = 3;
+    in.fps = 24;
+    Run r;
+    try {
+        Params p = Params::from_input(g.params, in);
+        Context ctx(in);
+        g.run(ctx, p, r.out);
+    } catch (const InvalidArgument& e) {
+        r.error = e.what();
+    } catch (const std::exception& e) {
+        r.error = std::string("(not InvalidArgument) ") + e.what();
+    }
+    return r;
+}
+
+double stat(const Output& o, const std::string& name) {
+    for (auto& s : o.stats)
+        if (s.name == name) return s.value;
+    ADD_FAILURE() << "no stat " << name;
+    return NAN;
+}
+
+}  // namespace
+
+// The grain count follows from radius and volume: the lattice (spacing
+// s = 2.2 r) keeps the sites at least r inside the mold, i.e. the mold
+// shrunk by r, whose volume is V − S r to first order (Steiner), S the
+// mold's area. So N ≈ (V − S r) / s³, i.e. a packing fraction of
+// π/6 (2/2.2)³ ≈ 0.39 of V − S r. The surface is curved and generic
+// relative to the lattice: each of the ~S / s² boundary sites falls either
+// side, so the count is allowed 3 √(S / s²) from the prediction.
+TEST(GrainsFromMold, CountFollowsRadiusAndMoldVolume) {
+    const float r = 0.005f;
+    auto run_ = run({num("grain_radius", r), num("frames", 0, SNOWFX_PARAM_INT), num("depth", 0.06),
+                     num("rays", 16, SNOWFX_PARAM_INT), num("voxel_size", 0.005)});
+    ASSERT_EQ(run_.error, "");
+    const double V = stat(run_.out, "snow_volume_m3"), S = stat(run_.out, "snow_area_m2");
+    const double N = stat(run_.out, "grain_count");
+    const double s = snowfx::grains::kSeedSpacing * r;
+    const double expected = (V - S * r) / (s * s * s);
+    const double tolerance = 3 * std::sqrt(S / (s * s));
+    const double fraction = N * 4.0 / 3.0 * M_PI * r * r * r / (V - S * r);
+    std::printf("mold V %.5f m3, S %.4f m2: %.0f grains, expected %.0f +- %.0f; packing fraction %.3f (lattice %.3f)\n",
+                V, S, N, expected, tolerance, fraction, M_PI / 6 * std::pow(2 / 2.2, 3));
+    EXPECT_GT(N, 1000);
+    EXPECT_NEAR(N, expected, tolerance);
+    // Seeded grains lie on the ball's upper side, wholly outside it.
+    ASSERT_EQ(run_.out.points.size(), 1u);
+    for (auto& g : run_.out.points[0].xyzr) {
+        ASSERT_GE(glm::length(glm::vec3(g) - kCentre), kRadius + r - 0.5f * 0.0025f) << "grain inside the ball";
+        ASSERT_GT(g.y, kCentre.y - 0.5f * kRadius) << "grain under the ball";
+    }
+}
+
+// Settling for a few frames: no grain ends inside the ball (its level set
+// has voxel r / 2: half a voxel of tolerance) and grains move down, not up.
+TEST(GrainsFromMold, GrainsSettleOnTheCoveredObject) {
+    const float r = 0.006f;
+    auto a = run({num("grain_radius", r), num("frames", 0, SNOWFX_PARAM_INT), num("depth", 0.05),
+                  num("rays", 16, SNOWFX_PARAM_INT)});
+    auto b = run({num("grain_radius", r), num("frames", 3, SNOWFX_PARAM_INT), num("depth", 0.05),
+                  num("rays", 16, SNOWFX_PARAM_INT)});
+    ASSERT_EQ(a.error, "");
+    ASSERT_EQ(b.error, "");
+    const auto &before = a.out.points[0].xyzr, &after = b.out.points[0].xyzr;
+    EXPECT_EQ(stat(b.out, "grains_lost"), 0.0);
+    ASSERT_EQ(before.size(), after.size());
+    double mean_dy = 0;
+    for (size_t i = 0; i < after.size(); ++i) {
+        EXPECT_GE(glm::length(glm::vec3(after[i]) - kCentre), kRadius + r - 0.5f * 0.5f * r - 0.05f * r)
+            << "grain " << i << " inside the ball";
+        mean_dy += double(after[i].y - before[i].y);
+    }
+    mean_dy /= double(after.size());
+    EXPECT_LT(mean_dy, 0.0) << "grains should settle down";
+}
+
+TEST(GrainsFromMold, BadInputIsRejected) {
+    EXPECT_NE(run({num("grain_radius", 0.005), num("depth", -1)}).error.find("depth"), std::string::npos);
+    EXPECT_NE(run({num("grain_radius", 0.005), num("voxel_size", 0)}).error.find("voxel_size"), std::string::npos);
+    EXPECT_NE(run({num("grain_radius", 1e-5), num("rays", 8, SNOWFX_PARAM_INT)}).error.find("grain_radius"),
+              std::string::npos);
+}

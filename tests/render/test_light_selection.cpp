@@ -1,0 +1,93 @@
+// Power-weighted light selection for next-event estimation: the estimator
+// stays unbiased (matches the analytic irradiance, as uniform selection
+// does) and its variance drops when one light outshines the other.
+#include "render/frame_scene.h"
+#include "render/integrator.h"
+#include "render/sampling.h"
+#include "render_fixture.h"
+
+#include <cstdio>
+
+using namespace snowfx;
+using namespace snowfx::test;
+
+namespace {
+
+// Diffuse ground (albedo 0.5) under a wide sun disc (60°, so BSDF samples hit
+// it and MIS weights matter) and a dim point light.
+constexpr float kAlbedo = 0.5f, kSunZenithDeg = 30, kPointIntensity = 0.02f;
+const glm::vec3 kPointPos(0.5f, 1.0f, 0.0f);
+
+TestScene two_lights() {
+    TestScene t(4, 4);
+    t.scene.render.max_depth = 1;  // direct light only: analytic answer
+    t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(kAlbedo)));
+    t.mesh(quad(2), "ground");
+    ParamSet& sun = t.light("sun");
+    sun.set("elevation", 90.0 - kSunZenithDeg);
+    sun.set("angular_diameter", 60.0);
+    sun.set("irradiance", 1.0);
+    ParamSet& pt = t.light("point");
+    pt.set("position", glm::dvec3(kPointPos));
+    pt.set("intensity", double(kPointIntensity));
+    return t;
+}
+
+// Radiance of the ground at the origin seen from above: ρ/π · (E_sun + E_point).
+// A cap of half-angle α wholly above the horizon has projected solid angle
+// π sin²α cos θc, so the sun gives irradiance·cos θc on the ground.
+double expected_radiance() {
+    const double e_sun = std::cos(kSunZenithDeg * M_PI / 180);
+    const glm::vec3 d = kPointPos;
+    const double e_point = kPointIntensity * (d.y / glm::length(d)) / glm::dot(d, d);
+    return kAlbedo / M_PI * (e_sun + e_point);
+}
+
+struct Estimate { double mean, variance, se; };
+
+Estimate estimate(const render::FrameScene& fs, int n) {
+    render::Ray ray;
+    ray.o = {0, 2, 0};
+    ray.d = {0, -1, 0};
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+        render::Sampler s(0, 0, uint32_t(i), 7);
+        const double v = render::trace_path(fs, ray, s, 1).L.x;
+        sum += v;
+        sum2 += v * v;
+    }
+    const double mean = sum / n, var = (sum2 / n - mean * mean) * n / (n - 1);
+    return {mean, var, std::sqrt(var / n)};
+}
+
+}  // namespace
+
+TEST(LightSelection, ProbabilitiesFollowPower) {
+    const TestScene t = two_lights();
+    const auto fs = render::build_frame_scene(t.scene, t.geometry);
+    ASSERT_EQ(fs->lights.size(), 2u);
+    // Sun: π R² E, R = half the diagonal of the 4 m quad's bounding box; point: 4π I.
+    const float R = 0.5f * std::sqrt(32.0f), p_sun = render::kPi * R * R, p_point = 4 * render::kPi * kPointIntensity;
+    EXPECT_NEAR(fs->light_pmf[0], p_sun / (p_sun + p_point), 1e-4);
+    EXPECT_NEAR(fs->light_pmf[1], p_point / (p_sun + p_point), 1e-4);
+    EXPECT_NEAR(fs->infinite_light_pmf.at(0), fs->light_pmf[0], 0);
+}
+
+TEST(LightSelection, PowerSelectionIsUnbiasedAndLowersVariance) {
+    const TestScene t = two_lights();
+    auto fs = render::build_frame_scene(t.scene, t.geometry);
+    const int n = 40000;
+    const Estimate power = estimate(*fs, n);
+    render::set_light_selection(*fs, {1.0f, 1.0f});
+    ASSERT_NEAR(fs->light_pmf[0], 0.5f, 0);
+    const Estimate uniform = estimate(*fs, n);
+    const double L = expected_radiance();
+    std::printf("expected %.6f | power: mean %.6f ± %.6f, variance %.3g | uniform: mean %.6f ± %.6f, variance %.3g\n", L,
+                power.mean, power.se, power.variance, uniform.mean, uniform.se, uniform.variance);
+    EXPECT_NEAR(power.mean, L, 4 * power.se) << "power-weighted selection is biased";
+    EXPECT_NEAR(uniform.mean, L, 4 * uniform.se) << "uniform selection is biased";
+    EXPECT_NEAR(power.mean, uniform.mean, 4 * std::hypot(power.se, uniform.se));
+    // The point light contributes ~3 % of the light and has ~1 % of the power:
+    // picking it half the time wastes samples. Expected variance ratio ≈ 10.
+    EXPECT_LT(power.variance, 0.5 * uniform.variance);
+}
