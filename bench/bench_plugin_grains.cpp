@@ -18,6 +18,7 @@
 #include "../tests/plugin_grains/splat_png.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
+#include "grains/mold_region.h"
 #include "grains/pbd_solver.h"
 #include "mold/mold.h"
 
@@ -79,20 +80,6 @@ static bool read_ply(const std::string& path, std::vector<glm::vec3>& pos, std::
     (void)vprops;
     return !pos.empty() && !idx.empty();
 }
-
-// A mold level set as a grain region / host.
-class MoldRegion final : public HostSdf {
-public:
-    explicit MoldRegion(std::shared_ptr<const snowfx::plugin::mold::Sdf> sdf) : sdf_(std::move(sdf)) {}
-    float distance(const glm::vec3& p) const override { return sdf_->distance(p); }
-    glm::vec3 normal(const glm::vec3& p) const override {
-        glm::vec3 g = sdf_->gradient(p);
-        float len = glm::length(g);
-        return len > 0 ? g / len : glm::vec3(0.0f);
-    }
-private:
-    std::shared_ptr<const snowfx::plugin::mold::Sdf> sdf_;
-};
 
 struct Settle {
     size_t grains = 0, lost = 0, substeps = 0;

@@ -2,9 +2,8 @@
 // covered object and fills the mold's level set with grains.
 #include "grain_scenes.h"
 
-#include "abi/generator.h"
+#include "generator_run.h"
 #include "grains/grain_seeding.h"
-#include "grains/grains_generator.h"
 
 #include <gtest/gtest.h>
 
@@ -14,38 +13,15 @@
 #include <vector>
 
 using namespace snowfx::plugin;
+using namespace grains_test;
 
 namespace {
 
 const glm::vec3 kCentre(0, 0.15f, 0);
 constexpr float kRadius = 0.15f;
 
-struct Run {
-    Output out;
-    std::string error;
-};
-
-snowfx_param_value num(const char* name, double v, snowfx_param_type t = SNOWFX_PARAM_FLOAT) {
-    snowfx_param_value p{};
-    p.struct_size = sizeof p;
-    p.name = name;
-    p.type = t;
-    p.number[0] = v;
-    return p;
-}
-
-snowfx_param_value text(const char* name, const char* v) {
-    snowfx_param_value p{};
-    p.struct_size = sizeof p;
-    p.name = name;
-    p.type = SNOWFX_PARAM_ENUM;
-    p.string = v;
-    return p;
-}
-
 // A ball of radius 15 cm resting on y = 0, the only (TARGET) mesh.
 Run run(std::vector<snowfx_param_value> params) {
-    static const Generator g = snowfx::grains::make_grains_generator();
     std::vector<glm::vec3> pos;
     std::vector<uint32_t> idx;
     grains_test::icosphere(kRadius, 4, pos, idx);
@@ -62,32 +38,7 @@ Run run(std::vector<snowfx_param_value> params) {
     m.triangle_count = uint32_t(idx.size() / 3);
     m.indices = idx.data();
     params.push_back(text("source", "mold"));
-    snowfx_generate_input in{};
-    in.struct_size = sizeof in;
-    in.mesh_count = 1;
-    in.meshes = &m;
-    in.param_count = uint32_t(params.size());
-    in.params = params.data();
-    in.seed = 3;
-    in.fps = 24;
-    Run r;
-    try {
-        Params p = Params::from_input(g.params, in);
-        Context ctx(in);
-        g.run(ctx, p, r.out);
-    } catch (const InvalidArgument& e) {
-        r.error = e.what();
-    } catch (const std::exception& e) {
-        r.error = std::string("(not InvalidArgument) ") + e.what();
-    }
-    return r;
-}
-
-double stat(const Output& o, const std::string& name) {
-    for (auto& s : o.stats)
-        if (s.name == name) return s.value;
-    ADD_FAILURE() << "no stat " << name;
-    return NAN;
+    return run_grains({m}, params, 3);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // The "grains" generator through its parameter table: a closed snow block
 // above a host box settles onto it; bad parameters are rejected by name.
-#include "abi/generator.h"
-#include "grains/grains_generator.h"
+#include "generator_run.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +10,7 @@
 #include <vector>
 
 using namespace snowfx::plugin;
+using namespace grains_test;
 
 namespace {
 
@@ -39,50 +39,9 @@ struct BoxMesh {
     }
 };
 
-snowfx_param_value num(const char* name, double v, snowfx_param_type t = SNOWFX_PARAM_FLOAT) {
-    snowfx_param_value p{};
-    p.struct_size = sizeof p;
-    p.name = name;
-    p.type = t;
-    p.number[0] = v;
-    return p;
-}
-
-struct Run {
-    Output out;
-    std::string error;
-};
-
 Run run(std::vector<snowfx_param_value> params) {
-    static const Generator g = snowfx::grains::make_grains_generator();
     BoxMesh snow({0, 0.08f, 0}, {0.04f, 0.02f, 0.04f}), host({0, 0.03f, 0}, {0.06f, 0.03f, 0.06f});
-    snowfx_mesh_in meshes[2] = {snow.in("snow", SNOWFX_MESH_TARGET), host.in("host", SNOWFX_MESH_OCCLUDER)};
-    snowfx_generate_input in{};
-    in.struct_size = sizeof in;
-    in.mesh_count = 2;
-    in.meshes = meshes;
-    in.param_count = uint32_t(params.size());
-    in.params = params.data();
-    in.seed = 5;
-    in.fps = 24;
-    Run r;
-    try {
-        Params p = Params::from_input(g.params, in);
-        Context ctx(in);
-        g.run(ctx, p, r.out);
-    } catch (const InvalidArgument& e) {
-        r.error = e.what();
-    } catch (const std::exception& e) {
-        r.error = std::string("(not InvalidArgument) ") + e.what();
-    }
-    return r;
-}
-
-double stat(const Output& o, const std::string& name) {
-    for (auto& s : o.stats)
-        if (s.name == name) return s.value;
-    ADD_FAILURE() << "no stat " << name;
-    return NAN;
+    return run_grains({snow.in("snow", SNOWFX_MESH_TARGET), host.in("host", SNOWFX_MESH_OCCLUDER)}, params, 5);
 }
 
 }  // namespace

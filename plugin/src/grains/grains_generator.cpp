@@ -53,6 +53,7 @@
 #include "grains/grain_fusion.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
+#include "grains/mold_region.h"
 #include "grains/pbd_solver.h"
 #include "mold/mold.h"
 
@@ -112,21 +113,6 @@ std::vector<ParamDef> all_params() {
     for (auto& d : mold::mold_params()) t.push_back(d);
     return t;
 }
-
-// A mold level set (narrow band, unnormalised gradient) as a collision /
-// seeding region.
-class MoldRegion final : public HostSdf {
-public:
-    explicit MoldRegion(std::shared_ptr<const mold::Sdf> sdf) : sdf_(std::move(sdf)) {}
-    float distance(const glm::vec3& p) const override { return sdf_->distance(p); }
-    glm::vec3 normal(const glm::vec3& p) const override {
-        glm::vec3 g = sdf_->gradient(p);
-        float len = glm::length(g);
-        return len > 0 ? g / len : glm::vec3(0.0f);
-    }
-private:
-    std::shared_ptr<const mold::Sdf> sdf_;
-};
 
 double mesh_area(const OutMesh& m) {
     double a = 0;
