@@ -108,6 +108,39 @@ TEST(SnowImages, FurnaceSphereWithFacetsAndSparkleRendersOne) {
     RecordProperty("walks", std::to_string(ws.walks));
 }
 
+// Grains are Embree sphere points: the walk runs inside each grain (an
+// analytic exit), so an omega = 1 snow grain in the furnace renders 1 too
+// (it rendered near-black when sphere points had no walk tracer).
+TEST(SnowImages, FurnaceGrainSpherePointRendersOne) {
+    TestScene t(12, 12);
+    t.scene.camera.position = {0, 0, 3};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.fov = 0.4;  // the grain fills the frame
+    ParamSet& m = t.material("snow", "snow");
+    set(m, "mode", std::string("coefficients"));
+    set(m, "sigma_t", glm::dvec3(40.0));  // optical radius 20
+    set(m, "albedo", glm::dvec3(1.0));
+    set(m, "g", 0.85);
+    set(m, "specular", 1.0);
+    set(m, "roughness", 0.3);
+    t.light("sky");
+    SphereSet grain;
+    grain.name = "grains";
+    grain.material = "snow";
+    grain.object_id = 1;
+    grain.xyzr = {glm::vec4(0, 0, 0, 0.5f)};
+    t.geometry.spheres.push_back(grain);
+    media::global_walk_counters().reset();
+    render::Film f = t.render(64, 7);
+    const media::WalkStats ws = media::global_walk_counters().snapshot();
+    ASSERT_GT(ws.walks, 0u) << "no random walk ran inside the sphere point";
+    const double deficit = ws.capped_weight.x / (12.0 * 12.0 * 64.0);
+    for (int c = 0; c < 3; ++c) {
+        ImageStat s = image_stat(f, c);
+        EXPECT_NEAR(s.mean + deficit, 1.0, 3 * s.se + 1e-4) << "channel " << c << " se " << s.se;
+    }
+}
+
 TEST(SnowImages, BadParametersRejectedNamingTheParameter) {
     ASSERT_NE(render::material_params("snow"), nullptr) << "material type \"snow\" not registered";
     struct Bad { const char* param; ParamSet::Value v; const char* mode; };

@@ -394,6 +394,40 @@ private:
     SurfaceHit proto_;
 };
 
+// Walk tracer of one sphere point (a grain): the exit is analytic. The walk
+// sees only its own grain, as a mesh's walk sees only its own mesh.
+class SphereTracer : public ObjectTracer {
+public:
+    SphereTracer(glm::vec4 sphere, SurfaceHit proto) : c_(sphere), r_(sphere.w), proto_(proto) {}
+    bool intersect(const Ray& ray, SurfaceHit* hit) const override {
+        // |o + t d - c|^2 = r^2; the walk starts inside (or, after the entry
+        // offset, a rounding error outside while heading in): the exit is the
+        // far root.
+        const glm::vec3 oc = ray.o - c_;
+        const float a = glm::dot(ray.d, ray.d), b = glm::dot(oc, ray.d), c = glm::dot(oc, oc) - r_ * r_;
+        const float disc = b * b - a * c;
+        if (!(disc >= 0) || !(a > 0)) return false;
+        const float t = (-b + std::sqrt(disc)) / a;
+        if (!(t > 0) || t > ray.tmax) return false;
+        *hit = proto_;
+        glm::vec3 n = oc + t * ray.d;
+        const float len = glm::length(n);
+        n = len > 0 ? n / len : glm::vec3(0, 1, 0);
+        hit->p = c_ + r_ * n;  // re-projected onto the sphere, as primary hits are
+        hit->p_error = gamma(5) * (glm::abs(hit->p) + glm::vec3(r_));
+        hit->ng = hit->ns = n;
+        hit->t = t;
+        hit->time = ray.time;
+        return true;
+    }
+    float extent() const override { return 2 * r_; }
+
+private:
+    glm::vec3 c_;
+    float r_;
+    SurfaceHit proto_;
+};
+
 std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hit) const {
     if (hit.object < 0) return nullptr;
     const RenderObject& o = objects_[hit.object];
@@ -412,6 +446,7 @@ std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hi
         return std::make_unique<LocalTracer>(o.local, o.mesh, o.mesh->positions.data(), true, xf,
                                              scaled(o.extent, xf), hit);
     }
+    if (o.kind == RenderObject::Kind::Spheres) return std::make_unique<SphereTracer>(o.spheres->xyzr[hit.prim_id], hit);
     if (o.kind == RenderObject::Kind::Instances) {
         const InstanceSet& is = *o.instances;
         const uint32_t steps = std::max(1u, is.motion_steps);
