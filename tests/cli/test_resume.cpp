@@ -111,10 +111,12 @@ TEST(ResumeApi, CancelledFrameResumesBitIdentical) {
 // a frame resumed from the middle one is bit-identical.
 TEST(ResumeApi, PeriodicSnapshotsHoldOnlyCompletedPixels) {
     const test::TestScene t = small_scene();
-    const render::Film full = render::render_frame(job_of(t, 48, 2));
+    // 256 spp on one thread: ~1 s on an idle machine, room for many 0.02 s
+    // snapshots (48 spp on 2 threads finished in 0.1 s, too fast for two).
+    const render::Film full = render::render_frame(job_of(t, 256, 2));
     std::vector<render::Film> snaps;
     std::mutex m;
-    render::FrameJob job = job_of(t, 48, 2);
+    render::FrameJob job = job_of(t, 256, 1);
     job.checkpoint_seconds = 0.02;
     job.checkpoint = [&](const render::Film& s) {
         std::lock_guard<std::mutex> lock(m);
@@ -143,7 +145,7 @@ TEST(ResumeApi, PeriodicSnapshotsHoldOnlyCompletedPixels) {
         EXPECT_EQ(wrong, 0u) << "snapshot with " << done << " done pixels";
     }
     const render::Film& middle = snaps[snaps.size() / 2];
-    render::FrameJob resume = job_of(t, 48, 2);
+    render::FrameJob resume = job_of(t, 256, 2);
     resume.resume = &middle;
     expect_same_pixels(render::render_frame(resume), full, "resumed from a snapshot");
 }
