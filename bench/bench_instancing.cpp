@@ -117,27 +117,6 @@ InstanceSet snowfall(const std::vector<std::shared_ptr<const TriangleMesh>>& pro
     return is;
 }
 
-// The same flakes at shutter open copied into one world-space mesh.
-MeshObject flatten(const InstanceSet& is) {
-    auto m = std::make_shared<TriangleMesh>();
-    size_t nv = 0, ni = 0;
-    for (uint32_t p : is.prototype_ids) nv += is.prototypes[p].mesh->positions.size(), ni += is.prototypes[p].mesh->indices.size();
-    m->positions.reserve(nv);
-    m->indices.reserve(ni);
-    for (size_t i = 0; i < is.prototype_ids.size(); ++i) {
-        const TriangleMesh& p = *is.prototypes[is.prototype_ids[i]].mesh;
-        const glm::mat4& xf = is.transforms[i * is.motion_steps];
-        const uint32_t base = uint32_t(m->positions.size());
-        for (const glm::vec3& v : p.positions) m->positions.push_back(glm::vec3(xf * glm::vec4(v, 1)));
-        for (uint32_t k : p.indices) m->indices.push_back(base + k);
-    }
-    MeshObject mo;
-    mo.name = "snowfall_flat";
-    mo.mesh = m;
-    mo.object_id = 1;
-    return mo;
-}
-
 Scene bench_scene() {
     Scene s;
     s.render.width = kWidth;
@@ -162,7 +141,7 @@ int run_child(bool flat, size_t count, const std::vector<std::string>& ply) {
     size_t triangles = 0;
     for (uint32_t p : g.instances[0].prototype_ids) triangles += protos[p]->triangle_count();
     if (flat) {
-        g.meshes.push_back(flatten(g.instances[0]));
+        g.meshes.push_back(flatten_instances(g.instances[0], "snowfall_flat"));
         g.instances.clear();
     }
     const size_t rss1 = resident_bytes();

@@ -97,23 +97,6 @@ InstanceSet random_instances(std::vector<std::shared_ptr<TriangleMesh>> protos, 
     return is;
 }
 
-// All instances' triangles copied into one world-space mesh (static instances only).
-MeshObject flatten(const InstanceSet& is) {
-    auto m = std::make_shared<TriangleMesh>();
-    for (size_t i = 0; i < is.prototype_ids.size(); ++i) {
-        const TriangleMesh& p = *is.prototypes[is.prototype_ids[i]].mesh;
-        const glm::mat4& xf = is.transforms[i * is.motion_steps];
-        const uint32_t base = uint32_t(m->positions.size());
-        for (const glm::vec3& v : p.positions) m->positions.push_back(glm::vec3(xf * glm::vec4(v, 1)));
-        for (uint32_t k : p.indices) m->indices.push_back(base + k);
-    }
-    MeshObject mo;
-    mo.name = "flakes_flat";
-    mo.mesh = m;
-    mo.object_id = 1;
-    return mo;
-}
-
 Scene test_scene(int w, int h) {
     Scene s;
     s.render.width = w;
@@ -182,7 +165,7 @@ TEST(Instancing, InstancedAndFlattenedRendersAgree) {
     FrameGeometry inst;
     inst.instances.push_back(random_instances({icosphere(2), hex_plate()}, 200, 1, 7));
     FrameGeometry flat;
-    flat.meshes.push_back(flatten(inst.instances[0]));
+    flat.meshes.push_back(flatten_instances(inst.instances[0], "flakes_flat"));
     ASSERT_EQ(flat.meshes[0].mesh->triangle_count(),
               [&] { size_t n = 0; for (uint32_t p : inst.instances[0].prototype_ids)
                         n += inst.instances[0].prototypes[p].mesh->triangle_count(); return n; }());
@@ -204,7 +187,7 @@ TEST(Instancing, InstancedAndFlattenedRendersAgree) {
     fewer.prototype_ids.resize(180);
     fewer.transforms.resize(180);
     FrameGeometry less;
-    less.meshes.push_back(flatten(fewer));
+    less.meshes.push_back(flatten_instances(fewer, "flakes_flat"));
     const render::Film c = render(s, less, 3, 8);
     std::printf("with 10%% of the flakes missing: max |z| %.1f\n", max_abs_z(a, c));
     EXPECT_GT(max_abs_z(a, c), kZ) << "the comparison cannot see 10% of the flakes missing";

@@ -44,6 +44,23 @@ void look_down(TestScene& t) {
     t.scene.camera.fov = 0.02;  // radians: every pixel within 0.6 deg of straight down
 }
 
+// Furnace set-up: a radiance-1 sky, the camera framing a radius-0.5 object at
+// the origin, and an omega = 1 "snow" material with the facet lobe on.
+ParamSet& furnace_snow(TestScene& t, double sigma_t) {
+    t.scene.camera.position = {0, 0, 3};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.fov = 0.4;  // the object fills the frame
+    ParamSet& m = t.material("snow", "snow");
+    set(m, "mode", std::string("coefficients"));
+    set(m, "sigma_t", glm::dvec3(sigma_t));
+    set(m, "albedo", glm::dvec3(1.0));
+    set(m, "g", 0.85);
+    set(m, "specular", 1.0);
+    set(m, "roughness", 0.3);
+    t.light("sky");
+    return m;
+}
+
 }  // namespace
 
 TEST(SnowImages, ThickIsotropicSlabReproducesHalfSpacePixel) {
@@ -76,20 +93,10 @@ TEST(SnowImages, ThickIsotropicSlabReproducesHalfSpacePixel) {
 
 TEST(SnowImages, FurnaceSphereWithFacetsAndSparkleRendersOne) {
     TestScene t(12, 12);
-    t.scene.camera.position = {0, 0, 3};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.fov = 0.4;  // the sphere fills the frame
-    ParamSet& m = t.material("snow", "snow");
-    set(m, "mode", std::string("coefficients"));
-    set(m, "sigma_t", glm::dvec3(400.0));  // optical radius 200: deep walks reach the cap
-    set(m, "albedo", glm::dvec3(1.0));
-    set(m, "g", 0.85);
-    set(m, "specular", 1.0);
-    set(m, "roughness", 0.3);
+    ParamSet& m = furnace_snow(t, 400.0);  // optical radius 200: deep walks reach the cap
     set(m, "sparkle", 0.3);
     set(m, "sparkle_size", 0.05);
     set(m, "max_bounces", int64_t(1024));
-    t.light("sky");
     t.mesh(uv_sphere(0.5f, 96), "snow");
     media::global_walk_counters().reset();
     render::Film f = t.render(64, 5);
@@ -113,17 +120,7 @@ TEST(SnowImages, FurnaceSphereWithFacetsAndSparkleRendersOne) {
 // (it rendered near-black when sphere points had no walk tracer).
 TEST(SnowImages, FurnaceGrainSpherePointRendersOne) {
     TestScene t(12, 12);
-    t.scene.camera.position = {0, 0, 3};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.fov = 0.4;  // the grain fills the frame
-    ParamSet& m = t.material("snow", "snow");
-    set(m, "mode", std::string("coefficients"));
-    set(m, "sigma_t", glm::dvec3(40.0));  // optical radius 20
-    set(m, "albedo", glm::dvec3(1.0));
-    set(m, "g", 0.85);
-    set(m, "specular", 1.0);
-    set(m, "roughness", 0.3);
-    t.light("sky");
+    furnace_snow(t, 40.0);  // optical radius 20
     SphereSet grain;
     grain.name = "grains";
     grain.material = "snow";

@@ -77,4 +77,8 @@ struct FrameGeometry {
     std::vector<InstanceSet> instances;
 };
 
+// Every instance's triangles at shutter open copied into one world-space
+// mesh: the reference the instanced path is compared with (tests, benches).
+MeshObject flatten_instances(const InstanceSet& is, std::string name, uint32_t object_id = 1);
+
 }  // namespace snowfx
