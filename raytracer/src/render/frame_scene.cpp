@@ -52,11 +52,18 @@ std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeo
     }
     const auto& objects = fs->geometry->objects();
     fs->object_area_light.assign(objects.size(), nullptr);
+    auto emits = [](const glm::vec3& e) { return e.x > 0 || e.y > 0 || e.z > 0; };
     for (size_t o = 0; o < objects.size(); ++o) {
-        if (objects[o].kind != RenderObject::Kind::Mesh) continue;
-        const glm::vec3 e = fs->materials[objects[o].material]->emission();
-        if (!(e.x > 0 || e.y > 0 || e.z > 0)) continue;
-        auto al = std::make_unique<AreaLight>(objects[o], e);
+        std::unique_ptr<AreaLight> al;
+        if (objects[o].kind == RenderObject::Kind::Mesh) {
+            const glm::vec3 e = fs->materials[objects[o].material]->emission();
+            if (emits(e)) al = std::make_unique<AreaLight>(objects[o], e);
+        } else if (objects[o].kind == RenderObject::Kind::Instances) {
+            std::vector<glm::vec3> e;
+            for (int m : objects[o].prototype_material) e.push_back(fs->materials[m]->emission());
+            if (std::any_of(e.begin(), e.end(), emits)) al = std::make_unique<AreaLight>(objects[o], e);
+        }
+        if (!al || !(al->power(0) > 0)) continue;
         fs->object_area_light[o] = al.get();
         fs->lights.push_back(std::move(al));
     }

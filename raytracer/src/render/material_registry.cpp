@@ -16,7 +16,7 @@ ParamTable common_material_params() {
     e.name = "emission";
     e.type = ParamType::Color;
     e.min_value = 0;
-    e.doc = "radiance emitted by the front side (linear Rec.709); non-zero makes the mesh an area light";
+    e.doc = "radiance emitted by the front side (linear Rec.709); non-zero makes the mesh an area light sampled by next-event estimation (static, moving and instanced meshes; emissive sphere points emit when hit but are not sampled)";
     t.push_back(e);
     ParamSpec s;
     s.name = "emission_strength";
