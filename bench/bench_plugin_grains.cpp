@@ -84,15 +84,19 @@ static bool read_ply(const std::string& path, std::vector<glm::vec3>& pos, std::
 struct Settle {
     size_t grains = 0, lost = 0, substeps = 0;
     double simulated = 0, wall = 0, settled = -1, sleeping = 0;
+    double relax_wall = 0;  // the seeds' relaxation, not in wall
 };
 
 // Seeds the mold with grains of `radius` and settles them on the host.
 static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3& hi,
-                     const std::shared_ptr<const HostSdf>& host, float floor_y, float radius, double max_wall,
+                     const std::shared_ptr<const LevelSetSdf>& host, float radius, double max_wall,
                      GrainSolver** keep = nullptr) {
     auto t0 = Clock::now();
     auto seeds = seed_grains(region, lo, hi, radius, 1);
     std::printf("  seeding: %zu grains of radius %.3f mm in %.2f s\n", seeds.size(), radius * 1e3, seconds_since(t0));
+    glm::vec3 hlo, hhi;
+    host->bounds(hlo, hhi);
+    const glm::vec3 keep_lo = hlo - 4 * radius, keep_hi(hhi.x + 4 * radius, 1e30f, hhi.z + 4 * radius);
     SolverSettings s;
     s.static_friction = 0.7f, s.kinetic_friction = 0.6f;
     s.damping = 1.0f;
@@ -100,6 +104,10 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     auto* solver = new GrainSolver(s, host);
     solver->reserve(seeds.size());
     for (auto& g : seeds) solver->add_grain(glm::vec3(g), g.w);
+    t0 = Clock::now();
+    const float overlap = solver->relax_overlaps(4, 8);
+    const double relax_wall = seconds_since(t0);
+    std::printf("  relaxing the seeds: worst overlap left %.3f of the contact distance, %.1f s\n", overlap, relax_wall);
     const int substeps_per_frame = 20;
     const float dt = 1.0f / (24.0f * substeps_per_frame);
     Settle out;
@@ -109,17 +117,21 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     while (seconds_since(t0) < max_wall) {
         for (int k = 0; k < substeps_per_frame; ++k, ++out.substeps) st = solver->substep(dt);
         out.simulated += substeps_per_frame * dt;
-        out.lost += solver->remove_below(floor_y - 4 * radius);
+        out.lost += solver->remove_outside(keep_lo, keep_hi);
         out.sleeping = double(st.sleeping) / double(std::max<size_t>(1, solver->size()));
         std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, wall %.1f s\n", out.simulated, st.max_speed,
                     100.0 * out.sleeping, seconds_since(t0));
         std::fflush(stdout);
-        if (st.max_speed < 2 * s.sleep_velocity) {
+        if (out.sleeping >= 0.99) {
             out.settled = out.simulated;
             break;
         }
     }
     out.wall = seconds_since(t0);
+    out.relax_wall = relax_wall;
+    std::printf("  %zu grains (%zu fell off), simulated %.3f s in %zu substeps, wall %.1f s (+ %.1f s relaxing): %s\n",
+                out.grains, out.lost, out.simulated, out.substeps, out.wall, out.relax_wall,
+                out.settled > 0 ? "settled (>= 99 % asleep)" : "not settled");
     if (keep) *keep = solver; else delete solver;
     return out;
 }
@@ -137,6 +149,7 @@ static void throughput(size_t target, int substeps) {
     GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
     solver.reserve(seeds.size());
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
+    solver.relax_overlaps(4, 8);
     solver.substep(1.0f / 480);  // warm-up (allocations)
     auto t0 = Clock::now();
     for (int k = 0; k < substeps; ++k) solver.substep(1.0f / 480);
@@ -200,15 +213,15 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     // The host as the solver's own level set (lock-free reads).
     auto host = std::make_shared<LevelSetSdf>(dragon.positions, dragon.indices, radius, 6.0f);
-    glm::vec3 hlo, hhi, slo, shi;
-    host->bounds(hlo, hhi);
+    glm::vec3 slo, shi;
     mr.snow->bounds(slo, shi);
     std::printf("host level set (voxel %.2f mm) in %.1f s\n", radius * 1e3, seconds_since(t0));
-    MoldRegion region(mr.snow);
+    auto region_sdf = mold_region(*mr.snow);
+    const HostSdf& region = *region_sdf;
 
     std::printf("dragon settle at radius %.3f mm (target %.0f grains):\n", radius * 1e3, target);
     GrainSolver* solver = nullptr;
-    Settle big = settle(region, slo, shi, host, hlo.y, radius, max_wall, &solver);
+    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver);
     const double per_sim_s = big.wall / big.simulated;
     std::printf("dragon settle: %zu grains (%zu fell off), simulated %.3f s, %zu substeps, wall %.1f s (%.3g grains/s "
                 "per substep), sleeping %.1f %%: %s\n",
@@ -222,7 +235,7 @@ int main(int argc, char** argv) {
     delete solver;
     if (big.settled < 0) {
         std::printf("extrapolation: settling the same mold with grains of twice the radius:\n");
-        Settle small = settle(region, slo, shi, host, hlo.y, 2 * radius, 4 * max_wall);
+        Settle small = settle(region, slo, shi, host, 2 * radius, 4 * max_wall);
         if (small.settled > 0)
             std::printf("dragon settle (extrapolated): %.2f s simulated (from %zu grains of %.3f mm) x %.1f s wall per "
                         "simulated s at %zu grains = %.0f s wall\n",

@@ -3,7 +3,8 @@
 // flank angle, and the mean and standard error over seeds, beside atan(mu).
 // Usage (environment): GRAINS_SURVEY_MU="0.2 0.5 1" GRAINS_SURVEY_SEEDS=4
 //   GRAINS_SURVEY_N=1000 [GRAINS_SURVEY_ITERATIONS=4 GRAINS_SURVEY_STACKING=0.3
-//   GRAINS_SURVEY_SEED0=100 GRAINS_SURVEY_ROLLING=0.1] bench_plugin_grains_pile
+//   GRAINS_SURVEY_SEED0=100 GRAINS_SURVEY_ROLLING=0.1 GRAINS_SURVEY_COHESION=0
+//   GRAINS_SURVEY_KINETIC=mu] bench_plugin_grains_pile
 #include "../tests/plugin_grains/grain_scenes.h"
 
 #include <cmath>
@@ -36,6 +37,9 @@ int main() {
             s.iterations = iterations;
             s.stacking = stacking;
             s.rolling_resistance = float(std::atof(env("GRAINS_SURVEY_ROLLING", "0.1").c_str()));
+            s.cohesion = float(std::atof(env("GRAINS_SURVEY_COHESION", "0").c_str()));
+            const std::string kinetic = env("GRAINS_SURVEY_KINETIC", "");
+            if (!kinetic.empty()) s.kinetic_friction = std::min(mu, float(std::atof(kinetic.c_str())));
             GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
             grains_test::pour_pile(solver, n, 0.01f, 1.0f / 400, 0.5f, seed0 + uint64_t(k));
             auto p = grains_test::pile_angle(solver.positions(), 0.01f);

@@ -43,13 +43,13 @@ Run run(std::vector<snowfx_param_value> params) {
 
 }  // namespace
 
-// The grain count follows from radius and volume: the lattice (spacing
-// s = 2.2 r) keeps the sites at least r inside the mold, i.e. the mold
-// shrunk by r, whose volume is V − S r to first order (Steiner), S the
-// mold's area. So N ≈ (V − S r) / s³, i.e. a packing fraction of
-// π/6 (2/2.2)³ ≈ 0.39 of V − S r. The surface is curved and generic
-// relative to the lattice: each of the ~S / s² boundary sites falls either
-// side, so the count is allowed 3 √(S / s²) from the prediction.
+// The grain count follows from radius and volume: one uniform candidate per
+// cell of side s = 2.2 r, kept when at least r inside the mold, i.e. inside
+// the mold shrunk by r, whose volume is V − S r to first order (Steiner), S
+// the mold's area. So N ≈ (V − S r) / s³, i.e. a packing fraction of
+// π/6 (2/2.2)³ ≈ 0.39 of V − S r. Only the ~S / s² cells the shrunk
+// surface cuts are random (plus Steiner's curvature term and the level
+// set's voxelisation): the count is allowed 3 √(S / s²) from the prediction.
 TEST(GrainsFromMold, CountFollowsRadiusAndMoldVolume) {
     const float r = 0.005f;
     auto run_ = run({num("grain_radius", r), num("frames", 0, SNOWFX_PARAM_INT), num("depth", 0.06),
@@ -61,7 +61,7 @@ TEST(GrainsFromMold, CountFollowsRadiusAndMoldVolume) {
     const double expected = (V - S * r) / (s * s * s);
     const double tolerance = 3 * std::sqrt(S / (s * s));
     const double fraction = N * 4.0 / 3.0 * M_PI * r * r * r / (V - S * r);
-    std::printf("mold V %.5f m3, S %.4f m2: %.0f grains, expected %.0f +- %.0f; packing fraction %.3f (lattice %.3f)\n",
+    std::printf("mold V %.5f m3, S %.4f m2: %.0f grains, expected %.0f +- %.0f; packing fraction %.3f (cells %.3f)\n",
                 V, S, N, expected, tolerance, fraction, M_PI / 6 * std::pow(2 / 2.2, 3));
     EXPECT_GT(N, 1000);
     EXPECT_NEAR(N, expected, tolerance);

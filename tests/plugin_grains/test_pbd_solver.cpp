@@ -213,6 +213,7 @@ TEST(GrainSolver, DeterministicAcrossThreadCounts) {
             BoxSdf block({0, 0.1f, 0}, {0.06f, 0.05f, 0.06f});
             for (auto& g : seed_grains(block, {-0.06f, 0.05f, -0.06f}, {0.06f, 0.15f, 0.06f}, 0.005f, 11))
                 solver.add_grain(glm::vec3(g), g.w);
+            solver.relax_overlaps(2, 4);
             for (int k = 0; k < 100; ++k) solver.substep(1.0f / 400);
             out = solver.positions();
         });

@@ -1,4 +1,4 @@
-// Jittered-lattice seeding (see grain_seeding.h).
+// Jittered (stratified) seeding (see grain_seeding.h).
 #include "grains/grain_seeding.h"
 
 #include "abi/generator.h"
@@ -30,9 +30,9 @@ std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, c
         throw plugin::InvalidArgument(s.str());
     }
     const float spacing = kSeedSpacing * radius;
-    // Sites on the global lattice k * spacing, so a site's jitter does not
+    // Cells of the global grid k * spacing, so a cell's sample does not
     // depend on the box.
-    glm::ivec3 first(glm::ceil(lo / spacing)), last(glm::floor(hi / spacing));
+    glm::ivec3 first(glm::floor(lo / spacing)), last(glm::floor(hi / spacing));
     glm::dvec3 extent = glm::dvec3(glm::max(last - first + 1, glm::ivec3(0)));
     if (extent.x * extent.y * extent.z > double(max_grains) * 8.0) {
         std::ostringstream s;
@@ -42,7 +42,6 @@ std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, c
     }
     const int nz = std::max(0, last.z - first.z + 1);
     std::vector<std::vector<glm::vec4>> slabs(static_cast<size_t>(nz));
-    const float amp = kSeedJitter * radius;
     tbb::parallel_for(0, nz, [&](int kz) {
         int z = first.z + kz;
         auto& out = slabs[static_cast<size_t>(kz)];
@@ -50,13 +49,9 @@ std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, c
             for (int x = first.x; x <= last.x; ++x) {
                 uint64_t h = mix(seed ^ mix(uint64_t(uint32_t(x)) | uint64_t(uint32_t(y)) << 32) ^
                                  mix(uint64_t(uint32_t(z)) + 0x51ed27ull));
-                // A uniform direction and a radius up to amp (cube rejection-free:
-                // a point of the cube scaled into the ball).
+                // A uniform point of the cell.
                 glm::vec3 u(unit(mix(h)), unit(mix(h + 1)), unit(mix(h + 2)));
-                glm::vec3 j = u * 2.0f - 1.0f;
-                float len = glm::length(j);
-                if (len > 1.0f) j /= len;
-                glm::vec3 p = glm::vec3(x, y, z) * spacing + j * amp;
+                glm::vec3 p = (glm::vec3(x, y, z) + u) * spacing;
                 if (region.distance(p) <= -radius) out.emplace_back(p, radius);
             }
     });

@@ -12,14 +12,17 @@
 //                     mold) whose inside is filled with grains; the grains
 //                     collide with the OCCLUDER meshes (an OpenVDB level set
 //                     of their union, closed meshes).
-//   Grains that fall more than four radii below the host's lowest point are
-//   removed (stat grains_lost).
+//   Grains that fall more than four radii below the host's lowest point, or
+//   beyond its sides, are removed (stat grains_lost): nothing brings them
+//   back.
 //
 // Parameters (plus the cover's and the mold's for source = "mold"):
 //   source            "mold" or "mesh" (above).
 //   grain_radius      m, > 0. Grain count ≈ 0.39 V' / (4/3 π r³), V' the
-//                     snow volume shrunk by one radius (seeding on a jittered
-//                     cubic lattice of spacing 2.2 r, packing fraction 0.39).
+//                     snow volume shrunk by one radius: one uniform random
+//                     grain per cubic cell of side 2.2 r (packing fraction
+//                     π/6 (2/2.2)³ ≈ 0.39, grain_seeding.h), the overlaps
+//                     relaxed away before the simulation.
 //   material          "snow" or "ice": the material the grain points carry.
 //   static_friction   μs >= 0, grain-grain and grain-host; with kinetic_friction
 //                     it sets how steep the settled snow stands.
@@ -28,6 +31,12 @@
 //                     rests on alone (it could roll over it); caps the pile
 //                     angle near 30° for μs above ~0.5 (test_pile.cpp).
 //   cohesion          0..1: pull between nearly touching grains (wet snow).
+//   repose            "custom" (the four settings above as given) or a dry
+//                     snow's repose preset, "coarse" (39°), "granular" (42°),
+//                     "fine" (48.5°): replaces static_friction,
+//                     kinetic_friction, rolling_resistance and cohesion with
+//                     measured values whose poured pile stands at that angle
+//                     (grains/repose.h).
 //   frames            frames simulated (at the host's fps) before output.
 //   substeps          PBD substeps per frame (>= 1); keep the fastest grain
 //                     under one radius per substep.
@@ -45,9 +54,10 @@
 //   seed              the host's seed (jitter of the seeding lattice).
 // Outputs: points "grains" (x, y, z, r); optionally mesh "grains:fused".
 // Stats: snow_volume_m3 and snow_area_m2 (the mold's mesh, source = "mold"),
-// grain_count, grains_lost, sleeping_fraction, simulated_time_s,
-// settled_time_s (first frame end with every grain slower than
-// 2 sleep_threshold, or -1), max_speed, grain_volume_m3.
+// grain_count, grains_seeded, grains_lost, seed_overlap (worst overlap left by
+// the relaxation, fraction of the contact distance), sleeping_fraction,
+// simulated_time_s, settled_time_s (end of the first frame with at least
+// 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
 #include "grains/grains_generator.h"
 
 #include "grains/grain_fusion.h"
@@ -55,6 +65,7 @@
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
 #include "grains/pbd_solver.h"
+#include "grains/repose.h"
 #include "mold/mold.h"
 
 #include <algorithm>
@@ -67,6 +78,11 @@ namespace snowfx::grains {
 namespace {
 
 using namespace snowfx::plugin;
+
+// The shake after seeding (GrainSolver::relax_overlaps): passes x iterations.
+constexpr int kRelaxPasses = 4, kRelaxIterations = 8;
+// "Settled": at least this fraction of the grains asleep.
+constexpr double kSettledFraction = 0.99;
 
 ParamDef number(const std::string& name, snowfx_param_type type, double def, double lo, double hi,
                 const std::string& unit, const std::string& doc) {
@@ -94,6 +110,9 @@ std::vector<ParamDef> grains_params() {
         number("rolling_resistance", SNOWFX_PARAM_FLOAT, 0.1, 0, 10, "",
                "Friction of a contact a grain could roll over (held by that contact alone)."),
         number("cohesion", SNOWFX_PARAM_FLOAT, 0.0, 0, 1, "", "Wet-snow cohesion, 0..1."),
+        choice("repose", "custom", "custom|coarse|granular|fine",
+               "'custom': the friction and cohesion settings as given; otherwise a dry snow's repose preset (coarse "
+               "39, granular 42, fine 48.5 deg) replacing them."),
         number("frames", SNOWFX_PARAM_INT, 48, 0, 1e6, "", "Frames simulated before output."),
         number("substeps", SNOWFX_PARAM_INT, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
         number("iterations", SNOWFX_PARAM_INT, 4, 1, 1000, "", "Constraint iterations per substep."),
@@ -148,6 +167,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     s.kinetic_friction = float(p.get_float("kinetic_friction"));
     s.rolling_resistance = float(p.get_float("rolling_resistance"));
     s.cohesion = float(p.get_float("cohesion"));
+    if (p.get_string("repose") != "custom") apply(repose_preset(p.get_string("repose")), s);
     s.iterations = int(p.get_int("iterations"));
     s.damping = float(p.get_float("damping"));
     s.sleep_velocity = float(p.get_float("sleep_threshold"));
@@ -171,7 +191,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     const float band_voxels = std::max(3.0f, std::ceil(2.5f * radius / voxel) + 1);
 
     std::shared_ptr<const HostSdf> host, region;
-    float host_floor = -std::numeric_limits<float>::max();
+    glm::vec3 host_lo(0.0f), host_hi(0.0f);
     glm::vec3 lo, hi;
     if (p.get_string("source") == "mold") {
         cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
@@ -188,7 +208,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         out.stats.push_back({"snow_area_m2", mesh_area(mr.mesh), "m^2"});
         too_many(mr.volume_m3 / std::pow(double(kSeedSpacing) * radius, 3));
         mr.snow->bounds(lo, hi);
-        region = std::make_shared<MoldRegion>(mr.snow);
+        region = mold_region(*mr.snow);
         // The host as our own level set (lock-free reads): mold::Sdf's
         // reads register an OpenVDB accessor per call, which serialises the
         // solver's threads. Needs closed TARGET / OCCLUDER meshes.
@@ -196,9 +216,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         std::vector<uint32_t> host_idx;
         gather(ctx.meshes(), SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, host_pos, host_idx);
         auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
-        glm::vec3 hlo, hhi;
-        ls->bounds(hlo, hhi);
-        host_floor = hlo.y;
+        ls->bounds(host_lo, host_hi);
         host = ls;
     } else {
         std::vector<glm::vec3> snow_pos, host_pos;
@@ -221,9 +239,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         region = snow;
         if (!host_idx.empty()) {
             auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
-            glm::vec3 hlo, hhi;
-            ls->bounds(hlo, hhi);
-            host_floor = hlo.y;
+            ls->bounds(host_lo, host_hi);
             host = ls;
         }
     }
@@ -234,8 +250,15 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     GrainSolver solver(s, host);
     solver.reserve(seeds.size());
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
+    ctx.progress("grains: relaxing the seeds", 0.0);
+    const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
+    out.stats.push_back({"seed_overlap", double(overlap), ""});
 
-    const float floor_y = host ? host_floor - 4 * radius : -std::numeric_limits<float>::max();
+    // Grains past the host's box (below it, or beside it by more than a few
+    // radii) are in free fall with nothing left to land on: dropped.
+    const float inf = std::numeric_limits<float>::max();
+    const glm::vec3 keep_lo = host ? host_lo - 4 * radius : glm::vec3(-inf);
+    const glm::vec3 keep_hi = host ? glm::vec3(host_hi.x + 4 * radius, inf, host_hi.z + 4 * radius) : glm::vec3(inf);
     const float dt = float(1.0 / (ctx.fps() * substeps));
     size_t lost = 0;
     double settled = -1;
@@ -245,8 +268,8 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
             ctx.check_cancel();
             last = solver.substep(dt);
         }
-        lost += solver.remove_below(floor_y);
-        if (settled < 0 && last.max_speed < 2 * s.sleep_velocity) settled = (f + 1) / ctx.fps();
+        lost += solver.remove_outside(keep_lo, keep_hi);
+        if (settled < 0 && last.sleeping >= kSettledFraction * double(solver.size())) settled = (f + 1) / ctx.fps();
         ctx.progress("grains: settling", double(f + 1) / frames);
     }
 

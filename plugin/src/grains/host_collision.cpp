@@ -1,7 +1,6 @@
 // Host signed distance fields: analytic shapes and an OpenVDB level set.
 #include "grains/host_collision_vdb.h"
 
-#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
 
 #include <algorithm>
@@ -111,26 +110,51 @@ float LevelSetSdf::band_width() const { return impl_->band; }
 void LevelSetSdf::bounds(glm::vec3& lo, glm::vec3& hi) const { lo = impl_->lo, hi = impl_->hi; }
 
 // An unsafe (unregistered) accessor per query: registering a safe accessor
-// takes a lock in the tree, which would serialise the worker threads.
-float LevelSetSdf::distance(const glm::vec3& p) const {
-    auto acc = impl_->grid->getConstUnsafeAccessor();
-    openvdb::Vec3d ijk = impl_->grid->worldToIndex(openvdb::Vec3d(p.x, p.y, p.z));
-    return openvdb::tools::BoxSampler::sample(acc, ijk);
+// takes a lock in the tree, which would serialise the worker threads. The
+// eight voxels of the trilinear cell give the distance and its gradient.
+static float trilinear(const LevelSetSdf::Impl& impl, const glm::vec3& p, glm::vec3* gradient) {
+    auto acc = impl.grid->getConstUnsafeAccessor();
+    const openvdb::Vec3d c = impl.grid->worldToIndex(openvdb::Vec3d(p.x, p.y, p.z));
+    const openvdb::Coord o(int(std::floor(c.x())), int(std::floor(c.y())), int(std::floor(c.z())));
+    const float fx = float(c.x() - o.x()), fy = float(c.y() - o.y()), fz = float(c.z() - o.z());
+    float v[2][2][2];
+    for (int dx = 0; dx < 2; ++dx)
+        for (int dy = 0; dy < 2; ++dy)
+            for (int dz = 0; dz < 2; ++dz) v[dx][dy][dz] = acc.getValue(o.offsetBy(dx, dy, dz));
+    auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
+    // Along z, then y, then x.
+    float e[2][2];
+    for (int dx = 0; dx < 2; ++dx)
+        for (int dy = 0; dy < 2; ++dy) e[dx][dy] = lerp(v[dx][dy][0], v[dx][dy][1], fz);
+    const float f0 = lerp(e[0][0], e[0][1], fy), f1 = lerp(e[1][0], e[1][1], fy);
+    if (gradient) {
+        float gz[2][2];
+        for (int dx = 0; dx < 2; ++dx)
+            for (int dy = 0; dy < 2; ++dy) gz[dx][dy] = v[dx][dy][1] - v[dx][dy][0];
+        *gradient = glm::vec3(f1 - f0, lerp(e[0][1] - e[0][0], e[1][1] - e[1][0], fx),
+                              lerp(lerp(gz[0][0], gz[0][1], fy), lerp(gz[1][0], gz[1][1], fy), fx));
+    }
+    return lerp(f0, f1, fx);
 }
 
+static glm::vec3 unit_or_zero(const glm::vec3& g) {
+    const float len = glm::length(g);
+    return len > 1e-12f ? g / len : glm::vec3(0.0f);
+}
+
+float LevelSetSdf::distance(const glm::vec3& p) const { return trilinear(*impl_, p, nullptr); }
+
 glm::vec3 LevelSetSdf::normal(const glm::vec3& p) const {
-    auto acc = impl_->grid->getConstUnsafeAccessor();
-    openvdb::Vec3d c = impl_->grid->worldToIndex(openvdb::Vec3d(p.x, p.y, p.z));
-    // Central differences over half a voxel of the trilinear field.
-    const double h = 0.5;
-    auto f = [&](double x, double y, double z) {
-        return double(openvdb::tools::BoxSampler::sample(acc, openvdb::Vec3d(x, y, z)));
-    };
-    glm::dvec3 g(f(c.x() + h, c.y(), c.z()) - f(c.x() - h, c.y(), c.z()),
-                 f(c.x(), c.y() + h, c.z()) - f(c.x(), c.y() - h, c.z()),
-                 f(c.x(), c.y(), c.z() + h) - f(c.x(), c.y(), c.z() - h));
-    double len = glm::length(g);
-    return len > 1e-12 ? glm::vec3(g / len) : glm::vec3(0.0f);
+    glm::vec3 g;
+    trilinear(*impl_, p, &g);
+    return unit_or_zero(g);  // index and world axes differ by a uniform scale
+}
+
+float LevelSetSdf::distance_and_normal(const glm::vec3& p, glm::vec3& n) const {
+    glm::vec3 g;
+    const float d = trilinear(*impl_, p, &g);
+    n = unit_or_zero(g);
+    return d;
 }
 
 }  // namespace snowfx::grains

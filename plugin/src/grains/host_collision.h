@@ -25,6 +25,13 @@ public:
     // Outward unit normal (gradient of the distance) at p; may be zero far
     // from a sampled surface, where no collision can happen anyway.
     virtual glm::vec3 normal(const glm::vec3& p) const = 0;
+    // Both at once (the solver's query): sampled fields override it to read
+    // their stencil once instead of once for the distance and again for
+    // every difference of the normal.
+    virtual float distance_and_normal(const glm::vec3& p, glm::vec3& n) const {
+        n = normal(p);
+        return distance(p);
+    }
 };
 
 // Half-space below a plane: points with dot(n, p) < offset are inside.
@@ -59,8 +66,9 @@ private:
 };
 
 // A narrow-band OpenVDB level set (openvdb::tools::meshToLevelSet) of a
-// closed triangle mesh, sampled trilinearly (BoxSampler); the normal is the
-// central-difference gradient of the sampled field. Far outside the band the
+// closed triangle mesh, sampled trilinearly; the normal is the gradient of
+// that trilinear interpolant, read from the same eight voxels as the
+// distance (one lock-free accessor per query). Far outside the band the
 // distance is the band's background value (positive outside, negative
 // inside), which is all a collision test needs.
 class LevelSetSdf final : public HostSdf {
@@ -77,6 +85,7 @@ public:
 
     float distance(const glm::vec3& p) const override;
     glm::vec3 normal(const glm::vec3& p) const override;
+    float distance_and_normal(const glm::vec3& p, glm::vec3& n) const override;
 
     float voxel_size() const;
     float band_width() const;  // half-width of the narrow band (m)

@@ -1,6 +1,9 @@
-// The snow mold's level set (mold/mold.h Sdf: narrow band, unnormalised
-// gradient) seen as a HostSdf, so grains can be seeded inside it or collide
-// with it like any host.
+// The snow mold's level set (mold/mold.h Sdf) seen as a HostSdf, so grains
+// can be seeded inside it or collide with it like any host.
+//
+// mold::Sdf's reads register an OpenVDB accessor per call (a lock in the
+// tree: the worker threads queue on it); the LevelSetSdf returned here
+// shares the mold's grid and reads it through lock-free accessors.
 #pragma once
 
 #include "grains/host_collision.h"
@@ -10,17 +13,7 @@
 
 namespace snowfx::grains {
 
-class MoldRegion final : public HostSdf {
-public:
-    explicit MoldRegion(std::shared_ptr<const plugin::mold::Sdf> sdf) : sdf_(std::move(sdf)) {}
-    float distance(const glm::vec3& p) const override { return sdf_->distance(p); }
-    glm::vec3 normal(const glm::vec3& p) const override {
-        const glm::vec3 g = sdf_->gradient(p);
-        const float len = glm::length(g);
-        return len > 0 ? g / len : glm::vec3(0.0f);
-    }
-private:
-    std::shared_ptr<const plugin::mold::Sdf> sdf_;
-};
+// Shares (does not copy) the mold's grid; the mold may be released after.
+std::shared_ptr<const LevelSetSdf> mold_region(const plugin::mold::Sdf& mold);
 
 }  // namespace snowfx::grains

@@ -89,7 +89,9 @@ void GrainSolver::predict(float dt) {
     // Per-substep scratch (grains may have been added or removed).
     p_.resize(n), d_.resize(n), delta_.resize(n), w_stack_.resize(n), count_.resize(n), friction_count_.resize(n);
     touching_.resize(n), host_normal_.resize(n), host_depth_.resize(n), host_lambda_.resize(n), host_spent_.resize(n);
+    near_host_.resize(n);
     const float keep = std::max(0.0f, 1.0f - s_.damping * dt);
+    const float reach = 2.0f + 2.0f * s_.relaxation * float(s_.iterations);
     for_grains(n, [&](size_t i) {
         glm::vec3 v = (v_[i] + s_.gravity * dt) * keep;
         glm::vec3 step = v * dt;
@@ -99,6 +101,11 @@ void GrainSolver::predict(float dt) {
         p_[i] = x_[i] + step;
         touching_[i] = 0;
         host_lambda_[i] = host_spent_[i] = 0;
+        // Within a substep a grain moves at most r by prediction and at most
+        // 2 ω r per iteration by its contacts (an averaged correction never
+        // exceeds the deepest overlap, under 2 r): beyond that reach plus its
+        // own radius it cannot touch the host before the next substep.
+        near_host_[i] = host_ && host_->distance(x_[i]) < reach * r_[i];
     });
 }
 
@@ -150,11 +157,10 @@ void GrainSolver::apply_and_collide() {
             touching_[i] = 1;
         }
         host_depth_[i] = -1;
-        if (host_) {
-            glm::vec3 p = x_[i] + d;
-            float depth = r_[i] - host_->distance(p);
+        if (near_host_[i]) {
+            glm::vec3 nrm;
+            float depth = r_[i] - host_->distance_and_normal(x_[i] + d, nrm);
             if (depth > -kTouch * r_[i]) {
-                glm::vec3 nrm = host_->normal(p);
                 if (depth > 0) {
                     d += depth * nrm;
                     host_lambda_[i] += depth;  // the host takes no share: applied in full
@@ -308,6 +314,47 @@ SubstepStats GrainSolver::substep(float dt) {
         solve_friction();
     }
     return finish(dt);
+}
+
+float GrainSolver::relax_overlaps(int passes, int iterations) {
+    const SolverSettings keep = s_;
+    s_.gravity = glm::vec3(0.0f);
+    s_.static_friction = s_.kinetic_friction = s_.cohesion = 0;
+    s_.damping = s_.sleep_velocity = s_.stacking = 0;
+    if (iterations > 0) s_.iterations = iterations;
+    std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
+    // At rest the prediction is x itself: each pass is pure projection, and
+    // the velocities it leaves (the pushes over dt) are discarded.
+    for (int k = 0; k < passes; ++k) {
+        substep(1.0f);
+        std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
+    }
+    s_ = keep;
+    // The worst overlap left, from fresh neighbour lists.
+    if (size() == 0) return 0;
+    find_neighbours(x_, r_, 0.0f, hash_, nbr_);
+    std::vector<float> worst(size(), 0.0f);
+    for_grains(size(), [&](size_t i) {
+        for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
+            const uint32_t j = nbr_.list[k];
+            const float rest = r_[i] + r_[j];
+            worst[i] = std::max(worst[i], (rest - glm::length(x_[i] - x_[j])) / rest);
+        }
+    });
+    return *std::max_element(worst.begin(), worst.end());
+}
+
+size_t GrainSolver::remove_outside(const glm::vec3& lo, const glm::vec3& hi) {
+    size_t out = 0;
+    for (size_t i = 0; i < size(); ++i) {
+        const glm::vec3 p = x_[i];
+        if (p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x > hi.x || p.y > hi.y || p.z > hi.z) continue;
+        x_[out] = x_[i], v_[out] = v_[i], r_[out] = r_[i], w_[out] = w_[i];
+        ++out;
+    }
+    size_t removed = size() - out;
+    x_.resize(out), v_.resize(out), r_.resize(out), w_.resize(out);
+    return removed;
 }
 
 size_t GrainSolver::remove_below(float y) {

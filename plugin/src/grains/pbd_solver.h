@@ -21,6 +21,12 @@
 //   v = (p - x) / dt; grains in contact moving slower than the sleep
 //   threshold keep their old position (Macklin §5.4's particle sleeping).
 //
+// Host collision: at the start of a substep one distance query per grain
+// decides whether the grain can reach the host before the substep ends (a
+// bound on how far it can move); only those query the host in the
+// iterations, distance and normal together (HostSdf::distance_and_normal,
+// one trilinear stencil for a level set).
+//
 // Gather-style Jacobi: grain i computes its own correction from its
 // neighbours in a fixed order and writes only its own entries (the per-contact
 // budgets are stored on both ends of a contact and evolve identically), so
@@ -90,9 +96,20 @@ public:
     // and out of its neighbour list; choose dt so that |v| dt < r normally.
     SubstepStats substep(float dt);
 
+    // Pushes overlapping grains apart and out of the host, with no gravity,
+    // friction or cohesion, and leaves every grain at rest: the "shake" that
+    // follows jittered seeding (grain_seeding.h), whose neighbours may
+    // overlap. `passes` neighbour searches of `iterations` each (the
+    // settings' count when 0). Returns the worst remaining overlap as a
+    // fraction of the contact distance (0: none).
+    float relax_overlaps(int passes, int iterations = 0);
+
     // Removes grains below height y (fallen off the host); keeps the order of
     // the others. Returns how many were removed.
     size_t remove_below(float y);
+    // Removes grains outside the box [lo, hi] (fallen past the host's sides:
+    // nothing in free fall brings them back); keeps the order of the others.
+    size_t remove_outside(const glm::vec3& lo, const glm::vec3& hi);
 
     size_t size() const { return x_.size(); }
     const std::vector<glm::vec3>& positions() const { return x_; }
@@ -124,6 +141,10 @@ private:
     std::vector<glm::vec3> host_normal_;
     std::vector<float> host_depth_, host_lambda_, host_spent_;
     std::vector<uint8_t> touching_;
+    // Per grain, per substep: may touch the host this substep (its distance
+    // at the start leaves less than a substep's reach); the others skip the
+    // host queries.
+    std::vector<uint8_t> near_host_;
     SpatialHash hash_;
     NeighbourLists nbr_;
 };

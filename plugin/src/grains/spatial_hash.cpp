@@ -53,6 +53,19 @@ void SpatialHash::build(const std::vector<glm::vec3>& positions, float cell_size
     // start_[k] now holds the end of key k: shift back by one key.
     for (size_t b = keys; b > 0; --b) start_[b] = start_[b - 1];
     start_[0] = 0;
+    if (!dense_) {
+        slot_cell_.resize(n);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t s = r.begin(); s < r.end(); ++s) slot_cell_[s] = cell(positions[sorted_[s]]);
+        });
+    }
+}
+
+void SpatialHash::pack(const std::vector<glm::vec3>& positions, const std::vector<float>& radii) {
+    packed_.resize(sorted_.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sorted_.size(), 8192), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t s = r.begin(); s < r.end(); ++s) packed_[s] = glm::vec4(positions[sorted_[s]], radii[sorted_[s]]);
+    });
 }
 
 void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<float>& radii, float margin,
@@ -61,6 +74,7 @@ void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<
     float r_max = 0;
     for (float r : radii) r_max = std::max(r_max, r);
     hash.build(positions, std::max(2 * r_max + margin, 1e-6f));
+    hash.pack(positions, radii);
 
     // One pass over fixed chunks of grains, each into its own buffer, then
     // concatenated: the result does not depend on how chunks meet threads.
@@ -74,10 +88,14 @@ void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<
         for (size_t i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
             const glm::vec3 p = positions[i];
             const float ri = radii[i] + margin;
-            hash.for_each_candidate(p, [&](uint32_t j) {
-                glm::vec3 d = p - positions[j];
-                float reach = ri + radii[j];
-                if (j != i && glm::dot(d, d) < reach * reach) buf.push_back(j);
+            hash.for_each_candidate_slot(p, [&](uint32_t s) {
+                const glm::vec4 q = hash.packed(s);
+                const glm::vec3 d = p - glm::vec3(q);
+                const float reach = ri + q.w;
+                if (glm::dot(d, d) < reach * reach) {
+                    const uint32_t j = hash.grain(s);
+                    if (j != i) buf.push_back(j);
+                }
             });
             out.offset[i + 1] = uint32_t(buf.size());  // chunk-local end, fixed below
         }

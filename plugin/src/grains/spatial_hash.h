@@ -5,8 +5,9 @@
 // contiguous and in increasing index order. The key is the cell's linear
 // index in the grains' bounding box of cells when that box is small (at most
 // a few cells per grain: the usual case), so a query reads nine contiguous
-// runs of three cells; a sparse scene (grains scattered far apart) falls back
-// to a well-mixed hash of the cell coordinates. Everything is a pure function
+// runs of three cells; a sparse scene (grains scattered far apart, or a thin
+// shell over a large object) falls back to a well-mixed hash of the cell
+// coordinates. Everything is a pure function
 // of the positions, so the neighbour lists, and the solver using them, do not
 // depend on the thread count.
 #pragma once
@@ -29,6 +30,16 @@ public:
     template <class F>
     void for_each_candidate(const glm::vec3& p, F&& f) const;
 
+    // Same visit as for_each_candidate, but f(slot) gets the candidate's
+    // slot in cell order: grain(slot) is its index and, after pack(),
+    // packed(slot) its position and radius, stored contiguously per cell so
+    // the candidates of a query are read in runs instead of all over memory.
+    template <class F>
+    void for_each_candidate_slot(const glm::vec3& p, F&& f) const;
+    uint32_t grain(uint32_t slot) const { return sorted_[slot]; }
+    void pack(const std::vector<glm::vec3>& positions, const std::vector<float>& radii);
+    const glm::vec4& packed(uint32_t slot) const { return packed_[slot]; }
+
     float cell_size() const { return cell_; }
     bool dense() const { return dense_; }
 
@@ -50,6 +61,8 @@ private:
     std::vector<uint32_t> key_;     // per grain
     std::vector<uint32_t> start_;   // key -> first slot in sorted_, size keys + 1
     std::vector<uint32_t> sorted_;  // grain indices grouped by key
+    std::vector<glm::vec4> packed_; // (position, radius) per slot, after pack()
+    std::vector<glm::ivec3> slot_cell_;  // hashed: each slot's cell
 };
 
 // Compressed neighbour lists: for grain i, neighbours are
@@ -66,6 +79,11 @@ void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<
 
 template <class F>
 void SpatialHash::for_each_candidate(const glm::vec3& p, F&& f) const {
+    for_each_candidate_slot(p, [&](uint32_t s) { f(sorted_[s]); });
+}
+
+template <class F>
+void SpatialHash::for_each_candidate_slot(const glm::vec3& p, F&& f) const {
     const glm::ivec3 c = cell(p);
     if (dense_) {
         const glm::ivec3 q = c - lo_;
@@ -74,23 +92,21 @@ void SpatialHash::for_each_candidate(const glm::vec3& p, F&& f) const {
         for (int z = std::max(q.z - 1, 0); z <= std::min(q.z + 1, dim_.z - 1); ++z)
             for (int y = std::max(q.y - 1, 0); y <= std::min(q.y + 1, dim_.y - 1); ++y) {
                 const uint32_t row = (uint32_t(z) * uint32_t(dim_.y) + uint32_t(y)) * uint32_t(dim_.x);
-                for (uint32_t s = start_[row + uint32_t(x0)], e = start_[row + uint32_t(x1) + 1]; s < e; ++s)
-                    f(sorted_[s]);
+                for (uint32_t s = start_[row + uint32_t(x0)], e = start_[row + uint32_t(x1) + 1]; s < e; ++s) f(s);
             }
         return;
     }
-    uint32_t buckets[27];
-    int n = 0;
+    // Hashed: the 27 cells' buckets, keeping only the grains of the cell
+    // itself (a bucket may hold other cells too): each grain is visited once,
+    // in cell order, with no sorting or deduplication per query.
     for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) buckets[n++] = bucket(c.x + dx, c.y + dy, c.z + dz);
-    // Two cells may share a bucket: visit each bucket once, in sorted order.
-    for (int i = 1; i < 27; ++i)
-        for (int k = i; k > 0 && buckets[k - 1] > buckets[k]; --k) std::swap(buckets[k - 1], buckets[k]);
-    for (int i = 0; i < 27; ++i) {
-        if (i > 0 && buckets[i] == buckets[i - 1]) continue;
-        for (uint32_t s = start_[buckets[i]], e = start_[buckets[i] + 1]; s < e; ++s) f(sorted_[s]);
-    }
+            for (int dx = -1; dx <= 1; ++dx) {
+                const glm::ivec3 q(c.x + dx, c.y + dy, c.z + dz);
+                const uint32_t b = bucket(q.x, q.y, q.z);
+                for (uint32_t s = start_[b], e = start_[b + 1]; s < e; ++s)
+                    if (slot_cell_[s] == q) f(s);
+            }
 }
 
 }  // namespace snowfx::grains
