@@ -4,51 +4,120 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace snowfx::render {
 
-EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampling, int sampling_block)
-    : width_(img.width), height_(img.height), rotation_(rotation), importance_(importance_sampling) {
+namespace {
+
+// IEEE half <-> float for finite values in [0, 1] (what the scaled map
+// holds), in integer arithmetic so that flush-to-zero / denormals-are-zero
+// modes of the render threads cannot touch small values. Round to nearest even.
+uint16_t half_from_unit(float v) {
+    uint32_t b;
+    std::memcpy(&b, &v, 4);
+    const int e = int(b >> 23) - 127 + 15;  // the half's biased exponent
+    if (e < -10) return 0;
+    const uint32_t m = (b & 0x7FFFFFu) | 0x800000u;  // 24-bit significand
+    // Normal: drop 13 bits (the exponent field follows from e); subnormal: more.
+    const int shift = e >= 1 ? 13 : 14 - e;
+    uint32_t h = m >> shift;
+    const uint32_t rest = m & ((1u << shift) - 1), halfway = 1u << (shift - 1);
+    if (e >= 1) h = (uint32_t(e) << 10) | (h & 0x3FFu);
+    if (rest > halfway || (rest == halfway && (h & 1))) ++h;  // a carry into the exponent is right
+    return uint16_t(h);
+}
+
+float half_to_float(uint32_t h) {
+    if (h < 0x400u) return float(h) * 0x1p-24f;  // zero and subnormals
+    const uint32_t b = (h << 13) + (112u << 23);
+    float f;
+    std::memcpy(&f, &b, 4);
+    return f;
+}
+
+}  // namespace
+
+EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampling, int sampling_block, Storage storage)
+    : width_(img.width), height_(img.height), block_(sampling_block), rotation_(rotation),
+      importance_(importance_sampling) {
     const int w = width_, h = height_, b = sampling_block;
     if (b < 1 || w % b || h % b) throw std::invalid_argument("environment map: sampling block must divide its size");
-    texels_.resize(size_t(w) * h);
     double lum = 0, weight = 0;
+    float max_value = 0;
     for (int y = 0; y < h; ++y) {
         const double s = std::sin(kPi * (y + 0.5) / h);  // texel solid angle ∝ sin θ
         for (int x = 0; x < w; ++x) {
-            texels_[size_t(y) * w + x] = {img.texel(x, y), 0.0f};
             lum += s * std::max(0.0f, luminance(img.texel(x, y)));
             weight += s;
+            max_value = std::max(max_value, max_component(img.texel(x, y)));
         }
     }
     mean_luminance_ = weight > 0 ? float(lum / weight) : 0.0f;
-    if (!importance_) return;
     // Density ∝ max component · sin θ (the solid angle of a texel row), per block.
     const int bw = w / b, bh = h / b;
-    std::vector<float> f(size_t(bw) * bh, 0.0f);
-    for (int y = 0; y < h; ++y) {
-        const float s = std::sin(kPi * (y + 0.5f) / h);
-        for (int x = 0; x < w; ++x)
-            f[size_t(y / b) * bw + x / b] += std::max(0.0f, max_component(img.texel(x, y))) * s / float(b * b);
+    if (importance_) {
+        std::vector<float> f(size_t(bw) * bh, 0.0f);
+        for (int y = 0; y < h; ++y) {
+            const float s = std::sin(kPi * (y + 0.5f) / h);
+            for (int x = 0; x < w; ++x)
+                f[size_t(y / b) * bw + x / b] += std::max(0.0f, max_component(img.texel(x, y))) * s / float(b * b);
+        }
+        dist_ = std::make_unique<Distribution2D>(f, bw, bh);
     }
-    dist_ = std::make_unique<Distribution2D>(f, bw, bh);
+    if (storage == Storage::Half) {
+        half_scale_ = max_value > 0 ? max_value : 1.0f;
+        half_texels_.resize(size_t(w) * h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const glm::vec3 L = glm::max(img.texel(x, y), glm::vec3(0)) / half_scale_;
+                half_texels_[size_t(y) * w + x] = uint64_t(half_from_unit(L.x)) | uint64_t(half_from_unit(L.y)) << 16 |
+                                                  uint64_t(half_from_unit(L.z)) << 32;
+            }
+        block_pdf_.assign(size_t(bw) * bh, 0.0f);
+        if (importance_)
+            for (int y = 0; y < bh; ++y)
+                for (int x = 0; x < bw; ++x) block_pdf_[size_t(y) * bw + x] = dist_->bin_pdf(x, y);
+        return;
+    }
+    texels_.resize(size_t(w) * h);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) texels_[size_t(y) * w + x].pdf = dist_->bin_pdf(x / b, y / b);
+        for (int x = 0; x < w; ++x)
+            texels_[size_t(y) * w + x] = {img.texel(x, y), importance_ ? dist_->bin_pdf(x / b, y / b) : 0.0f};
 }
 
 glm::vec2 EnvironmentMap::to_uv(const glm::vec3& d) const {
-    const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
-    float phi = std::atan2(d.x, d.z) - rotation_;
+    // θ = acos(y) as atan2(sin θ, cos θ): no libm call, and accurate near the poles.
+    const float theta = fast::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
+    float phi = fast::atan2(d.x, d.z) - rotation_;
     phi = phi - 2 * kPi * std::floor(phi / (2 * kPi));
     return {std::min(phi / (2 * kPi), 0x1.fffffep-1f), std::min(theta / kPi, 0x1.fffffep-1f)};
 }
 
-const EnvironmentMap::Texel& EnvironmentMap::texel(glm::vec2 uv) const {
+int EnvironmentMap::texel_index(glm::vec2 uv) const {
     const int x = std::min(int(uv.x * width_), width_ - 1);
     const int y = std::min(int(uv.y * height_), height_ - 1);
-    return texels_[size_t(y) * width_ + x];
+    return y * width_ + x;
 }
+
+glm::vec3 EnvironmentMap::texel_radiance(int i) const {
+    if (half_texels_.empty()) return texels_[size_t(i)].L;
+    const uint64_t t = half_texels_[size_t(i)];
+    return half_scale_ * glm::vec3(half_to_float(uint32_t(t) & 0xFFFFu), half_to_float(uint32_t(t >> 16) & 0xFFFFu),
+                                   half_to_float(uint32_t(t >> 32) & 0xFFFFu));
+}
+
+float EnvironmentMap::texel_pdf(int i) const {
+    if (half_texels_.empty()) return texels_[size_t(i)].pdf;
+    const int bw = width_ / block_;
+    return block_pdf_[size_t((i / width_) / block_) * bw + (i % width_) / block_];
+}
+
+// sin θ of a unit direction as √(x² + z²): √(1 - y²) cancels near the poles
+// (relative error ~1e-3 in the first row), and the pdf of an escaped ray must
+// match the one its sample was drawn with.
+static float sin_theta(const glm::vec3& d) { return std::sqrt(d.x * d.x + d.z * d.z); }
 
 // Solid-angle density: dω = 2π² sin θ du dv.
 float EnvironmentMap::pdf_uv(float bin_pdf, float sin_theta) const {
@@ -56,16 +125,16 @@ float EnvironmentMap::pdf_uv(float bin_pdf, float sin_theta) const {
     return sin_theta > 0 ? bin_pdf / (2 * kPi * kPi * sin_theta) : 0;
 }
 
-glm::vec3 EnvironmentMap::radiance(const glm::vec3& dir) const { return texel(to_uv(dir)).L; }
+glm::vec3 EnvironmentMap::radiance(const glm::vec3& dir) const { return texel_radiance(texel_index(to_uv(dir))); }
 
 float EnvironmentMap::pdf(const glm::vec3& dir) const {
-    return pdf_uv(texel(to_uv(dir)).pdf, safe_sqrt(1 - dir.y * dir.y));
+    return pdf_uv(texel_pdf(texel_index(to_uv(dir))), sin_theta(dir));
 }
 
 glm::vec3 EnvironmentMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
-    const Texel& t = texel(to_uv(dir));
-    *pdf = pdf_uv(t.pdf, safe_sqrt(1 - dir.y * dir.y));
-    return t.L;
+    const int i = texel_index(to_uv(dir));
+    *pdf = pdf_uv(texel_pdf(i), sin_theta(dir));
+    return texel_radiance(i);
 }
 
 glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
@@ -78,10 +147,12 @@ glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
     float map_pdf;
     const glm::vec2 uv = dist_->sample(u, &map_pdf);
     const float theta = kPi * uv.y, phi = 2 * kPi * uv.x + rotation_;
-    const float s = std::sin(theta);
+    float s, c, sp, cp;
+    fast::sincos(theta, &s, &c);
+    fast::sincos(phi, &sp, &cp);
     *pdf = s > 0 ? map_pdf / (2 * kPi * kPi * s) : 0;
-    *L = texel(uv).L;
-    return {s * std::sin(phi), std::cos(theta), s * std::cos(phi)};
+    *L = texel_radiance(texel_index(uv));
+    return {s * sp, c, s * cp};
 }
 
 }  // namespace snowfx::render

@@ -3,6 +3,13 @@
 // constant, so lookup and pdf are exactly consistent. Each texel keeps its
 // radiance and its sampling density side by side: an escaped ray reads one
 // cache line for both.
+// Smooth maps sampled by blocks (the sky) can instead keep their radiance
+// as half floats relative to the map's maximum (8 bytes a texel, relative
+// error <= 2^-11, far below any Monte Carlo noise; sampling and lookups see
+// the same stored values, so the estimator stays unbiased for that map) and
+// the densities in the small per-block table: the 256×128 sky then takes
+// 256 KB instead of 512 KB (every escaped ray and every sky sample reads it
+// at random, competing with the traversal for the caches).
 // Mapping (Y up): θ = acos(y) ∈ [0, π] is the row (v = θ/π, row 0 = zenith),
 // φ = atan2(x, z) ∈ [0, 2π) the column (u = φ/2π); `rotation` turns the map
 // about +Y.
@@ -21,7 +28,9 @@ public:
     // sampling_block > 1: the sampling density is piecewise constant over
     // blocks of sampling_block² texels (their mean), for smooth maps (the sky):
     // its tables then stay in cache. It must divide the width and height.
-    EnvironmentMap(Image img, float rotation, bool importance_sampling, int sampling_block = 1);
+    enum class Storage { Float, Half };
+    EnvironmentMap(Image img, float rotation, bool importance_sampling, int sampling_block = 1,
+                   Storage storage = Storage::Float);
     glm::vec3 radiance(const glm::vec3& dir) const;
     // Direction with density *pdf (solid angle).
     glm::vec3 sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const;
@@ -34,11 +43,18 @@ public:
 private:
     struct Texel { glm::vec3 L; float pdf; };  // pdf: per unit (u, v) area
     glm::vec2 to_uv(const glm::vec3& d) const;
-    const Texel& texel(glm::vec2 uv) const;
+    int texel_index(glm::vec2 uv) const;
+    // Radiance and (u, v) density of texel i, from whichever storage is used.
+    glm::vec3 texel_radiance(int i) const;
+    float texel_pdf(int i) const;
     // Solid-angle density from a texel's (u, v) density and sin θ of the direction.
     float pdf_uv(float bin_pdf, float sin_theta) const;
     int width_, height_;
-    std::vector<Texel> texels_;
+    std::vector<Texel> texels_;            // Storage::Float
+    std::vector<uint64_t> half_texels_;    // Storage::Half: R, G, B halves of L / half_scale_
+    std::vector<float> block_pdf_;         // Storage::Half: per sampling block
+    float half_scale_ = 1;
+    int block_ = 1;
     float rotation_;
     float mean_luminance_ = 0;
     bool importance_;

@@ -8,8 +8,8 @@
 // from the scene's first "sun" light (elevation 45° if none), so sky and sun
 // agree. Its luminance in kcd/m² is divided by 100 so that 1.0 ≈ 100 klux
 // matches the sun's irradiance scale. The sky is baked into a 256×128
-// latitude-longitude map and importance sampled like an environment map
-// (by 4×4-texel blocks).
+// latitude-longitude map (half-float radiance) and importance sampled like
+// an environment map (by 4×4-texel blocks).
 #include "render/env_map.h"
 #include "render/light.h"
 #include "render/param_helpers.h"
@@ -131,7 +131,10 @@ std::unique_ptr<Light> make(const ParamSet& p, const LightContext& ctx) {
                                glm::vec3(p.get_vec3("ground")));
     // The sky is smooth (the sun is its own light): sampling by 4×4-texel blocks
     // loses little and keeps the sampling tables (64×32) in cache.
-    return std::make_unique<MapSky>(std::make_unique<EnvironmentMap>(std::move(img), 0.0f, true, 4));
+    // Half-float radiance (env_map.h): half the cache footprint (escaped rays
+    // and every sky sample look it up at random).
+    return std::make_unique<MapSky>(
+        std::make_unique<EnvironmentMap>(std::move(img), 0.0f, true, 4, EnvironmentMap::Storage::Half));
 }
 
 LightRegistrar reg{"sky", params(), make};

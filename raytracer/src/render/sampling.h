@@ -1,6 +1,9 @@
 // Warps from the unit square to directions and discs, orthonormal frames,
-// and the MIS power heuristic. Inline: used on every bounce.
+// and the MIS power heuristic. Inline: used on every bounce (trig through
+// fast_trig.h, not libm calls).
 #pragma once
+
+#include "render/fast_trig.h"
 
 #include <glm/glm.hpp>
 #include <algorithm>
@@ -21,7 +24,9 @@ inline glm::vec2 sample_concentric_disk(glm::vec2 u) {
     float r, theta;
     if (std::abs(o.x) > std::abs(o.y)) { r = o.x; theta = kPi / 4 * (o.y / o.x); }
     else { r = o.y; theta = kPi / 2 - kPi / 4 * (o.x / o.y); }
-    return r * glm::vec2(std::cos(theta), std::sin(theta));
+    float s, c;
+    fast::sincos(theta, &s, &c);
+    return r * glm::vec2(c, s);
 }
 
 inline glm::vec3 sample_cosine_hemisphere(glm::vec2 u) {
@@ -30,14 +35,18 @@ inline glm::vec3 sample_cosine_hemisphere(glm::vec2 u) {
 }
 
 inline glm::vec3 sample_uniform_sphere(glm::vec2 u) {
-    const float z = 1 - 2 * u.x, r = safe_sqrt(1 - z * z), phi = 2 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    const float z = 1 - 2 * u.x, r = safe_sqrt(1 - z * z);
+    float s, c;
+    fast::sincos(2 * kPi * u.y, &s, &c);
+    return {r * c, r * s, z};
 }
 
 // Uniform in the cone of half-angle acos(cos_max) around +z.
 inline glm::vec3 sample_uniform_cone(glm::vec2 u, float cos_max) {
-    const float c = (1 - u.x) + u.x * cos_max, s = safe_sqrt(1 - c * c), phi = 2 * kPi * u.y;
-    return {s * std::cos(phi), s * std::sin(phi), c};
+    const float c = (1 - u.x) + u.x * cos_max, s = safe_sqrt(1 - c * c);
+    float sp, cp;
+    fast::sincos(2 * kPi * u.y, &sp, &cp);
+    return {s * cp, s * sp, c};
 }
 
 inline float power_heuristic(float f, float g) {
