@@ -6,7 +6,7 @@
 
 namespace snowfx::plugin::cover {
 
-OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness) {
+OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink) {
     OutMesh out;
     out.name = "cover:" + c.name;
     out.material = "snow";
@@ -30,7 +30,7 @@ OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness) {
     for (uint32_t i = 0; i < n; ++i) {
         uint32_t v = used[i];
         out.positions[i] = c.positions[v] + c.normals[v] * float(c.thickness[v]);
-        out.positions[n + i] = c.positions[v];
+        out.positions[n + i] = c.positions[v] - c.normals[v] * (sink.empty() ? 0.0f : sink[v]);
         depth[i] = depth[n + i] = float(c.thickness[v]);
     }
     // Directed edges of the kept triangles: a boundary edge has no twin.

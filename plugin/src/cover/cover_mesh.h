@@ -11,6 +11,10 @@ namespace snowfx::plugin::cover {
 // Triangles are kept when all three vertices have thickness > min_thickness.
 // Per-vertex attribute "snow_depth": the local slope-normal thickness (m),
 // on the top and the bottom vertex of a column alike.
-OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness);
+// `sink` (per vertex, m; empty = none) lowers the bottom below the host
+// surface along the normal: the mold smooths a prism sunk into the host and
+// cuts the host away afterwards, so smoothing erodes the layer's top only,
+// never a thin layer's whole depth.
+OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink = {});
 
 }  // namespace snowfx::plugin::cover

@@ -1,46 +1,52 @@
 // Angle-of-repose stability, step 2: settling the loose snow (the part of the
 // deposit that did not stick, stability.cpp), mass moved over the surface
-// graph of every target (vertex mass = thickness * vertex area).
+// graph of every target (surface_graph.h; vertex mass = thickness * area).
 //
 // Every vertex is one of:
 //   holding   its face tilts less than repose - 5 deg: loose snow may rest on
-//             it; its snow top is H = y + thickness / cos(tilt) (vertical depth);
+//             it; its snow top is T = y + vertical depth (fixed layer + loose);
 //   shedding  steeper: loose snow passes through it and never stays;
 //   blocked   a holding vertex with a solid directly above it (a foot standing
 //             on the ground): loose snow never enters it.
-// Work is done until nothing moves:
-//   * A shedding vertex sends all its loose snow to its lower neighbours, in
-//     proportion to the slope toward each (multiple-flow routing: a sliding
-//     sheet spreads instead of converging into one vertex). With no lower
-//     neighbour (a bottom edge, a claw tip) the snow falls: a ray cast straight
-//     down from just beyond the edge; it lands on the target below (and goes on
-//     from there), or, hitting no target, is lost and reported. Shedding
-//     vertices are processed highest first, so each passes its snow on once.
-//   * On a holding vertex, every incident triangle of holding vertices whose
-//     snow-top gradient exceeds tan(repose) is relaxed: the tops are scaled
-//     toward their mass-weighted mean until the gradient is tan(repose)
-//     (mass conserving; only loose snow moves; no top rises above its
-//     clearance under an overhang). The triangle gradient, not an edge slope,
-//     is limited, so a pile is a cone whatever the mesh's edge directions.
-//     Loose snow standing above a lower shedding neighbour u by more than the
-//     repose slope (y_u + tan(repose) * distance) spills onto it (a rim); at a
-//     free boundary it may stand half a sample spacing of repose slope above
-//     its fixed layer and the rest falls over the edge. A rising shedding
-//     neighbour (a wall) that the snow top has reached is buried: it becomes
-//     holding, so a pocket fills up and overflows instead of growing a spike.
-//   * Backstops where no triangle can act (all of a vertex's triangles touch
-//     walls): loose snow never stands higher than its highest neighbour plus
-//     the repose slope over its longest edge, nor above its clearance (a
-//     filled crevice); the excess goes to the lowest neighbour or falls.
-// Loose snow thinner than 1e-3 spacing stays where it is (still counted).
-// A step guard (50 steps per vertex) stops the loop with a warning: on the
-// Stanford Dragon it is still reached (many small spills re-route down the
-// same flanks), so there a few vertices stay unsettled (see issue 5 notes).
-// The steady state: no loose-snow slope steeper than the repose angle except
-// against an obstacle (snow-physics.md check 6), so no vertex can hold more
-// than its neighbours plus tan(repose) times a spacing. Serial and ordered
-// (a heap keyed by height, a FIFO), so the result is deterministic.
+//
+// The stable state is local and checked on every edge: a holding vertex
+// carrying loose snow stands no higher than each holding neighbour's top, or
+// each lower shedding neighbour's surface (a rim; a rising one is a wall it
+// leans on), plus tan(repose) times their horizontal distance, and no higher
+// than its clearance under an overhang. So at rest no vertex stands above
+// its neighbours by more than one repose step: a spike is not a stable
+// state, whatever the mesh (a fine scan with sliver triangles and pits
+// included). Triangles of holding vertices are also limited by their
+// snow-top gradient (not only edge slopes), so a pile is a cone whatever the
+// mesh's edge directions.
+//
+// Rounds until (almost) nothing is on a shedding vertex:
+//   1. Sliding. Shedding vertices, highest first, pass all their loose snow
+//      down to neighbours lower than themselves, in proportion to the drop
+//      per distance (multiple-flow routing: a sheet spreads instead of
+//      converging into one vertex); a holding neighbour takes at most what
+//      lifts its top to the giver's height. What is left, with no lower
+//      neighbour: if the snow around already stands above the vertex, it is
+//      buried (it becomes holding: a pocket fills up and overflows); else it
+//      falls over the edge: straight down from half a spacing beyond, onto
+//      the target below, or it is lost and reported. What arrived on holding
+//      vertices is piled (step 2) each time the pass has come down a spacing.
+//   2. Piling. Every holding vertex with loose snow is brought to the stable
+//      state above: excess above a holding neighbour's repose line is shared
+//      between the two; above a lower shedding neighbour's line it spills onto
+//      it (it slides on); above its clearance it goes to a lower neighbour
+//      with room, or falls; at a free boundary more than half a spacing of
+//      repose slope above its fixed layer falls over the edge. A rising
+//      shedding neighbour that the snow top reaches is buried.
+// On one surface every move takes mass from a higher place to a lower one (a
+// snow top or a surface point; a fall never lands on snow standing above
+// the edge), so the potential energy falls with each move and no parcel can
+// cycle. The rounds stop when one moves less than 1e-4 of the loose mass
+// (what is left stays on its steep vertex, counted). Moves below a
+// thousandth of the spacing in depth over a spacing-sized vertex are not
+// made. Serial and in a fixed order (heights, then a FIFO): deterministic.
 #include "cover/coverage.h"
+#include "cover/surface_graph.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -49,84 +55,18 @@
 #include <cmath>
 #include <deque>
 #include <limits>
-#include <queue>
+#include <numeric>
 
 namespace snowfx::plugin::cover {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Relax a triangle when its gradient exceeds tan(repose) * (1 + kTol), to
+// A slope is relaxed when it exceeds tan(repose) * (1 + kTol), to
 // tan(repose) * (1 - kTol): final slopes within ~0.2 deg of the repose angle.
 constexpr double kTol = 0.005;
+constexpr int kMaxRounds = 200;
 
 enum Kind : uint8_t { kShedding, kHolding, kBlocked };
-
-// All targets' vertices and triangles, numbered globally.
-struct SurfaceGraph {
-    std::vector<uint32_t> offset;           // first global vertex of each surface
-    std::vector<uint32_t> nb_start, nb;     // neighbours (CSR, global ids)
-    std::vector<uint32_t> tri_start, tri;   // incident triangles (CSR, global triangle ids)
-    std::vector<uint32_t> tris;             // 3 global vertex ids per triangle
-    std::vector<glm::dvec2> boundary_out;   // horizontal outward direction at free-boundary vertices, else 0
-};
-
-SurfaceGraph build_graph(const std::vector<CoveredSurface>& surfaces) {
-    SurfaceGraph g;
-    uint32_t nv = 0;
-    for (const auto& c : surfaces) g.offset.push_back(nv), nv += uint32_t(c.positions.size());
-    std::vector<std::vector<uint32_t>> nb(nv), vt(nv);
-    g.boundary_out.assign(nv, glm::dvec2(0));
-    for (size_t si = 0; si < surfaces.size(); ++si) {
-        const CoveredSurface& c = surfaces[si];
-        const uint32_t o = g.offset[si];
-        // Sorted undirected edges: an edge used by one triangle is a free boundary.
-        std::vector<std::pair<uint64_t, uint32_t>> edges;  // (key, local face * 3 + edge)
-        for (size_t f = 0; f + 2 < c.indices.size(); f += 3) {
-            const uint32_t t = uint32_t(g.tris.size() / 3);
-            for (int e = 0; e < 3; ++e) {
-                uint32_t a = c.indices[f + e], b = c.indices[f + (e + 1) % 3];
-                g.tris.push_back(o + a);
-                vt[o + a].push_back(t);
-                nb[o + a].push_back(o + b), nb[o + b].push_back(o + a);
-                edges.push_back({(uint64_t(std::min(a, b)) << 32) | std::max(a, b), uint32_t(f + e)});
-            }
-        }
-        std::sort(edges.begin(), edges.end());
-        for (size_t i = 0; i < edges.size();) {
-            size_t j = i;
-            while (j < edges.size() && edges[j].first == edges[i].first) ++j;
-            if (j - i == 1) {
-                const uint32_t fe = edges[i].second, f = fe - fe % 3, e = fe % 3;
-                const glm::dvec3 a = c.positions[c.indices[f + e]], b = c.positions[c.indices[f + (e + 1) % 3]],
-                                 d = c.positions[c.indices[f + (e + 2) % 3]];
-                // Outward in the face's plane: away from the opposite vertex.
-                glm::dvec3 along = glm::normalize(b - a), out = (a - d) - along * glm::dot(a - d, along);
-                glm::dvec2 h(out.x, out.z);
-                if (glm::length(h) > 0) h = glm::normalize(h);
-                g.boundary_out[o + c.indices[f + e]] += h;
-                g.boundary_out[o + c.indices[f + (e + 1) % 3]] += h;
-            }
-            i = j;
-        }
-    }
-    for (auto& d : g.boundary_out)
-        if (glm::length(d) > 1e-9) d = glm::normalize(d);
-    g.nb_start.assign(nv + 1, 0);
-    g.tri_start.assign(nv + 1, 0);
-    for (uint32_t v = 0; v < nv; ++v) {
-        std::sort(nb[v].begin(), nb[v].end());
-        nb[v].erase(std::unique(nb[v].begin(), nb[v].end()), nb[v].end());
-        g.nb_start[v + 1] = g.nb_start[v] + uint32_t(nb[v].size());
-        g.tri_start[v + 1] = g.tri_start[v] + uint32_t(vt[v].size());
-    }
-    g.nb.reserve(g.nb_start[nv]);
-    g.tri.reserve(g.tri_start[nv]);
-    for (uint32_t v = 0; v < nv; ++v) {
-        g.nb.insert(g.nb.end(), nb[v].begin(), nb[v].end());
-        g.tri.insert(g.tri.end(), vt[v].begin(), vt[v].end());
-    }
-    return g;
-}
 
 class Settler {
 public:
@@ -138,7 +78,7 @@ public:
         const size_t nv = g_.nb_start.size() - 1;
         p_.resize(nv), normal_.resize(nv), kind_.resize(nv), k_.resize(nv), hfix_.resize(nv), cap_.resize(nv);
         loose_.assign(nv, 0.0);
-        in_heap_.assign(nv, 0), in_fifo_.assign(nv, 0);
+        queued_.assign(nv, 0);
         const double cos_stable = std::cos(glm::radians(s.repose_deg - 5.0));
         for (size_t si = 0; si < surfaces.size(); ++si) {
             const CoveredSurface& c = surfaces[si];
@@ -149,7 +89,8 @@ public:
                     p_[i] = c.positions[v];
                     normal_[i] = c.normals[v];
                     const double up = c.support[v].y;
-                    // Kept in [0.2, 1] so a buried wall vertex still has a column.
+                    // Mass per metre of vertical depth: the horizontal projection of
+                    // the vertex's area, kept >= 0.2 of it so a buried wall has a column.
                     k_[i] = density_ * c.area[v] * std::max(up, 0.2);
                     hfix_[i] = p_[i].y + (up > 0.2 ? c.thickness[v] / up : 0.0);
                     cap_[i] = up > 0 ? clearance(p_[i]) : p_[i].y;
@@ -158,50 +99,42 @@ public:
                 }
             });
         }
+        // Sliding order: highest first, ties by index.
+        order_.resize(nv);
+        std::iota(order_.begin(), order_.end(), 0u);
+        std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
+            return p_[a].y != p_[b].y ? p_[a].y > p_[b].y : a < b;
+        });
     }
 
     double run(const std::vector<std::vector<double>>& loose_kg) {
         double total = 0;
         for (const auto& l : loose_kg)
             for (double m : l) total += std::max(m, 0.0);
-        // Moves below this are left where they are (still counted): without it the
-        // flow splits into ever smaller parcels that never stop.
         eps_ = 1e-12 * total;
+        min_move_ = std::max(eps_, 1e-3 * spacing_ * density_ * spacing_ * spacing_);
         for (size_t si = 0; si < surfaces_.size(); ++si)
-            for (size_t v = 0; v < loose_kg[si].size(); ++v) {
-                const uint32_t i = g_.offset[si] + uint32_t(v);
-                if (!(loose_kg[si][v] > 0)) continue;
-                loose_[i] = loose_kg[si][v];
-                if (kind_[i] == kHolding) push(i);
-                else push_heap(i);  // a blocked vertex holds nothing: it sheds too
-            }
-        size_t steps = 0;
-        const size_t max_steps = 50 * k_.size() + 10000000;
-        for (;;) {
-            if (!heap_.empty()) {
-                const uint32_t u = heap_.top().second;
-                heap_.pop();
-                in_heap_[u] = 0;
-                if (kind_[u] == kHolding) push(u);  // buried since it was queued
-                else route(u);
-            } else if (!fifo_.empty()) {
-                const uint32_t v = fifo_.front();
-                fifo_.pop_front();
-                in_fifo_[v] = 0;
-                settle(v);
-            } else {
-                break;
-            }
-            if ((++steps & 0xffff) == 0 && ctx_) ctx_->check_cancel();
-            if (steps > max_steps) {  // a guard, not expected: leave the rest where it is
-                if (ctx_) ctx_->log(SNOWFX_LOG_WARNING, "cover: stability stopped after " + std::to_string(steps) +
-                                                            " steps before every slope settled");
-                break;
-            }
+            for (size_t v = 0; v < loose_kg[si].size(); ++v)
+                if (loose_kg[si][v] > 0) loose_[g_.offset[si] + v] = loose_kg[si][v];
+        for (uint32_t i = 0; i < loose_.size(); ++i) touched(i);
+        int round = 0;
+        for (; round < kMaxRounds; ++round) {
+            const double slid = slide();
+            steps_ += pile();
+            // The tail: parcels that spilled over a rim the pass had already passed
+            // take one more round each. Once a round moves less than 1e-4 of the
+            // loose snow, what is still on a steep vertex stays there (counted).
+            if (!(slid > 1e-4 * total)) break;
+            if (ctx_) ctx_->check_cancel();
         }
-        if (ctx_)
-            ctx_->log(SNOWFX_LOG_INFO, "cover: stability settled in " + std::to_string(steps) + " steps; " +
-                                           std::to_string(buried_) + " steep vertices buried by settled snow");
+        if (ctx_) {
+            if (round == kMaxRounds)
+                ctx_->log(SNOWFX_LOG_WARNING, "cover: stability stopped after " + std::to_string(kMaxRounds) +
+                                                  " rounds with snow still sliding");
+            ctx_->log(SNOWFX_LOG_INFO, "cover: stability settled in " + std::to_string(round + 1) + " rounds, " +
+                                           std::to_string(steps_) + " piling steps; " + std::to_string(buried_) +
+                                           " steep vertices buried by settled snow");
+        }
         for (size_t si = 0; si < surfaces_.size(); ++si) {
             CoveredSurface& c = surfaces_[si];
             for (size_t v = 0; v < c.positions.size(); ++v) {
@@ -214,15 +147,20 @@ public:
 
 private:
     double top(uint32_t i) const { return hfix_[i] + loose_[i] / k_[i]; }
-    // Loose snow thinner than a thousandth of the spacing is left where it is
-    // (still counted): without it the flow splits into ever smaller parcels.
-    double negligible(uint32_t i) const { return std::max(eps_, 1e-3 * spacing_ * k_[i]); }
+    // The height loose snow next to i is measured against: the snow top where
+    // snow rests, the surface where it slides.
+    double level(uint32_t i) const { return kind_[i] == kHolding ? top(i) : double(p_[i].y); }
+    bool full(uint32_t i) const { return kind_[i] == kHolding && top(i) >= cap_[i]; }
+    // The smallest move: a thousandth of the spacing in depth over a vertex of
+    // the sample spacing's size (a scan's far smaller vertices do not make
+    // the piling crawl with ever smaller moves).
+    double negligible(uint32_t) const { return min_move_; }
     double hdist(uint32_t a, uint32_t b) const {
         return std::hypot(double(p_[a].x) - p_[b].x, double(p_[a].z) - p_[b].z);
     }
 
-    // Height of free space above a point: to the first surface above, or 0
-    // when that surface is seen from behind (the point is inside a solid).
+    // Height of free space above a point: to the first surface above, or the
+    // point itself when that surface is seen from behind (inside a solid).
     double clearance(const glm::vec3& q) const {
         core::RayHit h = scene_.intersect(q + glm::vec3(0, float(lift_), 0), glm::vec3(0, 1, 0), 0.0f, 1e30f);
         if (!h.hit) return kInf;
@@ -230,72 +168,108 @@ private:
         return q.y + lift_ + h.t;
     }
 
-    void push(uint32_t i) {
-        if (kind_[i] == kHolding) {
-            if (!in_fifo_[i]) in_fifo_[i] = 1, fifo_.push_back(i);
-        } else {
-            push_heap(i);
-        }
-    }
-    void push_heap(uint32_t i) {
-        if (!in_heap_[i]) in_heap_[i] = 1, heap_.push({p_[i].y, i});
-    }
-    // After vertex i changed: it and its neighbours that carry loose snow may be unstable.
+    // Vertex i changed: it and its holding neighbours with loose snow may be unstable.
     void touched(uint32_t i) {
-        push(i);
-        for (uint32_t k = g_.nb_start[i]; k < g_.nb_start[i + 1]; ++k)
-            if (loose_[g_.nb[k]] > negligible(g_.nb[k]) && kind_[g_.nb[k]] == kHolding) push(g_.nb[k]);
+        queue(i);
+        for (uint32_t k = g_.nb_start[i]; k < g_.nb_start[i + 1]; ++k) queue(g_.nb[k]);
+    }
+    void queue(uint32_t i) {
+        if (kind_[i] == kHolding && !queued_[i] && loose_[i] > negligible(i)) queued_[i] = 1, fifo_.push_back(i);
     }
     void give(uint32_t from, uint32_t to, double m) {
-        loose_[from] -= m;
+        loose_[from] = std::max(0.0, loose_[from] - m);  // rounding only: m <= loose by construction
         loose_[to] += m;
-        if (loose_[from] < 0) loose_[from] = 0;  // rounding only: m <= loose by construction
+    }
+    bool can_bury(uint32_t u) const { return kind_[u] == kShedding && normal_[u].y > 0 && cap_[u] > p_[u].y; }
+    void bury(uint32_t u) {
+        kind_[u] = kHolding;
+        ++buried_;
+        hfix_[u] = p_[u].y;  // its own (thin, cohesive) layer is not counted in the top
+        touched(u);
     }
 
-    // A shedding vertex passes all its loose snow downhill, or it falls.
-    void route(uint32_t u) {
-        const double m = loose_[u];
-        if (!(m > negligible(u))) return;
+    // --- 1. sliding ---------------------------------------------------------------
+    // One pass over the shedding vertices, highest first. Returns the mass
+    // that was on them.
+    double slide() {
+        double moved = 0;
+        double piled_at = kInf;
+        for (uint32_t u : order_) {
+            // Pile what arrived each time the pass has come down one spacing: what
+            // spills over a ledge's rim lands lower, still ahead in this pass, so a
+            // cascade down many small ledges (a scanned surface) takes one pass,
+            // not one round per ledge; and a pile is relaxed once per band of
+            // arrivals, not once per arrival.
+            if (p_[u].y < piled_at - spacing_) steps_ += pile(), piled_at = p_[u].y;
+            if (kind_[u] == kHolding || !(loose_[u] > negligible(u))) continue;
+            moved += loose_[u];
+            slide_from(u);
+        }
+        return moved;
+    }
+
+    void slide_from(uint32_t u) {
+        double m = loose_[u];
+        loose_[u] = 0;
+        const double y = p_[u].y;
+        // Receivers: lower surfaces (take anything) and lower snow tops (up to y).
         double wsum = 0;
-        for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) wsum += weight(u, g_.nb[k]);
+        for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
+            const uint32_t w = g_.nb[k];
+            if (kind_[w] == kBlocked || full(w)) continue;
+            const double drop = y - level(w);
+            if (drop > 0) wsum += drop / glm::length(glm::dvec3(p_[u]) - glm::dvec3(p_[w]));
+        }
         if (wsum > 0) {
-            double left = m;
-            uint32_t last = u;
-            for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k)
-                if (weight(u, g_.nb[k]) > 0) last = g_.nb[k];
+            // Shares by drop per distance; a holding receiver capped at its room.
+            double left = m, uncapped = 0;
             for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
                 const uint32_t w = g_.nb[k];
-                const double wt = weight(u, w);
-                if (!(wt > 0)) continue;
-                const double part = w == last ? left : std::min(left, m * wt / wsum);
+                if (kind_[w] == kBlocked || full(w)) continue;
+                const double drop = y - level(w);
+                if (!(drop > 0)) continue;
+                const double share = m * (drop / glm::length(glm::dvec3(p_[u]) - glm::dvec3(p_[w]))) / wsum;
+                double part = share;
+                if (kind_[w] == kHolding) part = std::min(share, k_[w] * std::min(drop, cap_[w] - top(w)));
+                else uncapped += share;
+                part = std::min(part, left);
                 left -= part;
                 loose_[w] += part;
                 touched(w);
             }
-            loose_[u] = 0;
-            return;
+            // The capped shares' rest goes to the lower surfaces, in the same proportions.
+            if (left > 0 && uncapped > 0) {
+                const double rest = left;
+                uint32_t last = u;
+                for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1] && left > 0; ++k) {
+                    const uint32_t w = g_.nb[k];
+                    if (kind_[w] != kShedding || !(y - p_[w].y > 0)) continue;
+                    const double share = m * ((y - p_[w].y) / glm::length(glm::dvec3(p_[u]) - glm::dvec3(p_[w]))) / wsum;
+                    const double part = std::min(left, rest * share / uncapped);
+                    left -= part;
+                    loose_[w] += part;
+                    last = w;
+                }
+                if (left < 1e-9 * rest) loose_[last] += left, left = 0;  // rounding of the shares
+            }
+            m = left;
+            if (!(m > 0)) return;
         }
-        // Nothing lower takes it: a neighbour's snow already stands above u, so u
-        // is buried and holds the snow; or it is an edge and the snow falls.
+        // Left over, nothing lower takes it: buried by the snow around, or it falls.
         if (can_bury(u))
             for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
                 const uint32_t w = g_.nb[k];
-                if (kind_[w] == kHolding && top(w) >= p_[u].y) { bury(u); return; }
+                if (kind_[w] == kHolding && top(w) >= y - 1e-6 * spacing_) {
+                    loose_[u] = m;
+                    bury(u);
+                    return;
+                }
             }
         glm::dvec2 out(normal_[u].x, normal_[u].z);
         if (glm::length(out) > 1e-3) out = glm::normalize(out);
         else out = g_.boundary_out[u];
-        loose_[u] = 0;
         fall(u, out, m);
     }
-    // Downhill: toward a lower surface, or a lower snow top where snow rests.
-    double weight(uint32_t u, uint32_t w) const {
-        if (kind_[w] == kBlocked || (kind_[w] == kHolding && top(w) >= cap_[w])) return 0;
-        const double drop = p_[u].y - (kind_[w] == kHolding ? top(w) : double(p_[w].y));
-        if (!(drop > 0)) return 0;
-        return drop / glm::length(glm::dvec3(p_[u]) - glm::dvec3(p_[w]));
-    }
-    bool can_bury(uint32_t u) const { return kind_[u] == kShedding && normal_[u].y > 0 && cap_[u] > p_[u].y; }
 
     // Snow leaving vertex u over an edge, outward along `out` (horizontal):
     // straight down from half a spacing beyond, onto the target below or lost.
@@ -318,7 +292,10 @@ private:
                 const uint32_t i = first + t[k];
                 // Lower than u; on another target (resting on this one) level with it will do.
                 const bool lower = same ? p_[i].y < p_[u].y : p_[i].y <= origin.y;
-                if (kind_[i] == kBlocked || !lower || (kind_[i] == kHolding && top(i) >= cap_[i])) continue;
+                // On its own target, not onto snow standing above the edge (that
+                // snow would bury it): every move on one surface goes downhill,
+                // so snow cannot cycle between an edge and the pile below it.
+                if (kind_[i] == kBlocked || !lower || full(i) || (same && !(level(i) < origin.y))) continue;
                 if (best < 0 || w[k] > w[best]) best = k;
             }
             if (best >= 0) {
@@ -332,89 +309,94 @@ private:
         lost_ += m;
     }
 
-    // A holding vertex with loose snow: spill over rims and free edges, bury
-    // walls it has reached, relax its triangles.
-    void settle(uint32_t v) {
-        if (!(loose_[v] > negligible(v)) || kind_[v] != kHolding) return;
-        // Over a rim: the lowest repose line from a lower shedding neighbour.
-        double level = kInf;
-        uint32_t rim = v;
-        for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) {
-            const uint32_t u = g_.nb[k];
-            if (kind_[u] != kShedding) continue;
-            if (p_[u].y < p_[v].y) {
-                const double l = p_[u].y + slope_ * hdist(u, v);
-                if (l < level) level = l, rim = u;
-            } else if (top(v) > p_[u].y && can_bury(u)) {
-                bury(u);
-            }
+    // --- 2. piling ------------------------------------------------------------------
+    size_t pile() {
+        size_t steps = 0;
+        while (!fifo_.empty()) {
+            const uint32_t v = fifo_.front();
+            fifo_.pop_front();
+            queued_[v] = 0;
+            settle(v);
+            ++steps;
         }
-        const double h = top(v);
-        if (rim != v && k_[v] * (h - std::max(level, hfix_[v])) > negligible(v)) {
-            const double m = std::min(loose_[v], k_[v] * (h - std::max(level, hfix_[v])));
-            give(v, rim, m);
-            touched(rim), touched(v);
-        }
-        if (glm::length(g_.boundary_out[v]) > 0) {
-            const double allowed = hfix_[v] + slope_ * 0.5 * spacing_;
-            if (k_[v] * (top(v) - allowed) > negligible(v)) {
-                const double m = std::min(loose_[v], k_[v] * (top(v) - allowed));
-                loose_[v] -= m;
-                if (loose_[v] < 0) loose_[v] = 0;
-                fall(v, g_.boundary_out[v], m);
-                touched(v);
-            }
-        }
-        for (uint32_t k = g_.tri_start[v]; k < g_.tri_start[v + 1]; ++k) relax(g_.tri[k]);
-        spike_guard(v);
+        return steps;
     }
 
-    // Backstop where no triangle relaxes v (all its triangles touch walls):
-    // loose snow never stands higher than its highest neighbour plus the
-    // repose slope over the longest edge; the excess goes to the lowest one.
-    void spike_guard(uint32_t v) {
-        if (!(loose_[v] > negligible(v))) return;
-        double highest = -kInf, lowest = kInf, reach = spacing_;
-        uint32_t low = v;
+    // Brings holding vertex v to the stable state (see the top of the file).
+    void settle(uint32_t v) {
+        if (kind_[v] != kHolding || !(loose_[v] > negligible(v))) return;
+        // Rising shedding neighbours the snow has reached are buried.
         for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) {
-            const uint32_t w = g_.nb[k];
-            if (kind_[w] == kBlocked) continue;
-            const double e = kind_[w] == kHolding ? top(w) : double(p_[w].y);
-            highest = std::max(highest, e), reach = std::max(reach, hdist(v, w));
-            if (e < lowest && !(kind_[w] == kHolding && top(w) >= cap_[w])) lowest = e, low = w;
+            const uint32_t u = g_.nb[k];
+            if (p_[u].y >= p_[v].y && top(v) > p_[u].y && can_bury(u)) bury(u);
         }
         // Above its clearance (a crevice filled up): the excess leaves, to the
         // lowest neighbour with room, or else it falls from below v.
         if (k_[v] * (top(v) - cap_[v]) > negligible(v)) {
+            uint32_t low = v;
+            double lowest = kInf;
+            for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) {
+                const uint32_t w = g_.nb[k];
+                if (kind_[w] == kBlocked || full(w) || !(level(w) < top(v))) continue;
+                if (level(w) < lowest) lowest = level(w), low = w;
+            }
             const double m = std::min(loose_[v], k_[v] * (top(v) - std::max(cap_[v], hfix_[v])));
-            if (low != v) {
-                give(v, low, m);
+            // A holding neighbour takes what fits under its own clearance; the
+            // rest (a crevice full to the brim) falls.
+            const double room = low == v ? 0.0 : kind_[low] == kHolding ? k_[low] * (cap_[low] - top(low)) : m;
+            const double taken = std::clamp(room, 0.0, m);
+            if (taken > 0) {
+                give(v, low, taken);
                 touched(low);
-            } else {
-                loose_[v] -= m;
-                fall(v, glm::dvec2(0), m);
+            }
+            if (m - taken > 0) {
+                loose_[v] = std::max(0.0, loose_[v] - (m - taken));
+                fall(v, glm::dvec2(0), m - taken);
             }
             touched(v);
-            return;
         }
-        if (low == v) return;
-        const double limit = std::max(highest + slope_ * reach, hfix_[v]);
-        const double m = std::min(loose_[v], k_[v] * (top(v) - limit));
+        // Free boundary: half a spacing of repose slope above its layer, the rest falls.
+        if (glm::length(g_.boundary_out[v]) > 0) {
+            const double allowed = hfix_[v] + slope_ * 0.5 * spacing_;
+            if (k_[v] * (top(v) - allowed) > negligible(v)) {
+                const double m = std::min(loose_[v], k_[v] * (top(v) - allowed));
+                loose_[v] = std::max(0.0, loose_[v] - m);
+                fall(v, g_.boundary_out[v], m);
+                touched(v);
+            }
+        }
+        for (uint32_t k = g_.tri_start[v]; k < g_.tri_start[v + 1]; ++k) relax_triangle(g_.tri[k]);
+        for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) relax_edge(v, g_.nb[k]);
+    }
+
+    // The edge condition: top(v) <= level(w) + tan(repose) * distance.
+    void relax_edge(uint32_t v, uint32_t w) {
+        if (kind_[w] == kBlocked || full(w) || !(loose_[v] > negligible(v))) return;
+        // Snow stands against a shedding neighbour that rises (a wall); it spills
+        // only over one that falls away (a rim).
+        if (kind_[w] == kShedding && !(p_[w].y < p_[v].y)) return;
+        const double d = hdist(v, w);
+        const double excess = top(v) - level(w) - slope_ * d * (1 + kTol);
+        if (!(excess > 0)) return;
+        const double target = slope_ * d * (1 - kTol);
+        double m;
+        if (kind_[w] == kHolding) {
+            // Share so that both tops end one repose step apart, w within its clearance.
+            m = (top(v) - top(w) - target) / (1 / k_[v] + 1 / k_[w]);
+            m = std::min(m, k_[w] * (cap_[w] - top(w)));
+        } else {
+            m = k_[v] * (top(v) - (p_[w].y + target));  // spills over the rim; slides on
+        }
+        m = std::min({m, loose_[v], k_[v] * (top(v) - hfix_[v])});
         if (!(m > negligible(v))) return;
-        give(v, low, m);
-        touched(low), touched(v);
+        give(v, w, m);
+        touched(v), touched(w);
     }
 
-    void bury(uint32_t u) {
-        kind_[u] = kHolding;
-        ++buried_;
-        hfix_[u] = p_[u].y;  // its own (thin, cohesive) layer is not counted in the top
-        touched(u);
-        if (loose_[u] > 0) push(u);
-    }
-
-    // Limits the snow-top gradient of triangle t to tan(repose).
-    void relax(uint32_t t) {
+    // Limits the snow-top gradient of triangle t to tan(repose): the tops are
+    // scaled toward their mass-weighted mean (mass conserving; only loose snow
+    // moves; no top rises above its clearance).
+    void relax_triangle(uint32_t t) {
         const uint32_t* v = &g_.tris[size_t(t) * 3];
         for (int i = 0; i < 3; ++i)
             if (kind_[v[i]] != kHolding) return;
@@ -442,7 +424,7 @@ private:
             if (dm[i] < 0) dm[i] = std::max(dm[i], -loose_[v[i]]), lose -= dm[i];
             else gain += dm[i];
         }
-        if (!(lose > eps_) || !(gain > 0) || !(lose > 1e-3 * spacing_ * std::min({k_[v[0]], k_[v[1]], k_[v[2]]}))) return;
+        if (!(gain > 0) || !(lose > min_move_)) return;
         for (int i = 0; i < 3; ++i) {
             if (dm[i] < 0) loose_[v[i]] = std::max(0.0, loose_[v[i]] + dm[i]);
             else loose_[v[i]] += dm[i] * (lose / gain);  // what the donors gave, exactly shared
@@ -456,12 +438,12 @@ private:
     SurfaceGraph g_;
     const double slope_, density_, spacing_, lift_;
     std::vector<glm::vec3> p_, normal_;
-    std::vector<uint8_t> kind_, in_heap_, in_fifo_;
+    std::vector<uint8_t> kind_, queued_;
     std::vector<double> k_, hfix_, cap_, loose_;
-    std::priority_queue<std::pair<float, uint32_t>> heap_;  // highest first; ties by id
+    std::vector<uint32_t> order_;
     std::deque<uint32_t> fifo_;
-    double lost_ = 0, eps_ = 0;
-    size_t buried_ = 0;
+    double lost_ = 0, eps_ = 0, min_move_ = 0;
+    size_t buried_ = 0, steps_ = 0;
 };
 
 }  // namespace

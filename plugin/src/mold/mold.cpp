@@ -6,9 +6,11 @@
 //  2. spheres on scattered points (radius point_radius * local depth, their
 //     tops at the snow surface lifted by up to point_jitter * depth) are fused
 //     in: rounded rims and a lumpy top;
-//  3. the host is subtracted, so the snow sits on it and never inside;
-//  4. smoothing (Gaussian, radius in metres), artist noise (fBm and Worley
-//     clumps) displacing the level set, the host subtracted again;
+//  3. smoothing (Gaussian, radius in metres) while the prisms still reach
+//     below the host surface (so a layer thinner than the filter survives),
+//     then the host is subtracted, so the snow sits on it and never inside;
+//  4. artist noise (fBm and Worley clumps) displacing the level set, the
+//     host subtracted again;
 //  5. volumeToMesh (with adaptivity); quads split along their shorter diagonal;
 //     the result is closed, 2-manifold, and oriented outward.
 //
@@ -22,6 +24,7 @@
 #include "cover/cover_mesh.h"
 #include "core/mesh.h"
 #include "core/noise.h"
+#include "core/ray_scene.h"
 #include "core/rng.h"
 #include "mold/vdb_grid.h"
 
@@ -170,6 +173,32 @@ MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& 
     auto xform = voxel_transform(voxel);
     const double min_thickness = 0.05 * voxel;
     const double depth_limit = s.depth_limit > 0 ? s.depth_limit : 10.0 * std::max(cover_depth, voxel);
+    // The prisms reach this far into the host (cut away again in step 3): the
+    // smoothing, done before the cut, then sees a slab t + sink thick instead
+    // of a layer t thin, and leaves its top (a plane) where it is. The sink
+    // stays a voxel inside the band, so the host's level set still cuts the
+    // prism's bottom away (an open host's band ends there).
+    const double sink = (smooth_width + 2) * voxel;
+
+    // How far each covered vertex's prism may sink: `sink`, but at most half
+    // the host's thickness below it (a ray cast inward), so a thin plate's
+    // prism never pokes out beneath it.
+    core::RayScene host_rays;
+    for (const auto& m : meshes)
+        if ((m.flags & (SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER)) && !m.indices.empty())
+            host_rays.add_mesh(m.positions, m.indices);
+    host_rays.commit();
+    auto sink_of = [&](const cover::CoveredSurface& c) {
+        std::vector<float> out(c.positions.size(), 0.0f);
+        const float lift = float(1e-4 * voxel);
+        tbb::parallel_for(size_t(0), c.positions.size(), [&](size_t v) {
+            if (!(c.thickness[v] > min_thickness)) return;
+            const glm::vec3 n = c.normals[v];
+            core::RayHit h = host_rays.intersect(c.positions[v] - n * lift, -n, 0.0f, float(2 * sink));
+            out[v] = float(h.hit ? std::min(sink, 0.5 * (h.t + lift)) : sink);
+        });
+        return out;
+    };
 
     // The prisms' meshes, with depths clamped at depth_limit.
     std::vector<OutMesh> prisms;
@@ -179,11 +208,11 @@ MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& 
         for (double t : c.thickness) clamped += t > depth_limit, max_seen = std::max(max_seen, t);
         OutMesh m;
         if (clamped == 0) {
-            m = cover::closed_cover_mesh(c, min_thickness);
+            m = cover::closed_cover_mesh(c, min_thickness, sink_of(c));
         } else {
             cover::CoveredSurface cc = c;
             for (double& t : cc.thickness) t = std::min(t, depth_limit);
-            m = cover::closed_cover_mesh(cc, min_thickness);
+            m = cover::closed_cover_mesh(cc, min_thickness, sink_of(cc));
         }
         result.clamped_vertices += clamped;
         for (size_t f = 0; f + 2 < c.indices.size(); f += 3) {
@@ -287,14 +316,8 @@ MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& 
     stage("spheres");
     check(ctx, "mold: host", 0.45);
 
-    // 3. Minus the host, built only near the snow (copying the difference keeps the host grid intact for the second cut and the caller).
-    result.host = host_sdf_near(meshes, SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, voxel, background, *snow);
-    const openvdb::FloatGrid& host = *result.host->impl().grid;
-    stage("host");
-    snow = openvdb::tools::csgDifferenceCopy(*snow, host);
-    check(ctx, "mold: smoothing", 0.6);
-
-    // 4. Smoothing and artist noise.
+    // 3. Smoothing, while the prisms still reach into the host (see `sink`):
+    // rounded rims and a smooth top, without eroding a thin layer away.
     if (smooth_width > 0) {
         CancelInterrupter irq;
         irq.ctx = ctx;
@@ -303,6 +326,15 @@ MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& 
         if (irq.cancelled) throw Cancelled();
     }
     stage("smooth");
+
+    // Minus the host, built only near the snow (copying the difference keeps the host grid intact for the second cut and the caller).
+    result.host = host_sdf_near(meshes, SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, voxel, background, *snow);
+    const openvdb::FloatGrid& host = *result.host->impl().grid;
+    stage("host");
+    snow = openvdb::tools::csgDifferenceCopy(*snow, host);
+    check(ctx, "mold: smoothing", 0.6);
+
+    // 4. Artist noise.
     if (s.noise_amplitude > 0 || s.clump_amplitude > 0) {
         std::vector<openvdb::FloatTree::LeafNodeType*> leaves;
         snow->tree().getNodes(leaves);

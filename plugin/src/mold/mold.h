@@ -2,7 +2,8 @@
 // watertight, 2-manifold, outward-oriented snow mesh through OpenVDB level
 // sets: the coverage's snow prisms (offset-surface union) fused with spheres
 // on points scattered over the covered surface (radius from the local depth),
-// minus the host, smoothed, with artist noise (fBm and Worley clumps), meshed.
+// smoothed while the prisms still reach into the host (so thin layers
+// survive), minus the host, with artist noise (fBm and Worley clumps), meshed.
 //
 // A stable C++ API for the other plugin areas (grains uses Sdf). No OpenVDB
 // type appears here: OpenVDB stays inside mold/*.cpp.

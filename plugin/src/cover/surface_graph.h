@@ -1,0 +1,22 @@
+// The surface graph of every covered target, numbered globally: the
+// neighbours and incident triangles of each vertex, and the outward
+// horizontal direction at free-boundary vertices. Used by the settling of
+// loose snow (settle.cpp).
+#pragma once
+
+#include "cover/coverage.h"
+
+namespace snowfx::plugin::cover {
+
+// All targets' vertices and triangles, numbered globally.
+struct SurfaceGraph {
+    std::vector<uint32_t> offset;           // first global vertex of each surface
+    std::vector<uint32_t> nb_start, nb;     // neighbours (CSR, global ids)
+    std::vector<uint32_t> tri_start, tri;   // incident triangles (CSR, global triangle ids)
+    std::vector<uint32_t> tris;             // 3 global vertex ids per triangle
+    std::vector<glm::dvec2> boundary_out;   // horizontal outward direction at free-boundary vertices, else 0
+};
+
+SurfaceGraph build_graph(const std::vector<CoveredSurface>& surfaces);
+
+}  // namespace snowfx::plugin::cover
