@@ -1,5 +1,7 @@
-// OpenVDB types behind mold::Sdf. Included only by mold/*.cpp (OpenVDB's
-// headers are slow to compile: keep them out of headers others include).
+// OpenVDB types behind mold::Sdf. Included only by .cpp files (OpenVDB's
+// headers are slow to compile: keep them out of headers others include):
+// mold/*.cpp, and grains/mold_region.cpp, which shares the grid read-only
+// behind its own lock-free accessors instead of copying it.
 #pragma once
 
 #include "mold/mold.h"
