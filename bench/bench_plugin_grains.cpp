@@ -21,6 +21,7 @@
 #include "grains/mold_region.h"
 #include "grains/pbd_solver.h"
 #include "mold/mold.h"
+#include "scan_input.h"
 
 #include <sys/resource.h>
 #include <tbb/global_control.h>
@@ -34,51 +35,12 @@
 
 using namespace snowfx::grains;
 using Clock = std::chrono::steady_clock;
-
-static double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using snowfx::bench::seconds_since;
 
 static double peak_rss_mb() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
     return double(u.ru_maxrss) / 1024.0;
-}
-
-// ASCII PLY: vertex x y z (first three properties), faces as index lists.
-static bool read_ply(const std::string& path, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
-    std::ifstream in(path);
-    if (!in) return false;
-    std::string line;
-    size_t nv = 0, nf = 0;
-    int vprops = 0;
-    bool in_vertex = false;
-    while (std::getline(in, line) && line != "end_header") {
-        std::istringstream s(line);
-        std::string a, b;
-        s >> a >> b;
-        if (a == "element") {
-            in_vertex = b == "vertex";
-            (b == "vertex" ? nv : nf) = std::stoul(line.substr(line.rfind(' ') + 1));
-        } else if (a == "property" && in_vertex) {
-            ++vprops;
-        }
-    }
-    pos.resize(nv);
-    for (size_t i = 0; i < nv && std::getline(in, line); ++i) {
-        std::istringstream s(line);
-        s >> pos[i].x >> pos[i].y >> pos[i].z;
-    }
-    for (size_t i = 0; i < nf && std::getline(in, line); ++i) {
-        std::istringstream s(line);
-        int n = 0;
-        s >> n;
-        std::vector<uint32_t> f(size_t(std::max(n, 0)));
-        for (auto& v : f) s >> v;
-        for (int k = 1; k + 1 < n; ++k) idx.insert(idx.end(), {f[0], f[size_t(k)], f[size_t(k + 1)]});
-    }
-    (void)vprops;
-    return !pos.empty() && !idx.empty();
 }
 
 struct Settle {
@@ -177,7 +139,7 @@ int main(int argc, char** argv) {
     snowfx::plugin::InputMesh dragon;
     dragon.name = "dragon";
     dragon.flags = SNOWFX_MESH_TARGET;
-    if (!read_ply(ply, dragon.positions, dragon.indices)) {
+    if (!snowfx::bench::read_ascii_ply(ply, dragon.positions, dragon.indices)) {
         std::fprintf(stderr, "error: cannot read %s (run scripts/fetch-assets.sh)\n", ply.c_str());
         return 1;
     }

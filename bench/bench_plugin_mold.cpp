@@ -12,6 +12,7 @@
 // is printed with each row: other work on the 2 cores slows the figures.
 // Needs assets/stanford-dragon/dragon_vrip.ply (run scripts/fetch-assets.sh).
 #include "core/mesh.h"
+#include "scan_input.h"
 #include "cover/coverage.h"
 #include "mold/mold.h"
 
@@ -29,48 +30,10 @@
 #include <string>
 
 using namespace snowfx::plugin;
+using snowfx::bench::read_ascii_ply;
+using snowfx::bench::seconds_since;
 
 namespace {
-
-// Minimal ASCII PLY reader (the Stanford scans): vertex x y z first, faces as lists.
-bool read_ascii_ply(const std::string& path, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
-    std::ifstream f(path);
-    if (!f) return false;
-    std::string line;
-    size_t nv = 0, nf = 0;
-    bool in_vertex = false;
-    while (std::getline(f, line)) {
-        std::istringstream s(line);
-        std::string w;
-        s >> w;
-        if (w == "format" && line.find("ascii") == std::string::npos) return false;
-        if (w == "element") {
-            std::string what;
-            size_t n;
-            s >> what >> n;
-            in_vertex = what == "vertex";
-            if (in_vertex) nv = n; else if (what == "face") nf = n;
-        } else if (w == "end_header") {
-            break;
-        }
-    }
-    pos.resize(nv);
-    for (size_t i = 0; i < nv; ++i) {
-        std::getline(f, line);
-        std::istringstream s(line);
-        s >> pos[i].x >> pos[i].y >> pos[i].z;
-    }
-    for (size_t i = 0; i < nf; ++i) {
-        std::getline(f, line);
-        std::istringstream s(line);
-        size_t k;
-        s >> k;
-        std::vector<uint32_t> poly(k);
-        for (auto& v : poly) s >> v;
-        for (size_t t = 1; t + 1 < k; ++t) idx.insert(idx.end(), {poly[0], poly[t], poly[t + 1]});
-    }
-    return bool(f);
-}
 
 // This process's peak resident set (VmHWM), GB.
 double vm_hwm_gb() {
@@ -86,10 +49,6 @@ std::string load_average() {
     std::string a, b, c;
     f >> a >> b >> c;
     return a + " " + b + " " + c;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 // Child: one voxel size; prints one "RESULT ..." line.
