@@ -62,4 +62,18 @@ double mean_over(const plugin::cover::CoveredSurface& c, const std::vector<doubl
     return a > 0 ? s / a : std::nan("");
 }
 
+// Vertical fall, one ray (no penumbra), stability on with the fluffy repose
+// angle and a 10 % dusting: the settling tests' cover of depth h0.
+inline plugin::cover::CoverSettings settling_settings(double h0, double spacing) {
+    plugin::cover::CoverSettings s;
+    s.depth = h0;
+    s.spread_deg = 0;
+    s.rays = 1;
+    s.stability = true;
+    s.repose_deg = 50;
+    s.dusting = 0.1;
+    s.sample_spacing = spacing;
+    return s;
+}
+
 }  // namespace snowfx::test

@@ -30,17 +30,7 @@ namespace {
 
 constexpr double kH0 = 0.1;
 
-CoverSettings settings(double spacing) {
-    CoverSettings s;
-    s.depth = kH0;
-    s.spread_deg = 0;
-    s.rays = 1;
-    s.stability = true;
-    s.repose_deg = 50;
-    s.dusting = 0.1;
-    s.sample_spacing = spacing;
-    return s;
-}
+CoverSettings settings(double spacing) { return settling_settings(kH0, spacing); }
 
 double tilt_deg(const glm::vec3& n) { return glm::degrees(std::acos(std::clamp(double(n.y), -1.0, 1.0))); }
 

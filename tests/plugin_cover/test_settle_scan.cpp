@@ -64,14 +64,7 @@ InputMesh noisy_step(int n) {
 TEST(CoverSettleScan, NoSpikeOnAFineNoisySurface) {
     const double spacing = 0.03;  // coarser than the 6.7 mm mesh, as on the dragon
     std::vector<InputMesh> scene = {noisy_step(150)};
-    CoverSettings cs;
-    cs.depth = kH0;
-    cs.spread_deg = 0;
-    cs.rays = 1;
-    cs.stability = true;
-    cs.repose_deg = 50;
-    cs.dusting = 0.1;
-    cs.sample_spacing = spacing;
+    const CoverSettings cs = settling_settings(kH0, spacing);
     auto cov = compute_coverage(scene, cs, nullptr);
     ASSERT_EQ(cov.surfaces.size(), 1u);
     const auto& c = cov.surfaces[0];

@@ -36,6 +36,20 @@ bool emits(const glm::vec3& e) { return e.x > 0 || e.y > 0 || e.z > 0; }
 
 }  // namespace
 
+// Triangle choice by prototype-space area.
+AreaLight::PrototypeTable AreaLight::make_table(const TriangleMesh& m) {
+    PrototypeTable pt;
+    pt.mesh = &m;
+    std::vector<float> areas(m.triangle_count());
+    for (size_t t = 0; t < areas.size(); ++t) {
+        areas[t] = triangle_area(m.positions[m.indices[3 * t]], m.positions[m.indices[3 * t + 1]],
+                                 m.positions[m.indices[3 * t + 2]]);
+        pt.area += areas[t];
+    }
+    pt.triangles = std::make_unique<Distribution1D>(std::move(areas));
+    return pt;
+}
+
 AreaLight::AreaLight(const RenderObject& o, glm::vec3 emission) : obj_(o), emission_(emission) {
     if (o.kind != RenderObject::Kind::Mesh) throw std::runtime_error("object '" + o.name + "': not a mesh");
     const TriangleMesh& m = *o.mesh;
@@ -53,15 +67,7 @@ AreaLight::AreaLight(const RenderObject& o, glm::vec3 emission) : obj_(o), emiss
         return;
     }
     // Moving: one emitter, the mesh under its motion.
-    PrototypeTable pt;
-    pt.mesh = &m;
-    std::vector<float> areas(m.triangle_count());
-    for (size_t t = 0; t < areas.size(); ++t) {
-        areas[t] = placed_area(m, uint32_t(t), glm::mat4(1));
-        pt.area += areas[t];
-    }
-    pt.triangles = std::make_unique<Distribution1D>(std::move(areas));
-    prototypes_.push_back(std::move(pt));
+    prototypes_.push_back(make_table(m));
     emitters_.push_back({o.motion.data(), uint32_t(o.motion.size()), 0, emission});
     emitter_prob_ = {1.0f};
     emitter_dist_ = std::make_unique<Distribution1D>(emitter_prob_);
@@ -79,15 +85,7 @@ AreaLight::AreaLight(const RenderObject& o, const std::vector<glm::vec3>& protot
         throw std::runtime_error("instance set '" + o.name + "': one emission per prototype expected");
     prototypes_.resize(is.prototypes.size());
     for (size_t p = 0; p < is.prototypes.size(); ++p) {
-        if (!emits(prototype_emission[p])) continue;
-        PrototypeTable& pt = prototypes_[p];
-        pt.mesh = is.prototypes[p].mesh.get();
-        std::vector<float> areas(pt.mesh->triangle_count());
-        for (size_t t = 0; t < areas.size(); ++t) {
-            areas[t] = placed_area(*pt.mesh, uint32_t(t), glm::mat4(1));
-            pt.area += areas[t];
-        }
-        pt.triangles = std::make_unique<Distribution1D>(std::move(areas));
+        if (emits(prototype_emission[p])) prototypes_[p] = make_table(*is.prototypes[p].mesh);
     }
     const uint32_t steps = std::max(1u, is.motion_steps);
     instance_emitter_.assign(is.prototype_ids.size(), -1);

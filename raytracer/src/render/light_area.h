@@ -50,6 +50,7 @@ private:
         std::unique_ptr<Distribution1D> triangles;  // by prototype-space area
         double area = 0;
     };
+    static PrototypeTable make_table(const TriangleMesh& m);
     bool sample_transformed(const SurfaceHit& ref, glm::vec2 u, LightSample* s) const;
     // Area density of the transformed kinds at triangle `tri` of emitter e, placed by xf.
     float area_pdf(int e, uint32_t tri, const glm::mat4& xf) const;
