@@ -1,13 +1,16 @@
 // Path-tracer throughput on the Stanford Dragon (871,414 triangles) on a
 // ground plane under sun + Preetham sky at 1280×720:
 //   1. raw Embree: rtcIntersect1 / rtcOccluded1 replaying the exact rays the
-//      path tracer cast (recorded during a 1-thread render);
+//      path tracer cast (recorded during a 1-thread render, in the order it
+//      cast them: the camera rays of each 4×4 pixel block one after another,
+//      as render_frame traces them in one packet, then the paths);
 //   2. the path tracer's rays/s and samples/s, in the same run;
 // ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up.
 // Usage: bench_render [--spp N] [--images DIR] [--render-only THREADS]
 //   --images DIR: also renders preview PNGs of the dragon under sun + sky and
 //   under a procedural HDR environment; --render-only: only the path-tracer
 //   render (no recording, no replay), for profiling with perf.
+#include "bench_render_scene.h"
 #include "render/api.h"
 #include "render/embree_scene.h"
 #include "render/integrator.h"
@@ -28,17 +31,9 @@
 #include <iostream>
 
 using namespace snowfx;
+using namespace snowfx::bench;
 
 namespace {
-
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
-std::shared_ptr<TriangleMesh> ground(float half) {
-    auto m = std::make_shared<TriangleMesh>();
-    m->positions = {{-half, 0, -half}, {half, 0, -half}, {half, 0, half}, {-half, 0, half}};
-    m->indices = {0, 2, 1, 0, 3, 2};
-    return m;
-}
 
 std::shared_ptr<TriangleMesh> sphere(float r, int seg) {
     auto m = std::make_shared<TriangleMesh>();
@@ -56,56 +51,6 @@ std::shared_ptr<TriangleMesh> sphere(float r, int seg) {
             for (uint32_t k : {a, c, b, a, d, c}) m->indices.push_back(k);
         }
     return m;
-}
-
-TextureDesc constant_texture(glm::dvec3 v) {
-    TextureDesc t;
-    t.value = v;
-    return t;
-}
-
-ParamSet defaults_of(const ParamTable* t) { return default_params(*t); }
-
-struct Bench {
-    Scene scene;
-    FrameGeometry geo;
-};
-
-void setup(Bench& b, std::shared_ptr<TriangleMesh> dragon, int w, int h) {
-    b.scene.path = "bench.json";
-    b.scene.render.width = w;
-    b.scene.render.height = h;
-    b.scene.render.max_depth = 8;
-    b.scene.camera.position = {0.2, 0.55, 1.6};
-    b.scene.camera.look_at = {0, 0.3, 0};
-    b.scene.camera.fov = 40 * M_PI / 180;
-    MaterialDesc md{"dragon", "coated_diffuse", defaults_of(render::material_params("coated_diffuse"))};
-    md.params.set("color", constant_texture(glm::dvec3(0.65, 0.55, 0.4)));
-    md.params.set("roughness", 0.3);
-    MaterialDesc mg{"ground", "diffuse", defaults_of(render::material_params("diffuse"))};
-    mg.params.set("color", constant_texture(glm::dvec3(0.35)));
-    b.scene.materials = {md, mg};
-    MeshObject d;
-    d.name = "dragon";
-    d.mesh = dragon;
-    d.material = "dragon";
-    d.object_id = 1;
-    MeshObject g;
-    g.name = "ground";
-    g.mesh = ground(50);
-    g.material = "ground";
-    g.object_id = 2;
-    b.geo.meshes = {d, g};
-}
-
-void sun_and_sky(Scene& s) {
-    LightDesc sun{"sun", defaults_of(render::light_params("sun"))};
-    sun.params.set("elevation", 35.0);
-    sun.params.set("azimuth", 60.0);
-    LightDesc sky{"sky", defaults_of(render::light_params("sky"))};
-    sky.params.set("model", std::string("preetham"));
-    sky.params.set("ground", glm::dvec3(0.02));
-    s.lights = {sun, sky};
 }
 
 // Procedural HDR latitude-longitude map: blue gradient sky, a small very
@@ -182,20 +127,8 @@ int main(int argc, char** argv) {
         else if (a == "--render-only" && i + 1 < argc) render_only = std::atoi(argv[++i]);
         else { std::cerr << "usage: bench_render [--spp N] [--images DIR] [--render-only THREADS]\n"; return 2; }
     }
-    const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
-    if (!std::filesystem::exists(path)) {
-        std::cerr << "bench_render: missing " << path << "\n  fetch it with: scripts/fetch-assets.sh\n";
-        return 1;
-    }
-    double t0 = now();
-    auto dragon = std::make_shared<TriangleMesh>(read_mesh(path));
-    std::printf("dragon: %zu triangles, loaded in %.2f s\n", dragon->triangle_count(), now() - t0);
-    // Scale to 1 m long, standing on y = 0.
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (auto& p : dragon->positions) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
-    const float s = 1.0f / (hi.x - lo.x);
-    for (auto& p : dragon->positions) p = (p - glm::vec3(0.5f * (lo.x + hi.x), lo.y, 0.5f * (lo.z + hi.z))) * s;
-    dragon->normals.clear();
+    auto dragon = load_dragon();
+    if (!dragon) return 1;
 
     Bench b;
     setup(b, dragon, 1280, 720);

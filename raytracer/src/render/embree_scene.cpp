@@ -92,15 +92,20 @@ glm::mat4 interpolate_transform(const glm::mat4* steps, uint32_t count, float t)
 
 namespace {
 
+glm::vec3 triangle_normal(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
+    return glm::normalize(glm::cross(p1 - p0, p2 - p0));
+}
+
 // Hit on triangle `prim` with corners p0..p2 (object space when xf is given)
-// and vertex indices i0..i2 (for normals and uvs).
+// and vertex indices i0..i2 (for normals and uvs). unit_ng: the corners'
+// normalised geometric normal when known (static meshes store it), else null.
 void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i2, const glm::vec3& p0,
-                     const glm::vec3& p1, const glm::vec3& p2, uint32_t prim, float u, float v, const glm::mat4* xf,
-                     SurfaceHit* h) {
+                     const glm::vec3& p1, const glm::vec3& p2, const glm::vec3* unit_ng, uint32_t prim, float u,
+                     float v, const glm::mat4* xf, SurfaceHit* h) {
     const float b0 = 1 - u - v;
     glm::vec3 p = b0 * p0 + u * p1 + v * p2;
     glm::vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(u * p1) + glm::abs(v * p2));
-    glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
+    glm::vec3 ng = unit_ng ? *unit_ng : glm::cross(p1 - p0, p2 - p0);
     const bool has_normals = !m.normals.empty();
     glm::vec3 ns = ng;
     if (has_normals) ns = b0 * m.normals[i0] + u * m.normals[i1] + v * m.normals[i2];
@@ -112,7 +117,7 @@ void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i
         ng = nt * ng;
         ns = nt * ns;
     }
-    ng = glm::normalize(ng);
+    if (!unit_ng || xf) ng = glm::normalize(ng);
     if (has_normals && glm::dot(ns, ns) > 0) {
         ns = glm::normalize(ns);
         if (glm::dot(ng, ns) < 0) ng = -ng;  // vertex normals define the outside
@@ -134,11 +139,11 @@ void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i
 void triangle_hit(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, float u, float v, const glm::mat4* xf,
                   SurfaceHit* h) {
     const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
-    triangle_hit_at(m, i0, i1, i2, pos[i0], pos[i1], pos[i2], prim, u, v, xf, h);
+    triangle_hit_at(m, i0, i1, i2, pos[i0], pos[i1], pos[i2], nullptr, prim, u, v, xf, h);
 }
 
 void triangle_hit(const TriangleMesh& m, const HitTriangle& t, uint32_t prim, float u, float v, SurfaceHit* h) {
-    triangle_hit_at(m, t.i0, t.i1, t.i2, t.p0, t.p1, t.p2, prim, u, v, nullptr, h);
+    triangle_hit_at(m, t.i0, t.i1, t.i2, t.p0, t.p1, t.p2, &t.ng, prim, u, v, nullptr, h);
 }
 
 RenderGeometry::RenderGeometry(const FrameGeometry& g,
@@ -175,7 +180,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
             for (size_t t = 0; t < o.hit_triangles.size(); ++t) {
                 const uint32_t* i = &mo.mesh->indices[3 * t];
                 const auto& w = o.world_positions;
-                o.hit_triangles[t] = {w[i[0]], i[0], w[i[1]], i[1], w[i[2]], i[2]};
+                o.hit_triangles[t] = {w[i[0]], i[0], w[i[1]], i[1], w[i[2]], i[2], triangle_normal(w[i[0]], w[i[1]], w[i[2]])};
             }
             if (walk) {
                 o.extent = bbox_diagonal(o.world_positions.data(), o.world_positions.size());
@@ -330,6 +335,43 @@ bool RenderGeometry::intersect(const Ray& ray, SurfaceHit* hit) const {
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     hit_from_ray(rh, ray, hit);
     return true;
+}
+
+void RenderGeometry::intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const {
+    static_assert(kPacket == 16, "rtcIntersect16");
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) int valid[16];
+    RTCRayHit16 rh;
+    for (int k = 0; k < 16; ++k) {
+        const Ray& r = rays[k];
+        valid[k] = active[k] ? -1 : 0;
+        rh.ray.org_x[k] = r.o.x; rh.ray.org_y[k] = r.o.y; rh.ray.org_z[k] = r.o.z;
+        rh.ray.dir_x[k] = r.d.x; rh.ray.dir_y[k] = r.d.y; rh.ray.dir_z[k] = r.d.z;
+        rh.ray.tnear[k] = 0;
+        rh.ray.tfar[k] = r.tmax;
+        rh.ray.time[k] = r.time;
+        rh.ray.mask[k] = 0xFFFFFFFFu;
+        rh.ray.id[k] = 0;
+        rh.ray.flags[k] = 0;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, top_, &ctx, &rh);
+    for (int k = 0; k < 16; ++k) {
+        found[k] = active[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+        if (!found[k]) continue;
+        hits[k] = SurfaceHit();  // as fresh as intersect()'s caller's
+        RTCRayHit one;  // the lane, as hit_from_ray reads a single hit
+        one.ray.tfar = rh.ray.tfar[k];
+        one.hit.geomID = rh.hit.geomID[k];
+        one.hit.primID = rh.hit.primID[k];
+        one.hit.instID[0] = rh.hit.instID[0][k];
+        one.hit.u = rh.hit.u[k];
+        one.hit.v = rh.hit.v[k];
+        hit_from_ray(one, rays[k], &hits[k]);
+    }
 }
 
 bool RenderGeometry::occluded(const Ray& ray) const {

@@ -22,15 +22,18 @@
 
 namespace snowfx::render {
 
-// A static triangle's world-space corners and vertex indices in one 48-byte
-// record: rebuilding a hit reads one or two cache lines instead of the index
-// triple and three scattered vertices (the hit is a cache miss otherwise,
-// Embree keeps its own copy of the triangles in the BVH leaves).
-struct HitTriangle {
+// A static triangle's world-space corners, vertex indices and unit
+// geometric normal in one 64-byte record aligned to a cache line: rebuilding
+// a hit reads exactly one line instead of the index triple and three
+// scattered vertices (the hit is a cache miss otherwise, Embree keeps its own
+// copy of the triangles in the BVH leaves), and no cross product.
+struct alignas(64) HitTriangle {
     glm::vec3 p0; uint32_t i0;
     glm::vec3 p1; uint32_t i1;
     glm::vec3 p2; uint32_t i2;
+    glm::vec3 ng;  // normalize(cross(p1 - p0, p2 - p0)), as triangle_hit computes it
 };
+static_assert(sizeof(HitTriangle) == 64, "one cache line per triangle");
 
 struct RenderObject {
     enum class Kind { Mesh, Spheres, Instances } kind = Kind::Mesh;
@@ -63,6 +66,12 @@ public:
 
     bool intersect(const Ray& ray, SurfaceHit* hit) const;
     bool occluded(const Ray& ray) const;
+    // Closest hits of up to kPacket coherent rays (camera rays of a 4×4 pixel
+    // block) as one Embree packet: the same hits intersect() finds, at a
+    // fraction of the traversal cost. Lanes with active[k] false are skipped;
+    // found[k] tells whether hits[k] was filled.
+    static constexpr int kPacket = 16;
+    void intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const;
     const std::vector<RenderObject>& objects() const { return objects_; }
     std::vector<RenderObject>& objects() { return objects_; }
     // Tracer for walks inside the object of `hit` (nullptr if it has none).

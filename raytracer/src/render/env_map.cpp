@@ -39,15 +39,23 @@ float half_to_float(uint32_t h) {
 
 }  // namespace
 
-EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampling, int sampling_block, Storage storage)
-    : width_(img.width), height_(img.height), block_(sampling_block), rotation_(rotation),
+EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampling, int sampling_block, Storage storage,
+                               Mapping mapping)
+    : width_(img.width), height_(img.height), block_(sampling_block), mapping_(mapping), rotation_(rotation),
       importance_(importance_sampling) {
     const int w = width_, h = height_, b = sampling_block;
     if (b < 1 || w % b || h % b) throw std::invalid_argument("environment map: sampling block must divide its size");
+    const int bw = w / b, bh = h / b;
+    column_block_.resize(size_t(w));
+    row_block_.resize(size_t(h));
+    for (int x = 0; x < w; ++x) column_block_[size_t(x)] = x / b;
+    for (int y = 0; y < h; ++y) row_block_[size_t(y)] = (y / b) * bw;
+    // Texel solid angle ∝ sin θ of its row (lat-long), the same for all (equal area).
+    auto row_weight = [&](int y) { return mapping == Mapping::EqualArea ? 1.0 : std::sin(kPi * (y + 0.5) / h); };
     double lum = 0, weight = 0;
     float max_value = 0;
     for (int y = 0; y < h; ++y) {
-        const double s = std::sin(kPi * (y + 0.5) / h);  // texel solid angle ∝ sin θ
+        const double s = row_weight(y);
         for (int x = 0; x < w; ++x) {
             lum += s * std::max(0.0f, luminance(img.texel(x, y)));
             weight += s;
@@ -55,12 +63,11 @@ EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampli
         }
     }
     mean_luminance_ = weight > 0 ? float(lum / weight) : 0.0f;
-    // Density ∝ max component · sin θ (the solid angle of a texel row), per block.
-    const int bw = w / b, bh = h / b;
+    // Density ∝ max component · the texel's solid angle, per block.
     if (importance_) {
         std::vector<float> f(size_t(bw) * bh, 0.0f);
         for (int y = 0; y < h; ++y) {
-            const float s = std::sin(kPi * (y + 0.5f) / h);
+            const float s = float(row_weight(y));
             for (int x = 0; x < w; ++x)
                 f[size_t(y / b) * bw + x / b] += std::max(0.0f, max_component(img.texel(x, y))) * s / float(b * b);
         }
@@ -88,30 +95,35 @@ EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampli
 }
 
 glm::vec2 EnvironmentMap::to_uv(const glm::vec3& d) const {
-    // θ = acos(y) as atan2(sin θ, cos θ): no libm call, and accurate near the poles.
-    const float theta = fast::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
+    constexpr float kInv2Pi = 1 / (2 * kPi);  // multiplications: divisions cost ~4x on every lookup
     float phi = fast::atan2(d.x, d.z) - rotation_;
-    phi = phi - 2 * kPi * std::floor(phi / (2 * kPi));
-    return {std::min(phi / (2 * kPi), 0x1.fffffep-1f), std::min(theta / kPi, 0x1.fffffep-1f)};
+    phi = phi - 2 * kPi * std::floor(phi * kInv2Pi);
+    float v;
+    if (mapping_ == Mapping::EqualArea) {
+        v = 0.5f * (1 - d.y);
+    } else {
+        // θ = acos(y) as atan2(sin θ, cos θ): no libm call, and accurate near the poles.
+        v = fast::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y) * (1 / kPi);
+    }
+    return {std::clamp(phi * kInv2Pi, 0.0f, 0x1.fffffep-1f), std::clamp(v, 0.0f, 0x1.fffffep-1f)};
 }
 
-int EnvironmentMap::texel_index(glm::vec2 uv) const {
-    const int x = std::min(int(uv.x * width_), width_ - 1);
-    const int y = std::min(int(uv.y * height_), height_ - 1);
-    return y * width_ + x;
+EnvironmentMap::TexelRef EnvironmentMap::texel_at(glm::vec2 uv) const {
+    const int x = std::min(int(uv.x * float(width_)), width_ - 1);
+    const int y = std::min(int(uv.y * float(height_)), height_ - 1);
+    return {y * width_ + x, row_block_[size_t(y)] + column_block_[size_t(x)]};
 }
 
-glm::vec3 EnvironmentMap::texel_radiance(int i) const {
-    if (half_texels_.empty()) return texels_[size_t(i)].L;
-    const uint64_t t = half_texels_[size_t(i)];
-    return half_scale_ * glm::vec3(half_to_float(uint32_t(t) & 0xFFFFu), half_to_float(uint32_t(t >> 16) & 0xFFFFu),
-                                   half_to_float(uint32_t(t >> 32) & 0xFFFFu));
+glm::vec3 EnvironmentMap::texel_radiance(TexelRef t) const {
+    if (half_texels_.empty()) return texels_[size_t(t.index)].L;
+    const uint64_t h = half_texels_[size_t(t.index)];
+    return half_scale_ * glm::vec3(half_to_float(uint32_t(h) & 0xFFFFu), half_to_float(uint32_t(h >> 16) & 0xFFFFu),
+                                   half_to_float(uint32_t(h >> 32) & 0xFFFFu));
 }
 
-float EnvironmentMap::texel_pdf(int i) const {
-    if (half_texels_.empty()) return texels_[size_t(i)].pdf;
-    const int bw = width_ / block_;
-    return block_pdf_[size_t((i / width_) / block_) * bw + (i % width_) / block_];
+float EnvironmentMap::texel_pdf(TexelRef t) const {
+    if (half_texels_.empty()) return texels_[size_t(t.index)].pdf;
+    return block_pdf_[size_t(t.block)];
 }
 
 // sin θ of a unit direction as √(x² + z²): √(1 - y²) cancels near the poles
@@ -119,22 +131,22 @@ float EnvironmentMap::texel_pdf(int i) const {
 // match the one its sample was drawn with.
 static float sin_theta(const glm::vec3& d) { return std::sqrt(d.x * d.x + d.z * d.z); }
 
-// Solid-angle density: dω = 2π² sin θ du dv.
-float EnvironmentMap::pdf_uv(float bin_pdf, float sin_theta) const {
+// Solid-angle density: dω = 2π² sin θ du dv (lat-long), 4π du dv (equal area).
+float EnvironmentMap::pdf_uv(float bin_pdf, const glm::vec3& d) const {
     if (!importance_) return 1 / (4 * kPi);
-    return sin_theta > 0 ? bin_pdf / (2 * kPi * kPi * sin_theta) : 0;
+    if (mapping_ == Mapping::EqualArea) return bin_pdf * (1 / (4 * kPi));
+    const float s = sin_theta(d);
+    return s > 0 ? bin_pdf / (2 * kPi * kPi * s) : 0;
 }
 
-glm::vec3 EnvironmentMap::radiance(const glm::vec3& dir) const { return texel_radiance(texel_index(to_uv(dir))); }
+glm::vec3 EnvironmentMap::radiance(const glm::vec3& dir) const { return texel_radiance(texel_at(to_uv(dir))); }
 
-float EnvironmentMap::pdf(const glm::vec3& dir) const {
-    return pdf_uv(texel_pdf(texel_index(to_uv(dir))), sin_theta(dir));
-}
+float EnvironmentMap::pdf(const glm::vec3& dir) const { return pdf_uv(texel_pdf(texel_at(to_uv(dir))), dir); }
 
 glm::vec3 EnvironmentMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
-    const int i = texel_index(to_uv(dir));
-    *pdf = pdf_uv(texel_pdf(i), sin_theta(dir));
-    return texel_radiance(i);
+    const TexelRef t = texel_at(to_uv(dir));
+    *pdf = pdf_uv(texel_pdf(t), dir);
+    return texel_radiance(t);
 }
 
 glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
@@ -146,12 +158,18 @@ glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
     }
     float map_pdf;
     const glm::vec2 uv = dist_->sample(u, &map_pdf);
-    const float theta = kPi * uv.y, phi = 2 * kPi * uv.x + rotation_;
+    const float phi = 2 * kPi * uv.x + rotation_;
     float s, c, sp, cp;
-    fast::sincos(theta, &s, &c);
+    if (mapping_ == Mapping::EqualArea) {
+        c = 1 - 2 * uv.y;
+        s = std::sqrt(std::max(0.0f, 1 - c * c));
+        *pdf = map_pdf * (1 / (4 * kPi));
+    } else {
+        fast::sincos(kPi * uv.y, &s, &c);
+        *pdf = s > 0 ? map_pdf / (2 * kPi * kPi * s) : 0;
+    }
     fast::sincos(phi, &sp, &cp);
-    *pdf = s > 0 ? map_pdf / (2 * kPi * kPi * s) : 0;
-    *L = texel_radiance(texel_index(uv));
+    *L = texel_radiance(texel_at(uv));
     return {s * sp, c, s * cp};
 }
 

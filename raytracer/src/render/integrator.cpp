@@ -36,7 +36,11 @@ bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(
 
 std::vector<RecordedRay>* g_ray_log = nullptr;
 
-PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth) {
+namespace {
+
+// camera_hit_known: the camera ray's hit is given (camera_hit, nullptr = escaped).
+PathResult trace(const FrameScene& fs, const Ray& camera_ray, bool camera_hit_known, const SurfaceHit* camera_hit,
+                 Sampler& sampler, int max_depth) {
     PathResult r;
     const RenderGeometry& geo = *fs.geometry;
     const bool has_lights = !fs.lights.empty();
@@ -56,7 +60,14 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
             ++r.rays;
             if (g_ray_log) g_ray_log->push_back({ray, false});
             const glm::vec3 dir = glm::normalize(ray.d);
-            if (!geo.intersect(ray, &hit)) {
+            bool found;
+            if (depth == 0 && camera_hit_known) {
+                found = camera_hit != nullptr;
+                if (found) hit = *camera_hit;
+            } else {
+                found = geo.intersect(ray, &hit);
+            }
+            if (!found) {
                 for (size_t i = 0; i < fs.infinite_lights.size(); ++i) {
                     float light_pdf;
                     const glm::vec3 Le = fs.infinite_lights[i]->le_pdf(dir, &light_pdf);
@@ -165,6 +176,17 @@ PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& samp
         ray = spawn_ray(hit, wi);
     }
     return r;
+}
+
+}  // namespace
+
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth) {
+    return trace(fs, camera_ray, false, nullptr, sampler, max_depth);
+}
+
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, const SurfaceHit* camera_hit, Sampler& sampler,
+                      int max_depth) {
+    return trace(fs, camera_ray, true, camera_hit, sampler, max_depth);
 }
 
 }  // namespace snowfx::render

@@ -29,4 +29,10 @@ extern std::vector<RecordedRay>* g_ray_log;
 
 PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth);
 
+// The same path when the camera ray has already been intersected (in a
+// packet, render_frame): camera_hit is its closest hit, nullptr if it
+// escaped. The camera ray is still counted (and logged) here: it was cast.
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, const SurfaceHit* camera_hit, Sampler& sampler,
+                      int max_depth);
+
 }  // namespace snowfx::render

@@ -8,8 +8,8 @@
 // from the scene's first "sun" light (elevation 45° if none), so sky and sun
 // agree. Its luminance in kcd/m² is divided by 100 so that 1.0 ≈ 100 klux
 // matches the sun's irradiance scale. The sky is baked into a 256×128
-// latitude-longitude map (half-float radiance) and importance sampled like
-// an environment map (by 4×4-texel blocks).
+// equal-area map (rows uniform in cos θ, env_map.h; half-float radiance) and
+// importance sampled like an environment map (by 4×4-texel blocks).
 #include "render/env_map.h"
 #include "render/light.h"
 #include "render/param_helpers.h"
@@ -86,10 +86,11 @@ Image preetham_image(const glm::vec3& sun, float T, float scale, glm::vec3 groun
     img.height = 128;
     img.rgb.resize(size_t(img.width) * img.height * 3);
     for (int j = 0; j < img.height; ++j) {
-        const float theta = kPi * (j + 0.5f) / img.height;
+        const float cos_theta = 1 - 2 * (j + 0.5f) / img.height;  // equal-area rows
+        const float sin_theta = std::sqrt(1 - cos_theta * cos_theta);
         for (int i = 0; i < img.width; ++i) {
             const float phi = 2 * kPi * (i + 0.5f) / img.width;
-            const glm::vec3 d{std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi)};
+            const glm::vec3 d{sin_theta * std::sin(phi), cos_theta, sin_theta * std::cos(phi)};
             glm::vec3 rgb = ground;
             if (d.y > 0) {
                 const float gamma = std::acos(std::clamp(glm::dot(d, sun), -1.0f, 1.0f));
@@ -134,7 +135,8 @@ std::unique_ptr<Light> make(const ParamSet& p, const LightContext& ctx) {
     // Half-float radiance (env_map.h): half the cache footprint (escaped rays
     // and every sky sample look it up at random).
     return std::make_unique<MapSky>(
-        std::make_unique<EnvironmentMap>(std::move(img), 0.0f, true, 4, EnvironmentMap::Storage::Half));
+        std::make_unique<EnvironmentMap>(std::move(img), 0.0f, true, 4, EnvironmentMap::Storage::Half,
+                                         EnvironmentMap::Mapping::EqualArea));
 }
 
 LightRegistrar reg{"sky", params(), make};

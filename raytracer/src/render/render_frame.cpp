@@ -3,6 +3,12 @@
 // only on (pixel, sample, seed), so the film is bit-identical for any thread
 // count. Camera samples use filter importance sampling (filter.h): per-pixel
 // means and variances are those of independent samples.
+// A tile runs its sample passes over all its pixels: the camera rays of each
+// 4×4 pixel block are intersected as one coherent Embree packet (2.6× the
+// single-ray rate on the dragon, bench_render_packets), the rest of each path
+// ray by ray. (Packets of the first hits' shadow rays did not pay: the sky's
+// are incoherent, and the sun's alone saved less than the bookkeeping cost.) A pixel keeps its own sampler across passes, so its sample
+// sequence and the film are the same as tracing each pixel alone.
 // Film layers: beauty R,G,B = mean of the finite samples; variance R,G,B =
 // their sample variance divided by n (variance of the mean: the standard
 // error² statistics tests need); spp.count = n; albedo, normal (first-hit
@@ -11,8 +17,8 @@
 // the first sample that hit. NaN/Inf samples are counted, not accumulated.
 //
 // Checkpoint/resume: a (tile, row) segment of 16 pixels is the unit of
-// completion. A worker writes the segment's pixels, then marks it done with a
-// release store; a snapshot (periodic checkpoint, or the partial film after a
+// completion. A worker writes a finished tile's pixels segment by segment,
+// marking each done with a release store; a snapshot (periodic checkpoint, or the partial film after a
 // cancel) copies only segments it sees done with an acquire load, so it never
 // reads a pixel being written. Snapshots carry a "checkpoint" layer: done
 // (1: the pixel is complete) and nan (its NaN sample count; its Inf count is
@@ -46,6 +52,38 @@ namespace snowfx::render {
 namespace {
 
 constexpr int kTile = 16;
+constexpr int kBlock = 4;  // camera rays of kBlock×kBlock pixels form one packet
+static_assert(kBlock * kBlock == RenderGeometry::kPacket && kTile % kBlock == 0, "tiles split into packets");
+
+// One pixel's sampler and running sums over its samples.
+struct PixelState {
+    Sampler sampler{0, 0, 0, 0};
+    double mean[3] = {0, 0, 0}, m2[3] = {0, 0, 0};
+    double alb[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, depth_sum = 0;
+    int n = 0, n_hit = 0, n_nan = 0;
+    uint32_t object_id = 0;
+
+    // Accumulates one sample; returns 1 if it was infinite (not accumulated).
+    int add(const PathResult& pr) {
+        const glm::vec3 v = pr.L;
+        if (std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z)) { ++n_nan; return 0; }
+        if (std::isinf(v.x) || std::isinf(v.y) || std::isinf(v.z)) return 1;
+        ++n;
+        const double inv_n = 1.0 / n;  // one division per sample, not three
+        for (int c = 0; c < 3; ++c) {  // Welford: stable mean and sum of squares
+            const double d = v[c] - mean[c];
+            mean[c] += d * inv_n;
+            m2[c] += d * (v[c] - mean[c]);
+        }
+        if (pr.hit) {
+            if (n_hit == 0) object_id = pr.object_id;
+            ++n_hit;
+            for (int c = 0; c < 3; ++c) { alb[c] += pr.albedo[c]; nrm[c] += pr.normal[c]; }
+            depth_sum += pr.depth;
+        }
+        return 0;
+    }
+};
 
 // The film's layers, in one table so rendering, snapshots and resuming agree.
 struct LayerSpec { const char* name; std::vector<std::string> channels; };
@@ -275,56 +313,77 @@ Film render_frame(const FrameJob& job) {
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
         const int tx = tile % tiles_x;
         const int x0 = tx * kTile, y0 = (tile / tiles_x) * kTile;
+        const int x1 = std::min(x0 + kTile, W), y1 = std::min(y0 + kTile, H);
         uint64_t tile_nan = 0, tile_inf = 0, tile_rays = 0;
         size_t tile_pixels = 0;
-        for (int y = y0; y < std::min(y0 + kTile, H); ++y) {
-            if (job.cancel && job.cancel->load()) { cancelled = true; break; }
-            for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
+
+        // Per pixel of the tile (slot = local y * kTile + local x): its sampler
+        // and running sums. Sample passes run over the whole tile so that the
+        // camera rays of each 4×4 block are traced as one packet; each pixel
+        // still sees its samples in order, with the same random numbers.
+        PixelState px[kTile * kTile];
+        bool todo[kTile * kTile];
+        for (int y = y0; y < y0 + kTile; ++y)
+            for (int x = x0; x < x0 + kTile; ++x) {
+                const int slot = (y - y0) * kTile + (x - x0);
+                todo[slot] = x < x1 && y < y1 && !(job.resume && resumed[size_t(y) * W + x]);
+                if (todo[slot]) px[slot].sampler = Sampler(uint32_t(x), uint32_t(y), 0, job.seed);
+            }
+        Ray camera_rays[kBlock * kBlock];
+        bool active[kBlock * kBlock], found[kBlock * kBlock];
+        SurfaceHit hits[kBlock * kBlock];
+        bool stopped = false;
+        for (int s = 0; s < job.spp && !stopped; ++s) {
+            if (job.cancel && job.cancel->load()) { cancelled = stopped = true; break; }
+            for (int by = 0; by < kTile; by += kBlock)
+                for (int bx = 0; bx < kTile; bx += kBlock) {
+                    bool any = false;
+                    for (int k = 0; k < kBlock * kBlock; ++k) {
+                        const int lx = bx + k % kBlock, ly = by + k / kBlock, slot = ly * kTile + lx;
+                        active[k] = todo[slot];
+                        if (!active[k]) continue;
+                        any = true;
+                        Sampler& sampler = px[slot].sampler;
+                        sampler.start_sample(uint32_t(s));
+                        const glm::vec2 off = filter.sample(sampler.get2d());
+                        const glm::vec2 lens = sampler.get2d();
+                        const float time = sampler.get1d();
+                        camera_rays[k] = camera.generate(glm::vec2(x0 + lx + 0.5f, y0 + ly + 0.5f) + off, lens, time);
+                    }
+                    if (!any) continue;
+                    fs->geometry->intersect_packet(camera_rays, active, hits, found);
+                    for (int k = 0; k < kBlock * kBlock; ++k) {
+                        if (!active[k]) continue;
+                        PixelState& ps = px[(by + k / kBlock) * kTile + bx + k % kBlock];
+                        const PathResult pr =
+                            trace_path(*fs, camera_rays[k], found[k] ? &hits[k] : nullptr, ps.sampler, rs.max_depth);
+                        tile_rays += pr.rays;
+                        tile_inf += ps.add(pr);
+                    }
+                }
+        }
+        if (stopped) return;  // the tile's pixels are incomplete: none is written
+
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                const int slot = (y - y0) * kTile + (x - x0);
+                if (!todo[slot]) continue;
+                const PixelState& ps = px[slot];
                 const size_t p = size_t(y) * W + x;
-                if (job.resume && resumed[p]) continue;
-                Sampler sampler(uint32_t(x), uint32_t(y), 0, job.seed);
-                double mean[3] = {0, 0, 0}, m2[3] = {0, 0, 0};
-                double alb[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, depth_sum = 0;
-                int n = 0, n_hit = 0, n_nan = 0;
-                uint32_t object_id = 0;
-                for (int s = 0; s < job.spp; ++s) {
-                    sampler.start_sample(uint32_t(s));
-                    const glm::vec2 off = filter.sample(sampler.get2d());
-                    const glm::vec2 lens = sampler.get2d();
-                    const float time = sampler.get1d();
-                    const Ray ray = camera.generate(glm::vec2(x + 0.5f, y + 0.5f) + off, lens, time);
-                    const PathResult pr = trace_path(*fs, ray, sampler, rs.max_depth);
-                    tile_rays += pr.rays;
-                    const glm::vec3 v = pr.L;
-                    if (std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z)) { ++n_nan; continue; }
-                    if (std::isinf(v.x) || std::isinf(v.y) || std::isinf(v.z)) { ++tile_inf; continue; }
-                    ++n;
-                    const double inv_n = 1.0 / n;  // one division per sample, not three
-                    for (int c = 0; c < 3; ++c) {  // Welford: stable mean and sum of squares
-                        const double d = v[c] - mean[c];
-                        mean[c] += d * inv_n;
-                        m2[c] += d * (v[c] - mean[c]);
-                    }
-                    if (pr.hit) {
-                        if (n_hit == 0) object_id = pr.object_id;
-                        ++n_hit;
-                        for (int c = 0; c < 3; ++c) { alb[c] += pr.albedo[c]; nrm[c] += pr.normal[c]; }
-                        depth_sum += pr.depth;
-                    }
-                }
+                const int n = ps.n;
                 for (int c = 0; c < 3; ++c) {
-                    (*L.beauty)[3 * p + c] = float(mean[c]);
-                    (*L.variance)[3 * p + c] = n > 1 ? float(m2[c] / (n - 1) / n) : 0.0f;  // variance of the mean
-                    (*L.albedo)[3 * p + c] = n_hit ? float(alb[c] / n_hit) : 0.0f;
+                    (*L.beauty)[3 * p + c] = float(ps.mean[c]);
+                    (*L.variance)[3 * p + c] = n > 1 ? float(ps.m2[c] / (n - 1) / n) : 0.0f;  // variance of the mean
+                    (*L.albedo)[3 * p + c] = ps.n_hit ? float(ps.alb[c] / ps.n_hit) : 0.0f;
                 }
-                glm::vec3 nn(nrm[0], nrm[1], nrm[2]);
+                glm::vec3 nn(ps.nrm[0], ps.nrm[1], ps.nrm[2]);
                 if (glm::dot(nn, nn) > 0) nn = glm::normalize(nn);
                 for (int c = 0; c < 3; ++c) (*L.normal)[3 * p + c] = nn[c];
-                (*L.depth)[p] = n_hit ? float(depth_sum / n_hit) : INFINITY;
+                (*L.depth)[p] = ps.n_hit ? float(ps.depth_sum / ps.n_hit) : INFINITY;
                 (*L.spp)[p] = float(n);
-                (*L.id)[p] = float(object_id);
-                nan_per_pixel[p] = float(n_nan);
-                tile_nan += uint64_t(n_nan);
+                (*L.id)[p] = float(ps.object_id);
+                nan_per_pixel[p] = float(ps.n_nan);
+                tile_nan += uint64_t(ps.n_nan);
                 ++tile_pixels;
             }
             segment_done[size_t(y) * tiles_x + tx].store(1, std::memory_order_release);
