@@ -2,11 +2,13 @@
 // 1M grains on 2 cores; time to settle the dragon's mold at a grain radius
 // giving ~1M grains; peak memory.
 //
-//   bench_plugin_grains [target_grains=1000000] [max_wall_s=600] [png_dir=.]
+//   bench_plugin_grains [target_grains=1000000] [max_wall_s=600] [png_dir=.] [stability=1]
+//   bench_plugin_grains throughput      (the throughput figures only)
 //
 // The dragon (dragon_vrip_res2.ply, scaled to 1 m long, standing on y = 0)
-// is covered (cover::compute_coverage, 3 cm of snow, no stability: the grains
-// slide instead) and molded
+// is covered (cover::compute_coverage, 3 cm of snow; with the cover's
+// angle-of-repose stability unless stability=0, when the grains do all the
+// sliding) and molded
 // (mold::build_mold); the grain radius is chosen so that the mold's volume
 // holds target_grains at the seeding lattice's packing fraction. The grains
 // settle on the dragon (mold::host_sdf) until every grain is slower than 2x
@@ -81,8 +83,9 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         out.simulated += substeps_per_frame * dt;
         out.lost += solver->remove_outside(keep_lo, keep_hi);
         out.sleeping = double(st.sleeping) / double(std::max<size_t>(1, solver->size()));
-        std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, wall %.1f s\n", out.simulated, st.max_speed,
-                    100.0 * out.sleeping, seconds_since(t0));
+        std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, active %zu (woken %zu) in the last substep, "
+                    "wall %.1f s\n",
+                    out.simulated, st.max_speed, 100.0 * out.sleeping, st.active, st.woken, seconds_since(t0));
         std::fflush(stdout);
         if (out.sleeping >= 0.99) {
             out.settled = out.simulated;
@@ -107,7 +110,7 @@ static void throughput(size_t target, int substeps) {
     auto seeds = seed_grains(block, glm::vec3(-side), glm::vec3(side * 1.5f), r, 1);
     SolverSettings s;
     s.damping = 1.0f;
-    s.sleep_velocity = 0.005f;
+    s.sleep_velocity = 0;  // every grain awake: the full cost per grain
     GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
     solver.reserve(seeds.size());
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
@@ -116,8 +119,21 @@ static void throughput(size_t target, int substeps) {
     auto t0 = Clock::now();
     for (int k = 0; k < substeps; ++k) solver.substep(1.0f / 480);
     double sec = seconds_since(t0) / substeps;
-    std::printf("throughput: %zu grains, %d iterations: %.3f s per substep = %.3g grains/s per substep\n",
+    std::printf("throughput (all awake): %zu grains, %d iterations: %.3f s per substep = %.3g grains/s per substep\n",
                 solver.size(), s.iterations, sec, double(solver.size()) / sec);
+    // The same block with sleeping on: once (nearly) all of it rests, what a
+    // substep costs (100k grains only: settling 1M takes too long here).
+    if (target > 200'000) return;
+    s.sleep_velocity = 0.005f;
+    GrainSolver resting(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+    for (auto& p : solver.positions()) resting.add_grain(p, r);
+    SubstepStats st;
+    int k = 0;
+    for (; k < 400 && st.sleeping < resting.size(); ++k) st = resting.substep(1.0f / 480);
+    t0 = Clock::now();
+    for (int j = 0; j < 10; ++j) st = resting.substep(1.0f / 480);
+    std::printf("throughput (resting, %d substeps later): %zu grains, %zu asleep, %zu active: %.4f s per substep\n", k,
+                resting.size(), st.sleeping, st.active, seconds_since(t0) / 10);
     std::fflush(stdout);
 }
 
@@ -127,6 +143,7 @@ int main(int argc, char** argv) {
     const double target = argc > 1 ? std::atof(argv[1]) : 1e6;
     const double max_wall = argc > 2 ? std::atof(argv[2]) : 600;
     const std::string out_dir = std::string(argc > 3 ? argv[3] : ".");
+    const bool stability = argc > 4 ? std::atoi(argv[4]) != 0 : true;
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
     std::printf("threads: 2\n");
@@ -134,6 +151,7 @@ int main(int argc, char** argv) {
     throughput(100'000, 10);
     throughput(1'000'000, 3);
     std::printf("peak RSS after throughput runs: %.0f MB\n", peak_rss_mb());
+    if (argc > 1 && std::string(argv[1]) == "throughput") return 0;
 
     const std::string ply = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip_res2.ply";
     snowfx::plugin::InputMesh dragon;
@@ -162,13 +180,13 @@ int main(int argc, char** argv) {
     cover::CoverSettings cs;
     cs.depth = 0.03;
     cs.rays = 16;
-    cs.stability = false;  // the grains do the sliding (and the cover's settler is slow on the scan)
+    cs.stability = stability;
     cover::Coverage cov = cover::compute_coverage(meshes, cs, nullptr);
     mold::MoldSettings ms;
     ms.voxel_size = 0.004;
     mold::MoldResult mr = mold::build_mold(cov, meshes, ms, cs.depth, nullptr);
-    std::printf("dragon: %zu triangles; cover + mold (voxel 4 mm) in %.1f s: snow volume %.5f m3\n",
-                dragon.indices.size() / 3, seconds_since(t0), mr.volume_m3);
+    std::printf("dragon: %zu triangles; cover (stability %s) + mold (voxel 4 mm) in %.1f s: snow volume %.5f m3\n",
+                dragon.indices.size() / 3, stability ? "on" : "off", seconds_since(t0), mr.volume_m3);
     // N = f V / (4/3 pi r^3), f the lattice's packing fraction.
     const double fraction = M_PI / 6 * std::pow(2 / double(kSeedSpacing), 3);
     const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * M_PI * target)));

@@ -131,6 +131,100 @@ TEST(GrainSolver, SlidingStartsAtTheCoulombAngle) {
     }
 }
 
+// A layer of grains touching each other on a host slope obeys Coulomb like
+// a single grain: it stays where tan θ < μk < μs (30°, μs 0.7, μk 0.6) and
+// slides at the kinetic rate where tan θ > μs (60°; within 10 %: measured
+// 4-6 % slower than one grain). With μk < tan θ < μs a layer at rest stays,
+// but any grain kicked faster than (μs cos θ - sin θ) g dt (2 mm/s here) by
+// its neighbours slides on and accelerates, as Coulomb's law says. The grains' contacts with each other
+// resist nothing while they move together; before the host's friction was
+// combined with them by size (pbd_solver.cpp solve_friction) it was divided
+// by their count and the 30° layer slid about 15 radii in a second.
+namespace {
+
+struct LayerRun {
+    double mean_downhill = 0;  // m
+    size_t grains = 0, asleep = 0;
+};
+
+LayerRun layer_on_slope(float deg, float seconds) {
+    SolverSettings s;
+    s.static_friction = 0.7f, s.kinetic_friction = 0.6f, s.rolling_resistance = 0.1f, s.cohesion = 0;
+    s.damping = 0, s.sleep_velocity = 0.005f;
+    const float r = 0.005f, a = glm::radians(deg), dt = 1.0f / 480;
+    const glm::vec3 n(std::sin(a), std::cos(a), 0), down(std::cos(a), -std::sin(a), 0), across(0, 0, 1);
+    GrainSolver solver(s, slope(deg));
+    // A hexagonal layer of touching grains (spacing 1.98 r: slightly pressed,
+    // so the relaxation leaves them in contact), 12 x 12.
+    for (int i = 0; i < 12; ++i)
+        for (int k = 0; k < 12; ++k) {
+            const float u = 1.98f * r * (float(i) + 0.5f * float(k % 2)), w = 1.98f * r * 0.866f * float(k);
+            solver.add_grain(n * r + down * u + across * w, r);
+        }
+    solver.relax_overlaps(4, 8);
+    const std::vector<glm::vec3> start = solver.positions();
+    for (int k = 0; k < int(seconds / dt); ++k) solver.substep(dt);
+    LayerRun out;
+    out.grains = solver.size();
+    for (size_t i = 0; i < solver.size(); ++i) {
+        out.mean_downhill += glm::dot(solver.positions()[i] - start[i], down) / double(solver.size());
+        out.asleep += solver.asleep()[i];
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(GrainSolver, LayerOfGrainsStaysOnThirtyDegreeHostSlope) {
+    const LayerRun run = layer_on_slope(30, 0.5f);
+    std::printf("30 deg layer: mean downhill %.3f r, %zu of %zu asleep\n", run.mean_downhill / 0.005, run.asleep,
+                run.grains);
+    // The first substeps settle the relaxed layer by a fraction of a radius;
+    // the bug's slide went on for 15 r in a second.
+    EXPECT_LT(std::abs(run.mean_downhill), 0.005) << "tan 30 < mu_s 0.7: the layer must hold";
+    EXPECT_EQ(run.asleep, run.grains);
+}
+
+TEST(GrainSolver, LayerOfGrainsSlidesOffSixtyDegreeHostSlopeAtKineticRate) {
+    const float t = 0.5f, dt = 1.0f / 480, a = glm::radians(60.0f);
+    const LayerRun run = layer_on_slope(60, t);
+    const int steps = int(t / dt);
+    // a = g (sin θ - μk cos θ), symplectic Euler: a dt² n(n+1)/2.
+    const double expected = kG * (std::sin(a) - 0.6 * std::cos(a)) * dt * dt * steps * (steps + 1.0) / 2;
+    std::printf("60 deg layer: mean downhill %.4f m, Coulomb kinetic %.4f m\n", run.mean_downhill, expected);
+    EXPECT_NEAR(run.mean_downhill, expected, 0.1 * expected);
+}
+
+// Sleeping grains are skipped, not ignored: a settled layer, all asleep,
+// costs no active grains; a grain dropped on it wakes the sleepers it comes
+// near, lands on them (does not fall through to the ground) and the layer
+// goes back to sleep.
+TEST(GrainSolver, SleepersAreSkippedUntilAnAwakeGrainComesNear) {
+    SolverSettings s;
+    s.damping = 1.0f, s.sleep_velocity = 0.005f;
+    const float r = 0.005f, dt = 1.0f / 480;
+    GrainSolver solver(s, ground());
+    for (int i = 0; i < 10; ++i)
+        for (int k = 0; k < 10; ++k) solver.add_grain({2.02f * r * float(i), r, 2.02f * r * float(k)}, r);
+    SubstepStats st;
+    for (int k = 0; k < 20; ++k) st = solver.substep(dt);
+    ASSERT_EQ(st.sleeping, solver.size()) << "a layer resting on the ground falls asleep";
+    st = solver.substep(dt);
+    EXPECT_EQ(st.active, 0u) << "an all-asleep substep works on no grain";
+    const glm::vec3 drop(2.02f * r * 4.5f, 6 * r, 2.02f * r * 4.5f);  // above a pocket between four grains
+    solver.add_grain(drop, r);
+    size_t woken = 0;
+    for (int k = 0; k < 240; ++k) woken += solver.substep(dt).woken;
+    EXPECT_GT(woken, 0u);
+    const glm::vec3 landed = solver.positions().back();
+    // Resting in the pocket of four touching grains of the layer: centre
+    // sqrt(2) r above theirs (not on the ground, y = r).
+    EXPECT_NEAR(landed.y, r + std::sqrt(2.0f) * r, 0.1f * r);
+    for (size_t i = 0; i + 1 < solver.size(); ++i)
+        EXPECT_GT(glm::length(solver.positions()[i] - landed), 1.95f * r) << "no overlap with grain " << i;
+    EXPECT_EQ(solver.substep(dt).sleeping, solver.size()) << "and everything is asleep again";
+}
+
 // Grains poured on a box host (an OpenVDB level set of its mesh) standing
 // on the ground: none ends inside the box (true distance >= r minus a
 // tolerance of the level set's resolution) nor deeply overlaps another.

@@ -12,9 +12,12 @@
 //                     mold) whose inside is filled with grains; the grains
 //                     collide with the OCCLUDER meshes (an OpenVDB level set
 //                     of their union, closed meshes).
-//   Grains that fall more than four radii below the host's lowest point, or
-//   beyond its sides, are removed (stat grains_lost): nothing brings them
-//   back.
+//   Occluders (meshes not covered) are clipped to the columns over the
+//   snow's box widened by max(a tenth of its width, 20 radii) (host_clip.h):
+//   a ground plane many times the object's size would otherwise dominate the
+//   host level set (GBs at a fine voxel). Grains that fall more than four
+//   radii below the host's lowest point, or beyond its (clipped) sides, are
+//   removed (stat grains_lost): nothing brings them back.
 //
 // Parameters (plus the cover's and the mold's for source = "mold"):
 //   source            "mold" or "mesh" (above).
@@ -62,6 +65,7 @@
 
 #include "grains/grain_fusion.h"
 #include "grains/grain_seeding.h"
+#include "grains/host_clip.h"
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
 #include "grains/pbd_solver.h"
@@ -159,6 +163,26 @@ void gather(const std::vector<InputMesh>& meshes, uint32_t flag, std::vector<glm
     }
 }
 
+// The host meshes: `whole` (the covered objects) as they are, the other
+// meshes with `flag` clipped to the columns over the snow's box widened by a
+// margin (host_clip.h: a scene's ground plane is far larger than the part
+// grains can reach). The margin, a tenth of the box's width or 20 radii,
+// leaves room for grains sliding off the object to land beside it.
+void gather_host(const std::vector<InputMesh>& meshes, uint32_t whole, uint32_t flag, const glm::vec3& lo,
+                 const glm::vec3& hi, float radius, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
+    const float margin = std::max(0.1f * std::max(hi.x - lo.x, hi.z - lo.z), 20 * radius);
+    const glm::vec2 clo(lo.x - margin, lo.z - margin), chi(hi.x + margin, hi.z + margin);
+    for (auto& m : meshes) {
+        if (m.flags & whole) {
+            uint32_t base = uint32_t(pos.size());
+            pos.insert(pos.end(), m.positions.begin(), m.positions.end());
+            for (uint32_t i : m.indices) idx.push_back(base + i);
+        } else if (m.flags & flag) {
+            clip_to_columns(m.positions, m.indices, clo, chi, pos, idx);
+        }
+    }
+}
+
 void run_grains(const Context& ctx, const Params& p, Output& out) {
     const float radius = float(p.get_float("grain_radius"));
     if (!(radius > 0)) throw InvalidArgument("grain_radius: expected a number > 0 (m), got " + str(radius));
@@ -214,7 +238,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         // solver's threads. Needs closed TARGET / OCCLUDER meshes.
         std::vector<glm::vec3> host_pos;
         std::vector<uint32_t> host_idx;
-        gather(ctx.meshes(), SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, host_pos, host_idx);
+        gather_host(ctx.meshes(), SNOWFX_MESH_TARGET, SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
         auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
         ls->bounds(host_lo, host_hi);
         host = ls;
@@ -222,7 +246,6 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         std::vector<glm::vec3> snow_pos, host_pos;
         std::vector<uint32_t> snow_idx, host_idx;
         gather(ctx.meshes(), SNOWFX_MESH_TARGET, snow_pos, snow_idx);
-        gather(ctx.meshes(), SNOWFX_MESH_OCCLUDER, host_pos, host_idx);
         if (snow_idx.empty())
             throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
         // The lattice holds one grain per (2.2 r)³ of the snow volume (the
@@ -237,6 +260,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         auto snow = std::make_shared<LevelSetSdf>(snow_pos, snow_idx, voxel, band_voxels);
         snow->bounds(lo, hi);
         region = snow;
+        gather_host(ctx.meshes(), 0, SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
         if (!host_idx.empty()) {
             auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
             ls->bounds(host_lo, host_hi);

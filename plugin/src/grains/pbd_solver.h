@@ -14,12 +14,25 @@
 //   inside the static cone μs λ, λ the normal correction this contact has
 //   actually applied over the substep, and reduced by at most μk λ once it
 //   slides. Each contact's budget is kept across iterations (an accumulated,
-//   clamped correction, as in sequential-impulse solvers), and its
-//   correction is scaled back up by the averaging it goes through, so a
-//   grain with many contacts gets the same Coulomb friction as one with a
-//   single contact (friction is not "averaged away");
+//   clamped correction, as in sequential-impulse solvers); a grain averages
+//   its grain contacts' requests and combines that with its host contact's
+//   weighted by size (solve_friction), so the host under a sliding layer is
+//   not divided by the count of neighbours moving with it;
 //   v = (p - x) / dt; grains in contact moving slower than the sleep
-//   threshold keep their old position (Macklin §5.4's particle sleeping).
+//   threshold keep their old position and fall asleep (Macklin §5.4's
+//   particle sleeping).
+//
+// Sleeping grains cost (almost) nothing: a substep works on the awake grains
+// and the sleepers near them only (the "active" set, copied into compact
+// arrays). A sleeper wakes when an awake grain comes within neighbour range
+// of it (the woken grain then moves with the others and falls asleep again
+// if it stays slow); sleepers a little further away take part as fixed
+// obstacles (zero inverse mass), and all the others are not touched: no
+// prediction, host query, hashing or projection. What remains per sleeper is
+// one flag test and, while few grains are awake, one cell lookup (is it near
+// an awake grain?). Sleeping is persistent: a grain that fell asleep stays
+// where it is until woken, so gravity does not creep it down a slope
+// substep by substep.
 //
 // Host collision: at the start of a substep one distance query per grain
 // decides whether the grain can reach the host before the substep ends (a
@@ -34,7 +47,7 @@
 //
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest
-// grain, so a grain rests on the ones below it almost as on the ground and
+// active grain (only ratios of neighbours' masses matter), so a grain rests on the ones below it almost as on the ground and
 // piles do not creep down under the Jacobi iterations' slow convergence.
 //
 // Grains are spheres of one density (mass ∝ r³) that do not rotate: a
@@ -44,8 +57,10 @@
 // that one of its grains rests on alone (its only frictional contact) is one
 // that grain could roll over, so its friction is min(μ, μr); with two or
 // more contacts rolling is frustrated and sliding friction applies. The pile
-// angle this gives (tan θ = μ up to μ ≈ 0.4, then saturating near 30° for
-// μr = 0.1) is measured in tests/plugin_grains/test_pile.cpp.
+// angle this gives is measured in tests/plugin_grains/test_pile.cpp: about
+// 9.5°, 16° and 23° for μ = 0.1, 0.2, 0.3 (atan μ: 5.7°, 11.3°, 16.7°; it
+// followed atan μ closely while the host's friction was divided by the
+// contact count, which let the piles' toes slide on the ground).
 #pragma once
 
 #include "grains/host_collision.h"
@@ -77,7 +92,9 @@ struct SolverSettings {
 void validate(const SolverSettings& s);
 
 struct SubstepStats {
-    size_t sleeping = 0;      // grains that kept their position this substep
+    size_t sleeping = 0;      // grains that kept their position this substep (asleep at its end)
+    size_t active = 0;        // grains the substep worked on (awake, woken, or fixed obstacles)
+    size_t woken = 0;         // sleepers woken at its start
     size_t contacts = 0;      // grain-grain and grain-host contacts in the last iteration
     float max_speed = 0;      // m/s after the substep
 };
@@ -117,8 +134,11 @@ public:
     const std::vector<float>& radii() const { return r_; }
     const SolverSettings& settings() const { return s_; }
 
+    // 1 for a grain asleep after the last substep.
+    const std::vector<uint8_t>& asleep() const { return asleep_; }
+
 private:
-    void predict(float dt);
+    bool gather_active(float dt);
     void scale_masses(float r_max);
     void solve_contacts();
     void apply_and_collide();
@@ -127,24 +147,42 @@ private:
 
     SolverSettings s_;
     std::shared_ptr<const HostSdf> host_;
+    // Per grain: position, velocity, radius, inverse mass, asleep flag.
+    std::vector<glm::vec3> x_, v_;
+    std::vector<float> r_, w_;
+    std::vector<uint8_t> asleep_;
+    float r_max_ = 0;
+
+    // The active set of this substep (see the top of this file): ids_[a] is
+    // the grain of active slot a, in increasing grain order; moves_[a] is 1
+    // for a grain that moves this substep (awake or woken), 0 for a fixed
+    // sleeper. Everything below is indexed by active slot.
+    std::vector<uint32_t> ids_;
+    std::vector<uint8_t> moves_, awake_;
     // x: positions; d: displacement over the current substep (the
     // prediction minus x, corrected by the iterations); p = x + d, used only
     // for the neighbour search and mass scaling.
-    std::vector<glm::vec3> x_, p_, d_, v_, delta_;
-    std::vector<float> r_, w_, w_stack_;
+    std::vector<glm::vec3> x_a_, p_, d_, delta_;
+    std::vector<float> r_a_, w_stack_;
     std::vector<uint32_t> count_, friction_count_;
     // Per neighbour slot (parallel to nbr_.list): this iteration's
     // penetration, the normal correction applied over the substep (λ) and
     // the tangential correction spent from the friction budget.
     std::vector<float> depth_, lambda_, spent_;
-    // Per grain: the host contact's normal, λ and spent friction budget.
+    // Per active grain: the host contact's normal, λ and spent friction budget.
     std::vector<glm::vec3> host_normal_;
     std::vector<float> host_depth_, host_lambda_, host_spent_;
+    // Per active grain: the factors from friction request to applied
+    // correction of its grain contacts and of its host contact (solve_friction).
+    std::vector<float> friction_weight_, host_weight_;
     std::vector<uint8_t> touching_;
-    // Per grain, per substep: may touch the host this substep (its distance
-    // at the start leaves less than a substep's reach); the others skip the
-    // host queries.
+    // May touch the host this substep (its distance at the start leaves less
+    // than a substep's reach); the others skip the host queries.
     std::vector<uint8_t> near_host_;
+    // Cells (of twice the neighbour reach) holding an awake grain, and their
+    // neighbours: sorted keys.
+    std::vector<uint64_t> near_awake_;
+    std::vector<uint8_t> candidate_;
     SpatialHash hash_;
     NeighbourLists nbr_;
 };

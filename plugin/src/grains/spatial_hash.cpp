@@ -70,11 +70,16 @@ void SpatialHash::pack(const std::vector<glm::vec3>& positions, const std::vecto
 
 void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<float>& radii, float margin,
                      SpatialHash& hash, NeighbourLists& out) {
-    const size_t n = positions.size();
     float r_max = 0;
     for (float r : radii) r_max = std::max(r_max, r);
     hash.build(positions, std::max(2 * r_max + margin, 1e-6f));
     hash.pack(positions, radii);
+    neighbour_lists(hash, positions, radii, margin, nullptr, out);
+}
+
+void neighbour_lists(const SpatialHash& hash, const std::vector<glm::vec3>& positions,
+                     const std::vector<float>& radii, float margin, const uint8_t* query, NeighbourLists& out) {
+    const size_t n = positions.size();
 
     // One pass over fixed chunks of grains, each into its own buffer, then
     // concatenated: the result does not depend on how chunks meet threads.
@@ -86,6 +91,10 @@ void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<
         auto& buf = local[c];
         buf.clear();
         for (size_t i = c * kChunk, e = std::min(n, (c + 1) * kChunk); i < e; ++i) {
+            if (query && !query[i]) {
+                out.offset[i + 1] = uint32_t(buf.size());
+                continue;
+            }
             const glm::vec3 p = positions[i];
             const float ri = radii[i] + margin;
             hash.for_each_candidate_slot(p, [&](uint32_t s) {

@@ -77,6 +77,13 @@ struct NeighbourLists {
 void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<float>& radii, float margin,
                      SpatialHash& hash, NeighbourLists& out);
 
+// The lists of the grains with query[i] != 0 only (the others get empty
+// lists), against every grain in `hash`, which must have been built and
+// packed from the same positions and radii with a cell of at least
+// 2 r_max + margin. query == nullptr: every grain.
+void neighbour_lists(const SpatialHash& hash, const std::vector<glm::vec3>& positions,
+                     const std::vector<float>& radii, float margin, const uint8_t* query, NeighbourLists& out);
+
 template <class F>
 void SpatialHash::for_each_candidate(const glm::vec3& p, F&& f) const {
     for_each_candidate_slot(p, [&](uint32_t s) { f(sorted_[s]); });

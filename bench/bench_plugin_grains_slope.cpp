@@ -1,0 +1,119 @@
+// Survey (issue 9, item 2): does a settled layer of grains stay on a host
+// slope flatter than its repose angle, and slide off a steeper one?
+//
+//   bench_plugin_grains_slope [preset=granular] [seconds=1] [iterations=4] [stacking=0.3] [rolling=preset]
+//
+// A patch (0.2 m square) of grains of radius 5 mm, `layers` seeding cells
+// thick, is seeded on a plane tilted by θ and settles for `seconds`; printed
+// per θ and thickness: the fraction of grains that moved less than two radii
+// downhill ("kept"), for the analytic plane and for an OpenVDB level set of a
+// tilted box mesh at voxel r/2 (the generator's default: the host's SDF
+// quality). Settings: the repose preset, damping 1/s, sleep 5 mm/s, 4
+// iterations, 20 substeps a frame at 24 fps (the generator's defaults).
+#include "grains/grain_seeding.h"
+#include "grains/host_collision.h"
+#include "grains/pbd_solver.h"
+#include "grains/repose.h"
+
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+using namespace snowfx::grains;
+
+namespace {
+
+// The slab 0 < h < thickness above a plane (h along n), |u|, |z| < half.
+class SlabSdf final : public HostSdf {
+public:
+    SlabSdf(const glm::vec3& n, const glm::vec3& u, float thickness, float half)
+        : n_(n), u_(u), t_(thickness), half_(half) {}
+    float distance(const glm::vec3& p) const override {
+        const float h = glm::dot(p, n_);
+        return std::max({-h, h - t_, std::abs(glm::dot(p, u_)) - half_, std::abs(p.z) - half_});
+    }
+    glm::vec3 normal(const glm::vec3&) const override { return n_; }
+
+private:
+    glm::vec3 n_, u_;
+    float t_, half_;
+};
+
+// A box 2 m x 0.5 m x 2 m whose top face is the tilted plane through the
+// origin, as a closed triangle mesh.
+void tilted_box(float deg, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
+    const float a = glm::radians(deg);
+    const glm::vec3 n(std::sin(a), std::cos(a), 0), u(std::cos(a), -std::sin(a), 0), w(0, 0, 1);
+    pos.clear();
+    for (int i = 0; i < 8; ++i)
+        pos.push_back(u * (i & 1 ? 1.0f : -1.0f) + n * (i & 2 ? 0.0f : -0.5f) + w * (i & 4 ? 1.0f : -1.0f));
+    // Outward winding for corners (u, n, w) = bits (0, 1, 2).
+    idx = {0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5, 0, 1, 4, 1, 5, 4,
+           2, 6, 3, 3, 6, 7, 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6};
+}
+
+double kept_fraction(const std::shared_ptr<const HostSdf>& host, float deg, int layers, const SolverSettings& s,
+                     float seconds, double* sleeping) {
+    const float r = 0.005f, a = glm::radians(deg);
+    const glm::vec3 n(std::sin(a), std::cos(a), 0), u(std::cos(a), -std::sin(a), 0);
+    SlabSdf slab(n, u, float(layers) * kSeedSpacing * r + r, 0.1f);
+    auto seeds = seed_grains(slab, glm::vec3(-0.2f), glm::vec3(0.2f), r, 7);
+    GrainSolver solver(s, host);
+    for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
+    solver.relax_overlaps(4, 8);
+    const std::vector<glm::vec3> start = solver.positions();
+    const float dt = 1.0f / 480;
+    SubstepStats st;
+    for (int k = 0; k < int(seconds / dt); ++k) st = solver.substep(dt);
+    size_t kept = 0;
+    double down = 0;
+    for (size_t i = 0; i < solver.size(); ++i) {
+        const float moved = glm::dot(solver.positions()[i] - start[i], u);
+        kept += moved < 2 * r;
+        down += moved;
+    }
+    *sleeping = double(st.sleeping) / double(solver.size());
+    std::printf("    %4.1f deg, %d layer(s), %s: %zu grains, mean downhill displacement %.1f r\n", deg, layers,
+                dynamic_cast<const PlaneSdf*>(host.get()) ? "plane" : "level set", solver.size(),
+                down / double(solver.size()) / r);
+    return double(kept) / double(solver.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string preset = argc > 1 ? argv[1] : "granular";
+    const float seconds = argc > 2 ? float(std::atof(argv[2])) : 1.0f;
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+    SolverSettings s;
+    s.damping = 1.0f, s.sleep_velocity = 0.005f;
+    s.iterations = argc > 3 ? std::atoi(argv[3]) : 4;
+    s.stacking = argc > 4 ? float(std::atof(argv[4])) : 0.3f;
+    if (preset != "custom") apply(repose_preset(preset), s);
+    if (argc > 5) s.rolling_resistance = float(std::atof(argv[5]));
+    std::printf("preset %s: mu_s %.2f mu_k %.2f mu_r %.2f cohesion %.2f, %d iterations, stacking %.2f; %.1f s settle\n",
+                preset.c_str(), s.static_friction, s.kinetic_friction, s.rolling_resistance, s.cohesion, s.iterations,
+                s.stacking, seconds);
+    for (float deg : {20.0f, 30.0f, 40.0f, 50.0f}) {
+        std::vector<glm::vec3> pos;
+        std::vector<uint32_t> idx;
+        tilted_box(deg, pos, idx);
+        const float a = glm::radians(deg);
+        auto plane = std::make_shared<PlaneSdf>(glm::vec3(std::sin(a), std::cos(a), 0), 0.0f);
+        auto level_set = std::make_shared<LevelSetSdf>(pos, idx, 0.0025f, 6.0f);
+        for (int layers : {1, 4}) {
+            double sp, sl;
+            const double kp = kept_fraction(plane, deg, layers, s, seconds, &sp);
+            const double kl = kept_fraction(level_set, deg, layers, s, seconds, &sl);
+            std::printf("slope %4.1f deg, %d layer(s): kept %5.1f %% (plane, %5.1f %% asleep), %5.1f %% (level set, "
+                        "%5.1f %% asleep)\n",
+                        deg, layers, 100 * kp, 100 * sp, 100 * kl, 100 * sl);
+            std::fflush(stdout);
+        }
+    }
+    return 0;
+}
