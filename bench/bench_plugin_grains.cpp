@@ -2,7 +2,7 @@
 // 1M grains on 2 cores; time to settle the dragon's mold at a grain radius
 // giving ~1M grains; peak memory.
 //
-//   bench_plugin_grains [target_grains=1000000] [max_wall_s=600] [png_dir=.] [stability=1]
+//   bench_plugin_grains [target_grains=1000000] [max_wall_s=600] [png_dir=.] [stability=1] [throughput=1] [trace=0]
 //   bench_plugin_grains throughput      (the throughput figures only)
 //
 // The dragon (dragon_vrip_res2.ply, scaled to 1 m long, standing on y = 0)
@@ -54,7 +54,7 @@ struct Settle {
 // Seeds the mold with grains of `radius` and settles them on the host.
 static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3& hi,
                      const std::shared_ptr<const LevelSetSdf>& host, float radius, double max_wall,
-                     GrainSolver** keep = nullptr) {
+                     GrainSolver** keep = nullptr, bool trace = false) {
     auto t0 = Clock::now();
     auto seeds = seed_grains(region, lo, hi, radius, 1);
     std::printf("  seeding: %zu grains of radius %.3f mm in %.2f s\n", seeds.size(), radius * 1e3, seconds_since(t0));
@@ -69,7 +69,7 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     solver->reserve(seeds.size());
     for (auto& g : seeds) solver->add_grain(glm::vec3(g), g.w);
     t0 = Clock::now();
-    const float overlap = solver->relax_overlaps(4, 8);
+    const float overlap = solver->relax_overlaps(64, 8);
     const double relax_wall = seconds_since(t0);
     std::printf("  relaxing the seeds: worst overlap left %.3f of the contact distance, %.1f s\n", overlap, relax_wall);
     const int substeps_per_frame = 20;
@@ -86,6 +86,20 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, active %zu (woken %zu) in the last substep, "
                     "wall %.1f s\n",
                     out.simulated, st.max_speed, 100.0 * out.sleeping, st.active, st.woken, seconds_since(t0));
+        if (trace) {  // the fastest grain: where it is and what holds it
+            const auto& v = solver->velocities();
+            size_t f = 0;
+            for (size_t i = 1; i < v.size(); ++i)
+                if (glm::dot(v[i], v[i]) > glm::dot(v[f], v[f])) f = i;
+            const glm::vec3 p = solver->positions()[f];
+            size_t near = 0, asleep = 0;
+            for (size_t i = 0; i < v.size(); ++i)
+                if (i != f && glm::length(solver->positions()[i] - p) < 2.2f * radius)
+                    ++near, asleep += solver->asleep()[i];
+            std::printf("      fastest grain %zu at (%.4f %.4f %.4f), v (%.3f %.3f %.3f), host distance %.2f r, "
+                        "%zu grains within 2.2 r (%zu asleep)\n",
+                        f, p.x, p.y, p.z, v[f].x, v[f].y, v[f].z, host->distance(p) / radius, near, asleep);
+        }
         std::fflush(stdout);
         if (out.sleeping >= 0.99) {
             out.settled = out.simulated;
@@ -114,7 +128,7 @@ static void throughput(size_t target, int substeps) {
     GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
     solver.reserve(seeds.size());
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
-    solver.relax_overlaps(4, 8);
+    solver.relax_overlaps(64, 8);
     solver.substep(1.0f / 480);  // warm-up (allocations)
     auto t0 = Clock::now();
     for (int k = 0; k < substeps; ++k) solver.substep(1.0f / 480);
@@ -148,9 +162,12 @@ int main(int argc, char** argv) {
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
     std::printf("threads: 2\n");
 
-    throughput(100'000, 10);
-    throughput(1'000'000, 3);
-    std::printf("peak RSS after throughput runs: %.0f MB\n", peak_rss_mb());
+    const bool trace = argc > 6 && std::atoi(argv[6]) != 0;  // print the fastest grain every frame
+    if (!(argc > 5 && std::atoi(argv[5]) == 0)) {
+        throughput(100'000, 10);
+        throughput(1'000'000, 3);
+        std::printf("peak RSS after throughput runs: %.0f MB\n", peak_rss_mb());
+    }
     if (argc > 1 && std::string(argv[1]) == "throughput") return 0;
 
     const std::string ply = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip_res2.ply";
@@ -201,7 +218,7 @@ int main(int argc, char** argv) {
 
     std::printf("dragon settle at radius %.3f mm (target %.0f grains):\n", radius * 1e3, target);
     GrainSolver* solver = nullptr;
-    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver);
+    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver, trace);
     const double per_sim_s = big.wall / big.simulated;
     std::printf("dragon settle: %zu grains (%zu fell off), simulated %.3f s, %zu substeps, wall %.1f s (%.3g grains/s "
                 "per substep), sleeping %.1f %%: %s\n",

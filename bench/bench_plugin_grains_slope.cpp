@@ -2,6 +2,7 @@
 // slope flatter than its repose angle, and slide off a steeper one?
 //
 //   bench_plugin_grains_slope [preset=granular] [seconds=1] [iterations=4] [stacking=0.3] [rolling=preset]
+//                             [hosts=both|plane]
 //
 // A patch (0.2 m square) of grains of radius 5 mm, `layers` seeding cells
 // thick, is seeded on a plane tilted by θ and settles for `seconds`; printed
@@ -10,6 +11,10 @@
 // tilted box mesh at voxel r/2 (the generator's default: the host's SDF
 // quality). Settings: the repose preset, damping 1/s, sleep 5 mm/s, 4
 // iterations, 20 substeps a frame at 24 fps (the generator's defaults).
+// Also printed per run: the seeds' worst overlap after relax_overlaps, the
+// fastest grain in the first 10 substeps, and the downhill creep measured
+// from 0.25 s on, after the loose seeded fill has compacted (a grain that
+// drops by h moves h sin θ "downhill" without sliding).
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
@@ -17,6 +22,7 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -64,22 +70,36 @@ double kept_fraction(const std::shared_ptr<const HostSdf>& host, float deg, int 
     auto seeds = seed_grains(slab, glm::vec3(-0.2f), glm::vec3(0.2f), r, 7);
     GrainSolver solver(s, host);
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
-    solver.relax_overlaps(4, 8);
+    const float overlap = solver.relax_overlaps(64, 8);
     const std::vector<glm::vec3> start = solver.positions();
     const float dt = 1.0f / 480;
     SubstepStats st;
-    for (int k = 0; k < int(seconds / dt); ++k) st = solver.substep(dt);
-    size_t kept = 0;
-    double down = 0;
+    float kick = 0;  // the fastest grain in the first 10 substeps
+    // Positions after the loose seeded layer has compacted (0.25 s): a
+    // grain that drops straight down by h moves h sin θ downhill, which is
+    // not sliding.
+    std::vector<glm::vec3> compacted;
+    const int compact_steps = int(0.25f / dt);
+    for (int k = 0; k < int(seconds / dt); ++k) {
+        st = solver.substep(dt);
+        if (k < 10) kick = std::max(kick, st.max_speed);
+        if (k + 1 == compact_steps) compacted = solver.positions();
+    }
+    if (compacted.empty()) compacted = solver.positions();
+    size_t kept = 0, kept_after = 0;
+    double down = 0, down_after = 0;
     for (size_t i = 0; i < solver.size(); ++i) {
         const float moved = glm::dot(solver.positions()[i] - start[i], u);
-        kept += moved < 2 * r;
-        down += moved;
+        const float crept = glm::dot(solver.positions()[i] - compacted[i], u);
+        kept += moved < 2 * r, kept_after += crept < 2 * r;
+        down += moved, down_after += crept;
     }
     *sleeping = double(st.sleeping) / double(solver.size());
-    std::printf("    %4.1f deg, %d layer(s), %s: %zu grains, mean downhill displacement %.1f r\n", deg, layers,
-                dynamic_cast<const PlaneSdf*>(host.get()) ? "plane" : "level set", solver.size(),
-                down / double(solver.size()) / r);
+    std::printf("    %4.1f deg, %d layer(s), %s: %zu grains, seed overlap %.3f, max speed in the first 10 substeps "
+                "%.3f m/s, mean downhill displacement %.1f r (%.1f r after 0.25 s, %.1f %% kept from then)\n",
+                deg, layers, dynamic_cast<const PlaneSdf*>(host.get()) ? "plane" : "level set", solver.size(), overlap,
+                kick, down / double(solver.size()) / r, down_after / double(solver.size()) / r,
+                100.0 * double(kept_after) / double(solver.size()));
     return double(kept) / double(solver.size());
 }
 
@@ -98,7 +118,8 @@ int main(int argc, char** argv) {
     std::printf("preset %s: mu_s %.2f mu_k %.2f mu_r %.2f cohesion %.2f, %d iterations, stacking %.2f; %.1f s settle\n",
                 preset.c_str(), s.static_friction, s.kinetic_friction, s.rolling_resistance, s.cohesion, s.iterations,
                 s.stacking, seconds);
-    for (float deg : {20.0f, 30.0f, 40.0f, 50.0f}) {
+    const bool level_sets = !(argc > 6 && std::string(argv[6]) == "plane");
+    for (float deg : {20.0f, 30.0f, 40.0f, 50.0f, 60.0f}) {
         std::vector<glm::vec3> pos;
         std::vector<uint32_t> idx;
         tilted_box(deg, pos, idx);
@@ -106,12 +127,13 @@ int main(int argc, char** argv) {
         auto plane = std::make_shared<PlaneSdf>(glm::vec3(std::sin(a), std::cos(a), 0), 0.0f);
         auto level_set = std::make_shared<LevelSetSdf>(pos, idx, 0.0025f, 6.0f);
         for (int layers : {1, 4}) {
-            double sp, sl;
+            double sp, sl = 0;
             const double kp = kept_fraction(plane, deg, layers, s, seconds, &sp);
-            const double kl = kept_fraction(level_set, deg, layers, s, seconds, &sl);
-            std::printf("slope %4.1f deg, %d layer(s): kept %5.1f %% (plane, %5.1f %% asleep), %5.1f %% (level set, "
-                        "%5.1f %% asleep)\n",
-                        deg, layers, 100 * kp, 100 * sp, 100 * kl, 100 * sl);
+            const double kl = level_sets ? kept_fraction(level_set, deg, layers, s, seconds, &sl) : 0.0;
+            std::printf("slope %4.1f deg, %d layer(s): kept %5.1f %% (plane, %5.1f %% asleep)", deg, layers, 100 * kp,
+                        100 * sp);
+            if (level_sets) std::printf(", %5.1f %% (level set, %5.1f %% asleep)", 100 * kl, 100 * sl);
+            std::printf("\n");
             std::fflush(stdout);
         }
     }

@@ -83,8 +83,9 @@ namespace {
 
 using namespace snowfx::plugin;
 
-// The shake after seeding (GrainSolver::relax_overlaps): passes x iterations.
-constexpr int kRelaxPasses = 4, kRelaxIterations = 8;
+// The shake after seeding (GrainSolver::relax_overlaps): at most this many
+// passes of so many iterations, until the worst overlap is below 1 %.
+constexpr int kRelaxPasses = 64, kRelaxIterations = 8;
 // "Settled": at least this fraction of the grains asleep.
 constexpr double kSettledFraction = 0.99;
 

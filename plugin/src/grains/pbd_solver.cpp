@@ -471,22 +471,7 @@ SubstepStats GrainSolver::substep(float dt) {
     return finish(dt);
 }
 
-float GrainSolver::relax_overlaps(int passes, int iterations) {
-    const SolverSettings keep = s_;
-    s_.gravity = glm::vec3(0.0f);
-    s_.static_friction = s_.kinetic_friction = s_.cohesion = 0;
-    s_.damping = s_.sleep_velocity = s_.stacking = 0;
-    if (iterations > 0) s_.iterations = iterations;
-    std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
-    std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));
-    // At rest the prediction is x itself: each pass is pure projection, and
-    // the velocities it leaves (the pushes over dt) are discarded.
-    for (int k = 0; k < passes; ++k) {
-        substep(1.0f);
-        std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
-    }
-    s_ = keep;
-    // The worst overlap left, from fresh neighbour lists.
+float GrainSolver::worst_overlap() {
     if (size() == 0) return 0;
     find_neighbours(x_, r_, 0.0f, hash_, nbr_);
     std::vector<float> worst(size(), 0.0f);
@@ -498,6 +483,31 @@ float GrainSolver::relax_overlaps(int passes, int iterations) {
         }
     });
     return *std::max_element(worst.begin(), worst.end());
+}
+
+float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) {
+    const SolverSettings keep = s_;
+    s_.gravity = glm::vec3(0.0f);
+    s_.static_friction = s_.kinetic_friction = s_.cohesion = 0;
+    s_.damping = s_.sleep_velocity = s_.stacking = 0;
+    if (iterations > 0) s_.iterations = iterations;
+    std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
+    std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));
+    // At rest the prediction is x itself: each pass is pure projection, and
+    // the velocities it leaves (the pushes over dt) are discarded. Passes
+    // stop once the worst overlap is below the target: an overlap left at
+    // the start is pushed apart in the first substep, and that push becomes
+    // velocity (seeds at 1M grains kept up to 17 % after a fixed 4 passes).
+    float worst = worst_overlap();
+    for (int k = 0; k < max_passes && worst >= target; ++k) {
+        substep(1.0f);
+        std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
+        worst = worst_overlap();
+    }
+    s_ = keep;
+    std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
+    std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));
+    return worst;
 }
 
 size_t GrainSolver::remove_outside(const glm::vec3& lo, const glm::vec3& hi) {

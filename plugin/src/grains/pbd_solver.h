@@ -116,10 +116,14 @@ public:
     // Pushes overlapping grains apart and out of the host, with no gravity,
     // friction or cohesion, and leaves every grain at rest: the "shake" that
     // follows jittered seeding (grain_seeding.h), whose neighbours may
-    // overlap. `passes` neighbour searches of `iterations` each (the
-    // settings' count when 0). Returns the worst remaining overlap as a
-    // fraction of the contact distance (0: none).
-    float relax_overlaps(int passes, int iterations = 0);
+    // overlap. Passes (a neighbour search and `iterations` projections each,
+    // the settings' count when 0) run until the worst overlap is below
+    // `target` (a fraction of the contact distance) or `max_passes` ran.
+    // Returns the worst remaining overlap (0: none).
+    float relax_overlaps(int max_passes, int iterations = 0, float target = 0.01f);
+    // The worst overlap between any two grains, as a fraction of their
+    // contact distance (0: none).
+    float worst_overlap();
 
     // Removes grains below height y (fallen off the host); keeps the order of
     // the others. Returns how many were removed.
