@@ -16,7 +16,12 @@
 //   θ     5.4±0.7   12.6±1.1   15.5±1.2   24.5±1.2   27.5±1.8   30.9±0.5   34.5±3.1
 //   atan  5.7       11.3       16.7       26.6       35.0       45.0       56.3
 // (seeds 1-4 at μ 0.5: 21.6±1.0, already 5 SE under atan μ: the start of the
-// rolling-limited regime). So the test checks tan θ = μ in the sliding regime,
+// rolling-limited regime). That survey predates the host-friction fix of
+// 2026-12-13 (the ground's friction is no longer divided by a grain's contact
+// count, so pile toes no longer slide out): this test's seeds 1-4 now give
+// 9.50±1.15, 16.19±0.98, 23.30±1.73 at μ 0.1, 0.2, 0.3, i.e. 3.3-5.0 SE above
+// atan μ — inside the 99 % Student-t band of 4 seeds (t = 5.84) but a
+// systematic offset, still open (issue #9). So the test checks tan θ = μ in the sliding regime,
 // μ = 0.1, 0.2, 0.3 (no fitted constant), monotone growth, and μ = 0
 // spreading flat.
 //
