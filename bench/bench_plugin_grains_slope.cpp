@@ -15,6 +15,7 @@
 // fastest grain in the first 10 substeps, and the downhill creep measured
 // from 0.25 s on, after the loose seeded fill has compacted (a grain that
 // drops by h moves h sin θ "downhill" without sliding).
+#include "../tests/plugin_grains/grain_scenes.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
@@ -30,24 +31,9 @@
 #include <string>
 
 using namespace snowfx::grains;
+using grains_test::SlabSdf;
 
 namespace {
-
-// The slab 0 < h < thickness above a plane (h along n), |u|, |z| < half.
-class SlabSdf final : public HostSdf {
-public:
-    SlabSdf(const glm::vec3& n, const glm::vec3& u, float thickness, float half)
-        : n_(n), u_(u), t_(thickness), half_(half) {}
-    float distance(const glm::vec3& p) const override {
-        const float h = glm::dot(p, n_);
-        return std::max({-h, h - t_, std::abs(glm::dot(p, u_)) - half_, std::abs(p.z) - half_});
-    }
-    glm::vec3 normal(const glm::vec3&) const override { return n_; }
-
-private:
-    glm::vec3 n_, u_;
-    float t_, half_;
-};
 
 // A box 2 m x 0.5 m x 2 m whose top face is the tilted plane through the
 // origin, as a closed triangle mesh.

@@ -1,6 +1,7 @@
 // Test helpers: small grain scenes (a poured pile) and their measurements.
 #pragma once
 
+#include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
 
 #include <glm/glm.hpp>
@@ -12,6 +13,24 @@
 #include <vector>
 
 namespace grains_test {
+
+// The slab 0 < h < thickness above a plane (h along n), |u|, |z| < half: a
+// tilted host of finite size with an exact distance and normal.
+class SlabSdf final : public snowfx::grains::HostSdf {
+public:
+    SlabSdf(const glm::vec3& n, const glm::vec3& u, float thickness, float half)
+        : n_(n), u_(u), t_(thickness), half_(half) {}
+    float distance(const glm::vec3& p) const override {
+        const float h = glm::dot(p, n_);
+        return std::max({-h, h - t_, std::abs(glm::dot(p, u_)) - half_, std::abs(p.z) - half_});
+    }
+    glm::vec3 normal(const glm::vec3&) const override { return n_; }
+
+private:
+    glm::vec3 n_, u_;
+    float t_, half_;
+};
+
 
 inline uint64_t hash64(uint64_t h) {
     h += 0x9e3779b97f4a7c15ull;

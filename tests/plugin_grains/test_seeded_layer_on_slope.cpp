@@ -10,6 +10,7 @@
 // (mean 16 r) at the defaults; with stronger shock propagation (stacking
 // 2) and 8 iterations it creeps 0.7-2 r (seeds 1-4, 7), but only 48-99 % of
 // the grains stay within 2 r by seed: not reliable enough to test.
+#include "grain_scenes.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
@@ -23,24 +24,9 @@
 #include <memory>
 
 using namespace snowfx::grains;
+using grains_test::SlabSdf;
 
 namespace {
-
-// The slab 0 < h < thickness above a plane (h along n), |u|, |z| < half.
-class SlabSdf final : public HostSdf {
-public:
-    SlabSdf(const glm::vec3& n, const glm::vec3& u, float thickness, float half)
-        : n_(n), u_(u), t_(thickness), half_(half) {}
-    float distance(const glm::vec3& p) const override {
-        const float h = glm::dot(p, n_);
-        return std::max({-h, h - t_, std::abs(glm::dot(p, u_)) - half_, std::abs(p.z) - half_});
-    }
-    glm::vec3 normal(const glm::vec3&) const override { return n_; }
-
-private:
-    glm::vec3 n_, u_;
-    float t_, half_;
-};
 
 struct Creep {
     size_t grains = 0;
