@@ -47,8 +47,9 @@
 //
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest
-// active grain (only ratios of neighbours' masses matter), so a grain rests on the ones below it almost as on the ground and
-// piles do not creep down under the Jacobi iterations' slow convergence.
+// active grain (only ratios of neighbours' masses matter), so a grain rests
+// on the ones below it almost as on the ground and piles do not creep down
+// under the Jacobi iterations' slow convergence.
 //
 // Grains are spheres of one density (mass ∝ r³) that do not rotate: a
 // contact in the static cone moves its two grains together, so without more

@@ -7,8 +7,9 @@
 // 4×4 pixel block are intersected as one coherent Embree packet (2.6× the
 // single-ray rate on the dragon, bench_render_packets), the rest of each path
 // ray by ray. (Packets of the first hits' shadow rays did not pay: the sky's
-// are incoherent, and the sun's alone saved less than the bookkeeping cost.) A pixel keeps its own sampler across passes, so its sample
-// sequence and the film are the same as tracing each pixel alone.
+// are incoherent, and the sun's alone saved less than the bookkeeping cost.)
+// A pixel keeps its own sampler across passes, so its sample sequence and the
+// film are the same as tracing each pixel alone.
 // Film layers: beauty R,G,B = mean of the finite samples; variance R,G,B =
 // their sample variance divided by n (variance of the mean: the standard
 // error² statistics tests need); spp.count = n; albedo, normal (first-hit
@@ -18,9 +19,10 @@
 //
 // Checkpoint/resume: a (tile, row) segment of 16 pixels is the unit of
 // completion. A worker writes a finished tile's pixels segment by segment,
-// marking each done with a release store; a snapshot (periodic checkpoint, or the partial film after a
-// cancel) copies only segments it sees done with an acquire load, so it never
-// reads a pixel being written. Snapshots carry a "checkpoint" layer: done
+// marking each done with a release store; a snapshot (periodic checkpoint,
+// or the partial film after a cancel) copies only segments it sees done
+// with an acquire load, so it never reads a pixel being written. A cancelled
+// tile writes nothing. Snapshots carry a "checkpoint" layer: done
 // (1: the pixel is complete) and nan (its NaN sample count; its Inf count is
 // spp - spp.count - nan). Resuming copies the done pixels verbatim and renders
 // the rest; pixels are independent and deterministic, so the resumed film is
