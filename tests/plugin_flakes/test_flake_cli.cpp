@@ -8,13 +8,16 @@
 #include <fstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
 namespace {
 
 int run(const std::string& args, std::string* output = nullptr) {
-    const std::string log = std::string(SNOWFX_TEST_TMP) + "/flake_cli.log";
+    // One log per process: ctest runs these tests as parallel processes in
+    // the same scratch folder, and a shared name let one truncate another's.
+    const std::string log = std::string(SNOWFX_TEST_TMP) + "/flake_cli_" + std::to_string(getpid()) + ".log";
     const std::string cmd = std::string(SNOWFX_BIN) + " flake " + args + " > " + log + " 2>&1";
     const int status = std::system(cmd.c_str());
     if (output) {
