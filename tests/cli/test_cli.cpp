@@ -32,7 +32,10 @@ std::string scenes(const std::string& name) { return std::string(SNOWFX_TEST_DAT
 
 Result run(const std::string& args) {
     static int n = 0;
-    std::string o = tmp("stdout" + std::to_string(++n)), e = tmp("stderr" + std::to_string(n));
+    // Named by process too: ctest runs these tests as parallel processes in
+    // one scratch folder, and a counter alone let them share (and truncate) logs.
+    const std::string id = std::to_string(getpid()) + "_" + std::to_string(++n);
+    std::string o = tmp("stdout" + id), e = tmp("stderr" + id);
     std::string cmd = std::string(SNOWFX_BIN) + " " + args + " >" + o + " 2>" + e;
     int status = std::system(cmd.c_str());
     Result r;
