@@ -2,8 +2,11 @@
 // ground plane under sun + Preetham sky at 1280×720:
 //   1. raw Embree: rtcIntersect1 / rtcOccluded1 replaying the exact rays the
 //      path tracer cast (recorded during a 1-thread render, in the order it
-//      cast them: the camera rays of each 4×4 pixel block one after another,
-//      as render_frame traces them in one packet, then the paths);
+//      cast them: the wavefront traces a 16×16 tile's paths bounce by bounce,
+//      so per tile and bounce its closest-hit rays in lane order (at the
+//      first bounce the 4×4 blocks' camera rays, each block one packet),
+//      then its shadow rays in lane order (the first bounce's sun rays of a
+//      block, one packet, before the block's other shadow rays));
 //   2. the path tracer's rays/s and samples/s, in the same run;
 // ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up.
 // Usage: bench_render [--spp N] [--images DIR] [--render-only THREADS]
@@ -25,6 +28,7 @@
 #include <pmmintrin.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -88,6 +92,12 @@ render::Film render_bench(const Bench& b, int spp, int threads) {
     return render::render_frame(job);
 }
 
+double cpu_seconds() {
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 double replay(const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& rays, int threads) {
     tbb::task_arena arena(threads);
     const double t0 = now();
@@ -134,11 +144,18 @@ int main(int argc, char** argv) {
     setup(b, dragon, 1280, 720);
     sun_and_sky(b.scene);
     if (render_only > 0) {
+        // Process CPU time as well: on a shared machine it is less disturbed
+        // by other jobs than the wall time (it includes the scene build).
+        const double cpu0 = cpu_seconds();
         const render::Film f = render_bench(b, spp, render_only);
+        const double cpu = cpu_seconds() - cpu0;
         const double rays = std::stod(f.metadata.at("snowfx:rays"));
         const double secs = std::stod(f.metadata.at("snowfx:render_seconds"));
-        std::printf("threads %d: path tracer %.2f Mrays/s, %.3f Msamples/s (%d spp, %.2f s)\n", render_only,
-                    rays / secs / 1e6, double(f.width) * f.height * spp / secs / 1e6, spp, secs);
+        const double build = std::stod(f.metadata.at("snowfx:build_seconds"));
+        std::printf("threads %d: path tracer %.2f Mrays/s, %.3f Msamples/s (%d spp, %.2f s; CPU %.2f s incl. %.2f s "
+                    "build)\n",
+                    render_only, rays / secs / 1e6, double(f.width) * f.height * spp / secs / 1e6, spp, secs, cpu,
+                    build);
         return 0;
     }
 

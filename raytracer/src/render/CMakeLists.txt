@@ -8,3 +8,7 @@ if(TARGET snowfx_render)
       "LINKER:--whole-archive" "$<TARGET_FILE:snowfx_render>" "LINKER:--no-whole-archive")
   endif()
 endif()
+# sqrt and friends need not set errno (nothing reads it): without this every
+# std::sqrt carries a test-and-branch to a libm call for negative inputs.
+# Values are unchanged (IEEE sqrt is exact either way).
+target_compile_options(snowfx_render PRIVATE -fno-math-errno)

@@ -14,6 +14,8 @@ public:
     // film: continuous pixel coordinates (0,0 = top-left corner); lens, time: uniform numbers.
     Ray generate(glm::vec2 film, glm::vec2 lens, float time_u) const;
     bool has_motion() const { return shutter_ > 0; }
+    // generate() reads `lens` only for a thin lens, `time_u` only with a shutter interval.
+    bool has_lens() const { return aperture_ > 0; }
     glm::vec3 forward() const { return forward_; }
 
 private:

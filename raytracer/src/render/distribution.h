@@ -19,6 +19,19 @@ public:
     explicit Distribution1D(std::vector<float> f);
     // Continuous sample in [0, 1); *pdf is the density there; *offset the bin.
     float sample(float u, float* pdf, int* offset) const;
+    // The bin sample(u) falls in (its offset), alone: for picking one of a few
+    // items (lights), where the continuous value and the density are unused.
+    int sample_bin(float u) const {
+        const int n = int(f_.size());
+        if (n > 8) {
+            int o;
+            sample(u, nullptr, &o);
+            return o;
+        }
+        int i = 0;  // last i with cdf[i] <= u, as sample() finds it
+        while (i < n && entries_[size_t(i) + 1].cdf <= u) ++i;
+        return i < n - 1 ? i : n - 1;
+    }
     float integral() const { return integral_; }
     int size() const { return int(f_.size()); }
     float value(int i) const { return f_[i]; }

@@ -268,22 +268,24 @@ RenderGeometry::~RenderGeometry() {
     if (device_) rtcReleaseDevice(device_);
 }
 
-void RenderGeometry::hit_from_ray(const RTCRayHit& rh, const Ray& ray, SurfaceHit* h) const {
-    const bool via_instance = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID;
-    const GeomRef& ref = top_refs_[via_instance ? rh.hit.instID[0] : rh.hit.geomID];
+void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* h) const {
+    const bool via_instance = rh.inst_id != RTC_INVALID_GEOMETRY_ID;
+    const GeomRef& ref = top_refs_[via_instance ? rh.inst_id : rh.geom_id];
     const RenderObject& o = objects_[ref.object];
-    h->t = rh.ray.tfar;
+    h->t = rh.t;
     h->time = ray.time;
     h->object = ref.object;
     h->object_id = o.object_id;
+    h->instance = 0;  // every field is set: a reused SurfaceHit keeps nothing stale
+    h->prototype = 0;
     switch (o.kind) {
     case RenderObject::Kind::Mesh:
         h->material = o.material;
         if (o.motion.empty()) {
-            triangle_hit(*o.mesh, o.hit_triangles[rh.hit.primID], rh.hit.primID, rh.hit.u, rh.hit.v, h);
+            triangle_hit(*o.mesh, o.hit_triangles[rh.prim_id], rh.prim_id, rh.u, rh.v, h);
         } else {
             const glm::mat4 xf = interpolate_transform(o.motion.data(), uint32_t(o.motion.size()), ray.time);
-            triangle_hit(*o.mesh, o.mesh->positions.data(), rh.hit.primID, rh.hit.u, rh.hit.v, &xf, h);
+            triangle_hit(*o.mesh, o.mesh->positions.data(), rh.prim_id, rh.u, rh.v, &xf, h);
         }
         break;
     case RenderObject::Kind::Instances: {
@@ -292,16 +294,16 @@ void RenderGeometry::hit_from_ray(const RTCRayHit& rh, const Ray& ray, SurfaceHi
         const glm::mat4 xf = interpolate_transform(&is.transforms[size_t(ref.instance) * steps], steps, ray.time);
         const TriangleMesh& m = *is.prototypes[ref.prototype].mesh;
         h->material = o.prototype_material[ref.prototype];
-        triangle_hit(m, m.positions.data(), rh.hit.primID, rh.hit.u, rh.hit.v, &xf, h);
-        h->prim_id = rh.hit.primID;
+        triangle_hit(m, m.positions.data(), rh.prim_id, rh.u, rh.v, &xf, h);
+        h->prim_id = rh.prim_id;
         h->instance = ref.instance;
         h->prototype = ref.prototype;
         break;
     }
     case RenderObject::Kind::Spheres: {
-        const glm::vec4 s = o.spheres->xyzr[rh.hit.primID];
+        const glm::vec4 s = o.spheres->xyzr[rh.prim_id];
         const glm::vec3 c(s);
-        const glm::vec3 ph = ray.o + ray.d * rh.ray.tfar;
+        const glm::vec3 ph = ray.o + ray.d * rh.t;
         glm::vec3 n = ph - c;
         const float len = glm::length(n);
         n = len > 0 ? n / len : glm::vec3(0, 1, 0);
@@ -309,15 +311,16 @@ void RenderGeometry::hit_from_ray(const RTCRayHit& rh, const Ray& ray, SurfaceHi
         h->p_error = gamma(5) * (glm::abs(h->p) + glm::vec3(std::abs(s.w)));
         h->ng = h->ns = n;
         h->uv = {std::atan2(n.x, n.z) / (2 * 3.14159265f) + 0.5f, std::acos(std::clamp(n.y, -1.0f, 1.0f)) / 3.14159265f};
-        h->prim_id = rh.hit.primID;
+        h->prim_id = rh.prim_id;
         h->mesh = nullptr;
+        h->bary = glm::vec2(0.0f);
         h->material = o.material;
         break;
     }
     }
 }
 
-bool RenderGeometry::intersect(const Ray& ray, SurfaceHit* hit) const {
+bool RenderGeometry::intersect_embree(const Ray& ray, EmbreeHit* eh) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -333,11 +336,23 @@ bool RenderGeometry::intersect(const Ray& ray, SurfaceHit* hit) const {
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(top_, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    hit_from_ray(rh, ray, hit);
+    eh->t = rh.ray.tfar;
+    eh->u = rh.hit.u;
+    eh->v = rh.hit.v;
+    eh->geom_id = rh.hit.geomID;
+    eh->prim_id = rh.hit.primID;
+    eh->inst_id = rh.hit.instID[0];
     return true;
 }
 
-void RenderGeometry::intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const {
+bool RenderGeometry::intersect(const Ray& ray, SurfaceHit* hit) const {
+    EmbreeHit eh;
+    if (!intersect_embree(ray, &eh)) return false;
+    build_hit(eh, ray, hit);
+    return true;
+}
+
+void RenderGeometry::intersect_packet_embree(const Ray* rays, const bool* active, EmbreeHit* eh, bool* found) const {
     static_assert(kPacket == 16, "rtcIntersect16");
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -362,15 +377,21 @@ void RenderGeometry::intersect_packet(const Ray* rays, const bool* active, Surfa
     for (int k = 0; k < 16; ++k) {
         found[k] = active[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
         if (!found[k]) continue;
-        hits[k] = SurfaceHit();  // as fresh as intersect()'s caller's
-        RTCRayHit one;  // the lane, as hit_from_ray reads a single hit
-        one.ray.tfar = rh.ray.tfar[k];
-        one.hit.geomID = rh.hit.geomID[k];
-        one.hit.primID = rh.hit.primID[k];
-        one.hit.instID[0] = rh.hit.instID[0][k];
-        one.hit.u = rh.hit.u[k];
-        one.hit.v = rh.hit.v[k];
-        hit_from_ray(one, rays[k], &hits[k]);
+        eh[k].t = rh.ray.tfar[k];
+        eh[k].u = rh.hit.u[k];
+        eh[k].v = rh.hit.v[k];
+        eh[k].geom_id = rh.hit.geomID[k];
+        eh[k].prim_id = rh.hit.primID[k];
+        eh[k].inst_id = rh.hit.instID[0][k];
+    }
+}
+
+void RenderGeometry::intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const {
+    EmbreeHit eh[kPacket];
+    intersect_packet_embree(rays, active, eh, found);
+    for (int k = 0; k < kPacket; ++k) {
+        if (!found[k]) continue;
+        build_hit(eh[k], rays[k], &hits[k]);
     }
 }
 
@@ -388,6 +409,29 @@ bool RenderGeometry::occluded(const Ray& ray) const {
     r.flags = 0;
     rtcOccluded1(top_, &ctx, &r);
     return r.tfar < 0;
+}
+
+void RenderGeometry::occluded_packet(const Ray* rays, const bool* active, bool* occluded) const {
+    static_assert(kPacket == 16, "rtcOccluded16");
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) int valid[16];
+    RTCRay16 r;
+    for (int k = 0; k < 16; ++k) {
+        const Ray& ray = rays[k];
+        valid[k] = active[k] ? -1 : 0;
+        r.org_x[k] = ray.o.x; r.org_y[k] = ray.o.y; r.org_z[k] = ray.o.z;
+        r.dir_x[k] = ray.d.x; r.dir_y[k] = ray.d.y; r.dir_z[k] = ray.d.z;
+        r.tnear[k] = 0;
+        r.tfar[k] = ray.tmax;
+        r.time[k] = ray.time;
+        r.mask[k] = 0xFFFFFFFFu;
+        r.id[k] = 0;
+        r.flags[k] = 0;
+    }
+    rtcOccluded16(valid, top_, &ctx, &r);
+    for (int k = 0; k < 16; ++k) occluded[k] = active[k] && r.tfar[k] < 0;
 }
 
 // Walk tracer: object-only scene, optional object->world transform at the walk's time.

@@ -55,6 +55,14 @@ struct RenderObject {
     std::vector<float> prototype_extent;
 };
 
+// A closest hit as Embree reports it, before the SurfaceHit is built: lets
+// the integrator cast a batch of rays first and build their hits after,
+// with the records' cache misses overlapping (prefetch_hit).
+struct EmbreeHit {
+    float t = 0, u = 0, v = 0;
+    uint32_t geom_id = RTC_INVALID_GEOMETRY_ID, prim_id = 0, inst_id = RTC_INVALID_GEOMETRY_ID;
+};
+
 class RenderGeometry {
 public:
     // material_of(name, object) -> index; has_subsurface(index) -> needs a walk scene.
@@ -66,12 +74,29 @@ public:
 
     bool intersect(const Ray& ray, SurfaceHit* hit) const;
     bool occluded(const Ray& ray) const;
+    // occluded() of up to kPacket coherent rays (shadow rays of a 4×4 pixel
+    // block's first hits towards the sun) as one Embree packet.
+    void occluded_packet(const Ray* rays, const bool* active, bool* occluded) const;
     // Closest hits of up to kPacket coherent rays (camera rays of a 4×4 pixel
     // block) as one Embree packet: the same hits intersect() finds, at a
     // fraction of the traversal cost. Lanes with active[k] false are skipped;
     // found[k] tells whether hits[k] was filled.
     static constexpr int kPacket = 16;
     void intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const;
+    // The two halves of intersect(): the closest hit (false: none), then the
+    // SurfaceHit built from it (every field set).
+    bool intersect_embree(const Ray& ray, EmbreeHit* eh) const;
+    void build_hit(const EmbreeHit& eh, const Ray& ray, SurfaceHit* hit) const;
+    // The same halves for a packet: found[k] tells whether eh[k] holds a hit.
+    void intersect_packet_embree(const Ray* rays, const bool* active, EmbreeHit* eh, bool* found) const;
+    // Starts loading the memory build_hit will read for eh (a static mesh's
+    // HitTriangle record: a cache and TLB miss, 871k records are 56 MB), so
+    // that the misses of a batch of hits overlap.
+    void prefetch_hit(const EmbreeHit& eh) const {
+        const GeomRef& ref = top_refs_[eh.inst_id != RTC_INVALID_GEOMETRY_ID ? eh.inst_id : eh.geom_id];
+        const RenderObject& o = objects_[size_t(ref.object)];
+        if (!o.hit_triangles.empty()) __builtin_prefetch(&o.hit_triangles[eh.prim_id]);
+    }
     const std::vector<RenderObject>& objects() const { return objects_; }
     std::vector<RenderObject>& objects() { return objects_; }
     // Tracer for walks inside the object of `hit` (nullptr if it has none).
@@ -83,7 +108,6 @@ public:
 private:
     struct GeomRef { int object; uint32_t instance; uint32_t prototype; };
     friend class LocalTracer;
-    void hit_from_ray(const RTCRayHit& rh, const Ray& ray, SurfaceHit* hit) const;
 
     RTCDevice device_ = nullptr;
     RTCScene top_ = nullptr;

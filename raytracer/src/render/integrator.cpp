@@ -1,7 +1,29 @@
+// The path tracer as a wavefront over a batch of paths. One bounce of every
+// live path runs as stages, each a tight loop over the live paths:
+//   (a) intersect: all closest-hit rays (camera rays as 16-ray packets),
+//       each hit's record prefetched as soon as Embree returns it, then all
+//       hits built (their cache and TLB misses overlap instead of stalling
+//       one by one);
+//   (b) shade: escape / emission with MIS, the AOVs of the first hit; then
+//       next-event estimation for the paths that do it: their light
+//       dimensions drawn all at once (sampler_batch.h), a light sample and
+//       BSDF evaluation each, the shadow ray and its contribution queued;
+//   (c) occlude: all queued shadow rays (the first hits' sun rays as
+//       16-ray packets), unoccluded contributions added;
+//   (d) scatter: the BSDF dimensions drawn all at once, BSDF sample,
+//       subsurface walk, Russian roulette, next ray.
+// A path draws its sampler dimensions in the order a lone path would
+// (light 1D+2D in (b), BSDF 1D+2D, walk, roulette in (d)) and adds to its
+// radiance in the same order, so batching does not change any result. Rays
+// are counted and logged (g_ray_log) when cast: per bounce, the batch's
+// closest-hit rays in lane order, then its shadow rays in lane order (per
+// 4×4 block of camera lanes, packet lanes first at the first bounce).
 #include "render/integrator.h"
 
+#include "render/sampler_batch.h"
 #include "render/sampling.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace snowfx::render {
@@ -36,157 +58,344 @@ bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(
 
 std::vector<RecordedRay>* g_ray_log = nullptr;
 
-namespace {
-
-// camera_hit_known: the camera ray's hit is given (camera_hit, nullptr = escaped).
-PathResult trace(const FrameScene& fs, const Ray& camera_ray, bool camera_hit_known, const SurfaceHit* camera_hit,
-                 Sampler& sampler, int max_depth) {
-    PathResult r;
-    const RenderGeometry& geo = *fs.geometry;
-    const bool has_lights = !fs.lights.empty();
-
-    glm::vec3 beta(1.0f);
-    Ray ray = camera_ray;
+// One path between stages.
+struct PathState {
+    Ray ray;                    // next closest-hit ray (unless at_exit)
+    SurfaceHit hit;             // current vertex (kept across bounces, as a lone path's)
+    EmbreeHit embree_hit;       // stage (a): Embree's answer for `ray`
+    bool found = false;         // stage (a): `ray` hit something
+    const Material* mat = nullptr;
+    glm::vec3 beta{1.0f};
+    glm::vec3 wo{0.0f};
     bool specular = true;       // previous scattering was a delta lobe (or the camera)
     float prev_pdf = 0;         // solid-angle pdf of the previous BSDF sample
-    glm::vec3 prev_p(0.0f);
-    SurfaceHit hit;
-    const Material* mat = nullptr;
-    glm::vec3 wo(0.0f);
+    glm::vec3 prev_p{0.0f};
     bool at_exit = false;       // current vertex is a subsurface exit (already found)
+    // Shading frame of the vertex, from (b) to (d).
+    Frame frame{glm::vec3(0, 0, 1)};
+    glm::vec3 wo_l{0.0f};
+    float wo_side = 0;
+    // Queued next-event estimate, added in (c) if `shadow` is unoccluded:
+    // beta·f·L times the MIS weight over p_select·pdf (the weight needs the
+    // BSDF pdf, evaluated only for unoccluded rays).
+    Ray shadow;
+    glm::vec3 shadow_f_L{0.0f};
+    glm::vec3 shadow_wi_l{0.0f};     // local direction to the light
+    float shadow_pdf = 0;            // p_select · the light sample's pdf
+    bool shadow_delta = false;       // delta light: MIS weight 1
+    bool shadow_coherent = false;    // towards a coherent light (the sun)
+    Sampler* sampler = nullptr;
+    PathResult* r = nullptr;
+};
 
-    for (int depth = 0;; ++depth) {
-        if (!at_exit) {
-            ++r.rays;
-            if (g_ray_log) g_ray_log->push_back({ray, false});
-            const glm::vec3 dir = glm::normalize(ray.d);
-            bool found;
-            if (depth == 0 && camera_hit_known) {
-                found = camera_hit != nullptr;
-                if (found) hit = *camera_hit;
-            } else {
-                found = geo.intersect(ray, &hit);
+struct PathStages {
+    const FrameScene& fs;
+    const RenderGeometry& geo;
+    const int max_depth;
+    const bool has_lights;
+    std::vector<PathState> paths;
+    std::vector<int> live, next_live, shadow_queue;
+    std::vector<int> nee_lanes;            // (b): paths that sample a light
+    std::vector<Sampler*> draw_samplers;   // draw(): the lanes' samplers
+    std::vector<float> u1;                 // draw(): per lane, a 1D then a 2D dimension
+    std::vector<glm::vec2> u2;
+
+    PathStages(const FrameScene& f, int depth)
+        : fs(f), geo(*f.geometry), max_depth(depth), has_lights(!f.lights.empty()) {}
+
+    void cast(PathState& ps, const Ray& ray, bool shadow) {
+        ++ps.r->rays;
+        if (g_ray_log) g_ray_log->push_back({ray, shadow});
+    }
+
+    // The next 1D and 2D dimensions of each of `lanes`' samplers, into u1, u2
+    // (a light choice and sample, or a lobe choice and BSDF sample), all at once.
+    void draw(const std::vector<int>& lanes) {
+        draw_samplers.resize(lanes.size());
+        u1.resize(lanes.size());
+        u2.resize(lanes.size());
+        for (size_t j = 0; j < lanes.size(); ++j) draw_samplers[j] = paths[size_t(lanes[j])].sampler;
+        draw_1d_2d(int(lanes.size()), draw_samplers.data(), u1.data(), u2.data());
+    }
+
+    // (a) Camera rays: packets of 16 lanes (blocks) or one by one.
+    void intersect_camera(int n, bool blocks) {
+        if (!blocks) { intersect_rays(); return; }
+        Ray rays[RenderGeometry::kPacket];
+        bool active[RenderGeometry::kPacket], found[RenderGeometry::kPacket];
+        EmbreeHit eh[RenderGeometry::kPacket];
+        size_t li = 0;  // live is sorted: walk it alongside the blocks
+        for (int b = 0; b < n; b += RenderGeometry::kPacket) {
+            bool any = false;
+            for (int k = 0; k < RenderGeometry::kPacket; ++k) {
+                active[k] = li < live.size() && live[li] == b + k;
+                if (!active[k]) continue;
+                any = true;
+                ++li;
+                PathState& ps = paths[size_t(b + k)];
+                cast(ps, ps.ray, false);
+                rays[k] = ps.ray;
             }
-            if (!found) {
+            if (!any) continue;
+            geo.intersect_packet_embree(rays, active, eh, found);
+            for (int k = 0; k < RenderGeometry::kPacket; ++k) {
+                if (!active[k]) continue;
+                PathState& ps = paths[size_t(b + k)];
+                ps.found = found[k];
+                if (!found[k]) continue;
+                ps.embree_hit = eh[k];
+                geo.prefetch_hit(eh[k]);
+            }
+        }
+        for (int i : live) {
+            PathState& ps = paths[size_t(i)];
+            if (ps.found) geo.build_hit(ps.embree_hit, ps.ray, &ps.hit);
+        }
+    }
+
+    // (a) Later bounces: one ray at a time (packets of these incoherent rays
+    // are slower than single rays, measured); each hit's record prefetched as
+    // soon as Embree returns it and all hits built after all rays are cast.
+    void intersect_rays() {
+        for (int i : live) {
+            PathState& ps = paths[size_t(i)];
+            if (ps.at_exit) continue;
+            cast(ps, ps.ray, false);
+            ps.found = geo.intersect_embree(ps.ray, &ps.embree_hit);
+            if (ps.found) geo.prefetch_hit(ps.embree_hit);
+        }
+        for (int i : live) {
+            PathState& ps = paths[size_t(i)];
+            if (!ps.at_exit && ps.found) geo.build_hit(ps.embree_hit, ps.ray, &ps.hit);
+        }
+    }
+
+    // (b) Returns false when the path ends here.
+    bool shade(PathState& ps, int depth) {
+        PathResult& r = *ps.r;
+        if (!ps.at_exit) {
+            const glm::vec3 dir = glm::normalize(ps.ray.d);
+            if (!ps.found) {
                 for (size_t i = 0; i < fs.infinite_lights.size(); ++i) {
                     float light_pdf;
                     const glm::vec3 Le = fs.infinite_lights[i]->le_pdf(dir, &light_pdf);
                     if (is_black(Le)) continue;
                     const float w =
-                        specular ? 1.0f : power_heuristic(prev_pdf, fs.infinite_light_pmf[i] * light_pdf);
-                    r.L += beta * w * Le;
+                        ps.specular ? 1.0f : power_heuristic(ps.prev_pdf, fs.infinite_light_pmf[i] * light_pdf);
+                    r.L += ps.beta * w * Le;
                 }
-                break;
+                return false;
             }
-            wo = -dir;
-            mat = fs.materials[hit.material].get();
+            const SurfaceHit& hit = ps.hit;
+            ps.wo = -dir;
+            ps.mat = fs.materials[size_t(hit.material)].get();
             if (depth == 0) {
                 r.hit = true;
-                r.albedo = mat->albedo(hit);
+                r.albedo = ps.mat->albedo(hit);
                 r.normal = hit.ns;
-                r.depth = hit.t * glm::length(ray.d);
+                r.depth = hit.t * glm::length(ps.ray.d);
                 r.object_id = hit.object_id;
             }
-            const glm::vec3 Le = mat->emission();
-            if (!is_black(Le) && glm::dot(wo, hit.ng) > 0) {
+            const glm::vec3 Le = ps.mat->emission();
+            if (!is_black(Le) && glm::dot(ps.wo, hit.ng) > 0) {
                 float w = 1;
-                const AreaLight* al = fs.object_area_light[hit.object];
-                if (!specular && al)
-                    w = power_heuristic(prev_pdf, fs.object_area_light_pmf[hit.object] * al->pdf_hit(prev_p, hit));
-                r.L += beta * w * Le;
+                const AreaLight* al = fs.object_area_light[size_t(hit.object)];
+                if (!ps.specular && al)
+                    w = power_heuristic(ps.prev_pdf,
+                                        fs.object_area_light_pmf[size_t(hit.object)] * al->pdf_hit(ps.prev_p, hit));
+                r.L += ps.beta * w * Le;
             }
         }
-        at_exit = false;
-        if (depth >= max_depth) break;
+        ps.at_exit = false;
+        if (depth >= max_depth) return false;
 
-        const Frame frame(hit.ns);
-        const glm::vec3 wo_l = frame.to_local(wo);
-        const float wo_side = glm::dot(wo, hit.ng);
+        const SurfaceHit& hit = ps.hit;
+        const Material* mat = ps.mat;
+        ps.frame = Frame(hit.ns);
+        ps.wo_l = ps.frame.to_local(ps.wo);
+        ps.wo_side = glm::dot(ps.wo, hit.ng);
 
-        // Next-event estimation.
-        if (has_lights && !mat->is_specular(hit)) {
-            const float ul = sampler.get1d();
-            const glm::vec2 u2 = sampler.get2d();
-            int chosen;
-            fs.light_selection->sample(ul, nullptr, &chosen);
-            const Light* light = fs.lights[chosen].get();
-            const float p_select = fs.light_pmf[chosen];
-            LightSample ls;
-            if (p_select > 0 && light->sample(hit, u2, &ls) && ls.pdf > 0 && !is_black(ls.L)) {
-                const glm::vec3 wi_l = frame.to_local(ls.wi);
-                glm::vec3 f = mat->eval(hit, wo_l, wi_l) * std::abs(wi_l.z);
-                // Shading and geometric normals must agree on the side of wi (no leaks).
-                const bool reflect_geo = glm::dot(ls.wi, hit.ng) * wo_side > 0;
-                const bool reflect_sh = wi_l.z * wo_l.z > 0;
-                if (reflect_geo != reflect_sh) f = glm::vec3(0);
-                if (!is_black(f)) {
-                    Ray shadow = ls.infinite ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p);
-                    ++r.rays;
-                    if (g_ray_log) g_ray_log->push_back({shadow, true});
-                    if (!geo.occluded(shadow)) {
-                        const float w = ls.delta ? 1.0f : power_heuristic(p_select * ls.pdf, mat->pdf(hit, wo_l, wi_l));
-                        r.L += beta * f * ls.L * (w / (p_select * ls.pdf));
-                    }
+        if (has_lights && !mat->is_specular(hit)) nee_lanes.push_back(int(&ps - paths.data()));
+        return true;
+    }
+
+    // (b) Next-event estimation with the path's light dimensions (ul, u2): the
+    // shadow ray is queued for (c).
+    void sample_light(PathState& ps, float ul, glm::vec2 u2) {
+        const SurfaceHit& hit = ps.hit;
+        const Material* mat = ps.mat;
+        const int chosen = fs.light_selection->sample_bin(ul);
+        const Light* light = fs.lights[size_t(chosen)].get();
+        const float p_select = fs.light_pmf[size_t(chosen)];
+        LightSample ls;
+        if (p_select > 0 && light->sample(hit, u2, &ls) && ls.pdf > 0 && !is_black(ls.L)) {
+            const glm::vec3 wi_l = ps.frame.to_local(ls.wi);
+            glm::vec3 f = mat->eval(hit, ps.wo_l, wi_l) * std::abs(wi_l.z);
+            // Shading and geometric normals must agree on the side of wi (no leaks).
+            const bool reflect_geo = glm::dot(ls.wi, hit.ng) * ps.wo_side > 0;
+            const bool reflect_sh = wi_l.z * ps.wo_l.z > 0;
+            if (reflect_geo != reflect_sh) f = glm::vec3(0);
+            if (!is_black(f)) {
+                ps.shadow = ls.infinite ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p);
+                ps.shadow_f_L = ps.beta * f * ls.L;
+                ps.shadow_wi_l = wi_l;
+                ps.shadow_pdf = p_select * ls.pdf;
+                ps.shadow_delta = ls.delta;
+                ps.shadow_coherent = ls.coherent;
+                shadow_queue.push_back(int(&ps - paths.data()));
+            }
+        }
+    }
+
+    // The queued estimate of an unoccluded shadow ray.
+    static void add_light(PathState& ps) {
+        const float w = ps.shadow_delta ? 1.0f : power_heuristic(ps.shadow_pdf, ps.mat->pdf(ps.hit, ps.wo_l, ps.shadow_wi_l));
+        ps.r->L += ps.shadow_f_L * (w / ps.shadow_pdf);
+    }
+
+    // (c) packets: the first hits' shadow rays towards a coherent light (the
+    // sun), per block of camera rays, are one Embree packet; the rest single.
+    void occlude(bool packets) {
+        constexpr int kP = RenderGeometry::kPacket;
+        Ray rays[kP];
+        bool active[kP], occluded[kP];
+        size_t q = 0;
+        while (q < shadow_queue.size()) {
+            // The queue is in lane order: [q, end) is one block's.
+            const int block = shadow_queue[q] / kP;
+            size_t end = q;
+            int coherent = 0;
+            while (end < shadow_queue.size() && shadow_queue[end] / kP == block)
+                coherent += paths[size_t(shadow_queue[end++])].shadow_coherent;
+            if (packets && coherent > 1) {
+                std::fill(active, active + kP, false);
+                for (size_t j = q; j < end; ++j) {
+                    PathState& ps = paths[size_t(shadow_queue[j])];
+                    if (!ps.shadow_coherent) continue;
+                    const int k = shadow_queue[j] % kP;
+                    active[k] = true;
+                    rays[k] = ps.shadow;
+                    cast(ps, ps.shadow, true);
+                }
+                geo.occluded_packet(rays, active, occluded);
+                for (size_t j = q; j < end; ++j) {
+                    PathState& ps = paths[size_t(shadow_queue[j])];
+                    if (ps.shadow_coherent && !occluded[shadow_queue[j] % kP]) add_light(ps);
                 }
             }
+            for (size_t j = q; j < end; ++j) {
+                PathState& ps = paths[size_t(shadow_queue[j])];
+                if (packets && coherent > 1 && ps.shadow_coherent) continue;
+                cast(ps, ps.shadow, true);
+                if (!geo.occluded(ps.shadow)) add_light(ps);
+            }
+            q = end;
         }
+        shadow_queue.clear();
+    }
 
-        // BSDF sampling.
-        const float uc = sampler.get1d();
-        const glm::vec2 u = sampler.get2d();
+    // (d) Returns false when the path ends here.
+    // uc, u: the path's BSDF dimensions.
+    bool scatter(PathState& ps, int depth, float uc, glm::vec2 u) {
+        PathResult& r = *ps.r;
+        Sampler& sampler = *ps.sampler;
+        const SurfaceHit& hit = ps.hit;
         BSDFSample bs;
-        if (!mat->sample(hit, wo_l, uc, u, &bs)) break;
-        const glm::vec3 wi = glm::normalize(frame.to_world(bs.wi));
-        if ((glm::dot(wi, hit.ng) * wo_side > 0) != (bs.wi.z * wo_l.z > 0)) break;
-        beta *= bs.weight;
+        if (!ps.mat->sample(hit, ps.wo_l, uc, u, &bs)) return false;
+        const glm::vec3 wi = glm::normalize(ps.frame.to_world(bs.wi));
+        if ((glm::dot(wi, hit.ng) * ps.wo_side > 0) != (bs.wi.z * ps.wo_l.z > 0)) return false;
+        ps.beta *= bs.weight;
         // A NaN/Inf weight poisons the sample: hand it to the film, which counts
         // it and keeps it out of the image (never hide it as black).
-        if (!is_finite(beta)) { r.L = beta; break; }
-        specular = bs.specular;
-        prev_pdf = bs.pdf;
-        prev_p = hit.p;
-        if (is_black(beta)) break;
+        if (!is_finite(ps.beta)) { r.L = ps.beta; return false; }
+        ps.specular = bs.specular;
+        ps.prev_pdf = bs.pdf;
+        ps.prev_p = hit.p;
+        if (is_black(ps.beta)) return false;
 
         // Entering an object with a random walk inside.
-        if (const Subsurface* ss = mat->subsurface(); ss && glm::dot(wi, hit.ng) * wo_side < 0) {
+        if (const Subsurface* ss = ps.mat->subsurface(); ss && glm::dot(wi, hit.ng) * ps.wo_side < 0) {
             auto tracer = geo.object_tracer(hit);
             if (tracer) {
                 SurfaceHit entry = hit;
-                if (wo_side < 0) { entry.ng = -entry.ng; entry.ns = -entry.ns; }
+                if (ps.wo_side < 0) { entry.ng = -entry.ng; entry.ns = -entry.ns; }
                 const SubsurfaceExit ex = ss->walk(entry, wi, sampler, *tracer);
                 r.rays += uint64_t(ex.bounces) + 1;
-                if (!ex.exited) break;
-                beta *= ex.weight;
-                if (!is_finite(beta)) { r.L = beta; break; }
-                if (is_black(beta)) break;
-                hit = ex.hit;
-                mat = ex.exit_lobe ? ex.exit_lobe : &kExitLambert;
-                wo = hit.ng;
-                at_exit = true;
-                specular = false;
-                continue;
+                if (!ex.exited) return false;
+                ps.beta *= ex.weight;
+                if (!is_finite(ps.beta)) { r.L = ps.beta; return false; }
+                if (is_black(ps.beta)) return false;
+                ps.hit = ex.hit;
+                ps.mat = ex.exit_lobe ? ex.exit_lobe : &kExitLambert;
+                ps.wo = ps.hit.ng;
+                ps.at_exit = true;
+                ps.specular = false;
+                return true;
             }
         }
 
         if (depth >= 2) {
-            const float q = std::max(0.0f, 1 - max_component(beta));
-            if (sampler.get1d() < q) break;
-            beta /= 1 - q;
+            const float q = std::max(0.0f, 1 - max_component(ps.beta));
+            if (sampler.get1d() < q) return false;
+            ps.beta /= 1 - q;
         }
-        ray = spawn_ray(hit, wi);
+        ps.ray = spawn_ray(hit, wi);
+        return true;
     }
-    return r;
-}
 
-}  // namespace
+    void trace(int n, const Ray* camera_rays, const bool* active, Sampler* const* samplers, bool camera_blocks,
+               PathResult* results) {
+        paths.resize(size_t(n));
+        live.clear();
+        for (int k = 0; k < n; ++k) {
+            if (!active[k]) continue;
+            results[k] = PathResult();
+            PathState& ps = paths[size_t(k)];  // the fields a path reads before writing them
+            ps.ray = camera_rays[k];
+            ps.beta = glm::vec3(1.0f);
+            ps.specular = true;
+            ps.prev_pdf = 0;
+            ps.prev_p = glm::vec3(0.0f);
+            ps.at_exit = false;
+            ps.sampler = samplers[k];
+            ps.r = &results[k];
+            live.push_back(k);
+        }
+        for (int depth = 0; !live.empty(); ++depth) {
+            if (depth == 0) intersect_camera(n, camera_blocks);
+            else intersect_rays();
+            next_live.clear();
+            nee_lanes.clear();
+            for (int i : live)
+                if (shade(paths[size_t(i)], depth)) next_live.push_back(i);
+            live.swap(next_live);
+            draw(nee_lanes);
+            for (size_t j = 0; j < nee_lanes.size(); ++j) sample_light(paths[size_t(nee_lanes[j])], u1[j], u2[j]);
+            occlude(depth == 0 && camera_blocks);
+            draw(live);
+            next_live.clear();
+            for (size_t j = 0; j < live.size(); ++j)
+                if (scatter(paths[size_t(live[j])], depth, u1[j], u2[j])) next_live.push_back(live[j]);
+            live.swap(next_live);
+        }
+    }
+};
+
+PathTracer::PathTracer(const FrameScene& fs, int max_depth) : stages_(std::make_unique<PathStages>(fs, max_depth)) {}
+PathTracer::~PathTracer() = default;
+
+void PathTracer::trace(int n, const Ray* camera_rays, const bool* active, Sampler* const* samplers, bool camera_blocks,
+                       PathResult* results) {
+    stages_->trace(n, camera_rays, active, samplers, camera_blocks, results);
+}
 
 PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth) {
-    return trace(fs, camera_ray, false, nullptr, sampler, max_depth);
-}
-
-PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, const SurfaceHit* camera_hit, Sampler& sampler,
-                      int max_depth) {
-    return trace(fs, camera_ray, true, camera_hit, sampler, max_depth);
+    PathTracer tracer(fs, max_depth);
+    const bool active = true;
+    Sampler* s = &sampler;
+    PathResult r;
+    tracer.trace(1, &camera_ray, &active, &s, false, &r);
+    return r;
 }
 
 }  // namespace snowfx::render

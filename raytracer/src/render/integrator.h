@@ -4,11 +4,19 @@
 // non-delta light (infinite, sun, area); Russian
 // roulette from the third vertex; subsurface walks through the material hook
 // (subsurface.h).
+//
+// Paths run as a wavefront (PathTracer): a batch of paths (a tile's pixels)
+// advances one bounce at a time through stages over all its live paths
+// (integrator.cpp). Each path keeps its own Sampler and draws its dimensions
+// in the order a path traced alone draws them, and its radiance sums are
+// added in the same order: a path's result does not depend on the batch it
+// ran in (trace_path is a batch of one).
 #pragma once
 
 #include "render/frame_scene.h"
 #include "render/sampler.h"
 
+#include <memory>
 #include <vector>
 
 namespace snowfx::render {
@@ -22,17 +30,35 @@ struct PathResult {
     uint64_t rays = 0;            // rays cast (closest-hit + shadow)
 };
 
-// Benchmark hook: when set, every ray the integrator casts is appended here
-// (occlusion rays with shadow = true). Single-threaded renders only.
+// Benchmark hook: when set, every ray the integrator casts is appended here,
+// in the order cast (occlusion rays with shadow = true). Single-threaded
+// renders only.
 struct RecordedRay { Ray ray; bool shadow; };
 extern std::vector<RecordedRay>* g_ray_log;
 
-PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth);
+struct PathStages;
 
-// The same path when the camera ray has already been intersected (in a
-// packet, render_frame): camera_hit is its closest hit, nullptr if it
-// escaped. The camera ray is still counted (and logged) here: it was cast.
-PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, const SurfaceHit* camera_hit, Sampler& sampler,
-                      int max_depth);
+// Traces batches of paths; one per thread (it holds the batch's state).
+class PathTracer {
+public:
+    PathTracer(const FrameScene& fs, int max_depth);
+    ~PathTracer();
+    PathTracer(const PathTracer&) = delete;
+    PathTracer& operator=(const PathTracer&) = delete;
+
+    // Traces the paths k < n with active[k], from camera_rays[k] with
+    // samplers[k] (positioned at the path's first dimension after the camera
+    // sample), into results[k]. camera_blocks: lanes 16j .. 16j+15 are one
+    // coherent block of camera rays, intersected as one Embree packet (n a
+    // multiple of 16); otherwise camera rays are intersected one by one.
+    void trace(int n, const Ray* camera_rays, const bool* active, Sampler* const* samplers, bool camera_blocks,
+               PathResult* results);
+
+private:
+    std::unique_ptr<PathStages> stages_;
+};
+
+// One path alone (a batch of one).
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth);
 
 }  // namespace snowfx::render

@@ -23,6 +23,9 @@ struct LightSample {
     glm::vec3 p{0.0f};     // point on the light (finite lights)
     bool infinite = false; // shadow ray to infinity along wi
     bool delta = false;
+    // Shadow rays of nearby points towards this light are nearly parallel (a
+    // distant light of small angular size, the sun): worth tracing as packets.
+    bool coherent = false;
 };
 
 class Light {

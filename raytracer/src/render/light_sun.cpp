@@ -41,6 +41,7 @@ public:
         s->L = radiance_;
         s->infinite = true;
         s->delta = delta_;
+        s->coherent = true;
         return true;
     }
     glm::vec3 le(const glm::vec3& d) const override {

@@ -38,30 +38,27 @@ public:
     glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo0, const glm::vec3& wi0) const override {
         if (!same_hemisphere(wo0, wi0)) return glm::vec3(0);
         const glm::vec3 wo = wo0.z < 0 ? -wo0 : wo0, wi = wo0.z < 0 ? -wi0 : wi0;
-        return diffuse(h, wo, wi) + glm::vec3(specular(wo, wi));
+        return eval_upper(h, wo, wi, fresnel_dielectric(wo.z, eta_));
     }
     float pdf(const SurfaceHit&, const glm::vec3& wo0, const glm::vec3& wi0) const override {
         if (!same_hemisphere(wo0, wi0)) return 0;
         const glm::vec3 wo = wo0.z < 0 ? -wo0 : wo0, wi = wo0.z < 0 ? -wi0 : wi0;
-        const float ps = p_specular(wo);
-        float p = (1 - ps) * wi.z * kInvPi;
-        if (!ggx_.effectively_smooth()) p += ps * spec_pdf(wo, wi);
-        return p;
+        return pdf_upper(wo, wi, p_specular(fresnel_dielectric(wo.z, eta_)));
     }
     bool sample(const SurfaceHit& h, const glm::vec3& wo0, float uc, glm::vec2 u, BSDFSample* s) const override {
         if (wo0.z == 0) return false;
         const float flip = wo0.z < 0 ? -1.0f : 1.0f;
         const glm::vec3 wo = wo0 * flip;
-        const float ps = p_specular(wo);
+        const float Fo = fresnel_dielectric(wo.z, eta_);  // computed once for the lobe choice, pdf and eval
+        const float ps = p_specular(Fo);
         glm::vec3 wi;
         if (uc < ps) {
             if (ggx_.effectively_smooth()) {
                 wi = reflect_z(wo);
-                const float F = fresnel_dielectric(wo.z, eta_);
                 s->wi = wi * flip;
                 s->pdf = ps;
-                s->f = glm::vec3(F / wi.z);
-                s->weight = glm::vec3(F / ps);
+                s->f = glm::vec3(Fo / wi.z);
+                s->weight = glm::vec3(Fo / ps);
                 s->specular = true;
                 return true;
             }
@@ -72,9 +69,9 @@ public:
         }
         if (wi.z <= 0) return false;
         s->wi = wi * flip;
-        s->pdf = pdf(h, wo, wi);
+        s->pdf = pdf_upper(wo, wi, ps);  // = pdf(h, wo, wi): wo, wi both above
         if (s->pdf <= 0) return false;
-        s->f = eval(h, wo, wi);
+        s->f = eval_upper(h, wo, wi, Fo);
         s->weight = s->f * wi.z / s->pdf;
         s->specular = false;
         return true;
@@ -84,12 +81,20 @@ public:
 private:
     // Probability of choosing the coat lobe: its Fresnel reflectance, kept
     // within [0.05, 0.95] so neither lobe starves.
-    float p_specular(const glm::vec3& wo) const {
-        return std::clamp(fresnel_dielectric(wo.z, eta_), 0.05f, 0.95f);
+    // Fo: the coat's Fresnel reflectance F(θo).
+    static float p_specular(float Fo) { return std::clamp(Fo, 0.05f, 0.95f); }
+    // eval and pdf with wo, wi both in the upper hemisphere.
+    glm::vec3 eval_upper(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float Fo) const {
+        return diffuse(h, wi, Fo) + glm::vec3(specular(wo, wi));
     }
-    glm::vec3 diffuse(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const {
+    float pdf_upper(const glm::vec3& wo, const glm::vec3& wi, float ps) const {
+        float p = (1 - ps) * wi.z * kInvPi;
+        if (!ggx_.effectively_smooth()) p += ps * spec_pdf(wo, wi);
+        return p;
+    }
+    glm::vec3 diffuse(const SurfaceHit& h, const glm::vec3& wi, float Fo) const {
         const glm::vec3 rho = color_->eval(h);
-        const float t = (1 - fresnel_dielectric(wi.z, eta_)) * (1 - fresnel_dielectric(wo.z, eta_));
+        const float t = (1 - fresnel_dielectric(wi.z, eta_)) * (1 - Fo);
         return rho * t / (kPi * eta_ * eta_ * (glm::vec3(1) - rho * fdr_int_));
     }
     float specular(const glm::vec3& wo, const glm::vec3& wi) const {

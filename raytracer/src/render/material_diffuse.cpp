@@ -26,8 +26,9 @@ public:
         s->wi = wi;
         s->pdf = abs_cos_theta(wi) * kInvPi;
         if (s->pdf <= 0) return false;
-        s->f = color_->eval(h) * kInvPi;
-        s->weight = color_->eval(h);
+        const glm::vec3 rho = color_->eval(h);  // once: textures can be costly (noise)
+        s->f = rho * kInvPi;
+        s->weight = rho;
         s->specular = false;
         return true;
     }

@@ -3,13 +3,13 @@
 // only on (pixel, sample, seed), so the film is bit-identical for any thread
 // count. Camera samples use filter importance sampling (filter.h): per-pixel
 // means and variances are those of independent samples.
-// A tile runs its sample passes over all its pixels: the camera rays of each
-// 4×4 pixel block are intersected as one coherent Embree packet (2.6× the
-// single-ray rate on the dragon, bench_render_packets), the rest of each path
-// ray by ray. (Packets of the first hits' shadow rays did not pay: the sky's
-// are incoherent, and the sun's alone saved less than the bookkeeping cost.)
-// A pixel keeps its own sampler across passes, so its sample sequence and the
-// film are the same as tracing each pixel alone.
+// A tile runs its sample passes over all its pixels, each pass one batch of
+// 256 paths for the wavefront path tracer (integrator.h): lanes are the
+// pixels block by block, so the camera rays of each 4×4 pixel block are
+// intersected as one coherent Embree packet (2.6× the single-ray rate on the
+// dragon, bench_render_packets), and so are their first hits' shadow rays
+// towards the sun. A pixel keeps its own sampler across passes, so its
+// sample sequence and the film are the same as tracing each pixel alone.
 // Film layers: beauty R,G,B = mean of the finite samples; variance R,G,B =
 // their sample variance divided by n (variance of the mean: the standard
 // error² statistics tests need); spp.count = n; albedo, normal (first-hit
@@ -35,6 +35,7 @@
 #include "render/sampler.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -309,6 +310,9 @@ Film render_frame(const FrameJob& job) {
         return snap;
     };
 
+    // One path tracer (batch state) per thread, reused across its tiles.
+    tbb::enumerable_thread_specific<std::unique_ptr<PathTracer>> tracers;
+
     auto render_tile = [&](int tile) {
         // Denormals are slow and never needed: flush them in every render thread.
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -317,6 +321,9 @@ Film render_frame(const FrameJob& job) {
         const int x0 = tx * kTile, y0 = (tile / tiles_x) * kTile;
         const int x1 = std::min(x0 + kTile, W), y1 = std::min(y0 + kTile, H);
         uint64_t tile_nan = 0, tile_inf = 0, tile_rays = 0;
+        std::unique_ptr<PathTracer>& local_tracer = tracers.local();
+        if (!local_tracer) local_tracer = std::make_unique<PathTracer>(*fs, rs.max_depth);
+        PathTracer& tracer = *local_tracer;
         size_t tile_pixels = 0;
 
         // Per pixel of the tile (slot = local y * kTile + local x): its sampler
@@ -331,38 +338,46 @@ Film render_frame(const FrameJob& job) {
                 todo[slot] = x < x1 && y < y1 && !(job.resume && resumed[size_t(y) * W + x]);
                 if (todo[slot]) px[slot].sampler = Sampler(uint32_t(x), uint32_t(y), 0, job.seed);
             }
-        Ray camera_rays[kBlock * kBlock];
-        bool active[kBlock * kBlock], found[kBlock * kBlock];
-        SurfaceHit hits[kBlock * kBlock];
+        // Lanes of the tile's path batch, block by block: lane = block * 16 + k
+        // is pixel (bx + k % 4, by + k / 4) of block (bx, by).
+        constexpr int kLanes = kTile * kTile;
+        Ray camera_rays[kLanes];
+        bool active[kLanes];
+        Sampler* samplers[kLanes];
+        int lane_slot[kLanes];
+        PathResult results[kLanes];
+        for (int lane = 0; lane < kLanes; ++lane) {
+            const int block = lane / (kBlock * kBlock), k = lane % (kBlock * kBlock);
+            const int bx = (block % (kTile / kBlock)) * kBlock, by = (block / (kTile / kBlock)) * kBlock;
+            lane_slot[lane] = (by + k / kBlock) * kTile + bx + k % kBlock;
+            samplers[lane] = &px[lane_slot[lane]].sampler;
+        }
         bool stopped = false;
         for (int s = 0; s < job.spp && !stopped; ++s) {
             if (job.cancel && job.cancel->load()) { cancelled = stopped = true; break; }
-            for (int by = 0; by < kTile; by += kBlock)
-                for (int bx = 0; bx < kTile; bx += kBlock) {
-                    bool any = false;
-                    for (int k = 0; k < kBlock * kBlock; ++k) {
-                        const int lx = bx + k % kBlock, ly = by + k / kBlock, slot = ly * kTile + lx;
-                        active[k] = todo[slot];
-                        if (!active[k]) continue;
-                        any = true;
-                        Sampler& sampler = px[slot].sampler;
-                        sampler.start_sample(uint32_t(s));
-                        const glm::vec2 off = filter.sample(sampler.get2d());
-                        const glm::vec2 lens = sampler.get2d();
-                        const float time = sampler.get1d();
-                        camera_rays[k] = camera.generate(glm::vec2(x0 + lx + 0.5f, y0 + ly + 0.5f) + off, lens, time);
-                    }
-                    if (!any) continue;
-                    fs->geometry->intersect_packet(camera_rays, active, hits, found);
-                    for (int k = 0; k < kBlock * kBlock; ++k) {
-                        if (!active[k]) continue;
-                        PixelState& ps = px[(by + k / kBlock) * kTile + bx + k % kBlock];
-                        const PathResult pr =
-                            trace_path(*fs, camera_rays[k], found[k] ? &hits[k] : nullptr, ps.sampler, rs.max_depth);
-                        tile_rays += pr.rays;
-                        tile_inf += ps.add(pr);
-                    }
-                }
+            for (int lane = 0; lane < kLanes; ++lane) {
+                const int slot = lane_slot[lane];
+                active[lane] = todo[slot];
+                if (!active[lane]) continue;
+                Sampler& sampler = px[slot].sampler;
+                sampler.start_sample(uint32_t(s));
+                const glm::vec2 off = filter.sample(sampler.get2d());
+                // Dimensions a pinhole / a still camera does not read are skipped, not drawn.
+                glm::vec2 lens(0.5f);
+                if (camera.has_lens()) lens = sampler.get2d();
+                else sampler.skip(2);
+                float time = 0;
+                if (camera.has_motion()) time = sampler.get1d();
+                else sampler.skip(1);
+                camera_rays[lane] =
+                    camera.generate(glm::vec2(x0 + slot % kTile + 0.5f, y0 + slot / kTile + 0.5f) + off, lens, time);
+            }
+            tracer.trace(kLanes, camera_rays, active, samplers, true, results);
+            for (int lane = 0; lane < kLanes; ++lane) {
+                if (!active[lane]) continue;
+                tile_rays += results[lane].rays;
+                tile_inf += px[lane_slot[lane]].add(results[lane]);
+            }
         }
         if (stopped) return;  // the tile's pixels are incomplete: none is written
 

@@ -101,9 +101,13 @@ public:
         return {to_unit(reverse_bits(lk_permutation(idx, uint32_t(h >> 32)))),
                 to_unit(reverse_bits(lk_permutation(sobol1_reversed(idx), h2)))};
     }
+    // Consumes n dimensions whose values the caller does not need (a pinhole
+    // camera's lens sample): later dimensions keep their values, unpaid for.
+    void skip(uint32_t n) { dimension_ += n; }
     uint32_t dimension() const { return dimension_; }
 
 private:
+    friend struct SamplerBatchAccess;  // sampler_batch.cpp: the same draws, vectorised
     uint64_t dimension_hash(uint32_t d) const { return mix64(pixel_seed_ ^ (uint64_t(d) * 0x100000001b3ull)); }
 
     uint64_t pixel_seed_;
