@@ -4,6 +4,9 @@
 //
 //   bench_plugin_grains [target_grains=1000000] [max_wall_s=600] [png_dir=.] [stability=1] [throughput=1] [trace=0]
 //   bench_plugin_grains throughput      (the throughput figures only)
+//   environment: GRAINS_BENCH_SOLVER=jacobi (default Gauss–Seidel),
+//   GRAINS_BENCH_ITERATIONS=n (default the solver's, 8), GRAINS_BENCH_1M=0
+//   (throughput at 100k grains only)
 //
 // The dragon (dragon_vrip_res2.ply, scaled to 1 m long, standing on y = 0)
 // is covered (cover::compute_coverage, 3 cm of snow; with the cover's
@@ -37,6 +40,14 @@
 
 using namespace snowfx::grains;
 using Clock = std::chrono::steady_clock;
+
+// The solver choice and iteration count from the environment (above).
+static void bench_solver(SolverSettings& s) {
+    const char* solver = std::getenv("GRAINS_BENCH_SOLVER");
+    const char* iterations = std::getenv("GRAINS_BENCH_ITERATIONS");
+    s.gauss_seidel = !(solver && std::string(solver) == "jacobi");
+    if (iterations) s.iterations = std::atoi(iterations);
+}
 using snowfx::bench::seconds_since;
 
 static double peak_rss_mb() {
@@ -65,6 +76,7 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     s.static_friction = 0.7f, s.kinetic_friction = 0.6f;
     s.damping = 1.0f;
     s.sleep_velocity = 0.005f;
+    bench_solver(s);
     auto* solver = new GrainSolver(s, host);
     solver->reserve(seeds.size());
     for (auto& g : seeds) solver->add_grain(glm::vec3(g), g.w);
@@ -125,6 +137,7 @@ static void throughput(size_t target, int substeps) {
     SolverSettings s;
     s.damping = 1.0f;
     s.sleep_velocity = 0;  // every grain awake: the full cost per grain
+    bench_solver(s);
     GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
     solver.reserve(seeds.size());
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
@@ -133,8 +146,9 @@ static void throughput(size_t target, int substeps) {
     auto t0 = Clock::now();
     for (int k = 0; k < substeps; ++k) solver.substep(1.0f / 480);
     double sec = seconds_since(t0) / substeps;
-    std::printf("throughput (all awake): %zu grains, %d iterations: %.3f s per substep = %.3g grains/s per substep\n",
-                solver.size(), s.iterations, sec, double(solver.size()) / sec);
+    std::printf("throughput (all awake): %zu grains, %d %s iterations: %.3f s per substep = %.3g grains/s per substep\n",
+                solver.size(), s.iterations, s.gauss_seidel ? "Gauss-Seidel" : "Jacobi", sec,
+                double(solver.size()) / sec);
     // The same block with sleeping on: once (nearly) all of it rests, what a
     // substep costs (100k grains only: settling 1M takes too long here).
     if (target > 200'000) return;
@@ -165,7 +179,8 @@ int main(int argc, char** argv) {
     const bool trace = argc > 6 && std::atoi(argv[6]) != 0;  // print the fastest grain every frame
     if (!(argc > 5 && std::atoi(argv[5]) == 0)) {
         throughput(100'000, 10);
-        throughput(1'000'000, 3);
+        const char* big = std::getenv("GRAINS_BENCH_1M");
+        if (!(big && std::string(big) == "0")) throughput(1'000'000, 3);
         std::printf("peak RSS after throughput runs: %.0f MB\n", peak_rss_mb());
     }
     if (argc > 1 && std::string(argv[1]) == "throughput") return 0;

@@ -2,9 +2,9 @@
 // calibration: pours piles at several friction values and prints each pile's
 // flank angle, and the mean and standard error over seeds, beside atan(mu).
 // Usage (environment): GRAINS_SURVEY_MU="0.2 0.5 1" GRAINS_SURVEY_SEEDS=4
-//   GRAINS_SURVEY_N=1000 [GRAINS_SURVEY_ITERATIONS=4 GRAINS_SURVEY_STACKING=0.3
+//   GRAINS_SURVEY_N=1000 [GRAINS_SURVEY_ITERATIONS=8 GRAINS_SURVEY_STACKING=0.3
 //   GRAINS_SURVEY_SEED0=100 GRAINS_SURVEY_ROLLING=0.1 GRAINS_SURVEY_COHESION=0
-//   GRAINS_SURVEY_KINETIC=mu] bench_plugin_grains_pile
+//   GRAINS_SURVEY_KINETIC=mu GRAINS_SURVEY_JACOBI=0] bench_plugin_grains_pile
 #include "../tests/plugin_grains/grain_scenes.h"
 
 #include <cmath>
@@ -24,7 +24,7 @@ int main() {
     std::istringstream mus(env("GRAINS_SURVEY_MU", "0.2 0.5 1.0"));
     const int seeds = std::atoi(env("GRAINS_SURVEY_SEEDS", "3").c_str());
     const int n = std::atoi(env("GRAINS_SURVEY_N", "1000").c_str());
-    const int iterations = std::atoi(env("GRAINS_SURVEY_ITERATIONS", "4").c_str());
+    const int iterations = std::atoi(env("GRAINS_SURVEY_ITERATIONS", "8").c_str());
     const float stacking = float(std::atof(env("GRAINS_SURVEY_STACKING", "0.3").c_str()));
     const uint64_t seed0 = uint64_t(std::atoi(env("GRAINS_SURVEY_SEED0", "100").c_str()));
     float mu;
@@ -36,6 +36,7 @@ int main() {
             s.damping = 1.0f;
             s.iterations = iterations;
             s.stacking = stacking;
+            s.gauss_seidel = env("GRAINS_SURVEY_JACOBI", "0") == "0";
             s.rolling_resistance = float(std::atof(env("GRAINS_SURVEY_ROLLING", "0.1").c_str()));
             s.cohesion = float(std::atof(env("GRAINS_SURVEY_COHESION", "0").c_str()));
             const std::string kinetic = env("GRAINS_SURVEY_KINETIC", "");

@@ -1,15 +1,15 @@
 // Survey (issue 9, item 2): does a settled layer of grains stay on a host
 // slope flatter than its repose angle, and slide off a steeper one?
 //
-//   bench_plugin_grains_slope [preset=granular] [seconds=1] [iterations=4] [stacking=0.3] [rolling=preset]
-//                             [hosts=both|plane]
+//   bench_plugin_grains_slope [preset=granular] [seconds=1] [iterations=8] [stacking=0.3] [rolling=preset]
+//                             [hosts=both|plane] [solver=gauss_seidel|jacobi]
 //
 // A patch (0.2 m square) of grains of radius 5 mm, `layers` seeding cells
 // thick, is seeded on a plane tilted by θ and settles for `seconds`; printed
 // per θ and thickness: the fraction of grains that moved less than two radii
 // downhill ("kept"), for the analytic plane and for an OpenVDB level set of a
 // tilted box mesh at voxel r/2 (the generator's default: the host's SDF
-// quality). Settings: the repose preset, damping 1/s, sleep 5 mm/s, 4
+// quality). Settings: the repose preset, damping 1/s, sleep 5 mm/s, 8
 // iterations, 20 substeps a frame at 24 fps (the generator's defaults).
 // Also printed per run: the seeds' worst overlap after relax_overlaps, the
 // fastest grain in the first 10 substeps, and the downhill creep measured
@@ -97,13 +97,14 @@ int main(int argc, char** argv) {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
     SolverSettings s;
     s.damping = 1.0f, s.sleep_velocity = 0.005f;
-    s.iterations = argc > 3 ? std::atoi(argv[3]) : 4;
+    s.iterations = argc > 3 ? std::atoi(argv[3]) : 8;
     s.stacking = argc > 4 ? float(std::atof(argv[4])) : 0.3f;
     if (preset != "custom") apply(repose_preset(preset), s);
     if (argc > 5) s.rolling_resistance = float(std::atof(argv[5]));
-    std::printf("preset %s: mu_s %.2f mu_k %.2f mu_r %.2f cohesion %.2f, %d iterations, stacking %.2f; %.1f s settle\n",
+    s.gauss_seidel = !(argc > 7 && std::string(argv[7]) == "jacobi");
+    std::printf("preset %s: mu_s %.2f mu_k %.2f mu_r %.2f cohesion %.2f, %d %s iterations, stacking %.2f; %.1f s settle\n",
                 preset.c_str(), s.static_friction, s.kinetic_friction, s.rolling_resistance, s.cohesion, s.iterations,
-                s.stacking, seconds);
+                s.gauss_seidel ? "Gauss-Seidel" : "Jacobi", s.stacking, seconds);
     const bool level_sets = !(argc > 6 && std::string(argv[6]) == "plane");
     for (float deg : {20.0f, 30.0f, 40.0f, 50.0f, 60.0f}) {
         std::vector<glm::vec3> pos;

@@ -2,7 +2,7 @@
 // stands at the preset's angle of repose (snow-physics.md check 6: deposit
 // on a point until steady).
 //
-// The presets were calibrated on seeds 1-4 and 100-103 (repose.cpp); this
+// The presets were calibrated on seeds 100-105 (repose.cpp); this
 // test pours fresh seeds 11-15, so it checks that the calibration holds, not
 // that it reproduces itself. Tolerance: Student's t (99 %, 4 degrees of
 // freedom) times the standard error of the mean over the 5 seeds (the piles
@@ -42,9 +42,9 @@ Angle poured(const ReposePreset& preset) {
         if (k == 0)
             grains_test::splat_grains(std::string(SNOWFX_TEST_TMP) + "/repose_" + preset.name + ".png",
                                       solver.positions(), solver.radii(), 2);
-        // Cohesion pulls touching grains together against the Jacobi
-        // projection: cohesive piles keep overlaps of 5-8 % of the contact
-        // distance (dry piles stay under 5 %, test_pile.cpp).
+        // Cohesion pulls touching grains together against the projection:
+        // cohesive piles may keep overlaps above the 5 % of dry piles
+        // (test_pile.cpp).
         EXPECT_LT(grains_test::worst_overlap_fraction(solver.positions(), solver.radii()), 0.1) << preset.name;
         a.push_back(grains_test::pile_angle(solver.positions(), kR).mean_deg);
     }

@@ -1,15 +1,15 @@
 // A seeded snow layer on a host slope (issue 9): a layer four seeding cells
 // thick (about 10 r), seeded and relaxed as the generator does, with the
 // "granular" preset and the generator's defaults (damping 1/s, sleep 5 mm/s,
-// 4 iterations, 20 substeps at 24 fps). The loose seeded fill (packing
-// 0.39) first compacts: a grain that drops straight down by h moves h sin θ
-// downhill, which is not sliding; so the layer's creep is measured from
-// 0.25 s on (bench_plugin_grains_slope prints both). Measured (plane host):
-// at 20° 99.3-100 % of the grains creep less than 2 r over the next 0.75 s
-// (mean 0.17-0.19 r, seeds 1-4 and 7); at 50° none do (mean 265 r, seed 7). At 30° such a layer still flows
-// (mean 16 r) at the defaults; with stronger shock propagation (stacking
-// 2) and 8 iterations it creeps 0.7-2 r (seeds 1-4, 7), but only 48-99 % of
-// the grains stay within 2 r by seed: not reliable enough to test.
+// 8 Gauss–Seidel iterations, stacking 0.3, 20 substeps at 24 fps). The loose
+// seeded fill (packing 0.39) first compacts: a grain that drops straight
+// down by h moves h sin θ downhill, which is not sliding; so the layer's
+// creep is measured from 0.25 s on (bench_plugin_grains_slope prints both).
+// Measured (plane host, seed 7): at 20° 100 % of the grains creep less than
+// 2 r over the next 0.75 s; at 30° 96-98 % (seeds 1-6 below); at 50° none
+// (mean 251 r).
+// Before (Jacobi with averaging, 4 iterations) the 30° layer flowed: 0 %
+// kept, mean 16 r.
 #include "grain_scenes.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
@@ -35,18 +35,15 @@ struct Creep {
     float overlap = 0;     // worst seed overlap left by the relaxation
 };
 
-// stacking and iterations: the solver's shock propagation and iteration
-// count (the generator's defaults 0.3 and 4 unless given).
-Creep seeded_layer(float deg, float stacking = 0.3f, int iterations = 4) {
+Creep seeded_layer(float deg, uint64_t seed = 7) {
     const float r = 0.005f, a = glm::radians(deg), dt = 1.0f / 480;
     const glm::vec3 n(std::sin(a), std::cos(a), 0), u(std::cos(a), -std::sin(a), 0);
     SlabSdf slab(n, u, 4 * kSeedSpacing * r + r, 0.1f);
     SolverSettings s;
     s.damping = 1.0f, s.sleep_velocity = 0.005f;
-    s.stacking = stacking, s.iterations = iterations;
     apply(repose_preset("granular"), s);
     GrainSolver solver(s, std::make_shared<PlaneSdf>(n, 0.0f));
-    for (auto& g : seed_grains(slab, glm::vec3(-0.2f), glm::vec3(0.2f), r, 7)) solver.add_grain(glm::vec3(g), g.w);
+    for (auto& g : seed_grains(slab, glm::vec3(-0.2f), glm::vec3(0.2f), r, seed)) solver.add_grain(glm::vec3(g), g.w);
     Creep c;
     c.overlap = solver.relax_overlaps(64, 8);
     for (int k = 0; k < int(0.25f / dt); ++k) solver.substep(dt);
@@ -84,3 +81,20 @@ TEST(SeededLayer, HoldsAtTwentyDegreesAndSlidesAtFifty) {
     EXPECT_GT(steep.mean_r, 20.0);
 }
 
+
+// tan 30° = 0.58 < μs 0.7: the layer must hold in bulk, not only its
+// bottom row (the Jacobi solver's averaged friction let it flow, mean creep
+// 16 r). Measured at the defaults (granular preset, cohesion 0.02), seeds
+// 1-6: 95.7-97.7 % kept (mean 96.5, SD 0.8 %), mean creep 0.32-0.55 r (mean
+// 0.42, SD 0.08 r). Limits: kept >= 90 % (the issue's target; the worst seed
+// is 7 SD above it) and mean creep < 2 r (the "kept" distance; 20 SD above
+// the mean: a layer that starts to flow creeps tens of radii).
+TEST(SeededLayer, HoldsAtThirtyDegrees) {
+    for (uint64_t seed : {1, 2, 3, 4, 5, 6}) {
+        const Creep c = seeded_layer(30, seed);
+        std::printf("30 deg seed %d: %zu grains, %.1f %% kept, mean creep %.2f r\n", int(seed), c.grains,
+                    100 * c.kept, c.mean_r);
+        EXPECT_GE(c.kept, 0.9) << "seed " << seed;
+        EXPECT_LT(c.mean_r, 2.0) << "seed " << seed;
+    }
+}

@@ -31,8 +31,7 @@
 //                     it sets how steep the settled snow stands.
 //   kinetic_friction  μk >= 0, <= static_friction: friction while sliding.
 //   rolling_resistance μr >= 0: friction of a grain-grain contact that a grain
-//                     rests on alone (it could roll over it); caps the pile
-//                     angle near 30° for μs above ~0.5 (test_pile.cpp).
+//                     rests on alone (it could roll over it).
 //   cohesion          0..1: pull between nearly touching grains (wet snow).
 //   repose            "custom" (the four settings above as given) or a dry
 //                     snow's repose preset, "coarse" (39°), "granular" (42°),
@@ -43,11 +42,13 @@
 //   frames            frames simulated (at the host's fps) before output.
 //   substeps          PBD substeps per frame (>= 1); keep the fastest grain
 //                     under one radius per substep.
-//   iterations        constraint iterations per substep (>= 1).
+//   iterations        constraint iterations per substep (>= 1; Gauss–Seidel,
+//                     pbd_solver.h): 8 hold a layer 10 radii thick on a 30°
+//                     slope (test_seeded_layer_on_slope.cpp), 4 do not.
 //   damping           1/s, velocity decay.
 //   sleep_threshold   m/s: grains in contact slower than this stay put.
 //   stacking          shock-propagation strength (0 = off), keeps piles from
-//                     creeping under the Jacobi iterations.
+//                     creeping under the iterations' slow convergence.
 //   host_voxel_size   m; 0 = half the grain radius. Voxel of the host's and
 //                     the snow volume's level sets.
 //   max_grains        refuse radii that would need more grains than this.
@@ -120,7 +121,7 @@ std::vector<ParamDef> grains_params() {
                "39, granular 42, fine 48.5 deg) replacing them."),
         number("frames", SNOWFX_PARAM_INT, 48, 0, 1e6, "", "Frames simulated before output."),
         number("substeps", SNOWFX_PARAM_INT, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
-        number("iterations", SNOWFX_PARAM_INT, 4, 1, 1000, "", "Constraint iterations per substep."),
+        number("iterations", SNOWFX_PARAM_INT, 8, 1, 1000, "", "Constraint iterations per substep."),
         number("damping", SNOWFX_PARAM_FLOAT, 1.0, 0, 1000, "1/s", "Velocity decay rate."),
         number("sleep_threshold", SNOWFX_PARAM_FLOAT, 0.005, 0, 100, "m/s",
                "Grains in contact slower than this do not move."),

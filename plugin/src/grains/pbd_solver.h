@@ -5,19 +5,21 @@
 // applications":
 //   per substep: v += g dt, damp, predict p = x + v dt, find neighbours once
 //   (the lists are reused by every iteration);
-//   per iteration: (1) every grain gathers the non-penetration (and optional
-//   cohesion) corrections of its contacts from the current predictions,
-//   averages them (Jacobi with averaging and over-relaxation, Macklin §4.2),
-//   applies them and projects itself out of the host SDF; (2) a separate
-//   friction pass (Macklin §6) works per contact on the relative tangential
-//   displacement over the substep: it is cancelled entirely while it stays
-//   inside the static cone μs λ, λ the normal correction this contact has
-//   actually applied over the substep, and reduced by at most μk λ once it
-//   slides. Each contact's budget is kept across iterations (an accumulated,
-//   clamped correction, as in sequential-impulse solvers); a grain averages
-//   its grain contacts' requests and combines that with its host contact's
-//   weighted by size (solve_friction), so the host under a sliding layer is
-//   not divided by the count of neighbours moving with it;
+//   per iteration, Gauss–Seidel per colour (pbd_gauss_seidel.cpp, the
+//   default): grains visited cell colour by cell colour, each taking its
+//   share of every contact's correction at once and leaving the partner's
+//   share for it (so every pair correction conserves momentum), then
+//   projecting itself out of the host, then friction per contact (Macklin
+//   §6) on the relative tangential displacement over the substep: cancelled
+//   entirely while it stays inside the static cone μs λ, λ the normal
+//   correction this contact has applied over the substep, and reduced by at
+//   most μk λ once it slides; each contact's budget is kept across
+//   iterations (an accumulated, clamped correction, as in sequential-impulse
+//   solvers). Or (gauss_seidel = false, pbd_jacobi.cpp) Jacobi with
+//   averaging and over-relaxation (Macklin §4.2): every grain averages its
+//   contacts' corrections over their count, which also divides the friction
+//   of a grain in the bulk by its count: a seeded layer 10 r thick flowed
+//   down a 30° slope its μs 0.7 should hold (bench_plugin_grains_slope);
 //   v = (p - x) / dt; grains in contact moving slower than the sleep
 //   threshold keep their old position and fall asleep (Macklin §5.4's
 //   particle sleeping).
@@ -40,16 +42,17 @@
 // iterations, distance and normal together (HostSdf::distance_and_normal,
 // one trilinear stencil for a level set).
 //
-// Gather-style Jacobi: grain i computes its own correction from its
-// neighbours in a fixed order and writes only its own entries (the per-contact
-// budgets are stored on both ends of a contact and evolve identically), so
-// results are bit-identical whatever the thread count.
+// Determinism: Gauss–Seidel runs the cells of one colour in parallel, each
+// task moving only its own grains (colour_schedule.h); Jacobi is
+// gather-style (grain i computes its own correction from its neighbours in a
+// fixed order and writes only its own entries). Either way results are
+// bit-identical whatever the thread count.
 //
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest
 // active grain (only ratios of neighbours' masses matter), so a grain rests
 // on the ones below it almost as on the ground and piles do not creep down
-// under the Jacobi iterations' slow convergence.
+// under the iterations' slow convergence.
 //
 // Grains are spheres of one density (mass ∝ r³) that do not rotate: a
 // contact in the static cone moves its two grains together, so without more
@@ -57,13 +60,12 @@
 // grains then stack into towers). Rolling resistance: a grain-grain contact
 // that one of its grains rests on alone (its only frictional contact) is one
 // that grain could roll over, so its friction is min(μ, μr); with two or
-// more contacts rolling is frustrated and sliding friction applies. The pile
-// angle this gives is measured in tests/plugin_grains/test_pile.cpp: about
-// 9.5°, 16° and 23° for μ = 0.1, 0.2, 0.3 (atan μ: 5.7°, 11.3°, 16.7°; it
-// followed atan μ closely while the host's friction was divided by the
-// contact count, which let the piles' toes slide on the ground).
+// more contacts rolling is frustrated and sliding friction applies. Piles
+// poured with friction alone stand 11-20° above atan μ for μ = 0.1-0.3
+// (test_pile.cpp): the interlocking of grains that cannot rotate.
 #pragma once
 
+#include "grains/colour_schedule.h"
 #include "grains/host_collision.h"
 #include "grains/spatial_hash.h"
 
@@ -76,7 +78,7 @@ namespace snowfx::grains {
 
 struct SolverSettings {
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s²
-    int iterations = 4;                     // constraint iterations per substep, >= 1
+    int iterations = 8;                     // constraint iterations per substep, >= 1
     float static_friction = 0.6f;           // μs >= 0 (grain-grain and grain-host)
     float kinetic_friction = 0.5f;          // μk >= 0, <= μs
     float rolling_resistance = 0.1f;        // μr >= 0: friction of a grain-grain contact a grain could roll over
@@ -86,6 +88,7 @@ struct SolverSettings {
     float sleep_velocity = 0.0f;            // m/s; grains in contact slower than this do not move
     float relaxation = 1.0f;                // SOR factor ω of the averaged Jacobi corrections, (0, 2)
     float stacking = 0.3f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
+    bool gauss_seidel = true;               // false: Jacobi iterations with averaging
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting
@@ -145,9 +148,16 @@ public:
 private:
     bool gather_active(float dt);
     void scale_masses(float r_max);
+    // Jacobi (pbd_jacobi.cpp).
+    void solve_jacobi();
     void solve_contacts();
     void apply_and_collide();
     void solve_friction();
+    // Gauss–Seidel per colour (pbd_gauss_seidel.cpp).
+    void solve_gauss_seidel();
+    void find_mirrors();
+    glm::vec3 take_reactions(uint32_t a);
+    void relax_grain(uint32_t a, float cohesion);
     SubstepStats finish(float dt);
 
     SolverSettings s_;
@@ -190,6 +200,13 @@ private:
     std::vector<uint8_t> candidate_;
     SpatialHash hash_;
     NeighbourLists nbr_;
+    // Gauss–Seidel: each slot's partner slot (the same contact seen from
+    // the other grain), and the sweep order.
+    std::vector<uint32_t> mirror_;
+    ColourSchedule schedule_;
+    // Gauss–Seidel reactions: per slot, the corrections the partner has left
+    // for the slot's grain and it has not taken yet.
+    std::vector<glm::vec3> reaction_;
 };
 
 }  // namespace snowfx::grains

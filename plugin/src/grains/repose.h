@@ -3,17 +3,16 @@
 // fine 48.5°; fluffy 50° is beyond what the solver's piles hold, see
 // repose.cpp).
 //
-// Friction alone cannot get there: the pile angle follows tan θ = μ only up
-// to μ ≈ 0.4 and then saturates near 30° (grains resting on one contact roll
-// off, pbd_solver.h), and raising the rolling resistance instead builds
-// towers of balanced grains under the pour rather than steeper flanks.
-// Snow's steep piles come from its grains sticking (irregular, sintering
-// crystals), which the solver's cohesion stands for: the presets keep the
-// friction (μs 0.7, μk 0.6, μr 0.1) and set the cohesion (0.08-0.2). The table is
-// measured, not derived: piles of 1000 grains poured on a point
-// (tests/plugin_grains/grain_scenes.h pour_pile; survey command in
-// bench/bench_plugin_grains_pile.cpp), flank angle per pile = mean over 8
-// azimuthal sectors; tests/plugin_grains/test_repose.cpp checks it.
+// Friction alone (μs 0.7) pours piles of 39±4.5° whose scatter comes from
+// towers of balanced grains under the pour, and raising the rolling
+// resistance builds more of them. Snow's steep piles come from its grains
+// sticking (irregular, sintering crystals), which the solver's cohesion
+// stands for: the presets keep the friction (μs 0.7, μk 0.6, μr 0.1) and
+// set a small cohesion (0.015-0.04). The table is measured, not derived:
+// piles of 1000 grains poured on a point (tests/plugin_grains/grain_scenes.h
+// pour_pile; survey command in bench/bench_plugin_grains_pile.cpp), flank
+// angle per pile = mean over 8 azimuthal sectors; repose.cpp has the survey
+// and tests/plugin_grains/test_repose.cpp checks it.
 #pragma once
 
 #include "grains/pbd_solver.h"

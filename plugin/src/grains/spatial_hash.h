@@ -43,6 +43,14 @@ public:
     float cell_size() const { return cell_; }
     bool dense() const { return dense_; }
 
+    // The grid cell of a point, and the grains grouped by key: the slots
+    // key_begin(k) .. key_begin(k + 1) hold key k's grains in increasing
+    // index (dense: a key is one cell; sparse: a bucket of cells). For the
+    // Gauss–Seidel colour schedule (colour_schedule.h).
+    glm::ivec3 cell_of(const glm::vec3& p) const { return cell(p); }
+    size_t keys() const { return start_.empty() ? 0 : start_.size() - 1; }
+    uint32_t key_begin(size_t k) const { return start_[k]; }
+
 private:
     static uint32_t mix(int x, int y, int z) {
         uint64_t h = uint64_t(uint32_t(x)) * 0x9e3779b97f4a7c15ull ^ uint64_t(uint32_t(y)) * 0xc2b2ae3d27d4eb4full ^
