@@ -147,6 +147,17 @@ TEST(Wavefront, BatchedDrawsAreTheScalarDraws) {
                 ASSERT_EQ(bits(u2[size_t(k)].y), bits(e2.y)) << "lane " << k;
                 ASSERT_EQ(a[size_t(k)].dimension(), b[size_t(k)].dimension());
             }
+            // The 2D-only and 1D-only draws (camera filter, roulette) continue the same streams.
+            draw_2d(n, ptrs.data(), u2.data());
+            draw_1d(n, ptrs.data(), u1.data());
+            for (int k = 0; k < n; ++k) {
+                const glm::vec2 e2 = b[size_t(k)].get2d();
+                const float e1 = b[size_t(k)].get1d();
+                ASSERT_EQ(bits(u2[size_t(k)].x), bits(e2.x)) << "draw_2d lane " << k << (scalar ? " (scalar)" : "");
+                ASSERT_EQ(bits(u2[size_t(k)].y), bits(e2.y)) << "draw_2d lane " << k;
+                ASSERT_EQ(bits(u1[size_t(k)]), bits(e1)) << "draw_1d lane " << k << (scalar ? " (scalar)" : "");
+                ASSERT_EQ(a[size_t(k)].dimension(), b[size_t(k)].dimension());
+            }
         }
     }
     force_scalar_batch_draws(false);

@@ -13,8 +13,9 @@
 //   (d) scatter: the BSDF dimensions drawn all at once, BSDF sample,
 //       subsurface walk, Russian roulette, next ray.
 // A path draws its sampler dimensions in the order a lone path would
-// (light 1D+2D in (b), BSDF 1D+2D, walk, roulette in (d)) and adds to its
-// radiance in the same order, so batching does not change any result. Rays
+// (light 1D+2D in (b), BSDF 1D+2D, walk, roulette in (d); each stage draws
+// for all its paths at once) and adds to its radiance in the same order,
+// so batching does not change any result. Rays
 // are counted and logged (g_ray_log) when cast: per bounce, the batch's
 // closest-hit rays in lane order, then its shadow rays in lane order (per
 // 4×4 block of camera lanes, packet lanes first at the first bounce).
@@ -96,6 +97,7 @@ struct PathStages {
     std::vector<PathState> paths;
     std::vector<int> live, next_live, shadow_queue;
     std::vector<int> nee_lanes;            // (b): paths that sample a light
+    std::vector<int> roulette_lanes;       // (d): paths that play Russian roulette
     std::vector<Sampler*> draw_samplers;   // draw(): the lanes' samplers
     std::vector<float> u1;                 // draw(): per lane, a 1D then a 2D dimension
     std::vector<glm::vec2> u2;
@@ -294,7 +296,8 @@ struct PathStages {
         shadow_queue.clear();
     }
 
-    // (d) Returns false when the path ends here.
+    // (d) Returns false when the path ends here; past depth 2 the path is
+    // queued in roulette_lanes for roulette() to decide.
     // uc, u: the path's BSDF dimensions.
     bool scatter(PathState& ps, int depth, float uc, glm::vec2 u) {
         PathResult& r = *ps.r;
@@ -334,13 +337,26 @@ struct PathStages {
             }
         }
 
-        if (depth >= 2) {
-            const float q = std::max(0.0f, 1 - max_component(ps.beta));
-            if (sampler.get1d() < q) return false;
-            ps.beta /= 1 - q;
-        }
+        // The ray is spawned before roulette decides (it is dropped if the path ends).
         ps.ray = spawn_ray(hit, wi);
+        if (depth >= 2) roulette_lanes.push_back(int(&ps - paths.data()));
         return true;
+    }
+
+    // (d) Russian roulette of the paths in roulette_lanes, their 1D dimensions
+    // drawn all at once; survivors (in lane order) are appended to next_live.
+    void roulette() {
+        draw_samplers.resize(roulette_lanes.size());
+        u1.resize(roulette_lanes.size());
+        for (size_t j = 0; j < roulette_lanes.size(); ++j) draw_samplers[j] = paths[size_t(roulette_lanes[j])].sampler;
+        draw_1d(int(roulette_lanes.size()), draw_samplers.data(), u1.data());
+        for (size_t j = 0; j < roulette_lanes.size(); ++j) {
+            PathState& ps = paths[size_t(roulette_lanes[j])];
+            const float q = std::max(0.0f, 1 - max_component(ps.beta));
+            if (u1[j] < q) continue;
+            ps.beta /= 1 - q;
+            next_live.push_back(roulette_lanes[j]);
+        }
     }
 
     void trace(int n, const Ray* camera_rays, const bool* active, Sampler* const* samplers, bool camera_blocks,
@@ -374,8 +390,18 @@ struct PathStages {
             occlude(depth == 0 && camera_blocks);
             draw(live);
             next_live.clear();
-            for (size_t j = 0; j < live.size(); ++j)
-                if (scatter(paths[size_t(live[j])], depth, u1[j], u2[j])) next_live.push_back(live[j]);
+            roulette_lanes.clear();
+            // Paths past roulette depth go to roulette_lanes instead of next_live
+            // (a subsurface exit skips roulette, as a lone path's).
+            for (size_t j = 0; j < live.size(); ++j) {
+                PathState& ps = paths[size_t(live[j])];
+                const size_t queued = roulette_lanes.size();
+                if (scatter(ps, depth, u1[j], u2[j]) && roulette_lanes.size() == queued) next_live.push_back(live[j]);
+            }
+            const size_t exits = next_live.size();
+            roulette();
+            // Back to lane order (the ray log relies on it).
+            std::inplace_merge(next_live.begin(), next_live.begin() + std::ptrdiff_t(exits), next_live.end());
             live.swap(next_live);
         }
     }

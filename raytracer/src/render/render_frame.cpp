@@ -33,6 +33,7 @@
 #include "render/frame_scene.h"
 #include "render/integrator.h"
 #include "render/sampler.h"
+#include "render/sampler_batch.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -352,16 +353,26 @@ Film render_frame(const FrameJob& job) {
             lane_slot[lane] = (by + k / kBlock) * kTile + bx + k % kBlock;
             samplers[lane] = &px[lane_slot[lane]].sampler;
         }
+        Sampler* active_samplers[kLanes];
+        glm::vec2 filter_u[kLanes];
         bool stopped = false;
         for (int s = 0; s < job.spp && !stopped; ++s) {
             if (job.cancel && job.cancel->load()) { cancelled = stopped = true; break; }
+            // The filter dimensions of all active lanes drawn at once (sampler_batch.h).
+            int n_active = 0;
             for (int lane = 0; lane < kLanes; ++lane) {
                 const int slot = lane_slot[lane];
                 active[lane] = todo[slot];
                 if (!active[lane]) continue;
+                px[slot].sampler.start_sample(uint32_t(s));
+                active_samplers[n_active++] = samplers[lane];
+            }
+            draw_2d(n_active, active_samplers, filter_u);
+            for (int lane = 0, j = 0; lane < kLanes; ++lane) {
+                if (!active[lane]) continue;
+                const int slot = lane_slot[lane];
                 Sampler& sampler = px[slot].sampler;
-                sampler.start_sample(uint32_t(s));
-                const glm::vec2 off = filter.sample(sampler.get2d());
+                const glm::vec2 off = filter.sample(filter_u[j++]);
                 // Dimensions a pinhole / a still camera does not read are skipped, not drawn.
                 glm::vec2 lens(0.5f);
                 if (camera.has_lens()) lens = sampler.get2d();

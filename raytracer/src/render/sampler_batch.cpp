@@ -83,8 +83,13 @@ SNOWFX_DRAW_TARGET inline __m256i sobol1_reversed_x8(__m256i i) {
     return r;
 }
 
-// Eight lanes of draw_1d_2d.
-SNOWFX_DRAW_TARGET void draw_1d_2d_x8(Sampler* const* s, float* u1, glm::vec2* u2) {
+// The state of eight samplers, each advanced by `consumed` dimensions.
+struct Lanes8 {
+    __m512i seed;
+    __m256i index, dim;
+};
+
+SNOWFX_DRAW_TARGET inline Lanes8 load_lanes_x8(Sampler* const* s, uint32_t consumed) {
     alignas(64) uint64_t seeds[8];
     alignas(32) uint32_t ir[8], dim[8];
     for (int k = 0; k < 8; ++k) {
@@ -92,29 +97,56 @@ SNOWFX_DRAW_TARGET void draw_1d_2d_x8(Sampler* const* s, float* u1, glm::vec2* u
         ir[k] = SamplerBatchAccess::index_reversed(*s[k]);
         uint32_t& d = SamplerBatchAccess::dimension(*s[k]);
         dim[k] = d;
-        d += 3;
+        d += consumed;
     }
-    const __m512i seed = _mm512_load_si512(seeds);
-    const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(ir));
-    const __m256i d0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(dim));
-    // get1d at dimension d.
-    const __m512i h1 = dimension_hash_x8(seed, d0);
-    const __m256i i1 = reverse_x8(lk_x8(index, low32(h1)));
-    const __m256 v1 = to_unit_x8(reverse_x8(lk_x8(i1, high32(h1))));
-    // get2d at dimensions d + 1, d + 2.
-    const __m512i h = dimension_hash_x8(seed, _mm256_add_epi32(d0, _mm256_set1_epi32(1)));
-    const __m256i i2 = reverse_x8(lk_x8(index, low32(h)));
+    return {_mm512_load_si512(seeds), _mm256_load_si256(reinterpret_cast<const __m256i*>(ir)),
+            _mm256_load_si256(reinterpret_cast<const __m256i*>(dim))};
+}
+
+// Sampler::get1d at dimensions d.
+SNOWFX_DRAW_TARGET inline __m256 get1d_x8(const Lanes8& l, __m256i d) {
+    const __m512i h = dimension_hash_x8(l.seed, d);
+    const __m256i i = reverse_x8(lk_x8(l.index, low32(h)));
+    return to_unit_x8(reverse_x8(lk_x8(i, high32(h))));
+}
+
+// Sampler::get2d at dimensions d, d + 1: x and y.
+SNOWFX_DRAW_TARGET inline void get2d_x8(const Lanes8& l, __m256i d, __m256* vx, __m256* vy) {
+    const __m512i h = dimension_hash_x8(l.seed, d);
+    const __m256i i = reverse_x8(lk_x8(l.index, low32(h)));
     const __m256i h2 = low32(mix64_x8(h));
-    const __m256 vx = to_unit_x8(reverse_x8(lk_x8(i2, high32(h))));
-    const __m256 vy = to_unit_x8(reverse_x8(lk_x8(sobol1_reversed_x8(i2), h2)));
-    alignas(32) float a[8], x[8], y[8];
-    _mm256_store_ps(a, v1);
+    *vx = to_unit_x8(reverse_x8(lk_x8(i, high32(h))));
+    *vy = to_unit_x8(reverse_x8(lk_x8(sobol1_reversed_x8(i), h2)));
+}
+
+SNOWFX_DRAW_TARGET inline void store_2d_x8(__m256 vx, __m256 vy, glm::vec2* u2) {
+    alignas(32) float x[8], y[8];
     _mm256_store_ps(x, vx);
     _mm256_store_ps(y, vy);
-    for (int k = 0; k < 8; ++k) {
-        u1[k] = a[k];
-        u2[k] = {x[k], y[k]};
-    }
+    for (int k = 0; k < 8; ++k) u2[k] = {x[k], y[k]};
+}
+
+// Eight lanes of draw_1d_2d.
+SNOWFX_DRAW_TARGET void draw_1d_2d_x8(Sampler* const* s, float* u1, glm::vec2* u2) {
+    const Lanes8 l = load_lanes_x8(s, 3);
+    _mm256_storeu_ps(u1, get1d_x8(l, l.dim));
+    __m256 vx, vy;
+    get2d_x8(l, _mm256_add_epi32(l.dim, _mm256_set1_epi32(1)), &vx, &vy);
+    store_2d_x8(vx, vy, u2);
+}
+
+// Eight lanes of draw_1d.
+SNOWFX_DRAW_TARGET void draw_1d_x8(Sampler* const* s, float* u1) {
+    const Lanes8 l = load_lanes_x8(s, 1);
+    _mm256_storeu_ps(u1, get1d_x8(l, l.dim));
+}
+
+// Eight lanes of draw_2d.
+SNOWFX_DRAW_TARGET void draw_2d_x8(Sampler* const* s, glm::vec2* u2) {
+    const Lanes8 l = load_lanes_x8(s, 2);
+    __m256 vx, vy;
+    get2d_x8(l, l.dim, &vx, &vy);
+    store_2d_x8(vx, vy, u2);
 }
 
 }  // namespace
@@ -130,6 +162,20 @@ void draw_1d_2d(int n, Sampler* const* s, float* u1, glm::vec2* u2) {
         u1[k] = s[k]->get1d();
         u2[k] = s[k]->get2d();
     }
+}
+
+void draw_1d(int n, Sampler* const* s, float* u1) {
+    int k = 0;
+    if (batch_draws_vectorized())
+        for (; k + 8 <= n; k += 8) draw_1d_x8(s + k, u1 + k);
+    for (; k < n; ++k) u1[k] = s[k]->get1d();
+}
+
+void draw_2d(int n, Sampler* const* s, glm::vec2* u2) {
+    int k = 0;
+    if (batch_draws_vectorized())
+        for (; k + 8 <= n; k += 8) draw_2d_x8(s + k, u2 + k);
+    for (; k < n; ++k) u2[k] = s[k]->get2d();
 }
 
 }  // namespace snowfx::render

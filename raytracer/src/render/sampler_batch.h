@@ -14,8 +14,11 @@ namespace snowfx::render {
 
 // For each k < n: u1[k] = s[k]->get1d(), then u2[k] = s[k]->get2d().
 void draw_1d_2d(int n, Sampler* const* s, float* u1, glm::vec2* u2);
+// For each k < n: u1[k] = s[k]->get1d() (draw_1d), or u2[k] = s[k]->get2d() (draw_2d).
+void draw_1d(int n, Sampler* const* s, float* u1);
+void draw_2d(int n, Sampler* const* s, glm::vec2* u2);
 
-// Whether draw_1d_2d runs the vector code on this CPU; force_scalar (tests)
+// Whether the draws run the vector code on this CPU; force_scalar (tests)
 // makes it use the scalar code from now on.
 bool batch_draws_vectorized();
 void force_scalar_batch_draws(bool force_scalar);
