@@ -352,6 +352,27 @@ bool RenderGeometry::intersect(const Ray& ray, SurfaceHit* hit) const {
     return true;
 }
 
+namespace {
+
+// The 16 lanes of an Embree packet from our rays; valid[k] = -1 for the
+// active lanes, 0 for the others (Embree skips those).
+void fill_ray16(const Ray* rays, const bool* active, int* valid, RTCRay16& r) {
+    for (int k = 0; k < 16; ++k) {
+        const Ray& ray = rays[k];
+        valid[k] = active[k] ? -1 : 0;
+        r.org_x[k] = ray.o.x; r.org_y[k] = ray.o.y; r.org_z[k] = ray.o.z;
+        r.dir_x[k] = ray.d.x; r.dir_y[k] = ray.d.y; r.dir_z[k] = ray.d.z;
+        r.tnear[k] = 0;
+        r.tfar[k] = ray.tmax;
+        r.time[k] = ray.time;
+        r.mask[k] = 0xFFFFFFFFu;
+        r.id[k] = 0;
+        r.flags[k] = 0;
+    }
+}
+
+}  // namespace
+
 void RenderGeometry::intersect_packet_embree(const Ray* rays, const bool* active, EmbreeHit* eh, bool* found) const {
     static_assert(kPacket == 16, "rtcIntersect16");
     RTCIntersectContext ctx;
@@ -359,17 +380,8 @@ void RenderGeometry::intersect_packet_embree(const Ray* rays, const bool* active
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) int valid[16];
     RTCRayHit16 rh;
+    fill_ray16(rays, active, valid, rh.ray);
     for (int k = 0; k < 16; ++k) {
-        const Ray& r = rays[k];
-        valid[k] = active[k] ? -1 : 0;
-        rh.ray.org_x[k] = r.o.x; rh.ray.org_y[k] = r.o.y; rh.ray.org_z[k] = r.o.z;
-        rh.ray.dir_x[k] = r.d.x; rh.ray.dir_y[k] = r.d.y; rh.ray.dir_z[k] = r.d.z;
-        rh.ray.tnear[k] = 0;
-        rh.ray.tfar[k] = r.tmax;
-        rh.ray.time[k] = r.time;
-        rh.ray.mask[k] = 0xFFFFFFFFu;
-        rh.ray.id[k] = 0;
-        rh.ray.flags[k] = 0;
         rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
@@ -418,18 +430,7 @@ void RenderGeometry::occluded_packet(const Ray* rays, const bool* active, bool* 
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) int valid[16];
     RTCRay16 r;
-    for (int k = 0; k < 16; ++k) {
-        const Ray& ray = rays[k];
-        valid[k] = active[k] ? -1 : 0;
-        r.org_x[k] = ray.o.x; r.org_y[k] = ray.o.y; r.org_z[k] = ray.o.z;
-        r.dir_x[k] = ray.d.x; r.dir_y[k] = ray.d.y; r.dir_z[k] = ray.d.z;
-        r.tnear[k] = 0;
-        r.tfar[k] = ray.tmax;
-        r.time[k] = ray.time;
-        r.mask[k] = 0xFFFFFFFFu;
-        r.id[k] = 0;
-        r.flags[k] = 0;
-    }
+    fill_ray16(rays, active, valid, r);
     rtcOccluded16(valid, top_, &ctx, &r);
     for (int k = 0; k < 16; ++k) occluded[k] = active[k] && r.tfar[k] < 0;
 }
