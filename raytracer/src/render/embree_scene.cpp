@@ -371,13 +371,20 @@ void fill_ray16(const Ray* rays, const bool* active, int* valid, RTCRay16& r) {
     }
 }
 
+// Context for a packet of coherent rays (a pixel block's camera rays, their
+// sun shadow rays).
+RTCIntersectContext coherent_context() {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    return ctx;
+}
+
 }  // namespace
 
 void RenderGeometry::intersect_packet_embree(const Ray* rays, const bool* active, EmbreeHit* eh, bool* found) const {
     static_assert(kPacket == 16, "rtcIntersect16");
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext ctx = coherent_context();
     alignas(64) int valid[16];
     RTCRayHit16 rh;
     fill_ray16(rays, active, valid, rh.ray);
@@ -425,9 +432,7 @@ bool RenderGeometry::occluded(const Ray& ray) const {
 
 void RenderGeometry::occluded_packet(const Ray* rays, const bool* active, bool* occluded) const {
     static_assert(kPacket == 16, "rtcOccluded16");
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext ctx = coherent_context();
     alignas(64) int valid[16];
     RTCRay16 r;
     fill_ray16(rays, active, valid, r);
