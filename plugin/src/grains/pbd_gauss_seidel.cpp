@@ -123,21 +123,7 @@ void GrainSolver::relax_grain(uint32_t i, float cohesion) {
     count_[i] = n;
     if (n) touching_[i] = 1;
 
-    // The host takes no share: its correction is applied in full.
-    host_depth_[i] = -1;
-    if (near_host_[i]) {
-        glm::vec3 nrm;
-        const float depth = ri - host_->distance_and_normal(xi + di, nrm);
-        if (depth > -kTouch * ri) {
-            if (depth > 0) {
-                di += depth * nrm;
-                host_lambda_[i] += depth;
-            }
-            host_depth_[i] = std::max(depth, 0.0f);
-            host_normal_[i] = nrm;
-            touching_[i] = 1;
-        }
-    }
+    di = collide_host(i, di);
 
     // Friction (Macklin §6) on the relative tangential displacement over
     // the substep; rolling resistance as in the Jacobi solver (a contact one

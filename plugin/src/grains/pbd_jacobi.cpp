@@ -70,21 +70,7 @@ void GrainSolver::apply_and_collide() {
             d += delta_[i] * (omega / float(count_[i]));
             touching_[i] = 1;
         }
-        host_depth_[i] = -1;
-        if (near_host_[i]) {
-            glm::vec3 nrm;
-            float depth = r_a_[i] - host_->distance_and_normal(x_a_[i] + d, nrm);
-            if (depth > -kTouch * r_a_[i]) {
-                if (depth > 0) {
-                    d += depth * nrm;
-                    host_lambda_[i] += depth;  // the host takes no share: applied in full
-                }
-                host_depth_[i] = std::max(depth, 0.0f);
-                host_normal_[i] = nrm;
-                touching_[i] = 1;
-            }
-        }
-        d_[i] = d;
+        d_[i] = collide_host(uint32_t(i), d);
     });
 }
 

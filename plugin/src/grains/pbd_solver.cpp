@@ -203,6 +203,26 @@ bool GrainSolver::gather_active(float dt) {
     return true;
 }
 
+// The host contact of active grain a displaced by d: pushed out in full
+// (the host takes no share), λ accumulated, and the contact remembered for
+// friction while within kTouch of touching. Returns the new displacement.
+glm::vec3 GrainSolver::collide_host(uint32_t a, glm::vec3 d) {
+    host_depth_[a] = -1;
+    if (!near_host_[a]) return d;
+    glm::vec3 nrm;
+    const float depth = r_a_[a] - host_->distance_and_normal(x_a_[a] + d, nrm);
+    if (depth > -detail::kTouch * r_a_[a]) {
+        if (depth > 0) {
+            d += depth * nrm;
+            host_lambda_[a] += depth;
+        }
+        host_depth_[a] = std::max(depth, 0.0f);
+        host_normal_[a] = nrm;
+        touching_[a] = 1;
+    }
+    return d;
+}
+
 SubstepStats GrainSolver::finish(float dt) {
     const float sleep2 = s_.sleep_velocity * s_.sleep_velocity;
     const float inv_dt = 1.0f / dt;
@@ -313,11 +333,11 @@ float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) 
     return worst;
 }
 
-size_t GrainSolver::remove_outside(const glm::vec3& lo, const glm::vec3& hi) {
+template <class Drop>
+size_t GrainSolver::remove_grains(Drop&& drop) {
     size_t out = 0;
     for (size_t i = 0; i < size(); ++i) {
-        const glm::vec3 p = x_[i];
-        if (p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x > hi.x || p.y > hi.y || p.z > hi.z) continue;
+        if (drop(x_[i])) continue;
         x_[out] = x_[i], v_[out] = v_[i], r_[out] = r_[i], w_[out] = w_[i], asleep_[out] = asleep_[i];
         ++out;
     }
@@ -326,16 +346,14 @@ size_t GrainSolver::remove_outside(const glm::vec3& lo, const glm::vec3& hi) {
     return removed;
 }
 
+size_t GrainSolver::remove_outside(const glm::vec3& lo, const glm::vec3& hi) {
+    return remove_grains([&](const glm::vec3& p) {
+        return p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x > hi.x || p.y > hi.y || p.z > hi.z;
+    });
+}
+
 size_t GrainSolver::remove_below(float y) {
-    size_t out = 0;
-    for (size_t i = 0; i < size(); ++i) {
-        if (x_[i].y < y) continue;
-        x_[out] = x_[i], v_[out] = v_[i], r_[out] = r_[i], w_[out] = w_[i], asleep_[out] = asleep_[i];
-        ++out;
-    }
-    size_t removed = size() - out;
-    x_.resize(out), v_.resize(out), r_.resize(out), w_.resize(out), asleep_.resize(out);
-    return removed;
+    return remove_grains([&](const glm::vec3& p) { return p.y < y; });
 }
 
 }  // namespace snowfx::grains

@@ -148,6 +148,11 @@ public:
 private:
     bool gather_active(float dt);
     void scale_masses(float r_max);
+    // Host contact of active grain a at displacement d (both solvers).
+    glm::vec3 collide_host(uint32_t a, glm::vec3 d);
+    // Removes the grains whose position drop(x) is true; keeps the others' order.
+    template <class Drop>
+    size_t remove_grains(Drop&& drop);
     // Jacobi (pbd_jacobi.cpp).
     void solve_jacobi();
     void solve_contacts();

@@ -113,11 +113,16 @@ struct PathStages {
     // The next 1D and 2D dimensions of each of `lanes`' samplers, into u1, u2
     // (a light choice and sample, or a lobe choice and BSDF sample), all at once.
     void draw(const std::vector<int>& lanes) {
+        gather_samplers(lanes);
+        u2.resize(lanes.size());
+        draw_1d_2d(int(lanes.size()), draw_samplers.data(), u1.data(), u2.data());
+    }
+
+    // draw_samplers = the samplers of `lanes`; u1 sized to match.
+    void gather_samplers(const std::vector<int>& lanes) {
         draw_samplers.resize(lanes.size());
         u1.resize(lanes.size());
-        u2.resize(lanes.size());
         for (size_t j = 0; j < lanes.size(); ++j) draw_samplers[j] = paths[size_t(lanes[j])].sampler;
-        draw_1d_2d(int(lanes.size()), draw_samplers.data(), u1.data(), u2.data());
     }
 
     // (a) Camera rays: packets of 16 lanes (blocks) or one by one.
@@ -346,9 +351,7 @@ struct PathStages {
     // (d) Russian roulette of the paths in roulette_lanes, their 1D dimensions
     // drawn all at once; survivors (in lane order) are appended to next_live.
     void roulette() {
-        draw_samplers.resize(roulette_lanes.size());
-        u1.resize(roulette_lanes.size());
-        for (size_t j = 0; j < roulette_lanes.size(); ++j) draw_samplers[j] = paths[size_t(roulette_lanes[j])].sampler;
+        gather_samplers(roulette_lanes);
         draw_1d(int(roulette_lanes.size()), draw_samplers.data(), u1.data());
         for (size_t j = 0; j < roulette_lanes.size(); ++j) {
             PathState& ps = paths[size_t(roulette_lanes[j])];
