@@ -8,8 +8,10 @@
 //      then its shadow rays in lane order (the first bounce's sun rays of a
 //      block, one packet, before the block's other shadow rays));
 //   2. the path tracer's rays/s and samples/s, in the same run;
-// ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up.
-// Usage: bench_render [--spp N] [--images DIR] [--render-only THREADS]
+// ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up. Per thread
+// count, replay and render alternate --repeat times (default 3): each pair's
+// ratio, and their median (raw Embree swings between runs on a shared machine).
+// Usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS]
 //   --images DIR: also renders preview PNGs of the dragon under sun + sky and
 //   under a procedural HDR environment; --render-only: only the path-tracer
 //   render (no recording, no replay), for profiling with perf.
@@ -24,15 +26,20 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <sys/resource.h>
 #include <xmmintrin.h>
 #include <pmmintrin.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <filesystem>
 #include <iostream>
+#include <vector>
 
 using namespace snowfx;
 using namespace snowfx::bench;
@@ -81,8 +88,9 @@ std::string write_env_map(const std::string& dir) {
     return path;
 }
 
-render::Film render_bench(const Bench& b, int spp, int threads) {
+render::Film render_bench(const Bench& b, int spp, int threads, std::function<void(double)> progress = {}) {
     render::FrameJob job;
+    job.progress = std::move(progress);
     job.scene = &b.scene;
     job.geometry = &b.geo;
     job.camera = b.scene.camera;
@@ -98,9 +106,17 @@ double cpu_seconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-double replay(const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& rays, int threads) {
+long minor_faults() {
+    rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_minflt;
+}
+
+// Wall and process CPU seconds of rtcIntersect1 / rtcOccluded1 over `rays`.
+struct ReplayTime { double wall, cpu; };
+ReplayTime replay(const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& rays, int threads) {
     tbb::task_arena arena(threads);
-    const double t0 = now();
+    const double t0 = now(), cpu0 = cpu_seconds();
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
             _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -121,7 +137,7 @@ double replay(const render::RenderGeometry& rg, const std::vector<render::Record
             }
         });
     });
-    return now() - t0;
+    return {now() - t0, cpu_seconds() - cpu0};
 }
 
 }  // namespace
@@ -130,12 +146,17 @@ int main(int argc, char** argv) {
     int spp = 2;
     std::string images;
     int render_only = 0;
+    int repeat = 3;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--spp" && i + 1 < argc) spp = std::atoi(argv[++i]);
         else if (a == "--images" && i + 1 < argc) images = argv[++i];
         else if (a == "--render-only" && i + 1 < argc) render_only = std::atoi(argv[++i]);
-        else { std::cerr << "usage: bench_render [--spp N] [--images DIR] [--render-only THREADS]\n"; return 2; }
+        else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+        else {
+            std::cerr << "usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS]\n";
+            return 2;
+        }
     }
     auto dragon = load_dragon();
     if (!dragon) return 1;
@@ -144,18 +165,33 @@ int main(int argc, char** argv) {
     setup(b, dragon, 1280, 720);
     sun_and_sky(b.scene);
     if (render_only > 0) {
-        // Process CPU time as well: on a shared machine it is less disturbed
-        // by other jobs than the wall time (it includes the scene build).
-        const double cpu0 = cpu_seconds();
-        const render::Film f = render_bench(b, spp, render_only);
+        // Process CPU time and minor page faults from the first finished tile
+        // (the scene is built by then) to the end: on a shared machine CPU
+        // time is less disturbed by other jobs than the wall time. With
+        // SNOWFX_PERF_CTL=<fifo> ("perf record -D -1 --control fifo:<fifo>")
+        // the profile is enabled there too, so it holds the render alone.
+        const char* perf_ctl = std::getenv("SNOWFX_PERF_CTL");
+        FILE* ctl = perf_ctl ? std::fopen(perf_ctl, "w") : nullptr;
+        double cpu0 = 0;
+        long faults0 = 0;
+        bool started = false;
+        const render::Film f = render_bench(b, spp, render_only, [&](double) {
+            if (started) return;
+            started = true;
+            if (ctl) { std::fputs("enable\n", ctl); std::fflush(ctl); }
+            cpu0 = cpu_seconds();
+            faults0 = minor_faults();
+        });
         const double cpu = cpu_seconds() - cpu0;
+        const long faults = minor_faults() - faults0;
+        if (ctl) { std::fputs("disable\n", ctl); std::fclose(ctl); }
         const double rays = std::stod(f.metadata.at("snowfx:rays"));
         const double secs = std::stod(f.metadata.at("snowfx:render_seconds"));
         const double build = std::stod(f.metadata.at("snowfx:build_seconds"));
-        std::printf("threads %d: path tracer %.2f Mrays/s, %.3f Msamples/s (%d spp, %.2f s; CPU %.2f s incl. %.2f s "
-                    "build)\n",
-                    render_only, rays / secs / 1e6, double(f.width) * f.height * spp / secs / 1e6, spp, secs, cpu,
-                    build);
+        std::printf("threads %d: path tracer %.2f Mrays/s, %.3f Msamples/s (%d spp, %.2f s + %.2f s build; render CPU "
+                    "%.3f s, %ld minor page faults after the first tile)\n",
+                    render_only, rays / secs / 1e6, double(f.width) * f.height * spp / secs / 1e6, spp, secs, build, cpu,
+                    faults);
         return 0;
     }
 
@@ -169,23 +205,47 @@ int main(int argc, char** argv) {
     for (auto& r : log) n_shadow += r.shadow;
     std::printf("recorded %zu rays (%zu shadow) from 1 spp\n", log.size(), n_shadow);
 
+    // Raw Embree rates swing by a third between runs on a shared machine:
+    // the replay and the render alternate `repeat` times per thread count,
+    // each pair's ratio is reported and their median is the figure. The ratio
+    // of the rates per CPU second (process CPU time: preemption by other
+    // jobs does not count) is given too: it is what a dedicated machine sees.
     render::RenderGeometry rg(b.geo, [](const std::string&, const std::string&) { return 0; },
                               [](int) { return false; });
-    double raw[3] = {0, 0, 0}, pt_rays[3] = {0, 0, 0}, pt_samples[3] = {0, 0, 0};
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const size_t n = v.size();
+        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    double raw_median[3] = {0, 0, 0}, samples_median[3] = {0, 0, 0};
     for (int threads : {1, 2}) {
-        const double t = replay(rg, log, threads);
-        raw[threads] = log.size() / t;
-        const render::Film f = render_bench(b, spp, threads);
-        const double rays = std::stod(f.metadata.at("snowfx:rays"));
-        const double secs = std::stod(f.metadata.at("snowfx:render_seconds"));
-        pt_rays[threads] = rays / secs;
-        pt_samples[threads] = double(f.width) * f.height * spp / secs;
-        std::printf("threads %d: raw Embree %.2f Mrays/s | path tracer %.2f Mrays/s, %.3f Msamples/s (%d spp, %.2f s "
-                    "+ %.2f s scene build) | ratio %.2f\n",
-                    threads, raw[threads] / 1e6, pt_rays[threads] / 1e6, pt_samples[threads] / 1e6, spp, secs, std::stod(f.metadata.at("snowfx:build_seconds")),
-                    pt_rays[threads] / raw[threads]);
+        std::vector<double> raw, pt_rays, pt_samples, ratio, cpu_ratio;
+        for (int i = 0; i < repeat; ++i) {
+            const ReplayTime rt = replay(rg, log, threads);
+            raw.push_back(double(log.size()) / rt.wall);
+            const render::Film f = render_bench(b, spp, threads);
+            const double rays = std::stod(f.metadata.at("snowfx:rays"));
+            const double secs = std::stod(f.metadata.at("snowfx:render_seconds"));
+            const double cpu = std::stod(f.metadata.at("snowfx:render_cpu_seconds"));
+            pt_rays.push_back(rays / secs);
+            pt_samples.push_back(double(f.width) * f.height * spp / secs);
+            ratio.push_back(pt_rays.back() / raw.back());
+            cpu_ratio.push_back((rays / cpu) / (double(log.size()) / rt.cpu));
+            std::printf("threads %d, pair %d: raw Embree %.2f Mrays/s | path tracer %.2f Mrays/s, %.3f Msamples/s "
+                        "(%d spp, %.2f s + %.2f s scene build) | ratio %.2f (per CPU second %.2f)\n",
+                        threads, i + 1, raw.back() / 1e6, pt_rays.back() / 1e6, pt_samples.back() / 1e6, spp, secs,
+                        std::stod(f.metadata.at("snowfx:build_seconds")), ratio.back(), cpu_ratio.back());
+        }
+        raw_median[threads] = median(raw);
+        samples_median[threads] = median(pt_samples);
+        std::printf("threads %d, median of %d: raw Embree %.2f Mrays/s | path tracer %.2f Mrays/s, %.3f Msamples/s | "
+                    "ratio %.2f (min %.2f, max %.2f; per CPU second %.2f)\n",
+                    threads, repeat, raw_median[threads] / 1e6, median(pt_rays) / 1e6, samples_median[threads] / 1e6,
+                    median(ratio), *std::min_element(ratio.begin(), ratio.end()),
+                    *std::max_element(ratio.begin(), ratio.end()), median(cpu_ratio));
     }
-    std::printf("speed-up 1 -> 2 threads: raw %.2fx, path tracer %.2fx\n", raw[2] / raw[1], pt_samples[2] / pt_samples[1]);
+    std::printf("speed-up 1 -> 2 threads (medians): raw %.2fx, path tracer %.2fx\n", raw_median[2] / raw_median[1],
+                samples_median[2] / samples_median[1]);
 
     if (!images.empty()) {
         std::filesystem::create_directories(images);
@@ -201,6 +261,7 @@ int main(int argc, char** argv) {
         p.scene.lights = {env};
         f = render_bench(p, 64, 0);
         render::write_png(f, images + "/dragon_env.png", "ACES 1.0 SDR", 0.0);
+        render::write_exr(f, images + "/dragon_env.exr");
         std::printf("dragon environment: %.1f s\n", f.seconds);
 
         // Material spheres: diffuse, coated diffuse, gold, ice; sun + sky.
@@ -245,6 +306,7 @@ int main(int argc, char** argv) {
         sun_and_sky(m.scene);
         f = render_bench(m, 128, 0);
         render::write_png(f, images + "/materials_sun_sky.png", "ACES 1.0 SDR", 3.0);
+        render::write_exr(f, images + "/materials_sun_sky.exr");
         std::printf("materials sun+sky: %.1f s, nan %llu\n", f.seconds, (unsigned long long)f.nan_samples);
     }
     return 0;

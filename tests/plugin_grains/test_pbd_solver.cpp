@@ -295,11 +295,12 @@ TEST(GrainSolver, CohesionLetsAWallStand) {
 
 // Same inputs, different thread counts: bit-identical positions.
 TEST(GrainSolver, DeterministicAcrossThreadCounts) {
-    auto run = [](int threads) {
+    auto run = [](int threads, bool rotation) {
         tbb::task_arena arena(threads);
         std::vector<glm::vec3> out;
         arena.execute([&] {
             SolverSettings s;
+            s.rotation = rotation;
             s.cohesion = 0.2f;
             s.damping = 0.5f;
             s.sleep_velocity = 0.002f;
@@ -310,13 +311,17 @@ TEST(GrainSolver, DeterministicAcrossThreadCounts) {
             solver.relax_overlaps(2, 4);
             for (int k = 0; k < 100; ++k) solver.substep(1.0f / 400);
             out = solver.positions();
+            // Rotating grains: their angular velocities too.
+            if (rotation) out.insert(out.end(), solver.angular_velocities().begin(), solver.angular_velocities().end());
         });
         return out;
     };
-    auto one = run(1), two = run(2), four = run(4);
-    ASSERT_EQ(one.size(), two.size());
-    EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(glm::vec3)));
-    EXPECT_EQ(0, std::memcmp(one.data(), four.data(), one.size() * sizeof(glm::vec3)));
+    for (bool rotation : {false, true}) {
+        auto one = run(1, rotation), two = run(2, rotation), four = run(4, rotation);
+        ASSERT_EQ(one.size(), two.size());
+        EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(glm::vec3))) << "rotation " << rotation;
+        EXPECT_EQ(0, std::memcmp(one.data(), four.data(), one.size() * sizeof(glm::vec3))) << "rotation " << rotation;
+    }
 }
 
 static std::string message_of(const std::function<void()>& f) {

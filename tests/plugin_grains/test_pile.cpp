@@ -2,27 +2,35 @@
 // until steady): the flank angle follows the friction coefficient.
 //
 // Prediction: a pile poured from above fails by its surface layer sliding
-// over the grains beneath, so its flank cannot stand flatter than the
-// Coulomb angle of the grain-grain contact, tan θ = μ (the "sliding-limited"
-// repose of Nedderman, Statics and kinematics of granular materials, 1992;
-// the PBD friction here is exact Coulomb per contact, see pbd_solver.h).
-// It may stand steeper: the grains do not rotate, so a grain resting in the
-// pocket of three others must climb out to move (rolling is only modelled
-// for a grain on a single contact, resisted by μr), and such interlocking
-// raises piles of non-rotating spheres above atan μ (Zhou et al. 1999,
-// Physica A 269, "Rolling friction in the dynamic simulation of sandpile
-// formation": the angle rises with the rolling resistance).
+// over the grains beneath, so its flank stands at the Coulomb angle of the
+// grain-grain contact, tan θ = μ (the "sliding-limited" repose of Nedderman,
+// Statics and kinematics of granular materials, 1992). That holds for grains
+// that can rotate (SolverSettings::rotation, pbd_gauss_seidel.cpp: friction
+// at the contact points, solid-sphere inertia) with rolling resisted as hard
+// as sliding, μr = μ: a lone grain on a plane then starts to roll at the
+// angle it starts to slide, and neither mechanism sets a different angle.
+// Without rolling resistance spheres roll off and no pile stands (Zhou et
+// al. 1999, Physica A 269; measured here 3-6 deg at μ 0.3, μr 0); with μr
+// below μ the rolling limit caps the pile (μr 0.1: 16 deg at μ 0.5). The
+// shock-propagation mass scale (stacking) is off: it makes the grains
+// under the flank up to e^(k h / r) heavier, so a landing grain cannot
+// displace them, and it alone raised these piles by 8-14 deg.
 //
-// Measured with the Gauss–Seidel solver (8 iterations, stacking 0.3; this
-// test's seeds 1-4): 17.0±0.6, 30.4±1.2, 36.8±1.3 deg at μ 0.1, 0.2, 0.3
-// (atan μ 5.7, 11.3, 16.7): 11-20 deg above Coulomb. The Jacobi solver's
-// piles stood at 9.5±1.2, 16.2±1.0, 23.3±1.7, closer to atan μ only because
-// its averaging divided a grain's friction by its contact count (which also
-// let thick layers flow down slopes they should hold,
-// test_seeded_layer_on_slope.cpp). So this test checks what the physics
-// guarantees: no pile flatter than atan μ (lower bound, Student's t 99 %
-// times the standard error over seeds), growth with μ, and μ = 0 spreading
-// flat. The offset above atan μ is open (issue #9).
+// Measured (bench_plugin_grains_pile, this test's seeds 1-4, 8 iterations,
+// mean ± SE), flank angle vs atan μ:
+//   μ                        0.1        0.2         0.3         0.5
+//   atan μ                   5.7        11.3        16.7        26.6
+//   rotating, μr = μ         7.1±0.2    15.5±0.3    19.3±0.9    23.3±1.1
+//   not rotating, stack 0    7.0±0.2    -           22.9±1.7    -
+//   not rotating, stack 0.3  17.0±0.6   30.4±1.2    36.8±1.3    -   (the defaults)
+// So the test asserts, at μ 0.1, 0.2, 0.3 and 0.5, |mean - atan μ| < 3 deg
+// (the issue's "few degrees", the model's tolerance) + t₉₉ SE (the
+// statistics), and that frictionless grains spread flat. The offsets are
+// systematic, not noise: +1.4, +4.2, +2.6 deg up to μ 0.3 (interlocking),
+// -3.3 at μ 0.5; μ 0.2's 4.2 is past the 3 deg and inside the bound only by
+// its statistical term (t₉₉ SE ≈ 1.8 deg with 4 seeds). The solver's defaults (no rotation,
+// stacking 0.3: layers on slopes hold, test_seeded_layer_on_slope.cpp) pour
+// the steeper piles of the last row.
 //
 // Angle measurement (grain_scenes.h pile_angle): per azimuthal sector, a
 // least-squares line through the pile's top surface profile between 20 % and
@@ -44,11 +52,18 @@ struct PileRun {
     double overlap;
 };
 
-PileRun poured(float mu, uint64_t seed, const std::string& png = "") {
+// Rotating grains, μr = μ, no stacking (see the top of this file).
+SolverSettings pile_settings(float mu) {
     SolverSettings s;
-    s.static_friction = s.kinetic_friction = mu;
+    s.static_friction = s.kinetic_friction = s.rolling_resistance = mu;
+    s.rotation = true;
+    s.stacking = 0;
     s.damping = 1.0f;
-    GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+    return s;
+}
+
+PileRun poured(float mu, uint64_t seed, const std::string& png = "") {
+    GrainSolver solver(pile_settings(mu), std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
     grains_test::pour_pile(solver, kGrains, kR, 1.0f / 400, 0.5f, seed);
     if (!png.empty())
         grains_test::splat_grains(std::string(SNOWFX_TEST_TMP) + "/" + png, solver.positions(), solver.radii(), 2);
@@ -59,10 +74,7 @@ PileRun poured(float mu, uint64_t seed, const std::string& png = "") {
 }  // namespace
 
 TEST(GrainPile, FrictionlessGrainsSpreadFlat) {
-    SolverSettings s;
-    s.static_friction = s.kinetic_friction = 0;
-    s.damping = 1.0f;
-    GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+    GrainSolver solver(pile_settings(0), std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
     grains_test::pour_pile(solver, kGrains, kR, 1.0f / 400, 0.5f, 1);
     grains_test::splat_grains(std::string(SNOWFX_TEST_TMP) + "/pile_frictionless.png", solver.positions(),
                               solver.radii(), 2);
@@ -71,28 +83,29 @@ TEST(GrainPile, FrictionlessGrainsSpreadFlat) {
     EXPECT_LT(a.mean_deg, 3.0);
 }
 
-TEST(GrainPile, AngleGrowsWithFrictionAndIsNoFlatterThanCoulomb) {
+// One test per μ (each about 20 s on one core).
+class GrainPileAngle : public testing::TestWithParam<float> {};
+
+TEST_P(GrainPileAngle, MatchesTheCoulombAngle) {
     // Student's t, 99 % two-sided, 3 degrees of freedom (4 seeds).
     constexpr int kSeeds = 4;
     constexpr double kT = 5.841;
-    double previous = 0;
-    for (float mu : {0.1f, 0.2f, 0.3f}) {
-        std::vector<double> a;
-        for (int k = 0; k < kSeeds; ++k) {
-            auto run = poured(mu, uint64_t(k + 1), k == 0 ? "pile_mu" + std::to_string(int(mu * 10)) + ".png" : "");
-            EXPECT_LT(run.overlap, 0.05) << "mu " << mu << " seed " << k + 1;
-            a.push_back(run.angle_deg);
-        }
-        double m = 0, v = 0;
-        for (double x : a) m += x;
-        m /= kSeeds;
-        for (double x : a) v += (x - m) * (x - m);
-        const double se = std::sqrt(v / (kSeeds - 1) / kSeeds);
-        const double predicted = std::atan(double(mu)) * 180 / M_PI;
-        std::printf("mu %.1f: pile angle %.2f +- %.2f deg (SE over %d seeds), predicted atan(mu) = %.2f\n", mu, m, se,
-                    kSeeds, predicted);
-        EXPECT_GT(m, predicted - kT * se) << "mu " << mu << ": flatter than the Coulomb angle";
-        EXPECT_GT(m, previous) << "the angle must grow with mu";
-        previous = m;
+    const float mu = GetParam();
+    std::vector<double> a;
+    for (int k = 0; k < kSeeds; ++k) {
+        auto run = poured(mu, uint64_t(k + 1), k == 0 ? "pile_mu" + std::to_string(int(mu * 10)) + ".png" : "");
+        EXPECT_LT(run.overlap, 0.05) << "mu " << mu << " seed " << k + 1;
+        a.push_back(run.angle_deg);
     }
+    double m = 0, v = 0;
+    for (double x : a) m += x;
+    m /= kSeeds;
+    for (double x : a) v += (x - m) * (x - m);
+    const double se = std::sqrt(v / (kSeeds - 1) / kSeeds);
+    const double predicted = std::atan(double(mu)) * 180 / M_PI;
+    std::printf("mu %.1f: pile angle %.2f +- %.2f deg (SE over %d seeds), predicted atan(mu) = %.2f\n", mu, m, se,
+                kSeeds, predicted);
+    EXPECT_LT(std::abs(m - predicted), 3.0 + kT * se) << "mu " << mu << ": not at the Coulomb angle atan(mu)";
 }
+
+INSTANTIATE_TEST_SUITE_P(Friction, GrainPileAngle, testing::Values(0.1f, 0.2f, 0.3f, 0.5f));

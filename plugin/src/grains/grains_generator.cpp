@@ -31,7 +31,12 @@
 //                     it sets how steep the settled snow stands.
 //   kinetic_friction  μk >= 0, <= static_friction: friction while sliding.
 //   rolling_resistance μr >= 0: friction of a grain-grain contact that a grain
-//                     rests on alone (it could roll over it).
+//                     rests on alone (it could roll over it); with rotation,
+//                     the limit on a contact's rolling torque, μr r N.
+//   rotation          grains rotate (pbd_solver.h): piles stand near
+//                     atan μ with μr = μ and stacking 0, but thin layers of
+//                     these spheres roll off slopes a non-rotating layer
+//                     holds. Off by default.
 //   cohesion          0..1: pull between nearly touching grains (wet snow).
 //   repose            "custom" (the four settings above as given) or a dry
 //                     snow's repose preset, "coarse" (39°), "granular" (42°),
@@ -126,6 +131,8 @@ std::vector<ParamDef> grains_params() {
         number("sleep_threshold", SNOWFX_PARAM_FLOAT, 0.005, 0, 100, "m/s",
                "Grains in contact slower than this do not move."),
         number("stacking", SNOWFX_PARAM_FLOAT, 0.3, 0, 100, "", "Shock-propagation strength (0 = off)."),
+        number("rotation", SNOWFX_PARAM_BOOL, 0, 0, 1, "",
+               "Grains rotate: friction at the contact points, rolling resisted by rolling_resistance."),
         number("host_voxel_size", SNOWFX_PARAM_FLOAT, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
         number("max_grains", SNOWFX_PARAM_INT, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
         number("fuse_mesh", SNOWFX_PARAM_BOOL, 0, 0, 1, "", "Also output the grains re-fused into a mesh."),
@@ -198,6 +205,7 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     s.damping = float(p.get_float("damping"));
     s.sleep_velocity = float(p.get_float("sleep_threshold"));
     s.stacking = float(p.get_float("stacking"));
+    s.rotation = p.get_bool("rotation");
     validate(s);
     const int frames = int(p.get_int("frames")), substeps = int(p.get_int("substeps"));
     if (substeps < 1) throw InvalidArgument("substeps: expected an integer >= 1, got " + str(substeps));

@@ -9,7 +9,11 @@
 //     cohesion pull), of which i moves its share w_i / (w_i + w_j) at once
 //     (the next contact sees it) and leaves the partner's share, opposite,
 //     in the partner's slot of the contact (reaction_); then the host (in
-//     full); then friction the same way, per contact.
+//     full); then friction the same way, per contact: on the centres'
+//     displacements (friction_without_rotation, the default) or, with
+//     SolverSettings::rotation, at the contact points with the grains'
+//     rotations, plus rolling resistance (contact_impulse below; the
+//     partner's share of the turn goes to reaction_turn_).
 // Nothing is averaged over a grain's contact count, so a grain in the bulk
 // of a layer gets the full friction of each contact (the Jacobi average
 // divides it by the count: a seeded layer 10 r thick with μs 0.7 flowed down
@@ -25,8 +29,8 @@
 // grains, mass-weighted: momentum is conserved as in the Jacobi solver.
 //
 // Per contact (slots k of i's list and k' of j's for the same pair,
-// mirror_): λ and the friction budget are the two ends' sums, λ_k + λ_k' and
-// spent_k + spent_k'. Grain i writes its own grain and slots and, for the
+// mirror_): λ and the friction (and rolling) budgets are the two ends'
+// sums, λ_k + λ_k' and spent_k + spent_k'. Grain i writes its own grain and slots and, for the
 // reactions, j's slot k'; it reads j's position and slot. j is in i's cell
 // (the same sequential task) or in a cell of another colour (not visited
 // meanwhile), so no two tasks touch the same data and the result does not
@@ -48,7 +52,12 @@ using detail::kTouch;
 
 namespace {
 constexpr uint32_t kNoMirror = ~0u;
-}
+// Solid spheres, I = 2/5 m r²: a tangential impulse p at the surface turns a
+// grain by r p / I = kSpin w p / r, and moves its contact point by
+// kContactMass w p (w p linearly, kSpin w p by the turn).
+constexpr float kSpin = 2.5f;
+constexpr float kContactMass = 1.0f + kSpin;
+}  // namespace
 
 // Each slot's partner slot (kNoMirror for a fixed sleeper, which has no
 // list). The lists are symmetric: both ends were searched from the same
@@ -74,25 +83,33 @@ void GrainSolver::find_mirrors() {
 // while i is not being visited: j is in i's cell (the same sequential task)
 // or in a cell of another colour. So i reads its own slots in a row instead
 // of gathering from its partners' lists.
-glm::vec3 GrainSolver::take_reactions(uint32_t i) {
+// Without rotation there are no turn reactions (reaction_turn_ is empty):
+// the default model keeps its memory traffic.
+glm::vec3 GrainSolver::take_reactions(uint32_t i, glm::vec3& turn) {
     glm::vec3 sum(0.0f);
-    for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
+    const uint32_t begin = nbr_.offset[i], end = nbr_.offset[i + 1];
+    for (uint32_t k = begin; k < end; ++k) {
         sum += reaction_[k];
         reaction_[k] = glm::vec3(0.0f);
     }
+    if (s_.rotation)
+        for (uint32_t k = begin; k < end; ++k) {
+            turn += reaction_turn_[k];
+            reaction_turn_[k] = glm::vec3(0.0f);
+        }
     return sum;
 }
 
 void GrainSolver::relax_grain(uint32_t i, float cohesion) {
     const float omega = s_.relaxation, range = s_.cohesion_range;
     const glm::vec3 xi = x_a_[i];
-    glm::vec3 di = d_[i] + take_reactions(i);
+    glm::vec3 ti = theta_[i];
+    glm::vec3 di = d_[i] + take_reactions(i, ti);
     const float ri = r_a_[i], wi = w_stack_[i];
     const uint32_t begin = nbr_.offset[i], end = nbr_.offset[i + 1];
-    auto lambda = [&](uint32_t k) { return lambda_[k] + (mirror_[k] != kNoMirror ? lambda_[mirror_[k]] : 0.0f); };
     auto share = [&](uint32_t j) { return wi / (wi + w_stack_[j]); };
 
-    // Non-penetration and cohesion.
+    // Non-penetration and cohesion (through the centres: no torque).
     uint32_t n = 0;
     for (uint32_t k = begin; k < end; ++k) {
         const uint32_t j = nbr_.list[k];
@@ -124,57 +141,181 @@ void GrainSolver::relax_grain(uint32_t i, float cohesion) {
     if (n) touching_[i] = 1;
 
     di = collide_host(i, di);
+    if (s_.rotation) {
+        grain_friction(i, di, ti);
+        host_friction(i, di, ti);
+    } else {
+        friction_without_rotation(i, di);
+    }
+    d_[i] = di;
+    theta_[i] = ti;
+}
 
-    // Friction (Macklin §6) on the relative tangential displacement over
-    // the substep; rolling resistance as in the Jacobi solver (a contact one
-    // of its grains rests on alone has friction min(μ, μr)).
+namespace {
+
+// A contact's two grains (j may be the host: w = 0) and what friction and
+// rolling resistance do to them: the tangential impulse `force` on i at its
+// contact point (-force on j) and the torque impulse `torque` on i (-torque
+// on j), from the contact points' slip and the grains' relative rotation
+// `roll` about tangent axes, both in the tangent plane. `spent` and `rolled`
+// are the budgets this call uses (impulse; torque over r_eff).
+struct ContactImpulse {
+    glm::vec3 force{0.0f}, torque{0.0f};
+    float spent = 0, rolled = 0;
+};
+
+ContactImpulse contact_impulse(const glm::vec3& nrm, const glm::vec3& slip, const glm::vec3& roll, float wi,
+                               float wj, float ri, float rj, float normal, float spent, float rolled,
+                               float mu_s, float mu_k, float mu_r) {
+    using detail::budgeted;
+    ContactImpulse out;
+    const float w = wi + wj, r_eff = wj > 0 ? ri * rj / (ri + rj) : ri;
+    // Angular inverse masses, and the coupling of a tangential impulse u
+    // into the relative rotation (α n × u; zero for equal grains).
+    const float a = kSpin * wi / (ri * ri) + kSpin * wj / (rj * rj);
+    const float alpha = kSpin * (wi / ri - (wj > 0 ? wj / rj : 0.0f));
+    // Sticking and not rolling: the impulse pair that cancels slip and roll
+    // together. From  kContactMass w u + α n × T = slip,  A T - α n × u = roll.
+    if (mu_r > 0) {
+        const glm::vec3 u = (slip - (alpha / a) * glm::cross(nrm, roll)) / (kContactMass * w - alpha * alpha / a);
+        const glm::vec3 t = (roll + alpha * glm::cross(nrm, u)) / a;
+        const float lu = glm::length(u), lt = glm::length(t) / r_eff;
+        if (spent + lu <= mu_s * normal && rolled + lt <= mu_r * normal) return {u, t, lu, lt};
+    }
+    // Otherwise sliding (kinetic once beyond the static cone), then the
+    // rolling it leaves, each within its budget.
+    const float len = glm::length(slip);
+    if (len > 0) {
+        const float p = budgeted(len / (kContactMass * w), normal, spent, mu_s, mu_k);
+        out.force = (p / len) * slip;
+        out.spent = p;
+    }
+    const glm::vec3 left = roll + alpha * glm::cross(nrm, out.force);
+    const float angle = glm::length(left);
+    if (angle > 0 && mu_r > 0) {
+        const float p = budgeted(angle / (a * r_eff), normal, rolled, mu_r, mu_r);
+        out.torque = (p * r_eff / angle) * left;
+        out.rolled = p;
+    }
+    return out;
+}
+
+glm::vec3 tangential(const glm::vec3& v, const glm::vec3& n) { return v - glm::dot(v, n) * n; }
+
+}  // namespace
+
+// Friction and rolling resistance of grain i's grain contacts, on the
+// displacement di and rotation ti of its substep (see the top of this file).
+void GrainSolver::grain_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
     const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction, mu_r = s_.rolling_resistance;
+    if (!(mu_s > 0)) return;  // no friction: no torque either
+    const glm::vec3 xi = x_a_[i];
+    const float ri = r_a_[i], wi = w_a_[i];
+    for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
+        if (!(depth_[k] >= 0)) continue;
+        const uint32_t m = mirror_[k];
+        const float lam = lambda_[k] + (m != kNoMirror ? lambda_[m] : 0.0f);
+        if (!(lam > 0)) continue;
+        const uint32_t j = nbr_.list[k];
+        const glm::vec3 sep = (xi - x_a_[j]) + (di - d_[j]);
+        const float dist = glm::length(sep);
+        if (!(dist > 0)) continue;
+        const glm::vec3 nrm = sep / dist;
+        const float rj = r_a_[j], wj = w_a_[j];
+        // Slip: the relative displacement of the contact points, i's at
+        // -ri n, j's at +rj n. Roll: the relative rotation about tangent
+        // axes. The normal impulse of the substep: λ is the pair's relative
+        // correction, the impulse times the summed inverse mass.
+        const glm::vec3 slip = tangential((di - d_[j]) - glm::cross(ri * ti + rj * theta_[j], nrm), nrm);
+        const glm::vec3 roll = tangential(ti - theta_[j], nrm);
+        const ContactImpulse c =
+            contact_impulse(nrm, slip, roll, wi, wj, ri, rj, lam / (wi + wj),
+                            spent_[k] + (m != kNoMirror ? spent_[m] : 0.0f),
+                            roll_spent_[k] + (m != kNoMirror ? roll_spent_[m] : 0.0f), mu_s, mu_k, mu_r);
+        const glm::vec3 spin = glm::cross(nrm, c.force);
+        di -= wi * c.force;
+        ti += (kSpin * wi / ri) * spin - (kSpin * wi / (ri * ri)) * c.torque;
+        if (m != kNoMirror) {
+            reaction_[m] += wj * c.force;
+            reaction_turn_[m] += (kSpin * wj / rj) * spin + (kSpin * wj / (rj * rj)) * c.torque;
+        }
+        spent_[k] += c.spent;
+        roll_spent_[k] += c.rolled;
+    }
+}
+
+// The same against the host (static: i takes every correction).
+void GrainSolver::host_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
+    const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction, mu_r = s_.rolling_resistance;
+    if (!(mu_s > 0) || !(host_depth_[i] >= 0) || !(host_lambda_[i] > 0)) return;
+    const glm::vec3 nrm = host_normal_[i];
+    const float ri = r_a_[i], wi = w_a_[i];
+    const glm::vec3 slip = tangential(di - glm::cross(ri * ti, nrm), nrm);
+    const glm::vec3 roll = tangential(ti, nrm);
+    const ContactImpulse c = contact_impulse(nrm, slip, roll, wi, 0.0f, ri, ri, host_lambda_[i] / wi,
+                                             host_spent_[i], host_roll_spent_[i], mu_s, mu_k, mu_r);
+    di -= wi * c.force;
+    ti += (kSpin * wi / ri) * glm::cross(nrm, c.force) - (kSpin * wi / (ri * ri)) * c.torque;
+    host_spent_[i] += c.spent;
+    host_roll_spent_[i] += c.rolled;
+}
+
+// Grains that do not rotate (SolverSettings::rotation = false): friction on
+// the relative displacement of the centres; rolling resistance as in the
+// Jacobi solver (a contact one of its grains rests on alone has friction
+// min(μ, μr)).
+void GrainSolver::friction_without_rotation(uint32_t i, glm::vec3& di) {
+    const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction, mu_r = s_.rolling_resistance;
+    const glm::vec3 xi = x_a_[i];
+    const float wi = w_stack_[i];
+    const uint32_t begin = nbr_.offset[i], end = nbr_.offset[i + 1];
+    auto lambda = [&](uint32_t k) { return lambda_[k] + (mirror_[k] != kNoMirror ? lambda_[mirror_[k]] : 0.0f); };
     uint32_t nf = 0;
     for (uint32_t k = begin; k < end; ++k) nf += depth_[k] >= 0 && lambda(k) > 0;
     nf += host_depth_[i] >= 0 && host_lambda_[i] > 0;
     friction_count_[i] = nf;
-    if (mu_s > 0 && nf > 0) {
-        for (uint32_t k = begin; k < end; ++k) {
-            if (!(depth_[k] >= 0)) continue;
-            const float lam = lambda(k);
-            if (!(lam > 0)) continue;
-            const uint32_t j = nbr_.list[k];
-            const glm::vec3 sep = (xi - x_a_[j]) + (di - d_[j]);
-            const float dist = glm::length(sep);
-            if (!(dist > 0)) continue;
-            const glm::vec3 nrm = sep / dist;
-            const glm::vec3 rel = di - d_[j];
-            const glm::vec3 t = rel - glm::dot(rel, nrm) * nrm;
-            const float len = glm::length(t);
-            if (!(len > 0)) continue;
-            const uint32_t nf_j = moves_[j] ? friction_count_[j] : 0;
-            const bool rolls = nf == 1 || nf_j == 1;
-            const float ms = rolls ? std::min(mu_s, mu_r) : mu_s, mk = rolls ? std::min(mu_k, mu_r) : mu_k;
-            const float spent = spent_[k] + (mirror_[k] != kNoMirror ? spent_[mirror_[k]] : 0.0f);
-            const float c = budgeted(len, lam, spent, ms, mk);
-            const float si = share(j);
-            di -= (si * c / len) * t;
-            if (mirror_[k] != kNoMirror) reaction_[mirror_[k]] += ((1 - si) * c / len) * t;
-            spent_[k] += c;
-        }
-        if (host_depth_[i] >= 0 && host_lambda_[i] > 0) {
-            const glm::vec3 nrm = host_normal_[i];
-            const glm::vec3 t = di - glm::dot(di, nrm) * nrm;
-            const float len = glm::length(t);
-            if (len > 0) {
-                const float c = budgeted(len, host_lambda_[i], host_spent_[i], mu_s, mu_k);
-                di -= (c / len) * t;
-                host_spent_[i] += c;
-            }
+    if (!(mu_s > 0) || nf == 0) return;
+    for (uint32_t k = begin; k < end; ++k) {
+        if (!(depth_[k] >= 0)) continue;
+        const float lam = lambda(k);
+        if (!(lam > 0)) continue;
+        const uint32_t j = nbr_.list[k];
+        const glm::vec3 sep = (xi - x_a_[j]) + (di - d_[j]);
+        const float dist = glm::length(sep);
+        if (!(dist > 0)) continue;
+        const glm::vec3 nrm = sep / dist;
+        const glm::vec3 t = tangential(di - d_[j], nrm);
+        const float len = glm::length(t);
+        if (!(len > 0)) continue;
+        const uint32_t nf_j = moves_[j] ? friction_count_[j] : 0;
+        const bool rolls = nf == 1 || nf_j == 1;
+        const float ms = rolls ? std::min(mu_s, mu_r) : mu_s, mk = rolls ? std::min(mu_k, mu_r) : mu_k;
+        const float spent = spent_[k] + (mirror_[k] != kNoMirror ? spent_[mirror_[k]] : 0.0f);
+        const float c = budgeted(len, lam, spent, ms, mk);
+        const float si = wi / (wi + w_stack_[j]);
+        di -= (si * c / len) * t;
+        if (mirror_[k] != kNoMirror) reaction_[mirror_[k]] += ((1 - si) * c / len) * t;
+        spent_[k] += c;
+    }
+    if (host_depth_[i] >= 0 && host_lambda_[i] > 0) {
+        const glm::vec3 t = tangential(di, host_normal_[i]);
+        const float len = glm::length(t);
+        if (len > 0) {
+            const float c = budgeted(len, host_lambda_[i], host_spent_[i], mu_s, mu_k);
+            di -= (c / len) * t;
+            host_spent_[i] += c;
         }
     }
-    d_[i] = di;
 }
 
 void GrainSolver::solve_gauss_seidel() {
     find_mirrors();
     build_colour_schedule(hash_, p_, moves_.data(), schedule_);
     reaction_.assign(nbr_.list.size(), glm::vec3(0.0f));
+    if (s_.rotation)
+        reaction_turn_.assign(nbr_.list.size(), glm::vec3(0.0f));
+    else
+        reaction_turn_.clear();
     // Müller et al. 2007 §3.3: n iterations of stiffness k' act as
     // 1 - (1 - k')^n; k' = 1 - (1 - k)^(1/n) pulls as hard as k once,
     // whatever the iteration count.
@@ -193,8 +334,10 @@ void GrainSolver::solve_gauss_seidel() {
     // a grain inside it.
     for_grains(ids_.size(), [&](size_t i) {
         if (!moves_[i]) return;
-        glm::vec3 di = d_[i] + take_reactions(uint32_t(i));
-        if (near_host_[i]) {
+        glm::vec3 turn(0.0f);
+        glm::vec3 di = d_[i] + take_reactions(uint32_t(i), turn);
+        theta_[i] += turn;
+        if (near_host_[i] && !host_out_of_reach(uint32_t(i), di)) {
             glm::vec3 nrm;
             const float depth = r_a_[i] - host_->distance_and_normal(x_a_[i] + di, nrm);
             if (depth > 0) di += depth * nrm;

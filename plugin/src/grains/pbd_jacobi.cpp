@@ -1,6 +1,9 @@
 // Jacobi iterations with averaging (Macklin et al. 2014 §4.2): every grain
 // gathers its contacts' corrections from the same positions and applies
 // their average; see pbd_solver.h. SolverSettings::gauss_seidel = false.
+// Its grains do not rotate (SolverSettings::rotation is ignored): friction
+// on the centres' relative displacement, and the single-contact rolling
+// heuristic (a contact a grain rests on alone has friction min(μ, μr)).
 #include "grains/pbd_solver.h"
 #include "grains/pbd_solver_detail.h"
 

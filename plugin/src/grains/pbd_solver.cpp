@@ -59,7 +59,7 @@ GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const H
 }
 
 void GrainSolver::reserve(size_t n) {
-    x_.reserve(n), v_.reserve(n), r_.reserve(n), w_.reserve(n), asleep_.reserve(n);
+    x_.reserve(n), v_.reserve(n), omega_.reserve(n), r_.reserve(n), w_.reserve(n), asleep_.reserve(n);
 }
 
 void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::vec3& velocity) {
@@ -68,6 +68,7 @@ void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::
             "finite coordinates", double(position.x + position.y + position.z));
     x_.push_back(position);
     v_.push_back(velocity);
+    omega_.push_back(glm::vec3(0.0f));
     r_.push_back(radius);
     w_.push_back(1.0f / (radius * radius * radius));  // one density: mass ∝ r³
     asleep_.push_back(0);
@@ -144,15 +145,18 @@ bool GrainSolver::gather_active(float dt) {
     const size_t m = ids_.size();
 
     // Compact copies; movers predicted, sleepers at rest.
-    x_a_.resize(m), p_.resize(m), d_.resize(m), delta_.resize(m), r_a_.resize(m), w_stack_.resize(m);
+    x_a_.resize(m), p_.resize(m), d_.resize(m), delta_.resize(m), theta_.resize(m), r_a_.resize(m), w_stack_.resize(m);
     count_.resize(m), friction_count_.resize(m), moves_.resize(m), awake_.resize(m), touching_.resize(m);
     host_normal_.resize(m), host_depth_.resize(m), host_lambda_.resize(m), host_spent_.resize(m);
-    near_host_.resize(m), friction_weight_.resize(m), host_weight_.resize(m);
+    host_roll_spent_.resize(m);
+    near_host_.resize(m), host_start_.resize(m), friction_weight_.resize(m), host_weight_.resize(m);
     for_grains(m, [&](size_t a) {
         const uint32_t i = ids_[a];
         x_a_[a] = x_[i], r_a_[a] = r_[i];
         awake_[a] = moves_[a] = !asleep_[i];
         d_[a] = moves_[a] ? predicted_step(i) : glm::vec3(0.0f);
+        // Rotation: damped like the velocity (sleepers have none).
+        theta_[a] = moves_[a] ? omega_[i] * (keep * dt) : glm::vec3(0.0f);
         p_[a] = x_a_[a] + d_[a];
     });
     hash_.build(p_, std::max(reach, 1e-6f));
@@ -196,9 +200,10 @@ bool GrainSolver::gather_active(float dt) {
         touching_[a] = 0;
         count_[a] = friction_count_[a] = 0;
         delta_[a] = glm::vec3(0.0f);
-        host_lambda_[a] = host_spent_[a] = 0;
+        host_lambda_[a] = host_spent_[a] = host_roll_spent_[a] = 0;
         host_depth_[a] = -1;
-        near_host_[a] = moves_[a] && host_ && host_->distance(x_a_[a]) < host_reach * r_a_[a];
+        host_start_[a] = moves_[a] && host_ ? host_->distance(x_a_[a]) : 0.0f;
+        near_host_[a] = moves_[a] && host_ && host_start_[a] < host_reach * r_a_[a];
     });
     return true;
 }
@@ -208,7 +213,7 @@ bool GrainSolver::gather_active(float dt) {
 // friction while within kTouch of touching. Returns the new displacement.
 glm::vec3 GrainSolver::collide_host(uint32_t a, glm::vec3 d) {
     host_depth_[a] = -1;
-    if (!near_host_[a]) return d;
+    if (!near_host_[a] || host_out_of_reach(a, d)) return d;
     glm::vec3 nrm;
     const float depth = r_a_[a] - host_->distance_and_normal(x_a_[a] + d, nrm);
     if (depth > -detail::kTouch * r_a_[a]) {
@@ -232,12 +237,13 @@ SubstepStats GrainSolver::finish(float dt) {
         const uint32_t i = ids_[a];
         glm::vec3 v = d_[a] * inv_dt;
         if (touching_[a] && glm::dot(v, v) < sleep2) {
-            v_[i] = glm::vec3(0.0f);
+            v_[i] = omega_[i] = glm::vec3(0.0f);
             asleep_[i] = 1;  // keeps x until woken
             return;
         }
         asleep_[i] = 0;
         v_[i] = v;
+        omega_[i] = theta_[a] * inv_dt;
         x_[i] += d_[a];
     });
     SubstepStats st;
@@ -257,6 +263,8 @@ SubstepStats GrainSolver::finish(float dt) {
 
 void GrainSolver::scale_masses(float r_max) {
     const size_t m = ids_.size();
+    w_a_.resize(m);
+    for_grains(m, [&](size_t a) { w_a_[a] = moves_[a] ? w_[ids_[a]] : 0.0f; });
     if (s_.stacking == 0 || glm::length(s_.gravity) == 0) {
         for_grains(m, [&](size_t a) { w_stack_[a] = moves_[a] ? w_[ids_[a]] : 0.0f; });
         return;
@@ -286,6 +294,10 @@ SubstepStats GrainSolver::substep(float dt) {
     depth_.assign(slots, -1.0f);
     lambda_.assign(slots, 0.0f);
     spent_.assign(slots, 0.0f);
+    if (s_.rotation && s_.gauss_seidel)
+        roll_spent_.assign(slots, 0.0f);
+    else
+        roll_spent_.clear();  // rolling budgets exist only for rotating grains
     scale_masses(r_max_);
     if (s_.gauss_seidel)
         solve_gauss_seidel();
@@ -315,6 +327,7 @@ float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) 
     s_.damping = s_.sleep_velocity = s_.stacking = 0;
     if (iterations > 0) s_.iterations = iterations;
     std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
+    std::fill(omega_.begin(), omega_.end(), glm::vec3(0.0f));
     std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));
     // At rest the prediction is x itself: each pass is pure projection, and
     // the velocities it leaves (the pushes over dt) are discarded. Passes
@@ -329,6 +342,7 @@ float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) 
     }
     s_ = keep;
     std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
+    std::fill(omega_.begin(), omega_.end(), glm::vec3(0.0f));
     std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));
     return worst;
 }
@@ -338,11 +352,12 @@ size_t GrainSolver::remove_grains(Drop&& drop) {
     size_t out = 0;
     for (size_t i = 0; i < size(); ++i) {
         if (drop(x_[i])) continue;
-        x_[out] = x_[i], v_[out] = v_[i], r_[out] = r_[i], w_[out] = w_[i], asleep_[out] = asleep_[i];
+        x_[out] = x_[i], v_[out] = v_[i], omega_[out] = omega_[i];
+        r_[out] = r_[i], w_[out] = w_[i], asleep_[out] = asleep_[i];
         ++out;
     }
     size_t removed = size() - out;
-    x_.resize(out), v_.resize(out), r_.resize(out), w_.resize(out), asleep_.resize(out);
+    x_.resize(out), v_.resize(out), omega_.resize(out), r_.resize(out), w_.resize(out), asleep_.resize(out);
     return removed;
 }
 

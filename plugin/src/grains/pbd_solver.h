@@ -54,15 +54,37 @@
 // on the ones below it almost as on the ground and piles do not creep down
 // under the iterations' slow convergence.
 //
-// Grains are spheres of one density (mass ∝ r³) that do not rotate: a
-// contact in the static cone moves its two grains together, so without more
-// a grain could neither slide nor roll (infinite rolling resistance; single
-// grains then stack into towers). Rolling resistance: a grain-grain contact
-// that one of its grains rests on alone (its only frictional contact) is one
-// that grain could roll over, so its friction is min(μ, μr); with two or
-// more contacts rolling is frustrated and sliding friction applies. Piles
-// poured with friction alone stand 11-20° above atan μ for μ = 0.1-0.3
-// (test_pile.cpp): the interlocking of grains that cannot rotate.
+// Grains are spheres of one density (mass ∝ r³). By default they do not
+// rotate: a contact in the static cone moves its two grains together, so
+// without more a grain could neither slide nor roll (infinite rolling
+// resistance; single grains then stack into towers). Rolling resistance
+// there: a grain-grain contact that one of its grains rests on alone (its
+// only frictional contact) is one that grain could roll over, so its
+// friction is min(μ, μr); with two or more contacts rolling is frustrated
+// and sliding friction applies. Such piles stand 11-20° above atan μ for
+// μ = 0.1-0.3 (test_pile.cpp), 8-14° of it from the stacking mass scale.
+//
+// Rotation (rotation = true, Gauss–Seidel only; Müller et al. 2020,
+// "Detailed rigid body simulation with extended position based dynamics",
+// §3.3-3.5): per grain an angular velocity ω (zero when asleep) and a
+// rotation θ over the substep (predicted ω dt, damped like v). Friction acts
+// on the relative tangential displacement of the contact points,
+// (d_i - d_j) + θ_i × (-r_i n) - θ_j × (r_j n), through the generalised
+// inverse masses of solid spheres (I = 2/5 m r²: 3.5 w for a tangential
+// impulse at the surface); rolling resistance limits the relative rotation
+// about tangent axes, a torque of at most μr r_eff times the normal impulse
+// (Ai et al. 2011's rolling friction), budgeted over the substep like the
+// sliding. A contact that sticks and does not roll is solved for both at
+// once (a sphere on a host slope couples them). The pair's impulses are
+// equal and opposite at the contact: momentum and angular momentum are
+// conserved (test_rotation.cpp). A lone sphere then rolls down any slope
+// steeper than atan μr at 5/7 g sin θ, and thin layers of spheres roll as
+// on ball bearings: a seeded layer 10 r thick that holds at 30° without
+// rotation creeps 9 r in 0.75 s with it (μr 0.7; 2.4 r with stacking 0.3),
+// which is why rotation is not the default. With μr = μ and stacking 0 the
+// piles stand within 1.4-4.2° of atan μ for μ 0.1-0.5 (test_pile.cpp). The
+// friction of rotating grains uses their true masses (the stacking scale
+// is for the normal solve only).
 #pragma once
 
 #include "grains/colour_schedule.h"
@@ -81,7 +103,7 @@ struct SolverSettings {
     int iterations = 8;                     // constraint iterations per substep, >= 1
     float static_friction = 0.6f;           // μs >= 0 (grain-grain and grain-host)
     float kinetic_friction = 0.5f;          // μk >= 0, <= μs
-    float rolling_resistance = 0.1f;        // μr >= 0: friction of a grain-grain contact a grain could roll over
+    float rolling_resistance = 0.1f;        // μr >= 0: see the top of this file (both models)
     float cohesion = 0.0f;                  // 0..1: stiffness of the pull between nearly touching grains
     float cohesion_range = 0.1f;            // gap (fraction of the contact distance) cohesion reaches across
     float damping = 0.0f;                   // 1/s, velocity decay rate
@@ -89,6 +111,7 @@ struct SolverSettings {
     float relaxation = 1.0f;                // SOR factor ω of the averaged Jacobi corrections, (0, 2)
     float stacking = 0.3f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
     bool gauss_seidel = true;               // false: Jacobi iterations with averaging
+    bool rotation = false;                  // Gauss–Seidel: grains rotate (top of this file); Jacobi: ignored
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting
@@ -139,6 +162,9 @@ public:
     size_t size() const { return x_.size(); }
     const std::vector<glm::vec3>& positions() const { return x_; }
     const std::vector<glm::vec3>& velocities() const { return v_; }
+    // rad/s; zero for a grain asleep (and always under the Jacobi solver,
+    // whose grains do not rotate).
+    const std::vector<glm::vec3>& angular_velocities() const { return omega_; }
     const std::vector<float>& radii() const { return r_; }
     const SolverSettings& settings() const { return s_; }
 
@@ -150,6 +176,15 @@ private:
     void scale_masses(float r_max);
     // Host contact of active grain a at displacement d (both solvers).
     glm::vec3 collide_host(uint32_t a, glm::vec3 d);
+    // True when grain a, displaced by d from where the substep started,
+    // cannot be within touching distance of the host, so the host query can
+    // be skipped with the same result. A distance field changes by at most
+    // |d| over d; a trilinearly sampled one by at most √3 |d| (each
+    // component of its gradient is a convex combination of 1-Lipschitz
+    // sample differences); 2 |d| leaves a margin. Measured on the dragon at
+    // 1M grains: the host queries were a quarter of a substep.
+    // Defined in pbd_solver_detail.h.
+    inline bool host_out_of_reach(uint32_t a, const glm::vec3& d) const;
     // Removes the grains whose position drop(x) is true; keeps the others' order.
     template <class Drop>
     size_t remove_grains(Drop&& drop);
@@ -161,14 +196,18 @@ private:
     // Gauss–Seidel per colour (pbd_gauss_seidel.cpp).
     void solve_gauss_seidel();
     void find_mirrors();
-    glm::vec3 take_reactions(uint32_t a);
+    glm::vec3 take_reactions(uint32_t a, glm::vec3& turn);
     void relax_grain(uint32_t a, float cohesion);
+    void grain_friction(uint32_t i, glm::vec3& di, glm::vec3& ti);
+    void host_friction(uint32_t i, glm::vec3& di, glm::vec3& ti);
+    void friction_without_rotation(uint32_t i, glm::vec3& di);
     SubstepStats finish(float dt);
 
     SolverSettings s_;
     std::shared_ptr<const HostSdf> host_;
-    // Per grain: position, velocity, radius, inverse mass, asleep flag.
-    std::vector<glm::vec3> x_, v_;
+    // Per grain: position, velocity, angular velocity, radius, inverse
+    // mass, asleep flag.
+    std::vector<glm::vec3> x_, v_, omega_;
     std::vector<float> r_, w_;
     std::vector<uint8_t> asleep_;
     float r_max_ = 0;
@@ -183,15 +222,22 @@ private:
     // prediction minus x, corrected by the iterations); p = x + d, used only
     // for the neighbour search and mass scaling.
     std::vector<glm::vec3> x_a_, p_, d_, delta_;
-    std::vector<float> r_a_, w_stack_;
+    // Gauss–Seidel: rotation over the current substep (axis times angle,
+    // predicted ω dt).
+    std::vector<glm::vec3> theta_;
+    // Radius, inverse mass scaled for stacking (the contact solve) and true
+    // inverse mass (Gauss–Seidel friction); both 0 for a fixed sleeper.
+    std::vector<float> r_a_, w_stack_, w_a_;
     std::vector<uint32_t> count_, friction_count_;
     // Per neighbour slot (parallel to nbr_.list): this iteration's
     // penetration, the normal correction applied over the substep (λ) and
     // the tangential correction spent from the friction budget.
-    std::vector<float> depth_, lambda_, spent_;
-    // Per active grain: the host contact's normal, λ and spent friction budget.
+    // Gauss–Seidel: also the rolling budget spent (roll_spent_).
+    std::vector<float> depth_, lambda_, spent_, roll_spent_;
+    // Per active grain: the host contact's normal, λ and spent friction
+    // (and, Gauss–Seidel, rolling) budget.
     std::vector<glm::vec3> host_normal_;
-    std::vector<float> host_depth_, host_lambda_, host_spent_;
+    std::vector<float> host_depth_, host_lambda_, host_spent_, host_roll_spent_;
     // Per active grain: the factors from friction request to applied
     // correction of its grain contacts and of its host contact (solve_friction).
     std::vector<float> friction_weight_, host_weight_;
@@ -199,6 +245,7 @@ private:
     // May touch the host this substep (its distance at the start leaves less
     // than a substep's reach); the others skip the host queries.
     std::vector<uint8_t> near_host_;
+    std::vector<float> host_start_;  // the host distance at the substep's start (near_host_ grains)
     // Cells (of twice the neighbour reach) holding an awake grain, and their
     // neighbours: sorted keys.
     std::vector<uint64_t> near_awake_;
@@ -209,9 +256,10 @@ private:
     // the other grain), and the sweep order.
     std::vector<uint32_t> mirror_;
     ColourSchedule schedule_;
-    // Gauss–Seidel reactions: per slot, the corrections the partner has left
-    // for the slot's grain and it has not taken yet.
-    std::vector<glm::vec3> reaction_;
+    // Gauss–Seidel reactions: per slot, the corrections (displacement and
+    // rotation) the partner has left for the slot's grain and it has not
+    // taken yet.
+    std::vector<glm::vec3> reaction_, reaction_turn_;
 };
 
 }  // namespace snowfx::grains

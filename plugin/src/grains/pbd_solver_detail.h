@@ -2,6 +2,8 @@
 // pbd_gauss_seidel.cpp); not part of the solver's interface.
 #pragma once
 
+#include "grains/pbd_solver.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -31,3 +33,11 @@ inline float budgeted(float len, float lambda, float spent, float mu_s, float mu
 }
 
 }  // namespace snowfx::grains::detail
+
+namespace snowfx::grains {
+
+inline bool GrainSolver::host_out_of_reach(uint32_t a, const glm::vec3& d) const {
+    return host_start_[a] - 2.0f * glm::length(d) > r_a_[a] * (1 + detail::kTouch);
+}
+
+}  // namespace snowfx::grains

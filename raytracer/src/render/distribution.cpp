@@ -23,22 +23,6 @@ Distribution1D::Distribution1D(std::vector<float> f) : f_(std::move(f)), entries
     }
 }
 
-float Distribution1D::sample(float u, float* pdf, int* offset) const {
-    const int n = int(f_.size());
-    const Entry* e = entries_.data();
-    // Last i with cdf[i] <= u (what upper_bound - 1 gives), from the guide:
-    // step back in case u * n rounded up into the next bucket, then forward.
-    int i = e[std::clamp(int(u * float(n)), 0, n)].guide;
-    while (i > 0 && e[i].cdf > u) --i;
-    while (i < n && e[i + 1].cdf <= u) ++i;
-    const int o = std::clamp(i, 0, n - 1);
-    if (offset) *offset = o;
-    const float step = e[o + 1].cdf - e[o].cdf;  // = |f[o]| / (n integral)
-    const float du = step > 0 ? (u - e[o].cdf) / step : u - e[o].cdf;
-    if (pdf) *pdf = step * float(n);
-    return std::min((o + du) / n, 0x1.fffffep-1f);
-}
-
 Distribution2D::Distribution2D(const std::vector<float>& f, int nu, int nv)
     : marginal_([&] {
           std::vector<float> m(nv);
@@ -52,15 +36,6 @@ Distribution2D::Distribution2D(const std::vector<float>& f, int nu, int nv)
     conditional_.reserve(nv);
     for (int v = 0; v < nv; ++v)
         conditional_.emplace_back(std::vector<float>(f.begin() + size_t(v) * nu, f.begin() + size_t(v + 1) * nu));
-}
-
-glm::vec2 Distribution2D::sample(glm::vec2 u, float* pdf) const {
-    float pdfs[2];
-    int v;
-    const float d1 = marginal_.sample(u.y, &pdfs[1], &v);
-    const float d0 = conditional_[v].sample(u.x, &pdfs[0], nullptr);
-    *pdf = pdfs[0] * pdfs[1];
-    return {d0, d1};
 }
 
 float Distribution2D::bin_pdf(int iu, int iv) const {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <algorithm>
 #include <vector>
 
 namespace snowfx::render {
@@ -18,7 +19,7 @@ class Distribution1D {
 public:
     explicit Distribution1D(std::vector<float> f);
     // Continuous sample in [0, 1); *pdf is the density there; *offset the bin.
-    float sample(float u, float* pdf, int* offset) const;
+    inline float sample(float u, float* pdf, int* offset) const;
     // The bin sample(u) falls in (its offset), alone: for picking one of a few
     // items (lights), where the continuous value and the density are unused.
     int sample_bin(float u) const {
@@ -46,11 +47,28 @@ private:
     float integral_;
 };
 
+// Inline: sampling the sky takes two per light sample.
+inline float Distribution1D::sample(float u, float* pdf, int* offset) const {
+    const int n = int(f_.size());
+    const Entry* e = entries_.data();
+    // Last i with cdf[i] <= u (what upper_bound - 1 gives), from the guide:
+    // step back in case u * n rounded up into the next bucket, then forward.
+    int i = e[std::clamp(int(u * float(n)), 0, n)].guide;
+    while (i > 0 && e[i].cdf > u) --i;
+    while (i < n && e[i + 1].cdf <= u) ++i;
+    const int o = std::clamp(i, 0, n - 1);
+    if (offset) *offset = o;
+    const float step = e[o + 1].cdf - e[o].cdf;  // = |f[o]| / (n integral)
+    const float du = step > 0 ? (u - e[o].cdf) / step : u - e[o].cdf;
+    if (pdf) *pdf = step * float(n);
+    return std::min((o + du) / n, 0x1.fffffep-1f);
+}
+
 class Distribution2D {
 public:
     // f: nu * nv values, row-major (v rows of u values).
     Distribution2D(const std::vector<float>& f, int nu, int nv);
-    glm::vec2 sample(glm::vec2 u, float* pdf) const;
+    inline glm::vec2 sample(glm::vec2 u, float* pdf) const;
     float pdf(glm::vec2 uv) const;
     // pdf(uv) for the bin (iu, iv), as a flat table a caller can store next to its data.
     float bin_pdf(int iu, int iv) const;
@@ -59,5 +77,14 @@ private:
     std::vector<Distribution1D> conditional_;
     Distribution1D marginal_;
 };
+
+inline glm::vec2 Distribution2D::sample(glm::vec2 u, float* pdf) const {
+    float pdfs[2];
+    int v;
+    const float d1 = marginal_.sample(u.y, &pdfs[1], &v);
+    const float d0 = conditional_[v].sample(u.x, &pdfs[0], nullptr);
+    *pdf = pdfs[0] * pdfs[1];
+    return {d0, d1};
+}
 
 }  // namespace snowfx::render

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "render/hit.h"
+#include "render/huge_pages.h"
 #include "render/subsurface.h"
 #include "scene/geometry.h"
 
@@ -40,7 +41,7 @@ struct RenderObject {
     std::string name;
     const TriangleMesh* mesh = nullptr;           // Mesh
     std::vector<glm::vec3> world_positions;       // Mesh, static: baked vertices
-    std::vector<HitTriangle> hit_triangles;       // Mesh, static: per triangle, for hits
+    std::vector<HitTriangle, HugePageAllocator<HitTriangle>> hit_triangles;  // Mesh, static: per triangle, for hits
     std::vector<glm::mat4> motion;                // Mesh, moving: object->world per time step
     const SphereSet* spheres = nullptr;           // Spheres
     const InstanceSet* instances = nullptr;       // Instances

@@ -94,7 +94,7 @@ EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampli
             texels_[size_t(y) * w + x] = {img.texel(x, y), importance_ ? dist_->bin_pdf(x / b, y / b) : 0.0f};
 }
 
-glm::vec2 EnvironmentMap::to_uv(const glm::vec3& d) const {
+inline glm::vec2 EnvironmentMap::to_uv(const glm::vec3& d) const {
     constexpr float kInv2Pi = 1 / (2 * kPi);  // multiplications: divisions cost ~4x on every lookup
     float phi = fast::atan2(d.x, d.z) - rotation_;
     phi = phi - 2 * kPi * std::floor(phi * kInv2Pi);
@@ -108,20 +108,20 @@ glm::vec2 EnvironmentMap::to_uv(const glm::vec3& d) const {
     return {std::clamp(phi * kInv2Pi, 0.0f, 0x1.fffffep-1f), std::clamp(v, 0.0f, 0x1.fffffep-1f)};
 }
 
-EnvironmentMap::TexelRef EnvironmentMap::texel_at(glm::vec2 uv) const {
+inline EnvironmentMap::TexelRef EnvironmentMap::texel_at(glm::vec2 uv) const {
     const int x = std::min(int(uv.x * float(width_)), width_ - 1);
     const int y = std::min(int(uv.y * float(height_)), height_ - 1);
     return {y * width_ + x, row_block_[size_t(y)] + column_block_[size_t(x)]};
 }
 
-glm::vec3 EnvironmentMap::texel_radiance(TexelRef t) const {
+inline glm::vec3 EnvironmentMap::texel_radiance(TexelRef t) const {
     if (half_texels_.empty()) return texels_[size_t(t.index)].L;
     const uint64_t h = half_texels_[size_t(t.index)];
     return half_scale_ * glm::vec3(half_to_float(uint32_t(h) & 0xFFFFu), half_to_float(uint32_t(h >> 16) & 0xFFFFu),
                                    half_to_float(uint32_t(h >> 32) & 0xFFFFu));
 }
 
-float EnvironmentMap::texel_pdf(TexelRef t) const {
+inline float EnvironmentMap::texel_pdf(TexelRef t) const {
     if (half_texels_.empty()) return texels_[size_t(t.index)].pdf;
     return block_pdf_[size_t(t.block)];
 }
@@ -132,7 +132,7 @@ float EnvironmentMap::texel_pdf(TexelRef t) const {
 static float sin_theta(const glm::vec3& d) { return std::sqrt(d.x * d.x + d.z * d.z); }
 
 // Solid-angle density: dω = 2π² sin θ du dv (lat-long), 4π du dv (equal area).
-float EnvironmentMap::pdf_uv(float bin_pdf, const glm::vec3& d) const {
+inline float EnvironmentMap::pdf_uv(float bin_pdf, const glm::vec3& d) const {
     if (!importance_) return 1 / (4 * kPi);
     if (mapping_ == Mapping::EqualArea) return bin_pdf * (1 / (4 * kPi));
     const float s = sin_theta(d);

@@ -6,12 +6,16 @@
 //       one by one);
 //   (b) shade: escape / emission with MIS, the AOVs of the first hit; then
 //       next-event estimation for the paths that do it: their light
-//       dimensions drawn all at once (sampler_batch.h), a light sample and
-//       BSDF evaluation each, the shadow ray and its contribution queued;
+//       dimensions drawn all at once (sampler_batch.h), then all light
+//       samples, then a BSDF evaluation each, the shadow ray and its
+//       contribution queued;
 //   (c) occlude: all queued shadow rays (the first hits' sun rays as
 //       16-ray packets), unoccluded contributions added;
-//   (d) scatter: the BSDF dimensions drawn all at once, BSDF sample,
-//       subsurface walk, Russian roulette, next ray.
+//   (d) scatter: the BSDF dimensions drawn all at once, then all BSDF
+//       samples, then per path the subsurface walk, Russian roulette, next ray.
+// Short loops of independent iterations (all light samples, all BSDF
+// samples) let the CPU overlap the lanes' cache misses and long dependency
+// chains (measured: ~2 % of the render).
 // A path draws its sampler dimensions in the order a lone path would
 // (light 1D+2D in (b), BSDF 1D+2D, walk, roulette in (d); each stage draws
 // for all its paths at once) and adds to its radiance in the same order,
@@ -101,6 +105,10 @@ struct PathStages {
     std::vector<Sampler*> draw_samplers;   // draw(): the lanes' samplers
     std::vector<float> u1;                 // draw(): per lane, a 1D then a 2D dimension
     std::vector<glm::vec2> u2;
+    std::vector<LightSample> light_samples;  // sample_lights(): per NEE lane
+    std::vector<float> chosen_pmf;
+    std::vector<BSDFSample> bsdf_samples;    // sample_bsdfs(): per live lane
+    std::vector<uint8_t> bsdf_sampled;
 
     PathStages(const FrameScene& f, int depth)
         : fs(f), geo(*f.geometry), max_depth(depth), has_lights(!f.lights.empty()) {}
@@ -226,32 +234,47 @@ struct PathStages {
         return true;
     }
 
-    // (b) Next-event estimation with the path's light dimensions (ul, u2): the
-    // shadow ray is queued for (c).
-    void sample_light(PathState& ps, float ul, glm::vec2 u2) {
-        const SurfaceHit& hit = ps.hit;
-        const Material* mat = ps.mat;
-        const int chosen = fs.light_selection->sample_bin(ul);
-        const Light* light = fs.lights[size_t(chosen)].get();
-        const float p_select = fs.light_pmf[size_t(chosen)];
-        LightSample ls;
-        if (p_select > 0 && light->sample(hit, u2, &ls) && ls.pdf > 0 && !is_black(ls.L)) {
-            const glm::vec3 wi_l = ps.frame.to_local(ls.wi);
-            glm::vec3 f = mat->eval(hit, ps.wo_l, wi_l) * std::abs(wi_l.z);
-            // Shading and geometric normals must agree on the side of wi (no leaks).
-            const bool reflect_geo = glm::dot(ls.wi, hit.ng) * ps.wo_side > 0;
-            const bool reflect_sh = wi_l.z * ps.wo_l.z > 0;
-            if (reflect_geo != reflect_sh) f = glm::vec3(0);
-            if (!is_black(f)) {
-                ps.shadow = ls.infinite ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p);
-                ps.shadow_f_L = ps.beta * f * ls.L;
-                ps.shadow_wi_l = wi_l;
-                ps.shadow_pdf = p_select * ls.pdf;
-                ps.shadow_delta = ls.delta;
-                ps.shadow_coherent = ls.coherent;
-                shadow_queue.push_back(int(&ps - paths.data()));
-            }
+    // (b) Next-event estimation of the paths in nee_lanes with their light
+    // dimensions (u1, u2), in two passes: first every lane's light sample
+    // (a sky sample reads its map texel at random: in a short loop of
+    // independent iterations the cache misses overlap), then the BSDF
+    // evaluations; the shadow rays are queued for (c).
+    void sample_lights() {
+        const size_t n = nee_lanes.size();
+        light_samples.resize(n);
+        chosen_pmf.resize(n);
+        for (size_t j = 0; j < n; ++j) {
+            const int chosen = fs.light_selection->sample_bin(u1[j]);
+            const float p_select = fs.light_pmf[size_t(chosen)];
+            LightSample& ls = light_samples[j];
+            ls = LightSample();
+            // A failed or black sample is marked by pdf 0.
+            if (!(p_select > 0 && fs.lights[size_t(chosen)]->sample(paths[size_t(nee_lanes[j])].hit, u2[j], &ls) &&
+                  ls.pdf > 0 && !is_black(ls.L)))
+                ls.pdf = 0;
+            chosen_pmf[j] = p_select;
         }
+        for (size_t j = 0; j < n; ++j)
+            if (light_samples[j].pdf > 0) shade_light(paths[size_t(nee_lanes[j])], light_samples[j], chosen_pmf[j]);
+    }
+
+    // (b) The BSDF side of a light sample ls chosen with probability p_select.
+    void shade_light(PathState& ps, const LightSample& ls, float p_select) {
+        const SurfaceHit& hit = ps.hit;
+        const glm::vec3 wi_l = ps.frame.to_local(ls.wi);
+        glm::vec3 f = ps.mat->eval(hit, ps.wo_l, wi_l) * std::abs(wi_l.z);
+        // Shading and geometric normals must agree on the side of wi (no leaks).
+        const bool reflect_geo = glm::dot(ls.wi, hit.ng) * ps.wo_side > 0;
+        const bool reflect_sh = wi_l.z * ps.wo_l.z > 0;
+        if (reflect_geo != reflect_sh) f = glm::vec3(0);
+        if (is_black(f)) return;
+        ps.shadow = ls.infinite ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p);
+        ps.shadow_f_L = ps.beta * f * ls.L;
+        ps.shadow_wi_l = wi_l;
+        ps.shadow_pdf = p_select * ls.pdf;
+        ps.shadow_delta = ls.delta;
+        ps.shadow_coherent = ls.coherent;
+        shadow_queue.push_back(int(&ps - paths.data()));
     }
 
     // The queued estimate of an unoccluded shadow ray.
@@ -303,13 +326,12 @@ struct PathStages {
 
     // (d) Returns false when the path ends here; past depth 2 the path is
     // queued in roulette_lanes for roulette() to decide.
-    // uc, u: the path's BSDF dimensions.
-    bool scatter(PathState& ps, int depth, float uc, glm::vec2 u) {
+    // bs, sampled: the path's BSDF sample and whether there is one (sample_bsdfs()).
+    bool scatter(PathState& ps, int depth, const BSDFSample& bs, bool sampled) {
         PathResult& r = *ps.r;
         Sampler& sampler = *ps.sampler;
         const SurfaceHit& hit = ps.hit;
-        BSDFSample bs;
-        if (!ps.mat->sample(hit, ps.wo_l, uc, u, &bs)) return false;
+        if (!sampled) return false;
         const glm::vec3 wi = glm::normalize(ps.frame.to_world(bs.wi));
         if ((glm::dot(wi, hit.ng) * ps.wo_side > 0) != (bs.wi.z * ps.wo_l.z > 0)) return false;
         ps.beta *= bs.weight;
@@ -346,6 +368,18 @@ struct PathStages {
         ps.ray = spawn_ray(hit, wi);
         if (depth >= 2) roulette_lanes.push_back(int(&ps - paths.data()));
         return true;
+    }
+
+    // (d) The BSDF samples of all live paths with their dimensions (u1, u2),
+    // in a short loop of independent iterations (their long dependency
+    // chains overlap) before the rest of scatter().
+    void sample_bsdfs() {
+        bsdf_samples.resize(live.size());
+        bsdf_sampled.resize(live.size());
+        for (size_t j = 0; j < live.size(); ++j) {
+            const PathState& ps = paths[size_t(live[j])];
+            bsdf_sampled[j] = ps.mat->sample(ps.hit, ps.wo_l, u1[j], u2[j], &bsdf_samples[j]);
+        }
     }
 
     // (d) Russian roulette of the paths in roulette_lanes, their 1D dimensions
@@ -389,17 +423,19 @@ struct PathStages {
                 if (shade(paths[size_t(i)], depth)) next_live.push_back(i);
             live.swap(next_live);
             draw(nee_lanes);
-            for (size_t j = 0; j < nee_lanes.size(); ++j) sample_light(paths[size_t(nee_lanes[j])], u1[j], u2[j]);
+            sample_lights();
             occlude(depth == 0 && camera_blocks);
             draw(live);
             next_live.clear();
             roulette_lanes.clear();
+            sample_bsdfs();
             // Paths past roulette depth go to roulette_lanes instead of next_live
             // (a subsurface exit skips roulette, as a lone path's).
             for (size_t j = 0; j < live.size(); ++j) {
                 PathState& ps = paths[size_t(live[j])];
                 const size_t queued = roulette_lanes.size();
-                if (scatter(ps, depth, u1[j], u2[j]) && roulette_lanes.size() == queued) next_live.push_back(live[j]);
+                if (scatter(ps, depth, bsdf_samples[j], bsdf_sampled[j]) && roulette_lanes.size() == queued)
+                    next_live.push_back(live[j]);
             }
             const size_t exits = next_live.size();
             roulette();

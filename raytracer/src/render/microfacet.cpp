@@ -6,18 +6,6 @@
 
 namespace snowfx::render {
 
-float fresnel_dielectric(float cos_i, float eta) {
-    cos_i = std::clamp(cos_i, -1.0f, 1.0f);
-    if (cos_i < 0) { eta = 1 / eta; cos_i = -cos_i; }
-    const float sin2_i = 1 - cos_i * cos_i;
-    const float sin2_t = sin2_i / (eta * eta);
-    if (sin2_t >= 1) return 1.0f;
-    const float cos_t = safe_sqrt(1 - sin2_t);
-    const float r_parl = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-    const float r_perp = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
-    return (r_parl * r_parl + r_perp * r_perp) / 2;
-}
-
 float fresnel_complex(float cos_i, std::complex<float> eta) {
     using C = std::complex<float>;
     cos_i = std::clamp(cos_i, 0.0f, 1.0f);
@@ -44,31 +32,6 @@ bool refract(const glm::vec3& wi, glm::vec3 n, float eta, float* etap, glm::vec3
     *wt = -wi / eta + (cos_i / eta - cos_t) * n;
     if (etap) *etap = eta;
     return true;
-}
-
-float GGX::D(const glm::vec3& wm) const {
-    const float c2 = wm.z * wm.z;
-    if (c2 <= 0) return 0;
-    const float s2 = std::max(0.0f, 1 - c2);
-    const float tan2 = s2 / c2;
-    if (std::isinf(tan2)) return 0;
-    const float c4 = c2 * c2;
-    const float e = tan2 / (a_ * a_);
-    return 1 / (kPi * a_ * a_ * c4 * (1 + e) * (1 + e));
-}
-
-float GGX::lambda(const glm::vec3& w) const {
-    const float c2 = w.z * w.z;
-    if (c2 <= 0) return 0;
-    const float tan2 = std::max(0.0f, 1 - c2) / c2;
-    if (std::isinf(tan2)) return 0;
-    return (std::sqrt(1 + a_ * a_ * tan2) - 1) / 2;
-}
-
-float GGX::D_visible(const glm::vec3& w, const glm::vec3& wm) const {
-    const float c = abs_cos_theta(w);
-    if (c == 0) return 0;
-    return G1(w) / c * D(wm) * std::abs(glm::dot(w, wm));
 }
 
 glm::vec3 GGX::sample_wm(const glm::vec3& w, glm::vec2 u) const {

@@ -51,6 +51,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <ctime>
 
 namespace snowfx::render {
 namespace {
@@ -204,6 +205,12 @@ private:
     std::thread thread_;
 };
 
+double process_cpu_seconds() {
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 struct Layers {
     std::vector<float>* beauty; std::vector<float>* variance; std::vector<float>* spp;
     std::vector<float>* albedo; std::vector<float>* normal; std::vector<float>* depth; std::vector<float>* id;
@@ -266,6 +273,7 @@ Film render_frame(const FrameJob& job) {
 
     // Setup ends here: "render_seconds" below is the tracing time alone.
     const auto t_built = std::chrono::steady_clock::now();
+    const double cpu_built = process_cpu_seconds();
     const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
     const int n_tiles = tiles_x * tiles_y;
     // One flag per (tile column, row) segment: set (release) once its pixels are written.
@@ -468,6 +476,9 @@ Film render_frame(const FrameJob& job) {
     film.metadata["snowfx:build_seconds"] = std::to_string(std::chrono::duration<double>(t_built - t0).count());
     film.metadata["snowfx:render_seconds"] =
         std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_built).count());
+    // CPU time of the whole process (all threads) while tracing: on a shared
+    // machine less disturbed by other jobs than the wall time (benchmarks).
+    film.metadata["snowfx:render_cpu_seconds"] = std::to_string(process_cpu_seconds() - cpu_built);
     return film;
 }
 
