@@ -151,6 +151,22 @@ void GrainSolver::relax_grain(uint32_t i, float cohesion) {
     theta_[i] = ti;
 }
 
+// Slot k of grain i (displaced by di) as a frictional contact: touching,
+// with a normal correction over the substep (λ of both ends, > 0); its λ
+// and the normal from the partner towards i.
+bool GrainSolver::frictional_contact(uint32_t i, uint32_t k, const glm::vec3& di, float& lam, glm::vec3& nrm) const {
+    if (!(depth_[k] >= 0)) return false;
+    const uint32_t m = mirror_[k];
+    lam = lambda_[k] + (m != kNoMirror ? lambda_[m] : 0.0f);
+    if (!(lam > 0)) return false;
+    const uint32_t j = nbr_.list[k];
+    const glm::vec3 sep = (x_a_[i] - x_a_[j]) + (di - d_[j]);
+    const float dist = glm::length(sep);
+    if (!(dist > 0)) return false;
+    nrm = sep / dist;
+    return true;
+}
+
 namespace {
 
 // A contact's two grains (j may be the host: w = 0) and what friction and
@@ -209,18 +225,12 @@ glm::vec3 tangential(const glm::vec3& v, const glm::vec3& n) { return v - glm::d
 void GrainSolver::grain_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
     const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction, mu_r = s_.rolling_resistance;
     if (!(mu_s > 0)) return;  // no friction: no torque either
-    const glm::vec3 xi = x_a_[i];
     const float ri = r_a_[i], wi = w_a_[i];
     for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
-        if (!(depth_[k] >= 0)) continue;
-        const uint32_t m = mirror_[k];
-        const float lam = lambda_[k] + (m != kNoMirror ? lambda_[m] : 0.0f);
-        if (!(lam > 0)) continue;
-        const uint32_t j = nbr_.list[k];
-        const glm::vec3 sep = (xi - x_a_[j]) + (di - d_[j]);
-        const float dist = glm::length(sep);
-        if (!(dist > 0)) continue;
-        const glm::vec3 nrm = sep / dist;
+        float lam;
+        glm::vec3 nrm;
+        if (!frictional_contact(i, k, di, lam, nrm)) continue;
+        const uint32_t m = mirror_[k], j = nbr_.list[k];
         const float rj = r_a_[j], wj = w_a_[j];
         // Slip: the relative displacement of the contact points, i's at
         // -ri n, j's at +rj n. Roll: the relative rotation about tangent
@@ -266,7 +276,6 @@ void GrainSolver::host_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
 // min(μ, μr)).
 void GrainSolver::friction_without_rotation(uint32_t i, glm::vec3& di) {
     const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction, mu_r = s_.rolling_resistance;
-    const glm::vec3 xi = x_a_[i];
     const float wi = w_stack_[i];
     const uint32_t begin = nbr_.offset[i], end = nbr_.offset[i + 1];
     auto lambda = [&](uint32_t k) { return lambda_[k] + (mirror_[k] != kNoMirror ? lambda_[mirror_[k]] : 0.0f); };
@@ -276,14 +285,10 @@ void GrainSolver::friction_without_rotation(uint32_t i, glm::vec3& di) {
     friction_count_[i] = nf;
     if (!(mu_s > 0) || nf == 0) return;
     for (uint32_t k = begin; k < end; ++k) {
-        if (!(depth_[k] >= 0)) continue;
-        const float lam = lambda(k);
-        if (!(lam > 0)) continue;
+        float lam;
+        glm::vec3 nrm;
+        if (!frictional_contact(i, k, di, lam, nrm)) continue;
         const uint32_t j = nbr_.list[k];
-        const glm::vec3 sep = (xi - x_a_[j]) + (di - d_[j]);
-        const float dist = glm::length(sep);
-        if (!(dist > 0)) continue;
-        const glm::vec3 nrm = sep / dist;
         const glm::vec3 t = tangential(di - d_[j], nrm);
         const float len = glm::length(t);
         if (!(len > 0)) continue;

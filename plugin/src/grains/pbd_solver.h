@@ -198,6 +198,7 @@ private:
     void find_mirrors();
     glm::vec3 take_reactions(uint32_t a, glm::vec3& turn);
     void relax_grain(uint32_t a, float cohesion);
+    bool frictional_contact(uint32_t i, uint32_t k, const glm::vec3& di, float& lam, glm::vec3& nrm) const;
     void grain_friction(uint32_t i, glm::vec3& di, glm::vec3& ti);
     void host_friction(uint32_t i, glm::vec3& di, glm::vec3& ti);
     void friction_without_rotation(uint32_t i, glm::vec3& di);
