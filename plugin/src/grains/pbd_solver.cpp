@@ -263,8 +263,13 @@ SubstepStats GrainSolver::finish(float dt) {
 
 void GrainSolver::scale_masses(float r_max) {
     const size_t m = ids_.size();
-    w_a_.resize(m);
-    for_grains(m, [&](size_t a) { w_a_[a] = moves_[a] ? w_[ids_[a]] : 0.0f; });
+    // The true inverse masses: only rotating grains' friction uses them.
+    if (s_.rotation && s_.gauss_seidel) {
+        w_a_.resize(m);
+        for_grains(m, [&](size_t a) { w_a_[a] = moves_[a] ? w_[ids_[a]] : 0.0f; });
+    } else {
+        w_a_.clear();
+    }
     if (s_.stacking == 0 || glm::length(s_.gravity) == 0) {
         for_grains(m, [&](size_t a) { w_stack_[a] = moves_[a] ? w_[ids_[a]] : 0.0f; });
         return;
