@@ -11,10 +11,13 @@
 // ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up. Per thread
 // count, replay and render alternate --repeat times (default 3): each pair's
 // ratio, and their median (raw Embree swings between runs on a shared machine).
-// Usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS]
+// Usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit]
 //   --images DIR: also renders preview PNGs of the dragon under sun + sky and
 //   under a procedural HDR environment; --render-only: only the path-tracer
-//   render (no recording, no replay), for profiling with perf.
+//   render (no recording, no replay), for profiling with perf; --fit: at 1
+//   thread, replay + render pairs at 1, 2, 4, 8, 16 spp (two rounds),
+//   render CPU time fitted as fixed + per_sample·spp (least squares), and
+//   the ratio per CPU second at each spp: where a low-spp ratio loss comes from.
 #include "bench_render_scene.h"
 #include "render/api.h"
 #include "render/embree_scene.h"
@@ -140,6 +143,31 @@ ReplayTime replay(const render::RenderGeometry& rg, const std::vector<render::Re
     return {now() - t0, cpu_seconds() - cpu0};
 }
 
+// --fit: render CPU time against spp at 1 thread, each render after a replay
+// as in the ratio's pairs. Fixed + per-sample by least squares over all
+// renders; the ratio per CPU second per render.
+void fit_spp(const Bench& b, const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& log) {
+    const int spps[] = {1, 2, 4, 8, 16};
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, sr = 0;
+    int n = 0;
+    for (int round = 0; round < 2; ++round)
+        for (int spp : spps) {
+            const ReplayTime rt = replay(rg, log, 1);
+            const render::Film f = render_bench(b, spp, 1);
+            const double rays = std::stod(f.metadata.at("snowfx:rays"));
+            const double cpu = std::stod(f.metadata.at("snowfx:render_cpu_seconds"));
+            const double raw_ns = 1e9 * rt.cpu / double(log.size()), ns = 1e9 * cpu / rays;
+            std::printf("fit: %2d spp | render CPU %.3f s, %.3f Mrays (%.3f rays/sample), %.1f ns/ray | replay %.1f "
+                        "ns/ray | ratio per CPU second %.3f\n",
+                        spp, cpu, rays / 1e6, rays / (double(f.width) * f.height * spp), ns, raw_ns, raw_ns / ns);
+            sx += spp; sy += cpu; sxx += double(spp) * spp; sxy += spp * cpu; sr += rays / spp;
+            ++n;
+        }
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx), fixed = (sy - slope * sx) / n;
+    std::printf("fit: render CPU = %.4f s fixed + %.4f s per sample per pixel (%.1f ns per ray of %.3f Mrays/spp)\n",
+                fixed, slope, 1e9 * slope / (sr / n), sr / n / 1e6);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -147,14 +175,16 @@ int main(int argc, char** argv) {
     std::string images;
     int render_only = 0;
     int repeat = 3;
+    bool fit = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--spp" && i + 1 < argc) spp = std::atoi(argv[++i]);
         else if (a == "--images" && i + 1 < argc) images = argv[++i];
         else if (a == "--render-only" && i + 1 < argc) render_only = std::atoi(argv[++i]);
         else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--fit") fit = true;
         else {
-            std::cerr << "usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS]\n";
+            std::cerr << "usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit]\n";
             return 2;
         }
     }
@@ -217,6 +247,10 @@ int main(int argc, char** argv) {
         const size_t n = v.size();
         return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
     };
+    if (fit) {
+        fit_spp(b, rg, log);
+        return 0;
+    }
     double raw_median[3] = {0, 0, 0}, samples_median[3] = {0, 0, 0};
     for (int threads : {1, 2}) {
         std::vector<double> raw, pt_rays, pt_samples, ratio, cpu_ratio;

@@ -2,11 +2,13 @@
 // records: arrays of 2 MB or more start on a 2 MB boundary (so the kernel
 // can back them with huge pages), smaller ones keep their type's alignment,
 // and either kind holds and copies its elements like std::vector's default.
+// advise_huge_pages: the 2 MB pages inside another allocator's buffer.
 #include "render/embree_scene.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <fstream>
 #include <vector>
 
 using namespace snowfx::render;
@@ -47,4 +49,32 @@ TEST(HugePages, HoldsGrowsAndCopiesItsElements) {
     r.clear();
     r.shrink_to_fit();
     EXPECT_TRUE(same(copy[n / 2], record(n / 2)));
+}
+
+// advise_huge_pages (film layers): only the whole 2 MB pages inside a buffer
+// are advised, never memory before or after it.
+TEST(HugePages, InteriorOfABufferIsItsWhole2MBPages) {
+    constexpr uintptr_t kHuge = kHugePageBytes;
+    const auto at = [](uintptr_t a) { return reinterpret_cast<const void*>(a); };
+    // 16 bytes past a boundary, 11 MB long: pages 1..5 whole, the last one cut.
+    PageSpan s = huge_page_interior(at(kHuge * 100 + 16), 11u << 20);
+    EXPECT_EQ(s.begin, kHuge * 101);
+    EXPECT_EQ(s.end, kHuge * 105);
+    // Exactly one aligned page.
+    s = huge_page_interior(at(kHuge * 7), kHuge);
+    EXPECT_EQ(s.begin, kHuge * 7);
+    EXPECT_EQ(s.end, kHuge * 8);
+    // 3 MB straddling a boundary without holding a whole page: none.
+    s = huge_page_interior(at(kHuge * 7 + 1024), 3u << 20);
+    EXPECT_EQ(s.begin, s.end);
+    // Advising a real film-sized buffer succeeds where THP exists, leaves the
+    // data alone, and a buffer without a whole page is refused.
+    std::vector<float> film;
+    film.reserve(size_t(1280) * 720 * 3);
+    const bool thp = std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled").good();
+    EXPECT_EQ(advise_huge_pages(film.data(), film.capacity() * sizeof(float)), thp);
+    film.assign(film.capacity(), 0.5f);
+    EXPECT_EQ(film[12345], 0.5f);
+    std::vector<float> small(1000);
+    EXPECT_FALSE(advise_huge_pages(small.data(), small.size() * sizeof(float)));
 }

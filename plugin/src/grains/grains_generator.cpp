@@ -132,7 +132,10 @@ std::vector<ParamDef> grains_params() {
                "Grains in contact slower than this do not move."),
         number("stacking", SNOWFX_PARAM_FLOAT, 0.3, 0, 100, "", "Shock-propagation strength (0 = off)."),
         number("rotation", SNOWFX_PARAM_BOOL, 0, 0, 1, "",
-               "Grains rotate: friction at the contact points, rolling resisted by rolling_resistance."),
+               "Grains rotate like spheres: friction at the contact points, rolling resisted by "
+               "rolling_resistance; with rolling_resistance = friction and stacking 0 piles stand at atan(friction). "
+               "Off: grains cannot roll (angular snow grains), piles stand 11-20 deg steeper and layers hold on "
+               "slopes."),
         number("host_voxel_size", SNOWFX_PARAM_FLOAT, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
         number("max_grains", SNOWFX_PARAM_INT, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
         number("fuse_mesh", SNOWFX_PARAM_BOOL, 0, 0, 1, "", "Also output the grains re-fused into a mesh."),

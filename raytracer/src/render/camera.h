@@ -4,6 +4,7 @@
 #pragma once
 
 #include "render/hit.h"
+#include "render/sampling.h"
 #include "scene/scene.h"
 
 namespace snowfx::render {
@@ -12,6 +13,9 @@ class Camera {
 public:
     Camera(const CameraDesc& desc, int width, int height);
     // film: continuous pixel coordinates (0,0 = top-left corner); lens, time: uniform numbers.
+    // Inline: called per camera sample, its ray is then written straight into
+    // the caller's array (out of line it went through a stack copy whose
+    // reload stalled on store forwarding, ~0.5 % of a render).
     Ray generate(glm::vec2 film, glm::vec2 lens, float time_u) const;
     bool has_motion() const { return shutter_ > 0; }
     // generate() reads `lens` only for a thin lens, `time_u` only with a shutter interval.
@@ -24,5 +28,22 @@ private:
     float width_, height_;
     float shutter_;
 };
+
+inline Ray Camera::generate(glm::vec2 film, glm::vec2 lens, float time_u) const {
+    const float sx = (2 * film.x / width_ - 1) * tan_half_ * aspect_;
+    const float sy = (1 - 2 * film.y / height_) * tan_half_;
+    glm::vec3 dir = glm::normalize(forward_ + sx * right_ + sy * up_);
+    Ray r;
+    r.o = origin_;
+    if (aperture_ > 0) {
+        const glm::vec3 focus_point = origin_ + dir * (focus_ / glm::dot(dir, forward_));
+        const glm::vec2 l = aperture_ * sample_concentric_disk(lens);
+        r.o = origin_ + l.x * right_ + l.y * up_;
+        dir = glm::normalize(focus_point - r.o);
+    }
+    r.d = dir;
+    r.time = shutter_ > 0 ? time_u : 0.0f;
+    return r;
+}
 
 }  // namespace snowfx::render

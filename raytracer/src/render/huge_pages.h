@@ -5,20 +5,47 @@
 // costs a cache miss but rarely a TLB miss and page walk as well, and the
 // array is faulted in 2 MB at a time when it is built. Smaller arrays, or a
 // system without THP, get ordinary pages: the advice is only a hint.
+// advise_huge_pages gives the same advice for a buffer another allocator
+// made (the film's layers, std::vector<float>): a 1280×720 film's zero fill
+// took ~9 700 page faults per frame on small pages, ~0.13 s of set-up here
+// (a VM, where each fault is slow; measured with bench_render --render-only).
 #pragma once
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 
 namespace snowfx::render {
 
+constexpr size_t kHugePageBytes = size_t(2) << 20;
+
+// The whole 2 MB pages inside [p, p + bytes), as addresses [begin, end)
+// (begin == end: none).
+struct PageSpan { uintptr_t begin, end; };
+inline PageSpan huge_page_interior(const void* p, size_t bytes) {
+    const uintptr_t a = reinterpret_cast<uintptr_t>(p);
+    const uintptr_t begin = (a + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    const uintptr_t end = (a + bytes) / kHugePageBytes * kHugePageBytes;
+    return {begin, std::max(begin, end)};
+}
+
+// Advises the whole 2 MB pages of [p, p + bytes) onto transparent huge pages.
+// Called before the buffer is first written, they are faulted in 2 MB at a
+// time. False when there is no whole huge page or the system refuses (a hint only).
+inline bool advise_huge_pages(void* p, size_t bytes) {
+    const PageSpan s = huge_page_interior(p, bytes);
+    if (s.end == s.begin) return false;
+    return madvise(reinterpret_cast<void*>(s.begin), s.end - s.begin, MADV_HUGEPAGE) == 0;
+}
+
 template <class T>
 struct HugePageAllocator {
     using value_type = T;
-    static constexpr size_t kHugePage = size_t(2) << 20;
+    static constexpr size_t kHugePage = kHugePageBytes;
 
     HugePageAllocator() = default;
     template <class U>

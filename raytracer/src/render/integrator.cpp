@@ -56,6 +56,11 @@ public:
 
 const ExitLambert kExitLambert;
 
+// A path's starting result, copied from here: building PathResult() in
+// place went through a stack temporary whose 16-byte reloads stalled on
+// store forwarding (~1.5 % of a render, perf).
+const PathResult kNoResult{};
+
 bool is_black(const glm::vec3& v) { return !(v.x > 0 || v.y > 0 || v.z > 0); }
 bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -402,7 +407,7 @@ struct PathStages {
         live.clear();
         for (int k = 0; k < n; ++k) {
             if (!active[k]) continue;
-            results[k] = PathResult();
+            results[k] = kNoResult;
             PathState& ps = paths[size_t(k)];  // the fields a path reads before writing them
             ps.ray = camera_rays[k];
             ps.beta = glm::vec3(1.0f);

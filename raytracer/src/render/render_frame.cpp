@@ -31,6 +31,7 @@
 #include "render/camera.h"
 #include "render/filter.h"
 #include "render/frame_scene.h"
+#include "render/huge_pages.h"
 #include "render/integrator.h"
 #include "render/sampler.h"
 #include "render/sampler_batch.h"
@@ -49,6 +50,8 @@
 #include <condition_variable>
 #include <cmath>
 #include <mutex>
+#include <cstring>
+#include <type_traits>
 #include <stdexcept>
 #include <thread>
 #include <ctime>
@@ -60,13 +63,13 @@ constexpr int kTile = 16;
 constexpr int kBlock = 4;  // camera rays of kBlock×kBlock pixels form one packet
 static_assert(kBlock * kBlock == RenderGeometry::kPacket && kTile % kBlock == 0, "tiles split into packets");
 
-// One pixel's sampler and running sums over its samples.
-struct PixelState {
-    Sampler sampler{0, 0, 0, 0};
-    double mean[3] = {0, 0, 0}, m2[3] = {0, 0, 0};
-    double alb[3] = {0, 0, 0}, nrm[3] = {0, 0, 0}, depth_sum = 0;
-    int n = 0, n_hit = 0, n_nan = 0;
-    uint32_t object_id = 0;
+// One pixel's running sums over its samples. Trivial (no member
+// initialisers): a tile's 256 are zeroed by one memset (TileWork::start).
+struct PixelSums {
+    double mean[3], m2[3];
+    double alb[3], nrm[3], depth_sum;
+    int n, n_hit, n_nan;
+    uint32_t object_id;
 
     // Accumulates one sample; returns 1 if it was infinite (not accumulated).
     int add(const PathResult& pr) {
@@ -89,6 +92,53 @@ struct PixelState {
         return 0;
     }
 };
+static_assert(std::is_trivial_v<PixelSums>, "zeroed by memset");
+
+constexpr int kLanes = kTile * kTile;
+
+// A render thread's tile workspace, built once and reused for all its
+// tiles: the path tracer's batch state, and per pixel of a tile (slot =
+// local y * kTile + local x) its sampler and sums, per lane of the tile's
+// path batch its camera ray and result. Lanes go block by block: lane =
+// block * 16 + k is pixel (bx + k % 4, by + k / 4) of block (bx, by), so the
+// camera rays of each 4×4 block are one packet. Built on the stack per
+// tile, as they were, these ~90 KB cost ~47 cycles a pixel (each pixel's
+// state zeroed by its own rep stos), ~3 % of a 1-spp render; now ~6.
+struct TileWork {
+    TileWork(const FrameScene& fs, int max_depth) : tracer(fs, max_depth), pixel_samplers(kLanes, Sampler(0, 0, 0, 0)) {
+        for (int lane = 0; lane < kLanes; ++lane) {
+            const int block = lane / (kBlock * kBlock), k = lane % (kBlock * kBlock);
+            const int bx = (block % (kTile / kBlock)) * kBlock, by = (block / (kTile / kBlock)) * kBlock;
+            lane_slot[lane] = (by + k / kBlock) * kTile + bx + k % kBlock;
+            samplers[lane] = &pixel_samplers[size_t(lane_slot[lane])];
+        }
+    }
+    // Prepares the tile at (x0, y0): sums zeroed, and the samplers of the
+    // pixels with todo_pixel(x, y) (inside the image, not resumed) at sample 0.
+    template <class Todo>
+    void start(int x0, int y0, uint64_t seed, Todo&& todo_pixel) {
+        std::memset(sums, 0, sizeof sums);
+        for (int y = y0; y < y0 + kTile; ++y)
+            for (int x = x0; x < x0 + kTile; ++x) {
+                const int slot = (y - y0) * kTile + (x - x0);
+                todo[slot] = todo_pixel(x, y);
+                if (todo[slot]) pixel_samplers[size_t(slot)] = Sampler(uint32_t(x), uint32_t(y), 0, seed);
+            }
+    }
+
+    PathTracer tracer;
+    std::vector<Sampler> pixel_samplers;  // per slot
+    PixelSums sums[kLanes];               // per slot
+    bool todo[kLanes];                    // per slot
+    int lane_slot[kLanes];                // per lane: its pixel's slot
+    Sampler* samplers[kLanes];            // per lane: its pixel's sampler
+    // Per lane, rewritten every sample pass.
+    Ray camera_rays[kLanes];
+    bool active[kLanes];
+    PathResult results[kLanes];
+    Sampler* active_samplers[kLanes];
+    glm::vec2 filter_u[kLanes];
+};
 
 // The film's layers, in one table so rendering, snapshots and resuming agree.
 struct LayerSpec { const char* name; std::vector<std::string> channels; };
@@ -106,7 +156,10 @@ Film empty_film(int W, int H) {
     for (const LayerSpec& s : film_layers()) {
         Film::Layer& l = film.layers[s.name];
         l.channels = s.channels;
-        l.data.assign(size_t(W) * H * l.channels.size(), 0.0f);
+        const size_t n = size_t(W) * H * l.channels.size();
+        l.data.reserve(n);  // allocated, not yet written: advised before its pages are faulted in
+        advise_huge_pages(l.data.data(), n * sizeof(float));
+        l.data.assign(n, 0.0f);
     }
     return film;
 }
@@ -235,7 +288,10 @@ Film render_frame(const FrameJob& job) {
     Layers L{&film.layers["beauty"].data, &film.layers["variance"].data, &film.layers["spp"].data,
              &film.layers["albedo"].data, &film.layers["normal"].data, &film.layers["depth"].data,
              &film.layers["object_id"].data};
-    std::vector<float> nan_per_pixel(n_pixels, 0.0f);
+    std::vector<float> nan_per_pixel;
+    nan_per_pixel.reserve(n_pixels);
+    advise_huge_pages(nan_per_pixel.data(), n_pixels * sizeof(float));
+    nan_per_pixel.assign(n_pixels, 0.0f);
 
     // Resume: copy the checkpoint's done pixels; they are never rendered.
     std::vector<uint8_t> resumed(job.resume ? n_pixels : 0, 0);
@@ -319,8 +375,8 @@ Film render_frame(const FrameJob& job) {
         return snap;
     };
 
-    // One path tracer (batch state) per thread, reused across its tiles.
-    tbb::enumerable_thread_specific<std::unique_ptr<PathTracer>> tracers;
+    // One tile workspace (path tracer included) per thread, reused across its tiles.
+    tbb::enumerable_thread_specific<std::unique_ptr<TileWork>> workspaces;
 
     auto render_tile = [&](int tile) {
         // Denormals are slow and never needed: flush them in every render thread.
@@ -330,57 +386,33 @@ Film render_frame(const FrameJob& job) {
         const int x0 = tx * kTile, y0 = (tile / tiles_x) * kTile;
         const int x1 = std::min(x0 + kTile, W), y1 = std::min(y0 + kTile, H);
         uint64_t tile_nan = 0, tile_inf = 0, tile_rays = 0;
-        std::unique_ptr<PathTracer>& local_tracer = tracers.local();
-        if (!local_tracer) local_tracer = std::make_unique<PathTracer>(*fs, rs.max_depth);
-        PathTracer& tracer = *local_tracer;
+        std::unique_ptr<TileWork>& local_work = workspaces.local();
+        if (!local_work) local_work = std::make_unique<TileWork>(*fs, rs.max_depth);
+        TileWork& w = *local_work;
         size_t tile_pixels = 0;
 
-        // Per pixel of the tile (slot = local y * kTile + local x): its sampler
-        // and running sums. Sample passes run over the whole tile so that the
-        // camera rays of each 4×4 block are traced as one packet; each pixel
-        // still sees its samples in order, with the same random numbers.
-        PixelState px[kTile * kTile];
-        bool todo[kTile * kTile];
-        for (int y = y0; y < y0 + kTile; ++y)
-            for (int x = x0; x < x0 + kTile; ++x) {
-                const int slot = (y - y0) * kTile + (x - x0);
-                todo[slot] = x < x1 && y < y1 && !(job.resume && resumed[size_t(y) * W + x]);
-                if (todo[slot]) px[slot].sampler = Sampler(uint32_t(x), uint32_t(y), 0, job.seed);
-            }
-        // Lanes of the tile's path batch, block by block: lane = block * 16 + k
-        // is pixel (bx + k % 4, by + k / 4) of block (bx, by).
-        constexpr int kLanes = kTile * kTile;
-        Ray camera_rays[kLanes];
-        bool active[kLanes];
-        Sampler* samplers[kLanes];
-        int lane_slot[kLanes];
-        PathResult results[kLanes];
-        for (int lane = 0; lane < kLanes; ++lane) {
-            const int block = lane / (kBlock * kBlock), k = lane % (kBlock * kBlock);
-            const int bx = (block % (kTile / kBlock)) * kBlock, by = (block / (kTile / kBlock)) * kBlock;
-            lane_slot[lane] = (by + k / kBlock) * kTile + bx + k % kBlock;
-            samplers[lane] = &px[lane_slot[lane]].sampler;
-        }
-        Sampler* active_samplers[kLanes];
-        glm::vec2 filter_u[kLanes];
+        // Sample passes run over the whole tile so that the camera rays of
+        // each 4×4 block are traced as one packet; each pixel still sees its
+        // samples in order, with the same random numbers.
+        w.start(x0, y0, job.seed,
+                [&](int x, int y) { return x < x1 && y < y1 && !(job.resume && resumed[size_t(y) * W + x]); });
         bool stopped = false;
         for (int s = 0; s < job.spp && !stopped; ++s) {
             if (job.cancel && job.cancel->load()) { cancelled = stopped = true; break; }
             // The filter dimensions of all active lanes drawn at once (sampler_batch.h).
             int n_active = 0;
             for (int lane = 0; lane < kLanes; ++lane) {
-                const int slot = lane_slot[lane];
-                active[lane] = todo[slot];
-                if (!active[lane]) continue;
-                px[slot].sampler.start_sample(uint32_t(s));
-                active_samplers[n_active++] = samplers[lane];
+                w.active[lane] = w.todo[w.lane_slot[lane]];
+                if (!w.active[lane]) continue;
+                w.samplers[lane]->start_sample(uint32_t(s));
+                w.active_samplers[n_active++] = w.samplers[lane];
             }
-            draw_2d(n_active, active_samplers, filter_u);
+            draw_2d(n_active, w.active_samplers, w.filter_u);
             for (int lane = 0, j = 0; lane < kLanes; ++lane) {
-                if (!active[lane]) continue;
-                const int slot = lane_slot[lane];
-                Sampler& sampler = px[slot].sampler;
-                const glm::vec2 off = filter.sample(filter_u[j++]);
+                if (!w.active[lane]) continue;
+                const int slot = w.lane_slot[lane];
+                Sampler& sampler = *w.samplers[lane];
+                const glm::vec2 off = filter.sample(w.filter_u[j++]);
                 // Dimensions a pinhole / a still camera does not read are skipped, not drawn.
                 glm::vec2 lens(0.5f);
                 if (camera.has_lens()) lens = sampler.get2d();
@@ -388,23 +420,39 @@ Film render_frame(const FrameJob& job) {
                 float time = 0;
                 if (camera.has_motion()) time = sampler.get1d();
                 else sampler.skip(1);
-                camera_rays[lane] =
+                w.camera_rays[lane] =
                     camera.generate(glm::vec2(x0 + slot % kTile + 0.5f, y0 + slot / kTile + 0.5f) + off, lens, time);
             }
-            tracer.trace(kLanes, camera_rays, active, samplers, true, results);
+            w.tracer.trace(kLanes, w.camera_rays, w.active, w.samplers, true, w.results);
             for (int lane = 0; lane < kLanes; ++lane) {
-                if (!active[lane]) continue;
-                tile_rays += results[lane].rays;
-                tile_inf += px[lane_slot[lane]].add(results[lane]);
+                if (!w.active[lane]) continue;
+                tile_rays += w.results[lane].rays;
+                tile_inf += w.sums[w.lane_slot[lane]].add(w.results[lane]);
             }
         }
         if (stopped) return;  // the tile's pixels are incomplete: none is written
 
+        // The film rows the tile writes are cold (8 arrays, 59 MB in all):
+        // their cache lines are all requested first, so that the misses
+        // overlap instead of the stores waiting for them one by one
+        // (measured: the write-out of a 1280×720 frame 22 -> 19 Mcycles).
+        auto prefetch = [](const float* from, const float* to) {  // for writing, every line of [from, to)
+            for (const char* a = reinterpret_cast<const char*>(from); a < reinterpret_cast<const char*>(to); a += 64)
+                __builtin_prefetch(a, 1);
+            __builtin_prefetch(to - 1, 1);
+        };
+        for (int y = y0; y < y1; ++y) {
+            const size_t p0 = size_t(y) * W + size_t(x0), p1 = size_t(y) * W + size_t(x1);
+            for (std::vector<float>* l : {L.beauty, L.variance, L.albedo, L.normal})
+                prefetch(l->data() + 3 * p0, l->data() + 3 * p1);
+            for (std::vector<float>* l : {L.depth, L.spp, L.id, &nan_per_pixel})
+                prefetch(l->data() + p0, l->data() + p1);
+        }
         for (int y = y0; y < y1; ++y) {
             for (int x = x0; x < x1; ++x) {
                 const int slot = (y - y0) * kTile + (x - x0);
-                if (!todo[slot]) continue;
-                const PixelState& ps = px[slot];
+                if (!w.todo[slot]) continue;
+                const PixelSums& ps = w.sums[slot];
                 const size_t p = size_t(y) * W + x;
                 const int n = ps.n;
                 for (int c = 0; c < 3; ++c) {
