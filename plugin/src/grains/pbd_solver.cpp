@@ -16,6 +16,11 @@ namespace {
 using plugin::InvalidArgument;
 using detail::for_grains;
 
+// Free flight's limits: a sweep of at most kMaxFreeStep neighbour reaches,
+// checked against the host with at most kMaxHostQueries distance queries.
+constexpr float kMaxFreeStep = 64;
+constexpr int kMaxHostQueries = 32;
+
 std::string str(double v) {
     std::ostringstream s;
     s << v;
@@ -102,10 +107,9 @@ bool GrainSolver::gather_active(float dt) {
     const float reach = 2 * r_max_ + margin;
     const float keep = std::max(0.0f, 1.0f - s_.damping * dt);
     auto predicted_step = [&](size_t i) {
-        glm::vec3 v = (v_[i] + s_.gravity * dt) * keep;
-        glm::vec3 step = v * dt;
+        glm::vec3 step = free_step(uint32_t(i), dt);
         float len = glm::length(step);
-        if (len > r_[i]) step *= r_[i] / len;  // tunnelling guard
+        if (len > r_[i]) step *= r_[i] / len;  // tunnelling guard (lifted for free flight)
         return step;
     };
 
@@ -118,8 +122,23 @@ bool GrainSolver::gather_active(float dt) {
         const float inv = 1.0f / (2 * reach);
         std::vector<uint64_t> cells;
         cells.reserve(awake);
-        for (size_t i = 0; i < n; ++i)
-            if (!asleep_[i]) cells.push_back(cell_key(glm::ivec3(glm::floor((x_[i] + predicted_step(i)) * inv))));
+        for (size_t i = 0; i < n; ++i) {
+            if (asleep_[i]) continue;
+            cells.push_back(cell_key(glm::ivec3(glm::floor((x_[i] + predicted_step(i)) * inv))));
+            // A grain that may fly free sweeps its full step: the sleepers
+            // along all of it take part too (choose_free_flights looks for
+            // grains within 1.5 reach of the sweep; samples at most a reach
+            // apart put each of them within 2 reach of one).
+            const glm::vec3 full = free_step(uint32_t(i), dt);
+            const float len = glm::length(full);
+            if (len > r_[i] && len <= kMaxFreeStep * reach) {
+                const int k = int(std::ceil(len / reach));
+                for (int t = 0; t <= k; ++t) {
+                    const uint64_t key = cell_key(glm::ivec3(glm::floor((x_[i] + full * (float(t) / float(k))) * inv)));
+                    if (key != cells.back()) cells.push_back(key);
+                }
+            }
+        }
         std::sort(cells.begin(), cells.end());
         cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
         near_awake_.clear();
@@ -205,7 +224,128 @@ bool GrainSolver::gather_active(float dt) {
         host_start_[a] = moves_[a] && host_ ? host_->distance(x_a_[a]) : 0.0f;
         near_host_[a] = moves_[a] && host_ && host_start_[a] < host_reach * r_a_[a];
     });
+    choose_free_flights(dt, margin);
     return true;
+}
+
+glm::vec3 GrainSolver::free_step(uint32_t i, float dt) const {
+    const float keep = std::max(0.0f, 1.0f - s_.damping * dt);
+    glm::vec3 v = (v_[i] + s_.gravity * dt) * keep;
+    return v * dt;
+}
+
+namespace {
+
+// Whether two grains moving linearly over the substep, `rel` apart at its
+// start (one minus the other) with relative step `u`, come closer than gap.
+bool approaches(const glm::vec3& rel, const glm::vec3& u, float gap) {
+    const float uu = glm::dot(u, u);
+    const float t = uu > 0 ? std::clamp(-glm::dot(rel, u) / uu, 0.0f, 1.0f) : 0.0f;
+    const glm::vec3 c = rel + t * u;
+    return glm::dot(c, c) < gap * gap;
+}
+
+}  // namespace
+
+// Free flight (the top of pbd_solver.h): an awake grain whose full step
+// exceeds the tunnelling guard, with no neighbour at its capped prediction
+// (a cheap first filter: grains in a clump keep the guard), takes its full
+// step when neither the host nor another grain can be touched along the
+// sweep. Every grain is decided from the state before any decision (the
+// capped predictions, and for the other candidates both their steps), so
+// the result depends on neither the order nor the thread count. A free
+// grain has no contacts this substep: it keeps p_ (the capped prediction
+// it is hashed and scheduled at) and an empty neighbour list, and nobody
+// lists it; its host queries are skipped (near_host_ = 0).
+void GrainSolver::choose_free_flights(float dt, float margin) {
+    const size_t m = ids_.size();
+    const float reach = 2 * r_max_ + margin;
+    std::vector<uint8_t> fast(m);
+    for_grains(m, [&](size_t a) {
+        const float len = glm::length(free_step(ids_[a], dt));
+        fast[a] = awake_[a] && nbr_.offset[a] == nbr_.offset[a + 1] && len > r_a_[a] && len <= kMaxFreeStep * reach;
+    });
+    // The two longest candidate steps (a max: order-independent), so each
+    // search grows by no more than the longest step of the others.
+    float first = -1, second = -1;
+    for (size_t a = 0; a < m; ++a) {
+        if (!fast[a]) continue;
+        const float len = glm::length(free_step(ids_[a], dt));
+        if (len > first) second = first, first = len;
+        else if (len > second) second = len;
+    }
+    if (first < 0) return;
+    std::vector<uint8_t> fly(m, 0);
+    for_grains(m, [&](size_t a) {
+        if (!fast[a]) return;
+        const glm::vec3 step = free_step(ids_[a], dt);
+        const float len = glm::length(step), others = len == first ? second : first;
+        fly[a] = host_clear_along(uint32_t(a), step) &&
+                 grains_clear_along(uint32_t(a), step, std::min(len, others), dt, margin, fast.data());
+    });
+    for_grains(m, [&](size_t a) {
+        if (!fly[a]) return;
+        d_[a] = free_step(ids_[a], dt);
+        near_host_[a] = 0;
+    });
+}
+
+// The host field stays above touching distance along active grain a's
+// sweep `step`: a march from the start (host_start_), each query clearing
+// the stretch over which a 2-Lipschitz field (the trilinear level set's
+// bound, as in host_out_of_reach) cannot fall to touching. A narrow band's
+// background reads the band's width, not the distance, so strides are then
+// about (band - r) / 2: the generator's 3 r band needs one query per radius
+// of the sweep. Past kMaxHostQueries the grain keeps the guard.
+bool GrainSolver::host_clear_along(uint32_t a, const glm::vec3& step) const {
+    if (!host_) return true;
+    const float touch = r_a_[a] * (1 + detail::kTouch), len = glm::length(step);
+    float t = 0, dist = host_start_[a];
+    for (int q = 0; q < kMaxHostQueries; ++q) {
+        const float stride = 0.5f * (dist - touch);
+        if (!(stride > 0)) return false;
+        t += stride;
+        if (t >= len) return true;
+        dist = host_->distance(x_a_[a] + step * (t / len));
+    }
+    return false;
+}
+
+// No other grain can come within r_a + r_j + margin (contact, cohesion and
+// neighbour range) of active grain a while it sweeps `step`: the closest
+// approach of the two linear motions, the other moving by its prediction
+// d_j or, if it is a free-flight candidate too, by its full step. The search
+// reads hash_ (built on the capped predictions p, cells of one reach): a
+// grain moving at most r_max (a capped step) that can come that close is
+// hashed within reach + r_max of the sweep; a candidate moving by its full
+// step, no longer than a's and than `other_step` (the longest of the other
+// candidates'), within reach + that step; a faster one finds a in its own
+// test (the pair's test is symmetric) and stays capped if they could meet.
+bool GrainSolver::grains_clear_along(uint32_t a, const glm::vec3& step, float other_step, float dt, float margin,
+                                     const uint8_t* fast) const {
+    const float reach = 2 * r_max_ + margin;
+    const float grow = reach + std::max(r_max_, other_step);
+    const glm::vec3 xa = x_a_[a];
+    const glm::ivec3 c0 = hash_.cell_of(glm::min(xa, xa + step) - grow);
+    const glm::ivec3 c1 = hash_.cell_of(glm::max(xa, xa + step) + grow);
+    const float cell = hash_.cell_size();
+    bool clear = true;
+    auto test = [&](uint32_t slot) {
+        const uint32_t j = hash_.grain(slot);
+        if (j == a || !clear) return;
+        const glm::vec3 rel = xa - x_a_[j];
+        const float gap = r_a_[a] + r_a_[j] + margin;
+        if (approaches(rel, step - d_[j], gap) ||
+            (fast[j] && approaches(rel, step - free_step(ids_[j], dt), gap)))
+            clear = false;
+    };
+    // Blocks of 3 x 3 x 3 cells (one candidate query each, around the
+    // block's centre cell) tiling the box of cells around the sweep.
+    for (int z = c0.z + 1; z - 1 <= c1.z && clear; z += 3)
+        for (int y = c0.y + 1; y - 1 <= c1.y && clear; y += 3)
+            for (int x = c0.x + 1; x - 1 <= c1.x && clear; x += 3)
+                hash_.for_each_candidate_slot((glm::vec3(float(x), float(y), float(z)) + 0.5f) * cell, test);
+    return clear;
 }
 
 // The host contact of active grain a displaced by d: pushed out in full

@@ -36,6 +36,27 @@
 // where it is until woken, so gravity does not creep it down a slope
 // substep by substep.
 //
+// Tunnelling guard and free flight: a grain's predicted step is capped at
+// its radius, so it cannot pass through a thin host or another grain within
+// a substep or leave its neighbour list; that caps its speed at r / dt
+// (0.42 m/s for 0.88 mm grains at the generator's dt = 1/480 s). A grain
+// in free flight takes its full step instead: awake, with no neighbour at
+// its capped prediction, and nothing it could touch along the sweep x ->
+// x + step this substep: the host field stays above touching distance along
+// it (a march of distance queries, each clearing what a 2-Lipschitz field
+// allows) and every other grain's motion (its prediction, or its full step
+// if it may fly free too) keeps at least r_i + r_j + margin away from it
+// (closest approach of the two linear motions, found through the neighbour
+// hash). Free grains have no contacts by construction, so the neighbour
+// lists and the colour schedule stay valid. What still caps speed: grains
+// in contact or near anything (piles, clumps and streams falling together,
+// grains about to land) move at most r per substep, i.e. r / dt; a dense
+// flow of small grains needs more substeps to move faster (dt < r / v).
+// The 101k-grain dragon (r 1.759 mm, bench_plugin_grains 125000) settled in
+// 2.29 s simulated with free flight, 2.58 s without (grains off the dragon
+// reach 3.5 m/s instead of 0.85); the free-flight test costs no measurable
+// time there.
+//
 // Host collision: at the start of a substep one distance query per grain
 // decides whether the grain can reach the host before the substep ends (a
 // bound on how far it can move); only those query the host in the
@@ -135,9 +156,11 @@ public:
     void add_grain(const glm::vec3& position, float radius, const glm::vec3& velocity = glm::vec3(0.0f));
     void reserve(size_t n);
 
-    // One PBD step of dt seconds (dt > 0). Each grain moves at most its own
-    // radius per substep, which keeps it from tunnelling through thin hosts
-    // and out of its neighbour list; choose dt so that |v| dt < r normally.
+    // One PBD step of dt seconds (dt > 0). Each grain near anything moves at
+    // most its own radius per substep, which keeps it from tunnelling through
+    // thin hosts and out of its neighbour list (grains in free flight take
+    // their full step: top of this file); choose dt so that |v| dt < r for
+    // grains in contact.
     SubstepStats substep(float dt);
 
     // Pushes overlapping grains apart and out of the host, with no gravity,
@@ -173,6 +196,13 @@ public:
 
 private:
     bool gather_active(float dt);
+    // Grain i's step under gravity and damping alone (no guard).
+    glm::vec3 free_step(uint32_t i, float dt) const;
+    // Free flight (the top of this file; pbd_solver.cpp).
+    void choose_free_flights(float dt, float margin);
+    bool host_clear_along(uint32_t a, const glm::vec3& step) const;
+    bool grains_clear_along(uint32_t a, const glm::vec3& step, float other_step, float dt, float margin,
+                            const uint8_t* fast) const;
     void scale_masses(float r_max);
     // Host contact of active grain a at displacement d (both solvers).
     glm::vec3 collide_host(uint32_t a, glm::vec3 d);
@@ -221,7 +251,8 @@ private:
     std::vector<uint8_t> moves_, awake_;
     // x: positions; d: displacement over the current substep (the
     // prediction minus x, corrected by the iterations); p = x + d, used only
-    // for the neighbour search and mass scaling.
+    // for the neighbour search and mass scaling (a free-flying grain keeps
+    // its capped prediction there: it has no contacts).
     std::vector<glm::vec3> x_a_, p_, d_, delta_;
     // Gauss–Seidel: rotation over the current substep (axis times angle,
     // predicted ω dt).

@@ -82,21 +82,34 @@ inline glm::vec3 offset_ray_origin(const SurfaceHit& h, const glm::vec3& w) {
     return po;
 }
 
-// Ray from h towards direction w / towards point q (shadow rays stop short of q).
+// Ray from h towards direction w / towards point q (shadow rays stop short of q),
+// written field by field into *r: the integrator's path state spawns in place
+// (a returned Ray copied into it went through a stack temporary whose 16-byte
+// reloads stalled on store forwarding, perf).
+inline void spawn_ray(const SurfaceHit& h, const glm::vec3& w, Ray* r) {
+    r->o = offset_ray_origin(h, w);
+    r->d = w;
+    r->tmax = Ray().tmax;
+    r->time = h.time;
+}
+
+inline void spawn_ray_to(const SurfaceHit& h, const glm::vec3& q, Ray* r) {
+    const glm::vec3 o = offset_ray_origin(h, q - h.p);
+    r->o = o;
+    r->d = q - o;
+    r->tmax = 1.0f - 1e-4f;  // q itself lies on the light: stop just short
+    r->time = h.time;
+}
+
 inline Ray spawn_ray(const SurfaceHit& h, const glm::vec3& w) {
     Ray r;
-    r.o = offset_ray_origin(h, w);
-    r.d = w;
-    r.time = h.time;
+    spawn_ray(h, w, &r);
     return r;
 }
 
 inline Ray spawn_ray_to(const SurfaceHit& h, const glm::vec3& q) {
     Ray r;
-    r.o = offset_ray_origin(h, q - h.p);
-    r.d = q - r.o;
-    r.tmax = 1.0f - 1e-4f;  // q itself lies on the light: stop just short
-    r.time = h.time;
+    spawn_ray_to(h, q, &r);
     return r;
 }
 

@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 
 namespace snowfx::render {
 namespace {
@@ -193,6 +194,9 @@ struct PathStages {
     // (b) Returns false when the path ends here.
     bool shade(PathState& ps, int depth) {
         PathResult& r = *ps.r;
+        // wo is kept in a local and only stored: reading it back from ps just
+        // after its piecewise store stalled on store forwarding (perf).
+        glm::vec3 wo = ps.wo;
         if (!ps.at_exit) {
             const glm::vec3 dir = glm::normalize(ps.ray.d);
             if (!ps.found) {
@@ -207,7 +211,8 @@ struct PathStages {
                 return false;
             }
             const SurfaceHit& hit = ps.hit;
-            ps.wo = -dir;
+            wo = -dir;
+            ps.wo = wo;
             ps.mat = fs.materials[size_t(hit.material)].get();
             if (depth == 0) {
                 r.hit = true;
@@ -217,7 +222,7 @@ struct PathStages {
                 r.object_id = hit.object_id;
             }
             const glm::vec3 Le = ps.mat->emission();
-            if (!is_black(Le) && glm::dot(ps.wo, hit.ng) > 0) {
+            if (!is_black(Le) && glm::dot(wo, hit.ng) > 0) {
                 float w = 1;
                 const AreaLight* al = fs.object_area_light[size_t(hit.object)];
                 if (!ps.specular && al)
@@ -231,9 +236,11 @@ struct PathStages {
 
         const SurfaceHit& hit = ps.hit;
         const Material* mat = ps.mat;
-        ps.frame = Frame(hit.ns);
-        ps.wo_l = ps.frame.to_local(ps.wo);
-        ps.wo_side = glm::dot(ps.wo, hit.ng);
+        // Built in place: assigning a Frame went through a stack temporary
+        // whose 16-byte reloads stalled on store forwarding (perf).
+        const Frame& frame = *new (&ps.frame) Frame(hit.ns);
+        ps.wo_l = frame.to_local(wo);
+        ps.wo_side = glm::dot(wo, hit.ng);
 
         if (has_lights && !mat->is_specular(hit)) nee_lanes.push_back(int(&ps - paths.data()));
         return true;
@@ -273,7 +280,8 @@ struct PathStages {
         const bool reflect_sh = wi_l.z * ps.wo_l.z > 0;
         if (reflect_geo != reflect_sh) f = glm::vec3(0);
         if (is_black(f)) return;
-        ps.shadow = ls.infinite ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p);
+        if (ls.infinite) spawn_ray(hit, ls.wi, &ps.shadow);
+        else spawn_ray_to(hit, ls.p, &ps.shadow);
         ps.shadow_f_L = ps.beta * f * ls.L;
         ps.shadow_wi_l = wi_l;
         ps.shadow_pdf = p_select * ls.pdf;
@@ -370,7 +378,7 @@ struct PathStages {
         }
 
         // The ray is spawned before roulette decides (it is dropped if the path ends).
-        ps.ray = spawn_ray(hit, wi);
+        spawn_ray(hit, wi, &ps.ray);
         if (depth >= 2) roulette_lanes.push_back(int(&ps - paths.data()));
         return true;
     }
