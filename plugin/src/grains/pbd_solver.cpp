@@ -265,29 +265,35 @@ void GrainSolver::choose_free_flights(float dt, float margin) {
         const float len = glm::length(free_step(ids_[a], dt));
         fast[a] = awake_[a] && nbr_.offset[a] == nbr_.offset[a + 1] && len > r_a_[a] && len <= kMaxFreeStep * reach;
     });
-    // The two longest candidate steps (a max: order-independent), so each
-    // search grows by no more than the longest step of the others.
+    // The candidates in index order with their full steps (fast grains are
+    // few: the decisions below run over them alone), and the two longest
+    // steps (a max: order-independent), so each search grows by no more than
+    // the longest step of the others.
+    std::vector<uint32_t> candidates;
+    std::vector<glm::vec3> steps;
     float first = -1, second = -1;
     for (size_t a = 0; a < m; ++a) {
         if (!fast[a]) continue;
-        const float len = glm::length(free_step(ids_[a], dt));
+        candidates.push_back(uint32_t(a));
+        steps.push_back(free_step(ids_[a], dt));
+        const float len = glm::length(steps.back());
         if (len > first) second = first, first = len;
         else if (len > second) second = len;
     }
-    if (first < 0) return;
-    std::vector<uint8_t> fly(m, 0);
-    for_grains(m, [&](size_t a) {
-        if (!fast[a]) return;
-        const glm::vec3 step = free_step(ids_[a], dt);
-        const float len = glm::length(step), others = len == first ? second : first;
-        fly[a] = host_clear_along(uint32_t(a), step) &&
-                 grains_clear_along(uint32_t(a), step, std::min(len, others), dt, margin, fast.data());
+    if (candidates.empty()) return;
+    std::vector<uint8_t> fly(candidates.size());
+    for_grains(candidates.size(), [&](size_t c) {
+        const uint32_t a = candidates[c];
+        const float len = glm::length(steps[c]), others = len == first ? second : first;
+        fly[c] = host_clear_along(a, steps[c]) &&
+                 grains_clear_along(a, steps[c], std::min(len, others), dt, margin, fast.data());
     });
-    for_grains(m, [&](size_t a) {
-        if (!fly[a]) return;
-        d_[a] = free_step(ids_[a], dt);
-        near_host_[a] = 0;
-    });
+    // Applied only after every decision: the tests read the others' d_.
+    for (size_t c = 0; c < candidates.size(); ++c) {
+        if (!fly[c]) continue;
+        d_[candidates[c]] = steps[c];
+        near_host_[candidates[c]] = 0;
+    }
 }
 
 // The host field stays above touching distance along active grain a's

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <vector>
 
 namespace snowfx::render {
 
@@ -40,6 +41,15 @@ inline bool advise_huge_pages(void* p, size_t bytes) {
     const PageSpan s = huge_page_interior(p, bytes);
     if (s.end == s.begin) return false;
     return madvise(reinterpret_cast<void*>(s.begin), s.end - s.begin, MADV_HUGEPAGE) == 0;
+}
+
+// v = n copies of value, its whole 2 MB pages advised before they are first
+// written (so they are faulted in as huge pages).
+template <class T>
+void assign_on_huge_pages(std::vector<T>& v, size_t n, const T& value) {
+    v.reserve(n);  // allocated, not yet written
+    advise_huge_pages(v.data(), n * sizeof(T));
+    v.assign(n, value);
 }
 
 template <class T>

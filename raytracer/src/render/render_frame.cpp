@@ -156,10 +156,7 @@ Film empty_film(int W, int H) {
     for (const LayerSpec& s : film_layers()) {
         Film::Layer& l = film.layers[s.name];
         l.channels = s.channels;
-        const size_t n = size_t(W) * H * l.channels.size();
-        l.data.reserve(n);  // allocated, not yet written: advised before its pages are faulted in
-        advise_huge_pages(l.data.data(), n * sizeof(float));
-        l.data.assign(n, 0.0f);
+        assign_on_huge_pages(l.data, size_t(W) * H * l.channels.size(), 0.0f);
     }
     return film;
 }
@@ -289,9 +286,7 @@ Film render_frame(const FrameJob& job) {
              &film.layers["albedo"].data, &film.layers["normal"].data, &film.layers["depth"].data,
              &film.layers["object_id"].data};
     std::vector<float> nan_per_pixel;
-    nan_per_pixel.reserve(n_pixels);
-    advise_huge_pages(nan_per_pixel.data(), n_pixels * sizeof(float));
-    nan_per_pixel.assign(n_pixels, 0.0f);
+    assign_on_huge_pages(nan_per_pixel, n_pixels, 0.0f);
 
     // Resume: copy the checkpoint's done pixels; they are never rendered.
     std::vector<uint8_t> resumed(job.resume ? n_pixels : 0, 0);
