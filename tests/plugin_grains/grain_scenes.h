@@ -169,4 +169,11 @@ inline double worst_overlap_fraction(const std::vector<glm::vec3>& pos, const st
     return worst;
 }
 
+// A closed box mesh of centre c and half-extents h (12 triangles, outward winding).
+inline void box_mesh(const glm::vec3& c, const glm::vec3& h, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
+    pos.clear();
+    for (int i = 0; i < 8; ++i) pos.push_back(c + h * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+    idx = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+}
+
 }  // namespace grains_test

@@ -42,13 +42,6 @@ void expect_free_fall(GrainSolver& solver, float y0, int n) {
     EXPECT_NEAR(solver.velocities()[0].y, -kG * t, 1e-3 * kG * t);
 }
 
-// A closed box mesh (12 triangles, outward winding).
-void box_mesh(const glm::vec3& c, const glm::vec3& h, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
-    pos.clear();
-    for (int i = 0; i < 8; ++i) pos.push_back(c + h * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
-    idx = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
-}
-
 }  // namespace
 
 // r = 1 mm for 0.5 s: the fall reaches 4.9 m/s, ten times the old cap r/dt.
@@ -85,7 +78,7 @@ TEST(FreeFlight, FastGrainLandsOnAThinLevelSetPlate) {
     const float r = 0.001f, top = 0.0f, half_thick = 0.5f * r;
     std::vector<glm::vec3> pos;
     std::vector<uint32_t> idx;
-    box_mesh({0, top - half_thick, 0}, {0.02f, half_thick, 0.02f}, pos, idx);
+    grains_test::box_mesh({0, top - half_thick, 0}, {0.02f, half_thick, 0.02f}, pos, idx);
     auto plate = std::make_shared<LevelSetSdf>(pos, idx, 0.5f * r, 6.0f);
     ASSERT_LT(plate->band_width(), 4 * r);  // the narrow band this test is about
     GrainSolver solver(s, plate);

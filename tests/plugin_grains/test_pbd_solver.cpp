@@ -32,15 +32,6 @@ std::shared_ptr<PlaneSdf> slope(float deg) {
     return std::make_shared<PlaneSdf>(glm::vec3(std::sin(a), std::cos(a), 0), 0.0f);
 }
 
-// A closed box mesh (12 triangles, outward winding).
-void box_mesh(const glm::vec3& c, const glm::vec3& h, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
-    pos.clear();
-    for (int i = 0; i < 8; ++i)
-        pos.push_back(c + h * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
-    idx = {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4,
-           2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
-}
-
 }  // namespace
 
 // Symplectic Euler from rest: y_n = y_0 - g dt² n(n+1)/2, i.e. ½gt² plus the
@@ -232,7 +223,7 @@ TEST(GrainSolver, NoGrainInsideLevelSetHostOrOverlapping) {
     std::vector<glm::vec3> pos;
     std::vector<uint32_t> idx;
     const glm::vec3 c(0, 0.05f, 0), h(0.06f, 0.05f, 0.06f);
-    box_mesh(c, h, pos, idx);
+    grains_test::box_mesh(c, h, pos, idx);
     const float r = 0.01f, voxel = 0.004f;
     auto box = std::make_shared<LevelSetSdf>(pos, idx, voxel, 6.0f);
     auto host = std::make_shared<UnionSdf>(std::vector<std::shared_ptr<const HostSdf>>{box, ground()});
