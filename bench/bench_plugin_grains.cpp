@@ -6,7 +6,11 @@
 //   bench_plugin_grains throughput      (the throughput figures only)
 //   environment: GRAINS_BENCH_SOLVER=jacobi (default Gauss–Seidel),
 //   GRAINS_BENCH_ITERATIONS=n (default the solver's, 8), GRAINS_BENCH_1M=0
-//   (throughput at 100k grains only)
+//   (throughput at 100k grains only), GRAINS_BENCH_CHECKPOINT=FILE (the
+//   ~1M settle saves its state to FILE after every frame and, when FILE
+//   exists, resumes from it: a settle longer than one sitting is measured
+//   in segments, bit-identically, wall and CPU seconds summed; no
+//   extrapolation run then)
 //
 // The dragon (dragon_vrip_res2.ply, scaled to 1 m long, standing on y = 0)
 // is covered (cover::compute_coverage, 3 cm of snow; with the cover's
@@ -21,6 +25,7 @@
 // measured wall time per simulated second. PNG splats of the settled grains
 // (side and top) are written to png_dir.
 #include "../tests/plugin_grains/splat_png.h"
+#include "grain_checkpoint.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
@@ -32,6 +37,8 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <ctime>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -56,19 +63,23 @@ static double peak_rss_mb() {
     return double(u.ru_maxrss) / 1024.0;
 }
 
+static double cpu_seconds() {
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 struct Settle {
-    size_t grains = 0, lost = 0, substeps = 0;
-    double simulated = 0, wall = 0, settled = -1, sleeping = 0;
+    size_t grains = 0, lost = 0, substeps = 0, segments = 1;
+    double simulated = 0, wall = 0, cpu = 0, settled = -1, sleeping = 0;
     double relax_wall = 0;  // the seeds' relaxation, not in wall
 };
 
 // Seeds the mold with grains of `radius` and settles them on the host.
 static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3& hi,
                      const std::shared_ptr<const LevelSetSdf>& host, float radius, double max_wall,
-                     GrainSolver** keep = nullptr, bool trace = false) {
+                     GrainSolver** keep = nullptr, bool trace = false, const std::string& checkpoint = "") {
     auto t0 = Clock::now();
-    auto seeds = seed_grains(region, lo, hi, radius, 1);
-    std::printf("  seeding: %zu grains of radius %.3f mm in %.2f s\n", seeds.size(), radius * 1e3, seconds_since(t0));
     glm::vec3 hlo, hhi;
     host->bounds(hlo, hhi);
     const glm::vec3 keep_lo = hlo - 4 * radius, keep_hi(hhi.x + 4 * radius, 1e30f, hhi.z + 4 * radius);
@@ -78,26 +89,62 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     s.sleep_velocity = 0.005f;
     bench_solver(s);
     auto* solver = new GrainSolver(s, host);
-    solver->reserve(seeds.size());
-    for (auto& g : seeds) solver->add_grain(glm::vec3(g), g.w);
-    t0 = Clock::now();
-    const float overlap = solver->relax_overlaps(64, 8);
-    const double relax_wall = seconds_since(t0);
-    std::printf("  relaxing the seeds: worst overlap left %.3f of the contact distance, %.1f s\n", overlap, relax_wall);
+    snowfx::bench::SettleCounters c;  // this and earlier segments
+    if (!checkpoint.empty() && std::filesystem::exists(checkpoint)) {
+        GrainState state;
+        const std::string err = snowfx::bench::read_checkpoint(checkpoint, state, c);
+        if (err.empty() && c.radius != radius) {
+            std::fprintf(stderr, "error: %s: grain radius %.6f m, this run's is %.6f m (another target?)\n",
+                         checkpoint.c_str(), double(c.radius), double(radius));
+            std::exit(1);
+        }
+        if (!err.empty()) {
+            std::fprintf(stderr, "error: GRAINS_BENCH_CHECKPOINT: %s\n", err.c_str());
+            std::exit(1);
+        }
+        solver->restore(std::move(state));
+        std::printf("  resuming %s: segment %llu, t %.3f s simulated, %llu substeps, %zu grains left, %.1f s wall "
+                    "and %.1f CPU s so far\n",
+                    checkpoint.c_str(), (unsigned long long)c.segments + 1, c.simulated,
+                    (unsigned long long)c.substeps, solver->size(), c.wall, c.cpu);
+    } else {
+        auto seeds = seed_grains(region, lo, hi, radius, 1);
+        std::printf("  seeding: %zu grains of radius %.3f mm in %.2f s\n", seeds.size(), radius * 1e3,
+                    seconds_since(t0));
+        solver->reserve(seeds.size());
+        for (auto& g : seeds) solver->add_grain(glm::vec3(g), g.w);
+        t0 = Clock::now();
+        const float overlap = solver->relax_overlaps(64, 8);
+        c.relax_wall = seconds_since(t0);
+        c.grains = seeds.size();
+        c.radius = radius;
+        std::printf("  relaxing the seeds: worst overlap left %.3f of the contact distance, %.1f s\n", overlap,
+                    c.relax_wall);
+    }
+    ++c.segments;
     const int substeps_per_frame = 20;
     const float dt = 1.0f / (24.0f * substeps_per_frame);
     Settle out;
-    out.grains = seeds.size();
     t0 = Clock::now();
+    const double wall0 = c.wall, cpu_start = cpu_seconds(), cpu0 = c.cpu;
     SubstepStats st;
     while (seconds_since(t0) < max_wall) {
-        for (int k = 0; k < substeps_per_frame; ++k, ++out.substeps) st = solver->substep(dt);
-        out.simulated += substeps_per_frame * dt;
-        out.lost += solver->remove_outside(keep_lo, keep_hi);
+        for (int k = 0; k < substeps_per_frame; ++k, ++c.substeps) st = solver->substep(dt);
+        c.simulated += substeps_per_frame * dt;
+        c.lost += solver->remove_outside(keep_lo, keep_hi);
+        c.wall = wall0 + seconds_since(t0);
+        c.cpu = cpu0 + cpu_seconds() - cpu_start;
         out.sleeping = double(st.sleeping) / double(std::max<size_t>(1, solver->size()));
         std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, active %zu (woken %zu) in the last substep, "
                     "wall %.1f s\n",
-                    out.simulated, st.max_speed, 100.0 * out.sleeping, st.active, st.woken, seconds_since(t0));
+                    c.simulated, st.max_speed, 100.0 * out.sleeping, st.active, st.woken, c.wall);
+        if (!checkpoint.empty()) {
+            const std::string err = snowfx::bench::write_checkpoint(checkpoint, solver->state(), c);
+            if (!err.empty()) {
+                std::fprintf(stderr, "error: GRAINS_BENCH_CHECKPOINT: %s\n", err.c_str());
+                std::exit(1);
+            }
+        }
         if (trace) {  // the fastest grain: where it is and what holds it
             const auto& v = solver->velocities();
             size_t f = 0;
@@ -114,15 +161,16 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         }
         std::fflush(stdout);
         if (out.sleeping >= 0.99) {
-            out.settled = out.simulated;
+            out.settled = c.simulated;
             break;
         }
     }
-    out.wall = seconds_since(t0);
-    out.relax_wall = relax_wall;
-    std::printf("  %zu grains (%zu fell off), simulated %.3f s in %zu substeps, wall %.1f s (+ %.1f s relaxing): %s\n",
-                out.grains, out.lost, out.simulated, out.substeps, out.wall, out.relax_wall,
-                out.settled > 0 ? "settled (>= 99 % asleep)" : "not settled");
+    out.grains = c.grains, out.lost = c.lost, out.substeps = c.substeps, out.segments = c.segments;
+    out.simulated = c.simulated, out.wall = c.wall, out.cpu = c.cpu, out.relax_wall = c.relax_wall;
+    std::printf("  %zu grains (%zu fell off), simulated %.3f s in %zu substeps, wall %.1f s, CPU %.1f s (+ %.1f s "
+                "relaxing; %zu segment%s): %s\n",
+                out.grains, out.lost, out.simulated, out.substeps, out.wall, out.cpu, out.relax_wall, out.segments,
+                out.segments == 1 ? "" : "s", out.settled > 0 ? "settled (>= 99 % asleep)" : "not settled");
     if (keep) *keep = solver; else delete solver;
     return out;
 }
@@ -233,19 +281,24 @@ int main(int argc, char** argv) {
 
     std::printf("dragon settle at radius %.3f mm (target %.0f grains):\n", radius * 1e3, target);
     GrainSolver* solver = nullptr;
-    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver, trace);
+    const char* checkpoint = std::getenv("GRAINS_BENCH_CHECKPOINT");
+    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver, trace, checkpoint ? checkpoint : "");
     const double per_sim_s = big.wall / big.simulated;
     std::printf("dragon settle: %zu grains (%zu fell off), simulated %.3f s, %zu substeps, wall %.1f s (%.3g grains/s "
                 "per substep), sleeping %.1f %%: %s\n",
                 big.grains, big.lost, big.simulated, big.substeps, big.wall,
                 double(big.grains) * double(big.substeps) / big.wall, 100 * big.sleeping,
                 big.settled > 0 ? "settled" : "not settled within the wall-time cap");
+    std::printf("dragon settle: CPU %.1f s over %zu segment%s (%.2f cores on average)\n", big.cpu, big.segments,
+                big.segments == 1 ? "" : "s", big.cpu / std::max(big.wall, 1e-9));
     std::printf("peak RSS: %.0f MB\n", peak_rss_mb());
     grains_test::splat_grains(out_dir + "/dragon_grains_side.png", solver->positions(), solver->radii(), 2, 1024);
     grains_test::splat_grains(out_dir + "/dragon_grains_top.png", solver->positions(), solver->radii(), 1, 1024);
     std::printf("wrote %s/dragon_grains_{side,top}.png\n", out_dir.c_str());
     delete solver;
-    if (big.settled < 0) {
+    if (big.settled < 0 && checkpoint) {
+        std::printf("not settled: the state is in %s; the same command resumes it\n", checkpoint);
+    } else if (big.settled < 0) {
         std::printf("extrapolation: settling the same mold with grains of twice the radius:\n");
         Settle small = settle(region, slo, shi, host, 2 * radius, 4 * max_wall);
         if (small.settled > 0)

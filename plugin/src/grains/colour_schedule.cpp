@@ -4,6 +4,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+
 namespace snowfx::grains {
 
 void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>& positions, const uint8_t* include,
@@ -21,46 +23,47 @@ void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>
             colour[i] = uint8_t((c.x & 1) | (c.y & 1) << 1 | (c.z & 1) << 2);
         }
     });
-    // Count runs (one per key and colour present) and grains per colour.
-    std::array<uint32_t, 9> runs{}, grains{};
-    for (size_t k = 0, keys = hash.keys(); k < keys; ++k) {
-        unsigned present = 0;
-        for (uint32_t s = hash.key_begin(k), e = hash.key_begin(k + 1); s < e; ++s) {
-            const uint8_t c = colour[hash.grain(s)];
-            if (c < 8) present |= 1u << c, ++grains[c];
-        }
-        for (int c = 0; c < 8; ++c) runs[c] += (present >> c) & 1u;
-    }
-    std::array<uint32_t, 8> run_cursor{}, grain_cursor{};
-    out.colour_runs[0] = 0;
-    uint32_t first_grain = 0;
-    for (int c = 0; c < 8; ++c) {
-        out.colour_runs[c + 1] = out.colour_runs[c] + runs[c];
-        run_cursor[c] = out.colour_runs[c];
-        grain_cursor[c] = first_grain;
-        first_grain += grains[c];
-    }
-    out.grains.resize(first_grain);
-    out.run_start.resize(out.colour_runs[8] + 1);
-    out.run_start[out.colour_runs[8]] = first_grain;
-    // Fill: runs of one colour in key order, their grains in slot (= index) order.
+    // The runs (one per key and colour present), each as its first grain,
+    // its key and its colour.
+    struct Run {
+        uint32_t first_grain, key;
+        uint8_t colour;
+    };
+    std::vector<Run> runs;
+    std::array<uint32_t, 9> grains{};
     for (size_t k = 0, keys = hash.keys(); k < keys; ++k) {
         const uint32_t b = hash.key_begin(k), e = hash.key_begin(k + 1);
-        if (b == e) continue;
         unsigned present = 0;
         for (uint32_t s = b; s < e; ++s) {
-            const uint8_t c = colour[hash.grain(s)];
-            if (c < 8) present |= 1u << c;
-        }
-        for (int c = 0; c < 8; ++c) {
-            if (!((present >> c) & 1u)) continue;
-            out.run_start[run_cursor[c]++] = grain_cursor[c];
-            for (uint32_t s = b; s < e; ++s) {
-                const uint32_t g = hash.grain(s);
-                if (colour[g] == c) out.grains[grain_cursor[c]++] = g;
-            }
+            const uint32_t g = hash.grain(s);
+            const uint8_t c = colour[g];
+            if (c < 8 && !((present >> c) & 1u)) runs.push_back({g, uint32_t(k), c});
+            if (c < 8) present |= 1u << c, ++grains[c];
         }
     }
+    // Runs grouped by colour, and within a colour by their first grain: for
+    // grains numbered in spatial order (SpatialHash::spatial_order) a sweep
+    // then walks through memory instead of jumping from bucket to bucket
+    // (the sparse hash's buckets are in random order). Runs of one colour do
+    // not interact, so their order does not change the result.
+    std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
+        return a.colour != b.colour ? a.colour < b.colour : a.first_grain < b.first_grain;
+    });
+    out.colour_runs.fill(0);
+    for (const Run& r : runs) ++out.colour_runs[r.colour + 1];
+    for (int c = 0; c < 8; ++c) out.colour_runs[c + 1] += out.colour_runs[c];
+    out.grains.resize(grains[0] + grains[1] + grains[2] + grains[3] + grains[4] + grains[5] + grains[6] + grains[7]);
+    out.run_start.resize(runs.size() + 1);
+    // Fill: each run's grains in slot order (a cell's in increasing index).
+    uint32_t cursor = 0;
+    for (size_t k = 0; k < runs.size(); ++k) {
+        out.run_start[k] = cursor;
+        for (uint32_t s = hash.key_begin(runs[k].key), e = hash.key_begin(runs[k].key + 1); s < e; ++s) {
+            const uint32_t g = hash.grain(s);
+            if (colour[g] == runs[k].colour) out.grains[cursor++] = g;
+        }
+    }
+    out.run_start[runs.size()] = cursor;
 }
 
 }  // namespace snowfx::grains

@@ -9,7 +9,8 @@
 // between them may neighbour both: their tasks then write different slots
 // of its list, pbd_gauss_seidel.cpp). A sweep visits the colours in a
 // fixed order; within a colour, each cell (a "run" of grains, in increasing
-// index) is one sequential task, and the tasks run in parallel: a task moves
+// index; runs ordered by their first grain) is one sequential task, and the
+// tasks run in parallel: a task moves
 // only its own grains and reads only its own grains and those of cells of
 // other colours, which nothing moves meanwhile.
 //

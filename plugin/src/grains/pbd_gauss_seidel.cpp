@@ -123,8 +123,8 @@ void GrainSolver::relax_grain(uint32_t i, float cohesion) {
         if (dist2 >= reach * reach) continue;
         ++n;
         const float dist = std::sqrt(dist2);
-        // Coincident centres: separate along a fixed, index-derived axis.
-        const glm::vec3 nrm = dist > 1e-9f * rest ? sep / dist : glm::vec3(0, i < j ? 1.0f : -1.0f, 0);
+        // Coincident centres: separate along a fixed, grain-index-derived axis.
+        const glm::vec3 nrm = dist > 1e-9f * rest ? sep / dist : glm::vec3(0, ids_[i] < ids_[j] ? 1.0f : -1.0f, 0);
         const float depth = rest - dist;
         // Resting contacts end an iteration just touching: a 1 % gap still
         // counts as contact for friction.

@@ -46,8 +46,8 @@ void GrainSolver::solve_contacts() {
             depth_[k] = -1;
             if (dist2 >= reach * reach) continue;
             float dist = std::sqrt(dist2);
-            // Coincident centres: separate along a fixed, index-derived axis.
-            glm::vec3 nrm = dist > 1e-9f * rest ? d / dist : glm::vec3(0, i < j ? 1.0f : -1.0f, 0);
+            // Coincident centres: separate along a fixed, grain-index-derived axis.
+            glm::vec3 nrm = dist > 1e-9f * rest ? d / dist : glm::vec3(0, ids_[i] < ids_[j] ? 1.0f : -1.0f, 0);
             float share = wi / (wi + w_stack_[j]);
             float depth = rest - dist;
             // Resting contacts end an iteration just touching: a 1 % gap

@@ -206,6 +206,7 @@ bool GrainSolver::gather_active(float dt) {
             hash_.pack(p_, r_a_);
         }
     }
+    sort_active_by_cell();
     neighbour_lists(hash_, p_, r_a_, margin, moves_.data(), nbr_);
 
     // Within a substep a grain moves at most r by prediction and, per
@@ -226,6 +227,24 @@ bool GrainSolver::gather_active(float dt) {
     });
     choose_free_flights(dt, margin);
     return true;
+}
+
+// The active slots renumbered in the hash's spatial order (cells in row or
+// Morton order, each cell's grains in increasing grain index). Grains that
+// fell and mixed are far apart in grain order; in cell order a grain's
+// neighbours, and the grains of one colour-schedule run, are close by in
+// memory. Each cell keeps its grains' order, so the neighbour lists and the
+// sweep visit the same grains in the same order as in grain order: the
+// results do not change, bit for bit.
+void GrainSolver::sort_active_by_cell() {
+    const std::vector<uint32_t> order = hash_.spatial_order();
+    auto permute = [&](auto& v) {
+        auto old = v;
+        for_grains(order.size(), [&](size_t k) { v[k] = old[order[k]]; });
+    };
+    permute(ids_), permute(x_a_), permute(p_), permute(d_), permute(theta_), permute(r_a_);
+    permute(moves_), permute(awake_);
+    hash_.renumber(order);
 }
 
 glm::vec3 GrainSolver::free_step(uint32_t i, float dt) const {

@@ -147,6 +147,16 @@ struct SubstepStats {
     float max_speed = 0;      // m/s after the substep
 };
 
+// Everything a solver carries from one substep to the next (all else is
+// rebuilt every substep): a checkpoint. A solver restored from it continues
+// bit-identically to the one it was taken from (test_checkpoint.cpp).
+struct GrainState {
+    std::vector<glm::vec3> x, v, omega;  // m, m/s, rad/s
+    std::vector<float> r;                // m
+    std::vector<uint8_t> asleep;
+    float r_max = 0;  // the largest radius ever added (the stacking scale keeps it after removals)
+};
+
 class GrainSolver {
 public:
     // host may be null (no host collision).
@@ -194,8 +204,15 @@ public:
     // 1 for a grain asleep after the last substep.
     const std::vector<uint8_t>& asleep() const { return asleep_; }
 
+    // Checkpoints (GrainState above; pbd_solver_state.cpp). restore replaces
+    // every grain; it throws InvalidArgument naming the first inconsistent
+    // field (sizes that differ, a radius <= 0, a non-finite value).
+    GrainState state() const;
+    void restore(GrainState state);
+
 private:
     bool gather_active(float dt);
+    void sort_active_by_cell();
     // Grain i's step under gravity and damping alone (no guard).
     glm::vec3 free_step(uint32_t i, float dt) const;
     // Free flight (the top of this file; pbd_solver.cpp).
@@ -244,7 +261,8 @@ private:
     float r_max_ = 0;
 
     // The active set of this substep (see the top of this file): ids_[a] is
-    // the grain of active slot a, in increasing grain order; moves_[a] is 1
+    // the grain of active slot a, in the neighbour hash's spatial order
+    // (sort_active_by_cell); moves_[a] is 1
     // for a grain that moves this substep (awake or woken), 0 for a fixed
     // sleeper. Everything below is indexed by active slot.
     std::vector<uint32_t> ids_;

@@ -3,9 +3,11 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 namespace snowfx::grains {
 
@@ -66,6 +68,56 @@ void SpatialHash::pack(const std::vector<glm::vec3>& positions, const std::vecto
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sorted_.size(), 8192), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t s = r.begin(); s < r.end(); ++s) packed_[s] = glm::vec4(positions[sorted_[s]], radii[sorted_[s]]);
     });
+}
+
+namespace {
+
+// Interleaves the low 21 bits of v with two zero bits after each.
+uint64_t spread3(uint32_t v) {
+    uint64_t x = v & 0x1fffffu;
+    x = (x | x << 32) & 0x1f00000000ffffull;
+    x = (x | x << 16) & 0x1f0000ff0000ffull;
+    x = (x | x << 8) & 0x100f00f00f00f00full;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+    x = (x | x << 2) & 0x1249249249249249ull;
+    return x;
+}
+
+}  // namespace
+
+std::vector<uint32_t> SpatialHash::spatial_order() const {
+    // Dense: the keys are the cells in row order already, and a colour's
+    // cells every other one along a row, which streams through memory (a
+    // Morton curve spreads them 8 cells apart).
+    if (dense_) return sorted_;
+    const size_t n = sorted_.size();
+    // Per slot its cell's Morton code (relative to the lowest cell, so the
+    // codes of a box of cells are non-negative), then a sort by (code, slot):
+    // a cell's slots are consecutive in increasing grain index already.
+    glm::ivec3 lo(std::numeric_limits<int>::max());
+    for (const glm::ivec3& c : slot_cell_) lo = glm::min(lo, c);
+    std::vector<std::pair<uint64_t, uint32_t>> code(n);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 8192), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t s = r.begin(); s < r.end(); ++s) {
+            const glm::ivec3 c = slot_cell_[s] - lo;
+            code[s] = {spread3(uint32_t(c.x)) | spread3(uint32_t(c.y)) << 1 | spread3(uint32_t(c.z)) << 2,
+                       uint32_t(s)};
+        }
+    });
+    // Distinct pairs: one result whatever the thread count.
+    tbb::parallel_sort(code.begin(), code.end());
+    std::vector<uint32_t> order(n);
+    for (size_t t = 0; t < n; ++t) order[t] = sorted_[code[t].second];
+    return order;
+}
+
+void SpatialHash::renumber(const std::vector<uint32_t>& order) {
+    std::vector<uint32_t> new_index(order.size());
+    for (size_t k = 0; k < order.size(); ++k) new_index[order[k]] = uint32_t(k);
+    for (auto& g : sorted_) g = new_index[g];
+    std::vector<uint32_t> key(key_.size());
+    for (size_t i = 0; i < key_.size(); ++i) key[new_index[i]] = key_[i];
+    key_.swap(key);
 }
 
 void find_neighbours(const std::vector<glm::vec3>& positions, const std::vector<float>& radii, float margin,

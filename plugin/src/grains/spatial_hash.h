@@ -44,12 +44,24 @@ public:
     bool dense() const { return dense_; }
 
     // The grid cell of a point, and the grains grouped by key: the slots
-    // key_begin(k) .. key_begin(k + 1) hold key k's grains in increasing
-    // index (dense: a key is one cell; sparse: a bucket of cells). For the
-    // Gauss–Seidel colour schedule (colour_schedule.h).
+    // key_begin(k) .. key_begin(k + 1) hold key k's grains, each cell's in
+    // increasing index (dense: a key is one cell; sparse: a bucket of cells).
+    // For the Gauss–Seidel colour schedule (colour_schedule.h).
     glm::ivec3 cell_of(const glm::vec3& p) const { return cell(p); }
     size_t keys() const { return start_.empty() ? 0 : start_.size() - 1; }
     uint32_t key_begin(size_t k) const { return start_[k]; }
+
+    // The grains in spatial order, each cell's grains in increasing index:
+    // dense, the cells in row order (the keys'); sparse, along a Morton
+    // curve (the buckets are in random order). Grains stored in this order
+    // find their neighbours (and a sweep its grains) close by in memory.
+    std::vector<uint32_t> spatial_order() const;
+    // After the grains were renumbered (grain `order[k]` is now grain k, as
+    // the caller did to its own arrays with spatial_order()): the hash
+    // indexes the new numbers. Each cell's grains stay in increasing index,
+    // so neighbour lists and colour runs hold the same grains in the same
+    // order of cells; packed() is unchanged.
+    void renumber(const std::vector<uint32_t>& order);
 
 private:
     static uint32_t mix(int x, int y, int z) {
