@@ -176,11 +176,25 @@ fi
 # ---- 3. the turntable ---------------------------------------------------------
 frames=1-12
 chunk=3
-spp="${SLURM_TEST_SPP:-160}"   # ~1 s per frame: long enough to cancel a task mid-chunk
 local_dir="$tmp/local"
 farm_dir="$tmp/farm"
-mkdir -p "$local_dir" "$farm_dir"
+mkdir -p "$local_dir" "$farm_dir" "$tmp/calibration"
 pattern="frame.####.exr"
+# Samples per pixel so that a frame takes ~1.5 s: long enough for the cancel
+# below to land mid-chunk, on a slow machine or a fast one (a fixed count
+# rendered in 0.07 s once the renderer got faster, and the cancelled task had
+# finished its chunk before scancel ran). Calibrated on one frame's render
+# time as snowfx prints it ("... at N spp in Xs").
+if [[ -n "${SLURM_TEST_SPP:-}" ]]; then
+    spp="$SLURM_TEST_SPP"
+else
+    "$snowfx" render "$scene" --frames 1 --spp 64 --progress none -o "$tmp/calibration/$pattern" \
+        >"$tmp/log/calibration.log" 2>&1 || { tail -n 20 "$tmp/log/calibration.log" >&2; die "calibration render failed"; }
+    t_frame="$(sed -n 's/.* at 64 spp in \([0-9.]*\)s.*/\1/p' "$tmp/log/calibration.log" | head -1)"
+    [[ -n "$t_frame" ]] || die "calibration render: no 'at 64 spp in Xs' line in $tmp/log/calibration.log"
+    spp="$(echo "t = $t_frame; if (t < 0.001) t = 0.001; s = 64 * 1.5 / t; if (s < 64) s = 64; if (s > 100000) s = 100000; scale = 0; s / 1" | bc)"
+    log "one frame at 64 spp took ${t_frame} s: rendering at $spp spp (~1.5 s per frame)"
+fi
 
 log "rendering $frames locally"
 t0=$(date +%s.%N)

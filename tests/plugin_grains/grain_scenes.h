@@ -40,6 +40,15 @@ inline uint64_t hash64(uint64_t h) {
 }
 inline float unit(uint64_t h) { return float(hash64(h) >> 40) * (1.0f / float(1ull << 24)); }
 
+// n points uniform in the cube of side `extent` centred on `offset`.
+inline std::vector<glm::vec3> cloud(size_t n, float extent, uint64_t seed, glm::vec3 offset = glm::vec3(0.0f)) {
+    std::vector<glm::vec3> p;
+    for (size_t i = 0; i < n; ++i)
+        p.push_back(offset + extent * glm::vec3(unit(seed + 3 * i), unit(seed + 3 * i + 1), unit(seed + 3 * i + 2)) -
+                    0.5f * extent);
+    return p;
+}
+
 // Pours `count` grains of radius r, one at a time, onto the point (0, 0) of
 // the ground plane y = 0 from just above the pile's top, then lets the pile
 // settle. Pouring (not collapsing a column) is how a repose angle is

@@ -35,19 +35,10 @@ void expect_matches_brute_force(const std::vector<glm::vec3>& p, const std::vect
     EXPECT_GT(pairs, p.size()) << "the cloud should have neighbours";
 }
 
-std::vector<glm::vec3> cloud(size_t n, float extent, uint64_t seed, glm::vec3 offset = glm::vec3(0.0f)) {
-    std::vector<glm::vec3> p;
-    for (size_t i = 0; i < n; ++i)
-        p.push_back(offset + extent * glm::vec3(grains_test::unit(seed + 3 * i), grains_test::unit(seed + 3 * i + 1),
-                                                grains_test::unit(seed + 3 * i + 2)) -
-                    0.5f * extent);
-    return p;
-}
-
 }  // namespace
 
 TEST(SpatialHash, CompactCloudMatchesBruteForce) {
-    auto p = cloud(3000, 0.3f, 1);
+    auto p = grains_test::cloud(3000, 0.3f, 1);
     std::vector<float> r(p.size());
     for (size_t i = 0; i < r.size(); ++i) r[i] = 0.004f + 0.004f * grains_test::unit(99 + i);  // polydisperse
     expect_matches_brute_force(p, r, 0.002f, true);
@@ -55,14 +46,14 @@ TEST(SpatialHash, CompactCloudMatchesBruteForce) {
 
 TEST(SpatialHash, SparseCloudMatchesBruteForce) {
     // Two clusters 100 m apart: the box of cells is far too big for a dense grid.
-    auto p = cloud(1500, 0.2f, 2), q = cloud(1500, 0.2f, 3, glm::vec3(100, -40, 7));
+    auto p = grains_test::cloud(1500, 0.2f, 2), q = grains_test::cloud(1500, 0.2f, 3, glm::vec3(100, -40, 7));
     p.insert(p.end(), q.begin(), q.end());
     std::vector<float> r(p.size(), 0.006f);
     expect_matches_brute_force(p, r, 0.003f, false);
 }
 
 TEST(SpatialHash, ListsDoNotDependOnThreadCount) {
-    auto p = cloud(20000, 0.5f, 4);
+    auto p = grains_test::cloud(20000, 0.5f, 4);
     std::vector<float> r(p.size(), 0.005f);
     auto lists = [&](int threads) {
         NeighbourLists nl;

@@ -15,15 +15,6 @@ using namespace snowfx::grains;
 
 namespace {
 
-std::vector<glm::vec3> cloud(size_t n, float extent, uint64_t seed, glm::vec3 offset = glm::vec3(0.0f)) {
-    std::vector<glm::vec3> p;
-    for (size_t i = 0; i < n; ++i)
-        p.push_back(offset + extent * glm::vec3(grains_test::unit(seed + 3 * i), grains_test::unit(seed + 3 * i + 1),
-                                                grains_test::unit(seed + 3 * i + 2)) -
-                    0.5f * extent);
-    return p;
-}
-
 // The median distance between consecutive grains of a sequence.
 double median_step(const std::vector<glm::vec3>& p) {
     std::vector<double> steps;
@@ -98,12 +89,12 @@ void expect_renumbering_keeps_lists(const std::vector<glm::vec3>& p, float r, bo
 }  // namespace
 
 TEST(SpatialOrder, DenseRenumberingKeepsListsAndSchedule) {
-    expect_renumbering_keeps_lists(cloud(20000, 0.17f, 7), 0.004f, true);
+    expect_renumbering_keeps_lists(grains_test::cloud(20000, 0.17f, 7), 0.004f, true);
 }
 
 TEST(SpatialOrder, SparseRenumberingKeepsListsAndSchedule) {
     // Two clusters 100 m apart: hashed cells, several cells per bucket.
-    auto p = cloud(10000, 0.13f, 8), q = cloud(10000, 0.13f, 9, glm::vec3(100, -40, 7));
+    auto p = grains_test::cloud(10000, 0.13f, 8), q = grains_test::cloud(10000, 0.13f, 9, glm::vec3(100, -40, 7));
     p.insert(p.end(), q.begin(), q.end());
     expect_renumbering_keeps_lists(p, 0.004f, false);
 }
