@@ -7,18 +7,25 @@
 // The Preetham model (Preetham, Shirley, Smits 1999) takes the sun direction
 // from the scene's first "sun" light (elevation 45° if none), so sky and sun
 // agree. Its luminance in kcd/m² is divided by 100 so that 1.0 ≈ 100 klux
-// matches the sun's irradiance scale. The sky is baked into a 256×128
-// equal-area map (rows uniform in cos θ, env_map.h; half-float radiance) and
-// importance sampled like an environment map (by 4×4-texel blocks).
-#include "render/env_map.h"
+// matches the sun's irradiance scale. The sky is baked into a cube map of
+// 6 faces of 64×64 texels (cube_map.h: no trig per lookup or sample;
+// half-float radiance; texels of 1.8° at a face centre, 0.8° at its corners,
+// 1.3° as the root of the mean solid angle, against 1.1° for the 256×128
+// equal-area map it replaced), importance sampled by 4×4-texel blocks.
+#include "render/light_sky.h"
+
+#include "render/cube_map.h"
 #include "render/light.h"
 #include "render/param_helpers.h"
 #include "render/sampling.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace snowfx::render {
 namespace {
+
+constexpr int kSkyFaceSize = 64;
 
 class ConstantSky : public Light {
 public:
@@ -41,7 +48,7 @@ private:
 
 class MapSky : public Light {
 public:
-    explicit MapSky(std::unique_ptr<EnvironmentMap> m) : map_(std::move(m)) {}
+    explicit MapSky(std::unique_ptr<CubeMap> m) : map_(std::move(m)) {}
     bool sample(const SurfaceHit&, glm::vec2 u, LightSample* s) const override {
         s->wi = map_->sample(u, &s->pdf, &s->L);
         if (s->pdf <= 0) return false;
@@ -55,62 +62,51 @@ public:
     float power(float R) const override { return 4 * kPi * kPi * R * R * map_->mean_luminance(); }
 
 private:
-    std::unique_ptr<EnvironmentMap> map_;
+    std::unique_ptr<CubeMap> map_;
 };
 
-struct Perez { float A, B, C, D, E; };
-float perez(const Perez& p, float cos_theta, float gamma) {
+}  // namespace
+
+PreethamSky::PreethamSky(const glm::vec3& sun, float T, float scale, glm::vec3 ground)
+    : sun_(sun), ground_(ground), scale_(scale), theta_sun_(std::acos(std::clamp(sun.y, 0.0f, 1.0f)) * 0.999f) {
+    const float ts = theta_sun_;
+    pY_ = {0.1787f * T - 1.4630f, -0.3554f * T + 0.4275f, -0.0227f * T + 5.3251f, 0.1206f * T - 2.5771f,
+           -0.0670f * T + 0.3703f};
+    px_ = {-0.0193f * T - 0.2592f, -0.0665f * T + 0.0008f, -0.0004f * T + 0.2125f, -0.0641f * T - 0.8989f,
+           -0.0033f * T + 0.0452f};
+    py_ = {-0.0167f * T - 0.2608f, -0.0950f * T + 0.0092f, -0.0079f * T + 0.2102f, -0.0441f * T - 1.6537f,
+           -0.0109f * T + 0.0529f};
+    const float chi = (4.0f / 9 - T / 120) * (kPi - 2 * ts);
+    Yz_ = (4.0453f * T - 4.9710f) * std::tan(chi) - 0.2155f * T + 2.4192f;
+    const float t2 = ts * ts, t3 = t2 * ts;
+    xz_ = T * T * (0.00166f * t3 - 0.00375f * t2 + 0.00209f * ts) +
+          T * (-0.02903f * t3 + 0.06377f * t2 - 0.03202f * ts + 0.00394f) +
+          (0.11693f * t3 - 0.21196f * t2 + 0.06052f * ts + 0.25886f);
+    yz_ = T * T * (0.00275f * t3 - 0.00610f * t2 + 0.00317f * ts) +
+          T * (-0.04214f * t3 + 0.08970f * t2 - 0.04153f * ts + 0.00516f) +
+          (0.15346f * t3 - 0.26756f * t2 + 0.06670f * ts + 0.26688f);
+}
+
+float PreethamSky::perez(const Perez& p, float cos_theta, float gamma) {
     const float cg = std::cos(gamma);
     return (1 + p.A * std::exp(p.B / std::max(cos_theta, 1e-3f))) * (1 + p.C * std::exp(p.D * gamma) + p.E * cg * cg);
 }
 
-Image preetham_image(const glm::vec3& sun, float T, float scale, glm::vec3 ground) {
-    const float ts = std::acos(std::clamp(sun.y, 0.0f, 1.0f)) * 0.999f;  // sun zenith angle
-    const Perez pY{0.1787f * T - 1.4630f, -0.3554f * T + 0.4275f, -0.0227f * T + 5.3251f, 0.1206f * T - 2.5771f,
-                   -0.0670f * T + 0.3703f};
-    const Perez px{-0.0193f * T - 0.2592f, -0.0665f * T + 0.0008f, -0.0004f * T + 0.2125f, -0.0641f * T - 0.8989f,
-                   -0.0033f * T + 0.0452f};
-    const Perez py{-0.0167f * T - 0.2608f, -0.0950f * T + 0.0092f, -0.0079f * T + 0.2102f, -0.0441f * T - 1.6537f,
-                   -0.0109f * T + 0.0529f};
-    const float chi = (4.0f / 9 - T / 120) * (kPi - 2 * ts);
-    const float Yz = (4.0453f * T - 4.9710f) * std::tan(chi) - 0.2155f * T + 2.4192f;  // kcd/m²
-    const float t2 = ts * ts, t3 = t2 * ts;
-    const float xz = T * T * (0.00166f * t3 - 0.00375f * t2 + 0.00209f * ts) +
-                     T * (-0.02903f * t3 + 0.06377f * t2 - 0.03202f * ts + 0.00394f) +
-                     (0.11693f * t3 - 0.21196f * t2 + 0.06052f * ts + 0.25886f);
-    const float yz = T * T * (0.00275f * t3 - 0.00610f * t2 + 0.00317f * ts) +
-                     T * (-0.04214f * t3 + 0.08970f * t2 - 0.04153f * ts + 0.00516f) +
-                     (0.15346f * t3 - 0.26756f * t2 + 0.06670f * ts + 0.26688f);
-    Image img;
-    img.width = 256;
-    img.height = 128;
-    img.rgb.resize(size_t(img.width) * img.height * 3);
-    for (int j = 0; j < img.height; ++j) {
-        const float cos_theta = 1 - 2 * (j + 0.5f) / img.height;  // equal-area rows
-        const float sin_theta = std::sqrt(1 - cos_theta * cos_theta);
-        for (int i = 0; i < img.width; ++i) {
-            const float phi = 2 * kPi * (i + 0.5f) / img.width;
-            const glm::vec3 d{sin_theta * std::sin(phi), cos_theta, sin_theta * std::cos(phi)};
-            glm::vec3 rgb = ground;
-            if (d.y > 0) {
-                const float gamma = std::acos(std::clamp(glm::dot(d, sun), -1.0f, 1.0f));
-                const float Y = Yz * perez(pY, d.y, gamma) / perez(pY, 1, ts);
-                const float x = xz * perez(px, d.y, gamma) / perez(px, 1, ts);
-                const float y = yz * perez(py, d.y, gamma) / perez(py, 1, ts);
-                const glm::vec3 XYZ{x / y * Y, Y, (1 - x - y) / y * Y};
-                rgb = glm::vec3(3.2409699f * XYZ.x - 1.5373832f * XYZ.y - 0.4986108f * XYZ.z,
-                                -0.9692436f * XYZ.x + 1.8759675f * XYZ.y + 0.0415551f * XYZ.z,
-                                0.0556301f * XYZ.x - 0.2039770f * XYZ.y + 1.0569715f * XYZ.z);
-                rgb = glm::max(rgb, glm::vec3(0)) * (scale / 100);
-            }
-            const size_t k = 3 * (size_t(j) * img.width + i);
-            img.rgb[k] = rgb.x;
-            img.rgb[k + 1] = rgb.y;
-            img.rgb[k + 2] = rgb.z;
-        }
-    }
-    return img;
+glm::vec3 PreethamSky::operator()(const glm::vec3& d) const {
+    if (d.y <= 0) return ground_;
+    const float ts = theta_sun_;
+    const float gamma = std::acos(std::clamp(glm::dot(d, sun_), -1.0f, 1.0f));
+    const float Y = Yz_ * perez(pY_, d.y, gamma) / perez(pY_, 1, ts);
+    const float x = xz_ * perez(px_, d.y, gamma) / perez(px_, 1, ts);
+    const float y = yz_ * perez(py_, d.y, gamma) / perez(py_, 1, ts);
+    const glm::vec3 XYZ{x / y * Y, Y, (1 - x - y) / y * Y};
+    const glm::vec3 rgb(3.2409699f * XYZ.x - 1.5373832f * XYZ.y - 0.4986108f * XYZ.z,
+                        -0.9692436f * XYZ.x + 1.8759675f * XYZ.y + 0.0415551f * XYZ.z,
+                        0.0556301f * XYZ.x - 0.2039770f * XYZ.y + 1.0569715f * XYZ.z);
+    return glm::max(rgb, glm::vec3(0)) * (scale_ / 100);
 }
+
+namespace {
 
 ParamTable params() {
     ParamSpec model = param_string("model", ParamType::Enum, "constant", "constant | preetham");
@@ -128,15 +124,11 @@ std::unique_ptr<Light> make(const ParamSet& p, const LightContext& ctx) {
     if (ctx.all)
         for (const LightDesc& l : *ctx.all)
             if (l.type == "sun") { sun = sun_direction(l.params); break; }
-    Image img = preetham_image(sun, float(p.get_float("turbidity")), float(p.get_float("intensity")),
-                               glm::vec3(p.get_vec3("ground")));
+    const PreethamSky sky(sun, float(p.get_float("turbidity")), float(p.get_float("intensity")),
+                          glm::vec3(p.get_vec3("ground")));
     // The sky is smooth (the sun is its own light): sampling by 4×4-texel blocks
-    // loses little and keeps the sampling tables (64×32) in cache.
-    // Half-float radiance (env_map.h): half the cache footprint (escaped rays
-    // and every sky sample look it up at random).
-    return std::make_unique<MapSky>(
-        std::make_unique<EnvironmentMap>(std::move(img), 0.0f, true, 4, EnvironmentMap::Storage::Half,
-                                         EnvironmentMap::Mapping::EqualArea));
+    // loses little and keeps the sampling tables (6 × 16×16) in cache.
+    return std::make_unique<MapSky>(std::make_unique<CubeMap>(kSkyFaceSize, 4, sky));
 }
 
 LightRegistrar reg{"sky", params(), make};

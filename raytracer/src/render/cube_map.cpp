@@ -1,0 +1,156 @@
+#include "render/cube_map.h"
+
+#include "render/half_float.h"
+#include "render/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace snowfx::render {
+
+namespace {
+
+int log2_exact(int v) {
+    int s = 0;
+    while ((1 << s) < v) ++s;
+    return s;
+}
+
+// Face coordinates are components k + 1 and k + 2 (mod 3) over component k.
+constexpr int kNext[3] = {1, 2, 0}, kAfter[3] = {2, 0, 1};
+
+// The unnormalised direction e of face coordinates (a, b): e[k] = ±1.
+inline glm::vec3 face_point(int face, float a, float b) {
+    const int k = face >> 1;
+    float e[3];
+    e[k] = face & 1 ? -1.0f : 1.0f;
+    e[kNext[k]] = a;
+    e[kAfter[k]] = b;
+    return {e[0], e[1], e[2]};
+}
+
+// ∫∫ da db / (1 + a² + b²)^{3/2} over [0, a] × [0, b] (the solid angle a face
+// rectangle subtends from the cube's centre).
+double corner_solid_angle(double a, double b) { return std::atan2(a * b, std::sqrt(1 + a * a + b * b)); }
+
+}  // namespace
+
+CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec3(const glm::vec3&)>& radiance)
+    : n_(face_size) {
+    const auto power_of_two = [](int v) { return v >= 1 && (v & (v - 1)) == 0; };
+    if (!power_of_two(face_size) || !power_of_two(sampling_block) || sampling_block > face_size)
+        throw std::invalid_argument("cube map: face size and sampling block must be powers of two, block <= face size");
+    shift_ = log2_exact(face_size);
+    block_shift_ = log2_exact(sampling_block);
+    blocks_per_side_ = face_size >> block_shift_;
+    const int n = n_, bps = blocks_per_side_;
+    std::vector<double> omega(size_t(n) * n);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = texel_solid_angle(i, j);
+
+    std::vector<glm::vec3> L(size_t(6) * n * n);
+    std::vector<float> weight(size_t(6) * bps * bps, 0.0f);  // per block: Σ max component · dω
+    double lum = 0, total_omega = 0;
+    float max_value = 0;
+    for (int face = 0; face < 6; ++face)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const size_t t = (size_t(face) * n + j) * n + i;
+                L[t] = glm::max(radiance(texel_centre(face, i, j)), glm::vec3(0));
+                const double w = omega[size_t(j) * n + i];
+                lum += w * luminance(L[t]);
+                total_omega += w;
+                max_value = std::max(max_value, max_component(L[t]));
+                weight[(size_t(face) * bps + (j >> block_shift_)) * bps + (i >> block_shift_)] +=
+                    float(w * max_component(L[t]));
+            }
+    mean_luminance_ = float(lum / total_omega);
+
+    // The grid's (u, v) ∈ [0, 1)² is (a, face + b) scaled: (a, b) area 6 · 4 = 24.
+    dist_ = std::make_unique<Distribution2D>(weight, bps, 6 * bps);
+    block_pdf_.resize(weight.size());
+    for (size_t k = 0; k < weight.size(); ++k) block_pdf_[k] = dist_->bin_pdf(int(k) % bps, int(k) / bps) / 24;
+
+    half_scale_ = max_value > 0 ? max_value : 1.0f;
+    texels_.resize(L.size());
+    for (size_t t = 0; t < L.size(); ++t) {
+        const glm::vec3 v = L[t] / half_scale_;
+        texels_[t] = uint64_t(half_from_unit(v.x)) | uint64_t(half_from_unit(v.y)) << 16 |
+                     uint64_t(half_from_unit(v.z)) << 32;
+    }
+}
+
+glm::vec3 CubeMap::direction(int face, float a, float b) { return glm::normalize(face_point(face, a, b)); }
+
+glm::vec3 CubeMap::texel_centre(int face, int i, int j) const {
+    const float s = 2.0f / float(n_);
+    return direction(face, -1 + s * (float(i) + 0.5f), -1 + s * (float(j) + 0.5f));
+}
+
+double CubeMap::texel_solid_angle(int i, int j) const {
+    const double s = 2.0 / n_, a0 = -1 + s * i, a1 = a0 + s, b0 = -1 + s * j, b1 = b0 + s;
+    return corner_solid_angle(a1, b1) - corner_solid_angle(a0, b1) - corner_solid_angle(a1, b0) +
+           corner_solid_angle(a0, b0);
+}
+
+// The major axis as an index, not branches: escaped rays come from every
+// direction, and a mispredicted axis costs more than the lookup itself.
+inline CubeMap::Ref CubeMap::locate(const glm::vec3& d) const {
+    const float ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+    const int x_major = (ax >= ay) & (ax >= az), y_major = (1 - x_major) & (ay >= az);
+    const int k = 2 - 2 * x_major - y_major;
+    const float c[3] = {d.x, d.y, d.z};  // indexed loads (glm's operator[] is a switch)
+    const float major = c[k], p = c[kNext[k]], q = c[kAfter[k]];
+    const int face = 2 * k + (major < 0);
+    const float inv = 1 / std::abs(major), h = 0.5f * float(n_), s = inv * h;
+    // (a + 1) n/2 with a = p / |major|; the clamps keep rounding (and NaN) inside.
+    const int i = std::clamp(int(p * s + h), 0, n_ - 1), j = std::clamp(int(q * s + h), 0, n_ - 1);
+    const int bps = blocks_per_side_;
+    return {(((face << shift_) + j) << shift_) + i,
+            (face * bps + (j >> block_shift_)) * bps + (i >> block_shift_), inv};
+}
+
+inline glm::vec3 CubeMap::texel_radiance(int index) const {
+    const uint64_t h = texels_[size_t(index)];
+    return half_scale_ * glm::vec3(half_to_float(uint32_t(h) & 0xFFFFu), half_to_float(uint32_t(h >> 16) & 0xFFFFu),
+                                   half_to_float(uint32_t(h >> 32) & 0xFFFFu));
+}
+
+CubeMap::Texel CubeMap::texel(const glm::vec3& dir) const {
+    const Ref r = locate(dir);
+    return {r.texel >> (2 * shift_), r.texel & (n_ - 1), (r.texel >> shift_) & (n_ - 1)};
+}
+
+glm::vec3 CubeMap::radiance(const glm::vec3& dir) const { return texel_radiance(locate(dir).texel); }
+
+float CubeMap::pdf(const glm::vec3& dir) const {
+    const Ref r = locate(dir);
+    return block_pdf_[size_t(r.block)] * (r.inv_major * r.inv_major * r.inv_major);
+}
+
+glm::vec3 CubeMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
+    const Ref r = locate(dir);
+    *pdf = block_pdf_[size_t(r.block)] * (r.inv_major * r.inv_major * r.inv_major);
+    return texel_radiance(r.texel);
+}
+
+glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
+    float grid_pdf;  // unused: the block's table entry is what pdf() reads
+    const glm::vec2 uv = dist_->sample(u, &grid_pdf);
+    const float fv = 6 * uv.y;
+    const int face = std::min(int(fv), 5);
+    const float su = uv.x, sv = fv - float(face);  // (a + 1) / 2, (b + 1) / 2
+    const int i = std::min(int(su * float(n_)), n_ - 1), j = std::min(int(sv * float(n_)), n_ - 1);
+    const glm::vec3 e = face_point(face, 2 * su - 1, 2 * sv - 1);
+    const float len2 = glm::dot(e, e), len = std::sqrt(len2);
+    // The block's (a, b) density times the Jacobian (1 + a² + b²)^{3/2}. From the
+    // table pdf() reads, not the CDF steps (equal up to their rounding, ~1e-5):
+    // a sample and a ray escaping along it then get the same density.
+    const int bps = blocks_per_side_;
+    *pdf = block_pdf_[size_t((face * bps + (j >> block_shift_)) * bps + (i >> block_shift_))] * (len2 * len);
+    *L = texel_radiance((((face << shift_) + j) << shift_) + i);
+    return e * (1 / len);
+}
+
+}  // namespace snowfx::render

@@ -1,0 +1,75 @@
+// Radiance over the sphere as a cube map, importance sampled by blocks of
+// texels: the baked sky (light_sky.cpp). Why a cube: an escaped ray's lookup
+// is the major axis, one reciprocal and two multiplies, and a sample is a
+// point on a face normalised (one square root): no atan2 per lookup, no
+// sincos per sample (a lat-long or equal-area map needs both for φ).
+//
+// Mapping (Y up). Face f = 2k + s holds the directions whose major axis is k
+// (0 = x, 1 = y, 2 = z) with sign (-1)^s. Its face coordinates are
+//   a = d[(k+1) % 3] / |d[k]|,   b = d[(k+2) % 3] / |d[k]|,   (a, b) ∈ [-1, 1]²,
+// and the direction of (a, b) is normalize(e), e[k] = ±1, e[k+1] = a, e[k+2] = b.
+// Texel (i, j) of a face of n×n covers a ∈ [-1 + 2i/n, -1 + 2(i+1)/n] and b
+// likewise for j. On unit d, 1 + a² + b² = 1/d[k]², so the solid angle
+//   dω = da db / (1 + a² + b²)^{3/2} = |d[k]|³ da db.
+// Sampling: the density is piecewise constant in (a, b) over blocks of
+// sampling_block² texels (the sky is smooth: the tables stay in cache), each
+// block weighted by Σ max component · solid angle of its texels; the
+// solid-angle density is then p(a, b) · (1 + a² + b²)^{3/2} = p(a, b) / |d[k]|³,
+// so sample() and pdf() see the same density exactly. The six faces' blocks are
+// stacked as one grid of (n/B) × (6n/B) for a marginal/conditional CDF
+// (distribution.h). Radiance is stored as half floats relative to the
+// map's maximum (8 bytes a texel; relative error <= 2^-11, and sampling and
+// lookups see the same stored values): 6×64×64 texels take 192 KB.
+#pragma once
+
+#include "render/distribution.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace snowfx::render {
+
+class CubeMap {
+public:
+    // face_size n and sampling_block B: powers of two, B <= n. `radiance` is
+    // evaluated at each texel's centre direction.
+    CubeMap(int face_size, int sampling_block, const std::function<glm::vec3(const glm::vec3&)>& radiance);
+    glm::vec3 radiance(const glm::vec3& dir) const;
+    float pdf(const glm::vec3& dir) const;  // solid angle
+    // radiance(dir) and pdf(dir) from one lookup (escaped rays need both).
+    glm::vec3 radiance_pdf(const glm::vec3& dir, float* pdf) const;
+    // Direction with solid-angle density *pdf, and its texel's radiance.
+    glm::vec3 sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const;
+    // Solid-angle mean of the luminance over the sphere.
+    float mean_luminance() const { return mean_luminance_; }
+
+    // The texel a direction falls in (face, column i from a, row j from b).
+    struct Texel { int face, i, j; };
+    Texel texel(const glm::vec3& dir) const;
+    int face_size() const { return n_; }
+    int sampling_block() const { return 1 << block_shift_; }
+    // Unit direction of face coordinates (a, b) on face f.
+    static glm::vec3 direction(int face, float a, float b);
+    glm::vec3 texel_centre(int face, int i, int j) const;
+    // Exact solid angle of texel (i, j) (the same on every face).
+    double texel_solid_angle(int i, int j) const;
+
+private:
+    // A direction's texel index, its sampling block and 1 / |d[k]|.
+    struct Ref { int texel, block; float inv_major; };
+    Ref locate(const glm::vec3& d) const;
+    glm::vec3 texel_radiance(int index) const;
+    int n_, shift_, block_shift_;   // n = 2^shift_, B = 2^block_shift_
+    int blocks_per_side_;           // n / B
+    std::vector<uint64_t> texels_;  // R, G, B halves of L / half_scale_; (face, j, i) row-major
+    float half_scale_ = 1;
+    std::vector<float> block_pdf_;  // per unit (a, b) area, per block (face, j/B, i/B)
+    std::unique_ptr<Distribution2D> dist_;
+    float mean_luminance_ = 0;
+};
+
+}  // namespace snowfx::render

@@ -1,0 +1,272 @@
+// CubeMap (the baked sky's storage and sampling, cube_map.h): texels sit
+// where the mapping says (seams and axes included), texel solid angles tile
+// the sphere, the sampling density is normalised and is the one lookups
+// report, sample() follows pdf() (χ² over the sampling blocks), importance
+// and uniform sampling agree with the exact texel sum, and the Preetham sky's
+// mean luminance agrees with an equal-area bake of the same sky.
+#include "render/cube_map.h"
+#include "render/light.h"
+#include "render/light_sky.h"
+#include "render/sampling.h"
+#include "scene/param_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+using namespace snowfx;
+using namespace snowfx::render;
+
+namespace {
+
+constexpr double kPiD = 3.14159265358979323846;
+
+// Sun at 20° elevation, a little ground light: the horizon and the
+// circumsolar peak are both in the map.
+const glm::vec3 kSun = glm::normalize(glm::vec3(0.6f, std::tan(20 * float(kPiD) / 180), -0.8f));
+PreethamSky test_sky() { return PreethamSky(kSun, 3.0f, 1.0f, glm::vec3(0.02f, 0.02f, 0.015f)); }
+
+glm::vec3 uniform_direction(std::mt19937& rng) {
+    std::uniform_real_distribution<float> U(0, 1);
+    const float z = 1 - 2 * U(rng), r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * float(kPiD) * U(rng);
+    return {r * std::cos(phi), z, r * std::sin(phi)};
+}
+
+struct Mean {
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    void add(double v) { sum += v; sum2 += v * v; ++n; }
+    double mean() const { return sum / n; }
+    double se() const { return std::sqrt(std::max(0.0, sum2 / n - mean() * mean()) / (n - 1)); }
+};
+
+// Regularised upper incomplete gamma Q(a, x) (Numerical Recipes): χ² p-values.
+double gamma_q(double a, double x) {
+    if (x < a + 1) {
+        double sum = 1 / a, term = sum;
+        for (int n = 1; n < 100000; ++n) { term *= x / (a + n); sum += term; if (term < sum * 1e-15) break; }
+        return 1 - sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+    }
+    double b = x + 1 - a, c = 1e300, d = 1 / b, h = d;
+    for (int i = 1; i < 100000; ++i) {
+        const double an = -i * (i - a);
+        b += 2;
+        d = an * d + b; if (std::abs(d) < 1e-300) d = 1e-300;
+        c = b + an / c; if (std::abs(c) < 1e-300) c = 1e-300;
+        d = 1 / d;
+        const double del = d * c;
+        h *= del;
+        if (std::abs(del - 1) < 1e-15) break;
+    }
+    return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+}
+
+// Mean luminance of an equal-area bake (w × h, rows uniform in cos θ) of
+// `sky`: every texel spans the same solid angle, so the mean is the average.
+double equal_area_mean_luminance(const PreethamSky& sky, int w, int h) {
+    double sum = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float z = 1 - 2 * (y + 0.5f) / h, r = std::sqrt(1 - z * z), phi = 2 * float(kPiD) * (x + 0.5f) / w;
+            sum += luminance(sky(glm::vec3(r * std::sin(phi), z, r * std::cos(phi))));
+        }
+    return sum / (double(w) * h);
+}
+
+}  // namespace
+
+// The centre direction of every texel looks up that texel, and its radiance
+// is the baked function's value there (within the half's rounding): storage
+// and lookup agree on the texel order, on every face up to its seams.
+TEST(CubeMap, TexelCentresRoundTrip) {
+    const PreethamSky sky = test_sky();
+    const CubeMap map(64, 4, sky);
+    const int n = map.face_size();
+    for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const glm::vec3 d = map.texel_centre(f, i, j);
+                const CubeMap::Texel t = map.texel(d);
+                ASSERT_TRUE(t.face == f && t.i == i && t.j == j)
+                    << "texel " << f << "/" << i << "/" << j << " looked up as " << t.face << "/" << t.i << "/" << t.j;
+                const glm::vec3 L = map.radiance(d), exact = sky(d);
+                for (int c = 0; c < 3; ++c) ASSERT_NEAR(L[c], exact[c], std::ldexp(exact[c], -11) + 1e-12f);
+            }
+}
+
+// ±axes fall on their face's centre; directions exactly on a seam (|x| = |y|)
+// or a corner look up an edge texel of one of the faces meeting there.
+TEST(CubeMap, AxesSeamsAndCorners) {
+    const CubeMap map(64, 4, test_sky());
+    const int n = map.face_size();
+    const glm::vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    for (int f = 0; f < 6; ++f) {
+        const CubeMap::Texel t = map.texel(axes[f]);
+        EXPECT_TRUE(t.face == f && t.i == n / 2 && t.j == n / 2) << "axis " << f << ": " << t.face << "/" << t.i << "/" << t.j;
+    }
+    auto on_edge = [&](const CubeMap::Texel& t) { return t.i == 0 || t.i == n - 1 || t.j == 0 || t.j == n - 1; };
+    for (float sx : {-1.0f, 1.0f})
+        for (float sy : {-1.0f, 1.0f})
+            for (float t : {-0.9f, 0.0f, 0.3f}) {
+                for (const glm::vec3& e : {glm::vec3(sx, sy, t), glm::vec3(t, sx, sy), glm::vec3(sy, t, sx)}) {
+                    const glm::vec3 d = glm::normalize(e);
+                    const CubeMap::Texel tx = map.texel(d);
+                    EXPECT_TRUE(on_edge(tx)) << "seam direction " << d.x << ", " << d.y << ", " << d.z;
+                    float p;
+                    map.radiance_pdf(d, &p);
+                    EXPECT_TRUE(std::isfinite(p));
+                }
+                const CubeMap::Texel corner = map.texel(glm::normalize(glm::vec3(sx, sy, 1)));
+                EXPECT_TRUE((corner.i == 0 || corner.i == n - 1) && (corner.j == 0 || corner.j == n - 1));
+            }
+}
+
+// The texels' exact solid angles tile the sphere: 4π over the six faces.
+TEST(CubeMap, TexelSolidAnglesSumToTheSphere) {
+    const CubeMap map(64, 4, test_sky());
+    double sum = 0, smallest = 1, largest = 0;
+    for (int j = 0; j < map.face_size(); ++j)
+        for (int i = 0; i < map.face_size(); ++i) {
+            const double w = map.texel_solid_angle(i, j);
+            sum += 6 * w;
+            smallest = std::min(smallest, w);
+            largest = std::max(largest, w);
+        }
+    EXPECT_NEAR(sum, 4 * kPiD, 1e-9);
+    // Centre texels are the largest, corner ones (1 + 2)^{3/2} ≈ 5.2 times smaller.
+    EXPECT_NEAR(largest / smallest, std::pow(3.0, 1.5), 0.3);
+}
+
+// Each sample's density is the one a lookup of its direction reports and
+// its radiance is the lookup's; the density integrates to 1 over the sphere.
+TEST(CubeMap, SampleDensityMatchesLookupAndIsNormalised) {
+    const CubeMap map(64, 4, test_sky());
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> U(0, 1);
+    const int n = 200000;
+    int pdf_mismatched = 0, radiance_mismatched = 0;
+    double worst = 0;
+    for (int i = 0; i < n; ++i) {
+        float pdf;
+        glm::vec3 L;
+        const glm::vec3 d = map.sample({U(rng), U(rng)}, &pdf, &L);
+        ASSERT_GT(pdf, 0.0f);
+        ASSERT_NEAR(glm::length(d), 1.0f, 1e-5f);
+        float p;
+        const glm::vec3 Ld = map.radiance_pdf(d, &p);
+        EXPECT_EQ(p, map.pdf(d));
+        EXPECT_EQ(Ld, map.radiance(d));
+        // A direction on a texel edge may round into its neighbour: rare.
+        worst = std::max(worst, double(std::abs(p / pdf - 1)));
+        pdf_mismatched += std::abs(p / pdf - 1) > 1e-5f;
+        radiance_mismatched += Ld != L;
+    }
+    EXPECT_LT(pdf_mismatched, n / 1000) << pdf_mismatched << " of " << n << " samples: another density, worst " << worst;
+    EXPECT_LT(radiance_mismatched, n / 1000) << radiance_mismatched << " of " << n << " samples look up another texel";
+    Mean norm;  // E_uniform[pdf · 4π] = ∫ pdf dω = 1
+    for (int i = 0; i < n; ++i) norm.add(map.pdf(uniform_direction(rng)) * 4 * kPiD);
+    EXPECT_NEAR(norm.mean(), 1.0, 4 * norm.se());
+}
+
+// χ² goodness-of-fit of sample() against pdf() over the sampling blocks: the
+// expected count of a block is n ∫ pdf dω over it, integrated in face
+// coordinates (dω = da db / (1 + a² + b²)^{3/2}) from pdf() itself.
+TEST(CubeMap, SamplesFollowThePdfChiSquare) {
+    const CubeMap map(64, 4, test_sky());
+    const int n = map.face_size(), B = map.sampling_block(), bps = n / B, nblocks = 6 * bps * bps;
+    const int n_samples = 400000;
+    std::vector<double> observed(size_t(nblocks), 0), expected(size_t(nblocks), 0);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (int s = 0; s < n_samples; ++s) {
+        float pdf;
+        glm::vec3 L;
+        const CubeMap::Texel t = map.texel(map.sample({U(rng), U(rng)}, &pdf, &L));
+        observed[size_t((t.face * bps + t.j / B) * bps + t.i / B)] += 1;
+    }
+    const int sub = 8;  // sub-points per texel side
+    const double h = 2.0 / (n * sub);
+    for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < n * sub; ++j)
+            for (int i = 0; i < n * sub; ++i) {
+                const double a = -1 + h * (i + 0.5), b = -1 + h * (j + 0.5);
+                const double domega = h * h / std::pow(1 + a * a + b * b, 1.5);
+                expected[size_t((f * bps + j / (sub * B)) * bps + i / (sub * B))] +=
+                    n_samples * domega * map.pdf(CubeMap::direction(f, float(a), float(b)));
+            }
+    double chi2 = 0, pool_o = 0, pool_e = 0, total_e = 0;
+    int dof = -1;
+    for (int k = 0; k < nblocks; ++k) {
+        total_e += expected[size_t(k)];
+        if (expected[size_t(k)] < 5) { pool_o += observed[size_t(k)]; pool_e += expected[size_t(k)]; continue; }
+        chi2 += (observed[size_t(k)] - expected[size_t(k)]) * (observed[size_t(k)] - expected[size_t(k)]) / expected[size_t(k)];
+        ++dof;
+    }
+    EXPECT_NEAR(total_e / n_samples, 1.0, 1e-4);  // the pdf integrates to 1 (quadrature)
+    if (pool_e >= 5) { chi2 += (pool_o - pool_e) * (pool_o - pool_e) / pool_e; ++dof; }
+    else EXPECT_LE(pool_o, 10) << "samples where the pdf says there should be none";
+    ASSERT_GT(dof, 100);
+    EXPECT_GT(gamma_q(dof / 2.0, chi2 / 2.0), 1e-3) << "chi2 " << chi2 << " dof " << dof;
+}
+
+// ∫ L dω: exact texel sum (radiance · exact solid angle) = importance-sampled
+// estimate = uniformly sampled estimate, within 4 standard errors.
+TEST(CubeMap, ImportanceAndUniformSamplingAgreeWithTheTexelSum) {
+    const CubeMap map(64, 4, test_sky());
+    const int n = map.face_size();
+    double exact = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) exact += map.radiance(map.texel_centre(f, i, j)).y * map.texel_solid_angle(i, j);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> U(0, 1);
+    Mean importance, uniform;
+    for (int i = 0; i < 200000; ++i) {
+        float pdf;
+        glm::vec3 L;
+        map.sample({U(rng), U(rng)}, &pdf, &L);
+        importance.add(L.y / pdf);
+        uniform.add(map.radiance(uniform_direction(rng)).y * 4 * kPiD);
+    }
+    EXPECT_NEAR(importance.mean(), exact, 4 * importance.se());
+    EXPECT_NEAR(uniform.mean(), exact, 4 * uniform.se());
+    EXPECT_LT(importance.se(), uniform.se());  // the point of importance sampling
+}
+
+// The cube bake's mean luminance (the sky's power) agrees with the 256×128
+// equal-area bake it replaced within their discretisation, bounded by how
+// much each bake changes from half its resolution; the "sky" light's power
+// is the cube bake's.
+TEST(CubeMap, SkyMeanLuminanceAgreesWithTheEqualAreaBake) {
+    const PreethamSky sky = test_sky();
+    const double cube = CubeMap(64, 4, sky).mean_luminance(), cube_half = CubeMap(32, 4, sky).mean_luminance();
+    const double ea = equal_area_mean_luminance(sky, 256, 128), ea_half = equal_area_mean_luminance(sky, 128, 64);
+    EXPECT_NEAR(cube, ea, std::abs(cube - cube_half) + std::abs(ea - ea_half))
+        << "cube " << cube << " (32: " << cube_half << "), equal area " << ea << " (128×64: " << ea_half << ")";
+
+    const LightType* type = find_light_type("sky");
+    ASSERT_TRUE(type);
+    ParamSet p = default_params(type->params);
+    p.set("model", std::string("preetham"));
+    const auto light = type->create(p, LightContext{});  // no sun light: the sun at 45° towards +z
+    const PreethamSky default_sky(glm::normalize(glm::vec3(0, 1, 1)), 3.0f, 1.0f, glm::vec3(0));
+    const float R = 10;
+    EXPECT_FLOAT_EQ(light->power(R), float(4 * kPiD * kPiD) * R * R * CubeMap(64, 4, default_sky).mean_luminance());
+}
+
+// Sizes the shifts cannot index are refused with a message, not mis-sampled.
+TEST(CubeMap, RejectsSizesThatAreNotPowersOfTwo) {
+    const PreethamSky sky = test_sky();
+    for (auto [n, b] : {std::pair{48, 4}, std::pair{64, 3}, std::pair{8, 16}, std::pair{0, 1}}) {
+        try {
+            CubeMap(n, b, sky);
+            ADD_FAILURE() << "face " << n << ", block " << b << " accepted";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("powers of two"), std::string::npos) << e.what();
+        }
+    }
+}
