@@ -114,6 +114,19 @@ struct TestScene {
     }
 };
 
+// Camera 2 m above a large Lambertian plane of `albedo`, looking straight
+// down (no lights: the test adds them).
+inline TestScene plane_scene(double albedo) {
+    TestScene t(32, 32);
+    t.scene.camera.position = {0, 2, 0};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.up = {0, 0, -1};
+    t.scene.camera.fov = 0.5;
+    t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(albedo)));
+    t.mesh(quad(1000), "ground");
+    return t;
+}
+
 inline const std::vector<float>& layer(const render::Film& f, const std::string& n) { return f.layers.at(n).data; }
 
 // Mean over pixels (channel c) of a film's beauty and its standard error,

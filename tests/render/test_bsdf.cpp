@@ -1,6 +1,7 @@
 // BSDF sampling: χ² goodness-of-fit of sampled directions against the
 // pdf (merged low-count bins), pdf/eval consistency of samples, energy of
 // smooth and rough dielectrics.
+#include "chi_square.h"
 #include "render/material_registry.h"
 #include "render/microfacet.h"
 #include "scene/param_reader.h"
@@ -12,6 +13,7 @@
 
 using namespace snowfx;
 using namespace snowfx::render;
+using snowfx::test::gamma_q;
 
 namespace {
 
@@ -21,27 +23,6 @@ std::unique_ptr<Material> make(const std::string& type, std::function<void(Param
     ParamSet p = default_params(t->params);
     if (set) set(p);
     return t->create(p, MaterialContext{});
-}
-
-// Regularised upper incomplete gamma Q(a, x) (Numerical Recipes).
-double gamma_q(double a, double x) {
-    if (x < a + 1) {
-        double sum = 1 / a, term = sum;
-        for (int n = 1; n < 1000; ++n) { term *= x / (a + n); sum += term; if (term < sum * 1e-15) break; }
-        return 1 - sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
-    }
-    double b = x + 1 - a, c = 1e300, d = 1 / b, h = d;
-    for (int i = 1; i < 1000; ++i) {
-        const double an = -i * (i - a);
-        b += 2;
-        d = an * d + b; if (std::abs(d) < 1e-300) d = 1e-300;
-        c = b + an / c; if (std::abs(c) < 1e-300) c = 1e-300;
-        d = 1 / d;
-        const double del = d * c;
-        h *= del;
-        if (std::abs(del - 1) < 1e-15) break;
-    }
-    return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
 }
 
 glm::vec3 dir(float cos_theta, float phi) {

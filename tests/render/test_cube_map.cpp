@@ -4,6 +4,7 @@
 // report, sample() follows pdf() (χ² over the sampling blocks), importance
 // and uniform sampling agree with the exact texel sum, and the Preetham sky's
 // mean luminance agrees with an equal-area bake of the same sky.
+#include "chi_square.h"
 #include "render/cube_map.h"
 #include "render/light.h"
 #include "render/light_sky.h"
@@ -20,6 +21,7 @@
 
 using namespace snowfx;
 using namespace snowfx::render;
+using snowfx::test::gamma_q;
 
 namespace {
 
@@ -43,27 +45,6 @@ struct Mean {
     double mean() const { return sum / n; }
     double se() const { return std::sqrt(std::max(0.0, sum2 / n - mean() * mean()) / (n - 1)); }
 };
-
-// Regularised upper incomplete gamma Q(a, x) (Numerical Recipes): χ² p-values.
-double gamma_q(double a, double x) {
-    if (x < a + 1) {
-        double sum = 1 / a, term = sum;
-        for (int n = 1; n < 100000; ++n) { term *= x / (a + n); sum += term; if (term < sum * 1e-15) break; }
-        return 1 - sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
-    }
-    double b = x + 1 - a, c = 1e300, d = 1 / b, h = d;
-    for (int i = 1; i < 100000; ++i) {
-        const double an = -i * (i - a);
-        b += 2;
-        d = an * d + b; if (std::abs(d) < 1e-300) d = 1e-300;
-        c = b + an / c; if (std::abs(c) < 1e-300) c = 1e-300;
-        d = 1 / d;
-        const double del = d * c;
-        h *= del;
-        if (std::abs(del - 1) < 1e-15) break;
-    }
-    return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
-}
 
 // Mean luminance of an equal-area bake (w × h, rows uniform in cos θ) of
 // `sky`: every texel spans the same solid angle, so the mean is the average.

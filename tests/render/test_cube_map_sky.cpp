@@ -15,13 +15,7 @@ using namespace snowfx::test;
 
 TEST(CubeMapSky, LambertianPlaneUnderThePreethamSky) {
     const double a = 0.7;
-    TestScene t(32, 32);
-    t.scene.camera.position = {0, 2, 0};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.up = {0, 0, -1};
-    t.scene.camera.fov = 0.5;
-    t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(a)));
-    t.mesh(quad(1000), "ground");
+    TestScene t = plane_scene(a);
     t.light("sky").set("model", std::string("preetham"));  // no sun light: the sun at 45° towards +z
 
     // The light's cube map (light_sky.cpp: 6 × 64², default parameters).

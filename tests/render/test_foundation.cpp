@@ -9,22 +9,6 @@
 using namespace snowfx;
 using namespace snowfx::test;
 
-namespace {
-
-// Camera 2 m above a large plane, looking straight down.
-TestScene plane_scene(double albedo) {
-    TestScene t(32, 32);
-    t.scene.camera.position = {0, 2, 0};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.up = {0, 0, -1};
-    t.scene.camera.fov = 0.5;
-    t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(albedo)));
-    t.mesh(quad(1000), "ground");
-    return t;
-}
-
-}  // namespace
-
 TEST(Foundation, LambertianPlaneUnderConstantSkyIsAlbedoTimesRadiance) {
     const double a = 0.6, Lsky = 1.7;
     TestScene t = plane_scene(a);
