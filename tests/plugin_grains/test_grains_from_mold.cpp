@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -94,6 +95,40 @@ TEST(GrainsFromMold, GrainsSettleOnTheCoveredObject) {
     }
     mean_dy /= double(after.size());
     EXPECT_LT(mean_dy, 0.0) << "grains should settle down";
+}
+
+// With a repose preset the cover's angle-of-repose step takes the preset's
+// angle (granular 42°) instead of its own snow_type's (fluffy 50° by
+// default): on the ball a face's tilt is its polar angle from the top, so
+// the mold, and the grains seeded in it, end near 42° instead of 50°.
+TEST(GrainsFromMold, ReposePresetIsTheCoversAngle) {
+    const float r = 0.005f;
+    auto seeded = [&](std::vector<snowfx_param_value> extra) {
+        std::vector<snowfx_param_value> p = {num("grain_radius", r), num("frames", 0, SNOWFX_PARAM_INT),
+                                             num("depth", 0.05), num("rays", 16, SNOWFX_PARAM_INT),
+                                             text("repose", "granular")};
+        p.insert(p.end(), extra.begin(), extra.end());
+        grains_test::Run run_ = run(p);
+        EXPECT_EQ(run_.error, "");
+        std::vector<double> polar;  // degrees from the top, per grain
+        if (run_.out.points.size() == 1)
+            for (auto& g : run_.out.points[0].xyzr)
+                polar.push_back(glm::degrees(std::acos(glm::normalize(glm::vec3(g) - kCentre).y)));
+        return polar;
+    };
+    const std::vector<double> preset = seeded({}), steep = seeded({num("repose_angle", 50)});
+    auto beyond = [](const std::vector<double>& v, double deg) {
+        return double(std::count_if(v.begin(), v.end(), [&](double a) { return a > deg; }));
+    };
+    ASSERT_GT(preset.size(), 500u);
+    ASSERT_GT(steep.size(), 500u);
+    // A grain centre sits about a radius above the face it rests on: allow
+    // one grain's angular size as seen from the ball's centre.
+    const double edge = 42 + glm::degrees(double(r) / (kRadius + 0.025));
+    std::printf("grains beyond %.1f deg: preset %.0f of %zu, cover at 50 deg %.0f of %zu (beyond 50 deg: %.0f)\n", edge,
+                beyond(preset, edge), preset.size(), beyond(steep, edge), steep.size(), beyond(steep, 50));
+    EXPECT_LE(beyond(preset, edge), 0.01 * double(preset.size())) << "the cover kept snow steeper than the preset's 42°";
+    EXPECT_GE(beyond(steep, edge), 0.05 * double(steep.size())) << "with the cover at 50° the snow should reach past 42°";
 }
 
 TEST(GrainsFromMold, BadInputIsRejected) {

@@ -43,7 +43,12 @@
 //                     "fine" (48.5°): replaces static_friction,
 //                     kinetic_friction, rolling_resistance and cohesion with
 //                     measured values whose poured pile stands at that angle
-//                     (grains/repose.h).
+//                     (grains/repose.h). With source = "mold" the preset's
+//                     angle is also the cover's angle of repose (its
+//                     stability step) unless the cover's repose_angle is
+//                     set: the cover then leaves only snow these grains can
+//                     hold (its snow_type default, fluffy 50°, is steeper
+//                     than any preset's pile, and grains seeded there slide).
 //   frames            frames simulated (at the host's fps) before output.
 //   substeps          PBD substeps per frame (>= 1); keep the fastest grain
 //                     under one radius per substep.
@@ -123,7 +128,8 @@ std::vector<ParamDef> grains_params() {
         number("cohesion", SNOWFX_PARAM_FLOAT, 0.0, 0, 1, "", "Wet-snow cohesion, 0..1."),
         choice("repose", "custom", "custom|coarse|granular|fine",
                "'custom': the friction and cohesion settings as given; otherwise a dry snow's repose preset (coarse "
-               "39, granular 42, fine 48.5 deg) replacing them."),
+               "39, granular 42, fine 48.5 deg) replacing them; with source 'mold' it is also the cover's repose "
+               "angle unless repose_angle is set."),
         number("frames", SNOWFX_PARAM_INT, 48, 0, 1e6, "", "Frames simulated before output."),
         number("substeps", SNOWFX_PARAM_INT, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
         number("iterations", SNOWFX_PARAM_INT, 8, 1, 1000, "", "Constraint iterations per substep."),
@@ -232,6 +238,8 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     glm::vec3 lo, hi;
     if (p.get_string("source") == "mold") {
         cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
+        if (p.get_string("repose") != "custom" && !(p.get_float("repose_angle") > 0))
+            cs.repose_deg = repose_preset(p.get_string("repose")).angle_deg;
         mold::MoldSettings ms = mold::mold_settings(p, ctx.seed());
         if (!std::any_of(ctx.meshes().begin(), ctx.meshes().end(),
                          [](const InputMesh& m) { return (m.flags & SNOWFX_MESH_TARGET) != 0; }))
