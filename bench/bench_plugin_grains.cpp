@@ -69,10 +69,10 @@ static double cpu_seconds() {
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-struct Settle {
-    size_t grains = 0, lost = 0, substeps = 0, segments = 1;
-    double simulated = 0, wall = 0, cpu = 0, settled = -1, sleeping = 0;
-    double relax_wall = 0;  // the seeds' relaxation, not in wall
+// A settle's counters (summed over its segments; relax_wall, the seeds'
+// relaxation, is not in wall) and how it ended.
+struct Settle : snowfx::bench::SettleCounters {
+    double settled = -1, sleeping = 0;
 };
 
 // Seeds the mold with grains of `radius` and settles them on the host.
@@ -89,7 +89,8 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     s.sleep_velocity = 0.005f;
     bench_solver(s);
     auto* solver = new GrainSolver(s, host);
-    snowfx::bench::SettleCounters c;  // this and earlier segments
+    Settle out;
+    snowfx::bench::SettleCounters& c = out;  // this and earlier segments
     if (!checkpoint.empty() && std::filesystem::exists(checkpoint)) {
         GrainState state;
         const std::string err = snowfx::bench::read_checkpoint(checkpoint, state, c);
@@ -124,7 +125,6 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     ++c.segments;
     const int substeps_per_frame = 20;
     const float dt = 1.0f / (24.0f * substeps_per_frame);
-    Settle out;
     t0 = Clock::now();
     const double wall0 = c.wall, cpu_start = cpu_seconds(), cpu0 = c.cpu;
     SubstepStats st;
@@ -165,8 +165,6 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
             break;
         }
     }
-    out.grains = c.grains, out.lost = c.lost, out.substeps = c.substeps, out.segments = c.segments;
-    out.simulated = c.simulated, out.wall = c.wall, out.cpu = c.cpu, out.relax_wall = c.relax_wall;
     std::printf("  %zu grains (%zu fell off), simulated %.3f s in %zu substeps, wall %.1f s, CPU %.1f s (+ %.1f s "
                 "relaxing; %zu segment%s): %s\n",
                 out.grains, out.lost, out.simulated, out.substeps, out.wall, out.cpu, out.relax_wall, out.segments,

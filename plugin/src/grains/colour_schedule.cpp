@@ -30,7 +30,7 @@ void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>
         uint8_t colour;
     };
     std::vector<Run> runs;
-    std::array<uint32_t, 9> grains{};
+    uint32_t grains = 0;  // of the eight colours
     for (size_t k = 0, keys = hash.keys(); k < keys; ++k) {
         const uint32_t b = hash.key_begin(k), e = hash.key_begin(k + 1);
         unsigned present = 0;
@@ -38,7 +38,7 @@ void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>
             const uint32_t g = hash.grain(s);
             const uint8_t c = colour[g];
             if (c < 8 && !((present >> c) & 1u)) runs.push_back({g, uint32_t(k), c});
-            if (c < 8) present |= 1u << c, ++grains[c];
+            if (c < 8) present |= 1u << c, ++grains;
         }
     }
     // Runs grouped by colour, and within a colour by their first grain: for
@@ -52,7 +52,7 @@ void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>
     out.colour_runs.fill(0);
     for (const Run& r : runs) ++out.colour_runs[r.colour + 1];
     for (int c = 0; c < 8; ++c) out.colour_runs[c + 1] += out.colour_runs[c];
-    out.grains.resize(grains[0] + grains[1] + grains[2] + grains[3] + grains[4] + grains[5] + grains[6] + grains[7]);
+    out.grains.resize(grains);
     out.run_start.resize(runs.size() + 1);
     // Fill: each run's grains in slot order (a cell's in increasing index).
     uint32_t cursor = 0;

@@ -75,7 +75,7 @@ void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::
     v_.push_back(velocity);
     omega_.push_back(glm::vec3(0.0f));
     r_.push_back(radius);
-    w_.push_back(1.0f / (radius * radius * radius));  // one density: mass ∝ r³
+    w_.push_back(inverse_mass(radius));
     asleep_.push_back(0);
     r_max_ = std::max(r_max_, radius);
 }

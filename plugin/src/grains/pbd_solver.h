@@ -211,6 +211,8 @@ public:
     void restore(GrainState state);
 
 private:
+    // One density: mass ∝ r³ (add_grain, restore).
+    static float inverse_mass(float r) { return 1.0f / (r * r * r); }
     bool gather_active(float dt);
     void sort_active_by_cell();
     // Grain i's step under gravity and damping alone (no guard).

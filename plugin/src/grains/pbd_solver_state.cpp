@@ -34,7 +34,7 @@ void GrainSolver::restore(GrainState s) {
     }
     check(std::isfinite(s.r_max) && s.r_max >= r_max, "r_max: expected a finite value >= every radius");
     w_.resize(n);
-    for (size_t i = 0; i < n; ++i) w_[i] = 1.0f / (s.r[i] * s.r[i] * s.r[i]);  // as add_grain
+    for (size_t i = 0; i < n; ++i) w_[i] = inverse_mass(s.r[i]);
     x_ = std::move(s.x), v_ = std::move(s.v), omega_ = std::move(s.omega), r_ = std::move(s.r);
     asleep_ = std::move(s.asleep);
     r_max_ = s.r_max;
