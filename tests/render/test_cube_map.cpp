@@ -153,6 +153,49 @@ TEST(CubeMap, SampleDensityMatchesLookupAndIsNormalised) {
     EXPECT_NEAR(norm.mean(), 1.0, 4 * norm.se());
 }
 
+// A map of 12 decades of dynamic range: each block's density is stored as a
+// half relative to the largest (the dim blocks' round to 0) and the CDF is
+// built from the stored values, so sampling never lands where pdf() is 0,
+// every sample's density is its lookup's, and the density still integrates
+// to 1 (exact texel solid angles, no quadrature error).
+TEST(CubeMap, DensitiesBelowTheHalfRangeAreNeverSampled) {
+    const glm::vec3 cap = glm::normalize(glm::vec3(0.3f, 1, 0.2f));
+    const CubeMap map(32, 4, [&](const glm::vec3& d) {
+        const float c = glm::dot(d, cap);
+        return glm::vec3(c > 0.95f ? 1e3f : c > 0 ? 1.0f : 1e-9f);
+    });
+    const int n = map.face_size();
+    double integral = 0;
+    int zero_texels = 0;
+    for (int f = 0; f < 6; ++f)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const float p = map.pdf(map.texel_centre(f, i, j));
+                // pdf() is the block density times |d[k]|^-3: integrate that
+                // per texel with its exact solid angle by sub-sampling 8×8.
+                double sum = 0;
+                for (int sj = 0; sj < 8; ++sj)
+                    for (int si = 0; si < 8; ++si) {
+                        const float a = -1 + 2.0f * (i + (si + 0.5f) / 8) / n, b = -1 + 2.0f * (j + (sj + 0.5f) / 8) / n;
+                        sum += map.pdf(CubeMap::direction(f, a, b)) * std::pow(1.0 + a * a + b * b, -1.5);
+                    }
+                integral += sum / 64 * (2.0 / n) * (2.0 / n);
+                zero_texels += p == 0;
+            }
+    EXPECT_NEAR(integral, 1.0, 1e-4);
+    ASSERT_GT(zero_texels, 0) << "the test needs blocks whose density rounds to 0";
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (int s = 0; s < 100000; ++s) {
+        float pdf;
+        glm::vec3 L;
+        const glm::vec3 d = map.sample({U(rng), U(rng)}, &pdf, &L);
+        ASSERT_GT(pdf, 0.0f) << "sample " << s << " landed where the density is 0";
+        ASSERT_GT(map.pdf(d), 0.0f);
+        ASSERT_NEAR(map.pdf(d) / pdf, 1.0f, 1e-5f);
+    }
+}
+
 // χ² goodness-of-fit of sample() against pdf() over the sampling blocks: the
 // expected count of a block is n ∫ pdf dω over it, integrated in face
 // coordinates (dω = da db / (1 + a² + b²)^{3/2}) from pdf() itself.

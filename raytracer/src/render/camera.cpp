@@ -16,6 +16,10 @@ Camera::Camera(const CameraDesc& d, int width, int height) {
     width_ = float(width);
     height_ = float(height);
     aspect_ = width_ / height_;
+    sx_scale_ = 2 * tan_half_ * aspect_ / width_;
+    sx_offset_ = -tan_half_ * aspect_;
+    sy_scale_ = -2 * tan_half_ / height_;
+    sy_offset_ = tan_half_;
     aperture_ = d.type == "thin_lens" ? float(d.aperture) : 0.0f;
     focus_ = d.focus_distance > 0 ? float(d.focus_distance) : float(glm::length(d.look_at - d.position));
     shutter_ = float(d.shutter_close - d.shutter_open);

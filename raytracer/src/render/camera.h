@@ -26,12 +26,15 @@ private:
     glm::vec3 origin_, forward_, right_, up_;
     float tan_half_, aspect_, aperture_, focus_;
     float width_, height_;
+    float sx_scale_, sx_offset_, sy_scale_, sy_offset_;  // film -> image plane at distance 1
     float shutter_;
 };
 
 inline Ray Camera::generate(glm::vec2 film, glm::vec2 lens, float time_u) const {
-    const float sx = (2 * film.x / width_ - 1) * tan_half_ * aspect_;
-    const float sy = (1 - 2 * film.y / height_) * tan_half_;
+    // (2 x / width - 1) tan(fov/2) aspect and (1 - 2 y / height) tan(fov/2),
+    // as multiply-adds: two divides per camera ray were on its latency chain.
+    const float sx = film.x * sx_scale_ + sx_offset_;
+    const float sy = film.y * sy_scale_ + sy_offset_;
     glm::vec3 dir = glm::normalize(forward_ + sx * right_ + sy * up_);
     Ray r;
     r.o = origin_;

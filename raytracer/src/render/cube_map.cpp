@@ -68,17 +68,37 @@ CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec
     mean_luminance_ = float(lum / total_omega);
 
     // The grid's (u, v) ∈ [0, 1)² is (a, face + b) scaled: (a, b) area 6 · 4 = 24.
-    dist_ = std::make_unique<Distribution2D>(weight, bps, 6 * bps);
-    block_pdf_.resize(weight.size());
-    for (size_t k = 0; k < weight.size(); ++k) block_pdf_[k] = dist_->bin_pdf(int(k) % bps, int(k) / bps) / 24;
+    // Each block's density goes into its texels' spare 16 bits as a half
+    // relative to the largest, and the CDF is built from those rounded
+    // values: a sample reads its radiance and density in one load, and the
+    // density it reads is the one it was drawn with (up to float rounding).
+    const Distribution2D exact(weight, bps, 6 * bps);
+    float max_pdf = 0;
+    for (size_t k = 0; k < weight.size(); ++k) max_pdf = std::max(max_pdf, exact.bin_pdf(int(k) % bps, int(k) / bps));
+    std::vector<uint16_t> block_half(weight.size(), 0);
+    std::vector<float> rounded(weight.size(), 0.0f);
+    for (size_t k = 0; k < weight.size() && max_pdf > 0; ++k) {
+        block_half[k] = half_from_unit(exact.bin_pdf(int(k) % bps, int(k) / bps) / max_pdf);
+        rounded[k] = half_to_float(block_half[k]);
+    }
+    dist_ = std::make_unique<Distribution2D>(rounded, bps, 6 * bps);
+    // bin_pdf(k) = rounded[k] / (mean of rounded); per unit (a, b) area: / 24.
+    double rounded_sum = 0;
+    for (float r : rounded) rounded_sum += r;
+    pdf_scale_ = rounded_sum > 0 ? float(double(weight.size()) / (24 * rounded_sum)) : 1.0f / 24;
+    if (rounded_sum == 0) std::fill(block_half.begin(), block_half.end(), uint16_t(0x3C00));  // uniform: 1.0
 
     half_scale_ = max_value > 0 ? max_value : 1.0f;
     texels_.resize(L.size());
-    for (size_t t = 0; t < L.size(); ++t) {
-        const glm::vec3 v = L[t] / half_scale_;
-        texels_[t] = uint64_t(half_from_unit(v.x)) | uint64_t(half_from_unit(v.y)) << 16 |
-                     uint64_t(half_from_unit(v.z)) << 32;
-    }
+    for (int face = 0; face < 6; ++face)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const size_t t = (size_t(face) * n + j) * n + i;
+                const glm::vec3 v = L[t] / half_scale_;
+                const size_t block = (size_t(face) * bps + (j >> block_shift_)) * bps + (i >> block_shift_);
+                texels_[t] = uint64_t(half_from_unit(v.x)) | uint64_t(half_from_unit(v.y)) << 16 |
+                             uint64_t(half_from_unit(v.z)) << 32 | uint64_t(block_half[block]) << 48;
+            }
 }
 
 glm::vec3 CubeMap::direction(int face, float a, float b) { return glm::normalize(face_point(face, a, b)); }
@@ -106,13 +126,12 @@ inline CubeMap::Ref CubeMap::locate(const glm::vec3& d) const {
     const float inv = 1 / std::abs(major), h = 0.5f * float(n_), s = inv * h;
     // (a + 1) n/2 with a = p / |major|; the clamps keep rounding (and NaN) inside.
     const int i = std::clamp(int(p * s + h), 0, n_ - 1), j = std::clamp(int(q * s + h), 0, n_ - 1);
-    const int bps = blocks_per_side_;
-    return {(((face << shift_) + j) << shift_) + i,
-            (face * bps + (j >> block_shift_)) * bps + (i >> block_shift_), inv};
+    return {(((face << shift_) + j) << shift_) + i, inv};
 }
 
-inline glm::vec3 CubeMap::texel_radiance(int index) const {
-    const uint64_t h = texels_[size_t(index)];
+inline float CubeMap::texel_pdf(uint64_t h) const { return half_to_float(uint32_t(h >> 48)) * pdf_scale_; }
+
+inline glm::vec3 CubeMap::texel_radiance(uint64_t h) const {
     return half_scale_ * glm::vec3(half_to_float(uint32_t(h) & 0xFFFFu), half_to_float(uint32_t(h >> 16) & 0xFFFFu),
                                    half_to_float(uint32_t(h >> 32) & 0xFFFFu));
 }
@@ -122,17 +141,18 @@ CubeMap::Texel CubeMap::texel(const glm::vec3& dir) const {
     return {r.texel >> (2 * shift_), r.texel & (n_ - 1), (r.texel >> shift_) & (n_ - 1)};
 }
 
-glm::vec3 CubeMap::radiance(const glm::vec3& dir) const { return texel_radiance(locate(dir).texel); }
+glm::vec3 CubeMap::radiance(const glm::vec3& dir) const { return texel_radiance(texels_[size_t(locate(dir).texel)]); }
 
 float CubeMap::pdf(const glm::vec3& dir) const {
     const Ref r = locate(dir);
-    return block_pdf_[size_t(r.block)] * (r.inv_major * r.inv_major * r.inv_major);
+    return texel_pdf(texels_[size_t(r.texel)]) * (r.inv_major * r.inv_major * r.inv_major);
 }
 
 glm::vec3 CubeMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
     const Ref r = locate(dir);
-    *pdf = block_pdf_[size_t(r.block)] * (r.inv_major * r.inv_major * r.inv_major);
-    return texel_radiance(r.texel);
+    const uint64_t h = texels_[size_t(r.texel)];
+    *pdf = texel_pdf(h) * (r.inv_major * r.inv_major * r.inv_major);
+    return texel_radiance(h);
 }
 
 glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
@@ -145,11 +165,11 @@ glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
     const glm::vec3 e = face_point(face, 2 * su - 1, 2 * sv - 1);
     const float len2 = glm::dot(e, e), len = std::sqrt(len2);
     // The block's (a, b) density times the Jacobian (1 + a² + b²)^{3/2}. From the
-    // table pdf() reads, not the CDF steps (equal up to their rounding, ~1e-5):
+    // texel pdf() reads, not the CDF steps (equal up to their rounding, ~1e-5):
     // a sample and a ray escaping along it then get the same density.
-    const int bps = blocks_per_side_;
-    *pdf = block_pdf_[size_t((face * bps + (j >> block_shift_)) * bps + (i >> block_shift_))] * (len2 * len);
-    *L = texel_radiance((((face << shift_) + j) << shift_) + i);
+    const uint64_t h = texels_[size_t((((face << shift_) + j) << shift_) + i)];
+    *pdf = texel_pdf(h) * (len2 * len);
+    *L = texel_radiance(h);
     return e * (1 / len);
 }
 

@@ -18,8 +18,10 @@
 // so sample() and pdf() see the same density exactly. The six faces' blocks are
 // stacked as one grid of (n/B) × (6n/B) for a marginal/conditional CDF
 // (distribution.h). Radiance is stored as half floats relative to the
-// map's maximum (8 bytes a texel; relative error <= 2^-11, and sampling and
-// lookups see the same stored values): 6×64×64 texels take 192 KB.
+// map's maximum (relative error <= 2^-11, and sampling and lookups see the
+// same stored values), and each texel carries its block's density in its
+// fourth half (the CDF is built from those rounded densities): 8 bytes a
+// texel, one load per lookup or sample; 6×64×64 texels take 192 KB.
 #pragma once
 
 #include "render/distribution.h"
@@ -59,15 +61,17 @@ public:
     double texel_solid_angle(int i, int j) const;
 
 private:
-    // A direction's texel index, its sampling block and 1 / |d[k]|.
-    struct Ref { int texel, block; float inv_major; };
+    // A direction's texel index and 1 / |d[k]|.
+    struct Ref { int texel; float inv_major; };
     Ref locate(const glm::vec3& d) const;
-    glm::vec3 texel_radiance(int index) const;
+    glm::vec3 texel_radiance(uint64_t texel) const;
+    float texel_pdf(uint64_t texel) const;  // its block's density per unit (a, b) area
     int n_, shift_, block_shift_;   // n = 2^shift_, B = 2^block_shift_
     int blocks_per_side_;           // n / B
-    std::vector<uint64_t> texels_;  // R, G, B halves of L / half_scale_; (face, j, i) row-major
-    float half_scale_ = 1;
-    std::vector<float> block_pdf_;  // per unit (a, b) area, per block (face, j/B, i/B)
+    // R, G, B halves of L / half_scale_, then the half of the block's density
+    // / pdf_scale_; (face, j, i) row-major.
+    std::vector<uint64_t> texels_;
+    float half_scale_ = 1, pdf_scale_ = 1;
     std::unique_ptr<Distribution2D> dist_;
     float mean_luminance_ = 0;
 };

@@ -5,48 +5,49 @@
 
 namespace snowfx::render {
 
-Distribution1D::Distribution1D(std::vector<float> f) : f_(std::move(f)), entries_(f_.size() + 1) {
-    const size_t n = f_.size();
-    std::vector<float> cdf(n + 1);
-    cdf[0] = 0;
-    for (size_t i = 0; i < n; ++i) cdf[i + 1] = cdf[i] + std::abs(f_[i]) / n;
-    integral_ = cdf[n];
-    if (integral_ == 0)
-        for (size_t i = 1; i <= n; ++i) cdf[i] = float(i) / n;
+float cdf::build(const float* f, int n, Entry* e) {
+    std::vector<float> c(size_t(n) + 1);
+    c[0] = 0;
+    for (int i = 0; i < n; ++i) c[size_t(i) + 1] = c[size_t(i)] + std::abs(f[i]) / n;
+    const float integral = c[size_t(n)];
+    if (integral == 0)
+        for (int i = 1; i <= n; ++i) c[size_t(i)] = float(i) / n;
     else
-        for (size_t i = 1; i <= n; ++i) cdf[i] /= integral_;
-    size_t bin = 0;
-    for (size_t k = 0; k <= n; ++k) {
+        for (int i = 1; i <= n; ++i) c[size_t(i)] /= integral;
+    int bin = 0;
+    for (int k = 0; k <= n; ++k) {
         const float u = float(k) / float(n);
-        while (bin + 1 <= n && cdf[bin + 1] <= u) ++bin;
-        entries_[k] = {cdf[k], int(bin)};
+        while (bin + 1 <= n && c[size_t(bin) + 1] <= u) ++bin;
+        e[k] = {c[size_t(k)], bin};
     }
+    return integral;
+}
+
+Distribution1D::Distribution1D(std::vector<float> f) : f_(std::move(f)), entries_(f_.size() + 1) {
+    integral_ = cdf::build(f_.data(), int(f_.size()), entries_.data());
 }
 
 Distribution2D::Distribution2D(const std::vector<float>& f, int nu, int nv)
-    : marginal_([&] {
-          std::vector<float> m(nv);
-          for (int v = 0; v < nv; ++v) {
-              double s = 0;
-              for (int u = 0; u < nu; ++u) s += std::abs(f[size_t(v) * nu + u]);
-              m[v] = float(s / nu);
-          }
-          return m;
-      }()) {
-    conditional_.reserve(nv);
-    for (int v = 0; v < nv; ++v)
-        conditional_.emplace_back(std::vector<float>(f.begin() + size_t(v) * nu, f.begin() + size_t(v + 1) * nu));
+    : nu_(nu), nv_(nv), f_(f.begin(), f.begin() + size_t(nu) * size_t(nv)) {
+    entries_.resize(row_offset(nv));
+    std::vector<float> m(static_cast<size_t>(nv));
+    for (int v = 0; v < nv; ++v) {
+        double s = 0;
+        for (int u = 0; u < nu; ++u) s += std::abs(f[size_t(v) * nu + u]);
+        m[size_t(v)] = float(s / nu);
+        cdf::build(f_.data() + size_t(v) * nu, nu, entries_.data() + row_offset(v));
+    }
+    marginal_integral_ = cdf::build(m.data(), nv, entries_.data());
 }
 
 float Distribution2D::bin_pdf(int iu, int iv) const {
-    if (marginal_.integral() == 0) return 1.0f;
-    return std::abs(conditional_[iv].value(iu)) / marginal_.integral();
+    if (marginal_integral_ == 0) return 1.0f;
+    return std::abs(f_[size_t(iv) * nu_ + iu]) / marginal_integral_;
 }
 
 float Distribution2D::pdf(glm::vec2 p) const {
-    const int nu = conditional_[0].size(), nv = marginal_.size();
-    const int iu = std::clamp(int(p.x * nu), 0, nu - 1);
-    const int iv = std::clamp(int(p.y * nv), 0, nv - 1);
+    const int iu = std::clamp(int(p.x * nu_), 0, nu_ - 1);
+    const int iv = std::clamp(int(p.y * nv_), 0, nv_ - 1);
     return bin_pdf(iu, iv);
 }
 

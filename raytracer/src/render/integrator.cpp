@@ -198,7 +198,9 @@ struct PathStages {
         // after its piecewise store stalled on store forwarding (perf).
         glm::vec3 wo = ps.wo;
         if (!ps.at_exit) {
-            const glm::vec3 dir = glm::normalize(ps.ray.d);
+            // Closest-hit rays carry unit directions (the camera's, and
+            // scatter()'s normalised wi): no square root and divide here.
+            const glm::vec3 dir = ps.ray.d;
             if (!ps.found) {
                 for (size_t i = 0; i < fs.infinite_lights.size(); ++i) {
                     float light_pdf;
@@ -218,7 +220,7 @@ struct PathStages {
                 r.hit = true;
                 r.albedo = ps.mat->albedo(hit);
                 r.normal = hit.ns;
-                r.depth = hit.t * glm::length(ps.ray.d);
+                r.depth = hit.t;  // unit direction: t is the distance
                 r.object_id = hit.object_id;
             }
             const glm::vec3 Le = ps.mat->emission();

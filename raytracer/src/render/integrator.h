@@ -46,7 +46,8 @@ public:
     PathTracer(const PathTracer&) = delete;
     PathTracer& operator=(const PathTracer&) = delete;
 
-    // Traces the paths k < n with active[k], from camera_rays[k] with
+    // Traces the paths k < n with active[k], from camera_rays[k] (unit
+    // directions, as Camera::generate makes them) with
     // samplers[k] (positioned at the path's first dimension after the camera
     // sample), into results[k]. camera_blocks: lanes 16j .. 16j+15 are one
     // coherent block of camera rays, intersected as one Embree packet (n a
@@ -58,7 +59,7 @@ private:
     std::unique_ptr<PathStages> stages_;
 };
 
-// One path alone (a batch of one).
+// One path alone (a batch of one); camera_ray.d is a unit vector.
 PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth);
 
 }  // namespace snowfx::render
