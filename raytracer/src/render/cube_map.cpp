@@ -155,8 +155,8 @@ glm::vec3 CubeMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
     return texel_radiance(h);
 }
 
-glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
-    float grid_pdf;  // unused: the block's table entry is what pdf() reads
+inline int CubeMap::sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian) const {
+    float grid_pdf;  // unused: the block's density is what the texel holds
     const glm::vec2 uv = dist_->sample(u, &grid_pdf);
     const float fv = 6 * uv.y;
     const int face = std::min(int(fv), 5);
@@ -164,13 +164,54 @@ glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
     const int i = std::min(int(su * float(n_)), n_ - 1), j = std::min(int(sv * float(n_)), n_ - 1);
     const glm::vec3 e = face_point(face, 2 * su - 1, 2 * sv - 1);
     const float len2 = glm::dot(e, e), len = std::sqrt(len2);
+    *jacobian = len2 * len;
+    *dir = e * (1 / len);
+    return (((face << shift_) + j) << shift_) + i;
+}
+
+glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
+    glm::vec3 dir;
+    float jacobian;
     // The block's (a, b) density times the Jacobian (1 + a² + b²)^{3/2}. From the
     // texel pdf() reads, not the CDF steps (equal up to their rounding, ~1e-5):
     // a sample and a ray escaping along it then get the same density.
-    const uint64_t h = texels_[size_t((((face << shift_) + j) << shift_) + i)];
-    *pdf = texel_pdf(h) * (len2 * len);
+    const uint64_t h = texels_[size_t(sample_texel(u, &dir, &jacobian))];
+    *pdf = texel_pdf(h) * jacobian;
     *L = texel_radiance(h);
-    return e * (1 / len);
+    return dir;
+}
+
+void CubeMap::sample_many(int n, const glm::vec2* u, glm::vec3* dirs, float* pdf, glm::vec3* L) const {
+    int index[kBatch];
+    for (int k0 = 0; k0 < n; k0 += kBatch) {
+        const int m = std::min(kBatch, n - k0);
+        for (int k = 0; k < m; ++k) {
+            index[k] = sample_texel(u[k0 + k], &dirs[k0 + k], &pdf[k0 + k]);  // pdf holds the Jacobian until read
+            __builtin_prefetch(&texels_[size_t(index[k])]);
+        }
+        for (int k = 0; k < m; ++k) {
+            const uint64_t h = texels_[size_t(index[k])];
+            pdf[k0 + k] *= texel_pdf(h);
+            L[k0 + k] = texel_radiance(h);
+        }
+    }
+}
+
+void CubeMap::radiance_pdf_many(int n, const glm::vec3* dirs, glm::vec3* L, float* pdf) const {
+    Ref ref[kBatch];
+    for (int k0 = 0; k0 < n; k0 += kBatch) {
+        const int m = std::min(kBatch, n - k0);
+        for (int k = 0; k < m; ++k) {
+            ref[k] = locate(dirs[k0 + k]);
+            __builtin_prefetch(&texels_[size_t(ref[k].texel)]);
+        }
+        for (int k = 0; k < m; ++k) {
+            const uint64_t h = texels_[size_t(ref[k].texel)];
+            const float inv = ref[k].inv_major;
+            pdf[k0 + k] = texel_pdf(h) * (inv * inv * inv);
+            L[k0 + k] = texel_radiance(h);
+        }
+    }
 }
 
 }  // namespace snowfx::render

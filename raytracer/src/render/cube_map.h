@@ -46,6 +46,12 @@ public:
     glm::vec3 radiance_pdf(const glm::vec3& dir, float* pdf) const;
     // Direction with solid-angle density *pdf, and its texel's radiance.
     glm::vec3 sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const;
+    // The same for n directions or samples at once: in chunks of kBatch,
+    // every texel's read is started before the first is used (the misses
+    // overlap). The results are those of the single calls.
+    static constexpr int kBatch = 64;
+    void radiance_pdf_many(int n, const glm::vec3* dirs, glm::vec3* radiance, float* pdf) const;
+    void sample_many(int n, const glm::vec2* u, glm::vec3* dirs, float* pdf, glm::vec3* radiance) const;
     // Solid-angle mean of the luminance over the sphere.
     float mean_luminance() const { return mean_luminance_; }
 
@@ -64,6 +70,9 @@ private:
     // A direction's texel index and 1 / |d[k]|.
     struct Ref { int texel; float inv_major; };
     Ref locate(const glm::vec3& d) const;
+    // sample() up to its texel read: the texel index, the unit direction and
+    // the Jacobian |d[k]|^-3 = (1 + a² + b²)^{3/2}.
+    int sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian) const;
     glm::vec3 texel_radiance(uint64_t texel) const;
     float texel_pdf(uint64_t texel) const;  // its block's density per unit (a, b) area
     int n_, shift_, block_shift_;   // n = 2^shift_, B = 2^block_shift_

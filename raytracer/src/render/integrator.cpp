@@ -113,6 +113,14 @@ struct PathStages {
     std::vector<glm::vec2> u2;
     std::vector<LightSample> light_samples;  // sample_lights(): per NEE lane
     std::vector<float> chosen_pmf;
+    std::vector<int> chosen_light, by_light, light_count;  // sample_lights(): lanes grouped by light
+    std::vector<const SurfaceHit*> batch_refs;              // sample_lights(): one light's lanes
+    std::vector<glm::vec2> batch_u;
+    std::vector<LightSample*> batch_out;
+    std::vector<uint8_t> batch_ok;
+    std::vector<int> escaped;                               // shade_escapes(): lanes whose ray left the scene
+    std::vector<glm::vec3> escape_dir, escape_Le;
+    std::vector<float> escape_pdf;
     std::vector<BSDFSample> bsdf_samples;    // sample_bsdfs(): per live lane
     std::vector<uint8_t> bsdf_sampled;
 
@@ -191,7 +199,30 @@ struct PathStages {
         }
     }
 
-    // (b) Returns false when the path ends here.
+    // (b) The paths whose ray escaped (in `escaped`) end here: each infinite
+    // light's radiance and pdf for all of them at once (Light::le_pdf_many),
+    // added light by light, in the order a lone path adds them.
+    void shade_escapes() {
+        const size_t n = escaped.size();
+        if (n == 0) return;
+        escape_dir.resize(n);
+        escape_Le.resize(n);
+        escape_pdf.resize(n);
+        for (size_t j = 0; j < n; ++j) escape_dir[j] = paths[size_t(escaped[j])].ray.d;
+        for (size_t i = 0; i < fs.infinite_lights.size(); ++i) {
+            fs.infinite_lights[i]->le_pdf_many(int(n), escape_dir.data(), escape_Le.data(), escape_pdf.data());
+            for (size_t j = 0; j < n; ++j) {
+                const glm::vec3& Le = escape_Le[j];
+                if (is_black(Le)) continue;
+                PathState& ps = paths[size_t(escaped[j])];
+                const float w =
+                    ps.specular ? 1.0f : power_heuristic(ps.prev_pdf, fs.infinite_light_pmf[i] * escape_pdf[j]);
+                ps.r->L += ps.beta * w * Le;
+            }
+        }
+    }
+
+    // (b) Returns false when the path ends here; escaped paths do not come here.
     bool shade(PathState& ps, int depth) {
         PathResult& r = *ps.r;
         // wo is kept in a local and only stored: reading it back from ps just
@@ -201,18 +232,7 @@ struct PathStages {
             // Closest-hit rays carry unit directions (the camera's, and
             // scatter()'s normalised wi): no square root and divide here.
             const glm::vec3 dir = ps.ray.d;
-            if (!ps.found) {
-                for (size_t i = 0; i < fs.infinite_lights.size(); ++i) {
-                    float light_pdf;
-                    const glm::vec3 Le = fs.infinite_lights[i]->le_pdf(dir, &light_pdf);
-                    if (is_black(Le)) continue;
-                    const float w =
-                        ps.specular ? 1.0f : power_heuristic(ps.prev_pdf, fs.infinite_light_pmf[i] * light_pdf);
-                    r.L += ps.beta * w * Le;
-                }
-                return false;
-            }
-            const SurfaceHit& hit = ps.hit;
+            const SurfaceHit& hit = ps.hit;  // found: escaped rays went to shade_escapes()
             wo = -dir;
             ps.wo = wo;
             ps.mat = fs.materials[size_t(hit.material)].get();
@@ -253,20 +273,48 @@ struct PathStages {
     // (a sky sample reads its map texel at random: in a short loop of
     // independent iterations the cache misses overlap), then the BSDF
     // evaluations; the shadow rays are queued for (c).
+    // The light samples are made light by light (Light::sample_many: a
+    // baked sky overlaps its lanes' texel reads), each lane's as a lone
+    // path's.
     void sample_lights() {
-        const size_t n = nee_lanes.size();
+        const size_t n = nee_lanes.size(), n_lights = fs.lights.size();
         light_samples.resize(n);
         chosen_pmf.resize(n);
+        chosen_light.resize(n);
+        light_count.assign(n_lights + 1, 0);
         for (size_t j = 0; j < n; ++j) {
             const int chosen = fs.light_selection->sample_bin(u1[j]);
-            const float p_select = fs.light_pmf[size_t(chosen)];
-            LightSample& ls = light_samples[j];
-            ls = LightSample();
-            // A failed or black sample is marked by pdf 0.
-            if (!(p_select > 0 && fs.lights[size_t(chosen)]->sample(paths[size_t(nee_lanes[j])].hit, u2[j], &ls) &&
-                  ls.pdf > 0 && !is_black(ls.L)))
-                ls.pdf = 0;
-            chosen_pmf[j] = p_select;
+            chosen_light[j] = chosen;
+            chosen_pmf[j] = fs.light_pmf[size_t(chosen)];
+            light_samples[j] = LightSample();  // pdf 0: a failed, black or unchosen sample
+            if (chosen_pmf[j] > 0) ++light_count[size_t(chosen) + 1];
+        }
+        // Lanes grouped by light (a counting sort, lane order kept in a group).
+        for (size_t l = 0; l < n_lights; ++l) light_count[l + 1] += light_count[l];
+        by_light.resize(size_t(light_count[n_lights]));
+        for (size_t j = 0; j < n; ++j)
+            if (chosen_pmf[j] > 0) by_light[size_t(light_count[size_t(chosen_light[j])]++)] = int(j);
+        for (size_t l = 0, begin = 0; l < n_lights; ++l) {  // light_count[l] is now group l's end
+            const size_t end = size_t(light_count[l]), m = end - begin;
+            if (m == 0) continue;
+            batch_refs.resize(m);
+            batch_u.resize(m);
+            batch_out.resize(m);
+            batch_ok.resize(m);
+            for (size_t k = 0; k < m; ++k) {
+                const int j = by_light[begin + k];
+                batch_refs[k] = &paths[size_t(nee_lanes[size_t(j)])].hit;
+                batch_u[k] = u2[size_t(j)];
+                batch_out[k] = &light_samples[size_t(j)];
+            }
+            static_assert(sizeof(bool) == sizeof(uint8_t), "ok flags as bytes");
+            fs.lights[l]->sample_many(int(m), batch_refs.data(), batch_u.data(), batch_out.data(),
+                                      reinterpret_cast<bool*>(batch_ok.data()));
+            for (size_t k = 0; k < m; ++k) {
+                LightSample& ls = *batch_out[k];
+                if (!(batch_ok[k] && ls.pdf > 0 && !is_black(ls.L))) ls.pdf = 0;
+            }
+            begin = end;
         }
         for (size_t j = 0; j < n; ++j)
             if (light_samples[j].pdf > 0) shade_light(paths[size_t(nee_lanes[j])], light_samples[j], chosen_pmf[j]);
@@ -434,8 +482,16 @@ struct PathStages {
             else intersect_rays();
             next_live.clear();
             nee_lanes.clear();
-            for (int i : live)
-                if (shade(paths[size_t(i)], depth)) next_live.push_back(i);
+            escaped.clear();
+            for (int i : live) {
+                const PathState& ps = paths[size_t(i)];
+                if (!ps.at_exit && !ps.found) escaped.push_back(i);
+            }
+            shade_escapes();
+            for (int i : live) {
+                PathState& ps = paths[size_t(i)];
+                if ((ps.at_exit || ps.found) && shade(ps, depth)) next_live.push_back(i);
+            }
             live.swap(next_live);
             draw(nee_lanes);
             sample_lights();

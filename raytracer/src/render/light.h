@@ -41,6 +41,17 @@ public:
         *pdf = this->pdf(dir);
         return le(dir);
     }
+    // The same for n lanes of the wavefront at once: sample_many sets ok[k] =
+    // sample(*refs[k], u[k], out[k]), le_many L[k] = le_pdf(dirs[k], &pdf[k]).
+    // A baked sky overrides them so that its lanes' texel reads overlap
+    // (they miss the cache: the traversal between two lookups evicts them).
+    virtual void sample_many(int n, const SurfaceHit* const* refs, const glm::vec2* u, LightSample* const* out,
+                             bool* ok) const {
+        for (int k = 0; k < n; ++k) ok[k] = sample(*refs[k], u[k], out[k]);
+    }
+    virtual void le_pdf_many(int n, const glm::vec3* dirs, glm::vec3* L, float* pdf) const {
+        for (int k = 0; k < n; ++k) L[k] = le_pdf(dirs[k], &pdf[k]);
+    }
     virtual bool is_infinite() const { return false; }
     // Estimated power (luminance) reaching a scene bounded by a sphere of
     // radius scene_radius (pbrt-v4's Light::Phi): next-event estimation picks

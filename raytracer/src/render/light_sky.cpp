@@ -58,6 +58,27 @@ public:
     glm::vec3 le(const glm::vec3& d) const override { return map_->radiance(d); }
     float pdf(const glm::vec3& d) const override { return map_->pdf(d); }
     glm::vec3 le_pdf(const glm::vec3& d, float* pdf) const override { return map_->radiance_pdf(d, pdf); }
+    void sample_many(int n, const SurfaceHit* const*, const glm::vec2* u, LightSample* const* out,
+                     bool* ok) const override {
+        constexpr int kChunk = CubeMap::kBatch;
+        glm::vec3 wi[kChunk], L[kChunk];
+        float pdf[kChunk];
+        for (int k0 = 0; k0 < n; k0 += kChunk) {
+            const int m = std::min(kChunk, n - k0);
+            map_->sample_many(m, u + k0, wi, pdf, L);
+            for (int k = 0; k < m; ++k) {
+                LightSample* s = out[k0 + k];
+                s->wi = wi[k];
+                s->pdf = pdf[k];
+                s->L = L[k];
+                s->infinite = true;
+                ok[k0 + k] = pdf[k] > 0;
+            }
+        }
+    }
+    void le_pdf_many(int n, const glm::vec3* dirs, glm::vec3* L, float* pdf) const override {
+        map_->radiance_pdf_many(n, dirs, L, pdf);
+    }
     bool is_infinite() const override { return true; }
     float power(float R) const override { return 4 * kPi * kPi * R * R * map_->mean_luminance(); }
 

@@ -69,9 +69,8 @@ public:
         }
         if (wi.z <= 0) return false;
         s->wi = wi * flip;
-        s->pdf = pdf_upper(wo, wi, ps);  // = pdf(h, wo, wi): wo, wi both above
+        s->f = eval_pdf_upper(h, wo, wi, Fo, ps, &s->pdf);  // = eval, pdf(h, wo, wi): wo, wi both above
         if (s->pdf <= 0) return false;
-        s->f = eval_upper(h, wo, wi, Fo);
         s->weight = s->f * wi.z / s->pdf;
         s->specular = false;
         return true;
@@ -86,6 +85,24 @@ private:
     // eval and pdf with wo, wi both in the upper hemisphere.
     glm::vec3 eval_upper(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float Fo) const {
         return diffuse(h, wi, Fo) + glm::vec3(specular(wo, wi));
+    }
+    // Both at once (a BSDF sample needs both): the half vector, D and Λ(wo)
+    // are shared by the coat's value and density (Λ: G = 1 / (1 + Λo + Λi),
+    // G1 = 1 / (1 + Λo); the density D_visible / (4 wo·wm) = G1 D / (4 cos θo)).
+    glm::vec3 eval_pdf_upper(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float Fo, float ps,
+                             float* pdf) const {
+        float p = (1 - ps) * wi.z * kInvPi;
+        glm::vec3 f = diffuse(h, wi, Fo);
+        glm::vec3 wm = wo + wi;
+        if (!ggx_.effectively_smooth() && glm::dot(wm, wm) > 0) {
+            wm = glm::normalize(wm);
+            const float D = ggx_.D(wm), lo = ggx_.lambda(wo);
+            p += ps * (D / (4 * wo.z * (1 + lo)));
+            f += glm::vec3(D * fresnel_dielectric(glm::dot(wo, wm), eta_) /
+                           (4 * wo.z * wi.z * (1 + lo + ggx_.lambda(wi))));
+        }
+        *pdf = p;
+        return f;
     }
     float pdf_upper(const glm::vec3& wo, const glm::vec3& wi, float ps) const {
         float p = (1 - ps) * wi.z * kInvPi;

@@ -450,15 +450,18 @@ Film render_frame(const FrameJob& job) {
                 const PixelSums& ps = w.sums[slot];
                 const size_t p = size_t(y) * W + x;
                 const int n = ps.n;
+                // One reciprocal each, not a divide per channel (~10 divides a pixel).
+                const double inv_var = n > 1 ? 1.0 / (double(n - 1) * n) : 0.0;  // variance of the mean
+                const double inv_hit = ps.n_hit ? 1.0 / ps.n_hit : 0.0;
                 for (int c = 0; c < 3; ++c) {
                     (*L.beauty)[3 * p + c] = float(ps.mean[c]);
-                    (*L.variance)[3 * p + c] = n > 1 ? float(ps.m2[c] / (n - 1) / n) : 0.0f;  // variance of the mean
-                    (*L.albedo)[3 * p + c] = ps.n_hit ? float(ps.alb[c] / ps.n_hit) : 0.0f;
+                    (*L.variance)[3 * p + c] = float(ps.m2[c] * inv_var);
+                    (*L.albedo)[3 * p + c] = float(ps.alb[c] * inv_hit);
                 }
                 glm::vec3 nn(ps.nrm[0], ps.nrm[1], ps.nrm[2]);
                 if (glm::dot(nn, nn) > 0) nn = glm::normalize(nn);
                 for (int c = 0; c < 3; ++c) (*L.normal)[3 * p + c] = nn[c];
-                (*L.depth)[p] = ps.n_hit ? float(ps.depth_sum / ps.n_hit) : INFINITY;
+                (*L.depth)[p] = ps.n_hit ? float(ps.depth_sum * inv_hit) : INFINITY;
                 (*L.spp)[p] = float(n);
                 (*L.id)[p] = float(ps.object_id);
                 nan_per_pixel[p] = float(ps.n_nan);
