@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <memory>
+#include <vector>
 
 using namespace snowfx;
 using namespace snowfx::render;
@@ -280,6 +282,64 @@ TEST(CubeMap, SkyMeanLuminanceAgreesWithTheEqualAreaBake) {
     const PreethamSky default_sky(glm::normalize(glm::vec3(0, 1, 1)), 3.0f, 1.0f, glm::vec3(0));
     const float R = 10;
     EXPECT_FLOAT_EQ(light->power(R), float(4 * kPiD * kPiD) * R * R * CubeMap(64, 4, default_sky).mean_luminance());
+}
+
+// The batched calls the wavefront makes (more lanes than one chunk of
+// CubeMap::kBatch) give exactly the single calls' results, through the
+// map and through the sky light's Light::sample_many / le_pdf_many.
+TEST(CubeMap, BatchedSamplesAndLookupsEqualSingleCalls) {
+    const CubeMap map(64, 4, test_sky());
+    const int n = 3 * CubeMap::kBatch + 17;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> U(0, 1);
+    std::vector<glm::vec2> u(n);
+    std::vector<glm::vec3> dirs(n), L(n), dirs_b(n), L_b(n);
+    std::vector<float> pdf(n), pdf_b(n);
+    for (int k = 0; k < n; ++k) {
+        u[size_t(k)] = {U(rng), U(rng)};
+        dirs[size_t(k)] = map.sample(u[size_t(k)], &pdf[size_t(k)], &L[size_t(k)]);
+    }
+    map.sample_many(n, u.data(), dirs_b.data(), pdf_b.data(), L_b.data());
+    for (int k = 0; k < n; ++k) {
+        ASSERT_EQ(dirs_b[size_t(k)], dirs[size_t(k)]) << k;
+        ASSERT_EQ(pdf_b[size_t(k)], pdf[size_t(k)]) << k;
+        ASSERT_EQ(L_b[size_t(k)], L[size_t(k)]) << k;
+    }
+    for (int k = 0; k < n; ++k) dirs[size_t(k)] = uniform_direction(rng);
+    map.radiance_pdf_many(n, dirs.data(), L_b.data(), pdf_b.data());
+    for (int k = 0; k < n; ++k) {
+        float p;
+        ASSERT_EQ(L_b[size_t(k)], map.radiance_pdf(dirs[size_t(k)], &p)) << k;
+        ASSERT_EQ(pdf_b[size_t(k)], p) << k;
+    }
+
+    const LightType* type = find_light_type("sky");
+    ASSERT_TRUE(type);
+    ParamSet params = default_params(type->params);
+    params.set("model", std::string("preetham"));
+    const auto light = type->create(params, LightContext{});
+    SurfaceHit ref;
+    std::vector<const SurfaceHit*> refs(n, &ref);
+    std::vector<LightSample> batch(n), single(n);
+    std::vector<LightSample*> out(n);
+    for (int k = 0; k < n; ++k) out[size_t(k)] = &batch[size_t(k)];
+    std::unique_ptr<bool[]> ok(new bool[n]);
+    light->sample_many(n, refs.data(), u.data(), out.data(), ok.get());
+    for (int k = 0; k < n; ++k) {
+        const bool single_ok = light->sample(ref, u[size_t(k)], &single[size_t(k)]);
+        ASSERT_EQ(ok[k], single_ok) << k;
+        if (!single_ok) continue;
+        ASSERT_EQ(batch[size_t(k)].wi, single[size_t(k)].wi) << k;
+        ASSERT_EQ(batch[size_t(k)].pdf, single[size_t(k)].pdf) << k;
+        ASSERT_EQ(batch[size_t(k)].L, single[size_t(k)].L) << k;
+        ASSERT_EQ(batch[size_t(k)].infinite, single[size_t(k)].infinite) << k;
+    }
+    light->le_pdf_many(n, dirs.data(), L_b.data(), pdf_b.data());
+    for (int k = 0; k < n; ++k) {
+        float p;
+        ASSERT_EQ(L_b[size_t(k)], light->le_pdf(dirs[size_t(k)], &p)) << k;
+        ASSERT_EQ(pdf_b[size_t(k)], p) << k;
+    }
 }
 
 // Sizes the shifts cannot index are refused with a message, not mis-sampled.

@@ -4,18 +4,22 @@
 //       each hit's record prefetched as soon as Embree returns it, then all
 //       hits built (their cache and TLB misses overlap instead of stalling
 //       one by one);
-//   (b) shade: escape / emission with MIS, the AOVs of the first hit; then
-//       next-event estimation for the paths that do it: their light
-//       dimensions drawn all at once (sampler_batch.h), then all light
-//       samples, then a BSDF evaluation each, the shadow ray and its
-//       contribution queued;
+//   (b) shade: the escaped paths' infinite-light radiance with MIS, one
+//       pass per light over all of them (Light::le_pdf_many); emission with
+//       MIS and the AOVs of the first hit; then next-event estimation for
+//       the paths that do it: their light dimensions drawn all at once
+//       (sampler_batch.h), then all light samples, light by light
+//       (Light::sample_many), then a BSDF evaluation each, the shadow ray
+//       and its contribution queued;
 //   (c) occlude: all queued shadow rays (the first hits' sun rays as
 //       16-ray packets), unoccluded contributions added;
 //   (d) scatter: the BSDF dimensions drawn all at once, then all BSDF
 //       samples, then per path the subsurface walk, Russian roulette, next ray.
 // Short loops of independent iterations (all light samples, all BSDF
 // samples) let the CPU overlap the lanes' cache misses and long dependency
-// chains (measured: ~2 % of the render).
+// chains (measured: ~2 % of the render); the baked sky's batches start all
+// their texel reads before using one (its lookups fell from 10 % to 6 % of
+// a render's profile).
 // A path draws its sampler dimensions in the order a lone path would
 // (light 1D+2D in (b), BSDF 1D+2D, walk, roulette in (d); each stage draws
 // for all its paths at once) and adds to its radiance in the same order,
