@@ -32,9 +32,14 @@ float build(const float* f, int n, Entry* e);
 // density there, *offset the bin.
 inline float sample(const Entry* e, int n, float u, float* pdf, int* offset) {
     // Last i with cdf[i] <= u (what upper_bound - 1 gives), from the guide:
-    // step back in case u * n rounded up into the next bucket, then forward.
+    // step back in case u * n rounded up into the next bucket (rare), then
+    // forward. The forward steps are usually 0 to 2 and random: two are
+    // taken without branches (e[n].cdf = 1 > u stops them at n), a loop
+    // takes any more (rare, so predicted).
     int i = e[std::clamp(int(u * float(n)), 0, n)].guide;
     while (i > 0 && e[i].cdf > u) --i;
+    i += e[std::min(i + 1, n)].cdf <= u;
+    i += e[std::min(i + 1, n)].cdf <= u;
     while (i < n && e[i + 1].cdf <= u) ++i;
     const int o = std::clamp(i, 0, n - 1);
     *offset = o;

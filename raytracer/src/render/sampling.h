@@ -21,9 +21,12 @@ inline float luminance(const glm::vec3& c) { return 0.2126f * c.x + 0.7152f * c.
 inline glm::vec2 sample_concentric_disk(glm::vec2 u) {
     const glm::vec2 o = 2.0f * u - 1.0f;
     if (o.x == 0 && o.y == 0) return {0, 0};
-    float r, theta;
-    if (std::abs(o.x) > std::abs(o.y)) { r = o.x; theta = kPi / 4 * (o.y / o.x); }
-    else { r = o.y; theta = kPi / 2 - kPi / 4 * (o.x / o.y); }
+    // Which wedge (|x| > |y|) is random per sample: selected, not branched
+    // (a mispredicted branch cost more than the rest of the warp, perf).
+    const bool x_wedge = std::abs(o.x) > std::abs(o.y);
+    const float r = fast::select(x_wedge, o.x, o.y);
+    const float t = kPi / 4 * (fast::select(x_wedge, o.y, o.x) / r);
+    const float theta = fast::select(x_wedge, t, kPi / 2 - t);
     float s, c;
     fast::sincos(theta, &s, &c);
     return r * glm::vec2(c, s);
