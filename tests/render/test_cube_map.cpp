@@ -323,11 +323,10 @@ TEST(CubeMap, BatchedSamplesAndLookupsEqualSingleCalls) {
     std::vector<LightSample> batch(n), single(n);
     std::vector<LightSample*> out(n);
     for (int k = 0; k < n; ++k) out[size_t(k)] = &batch[size_t(k)];
-    std::unique_ptr<bool[]> ok(new bool[n]);
-    light->sample_many(n, refs.data(), u.data(), out.data(), ok.get());
+    light->sample_many(n, refs.data(), u.data(), out.data());
     for (int k = 0; k < n; ++k) {
         const bool single_ok = light->sample(ref, u[size_t(k)], &single[size_t(k)]);
-        ASSERT_EQ(ok[k], single_ok) << k;
+        ASSERT_EQ(batch[size_t(k)].pdf > 0, single_ok) << k;  // a failed sample is marked by pdf 0
         if (!single_ok) continue;
         ASSERT_EQ(batch[size_t(k)].wi, single[size_t(k)].wi) << k;
         ASSERT_EQ(batch[size_t(k)].pdf, single[size_t(k)].pdf) << k;

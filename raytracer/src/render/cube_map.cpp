@@ -43,8 +43,7 @@ CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec
         throw std::invalid_argument("cube map: face size and sampling block must be powers of two, block <= face size");
     shift_ = log2_exact(face_size);
     block_shift_ = log2_exact(sampling_block);
-    blocks_per_side_ = face_size >> block_shift_;
-    const int n = n_, bps = blocks_per_side_;
+    const int n = n_, bps = face_size >> block_shift_;  // blocks per face side
     std::vector<double> omega(size_t(n) * n);
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = texel_solid_angle(i, j);
@@ -68,17 +67,16 @@ CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec
     mean_luminance_ = float(lum / total_omega);
 
     // The grid's (u, v) ∈ [0, 1)² is (a, face + b) scaled: (a, b) area 6 · 4 = 24.
-    // Each block's density goes into its texels' spare 16 bits as a half
-    // relative to the largest, and the CDF is built from those rounded
-    // values: a sample reads its radiance and density in one load, and the
-    // density it reads is the one it was drawn with (up to float rounding).
-    const Distribution2D exact(weight, bps, 6 * bps);
-    float max_pdf = 0;
-    for (size_t k = 0; k < weight.size(); ++k) max_pdf = std::max(max_pdf, exact.bin_pdf(int(k) % bps, int(k) / bps));
+    // Each block's density (∝ its weight) goes into its texels' spare 16
+    // bits as a half relative to the largest, and the CDF is built from
+    // those rounded values: a sample reads its radiance and density in one
+    // load, and the density it reads is the one it was drawn with (up to
+    // float rounding).
+    const float max_weight = *std::max_element(weight.begin(), weight.end());
     std::vector<uint16_t> block_half(weight.size(), 0);
     std::vector<float> rounded(weight.size(), 0.0f);
-    for (size_t k = 0; k < weight.size() && max_pdf > 0; ++k) {
-        block_half[k] = half_from_unit(exact.bin_pdf(int(k) % bps, int(k) / bps) / max_pdf);
+    for (size_t k = 0; k < weight.size() && max_weight > 0; ++k) {
+        block_half[k] = half_from_unit(weight[k] / max_weight);
         rounded[k] = half_to_float(block_half[k]);
     }
     dist_ = std::make_unique<Distribution2D>(rounded, bps, 6 * bps);

@@ -76,7 +76,6 @@ private:
     glm::vec3 texel_radiance(uint64_t texel) const;
     float texel_pdf(uint64_t texel) const;  // its block's density per unit (a, b) area
     int n_, shift_, block_shift_;   // n = 2^shift_, B = 2^block_shift_
-    int blocks_per_side_;           // n / B
     // R, G, B halves of L / half_scale_, then the half of the block's density
     // / pdf_scale_; (face, j, i) row-major.
     std::vector<uint64_t> texels_;

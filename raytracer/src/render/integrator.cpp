@@ -121,7 +121,6 @@ struct PathStages {
     std::vector<const SurfaceHit*> batch_refs;              // sample_lights(): one light's lanes
     std::vector<glm::vec2> batch_u;
     std::vector<LightSample*> batch_out;
-    std::vector<uint8_t> batch_ok;
     std::vector<int> escaped;                               // shade_escapes(): lanes whose ray left the scene
     std::vector<glm::vec3> escape_dir, escape_Le;
     std::vector<float> escape_pdf;
@@ -273,13 +272,10 @@ struct PathStages {
     }
 
     // (b) Next-event estimation of the paths in nee_lanes with their light
-    // dimensions (u1, u2), in two passes: first every lane's light sample
-    // (a sky sample reads its map texel at random: in a short loop of
-    // independent iterations the cache misses overlap), then the BSDF
+    // dimensions (u1, u2), in two passes: first every lane's light sample,
+    // light by light (Light::sample_many: a baked sky overlaps its lanes'
+    // texel reads), each lane's as a lone path's; then the BSDF
     // evaluations; the shadow rays are queued for (c).
-    // The light samples are made light by light (Light::sample_many: a
-    // baked sky overlaps its lanes' texel reads), each lane's as a lone
-    // path's.
     void sample_lights() {
         const size_t n = nee_lanes.size(), n_lights = fs.lights.size();
         light_samples.resize(n);
@@ -304,19 +300,16 @@ struct PathStages {
             batch_refs.resize(m);
             batch_u.resize(m);
             batch_out.resize(m);
-            batch_ok.resize(m);
             for (size_t k = 0; k < m; ++k) {
                 const int j = by_light[begin + k];
                 batch_refs[k] = &paths[size_t(nee_lanes[size_t(j)])].hit;
                 batch_u[k] = u2[size_t(j)];
                 batch_out[k] = &light_samples[size_t(j)];
             }
-            static_assert(sizeof(bool) == sizeof(uint8_t), "ok flags as bytes");
-            fs.lights[l]->sample_many(int(m), batch_refs.data(), batch_u.data(), batch_out.data(),
-                                      reinterpret_cast<bool*>(batch_ok.data()));
+            fs.lights[l]->sample_many(int(m), batch_refs.data(), batch_u.data(), batch_out.data());
             for (size_t k = 0; k < m; ++k) {
                 LightSample& ls = *batch_out[k];
-                if (!(batch_ok[k] && ls.pdf > 0 && !is_black(ls.L))) ls.pdf = 0;
+                if (!(ls.pdf > 0 && !is_black(ls.L))) ls.pdf = 0;
             }
             begin = end;
         }

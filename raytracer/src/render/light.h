@@ -41,13 +41,14 @@ public:
         *pdf = this->pdf(dir);
         return le(dir);
     }
-    // The same for n lanes of the wavefront at once: sample_many sets ok[k] =
-    // sample(*refs[k], u[k], out[k]), le_many L[k] = le_pdf(dirs[k], &pdf[k]).
-    // A baked sky overrides them so that its lanes' texel reads overlap
-    // (they miss the cache: the traversal between two lookups evicts them).
-    virtual void sample_many(int n, const SurfaceHit* const* refs, const glm::vec2* u, LightSample* const* out,
-                             bool* ok) const {
-        for (int k = 0; k < n; ++k) ok[k] = sample(*refs[k], u[k], out[k]);
+    // The same for n lanes of the wavefront at once: sample_many makes
+    // sample(*refs[k], u[k], out[k]) and marks a failed one by out[k]->pdf = 0;
+    // le_pdf_many sets L[k] = le_pdf(dirs[k], &pdf[k]). A baked sky overrides
+    // them so that its lanes' texel reads overlap (they miss the cache: the
+    // traversal between two lookups evicts them).
+    virtual void sample_many(int n, const SurfaceHit* const* refs, const glm::vec2* u, LightSample* const* out) const {
+        for (int k = 0; k < n; ++k)
+            if (!sample(*refs[k], u[k], out[k])) out[k]->pdf = 0;
     }
     virtual void le_pdf_many(int n, const glm::vec3* dirs, glm::vec3* L, float* pdf) const {
         for (int k = 0; k < n; ++k) L[k] = le_pdf(dirs[k], &pdf[k]);

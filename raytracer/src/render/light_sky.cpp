@@ -58,8 +58,7 @@ public:
     glm::vec3 le(const glm::vec3& d) const override { return map_->radiance(d); }
     float pdf(const glm::vec3& d) const override { return map_->pdf(d); }
     glm::vec3 le_pdf(const glm::vec3& d, float* pdf) const override { return map_->radiance_pdf(d, pdf); }
-    void sample_many(int n, const SurfaceHit* const*, const glm::vec2* u, LightSample* const* out,
-                     bool* ok) const override {
+    void sample_many(int n, const SurfaceHit* const*, const glm::vec2* u, LightSample* const* out) const override {
         constexpr int kChunk = CubeMap::kBatch;
         glm::vec3 wi[kChunk], L[kChunk];
         float pdf[kChunk];
@@ -69,10 +68,9 @@ public:
             for (int k = 0; k < m; ++k) {
                 LightSample* s = out[k0 + k];
                 s->wi = wi[k];
-                s->pdf = pdf[k];
+                s->pdf = pdf[k];  // 0: failed, as sample() would return
                 s->L = L[k];
                 s->infinite = true;
-                ok[k0 + k] = pdf[k] > 0;
             }
         }
     }

@@ -38,7 +38,9 @@ public:
     glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo0, const glm::vec3& wi0) const override {
         if (!same_hemisphere(wo0, wi0)) return glm::vec3(0);
         const glm::vec3 wo = wo0.z < 0 ? -wo0 : wo0, wi = wo0.z < 0 ? -wi0 : wi0;
-        return eval_upper(h, wo, wi, fresnel_dielectric(wo.z, eta_));
+        const float Fo = fresnel_dielectric(wo.z, eta_);
+        float unused;
+        return eval_pdf_upper(h, wo, wi, Fo, p_specular(Fo), &unused);
     }
     float pdf(const SurfaceHit&, const glm::vec3& wo0, const glm::vec3& wi0) const override {
         if (!same_hemisphere(wo0, wi0)) return 0;
@@ -82,13 +84,10 @@ private:
     // within [0.05, 0.95] so neither lobe starves.
     // Fo: the coat's Fresnel reflectance F(θo).
     static float p_specular(float Fo) { return std::clamp(Fo, 0.05f, 0.95f); }
-    // eval and pdf with wo, wi both in the upper hemisphere.
-    glm::vec3 eval_upper(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float Fo) const {
-        return diffuse(h, wi, Fo) + glm::vec3(specular(wo, wi));
-    }
-    // Both at once (a BSDF sample needs both): the half vector, D and Λ(wo)
-    // are shared by the coat's value and density (Λ: G = 1 / (1 + Λo + Λi),
-    // G1 = 1 / (1 + Λo); the density D_visible / (4 wo·wm) = G1 D / (4 cos θo)).
+    // eval and pdf with wo, wi both in the upper hemisphere. Value and density
+    // at once: the half vector, D and Λ(wo) are shared by the coat's value
+    // and density (Λ: G = 1 / (1 + Λo + Λi), G1 = 1 / (1 + Λo); the density
+    // D_visible / (4 wo·wm) = G1 D / (4 cos θo), as spec_pdf).
     glm::vec3 eval_pdf_upper(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float Fo, float ps,
                              float* pdf) const {
         float p = (1 - ps) * wi.z * kInvPi;
@@ -114,18 +113,11 @@ private:
         const float t = (1 - fresnel_dielectric(wi.z, eta_)) * (1 - Fo);
         return rho * t / (kPi * eta_ * eta_ * (glm::vec3(1) - rho * fdr_int_));
     }
-    float specular(const glm::vec3& wo, const glm::vec3& wi) const {
-        if (ggx_.effectively_smooth()) return 0;
-        glm::vec3 wm = wo + wi;
-        if (glm::dot(wm, wm) == 0) return 0;
-        wm = glm::normalize(wm);
-        return ggx_.D(wm) * ggx_.G(wo, wi) * fresnel_dielectric(glm::dot(wo, wm), eta_) / (4 * wo.z * wi.z);
-    }
     float spec_pdf(const glm::vec3& wo, const glm::vec3& wi) const {
         glm::vec3 wm = wo + wi;
         if (glm::dot(wm, wm) == 0) return 0;
         wm = glm::normalize(wm);
-        return ggx_.pdf(wo, wm) / (4 * std::abs(glm::dot(wo, wm)));
+        return ggx_.D(wm) / (4 * wo.z * (1 + ggx_.lambda(wo)));
     }
     std::shared_ptr<const Texture> color_;
     float eta_;
