@@ -179,3 +179,37 @@ TEST(Dielectric, RoughLosesOnlyWhatSingleScatteringLoses) {
         EXPECT_GE(e, m - 4 * std::sqrt(se_e * se_e + se_m * se_m) - 0.01) << "roughness " << r;
     }
 }
+
+// eval_pdf() (next-event estimation's one call) equals eval() and pdf() for
+// every material, over direction pairs on both sides, including opposite ones.
+TEST(BsdfSampling, EvalPdfEqualsEvalAndPdf) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> U(0, 1);
+    const std::vector<std::string> types = registered_material_types();
+    EXPECT_GE(types.size(), 5u);
+    for (const std::string& type : types) {
+        for (double roughness : {0.0, 0.5}) {
+            bool rough = false;
+            auto m = make(type, [&](ParamSet& p) {
+                if (p.has("roughness")) { p.set("roughness", roughness); rough = roughness > 0; }
+            });
+            SurfaceHit h;
+            int nonzero = 0;
+            for (int i = 0; i < 2000; ++i) {
+                const glm::vec3 wo = dir(2 * U(rng) - 1, 6.28f * U(rng)), wi = dir(2 * U(rng) - 1, 6.28f * U(rng));
+                float pdf = -1;
+                const glm::vec3 f = m->eval_pdf(h, wo, wi, &pdf);
+                const float pdf_ref = m->pdf(h, wo, wi);
+                const glm::vec3 f_ref = m->eval(h, wo, wi);
+                ASSERT_NEAR(pdf, pdf_ref, 1e-4f * pdf_ref + 1e-7f) << type << " roughness " << roughness;
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(f[c], f_ref[c], 1e-4f * f_ref[c] + 1e-7f) << type << " roughness " << roughness;
+                nonzero += pdf_ref > 0;
+            }
+            // Glossy and diffuse lobes have a density almost everywhere on their side.
+            if (rough || type == "diffuse" || type == "coated_diffuse") {
+                EXPECT_GT(nonzero, 400) << type << " roughness " << roughness;
+            }
+        }
+    }
+}

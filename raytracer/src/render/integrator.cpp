@@ -9,8 +9,9 @@
 //       MIS and the AOVs of the first hit; then next-event estimation for
 //       the paths that do it: their light dimensions drawn all at once
 //       (sampler_batch.h), then all light samples, light by light
-//       (Light::sample_many), then a BSDF evaluation each, the shadow ray
-//       and its contribution queued;
+//       (Light::sample_many), then the BSDF's value and density each
+//       (Material::eval_pdf), the shadow ray and its MIS-weighted
+//       contribution queued;
 //   (c) occlude: all queued shadow rays (the first hits' sun rays as
 //       16-ray packets), unoccluded contributions added;
 //   (d) scatter: the BSDF dimensions drawn all at once, then all BSDF
@@ -91,13 +92,9 @@ struct PathState {
     glm::vec3 wo_l{0.0f};
     float wo_side = 0;
     // Queued next-event estimate, added in (c) if `shadow` is unoccluded:
-    // beta·f·L times the MIS weight over p_select·pdf (the weight needs the
-    // BSDF pdf, evaluated only for unoccluded rays).
+    // beta·f·L times the MIS weight over p_select·pdf.
     Ray shadow;
-    glm::vec3 shadow_f_L{0.0f};
-    glm::vec3 shadow_wi_l{0.0f};     // local direction to the light
-    float shadow_pdf = 0;            // p_select · the light sample's pdf
-    bool shadow_delta = false;       // delta light: MIS weight 1
+    glm::vec3 shadow_L{0.0f};
     bool shadow_coherent = false;    // towards a coherent light (the sun)
     Sampler* sampler = nullptr;
     PathResult* r = nullptr;
@@ -321,7 +318,8 @@ struct PathStages {
     void shade_light(PathState& ps, const LightSample& ls, float p_select) {
         const SurfaceHit& hit = ps.hit;
         const glm::vec3 wi_l = ps.frame.to_local(ls.wi);
-        glm::vec3 f = ps.mat->eval(hit, ps.wo_l, wi_l) * std::abs(wi_l.z);
+        float bsdf_pdf;  // with the value: one call shares their work (and its misses)
+        glm::vec3 f = ps.mat->eval_pdf(hit, ps.wo_l, wi_l, &bsdf_pdf) * std::abs(wi_l.z);
         // Shading and geometric normals must agree on the side of wi (no leaks).
         const bool reflect_geo = glm::dot(ls.wi, hit.ng) * ps.wo_side > 0;
         const bool reflect_sh = wi_l.z * ps.wo_l.z > 0;
@@ -329,19 +327,17 @@ struct PathStages {
         if (is_black(f)) return;
         if (ls.infinite) spawn_ray(hit, ls.wi, &ps.shadow);
         else spawn_ray_to(hit, ls.p, &ps.shadow);
-        ps.shadow_f_L = ps.beta * f * ls.L;
-        ps.shadow_wi_l = wi_l;
-        ps.shadow_pdf = p_select * ls.pdf;
-        ps.shadow_delta = ls.delta;
+        // The MIS weight before the shadow ray: computing it for occluded rays
+        // too costs a few flops; keeping the BSDF's inputs until (c) cost loads.
+        const float light_pdf = p_select * ls.pdf;
+        const float w = ls.delta ? 1.0f : power_heuristic(light_pdf, bsdf_pdf);
+        ps.shadow_L = ps.beta * f * ls.L * (w / light_pdf);
         ps.shadow_coherent = ls.coherent;
         shadow_queue.push_back(int(&ps - paths.data()));
     }
 
     // The queued estimate of an unoccluded shadow ray.
-    static void add_light(PathState& ps) {
-        const float w = ps.shadow_delta ? 1.0f : power_heuristic(ps.shadow_pdf, ps.mat->pdf(ps.hit, ps.wo_l, ps.shadow_wi_l));
-        ps.r->L += ps.shadow_f_L * (w / ps.shadow_pdf);
-    }
+    static void add_light(PathState& ps) { ps.r->L += ps.shadow_L; }
 
     // (c) packets: the first hits' shadow rays towards a coherent light (the
     // sun), per block of camera rays, are one Embree packet; the rest single.

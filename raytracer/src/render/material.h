@@ -24,6 +24,12 @@ public:
     virtual ~Material() = default;
     virtual glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const = 0;
     virtual float pdf(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const = 0;
+    // eval() and pdf() at once (next-event estimation needs both): materials
+    // whose value and density share work (a half vector, D, Λ) override it.
+    virtual glm::vec3 eval_pdf(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float* pdf_out) const {
+        *pdf_out = pdf(h, wo, wi);
+        return eval(h, wo, wi);
+    }
     // uc, u: uniform random numbers. Returns false when no direction is produced.
     virtual bool sample(const SurfaceHit& h, const glm::vec3& wo, float uc, glm::vec2 u, BSDFSample* s) const = 0;
     // Reflectance-like colour for the albedo AOV.

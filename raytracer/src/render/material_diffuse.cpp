@@ -20,6 +20,11 @@ public:
     float pdf(const SurfaceHit&, const glm::vec3& wo, const glm::vec3& wi) const override {
         return same_hemisphere(wo, wi) ? abs_cos_theta(wi) * kInvPi : 0;
     }
+    glm::vec3 eval_pdf(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float* pdf_out) const override {
+        const bool same = same_hemisphere(wo, wi);
+        *pdf_out = same ? abs_cos_theta(wi) * kInvPi : 0;
+        return same ? color_->eval(h) * kInvPi : glm::vec3(0);
+    }
     bool sample(const SurfaceHit& h, const glm::vec3& wo, float, glm::vec2 u, BSDFSample* s) const override {
         glm::vec3 wi = sample_cosine_hemisphere(u);
         if (wo.z < 0) wi.z = -wi.z;
