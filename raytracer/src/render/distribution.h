@@ -70,9 +70,13 @@ public:
             sample(u, nullptr, &o);
             return o;
         }
-        int i = 0;  // last i with cdf[i] <= u, as sample() finds it
-        while (i < n && entries_[size_t(i) + 1].cdf <= u) ++i;
-        return i < n - 1 ? i : n - 1;
+        // The last i with cdf[i] <= u, as sample() finds it, clamped to n - 1:
+        // the CDF is nondecreasing, so i counts the cdf[1..n-1] <= u. Counted
+        // without a branch: the comparison is random per lane (~50 % of
+        // mispredicts with a sun and a sky of similar power).
+        int i = 0;
+        for (int k = 1; k < n; ++k) i += entries_[size_t(k)].cdf <= u;
+        return i;
     }
     float integral() const { return integral_; }
     int size() const { return int(f_.size()); }
