@@ -84,7 +84,7 @@ public:
         s->specular = false;
         return true;
     }
-    glm::vec3 albedo(const SurfaceHit& h) const override { return color_->eval(h); }
+    glm::vec3 albedo(const SurfaceHit& h) const override { return color_(h); }
 
 private:
     // Probability of choosing the coat lobe: its Fresnel reflectance, kept
@@ -116,7 +116,7 @@ private:
         return p;
     }
     glm::vec3 diffuse(const SurfaceHit& h, const glm::vec3& wi, float Fo) const {
-        const glm::vec3 rho = color_->eval(h);
+        const glm::vec3 rho = color_(h);
         const float t = (1 - fresnel_dielectric(wi.z, eta_)) * (1 - Fo);
         return rho * t / (kPi * eta_ * eta_ * (glm::vec3(1) - rho * fdr_int_));
     }
@@ -126,7 +126,7 @@ private:
         wm = glm::normalize(wm);
         return ggx_.D(wm) / (4 * wo.z * (1 + ggx_.lambda(wo)));
     }
-    std::shared_ptr<const Texture> color_;
+    TextureLookup color_;
     float eta_;
     GGX ggx_;
     float fdr_int_;

@@ -15,7 +15,7 @@ public:
     explicit Diffuse(std::shared_ptr<const Texture> c) : color_(std::move(c)) {}
     glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const override {
         if (!same_hemisphere(wo, wi)) return glm::vec3(0);
-        return color_->eval(h) * kInvPi;
+        return color_(h) * kInvPi;
     }
     float pdf(const SurfaceHit&, const glm::vec3& wo, const glm::vec3& wi) const override {
         return same_hemisphere(wo, wi) ? abs_cos_theta(wi) * kInvPi : 0;
@@ -23,7 +23,7 @@ public:
     glm::vec3 eval_pdf(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float* pdf_out) const override {
         const bool same = same_hemisphere(wo, wi);
         *pdf_out = same ? abs_cos_theta(wi) * kInvPi : 0;
-        return same ? color_->eval(h) * kInvPi : glm::vec3(0);
+        return same ? color_(h) * kInvPi : glm::vec3(0);
     }
     bool sample(const SurfaceHit& h, const glm::vec3& wo, float, glm::vec2 u, BSDFSample* s) const override {
         glm::vec3 wi = sample_cosine_hemisphere(u);
@@ -31,16 +31,16 @@ public:
         s->wi = wi;
         s->pdf = abs_cos_theta(wi) * kInvPi;
         if (s->pdf <= 0) return false;
-        const glm::vec3 rho = color_->eval(h);  // once: textures can be costly (noise)
+        const glm::vec3 rho = color_(h);  // once: textures can be costly (noise)
         s->f = rho * kInvPi;
         s->weight = rho;
         s->specular = false;
         return true;
     }
-    glm::vec3 albedo(const SurfaceHit& h) const override { return color_->eval(h); }
+    glm::vec3 albedo(const SurfaceHit& h) const override { return color_(h); }
 
 private:
-    std::shared_ptr<const Texture> color_;
+    TextureLookup color_;
 };
 
 ParamTable params() {

@@ -26,6 +26,21 @@ public:
     virtual bool is_constant() const { return false; }
 };
 
+// A material's texture, read without a virtual call when it is constant
+// (most are: the call and its return were ~0.7 % of a bench render).
+class TextureLookup {
+public:
+    explicit TextureLookup(std::shared_ptr<const Texture> t)
+        : texture_(std::move(t)), constant_(texture_->is_constant()),
+          value_(constant_ ? texture_->eval(SurfaceHit{}) : glm::vec3(0.0f)) {}
+    glm::vec3 operator()(const SurfaceHit& h) const { return constant_ ? value_ : texture_->eval(h); }
+
+private:
+    std::shared_ptr<const Texture> texture_;
+    bool constant_;
+    glm::vec3 value_;
+};
+
 struct Image {
     int width = 0, height = 0;
     std::vector<float> rgb;  // linear Rec.709, row 0 = top
