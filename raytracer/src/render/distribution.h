@@ -72,8 +72,8 @@ public:
         }
         // The last i with cdf[i] <= u, as sample() finds it, clamped to n - 1:
         // the CDF is nondecreasing, so i counts the cdf[1..n-1] <= u. Counted
-        // without a branch: the comparison is random per lane (~50 % of
-        // mispredicts with a sun and a sky of similar power).
+        // without a branch: the comparison is random per lane (a branch on it
+        // mispredicts about half the time with a sun and a sky of similar power).
         int i = 0;
         for (int k = 1; k < n; ++k) i += entries_[size_t(k)].cdf <= u;
         return i;

@@ -36,11 +36,8 @@ public:
         : color_(std::move(c)), eta_(eta), ggx_(alpha), fdr_int_(internal_diffuse_fresnel(eta)) {}
 
     glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo0, const glm::vec3& wi0) const override {
-        if (!same_hemisphere(wo0, wi0)) return glm::vec3(0);
-        const glm::vec3 wo = wo0.z < 0 ? -wo0 : wo0, wi = wo0.z < 0 ? -wi0 : wi0;
-        const float Fo = fresnel_dielectric(wo.z, eta_);
         float unused;
-        return eval_pdf_upper(h, wo, wi, Fo, p_specular(Fo), &unused);
+        return eval_pdf(h, wo0, wi0, &unused);
     }
     glm::vec3 eval_pdf(const SurfaceHit& h, const glm::vec3& wo0, const glm::vec3& wi0, float* pdf_out) const override {
         *pdf_out = 0;
