@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <vector>
 
 using namespace snowfx;
 using namespace snowfx::render;
@@ -210,6 +212,53 @@ TEST(BsdfSampling, EvalPdfEqualsEvalAndPdf) {
             if (rough || type == "diffuse" || type == "coated_diffuse") {
                 EXPECT_GT(nonzero, 400) << type << " roughness " << roughness;
             }
+        }
+    }
+}
+
+// The wavefront samples a batch of lanes with one sample_many() call (a rough
+// coat and a diffuse base run eight lanes per SIMD instruction). Every lane
+// must get exactly what sample() gives it alone, whatever its position in
+// the batch: 150 lanes are two whole 64-lane chunks and a part chunk that
+// is not a whole number of vectors. Lanes at the disk's centre (u = 0.5)
+// and at grazing wo.z = 0 are included.
+TEST(BsdfSampling, SampleManyIsSampleLaneByLane) {
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (const std::string& type : registered_material_types()) {
+        for (double roughness : {0.0, 0.3}) {
+            auto m = make(type, [&](ParamSet& p) {
+                if (p.has("roughness")) p.set("roughness", roughness);
+            });
+            const int n = 150;
+            std::vector<SurfaceHit> hits(n);
+            std::vector<const SurfaceHit*> refs(n);
+            std::vector<glm::vec3> wo(n);
+            std::vector<float> uc(n);
+            std::vector<glm::vec2> u(n);
+            for (int k = 0; k < n; ++k) {
+                refs[k] = &hits[k];
+                wo[k] = k % 50 == 7 ? glm::vec3(1, 0, 0) : dir(2 * U(rng) - 1, 6.28f * U(rng));
+                uc[k] = U(rng);
+                u[k] = k % 50 == 11 ? glm::vec2(0.5f) : glm::vec2(U(rng), U(rng));
+            }
+            std::vector<BSDFSample> batch(n);
+            std::vector<uint8_t> ok(n, 2);
+            m->sample_many(n, refs.data(), wo.data(), uc.data(), u.data(), batch.data(), ok.data());
+            int produced = 0;
+            for (int k = 0; k < n; ++k) {
+                BSDFSample alone;
+                const bool ok_alone = m->sample(hits[k], wo[k], uc[k], u[k], &alone);
+                ASSERT_EQ(ok[k], uint8_t(ok_alone)) << type << " roughness " << roughness << " lane " << k;
+                if (!ok_alone) continue;
+                ++produced;
+                const BSDFSample& b = batch[k];
+                auto same = [](const glm::vec3& a, const glm::vec3& c) { return std::memcmp(&a, &c, sizeof a) == 0; };
+                EXPECT_TRUE(same(b.wi, alone.wi) && same(b.f, alone.f) && same(b.weight, alone.weight) &&
+                            std::memcmp(&b.pdf, &alone.pdf, sizeof b.pdf) == 0 && b.specular == alone.specular)
+                    << type << " roughness " << roughness << " lane " << k;
+            }
+            EXPECT_GT(produced, n / 4) << type << " roughness " << roughness;
         }
     }
 }

@@ -12,3 +12,7 @@ endif()
 # std::sqrt carries a test-and-branch to a libm call for negative inputs.
 # Values are unchanged (IEEE sqrt is exact either way).
 target_compile_options(snowfx_render PRIVATE -fno-math-errno)
+# simd8.h's 32-byte vectors, built without AVX (SNOWFX_ARCH=x86-64), make GCC
+# warn that they would change a calling convention: they only pass between
+# inline functions, never across an interface.
+target_compile_options(snowfx_render PRIVATE -Wno-psabi)

@@ -121,8 +121,11 @@ struct PathStages {
     std::vector<int> escaped;                               // shade_escapes(): lanes whose ray left the scene
     std::vector<glm::vec3> escape_dir, escape_Le;
     std::vector<float> escape_pdf;
-    std::vector<BSDFSample> bsdf_samples;    // sample_bsdfs(): per live lane
+    std::vector<BSDFSample> bsdf_samples;    // sample_bsdfs(): per live lane, grouped by material
     std::vector<uint8_t> bsdf_sampled;
+    std::vector<int> bsdf_group, bsdf_slot, material_count;  // sample_bsdfs(): lane -> its material group, its sample's place; group ends
+    std::vector<glm::vec3> batch_wo;             // sample_bsdfs(): one material's lanes
+    std::vector<float> batch_uc;
 
     PathStages(const FrameScene& f, int depth)
         : fs(f), geo(*f.geometry), max_depth(depth), has_lights(!f.lights.empty()) {}
@@ -427,14 +430,52 @@ struct PathStages {
     }
 
     // (d) The BSDF samples of all live paths with their dimensions (u1, u2),
-    // in a short loop of independent iterations (their long dependency
-    // chains overlap) before the rest of scatter().
+    // before the rest of scatter(): the lanes grouped by material (a counting
+    // sort, lane order kept in a group), each group one Material::sample_many
+    // call (a rough coat runs its lanes in SIMD); lanes at a subsurface exit
+    // (their lobe is not one of the frame's materials) last, one by one. Lane
+    // j's sample is bsdf_samples[bsdf_slot[j]].
     void sample_bsdfs() {
-        bsdf_samples.resize(live.size());
-        bsdf_sampled.resize(live.size());
-        for (size_t j = 0; j < live.size(); ++j) {
+        const size_t n = live.size(), n_mat = fs.materials.size();
+        bsdf_samples.resize(n);
+        bsdf_sampled.resize(n);
+        bsdf_slot.resize(n);
+        bsdf_group.resize(n);
+        material_count.assign(n_mat + 2, 0);
+        for (size_t j = 0; j < n; ++j) {
             const PathState& ps = paths[size_t(live[j])];
-            bsdf_sampled[j] = ps.mat->sample(ps.hit, ps.wo_l, u1[j], u2[j], &bsdf_samples[j]);
+            const size_t m = size_t(ps.hit.material);
+            const int g = m < n_mat && fs.materials[m].get() == ps.mat ? int(m) : int(n_mat);
+            bsdf_group[j] = g;
+            ++material_count[size_t(g) + 1];
+        }
+        for (size_t g = 0; g <= n_mat; ++g) material_count[g + 1] += material_count[g];
+        for (size_t j = 0; j < n; ++j) bsdf_slot[j] = material_count[size_t(bsdf_group[j])]++;
+        // material_count[g] is now group g's end, bsdf_slot the lanes' places.
+        batch_refs.resize(n);
+        batch_wo.resize(n);
+        batch_uc.resize(n);
+        batch_u.resize(n);
+        for (size_t j = 0; j < n; ++j) {
+            const PathState& ps = paths[size_t(live[j])];
+            const size_t k = size_t(bsdf_slot[j]);
+            batch_refs[k] = &ps.hit;
+            batch_wo[k] = ps.wo_l;
+            batch_uc[k] = u1[j];
+            batch_u[k] = u2[j];
+        }
+        for (size_t g = 0, begin = 0; g < n_mat; ++g) {
+            const size_t end = size_t(material_count[g]);
+            if (end > begin)
+                fs.materials[g]->sample_many(int(end - begin), &batch_refs[begin], &batch_wo[begin], &batch_uc[begin],
+                                             &batch_u[begin], &bsdf_samples[begin], &bsdf_sampled[begin]);
+            begin = end;
+        }
+        for (size_t j = 0; j < n; ++j) {
+            if (bsdf_group[j] != int(n_mat)) continue;
+            const PathState& ps = paths[size_t(live[j])];
+            const size_t k = size_t(bsdf_slot[j]);
+            bsdf_sampled[k] = ps.mat->sample(ps.hit, ps.wo_l, u1[j], u2[j], &bsdf_samples[k]);
         }
     }
 
@@ -498,7 +539,8 @@ struct PathStages {
             for (size_t j = 0; j < live.size(); ++j) {
                 PathState& ps = paths[size_t(live[j])];
                 const size_t queued = roulette_lanes.size();
-                if (scatter(ps, depth, bsdf_samples[j], bsdf_sampled[j]) && roulette_lanes.size() == queued)
+                const size_t k = size_t(bsdf_slot[j]);
+                if (scatter(ps, depth, bsdf_samples[k], bsdf_sampled[k]) && roulette_lanes.size() == queued)
                     next_live.push_back(live[j]);
             }
             const size_t exits = next_live.size();

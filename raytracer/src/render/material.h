@@ -8,6 +8,7 @@
 #include "render/subsurface.h"
 
 #include <glm/glm.hpp>
+#include <cstdint>
 
 namespace snowfx::render {
 
@@ -32,6 +33,16 @@ public:
     }
     // uc, u: uniform random numbers. Returns false when no direction is produced.
     virtual bool sample(const SurfaceHit& h, const glm::vec3& wo, float uc, glm::vec2 u, BSDFSample* s) const = 0;
+    // sample() for n lanes of the wavefront at once: lane k's hits[k], wo[k],
+    // uc[k], u[k] into out[k], its return value into ok[k]. Each lane's
+    // result is the one sample() gives it, bit for bit (a material that
+    // overrides this computes sample() through the same code), so batching
+    // changes no image. Materials whose sampling is a long chain of
+    // arithmetic override it to run the lanes in SIMD.
+    virtual void sample_many(int n, const SurfaceHit* const* hits, const glm::vec3* wo, const float* uc,
+                             const glm::vec2* u, BSDFSample* out, uint8_t* ok) const {
+        for (int k = 0; k < n; ++k) ok[k] = sample(*hits[k], wo[k], uc[k], u[k], &out[k]);
+    }
     // Reflectance-like colour for the albedo AOV.
     virtual glm::vec3 albedo(const SurfaceHit& h) const = 0;
     // True if every lobe is a delta (NEE pointless).

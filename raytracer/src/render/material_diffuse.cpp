@@ -5,7 +5,10 @@
 #include "render/microfacet.h"
 #include "render/param_helpers.h"
 #include "render/sampling.h"
+#include "render/simd8.h"
 #include "render/texture.h"
+
+#include <algorithm>
 
 namespace snowfx::render {
 namespace {
@@ -25,17 +28,43 @@ public:
         *pdf_out = same ? abs_cos_theta(wi) * kInvPi : 0;
         return same ? color_(h) * kInvPi : glm::vec3(0);
     }
-    bool sample(const SurfaceHit& h, const glm::vec3& wo, float, glm::vec2 u, BSDFSample* s) const override {
-        glm::vec3 wi = sample_cosine_hemisphere(u);
-        if (wo.z < 0) wi.z = -wi.z;
-        s->wi = wi;
-        s->pdf = abs_cos_theta(wi) * kInvPi;
-        if (s->pdf <= 0) return false;
-        const glm::vec3 rho = color_(h);  // once: textures can be costly (noise)
-        s->f = rho * kInvPi;
-        s->weight = rho;
-        s->specular = false;
-        return true;
+    bool sample(const SurfaceHit& h, const glm::vec3& wo, float uc, glm::vec2 u, BSDFSample* s) const override {
+        const SurfaceHit* hp = &h;  // one lane of sample_many's kernel, so both agree bit for bit
+        uint8_t ok;
+        sample_many(1, &hp, &wo, &uc, &u, s, &ok);
+        return ok;
+    }
+    // The cosine-weighted direction of eight lanes at a time (simd8.h).
+    void sample_many(int n, const SurfaceHit* const* hits, const glm::vec3* wo, const float*, const glm::vec2* u,
+                     BSDFSample* out, uint8_t* ok) const override {
+        constexpr int kChunk = 64;
+        float ux[kChunk], uy[kChunk], woz[kChunk], wix[kChunk], wiy[kChunk], wiz[kChunk], pdf[kChunk];
+        simd::for_chunks<kChunk>(n, [&](int base, int m, int m8) {
+            for (int k = 0; k < m8; ++k) {
+                const int i = base + std::min(k, m - 1);
+                ux[k] = u[i].x; uy[k] = u[i].y; woz[k] = wo[i].z;
+            }
+            for (int k = 0; k < m8; k += 8) {
+                simd::f8 px, py;
+                simd::concentric_disk(simd::load(ux + k), simd::load(uy + k), &px, &py);
+                const simd::f8 z = simd::sqrt(simd::max(simd::splat(0.0f), 1.0f - px * px - py * py));
+                simd::store(wix + k, px);
+                simd::store(wiy + k, py);
+                simd::store(wiz + k, simd::select(simd::load(woz + k) < 0.0f, -z, z));  // wo's side
+                simd::store(pdf + k, z * kInvPi);
+            }
+            for (int k = 0; k < m; ++k) {
+                BSDFSample& s = out[base + k];
+                s.wi = {wix[k], wiy[k], wiz[k]};
+                s.pdf = pdf[k];
+                ok[base + k] = pdf[k] > 0;
+                if (!ok[base + k]) continue;
+                const glm::vec3 rho = color_(*hits[base + k]);  // once: textures can be costly (noise)
+                s.f = rho * kInvPi;
+                s.weight = rho;
+                s.specular = false;
+            }
+        });
     }
     glm::vec3 albedo(const SurfaceHit& h) const override { return color_(h); }
 

@@ -1,0 +1,82 @@
+// Eight float lanes as one value, for kernels that run a batch of the
+// wavefront's lanes in SIMD (GCC/Clang vector extensions: arithmetic and
+// comparisons are lane-wise, one AVX instruction each for x86-64-v3, two
+// SSE ones for plain x86-64). Written explicitly because the compiler's
+// auto-vectoriser gives up on loops whose scalar form has branches
+// (min/max, Fresnel's total internal reflection, the lobe choice).
+// Each function is the lane-wise form of the scalar one named beside it,
+// with the same operations in the same order.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace snowfx::render::simd {
+
+typedef float f8 __attribute__((vector_size(32)));
+typedef int32_t i8 __attribute__((vector_size(32)));   // masks: -1 true, 0 false
+typedef uint32_t u8 __attribute__((vector_size(32)));
+
+inline f8 splat(float x) { return f8{x, x, x, x, x, x, x, x}; }
+inline f8 load(const float* p) { f8 v; std::memcpy(&v, p, sizeof v); return v; }
+inline void store(float* p, f8 v) { std::memcpy(p, &v, sizeof v); }
+
+// m ? a : b per lane (m from a comparison).
+inline f8 select(i8 m, f8 a, f8 b) { return m ? a : b; }
+// std::min, std::max (b < a ? b : a, a < b ? b : a: the same lane for NaN).
+inline f8 min(f8 a, f8 b) { return b < a ? b : a; }
+inline f8 max(f8 a, f8 b) { return a < b ? b : a; }
+inline f8 abs(f8 a) { return f8(u8(a) & 0x7fffffffu); }
+inline f8 sqrt(f8 a) {
+#if defined(__AVX__)
+    return __builtin_ia32_sqrtps256(a);
+#else
+    for (int i = 0; i < 8; ++i) a[i] = std::sqrt(a[i]);
+    return a;
+#endif
+}
+
+// fast::sincos (fast_trig.h): Cephes polynomials on x reduced by multiples of π/2.
+inline void sincos(f8 x, f8* s, f8* c) {
+    const f8 q = x * 0.63661977236758134f;
+    const i8 k = __builtin_convertvector(q + select(q >= 0.0f, splat(0.5f), splat(-0.5f)), i8);  // truncation, as int()
+    const f8 kf = __builtin_convertvector(k, f8);
+    const f8 r = ((x - kf * 1.5703125f) - kf * 4.837512969970703125e-4f) - kf * 7.549789954891882e-8f;
+    const f8 z = r * r;
+    const f8 sr = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * r + r;
+    const f8 cr =
+        ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z - 0.5f * z + 1.0f;
+    const i8 odd = (k & 1) != 0;
+    *s = f8(u8(select(odd, cr, sr)) ^ (u8(k & 2) << 30));
+    *c = f8(u8(select(odd, sr, cr)) ^ (u8((k + 1) & 2) << 30));
+}
+
+// sample_concentric_disk (sampling.h) of the lanes' u = (ux, uy).
+inline void concentric_disk(f8 ux, f8 uy, f8* px, f8* py) {
+    const f8 dx = 2.0f * ux - 1.0f, dy = 2.0f * uy - 1.0f;
+    const i8 x_wedge = abs(dx) > abs(dy);
+    const f8 r = select(x_wedge, dx, dy);
+    const f8 t = 0.78539816339744831f * (select(x_wedge, dy, dx) / r);  // π/4
+    f8 sn, cs;
+    sincos(select(x_wedge, t, 1.57079632679489662f - t), &sn, &cs);
+    const i8 centre = (dx == 0.0f) & (dy == 0.0f);
+    *px = select(centre, splat(0.0f), r * cs);
+    *py = select(centre, splat(0.0f), r * sn);
+}
+
+// Runs body(base, m, m8) over the lanes [0, n) in chunks of at most `chunk`
+// (a multiple of 8): lanes [base, base + m), m8 = m rounded up to a
+// multiple of 8. A kernel runs whole vectors with the chunk's last lane
+// repeated into the padding, so a lone lane takes a batch's instructions
+// and gets its result bit for bit.
+template <int chunk, class Body>
+void for_chunks(int n, Body&& body) {
+    static_assert(chunk % 8 == 0, "whole vectors");
+    for (int base = 0; base < n; base += chunk) {
+        const int m = n - base < chunk ? n - base : chunk;
+        body(base, m, (m + 7) & ~7);
+    }
+}
+
+}  // namespace snowfx::render::simd
