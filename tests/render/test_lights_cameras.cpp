@@ -1,11 +1,18 @@
 // Environment importance sampling, motion blur, thin lens, cancellation and
 // NaN handling.
+#include "render/light.h"
 #include "render/material_registry.h"
+#include "render/sampling.h"
+#include "scene/param_reader.h"
 #include "render_fixture.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 using namespace snowfx;
 using namespace snowfx::test;
@@ -240,4 +247,54 @@ TEST(Robustness, NanSamplesAreCountedAndKeptOut) {
     double spp = 0;
     for (float s : layer(f, "spp")) spp += s;
     EXPECT_EQ(uint64_t(spp) + f.nan_samples, 64u * 64u);
+}
+
+// Next-event estimation samples the sun for a batch of lanes with one
+// sample_many() call (eight lanes per SIMD instruction): each lane must get
+// sample()'s direction alone, bit for bit, across chunk boundaries (150
+// lanes), and every direction must be a unit vector inside the disc with a
+// uniform spread: the mean cosine to the sun's axis of a uniform cone is
+// (1 + cos α) / 2, checked to 4 standard errors.
+TEST(Sun, SampleManyIsSampleLaneByLaneAndUniformInTheDisc) {
+    using namespace snowfx::render;
+    const LightType* type = find_light_type("sun");
+    ASSERT_NE(type, nullptr);
+    ParamSet p = default_params(type->params);
+    p.set("elevation", 35.0);
+    p.set("azimuth", 60.0);
+    p.set("angular_diameter", 10.0);  // wide, so that the spread is measurable
+    const std::unique_ptr<Light> sun = type->create(p, LightContext{});
+    const glm::vec3 axis = sun_direction(p);
+    const float cos_max = std::cos(5.0f * kPi / 180);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> U(0, 1);
+    const int n = 150;
+    SurfaceHit hit;
+    std::vector<const SurfaceHit*> refs(n, &hit);
+    std::vector<glm::vec2> u(n);
+    for (glm::vec2& v : u) v = {U(rng), U(rng)};
+    std::vector<LightSample> batch(n);
+    std::vector<LightSample*> out(n);
+    for (int k = 0; k < n; ++k) out[k] = &batch[k];
+    double sum = 0, sum2 = 0;
+    for (int round = 0; round < 40; ++round) {
+        if (round > 0)
+            for (glm::vec2& v : u) v = {U(rng), U(rng)};
+        sun->sample_many(n, refs.data(), u.data(), out.data());
+        for (int k = 0; k < n; ++k) {
+            LightSample alone;
+            ASSERT_TRUE(sun->sample(hit, u[k], &alone));
+            ASSERT_EQ(std::memcmp(&batch[k].wi, &alone.wi, sizeof alone.wi), 0)
+                << "lane " << k << ": batch - alone = " << batch[k].wi.x - alone.wi.x << ", "
+                << batch[k].wi.y - alone.wi.y << ", " << batch[k].wi.z - alone.wi.z;
+            ASSERT_EQ(batch[k].pdf, alone.pdf);
+            ASSERT_NEAR(glm::length(alone.wi), 1.0f, 1e-6f);
+            const double c = glm::dot(alone.wi, axis);
+            ASSERT_GE(c, cos_max - 1e-6) << "lane " << k << " outside the disc";
+            sum += c;
+            sum2 += c * c;
+        }
+    }
+    const double N = 40.0 * n, mean = sum / N, se = std::sqrt((sum2 / N - mean * mean) / N);
+    EXPECT_NEAR(mean, (1 + cos_max) / 2, 4 * se);
 }

@@ -75,7 +75,9 @@ inline f8 lambda_lanes(f8 cos_theta, float alpha2) {
 // (GGX::sample_wm) or the base's cosine direction from one concentric-disk
 // point, then the value and density of both lobes (eval_pdf_upper). Both
 // lobes are computed and one selected: the lobe choice is random per lane.
-void rough_sample_lanes(int n, CoatLanes& L, float alpha, float eta) {
+// One compiled copy (not inlined) for sample() and sample_many(): inlined
+// into each, the compiler may round them differently (fused multiply-adds).
+[[gnu::noinline]] void rough_sample_lanes(int n, CoatLanes& L, float alpha, float eta) {
     const float inv_eta = 1 / eta, alpha2 = alpha * alpha;
     const f8 zero = simd::splat(0.0f), one = simd::splat(1.0f);
     for (int k = 0; k < n; k += 8) {

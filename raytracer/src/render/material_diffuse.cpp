@@ -13,6 +13,22 @@
 namespace snowfx::render {
 namespace {
 
+// sample_cosine_hemisphere of the lanes [0, n), n a multiple of 8, on wo's
+// side, and its density. One compiled copy (not inlined) for sample() and
+// sample_many(): inlined into each, the compiler may round them differently.
+[[gnu::noinline]] void cosine_lanes(int n, const float* ux, const float* uy, const float* woz, float* wix, float* wiy,
+                                    float* wiz, float* pdf) {
+    for (int k = 0; k < n; k += 8) {
+        simd::f8 px, py;
+        simd::concentric_disk(simd::load(ux + k), simd::load(uy + k), &px, &py);
+        const simd::f8 z = simd::sqrt(simd::max(simd::splat(0.0f), 1.0f - px * px - py * py));
+        simd::store(wix + k, px);
+        simd::store(wiy + k, py);
+        simd::store(wiz + k, simd::select(simd::load(woz + k) < 0.0f, -z, z));  // wo's side
+        simd::store(pdf + k, z * kInvPi);
+    }
+}
+
 class Diffuse : public Material {
 public:
     explicit Diffuse(std::shared_ptr<const Texture> c) : color_(std::move(c)) {}
@@ -44,15 +60,7 @@ public:
                 const int i = base + std::min(k, m - 1);
                 ux[k] = u[i].x; uy[k] = u[i].y; woz[k] = wo[i].z;
             }
-            for (int k = 0; k < m8; k += 8) {
-                simd::f8 px, py;
-                simd::concentric_disk(simd::load(ux + k), simd::load(uy + k), &px, &py);
-                const simd::f8 z = simd::sqrt(simd::max(simd::splat(0.0f), 1.0f - px * px - py * py));
-                simd::store(wix + k, px);
-                simd::store(wiy + k, py);
-                simd::store(wiz + k, simd::select(simd::load(woz + k) < 0.0f, -z, z));  // wo's side
-                simd::store(pdf + k, z * kInvPi);
-            }
+            cosine_lanes(m8, ux, uy, woz, wix, wiy, wiz, pdf);
             for (int k = 0; k < m; ++k) {
                 BSDFSample& s = out[base + k];
                 s.wi = {wix[k], wiy[k], wiz[k]};
