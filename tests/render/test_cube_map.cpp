@@ -306,6 +306,13 @@ TEST(CubeMap, BatchedSamplesAndLookupsEqualSingleCalls) {
         ASSERT_EQ(L_b[size_t(k)], L[size_t(k)]) << k;
     }
     for (int k = 0; k < n; ++k) dirs[size_t(k)] = uniform_direction(rng);
+    // Ties between axes (cube edges and corners) and the axes themselves:
+    // the batch breaks ties as locate() does.
+    int tie = 0;
+    for (int x = -1; x <= 1; ++x)
+        for (int y = -1; y <= 1; ++y)
+            for (int z = -1; z <= 1; ++z)
+                if (x || y || z) dirs[size_t(5 + 2 * tie++)] = glm::normalize(glm::vec3(x, y, z));
     map.radiance_pdf_many(n, dirs.data(), L_b.data(), pdf_b.data());
     for (int k = 0; k < n; ++k) {
         float p;

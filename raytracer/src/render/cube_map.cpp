@@ -2,9 +2,11 @@
 
 #include "render/half_float.h"
 #include "render/sampling.h"
+#include "render/simd8.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace snowfx::render {
@@ -195,21 +197,51 @@ void CubeMap::sample_many(int n, const glm::vec2* u, glm::vec3* dirs, float* pdf
     }
 }
 
-void CubeMap::radiance_pdf_many(int n, const glm::vec3* dirs, glm::vec3* L, float* pdf) const {
-    Ref ref[kBatch];
-    for (int k0 = 0; k0 < n; k0 += kBatch) {
-        const int m = std::min(kBatch, n - k0);
-        for (int k = 0; k < m; ++k) {
-            ref[k] = locate(dirs[k0 + k]);
-            __builtin_prefetch(&texels_[size_t(ref[k].texel)]);
-        }
-        for (int k = 0; k < m; ++k) {
-            const uint64_t h = texels_[size_t(ref[k].texel)];
-            const float inv = ref[k].inv_major;
-            pdf[k0 + k] = texel_pdf(h) * (inv * inv * inv);
-            L[k0 + k] = texel_radiance(h);
-        }
+// locate() of the lanes [0, n), n a multiple of 8, eight at a time: the
+// same operations lane by lane (selects for the major axis), so the same
+// texels and 1 / |d[k]| (this file is built without fused multiply-adds,
+// which the compiler could form differently in the two).
+void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float* dz, int32_t* texel,
+                           float* inv_major) const {
+    using simd::f8;
+    using simd::i8;
+    const float h = 0.5f * float(n_);
+    for (int k = 0; k < n; k += 8) {
+        const f8 x = simd::load(dx + k), y = simd::load(dy + k), z = simd::load(dz + k);
+        const f8 ax = simd::abs(x), ay = simd::abs(y), az = simd::abs(z);
+        const i8 x_major = (ax >= ay) & (ax >= az), y_major = ~x_major & (ay >= az);
+        const f8 major = simd::select(x_major, x, simd::select(y_major, y, z));
+        const f8 p = simd::select(x_major, y, simd::select(y_major, z, x));
+        const f8 q = simd::select(x_major, z, simd::select(y_major, x, y));
+        const i8 axis = 2 + 2 * x_major + y_major;  // masks are -1: 0 for x, 1 for y, 2 for z
+        const i8 face = 2 * axis - (major < 0.0f);
+        const f8 inv = 1.0f / simd::abs(major), s = inv * h;
+        const i8 hi = i8{} + (n_ - 1);
+        i8 i = __builtin_convertvector(p * s + h, i8), j = __builtin_convertvector(q * s + h, i8);
+        i = i < 0 ? i8{} : (hi < i ? hi : i);  // std::clamp
+        j = j < 0 ? i8{} : (hi < j ? hi : j);
+        const i8 t = (((face << shift_) + j) << shift_) + i;
+        std::memcpy(texel + k, &t, sizeof t);
+        simd::store(inv_major + k, inv);
     }
+}
+
+void CubeMap::radiance_pdf_many(int n, const glm::vec3* dirs, glm::vec3* L, float* pdf) const {
+    float dx[kBatch], dy[kBatch], dz[kBatch], inv[kBatch];
+    int32_t texel[kBatch];
+    simd::for_chunks<kBatch>(n, [&](int base, int m, int m8) {
+        for (int k = 0; k < m8; ++k) {
+            const glm::vec3& d = dirs[base + std::min(k, m - 1)];
+            dx[k] = d.x; dy[k] = d.y; dz[k] = d.z;
+        }
+        locate_lanes(m8, dx, dy, dz, texel, inv);
+        for (int k = 0; k < m; ++k) __builtin_prefetch(&texels_[size_t(texel[k])]);
+        for (int k = 0; k < m; ++k) {
+            const uint64_t t = texels_[size_t(texel[k])];
+            pdf[base + k] = texel_pdf(t) * (inv[k] * inv[k] * inv[k]);
+            L[base + k] = texel_radiance(t);
+        }
+    });
 }
 
 }  // namespace snowfx::render

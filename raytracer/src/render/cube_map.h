@@ -70,6 +70,8 @@ private:
     // A direction's texel index and 1 / |d[k]|.
     struct Ref { int texel; float inv_major; };
     Ref locate(const glm::vec3& d) const;
+    // locate() of n directions (x, y, z apart), n a multiple of 8, in SIMD.
+    void locate_lanes(int n, const float* dx, const float* dy, const float* dz, int32_t* texel, float* inv_major) const;
     // sample() up to its texel read: the texel index, the unit direction and
     // the Jacobian |d[k]|^-3 = (1 + a² + b²)^{3/2}.
     int sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian) const;
