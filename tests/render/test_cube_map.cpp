@@ -6,6 +6,7 @@
 // mean luminance agrees with an equal-area bake of the same sky.
 #include "chi_square.h"
 #include "render/cube_map.h"
+#include "render/half_float.h"
 #include "render/light.h"
 #include "render/light_sky.h"
 #include "render/sampling.h"
@@ -15,6 +16,9 @@
 
 #include <cmath>
 #include <random>
+
+#include <pmmintrin.h>
+#include <xmmintrin.h>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -125,7 +129,9 @@ TEST(CubeMap, TexelSolidAnglesSumToTheSphere) {
 }
 
 // Each sample's density is the one a lookup of its direction reports and
-// its radiance is the lookup's; the density integrates to 1 over the sphere.
+// its radiance is the lookup's (up to the rounding of the face coordinates
+// a lookup derives from the direction: radiance is interpolated between
+// texel centres); the density integrates to 1 over the sphere.
 TEST(CubeMap, SampleDensityMatchesLookupAndIsNormalised) {
     const CubeMap map(64, 4, test_sky());
     std::mt19937 rng(3);
@@ -146,13 +152,41 @@ TEST(CubeMap, SampleDensityMatchesLookupAndIsNormalised) {
         // A direction on a texel edge may round into its neighbour: rare.
         worst = std::max(worst, double(std::abs(p / pdf - 1)));
         pdf_mismatched += std::abs(p / pdf - 1) > 1e-5f;
-        radiance_mismatched += Ld != L;
+        radiance_mismatched += glm::length(Ld - L) > 1e-4f * glm::length(L);
     }
     EXPECT_LT(pdf_mismatched, n / 1000) << pdf_mismatched << " of " << n << " samples: another density, worst " << worst;
-    EXPECT_LT(radiance_mismatched, n / 1000) << radiance_mismatched << " of " << n << " samples look up another texel";
+    EXPECT_LT(radiance_mismatched, n / 1000) << radiance_mismatched << " of " << n << " samples look up another radiance";
     Mean norm;  // E_uniform[pdf · 4π] = ∫ pdf dω = 1
     for (int i = 0; i < n; ++i) norm.add(map.pdf(uniform_direction(rng)) * 4 * kPiD);
     EXPECT_NEAR(norm.mean(), 1.0, 4 * norm.se());
+}
+
+// Seen directly, the sky must not show its texels: radiance is continuous
+// between texel centres. Along a row of one face (a from -0.9 to 0.9, away
+// from the edges, in steps 1/312 of a texel) no step may change it by more
+// than the step's share of the largest texel-to-texel difference on that row
+// (times 2 for the interpolation's slope and the mapping); a nearest-texel
+// lookup jumps by the whole difference at every texel edge.
+TEST(CubeMap, RadianceIsContinuousBetweenTexelCentres) {
+    const int n = 64;
+    const CubeMap map(n, 4, test_sky());
+    const int face = 4;  // +z: a = x / z, b = y / z
+    const float b = 0.3f;
+    const float texel = 2.0f / n, da = texel / 312;
+    const int j = int((b + 1) / 2 * n);
+    float texel_jump = 0;
+    for (int i = 0; i + 1 < n; ++i)
+        texel_jump = std::max(texel_jump, max_component(glm::abs(map.radiance(map.texel_centre(face, i + 1, j)) -
+                                                                 map.radiance(map.texel_centre(face, i, j)))));
+    ASSERT_GT(texel_jump, 0.0f) << "the test sky must vary along the row";
+    float step_jump = 0;
+    glm::vec3 prev = map.radiance(CubeMap::direction(face, -0.9f, b));
+    for (float a = -0.9f + da; a <= 0.9f; a += da) {
+        const glm::vec3 L = map.radiance(CubeMap::direction(face, a, b));
+        step_jump = std::max(step_jump, max_component(glm::abs(L - prev)));
+        prev = L;
+    }
+    EXPECT_LT(step_jump, 2 * (da / texel) * texel_jump) << "largest step " << step_jump << ", texel difference " << texel_jump;
 }
 
 // A map of 12 decades of dynamic range: each block's density is stored as a
@@ -359,4 +393,24 @@ TEST(CubeMap, RejectsSizesThatAreNotPowersOfTwo) {
             EXPECT_NE(std::string(e.what()).find("powers of two"), std::string::npos) << e.what();
         }
     }
+}
+
+// Texels are read four halves at a time (F16C where the build has it). The
+// render threads flush denormals to zero; the stored radiances include half
+// subnormals (dim texels relative to the map's maximum), which must still
+// read as their exact values: every half in [0, 1], in each of the four
+// positions, under FTZ/DAZ, against the integer conversion.
+TEST(CubeMap, FourHalfConversionIsExactUnderFlushToZero) {
+    const unsigned csr = _mm_getcsr();
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+    int mismatched = 0;
+    for (uint32_t h = 0; h <= 0x3C00u; ++h)
+        for (int lane = 0; lane < 4; ++lane) {
+            const half4::f4 v = half4::to_float(uint64_t(h) << (16 * lane) | uint64_t(0x3C00u) << (16 * ((lane + 1) % 4)));
+            mismatched += v[lane] != half_to_float(h) || v[(lane + 1) % 4] != 1.0f;
+        }
+    _mm_setcsr(csr);
+    EXPECT_EQ(mismatched, 0);
+    EXPECT_GT(half_to_float(1), 0.0f);  // the smallest subnormal half is not zero
 }

@@ -114,6 +114,32 @@ double CubeMap::texel_solid_angle(int i, int j) const {
            corner_solid_angle(a0, b0);
 }
 
+inline CubeMap::Footprint CubeMap::footprint(int face, float X, float Y) const {
+    // Texel i's centre is at X = i + 1/2: the corners are i0 = floor(X - 1/2)
+    // and i0 + 1, i.e. int(X + 1/2) - 1 and int(X + 1/2) (X + 1/2 > 0).
+    // The weight clamps keep NaN and rounding inside, as locate's clamps do.
+    const float xh = X + 0.5f, yh = Y + 0.5f;
+    const int ip = int(xh), jp = int(yh);
+    const float tx = std::min(1.0f, std::max(0.0f, xh - float(ip))), ty = std::min(1.0f, std::max(0.0f, yh - float(jp)));
+    const int i0 = std::clamp(ip, 1, n_) - 1, i1 = std::clamp(ip, 0, n_ - 1);
+    const int j0 = std::clamp(jp, 1, n_) - 1, j1 = std::clamp(jp, 0, n_ - 1);
+    return {(((face << shift_) + j0) << shift_) + i0, i1 - i0, (j1 - j0) << shift_, tx, ty};
+}
+
+inline glm::vec3 CubeMap::radiance_at(const Footprint& fp) const {
+    const uint64_t* t = &texels_[size_t(fp.corner)];
+    const half4::f4 a = half4::to_float(t[0]), b = half4::to_float(t[fp.di]), c = half4::to_float(t[fp.dj]),
+                    d = half4::to_float(t[fp.dj + fp.di]);
+    const float sx = 1 - fp.tx, sy = 1 - fp.ty;
+    const half4::f4 L = half_scale_ * (sy * (sx * a + fp.tx * b) + fp.ty * (sx * c + fp.tx * d));
+    return {L[0], L[1], L[2]};
+}
+
+inline void CubeMap::prefetch(const Footprint& fp) const {
+    __builtin_prefetch(&texels_[size_t(fp.corner)]);
+    __builtin_prefetch(&texels_[size_t(fp.corner + fp.dj)]);
+}
+
 // The major axis as an index, not branches: escaped rays come from every
 // direction, and a mispredicted axis costs more than the lookup itself.
 inline CubeMap::Ref CubeMap::locate(const glm::vec3& d) const {
@@ -124,24 +150,20 @@ inline CubeMap::Ref CubeMap::locate(const glm::vec3& d) const {
     const float major = c[k], p = c[kNext[k]], q = c[kAfter[k]];
     const int face = 2 * k + (major < 0);
     const float inv = 1 / std::abs(major), h = 0.5f * float(n_), s = inv * h;
-    // (a + 1) n/2 with a = p / |major|; the clamps keep rounding (and NaN) inside.
-    const int i = std::clamp(int(p * s + h), 0, n_ - 1), j = std::clamp(int(q * s + h), 0, n_ - 1);
-    return {(((face << shift_) + j) << shift_) + i, inv};
+    // X = (a + 1) n/2 with a = p / |major|; the clamps keep rounding (and NaN) inside.
+    const float X = p * s + h, Y = q * s + h;
+    const int i = std::clamp(int(X), 0, n_ - 1), j = std::clamp(int(Y), 0, n_ - 1);
+    return {(((face << shift_) + j) << shift_) + i, inv, footprint(face, X, Y)};
 }
 
 inline float CubeMap::texel_pdf(uint64_t h) const { return half_to_float(uint32_t(h >> 48)) * pdf_scale_; }
-
-inline glm::vec3 CubeMap::texel_radiance(uint64_t h) const {
-    return half_scale_ * glm::vec3(half_to_float(uint32_t(h) & 0xFFFFu), half_to_float(uint32_t(h >> 16) & 0xFFFFu),
-                                   half_to_float(uint32_t(h >> 32) & 0xFFFFu));
-}
 
 CubeMap::Texel CubeMap::texel(const glm::vec3& dir) const {
     const Ref r = locate(dir);
     return {r.texel >> (2 * shift_), r.texel & (n_ - 1), (r.texel >> shift_) & (n_ - 1)};
 }
 
-glm::vec3 CubeMap::radiance(const glm::vec3& dir) const { return texel_radiance(texels_[size_t(locate(dir).texel)]); }
+glm::vec3 CubeMap::radiance(const glm::vec3& dir) const { return radiance_at(locate(dir).fp); }
 
 float CubeMap::pdf(const glm::vec3& dir) const {
     const Ref r = locate(dir);
@@ -150,62 +172,67 @@ float CubeMap::pdf(const glm::vec3& dir) const {
 
 glm::vec3 CubeMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
     const Ref r = locate(dir);
-    const uint64_t h = texels_[size_t(r.texel)];
-    *pdf = texel_pdf(h) * (r.inv_major * r.inv_major * r.inv_major);
-    return texel_radiance(h);
+    *pdf = texel_pdf(texels_[size_t(r.texel)]) * (r.inv_major * r.inv_major * r.inv_major);
+    return radiance_at(r.fp);
 }
 
-inline int CubeMap::sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian) const {
+inline int CubeMap::sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian, Footprint* fp) const {
     float grid_pdf;  // unused: the block's density is what the texel holds
     const glm::vec2 uv = dist_->sample(u, &grid_pdf);
     const float fv = 6 * uv.y;
     const int face = std::min(int(fv), 5);
     const float su = uv.x, sv = fv - float(face);  // (a + 1) / 2, (b + 1) / 2
-    const int i = std::min(int(su * float(n_)), n_ - 1), j = std::min(int(sv * float(n_)), n_ - 1);
+    const float X = su * float(n_), Y = sv * float(n_);
+    const int i = std::min(int(X), n_ - 1), j = std::min(int(Y), n_ - 1);
     const glm::vec3 e = face_point(face, 2 * su - 1, 2 * sv - 1);
     const float len2 = glm::dot(e, e), len = std::sqrt(len2);
     *jacobian = len2 * len;
     *dir = e * (1 / len);
+    *fp = footprint(face, X, Y);
     return (((face << shift_) + j) << shift_) + i;
 }
 
 glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
     glm::vec3 dir;
     float jacobian;
+    Footprint fp;
     // The block's (a, b) density times the Jacobian (1 + a² + b²)^{3/2}. From the
     // texel pdf() reads, not the CDF steps (equal up to their rounding, ~1e-5):
     // a sample and a ray escaping along it then get the same density.
-    const uint64_t h = texels_[size_t(sample_texel(u, &dir, &jacobian))];
+    const uint64_t h = texels_[size_t(sample_texel(u, &dir, &jacobian, &fp))];
     *pdf = texel_pdf(h) * jacobian;
-    *L = texel_radiance(h);
+    *L = radiance_at(fp);
     return dir;
 }
 
 void CubeMap::sample_many(int n, const glm::vec2* u, glm::vec3* dirs, float* pdf, glm::vec3* L) const {
     int index[kBatch];
+    Footprint fp[kBatch];
     for (int k0 = 0; k0 < n; k0 += kBatch) {
         const int m = std::min(kBatch, n - k0);
         for (int k = 0; k < m; ++k) {
-            index[k] = sample_texel(u[k0 + k], &dirs[k0 + k], &pdf[k0 + k]);  // pdf holds the Jacobian until read
-            __builtin_prefetch(&texels_[size_t(index[k])]);
+            // pdf holds the Jacobian until read
+            index[k] = sample_texel(u[k0 + k], &dirs[k0 + k], &pdf[k0 + k], &fp[k]);
+            prefetch(fp[k]);
         }
         for (int k = 0; k < m; ++k) {
-            const uint64_t h = texels_[size_t(index[k])];
-            pdf[k0 + k] *= texel_pdf(h);
-            L[k0 + k] = texel_radiance(h);
+            pdf[k0 + k] *= texel_pdf(texels_[size_t(index[k])]);
+            L[k0 + k] = radiance_at(fp[k]);
         }
     }
 }
 
 // locate() of the lanes [0, n), n a multiple of 8, eight at a time: the
 // same operations lane by lane (selects for the major axis), so the same
-// texels and 1 / |d[k]| (this file is built without fused multiply-adds,
-// which the compiler could form differently in the two).
+// texels, 1 / |d[k]| and footprints (this file is built without fused
+// multiply-adds, which the compiler could form differently in the two).
 void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float* dz, int32_t* texel,
-                           float* inv_major) const {
+                           float* inv_major, Footprint* fp) const {
     using simd::f8;
     using simd::i8;
     const float h = 0.5f * float(n_);
+    const i8 zero_i = i8{}, one_i = zero_i + 1, n_i = zero_i + n_, hi = zero_i + (n_ - 1);
+    auto clamp = [](i8 v, i8 lo, i8 up) { return v < lo ? lo : (up < v ? up : v); };  // std::clamp
     for (int k = 0; k < n; k += 8) {
         const f8 x = simd::load(dx + k), y = simd::load(dy + k), z = simd::load(dz + k);
         const f8 ax = simd::abs(x), ay = simd::abs(y), az = simd::abs(z);
@@ -216,30 +243,39 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
         const i8 axis = 2 + 2 * x_major + y_major;  // masks are -1: 0 for x, 1 for y, 2 for z
         const i8 face = 2 * axis - (major < 0.0f);
         const f8 inv = 1.0f / simd::abs(major), s = inv * h;
-        const i8 hi = i8{} + (n_ - 1);
-        i8 i = __builtin_convertvector(p * s + h, i8), j = __builtin_convertvector(q * s + h, i8);
-        i = i < 0 ? i8{} : (hi < i ? hi : i);  // std::clamp
-        j = j < 0 ? i8{} : (hi < j ? hi : j);
+        const f8 X = p * s + h, Y = q * s + h;
+        const i8 i = clamp(__builtin_convertvector(X, i8), zero_i, hi);
+        const i8 j = clamp(__builtin_convertvector(Y, i8), zero_i, hi);
         const i8 t = (((face << shift_) + j) << shift_) + i;
         std::memcpy(texel + k, &t, sizeof t);
         simd::store(inv_major + k, inv);
+        // footprint()
+        const f8 xh = X + 0.5f, yh = Y + 0.5f;
+        const i8 ip = __builtin_convertvector(xh, i8), jp = __builtin_convertvector(yh, i8);
+        const f8 one = simd::splat(1.0f), zero = simd::splat(0.0f);
+        const f8 tx = simd::min(one, simd::max(zero, xh - __builtin_convertvector(ip, f8)));
+        const f8 ty = simd::min(one, simd::max(zero, yh - __builtin_convertvector(jp, f8)));
+        const i8 i0 = clamp(ip, one_i, n_i) - 1, i1 = clamp(ip, zero_i, hi);
+        const i8 j0 = clamp(jp, one_i, n_i) - 1, j1 = clamp(jp, zero_i, hi);
+        const i8 corner = (((face << shift_) + j0) << shift_) + i0, di = i1 - i0, dj = (j1 - j0) << shift_;
+        for (int l = 0; l < 8; ++l) fp[k + l] = {corner[l], di[l], dj[l], tx[l], ty[l]};
     }
 }
 
 void CubeMap::radiance_pdf_many(int n, const glm::vec3* dirs, glm::vec3* L, float* pdf) const {
     float dx[kBatch], dy[kBatch], dz[kBatch], inv[kBatch];
     int32_t texel[kBatch];
+    Footprint fp[kBatch];
     simd::for_chunks<kBatch>(n, [&](int base, int m, int m8) {
         for (int k = 0; k < m8; ++k) {
             const glm::vec3& d = dirs[base + std::min(k, m - 1)];
             dx[k] = d.x; dy[k] = d.y; dz[k] = d.z;
         }
-        locate_lanes(m8, dx, dy, dz, texel, inv);
-        for (int k = 0; k < m; ++k) __builtin_prefetch(&texels_[size_t(texel[k])]);
+        locate_lanes(m8, dx, dy, dz, texel, inv, fp);
+        for (int k = 0; k < m; ++k) prefetch(fp[k]);
         for (int k = 0; k < m; ++k) {
-            const uint64_t t = texels_[size_t(texel[k])];
-            pdf[base + k] = texel_pdf(t) * (inv[k] * inv[k] * inv[k]);
-            L[base + k] = texel_radiance(t);
+            pdf[base + k] = texel_pdf(texels_[size_t(texel[k])]) * (inv[k] * inv[k] * inv[k]);
+            L[base + k] = radiance_at(fp[k]);
         }
     });
 }

@@ -21,7 +21,12 @@
 // map's maximum (relative error <= 2^-11, and sampling and lookups see the
 // same stored values), and each texel carries its block's density in its
 // fourth half (the CDF is built from those rounded densities): 8 bytes a
-// texel, one load per lookup or sample; 6×64×64 texels take 192 KB.
+// texel; 6×64×64 texels take 192 KB.
+// Radiance between texel centres is bilinear in (a, b) over the four
+// nearest texels of the face (clamped at its edges): seen directly, a sky
+// of 1.4° texels looked up nearest showed their steps as bands. Lookups and
+// samples use the same interpolation, so light sampling and escaped rays
+// estimate one radiance function (the density stays the blocks').
 #pragma once
 
 #include "render/distribution.h"
@@ -44,7 +49,7 @@ public:
     float pdf(const glm::vec3& dir) const;  // solid angle
     // radiance(dir) and pdf(dir) from one lookup (escaped rays need both).
     glm::vec3 radiance_pdf(const glm::vec3& dir, float* pdf) const;
-    // Direction with solid-angle density *pdf, and its texel's radiance.
+    // Direction with solid-angle density *pdf, and its radiance.
     glm::vec3 sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const;
     // The same for n directions or samples at once: in chunks of kBatch,
     // every texel's read is started before the first is used (the misses
@@ -67,15 +72,25 @@ public:
     double texel_solid_angle(int i, int j) const;
 
 private:
-    // A direction's texel index and 1 / |d[k]|.
-    struct Ref { int texel; float inv_major; };
+    // The texels radiance is interpolated from at a point of a face: the
+    // lower corner's index, the steps to the next column and row (0 where
+    // the face's edge clamps them), and the weights of the next ones.
+    struct Footprint { int corner, di, dj; float tx, ty; };
+    // Footprint at X = (a + 1) n/2, Y = (b + 1) n/2 (texel units) on `face`.
+    Footprint footprint(int face, float X, float Y) const;
+    // A direction's texel index (whose block density is the pdf), 1 / |d[k]|
+    // and footprint.
+    struct Ref { int texel; float inv_major; Footprint fp; };
     Ref locate(const glm::vec3& d) const;
     // locate() of n directions (x, y, z apart), n a multiple of 8, in SIMD.
-    void locate_lanes(int n, const float* dx, const float* dy, const float* dz, int32_t* texel, float* inv_major) const;
-    // sample() up to its texel read: the texel index, the unit direction and
-    // the Jacobian |d[k]|^-3 = (1 + a² + b²)^{3/2}.
-    int sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian) const;
-    glm::vec3 texel_radiance(uint64_t texel) const;
+    void locate_lanes(int n, const float* dx, const float* dy, const float* dz, int32_t* texel, float* inv_major,
+                      Footprint* fp) const;
+    // sample() up to its texel reads: the texel index, the unit direction,
+    // the Jacobian |d[k]|^-3 = (1 + a² + b²)^{3/2} and the footprint.
+    int sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian, Footprint* fp) const;
+    // Bilinear radiance over a footprint's four texels.
+    glm::vec3 radiance_at(const Footprint& fp) const;
+    void prefetch(const Footprint& fp) const;
     float texel_pdf(uint64_t texel) const;  // its block's density per unit (a, b) area
     int n_, shift_, block_shift_;   // n = 2^shift_, B = 2^block_shift_
     // R, G, B halves of L / half_scale_, then the half of the block's density

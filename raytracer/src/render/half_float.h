@@ -7,6 +7,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__F16C__)
+#include <immintrin.h>
+#endif
+
 namespace snowfx::render {
 
 inline uint16_t half_from_unit(float v) {
@@ -31,5 +35,22 @@ inline float half_to_float(uint32_t h) {
     std::memcpy(&f, &b, 4);
     return f;
 }
+
+// Four halves packed in 64 bits (a cube-map texel: R, G, B, density) as
+// four floats: one instruction with F16C (x86-64-v3), which converts half
+// subnormals exactly whatever the render threads' denormals-are-zero mode
+// (tests/render/test_cube_map.cpp checks every half in [0, 1] against
+// half_to_float under FTZ/DAZ); half_to_float per lane without it.
+namespace half4 {
+typedef float f4 __attribute__((vector_size(16)));
+inline f4 to_float(uint64_t h) {
+#if defined(__F16C__)
+    return f4(_mm_cvtph_ps(_mm_cvtsi64_si128(int64_t(h))));
+#else
+    return f4{half_to_float(uint32_t(h) & 0xFFFFu), half_to_float(uint32_t(h >> 16) & 0xFFFFu),
+              half_to_float(uint32_t(h >> 32) & 0xFFFFu), half_to_float(uint32_t(h >> 48))};
+#endif
+}
+}  // namespace half4
 
 }  // namespace snowfx::render
