@@ -189,6 +189,29 @@ TEST(CubeMap, RadianceIsContinuousBetweenTexelCentres) {
     EXPECT_LT(step_jump, 2 * (da / texel) * texel_jump) << "largest step " << step_jump << ", texel difference " << texel_jump;
 }
 
+// Black below a bright cap (y > 0.6, no texel or block boundary aligned to
+// it): interpolated radiance reaches half a texel past the cap's last lit
+// texels, and the density must reach there too (else light sampling alone
+// would miss that light). Every uniformly drawn direction with radiance has
+// a density.
+TEST(CubeMap, DensityIsPositiveWhereverRadianceIs) {
+    const CubeMap map(32, 4, [](const glm::vec3& d) { return d.y > 0.6f ? glm::vec3(5) : glm::vec3(0); });
+    std::mt19937 rng(9);
+    int lit = 0, lit_without_density = 0, rim = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const glm::vec3 d = uniform_direction(rng);
+        float pdf;
+        const glm::vec3 L = map.radiance_pdf(d, &pdf);
+        if (max_component(L) > 0) {
+            ++lit;
+            lit_without_density += !(pdf > 0);
+            rim += d.y <= 0.6f;
+        }
+    }
+    ASSERT_GT(rim, 100) << "the test needs lit directions outside the cap (the interpolation's reach)";
+    EXPECT_EQ(lit_without_density, 0) << "of " << lit << " lit directions";
+}
+
 // A map of 12 decades of dynamic range: each block's density is stored as a
 // half relative to the largest (the dim blocks' round to 0) and the CDF is
 // built from the stored values, so sampling never lands where pdf() is 0,

@@ -51,7 +51,6 @@ CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec
         for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = texel_solid_angle(i, j);
 
     std::vector<glm::vec3> L(size_t(6) * n * n);
-    std::vector<float> weight(size_t(6) * bps * bps, 0.0f);  // per block: Σ max component · dω
     double lum = 0, total_omega = 0;
     float max_value = 0;
     for (int face = 0; face < 6; ++face)
@@ -63,10 +62,23 @@ CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec
                 lum += w * luminance(L[t]);
                 total_omega += w;
                 max_value = std::max(max_value, max_component(L[t]));
-                weight[(size_t(face) * bps + (j >> block_shift_)) * bps + (i >> block_shift_)] +=
-                    float(w * max_component(L[t]));
             }
     mean_luminance_ = float(lum / total_omega);
+    // Per block: Σ over its texels of dω · the largest max component of the
+    // texel and its in-face neighbours: the interpolated radiance reaches
+    // half a texel into a black neighbour, and the density must not be 0
+    // where it is not.
+    std::vector<float> weight(size_t(6) * bps * bps, 0.0f);
+    for (int face = 0; face < 6; ++face)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                float m = 0;
+                for (int jj = std::max(j - 1, 0); jj <= std::min(j + 1, n - 1); ++jj)
+                    for (int ii = std::max(i - 1, 0); ii <= std::min(i + 1, n - 1); ++ii)
+                        m = std::max(m, max_component(L[(size_t(face) * n + jj) * n + ii]));
+                weight[(size_t(face) * bps + (j >> block_shift_)) * bps + (i >> block_shift_)] +=
+                    float(omega[size_t(j) * n + i] * m);
+            }
 
     // The grid's (u, v) ∈ [0, 1)² is (a, face + b) scaled: (a, b) area 6 · 4 = 24.
     // Each block's density (∝ its weight) goes into its texels' spare 16

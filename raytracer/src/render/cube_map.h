@@ -13,7 +13,8 @@
 //   dω = da db / (1 + a² + b²)^{3/2} = |d[k]|³ da db.
 // Sampling: the density is piecewise constant in (a, b) over blocks of
 // sampling_block² texels (the sky is smooth: the tables stay in cache), each
-// block weighted by Σ max component · solid angle of its texels; the
+// block weighted by Σ max component · solid angle of its texels (each
+// texel's the largest of its 3×3 in-face neighbourhood: see below); the
 // solid-angle density is then p(a, b) · (1 + a² + b²)^{3/2} = p(a, b) / |d[k]|³,
 // so sample() and pdf() see the same density exactly. The six faces' blocks are
 // stacked as one grid of (n/B) × (6n/B) for a marginal/conditional CDF
@@ -26,7 +27,8 @@
 // nearest texels of the face (clamped at its edges): seen directly, a sky
 // of 1.4° texels looked up nearest showed their steps as bands. Lookups and
 // samples use the same interpolation, so light sampling and escaped rays
-// estimate one radiance function (the density stays the blocks').
+// estimate one radiance function (the density stays the blocks', and is
+// not 0 where the interpolation reaches from a lit texel into a black one).
 #pragma once
 
 #include "render/distribution.h"

@@ -21,12 +21,25 @@ EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampli
         }
     }
     mean_luminance_ = weight > 0 ? float(lum / weight) : 0.0f;
-    // Density ∝ max component · the texel's solid angle.
+    // Density ∝ the largest max component of the texel and its eight
+    // neighbours (columns wrap, rows clamp) · the texel's solid angle: the
+    // interpolated radiance reaches half a texel into a black neighbour, and
+    // the density must not be 0 where it is not.
     if (importance_) {
-        std::vector<float> f(size_t(w) * h, 0.0f);
+        std::vector<float> m(size_t(w) * h), f(size_t(w) * h, 0.0f);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) m[size_t(y) * w + x] = std::max(0.0f, max_component(img.texel(x, y)));
         for (int y = 0; y < h; ++y) {
             const float s = float(row_weight(y));
-            for (int x = 0; x < w; ++x) f[size_t(y) * w + x] = std::max(0.0f, max_component(img.texel(x, y))) * s;
+            for (int x = 0; x < w; ++x) {
+                float v = 0;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int yy = std::clamp(y + dy, 0, h - 1), xx = (x + dx + w) % w;
+                        v = std::max(v, m[size_t(yy) * w + xx]);
+                    }
+                f[size_t(y) * w + x] = v * s;
+            }
         }
         dist_ = std::make_unique<Distribution2D>(f, w, h);
     }
@@ -51,6 +64,21 @@ inline const EnvironmentMap::Texel& EnvironmentMap::texel_at(glm::vec2 uv) const
     return texels_[size_t(y) * width_ + x];
 }
 
+// Texel (x, y)'s centre is at ((x + 1/2) / w, (y + 1/2) / h): the corners
+// around uv are int(u w + 1/2) - 1 and int(u w + 1/2) (u w + 1/2 > 0),
+// columns wrapping (φ is periodic), rows clamped at the poles.
+inline glm::vec3 EnvironmentMap::radiance_at(glm::vec2 uv) const {
+    const float xh = uv.x * float(width_) + 0.5f, yh = uv.y * float(height_) + 0.5f;
+    const int ip = std::clamp(int(xh), 0, width_), jp = int(yh);  // the clamp keeps NaN inside
+    const float tx = std::min(1.0f, std::max(0.0f, xh - float(ip))), ty = std::min(1.0f, std::max(0.0f, yh - float(jp)));
+    const int x0 = ip == 0 ? width_ - 1 : std::min(ip, width_) - 1, x1 = ip >= width_ ? 0 : ip;
+    const int y0 = std::clamp(jp, 1, height_) - 1, y1 = std::clamp(jp, 0, height_ - 1);
+    const Texel* r0 = &texels_[size_t(y0) * width_];
+    const Texel* r1 = &texels_[size_t(y1) * width_];
+    const float sx = 1 - tx, sy = 1 - ty;
+    return sy * (sx * r0[x0].L + tx * r0[x1].L) + ty * (sx * r1[x0].L + tx * r1[x1].L);
+}
+
 // sin θ of a unit direction as √(x² + z²): √(1 - y²) cancels near the poles
 // (relative error ~1e-3 in the first row), and the pdf of an escaped ray must
 // match the one its sample was drawn with.
@@ -63,14 +91,14 @@ inline float EnvironmentMap::pdf_uv(float bin_pdf, const glm::vec3& d) const {
     return s > 0 ? bin_pdf / (2 * kPi * kPi * s) : 0;
 }
 
-glm::vec3 EnvironmentMap::radiance(const glm::vec3& dir) const { return texel_at(to_uv(dir)).L; }
+glm::vec3 EnvironmentMap::radiance(const glm::vec3& dir) const { return radiance_at(to_uv(dir)); }
 
 float EnvironmentMap::pdf(const glm::vec3& dir) const { return pdf_uv(texel_at(to_uv(dir)).pdf, dir); }
 
 glm::vec3 EnvironmentMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
-    const Texel& t = texel_at(to_uv(dir));
-    *pdf = pdf_uv(t.pdf, dir);
-    return t.L;
+    const glm::vec2 uv = to_uv(dir);
+    *pdf = pdf_uv(texel_at(uv).pdf, dir);
+    return radiance_at(uv);
 }
 
 glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
@@ -87,7 +115,7 @@ glm::vec3 EnvironmentMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
     fast::sincos(kPi * uv.y, &s, &c);
     *pdf = s > 0 ? map_pdf / (2 * kPi * kPi * s) : 0;
     fast::sincos(phi, &sp, &cp);
-    *L = texel_at(uv).L;
+    *L = radiance_at(uv);
     return {s * sp, c, s * cp};
 }
 
