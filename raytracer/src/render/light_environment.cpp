@@ -1,5 +1,5 @@
 // "environment": HDR latitude-longitude map (see env_map.h for the mapping),
-// importance sampled.
+// radiance bilinear between texel centres, importance sampled.
 //   file                 Path    image (EXR, HDR, ...), required
 //   colorspace           String  OCIO colour space of the file   default "Linear Rec.709"
 //   intensity            Float   multiplier                      default 1

@@ -11,7 +11,9 @@
 // 6 faces of 64×64 texels (cube_map.h: no trig per lookup or sample;
 // half-float radiance; texels of 1.8° at a face centre, 0.8° at its corners,
 // 1.3° as the root of the mean solid angle, against 1.1° for the 256×128
-// equal-area map it replaced), importance sampled by 4×4-texel blocks.
+// equal-area map it replaced; radiance bilinear between texel centres, so
+// the sky seen directly shows no texel bands), importance sampled by
+// 4×4-texel blocks.
 #include "render/light_sky.h"
 
 #include "render/cube_map.h"
