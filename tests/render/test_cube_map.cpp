@@ -189,6 +189,29 @@ TEST(CubeMap, RadianceIsContinuousBetweenTexelCentres) {
     EXPECT_LT(step_jump, 2 * (da / texel) * texel_jump) << "largest step " << step_jump << ", texel difference " << texel_jump;
 }
 
+// Nor its cube's edges: along an arc of elevation 20° from azimuth 25° to
+// 65° (across the edge between the +z and +x faces at 45°, in steps of
+// 1e-4 rad) no step may change the radiance by more than 5 % of what it
+// changes over 0.03 rad (1.5 texels) there. A lookup clamped at each face's
+// edge steps there by about a texel's difference.
+TEST(CubeMap, RadianceIsContinuousAcrossCubeEdges) {
+    const CubeMap map(64, 4, test_sky());
+    const float el = 20 * float(kPiD) / 180, dphi = 1e-4f;
+    auto dir = [&](float az) { return glm::vec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)); };
+    const float az0 = 25 * float(kPiD) / 180, az1 = 65 * float(kPiD) / 180;
+    ASSERT_NE(map.texel(dir(az0)).face, map.texel(dir(az1)).face) << "the arc must cross a cube edge";
+    float step_jump = 0, texel_jump = 0;
+    glm::vec3 prev = map.radiance(dir(az0));
+    for (float az = az0 + dphi; az <= az1; az += dphi) {
+        const glm::vec3 L = map.radiance(dir(az));
+        step_jump = std::max(step_jump, max_component(glm::abs(L - prev)));
+        texel_jump = std::max(texel_jump, max_component(glm::abs(map.radiance(dir(az + 0.03f)) - L)));
+        prev = L;
+    }
+    ASSERT_GT(texel_jump, 0.0f) << "the test sky must vary along the arc";
+    EXPECT_LT(step_jump, 0.05f * texel_jump) << "largest step " << step_jump << ", over 0.03 rad " << texel_jump;
+}
+
 // Black below a bright cap (y > 0.6, no texel or block boundary aligned to
 // it): interpolated radiance reaches half a texel past the cap's last lit
 // texels, and the density must reach there too (else light sampling alone

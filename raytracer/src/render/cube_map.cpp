@@ -43,39 +43,41 @@ CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec
     const auto power_of_two = [](int v) { return v >= 1 && (v & (v - 1)) == 0; };
     if (!power_of_two(face_size) || !power_of_two(sampling_block) || sampling_block > face_size)
         throw std::invalid_argument("cube map: face size and sampling block must be powers of two, block <= face size");
-    shift_ = log2_exact(face_size);
     block_shift_ = log2_exact(sampling_block);
+    p_ = n_ + 2;
     const int n = n_, bps = face_size >> block_shift_;  // blocks per face side
     std::vector<double> omega(size_t(n) * n);
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) omega[size_t(j) * n + i] = texel_solid_angle(i, j);
 
-    std::vector<glm::vec3> L(size_t(6) * n * n);
+    // Every face's texels and its border ring (i or j = -1 or n: centres
+    // continued past the edge, on the neighbouring faces).
+    std::vector<glm::vec3> L(size_t(6) * p_ * p_);
     double lum = 0, total_omega = 0;
     float max_value = 0;
     for (int face = 0; face < 6; ++face)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-                const size_t t = (size_t(face) * n + j) * n + i;
+        for (int j = -1; j <= n; ++j)
+            for (int i = -1; i <= n; ++i) {
+                const size_t t = padded(face, i, j);
                 L[t] = glm::max(radiance(texel_centre(face, i, j)), glm::vec3(0));
+                max_value = std::max(max_value, max_component(L[t]));
+                if (i < 0 || j < 0 || i == n || j == n) continue;
                 const double w = omega[size_t(j) * n + i];
                 lum += w * luminance(L[t]);
                 total_omega += w;
-                max_value = std::max(max_value, max_component(L[t]));
             }
     mean_luminance_ = float(lum / total_omega);
     // Per block: Σ over its texels of dω · the largest max component of the
-    // texel and its in-face neighbours: the interpolated radiance reaches
-    // half a texel into a black neighbour, and the density must not be 0
-    // where it is not.
+    // texel and its eight neighbours (the border ring included): the
+    // interpolated radiance reaches half a texel into a black neighbour, and
+    // the density must not be 0 where it is not.
     std::vector<float> weight(size_t(6) * bps * bps, 0.0f);
     for (int face = 0; face < 6; ++face)
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
                 float m = 0;
-                for (int jj = std::max(j - 1, 0); jj <= std::min(j + 1, n - 1); ++jj)
-                    for (int ii = std::max(i - 1, 0); ii <= std::min(i + 1, n - 1); ++ii)
-                        m = std::max(m, max_component(L[(size_t(face) * n + jj) * n + ii]));
+                for (int jj = j - 1; jj <= j + 1; ++jj)
+                    for (int ii = i - 1; ii <= i + 1; ++ii) m = std::max(m, max_component(L[padded(face, ii, jj)]));
                 weight[(size_t(face) * bps + (j >> block_shift_)) * bps + (i >> block_shift_)] +=
                     float(omega[size_t(j) * n + i] * m);
             }
@@ -103,13 +105,15 @@ CubeMap::CubeMap(int face_size, int sampling_block, const std::function<glm::vec
     half_scale_ = max_value > 0 ? max_value : 1.0f;
     texels_.resize(L.size());
     for (int face = 0; face < 6; ++face)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-                const size_t t = (size_t(face) * n + j) * n + i;
+        for (int j = -1; j <= n; ++j)
+            for (int i = -1; i <= n; ++i) {
+                const size_t t = padded(face, i, j);
                 const glm::vec3 v = L[t] / half_scale_;
-                const size_t block = (size_t(face) * bps + (j >> block_shift_)) * bps + (i >> block_shift_);
+                const bool inside = i >= 0 && j >= 0 && i < n && j < n;  // the ring carries no density
+                const uint16_t density =
+                    inside ? block_half[(size_t(face) * bps + (j >> block_shift_)) * bps + (i >> block_shift_)] : 0;
                 texels_[t] = uint64_t(half_from_unit(v.x)) | uint64_t(half_from_unit(v.y)) << 16 |
-                             uint64_t(half_from_unit(v.z)) << 32 | uint64_t(block_half[block]) << 48;
+                             uint64_t(half_from_unit(v.z)) << 32 | uint64_t(density) << 48;
             }
 }
 
@@ -128,20 +132,19 @@ double CubeMap::texel_solid_angle(int i, int j) const {
 
 inline CubeMap::Footprint CubeMap::footprint(int face, float X, float Y) const {
     // Texel i's centre is at X = i + 1/2: the corners are i0 = floor(X - 1/2)
-    // and i0 + 1, i.e. int(X + 1/2) - 1 and int(X + 1/2) (X + 1/2 > 0).
-    // The weight clamps keep NaN and rounding inside, as locate's clamps do.
+    // and i0 + 1, i.e. int(X + 1/2) - 1 ∈ [-1, n - 1] (X + 1/2 > 0), the
+    // border ring holding i0 = -1 and i0 + 1 = n. The clamps keep NaN and
+    // rounding inside, as locate's do.
     const float xh = X + 0.5f, yh = Y + 0.5f;
-    const int ip = int(xh), jp = int(yh);
+    const int ip = std::clamp(int(xh), 0, n_), jp = std::clamp(int(yh), 0, n_);
     const float tx = std::min(1.0f, std::max(0.0f, xh - float(ip))), ty = std::min(1.0f, std::max(0.0f, yh - float(jp)));
-    const int i0 = std::clamp(ip, 1, n_) - 1, i1 = std::clamp(ip, 0, n_ - 1);
-    const int j0 = std::clamp(jp, 1, n_) - 1, j1 = std::clamp(jp, 0, n_ - 1);
-    return {(((face << shift_) + j0) << shift_) + i0, i1 - i0, (j1 - j0) << shift_, tx, ty};
+    return {int(padded(face, ip - 1, jp - 1)), tx, ty};
 }
 
 inline glm::vec3 CubeMap::radiance_at(const Footprint& fp) const {
     const uint64_t* t = &texels_[size_t(fp.corner)];
-    const half4::f4 a = half4::to_float(t[0]), b = half4::to_float(t[fp.di]), c = half4::to_float(t[fp.dj]),
-                    d = half4::to_float(t[fp.dj + fp.di]);
+    const half4::f4 a = half4::to_float(t[0]), b = half4::to_float(t[1]), c = half4::to_float(t[p_]),
+                    d = half4::to_float(t[p_ + 1]);
     const float sx = 1 - fp.tx, sy = 1 - fp.ty;
     const half4::f4 L = half_scale_ * (sy * (sx * a + fp.tx * b) + fp.ty * (sx * c + fp.tx * d));
     return {L[0], L[1], L[2]};
@@ -149,7 +152,7 @@ inline glm::vec3 CubeMap::radiance_at(const Footprint& fp) const {
 
 inline void CubeMap::prefetch(const Footprint& fp) const {
     __builtin_prefetch(&texels_[size_t(fp.corner)]);
-    __builtin_prefetch(&texels_[size_t(fp.corner + fp.dj)]);
+    __builtin_prefetch(&texels_[size_t(fp.corner + p_)]);
 }
 
 // The major axis as an index, not branches: escaped rays come from every
@@ -165,14 +168,14 @@ inline CubeMap::Ref CubeMap::locate(const glm::vec3& d) const {
     // X = (a + 1) n/2 with a = p / |major|; the clamps keep rounding (and NaN) inside.
     const float X = p * s + h, Y = q * s + h;
     const int i = std::clamp(int(X), 0, n_ - 1), j = std::clamp(int(Y), 0, n_ - 1);
-    return {(((face << shift_) + j) << shift_) + i, inv, footprint(face, X, Y)};
+    return {int(padded(face, i, j)), inv, footprint(face, X, Y)};
 }
 
 inline float CubeMap::texel_pdf(uint64_t h) const { return half_to_float(uint32_t(h >> 48)) * pdf_scale_; }
 
 CubeMap::Texel CubeMap::texel(const glm::vec3& dir) const {
     const Ref r = locate(dir);
-    return {r.texel >> (2 * shift_), r.texel & (n_ - 1), (r.texel >> shift_) & (n_ - 1)};
+    return {r.texel / (p_ * p_), r.texel % p_ - 1, r.texel / p_ % p_ - 1};
 }
 
 glm::vec3 CubeMap::radiance(const glm::vec3& dir) const { return radiance_at(locate(dir).fp); }
@@ -201,7 +204,7 @@ inline int CubeMap::sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian, F
     *jacobian = len2 * len;
     *dir = e * (1 / len);
     *fp = footprint(face, X, Y);
-    return (((face << shift_) + j) << shift_) + i;
+    return int(padded(face, i, j));
 }
 
 glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
@@ -243,7 +246,7 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
     using simd::f8;
     using simd::i8;
     const float h = 0.5f * float(n_);
-    const i8 zero_i = i8{}, one_i = zero_i + 1, n_i = zero_i + n_, hi = zero_i + (n_ - 1);
+    const i8 zero_i = i8{}, n_i = zero_i + n_, hi = zero_i + (n_ - 1);
     auto clamp = [](i8 v, i8 lo, i8 up) { return v < lo ? lo : (up < v ? up : v); };  // std::clamp
     for (int k = 0; k < n; k += 8) {
         const f8 x = simd::load(dx + k), y = simd::load(dy + k), z = simd::load(dz + k);
@@ -258,19 +261,18 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
         const f8 X = p * s + h, Y = q * s + h;
         const i8 i = clamp(__builtin_convertvector(X, i8), zero_i, hi);
         const i8 j = clamp(__builtin_convertvector(Y, i8), zero_i, hi);
-        const i8 t = (((face << shift_) + j) << shift_) + i;
+        const i8 t = (face * p_ + j + 1) * p_ + i + 1;  // padded()
         std::memcpy(texel + k, &t, sizeof t);
         simd::store(inv_major + k, inv);
         // footprint()
         const f8 xh = X + 0.5f, yh = Y + 0.5f;
-        const i8 ip = __builtin_convertvector(xh, i8), jp = __builtin_convertvector(yh, i8);
+        const i8 ip = clamp(__builtin_convertvector(xh, i8), zero_i, n_i);
+        const i8 jp = clamp(__builtin_convertvector(yh, i8), zero_i, n_i);
         const f8 one = simd::splat(1.0f), zero = simd::splat(0.0f);
         const f8 tx = simd::min(one, simd::max(zero, xh - __builtin_convertvector(ip, f8)));
         const f8 ty = simd::min(one, simd::max(zero, yh - __builtin_convertvector(jp, f8)));
-        const i8 i0 = clamp(ip, one_i, n_i) - 1, i1 = clamp(ip, zero_i, hi);
-        const i8 j0 = clamp(jp, one_i, n_i) - 1, j1 = clamp(jp, zero_i, hi);
-        const i8 corner = (((face << shift_) + j0) << shift_) + i0, di = i1 - i0, dj = (j1 - j0) << shift_;
-        for (int l = 0; l < 8; ++l) fp[k + l] = {corner[l], di[l], dj[l], tx[l], ty[l]};
+        const i8 corner = (face * p_ + jp) * p_ + ip;  // padded(face, ip - 1, jp - 1)
+        for (int l = 0; l < 8; ++l) fp[k + l] = {corner[l], tx[l], ty[l]};
     }
 }
 

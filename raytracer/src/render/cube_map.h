@@ -22,13 +22,16 @@
 // map's maximum (relative error <= 2^-11, and sampling and lookups see the
 // same stored values), and each texel carries its block's density in its
 // fourth half (the CDF is built from those rounded densities): 8 bytes a
-// texel; 6×64×64 texels take 192 KB.
+// texel; 6×66×66 texels (with the border below) take 209 KB.
 // Radiance between texel centres is bilinear in (a, b) over the four
-// nearest texels of the face (clamped at its edges): seen directly, a sky
-// of 1.4° texels looked up nearest showed their steps as bands. Lookups and
-// samples use the same interpolation, so light sampling and escaped rays
-// estimate one radiance function (the density stays the blocks', and is
-// not 0 where the interpolation reaches from a lit texel into a black one).
+// nearest texel centres: seen directly, a sky of 1.4° texels looked up
+// nearest showed their steps as bands. Each face carries a border ring of
+// texels baked at its centres continued past the edge (directions on the
+// neighbouring faces), so the interpolation runs up to the edge and the
+// two faces meet without a step. Lookups and samples use the same
+// interpolation, so light sampling and escaped rays estimate one radiance
+// function (the density stays the blocks', and is not 0 where the
+// interpolation reaches from a lit texel into a black one).
 #pragma once
 
 #include "render/distribution.h"
@@ -75,9 +78,9 @@ public:
 
 private:
     // The texels radiance is interpolated from at a point of a face: the
-    // lower corner's index, the steps to the next column and row (0 where
-    // the face's edge clamps them), and the weights of the next ones.
-    struct Footprint { int corner, di, dj; float tx, ty; };
+    // lower corner's index (the others are +1, +p_, +p_ + 1) and the
+    // weights of the next column and row.
+    struct Footprint { int corner; float tx, ty; };
     // Footprint at X = (a + 1) n/2, Y = (b + 1) n/2 (texel units) on `face`.
     Footprint footprint(int face, float X, float Y) const;
     // A direction's texel index (whose block density is the pdf), 1 / |d[k]|
@@ -94,9 +97,11 @@ private:
     glm::vec3 radiance_at(const Footprint& fp) const;
     void prefetch(const Footprint& fp) const;
     float texel_pdf(uint64_t texel) const;  // its block's density per unit (a, b) area
-    int n_, shift_, block_shift_;   // n = 2^shift_, B = 2^block_shift_
+    // Index of texel (i, j) of `face`, i and j in [-1, n] (the border ring).
+    size_t padded(int face, int i, int j) const { return (size_t(face) * p_ + size_t(j + 1)) * p_ + size_t(i + 1); }
+    int n_, p_, block_shift_;   // p = n + 2 (a face with its border), B = 2^block_shift_
     // R, G, B halves of L / half_scale_, then the half of the block's density
-    // / pdf_scale_; (face, j, i) row-major.
+    // / pdf_scale_ (0 on the border); (face, j + 1, i + 1) row-major, p_ × p_ a face.
     std::vector<uint64_t> texels_;
     float half_scale_ = 1, pdf_scale_ = 1;
     std::unique_ptr<Distribution2D> dist_;
