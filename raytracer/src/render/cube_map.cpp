@@ -221,20 +221,24 @@ glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
 }
 
 void CubeMap::sample_many(int n, const glm::vec2* u, glm::vec3* dirs, float* pdf, glm::vec3* L) const {
-    int index[kBatch];
+    float su[kBatch], v[kBatch], jacobian[kBatch], dx[kBatch], dy[kBatch], dz[kBatch];
+    int32_t texel[kBatch];
     Footprint fp[kBatch];
-    for (int k0 = 0; k0 < n; k0 += kBatch) {
-        const int m = std::min(kBatch, n - k0);
-        for (int k = 0; k < m; ++k) {
-            // pdf holds the Jacobian until read
-            index[k] = sample_texel(u[k0 + k], &dirs[k0 + k], &pdf[k0 + k], &fp[k]);
-            prefetch(fp[k]);
+    simd::for_chunks<kBatch>(n, [&](int base, int m, int m8) {
+        for (int k = 0; k < m8; ++k) {  // the CDF's dependent loads, lane by lane
+            float grid_pdf;  // unused: the block's density is what the texel holds
+            const glm::vec2 uv = dist_->sample(u[base + std::min(k, m - 1)], &grid_pdf);
+            su[k] = uv.x;
+            v[k] = uv.y;
         }
+        sample_lanes(m8, su, v, texel, jacobian, dx, dy, dz, fp);
+        for (int k = 0; k < m; ++k) prefetch(fp[k]);
         for (int k = 0; k < m; ++k) {
-            pdf[k0 + k] *= texel_pdf(texels_[size_t(index[k])]);
-            L[k0 + k] = radiance_at(fp[k]);
+            dirs[base + k] = {dx[k], dy[k], dz[k]};
+            pdf[base + k] = texel_pdf(texels_[size_t(texel[k])]) * jacobian[k];
+            L[base + k] = radiance_at(fp[k]);
         }
-    }
+    });
 }
 
 // locate() of the lanes [0, n), n a multiple of 8, eight at a time: the
@@ -246,7 +250,7 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
     using simd::f8;
     using simd::i8;
     const float h = 0.5f * float(n_);
-    const i8 zero_i = i8{}, n_i = zero_i + n_, hi = zero_i + (n_ - 1);
+    const i8 zero_i = i8{}, hi = zero_i + (n_ - 1);
     auto clamp = [](i8 v, i8 lo, i8 up) { return v < lo ? lo : (up < v ? up : v); };  // std::clamp
     for (int k = 0; k < n; k += 8) {
         const f8 x = simd::load(dx + k), y = simd::load(dy + k), z = simd::load(dz + k);
@@ -264,15 +268,59 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
         const i8 t = (face * p_ + j + 1) * p_ + i + 1;  // padded()
         std::memcpy(texel + k, &t, sizeof t);
         simd::store(inv_major + k, inv);
-        // footprint()
-        const f8 xh = X + 0.5f, yh = Y + 0.5f;
-        const i8 ip = clamp(__builtin_convertvector(xh, i8), zero_i, n_i);
-        const i8 jp = clamp(__builtin_convertvector(yh, i8), zero_i, n_i);
-        const f8 one = simd::splat(1.0f), zero = simd::splat(0.0f);
-        const f8 tx = simd::min(one, simd::max(zero, xh - __builtin_convertvector(ip, f8)));
-        const f8 ty = simd::min(one, simd::max(zero, yh - __builtin_convertvector(jp, f8)));
-        const i8 corner = (face * p_ + jp) * p_ + ip;  // padded(face, ip - 1, jp - 1)
-        for (int l = 0; l < 8; ++l) fp[k + l] = {corner[l], tx[l], ty[l]};
+        footprint_lanes(face, X, Y, fp + k);
+    }
+}
+
+// footprint() of eight lanes into fp[0, 8).
+inline void CubeMap::footprint_lanes(simd::i8 face, simd::f8 X, simd::f8 Y, Footprint* fp) const {
+    using simd::f8;
+    using simd::i8;
+    auto clamp = [](i8 v, i8 lo, i8 up) { return v < lo ? lo : (up < v ? up : v); };  // std::clamp
+    const i8 zero_i = i8{}, n_i = zero_i + n_;
+    const f8 xh = X + 0.5f, yh = Y + 0.5f;
+    const i8 ip = clamp(__builtin_convertvector(xh, i8), zero_i, n_i);
+    const i8 jp = clamp(__builtin_convertvector(yh, i8), zero_i, n_i);
+    const f8 one = simd::splat(1.0f), zero = simd::splat(0.0f);
+    const f8 tx = simd::min(one, simd::max(zero, xh - __builtin_convertvector(ip, f8)));
+    const f8 ty = simd::min(one, simd::max(zero, yh - __builtin_convertvector(jp, f8)));
+    const i8 corner = (face * p_ + jp) * p_ + ip;  // padded(face, ip - 1, jp - 1)
+    for (int l = 0; l < 8; ++l) fp[l] = {corner[l], tx[l], ty[l]};
+}
+
+// sample_texel() after the CDF of the lanes [0, n), n a multiple of 8, eight
+// at a time: (su, v) the grid point, out the texel index, the Jacobian, the
+// unit direction (x, y, z apart) and the footprint; the same operations
+// lane by lane (selects for face_point's axis), so the same results.
+void CubeMap::sample_lanes(int n, const float* su_in, const float* v_in, int32_t* texel, float* jacobian, float* dx,
+                           float* dy, float* dz, Footprint* fp) const {
+    using simd::f8;
+    using simd::i8;
+    const i8 five = i8{} + 5, hi = i8{} + (n_ - 1);
+    const float nf = float(n_);
+    for (int k = 0; k < n; k += 8) {
+        const f8 su = simd::load(su_in + k), fv = 6.0f * simd::load(v_in + k);
+        i8 face = __builtin_convertvector(fv, i8);
+        face = five < face ? five : face;  // std::min
+        const f8 sv = fv - __builtin_convertvector(face, f8);
+        const f8 X = su * nf, Y = sv * nf;
+        i8 i = __builtin_convertvector(X, i8), j = __builtin_convertvector(Y, i8);
+        i = hi < i ? hi : i;
+        j = hi < j ? hi : j;
+        const f8 a = 2.0f * su - 1.0f, b = 2.0f * sv - 1.0f;
+        const i8 axis = face >> 1, x_axis = axis == 0, y_axis = axis == 1;
+        const f8 sgn = simd::select((face & 1) != 0, simd::splat(-1.0f), simd::splat(1.0f));
+        const f8 ex = simd::select(x_axis, sgn, simd::select(y_axis, b, a));  // face_point()
+        const f8 ey = simd::select(x_axis, a, simd::select(y_axis, sgn, b));
+        const f8 ez = simd::select(x_axis, b, simd::select(y_axis, a, sgn));
+        const f8 len2 = ex * ex + ey * ey + ez * ez, len = simd::sqrt(len2), inv = 1.0f / len;
+        simd::store(jacobian + k, len2 * len);
+        simd::store(dx + k, ex * inv);
+        simd::store(dy + k, ey * inv);
+        simd::store(dz + k, ez * inv);
+        const i8 t = (face * p_ + j + 1) * p_ + i + 1;  // padded()
+        std::memcpy(texel + k, &t, sizeof t);
+        footprint_lanes(face, X, Y, fp + k);
     }
 }
 

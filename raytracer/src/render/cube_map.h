@@ -35,6 +35,7 @@
 #pragma once
 
 #include "render/distribution.h"
+#include "render/simd8.h"
 
 #include <glm/glm.hpp>
 
@@ -83,6 +84,8 @@ private:
     struct Footprint { int corner; float tx, ty; };
     // Footprint at X = (a + 1) n/2, Y = (b + 1) n/2 (texel units) on `face`.
     Footprint footprint(int face, float X, float Y) const;
+    // footprint() of eight lanes into fp[0, 8) (simd8.h vectors).
+    void footprint_lanes(simd::i8 face, simd::f8 X, simd::f8 Y, Footprint* fp) const;
     // A direction's texel index (whose block density is the pdf), 1 / |d[k]|
     // and footprint.
     struct Ref { int texel; float inv_major; Footprint fp; };
@@ -93,6 +96,9 @@ private:
     // sample() up to its texel reads: the texel index, the unit direction,
     // the Jacobian |d[k]|^-3 = (1 + a² + b²)^{3/2} and the footprint.
     int sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian, Footprint* fp) const;
+    // sample_texel() after its CDF step for n lanes (a multiple of 8) in SIMD.
+    void sample_lanes(int n, const float* su, const float* v, int32_t* texel, float* jacobian, float* dx, float* dy,
+                      float* dz, Footprint* fp) const;
     // Bilinear radiance over a footprint's four texels.
     glm::vec3 radiance_at(const Footprint& fp) const;
     void prefetch(const Footprint& fp) const;
