@@ -251,7 +251,6 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
     using simd::i8;
     const float h = 0.5f * float(n_);
     const i8 zero_i = i8{}, hi = zero_i + (n_ - 1);
-    auto clamp = [](i8 v, i8 lo, i8 up) { return v < lo ? lo : (up < v ? up : v); };  // std::clamp
     for (int k = 0; k < n; k += 8) {
         const f8 x = simd::load(dx + k), y = simd::load(dy + k), z = simd::load(dz + k);
         const f8 ax = simd::abs(x), ay = simd::abs(y), az = simd::abs(z);
@@ -263,9 +262,9 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
         const i8 face = 2 * axis - (major < 0.0f);
         const f8 inv = 1.0f / simd::abs(major), s = inv * h;
         const f8 X = p * s + h, Y = q * s + h;
-        const i8 i = clamp(__builtin_convertvector(X, i8), zero_i, hi);
-        const i8 j = clamp(__builtin_convertvector(Y, i8), zero_i, hi);
-        const i8 t = (face * p_ + j + 1) * p_ + i + 1;  // padded()
+        const i8 i = simd::clamp(__builtin_convertvector(X, i8), zero_i, hi);
+        const i8 j = simd::clamp(__builtin_convertvector(Y, i8), zero_i, hi);
+        const i8 t = padded_lanes(face, i, j);
         std::memcpy(texel + k, &t, sizeof t);
         simd::store(inv_major + k, inv);
         footprint_lanes(face, X, Y, fp + k);
@@ -276,15 +275,14 @@ void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float*
 inline void CubeMap::footprint_lanes(simd::i8 face, simd::f8 X, simd::f8 Y, Footprint* fp) const {
     using simd::f8;
     using simd::i8;
-    auto clamp = [](i8 v, i8 lo, i8 up) { return v < lo ? lo : (up < v ? up : v); };  // std::clamp
     const i8 zero_i = i8{}, n_i = zero_i + n_;
     const f8 xh = X + 0.5f, yh = Y + 0.5f;
-    const i8 ip = clamp(__builtin_convertvector(xh, i8), zero_i, n_i);
-    const i8 jp = clamp(__builtin_convertvector(yh, i8), zero_i, n_i);
+    const i8 ip = simd::clamp(__builtin_convertvector(xh, i8), zero_i, n_i);
+    const i8 jp = simd::clamp(__builtin_convertvector(yh, i8), zero_i, n_i);
     const f8 one = simd::splat(1.0f), zero = simd::splat(0.0f);
     const f8 tx = simd::min(one, simd::max(zero, xh - __builtin_convertvector(ip, f8)));
     const f8 ty = simd::min(one, simd::max(zero, yh - __builtin_convertvector(jp, f8)));
-    const i8 corner = (face * p_ + jp) * p_ + ip;  // padded(face, ip - 1, jp - 1)
+    const i8 corner = padded_lanes(face, ip - 1, jp - 1);
     for (int l = 0; l < 8; ++l) fp[l] = {corner[l], tx[l], ty[l]};
 }
 
@@ -300,13 +298,10 @@ void CubeMap::sample_lanes(int n, const float* su_in, const float* v_in, int32_t
     const float nf = float(n_);
     for (int k = 0; k < n; k += 8) {
         const f8 su = simd::load(su_in + k), fv = 6.0f * simd::load(v_in + k);
-        i8 face = __builtin_convertvector(fv, i8);
-        face = five < face ? five : face;  // std::min
+        const i8 face = simd::min(__builtin_convertvector(fv, i8), five);
         const f8 sv = fv - __builtin_convertvector(face, f8);
         const f8 X = su * nf, Y = sv * nf;
-        i8 i = __builtin_convertvector(X, i8), j = __builtin_convertvector(Y, i8);
-        i = hi < i ? hi : i;
-        j = hi < j ? hi : j;
+        const i8 i = simd::min(__builtin_convertvector(X, i8), hi), j = simd::min(__builtin_convertvector(Y, i8), hi);
         const f8 a = 2.0f * su - 1.0f, b = 2.0f * sv - 1.0f;
         const i8 axis = face >> 1, x_axis = axis == 0, y_axis = axis == 1;
         const f8 sgn = simd::select((face & 1) != 0, simd::splat(-1.0f), simd::splat(1.0f));
@@ -318,7 +313,7 @@ void CubeMap::sample_lanes(int n, const float* su_in, const float* v_in, int32_t
         simd::store(dx + k, ex * inv);
         simd::store(dy + k, ey * inv);
         simd::store(dz + k, ez * inv);
-        const i8 t = (face * p_ + j + 1) * p_ + i + 1;  // padded()
+        const i8 t = padded_lanes(face, i, j);
         std::memcpy(texel + k, &t, sizeof t);
         footprint_lanes(face, X, Y, fp + k);
     }

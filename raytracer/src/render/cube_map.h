@@ -105,6 +105,7 @@ private:
     float texel_pdf(uint64_t texel) const;  // its block's density per unit (a, b) area
     // Index of texel (i, j) of `face`, i and j in [-1, n] (the border ring).
     size_t padded(int face, int i, int j) const { return (size_t(face) * p_ + size_t(j + 1)) * p_ + size_t(i + 1); }
+    simd::i8 padded_lanes(simd::i8 face, simd::i8 i, simd::i8 j) const { return (face * p_ + j + 1) * p_ + i + 1; }
     int n_, p_, block_shift_;   // p = n + 2 (a face with its border), B = 2^block_shift_
     // R, G, B halves of L / half_scale_, then the half of the block's density
     // / pdf_scale_ (0 on the border); (face, j + 1, i + 1) row-major, p_ × p_ a face.

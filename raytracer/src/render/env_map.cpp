@@ -71,7 +71,7 @@ inline glm::vec3 EnvironmentMap::radiance_at(glm::vec2 uv) const {
     const float xh = uv.x * float(width_) + 0.5f, yh = uv.y * float(height_) + 0.5f;
     const int ip = std::clamp(int(xh), 0, width_), jp = int(yh);  // the clamp keeps NaN inside
     const float tx = std::min(1.0f, std::max(0.0f, xh - float(ip))), ty = std::min(1.0f, std::max(0.0f, yh - float(jp)));
-    const int x0 = ip == 0 ? width_ - 1 : std::min(ip, width_) - 1, x1 = ip >= width_ ? 0 : ip;
+    const int x0 = ip == 0 ? width_ - 1 : ip - 1, x1 = ip == width_ ? 0 : ip;
     const int y0 = std::clamp(jp, 1, height_) - 1, y1 = std::clamp(jp, 0, height_ - 1);
     const Texel* r0 = &texels_[size_t(y0) * width_];
     const Texel* r1 = &texels_[size_t(y1) * width_];

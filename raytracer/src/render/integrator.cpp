@@ -67,6 +67,20 @@ const ExitLambert kExitLambert;
 // store forwarding (~1.5 % of a render, perf).
 const PathResult kNoResult{};
 
+// A counting sort of lanes by group, lane order kept within a group:
+// group[j] ∈ [0, n_groups] is lane j's; lane j goes to place slot[j], and
+// group g's places end at end[g].
+void group_lanes(const std::vector<int>& group, size_t n_groups, std::vector<int>* slot, std::vector<int>* end) {
+    const size_t n = group.size();
+    end->assign(n_groups + 2, 0);
+    slot->resize(n);
+    int* e = end->data();
+    const int* g = group.data();
+    for (size_t j = 0; j < n; ++j) ++e[g[j] + 1];
+    for (size_t k = 0; k <= n_groups; ++k) e[k + 1] += e[k];  // e[k]: group k's start
+    for (size_t j = 0; j < n; ++j) (*slot)[j] = e[g[j]]++;
+}
+
 bool is_black(const glm::vec3& v) { return !(v.x > 0 || v.y > 0 || v.z > 0); }
 bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -114,7 +128,7 @@ struct PathStages {
     std::vector<glm::vec2> u2;
     std::vector<LightSample> light_samples;  // sample_lights(): per NEE lane
     std::vector<float> chosen_pmf;
-    std::vector<int> chosen_light, by_light, light_count;  // sample_lights(): lanes grouped by light
+    std::vector<int> chosen_light, light_slot, light_end, by_light;  // sample_lights(): lanes grouped by light
     std::vector<const SurfaceHit*> batch_refs;              // sample_lights(): one light's lanes
     std::vector<glm::vec2> batch_u;
     std::vector<LightSample*> batch_out;
@@ -123,7 +137,7 @@ struct PathStages {
     std::vector<float> escape_pdf;
     std::vector<BSDFSample> bsdf_samples;    // sample_bsdfs(): per live lane, grouped by material
     std::vector<uint8_t> bsdf_sampled;
-    std::vector<int> bsdf_group, bsdf_slot, material_count;  // sample_bsdfs(): lane -> its material group, its sample's place; group ends
+    std::vector<int> bsdf_group, bsdf_slot, material_end;  // sample_bsdfs(): lanes grouped by material
     std::vector<glm::vec3> batch_wo;             // sample_bsdfs(): one material's lanes
     std::vector<float> batch_uc;
 
@@ -281,21 +295,17 @@ struct PathStages {
         light_samples.resize(n);
         chosen_pmf.resize(n);
         chosen_light.resize(n);
-        light_count.assign(n_lights + 1, 0);
         for (size_t j = 0; j < n; ++j) {
             const int chosen = fs.light_selection->sample_bin(u1[j]);
-            chosen_light[j] = chosen;
             chosen_pmf[j] = fs.light_pmf[size_t(chosen)];
+            chosen_light[j] = chosen_pmf[j] > 0 ? chosen : int(n_lights);  // last: no light to sample
             light_samples[j] = LightSample();  // pdf 0: a failed, black or unchosen sample
-            if (chosen_pmf[j] > 0) ++light_count[size_t(chosen) + 1];
         }
-        // Lanes grouped by light (a counting sort, lane order kept in a group).
-        for (size_t l = 0; l < n_lights; ++l) light_count[l + 1] += light_count[l];
-        by_light.resize(size_t(light_count[n_lights]));
-        for (size_t j = 0; j < n; ++j)
-            if (chosen_pmf[j] > 0) by_light[size_t(light_count[size_t(chosen_light[j])]++)] = int(j);
-        for (size_t l = 0, begin = 0; l < n_lights; ++l) {  // light_count[l] is now group l's end
-            const size_t end = size_t(light_count[l]), m = end - begin;
+        group_lanes(chosen_light, n_lights, &light_slot, &light_end);
+        by_light.resize(n);
+        for (size_t j = 0; j < n; ++j) by_light[size_t(light_slot[j])] = int(j);
+        for (size_t l = 0, begin = 0; l < n_lights; ++l) {
+            const size_t end = size_t(light_end[l]), m = end - begin;
             if (m == 0) continue;
             batch_refs.resize(m);
             batch_u.resize(m);
@@ -439,19 +449,13 @@ struct PathStages {
         const size_t n = live.size(), n_mat = fs.materials.size();
         bsdf_samples.resize(n);
         bsdf_sampled.resize(n);
-        bsdf_slot.resize(n);
         bsdf_group.resize(n);
-        material_count.assign(n_mat + 2, 0);
         for (size_t j = 0; j < n; ++j) {
             const PathState& ps = paths[size_t(live[j])];
             const size_t m = size_t(ps.hit.material);
-            const int g = m < n_mat && fs.materials[m].get() == ps.mat ? int(m) : int(n_mat);
-            bsdf_group[j] = g;
-            ++material_count[size_t(g) + 1];
+            bsdf_group[j] = m < n_mat && fs.materials[m].get() == ps.mat ? int(m) : int(n_mat);
         }
-        for (size_t g = 0; g <= n_mat; ++g) material_count[g + 1] += material_count[g];
-        for (size_t j = 0; j < n; ++j) bsdf_slot[j] = material_count[size_t(bsdf_group[j])]++;
-        // material_count[g] is now group g's end, bsdf_slot the lanes' places.
+        group_lanes(bsdf_group, n_mat, &bsdf_slot, &material_end);
         batch_refs.resize(n);
         batch_wo.resize(n);
         batch_uc.resize(n);
@@ -465,7 +469,7 @@ struct PathStages {
             batch_u[k] = u2[j];
         }
         for (size_t g = 0, begin = 0; g < n_mat; ++g) {
-            const size_t end = size_t(material_count[g]);
+            const size_t end = size_t(material_end[g]);
             if (end > begin)
                 fs.materials[g]->sample_many(int(end - begin), &batch_refs[begin], &batch_wo[begin], &batch_uc[begin],
                                              &batch_u[begin], &bsdf_samples[begin], &bsdf_sampled[begin]);

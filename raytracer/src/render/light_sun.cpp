@@ -12,7 +12,6 @@
 #include "render/simd8.h"
 
 #include <algorithm>
-
 #include <cmath>
 
 namespace snowfx::render {

@@ -28,6 +28,9 @@ inline f8 select(i8 m, f8 a, f8 b) { return m ? a : b; }
 inline f8 min(f8 a, f8 b) { return b < a ? b : a; }
 inline f8 max(f8 a, f8 b) { return a < b ? b : a; }
 inline f8 abs(f8 a) { return f8(u8(a) & 0x7fffffffu); }
+// std::min and std::clamp of integer lanes.
+inline i8 min(i8 a, i8 b) { return b < a ? b : a; }
+inline i8 clamp(i8 v, i8 lo, i8 hi) { return v < lo ? lo : (hi < v ? hi : v); }
 inline f8 sqrt(f8 a) {
 #if defined(__AVX__)
     return __builtin_ia32_sqrtps256(a);
