@@ -96,29 +96,29 @@ glm::vec3 triangle_normal(const glm::vec3& p0, const glm::vec3& p1, const glm::v
     return glm::normalize(glm::cross(p1 - p0, p2 - p0));
 }
 
-// Hit on triangle `prim` with corners p0..p2 (object space when xf is given)
-// and vertex indices i0..i2 (for normals and uvs). unit_ng: the corners'
-// normalised geometric normal when known (static meshes store it), else null.
+// Hit on triangle `prim` with corners p0..p2 and vertex indices i0..i2 (for
+// normals and uvs). `normals`: per-vertex normals in the corners' space (null:
+// none). xf null: the corners are world space and unit_ng is their oriented
+// unit normal (HitTriangle::ng). Otherwise they are object space placed by
+// *xf, and the normals go through its inverse transpose, which keeps the
+// object-space side of both the winding and the vertex normals.
 void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i2, const glm::vec3& p0,
-                     const glm::vec3& p1, const glm::vec3& p2, const glm::vec3* unit_ng, uint32_t prim, float u,
-                     float v, const glm::mat4* xf, SurfaceHit* h) {
+                     const glm::vec3& p1, const glm::vec3& p2, const glm::vec3* normals, const glm::vec3* unit_ng,
+                     uint32_t prim, float u, float v, const glm::mat4* xf, SurfaceHit* h) {
     const float b0 = 1 - u - v;
     glm::vec3 p = b0 * p0 + u * p1 + v * p2;
     glm::vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(u * p1) + glm::abs(v * p2));
-    glm::vec3 ng = unit_ng ? *unit_ng : glm::cross(p1 - p0, p2 - p0);
-    const bool has_normals = !m.normals.empty();
-    glm::vec3 ns = ng;
-    if (has_normals) ns = b0 * m.normals[i0] + u * m.normals[i1] + v * m.normals[i2];
+    glm::vec3 ng = xf ? glm::cross(p1 - p0, p2 - p0) : *unit_ng;
+    glm::vec3 ns = normals ? b0 * normals[i0] + u * normals[i1] + v * normals[i2] : ng;
     if (xf) {
         glm::vec3 e2;
         p = transform_point_error(*xf, p, err, &e2);
         err = e2;
         const glm::mat3 nt = glm::transpose(glm::inverse(glm::mat3(*xf)));
-        ng = nt * ng;
+        ng = glm::normalize(nt * ng);
         ns = nt * ns;
     }
-    if (!unit_ng || xf) ng = glm::normalize(ng);
-    if (has_normals && glm::dot(ns, ns) > 0) {
+    if (normals && glm::dot(ns, ns) > 0) {
         ns = glm::normalize(ns);
         if (glm::dot(ng, ns) < 0) ng = -ng;  // vertex normals define the outside
     } else {
@@ -136,14 +136,17 @@ void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i
 
 }  // namespace
 
-void triangle_hit(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, float u, float v, const glm::mat4* xf,
-                  SurfaceHit* h) {
+void triangle_hit(const TriangleMesh& m, uint32_t prim, float u, float v, const glm::mat4& xf, SurfaceHit* h) {
     const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
-    triangle_hit_at(m, i0, i1, i2, pos[i0], pos[i1], pos[i2], nullptr, prim, u, v, xf, h);
+    const glm::vec3* pos = m.positions.data();
+    triangle_hit_at(m, i0, i1, i2, pos[i0], pos[i1], pos[i2], m.normals.empty() ? nullptr : m.normals.data(), nullptr,
+                    prim, u, v, &xf, h);
 }
 
-void triangle_hit(const TriangleMesh& m, const HitTriangle& t, uint32_t prim, float u, float v, SurfaceHit* h) {
-    triangle_hit_at(m, t.i0, t.i1, t.i2, t.p0, t.p1, t.p2, &t.ng, prim, u, v, nullptr, h);
+void triangle_hit(const RenderObject& o, uint32_t prim, float u, float v, SurfaceHit* h) {
+    const HitTriangle& t = o.hit_triangles[prim];
+    triangle_hit_at(*o.mesh, t.i0, t.i1, t.i2, t.p0, t.p1, t.p2, o.world_normals.empty() ? nullptr : o.world_normals.data(),
+                    &t.ng, prim, u, v, nullptr, h);
 }
 
 RenderGeometry::RenderGeometry(const FrameGeometry& g,
@@ -176,11 +179,23 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
             for (size_t i = 0; i < o.world_positions.size(); ++i)
                 o.world_positions[i] = glm::vec3(mo.placement.xf * glm::vec4(mo.mesh->positions[i], 1));
             attach_top(make_triangles(device_, *o.mesh, o.world_positions.data()), {index, 0, 0});
+            // A mirroring placement reverses the winding: its normal is flipped back.
+            const glm::mat3 linear(mo.placement.xf);
+            const float orientation = glm::determinant(linear) < 0 ? -1.0f : 1.0f;
             o.hit_triangles.resize(mo.mesh->triangle_count());
             for (size_t t = 0; t < o.hit_triangles.size(); ++t) {
                 const uint32_t* i = &mo.mesh->indices[3 * t];
                 const auto& w = o.world_positions;
-                o.hit_triangles[t] = {w[i[0]], i[0], w[i[1]], i[1], w[i[2]], i[2], triangle_normal(w[i[0]], w[i[1]], w[i[2]])};
+                o.hit_triangles[t] = {w[i[0]], i[0], w[i[1]], i[1], w[i[2]], i[2],
+                                      orientation * triangle_normal(w[i[0]], w[i[1]], w[i[2]])};
+            }
+            if (!mo.mesh->normals.empty()) {
+                const glm::mat3 nt = glm::transpose(glm::inverse(linear));
+                o.world_normals.resize(mo.mesh->normals.size());
+                for (size_t i = 0; i < o.world_normals.size(); ++i) {
+                    const glm::vec3 n = nt * mo.mesh->normals[i];
+                    o.world_normals[i] = glm::dot(n, n) > 0 ? glm::normalize(n) : n;  // zero stays zero: no normal
+                }
             }
             if (walk) {
                 o.extent = bbox_diagonal(o.world_positions.data(), o.world_positions.size());
@@ -282,10 +297,10 @@ void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* 
     case RenderObject::Kind::Mesh:
         h->material = o.material;
         if (o.motion.empty()) {
-            triangle_hit(*o.mesh, o.hit_triangles[rh.prim_id], rh.prim_id, rh.u, rh.v, h);
+            triangle_hit(o, rh.prim_id, rh.u, rh.v, h);
         } else {
             const glm::mat4 xf = interpolate_transform(o.motion.data(), uint32_t(o.motion.size()), ray.time);
-            triangle_hit(*o.mesh, o.mesh->positions.data(), rh.prim_id, rh.u, rh.v, &xf, h);
+            triangle_hit(*o.mesh, rh.prim_id, rh.u, rh.v, xf, h);
         }
         break;
     case RenderObject::Kind::Instances: {
@@ -294,7 +309,7 @@ void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* 
         const glm::mat4 xf = interpolate_transform(&is.transforms[size_t(ref.instance) * steps], steps, ray.time);
         const TriangleMesh& m = *is.prototypes[ref.prototype].mesh;
         h->material = o.prototype_material[ref.prototype];
-        triangle_hit(m, m.positions.data(), rh.prim_id, rh.u, rh.v, &xf, h);
+        triangle_hit(m, rh.prim_id, rh.u, rh.v, xf, h);
         h->prim_id = rh.prim_id;
         h->instance = ref.instance;
         h->prototype = ref.prototype;
@@ -443,10 +458,12 @@ void RenderGeometry::occluded_packet(const Ray* rays, const bool* active, bool* 
 // Walk tracer: object-only scene, optional object->world transform at the walk's time.
 class LocalTracer : public ObjectTracer {
 public:
-    LocalTracer(RTCScene s, const TriangleMesh* m, const glm::vec3* pos, bool transformed, glm::mat4 xf, float extent,
-                SurfaceHit proto)
-        : scene_(s), mesh_(m), pos_(pos), transformed_(transformed), xf_(xf), inv_(glm::inverse(xf)),
-          extent_(extent), proto_(proto) {}
+    // A static mesh (world space) ...
+    LocalTracer(RTCScene s, const RenderObject& static_mesh, float extent, SurfaceHit proto)
+        : scene_(s), static_(&static_mesh), mesh_(static_mesh.mesh), transformed_(false), extent_(extent), proto_(proto) {}
+    // ... or an object-space mesh placed by xf at the walk's time.
+    LocalTracer(RTCScene s, const TriangleMesh& m, glm::mat4 xf, float extent, SurfaceHit proto)
+        : scene_(s), mesh_(&m), transformed_(true), xf_(xf), inv_(glm::inverse(xf)), extent_(extent), proto_(proto) {}
     bool intersect(const Ray& ray, SurfaceHit* hit) const override {
         glm::vec3 o = ray.o, d = ray.d;
         if (transformed_) {
@@ -471,17 +488,18 @@ public:
         *hit = proto_;
         hit->t = rh.ray.tfar;
         hit->time = ray.time;
-        triangle_hit(*mesh_, pos_, rh.hit.primID, rh.hit.u, rh.hit.v, transformed_ ? &xf_ : nullptr, hit);
+        if (transformed_) triangle_hit(*mesh_, rh.hit.primID, rh.hit.u, rh.hit.v, xf_, hit);
+        else triangle_hit(*static_, rh.hit.primID, rh.hit.u, rh.hit.v, hit);
         return true;
     }
     float extent() const override { return extent_; }
 
 private:
     RTCScene scene_;
+    const RenderObject* static_ = nullptr;
     const TriangleMesh* mesh_;
-    const glm::vec3* pos_;
     bool transformed_;
-    glm::mat4 xf_, inv_;
+    glm::mat4 xf_{1.0f}, inv_{1.0f};
     float extent_;
     SurfaceHit proto_;
 };
@@ -531,12 +549,9 @@ std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hi
         return extent * k;
     };
     if (o.kind == RenderObject::Kind::Mesh && o.local) {
-        if (o.motion.empty())
-            return std::make_unique<LocalTracer>(o.local, o.mesh, o.world_positions.data(), false, glm::mat4(1),
-                                                 o.extent, hit);
+        if (o.motion.empty()) return std::make_unique<LocalTracer>(o.local, o, o.extent, hit);
         const glm::mat4 xf = interpolate_transform(o.motion.data(), uint32_t(o.motion.size()), hit.time);
-        return std::make_unique<LocalTracer>(o.local, o.mesh, o.mesh->positions.data(), true, xf,
-                                             scaled(o.extent, xf), hit);
+        return std::make_unique<LocalTracer>(o.local, *o.mesh, xf, scaled(o.extent, xf), hit);
     }
     if (o.kind == RenderObject::Kind::Spheres) return std::make_unique<SphereTracer>(o.spheres->xyzr[hit.prim_id], hit);
     if (o.kind == RenderObject::Kind::Instances) {
@@ -544,8 +559,8 @@ std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hi
         const uint32_t steps = std::max(1u, is.motion_steps);
         const glm::mat4 xf = interpolate_transform(&is.transforms[size_t(hit.instance) * steps], steps, hit.time);
         const TriangleMesh& m = *is.prototypes[hit.prototype].mesh;
-        return std::make_unique<LocalTracer>(prototype_scenes_[hit.object][hit.prototype], &m, m.positions.data(),
-                                             true, xf, scaled(o.prototype_extent[hit.prototype], xf), hit);
+        return std::make_unique<LocalTracer>(prototype_scenes_[hit.object][hit.prototype], m, xf,
+                                             scaled(o.prototype_extent[hit.prototype], xf), hit);
     }
     return nullptr;
 }

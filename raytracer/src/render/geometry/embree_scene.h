@@ -4,8 +4,11 @@
 //   - sphere sets: RTC_GEOMETRY_TYPE_SPHERE_POINT in the top scene;
 //   - instance sets: one scene per prototype, one instance geometry each
 //     (motion_steps time steps). Commit order: prototypes, instances, top.
-// Hits are rebuilt from barycentrics with error bounds (hit.h), normals
-// through the instance's inverse transpose. Objects whose material has a
+// Hits are rebuilt from barycentrics with error bounds (hit.h). Normals follow
+// the object's whole transform as pbrt-v4's do: vertex normals through its
+// inverse transpose (baked for static meshes, at hit time otherwise), and the
+// winding normal of a transform that mirrors flipped back, so that both keep
+// pointing to the side they pointed to in object space. Objects whose material has a
 // subsurface hook get an object-only RTC_SCENE_FLAG_ROBUST scene for walks.
 #pragma once
 
@@ -32,7 +35,7 @@ struct alignas(64) HitTriangle {
     glm::vec3 p0; uint32_t i0;
     glm::vec3 p1; uint32_t i1;
     glm::vec3 p2; uint32_t i2;
-    glm::vec3 ng;  // normalize(cross(p1 - p0, p2 - p0)), as triangle_hit computes it
+    glm::vec3 ng;  // normalize(cross(p1 - p0, p2 - p0)), negated if the placement mirrors
 };
 static_assert(sizeof(HitTriangle) == 64, "one cache line per triangle");
 
@@ -41,6 +44,7 @@ struct RenderObject {
     std::string name;
     const TriangleMesh* mesh = nullptr;           // Mesh
     std::vector<glm::vec3> world_positions;       // Mesh, static: baked vertices
+    std::vector<glm::vec3> world_normals;         // Mesh, static: baked vertex normals (if the mesh has any)
     std::vector<HitTriangle, HugePageAllocator<HitTriangle>> hit_triangles;  // Mesh, static: per triangle, for hits
     std::vector<glm::mat4> motion;                // Mesh, moving: object->world per time step
     const SphereSet* spheres = nullptr;           // Spheres
@@ -122,10 +126,9 @@ private:
 // Interpolated object->world matrix at time t over evenly spaced steps (as Embree does).
 glm::mat4 interpolate_transform(const glm::mat4* steps, uint32_t count, float t);
 
-// Fills p/p_error/ng/ns/uv of a triangle hit given object->world matrix (identity = world).
-void triangle_hit(const TriangleMesh& mesh, const glm::vec3* positions, uint32_t prim, float u, float v,
-                  const glm::mat4* xf, SurfaceHit* hit);
-// The same from a static mesh's packed triangle (world space).
-void triangle_hit(const TriangleMesh& mesh, const HitTriangle& tri, uint32_t prim, float u, float v, SurfaceHit* hit);
+// Fills p/p_error/ng/ns/uv of a hit on the object-space mesh placed by xf (object->world).
+void triangle_hit(const TriangleMesh& mesh, uint32_t prim, float u, float v, const glm::mat4& xf, SurfaceHit* hit);
+// The same on a static mesh (world space: its packed triangles and baked normals).
+void triangle_hit(const RenderObject& static_mesh, uint32_t prim, float u, float v, SurfaceHit* hit);
 
 }  // namespace snowfx::render

@@ -122,7 +122,7 @@ bool AreaLight::sample(const SurfaceHit& ref, glm::vec2 u, LightSample* s) const
     const float ux = dist_->sample(u.x, &pdf_tri, &tri);
     const glm::vec2 b = uniform_triangle(reuse(*dist_, ux, tri), u.y);
     SurfaceHit lh;
-    triangle_hit(*obj_.mesh, obj_.world_positions.data(), uint32_t(tri), b.x, b.y, nullptr, &lh);
+    triangle_hit(obj_, uint32_t(tri), b.x, b.y, &lh);
     const glm::vec3 d = lh.p - ref.p;
     const float d2 = glm::dot(d, d);
     if (d2 == 0) return false;
@@ -147,7 +147,7 @@ bool AreaLight::sample_transformed(const SurfaceHit& ref, glm::vec2 u, LightSamp
     const glm::vec2 b = uniform_triangle(reuse(*emitter_dist_, ue, e), reuse(*pt.triangles, ut, tri));
     const glm::mat4 xf = interpolate_transform(em.steps, em.step_count, ref.time);
     SurfaceHit lh;
-    triangle_hit(*pt.mesh, pt.mesh->positions.data(), uint32_t(tri), b.x, b.y, &xf, &lh);
+    triangle_hit(*pt.mesh, uint32_t(tri), b.x, b.y, xf, &lh);
     const float pdf_a = area_pdf(e, uint32_t(tri), xf);
     const glm::vec3 d = lh.p - ref.p;
     const float d2 = glm::dot(d, d);
