@@ -15,22 +15,23 @@ namespace {
 class Walk : public Subsurface {
 public:
     explicit Walk(float sigma_t) : sigma_t_(sigma_t) {}
-    SubsurfaceExit walk(const SurfaceHit& entry, const glm::vec3& wi, Sampler& sampler,
+    SubsurfaceExit walk(const SurfaceHit&, const glm::vec3& wi, Sampler& sampler,
                         const ObjectTracer& object) const override {
         SubsurfaceExit ex;
-        Ray ray = spawn_ray(entry, wi);
+        glm::dvec3 o = object.entry_point(), d = glm::normalize(glm::dvec3(wi));
         for (int bounce = 0; bounce < 100000; ++bounce) {
-            ray.tmax = -std::log(1 - sampler.get1d()) / sigma_t_;
+            const double step = -std::log(1 - sampler.get1d()) / sigma_t_;
             SurfaceHit h;
-            if (object.intersect(ray, &h)) {
+            double t;
+            if (object.intersect(o, d, step, bounce == 0, &h, &t)) {
                 ex.exited = true;
                 ex.hit = h;
                 ex.weight = glm::vec3(1);
                 ex.bounces = bounce;
                 return ex;
             }
-            ray.o += ray.tmax * ray.d;
-            ray.d = sample_uniform_sphere(sampler.get2d());
+            o += step * d;
+            d = glm::dvec3(sample_uniform_sphere(sampler.get2d()));
         }
         return ex;
     }

@@ -90,6 +90,23 @@ glm::mat4 interpolate_transform(const glm::mat4* steps, uint32_t count, float t)
     return steps[i] * (1 - w) + steps[i + 1] * w;
 }
 
+// pbrt's bound of a hit point (below) is enough for pbrt's own intersector,
+// which rejects hits closer than its rounding; Embree's does not, and its
+// plane of a triangle (float edges, their float cross product) and the ray
+// origin's float difference to a corner each round by a few roundoffs of the
+// triangle's size, more for slivers, whose normal is ill-conditioned: 5
+// roundoffs of the longest edge times (1 + 1 / sin of the smallest angle)
+// (the two longest edges' product over twice the area), with margin. A
+// triangle near the origin but larger than its coordinates (a sphere's
+// facets around its point at x = 0) needs this more than pbrt's term.
+float triangle_plane_error(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
+    const float a = glm::length(p1 - p0), b = glm::length(p2 - p1), c = glm::length(p0 - p2);
+    const float twice_area = glm::length(glm::cross(p1 - p0, p2 - p0));
+    const float longest = std::max({a, b, c}), second = a + b + c - longest - std::min({a, b, c});
+    const float ill = twice_area > longest * second * 1e-6f ? longest * second / twice_area : 1e6f;
+    return gamma(8) * longest * (1 + ill);
+}
+
 namespace {
 
 glm::vec3 triangle_normal(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2) {
@@ -102,12 +119,13 @@ glm::vec3 triangle_normal(const glm::vec3& p0, const glm::vec3& p1, const glm::v
 // unit normal (HitTriangle::ng). Otherwise they are object space placed by
 // *xf, and the normals go through its inverse transpose, which keeps the
 // object-space side of both the winding and the vertex normals.
+// plane_error: triangle_plane_error of the corners (in their space).
 void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i2, const glm::vec3& p0,
                      const glm::vec3& p1, const glm::vec3& p2, const glm::vec3* normals, const glm::vec3* unit_ng,
-                     uint32_t prim, float u, float v, const glm::mat4* xf, SurfaceHit* h) {
+                     float plane_error, uint32_t prim, float u, float v, const glm::mat4* xf, SurfaceHit* h) {
     const float b0 = 1 - u - v;
     glm::vec3 p = b0 * p0 + u * p1 + v * p2;
-    glm::vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(u * p1) + glm::abs(v * p2));
+    glm::vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(u * p1) + glm::abs(v * p2)) + plane_error;
     glm::vec3 ng = xf ? glm::cross(p1 - p0, p2 - p0) : *unit_ng;
     glm::vec3 ns = normals ? b0 * normals[i0] + u * normals[i1] + v * normals[i2] : ng;
     if (xf) {
@@ -140,13 +158,13 @@ void triangle_hit(const TriangleMesh& m, uint32_t prim, float u, float v, const 
     const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
     const glm::vec3* pos = m.positions.data();
     triangle_hit_at(m, i0, i1, i2, pos[i0], pos[i1], pos[i2], m.normals.empty() ? nullptr : m.normals.data(), nullptr,
-                    prim, u, v, &xf, h);
+                    triangle_plane_error(pos[i0], pos[i1], pos[i2]), prim, u, v, &xf, h);
 }
 
 void triangle_hit(const RenderObject& o, uint32_t prim, float u, float v, SurfaceHit* h) {
     const HitTriangle& t = o.hit_triangles[prim];
     triangle_hit_at(*o.mesh, t.i0, t.i1, t.i2, t.p0, t.p1, t.p2, o.world_normals.empty() ? nullptr : o.world_normals.data(),
-                    &t.ng, prim, u, v, nullptr, h);
+                    &t.ng, t.plane_error, prim, u, v, nullptr, h);
 }
 
 RenderGeometry::RenderGeometry(const FrameGeometry& g,
@@ -187,7 +205,8 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
                 const uint32_t* i = &mo.mesh->indices[3 * t];
                 const auto& w = o.world_positions;
                 o.hit_triangles[t] = {w[i[0]], i[0], w[i[1]], i[1], w[i[2]], i[2],
-                                      orientation * triangle_normal(w[i[0]], w[i[1]], w[i[2]])};
+                                      orientation * triangle_normal(w[i[0]], w[i[1]], w[i[2]]),
+                                      triangle_plane_error(w[i[0]], w[i[1]], w[i[2]])};
             }
             if (!mo.mesh->normals.empty()) {
                 const glm::mat3 nt = glm::transpose(glm::inverse(linear));
@@ -198,8 +217,15 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
                 }
             }
             if (walk) {
-                o.extent = bbox_diagonal(o.world_positions.data(), o.world_positions.size());
-                o.local = mesh_scene(device_, *o.mesh, o.world_positions.data(), true);
+                // The walk scene holds the vertices relative to the bounding box's centre, where
+                // floats resolve the walk's steps whatever the object's world coordinates.
+                glm::vec3 lo(1e30f), hi(-1e30f);
+                for (const glm::vec3& w : o.world_positions) lo = glm::min(lo, w), hi = glm::max(hi, w);
+                o.extent = glm::length(hi - lo);
+                o.local_origin = glm::dvec3(0.5f * (lo + hi));
+                std::vector<glm::vec3> local(o.world_positions.size());
+                for (size_t i = 0; i < local.size(); ++i) local[i] = glm::vec3(glm::dvec3(o.world_positions[i]) - o.local_origin);
+                o.local = mesh_scene(device_, *o.mesh, local.data(), true);
                 owned_scenes_.push_back(o.local);
             }
         } else {
@@ -453,116 +479,6 @@ void RenderGeometry::occluded_packet(const Ray* rays, const bool* active, bool* 
     fill_ray16(rays, active, valid, r);
     rtcOccluded16(valid, top_, &ctx, &r);
     for (int k = 0; k < 16; ++k) occluded[k] = active[k] && r.tfar[k] < 0;
-}
-
-// Walk tracer: object-only scene, optional object->world transform at the walk's time.
-class LocalTracer : public ObjectTracer {
-public:
-    // A static mesh (world space) ...
-    LocalTracer(RTCScene s, const RenderObject& static_mesh, float extent, SurfaceHit proto)
-        : scene_(s), static_(&static_mesh), mesh_(static_mesh.mesh), transformed_(false), extent_(extent), proto_(proto) {}
-    // ... or an object-space mesh placed by xf at the walk's time.
-    LocalTracer(RTCScene s, const TriangleMesh& m, glm::mat4 xf, float extent, SurfaceHit proto)
-        : scene_(s), mesh_(&m), transformed_(true), xf_(xf), inv_(glm::inverse(xf)), extent_(extent), proto_(proto) {}
-    bool intersect(const Ray& ray, SurfaceHit* hit) const override {
-        glm::vec3 o = ray.o, d = ray.d;
-        if (transformed_) {
-            o = glm::vec3(inv_ * glm::vec4(o, 1));
-            d = glm::vec3(inv_ * glm::vec4(d, 0));  // not normalised: t is preserved
-        }
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        RTCRayHit rh;
-        rh.ray.org_x = o.x; rh.ray.org_y = o.y; rh.ray.org_z = o.z;
-        rh.ray.dir_x = d.x; rh.ray.dir_y = d.y; rh.ray.dir_z = d.z;
-        rh.ray.tnear = 0;
-        rh.ray.tfar = ray.tmax;
-        rh.ray.time = 0;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene_, &ctx, &rh);
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-        *hit = proto_;
-        hit->t = rh.ray.tfar;
-        hit->time = ray.time;
-        if (transformed_) triangle_hit(*mesh_, rh.hit.primID, rh.hit.u, rh.hit.v, xf_, hit);
-        else triangle_hit(*static_, rh.hit.primID, rh.hit.u, rh.hit.v, hit);
-        return true;
-    }
-    float extent() const override { return extent_; }
-
-private:
-    RTCScene scene_;
-    const RenderObject* static_ = nullptr;
-    const TriangleMesh* mesh_;
-    bool transformed_;
-    glm::mat4 xf_{1.0f}, inv_{1.0f};
-    float extent_;
-    SurfaceHit proto_;
-};
-
-// Walk tracer of one sphere point (a grain): the exit is analytic. The walk
-// sees only its own grain, as a mesh's walk sees only its own mesh.
-class SphereTracer : public ObjectTracer {
-public:
-    SphereTracer(glm::vec4 sphere, SurfaceHit proto) : c_(sphere), r_(sphere.w), proto_(proto) {}
-    bool intersect(const Ray& ray, SurfaceHit* hit) const override {
-        // |o + t d - c|^2 = r^2; the walk starts inside (or, after the entry
-        // offset, a rounding error outside while heading in): the exit is the
-        // far root.
-        const glm::vec3 oc = ray.o - c_;
-        const float a = glm::dot(ray.d, ray.d), b = glm::dot(oc, ray.d), c = glm::dot(oc, oc) - r_ * r_;
-        const float disc = b * b - a * c;
-        if (!(disc >= 0) || !(a > 0)) return false;
-        const float t = (-b + std::sqrt(disc)) / a;
-        if (!(t > 0) || t > ray.tmax) return false;
-        *hit = proto_;
-        glm::vec3 n = oc + t * ray.d;
-        const float len = glm::length(n);
-        n = len > 0 ? n / len : glm::vec3(0, 1, 0);
-        hit->p = c_ + r_ * n;  // re-projected onto the sphere, as primary hits are
-        hit->p_error = gamma(5) * (glm::abs(hit->p) + glm::vec3(r_));
-        hit->ng = hit->ns = n;
-        hit->t = t;
-        hit->time = ray.time;
-        return true;
-    }
-    float extent() const override { return 2 * r_; }
-
-private:
-    glm::vec3 c_;
-    float r_;
-    SurfaceHit proto_;
-};
-
-std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hit) const {
-    if (hit.object < 0) return nullptr;
-    const RenderObject& o = objects_[hit.object];
-    // A transform scales lengths by at most its largest column norm: bounds the extent without
-    // touching the vertices.
-    auto scaled = [](float extent, const glm::mat4& xf) {
-        const float k = std::max({glm::length(glm::vec3(xf[0])), glm::length(glm::vec3(xf[1])),
-                                  glm::length(glm::vec3(xf[2]))});
-        return extent * k;
-    };
-    if (o.kind == RenderObject::Kind::Mesh && o.local) {
-        if (o.motion.empty()) return std::make_unique<LocalTracer>(o.local, o, o.extent, hit);
-        const glm::mat4 xf = interpolate_transform(o.motion.data(), uint32_t(o.motion.size()), hit.time);
-        return std::make_unique<LocalTracer>(o.local, *o.mesh, xf, scaled(o.extent, xf), hit);
-    }
-    if (o.kind == RenderObject::Kind::Spheres) return std::make_unique<SphereTracer>(o.spheres->xyzr[hit.prim_id], hit);
-    if (o.kind == RenderObject::Kind::Instances) {
-        const InstanceSet& is = *o.instances;
-        const uint32_t steps = std::max(1u, is.motion_steps);
-        const glm::mat4 xf = interpolate_transform(&is.transforms[size_t(hit.instance) * steps], steps, hit.time);
-        const TriangleMesh& m = *is.prototypes[hit.prototype].mesh;
-        return std::make_unique<LocalTracer>(prototype_scenes_[hit.object][hit.prototype], m, xf,
-                                             scaled(o.prototype_extent[hit.prototype], xf), hit);
-    }
-    return nullptr;
 }
 
 }  // namespace snowfx::render

@@ -4,6 +4,7 @@
 //   - sphere sets: RTC_GEOMETRY_TYPE_SPHERE_POINT in the top scene;
 //   - instance sets: one scene per prototype, one instance geometry each
 //     (motion_steps time steps). Commit order: prototypes, instances, top.
+// Walk tracers (object_tracer, walk_tracer.cpp) intersect one object alone.
 // Hits are rebuilt from barycentrics with error bounds (hit.h). Normals follow
 // the object's whole transform as pbrt-v4's do: vertex normals through its
 // inverse transpose (baked for static meshes, at hit time otherwise), and the
@@ -36,6 +37,7 @@ struct alignas(64) HitTriangle {
     glm::vec3 p1; uint32_t i1;
     glm::vec3 p2; uint32_t i2;
     glm::vec3 ng;  // normalize(cross(p1 - p0, p2 - p0)), negated if the placement mirrors
+    float plane_error = 0;  // triangle_plane_error(p0, p1, p2)
 };
 static_assert(sizeof(HitTriangle) == 64, "one cache line per triangle");
 
@@ -54,6 +56,7 @@ struct RenderObject {
     uint32_t object_id = 0;
     int area_light = -1;                          // emissive static mesh -> light index
     RTCScene local = nullptr;                     // Mesh (moving or subsurface): object-space scene
+    glm::dvec3 local_origin{0.0};                 // Mesh, static, subsurface: where `local`'s origin is in the world
     // Bounding-box diagonal of the vertices `local` was built from (world for static meshes,
     // object space otherwise); per prototype for instances. Computed once: walks ask per entry.
     float extent = 0;
@@ -112,7 +115,6 @@ public:
 
 private:
     struct GeomRef { int object; uint32_t instance; uint32_t prototype; };
-    friend class LocalTracer;
 
     RTCDevice device_ = nullptr;
     RTCScene top_ = nullptr;
@@ -125,6 +127,10 @@ private:
 
 // Interpolated object->world matrix at time t over evenly spaced steps (as Embree does).
 glm::mat4 interpolate_transform(const glm::mat4* steps, uint32_t count, float t);
+
+// How far Embree's plane of the triangle may pass from the exact one at a
+// point of it (an error bound every hit on it adds to p_error).
+float triangle_plane_error(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& p2);
 
 // Fills p/p_error/ng/ns/uv of a hit on the object-space mesh placed by xf (object->world).
 void triangle_hit(const TriangleMesh& mesh, uint32_t prim, float u, float v, const glm::mat4& xf, SurfaceHit* hit);

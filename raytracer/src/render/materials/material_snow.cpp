@@ -42,6 +42,7 @@
 #include "render/materials/dielectric_bsdf.h"
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
+#include "render/materials/object_boundary.h"
 #include "render/param_helpers.h"
 #include "render/sampling/sampling.h"
 
@@ -54,58 +55,19 @@ namespace {
 
 // ---- the volume: a random walk against the object's own tracer ------------
 
-// The walk's boundary: the object's tracer. The first query starts on the
-// entry point and is offset off the surface; later ones start inside.
-class TracerBoundary : public media::WalkBoundary {
-public:
-    TracerBoundary(const ObjectTracer& t, const SurfaceHit& entry) : tracer_(t), entry_(entry) {}
-
-    media::BoundaryHit intersect(const glm::dvec3& o, const glm::dvec3& d, double t_max) const override {
-        Ray ray;
-        if (first_) {
-            ray = spawn_ray(entry_, glm::vec3(d));
-            first_ = false;
-        } else {
-            ray.o = glm::vec3(o);
-            ray.d = glm::vec3(d);
-        }
-        ray.tmax = float(std::min(t_max, 1e30));
-        ray.time = entry_.time;
-        SurfaceHit h;
-        if (!tracer_.intersect(ray, &h)) return {};
-        // Exit normals face the way the walk leaves (outward whatever the winding).
-        if (glm::dot(h.ng, ray.d) < 0) { h.ng = -h.ng; h.ns = -h.ns; }
-        if (glm::dot(h.ns, h.ng) < 0) h.ns = h.ng;
-        last_ = h;
-        media::BoundaryHit b;
-        b.hit = true;
-        b.t = double(h.t);
-        b.point = glm::dvec3(h.p);
-        b.normal = glm::dvec3(h.ng);
-        return b;
-    }
-    const SurfaceHit& last_hit() const { return last_; }
-
-private:
-    const ObjectTracer& tracer_;
-    const SurfaceHit& entry_;
-    mutable bool first_ = true;
-    mutable SurfaceHit last_;
-};
-
 class SnowVolume : public Subsurface {
 public:
     SnowVolume(const media::MediumCoefficients& m, const media::WalkSettings& s) : medium_(m), settings_(s) {}
 
-    SubsurfaceExit walk(const SurfaceHit& entry, const glm::vec3& wi, Sampler& sampler,
+    SubsurfaceExit walk(const SurfaceHit& /*entry: the tracer's*/, const glm::vec3& wi, Sampler& sampler,
                         const ObjectTracer& object) const override {
         // One walk needs thousands of numbers: an own stream seeded from the
         // pixel sampler (deterministic per pixel, sample and depth).
         auto bits = [&] { return uint64_t(sampler.get1d() * 16777216.0f); };
         const uint64_t a = bits(), b = bits(), c = bits();
         media::Rng rng(media::mix_seed(a, b, c));
-        TracerBoundary boundary(object, entry);
-        const media::WalkResult r = media::random_walk(medium_, settings_, glm::dvec3(entry.p),
+        ObjectBoundary boundary(object);
+        const media::WalkResult r = media::random_walk(medium_, settings_, boundary.start(),
                                                        glm::normalize(glm::dvec3(wi)), boundary, rng);
         media::global_walk_counters().add(r);
         SubsurfaceExit ex;

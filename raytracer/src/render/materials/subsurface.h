@@ -11,8 +11,9 @@
 //      entry hit and wi.
 //   2. walk() traces its own steps with `object`, which intersects ONLY the
 //      object that was entered (its own Embree scene, built with
-//      RTC_SCENE_FLAG_ROBUST so walks do not leak through edges), and draws
-//      all random numbers from `sampler` (deterministic per pixel/sample).
+//      RTC_SCENE_FLAG_ROBUST so walks do not leak through edges, in the
+//      object's own frame), and draws all random numbers from `sampler`
+//      (deterministic per pixel/sample).
 //   3. It returns the exit: a hit on the object's boundary, a throughput
 //      weight for the whole walk (albedo / absorption / boundary terms as the
 //      material decides, already divided by the sampling pdfs), and whether
@@ -36,13 +37,24 @@ namespace snowfx::render {
 
 class Material;
 
-// Intersects only the object being walked (world space; the instance
-// transform, if any, is applied inside). Returns false on no hit within
-// tmax. `hit->ng`/`ns` come back facing the object's outside.
+// Intersects only the object being walked, for one walk (made from its entry
+// hit). Queries are in double-precision world space: a walk's steps can be
+// far below a float's resolution at the object's coordinates (snow's mean
+// free path is 0.3 mm; a float resolves 1 mm at 10 km), so the tracer casts
+// them in the object's own frame (centred on it, or its object space), where
+// floats resolve them.
 class ObjectTracer {
 public:
     virtual ~ObjectTracer() = default;
-    virtual bool intersect(const Ray& ray, SurfaceHit* hit) const = 0;
+    // The entry hit's point, recomputed in double on the surface as the tracer holds it.
+    virtual glm::dvec3 entry_point() const = 0;
+    // Nearest crossing of the surface along o + t d (d unit), t in (0, tmax]:
+    // false if none. from_entry: o is entry_point(), and the entry's own
+    // triangle is not crossed (a ray leaving a flat triangle cannot cross it
+    // again: any hit on it is a rounding error). `hit` in world space with
+    // the normals the mesh gives; *t the distance.
+    virtual bool intersect(const glm::dvec3& o, const glm::dvec3& d, double tmax, bool from_entry, SurfaceHit* hit,
+                           double* t) const = 0;
     // Length scale of the object (bounding-box diagonal), for step caps.
     virtual float extent() const = 0;
 };
