@@ -21,6 +21,16 @@ double max3(const glm::dvec3& v) { return std::max({v.x, v.y, v.z}); }
 
 }  // namespace
 
+WalkSettings walk_settings(WalkMode mode, int max_bounces, double g) {
+    WalkSettings s;
+    s.max_bounces = max_bounces;
+    if (mode == WalkMode::Exact) {
+        s.similarity_after = -1;
+        s.max_bounces = int(std::min(double(1 << 30), max_bounces / std::max(1e-3, 1.0 - g)));
+    }
+    return s;
+}
+
 WalkResult random_walk(const MediumCoefficients& medium, const WalkSettings& settings,
                        const glm::dvec3& entry, const glm::dvec3& dir,
                        const WalkBoundary& boundary, Rng& rng) {

@@ -11,10 +11,15 @@
 //
 // The boundary is index-matched: a walk that reaches it exits unchanged
 // (through the front or, for thin geometry, through the back — wherever the
-// boundary is). After `similarity_after` Henyey–Greenstein events the walk
-// continues in the similarity-reduced isotropic medium (sigma_s* =
-// sigma_s (1 - g)), which has the same diffusion limit and is ~1/(1-g)
-// times cheaper. A walk still inside after `max_bounces` events is stopped:
+// boundary is). Two modes (WalkMode):
+//   fast (default): after `similarity_after` = 9 Henyey–Greenstein events
+//     the walk continues in the similarity-reduced isotropic medium
+//     (sigma_s* = sigma_s (1 - g)), which has the same diffusion limit and
+//     is ~1/(1-g) times cheaper, but is not exact: the half-space
+//     reflectance moves by up to 0.4 % for g <= 0.89 (+0.37 % at g = 0.89,
+//     omega = 0.99) and by +3.8 % at g = 0.95 (docs/random-walk.md);
+//   exact: Henyey–Greenstein throughout.
+// A walk still inside after `max_bounces` events is stopped:
 // it counts as capped and the weight it still carried is reported as the
 // (upper bound of the) energy it lost. Russian roulette on low weights keeps
 // absorbing walks short without bias.
@@ -50,6 +55,13 @@ struct WalkSettings {
     int similarity_after = 9;    // HG events before the isotropic switch; < 0: never
     double roulette_below = 0.05;  // Russian roulette when the largest channel weight drops below
 };
+
+enum class WalkMode { Fast, Exact };
+
+// The settings of a mode, its cap given in similarity-reduced events: an
+// exact walk may take max_bounces / (1 - g) HG events, the same depth of
+// transport (HG events are ~(1 - g) times as long in transport terms).
+WalkSettings walk_settings(WalkMode mode, int max_bounces, double g);
 
 struct WalkResult {
     bool exited = false;         // reached the boundary (point/direction/normal valid)

@@ -35,6 +35,11 @@
 //   sparkle       Float   fraction of cells holding a glinting facet     default 0
 //   sparkle_size  Float   cell size of sparkle facets, m                 default 1.5e-3
 //   max_bounces   Int     bounce cap of a walk, >= 1024                  default 4096
+//                         (exact walks: max_bounces / (1 - g) HG events, the same depth)
+//   walk          Enum    fast | exact                                   default fast
+//                         fast: HG for 9 events, then the similarity-reduced isotropic medium
+//                         (biased: half-space reflectance within 0.4 % for g <= 0.89, +3.8 %
+//                         at g = 0.95; docs/random-walk.md); exact: HG throughout (6-8x the events)
 #include "media/random_walk.h"
 #include "media/rng.h"
 #include "media/snow_optics.h"
@@ -226,7 +231,7 @@ ParamTable params() {
     bounces.default_number[0] = 4096;
     bounces.min_value = 1024;
     bounces.max_value = 1 << 24;
-    bounces.doc = "bounce cap of a random walk (energy beyond it is lost and counted)";
+    bounces.doc = "bounce cap of a random walk (energy beyond it is lost and counted); exact walks: max_bounces / (1 - g) events";
     return {
         param_enum("mode", "preset", {"physical", "artist", "preset", "coefficients"}, "how the snow is described"),
         param_enum("preset", "fresh", {"fresh", "fine", "rounded", "coarse", "wet", "packed", "ice"},
@@ -247,6 +252,9 @@ ParamTable params() {
         param_float("sparkle", 0, 0, 1, "", "fraction of cells holding a glinting facet"),
         param_float("sparkle_size", 1.5e-3, 1e-5, 1, "m", "cell size of sparkle facets"),
         bounces,
+        param_enum("walk", "fast", {"fast", "exact"},
+                   "fast: HG for 9 events, then the similarity-reduced isotropic medium (biased: within 0.4 % for "
+                   "g <= 0.89, +3.8 % at g = 0.95); exact: HG throughout (6-8x the scattering events)"),
     };
 }
 
@@ -288,15 +296,17 @@ std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext& ctx) {
             const float r = given(p, "roughness") ? float(p.get_float("roughness")) : 0.0f;
             return std::make_unique<Ice>(r * r);
         }
-        media::WalkSettings walk;
-        walk.max_bounces = int(p.get_int("max_bounces"));
-        if (walk.max_bounces < 1024)
-            throw std::invalid_argument("snow: max_bounces must be >= 1024 (got " + std::to_string(walk.max_bounces) + ")");
+        const int max_bounces = int(p.get_int("max_bounces"));
+        if (max_bounces < 1024)
+            throw std::invalid_argument("snow: max_bounces must be >= 1024 (got " + std::to_string(max_bounces) + ")");
+        const media::MediumCoefficients medium = coefficients(p);
+        const media::WalkSettings walk = media::walk_settings(
+            p.get_string("walk") == "exact" ? media::WalkMode::Exact : media::WalkMode::Fast, max_bounces, medium.g);
         const float specular = float(p.get_float("specular"));
         const float sparkle = float(p.get_float("sparkle"));
         if (!(specular >= 0 && specular <= 1)) throw std::invalid_argument("snow: specular must be in [0, 1]");
         if (!(sparkle >= 0 && sparkle <= 1)) throw std::invalid_argument("snow: sparkle must be in [0, 1]");
-        return std::make_unique<Snow>(coefficients(p), walk, specular, float(p.get_float("roughness")), sparkle,
+        return std::make_unique<Snow>(medium, walk, specular, float(p.get_float("roughness")), sparkle,
                                       float(p.get_float("sparkle_size")));
     } catch (const std::invalid_argument& e) {
         throw std::runtime_error("material \"" + ctx.name + "\": " + e.what());
