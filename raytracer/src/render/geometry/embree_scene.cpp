@@ -51,9 +51,17 @@ void validate_mesh(const TriangleMesh& m, const std::string& name) {
         throw std::runtime_error("mesh '" + name + "': uv count differs from vertex count");
 }
 
-RTCScene mesh_scene(RTCDevice dev, const TriangleMesh& m, const glm::vec3* pos, bool robust) {
+// Every scene is RTC_SCENE_FLAG_ROBUST: Embree's fast triangle test is not
+// watertight, and 10 km from the origin rays spawned inside a closed mesh
+// leaked out through the cracks between its triangles (SpawnedRays).
+RTCScene new_robust_scene(RTCDevice dev) {
     RTCScene s = rtcNewScene(dev);
-    if (robust) rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+    return s;
+}
+
+RTCScene mesh_scene(RTCDevice dev, const TriangleMesh& m, const glm::vec3* pos) {
+    RTCScene s = new_robust_scene(dev);
     RTCGeometry g = make_triangles(dev, m, pos);
     rtcAttachGeometryByID(s, g, 0);
     rtcReleaseGeometry(g);
@@ -172,7 +180,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
                                const std::function<bool(int)>& has_subsurface) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("cannot create the Embree device");
-    top_ = rtcNewScene(device_);
+    top_ = new_robust_scene(device_);
     auto attach_top = [&](RTCGeometry geom, GeomRef ref) {
         const unsigned id = rtcAttachGeometry(top_, geom);
         rtcReleaseGeometry(geom);
@@ -225,13 +233,13 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
                 o.local_origin = glm::dvec3(0.5f * (lo + hi));
                 std::vector<glm::vec3> local(o.world_positions.size());
                 for (size_t i = 0; i < local.size(); ++i) local[i] = glm::vec3(glm::dvec3(o.world_positions[i]) - o.local_origin);
-                o.local = mesh_scene(device_, *o.mesh, local.data(), true);
+                o.local = mesh_scene(device_, *o.mesh, local.data());
                 owned_scenes_.push_back(o.local);
             }
         } else {
             o.motion = mo.placement.motion;
             o.extent = bbox_diagonal(o.mesh->positions.data(), o.mesh->positions.size());
-            o.local = mesh_scene(device_, *o.mesh, o.mesh->positions.data(), walk);
+            o.local = mesh_scene(device_, *o.mesh, o.mesh->positions.data());
             owned_scenes_.push_back(o.local);
             RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
             rtcSetGeometryInstancedScene(inst, o.local);
@@ -278,7 +286,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
             const int mat = material_of(p.material, is.name);
             o.prototype_material.push_back(mat);
             o.prototype_extent.push_back(bbox_diagonal(p.mesh->positions.data(), p.mesh->positions.size()));
-            RTCScene s = mesh_scene(device_, *p.mesh, p.mesh->positions.data(), has_subsurface(mat));
+            RTCScene s = mesh_scene(device_, *p.mesh, p.mesh->positions.data());
             owned_scenes_.push_back(s);
             protos.push_back(s);
         }

@@ -10,7 +10,8 @@
 // inverse transpose (baked for static meshes, at hit time otherwise), and the
 // winding normal of a transform that mirrors flipped back, so that both keep
 // pointing to the side they pointed to in object space. Objects whose material has a
-// subsurface hook get an object-only RTC_SCENE_FLAG_ROBUST scene for walks.
+// subsurface hook get an object-only scene for walks. All scenes are
+// RTC_SCENE_FLAG_ROBUST (watertight triangle tests).
 #pragma once
 
 #include "render/geometry/hit.h"
