@@ -77,6 +77,12 @@ struct TestScene {
         scene.render.max_depth = 16;
         scene.render.filter = "box";
         scene.render.filter_radius = 0.5;
+        // Per-pixel checks ("every pixel within 4 SE") need a variance with
+        // many degrees of freedom: one replica stores s^2/n (spp - 1 dof, an
+        // upper bound for these stratified samples). The replica estimate
+        // (default 2: honest but 1 dof per pixel) is tested where it matters,
+        // test_variance_honesty.cpp.
+        scene.render.replicas = 1;
     }
     ParamSet& material(const std::string& name, const std::string& type) {
         MaterialDesc m;

@@ -57,6 +57,33 @@ TEST(Sampler, DeterministicAndDecorrelatedAcrossPixels) {
     EXPECT_TRUE(differs);
 }
 
+TEST(Sampler, ReplicasAreInterleavedIndependentlyScrambledNets) {
+    // K = 4 replicas over 64 samples: sample s is point s / 4 of replica s % 4.
+    const uint32_t K = 4;
+    std::vector<std::vector<glm::vec2>> replica(K);
+    for (uint32_t s = 0; s < 64; ++s) {
+        Sampler a(3, 5, s, 42, K);
+        EXPECT_EQ(a.replica_of(s), s % K);
+        a.get1d();
+        replica[s % K].push_back(a.get2d());
+    }
+    // Each replica alone is a (0,2)-net: its 16 points fill every elementary interval of area 1/16.
+    for (uint32_t r = 0; r < K; ++r)
+        for (int bx = 1; bx <= 16; bx *= 2) {
+            std::set<int> cells;
+            for (auto& p : replica[r]) cells.insert(int(p.x * bx) * (16 / bx) + int(p.y * (16 / bx)));
+            EXPECT_EQ(cells.size(), 16u) << "replica " << r << " intervals " << bx << "x" << 16 / bx;
+        }
+    // Replica 0 is the sequence of a sampler without replicas.
+    for (uint32_t i = 0; i < 16; ++i) {
+        Sampler plain(3, 5, i, 42);
+        plain.get1d();
+        EXPECT_EQ(plain.get2d(), replica[0][i]);
+    }
+    // The replicas are scrambled independently: their points differ.
+    for (uint32_t r = 1; r < K; ++r) EXPECT_NE(replica[r], replica[0]) << r;
+}
+
 TEST(Filter, OffsetsFollowTheFilterProfile) {
     const int n = 100000;
     for (const char* name : {"box", "gaussian", "blackman_harris"}) {

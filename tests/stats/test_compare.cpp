@@ -198,3 +198,65 @@ TEST(Compare, HeatMapMarksRejectedPixels) {
     const unsigned char* cold = &px[(30 * 64 + 30) * 3];
     EXPECT_EQ(cold[0], cold[2]) << "accepted pixels are grey";
 }
+
+TEST(Compare, StudentTAndWelchDegreesOfFreedom) {
+    // Two-sided 5 % points of Student's t (tables): 12.706 (1), 2.365 (7), 2.042 (30).
+    EXPECT_NEAR(two_sided_p(12.7062, 1), 0.05, 1e-5);
+    EXPECT_NEAR(two_sided_p(2.36462, 7), 0.05, 1e-5);
+    EXPECT_NEAR(two_sided_p(2.04227, 30), 0.05, 1e-5);
+    EXPECT_DOUBLE_EQ(two_sided_p(1.5, std::numeric_limits<double>::infinity()), two_sided_p(1.5));
+    // Welch-Satterthwaite: equal variances and dof add; a known variance (inf dof) keeps the other's.
+    EXPECT_NEAR(welch_dof(1, 7, 1, 7), 14, 1e-12);
+    EXPECT_NEAR(welch_dof(2, 7, 0, 7), 7, 1e-12);
+    EXPECT_NEAR(welch_dof(1, 7, 1, std::numeric_limits<double>::infinity()), 28, 1e-12);
+}
+
+TEST(Compare, PixelsWhoseFewSamplesAgreeTakeTheReferencesScaledVariance) {
+    // A 16-spp pixel whose samples all agree stores variance 0; the reference
+    // at 256 spp knows the pixel varies. Without the floor the tiny difference
+    // of means would be "infinitely significant".
+    synthetic::Spec ref;
+    ref.width = ref.height = 16;
+    ref.spp = 256;
+    ExrImage t = synthetic::make(ref), r = synthetic::make(ref);
+    const size_t i = 5 * 16 + 7;
+    for (size_t c = 0; c < 3; ++c) {
+        const double v_per_sample = t.channels[3 + c][i] * 256;  // variance.C of the mean x 256
+        t.channels[c][i] = float(r.channels[c][i] + 0.5 * std::sqrt(v_per_sample / 16));  // half a 16-spp SE off
+        t.channels[3 + c][i] = 0;  // the 16 samples agreed
+    }
+    ASSERT_EQ(t.channel_names[3], "variance.R");
+    t.channel_names.push_back("spp");
+    t.channels.push_back(std::vector<float>(t.pixel_count(), 16.0f));
+    r.channel_names.push_back("spp");
+    r.channels.push_back(std::vector<float>(r.pixel_count(), 256.0f));
+    const EstimateImage et = estimates(t, {"R", "G", "B"}), er = estimates(r, {"R", "G", "B"});
+    const CompareResult res = compare(et, er, all(et), {});
+    EXPECT_LT(res.abs_z[i], 1.0f);  // |d| / sqrt(v_ref 256/16 + v_ref): ~0.5
+    EXPECT_EQ(res.pixel_test.accepted, res.pixel_test.pixels);
+}
+
+TEST(Compare, MeanTestsUseThePixelDifferencesNotTheStoredVariance) {
+    // Variance channels 9x too large (an upper bound, as renders without
+    // replicas store) must not blunt the mean tests: a 2 % change of the whole
+    // image that is 6 true standard errors is found, and no change passes.
+    synthetic::Spec a, b, c;
+    a.seed = 1;
+    b.seed = 2;
+    c.seed = 2;
+    c.mu = [base = a.mu](int x, int y, int ch) { return base(x, y, ch) * 1.02; };
+    auto inflated = [](const synthetic::Spec& s) {
+        EstimateImage e = est(s);
+        for (auto& ch : e.channels)
+            for (float& v : ch.var_of_mean) v *= 9;
+        return e;
+    };
+    // True se of the image mean difference: sqrt(2 (0.5 mu)^2 / 16 / 4096) = 0.0028 mu: 2 % is z ~ 7.
+    CompareOptions o;
+    o.region_grid = 0;
+    EXPECT_TRUE(compare(inflated(b), inflated(a), all(est(a)), o).pass);
+    const CompareResult r = compare(inflated(c), inflated(a), all(est(a)), o);
+    bool image_failed = false;
+    for (const auto& m : r.mean_tests) image_failed |= m.where == "image" && !m.pass && m.z > 4;
+    EXPECT_TRUE(image_failed) << "the stored-variance test would see z ~ 2.4 only";
+}

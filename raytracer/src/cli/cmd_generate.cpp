@@ -26,7 +26,7 @@ options:
   --export FILE   output file (.ply or .obj), written via a temporary file
   --frame N       frame whose time animated generators use (default: the
                   scene's first frame)
-  --seed S        random seed (overrides render/seed)
+  --seed S        the generators' seed (overrides their "seed" and render/seed)
   -D PATH=VALUE   override a scene value (see snowfx render --help)
 )";
 
@@ -81,7 +81,7 @@ int run(const std::vector<std::string>& args) {
         const std::atomic<bool>& cancel = install_cancel_handlers();
         host::PluginRegistry plugins;
         Scene scene = load_cli_scene(positional[0], overrides, plugins);
-        if (seed) scene.render.seed = *seed;
+        if (seed) for (GeneratorDesc& g : scene.generators) g.seed = *seed;
         if (scene.generators.empty()) throw InputError(positional[0] + ": /generators: the scene has no generators to run");
         host::HostServices services;
         services.cancel = &cancel;

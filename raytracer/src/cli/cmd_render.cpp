@@ -37,7 +37,8 @@ options:
                        in Deadline Cloud).
   -o, --output PATTERN output EXR pattern; the last run of '#' becomes the
                        zero-padded frame number (out/shot_####.exr)
-  --seed S             random seed (overrides render/seed)
+  --seed S             seed of the samples (overrides render/seed for the noise;
+                       generators keep their own seed, so the snow stays the same)
   --threads N          worker threads (0: all cores; the image does not depend
                        on it)
   -D PATH=VALUE        override a scene value before validation, e.g.

@@ -109,7 +109,7 @@ std::unique_ptr<CInputs> make_inputs(const GeneratorInfo& info, const GeneratorD
     in.meshes = c->meshes.data();
     in.param_count = uint32_t(c->params.size());
     in.params = c->params.data();
-    in.seed = scene.render.seed;
+    in.seed = g.seed;  // the snow's own seed: the sampler's (--seed) leaves the geometry as it is
     in.frame = time.frame;
     in.time = time.time;
     in.shutter = time.shutter;

@@ -23,6 +23,7 @@ struct RenderSettings {
     int max_depth = 8;
     std::string filter = "gaussian";  // box | gaussian | blackman_harris
     double filter_radius = 1.5;       // pixels
+    int replicas = 2;                 // independent randomisations of each pixel's samples (variance estimate)
     double exposure = 0.0;            // stops
     std::string view = "Standard";    // OCIO view for the PNG preview
     int frame_start = 1, frame_end = 1;
@@ -77,6 +78,7 @@ struct GeneratorDesc {
     std::vector<std::string> occluders;  // empty = all visible objects
     std::string material;      // material for its outputs ("" = plugin's suggestion)
     bool hide_targets = false;
+    uint64_t seed = 0;         // the generator's "seed"; default the file's render/seed
 };
 
 struct Scene {

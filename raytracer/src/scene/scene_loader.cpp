@@ -42,6 +42,7 @@ struct Loader {
         s.max_depth = int(r.integer("max_depth", s.max_depth, 0, 1024));
         s.filter = r.choice("filter", s.filter, {"box", "gaussian", "blackman_harris"});
         s.filter_radius = r.number("filter_radius", s.filter_radius, 0.5, 16);
+        s.replicas = int(r.integer("replicas", s.replicas, 1, 8));
         s.exposure = r.number("exposure", s.exposure, -32, 32);
         s.view = r.string("view", s.view);
         if (const json* f = r.child("frames")) {
@@ -234,6 +235,9 @@ struct Loader {
             g.material = r.string("material", "");
             if (!g.material.empty()) check_material(g.material, r.path_of("material"));
             g.hide_targets = r.boolean("hide_targets", false);
+            // Generators keep their seed when a render changes its sampling
+            // seed (--seed): two renders at two seeds then differ by noise only.
+            g.seed = uint64_t(r.integer("seed", int64_t(scene.render.seed), 0, INT64_MAX));
             r.finish();
             scene.generators.push_back(std::move(g));
         }

@@ -2,6 +2,9 @@
 
 #include "stats/channel_stats.h"
 
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,6 +17,19 @@ double sidak_alpha(double alpha, uint64_t n) {
 }
 
 double two_sided_p(double z) { return std::erfc(std::fabs(z) / std::sqrt(2.0)); }
+
+double two_sided_p(double t, double dof) {
+    if (!(dof < std::numeric_limits<double>::infinity())) return two_sided_p(t);
+    if (std::isinf(t)) return 0.0;
+    return 2 * boost::math::cdf(boost::math::complement(boost::math::students_t(dof), std::fabs(t)));
+}
+
+double welch_dof(double v1, double dof1, double v2, double dof2) {
+    const double inf = std::numeric_limits<double>::infinity();
+    const double a = dof1 < inf ? v1 * v1 / dof1 : 0.0, b = dof2 < inf ? v2 * v2 / dof2 : 0.0;
+    if (a + b == 0) return inf;
+    return (v1 + v2) * (v1 + v2) / (a + b);
+}
 
 namespace {
 
@@ -33,6 +49,51 @@ double z_of(double d, double v) {
     return d == 0 ? 0.0 : std::copysign(std::numeric_limits<double>::infinity(), d);
 }
 
+// The variance of the difference of two selection means, from the pixels'
+// differences d_i = m_t,i - m_r,i themselves: under "no change" every d_i
+// has mean 0 and the pixels are independent, so Σ d_i² / P² estimates the
+// variance of Σ d_i / P without bias, whatever the files' variance channels
+// say (an upper bound, as renders without replicas store, would cost power;
+// an image without variance works too). The self-normalised sum
+// Σ d_i / sqrt(Σ d_i²) is close to a standard normal for a selection of more
+// than a few dozen pixels, and for symmetric d_i its tails are lighter than
+// the normal's (Efron 1969), so the normal test does not over-reject.
+struct Spread { double var_of_mean; };
+Spread spread_of_differences(const EstimateImage& t, const EstimateImage& r, size_t c,
+                             const std::vector<unsigned char>& sel) {
+    double s2 = 0, P = 0;
+    const std::vector<float>& mt = t.channels[c].mean;
+    const std::vector<float>& mr = r.channels[c].mean;
+    for (size_t i = 0; i < mt.size(); ++i) {
+        if (!sel[i]) continue;
+        const double d = double(mt[i]) - mr[i];
+        s2 += d * d;
+        ++P;
+    }
+    return {P > 0 ? s2 / (P * P) : 0.0};
+}
+
+// `few` with each pixel's variance raised to at least `many`'s scaled to
+// `few`'s sample count, where `many` has more samples. A pixel's own estimate
+// can be 0 when its few samples happen to agree (a horizon pixel whose 16
+// samples all saw the sky), and a variance of 0 makes any difference
+// significant. The variance of an unbiased Monte Carlo or scrambled-QMC mean
+// falls at least as fast as 1/N, so v_few >= v_many · N_many / N_few: the
+// better-sampled image gives a lower bound, and the estimate is kept above it.
+EstimateImage floor_variance(const EstimateImage& few, const EstimateImage& many) {
+    EstimateImage out = few;
+    if (few.samples.empty() || many.samples.empty()) return out;
+    for (size_t c = 0; c < out.channels.size(); ++c) {
+        std::vector<float>& v = out.channels[c].var_of_mean;
+        const std::vector<float>& vm = many.channels[c].var_of_mean;
+        for (size_t i = 0; i < v.size(); ++i) {
+            const float nf = few.samples[i], nm = many.samples[i];
+            if (nf > 0 && nm > nf && std::isfinite(vm[i])) v[i] = std::max(v[i], vm[i] * (nm / nf));
+        }
+    }
+    return out;
+}
+
 void check_compatible(const EstimateImage& t, const EstimateImage& r) {
     if (t.width != r.width || t.height != r.height)
         throw ImageError("images differ in size: " + std::to_string(t.width) + "x" + std::to_string(t.height) +
@@ -46,9 +107,10 @@ void check_compatible(const EstimateImage& t, const EstimateImage& r) {
 
 }  // namespace
 
-CompareResult compare(const EstimateImage& test, const EstimateImage& ref, const std::vector<unsigned char>& selected,
-                      const CompareOptions& opt) {
-    check_compatible(test, ref);
+CompareResult compare(const EstimateImage& test_image, const EstimateImage& ref_image,
+                      const std::vector<unsigned char>& selected, const CompareOptions& opt) {
+    check_compatible(test_image, ref_image);
+    const EstimateImage test = floor_variance(test_image, ref_image), ref = floor_variance(ref_image, test_image);
     CompareResult res;
     res.width = test.width;
     res.height = test.height;
@@ -74,7 +136,18 @@ CompareResult compare(const EstimateImage& test, const EstimateImage& ref, const
                 continue;
             }
             if (vt + vr == 0) zero_var = true;
-            const double z = std::fabs(z_of(mt - mr, vt + vr));
+            double z = std::fabs(z_of(mt - mr, vt + vr));
+            // A t-test where the variances have finite degrees of freedom; only
+            // needed past the normal critical value (t's tails are heavier). Its
+            // p is kept as the normal |z| of the same p, for the heat map.
+            if (z > pt.z_critical && std::isfinite(z)) {
+                const double dof = welch_dof(vt, test.variance_dof, vr, ref.variance_dof);
+                if (dof < std::numeric_limits<double>::infinity()) {
+                    const double p = two_sided_p(z, dof);
+                    z = p > 0 ? -boost::math::quantile(boost::math::normal(), 0.5 * p)
+                              : std::numeric_limits<double>::infinity();
+                }
+            }
             worst = std::max(worst, z);
             if (two_sided_p(z) < pt.alpha_pixel) accept = false;
         }
@@ -133,9 +206,9 @@ CompareResult compare(const EstimateImage& test, const EstimateImage& ref, const
                 m.p_value = 0;
                 m.pass = false;
             } else {
-                const double v = st[c].std_error * st[c].std_error + sr[c].std_error * sr[c].std_error;
-                m.std_error = std::sqrt(v);
-                m.z = z_of(m.test_mean - m.ref_mean, v);
+                const Spread sp = spread_of_differences(test, ref, c, w.sel);
+                m.std_error = std::sqrt(sp.var_of_mean);
+                m.z = z_of(m.test_mean - m.ref_mean, sp.var_of_mean);
                 m.p_value = two_sided_p(m.z);
                 m.pass = m.p_value >= res.alpha_mean;
             }

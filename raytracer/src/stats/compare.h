@@ -3,16 +3,24 @@
 //
 //   per pixel and channel   z = (m_t - m_r) / sqrt(v_t + v_r)
 //                           p = erfc(|z| / sqrt 2)        (two-sided)
+//       or, when the variances are estimates with few degrees of freedom
+//       (a snowfx render's replicas - 1), Student's t with the Welch–
+//       Satterthwaite degrees of freedom;
 //   rejected when p < alpha_pixel, the Sidak-corrected level over the N tests,
 //       alpha_pixel = 1 - (1 - alpha)^(1/N);
 //   the pixel test passes when the accepted fraction of pixels reaches
 //   `min_accept_fraction` (Mitsuba: 99.75 %; low-spp variance estimates are
 //   noisy, so a strict "no rejection" would fail on heavy tails).
 //   Zero variance in both: equal means accept, different means reject.
+//   Each pixel's variance is first kept above the other image's scaled to
+//   its sample count when the other has more samples (see floor_variance in
+//   compare.cpp: a few samples that agree by chance estimate a variance of 0).
 //
 // Plus mean tests, where small biases show: the whole selection and a grid of
-// regions, per channel, z = (mean_t - mean_r) / sqrt(se_t^2 + se_r^2), Sidak-
-// corrected together at level alpha. A NaN/Inf pixel in either image rejects.
+// regions, per channel, t = (mean_t - mean_r) / se, with se² = Σ d_i² / P² from
+// the pixels' differences d_i themselves (unbiased under "no change", however
+// the files' variances were estimated), a normal test, Sidak-corrected
+// together at level alpha. A NaN/Inf pixel in either image rejects.
 #pragma once
 
 #include "stats/exr_image.h"
@@ -67,8 +75,12 @@ CompareResult compare(const EstimateImage& test, const EstimateImage& reference,
 
 // Sidak: per-test level giving family-wise level alpha over n tests.
 double sidak_alpha(double alpha, uint64_t n);
-// Two-sided p-value of a standard normal z.
+// Two-sided p-value of a standard normal z, and of Student's t with `dof`
+// degrees of freedom (infinite: the normal).
 double two_sided_p(double z);
+double two_sided_p(double t, double dof);
+// Welch–Satterthwaite degrees of freedom of the variance estimate v1 + v2.
+double welch_dof(double v1, double dof1, double v2, double dof2);
 
 // 8-bit PNG heat map of |z|: grey up to the critical value, red above, blue
 // for pixels not tested, magenta for NaN/Inf. Throws ImageError.

@@ -1,5 +1,7 @@
 #include "stats/exr_image.h"
 
+#include <cstdlib>
+
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
@@ -137,6 +139,12 @@ EstimateImage estimates(const ExrImage& img, const std::vector<std::string>& cha
         est.channels.push_back(std::move(ce));
     }
     est.variance_source = source;
+    if (spp) est.samples = *spp;
+    if (auto r = img.attributes.find("snowfx:replicas"); r != img.attributes.end() && source == "variance") {
+        // One replica (a 1-spp render) has no spread: its variance is 0 and stays a plain z-test.
+        const double replicas = std::atof(r->second.c_str());
+        if (replicas >= 2) est.variance_dof = replicas - 1;
+    }
     return est;
 }
 

@@ -11,6 +11,7 @@
 // The sample-count channel is "spp" (or "spp.Y", "samples", "N").
 #pragma once
 
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -49,6 +50,11 @@ struct EstimateImage {
     int width = 0, height = 0;
     std::vector<ChannelEstimate> channels;
     std::string variance_source;      // "variance", "variance/spp", "sumsq", or "" (none)
+    // Degrees of freedom of each pixel's variance estimate: replicas - 1 for
+    // a snowfx render ("snowfx:replicas"); infinite (a normal z-test) when
+    // the file does not say.
+    double variance_dof = std::numeric_limits<double>::infinity();
+    std::vector<float> samples;       // per pixel sample count; empty when the file has none
     bool has_variance() const { return !variance_source.empty(); }
 };
 

@@ -1,8 +1,8 @@
 // render_frame: tiles of 16×16 pixels rendered in parallel by oneTBB. Each
 // pixel's samples run in order in one task and its random numbers depend
 // only on (pixel, sample, seed), so the film is bit-identical for any thread
-// count. Camera samples use filter importance sampling (filter.h): per-pixel
-// means and variances are those of independent samples.
+// count. Camera samples use filter importance sampling (filter.h): every
+// sample has weight 1, so a pixel is a plain mean of its samples.
 // A tile runs its sample passes over all its pixels, each pass one batch of
 // 256 paths for the wavefront path tracer (integrator.h): lanes are the
 // pixels block by block, so the camera rays of each 4×4 pixel block are
@@ -11,8 +11,12 @@
 // towards the sun. A pixel keeps its own sampler across passes, so its
 // sample sequence and the film are the same as tracing each pixel alone.
 // Film layers: beauty R,G,B = mean of the finite samples; variance R,G,B =
-// their sample variance divided by n (variance of the mean: the standard
-// error² statistics tests need); spp.count = n; albedo, normal (first-hit
+// the variance of that mean estimated from the spread of the means of the
+// pixel's independent sample-sequence replicas (RenderSettings::replicas,
+// sampler.h: honest for stratified QMC samples, whose plain sample variance
+// / n overstates the error; the standard error² statistics tests need;
+// "snowfx:replicas" in the metadata gives its degrees of freedom);
+// spp.count = n; albedo, normal (first-hit
 // shading normal), depth (distance from the camera to the first hit, +inf
 // where nothing was hit) averaged over the samples that hit; object_id of
 // the first sample that hit. NaN/Inf samples are counted, not accumulated.
@@ -60,26 +64,32 @@ namespace snowfx::render {
 namespace {
 
 constexpr int kTile = 16;
+constexpr int kMaxReplicas = 8;  // RenderSettings::replicas is at most this
 constexpr int kBlock = 4;  // camera rays of kBlock×kBlock pixels form one packet
 static_assert(kBlock * kBlock == RenderGeometry::kPacket && kTile % kBlock == 0, "tiles split into packets");
 
-// One pixel's running sums over its samples. Trivial (no member
-// initialisers): a tile's 256 are zeroed by one memset (TileWork::start).
+// One pixel's running sums over its samples, per replica of its sample
+// sequence (sampler.h). Trivial (no member initialisers): a tile's 256 are
+// zeroed by one memset (TileWork::start).
 struct PixelSums {
-    double mean[3], m2[3];
+    double sum[kMaxReplicas][3];  // per replica: sum of its finite samples
+    int count[kMaxReplicas];
+    double mean[3], m2[3];        // Welford over all samples (the variance of one replica)
     double alb[3], nrm[3], depth_sum;
     int n, n_hit, n_nan;
     uint32_t object_id;
 
-    // Accumulates one sample; returns 1 if it was infinite (not accumulated).
-    int add(const PathResult& pr) {
+    // Accumulates one sample of `replica`; returns 1 if it was infinite (not accumulated).
+    int add(const PathResult& pr, uint32_t replica) {
         const glm::vec3 v = pr.L;
         if (std::isnan(v.x) || std::isnan(v.y) || std::isnan(v.z)) { ++n_nan; return 0; }
         if (std::isinf(v.x) || std::isinf(v.y) || std::isinf(v.z)) return 1;
         ++n;
-        const double inv_n = 1.0 / n;  // one division per sample, not three
-        for (int c = 0; c < 3; ++c) {  // Welford: stable mean and sum of squares
-            const double d = v[c] - mean[c];
+        ++count[replica];
+        const double inv_n = 1.0 / n;
+        for (int c = 0; c < 3; ++c) {
+            sum[replica][c] += v[c];
+            const double d = v[c] - mean[c];  // Welford: stable mean and sum of squares
             mean[c] += d * inv_n;
             m2[c] += d * (v[c] - mean[c]);
         }
@@ -90,6 +100,31 @@ struct PixelSums {
             depth_sum += pr.depth;
         }
         return 0;
+    }
+
+    // The pixel mean (all finite samples) and the variance of that mean from
+    // the spread of the replicas' means: with replica weights w_r = n_r / n,
+    // Var = K/(K-1) Σ w_r² (m_r - m)² over the K replicas that have samples
+    // (for equal counts the textbook Σ (m_r - m)² / (K (K - 1))). With one
+    // replica, the samples' variance / n: an upper bound for stratified samples.
+    void mean_and_variance(int replicas, double out_mean[3], double var[3]) const {
+        const double inv_n = n ? 1.0 / n : 0.0;
+        int k = 0;
+        for (int r = 0; r < kMaxReplicas; ++r) k += count[r] > 0;
+        for (int c = 0; c < 3; ++c) {
+            out_mean[c] = mean[c];
+            if (replicas == 1) {
+                var[c] = n > 1 ? m2[c] / (double(n - 1) * n) : 0.0;
+                continue;
+            }
+            double spread = 0;
+            for (int r = 0; r < kMaxReplicas; ++r) {
+                if (!count[r]) continue;
+                const double w = count[r] * inv_n, d = sum[r][c] / count[r] - mean[c];
+                spread += w * w * d * d;
+            }
+            var[c] = k > 1 ? spread * k / (k - 1) : 0.0;
+        }
     }
 };
 static_assert(std::is_trivial_v<PixelSums>, "zeroed by memset");
@@ -116,13 +151,13 @@ struct TileWork {
     // Prepares the tile at (x0, y0): sums zeroed, and the samplers of the
     // pixels with todo_pixel(x, y) (inside the image, not resumed) at sample 0.
     template <class Todo>
-    void start(int x0, int y0, uint64_t seed, Todo&& todo_pixel) {
+    void start(int x0, int y0, uint64_t seed, uint32_t replicas, Todo&& todo_pixel) {
         std::memset(sums, 0, sizeof sums);
         for (int y = y0; y < y0 + kTile; ++y)
             for (int x = x0; x < x0 + kTile; ++x) {
                 const int slot = (y - y0) * kTile + (x - x0);
                 todo[slot] = todo_pixel(x, y);
-                if (todo[slot]) pixel_samplers[size_t(slot)] = Sampler(uint32_t(x), uint32_t(y), 0, seed);
+                if (todo[slot]) pixel_samplers[size_t(slot)] = Sampler(uint32_t(x), uint32_t(y), 0, seed, replicas);
             }
     }
 
@@ -213,6 +248,9 @@ void identity_metadata(const FrameJob& job, Film& film) {
     film.metadata["snowfx:frame"] = std::to_string(job.frame);
     film.metadata["snowfx:filter"] = job.scene->render.filter;
     film.metadata["snowfx:max_depth"] = std::to_string(job.scene->render.max_depth);
+    // Independent replicas behind each pixel's variance: its degrees of freedom are replicas - 1.
+    film.metadata["snowfx:replicas"] =
+        std::to_string(std::clamp(std::min(job.scene->render.replicas, job.spp), 1, kMaxReplicas));
 }
 
 // Calls `write` every `seconds` from its own thread until destroyed (also
@@ -280,6 +318,8 @@ Film render_frame(const FrameJob& job) {
     std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry);
     const Camera camera(job.camera, W, H);
     const Filter filter(rs.filter, float(rs.filter_radius));
+    // Fewer samples than replicas: one sample each (still independent).
+    const uint32_t replicas = uint32_t(std::clamp(std::min(rs.replicas, job.spp), 1, kMaxReplicas));
 
     Film film = empty_film(W, H);
     Layers L{&film.layers["beauty"].data, &film.layers["variance"].data, &film.layers["spp"].data,
@@ -389,7 +429,7 @@ Film render_frame(const FrameJob& job) {
         // Sample passes run over the whole tile so that the camera rays of
         // each 4×4 block are traced as one packet; each pixel still sees its
         // samples in order, with the same random numbers.
-        w.start(x0, y0, job.seed,
+        w.start(x0, y0, job.seed, replicas,
                 [&](int x, int y) { return x < x1 && y < y1 && !(job.resume && resumed[size_t(y) * W + x]); });
         bool stopped = false;
         for (int s = 0; s < job.spp && !stopped; ++s) {
@@ -422,7 +462,7 @@ Film render_frame(const FrameJob& job) {
             for (int lane = 0; lane < kLanes; ++lane) {
                 if (!w.active[lane]) continue;
                 tile_rays += w.results[lane].rays;
-                tile_inf += w.sums[w.lane_slot[lane]].add(w.results[lane]);
+                tile_inf += w.sums[w.lane_slot[lane]].add(w.results[lane], w.samplers[lane]->replica_of(uint32_t(s)));
             }
         }
         if (stopped) return;  // the tile's pixels are incomplete: none is written
@@ -450,12 +490,12 @@ Film render_frame(const FrameJob& job) {
                 const PixelSums& ps = w.sums[slot];
                 const size_t p = size_t(y) * W + x;
                 const int n = ps.n;
-                // One reciprocal each, not a divide per channel (~10 divides a pixel).
-                const double inv_var = n > 1 ? 1.0 / (double(n - 1) * n) : 0.0;  // variance of the mean
+                double mean[3], var[3];
+                ps.mean_and_variance(int(replicas), mean, var);
                 const double inv_hit = ps.n_hit ? 1.0 / ps.n_hit : 0.0;
                 for (int c = 0; c < 3; ++c) {
-                    (*L.beauty)[3 * p + c] = float(ps.mean[c]);
-                    (*L.variance)[3 * p + c] = float(ps.m2[c] * inv_var);
+                    (*L.beauty)[3 * p + c] = float(mean[c]);
+                    (*L.variance)[3 * p + c] = float(var[c]);
                     (*L.albedo)[3 * p + c] = float(ps.alb[c] * inv_hit);
                 }
                 glm::vec3 nn(ps.nrm[0], ps.nrm[1], ps.nrm[2]);

@@ -72,17 +72,28 @@ inline float to_unit(uint32_t x) { return float(x >> 8) * 0x1p-24f; }
 
 }  // namespace sobol
 
+// Replicas (randomised QMC): with `replicas` = K > 1 a pixel's samples are K
+// independently scrambled copies of the sequence, interleaved: sample s is
+// point s / K of replica s mod K. The replicas' means are independent and
+// identically distributed, so their spread estimates the error of the pixel
+// mean honestly (the spread of one scrambled sequence's samples overstates
+// it: its points are stratified). Replica 0 is the plain sequence (K = 1).
 class Sampler {
 public:
-    Sampler(uint32_t px, uint32_t py, uint32_t sample_index, uint64_t seed)
-        : pixel_seed_(mix64(mix64(seed) ^ (uint64_t(px) << 32 | py))) {
+    Sampler(uint32_t px, uint32_t py, uint32_t sample_index, uint64_t seed, uint32_t replicas = 1)
+        : base_seed_(mix64(mix64(seed) ^ (uint64_t(px) << 32 | py))), pixel_seed_(base_seed_),
+          replicas_(replicas ? replicas : 1) {
         start_sample(sample_index);
     }
     // Restart at dimension 0 for another sample of the same pixel.
     void start_sample(uint32_t sample_index) {
-        index_reversed_ = sobol::reverse_bits(sample_index);
+        const uint32_t replica = sample_index % replicas_;
+        pixel_seed_ = replica ? mix64(base_seed_ ^ (uint64_t(replica) * 0xd1b54a32d192ed03ull)) : base_seed_;
+        index_reversed_ = sobol::reverse_bits(sample_index / replicas_);
         dimension_ = 0;
     }
+    // The replica sample `sample_index` belongs to.
+    uint32_t replica_of(uint32_t sample_index) const { return sample_index % replicas_; }
 
     // nested_uniform_scramble(sobol0(shuffled index), h_hi) with
     // shuffled index = nested_uniform_scramble(index, h_lo).
@@ -110,7 +121,9 @@ private:
     friend struct SamplerBatchAccess;  // sampler_batch.cpp: the same draws, vectorised
     uint64_t dimension_hash(uint32_t d) const { return mix64(pixel_seed_ ^ (uint64_t(d) * 0x100000001b3ull)); }
 
-    uint64_t pixel_seed_;
+    uint64_t base_seed_;
+    uint64_t pixel_seed_;  // base_seed_ for replica 0, a hash of it for the others
+    uint32_t replicas_ = 1;
     uint32_t index_reversed_ = 0;
     uint32_t dimension_ = 0;
 };
