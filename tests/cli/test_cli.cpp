@@ -146,7 +146,12 @@ TEST(Cli, FrameListsAndProgressRecords) {
     EXPECT_NE(r.err.find("1 of the requested frames lie outside"), std::string::npos);
     EXPECT_NE(r.out.find("PROGRESS frame=2 frame_pct=0.0 total_pct=0.0 elapsed="), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("PROGRESS frame=6 frame_pct=100.0 total_pct=100.0"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("ALF_PROGRESS 100%"), std::string::npos);
+    EXPECT_EQ(r.out.find("ALF_PROGRESS"), std::string::npos) << "one format per run: " << r.out;
+    Result a = run("render " + scenes("good_minimal.json") + " --progress alf -o " + (out / "a_#.exr").string());
+    ASSERT_EQ(a.code, 0) << a.err;
+    EXPECT_NE(a.out.find("ALF_PROGRESS 0%\n"), std::string::npos) << a.out;
+    EXPECT_NE(a.out.find("ALF_PROGRESS 100%\n"), std::string::npos) << a.out;
+    EXPECT_EQ(a.out.find("PROGRESS frame="), std::string::npos) << a.out;
     Result j = run("render " + scenes("good_minimal.json") + " --progress json -o " + (out / "j_#.exr").string());
     ASSERT_EQ(j.code, 0);
     EXPECT_NE(j.out.find("{\"event\":\"wrote\",\"path\":\"" + (out / "j_1.exr").string() + "\"}"), std::string::npos) << j.out;

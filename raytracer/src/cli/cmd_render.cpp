@@ -44,9 +44,11 @@ options:
   -D PATH=VALUE        override a scene value before validation, e.g.
                        -D render/spp=64 -D /objects/0/transform/scale=[2,2,2]
                        (VALUE is JSON, or else a string); repeatable
-  --progress MODE      bar | line | json | none (default: bar on a terminal,
-                       line otherwise: "PROGRESS frame=.. frame_pct=..
-                       total_pct=.. elapsed=..s eta=..s" and "ALF_PROGRESS n%")
+  --progress MODE      bar | line | alf | json | none (default: bar on a
+                       terminal, line otherwise). line: "PROGRESS frame=..
+                       frame_pct=.. total_pct=.. elapsed=..s eta=..s" at each
+                       frame's start and end and every 10 s; alf: Tractor's
+                       "ALF_PROGRESS n%" on each new percent
   --skip-existing      do not render frames whose EXR already exists
   --checkpoint SECONDS while a frame renders, write its completed pixels to
                        NAME.partial.exr every SECONDS (0: off, the default;

@@ -10,15 +10,16 @@ namespace snowfx::cli {
 ProgressMode parse_progress_mode(const std::string& s) {
     if (s == "bar") return ProgressMode::Bar;
     if (s == "line") return ProgressMode::Line;
+    if (s == "alf") return ProgressMode::Alf;
     if (s == "json") return ProgressMode::Json;
     if (s == "none") return ProgressMode::None;
-    throw UsageError("--progress expects bar, line, json or none, got \"" + s + "\"");
+    throw UsageError("--progress expects bar, line, alf, json or none, got \"" + s + "\"");
 }
 
 ProgressMode default_progress_mode() { return isatty(STDERR_FILENO) ? ProgressMode::Bar : ProgressMode::Line; }
 
-Progress::Progress(ProgressMode mode, size_t frame_count)
-    : mode_(mode), frames_(frame_count ? frame_count : 1), start_(Clock::now()), last_(start_) {}
+Progress::Progress(ProgressMode mode, size_t frame_count, std::function<Clock::time_point()> now)
+    : mode_(mode), now_(std::move(now)), frames_(frame_count ? frame_count : 1), start_(now_()), last_(start_) {}
 
 void Progress::begin_frame(int frame, size_t index, double resumed) {
     frame_ = frame;
@@ -59,14 +60,17 @@ void Progress::wrote(const std::string& path) {
 
 void Progress::emit(bool force) {
     if (mode_ == ProgressMode::None) return;
-    auto now = Clock::now();
-    double since = std::chrono::duration<double>(now - last_).count();
-    // Terminals redraw 4 times a second; farm logs get a record per second.
-    double interval = mode_ == ProgressMode::Bar ? 0.25 : 1.0;
+    const auto now = now_();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    // Terminals redraw 4 times a second; a log a person reads gets a record
+    // every 10 s; machine formats at most one a second.
+    const double interval = mode_ == ProgressMode::Bar ? 0.25 : mode_ == ProgressMode::Line ? 10.0 : 1.0;
     if (!force && since < interval) return;
+    const double total = (double(index_) + fraction_) / double(frames_);
+    const int alf = int(100 * total);
+    if (mode_ == ProgressMode::Alf && alf == last_alf_) return;  // only a new whole percentage
     last_ = now;
     double elapsed = std::chrono::duration<double>(now - start_).count();
-    double total = (double(index_) + fraction_) / double(frames_);
     const double rendered = total - not_rendered_;  // by this run: the rate's base
     double eta = rendered > 1e-6 ? elapsed * (1 - total) / rendered : -1;
     char eta_text[32];
@@ -87,14 +91,14 @@ void Progress::emit(bool force) {
     case ProgressMode::Line: {
         std::printf("PROGRESS frame=%d frame_pct=%.1f total_pct=%.1f elapsed=%.1fs eta=%s\n", frame_, 100 * fraction_,
                     100 * total, elapsed, eta_text);
-        int alf = int(100 * total);
-        if (alf != last_alf_) {
-            std::printf("ALF_PROGRESS %d%%\n", alf);
-            last_alf_ = alf;
-        }
         std::fflush(stdout);
         break;
     }
+    case ProgressMode::Alf:
+        std::printf("ALF_PROGRESS %d%%\n", alf);
+        last_alf_ = alf;
+        std::fflush(stdout);
+        break;
     case ProgressMode::Json:
         std::printf("{\"event\":\"progress\",\"frame\":%d,\"frame_pct\":%.1f,\"total_pct\":%.1f,\"elapsed\":%.2f,\"eta\":%.2f}\n",
                     frame_, 100 * fraction_, 100 * total, elapsed, eta);
