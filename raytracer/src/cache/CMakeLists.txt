@@ -1,1 +1,1 @@
-snowfx_area(cache DEPS scene LIBS nlohmann_json::nlohmann_json)
+snowfx_area(cache DEPS scene io LIBS nlohmann_json::nlohmann_json)

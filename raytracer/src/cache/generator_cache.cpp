@@ -1,5 +1,8 @@
 #include "cache/generator_cache.h"
 
+#include "io/input_file.h"
+#include "io/output_file.h"
+
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
@@ -63,12 +66,15 @@ std::optional<CachedOutput> GeneratorCache::load(uint64_t output_hash, const std
     if (!enabled()) return std::nullopt;
     const uint64_t k = key(output_hash, salt);
     const std::string path = path_of(k);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return std::nullopt;  // plain miss
     auto damaged = [&](const std::string& why) -> std::optional<CachedOutput> {
         warn_("cache entry " + path + " ignored (" + why + "); the generator runs again");
         return std::nullopt;
     };
+    const std::string kind = io::file_kind(path);
+    if (kind == "missing") return std::nullopt;  // plain miss
+    if (!kind.empty()) return damaged(kind + ", not a regular file");  // a FIFO would block the open
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
     Header h{};
     if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) return damaged("shorter than its header");
     if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0) return damaged("not a snowfx cache file");
@@ -108,24 +114,14 @@ bool GeneratorCache::store(uint64_t output_hash, const std::string& salt, const 
     h.key = k;
     h.payload_size = payload.size();
     h.checksum = fnv1a(payload.data(), payload.size());
-    // Unique temporary name per process: farm tasks may write the same entry at once.
-    const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-    {
-        std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-        o.write(reinterpret_cast<const char*>(&h), sizeof h);
-        o.write(payload.data(), std::streamsize(payload.size()));
-        o.flush();
-        if (!o) {
-            o.close();
-            fs::remove(tmp, ec);
-            warn_("cannot write the cache entry " + path);
-            return false;
-        }
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        warn_("cannot rename the cache entry into place: " + path);
+    // A unique temporary name per process and write (farm tasks may write the same entry at once).
+    try {
+        io::AtomicFile f(path);
+        f.write(&h, sizeof h);
+        f.write(payload.data(), payload.size());
+        f.commit();
+    } catch (const std::exception& e) {
+        warn_(std::string("cannot write the cache entry: ") + e.what());
         return false;
     }
     return true;

@@ -4,6 +4,7 @@
 // and its closed ice mesh.
 #include "cli/support.h"
 #include "host/plugin_host.h"
+#include "io/image_output.h"
 #include "scene/errors.h"
 #include "scene/mesh_io.h"
 
@@ -71,18 +72,11 @@ float srgb_encode(float x) {
 void write_image(const std::string& path, int w, int h, const std::vector<float>& rgb) {
     const std::string ext = std::filesystem::path(path).extension().string();
     const bool linear = ext == ".exr" || ext == ".hdr";
-    const std::string tmp = path + ".tmp" + ext;
-    auto out = OIIO::ImageOutput::create(tmp);
-    if (!out) throw OutputError(path + ": no image writer for this extension");
     OIIO::ImageSpec spec(w, h, 3, linear ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     std::vector<float> px(rgb);
     if (!linear)
         for (float& v : px) v = srgb_encode(v);
-    if (!out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, px.data()) || !out->close())
-        throw OutputError(path + ": " + out->geterror());
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) throw OutputError(path + ": cannot rename the temporary file: " + ec.message());
+    io::write_image_atomic(path, spec, OIIO::TypeDesc::FLOAT, px.data());  // OutputError (exit 4) on failure
 }
 
 int run(const std::vector<std::string>& args) {

@@ -1,47 +1,21 @@
 // Film output: multi-channel float EXR (beauty as R,G,B; other layers as
 // "<layer>.<channel>") and an 8-bit PNG through the OCIO view. Both written
-// to a temporary file beside the target, then renamed.
+// to a temporary file beside the target, checked, fsync'ed, then renamed
+// (io/output_file.h): a full disk throws OutputError, never leaves a short file.
 #include "color/ocio.h"
+#include "io/image_output.h"
 #include "render/api.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace snowfx::render {
 namespace {
 
-std::string temp_path(const std::string& path) {
-    const std::filesystem::path p(path);
-    return (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(getpid()) + p.extension().string()))
-        .string();
-}
-
 void write_image(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc src_type, const void* data) {
-    const std::string tmp = temp_path(path);
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw std::runtime_error(path + ": cannot create an image writer: " + OIIO::geterror());
-    if (!out->open(tmp, spec)) throw std::runtime_error(path + ": cannot open for writing: " + out->geterror());
-    if (!out->write_image(src_type, data)) {
-        const std::string err = out->geterror();
-        out->close();
-        std::remove(tmp.c_str());
-        throw std::runtime_error(path + ": write failed: " + err);
-    }
-    if (!out->close()) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error(path + ": close failed: " + out->geterror());
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error(path + ": cannot rename the temporary file: " + ec.message());
-    }
+    io::write_image_atomic(path, spec, src_type, data);  // OutputError (exit 4) on any failure
 }
 
 }  // namespace

@@ -1,1 +1,1 @@
-snowfx_area(scene LIBS nlohmann_json::nlohmann_json)
+snowfx_area(scene DEPS io LIBS nlohmann_json::nlohmann_json)

@@ -1,1 +1,1 @@
-snowfx_area(stats LIBS PkgConfig::OIIO nlohmann_json::nlohmann_json)
+snowfx_area(stats DEPS io LIBS PkgConfig::OIIO nlohmann_json::nlohmann_json)

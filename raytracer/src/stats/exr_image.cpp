@@ -1,12 +1,11 @@
 #include "stats/exr_image.h"
 
-#include <cstdlib>
+#include "io/image_output.h"
 
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
-#include <cstdio>
-#include <unistd.h>
+#include <cstdlib>
 
 namespace snowfx::stats {
 
@@ -62,17 +61,10 @@ void write_exr(const ExrImage& image, const std::string& path) {
     for (int c = 0; c < nc; ++c)
         for (size_t i = 0; i < n; ++i) interleaved[i * nc + c] = image.channels[c][i];
 
-    const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-    auto out = OIIO::ImageOutput::create("openexr");
-    if (!out || !out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data()) ||
-        !out->close()) {
-        std::string err = out ? out->geterror() : OIIO::geterror();
-        std::remove(tmp.c_str());
-        throw ImageError(path + ": cannot write EXR: " + err);
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw ImageError(path + ": cannot rename the temporary file into place");
+    try {
+        io::write_image_atomic(path, spec, OIIO::TypeDesc::FLOAT, interleaved.data(), "openexr");
+    } catch (const std::exception& e) {
+        throw ImageError(e.what());
     }
 }
 

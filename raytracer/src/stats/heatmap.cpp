@@ -1,12 +1,12 @@
 // Heat map of a comparison's |z| (see compare.h).
 #include "stats/compare.h"
 
+#include "io/image_output.h"
+
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <unistd.h>
 
 namespace snowfx::stats {
 
@@ -30,15 +30,10 @@ void write_heatmap(const CompareResult& res, const std::string& path) {
         }
     }
     OIIO::ImageSpec spec(res.width, res.height, 3, OIIO::TypeDesc::UINT8);
-    const std::string tmp = path + ".tmp" + std::to_string(::getpid()) + ".png";
-    auto out = OIIO::ImageOutput::create("png");
-    if (!out || !out->open(tmp, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close()) {
-        std::remove(tmp.c_str());
-        throw ImageError(path + ": cannot write heat map: " + (out ? out->geterror() : OIIO::geterror()));
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw ImageError(path + ": cannot rename the heat map into place");
+    try {
+        io::write_image_atomic(path, spec, OIIO::TypeDesc::UINT8, rgb.data(), "png");
+    } catch (const std::exception& e) {
+        throw ImageError(e.what());  // "PATH: cannot write: ...", exit 4 in snowfx compare
     }
 }
 

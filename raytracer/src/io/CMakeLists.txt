@@ -1,0 +1,1 @@
+snowfx_area(io LIBS PkgConfig::OIIO)
