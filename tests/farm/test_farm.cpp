@@ -179,6 +179,15 @@ TEST(ShellQuote, SurvivesQuotesAndBlanks) {
     EXPECT_EQ(r.out, "x'y \"$HOME\" z");
 }
 
+// A control character (a newline in a scene's path) stays on its script line.
+TEST(ShellQuote, ControlCharactersStayOnOneLine) {
+    const std::string nasty = "shot\nrm -rf ~ 'x' \\ \t\x01.json";
+    const std::string q = shell_quote(nasty);
+    EXPECT_EQ(q.find('\n'), std::string::npos) << q;
+    ProcessResult r = run_process({"bash", "-c", "printf %s " + q});
+    EXPECT_EQ(r.out, nasty);
+}
+
 TEST(SlurmStatus, ArrayIndexSyntax) {
     EXPECT_EQ(parse_array_indices("1,4,7,10"), (std::vector<int>{1, 4, 7, 10}));
     EXPECT_EQ(parse_array_indices("4-10:3"), (std::vector<int>{4, 7, 10}));

@@ -52,12 +52,21 @@ TEST(PluginHost, MissingLibraryAndMissingGeneratorAreClearErrors) {
     }
     PluginRegistry reg;
     try {
-        reg.generator_params(SNOWFX_PLUGIN_PATH, "blizzard");
+        reg.generator_params("snow", "blizzard");
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("plugin \"" SNOWFX_PLUGIN_PATH "\" has no generator \"blizzard\" (it has: ", 0), 0u)
+        EXPECT_EQ(std::string(e.what()).rfind("plugin \"snow\" has no generator \"blizzard\" (it has: ", 0), 0u)
             << e.what();
     }
+    // A path is a name only with the opt-in (scenes name plugins; docs/security.md).
+    try {
+        reg.generator_params(SNOWFX_PLUGIN_PATH, "cover");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("expected a plugin name"), std::string::npos) << e.what();
+    }
+    PluginRegistry allowed(true);
+    EXPECT_FALSE(allowed.generator_params(SNOWFX_PLUGIN_PATH, "cover").empty());
 }
 
 TEST(PluginHost, LibraryPathOfAName) {

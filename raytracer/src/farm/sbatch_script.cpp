@@ -3,6 +3,9 @@
 #include "frames/frames.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace snowfx::farm {
@@ -45,6 +48,21 @@ ArrayPlan plan_array(const std::vector<int>& frames, int chunk, int max_array_in
 }
 
 std::string shell_quote(const std::string& s) {
+    bool control = false;
+    for (char c : s) control = control || static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+    if (control) {  // $'...': every byte on this line of the script (a newline would start a new one)
+        std::string q = "$'";
+        for (char c : s) {
+            const unsigned char u = static_cast<unsigned char>(c);
+            if (c == '\\' || c == '\'') q += std::string("\\") + c;
+            else if (u < 0x20 || u == 0x7f) {
+                char b[8];
+                std::snprintf(b, sizeof b, "\\x%02x", unsigned(u));
+                q += b;
+            } else q += c;
+        }
+        return q + "'";
+    }
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
@@ -52,15 +70,68 @@ std::string shell_quote(const std::string& s) {
 
 namespace {
 
-// #SBATCH values: quoted only when needed (sbatch splits on blanks).
+bool only(const std::string& s, const char* extra) {
+    for (char c : s)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && !std::strchr(extra, c)) return false;
+    return true;
+}
+
+bool has_control_or_quote(const std::string& s) {
+    for (char c : s)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f || c == '"' || c == '\\') return true;
+    return false;
+}
+
+// #SBATCH values: quoted only when needed (sbatch splits on blanks). The
+// check is repeated here so no caller can write a second line by mistake.
 std::string directive(const std::string& option, const std::string& value) {
-    const bool plain = value.find_first_of(" \t\"'") == std::string::npos;
+    if (has_control_or_quote(value))
+        throw std::invalid_argument("#SBATCH --" + option + ": the value has a control character, '\"' or '\\'");
+    const bool plain = value.find_first_of(" \t'") == std::string::npos;
     return "#SBATCH --" + option + "=" + (plain ? value : "\"" + value + "\"") + "\n";
+}
+
+std::string printable(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\x%02x", unsigned(static_cast<unsigned char>(c)));
+            out += b;
+        } else {
+            out += c;
+        }
+    }
+    return out;
 }
 
 }  // namespace
 
+void check_job_options(const JobOptions& o) {
+    auto bad = [](const std::string& option, const std::string& value, const std::string& expected) {
+        throw std::invalid_argument(option + ": expected " + expected + ", got \"" + printable(value) + "\"");
+    };
+    if (o.job_name.empty() || o.job_name.size() > 200 || !only(o.job_name, "._-"))
+        bad("--job-name", o.job_name, "letters, digits, '.', '_' or '-' (at most 200)");
+    if (!o.partition.empty() && !only(o.partition, "._-,"))
+        bad("--partition", o.partition, "a partition name (letters, digits, '.', '_', '-'; ',' between several)");
+    if (!o.time_limit.empty() && o.time_limit != "infinite" && o.time_limit != "UNLIMITED" &&
+        !only(o.time_limit, ":-"))
+        bad("--time", o.time_limit, "a Slurm time limit such as 90, 01:30:00 or 1-12:00:00");
+    for (const auto& [option, value] : {std::pair<const char*, const std::string&>{"--log-dir", o.log_dir},
+                                        {"the working folder", o.workdir}})
+        if (has_control_or_quote(value) || value.find('%') != std::string::npos)
+            bad(option, value, "a folder without control characters, '\"', '\\' or '%'");
+}
+
+std::string job_name_from(const std::string& s) {
+    std::string out;
+    for (char c : s.substr(0, 200)) out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+    return out.empty() ? "snowfx" : out;
+}
+
 std::string sbatch_script(const ArrayPlan& p, const JobOptions& o) {
+    check_job_options(o);
     std::string s = "#!/bin/bash\n";
     s += directive("job-name", o.job_name);
     s += directive("array", p.array);

@@ -43,10 +43,23 @@ struct JobOptions {
     int checkpoint_seconds = 60;          // --checkpoint for every render; 0: only SIGTERM flushes
 };
 
-// The complete sbatch script.
+// The complete sbatch script. Every value is checked before it is written
+// (check_job_options): a newline in a #SBATCH value would start a new line
+// of the script (a command, or directives that override ours) and a quote
+// would end the value early. Throws std::invalid_argument naming the option.
 std::string sbatch_script(const ArrayPlan& plan, const JobOptions& options);
 
-// `s` quoted for bash (single quotes).
+// job_name: letters, digits, '.', '_', '-' (at most 200); partition: the
+// same and ','; time_limit: Slurm's digits, ':' and '-' (or "infinite");
+// workdir, log_dir: no control character, '"', '\\' or '%' (Slurm's
+// filename patterns). Throws std::invalid_argument "--job-name: ...".
+void check_job_options(const JobOptions& options);
+
+// `s` made a valid job name (other characters become '_'), e.g. from a file name.
+std::string job_name_from(const std::string& s);
+
+// `s` quoted for bash: single quotes, or $'...' with \xHH escapes when it
+// holds a control character (so a newline in a path stays on its line).
 std::string shell_quote(const std::string& s);
 
 }  // namespace snowfx::farm

@@ -1,7 +1,9 @@
 #include "host/plugin_host.h"
 
+#include "host/library_file.h"
 #include "scene/errors.h"
 
+#include <cctype>
 #include <cstddef>
 #include <cstdlib>
 #include <cstring>
@@ -53,6 +55,7 @@ ParamSpec convert_param(const snowfx_param_desc& d) {
 std::shared_ptr<Plugin> Plugin::load(const std::string& path, uint32_t abi_major, uint32_t abi_minor) {
     std::shared_ptr<Plugin> p(new Plugin());
     p->path_ = path;
+    check_shared_library(path);  // a truncated file would crash the loader (SIGBUS)
     p->handle_ = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!p->handle_) {
         const char* e = dlerror();
@@ -74,6 +77,13 @@ std::shared_ptr<Plugin> Plugin::load(const std::string& path, uint32_t abi_major
     if (api->abi_major != SNOWFX_ABI_VERSION_MAJOR)
         throw PluginError(path + ": plugin ABI major version " + std::to_string(api->abi_major) + ", this host needs " +
                           std::to_string(SNOWFX_ABI_VERSION_MAJOR));
+    // Every entry of the table is called without further checks: a NULL one is refused here, not met as a crash.
+    const std::pair<const char*, bool> functions[] = {
+        {"generator", api->generator != nullptr},     {"generate", api->generate != nullptr},
+        {"result_output", api->result_output != nullptr}, {"release", api->release != nullptr},
+        {"output_hash", api->output_hash != nullptr}, {"last_error", api->last_error != nullptr}};
+    for (const auto& [name, present] : functions)
+        if (!present) throw PluginError(path + ": plugin function table has no " + name + " function (NULL)");
     for (uint32_t i = 0; i < api->generator_count; ++i) {
         const snowfx_generator_desc* g = api->generator(i);
         if (!g || !SNOWFX_HAS_FIELD(g, snowfx_generator_desc, params) || !g->id)
@@ -104,6 +114,13 @@ const GeneratorInfo* Plugin::find(const std::string& id) const {
     return nullptr;
 }
 
+bool is_plugin_name(const std::string& s) {
+    if (s.empty() || s.size() > 64) return false;
+    for (char c : s)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') return false;
+    return true;
+}
+
 std::string plugin_library_path(const std::string& name) {
     if (name.find('/') != std::string::npos || (name.size() > 3 && name.compare(name.size() - 3, 3, ".so") == 0))
         return name;
@@ -115,9 +132,16 @@ std::string plugin_library_path(const std::string& name) {
 std::shared_ptr<Plugin> PluginRegistry::get(const std::string& name) {
     auto it = plugins_.find(name);
     if (it != plugins_.end()) return it->second;
+    if (!allow_paths_ && !is_plugin_name(name))
+        throw PluginError("plugin \"" + name + "\": " + plugin_name_rule());
     auto p = Plugin::load(plugin_library_path(name));
     plugins_[name] = p;
     return p;
+}
+
+std::string plugin_name_rule() {
+    return "expected a plugin name (letters, digits, '_', '-'), loaded as snowfx_NAME.so from $SNOWFX_PLUGIN_DIR "
+           "or the installation's plugin folder; a library path is loaded only with --allow-plugin-paths";
 }
 
 const ParamTable& PluginRegistry::generator_params(const std::string& plugin, const std::string& generator) {

@@ -50,10 +50,18 @@ private:
     std::vector<GeneratorInfo> generators_;
 };
 
-// The library a scene's "plugin" value names: a path (contains '/' or ends
-// in .so) as is; otherwise NAME -> $SNOWFX_PLUGIN_DIR or the build's plugin
-// folder / snowfx_NAME.so ("snow" is the bundled snow plugin).
+// The library a plugin value names: a path (contains '/' or ends in .so) as
+// is; otherwise NAME -> $SNOWFX_PLUGIN_DIR or the build's plugin folder /
+// snowfx_NAME.so ("snow" is the bundled snow plugin).
 std::string plugin_library_path(const std::string& name);
+
+// Security: a scene file is data, so it may only name a plugin (letters,
+// digits, '_', '-'), resolved in the trusted folders above; a path would let
+// a downloaded scene run any library's code (its constructors run inside
+// dlopen, before any check). Paths need the command line's explicit
+// --allow-plugin-paths (PluginRegistry(true)). See docs/security.md.
+bool is_plugin_name(const std::string& value);
+std::string plugin_name_rule();  // the rule above, for messages
 
 // Converts one published parameter description (checks its struct_size).
 ParamSpec convert_param(const snowfx_param_desc& d);
@@ -61,11 +69,15 @@ ParamSpec convert_param(const snowfx_param_desc& d);
 // Loaded plugins by scene name, loaded once per process.
 class PluginRegistry {
 public:
+    // allow_paths: a "plugin" value that is a path is loaded (else refused, see is_plugin_name).
+    explicit PluginRegistry(bool allow_paths = false) : allow_paths_(allow_paths) {}
+    bool allows_paths() const { return allow_paths_; }
     std::shared_ptr<Plugin> get(const std::string& name);
     // For SceneSchemas::generator: throws InputError with a sentence.
     const ParamTable& generator_params(const std::string& plugin, const std::string& generator);
 
 private:
+    bool allow_paths_ = false;
     std::map<std::string, std::shared_ptr<Plugin>> plugins_;
 };
 
