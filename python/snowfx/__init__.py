@@ -9,8 +9,8 @@ compiled extension: it runs in any CPython 3.7+, Blender's included).
 
 See docs/python.md."""
 from ._abi import (ABI_VERSION_MAJOR, ABI_VERSION_MINOR, LOG_DEBUG, LOG_ERROR, LOG_INFO, LOG_WARNING)
-from .errors import (Cancelled, Error, InternalError, InvalidArgument, NotFound, OutOfMemory, PluginLoadError,
-                     VersionError)
+from .errors import (Cancelled, Error, InternalError, InvalidArgument, NotFound, OutOfMemory, OutputError,
+                     PluginLoadError, VersionError)
 from .meshes import (OCCLUDER, TARGET, Attribute, Image, Instances, Mesh, Output, OutputMesh, Points, Stat)
 from .plugin import LOG_LEVEL_NAMES, Plugin, open_plugin
 from .schema import Generator, Param
@@ -18,6 +18,6 @@ from .schema import Generator, Param
 __all__ = [
     "ABI_VERSION_MAJOR", "ABI_VERSION_MINOR", "LOG_DEBUG", "LOG_INFO", "LOG_WARNING", "LOG_ERROR",
     "LOG_LEVEL_NAMES", "Error", "PluginLoadError", "VersionError", "InvalidArgument", "NotFound", "Cancelled",
-    "OutOfMemory", "InternalError", "Mesh", "TARGET", "OCCLUDER", "Output", "OutputMesh", "Points",
+    "OutOfMemory", "OutputError", "InternalError", "Mesh", "TARGET", "OCCLUDER", "Output", "OutputMesh", "Points",
     "Instances", "Image", "Stat", "Attribute", "Plugin", "open_plugin", "Generator", "Param",
 ]

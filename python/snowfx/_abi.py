@@ -1,4 +1,4 @@
-"""ctypes mirror of plugin/include/snowfx/plugin.h, ABI 1.0.
+"""ctypes mirror of plugin/include/snowfx/plugin.h, ABI 1.1.
 
 One class per C struct, fields in the header's order with the header's types
 (C enums are `int` on every ABI we build for). The layouts are checked field by
@@ -8,7 +8,7 @@ Nothing here calls the plugin: see plugin.py.
 import ctypes as C
 
 ABI_VERSION_MAJOR = 1
-ABI_VERSION_MINOR = 0
+ABI_VERSION_MINOR = 1
 ENTRY_NAME = "snowfx_plugin_entry"
 
 # snowfx_status
@@ -19,6 +19,7 @@ ERROR_NOT_FOUND = 3
 ERROR_CANCELLED = 4
 ERROR_OUT_OF_MEMORY = 5
 ERROR_INTERNAL = 6
+ERROR_OUTPUT = 7  # 1.1: a file the generator writes (the mold's vdb_path) could not be written
 
 # snowfx_param_type
 PARAM_BOOL = 0
@@ -65,7 +66,9 @@ CancelledFn = C.CFUNCTYPE(C.c_int, C.c_void_p)
 
 class Host(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("user", C.c_void_p), ("log", LogFn), ("progress", ProgressFn),
-                ("cancelled", CancelledFn)]
+                ("cancelled", CancelledFn),
+                # 1.1: bytes the generator may use (0: the plugin's default, 80 % of the machine's)
+                ("memory_limit", C.c_uint64)]
 
 
 class ParamValue(C.Structure):

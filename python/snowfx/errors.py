@@ -41,6 +41,10 @@ class InternalError(Error):
     """SNOWFX_ERROR_INTERNAL, or an output that breaks the ABI's rules."""
 
 
+class OutputError(Error, OSError):
+    """SNOWFX_ERROR_OUTPUT (ABI 1.1): a file the generator writes could not be written."""
+
+
 _BY_STATUS = {
     _abi.ERROR_INVALID_ARGUMENT: InvalidArgument,
     _abi.ERROR_VERSION: VersionError,
@@ -48,6 +52,7 @@ _BY_STATUS = {
     _abi.ERROR_CANCELLED: Cancelled,
     _abi.ERROR_OUT_OF_MEMORY: OutOfMemory,
     _abi.ERROR_INTERNAL: InternalError,
+    _abi.ERROR_OUTPUT: OutputError,
 }
 
 

@@ -101,7 +101,7 @@ TEST(PluginAbi, RefusesAnotherMajorVersionWithAClearMessage) {
         ASSERT_NE(err, nullptr);
         std::string e = err;
         EXPECT_NE(e.find("host ABI version " + std::to_string(major) + ".3"), std::string::npos) << e;
-        EXPECT_NE(e.find("plugin's ABI version 1.0"), std::string::npos) << e;
+        EXPECT_NE(e.find("plugin's ABI version 1." + std::to_string(SNOWFX_ABI_VERSION_MINOR)), std::string::npos) << e;
     }
 }
 
@@ -276,7 +276,7 @@ int on_cancelled(void* u) {
 TEST(PluginAbi, ReportsProgressAndHonoursCancel) {
     TableScene scene;
     HostState state;
-    snowfx_host host{sizeof(snowfx_host), &state, nullptr, on_progress, on_cancelled};
+    snowfx_host host{sizeof(snowfx_host), &state, nullptr, on_progress, on_cancelled, 0};
     tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);  // the counters are not atomic
     Input in(scene.views, {number_param("sample_spacing", SNOWFX_PARAM_FLOAT, 0.08)});
     in.in.host = &host;

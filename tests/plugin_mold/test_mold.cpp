@@ -155,10 +155,10 @@ TEST(Mold, BadVoxelSizeNamesTheParameter) {
             plugin::mold::build_mold(cov, scene, ms, 0.1, nullptr);
             FAIL() << "voxel_size " << v << " accepted";
         } catch (const plugin::InvalidArgument& e) {
-            EXPECT_EQ(std::string(e.what()).rfind("voxel_size: expected > 0", 0), 0u) << e.what();
+            EXPECT_EQ(std::string(e.what()).rfind("voxel_size: expected a voxel of at least", 0), 0u) << e.what();
         }
     }
-    // Through the parameter table: 0 passes the range but not the check; negative fails the range.
+    // Through the parameter table: below OpenVDB's smallest voxel fails the range.
     std::vector<plugin::ParamDef> table = plugin::mold::mold_params();
     snowfx_param_value v{};
     v.struct_size = sizeof v;
@@ -166,13 +166,13 @@ TEST(Mold, BadVoxelSizeNamesTheParameter) {
     snowfx_generate_input in{};
     in.struct_size = sizeof in;
     in.param_count = 1, in.params = &v;
-    EXPECT_THROW(plugin::mold::mold_settings(plugin::Params::from_input(table, in), 0), plugin::InvalidArgument);
+    EXPECT_THROW(plugin::Params::from_input(table, in), plugin::InvalidArgument);
     v.number[0] = -1;
     try {
         plugin::Params::from_input(table, in);
         FAIL();
     } catch (const plugin::InvalidArgument& e) {
-        EXPECT_EQ(std::string(e.what()), "voxel_size: expected a value in [0, 100], got -1");
+        EXPECT_EQ(std::string(e.what()), "voxel_size: expected a value in [2e-05, 100], got -1");
     }
 }
 

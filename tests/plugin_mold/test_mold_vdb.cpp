@@ -72,7 +72,7 @@ TEST(MoldVdb, AnUnwritablePathNamesTheParameter) {
     try {
         plugin::mold::build_mold(cov, scene, ms, cs.depth, nullptr);
         FAIL() << "wrote into a missing folder";
-    } catch (const plugin::InvalidArgument& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("vdb_path: cannot write '" + ms.vdb_path + "'", 0), 0u) << e.what();
+    } catch (const plugin::OutputFailed& e) {  // SNOWFX_ERROR_OUTPUT: the host exits 4
+        EXPECT_EQ(std::string(e.what()).rfind("vdb_path: " + ms.vdb_path + ": cannot write: ", 0), 0u) << e.what();
     }
 }

@@ -40,6 +40,7 @@ int main(void) {
     FIELD(snowfx_host, log);
     FIELD(snowfx_host, progress);
     FIELD(snowfx_host, cancelled);
+    FIELD(snowfx_host, memory_limit);
     printf("}}");
     printf(", \"snowfx_param_value\": {\"size\": %zu, \"fields\": {", sizeof(snowfx_param_value));
     first = 1;

@@ -207,9 +207,13 @@ TEST(MeshIO, PlyIndexOutOfRange) {
 }
 
 TEST(MeshIO, PlyTruncatedAsciiAndBinary) {
-    std::string t = std::string(kAsciiHead) + "0 0 0\n1 0 0\n";
+    std::string t = std::string(kAsciiHead) + "0 0 0\n1 0 0\n";  // too short for the counts: refused before reading
     EXPECT_EQ(error_of([&] { parse_ply(t, "t.ply"); }),
-              "t.ply: line 12: vertex 2: unexpected end of file (the header declares more data: truncated file?)");
+              "t.ply: the header declares 3 vertex elements, more than the 12 bytes after it can hold (a wrong count, "
+              "or a truncated file)");
+    std::string t2 = std::string(kAsciiHead) + "0 0 0\n1 0 0\n0 1 0\n3 0 1\n";  // long enough, cut in the last face
+    EXPECT_EQ(error_of([&] { parse_ply(t2, "t.ply"); }),
+              "t.ply: line 14: face 0: unexpected end of file (the header declares more data: truncated file?)");
     std::string bin = format_ply_binary(sample_mesh());
     bin.resize(bin.size() - 5);
     EXPECT_EQ(error_of([&] { parse_ply(bin, "t.ply"); }),
@@ -238,6 +242,6 @@ TEST(MeshIO, MalformedObj) {
 }
 
 TEST(MeshIO, MissingFileAndUnknownExtension) {
-    EXPECT_EQ(error_of([] { read_mesh("/nonexistent/x.ply"); }), "/nonexistent/x.ply: cannot open: No such file or directory");
+    EXPECT_EQ(error_of([] { read_mesh("/nonexistent/x.ply"); }), "/nonexistent/x.ply: no such mesh file");
     EXPECT_EQ(error_of([] { read_mesh("/nonexistent/x.stl"); }), "/nonexistent/x.stl: unknown mesh format (expected .ply or .obj)");
 }

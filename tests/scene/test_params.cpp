@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 using namespace snowfx;
 
 namespace {
@@ -25,12 +28,24 @@ ParamTable table() {
     return t;
 }
 
+// The folder paths resolve against; a Path is an input file, so its files exist.
+std::string base() {
+    static const std::string dir = [] {
+        const std::string d = std::string(SNOWFX_TEST_TMP) + "/params_base";
+        std::filesystem::create_directories(d + "/a");
+        std::ofstream(d + "/x") << "x";
+        std::ofstream(d + "/a/b.vdb") << "x";
+        return d;
+    }();
+    return dir;
+}
+
 std::string error_of(const std::string& text) {
     try {
         JsonSource src{"p.json"};
         json j = parse_json_strict(text, "p.json");
         ObjectReader r(src, j, "/params");
-        read_params(r, table(), "/base");
+        read_params(r, table(), base());
         r.finish();
     } catch (const InputError& e) {
         return e.what();
@@ -43,7 +58,7 @@ TEST(Params, DefaultsAndExplicitValues) {
     JsonSource src{"p.json"};
     json j = json::parse(R"({"count": 7, "file": "a/b.vdb", "mode": "slow"})");
     ObjectReader r(src, j, "/params");
-    ParamSet p = read_params(r, table(), "/base");
+    ParamSet p = read_params(r, table(), base());
     r.finish();
     EXPECT_TRUE(p.get_bool("flag"));
     EXPECT_EQ(p.get_int("count"), 7);
@@ -51,7 +66,7 @@ TEST(Params, DefaultsAndExplicitValues) {
     EXPECT_DOUBLE_EQ(p.get_float("count"), 7.0);  // ints read as floats too
     EXPECT_EQ(p.get_vec3("dir"), glm::dvec3(0, 1, 0));
     EXPECT_EQ(p.get_string("mode"), "slow");
-    EXPECT_EQ(p.get_string("file"), "/base/a/b.vdb");
+    EXPECT_EQ(p.get_string("file"), base() + "/a/b.vdb");
     EXPECT_EQ(p.explicit_names, (std::vector<std::string>{"count", "mode", "file"}));
     EXPECT_THROW(p.get_float("mode"), std::logic_error);
     EXPECT_THROW(p.get_int("nothing"), std::logic_error);
@@ -64,6 +79,9 @@ TEST(Params, EveryTypeIsChecked) {
     EXPECT_EQ(error_of(R"({"file": "x", "dir": [0, 2, 0]})"), "p.json: /params/dir/1: expected a number in [-1, 1], got 2");
     EXPECT_EQ(error_of(R"({"file": "x", "mode": "medium"})"), "p.json: /params/mode: expected one of fast, slow, got \"medium\"");
     EXPECT_EQ(error_of(R"({})"), "p.json: /params/file: required value missing (expected path)");
+    // A path is an input file: it exists and is a regular file when the scene loads.
+    EXPECT_EQ(error_of(R"({"file": "nothing"})"), "p.json: /params/file: no such file: " + base() + "/nothing");
+    EXPECT_EQ(error_of(R"({"file": "a"})"), "p.json: /params/file: expected a regular file, got a directory: " + base() + "/a");
     EXPECT_EQ(error_of(R"({"file": "x", "szie": 1})"),
               "p.json: /params/szie: unknown key (expected one of: count, dir, file, flag, mode, size)");
 }

@@ -77,7 +77,7 @@ TEST(SceneLoader, MalformedScenesGiveExactErrors) {
 }
 
 TEST(SceneLoader, MissingFileSaysSo) {
-    EXPECT_EQ(load_error("/nonexistent/scene.json"), "/nonexistent/scene.json: cannot open the scene file (no such file)");
+    EXPECT_EQ(load_error("/nonexistent/scene.json"), "/nonexistent/scene.json: no such scene file");
 }
 
 TEST(SceneLoader, PathsResolveAgainstTheSceneFolder) {
@@ -100,12 +100,15 @@ TEST(SceneLoader, TexturesAcceptNumberColourImageAndNoise) {
         "c": {"type": "diffuse", "color": {"image": "tex/wood.exr", "colorspace": "Linear Rec.709"}},
         "d": {"type": "diffuse", "color": {"noise": {"color_a": [0, 0, 0], "color_b": [1, 1, 1], "frequency": 3, "octaves": 2, "seed": 9}}}},
         "objects": [{"type": "box", "material": "a"}]})";
-    Scene s = load_scene_text(text, "t.json", "/scenes", test::fake_schemas());
+    const fs::path dir = fs::path(SNOWFX_TEST_TMP) / "textures";
+    fs::create_directories(dir / "tex");
+    std::ofstream(dir / "tex" / "wood.exr") << "x";  // read when rendering; it only has to exist
+    Scene s = load_scene_text(text, "t.json", dir.string(), test::fake_schemas());
     EXPECT_EQ(s.material("a")->params.get_texture("color").value, glm::dvec3(0.25));
     EXPECT_EQ(s.material("b")->params.get_texture("color").value, glm::dvec3(0.1, 0.2, 0.3));
     const TextureDesc& c = s.material("c")->params.get_texture("color");
     EXPECT_EQ(c.kind, "image");
-    EXPECT_EQ(c.path, "/scenes/tex/wood.exr");
+    EXPECT_EQ(c.path, (dir / "tex" / "wood.exr").string());
     EXPECT_EQ(c.colorspace, "Linear Rec.709");
     const TextureDesc& d = s.material("d")->params.get_texture("color");
     EXPECT_EQ(d.kind, "noise");

@@ -30,7 +30,7 @@ extern "C" {
 #endif
 
 #define SNOWFX_ABI_VERSION_MAJOR 1u
-#define SNOWFX_ABI_VERSION_MINOR 0u
+#define SNOWFX_ABI_VERSION_MINOR 1u
 
 #if defined(_WIN32)
 #define SNOWFX_EXPORT __declspec(dllexport)
@@ -46,7 +46,8 @@ typedef enum snowfx_status {
     SNOWFX_ERROR_NOT_FOUND = 3,        /* unknown generator id */
     SNOWFX_ERROR_CANCELLED = 4,        /* host asked to cancel */
     SNOWFX_ERROR_OUT_OF_MEMORY = 5,
-    SNOWFX_ERROR_INTERNAL = 6
+    SNOWFX_ERROR_INTERNAL = 6,
+    SNOWFX_ERROR_OUTPUT = 7            /* a file the generator writes could not be written (1.1) */
 } snowfx_status;
 
 /* ---- parameter schema --------------------------------------------------- */
@@ -99,6 +100,11 @@ typedef struct snowfx_host {
     void (*log)(void *user, snowfx_log_level level, const char *message);
     void (*progress)(void *user, const char *stage, double fraction /* 0..1 */);
     int (*cancelled)(void *user); /* non-zero: stop and return SNOWFX_ERROR_CANCELLED */
+    /* 1.1: the memory (bytes) the generator may use; it refuses parameters
+     * whose estimated peak exceeds it, with SNOWFX_ERROR_INVALID_ARGUMENT
+     * naming the parameter, before allocating. 0: the plugin's own default
+     * (a share of the machine's memory). Read only when struct_size covers it. */
+    uint64_t memory_limit;
 } snowfx_host;
 
 /* ---- inputs ------------------------------------------------------------- */

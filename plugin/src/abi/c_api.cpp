@@ -4,6 +4,7 @@
 #include "abi/output_hash.h"
 #include "abi/output_store.h"
 
+#include <cstddef>
 #include <cstring>
 #include <new>
 
@@ -98,7 +99,8 @@ void normalize(const snowfx_generate_input* in, NormalizedInput& n) {
     n.params = copy_array(in->params, in->param_count, "params");
     n.in.meshes = n.meshes.empty() ? nullptr : n.meshes.data();
     n.in.params = n.params.empty() ? nullptr : n.params.data();
-    if (in->host && in->host->struct_size < sizeof(snowfx_host))
+    // ABI 1.0's snowfx_host ends before memory_limit (Context reads it only when present).
+    if (in->host && in->host->struct_size < offsetof(snowfx_host, memory_limit))
         throw InvalidArgument("host.struct_size: smaller than ABI 1.0's");
 }
 
@@ -114,6 +116,8 @@ snowfx_status guarded(const char* id, F&& body) {
         return fail(SNOWFX_ERROR_INVALID_ARGUMENT, prefix + e.what());
     } catch (const Cancelled& e) {
         return fail(SNOWFX_ERROR_CANCELLED, prefix + e.what());
+    } catch (const OutputFailed& e) {
+        return fail(SNOWFX_ERROR_OUTPUT, prefix + e.what());
     } catch (const std::bad_alloc&) {
         return fail(SNOWFX_ERROR_OUT_OF_MEMORY, prefix + "out of memory");
     } catch (const std::exception& e) {

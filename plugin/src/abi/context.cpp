@@ -2,6 +2,7 @@
 #include "abi/generator.h"
 
 #include <cmath>
+#include <cstddef>
 
 namespace snowfx::plugin {
 namespace {
@@ -90,6 +91,13 @@ void Context::log(snowfx_log_level level, const std::string& message) const {
 
 void Context::progress(const char* stage, double fraction) const {
     if (in_.host && in_.host->progress) in_.host->progress(in_.host->user, stage, fraction);
+}
+
+uint64_t Context::memory_limit() const {
+    const snowfx_host* h = in_.host;
+    const size_t end = offsetof(snowfx_host, memory_limit) + sizeof(h->memory_limit);
+    if (h && h->struct_size >= end && h->memory_limit > 0) return h->memory_limit;  // a 1.0 host has no such field
+    return default_memory_limit();
 }
 
 void Context::check_cancel() const {

@@ -24,6 +24,9 @@ namespace snowfx::plugin {
 
 struct InvalidArgument : std::runtime_error { using std::runtime_error::runtime_error; };
 struct Cancelled : std::runtime_error { Cancelled() : std::runtime_error("cancelled by the host") {} };
+// A file the generator writes (e.g. the mold's vdb_path) could not be
+// written: SNOWFX_ERROR_OUTPUT. The message names the parameter first.
+struct OutputFailed : std::runtime_error { using std::runtime_error::runtime_error; };
 
 // One parameter description (the table drives the published C schema,
 // validation, defaults and the host's --help / docs).
@@ -87,10 +90,25 @@ public:
     void progress(const char* stage, double fraction) const;
     // Throws Cancelled when the host asked to stop; call it in long loops.
     void check_cancel() const;
+    // The memory (bytes) this run may use: the host's snowfx_host.memory_limit,
+    // else default_memory_limit().
+    uint64_t memory_limit() const;
 private:
     const snowfx_generate_input& in_;
     std::vector<InputMesh> meshes_;
 };
+
+// Memory bounded before it is allocated (abi/memory.cpp). A generator
+// estimates what a parameter will cost and calls require_memory() before
+// allocating it: over the limit it throws InvalidArgument
+//   "count: 1000000000 particles would need an estimated 432 GB, above the
+//    memory limit of 19.9 GB (snowfx --memory-limit GB, or ...)"
+// so the host reports the parameter's JSON path and exit code 3.
+// `ctx` may be null (unit tests): the default limit applies.
+void require_memory(const Context* ctx, const std::string& param, double bytes, const std::string& what);
+// 80 % of the machine's memory (or of the cgroup's limit, when lower).
+uint64_t default_memory_limit();
+std::string format_gb(double bytes);  // "19.9 GB" (1 GB = 1e9 bytes)
 
 // Generator outputs; owned by the plugin until the host releases them.
 struct OutMesh {

@@ -193,9 +193,21 @@ Checkpoint& checkpoint() {
     return c;
 }
 
+// Memory per heightfield node (its fields, the closed snow mesh and the
+// terrain mesh) and per pool particle (state and output sphere), here and as
+// the renderer holds them: measured 1.39 KB a node (resolution 1024) and
+// ~100 B a particle (docs/reliability.md).
+constexpr double kBytesPerNode = 1400, kBytesPerParticle = 200;
+
 void run(const plugin::Context& ctx, const plugin::Params& p, plugin::Output& out) {
     const SimulationSettings settings = settings_from(p);
     const TerrainSettings terrain = terrain_from(p);
+    // Before the heightfield and the pool exist.
+    const double nodes = double(terrain.resolution) * double(terrain.resolution);
+    plugin::require_memory(&ctx, "resolution", nodes * kBytesPerNode,
+                           "a " + std::to_string(terrain.resolution) + "^2 heightfield");
+    plugin::require_memory(&ctx, "pool", double(settings.pool) * kBytesPerParticle + nodes * kBytesPerNode,
+                           std::to_string(settings.pool) + " particles (and the heightfield)");
     const bool from_meshes = p.get_string("terrain") == "meshes";
     if (ctx.frame() < 0)
         throw plugin::InvalidArgument("frame: expected >= 0, got " + std::to_string(ctx.frame()));

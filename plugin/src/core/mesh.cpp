@@ -64,16 +64,20 @@ void weld_exact(TriMesh& m) {
     m.channels = std::move(ch);
 }
 
-int subdivide_to_edge_length(TriMesh& m, float max_edge, size_t max_vertices) {
+int subdivide_to_edge_length(TriMesh& m, float max_edge, size_t max_vertices, const std::function<void()>& poll) {
     if (!(max_edge > 0)) return 0;
     const float max2 = max_edge * max_edge;
     int passes = 0;
+    auto check = [&](size_t f) {
+        if (poll && (f & ((size_t(1) << 20) - 1)) < 3) poll();
+    };
     for (;;) {
         // Mark the edges to split, in triangle order (deterministic ids).
         std::unordered_map<uint64_t, uint32_t> mid;
         std::vector<std::pair<uint32_t, uint32_t>> splits;
         for (size_t f = 0; f < m.indices.size(); f += 3)
             for (int e = 0; e < 3; ++e) {
+                if (e == 0) check(f);
                 uint32_t a = m.indices[f + e], b = m.indices[f + (e + 1) % 3];
                 glm::vec3 d = m.positions[a] - m.positions[b];
                 if (glm::dot(d, d) <= max2) continue;
@@ -89,6 +93,7 @@ int subdivide_to_edge_length(TriMesh& m, float max_edge, size_t max_vertices) {
         std::vector<uint32_t> out;
         out.reserve(m.indices.size() * 2);
         for (size_t f = 0; f < m.indices.size(); f += 3) {
+            check(f);
             uint32_t v[3] = {m.indices[f], m.indices[f + 1], m.indices[f + 2]};
             int64_t mids[3];
             int count = 0;

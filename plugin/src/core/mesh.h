@@ -4,6 +4,7 @@
 
 #include <glm/glm.hpp>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace snowfx::plugin::core {
@@ -28,7 +29,9 @@ void weld_exact(TriMesh& mesh);
 // 1, 2 or 3 split edges becomes 2, 3 or 4 triangles, so the result has no
 // T-junctions) until none is longer, or the vertex count would pass
 // `max_vertices`. Deterministic. Returns the number of passes done.
-int subdivide_to_edge_length(TriMesh& mesh, float max_edge, size_t max_vertices);
+// `poll` (may be empty) is called about every million triangles: it throws to stop.
+int subdivide_to_edge_length(TriMesh& mesh, float max_edge, size_t max_vertices,
+                             const std::function<void()>& poll = {});
 
 // Per-vertex area: one third of the area of every incident triangle.
 std::vector<double> vertex_areas(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices);

@@ -7,7 +7,7 @@ namespace snowfx::plugin::cover {
 Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSettings& s, const Context* ctx) {
     Coverage cov;
     if (ctx) ctx->progress("cover: resampling", 0.0);
-    cov.surfaces = resample_targets(meshes, s, cov.sample_spacing);
+    cov.surfaces = resample_targets(meshes, s, cov.sample_spacing, ctx);
     if (ctx) ctx->check_cancel();
 
     glm::dvec3 lo(1e300), hi(-1e300);

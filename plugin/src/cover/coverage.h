@@ -42,8 +42,11 @@ Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSetti
 
 // --- the steps, exposed for tests ---------------------------------------------
 // Welds and resamples every SNOWFX_MESH_TARGET mesh; reads and feathers its mask.
+// The vertex count is estimated first and refused over the memory limit
+// (require_memory, naming sample_spacing or max_samples); `ctx` (may be
+// null) also gives cancel.
 std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshes, const CoverSettings& s,
-                                             double& spacing_used);
+                                             double& spacing_used, const Context* ctx = nullptr);
 // The ray scene: every resampled target (geometry i = surfaces[i]), then every
 // other mesh flagged SNOWFX_MESH_OCCLUDER.
 void build_occluder_scene(core::RayScene& scene, const std::vector<CoveredSurface>& surfaces,

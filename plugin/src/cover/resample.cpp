@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <unordered_map>
 
 namespace snowfx::plugin::cover {
@@ -70,8 +71,14 @@ std::vector<float> feather(const std::vector<glm::vec3>& p, const std::vector<fl
 
 }  // namespace
 
+// What one covered-surface sample costs through a render: the resampled mesh
+// and its channels, the subdivision's edge map, the occlusion BVH, the
+// closed output mesh, the host's copy and BVH of it: measured 990 B at 1M
+// samples (docs/reliability.md).
+constexpr double kBytesPerSample = 1000;
+
 std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshes, const CoverSettings& s,
-                                             double& spacing_used) {
+                                             double& spacing_used, const Context* ctx) {
     glm::dvec3 lo(1e300), hi(-1e300);
     size_t target_area_tris = 0;
     double total_area = 0;
@@ -91,6 +98,22 @@ std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshe
     double budget_spacing = std::sqrt(2.3 * total_area / double(std::max<int64_t>(s.max_samples, 3)));
     spacing = std::max(spacing, budget_spacing);
     spacing_used = spacing;
+    // Before subdividing: about 2.3 A / L^2 new vertices per target, at most max_samples each.
+    double samples = 0;
+    for (const auto& m : meshes) {
+        if (!(m.flags & SNOWFX_MESH_TARGET)) continue;
+        double area = 0;
+        for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+            glm::dvec3 a = m.positions[m.indices[f]], b = m.positions[m.indices[f + 1]], c = m.positions[m.indices[f + 2]];
+            area += 0.5 * glm::length(glm::cross(b - a, c - a));
+        }
+        samples += std::min(double(std::max<int64_t>(s.max_samples, 3)),
+                            double(m.positions.size()) + 2.3 * area / (spacing * spacing));
+    }
+    char what[96];
+    std::snprintf(what, sizeof what, "%.0f covered-surface samples (at %.3g m spacing)", samples, spacing);
+    require_memory(ctx, s.sample_spacing > budget_spacing ? "sample_spacing" : "max_samples", samples * kBytesPerSample,
+                   what);
 
     for (const auto& m : meshes) {
         if (!(m.flags & SNOWFX_MESH_TARGET)) continue;
@@ -99,7 +122,9 @@ std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshe
         tm.indices = m.indices;
         tm.channels.push_back(read_mask(m));
         core::weld_exact(tm);
-        core::subdivide_to_edge_length(tm, float(spacing), size_t(std::max<int64_t>(s.max_samples, 3)));
+        core::subdivide_to_edge_length(tm, float(spacing), size_t(std::max<int64_t>(s.max_samples, 3)), [ctx] {
+            if (ctx) ctx->check_cancel();
+        });
         CoveredSurface c;
         c.name = m.name;
         c.object_id = m.object_id;

@@ -226,6 +226,9 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         if (estimate > max_grains)
             throw InvalidArgument("grain_radius: " + str(radius) + " m would need about " + str(std::round(estimate)) +
                                   " grains, more than max_grains = " + str(max_grains));
+        // The solver's per-grain arrays and contacts, the output point and its copy: ~600 B a grain.
+        require_memory(&ctx, "grain_radius", 600.0 * std::min(estimate, max_grains),
+                       str(std::round(estimate)) + " grains");
         if (voxel < 1e-5f)
             throw InvalidArgument("host_voxel_size: expected >= 1e-5 m (or 0 with grain_radius >= 2e-5 m), got " +
                                   str(voxel));

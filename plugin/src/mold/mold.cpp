@@ -156,9 +156,15 @@ std::string gb(double bytes) {
 
 }  // namespace
 
+void check_voxel_size(double v) {
+    if (!(v >= kMinVoxel))
+        throw InvalidArgument("voxel_size: expected a voxel of at least " + std::to_string(kMinVoxel) +
+                              " m (OpenVDB's smallest transform), got " + std::to_string(v));
+}
+
 MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& meshes, const MoldSettings& s,
                       double cover_depth, const Context* ctx) {
-    if (!(s.voxel_size > 0)) throw InvalidArgument("voxel_size: expected > 0, got " + std::to_string(s.voxel_size));
+    check_voxel_size(s.voxel_size);
     if (!(s.depth_limit >= 0)) throw InvalidArgument("depth_limit: expected >= 0, got " + std::to_string(s.depth_limit));
     ensure_openvdb();
     MoldResult result;
@@ -238,6 +244,9 @@ MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& 
     Spheres sph;
     double sphere_area = 0;
     if (count > 0 && s.point_radius > 0) {
+        // The scatter's points and their spheres (SnowPoint 28 B, centre and radius 32 B), before they exist.
+        require_memory(ctx, s.points > 0 ? "points" : "point_density", double(count) * 64,
+                       std::to_string(count) + " scattered points");
         auto pts = scatter_points(cov, count, s.seed, min_thickness);
         for (size_t i = 0; i < pts.size(); ++i) {
             const SnowPoint& p = pts[i];
@@ -268,6 +277,8 @@ MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& 
     result.estimated_bytes =
         12.0 * band_voxels_per_m2 *
         (prism_area + std::min(sphere_area, 2 * prism_area) + std::min(host_area, 2 * prism_area));
+    require_memory(ctx, "voxel_size", result.estimated_bytes,
+                   "a mold at " + std::to_string(voxel) + " m voxels (" + std::to_string(band) + "-voxel band)");
     if (s.memory_limit_gb > 0 && result.estimated_bytes > s.memory_limit_gb * 1e9)
         throw InvalidArgument("voxel_size: a mold at " + std::to_string(voxel) + " m needs about " +
                               gb(result.estimated_bytes) + " (snow " + std::to_string(prism_area) + " m^2, host " +

@@ -75,6 +75,12 @@ struct MoldResult {
     std::vector<std::pair<std::string, double>> stage_seconds;  // wall time per stage (for bench/)
 };
 
+// OpenVDB refuses a transform whose voxel volume is below ~1.5e-15 m^3
+// ("Non-zero scale values required" at 1.1e-5 m): the smallest voxel_size.
+constexpr double kMinVoxel = 2e-5;
+// Throws InvalidArgument "voxel_size: expected >= 2e-05 m ..., got X".
+void check_voxel_size(double voxel_size);
+
 // `cover_depth` is the cover's h0 (used for the automatic smoothing radius).
 MoldResult build_mold(const cover::Coverage& coverage, const std::vector<InputMesh>& meshes, const MoldSettings& s,
                       double cover_depth, const Context* ctx);

@@ -37,7 +37,8 @@ constexpr auto& num = number_param;
 
 std::vector<ParamDef> mold_params() {
     std::vector<ParamDef> t;
-    t.push_back(num("voxel_size", SNOWFX_PARAM_FLOAT, 0.01, 0, 100, "m", "Level-set voxel size (> 0): the detail of the snow surface."));
+    t.push_back(num("voxel_size", SNOWFX_PARAM_FLOAT, 0.01, kMinVoxel, 100, "m",
+                    "Level-set voxel size (>= 0.02 mm, OpenVDB's smallest): the detail of the snow surface."));
     t.push_back(num("adaptivity", SNOWFX_PARAM_FLOAT, 0, 0, 1, "", "volumeToMesh adaptivity: fewer triangles where the snow is flat."));
     t.push_back(num("points", SNOWFX_PARAM_INT, 0, 0, 1e9, "", "Spheres scattered on the covered surface; 0 = from point_density."));
     t.push_back(num("point_density", SNOWFX_PARAM_FLOAT, 0, 0, 1e12, "1/m^2", "Spheres per square metre of covered surface; 0 = four per sphere footprint (pi r^2 at the mean depth)."));
@@ -63,7 +64,7 @@ std::vector<ParamDef> mold_params() {
 MoldSettings mold_settings(const Params& p, uint64_t seed) {
     MoldSettings s;
     s.voxel_size = p.get_float("voxel_size");
-    if (!(s.voxel_size > 0)) throw InvalidArgument("voxel_size: expected > 0, got " + std::to_string(s.voxel_size));
+    check_voxel_size(s.voxel_size);
     s.adaptivity = p.get_float("adaptivity");
     s.points = p.get_int("points");
     s.point_density = p.get_float("point_density");

@@ -1,12 +1,12 @@
 // Writing a level set to an OpenVDB file (Houdini, Blender, any VDB reader):
 // one FloatGrid, class level set, written to a temporary file beside the
-// target and renamed, so a reader never sees a half-written file.
+// target, checked and fsync'ed, then renamed (core/atomic_file.h), so a
+// reader never sees a half-written file; a failure is SNOWFX_ERROR_OUTPUT.
 #include "mold/vdb_grid.h"
 
-#include <openvdb/io/File.h>
+#include "core/atomic_file.h"
 
-#include <cstdio>
-#include <system_error>
+#include <openvdb/io/Stream.h>
 
 namespace snowfx::plugin::mold {
 
@@ -17,19 +17,14 @@ void write_vdb(const Sdf& sdf, const std::string& path, const std::string& grid_
     grid->setName(grid_name);
     grid->setGridClass(openvdb::GRID_LEVEL_SET);
     grid->setSaveFloatAsHalf(false);
-    const std::string tmp = path + ".tmp";
     try {
-        openvdb::io::File file(tmp);
-        file.write({grid});
-        file.close();
+        core::AtomicFile file(path);  // checked writes, fsync, rename: never a short file under `path`
+        openvdb::io::Stream(file.stream()).write({grid});
+        file.commit();
+    } catch (const core::WriteError& e) {
+        throw OutputFailed(param + ": " + e.what());
     } catch (const openvdb::Exception& e) {
-        std::remove(tmp.c_str());
-        throw InvalidArgument(param + ": cannot write '" + path + "': " + e.what());
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string why = std::error_code(errno, std::generic_category()).message();
-        std::remove(tmp.c_str());
-        throw InvalidArgument(param + ": cannot rename '" + tmp + "' to '" + path + "': " + why);
+        throw OutputFailed(param + ": cannot write '" + path + "': " + e.what());
     }
 }
 

@@ -37,6 +37,17 @@ namespace snowfx::plugin::snowfall {
 namespace {
 
 constexpr auto& number = number_param;
+
+// What one particle costs through a render: here its id, prototype id and
+// two 3x4 transforms (108 B), in the host its copy and instance in the BVH:
+// measured 776 B (4M particles, docs/reliability.md).
+constexpr double kBytesPerParticle = 800;
+
+std::string format_count(double n) {
+    char b[32];
+    std::snprintf(b, sizeof b, n < 1e15 ? "%.0f" : "%.3g", n);
+    return b;
+}
 constexpr auto& vec3 = vec3_param;
 constexpr auto& choice = enum_param;
 
@@ -141,13 +152,19 @@ void run_snowfall(const Context& ctx, const Params& p, Output& out) {
     out.prototypes = std::move(protos);
 
     const double t0 = ctx.time(), t1 = ctx.time() + ctx.shutter();
-    const std::vector<uint64_t> ids = motion.alive(t0);
+    // Before anything is allocated: the particle ids, prototype ids and two
+    // motion-sample transforms per particle (kBytesPerParticle, snowfall_motion.h).
+    const double n = motion.candidates(t0);
+    require_memory(&ctx, motion.settings().rate_mode ? "rate" : "count",
+                   n * kBytesPerParticle, format_count(n) + " falling particles");
+    const std::vector<uint64_t> ids = motion.alive(t0, [&ctx] { ctx.check_cancel(); });
     OutInstances inst;
     inst.name = "snowfall";
     inst.motion_steps = 2;
     inst.prototype_ids.resize(ids.size());
     inst.transforms.resize(ids.size() * 2 * 12);
     tbb::parallel_for(size_t(0), ids.size(), size_t(4096), [&](size_t begin) {
+        ctx.check_cancel();  // thrown out of parallel_for, which stops the other chunks
         for (size_t i = begin, end = std::min(ids.size(), begin + 4096); i < end; ++i) {
             const Particle part = motion.particle(ids[i]);
             inst.prototype_ids[i] = part.prototype;

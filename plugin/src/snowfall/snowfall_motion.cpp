@@ -102,18 +102,28 @@ bool SnowfallMotion::alive_at(const Particle& p, double t) const {
     return p.start.y - p.fall_speed * (t - p.birth) >= s_.box_min.y;
 }
 
-std::vector<uint64_t> SnowfallMotion::alive(double t) const {
+double SnowfallMotion::candidates(double t) const {
+    if (!s_.rate_mode) return double(s_.count);
+    // Born in [t − longest lifetime, t]: id = (birth + preroll)·rate.
+    const double longest = (s_.box_max.y - s_.box_min.y) / s_.fall_speed_min;
+    const double first = std::max(0.0, std::ceil((t - longest + s_.preroll) * s_.rate));
+    const double last = std::floor((t + s_.preroll) * s_.rate);
+    return last >= first ? last - first + 1 : 0.0;
+}
+
+std::vector<uint64_t> SnowfallMotion::alive(double t, const std::function<void()>& poll) const {
     std::vector<uint64_t> ids;
     if (!s_.rate_mode) {
         ids.resize(size_t(s_.count));
         for (size_t i = 0; i < ids.size(); ++i) ids[i] = i;
         return ids;
     }
-    // Born in [t − longest lifetime, t]: id = (birth + preroll)·rate.
     const double longest = (s_.box_max.y - s_.box_min.y) / s_.fall_speed_min;
     const double first = std::max(0.0, std::ceil((t - longest + s_.preroll) * s_.rate));
     const double last = std::floor((t + s_.preroll) * s_.rate);
+    uint64_t n = 0;
     for (double i = first; i <= last; ++i) {
+        if (poll && (++n & 0xffff) == 0) poll();
         const Particle p = particle(uint64_t(i));
         if (alive_at(p, t)) ids.push_back(uint64_t(i));
     }

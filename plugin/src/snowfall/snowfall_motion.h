@@ -25,6 +25,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace snowfx::plugin::snowfall {
@@ -75,7 +76,10 @@ public:
     // Unwrapped state (count mode: not yet folded into the box).
     ParticleState state(const Particle& p, double t) const;
     // Ids alive at time t (count mode: all; rate mode: born ≤ t, not yet below the floor).
-    std::vector<uint64_t> alive(double t) const;
+    // `poll` (may be empty) is called every 65536 candidates: it throws to stop.
+    std::vector<uint64_t> alive(double t, const std::function<void()>& poll = {}) const;
+    // How many ids alive() examines at time t: an upper bound on its result.
+    double candidates(double t) const;
     // Count mode: the periodic image offset that brings `position` into the box.
     glm::dvec3 wrap_offset(const glm::dvec3& position) const;
     bool alive_at(const Particle& p, double t) const;

@@ -5,13 +5,13 @@
 #include "farm/sbatch_script.h"
 #include "farm/slurm_status.h"
 #include "frames/frames.h"
+#include "io/output_file.h"
 #include "scene/errors.h"
 
 #include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 #include <unistd.h>
 
@@ -23,7 +23,8 @@ const char* kUsage =
     R"(usage: snowfx farm submit SCENE [--frames SPEC] [--chunk N] [--partition P] [--dry-run]
                           [-o PATTERN] [--spp N] [--seed S] [--threads N] [-D PATH=VALUE]...
                           [--log-dir DIR] [--cpus-per-task N] [--time LIMIT] [--job-name NAME]
-                          [--snowfx PATH] [--checkpoint SECONDS]
+                          [--snowfx PATH] [--checkpoint SECONDS] [--memory-limit GB]
+                          [--allow-plugin-paths]
        snowfx farm status JOBID [--wait] [--timeout SECONDS]
 
 submit  writes an `sbatch --array` script that renders SCENE's frames (default:
@@ -40,7 +41,11 @@ submit  writes an `sbatch --array` script that renders SCENE's frames (default:
         --snowfx    the snowfx the nodes run (default: this executable)
         --checkpoint seconds between checkpoints of a frame (default 60;
                     0: only SIGTERM/scancel flushes the partial frame)
-        -o/--spp/--seed/--threads/-D are passed to every render.
+        -o/--spp/--seed/--threads/-D, --memory-limit and
+        --allow-plugin-paths are passed to every render. Values written
+        into the script are checked (--job-name: letters, digits, . _ -;
+        --partition, --time in Slurm's syntax; --log-dir without control
+        characters, quotes or %): a newline cannot add lines to it.
 status  summarises the job's tasks from `scontrol show job` (state, exit code
         or signal, run time, node). --wait polls until no task is pending or
         running (or --timeout, default 3600 s, passes).
@@ -70,8 +75,15 @@ int submit(const std::vector<std::string>& args) {
     bool dry_run = false;
     farm::JobOptions job;
     std::vector<Override> overrides;
+    SceneOptions scene_options;
+    bool explicit_name = false;
     while (!r.done()) {
         const std::string a = r.next();
+        if (take_scene_option(r, a, std::nullopt, scene_options)) {  // passed on to every render
+            job.render_args.push_back(a);
+            if (a == "--memory-limit") job.render_args.push_back(std::to_string(*scene_options.memory_limit_gb));
+            continue;
+        }
         if (a == "--frames") spec = r.value(a);
         else if (a == "--chunk") chunk = r.int_value(a, 1, 1000000);
         else if (a == "--partition") job.partition = r.value(a);
@@ -82,7 +94,7 @@ int submit(const std::vector<std::string>& args) {
         } else if (a == "--log-dir") log_dir = r.value(a);
         else if (a == "--cpus-per-task") job.cpus_per_task = r.int_value(a, 1, 4096);
         else if (a == "--time") job.time_limit = r.value(a);
-        else if (a == "--job-name") job.job_name = r.value(a);
+        else if (a == "--job-name") job.job_name = r.value(a), explicit_name = true;
         else if (a == "--snowfx") job.snowfx = r.value(a);
         else if (a == "--checkpoint") job.checkpoint_seconds = r.int_value(a, 0, 86400);
         else if (a == "-D" || a == "--define") {
@@ -100,8 +112,8 @@ int submit(const std::vector<std::string>& args) {
     if (scene_file.empty()) r.fail("missing SCENE");
 
     // Validate the scene now, not in 12 failing tasks later; it also gives the range.
-    host::PluginRegistry plugins;
-    const Scene scene = load_cli_scene(scene_file, overrides, plugins);
+    host::PluginRegistry plugins(scene_options.allow_plugin_paths);
+    const Scene scene = load_cli_scene(scene_file, overrides, plugins, scene_options);
     const int first = scene.render.frame_start, last = scene.render.frame_end;
     std::vector<int> frames = spec.empty() ? parse_frame_spec(std::to_string(first) + "-" + std::to_string(last))
                                            : clamp_frames(parse_frame_spec(spec), first, last);
@@ -120,8 +132,13 @@ int submit(const std::vector<std::string>& args) {
     job.workdir = fs::current_path().string();
     job.log_dir = fs::absolute(log_dir).string();
     job.frames_description = format_frame_spec(frames);
-    if (job.job_name == "snowfx") job.job_name = "snowfx-" + fs::path(scene_file).stem().string();
-    const std::string script = farm::sbatch_script(plan, job);
+    if (!explicit_name) job.job_name = farm::job_name_from("snowfx-" + fs::path(scene_file).stem().string());
+    std::string script;
+    try {  // values written into the script are checked: no line can be injected
+        script = farm::sbatch_script(plan, job);
+    } catch (const std::invalid_argument& e) {
+        r.fail(e.what());
+    }
     if (dry_run) {
         std::fputs(script.c_str(), stdout);
         return int(kExitOk);
@@ -131,13 +148,7 @@ int submit(const std::vector<std::string>& args) {
     fs::create_directories(job.log_dir, ec);
     if (ec) throw OutputError(job.log_dir + ": cannot create the log folder: " + ec.message());
     const std::string path = job.log_dir + "/" + job.job_name + "-" + timestamp() + "-" + std::to_string(getpid()) + ".sbatch";
-    {
-        std::ofstream out(path + ".tmp");
-        out << script;
-        if (!out.flush()) throw OutputError(path + ": cannot write the job script");
-    }
-    fs::rename(path + ".tmp", path, ec);
-    if (ec) throw OutputError(path + ": cannot rename the job script into place: " + ec.message());
+    io::write_file_atomic(path, script);
 
     const farm::ProcessResult res = farm::run_process({"sbatch", "--parsable", path});
     if (res.exit_code != 0) {

@@ -4,6 +4,7 @@
 #include "cli/support.h"
 #include "host/frame_builder.h"
 #include "scene/errors.h"
+#include "scene/memory_limit.h"
 #include "scene/mesh_io.h"
 
 #include <cstdio>
@@ -28,6 +29,11 @@ options:
                   scene's first frame)
   --seed S        the generators' seed (overrides their "seed" and render/seed)
   -D PATH=VALUE   override a scene value (see snowfx render --help)
+  --memory-limit GB, --allow-plugin-paths   as for snowfx render
+
+SIGINT/SIGTERM stop the generators (exit 128+signal); nothing is written.
+Exit codes: 0 ok, 2 usage, 3 scene/input (a parameter the generator
+rejects names its /generators/N/params/NAME), 4 output, 5 plugin error.
 )";
 
 // Appends `m` transformed by `xf` to `out`, keeping attribute columns aligned.
@@ -64,9 +70,12 @@ int run(const std::vector<std::string>& args) {
         std::string export_path;
         std::optional<int> frame;
         std::optional<uint64_t> seed;
+        SceneOptions scene_options;
+        scene_options.film = false;
         while (!r.done()) {
             std::string a = r.next();
             if (take_override(r, a, overrides)) continue;
+            if (take_scene_option(r, a, std::nullopt, scene_options)) continue;
             if (a == "--export" || a == "-o") export_path = r.value(a);
             else if (a == "--frame") frame = r.int_value(a, -1000000, 1000000);
             else if (a == "--seed") seed = uint64_t(r.int_value(a, 0, 2147483647));
@@ -79,19 +88,39 @@ int run(const std::vector<std::string>& args) {
         if (ext != ".ply" && ext != ".obj") r.fail("--export expects a .ply or .obj file, got \"" + export_path + "\"");
 
         const std::atomic<bool>& cancel = install_cancel_handlers();
-        host::PluginRegistry plugins;
-        Scene scene = load_cli_scene(positional[0], overrides, plugins);
+        host::PluginRegistry plugins(scene_options.allow_plugin_paths);
+        Scene scene = load_cli_scene(positional[0], overrides, plugins, scene_options);
         if (seed) for (GeneratorDesc& g : scene.generators) g.seed = *seed;
         if (scene.generators.empty()) throw InputError(positional[0] + ": /generators: the scene has no generators to run");
         host::HostServices services;
         services.cancel = &cancel;
+        services.memory_limit = memory_limit_bytes(scene.render.memory_limit_gb);
         host::FrameBuilder builder(scene, plugins, services);
         FrameGeometry g;
         try {
             g = builder.generated(frame ? *frame : scene.render.frame_start);
         } catch (const host::GeneratorCancelled&) {
-            return 128 + (cancel_signal() ? cancel_signal() : 15);
+            const int sig = cancel_signal() ? cancel_signal() : 15;
+            std::fprintf(stderr, "snowfx generate: stopped by signal %d while the generators ran; %s not written\n", sig,
+                         export_path.c_str());
+            return 128 + sig;
         }
+        if (cancel.load()) {  // a signal as the last generator finished: still stopped, nothing written
+            const int sig = cancel_signal() ? cancel_signal() : 15;
+            std::fprintf(stderr, "snowfx generate: stopped by signal %d; %s not written\n", sig, export_path.c_str());
+            return 128 + sig;
+        }
+        // The merged mesh copies every instanced prototype: estimate it (and its
+        // file bytes, built in memory) before copying anything.
+        double vertices = 0, triangles = 0;
+        for (auto& m : g.meshes) vertices += double(m.mesh->positions.size()), triangles += double(m.mesh->triangle_count());
+        for (auto& set : g.instances)
+            for (uint32_t id : set.prototype_ids)
+                vertices += double(set.prototypes[id].mesh->positions.size()),
+                    triangles += double(set.prototypes[id].mesh->triangle_count());
+        check_memory(scene.path, "/generators",
+                     "exporting " + std::to_string(uint64_t(triangles)) + " triangles (instances merged)",
+                     2 * (vertices * 40 + triangles * 12), memory_limit_bytes(scene.render.memory_limit_gb));
         TriangleMesh merged;
         merged.name = "snow";
         for (auto& m : g.meshes) append(merged, *m.mesh, m.placement.xf);

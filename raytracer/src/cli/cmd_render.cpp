@@ -9,6 +9,7 @@
 #include "host/frame_builder.h"
 #include "render/api.h"
 #include "scene/errors.h"
+#include "scene/memory_limit.h"
 
 #include <charconv>
 #include <cstdio>
@@ -55,6 +56,13 @@ options:
                        farm scripts use 60), so a hard kill (SIGKILL, node
                        loss) loses at most that much work (writes are spaced
                        to take at most ~5% of the time)
+  --memory-limit GB    memory the render may use (default: the scene's
+                       render/memory_limit_gb, else 80% of the machine's);
+                       a film, object or generator output whose estimate
+                       exceeds it is refused before it is allocated (exit 3)
+  --allow-plugin-paths let the scene's generators name a plugin library by
+                       path (default: names only, from $SNOWFX_PLUGIN_DIR or
+                       the installation; a scene file cannot load code)
   --resume             continue a frame from NAME.partial.exr when it is a
                        checkpoint of this same render (scene content, frame,
                        spp, seed, resolution, filter, max_depth, snowfx and
@@ -91,13 +99,21 @@ int run(const std::vector<std::string>& args) {
         std::vector<std::string> positional;
         while (!r.done()) {
             std::string a = r.next();
-            std::string inline_value;
+            std::optional<std::string> inline_value;  // --opt=VALUE (an empty one is an error, not "take the next")
             if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos) {
                 inline_value = a.substr(a.find('=') + 1);
                 a = a.substr(0, a.find('='));
             }
-            auto val = [&](const std::string& opt) { return inline_value.empty() ? r.value(opt) : inline_value; };
+            auto val = [&](const std::string& opt) {
+                if (!inline_value) return r.value(opt);
+                if (inline_value->empty()) r.fail(opt + "= needs a value after '=' (e.g. " + opt + "=64)");
+                return *inline_value;
+            };
+            auto flag = [&](const std::string& opt) {
+                if (inline_value) r.fail(opt + " takes no value");
+            };
             if (take_override(r, a, o.overrides)) continue;
+            if (take_scene_option(r, a, inline_value, o.scene_options)) continue;
             if (a == "--spp") {
                 std::string v = val(a);
                 long long x = 0;
@@ -126,8 +142,10 @@ int run(const std::vector<std::string>& args) {
             } else if (a == "--progress") {
                 o.progress = parse_progress_mode(val(a));
             } else if (a == "--skip-existing") {
+                flag(a);
                 o.skip_existing = true;
             } else if (a == "--resume") {
+                flag(a);
                 o.resume = true;
             } else if (a == "--checkpoint") {
                 std::string v = val(a);
@@ -158,8 +176,11 @@ std::string partial_path(const std::string& exr) { return exr.substr(0, exr.size
 
 int render_frames(const RenderOptions& o) {
     const std::atomic<bool>& cancel = install_cancel_handlers();
-    host::PluginRegistry plugins;
-    Scene scene = load_cli_scene(o.scene_file, o.overrides, plugins);
+    host::PluginRegistry plugins(o.scene_options.allow_plugin_paths);
+    SceneOptions scene_options = o.scene_options;
+    scene_options.film = true;
+    scene_options.checkpoints = o.checkpoint_seconds > 0 || o.resume;
+    Scene scene = load_cli_scene(o.scene_file, o.overrides, plugins, scene_options);
     if (o.spp) scene.render.spp = *o.spp;
     if (o.seed) scene.render.seed = *o.seed;
     std::string pattern = o.output ? *o.output : scene.render.output;
@@ -185,6 +206,7 @@ int render_frames(const RenderOptions& o) {
     Progress progress(o.progress, frames.size());
     host::HostServices services;
     services.cancel = &cancel;
+    services.memory_limit = memory_limit_bytes(scene.render.memory_limit_gb);
     // Static snow (cover, mold, grains) is cached on disk by its parameter
     // hash, so farm chunks and re-renders don't recompute it.
     services.cache_dir = cache::GeneratorCache::default_dir(pattern);
@@ -243,14 +265,20 @@ int render_frames(const RenderOptions& o) {
             render::Film film = render::render_frame(job);
             checkpoint.reset();
             if (film.partial) {
-                render::write_exr(film, partial);
-                progress.wrote(partial);
-                std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d in %s\n", cancel_signal(),
-                             frame, partial.c_str());
+                try {
+                    render::write_exr(film, partial);
+                    progress.wrote(partial);
+                    std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d in %s\n",
+                                 cancel_signal(), frame, partial.c_str());
+                } catch (const OutputError& e) {  // still the signal's exit: the farm requeues on it
+                    std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d not written: %s\n",
+                                 cancel_signal(), frame, e.what());
+                }
                 return signal_exit();
             }
-            render::write_exr(film, out);
+            // The preview first: the EXR is what --skip-existing takes for a finished frame.
             render::write_png(film, preview_path(out), scene.render.view, scene.render.exposure);
+            render::write_exr(film, out);
             // A complete frame supersedes the partial one an interrupted run left.
             std::error_code ignored;
             std::filesystem::remove(partial, ignored);
@@ -264,11 +292,13 @@ int render_frames(const RenderOptions& o) {
             return signal_exit();
         } catch (const InputError&) {
             throw;  // the scene or an input file is wrong: every frame would fail
+        } catch (const OutputError&) {
+            throw;  // full disk, read-only folder...: later frames could not be saved either (exit 4)
         } catch (const std::exception& e) {
             if (cancel.load()) return signal_exit();
             std::fprintf(stderr, "snowfx render: frame %d failed: %s\n", frame, e.what());
             ++failed;
-            if (!first_failure_code) first_failure_code = dynamic_cast<const OutputError*>(&e) ? kExitOutput : kExitRuntime;
+            if (!first_failure_code) first_failure_code = kExitRuntime;
         }
     }
     // A signal after the last frame completed: that frame is written, but the

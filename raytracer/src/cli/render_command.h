@@ -3,6 +3,7 @@
 #pragma once
 
 #include "cli/progress.h"
+#include "cli/support.h"
 #include "scene/overrides.h"
 
 #include <optional>
@@ -23,6 +24,7 @@ struct RenderOptions {
     bool skip_existing = false;
     bool resume = false;            // continue from NAME.partial.exr when it matches (cli/checkpoint.h)
     int checkpoint_seconds = 0;     // > 0: write NAME.partial.exr that often while rendering
+    SceneOptions scene_options;     // --memory-limit, --allow-plugin-paths
 };
 
 // Renders every requested frame; returns the exit code (command.h).

@@ -1,13 +1,18 @@
 #include "cli/support.h"
 
+#include "cli/memory_budget.h"
+#include "color/ocio.h"
 #include "frames/frames.h"
 #include "host/generator_run.h"
 #include "render/api.h"
 #include "scene/errors.h"
+#include "scene/memory_limit.h"
 #include "scene/scene_loader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 
 namespace snowfx::cli {
 
@@ -43,7 +48,27 @@ bool take_override(ArgReader& r, const std::string& arg, std::vector<Override>& 
     return false;
 }
 
-Scene load_cli_scene(const std::string& file, const std::vector<Override>& overrides, host::PluginRegistry& plugins) {
+bool take_scene_option(ArgReader& r, const std::string& arg, const std::optional<std::string>& inline_value,
+                       SceneOptions& out) {
+    if (arg == "--allow-plugin-paths") {
+        if (inline_value) r.fail("--allow-plugin-paths takes no value");
+        out.allow_plugin_paths = true;
+        return true;
+    }
+    if (arg != "--memory-limit") return false;
+    const std::string v = inline_value ? *inline_value : r.value(arg);
+    char* end = nullptr;
+    const double gb = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(gb >= 0 && gb <= 1e6))
+        r.fail("--memory-limit expects gigabytes in [0, 1e6] (0: 80 % of the machine's memory), got \"" + v + "\"");
+    out.memory_limit_gb = gb;
+    return true;
+}
+
+Scene load_cli_scene(const std::string& file, const std::vector<Override>& overrides, host::PluginRegistry& plugins,
+                     const SceneOptions& options) {
+    // Before reading it: the scene's own memory_limit_gb is not known yet.
+    check_scene_text_memory(file, memory_limit_bytes(options.memory_limit_gb.value_or(0)));
     SceneSchemas s;
     s.material_types = render::material_types;
     s.material = render::material_params;
@@ -52,7 +77,26 @@ Scene load_cli_scene(const std::string& file, const std::vector<Override>& overr
     s.generator = [&plugins](const std::string& plugin, const std::string& generator) -> const ParamTable& {
         return plugins.generator_params(plugin, generator);
     };
-    return load_scene(file, s, overrides);
+    s.plugin = [&plugins](const std::string& plugin) {
+        try {
+            plugins.get(plugin);
+        } catch (const host::PluginError& e) {
+            throw InputError(e.what());
+        }
+    };
+    Scene scene = load_scene(file, s, overrides);
+    if (options.memory_limit_gb) scene.render.memory_limit_gb = *options.memory_limit_gb;
+    scene.render.memory_limit_gb = double(memory_limit_bytes(scene.render.memory_limit_gb)) / 1e9;
+    // The preview's view, now rather than after the first frame is rendered.
+    const std::vector<std::string> views = color::views();
+    if (std::find(views.begin(), views.end(), scene.render.view) == views.end()) {
+        std::string list;
+        for (const auto& v : views) list += (list.empty() ? "\"" : ", \"") + v + "\"";
+        throw InputError(file + ": /render/view: unknown OCIO view \"" + scene.render.view + "\" (expected one of " +
+                         list + ")");
+    }
+    check_frame_memory(scene, options.film, options.checkpoints, memory_limit_bytes(scene.render.memory_limit_gb));
+    return scene;
 }
 
 int run_reporting_errors(const std::string& command, const std::function<int()>& body) {

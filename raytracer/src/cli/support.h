@@ -9,6 +9,7 @@
 #include "scene/scene.h"
 
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,8 +37,24 @@ private:
     size_t i_ = 0;
 };
 
-// Loads a scene file with -D overrides; generator schemas come from `plugins`.
-Scene load_cli_scene(const std::string& file, const std::vector<Override>& overrides, host::PluginRegistry& plugins);
+// Options every scene-reading command shares (render, generate, farm submit).
+struct SceneOptions {
+    std::optional<double> memory_limit_gb;  // --memory-limit GB (over the scene's render/memory_limit_gb)
+    bool allow_plugin_paths = false;        // --allow-plugin-paths: a generator's "plugin" may be a path
+    bool film = true;                       // the command renders: the film counts in the memory estimate
+    bool checkpoints = false;               // --checkpoint / --resume: a snapshot beside the film
+};
+// --memory-limit GB / --allow-plugin-paths (value inline after '=' or next).
+bool take_scene_option(ArgReader& r, const std::string& arg, const std::optional<std::string>& inline_value,
+                       SceneOptions& out);
+
+// Loads a scene file with -D overrides; generator schemas come from `plugins`
+// (made with options.allow_plugin_paths). Before parsing, the file must be a
+// regular file whose parse fits the memory limit; after, the OCIO view must
+// exist and the film and objects must fit it (memory_budget.h). The resolved
+// limit is left in scene.render.memory_limit_gb.
+Scene load_cli_scene(const std::string& file, const std::vector<Override>& overrides, host::PluginRegistry& plugins,
+                     const SceneOptions& options = {});
 
 // Runs `body`, turning exceptions into a one-line "snowfx CMD: error: ..."
 // on stderr and the exit code of their kind.

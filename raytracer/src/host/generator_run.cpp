@@ -1,5 +1,8 @@
 #include "host/generator_run.h"
 
+#include "scene/errors.h"
+#include "scene/memory_limit.h"
+
 #include <cstdio>
 #include <memory>
 
@@ -103,6 +106,7 @@ std::unique_ptr<CInputs> make_inputs(const GeneratorInfo& info, const GeneratorD
     c->host.log = host_log;
     c->host.progress = services ? host_progress : nullptr;
     c->host.cancelled = services ? host_cancelled : nullptr;
+    c->host.memory_limit = services ? services->memory_limit : 0;
     snowfx_generate_input& in = c->in;
     in.struct_size = sizeof in;
     in.mesh_count = uint32_t(c->meshes.size());
@@ -145,6 +149,50 @@ std::shared_ptr<TriangleMesh> copy_mesh(const snowfx_mesh_out& o, const std::str
     return m;
 }
 
+// The output's copy here and what the renderer builds from it (Embree BVH,
+// instance records), before copying: measured per triangle ~190 B, per
+// instance ~670 B, per sphere ~150 B (docs/reliability.md).
+void check_output_memory(const snowfx_output& out, const Scene& scene, size_t index, uint64_t limit) {
+    double triangles = 0, vertices = 0, instances = 0, spheres = 0;
+    auto mesh = [&](const snowfx_mesh_out& m) {
+        triangles += m.triangle_count;
+        vertices += double(m.vertex_count) * (1 + m.attribute_count);
+    };
+    for (uint32_t i = 0; i < out.mesh_count; ++i) mesh(out.meshes[i]);
+    for (uint32_t i = 0; i < out.prototype_count; ++i) mesh(out.prototypes[i]);
+    for (uint32_t i = 0; i < out.points_count; ++i) spheres += out.points[i].count;
+    for (uint32_t i = 0; i < out.instances_count; ++i) instances += out.instances[i].count;
+    const double bytes = 200 * triangles + 32 * vertices + 700 * instances + 150 * spheres;
+    char what[160];
+    std::snprintf(what, sizeof what, "its output (%.0f triangles, %.0f instances, %.0f spheres) in the renderer",
+                  triangles, instances, spheres);
+    check_memory(scene.path, "/generators/" + std::to_string(index), what, bytes,
+                 limit ? limit : default_memory_limit());
+}
+
+// A failed call's status and last error as the exception of its kind. The
+// plugin's messages are "GENERATOR: PARAM: what" (abi/c_api.cpp, generator.h).
+[[noreturn]] void throw_status(snowfx_status st, const char* last_error, const GeneratorInfo& info,
+                               const Scene& scene, size_t index, const std::string& where) {
+    std::string msg = last_error && *last_error ? last_error : "failed with status " + std::to_string(int(st));
+    if (st == SNOWFX_ERROR_INVALID_ARGUMENT || st == SNOWFX_ERROR_OUTPUT) {
+        std::string rest = msg, json = "/generators/" + std::to_string(index);
+        if (rest.rfind(info.id + ": ", 0) == 0) rest = rest.substr(info.id.size() + 2);
+        const size_t colon = rest.find(": ");
+        if (colon != std::string::npos)
+            for (const ParamSpec& p : info.params)
+                if (rest.compare(0, colon, p.name) == 0 && colon == p.name.size()) {
+                    json += "/params/" + p.name;
+                    rest = rest.substr(colon + 2);
+                    break;
+                }
+        const std::string text = scene.path + ": " + json + ": " + rest;
+        if (st == SNOWFX_ERROR_OUTPUT) throw OutputError(text);
+        throw InputError(text);
+    }
+    throw PluginError(where + ": " + msg);
+}
+
 }  // namespace
 
 GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t index, const std::vector<GeneratorMesh>& meshes,
@@ -158,13 +206,12 @@ GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t inde
     snowfx_result* result = nullptr;
     snowfx_status st = api.generate(g.generator.c_str(), &c->in, &result);
     if (st == SNOWFX_ERROR_CANCELLED) throw GeneratorCancelled(where + ": cancelled");
-    if (st != SNOWFX_OK || !result) {
-        const char* e = api.last_error();
-        throw PluginError(where + ": " + (e && *e ? e : "failed with status " + std::to_string(int(st))));
-    }
+    if (st != SNOWFX_OK) throw_status(st, api.last_error(), *info, scene, index, where);
+    if (!result) throw PluginError(where + ": returned no result");
     std::unique_ptr<snowfx_result, void (*)(snowfx_result*)> owned(result, api.release);
     const snowfx_output* out = api.result_output(result);
     if (!out) throw PluginError(where + ": no output");
+    check_output_memory(*out, scene, index, services.memory_limit);
 
     auto material_for = [&](const char* suggested) {
         std::string m = !g.material.empty() ? g.material : suggested ? suggested : "";
@@ -228,8 +275,9 @@ uint64_t generator_output_hash(const Plugin& plugin, const Scene& scene, size_t 
     if (!info) throw PluginError("generator " + g.name + ": not in plugin " + plugin.path());
     auto c = make_inputs(*info, g, scene, meshes, time, nullptr);
     uint64_t h = 0;
-    if (plugin.api().output_hash(g.generator.c_str(), &c->in, &h) != SNOWFX_OK)
-        throw PluginError("generator " + g.name + ": " + plugin.api().last_error());
+    const snowfx_status st = plugin.api().output_hash(g.generator.c_str(), &c->in, &h);
+    if (st != SNOWFX_OK)
+        throw_status(st, plugin.api().last_error(), *info, scene, index, "generator " + g.name + " (" + g.generator + ")");
     return h;
 }
 

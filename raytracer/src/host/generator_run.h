@@ -22,6 +22,8 @@ struct HostServices {
     // Folder of the on-disk cache of static generator outputs ("" = no cache);
     // see cache/generator_cache.h. The CLI passes GeneratorCache::default_dir(output).
     std::string cache_dir;
+    // Bytes a generator may use (snowfx_host.memory_limit; 0: the plugin's default).
+    uint64_t memory_limit = 0;
 };
 
 struct GeneratorMesh {
@@ -46,7 +48,11 @@ struct GeneratorRun {
 struct GeneratorCancelled : PluginError { using PluginError::PluginError; };
 
 // `index` is the generator's index in the scene (for messages), `object_id`
-// the id its outputs get. Throws PluginError naming the generator.
+// the id its outputs get. Throws PluginError naming the generator; what the
+// plugin rejects as invalid (SNOWFX_ERROR_INVALID_ARGUMENT) is an InputError
+// "SCENE: /generators/N/params/NAME: ..." (exit 3) when the message starts
+// with a parameter's name, and a file it could not write (SNOWFX_ERROR_OUTPUT)
+// an OutputError (exit 4).
 GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t index, const std::vector<GeneratorMesh>& meshes,
                            const GeneratorTime& time, uint32_t object_id, const HostServices& services);
 

@@ -65,6 +65,9 @@ struct Film {
 // Renders one frame. Throws std::runtime_error with context on failure.
 Film render_frame(const FrameJob& job);
 
+// Float channels per pixel of a film (every layer), for memory estimates.
+size_t film_channels();
+
 // Writes a multi-channel float EXR through a temporary file and rename.
 // Throws std::runtime_error naming the path on failure.
 void write_exr(const Film& film, const std::string& path);

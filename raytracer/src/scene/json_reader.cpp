@@ -8,16 +8,6 @@ namespace snowfx {
 
 namespace {
 
-// Tracks the JSON path during parsing, to name duplicate keys.
-struct PathFrame {
-    bool is_array = false;
-    size_t index = 0;
-    std::string key;
-    std::set<std::string> keys;
-};
-
-struct DuplicateKey { std::string path; };
-
 std::string escape_pointer(const std::string& key) {
     std::string out;
     for (char c : key) {
@@ -37,46 +27,89 @@ std::string join_path(const std::string& parent, size_t index) {
     return parent + "/" + std::to_string(index);
 }
 
-json parse_json_strict(const std::string& text, const std::string& file) {
-    std::vector<PathFrame> stack;
-    auto current_path = [&](size_t frames) {
+namespace {
+
+// Builds the document from nlohmann's SAX events, so that a duplicate key is
+// seen (nlohmann would silently keep the last one) and an error knows its
+// JSON path. Linear in the text: nlohmann's callback parser rescans an
+// object's members each time one of them ends (quadratic: a scene with
+// 200k materials took minutes).
+struct StrictDomBuilder {
+    json root;
+    std::vector<json*> open;          // containers being filled, innermost last
+    std::vector<std::string> keys;    // per open container: its current key (objects)
+    json* slot = nullptr;             // where an object's next value goes
+    std::string duplicate, error;     // set when the parse stops
+    bool overflow = false;
+
+    std::string path() const {
         std::string p;
-        for (size_t i = 0; i < frames; ++i)
-            p += stack[i].is_array ? join_path("", stack[i].index) : join_path("", stack[i].key);
-        return p;
-    };
-    auto advance = [&]() {
-        if (!stack.empty() && stack.back().is_array) ++stack.back().index;
-    };
-    json::parser_callback_t cb = [&](int, json::parse_event_t ev, json& parsed) -> bool {
-        switch (ev) {
-        case json::parse_event_t::object_start: stack.push_back(PathFrame{}); break;
-        case json::parse_event_t::array_start: stack.push_back(PathFrame{true, 0, {}, {}}); break;
-        case json::parse_event_t::object_end:
-        case json::parse_event_t::array_end:
-            stack.pop_back();
-            advance();
-            break;
-        case json::parse_event_t::key: {
-            auto& top = stack.back();
-            top.key = parsed.get<std::string>();
-            if (!top.keys.insert(top.key).second) throw DuplicateKey{current_path(stack.size())};
-            break;
-        }
-        case json::parse_event_t::value: advance(); break;
-        }
-        return true;
-    };
-    try {
-        return json::parse(text, cb);
-    } catch (const DuplicateKey& d) {
-        throw InputError(file + ": " + d.path + ": duplicate key");
-    } catch (const json::parse_error& e) {
-        std::string what = e.what();
-        auto p = what.find("] ");
-        if (p != std::string::npos) what = what.substr(p + 2);
-        throw InputError(file + ": invalid JSON: " + what);
+        for (size_t i = 0; i < open.size(); ++i)
+            p += open[i]->is_array() ? join_path("", open[i]->size()) : join_path("", keys[i]);
+        return p.empty() ? "/" : p;
     }
+    json* put(json&& v) {
+        if (open.empty()) {
+            root = std::move(v);
+            return &root;
+        }
+        json& top = *open.back();
+        if (top.is_array()) {
+            top.push_back(std::move(v));
+            return &top.back();  // stays valid: nothing is appended to `top` until this value is closed
+        }
+        *slot = std::move(v);
+        return slot;
+    }
+    bool null() { return put(nullptr), true; }
+    bool boolean(bool v) { return put(v), true; }
+    bool number_integer(json::number_integer_t v) { return put(v), true; }
+    bool number_unsigned(json::number_unsigned_t v) { return put(v), true; }
+    bool number_float(json::number_float_t v, const json::string_t&) { return put(v), true; }
+    bool string(json::string_t& v) { return put(std::move(v)), true; }
+    bool binary(json::binary_t& v) { return put(json::binary(std::move(v))), true; }
+    bool start_object(size_t) {
+        open.push_back(put(json::object()));
+        keys.emplace_back();
+        return true;
+    }
+    bool key(json::string_t& k) {
+        json& obj = *open.back();
+        keys.back() = k;
+        if (obj.contains(k)) {
+            duplicate = path();
+            return false;
+        }
+        slot = &obj[k];
+        return true;
+    }
+    bool end_object() { return open.pop_back(), keys.pop_back(), true; }
+    bool start_array(size_t) {
+        open.push_back(put(json::array()));
+        keys.emplace_back();
+        return true;
+    }
+    bool end_array() { return open.pop_back(), keys.pop_back(), true; }
+    bool parse_error(size_t, const std::string& token, const nlohmann::detail::exception& e) {
+        overflow = e.id == 406;  // out_of_range: "number overflow parsing '1e400'"
+        error = overflow ? token : e.what();
+        return false;
+    }
+};
+
+}  // namespace
+
+json parse_json_strict(const std::string& text, const std::string& file) {
+    StrictDomBuilder b;
+    if (json::sax_parse(text, &b)) return std::move(b.root);
+    if (!b.duplicate.empty()) throw InputError(file + ": " + b.duplicate + ": duplicate key");
+    if (b.overflow)
+        throw InputError(file + ": " + b.path() + ": the number " + b.error +
+                         " is out of range (expected a finite number, at most 1.7e308 in magnitude)");
+    std::string what = b.error;
+    const auto p = what.find("] ");
+    if (p != std::string::npos) what = what.substr(p + 2);
+    throw InputError(file + ": invalid JSON: " + what);
 }
 
 std::string format_number(double v) {
@@ -121,7 +154,13 @@ std::string range_text(double lo, double hi, bool integer) {
 double json_number(const JsonSource& src, const json& j, const std::string& path, double lo, double hi) {
     if (!j.is_number()) src.fail(path, "expected " + range_text(lo, hi, false) + ", got " + describe_json(j));
     double v = j.get<double>();
-    if (!(v >= lo && v <= hi)) src.fail(path, "expected " + range_text(lo, hi, false) + ", got " + format_number(v));
+    if (!(v >= lo && v <= hi)) {
+        // Past an unprinted bound (|bound| >= 1e299) the short text ("a number >= 0") would not say why.
+        const bool hidden = (v > hi && hi >= 1e299) || (v < lo && lo <= -1e299);
+        const std::string want = hidden ? "a number in [" + format_number(lo) + ", " + format_number(hi) + "]"
+                                        : range_text(lo, hi, false);
+        src.fail(path, "expected " + want + ", got " + format_number(v));
+    }
     return v;
 }
 

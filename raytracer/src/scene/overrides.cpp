@@ -17,6 +17,12 @@ Override parse_override(const std::string& arg) {
         o.value = json::parse(value);
     } catch (const json::parse_error&) {
         o.value = value;  // not JSON: a plain string
+    } catch (const json::out_of_range& e) {  // "1e400": a number, but no double holds it
+        const std::string what = e.what();       // "... number overflow parsing '1e400'"
+        const size_t q = what.find('\'');
+        const std::string number = q == std::string::npos ? value : what.substr(q + 1, what.rfind('\'') - q - 1);
+        throw InputError("-D " + arg + ": the number " + number +
+                         " is out of range (expected a finite number, at most 1.7e308 in magnitude)");
     }
     return o;
 }

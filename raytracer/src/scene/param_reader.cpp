@@ -1,5 +1,7 @@
 #include "scene/param_reader.h"
 
+#include "io/input_file.h"
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -110,6 +112,15 @@ std::string join(const std::vector<std::string>& v) {
     return s;
 }
 
+// An input file named by the scene: it must exist and be a regular file now,
+// not when the first frame needs it (a missing texture would fail every
+// frame after the scene loaded; /dev/zero or a FIFO would hang the reader).
+void check_input_file(const JsonSource& src, const std::string& json_path, const std::string& file, const char* what) {
+    const std::string kind = io::file_kind(file);
+    if (kind == "missing") src.fail(json_path, std::string("no such ") + what + ": " + file);
+    if (!kind.empty()) src.fail(json_path, std::string("expected a regular ") + what + ", got " + kind + ": " + file);
+}
+
 TextureDesc read_texture(const JsonSource& src, const json& j, const std::string& path, const ParamSpec& s,
                          const std::string& base_dir) {
     TextureDesc t;
@@ -131,6 +142,7 @@ TextureDesc read_texture(const JsonSource& src, const json& j, const std::string
         t.kind = "image";
         t.path = resolve_path(base_dir, r.string("image", ""));
         if (t.path.empty()) src.fail(r.path_of("image"), "expected a file name, got an empty string");
+        check_input_file(src, r.path_of("image"), t.path, "image");
         t.colorspace = r.string("colorspace", t.colorspace);
     } else if (r.has("attribute")) {
         // Per-vertex mesh attribute; "fallback" (default: the parameter's default)
@@ -209,7 +221,11 @@ ParamSet read_params(ObjectReader& r, const ParamTable& table, const std::string
         case ParamType::Path: {
             if (!j->is_string()) src.fail(path, "expected a string, got " + describe_json(*j));
             std::string v = j->get<std::string>();
-            p.set(s.name, s.type == ParamType::Path ? resolve_path(base_dir, v) : v);
+            if (s.type == ParamType::Path) {  // an input file (outputs are String parameters)
+                v = resolve_path(base_dir, v);
+                check_input_file(src, path, v, "file");
+            }
+            p.set(s.name, v);
             break;
         }
         case ParamType::Texture: p.set(s.name, read_texture(src, *j, path, s, base_dir)); break;

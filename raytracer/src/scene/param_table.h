@@ -16,6 +16,8 @@ namespace snowfx {
 // Texture: a number, an [r,g,b] colour, or an object
 //   {"image": "file.exr", "colorspace": "sRGB"}, {"noise": {...}} or
 //   {"attribute": "color", "fallback": 0.8} (see TextureDesc).
+// Path: an input file (must exist and be a regular file when the scene loads);
+// an output path is a String.
 enum class ParamType { Bool, Int, Float, Vec3, Color, Enum, String, Path, Texture };
 
 struct TextureDesc {

@@ -4,6 +4,7 @@
 // in well under a second).
 #include "scene/mesh_io.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -124,7 +125,7 @@ Header parse_header(std::string_view data, const std::string& name) {
         }
     }
     if (!have_format) throw InputError(name + ": PLY header has no format line");
-    h.body_offset = pos;
+    h.body_offset = std::min(pos, data.size());  // "end_header" may end the file without a newline
     h.body_line = line_no + 1;
     return h;
 }
@@ -186,6 +187,22 @@ struct AsciiCursor {
         return v;
     }
     std::string location() const { return "line " + std::to_string(line) + ": "; }
+    // An element ends its line: a value left on it means more values than
+    // the header's properties (reported on this line, not the next element's).
+    void end_element(size_t properties) {
+        while (p < end && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+        if (p < end && *p != '\n')
+            fail("unexpected value \"" + token_text() + "\" after the " + std::to_string(properties) +
+                 " properties the header declares");
+    }
+    // Nothing but blanks may follow the last element.
+    void at_end() {
+        skip_space();
+        if (p < end)
+            throw InputError(ctx.file + ": line " + std::to_string(line) + ": unexpected data \"" + token_text() +
+                             "\" after the last element the header declares (does it declare too few " +
+                             ctx.element + " elements?)");
+    }
 };
 
 struct BinaryCursor {
@@ -227,6 +244,13 @@ struct BinaryCursor {
         return double(integer(t));
     }
     std::string location() const { return ""; }
+    void end_element(size_t) {}
+    void at_end() {
+        if (p != end)
+            throw InputError(ctx.file + ": " + std::to_string(end - p) +
+                             " bytes after the last element the header declares (does it declare too few " +
+                             ctx.element + " elements?)");
+    }
 };
 
 // Where one vertex property goes.
@@ -289,6 +313,7 @@ void read_body(Cursor& c, const Header& h, TriangleMesh& m, size_t vertex_count)
                     const PlyProperty& p = e.props[i];
                     if (p.is_list) {
                         int64_t n = c.integer(p.count_type);
+                        if (n < 0) c.fail("negative list length " + std::to_string(n));
                         for (int64_t k = 0; k < n; ++k) c.number(p.type);
                         continue;
                     }
@@ -305,6 +330,7 @@ void read_body(Cursor& c, const Header& h, TriangleMesh& m, size_t vertex_count)
                     c.fail("coordinate is not a finite number (NaN or infinite)");
                 if (has[1] && !(std::isfinite(m.normals[v].x) && std::isfinite(m.normals[v].y) && std::isfinite(m.normals[v].z)))
                     c.fail("normal is not a finite number (NaN or infinite)");
+                c.end_element(e.props.size());
             }
         } else if (e.name == "face") {
             int index_prop = -1;
@@ -321,6 +347,7 @@ void read_body(Cursor& c, const Header& h, TriangleMesh& m, size_t vertex_count)
                     const PlyProperty& p = e.props[i];
                     if (!p.is_list) { c.number(p.type); continue; }
                     int64_t n = c.integer(p.count_type);
+                    if (n < 0) c.fail("negative list length " + std::to_string(n));
                     if (int(i) != index_prop) {
                         for (int64_t k = 0; k < n; ++k) c.number(p.type);
                         continue;
@@ -338,16 +365,49 @@ void read_body(Cursor& c, const Header& h, TriangleMesh& m, size_t vertex_count)
                         prev = u;
                     }
                 }
+                c.end_element(e.props.size());
             }
         } else {
+            ctx.index = 0;
             for (size_t k = 0; k < e.count; ++k) {  // an element we do not use
                 ctx.index = k;
                 for (const PlyProperty& p : e.props) {
                     int64_t n = p.is_list ? c.integer(p.count_type) : 1;
+                    if (n < 0) c.fail("negative list length " + std::to_string(n));
                     for (int64_t j = 0; j < n; ++j) c.number(p.type);
                 }
+                c.end_element(e.props.size());
             }
         }
+    }
+    c.at_end();
+}
+
+size_t type_size(PlyType t) {
+    switch (t) {
+    case PlyType::I8: case PlyType::U8: return 1;
+    case PlyType::I16: case PlyType::U16: return 2;
+    case PlyType::I32: case PlyType::U32: case PlyType::F32: return 4;
+    case PlyType::F64: return 8;
+    }
+    return 1;
+}
+
+// The declared counts must fit in the body: every element takes at least
+// this many bytes there (ASCII: a digit and a separator per value; binary:
+// each value's size, a list at least its count), so a 300-byte file cannot
+// make the reader allocate for 4e8 vertices.
+void check_counts(const Header& h, size_t body_bytes, const std::string& name) {
+    double need = 0;
+    for (const PlyElement& e : h.elements) {
+        double per = 0;
+        for (const PlyProperty& p : e.props)
+            per += h.format == Format::Ascii ? 2.0 : double(type_size(p.is_list ? p.count_type : p.type));
+        need += std::max(per, 1.0) * double(e.count);
+        if (need > double(body_bytes) + 1)  // + 1: the last value needs no separator
+            throw InputError(name + ": the header declares " + std::to_string(e.count) + " " + e.name + " element" +
+                             (e.count == 1 ? "" : "s") + ", more than the " + std::to_string(body_bytes) +
+                             " bytes after it can hold (a wrong count, or a truncated file)");
     }
 }
 
@@ -360,6 +420,7 @@ TriangleMesh parse_ply(std::string_view data, const std::string& name) {
     for (auto& e : h.elements)
         if (e.name == "vertex") vertex_count = e.count, has_vertex = true;
     if (!has_vertex) throw InputError(name + ": PLY header declares no vertex element");
+    check_counts(h, data.size() - h.body_offset, name);
     TriangleMesh m;
     Context ctx{name};
     if (h.format == Format::Ascii) {

@@ -237,6 +237,21 @@ const ParamTable* primitive_params(const std::string& kind) {
     return it == tables().end() ? nullptr : &it->second;
 }
 
+PrimitiveSize primitive_size(const std::string& kind, const ParamSet& p) {
+    PrimitiveSize s;  // floats per vertex: position 3, normal 3, uv 2 (+ terrain colour 3)
+    auto grid = [&](double n) { s.vertices = (n + 1) * (n + 1), s.triangles = 2 * n * n; };
+    if (kind == "plane") grid(double(p.get_int("segments")));
+    else if (kind == "terrain") grid(double(p.get_int("resolution"))), s.floats_per_vertex = 11;
+    else if (kind == "sphere") {
+        const double seg = double(p.get_int("segments")), rings = double(p.get_int("rings"));
+        s.vertices = (seg + 1) * (rings + 1), s.triangles = 2 * seg * rings;
+    } else if (kind == "cylinder") {
+        const double seg = double(p.get_int("segments"));
+        s.vertices = 6 * (seg + 1) + 2, s.triangles = 4 * seg;
+    } else s.vertices = 24, s.triangles = 12;  // box
+    return s;
+}
+
 TriangleMesh make_primitive(const std::string& kind, const ParamSet& p) {
     TriangleMesh m;
     if (kind == "plane")

@@ -25,6 +25,10 @@ std::vector<std::string> primitive_kinds();
 const ParamTable* primitive_params(const std::string& kind);  // nullptr: not a primitive
 TriangleMesh make_primitive(const std::string& kind, const ParamSet& params);
 
+// What make_primitive will make (upper bounds), to estimate its memory first.
+struct PrimitiveSize { double vertices = 0, triangles = 0, floats_per_vertex = 8; };
+PrimitiveSize primitive_size(const std::string& kind, const ParamSet& params);
+
 // A small helper to write parameter tables compactly.
 ParamSpec make_spec(std::string name, ParamType type, std::vector<double> def, double lo, double hi, std::string unit,
                     std::string doc);

@@ -28,6 +28,10 @@ struct RenderSettings {
     std::string view = "Standard";    // OCIO view for the PNG preview
     int frame_start = 1, frame_end = 1;
     double fps = 24.0;
+    // Memory the render may use (GB = 1e9 bytes; 0: 80 % of the machine's):
+    // estimates over it are refused before allocating (scene/memory_limit.h).
+    // `snowfx render --memory-limit GB` overrides it.
+    double memory_limit_gb = 0.0;
 };
 
 struct CameraDesc {

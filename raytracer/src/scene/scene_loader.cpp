@@ -1,11 +1,11 @@
 #include "scene/scene_loader.h"
 
+#include "io/input_file.h"
 #include "scene/param_reader.h"
 #include "scene/primitives.h"
 
 #include <glm/gtc/constants.hpp>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -57,6 +57,7 @@ struct Loader {
             frames_given = true;
         }
         s.fps = r.number("fps", s.fps, 1e-3, 10000);
+        s.memory_limit_gb = r.number("memory_limit_gb", s.memory_limit_gb, 0, 1e6);
         r.finish();
     }
     bool frames_given = false;
@@ -177,12 +178,15 @@ struct Loader {
                 for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
                 if (ext != ".ply" && ext != ".obj")
                     src.fail(r.path_of("file"), "expected a .ply or .obj file, got \"" + file + "\"");
-                if (!std::filesystem::exists(o.file)) {
+                const std::string kind = io::file_kind(o.file);
+                if (kind == "missing") {
                     std::string hint;
                     if (o.file.find("assets/") != std::string::npos)
                         hint = " (the scanned models are not in the repository: run scripts/fetch-assets.sh)";
                     src.fail(r.path_of("file"), "no such file: " + o.file + hint);
                 }
+                if (!kind.empty())  // a FIFO would block the reader, /dev/zero never end
+                    src.fail(r.path_of("file"), "expected a regular mesh file, got " + kind + ": " + o.file);
             } else {
                 o.shape = read_params(r, *primitive_params(o.kind), base_dir);
             }
@@ -212,6 +216,13 @@ struct Loader {
             ObjectReader r(src, j[i], join_path("/generators", i));
             GeneratorDesc g;
             g.plugin = r.string("plugin", "snow");
+            if (schemas.plugin) {
+                try {
+                    schemas.plugin(g.plugin);
+                } catch (const InputError& e) {
+                    src.fail(r.path_of("plugin"), e.what());
+                }
+            }
             g.generator = r.required_string("generator");
             g.name = r.string("name", g.generator + "_" + std::to_string(i));
             if (!names.insert(g.name).second) src.fail(r.path_of("name"), "duplicate generator name \"" + g.name + "\"");
@@ -286,12 +297,9 @@ Scene load_scene_text(const std::string& text, const std::string& file, const st
 }
 
 Scene load_scene(const std::string& file, const SceneSchemas& schemas, const std::vector<Override>& overrides) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError(file + ": cannot open the scene file" + (std::filesystem::exists(file) ? "" : " (no such file)"));
-    std::stringstream ss;
-    ss << in.rdbuf();
+    const std::string text = io::read_regular_file(file, "scene file");  // a directory or FIFO: one clear line
     std::string dir = std::filesystem::path(file).parent_path().string();
-    return load_scene_text(ss.str(), file, dir, schemas, overrides);
+    return load_scene_text(text, file, dir, schemas, overrides);
 }
 
 }  // namespace snowfx

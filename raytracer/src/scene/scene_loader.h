@@ -25,6 +25,10 @@ struct SceneSchemas {
     // sentence, without file or path: the loader adds them) when the plugin
     // cannot be loaded or has no such generator.
     std::function<const ParamTable&(const std::string& plugin, const std::string& generator)> generator;
+    // Optional: throws InputError (a sentence) when a generator's "plugin"
+    // value cannot be used (not a plugin name, cannot be loaded); reported
+    // at /generators/N/plugin.
+    std::function<void(const std::string& plugin)> plugin;
 };
 
 // Reads, overrides and validates `file`. Relative paths inside it are

@@ -306,6 +306,12 @@ struct Layers {
 
 }  // namespace
 
+size_t film_channels() {
+    size_t n = 0;
+    for (const LayerSpec& s : film_layers()) n += s.channels.size();
+    return n;
+}
+
 Film render_frame(const FrameJob& job) {
     if (!job.scene || !job.geometry) throw std::runtime_error("render_frame: no scene or geometry");
     const RenderSettings& rs = job.scene->render;
