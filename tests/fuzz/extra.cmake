@@ -1,0 +1,41 @@
+# Fuzz targets for the scene JSON and the PLY/OBJ readers (issue 27). Each
+# links either with libFuzzer (SNOWFX_FUZZ_ENGINE=libfuzzer, clang only:
+#   CXX=clang++ cmake -DSNOWFX_FUZZ_ENGINE=libfuzzer -DSNOWFX_SANITIZE=ON ...
+#   build/tests/fuzz_ply tests/fuzz/corpus/ply -max_total_time=600)
+# or with fuzz_driver.cpp, the deterministic mutation driver ctest runs: for
+# SNOWFX_FUZZ_SECONDS per target (scripts/sanitize.sh runs them under ASan
+# and UBSan; the plain build runs a short pass). Corpora: corpus/<target>/.
+set(SNOWFX_FUZZ_ENGINE "driver" CACHE STRING "driver (fuzz_driver.cpp) or libfuzzer (clang)")
+set(SNOWFX_FUZZ_SECONDS 5 CACHE STRING "seconds each fuzz test mutates its corpus")
+set(_fuzz ${CMAKE_CURRENT_LIST_DIR})
+foreach(t scene ply obj)
+  set(exe fuzz_${t})
+  if(t STREQUAL "scene")
+    add_executable(${exe} ${_fuzz}/fuzz_scene.cpp)
+    target_link_libraries(${exe} PRIVATE snowfx_scene snowfx_render snowfx_host)
+    add_dependencies(${exe} snowfx_snow)
+  else()
+    add_executable(${exe} ${_fuzz}/fuzz_mesh.cpp)
+    string(TOUPPER ${t} T)
+    target_compile_definitions(${exe} PRIVATE FUZZ_${T})
+    target_link_libraries(${exe} PRIVATE snowfx_scene)
+  endif()
+  if(SNOWFX_FUZZ_ENGINE STREQUAL "libfuzzer")
+    target_compile_options(${exe} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+  else()
+    target_sources(${exe} PRIVATE ${_fuzz}/fuzz_driver.cpp)
+    if(SNOWFX_SANITIZE)
+      target_compile_definitions(${exe} PRIVATE SNOWFX_HAVE_SANITIZER_API)
+    endif()
+  endif()
+  target_include_directories(${exe} PRIVATE ${_fuzz})
+  target_compile_options(${exe} PRIVATE ${SNOWFX_WARNINGS})
+  set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(NOT SNOWFX_FUZZ_ENGINE STREQUAL "libfuzzer")
+    file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp/fuzz)
+    add_test(NAME fuzz.${t} COMMAND ${exe} ${_fuzz}/corpus/${t} --seconds ${SNOWFX_FUZZ_SECONDS} --seed 1
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp/fuzz)
+    set_tests_properties(fuzz.${t} PROPERTIES LABELS fuzz TIMEOUT 900 PASS_REGULAR_EXPRESSION "no failure")
+  endif()
+endforeach()
