@@ -1,14 +1,18 @@
 // Accumulation benchmark: simulation steps per second at 1M particles on a
-// 1024^2 heightfield, stabilisation off and on (target: on <= 1.3x off), and
-// the cost of meshing a frame. Plain timing, printed.
+// 1024^2 heightfield, stabilisation off and on (exact repose of every step's
+// deposits, wind drift + exact repose every drift_every steps; target: on <=
+// 1.3x off, both measured in this run), the steepest snow slope at the end,
+// and the cost of meshing a frame. Plain timing, printed.
 //   bench_plugin_accumulation [particles=1000000] [resolution=1024] [steps=24]
 #include "accumulation/meshing.h"
+#include "accumulation/repose.h"
 #include "accumulation/simulation.h"
 #include "accumulation/terrain.h"
 
 #include <tbb/info.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -46,14 +50,15 @@ int main(int argc, char** argv) {
         per_step[stab] = seconds_since(t0) / steps;
         cpu_per_step[stab] = cpu_since(c0) / steps;
         std::printf("  stabilisation %-3s: wall %8.2f ms/step (%6.2f steps/s), cpu %8.2f ms/step (%6.2f steps/s per core)"
-                    "  deposits so far %lld\n",
+                    "  deposits so far %lld, steepest snow slope %.2f deg (repose %.0f)\n",
                     stab ? "on" : "off", 1e3 * per_step[stab], 1.0 / per_step[stab], 1e3 * cpu_per_step[stab],
-                    1.0 / cpu_per_step[stab], (long long)sim.totals().deposits);
+                    1.0 / cpu_per_step[stab], (long long)sim.totals().deposits,
+                    std::atan(max_snow_slope(sim.field())) * 180 / M_PI, s.repose.angle_deg);
         if (stab == 1) {
             const std::clock_t c1 = std::clock();
             for (int k = 0; k < 5; ++k) sim.stabilise();
-            std::printf("  one stabilisation pass (every %d steps, %d repose sweeps + %d drift): cpu %.2f ms\n",
-                        s.stabilise_every, s.repose_sweeps, s.drift_sweeps, 1e3 * cpu_since(c1) / 5);
+            std::printf("  one drift pass (every %d steps, %d drift sweeps + exact repose): cpu %.2f ms\n",
+                        s.drift_every, s.drift_sweeps, 1e3 * cpu_since(c1) / 5);
             const std::clock_t c2 = std::clock();
             const auto t2 = Clock::now();
             const auto snow = snow_mesh(sim.field(), 0.002, 4.0);

@@ -54,7 +54,7 @@ TEST(Drift, WindMakesAGentleLeeSlopeAndConservesMass) {
     int64_t moved = 0;
     for (int k = 0; k < 3000; ++k) {
         moved += drift.sweep(f, d);
-        repose.sweep(f, r);
+        repose.stabilise(f, r);
     }
     ASSERT_GT(moved, 0);
     EXPECT_EQ(f.total_snow(), before);
@@ -66,19 +66,22 @@ TEST(Drift, WindMakesAGentleLeeSlopeAndConservesMass) {
 }
 
 TEST(Drift, NoWindGivesAMirrorSymmetricPile) {
+    // Without wind nothing drifts; the pile is symmetric up to the random
+    // ways its grains rolled: the centre of mass within a tenth of a cell of
+    // the pour point, and as wide along x as along z.
     Heightfield f = flat_field(81, 0.05);
     ReposeSettings r;
     r.angle_deg = 35;
     pour_pile(f, r, 0.2, 30);
-    double max_depth = 0, max_diff = 0;
+    double max_depth = 0, m = 0, mz = 0, spread_x = 0, spread_z = 0;
     for (int j = 0; j < f.nz(); ++j)
         for (int i = 0; i < f.nx(); ++i) {
-            const double a = f.depth(f.index(i, j)), b = f.depth(f.index(f.nx() - 1 - i, j));
-            const double c = f.depth(f.index(i, f.nz() - 1 - j));
-            max_depth = std::max(max_depth, a);
-            max_diff = std::max({max_diff, std::fabs(a - b), std::fabs(a - c)});
+            const double d = f.depth(f.index(i, j)), x = f.x0() + i * f.dx(), z = f.z0() + j * f.dx();
+            max_depth = std::max(max_depth, d);
+            m += d; mz += d * z; spread_x += d * x * x; spread_z += d * z * z;
         }
     ASSERT_GT(max_depth, 0.1);
-    EXPECT_LE(max_diff, 1e-6 * max_depth);
-    EXPECT_NEAR(centroid_x(f), 0.0, 1e-9);
+    EXPECT_NEAR(centroid_x(f), 0.0, 0.1 * f.dx());
+    EXPECT_NEAR(mz / m, 0.0, 0.1 * f.dx());
+    EXPECT_NEAR(spread_x / spread_z, 1.0, 0.02);
 }

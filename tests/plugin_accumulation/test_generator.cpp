@@ -109,22 +109,24 @@ TEST(Generator, SnowMeshIsClosedAndConsistentlyOriented) {
         volume += glm::dot(a, glm::cross(b, c)) / 6.0;
     }
     EXPECT_GT(volume, 0.0);
-    // The enclosed volume is the snow (trapezoidal integral of the top
-    // vertices' snow_depth over the grid) plus the bias layer under it.
+    // The enclosed volume is the snow plus the bias layer under it: the
+    // integral of the top vertices' snow_depth + bias over the grid's
+    // triangles (cell (a, b; c, d) split along b-c), exactly.
     const size_t n = m.positions.size() / 2;
     const int side = int(std::lround(std::sqrt(double(n))));
     ASSERT_EQ(size_t(side) * size_t(side), n);
     const double dx = double(m.positions[1].x - m.positions[0].x);
     const std::vector<float>& depth = m.attributes[0].data;
-    double snow = 0;
+    double snow = 0, layer = 0;
     for (int j = 0; j + 1 < side; ++j)
         for (int i = 0; i + 1 < side; ++i) {
             const size_t k = size_t(j) * side + i;
-            snow += 0.25 * (depth[k] + depth[k + 1] + depth[k + side] + depth[k + side + 1]) * dx * dx;
+            const double a = depth[k], b = depth[k + 1], c = depth[k + side], d = depth[k + side + 1];
+            snow += (a + 2 * b + 2 * c + d) * dx * dx / 6;
+            layer += 0.002 * dx * dx;
         }
     ASSERT_GT(snow, 0.01);
-    const double extent = dx * (side - 1);
-    EXPECT_NEAR(volume, snow + 0.002 * extent * extent, 1e-4 * volume);
+    EXPECT_NEAR(volume, snow + layer, 1e-5 * volume);
 }
 
 TEST(Generator, AFrameComputedAloneEqualsTheSameFrameOfAFullRun) {
@@ -208,6 +210,72 @@ TEST(Generator, RasterisesTargetMeshesIntoTheHeightfield) {
         ADD_FAILURE() << "expected an error";
     } catch (const plugin::InvalidArgument& e) {
         EXPECT_EQ(std::string(e.what()).rfind("terrain:", 0), 0u) << e.what();
+    }
+}
+
+snowfx_param_value text(const char* name, snowfx_param_type type, const char* v) {
+    snowfx_param_value p{};
+    p.struct_size = sizeof p;
+    p.name = name;
+    p.type = type;
+    p.string = v;
+    return p;
+}
+
+TEST(Generator, AMeshEmitterPoursOnlyUnderItselfAndIsNotTerrain) {
+    // A small quad 1.2 m up over one corner of the Perlin terrain is the
+    // emitter (an occluder input); the snow lands under it only.
+    const std::vector<float> pos{0.8f, 1.2f, 0.8f, 1.4f, 1.2f, 0.8f, 1.4f, 1.2f, 1.4f, 0.8f, 1.2f, 1.4f};
+    const std::vector<uint32_t> idx{0, 2, 1, 0, 3, 2};
+    snowfx_mesh_in mesh_in{};
+    mesh_in.struct_size = sizeof mesh_in;
+    mesh_in.name = "sieve";
+    mesh_in.object_id = 1;
+    mesh_in.flags = SNOWFX_MESH_OCCLUDER;
+    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    std::copy(identity, identity + 12, mesh_in.transform);
+    mesh_in.vertex_count = 4;
+    mesh_in.positions = pos.data();
+    mesh_in.triangle_count = 2;
+    mesh_in.indices = idx.data();
+    auto params = small_params();
+    params.push_back(number("terrain_height", SNOWFX_PARAM_FLOAT, 0.0));
+    params.push_back(number("flurry", SNOWFX_PARAM_FLOAT, 0.0));
+    params.push_back(text("emitter", SNOWFX_PARAM_ENUM, "mesh"));
+    params.push_back(text("emitter_mesh", SNOWFX_PARAM_STRING, "sieve"));
+    params.push_back(number("emitter_rate", SNOWFX_PARAM_FLOAT, 0.01));
+    snowfx_generate_input in{};
+    in.struct_size = sizeof in;
+    in.params = params.data();
+    in.param_count = uint32_t(params.size());
+    in.meshes = &mesh_in;
+    in.mesh_count = 1;
+    in.seed = 3;
+    in.frame = 48;
+    in.fps = 24;
+    clear_accumulation_cache();
+    const plugin::Generator& g = accumulation_generator();
+    const plugin::Context ctx(in);
+    plugin::Output out;
+    g.run(ctx, plugin::Params::from_input(g.params, in), out);
+    const plugin::OutMesh& snow = mesh(out, "snow");
+    double under = 0, elsewhere = 0;
+    for (size_t k = 0; k < snow.positions.size() / 2; ++k) {
+        const glm::vec3 p = snow.positions[k];
+        const bool below = p.x > 0.7f && p.x < 1.5f && p.z > 0.7f && p.z < 1.5f;  // a cell's margin
+        (below ? under : elsewhere) += snow.attributes[0].data[k];
+    }
+    EXPECT_GT(under, 0.0) << "no snow under the emitter";
+    EXPECT_EQ(elsewhere, 0.0) << "snow away from the emitter";
+    // An emitter name that is not an input is an error naming the parameter.
+    params[params.size() - 2] = text("emitter_mesh", SNOWFX_PARAM_STRING, "nothing");
+    in.params = params.data();
+    const plugin::Context ctx2(in);
+    try {
+        g.run(ctx2, plugin::Params::from_input(g.params, in), out);
+        ADD_FAILURE() << "expected an error";
+    } catch (const plugin::InvalidArgument& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("emitter_mesh:", 0), 0u) << e.what();
     }
 }
 

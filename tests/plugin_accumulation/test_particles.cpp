@@ -16,10 +16,10 @@ ParticleSettings one_particle(double vt) {
     p.pool = 1;
     p.terminal_speed = vt;
     p.flurry = 0;
-    p.deposit_quanta = 1000000;
+    p.quanta_per_second = 1e6;
     p.lifespan = 1e6;
-    p.spawn_x0 = p.spawn_x1 = p.spawn_z0 = p.spawn_z1 = 0.0;
-    p.spawn_y0 = p.spawn_y1 = p.prewarm_y0 = 50.0;
+    p.emitter = Emitter::box({0, 50, 0}, {0, 50, 0});
+    p.prewarm_y0 = 50.0;
     return p;
 }
 
@@ -97,14 +97,10 @@ TEST(Particles, WindCarriesFlakesDownwind) {
     ParticleSettings p = one_particle(1.0);
     p.pool = 2000;
     p.flurry = 0.2;
-    p.spawn_x0 = p.spawn_z0 = -1;
-    p.spawn_x1 = p.spawn_z1 = 1;
-    p.spawn_y0 = p.spawn_y1 = p.prewarm_y0 = 5.0;
-    // Every flake, including those born at step 0, starts over [-1, 1]^2
-    // (no upwind shift of the prewarmed sky: zero remaining fall to account for).
-    p.grid_x0 = p.grid_z0 = -1;
-    p.grid_x1 = p.grid_z1 = 1;
-    p.ground_mean = 5.0;
+    p.emitter = Emitter::box({-1, 5, -1}, {1, 5, 1});
+    // Every flake, including those born at step 0, starts over [-1, 1]^2 at
+    // 5 m (the prewarm starts at the emitter's height: no fall so far).
+    p.prewarm_y0 = 5.0;
     ParticleSystem ps(p, 3);
     WindSettings w;
     w.enabled = true;

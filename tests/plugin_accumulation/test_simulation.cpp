@@ -3,6 +3,7 @@
 #include "accumulation/simulation.h"
 #include "accumulation/terrain.h"
 #include "abi/generator.h"
+#include "helpers.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -11,6 +12,8 @@
 #include <limits>
 
 using namespace snowfx::accumulation;
+using namespace snowfx::accumulation::test;
+using Shape = EmitterSettings::Shape;
 
 namespace {
 
@@ -30,8 +33,18 @@ SimulationSettings small_settings() {
     s.spawn_depth = 0.5;
     s.terminal_speed = 1.5;
     s.accumulation_rate = 0.02;
-    s.stabilise_every = 2;
+    s.drift_every = 2;
     return s;
+}
+
+// Flat ground 3 m wide with a raised table: a 1 m square block 0.8 m high
+// (its side is an obstacle, not snow; the snow it sheds stays below its top).
+constexpr double kTableHalf = 0.5, kTableHeight = 0.8;
+Heightfield table_ground(double dx) {
+    const int n = int(std::lround(3.0 / dx)) + 1;
+    return field_of(n, dx, -1.5, -1.5, [](double x, double z) {
+        return std::fabs(x) <= kTableHalf && std::fabs(z) <= kTableHalf ? kTableHeight : 0.0;
+    });
 }
 
 void expect_same(const Simulation& a, const Simulation& b) {
@@ -49,21 +62,35 @@ void expect_same(const Simulation& a, const Simulation& b) {
 }  // namespace
 
 TEST(Simulation, DepositedVolumeEqualsHeightsTimesCellArea) {
-    for (bool stab : {false, true}) {
+    for (int mode = 0; mode < 3; ++mode) {
+        const bool stab = mode > 0;
         SimulationSettings s = small_settings();
         s.stabilisation = stab;
         s.wind.enabled = stab;  // with stabilisation, exercise the wind drift too
+        s.repose.open_border = mode == 2;
+        if (mode == 2) s.accumulation_rate = 0.2;  // deeper than a border node holds
         Simulation sim(s, make_perlin_terrain(small_terrain(), 3), 3);
         sim.advance_to(120);
         ASSERT_GT(sim.totals().deposits, 1000) << "too few deposits to test anything";
-        const double deposited = double(sim.totals().deposits) * sim.particle_volume();
-        EXPECT_NEAR(sim.field().snow_volume(), deposited, 1e-6 * deposited) << "stabilisation " << stab;
-        EXPECT_EQ(sim.field().total_snow(), sim.totals().deposited_quanta);
+        const double deposited = sim.quanta_volume(sim.totals().deposited_quanta);
+        const double outflow = sim.quanta_volume(sim.totals().outflow_quanta);
+        EXPECT_NEAR(sim.field().snow_volume() + outflow, deposited, 1e-6 * deposited) << "mode " << mode;
+        EXPECT_EQ(sim.field().total_snow() + sim.totals().outflow_quanta, sim.totals().deposited_quanta);
+        if (mode == 2) {
+            EXPECT_GT(sim.totals().outflow_quanta, 0) << "nothing slid over the open border";
+        } else {
+            EXPECT_EQ(sim.totals().outflow_quanta, 0);
+        }
+        // Every particle born has landed, left the grid, expired or is in the air.
+        int64_t alive = 0;
+        for (uint8_t a : sim.particles().pool().alive) alive += a;
+        const SimulationTotals& t = sim.totals();
+        EXPECT_EQ(t.births, t.deposits + t.lost + t.expired + alive);
         // Further stabilisation passes move snow and keep the volume.
-        const int64_t before = sim.field().total_snow();
+        const int64_t before = sim.field().total_snow() + sim.totals().outflow_quanta;
         const auto snow_before = sim.field().snow();
         for (int k = 0; k < 20; ++k) sim.stabilise();
-        EXPECT_EQ(sim.field().total_snow(), before);
+        EXPECT_EQ(sim.field().total_snow() + sim.totals().outflow_quanta, before);
         if (stab) {
             EXPECT_FALSE(sim.field().snow() == snow_before) << "stabilisation moved nothing";
         }
@@ -100,19 +127,28 @@ TEST(Simulation, SameSeedSameResultDifferentSeedDifferent) {
 }
 
 TEST(Simulation, OneThreadAndTwoThreadsGiveIdenticalResults) {
-    SimulationSettings s = small_settings();
-    s.pool = 20000;
-    s.wind.enabled = true;
-    auto run = [&](int threads) {
-        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-        Simulation sim(s, make_perlin_terrain(small_terrain(), 5), 5);
-        sim.advance_to(48);
-        return sim;
-    };
-    const Simulation one = run(1);
-    const Simulation two = run(2);
-    ASSERT_GT(one.totals().deposits, 1000);
-    expect_same(one, two);
+    // Sky snowfall with wind on hills, and a disc pour onto a table.
+    for (int scene = 0; scene < 2; ++scene) {
+        SimulationSettings s = small_settings();
+        s.pool = 20000;
+        s.wind.enabled = scene == 0;
+        if (scene == 1) {
+            s.emitter.shape = Shape::disc;
+            s.emitter.position = {0.3, 1.2, 0.1};
+            s.emitter.radius = 0.3;
+            s.emitter.rate = 0.05;
+        }
+        auto run = [&](int threads) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+            Simulation sim(s, scene == 0 ? make_perlin_terrain(small_terrain(), 5) : table_ground(0.05), 5);
+            sim.advance_to(96);
+            return sim;
+        };
+        const Simulation one = run(1);
+        const Simulation two = run(2);
+        ASSERT_GT(one.totals().deposits, 1000);
+        expect_same(one, two);
+    }
 }
 
 TEST(Simulation, FrameComputedAloneEqualsFrameOfAFullRun) {
@@ -150,9 +186,112 @@ TEST(Simulation, BadParametersNameTheParameter) {
     s = {};
     s.repose.angle_deg = 95;
     EXPECT_EQ(message(s).rfind("repose_angle:", 0), 0u) << message(s);
+    s = {};
+    s.emitter.rate = -1;
+    EXPECT_EQ(message(s).rfind("emitter_rate:", 0), 0u) << message(s);
+    s = {};
+    s.emitter.shape = Shape::mesh;
+    EXPECT_EQ(message(s).rfind("emitter_mesh:", 0), 0u) << message(s);
+    s = {};
+    s.emitter.radius = std::numeric_limits<double>::infinity();
+    EXPECT_EQ(message(s).rfind("emitter_radius:", 0), 0u) << message(s);
+    // An emitter below the ground under it.
+    s = {};
+    s.emitter.shape = Shape::point;
+    s.emitter.position = {0, -5, 0};
+    try {
+        Simulation sim(s, make_perlin_terrain(small_terrain(), 1), 1);
+        ADD_FAILURE() << "expected an error";
+    } catch (const snowfx::plugin::InvalidArgument& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("emitter_position:", 0), 0u) << e.what();
+    }
     EXPECT_EQ(message(SimulationSettings{}), "");
     // The simulation refuses to start with a bad parameter.
     s = {};
     s.pool = -1;
     EXPECT_THROW(Simulation(s, make_perlin_terrain(small_terrain(), 1), 1), snowfx::plugin::InvalidArgument);
+}
+
+// The repose rule at every step (every rendered frame and between them),
+// during snowfall, whatever the rate: sky snowfall with wind on hills, and
+// sky snowfall onto a raised table (the excess slides off its rim).
+TEST(Simulation, NoSlopeIsSteeperThanTheAngleAtAnyStepForAnyRate) {
+    for (double rate : {0.02, 0.2, 1.0}) {
+        for (int scene = 0; scene < 2; ++scene) {
+            SimulationSettings s = small_settings();
+            s.accumulation_rate = rate;
+            s.wind.enabled = scene == 0;
+            s.spawn_height = 1.5;  // above the deepest snow
+            Simulation sim(s, scene == 0 ? make_perlin_terrain(small_terrain(), 7) : table_ground(0.05), 7);
+            const double limit = std::tan((s.repose.angle_deg + 1.0) * M_PI / 180.0);
+            double worst = 0;
+            for (int k = 0; k < 48; ++k) {
+                sim.step();
+                worst = std::max(worst, max_snow_slope(sim.field()));
+            }
+            ASSERT_GT(sim.field().snow_volume(), 0.3 * rate * 9.0) << "too little snow to test anything";
+            EXPECT_LE(worst, limit) << "rate " << rate << " scene " << scene << ": "
+                                    << deg(std::atan(worst)) << " deg";
+        }
+    }
+}
+
+// Snow falling from the sky onto a raised table: the top's snow rises from
+// the rim at the repose angle; no slope anywhere is ever steeper.
+TEST(Simulation, SnowOntoARaisedTableSpillsOverItsRimAtTheReposeAngle) {
+    struct Case { double rate, angle; };
+    for (const Case c : {Case{0.05, 40}, Case{0.3, 40}, Case{0.3, 50}, Case{1.0, 40}}) {
+        SimulationSettings s;
+        s.pool = 60000;
+        s.spawn_height = 1.0;  // above the deepest snow
+        s.accumulation_rate = c.rate;
+        s.repose.angle_deg = c.angle;
+        Simulation sim(s, table_ground(0.02), 4);
+        const double depth = 0.25;  // flat depth to reach (about; the sky starts full)
+        const uint64_t steps = uint64_t(depth / c.rate / sim.dt());
+        const double limit = std::tan((c.angle + 1.0) * M_PI / 180.0);
+        double worst = 0;
+        for (uint64_t k = 0; k < steps; ++k) {
+            sim.step();
+            worst = std::max(worst, max_snow_slope(sim.field()));
+        }
+        const Heightfield& f = sim.field();
+        const double centre = f.depth(f.index(f.nx() / 2, f.nz() / 2));
+        ASSERT_GT(centre, 0.15) << "too little snow on the table";
+        EXPECT_NEAR(rim_flank_deg(f, -kTableHalf, kTableHalf, -kTableHalf, kTableHalf, kTableHeight), c.angle, 2.0)
+            << "rate " << c.rate;
+        EXPECT_LE(worst, limit) << "rate " << c.rate << ": " << deg(std::atan(worst)) << " deg";
+    }
+}
+
+// Snow poured from a point onto flat ground builds a cone at the repose
+// angle, at any rate; no slope is ever steeper on the way.
+TEST(Simulation, PouredPilesStandAtTheReposeAngleAtAnyRate) {
+    struct Case { double rate, angle; Shape shape; };
+    for (const Case c : {Case{0.004, 40, Shape::point}, Case{0.02, 30, Shape::point}, Case{0.02, 40, Shape::disc},
+                         Case{0.02, 50, Shape::point}, Case{0.1, 40, Shape::point}}) {
+        SimulationSettings s;
+        s.pool = 3000;
+        s.emitter.shape = c.shape;
+        s.emitter.position = {0.1, 1.0, -0.05};
+        s.emitter.radius = 0.05;
+        s.emitter.rate = c.rate;
+        s.repose.angle_deg = c.angle;
+        Simulation sim(s, field_of(151, 0.02, -1.5, -1.5, [](double, double) { return 0.0; }), 9);
+        const double volume = 0.12;
+        const uint64_t steps = uint64_t(volume / c.rate / sim.dt()) + 48;
+        const double limit = std::tan((c.angle + 1.0) * M_PI / 180.0);
+        double worst = 0;
+        for (uint64_t k = 0; k < steps; ++k) {
+            sim.step();
+            worst = std::max(worst, max_snow_slope(sim.field()));
+        }
+        // The pour delivers its rate as the pile grows towards it: the
+        // snow down equals rate x time, but for the snow in the air (at
+        // most one fall, 1 s, which shortens as the pile rises).
+        const double t = double(steps) * sim.dt();
+        EXPECT_NEAR(sim.field().snow_volume(), c.rate * t, c.rate * 0.6 + 0.03 * c.rate * t) << "rate " << c.rate;
+        EXPECT_NEAR(pile_flank_deg(sim.field()), c.angle, 2.0) << "rate " << c.rate << " angle " << c.angle;
+        EXPECT_LE(worst, limit) << "rate " << c.rate << ": " << deg(std::atan(worst)) << " deg";
+    }
 }

@@ -43,4 +43,14 @@ inline ParamDef enum_param(const char* name, const char* def, const char* values
     return d;
 }
 
+// A STRING parameter (free text, e.g. the name of an input mesh).
+inline ParamDef string_param(const char* name, const char* def, const char* doc) {
+    ParamDef d;
+    d.name = name;
+    d.type = SNOWFX_PARAM_STRING;
+    d.default_string = def;
+    d.doc = doc;
+    return d;
+}
+
 }  // namespace snowfx::plugin

@@ -14,18 +14,25 @@
 //   flurry             m/s, std of the horizontal jitter velocity (0.15)
 //   lifespan           s, maximum particle life (30)
 //   birth_ramp         s, the pool comes alive progressively over this time (0: full sky at t = 0)
-//   spawn_height       m, spawn volume bottom above the highest ground (3)
-//   spawn_depth        m, spawn volume thickness (1)
-//   accumulation_rate  m/s of flat-ground depth in steady state (0.04: exaggerated, as in the seed)
+//   emitter            sky | point | disc | rectangle | mesh: where the snow is born (sky: over the whole grid)
+//   spawn_height       m, sky bottom above the highest ground (3)
+//   spawn_depth        m, sky thickness (1)
+//   accumulation_rate  m/s of flat-ground depth in steady state, sky (0.04: exaggerated, as in the seed)
+//   emitter_position   point / disc / rectangle centre, y its height (0, 3, 0)
+//   emitter_radius     m, disc (0.1); emitter_size: rectangle sides along x and z (1, -, 1)
+//   emitter_mesh       name of an input mesh whose surface emits (list it in the generator's
+//                      targets or occluders so the host passes it; it is never terrain)
+//   emitter_rate       m^3/s of lying snow from a point, disc, rectangle or mesh (0.01)
 //   hits_to_white      particle hits that turn the ground white (4, as in the seed)
 //   epsilon            m, collision tolerance (0.001)
 //   wind               bool, wind on/off (false)
 //   wind_direction     x and z used (1, 0, 0); wind_speed m/s (2); wind_gust relative (0.3);
 //   wind_gust_scale    m (4); wind_gust_period s (3)
-//   stabilisation      bool: repose relaxation + wind drift every stabilise_every steps (true)
-//   repose_angle       deg (40; 0 levels like water); repose_sweeps per pass (2); stabilise_every (4)
+//   stabilisation      bool: exact angle of repose at every step, wind drift every drift_every steps (true)
+//   repose_angle       deg (50: fresh snow, 48-53; granular 41-44; coarse 37-41), 10 to 89.9
+//   border             closed (a mirror: snow stays on the grid) | open (snow slides off the edge and is counted)
 //   drift_threshold    deg, lee slopes steeper than this lose snow downwind (15);
-//   drift_rate         fraction per sweep (0.3); drift_sweeps per pass (1)
+//   drift_rate         fraction per sweep (0.3); drift_sweeps per pass (1); drift_every steps (4)
 //   time_step          s, fixed simulation step dt (1/48)
 //   terrain            perlin | meshes (rasterise the SNOWFX_MESH_TARGET inputs from above)
 //   resolution         heightfield nodes per side (256)
@@ -34,7 +41,8 @@
 //   particles_output   bool, emit the live particles as points (true); particle_radius m (0.006)
 //   mesh_bias          m, snow mesh sunk into the ground so bare ground shows the terrain (0.002)
 // Outputs: mesh "snow" (closed; "snow_depth", "whiteness"), mesh "terrain"
-// (perlin only; "color"), points "falling_snow", stats.
+// (perlin only; "color"), points "falling_snow", stats (snow volume and depth,
+// the steepest snow slope, snow over the border, particle counts).
 #include "accumulation/accumulation_generator.h"
 #include "abi/param_defs.h"
 
@@ -55,6 +63,7 @@ using plugin::ParamDef;
 constexpr auto& num = plugin::number_param;
 constexpr auto& vec = plugin::vec3_param;
 constexpr auto& choice = plugin::enum_param;
+constexpr auto& string = plugin::string_param;
 
 constexpr double kInf = 1e300;
 constexpr auto F = SNOWFX_PARAM_FLOAT;
@@ -70,9 +79,16 @@ std::vector<ParamDef> param_table() {
         num("flurry", F, 0.15, 0, kInf, "m/s", "Standard deviation of the horizontal jitter velocity."),
         num("lifespan", F, 30, 0, kInf, "s", "Maximum life of a particle."),
         num("birth_ramp", F, 0, 0, kInf, "s", "The pool comes alive progressively over this time."),
-        num("spawn_height", F, 3, 0, kInf, "m", "Spawn volume bottom above the highest ground."),
-        num("spawn_depth", F, 1, 0, kInf, "m", "Spawn volume thickness."),
-        num("accumulation_rate", F, 0.04, 0, kInf, "m/s", "Flat-ground depth growth in steady state."),
+        choice("emitter", "sky", "sky|point|disc|rectangle|mesh",
+               "Where the snow is born: the sky over the whole grid, or a point, disc, rectangle or mesh (a pour)."),
+        num("spawn_height", F, 3, 0, kInf, "m", "Sky: bottom above the highest ground."),
+        num("spawn_depth", F, 1, 0, kInf, "m", "Sky: thickness."),
+        num("accumulation_rate", F, 0.04, 0, kInf, "m/s", "Sky: flat-ground depth growth in steady state."),
+        vec("emitter_position", {0, 3, 0}, "m", "Point, disc or rectangle emitter: centre (y is its height)."),
+        num("emitter_radius", F, 0.1, 0, kInf, "m", "Disc emitter: radius."),
+        vec("emitter_size", {1, 0, 1}, "m", "Rectangle emitter: sides along x and z (y unused)."),
+        string("emitter_mesh", "", "Mesh emitter: name of an input mesh (a target or occluder) whose surface emits."),
+        num("emitter_rate", F, 0.01, 0, kInf, "m^3/s", "Point, disc, rectangle or mesh emitter: lying snow per second."),
         num("hits_to_white", F, 4, 0, kInf, "", "Particle hits that turn the ground white."),
         num("epsilon", F, 1e-3, 0, kInf, "m", "Collision tolerance above the surface."),
         num("wind", B, 0, 0, 1, "", "Wind on/off."),
@@ -81,10 +97,11 @@ std::vector<ParamDef> param_table() {
         num("wind_gust", F, 0.3, 0, kInf, "", "Relative gust amplitude."),
         num("wind_gust_scale", F, 4, 0, kInf, "m", "Size of a gust."),
         num("wind_gust_period", F, 3, 0, kInf, "s", "Time scale of gust changes."),
-        num("stabilisation", B, 1, 0, 1, "", "Repose relaxation and wind drift of the lying snow."),
-        num("repose_angle", F, 40, 0, 89.9, "deg", "Angle of repose (0 levels the snow like water)."),
-        num("stabilise_every", I, 4, 1, 1e9, "steps", "Steps between stabilisation passes."),
-        num("repose_sweeps", I, 2, 0, 1e6, "", "Relaxation sweeps per pass."),
+        num("stabilisation", B, 1, 0, 1, "", "Exact angle of repose at every step, and wind drift of the lying snow."),
+        num("repose_angle", F, 50, 10, 89.9, "deg", "Angle of repose: fresh snow 48-53, granular 41-44, coarse 37-41."),
+        choice("border", "closed", "closed|open",
+               "Grid edge: closed (a mirror, snow stays) or open (snow slides off and is counted)."),
+        num("drift_every", I, 4, 1, 1e9, "steps", "Steps between wind-drift passes."),
         num("drift_threshold", F, 15, 0, 89.9, "deg", "Lee slopes steeper than this lose snow downwind."),
         num("drift_rate", F, 0.3, 0, 0.5, "", "Fraction of the lee excess moved per sweep."),
         num("drift_sweeps", I, 1, 0, 1e6, "", "Drift sweeps per pass."),
@@ -105,7 +122,36 @@ std::vector<ParamDef> param_table() {
     };
 }
 
-SimulationSettings settings_from(const plugin::Params& p) {
+// The emitter mesh: the input mesh of that name (world-space triangles).
+const plugin::InputMesh* emitter_mesh(const plugin::Context& ctx, const plugin::Params& p) {
+    if (p.get_string("emitter") != "mesh") return nullptr;
+    const std::string& name = p.get_string("emitter_mesh");
+    for (const plugin::InputMesh& m : ctx.meshes())
+        if (m.name == name) return &m;
+    throw plugin::InvalidArgument("emitter_mesh: expected the name of an input mesh (list the object in the "
+                                  "generator's targets or occluders), got '" + name + "'");
+}
+
+EmitterSettings emitter_from(const plugin::Context& ctx, const plugin::Params& p) {
+    EmitterSettings e;
+    const std::string& shape = p.get_string("emitter");
+    using Shape = EmitterSettings::Shape;
+    e.shape = shape == "point" ? Shape::point
+              : shape == "disc" ? Shape::disc
+              : shape == "rectangle" ? Shape::rectangle
+              : shape == "mesh" ? Shape::mesh
+                                : Shape::sky;
+    e.position = p.get_vec3("emitter_position");
+    e.radius = p.get_float("emitter_radius");
+    const glm::dvec3 size = p.get_vec3("emitter_size");
+    e.size = glm::dvec2(size.x, size.z);
+    e.rate = p.get_float("emitter_rate");
+    if (const plugin::InputMesh* m = emitter_mesh(ctx, p))
+        for (uint32_t v : m->indices) e.triangles.push_back(glm::dvec3(m->positions.at(v)));
+    return e;
+}
+
+SimulationSettings settings_from(const plugin::Context& ctx, const plugin::Params& p) {
     SimulationSettings s;
     s.pool = p.get_int("pool");
     const std::string& preset = p.get_string("fall_preset");
@@ -117,6 +163,7 @@ SimulationSettings settings_from(const plugin::Params& p) {
     s.flurry = p.get_float("flurry");
     s.lifespan = p.get_float("lifespan");
     s.birth_ramp = p.get_float("birth_ramp");
+    s.emitter = emitter_from(ctx, p);
     s.spawn_height = p.get_float("spawn_height");
     s.spawn_depth = p.get_float("spawn_depth");
     s.accumulation_rate = p.get_float("accumulation_rate");
@@ -131,8 +178,8 @@ SimulationSettings settings_from(const plugin::Params& p) {
     s.wind.gust_period = p.get_float("wind_gust_period");
     s.stabilisation = p.get_bool("stabilisation");
     s.repose.angle_deg = p.get_float("repose_angle");
-    s.stabilise_every = int(p.get_int("stabilise_every"));
-    s.repose_sweeps = int(p.get_int("repose_sweeps"));
+    s.repose.open_border = p.get_string("border") == "open";
+    s.drift_every = int(p.get_int("drift_every"));
     s.drift.threshold_deg = p.get_float("drift_threshold");
     s.drift.rate = p.get_float("drift_rate");
     s.drift_sweeps = int(p.get_int("drift_sweeps"));
@@ -174,9 +221,14 @@ uint64_t state_key(const plugin::Context& ctx, const plugin::Params& p, bool mes
         h.bytes(v.number, sizeof v.number);
         h.bytes(v.string.data(), v.string.size());
     }
+    const plugin::InputMesh* emitter = emitter_mesh(ctx, p);
+    if (emitter) {
+        h.bytes(emitter->positions.data(), emitter->positions.size() * sizeof(glm::vec3));
+        h.bytes(emitter->indices.data(), emitter->indices.size() * sizeof(uint32_t));
+    }
     if (meshes)
         for (const plugin::InputMesh& m : ctx.meshes()) {
-            if (!(m.flags & SNOWFX_MESH_TARGET)) continue;
+            if (!(m.flags & SNOWFX_MESH_TARGET) || &m == emitter) continue;
             h.bytes(m.positions.data(), m.positions.size() * sizeof(glm::vec3));
             h.bytes(m.indices.data(), m.indices.size() * sizeof(uint32_t));
         }
@@ -194,7 +246,7 @@ Checkpoint& checkpoint() {
 }
 
 void run(const plugin::Context& ctx, const plugin::Params& p, plugin::Output& out) {
-    const SimulationSettings settings = settings_from(p);
+    const SimulationSettings settings = settings_from(ctx, p);
     const TerrainSettings terrain = terrain_from(p);
     const bool from_meshes = p.get_string("terrain") == "meshes";
     if (ctx.frame() < 0)
@@ -207,8 +259,9 @@ void run(const plugin::Context& ctx, const plugin::Params& p, plugin::Output& ou
         Heightfield ground;
         if (from_meshes) {
             std::vector<MeshView> views;
+            const plugin::InputMesh* emitter = emitter_mesh(ctx, p);
             for (const plugin::InputMesh& m : ctx.meshes())
-                if (m.flags & SNOWFX_MESH_TARGET) views.push_back({&m.positions, &m.indices});
+                if ((m.flags & SNOWFX_MESH_TARGET) && &m != emitter) views.push_back({&m.positions, &m.indices});
             if (views.empty())
                 throw plugin::InvalidArgument("terrain: 'meshes' needs at least one input mesh with SNOWFX_MESH_TARGET");
             ground = rasterise_meshes(views, terrain.resolution, 0.0);
@@ -252,6 +305,9 @@ void run(const plugin::Context& ctx, const plugin::Params& p, plugin::Output& ou
     out.stats.push_back({"snow_volume", f.snow_volume(), "m^3"});
     out.stats.push_back({"mean_depth", f.snow_volume() / area, "m"});
     out.stats.push_back({"max_depth", max_depth, "m"});
+    out.stats.push_back({"max_snow_slope", std::atan(max_snow_slope(f)) * 180.0 / M_PI, "deg"});
+    out.stats.push_back({"snow_outflow", sim.quanta_volume(sim.totals().outflow_quanta), "m^3"});
+    out.stats.push_back({"snow_off_grid", sim.quanta_volume(sim.totals().lost_quanta), "m^3"});
     out.stats.push_back({"particles_alive", double(alive), ""});
     out.stats.push_back({"deposits", double(sim.totals().deposits), ""});
     out.stats.push_back({"particles_lost", double(sim.totals().lost + sim.totals().expired), ""});

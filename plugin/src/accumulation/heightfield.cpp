@@ -53,12 +53,12 @@ void split_units(int64_t total, const double w[4], int64_t parts[4]) {
     parts[3] = total - used;
 }
 
-void Heightfield::deposit(double x, double z, int64_t quanta) {
+void Heightfield::splat(double x, double z, int64_t quanta, int64_t* nodes) const {
     size_t k[4]; double w[4]; int64_t q[4];
     corners(x, z, k, w);
     split_units(quanta, w, q);
     for (int c = 0; c < 4; ++c)
-        if (q[c]) __atomic_fetch_add(&snow_[k[c]], q[c], __ATOMIC_RELAXED);
+        if (q[c]) __atomic_fetch_add(&nodes[k[c]], q[c], __ATOMIC_RELAXED);
 }
 
 void Heightfield::add_hit(double x, double z) {

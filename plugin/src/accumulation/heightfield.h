@@ -53,10 +53,13 @@ public:
     // Splats `quanta` of depth bilinearly onto the 4 nodes around (x, z); the
     // integer parts sum to exactly `quanta`. Thread-safe (atomic adds). Does
     // not update top(): call refresh_top_around() once all deposits are in.
-    void deposit(double x, double z, int64_t quanta);
+    void deposit(double x, double z, int64_t quanta) { splat(x, z, quanta, snow_.data()); }
+    // The same split into another per-node array (e.g. a queue of snow to settle).
+    void splat(double x, double z, int64_t quanta, int64_t* nodes) const;
     // Adds one hit to the whiteness accumulator, splatted bilinearly. Thread-safe.
     void add_hit(double x, double z);
     void refresh_top_around(double x, double z);  // benign concurrent identical writes
+    void refresh_top_at(size_t k) { top_[k] = float(surface(k)); }
     void refresh_top();                            // whole grid, parallel rows
     void refresh_top_row(int j);
 

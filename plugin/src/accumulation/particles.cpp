@@ -66,6 +66,7 @@ struct Ceiling {
 
 StepCounters operator+(StepCounters a, const StepCounters& b) {
     a.births += b.births; a.deposits += b.deposits; a.expired += b.expired; a.lost += b.lost;
+    a.deposited_quanta += b.deposited_quanta; a.lost_quanta += b.lost_quanta;
     return a;
 }
 }  // namespace
@@ -77,23 +78,22 @@ void ParticleSystem::spawn(size_t i, uint64_t step, const WindField& wind) {
     const ParticleSettings& s = settings_;
     StreamRng rng(seed_ ^ 0x5350415750ull, i, step);
     const glm::vec2 w = wind.mean();
-    if (step == 0) {
-        const double y = s.prewarm_y0 + (s.spawn_y1 - s.prewarm_y0) * rng.uniform();
-        const double fall = std::max(0.0, y - s.ground_mean) / s.terminal_speed;
-        pool_.pos[i] = glm::vec3(float(s.grid_x0 + (s.grid_x1 - s.grid_x0) * rng.uniform() - w.x * fall), float(y),
-                                 float(s.grid_z0 + (s.grid_z1 - s.grid_z0) * rng.uniform() - w.y * fall));
-    } else {
-        pool_.pos[i] = glm::vec3(float(s.spawn_x0 + (s.spawn_x1 - s.spawn_x0) * rng.uniform()),
-                                 float(s.spawn_y0 + (s.spawn_y1 - s.spawn_y0) * rng.uniform()),
-                                 float(s.spawn_z0 + (s.spawn_z1 - s.spawn_z0) * rng.uniform()));
+    glm::dvec3 p = s.emitter.sample(rng);
+    double fallen = 0;  // s
+    if (step == 0 && p.y > s.prewarm_y0) {  // as if falling since before t = 0
+        const double y = s.prewarm_y0 + (p.y - s.prewarm_y0) * rng.uniform();
+        fallen = (p.y - y) / s.terminal_speed;
+        p = glm::dvec3(p.x + w.x * fallen, y, p.z + w.y * fallen);
     }
+    pool_.pos[i] = glm::vec3(p);
     pool_.vel[i] = glm::vec3(w.x, -float(s.terminal_speed), w.y);
-    pool_.age[i] = 0.0f;
+    pool_.age[i] = float(fallen);
     pool_.life[i] = float(s.lifespan * (0.5 + 0.5 * rng.uniform()));
     pool_.alive[i] = 1;
 }
 
-StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& wind, Heightfield& field) {
+StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& wind, Heightfield& field,
+                                  int64_t* queue) {
     const ParticleSettings& s = settings_;
     const float t = float(double(step) * dt);
     const float tau = float(s.terminal_speed / kGravity);
@@ -102,12 +102,13 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
     const float max_sub_len = float(0.5 * field.dx());
     const float eps = float(s.epsilon);
     const Ceiling ceiling(field);
-    // The air of this step on a lattice over the grid and the spawn volume.
+    // The air of this step on a lattice over the grid and the emitter.
+    const glm::dvec3 elo = s.emitter.lo(), ehi = s.emitter.hi();
     const WindLattice air(wind, t,
-                          glm::vec3(float(std::min(s.spawn_x0, field.x0())), ceiling.min_top,
-                                    float(std::min(s.spawn_z0, field.z0()))),
-                          glm::vec3(float(std::max(s.spawn_x1, field.x1())), float(s.spawn_y1),
-                                    float(std::max(s.spawn_z1, field.z1()))));
+                          glm::vec3(float(std::min(elo.x, field.x0())), ceiling.min_top,
+                                    float(std::min(elo.z, field.z0()))),
+                          glm::vec3(float(std::max(ehi.x, field.x1())), float(std::max(ehi.y, double(ceiling.min_top))),
+                                    float(std::max(ehi.z, field.z1()))));
     const float floor_y = ceiling.min_top;
     const uint64_t n = pool_.size();
     const double birth_steps_per_particle = n ? s.birth_ramp / dt / double(n) : 0.0;
@@ -153,6 +154,7 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
                 if (p1.y < floor_y || p1.y < field.surface_at(p1.x, p1.z)) {
                     pool_.alive[i] = 0;
                     ++c.lost;
+                    c.lost_quanta += carried(i, dt);
                     return;
                 }
                 p0 = p1; f0 = inf;
@@ -163,6 +165,7 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
                 if (f0 == inf) {  // came in from outside the grid below the surface: see above
                     pool_.alive[i] = 0;
                     ++c.lost;
+                    c.lost_quanta += carried(i, dt);
                     return;
                 }
                 // Where the segment crosses the surface (linear in the height gap).
@@ -173,6 +176,7 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
                 pool_.hit[i] = 1;
                 pool_.alive[i] = 0;
                 ++c.deposits;
+                c.deposited_quanta += carried(i, dt);
                 return;
             }
             p0 = p1; f0 = f1;
@@ -194,11 +198,12 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
         tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t i = r.begin(); i != r.end(); ++i)
                 if (pool_.hit[i]) {
-                    field.deposit(pool_.hit_xz[i].x, pool_.hit_xz[i].y, s.deposit_quanta);
-                    field.add_hit(pool_.hit_xz[i].x, pool_.hit_xz[i].y);
+                    const glm::vec2 h = pool_.hit_xz[i];
+                    field.splat(h.x, h.y, carried(i, dt), queue ? queue : field.snow().data());
+                    field.add_hit(h.x, h.y);
                 }
         });
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain), [&](const tbb::blocked_range<size_t>& r) {
+        if (!queue) tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t i = r.begin(); i != r.end(); ++i)
                 if (pool_.hit[i]) field.refresh_top_around(pool_.hit_xz[i].x, pool_.hit_xz[i].y);
         });

@@ -40,17 +40,24 @@ void validate(const SimulationSettings& s) {
     require(std::isfinite(s.wind.gust_scale) && s.wind.gust_scale > 0, "wind_gust_scale", "> 0 m", s.wind.gust_scale);
     require(std::isfinite(s.wind.gust_period) && s.wind.gust_period > 0, "wind_gust_period", "> 0 s",
             s.wind.gust_period);
-    require(std::isfinite(s.repose.angle_deg) && s.repose.angle_deg >= 0 && s.repose.angle_deg < 90,
-            "repose_angle", "an angle in [0, 90) degrees", s.repose.angle_deg);
-    require(s.repose.relax > 0 && s.repose.relax <= 0.5, "repose_relax", "a fraction in (0, 0.5]", s.repose.relax);
-    require(s.stabilise_every >= 1, "stabilise_every", ">= 1 step", s.stabilise_every);
-    require(s.repose_sweeps >= 0, "repose_sweeps", ">= 0", s.repose_sweeps);
+    require(std::isfinite(s.repose.angle_deg) && s.repose.angle_deg >= 10 && s.repose.angle_deg < 90,
+            "repose_angle", "an angle in [10, 90) degrees", s.repose.angle_deg);
+    require(s.drift_every >= 1, "drift_every", ">= 1 step", s.drift_every);
     require(std::isfinite(s.drift.threshold_deg) && s.drift.threshold_deg >= 0 && s.drift.threshold_deg < 90,
             "drift_threshold", "an angle in [0, 90) degrees", s.drift.threshold_deg);
     require(s.drift.rate >= 0 && s.drift.rate <= 0.5, "drift_rate", "a fraction in [0, 0.5]", s.drift.rate);
     require(s.drift_sweeps >= 0, "drift_sweeps", ">= 0", s.drift_sweeps);
     require(std::isfinite(s.time_step) && s.time_step > 0 && s.time_step <= 1, "time_step",
             "a step dt in (0, 1] s", s.time_step);
+    const EmitterSettings& e = s.emitter;
+    require(std::isfinite(e.position.x) && std::isfinite(e.position.y) && std::isfinite(e.position.z),
+            "emitter_position", "finite coordinates", "NaN or infinite");
+    require(std::isfinite(e.radius) && e.radius >= 0, "emitter_radius", ">= 0 m", e.radius);
+    require(std::isfinite(e.size.x) && std::isfinite(e.size.y) && e.size.x >= 0 && e.size.y >= 0, "emitter_size",
+            "sides >= 0 m along x and z", std::to_string(e.size.x) + ", " + std::to_string(e.size.y));
+    require(std::isfinite(e.rate) && e.rate >= 0, "emitter_rate", ">= 0 m^3/s", e.rate);
+    require(e.shape != EmitterSettings::Shape::mesh || !e.triangles.empty(), "emitter_mesh",
+            "a mesh with triangles", "none");
 }
 
 ParticleSettings derive_particle_settings(const SimulationSettings& s, const Heightfield& g) {
@@ -61,26 +68,49 @@ ParticleSettings derive_particle_settings(const SimulationSettings& s, const Hei
     p.lifespan = s.lifespan;
     p.birth_ramp = s.birth_ramp;
     p.epsilon = s.epsilon;
-    const double ground_max = g.max_top();
-    const double ground_mean =
-        std::accumulate(g.top().begin(), g.top().end(), 0.0) / double(g.size());
-    p.spawn_y0 = ground_max + s.spawn_height;
-    p.spawn_y1 = p.spawn_y0 + s.spawn_depth;
-    p.prewarm_y0 = ground_max;
-    // Mean fall time from the spawn volume; the wind carries flakes this far,
-    // so the spawn volume sits that far upwind of the grid.
-    const double fall_time = (0.5 * (p.spawn_y0 + p.spawn_y1) - ground_mean) / s.terminal_speed;
-    const glm::dvec2 drift = s.wind.enabled && glm::length(s.wind.direction) > 0
-                                 ? glm::normalize(s.wind.direction) * s.wind.speed * fall_time
-                                 : glm::dvec2(0.0);
-    p.grid_x0 = g.x0(); p.grid_x1 = g.x1(); p.grid_z0 = g.z0(); p.grid_z1 = g.z1();
-    p.ground_mean = ground_mean;
-    p.spawn_x0 = g.x0() - drift.x; p.spawn_x1 = g.x1() - drift.x;
-    p.spawn_z0 = g.z0() - drift.y; p.spawn_z1 = g.z1() - drift.y;
-    // Steady state: pool / fall_time deposits per second spread over the grid.
-    const double area = (g.x1() - g.x0()) * (g.z1() - g.z0());
-    const double volume = s.accumulation_rate * area * fall_time / double(s.pool);
-    p.deposit_quanta = int64_t(std::llround(volume / (Heightfield::kQuantum * g.cell_area())));
+    p.prewarm_y0 = g.max_top();
+    const EmitterSettings& e = s.emitter;
+    using Shape = EmitterSettings::Shape;
+    double volume_rate = 0;  // m^3/s of lying snow
+    if (e.shape == Shape::sky) {
+        const double ground_mean = std::accumulate(g.top().begin(), g.top().end(), 0.0) / double(g.size());
+        const double y0 = g.max_top() + s.spawn_height, y1 = y0 + s.spawn_depth;
+        // Mean fall time from the sky; the wind carries flakes this far, so
+        // the sky sits that far upwind of the grid.
+        const double fall_time = (0.5 * (y0 + y1) - ground_mean) / s.terminal_speed;
+        const glm::dvec2 drift = s.wind.enabled && glm::length(s.wind.direction) > 0
+                                     ? glm::normalize(s.wind.direction) * s.wind.speed * fall_time
+                                     : glm::dvec2(0.0);
+        p.emitter = Emitter::box({g.x0() - drift.x, y0, g.z0() - drift.y}, {g.x1() - drift.x, y1, g.z1() - drift.y});
+        volume_rate = s.accumulation_rate * (g.x1() - g.x0()) * (g.z1() - g.z0());
+    } else {
+        const glm::dvec3 c = e.position;
+        if (e.shape == Shape::point) p.emitter = Emitter::box(c, c);
+        if (e.shape == Shape::disc) p.emitter = Emitter::disc(c, e.radius);
+        if (e.shape == Shape::rectangle) {
+            const glm::dvec3 half(0.5 * e.size.x, 0.0, 0.5 * e.size.y);
+            p.emitter = Emitter::box(c - half, c + half);
+        }
+        if (e.shape == Shape::mesh) {
+            try {
+                p.emitter = Emitter::mesh(e.triangles);
+            } catch (const std::invalid_argument&) {
+                throw plugin::InvalidArgument("emitter_mesh: expected a mesh with area, got none");
+            }
+        }
+        const glm::dvec3 m = p.emitter.centroid();
+        const double ground = g.surface_at(float(m.x), float(m.z));
+        if (!(m.y > ground)) {
+            std::ostringstream msg;
+            msg << (e.shape == Shape::mesh ? "emitter_mesh" : "emitter_position") << ": expected above the ground ("
+                << ground << " m at x " << m.x << ", z " << m.z << "), got a height of " << m.y << " m";
+            throw plugin::InvalidArgument(msg.str());
+        }
+        volume_rate = e.rate;
+        p.prewarm_y0 = ground;
+    }
+    // Each of the pool's particles carries its share of the rate for the time it is away.
+    p.quanta_per_second = volume_rate / double(s.pool) / (Heightfield::kQuantum * g.cell_area());
     return p;
 }
 
@@ -89,33 +119,35 @@ Simulation::Simulation(const SimulationSettings& settings, Heightfield ground, u
       seed_(seed),
       field_(std::move(ground)),
       wind_(settings.wind, seed),
-      particles_((validate(settings), derive_particle_settings(settings, field_)), seed) {
+      particles_((validate(settings), derive_particle_settings(settings, field_)), seed),
+      repose_(seed) {
     field_.refresh_top();
     const glm::dvec2 d = settings.wind.direction;
     settings_.drift.wind_x = d.x;
     settings_.drift.wind_z = d.y;
-}
-
-double Simulation::particle_volume() const {
-    return double(particles_.settings().deposit_quanta) * Heightfield::kQuantum * field_.cell_area();
+    // The starting snow (normally none) obeys the rule from the start.
+    if (settings_.stabilisation) totals_.outflow_quanta += repose_.stabilise(field_, settings_.repose);
 }
 
 void Simulation::stabilise() {
     if (wind_.enabled())
         for (int k = 0; k < settings_.drift_sweeps && settings_.drift.rate > 0; ++k) drift_.sweep(field_, settings_.drift);
-    for (int k = 0; k < settings_.repose_sweeps; ++k)
-        if (repose_.sweep(field_, settings_.repose) == 0) break;
+    totals_.outflow_quanta += repose_.stabilise(field_, settings_.repose);
 }
 
 void Simulation::step() {
-    const StepCounters c = particles_.step(steps_, dt(), wind_, field_);
+    const bool stable = settings_.stabilisation;
+    const StepCounters c =
+        particles_.step(steps_, dt(), wind_, field_, stable ? repose_.queue_data(field_) : nullptr);
+    if (stable) totals_.outflow_quanta += repose_.place(field_, settings_.repose);
     totals_.births += c.births;
     totals_.deposits += c.deposits;
     totals_.expired += c.expired;
     totals_.lost += c.lost;
-    totals_.deposited_quanta += c.deposits * particles_.settings().deposit_quanta;
+    totals_.deposited_quanta += c.deposited_quanta;
+    totals_.lost_quanta += c.lost_quanta;
     ++steps_;
-    if (settings_.stabilisation && steps_ % uint64_t(settings_.stabilise_every) == 0) stabilise();
+    if (stable && wind_.enabled() && steps_ % uint64_t(settings_.drift_every) == 0) stabilise();
 }
 
 void Simulation::advance_to(uint64_t target, const std::function<void(uint64_t)>& poll) {

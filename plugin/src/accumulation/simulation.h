@@ -1,6 +1,8 @@
 // The accumulation simulation: particles falling on a heightfield, deposits,
-// and the stabilisation passes (angle-of-repose relaxation and wind drift)
-// every few steps. Fixed time step, simulated forward from step 0, so frame N
+// and stabilisation: every step's deposits are settled at the angle of repose
+// exactly (repose.h), so no slope is ever steeper than the angle between
+// steps, and with wind a drift pass every few steps (followed by an exact
+// repose pass). Fixed time step, simulated forward from step 0, so frame N
 // (time N / fps) is the same whichever frames were computed before.
 #pragma once
 
@@ -17,6 +19,21 @@
 
 namespace snowfx::accumulation {
 
+// Where the snow comes from (emitter.h). The sky covers the grid (shifted
+// upwind by the mean drift of a fall) between spawn_height and spawn_height +
+// spawn_depth above the highest ground and delivers accumulation_rate m/s of
+// flat depth over the grid; the other shapes deliver `rate` m^3 of lying
+// snow per second (steady state).
+struct EmitterSettings {
+    enum class Shape { sky, point, disc, rectangle, mesh };
+    Shape shape = Shape::sky;
+    glm::dvec3 position{0.0, 3.0, 0.0};  // point, disc, rectangle: centre; y is the height
+    double radius = 0.1;                  // disc, m
+    glm::dvec2 size{1.0, 1.0};            // rectangle sides along x and z, m
+    std::vector<glm::dvec3> triangles;    // mesh: world-space triangles
+    double rate = 0.01;                   // m^3/s of lying snow (all shapes but the sky)
+};
+
 struct SimulationSettings {
     int64_t pool = 100000;
     double terminal_speed = 1.0;     // m/s
@@ -26,13 +43,13 @@ struct SimulationSettings {
     double epsilon = 1e-3;           // m
     double spawn_height = 3.0;       // m above the highest ground
     double spawn_depth = 1.0;        // m, thickness of the spawn volume
-    double accumulation_rate = 0.04; // m/s of flat-ground depth (steady state, approximate)
+    double accumulation_rate = 0.04; // m/s of flat-ground depth (sky; steady state, approximate)
+    EmitterSettings emitter;
     double hits_to_white = 4.0;      // particle hits that turn a node fully white
     WindSettings wind;
-    bool stabilisation = true;       // repose relaxation (and wind drift when wind is on)
+    bool stabilisation = true;       // exact repose every step (and wind drift when wind is on)
     ReposeSettings repose;
-    int stabilise_every = 4;         // steps between stabilisation passes
-    int repose_sweeps = 2;           // Jacobi sweeps per pass
+    int drift_every = 4;             // steps between wind-drift passes
     DriftSettings drift;             // direction is taken from `wind`
     int drift_sweeps = 1;
     double time_step = 1.0 / 48.0;   // s, fixed simulation step (dt)
@@ -44,6 +61,9 @@ void validate(const SimulationSettings& settings);
 struct SimulationTotals {
     int64_t births = 0, deposits = 0, expired = 0, lost = 0;
     int64_t deposited_quanta = 0;  // snow that reached the heightfield
+    int64_t lost_quanta = 0;       // snow carried by particles that left the grid
+    int64_t outflow_quanta = 0;    // snow that slid over an open border since
+    // (so snow on the field + outflow = deposited, exactly)
 };
 
 class Simulation {
@@ -60,7 +80,8 @@ public:
     // Steps until steps_done() == target (must not be behind); `poll` runs
     // between steps (cancellation, progress).
     void advance_to(uint64_t target, const std::function<void(uint64_t)>& poll = {});
-    // One stabilisation pass (what step() runs every `stabilise_every` steps).
+    // One stabilisation pass: wind drift (when the wind is on), then an exact
+    // repose pass; step() runs it every `drift_every` steps when the wind is on.
     void stabilise();
 
     const Heightfield& field() const { return field_; }
@@ -68,7 +89,7 @@ public:
     const ParticleSystem& particles() const { return particles_; }
     const SimulationTotals& totals() const { return totals_; }
     const SimulationSettings& settings() const { return settings_; }
-    double particle_volume() const;  // m^3 of snow per deposit
+    double quanta_volume(int64_t quanta) const { return double(quanta) * Heightfield::kQuantum * field_.cell_area(); }
 
 private:
     SimulationSettings settings_;
@@ -83,7 +104,8 @@ private:
 };
 
 // The particle settings a simulation derives from its settings and ground
-// (spawn volume upwind of the grid, snow per particle from the rate).
+// (the emitter; the snow a particle carries per second from the rate).
+// Throws InvalidArgument when an emitter is not above the ground under it.
 ParticleSettings derive_particle_settings(const SimulationSettings& settings, const Heightfield& ground);
 
 }  // namespace snowfx::accumulation
