@@ -1,4 +1,6 @@
-// Binary little-endian PLY export with every per-vertex attribute.
+// Binary little-endian PLY export with every per-vertex attribute. A mesh
+// without triangles (sphere points: x y z radius) is written as the vertex
+// element alone.
 #include "scene/mesh_io.h"
 
 #include <cstring>
@@ -39,8 +41,11 @@ std::string format_ply_binary(const TriangleMesh& m) {
         attrs.push_back(&a);
         for (auto& c : attribute_columns(a)) out += "property float " + c + "\n";
     }
-    out += "element face " + std::to_string(m.triangle_count()) + "\n";
-    out += "property list uchar uint vertex_indices\nend_header\n";
+    if (m.triangle_count() > 0) {
+        out += "element face " + std::to_string(m.triangle_count()) + "\n";
+        out += "property list uchar uint vertex_indices\n";
+    }
+    out += "end_header\n";
     size_t per_vertex = 3 + (normals ? 3 : 0) + (uvs ? 2 : 0);
     for (auto* a : attrs) per_vertex += a->components;
     out.reserve(out.size() + n * per_vertex * 4 + m.triangle_count() * 13);
