@@ -22,7 +22,7 @@ struct SettleCounters {
 };
 
 namespace detail {
-constexpr char kCheckpointMagic[8] = {'S', 'N', 'O', 'W', 'G', 'R', 'N', '1'};
+constexpr char kCheckpointMagic[8] = {'S', 'N', 'O', 'W', 'G', 'R', 'N', '2'};
 template <class T>
 void put(std::ofstream& f, const std::vector<T>& v) {
     const uint64_t n = v.size();
@@ -48,7 +48,7 @@ inline std::string write_checkpoint(const std::string& path, const grains::Grain
         f.write(reinterpret_cast<const char*>(&c), sizeof c);
         f.write(reinterpret_cast<const char*>(&s.r_max), sizeof s.r_max);
         detail::put(f, s.x), detail::put(f, s.v), detail::put(f, s.omega), detail::put(f, s.r),
-            detail::put(f, s.asleep);
+            detail::put(f, s.asleep), detail::put(f, s.slow), detail::put(f, s.anchor);
         if (!f.flush()) return "cannot write " + tmp;
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0) return "cannot rename " + tmp + " to " + path;
@@ -61,10 +61,10 @@ inline std::string read_checkpoint(const std::string& path, grains::GrainState& 
     if (!f) return "cannot open " + path;
     char magic[sizeof detail::kCheckpointMagic];
     if (!f.read(magic, sizeof magic) || std::memcmp(magic, detail::kCheckpointMagic, sizeof magic) != 0)
-        return path + ": not a grain settle checkpoint (expected SNOWGRN1)";
+        return path + ": not a grain settle checkpoint (expected SNOWGRN2)";
     if (!f.read(reinterpret_cast<char*>(&c), sizeof c) || !f.read(reinterpret_cast<char*>(&s.r_max), sizeof s.r_max) ||
         !detail::get(f, s.x) || !detail::get(f, s.v) || !detail::get(f, s.omega) || !detail::get(f, s.r) ||
-        !detail::get(f, s.asleep))
+        !detail::get(f, s.asleep) || !detail::get(f, s.slow) || !detail::get(f, s.anchor))
         return path + ": truncated checkpoint";
     return "";
 }

@@ -51,6 +51,7 @@ void validate(const SolverSettings& s) {
     require(finite(s.damping) && s.damping >= 0, "damping", "a finite number >= 0 (1/s)", s.damping);
     require(finite(s.sleep_velocity) && s.sleep_velocity >= 0, "sleep_threshold", "a finite number >= 0 (m/s)",
             s.sleep_velocity);
+    require(finite(s.sleep_time) && s.sleep_time >= 0, "sleep_time", "a finite number >= 0 (s)", s.sleep_time);
     require(finite(s.rolling_resistance) && s.rolling_resistance >= 0, "rolling_resistance", "a finite number >= 0",
             s.rolling_resistance);
     require(finite(s.stacking) && s.stacking >= 0, "stacking", "a finite number >= 0", s.stacking);
@@ -65,6 +66,7 @@ GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const H
 
 void GrainSolver::reserve(size_t n) {
     x_.reserve(n), v_.reserve(n), omega_.reserve(n), r_.reserve(n), w_.reserve(n), asleep_.reserve(n);
+    slow_.reserve(n), anchor_.reserve(n);
 }
 
 void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::vec3& velocity) {
@@ -77,19 +79,22 @@ void GrainSolver::add_grain(const glm::vec3& position, float radius, const glm::
     r_.push_back(radius);
     w_.push_back(inverse_mass(radius));
     asleep_.push_back(0);
+    slow_.push_back(0.0f);
+    anchor_.push_back(position);
+    awake_ids_.push_back(uint32_t(x_.size() - 1));
     r_max_ = std::max(r_max_, radius);
 }
 
-namespace {
-
-// Cell key of a point for the "near an awake grain" test: 21 bits a
-// coordinate (cells of a few grain radii: ±1e6 cells reach kilometres).
-uint64_t cell_key(const glm::ivec3& c) {
-    auto b = [](int v) { return uint64_t(uint32_t(v + (1 << 20)) & 0x1fffffu); };
-    return b(c.x) << 42 | b(c.y) << 21 | b(c.z);
+void GrainSolver::rebuild_sleep_sets(float cell) {
+    awake_ids_.clear();
+    for (size_t i = 0; i < size(); ++i)
+        if (!asleep_[i]) awake_ids_.push_back(uint32_t(i));
+    sleepers_.reset(cell);
+    if (cell > 0)
+        for (size_t i = 0; i < size(); ++i)
+            if (asleep_[i]) sleepers_.insert(uint32_t(i), x_[i]);
 }
 
-}  // namespace
 
 // Chooses this substep's active set (awake grains, sleepers woken by them,
 // sleepers close enough to be obstacles), copies it into the compact arrays,
@@ -97,8 +102,7 @@ uint64_t cell_key(const glm::ivec3& c) {
 // every grain is asleep (nothing to do).
 bool GrainSolver::gather_active(float dt) {
     const size_t n = size();
-    size_t awake = 0;
-    for (size_t i = 0; i < n; ++i) awake += !asleep_[i];
+    const size_t awake = awake_ids_.size();
     if (awake == 0) return false;
 
     // Neighbour reach: the margin covers cohesion's reach and the
@@ -115,16 +119,17 @@ bool GrainSolver::gather_active(float dt) {
 
     // Sleepers that may matter: within two reaches of an awake grain's
     // prediction (one to be woken, one more to be an obstacle of a woken
-    // grain): those in the 27 cells (of side 2 reach) around an awake cell.
-    // When most grains are awake, simply all of them.
-    candidate_.assign(n, 1);
+    // grain): those in the 27 cells (of side 2 reach) around an awake cell,
+    // looked up in the sleepers' index (the others cost nothing). When most
+    // grains are awake, simply all of them.
+    ids_.clear();
     if (awake * 4 < n) {
+        if (sleepers_.cell() != 2 * reach) rebuild_sleep_sets(2 * reach);
         const float inv = 1.0f / (2 * reach);
         std::vector<uint64_t> cells;
         cells.reserve(awake);
-        for (size_t i = 0; i < n; ++i) {
-            if (asleep_[i]) continue;
-            cells.push_back(cell_key(glm::ivec3(glm::floor((x_[i] + predicted_step(i)) * inv))));
+        for (uint32_t i : awake_ids_) {
+            cells.push_back(SleeperIndex::key(glm::ivec3(glm::floor((x_[i] + predicted_step(i)) * inv))));
             // A grain that may fly free sweeps its full step: the sleepers
             // along all of it take part too (choose_free_flights looks for
             // grains within 1.5 reach of the sweep; samples at most a reach
@@ -134,7 +139,7 @@ bool GrainSolver::gather_active(float dt) {
             if (len > r_[i] && len <= kMaxFreeStep * reach) {
                 const int k = int(std::ceil(len / reach));
                 for (int t = 0; t <= k; ++t) {
-                    const uint64_t key = cell_key(glm::ivec3(glm::floor((x_[i] + full * (float(t) / float(k))) * inv)));
+                    const uint64_t key = SleeperIndex::key(glm::ivec3(glm::floor((x_[i] + full * (float(t) / float(k))) * inv)));
                     if (key != cells.back()) cells.push_back(key);
                 }
             }
@@ -152,15 +157,15 @@ bool GrainSolver::gather_active(float dt) {
                                               uint64_t(int64_t(dz)));
         std::sort(near_awake_.begin(), near_awake_.end());
         near_awake_.erase(std::unique(near_awake_.begin(), near_awake_.end()), near_awake_.end());
-        for_grains(n, [&](size_t i) {
-            candidate_[i] = !asleep_[i] ||
-                            std::binary_search(near_awake_.begin(), near_awake_.end(),
-                                               cell_key(glm::ivec3(glm::floor(x_[i] * inv))));
-        });
+        std::vector<uint32_t> near;
+        for (uint64_t k : near_awake_) sleepers_.gather(k, near);
+        std::sort(near.begin(), near.end());
+        ids_.resize(awake + near.size());
+        std::merge(awake_ids_.begin(), awake_ids_.end(), near.begin(), near.end(), ids_.begin());
+    } else {
+        ids_.resize(n);
+        for (size_t i = 0; i < n; ++i) ids_[i] = uint32_t(i);
     }
-    ids_.clear();
-    for (size_t i = 0; i < n; ++i)
-        if (candidate_[i]) ids_.push_back(uint32_t(i));
     const size_t m = ids_.size();
 
     // Compact copies; movers predicted, sleepers at rest.
@@ -394,23 +399,49 @@ glm::vec3 GrainSolver::collide_host(uint32_t a, glm::vec3 d) {
 }
 
 SubstepStats GrainSolver::finish(float dt) {
-    const float sleep2 = s_.sleep_velocity * s_.sleep_velocity;
+    const float ball = s_.sleep_velocity * std::max(s_.sleep_time, dt), ball2 = ball * ball;
     const float inv_dt = 1.0f / dt;
     const size_t m = ids_.size();
     for_grains(m, [&](size_t a) {
         if (!moves_[a]) return;
         const uint32_t i = ids_[a];
         glm::vec3 v = d_[a] * inv_dt;
-        if (touching_[a] && glm::dot(v, v) < sleep2) {
-            v_[i] = omega_[i] = glm::vec3(0.0f);
-            asleep_[i] = 1;  // keeps x until woken
-            return;
+        // Asleep once in contact and within a ball of radius sleep_velocity x
+        // sleep_time around where it last left one, for sleep_time: a grain
+        // that jitters or creeps slower than the threshold on average falls
+        // asleep, one that slides or accelerates leaves its ball and starts
+        // again (sleep_time 0: asleep as soon as slower than the threshold).
+        // A woken grain keeps its count: it sleeps again at once if it stays
+        // put, so a wake does not spread through a resting pile.
+        const glm::vec3 to = x_a_[a] + d_[a];
+        const glm::vec3 drift = to - anchor_[i];
+        if (touching_[a] && glm::dot(drift, drift) < ball2) {
+            slow_[i] += dt;
+            if (slow_[i] >= s_.sleep_time) {
+                v_[i] = omega_[i] = glm::vec3(0.0f);
+                asleep_[i] = 1;  // keeps x until woken
+                return;
+            }
+        } else {
+            slow_[i] = 0;
+            anchor_[i] = to;
         }
         asleep_[i] = 0;
         v_[i] = v;
         omega_[i] = theta_[a] * inv_dt;
         x_[i] += d_[a];
     });
+    // The awake list and the sleepers' index follow the substep's outcome.
+    awake_ids_.clear();
+    for (size_t a = 0; a < m; ++a) {
+        if (!moves_[a]) continue;
+        const uint32_t i = ids_[a];
+        if (!asleep_[i]) awake_ids_.push_back(i);
+        if (sleepers_.cell() == 0) continue;
+        if (!awake_[a] && !asleep_[i]) sleepers_.erase(i, x_a_[a]);  // woken and moving
+        else if (awake_[a] && asleep_[i]) sleepers_.insert(i, x_[i]);
+    }
+    std::sort(awake_ids_.begin(), awake_ids_.end());
     SubstepStats st;
     st.active = m;
     size_t moved = 0;
@@ -499,6 +530,9 @@ float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) 
     std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
     std::fill(omega_.begin(), omega_.end(), glm::vec3(0.0f));
     std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));
+    std::fill(slow_.begin(), slow_.end(), 0.0f);
+    anchor_ = x_;
+    rebuild_sleep_sets(0);
     // At rest the prediction is x itself: each pass is pure projection, and
     // the velocities it leaves (the pushes over dt) are discarded. Passes
     // stop once the worst overlap is below the target: an overlap left at
@@ -514,6 +548,9 @@ float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) 
     std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
     std::fill(omega_.begin(), omega_.end(), glm::vec3(0.0f));
     std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));
+    std::fill(slow_.begin(), slow_.end(), 0.0f);
+    anchor_ = x_;
+    rebuild_sleep_sets(0);
     return worst;
 }
 
@@ -523,11 +560,14 @@ size_t GrainSolver::remove_grains(Drop&& drop) {
     for (size_t i = 0; i < size(); ++i) {
         if (drop(x_[i])) continue;
         x_[out] = x_[i], v_[out] = v_[i], omega_[out] = omega_[i];
-        r_[out] = r_[i], w_[out] = w_[i], asleep_[out] = asleep_[i];
+        r_[out] = r_[i], w_[out] = w_[i], asleep_[out] = asleep_[i], slow_[out] = slow_[i];
+        anchor_[out] = anchor_[i];
         ++out;
     }
     size_t removed = size() - out;
     x_.resize(out), v_.resize(out), omega_.resize(out), r_.resize(out), w_.resize(out), asleep_.resize(out);
+    slow_.resize(out), anchor_.resize(out);
+    if (removed) rebuild_sleep_sets(sleepers_.cell());
     return removed;
 }
 

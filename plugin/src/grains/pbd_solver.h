@@ -110,6 +110,7 @@
 
 #include "grains/colour_schedule.h"
 #include "grains/host_collision.h"
+#include "grains/sleeper_index.h"
 #include "grains/spatial_hash.h"
 
 #include <glm/glm.hpp>
@@ -128,7 +129,8 @@ struct SolverSettings {
     float cohesion = 0.0f;                  // 0..1: stiffness of the pull between nearly touching grains
     float cohesion_range = 0.1f;            // gap (fraction of the contact distance) cohesion reaches across
     float damping = 0.0f;                   // 1/s, velocity decay rate
-    float sleep_velocity = 0.0f;            // m/s; grains in contact slower than this do not move
+    float sleep_velocity = 0.0f;            // m/s: grains in contact slower than this on average ...
+    float sleep_time = 0.0f;                // s: ... over this long fall asleep (stay put until woken)
     float relaxation = 1.0f;                // SOR factor ω of the averaged Jacobi corrections, (0, 2)
     float stacking = 0.3f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
     bool gauss_seidel = true;               // false: Jacobi iterations with averaging
@@ -154,6 +156,8 @@ struct GrainState {
     std::vector<glm::vec3> x, v, omega;  // m, m/s, rad/s
     std::vector<float> r;                // m
     std::vector<uint8_t> asleep;
+    std::vector<float> slow;         // s each grain has stayed put in contact (sleep_time)
+    std::vector<glm::vec3> anchor;   // m, where that began
     float r_max = 0;  // the largest radius ever added (the stacking scale keeps it after removals)
 };
 
@@ -260,7 +264,14 @@ private:
     std::vector<glm::vec3> x_, v_, omega_;
     std::vector<float> r_, w_;
     std::vector<uint8_t> asleep_;
+    std::vector<float> slow_;         // s in contact within the sleep ball
+    std::vector<glm::vec3> anchor_;   // the ball's centre
     float r_max_ = 0;
+    // The awake grains in index order, and the sleepers by cell (cells of
+    // twice the neighbour reach; 0 until a substep needs it).
+    std::vector<uint32_t> awake_ids_;
+    SleeperIndex sleepers_;
+    void rebuild_sleep_sets(float cell);
 
     // The active set of this substep (see the top of this file): ids_[a] is
     // the grain of active slot a, in the neighbour hash's spatial order
@@ -301,7 +312,6 @@ private:
     // Cells (of twice the neighbour reach) holding an awake grain, and their
     // neighbours: sorted keys.
     std::vector<uint64_t> near_awake_;
-    std::vector<uint8_t> candidate_;
     SpatialHash hash_;
     NeighbourLists nbr_;
     // Gauss–Seidel: each slot's partner slot (the same contact seen from

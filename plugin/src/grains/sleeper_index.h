@@ -1,0 +1,41 @@
+// The sleeping grains by coarse cell, kept up to date as grains fall asleep
+// and wake, so that a substep finds the sleepers near its awake grains by
+// looking up the awake grains' cells instead of testing every grain: a
+// resting region costs nothing until something moving comes near.
+//
+// Cells are cubes of side `cell` on the global grid (keys: 21 bits per
+// coordinate, as GrainSolver's cell_key). A cell's list is unordered:
+// callers sort what they gather (the solver keeps grain order).
+#pragma once
+
+#include <glm/glm.hpp>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace snowfx::grains {
+
+class SleeperIndex {
+public:
+    // Empties the index; cells of side `cell` (m, > 0).
+    void reset(float cell);
+    float cell() const { return cell_; }
+    size_t size() const { return count_; }
+
+    // The cell key of a point (and of the grid cell c).
+    uint64_t key(const glm::vec3& x) const;
+    static uint64_t key(const glm::ivec3& c);
+    glm::ivec3 cell_of(const glm::vec3& x) const { return glm::ivec3(glm::floor(x * inv_)); }
+
+    void insert(uint32_t grain, const glm::vec3& x);
+    void erase(uint32_t grain, const glm::vec3& x);  // x: where it was inserted
+    // Appends the sleepers of the cell with key k to out.
+    void gather(uint64_t k, std::vector<uint32_t>& out) const;
+
+private:
+    float cell_ = 0, inv_ = 0;
+    size_t count_ = 0;
+    std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+};
+
+}  // namespace snowfx::grains
