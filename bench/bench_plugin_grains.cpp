@@ -30,6 +30,8 @@
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
 #include "grains/pbd_solver.h"
+#include "grains/grains_generator.h"
+#include "grains/repose.h"
 #include "mold/mold.h"
 #include "scan_input.h"
 
@@ -83,10 +85,7 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     glm::vec3 hlo, hhi;
     host->bounds(hlo, hhi);
     const glm::vec3 keep_lo = hlo - 4 * radius, keep_hi(hhi.x + 4 * radius, 1e30f, hhi.z + 4 * radius);
-    SolverSettings s;
-    s.static_friction = 0.7f, s.kinetic_friction = 0.6f;
-    s.damping = 1.0f;
-    s.sleep_velocity = 0.005f;
+    SolverSettings s = default_settings();  // the generator's (repose preset kDefaultRepose)
     bench_solver(s);
     auto* solver = new GrainSolver(s, host);
     Settle out;
@@ -259,12 +258,16 @@ int main(int argc, char** argv) {
     cs.depth = 0.03;
     cs.rays = 16;
     cs.stability = stability;
+    // As the generator does for source "mold": the cover keeps only slopes
+    // the grains' preset holds.
+    cs.repose_deg = repose_preset(kDefaultRepose).angle_deg;
     cover::Coverage cov = cover::compute_coverage(meshes, cs, nullptr);
     mold::MoldSettings ms;
     ms.voxel_size = 0.004;
     mold::MoldResult mr = mold::build_mold(cov, meshes, ms, cs.depth, nullptr);
-    std::printf("dragon: %zu triangles; cover (stability %s) + mold (voxel 4 mm) in %.1f s: snow volume %.5f m3\n",
-                dragon.indices.size() / 3, stability ? "on" : "off", seconds_since(t0), mr.volume_m3);
+    std::printf("dragon: %zu triangles; cover (stability %s, repose %.1f deg) + mold (voxel 4 mm) in %.1f s: snow "
+                "volume %.5f m3\n",
+                dragon.indices.size() / 3, stability ? "on" : "off", cs.repose_deg, seconds_since(t0), mr.volume_m3);
     // N = f V / (4/3 pi r^3), f the lattice's packing fraction.
     const double fraction = M_PI / 6 * std::pow(2 / double(kSeedSpacing), 3);
     const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * M_PI * target)));

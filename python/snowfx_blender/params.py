@@ -15,7 +15,7 @@ import struct
 from . import axes
 
 # Vector parameters that live in world space (converted between axes).
-SPATIAL = {"fall_direction", "wind_direction", "wind"}
+SPATIAL = {"fall_direction", "wind_direction", "wind", "pour_position"}
 # Box corners: converted together (a Blender box's min/max are not a snowfx box's).
 BOXES = (("box_min", "box_max"),)
 

@@ -348,7 +348,8 @@ class OtherGenerators(unittest.TestCase):
         build_host(mask=False)
         s = bpy.context.scene.snowfx
         set_params(s.snow, dict(COVER, fall_direction=(0.0, -1.0, 0.0), sample_spacing=0.1, voxel_size=0.04,
-                                source="mold", grain_radius=0.03, frames=2, substeps=4, iterations=2))
+                                source="mold", output="points", grain_radius=0.03, frames=2, substeps=4,
+                                iterations=2))
         self.assertEqual(bpy.ops.snowfx.grains(), {"FINISHED"})
         obj = results("grains")[0]
         n = len(obj.data.vertices)

@@ -39,6 +39,7 @@ Run run(std::vector<snowfx_param_value> params) {
     m.triangle_count = uint32_t(idx.size() / 3);
     m.indices = idx.data();
     params.push_back(text("source", "mold"));
+    params.push_back(text("output", "points"));  // the grains themselves
     return run_grains({m}, params, 3);
 }
 

@@ -47,7 +47,7 @@ Run run(std::vector<snowfx_param_value> params) {
 }  // namespace
 
 TEST(GrainsGenerator, SnowBlockSettlesOnTheHost) {
-    auto r = run({num("grain_radius", 0.004), num("frames", 12, SNOWFX_PARAM_INT), num("fuse_mesh", 1, SNOWFX_PARAM_BOOL)});
+    auto r = run({num("grain_radius", 0.004), num("frames", 12, SNOWFX_PARAM_INT), text("output", "both")});
     ASSERT_EQ(r.error, "");
     ASSERT_EQ(r.out.points.size(), 1u);
     const auto& pts = r.out.points[0].xyzr;
@@ -67,6 +67,22 @@ TEST(GrainsGenerator, SnowBlockSettlesOnTheHost) {
     EXPECT_EQ(r.out.meshes[0].attributes[0].name, "snow_depth");
 }
 
+// The default output is the fused snow body alone; points only on request.
+TEST(GrainsGenerator, FusedByDefaultPointsOnRequest) {
+    auto fused = run({num("grain_radius", 0.004), num("frames", 2, SNOWFX_PARAM_INT)});
+    ASSERT_EQ(fused.error, "");
+    EXPECT_EQ(fused.out.points.size(), 0u);
+    ASSERT_EQ(fused.out.meshes.size(), 1u);
+    EXPECT_EQ(fused.out.meshes[0].name, "grains:fused");
+    EXPECT_EQ(fused.out.meshes[0].material, "snow");
+    EXPECT_GT(fused.out.meshes[0].indices.size(), 0u);
+    auto points = run({num("grain_radius", 0.004), num("frames", 2, SNOWFX_PARAM_INT), text("output", "points")});
+    ASSERT_EQ(points.error, "");
+    EXPECT_EQ(points.out.meshes.size(), 0u);
+    ASSERT_EQ(points.out.points.size(), 1u);
+    EXPECT_EQ(double(points.out.points[0].xyzr.size()), stat(fused.out, "grain_count"));
+}
+
 TEST(GrainsGenerator, BadParametersAreRejectedNamingTheParameter) {
     auto expect = [](std::vector<snowfx_param_value> p, const std::string& name) {
         auto r = run(p);
@@ -75,10 +91,13 @@ TEST(GrainsGenerator, BadParametersAreRejectedNamingTheParameter) {
     expect({num("grain_radius", 0)}, "grain_radius");
     expect({num("grain_radius", -0.01)}, "grain_radius");
     expect({num("grain_radius", NAN)}, "grain_radius");
-    expect({num("static_friction", -0.5)}, "static_friction");
-    expect({num("kinetic_friction", 0.9), num("static_friction", 0.5)}, "kinetic_friction");
+    expect({text("repose", "custom"), num("static_friction", -0.5)}, "static_friction");
+    expect({text("repose", "custom"), num("kinetic_friction", 0.9), num("static_friction", 0.5)}, "kinetic_friction");
     expect({num("substeps", 0, SNOWFX_PARAM_INT)}, "substeps");
     expect({num("iterations", 0, SNOWFX_PARAM_INT)}, "iterations");
     expect({num("cohesion", NAN)}, "cohesion");
     expect({num("grain_radius", 1e-5)}, "grain_radius");  // far too many grains
+    expect({num("sleep_time", -1)}, "sleep_time");
+    expect({text("output", "spheres")}, "output");
+    expect({text("source", "pour"), num("pour_rate", -1)}, "pour_rate");
 }

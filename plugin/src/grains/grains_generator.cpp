@@ -1,5 +1,6 @@
-// Generator "grains": fills a snow volume with grains and lets them settle
-// on the host under PBD (grains/pbd_solver.h).
+// Generator "grains": snow as grains settled on the host under PBD
+// (grains/pbd_solver.h), output as one fused snow body (default) or as the
+// grain points.
 //
 // Inputs, by "source":
 //   source = "mold"   TARGET meshes are the objects to cover: the cover and
@@ -12,74 +13,83 @@
 //                     mold) whose inside is filled with grains; the grains
 //                     collide with the OCCLUDER meshes (an OpenVDB level set
 //                     of their union, closed meshes).
+//   source = "pour"   no snow volume: grains are poured from a disc
+//                     (pour_position, pour_radius; a point when 0) at
+//                     pour_rate for pour_time (grains/grain_emitter.h) onto
+//                     the TARGET and OCCLUDER meshes.
 //   Occluders (meshes not covered) are clipped to the columns over the
-//   snow's box widened by max(a tenth of its width, 20 radii) (host_clip.h):
-//   a ground plane many times the object's size would otherwise dominate the
-//   host level set (GBs at a fine voxel). Grains that fall more than four
-//   radii below the host's lowest point, or beyond its (clipped) sides, are
-//   removed (stat grains_lost): nothing brings them back.
+//   snow's box (for a pour: the box a pile of the poured volume at the
+//   preset's angle could cover) widened by max(a tenth of its width, 20
+//   radii) (host_clip.h): a ground plane many times the object's size would
+//   otherwise dominate the host level set (GBs at a fine voxel). Grains that
+//   fall more than four radii below the host's lowest point, or beyond its
+//   (clipped) sides, are removed (stat grains_lost): nothing brings them back.
 //
 // Parameters (plus the cover's and the mold's for source = "mold"):
-//   source            "mold" or "mesh" (above).
-//   grain_radius      m, > 0. Grain count ≈ 0.39 V' / (4/3 π r³), V' the
-//                     snow volume shrunk by one radius: one uniform random
-//                     grain per cubic cell of side 2.2 r (packing fraction
-//                     π/6 (2/2.2)³ ≈ 0.39, grain_seeding.h), the overlaps
-//                     relaxed away before the simulation.
-//   material          "snow" or "ice": the material the grain points carry.
-//   static_friction   μs >= 0, grain-grain and grain-host; with kinetic_friction
-//                     it sets how steep the settled snow stands.
+//   source            "mold", "mesh" or "pour" (above).
+//   output            "fused" (default): one mesh "grains:fused", the
+//                     grains' union closed by one radius (grain_fusion.h):
+//                     a continuous snow body whose surface keeps the grains'
+//                     relief, loose grains standing out as grains; "points":
+//                     the grains as sphere points "grains" (x, y, z, r);
+//                     "both".
+//   grain_radius      m, > 0. For mold and mesh, grain count ≈ 0.39 V' /
+//                     (4/3 π r³), V' the snow volume shrunk by one radius:
+//                     one uniform random grain per cubic cell of side 2.2 r
+//                     (packing fraction π/6 (2/2.2)³ ≈ 0.39,
+//                     grain_seeding.h), the overlaps relaxed away before the
+//                     simulation.
+//   material          "snow" or "ice": the material the output carries.
+//   repose            a dry snow's repose preset, "coarse" (39°), "granular"
+//                     (42°, the default) or "fine" (48.5°): friction and
+//                     cohesion measured so that a poured pile stands at that
+//                     angle (grains/repose.h); or "custom": the
+//                     four settings below as given. With source = "mold" the
+//                     preset's angle is also the cover's angle of repose (its
+//                     stability step) unless the cover's repose_angle is set,
+//                     so the cover leaves only slopes the grains can hold.
+//   static_friction   μs >= 0, grain-grain and grain-host (repose "custom").
 //   kinetic_friction  μk >= 0, <= static_friction: friction while sliding.
-//   rolling_resistance μr >= 0: friction of a grain-grain contact that a grain
-//                     rests on alone (it could roll over it); with rotation,
-//                     the limit on a contact's rolling torque, μr r N.
-//   rotation          grains rotate (pbd_solver.h): piles stand near
-//                     atan μ with μr = μ and stacking 0, but thin layers of
-//                     these spheres roll off slopes a non-rotating layer
-//                     holds. Off by default.
-//   cohesion          0..1: pull between nearly touching grains (wet snow).
-//   repose            "custom" (the four settings above as given) or a dry
-//                     snow's repose preset, "coarse" (39°), "granular" (42°),
-//                     "fine" (48.5°): replaces static_friction,
-//                     kinetic_friction, rolling_resistance and cohesion with
-//                     measured values whose poured pile stands at that angle
-//                     (grains/repose.h). With source = "mold" the preset's
-//                     angle is also the cover's angle of repose (its
-//                     stability step) unless the cover's repose_angle is
-//                     set: the cover then leaves only snow these grains can
-//                     hold (its snow_type default, fluffy 50°, is steeper
-//                     than any preset's pile, and grains seeded there slide).
+//   rolling_resistance μr >= 0: grains that do not rotate: friction of a
+//                     grain-grain contact a grain rests on alone (it could
+//                     roll over it); with rotation, the limit on a contact's
+//                     rolling torque, μr r N.
+//   cohesion          0..1: pull between nearly touching grains (wet snow;
+//                     0 in every dry preset).
+//   rotation          grains rotate (pbd_solver.h).
 //   frames            frames simulated (at the host's fps) before output.
 //   substeps          PBD substeps per frame (>= 1); keep the fastest grain
-//                     under one radius per substep.
-//   iterations        constraint iterations per substep (>= 1; Gauss–Seidel,
-//                     pbd_solver.h): 8 hold a layer 10 radii thick on a 30°
-//                     slope (test_seeded_layer_on_slope.cpp), 4 do not.
+//                     in contact under one radius per substep.
+//   iterations        constraint iterations per substep (>= 1, Gauss–Seidel).
 //   damping           1/s, velocity decay.
-//   sleep_threshold   m/s: grains in contact slower than this stay put.
-//   stacking          shock-propagation strength (0 = off), keeps piles from
-//                     creeping under the iterations' slow convergence.
+//   sleep_threshold   m/s and sleep_time s: grains in contact slower than
+//                     sleep_threshold for sleep_time fall asleep (stay put at
+//                     no cost until something moving comes near).
+//   stacking          shock-propagation strength (0 = off).
+//   pour_position, pour_radius, pour_rate (m³/s of grain volume), pour_time
+//   (s), pour_speed (m/s, downwards): the pour source.
 //   host_voxel_size   m; 0 = half the grain radius. Voxel of the host's and
 //                     the snow volume's level sets.
 //   max_grains        refuse radii that would need more grains than this.
-//   fuse_mesh         also output the settled grains re-fused into a mesh
-//                     (level set of the grains, closed by one radius,
-//                     voxel half a radius) with per-vertex snow_depth.
-//   seed              the host's seed (jitter of the seeding lattice).
-// Outputs: points "grains" (x, y, z, r); optionally mesh "grains:fused".
+//   seed              the host's seed (jitter of the seeding lattice, the
+//                     pour's spots).
+// Outputs: mesh "grains:fused" with per-vertex snow_depth (output fused or
+// both), points "grains" (output points or both).
 // Stats: snow_volume_m3 and snow_area_m2 (the mold's mesh, source = "mold"),
-// grain_count, grains_seeded, grains_lost, seed_overlap (worst overlap left by
-// the relaxation, fraction of the contact distance), sleeping_fraction,
+// grain_count, grains_seeded (or poured), grains_lost, pour_late (grains the
+// pour could not place by its end), seed_overlap (worst overlap left by the
+// relaxation, fraction of the contact distance), sleeping_fraction,
 // simulated_time_s, settled_time_s (end of the first frame with at least
 // 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
 #include "grains/grains_generator.h"
 
+#include "abi/param_defs.h"
+#include "grains/grain_emitter.h"
 #include "grains/grain_fusion.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_clip.h"
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
-#include "grains/pbd_solver.h"
 #include "grains/repose.h"
 #include "mold/mold.h"
 
@@ -90,6 +100,20 @@
 #include <sstream>
 
 namespace snowfx::grains {
+
+// The generator's defaults besides friction (which the default preset sets).
+SolverSettings default_settings() {
+    SolverSettings s;
+    s.iterations = 8;
+    s.damping = 1.0f;
+    s.sleep_velocity = 0.005f;
+    s.sleep_time = 0.25f;
+    s.stacking = 0.3f;
+    s.rotation = false;
+    apply(repose_preset(kDefaultRepose), s);
+    return s;
+}
+
 namespace {
 
 using namespace snowfx::plugin;
@@ -99,52 +123,53 @@ using namespace snowfx::plugin;
 constexpr int kRelaxPasses = 64, kRelaxIterations = 8;
 // "Settled": at least this fraction of the grains asleep.
 constexpr double kSettledFraction = 0.99;
-
-ParamDef number(const std::string& name, snowfx_param_type type, double def, double lo, double hi,
-                const std::string& unit, const std::string& doc) {
-    ParamDef d;
-    d.name = name, d.type = type, d.default_number[0] = def, d.min_value = lo, d.max_value = hi;
-    d.unit = unit, d.doc = doc;
-    return d;
-}
-
-ParamDef choice(const std::string& name, const std::string& def, const std::string& values, const std::string& doc) {
-    ParamDef d;
-    d.name = name, d.type = SNOWFX_PARAM_ENUM, d.default_string = def, d.enum_values = values, d.doc = doc;
-    return d;
-}
+// Bulk packing of a settled pile (the pour's extent estimate only).
+constexpr double kPilePacking = 0.6;
 
 std::vector<ParamDef> grains_params() {
+    const SolverSettings d = default_settings();
+    const auto F = SNOWFX_PARAM_FLOAT, I = SNOWFX_PARAM_INT, B = SNOWFX_PARAM_BOOL;
+    std::string presets;
+    for (auto& p : repose_presets()) presets += "|" + p.name;
+    static const std::string repose_values = "custom" + presets;
     return {
-        choice("source", "mesh", "mold|mesh",
-               "Snow volume: 'mold' builds cover + mold on the TARGET meshes; 'mesh': the TARGET meshes are the "
-               "closed snow volume."),
-        number("grain_radius", SNOWFX_PARAM_FLOAT, 0.005, 0, 1, "m", "Grain radius (> 0)."),
-        choice("material", "snow", "snow|ice", "Material of the grain points."),
-        number("static_friction", SNOWFX_PARAM_FLOAT, 0.7, 0, 10, "", "Static friction coefficient."),
-        number("kinetic_friction", SNOWFX_PARAM_FLOAT, 0.6, 0, 10, "", "Kinetic friction (<= static_friction)."),
-        number("rolling_resistance", SNOWFX_PARAM_FLOAT, 0.1, 0, 10, "",
-               "Friction of a contact a grain could roll over (held by that contact alone)."),
-        number("cohesion", SNOWFX_PARAM_FLOAT, 0.0, 0, 1, "", "Wet-snow cohesion, 0..1."),
-        choice("repose", "custom", "custom|coarse|granular|fine",
-               "'custom': the friction and cohesion settings as given; otherwise a dry snow's repose preset (coarse "
-               "39, granular 42, fine 48.5 deg) replacing them; with source 'mold' it is also the cover's repose "
-               "angle unless repose_angle is set."),
-        number("frames", SNOWFX_PARAM_INT, 48, 0, 1e6, "", "Frames simulated before output."),
-        number("substeps", SNOWFX_PARAM_INT, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
-        number("iterations", SNOWFX_PARAM_INT, 8, 1, 1000, "", "Constraint iterations per substep."),
-        number("damping", SNOWFX_PARAM_FLOAT, 1.0, 0, 1000, "1/s", "Velocity decay rate."),
-        number("sleep_threshold", SNOWFX_PARAM_FLOAT, 0.005, 0, 100, "m/s",
-               "Grains in contact slower than this do not move."),
-        number("stacking", SNOWFX_PARAM_FLOAT, 0.3, 0, 100, "", "Shock-propagation strength (0 = off)."),
-        number("rotation", SNOWFX_PARAM_BOOL, 0, 0, 1, "",
-               "Grains rotate like spheres: friction at the contact points, rolling resisted by "
-               "rolling_resistance; with rolling_resistance = friction and stacking 0 piles stand at atan(friction). "
-               "Off: grains cannot roll (angular snow grains), piles stand 11-20 deg steeper and layers hold on "
-               "slopes."),
-        number("host_voxel_size", SNOWFX_PARAM_FLOAT, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
-        number("max_grains", SNOWFX_PARAM_INT, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
-        number("fuse_mesh", SNOWFX_PARAM_BOOL, 0, 0, 1, "", "Also output the grains re-fused into a mesh."),
+        enum_param("source", "mesh", "mold|mesh|pour",
+                   "Snow: 'mold' builds cover + mold on the TARGET meshes and fills it with grains; 'mesh': the "
+                   "TARGET meshes are the closed snow volume to fill; 'pour': grains poured from pour_position."),
+        enum_param("output", "fused", "fused|points|both",
+                   "'fused': the settled grains as one snow mesh (grains closed by one radius); 'points': the grains "
+                   "as sphere points; 'both'."),
+        number_param("grain_radius", F, 0.005, 0, 1, "m", "Grain radius (> 0)."),
+        enum_param("material", "snow", "snow|ice", "Material of the output."),
+        enum_param("repose", kDefaultRepose, repose_values.c_str(),
+                   "A dry snow's repose preset (coarse 39, granular 42, fine 48.5 deg): friction and cohesion measured "
+                   "so that a poured pile stands at that angle; with source 'mold' also the cover's "
+                   "repose angle unless repose_angle is set. 'custom': the friction settings as given."),
+        number_param("static_friction", F, d.static_friction, 0, 10, "", "Static friction (repose 'custom')."),
+        number_param("kinetic_friction", F, d.kinetic_friction, 0, 10, "",
+                     "Kinetic friction (<= static_friction; repose 'custom')."),
+        number_param("rolling_resistance", F, d.rolling_resistance, 0, 10, "",
+                     "Rolling resistance (repose 'custom'): friction of a contact a grain could roll over."),
+        number_param("cohesion", F, d.cohesion, 0, 1, "", "Wet-snow cohesion, 0..1 (repose 'custom')."),
+        number_param("frames", I, 48, 0, 1e6, "", "Frames simulated before output."),
+        number_param("substeps", I, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
+        number_param("iterations", I, d.iterations, 1, 1000, "", "Constraint iterations per substep."),
+        number_param("damping", F, d.damping, 0, 1000, "1/s", "Velocity decay rate."),
+        number_param("sleep_threshold", F, d.sleep_velocity, 0, 100, "m/s",
+                     "Grains in contact slower than this for sleep_time fall asleep."),
+        number_param("sleep_time", F, d.sleep_time, 0, 100, "s",
+                     "How long a grain stays slow before it falls asleep."),
+        number_param("stacking", F, d.stacking, 0, 100, "", "Shock-propagation strength (0 = off)."),
+        number_param("rotation", B, d.rotation, 0, 1, "",
+                     "Grains rotate like spheres (friction at the contact points, rolling resisted by "
+                     "rolling_resistance); off: grains cannot roll (angular snow grains)."),
+        vec3_param("pour_position", {0, 0.5, 0}, "m", "Centre of the pour's disc (source 'pour')."),
+        number_param("pour_radius", F, 0.02, 0, 100, "m", "Radius of the pour's disc; 0: a point."),
+        number_param("pour_rate", F, 1e-4, 0, 1e3, "m^3/s", "Grain volume poured per second."),
+        number_param("pour_time", F, 1.0, 0, 1e6, "s", "How long the pour runs (from t = 0)."),
+        number_param("pour_speed", F, 0.5, 0, 100, "m/s", "Downward speed of a poured grain."),
+        number_param("host_voxel_size", F, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
+        number_param("max_grains", I, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
     };
 }
 
@@ -201,24 +226,52 @@ void gather_host(const std::vector<InputMesh>& meshes, uint32_t whole, uint32_t 
     }
 }
 
-void run_grains(const Context& ctx, const Params& p, Output& out) {
-    const float radius = float(p.get_float("grain_radius"));
-    if (!(radius > 0)) throw InvalidArgument("grain_radius: expected a number > 0 (m), got " + str(radius));
-    SolverSettings s;
-    s.static_friction = float(p.get_float("static_friction"));
-    s.kinetic_friction = float(p.get_float("kinetic_friction"));
-    s.rolling_resistance = float(p.get_float("rolling_resistance"));
-    s.cohesion = float(p.get_float("cohesion"));
-    if (p.get_string("repose") != "custom") apply(repose_preset(p.get_string("repose")), s);
+SolverSettings solver_settings(const Params& p) {
+    SolverSettings s = default_settings();
+    if (p.get_string("repose") == "custom") {
+        s.static_friction = float(p.get_float("static_friction"));
+        s.kinetic_friction = float(p.get_float("kinetic_friction"));
+        s.rolling_resistance = float(p.get_float("rolling_resistance"));
+        s.cohesion = float(p.get_float("cohesion"));
+    } else {
+        apply(repose_preset(p.get_string("repose")), s);
+    }
     s.iterations = int(p.get_int("iterations"));
     s.damping = float(p.get_float("damping"));
     s.sleep_velocity = float(p.get_float("sleep_threshold"));
+    s.sleep_time = float(p.get_float("sleep_time"));
     s.stacking = float(p.get_float("stacking"));
     s.rotation = p.get_bool("rotation");
     validate(s);
+    return s;
+}
+
+// What the grains start from and land on.
+struct Start {
+    std::shared_ptr<const HostSdf> host;
+    glm::vec3 host_lo{0.0f}, host_hi{0.0f};
+    std::vector<glm::vec4> seeds;  // empty for a pour
+};
+
+// The host level set of the gathered meshes (lock-free reads), or none.
+void make_host(const std::vector<glm::vec3>& pos, const std::vector<uint32_t>& idx, float voxel, float band,
+               Start& st) {
+    if (idx.empty()) return;
+    auto ls = std::make_shared<LevelSetSdf>(pos, idx, voxel, band);
+    ls->bounds(st.host_lo, st.host_hi);
+    st.host = ls;
+}
+
+void run_grains(const Context& ctx, const Params& p, Output& out) {
+    const float radius = float(p.get_float("grain_radius"));
+    if (!(radius > 0)) throw InvalidArgument("grain_radius: expected a number > 0 (m), got " + str(radius));
+    const SolverSettings s = solver_settings(p);
     const int frames = int(p.get_int("frames")), substeps = int(p.get_int("substeps"));
     if (substeps < 1) throw InvalidArgument("substeps: expected an integer >= 1, got " + str(substeps));
     const float voxel = p.get_float("host_voxel_size") > 0 ? float(p.get_float("host_voxel_size")) : 0.5f * radius;
+    const std::string source = p.get_string("source"), output = p.get_string("output");
+    const float repose_deg =
+        p.get_string("repose") == "custom" ? 0.0f : repose_preset(p.get_string("repose")).angle_deg;
 
     const double max_grains = double(p.get_int("max_grains"));
     // Refuse before any level set is built.
@@ -233,13 +286,15 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
     // Bands wide enough for a grain plus a substep's motion (one radius).
     const float band_voxels = std::max(3.0f, std::ceil(2.5f * radius / voxel) + 1);
 
-    std::shared_ptr<const HostSdf> host, region;
-    glm::vec3 host_lo(0.0f), host_hi(0.0f);
+    Start st;
+    std::shared_ptr<const HostSdf> region;
     glm::vec3 lo, hi;
-    if (p.get_string("source") == "mold") {
+    std::unique_ptr<GrainEmitter> pour;
+    std::vector<glm::vec3> host_pos;
+    std::vector<uint32_t> host_idx;
+    if (source == "mold") {
         cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
-        if (p.get_string("repose") != "custom" && !(p.get_float("repose_angle") > 0))
-            cs.repose_deg = repose_preset(p.get_string("repose")).angle_deg;
+        if (repose_deg > 0 && !(p.get_float("repose_angle") > 0)) cs.repose_deg = repose_deg;
         mold::MoldSettings ms = mold::mold_settings(p, ctx.seed());
         if (!std::any_of(ctx.meshes().begin(), ctx.meshes().end(),
                          [](const InputMesh& m) { return (m.flags & SNOWFX_MESH_TARGET) != 0; }))
@@ -257,15 +312,11 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         // The host as our own level set (lock-free reads): mold::Sdf's
         // reads register an OpenVDB accessor per call, which serialises the
         // solver's threads. Needs closed TARGET / OCCLUDER meshes.
-        std::vector<glm::vec3> host_pos;
-        std::vector<uint32_t> host_idx;
         gather_host(ctx.meshes(), SNOWFX_MESH_TARGET, SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
-        auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
-        ls->bounds(host_lo, host_hi);
-        host = ls;
-    } else {
-        std::vector<glm::vec3> snow_pos, host_pos;
-        std::vector<uint32_t> snow_idx, host_idx;
+        make_host(host_pos, host_idx, voxel, band_voxels, st);
+    } else if (source == "mesh") {
+        std::vector<glm::vec3> snow_pos;
+        std::vector<uint32_t> snow_idx;
         gather(ctx.meshes(), SNOWFX_MESH_TARGET, snow_pos, snow_idx);
         if (snow_idx.empty())
             throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
@@ -282,68 +333,104 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         snow->bounds(lo, hi);
         region = snow;
         gather_host(ctx.meshes(), 0, SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
-        if (!host_idx.empty()) {
-            auto ls = std::make_shared<LevelSetSdf>(host_pos, host_idx, voxel, band_voxels);
-            ls->bounds(host_lo, host_hi);
-            host = ls;
-        }
+        make_host(host_pos, host_idx, voxel, band_voxels, st);
+    } else {  // pour
+        EmitterSettings e;
+        e.position = glm::vec3(p.get_vec3("pour_position"));
+        e.radius = float(p.get_float("pour_radius"));
+        e.rate = float(p.get_float("pour_rate"));
+        e.duration = float(p.get_float("pour_time"));
+        e.velocity = glm::vec3(0.0f, -float(p.get_float("pour_speed")), 0.0f);
+        e.grain_radius = radius;
+        e.seed = ctx.seed();
+        pour = std::make_unique<GrainEmitter>(e);
+        too_many(double(pour->total()));
+        // The box a cone of the poured bulk volume could cover, at the
+        // preset's angle (30° for custom settings: wider), under the disc.
+        const double bulk = double(e.rate) * e.duration / kPilePacking;
+        const double tan_a = std::tan(glm::radians(repose_deg > 0 ? double(repose_deg) : 30.0));
+        const float reach = e.radius + float(2 * std::cbrt(3 * bulk / (M_PI * tan_a))) + 4 * radius;
+        lo = e.position - glm::vec3(reach, 0, reach);
+        hi = e.position + glm::vec3(reach, 0, reach);
+        gather_host(ctx.meshes(), 0, SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
+        if (host_idx.empty())
+            throw InvalidArgument("meshes: source 'pour' expects a TARGET or OCCLUDER mesh under pour_position (the "
+                                  "ground the grains land on)");
+        make_host(host_pos, host_idx, voxel, band_voxels, st);
     }
 
-    auto seeds = seed_grains(*region, lo, hi, radius, ctx.seed(), size_t(max_grains));
-    ctx.log(SNOWFX_LOG_INFO, "grains: seeded " + std::to_string(seeds.size()) + " grains of radius " + str(radius));
-
-    GrainSolver solver(s, host);
-    solver.reserve(seeds.size());
-    for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
-    ctx.progress("grains: relaxing the seeds", 0.0);
-    const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
-    out.stats.push_back({"seed_overlap", double(overlap), ""});
+    GrainSolver solver(s, st.host);
+    if (region) {
+        st.seeds = seed_grains(*region, lo, hi, radius, ctx.seed(), size_t(max_grains));
+        ctx.log(SNOWFX_LOG_INFO,
+                "grains: seeded " + std::to_string(st.seeds.size()) + " grains of radius " + str(radius));
+        solver.reserve(st.seeds.size());
+        for (auto& g : st.seeds) solver.add_grain(glm::vec3(g), g.w);
+        ctx.progress("grains: relaxing the seeds", 0.0);
+        const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
+        out.stats.push_back({"seed_overlap", double(overlap), ""});
+    } else {
+        solver.reserve(pour->total());
+    }
 
     // Grains past the host's box (below it, or beside it by more than a few
     // radii) are in free fall with nothing left to land on: dropped.
     const float inf = std::numeric_limits<float>::max();
-    const glm::vec3 keep_lo = host ? host_lo - 4 * radius : glm::vec3(-inf);
-    const glm::vec3 keep_hi = host ? glm::vec3(host_hi.x + 4 * radius, inf, host_hi.z + 4 * radius) : glm::vec3(inf);
-    const float dt = float(1.0 / (ctx.fps() * substeps));
+    const glm::vec3 keep_lo = st.host ? st.host_lo - 4 * radius : glm::vec3(-inf);
+    const glm::vec3 keep_hi =
+        st.host ? glm::vec3(st.host_hi.x + 4 * radius, inf, st.host_hi.z + 4 * radius) : glm::vec3(inf);
+    const double dt = 1.0 / (ctx.fps() * substeps);
     size_t lost = 0;
     double settled = -1;
     SubstepStats last;
     for (int f = 0; f < frames; ++f) {
         for (int k = 0; k < substeps; ++k) {
             ctx.check_cancel();
-            last = solver.substep(dt);
+            if (pour) pour->emit(solver, (double(f) * substeps + k + 1) * dt);
+            last = solver.substep(float(dt));
         }
         lost += solver.remove_outside(keep_lo, keep_hi);
-        if (settled < 0 && last.sleeping >= kSettledFraction * double(solver.size())) settled = (f + 1) / ctx.fps();
+        const bool pouring = pour && pour->emitted() < pour->total();
+        if (settled < 0 && !pouring && last.sleeping >= kSettledFraction * double(solver.size()))
+            settled = (f + 1) / ctx.fps();
         ctx.progress("grains: settling", double(f + 1) / frames);
     }
 
-    OutPoints pts;
-    pts.name = "grains";
-    pts.material = p.get_string("material");
-    pts.xyzr.reserve(solver.size());
+    std::vector<glm::vec4> grains;
+    grains.reserve(solver.size());
     double volume = 0;
     for (size_t i = 0; i < solver.size(); ++i) {
         float r = solver.radii()[i];
-        pts.xyzr.emplace_back(solver.positions()[i], r);
+        grains.emplace_back(solver.positions()[i], r);
         volume += 4.0 / 3.0 * M_PI * double(r) * r * r;
     }
-    if (p.get_bool("fuse_mesh")) {
+    const size_t count = grains.size();
+    if (output != "points") {
         ctx.progress("grains: fusing", 0.0);
-        FusedMesh fused = fuse_grains(pts.xyzr, 0.5f * radius, radius, host.get());
+        FusedMesh fused = fuse_grains(grains, 0.5f * radius, radius, st.host.get());
         OutMesh m;
         m.name = "grains:fused";
-        m.material = "snow";
+        m.material = p.get_string("material");
         m.positions = std::move(fused.positions);
         m.normals = std::move(fused.normals);
         m.indices = std::move(fused.indices);
         m.attributes.push_back({"snow_depth", 1, std::move(fused.snow_depth)});
         out.meshes.push_back(std::move(m));
     }
-    const size_t count = pts.xyzr.size();
-    out.points.push_back(std::move(pts));
+    if (output != "fused") {
+        OutPoints pts;
+        pts.name = "grains";
+        pts.material = p.get_string("material");
+        pts.xyzr = std::move(grains);
+        out.points.push_back(std::move(pts));
+    }
     out.stats.push_back({"grain_count", double(count), ""});
-    out.stats.push_back({"grains_seeded", double(seeds.size()), ""});
+    if (pour) {
+        out.stats.push_back({"grains_poured", double(pour->emitted()), ""});
+        out.stats.push_back({"pour_late", double(pour->total() - pour->emitted()), ""});
+    } else {
+        out.stats.push_back({"grains_seeded", double(st.seeds.size()), ""});
+    }
     out.stats.push_back({"grains_lost", double(lost), ""});
     out.stats.push_back({"sleeping_fraction", count ? double(last.sleeping) / double(count) : 0.0, ""});
     out.stats.push_back({"simulated_time_s", frames / ctx.fps(), "s"});
@@ -357,7 +444,8 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
 Generator make_grains_generator() {
     Generator g;
     g.id = "grains";
-    g.doc = "Fills a closed snow volume with grains and settles them on the host with position-based dynamics.";
+    g.doc = "Snow as grains settled on the host with position-based dynamics (from a cover's mold, a closed snow mesh "
+            "or a pour), output fused into one snow body or as sphere points.";
     g.params = all_params();
     g.run = run_grains;
     return g;

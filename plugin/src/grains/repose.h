@@ -22,6 +22,9 @@
 
 namespace snowfx::grains {
 
+// The generator's default preset.
+constexpr const char* kDefaultRepose = "granular";
+
 struct ReposePreset {
     std::string name;     // the parameter's value
     float angle_deg;      // target pile angle (snow-physics.md mean)

@@ -1,5 +1,6 @@
 // snowfx generate SCENE --export FILE.ply|obj: runs the scene's generators
-// only and writes their geometry as one mesh, for other tools.
+// only and writes their geometry as one mesh (or their sphere points), for
+// other tools.
 #include "cli/signals.h"
 #include "cli/support.h"
 #include "host/frame_builder.h"
@@ -14,16 +15,20 @@ namespace snowfx::cli {
 namespace {
 
 const char* kUsage =
-    R"(usage: snowfx generate SCENE --export FILE.ply|FILE.obj [--frame N] [--seed S] [-D PATH=VALUE]...
+    R"(usage: snowfx generate SCENE --export FILE.ply|FILE.obj [--points FILE.ply] [--frame N] [--seed S]
+                       [-D PATH=VALUE]...
 
 Runs only the generators of SCENE (no rendering) and writes their geometry,
 in world space, as one mesh: every output mesh and every instanced
 prototype, merged. Binary PLY keeps the per-vertex attributes (snow_depth
 ...; vertices of outputs without an attribute get 0); OBJ keeps positions,
-normals and uvs. Sphere points are not exported (PLY/OBJ hold meshes).
+normals and uvs. Sphere points (e.g. grains with output "points") go to a
+binary PLY of one vertex element, x y z radius, and no faces: to --points
+FILE.ply, or to --export FILE.ply when the generators made no mesh.
 
 options:
   --export FILE   output file (.ply or .obj), written via a temporary file
+  --points FILE   the sphere points' output file (.ply)
   --frame N       frame whose time animated generators use (default: the
                   scene's first frame)
   --seed S        the generators' seed (overrides their "seed" and render/seed)
@@ -56,27 +61,50 @@ void append(TriangleMesh& out, const TriangleMesh& m, const glm::mat4& xf) {
     for (uint32_t idx : m.indices) out.indices.push_back(uint32_t(base) + idx);
 }
 
+// Every sphere point as a vertex with a "radius" attribute (no faces).
+TriangleMesh sphere_points(const FrameGeometry& g) {
+    TriangleMesh p;
+    p.name = "points";
+    VertexAttribute radius{"radius", 1, {}};
+    for (auto& s : g.spheres)
+        for (auto& q : s.xyzr) p.positions.emplace_back(q), radius.data.push_back(q.w);
+    p.attributes.push_back(std::move(radius));
+    return p;
+}
+
+void write_exported(const TriangleMesh& m, const std::string& path) {
+    auto parent = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    write_mesh(m, path);
+    std::printf("wrote %s\n", path.c_str());
+}
+
 int run(const std::vector<std::string>& args) {
     return run_reporting_errors("generate", [&] {
         ArgReader r("generate", args);
         std::vector<Override> overrides;
         std::vector<std::string> positional;
-        std::string export_path;
+        std::string export_path, points_path;
         std::optional<int> frame;
         std::optional<uint64_t> seed;
         while (!r.done()) {
             std::string a = r.next();
             if (take_override(r, a, overrides)) continue;
             if (a == "--export" || a == "-o") export_path = r.value(a);
+            else if (a == "--points") points_path = r.value(a);
             else if (a == "--frame") frame = r.int_value(a, -1000000, 1000000);
             else if (a == "--seed") seed = uint64_t(r.int_value(a, 0, 2147483647));
             else if (!a.empty() && a[0] == '-') r.fail("unknown option " + a);
             else positional.push_back(a);
         }
         if (positional.size() != 1) r.fail(positional.empty() ? "missing SCENE" : "expected one SCENE");
-        if (export_path.empty()) r.fail("missing --export FILE.ply|FILE.obj");
+        if (export_path.empty() && points_path.empty()) r.fail("missing --export FILE.ply|FILE.obj");
         std::string ext = std::filesystem::path(export_path).extension().string();
-        if (ext != ".ply" && ext != ".obj") r.fail("--export expects a .ply or .obj file, got \"" + export_path + "\"");
+        if (!export_path.empty() && ext != ".ply" && ext != ".obj")
+            r.fail("--export expects a .ply or .obj file, got \"" + export_path + "\"");
+        if (!points_path.empty() && std::filesystem::path(points_path).extension() != ".ply")
+            r.fail("--points expects a .ply file, got \"" + points_path + "\"");
 
         const std::atomic<bool>& cancel = install_cancel_handlers();
         host::PluginRegistry plugins;
@@ -98,15 +126,29 @@ int run(const std::vector<std::string>& args) {
         for (auto& set : g.instances)
             for (size_t i = 0; i < set.prototype_ids.size(); ++i)
                 append(merged, *set.prototypes[set.prototype_ids[i]].mesh, set.transforms[i * set.motion_steps]);
-        size_t points = 0;
-        for (auto& s : g.spheres) points += s.xyzr.size();
-        if (points) std::fprintf(stderr, "snowfx generate: %zu sphere points not exported (PLY/OBJ hold meshes)\n", points);
-        auto parent = std::filesystem::path(export_path).parent_path();
-        std::error_code ec;
-        if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-        write_mesh(merged, export_path);
-        std::fprintf(stderr, "snowfx generate: %zu vertices, %zu triangles\n", merged.positions.size(), merged.triangle_count());
-        std::printf("wrote %s\n", export_path.c_str());
+        TriangleMesh points = sphere_points(g);
+        // Without a mesh, --export FILE.ply takes the points.
+        if (points_path.empty() && merged.indices.empty() && !points.positions.empty()) {
+            if (ext != ".ply")
+                throw InputError(export_path + ": the generators made sphere points only: export them as .ply (x y z "
+                                 "radius)");
+            points_path = export_path;
+            export_path.clear();
+        }
+        if (!points_path.empty() && points.positions.empty())
+            throw InputError(points_path + ": the generators made no sphere points (grains: set output \"points\")");
+        if (!export_path.empty()) {
+            if (!points.positions.empty() && points_path.empty())
+                std::fprintf(stderr, "snowfx generate: %zu sphere points not in %s (add --points FILE.ply)\n",
+                             points.positions.size(), export_path.c_str());
+            write_exported(merged, export_path);
+            std::fprintf(stderr, "snowfx generate: %zu vertices, %zu triangles\n", merged.positions.size(),
+                         merged.triangle_count());
+        }
+        if (!points_path.empty()) {
+            write_exported(points, points_path);
+            std::fprintf(stderr, "snowfx generate: %zu sphere points\n", points.positions.size());
+        }
         return int(kExitOk);
     });
 }
