@@ -19,6 +19,27 @@ glm::dvec3 channel_weight(const glm::dvec3& albedo_product, const glm::dvec3& lo
 
 double max3(const glm::dvec3& v) { return std::max({v.x, v.y, v.z}); }
 
+// Russian roulette; false: the walk is absorbed. Only when a channel weight
+// may be low: the largest channel weight is at least the smallest albedo
+// product (weights sum to 3 x a convex combination of the products).
+bool roulette(glm::dvec3& albedo_product, const glm::dvec3& log_ratio, const WalkSettings& settings, Rng& rng) {
+    if (std::min({albedo_product.x, albedo_product.y, albedo_product.z}) >= settings.roulette_below) return true;
+    const double m = max3(channel_weight(albedo_product, log_ratio));
+    if (m >= settings.roulette_below) return true;
+    const double survive = m / settings.roulette_below;
+    if (rng.uniform() >= survive) return false;
+    albedo_product /= survive;
+    return true;
+}
+
+// Cosine-distributed direction about the unit normal n.
+glm::dvec3 sample_cosine_about(const glm::dvec3& n, double u1, double u2) {
+    const double r = std::sqrt(u1), phi = 2.0 * 3.14159265358979323846 * u2;
+    const glm::dvec3 a = std::abs(n.x) > 0.5 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+    const glm::dvec3 x = glm::normalize(glm::cross(a, n)), y = glm::cross(n, x);
+    return glm::normalize(r * std::cos(phi) * x + r * std::sin(phi) * y + std::sqrt(std::max(0.0, 1.0 - u1)) * n);
+}
+
 }  // namespace
 
 WalkSettings walk_settings(WalkMode mode, int max_bounces, double g) {
@@ -58,6 +79,24 @@ WalkResult random_walk(const MediumCoefficients& medium, const WalkSettings& set
 
         double t = -std::log1p(-rng.uniform()) / st_hero;
         BoundaryHit hit = boundary.intersect(p, w, t);
+        if (hit.hit && hit.opaque) {
+            // Reached the host: transmitted there with exp(-sigma_t,c t) per
+            // channel, reflected by it, and on inside.
+            log_ratio -= (st - st_hero) * hit.t;
+            albedo_product *= hit.reflectance;
+            p = hit.point;
+            r.length += hit.t;
+            ++r.bounces;
+            ++r.contacts;
+            if (r.bounces >= settings.max_bounces) {
+                r.capped = true;
+                r.capped_weight = channel_weight(albedo_product, log_ratio);
+                return r;
+            }
+            if (!roulette(albedo_product, log_ratio, settings, rng)) return r;
+            w = sample_cosine_about(-hit.normal, rng.uniform(), rng.uniform());
+            continue;
+        }
         if (hit.hit) {
             // Passed the boundary: probability exp(-sigma_t,c t) per channel.
             log_ratio -= (st - st_hero) * hit.t;
@@ -81,17 +120,7 @@ WalkResult random_walk(const MediumCoefficients& medium, const WalkSettings& set
         r.length += t;
         ++r.bounces;
 
-        // Roulette only when a channel weight may be low: the largest channel
-        // weight is at least the smallest albedo product (weights sum to 3 x
-        // a convex combination of the products).
-        if (std::min({albedo_product.x, albedo_product.y, albedo_product.z}) < settings.roulette_below) {
-            double m = max3(channel_weight(albedo_product, log_ratio));
-            if (m < settings.roulette_below) {
-                double survive = m / settings.roulette_below;
-                if (rng.uniform() >= survive) return r;  // absorbed
-                albedo_product /= survive;
-            }
-        }
+        if (!roulette(albedo_product, log_ratio, settings, rng)) return r;  // absorbed
         // The direction of the next segment: HG for the first events, then
         // isotropic (the reduced medium's phase function).
         double u1 = rng.uniform(), u2 = rng.uniform();
@@ -105,13 +134,14 @@ void WalkStats::add(const WalkResult& r) {
     exited += r.exited ? 1 : 0;
     capped += r.capped ? 1 : 0;
     bounces += uint64_t(r.bounces);
+    contacts += uint64_t(r.contacts);
     length += r.length;
     exit_weight += r.weight;
     capped_weight += r.capped_weight;
 }
 
 void WalkStats::merge(const WalkStats& o) {
-    walks += o.walks; exited += o.exited; capped += o.capped; bounces += o.bounces;
+    walks += o.walks; exited += o.exited; capped += o.capped; bounces += o.bounces; contacts += o.contacts;
     length += o.length; exit_weight += o.exit_weight; capped_weight += o.capped_weight;
 }
 

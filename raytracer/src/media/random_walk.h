@@ -23,6 +23,10 @@
 // it counts as capped and the weight it still carried is reported as the
 // (upper bound of the) energy it lost. Russian roulette on low weights keeps
 // absorbing walks short without bias.
+//
+// The boundary may also report an opaque surface inside or against the
+// medium (the host snow lies on): the walk reflects off it as off a
+// Lambertian surface of the reported reflectance and carries on inside.
 #pragma once
 
 #include "media/rng.h"
@@ -38,6 +42,10 @@ struct BoundaryHit {
     double t = 0.0;             // distance along the ray
     glm::dvec3 point{0.0};
     glm::dvec3 normal{0.0};     // geometric normal, pointing out of the medium
+    // An opaque surface, not an exit: the walk reflects diffusely back into
+    // the medium (about -normal) with this reflectance per channel.
+    bool opaque = false;
+    glm::dvec3 reflectance{0.0};
 };
 
 // Distance to the medium's boundary. The first query of a walk starts on
@@ -71,7 +79,8 @@ struct WalkResult {
     glm::dvec3 normal{0.0};      // outward geometric normal at the exit
     glm::dvec3 weight{0.0};      // per-channel throughput of the exiting walk
     glm::dvec3 capped_weight{0.0};  // throughput still carried when capped (lost energy bound)
-    int bounces = 0;             // scattering events
+    int bounces = 0;             // scattering events (reflections off opaque surfaces included)
+    int contacts = 0;            // reflections off opaque surfaces
     double length = 0.0;         // path length inside, m
 };
 
@@ -82,7 +91,7 @@ WalkResult random_walk(const MediumCoefficients& medium, const WalkSettings& set
 
 // What a renderer reports about its walks: counts and the measured cap loss.
 struct WalkStats {
-    uint64_t walks = 0, exited = 0, capped = 0, bounces = 0;
+    uint64_t walks = 0, exited = 0, capped = 0, bounces = 0, contacts = 0;
     double length = 0.0;
     glm::dvec3 exit_weight{0.0};    // sum of exiting weights
     glm::dvec3 capped_weight{0.0};  // sum of weights lost at the cap

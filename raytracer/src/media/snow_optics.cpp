@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Warren & Brandt 2008, imaginary index of ice (snow-physics.md).
+// Warren & Brandt 2008, imaginary index of ice (docs/snow-look.md).
 constexpr double kTableNm[] = {400, 450, 500, 550, 600, 650, 700};
 constexpr double kTableK[] = {2.365e-11, 9.239e-11, 5.889e-10, 2.289e-9, 5.730e-9, 1.430e-8, 2.900e-8};
 
@@ -142,6 +142,8 @@ MediumCoefficients artist_coefficients(const ArtistSnow& a) {
     return m;
 }
 
+double facet_size_from_optical_radius(double r) { return 6.0 * r; }
+
 double diffuse_albedo_closed_form(double omega, double g) {
     return std::exp(-4.0 * std::sqrt((1.0 - omega) / (3.0 * (1.0 - g))));
 }
@@ -149,12 +151,17 @@ double diffuse_albedo_closed_form(double omega, double g) {
 std::vector<std::string> snow_preset_names() { return {"fresh", "fine", "rounded", "coarse", "wet", "packed"}; }
 
 PhysicalSnow snow_preset(const std::string& name) {
-    PhysicalSnow p;  // B = 1.6, g = 0.85: the values behind snow-physics.md's albedo table
-    if (name == "fresh") { p.density = 100; p.ssa = 60; }
-    else if (name == "fine") { p.density = 200; p.ssa = 40; }
-    else if (name == "rounded") { p.density = 300; p.ssa = 20; }
-    else if (name == "coarse" || name == "wet") { p.density = 450; p.ssa = 5; }
-    else if (name == "packed") { p.density = 450; p.ssa = 25; }  // wind slab
+    // B = 1.6, g = 0.85: the values behind the albedo table of docs/snow-look.md.
+    // Grain sizes (the glinting faces): fresh stellar crystals and plates 1-5
+    // mm across with faces ~1 mm; the others by the size classes of the
+    // International Classification for Seasonal Snow on the Ground (Fierz et
+    // al. 2009): fine 0.2-0.5, medium 0.5-1, coarse 1-2 mm.
+    PhysicalSnow p;
+    if (name == "fresh") { p.density = 100; p.ssa = 60; p.grain_size = 1.0e-3; }
+    else if (name == "fine") { p.density = 200; p.ssa = 40; p.grain_size = 0.5e-3; }
+    else if (name == "rounded") { p.density = 300; p.ssa = 20; p.grain_size = 0.75e-3; }
+    else if (name == "coarse" || name == "wet") { p.density = 450; p.ssa = 5; p.grain_size = 1.5e-3; }
+    else if (name == "packed") { p.density = 450; p.ssa = 25; p.grain_size = 0.3e-3; }  // wind slab
     else {
         std::string known;
         for (auto& n : snow_preset_names()) known += (known.empty() ? "" : ", ") + n;

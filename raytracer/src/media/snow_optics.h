@@ -15,7 +15,7 @@
 //             van de Hulst similarity / d'Eon inversion (Hitchhiker's Guide
 //             Eq. 53.7), accurate to ~5e-4 for an index-matched half-space.
 //   presets   fresh, fine, rounded, coarse (alias wet), packed: physical
-//             parameters (snow-physics.md table; packed = wind slab).
+//             parameters (docs/snow-look.md table; packed = wind slab).
 //
 // Bad parameters throw std::invalid_argument naming the parameter.
 #pragma once
@@ -48,7 +48,14 @@ struct PhysicalSnow {
     double impurity = 0.0;                // mass fraction, kg/kg (1e-7 = 100 ppb)
     double impurity_mac = 7500.0;         // m^2/kg at 550 nm (soot ~7.5 m^2/g)
     double impurity_angstrom = 1.0;       // absorption Angstrom exponent
+    // Geometric size of a grain (its largest extent), m; 0: unknown. Not an
+    // optical parameter: it sizes the facets that glint (material_snow.cpp).
+    double grain_size = 0.0;
 };
+
+// Size of a grain's flat faces when only the optical radius is known: a
+// rounded grain's extent is about three optical diameters.
+double facet_size_from_optical_radius(double r);
 
 struct ArtistSnow {
     glm::dvec3 color{0.95};  // target diffuse albedo, each in (0, 1]

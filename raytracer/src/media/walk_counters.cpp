@@ -14,6 +14,7 @@ void WalkCounters::add(const WalkResult& r) {
     exited_.fetch_add(r.exited ? 1 : 0, relaxed);
     capped_.fetch_add(r.capped ? 1 : 0, relaxed);
     bounces_.fetch_add(uint64_t(r.bounces), relaxed);
+    contacts_.fetch_add(uint64_t(r.contacts), relaxed);
     length_um_.fetch_add(fixed(r.length, 1e6), relaxed);
     for (int c = 0; c < 3; ++c) {
         exit_weight_[c].fetch_add(fixed(r.weight[c], kScale), relaxed);
@@ -22,13 +23,14 @@ void WalkCounters::add(const WalkResult& r) {
 }
 
 void WalkCounters::reset() {
-    walks_ = 0; exited_ = 0; capped_ = 0; bounces_ = 0; length_um_ = 0;
+    walks_ = 0; exited_ = 0; capped_ = 0; bounces_ = 0; contacts_ = 0; length_um_ = 0;
     for (int c = 0; c < 3; ++c) { exit_weight_[c] = 0; capped_weight_[c] = 0; }
 }
 
 WalkStats WalkCounters::snapshot() const {
     WalkStats s;
     s.walks = walks_.load(); s.exited = exited_.load(); s.capped = capped_.load(); s.bounces = bounces_.load();
+    s.contacts = contacts_.load();
     s.length = double(length_um_.load()) * 1e-6;
     for (int c = 0; c < 3; ++c) {
         s.exit_weight[c] = double(exit_weight_[c].load()) / kScale;

@@ -19,7 +19,7 @@ public:
 
 private:
     static constexpr double kScale = 1048576.0;  // 2^20
-    std::atomic<uint64_t> walks_{0}, exited_{0}, capped_{0}, bounces_{0};
+    std::atomic<uint64_t> walks_{0}, exited_{0}, capped_{0}, bounces_{0}, contacts_{0};
     std::atomic<uint64_t> length_um_{0};
     std::atomic<uint64_t> exit_weight_[3] = {0, 0, 0}, capped_weight_[3] = {0, 0, 0};
 };

@@ -1,6 +1,7 @@
 #include "render/frame_scene.h"
 
 #include "render/materials/material_registry.h"
+#include "render/sampling/sampling.h"
 #include "scene/param_reader.h"
 
 #include <algorithm>
@@ -69,6 +70,15 @@ std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeo
     }
     for (auto& l : fs->lights)
         if (l->is_infinite()) fs->infinite_lights.push_back(l.get());
+
+    // Materials that look at other materials or at the suns (snow: the host
+    // its walks meet, glints).
+    MaterialBinding binding;
+    binding.materials = &fs->materials;
+    for (const LightDesc& l : scene.lights)
+        if (l.type == "sun")
+            binding.suns.push_back({sun_direction(l.params), float(l.params.get_float("angular_diameter")) * kPi / 360});
+    for (auto& m : fs->materials) m->bind(binding);
 
     // Bounding sphere of the geometry (a unit sphere if the scene is empty).
     RTCBounds b;

@@ -19,6 +19,8 @@
 #include "render/sampling/sampling.h"
 #include "scene/scene.h"
 
+#include <cmath>
+
 namespace snowfx::render {
 
 class Camera {
@@ -36,6 +38,10 @@ public:
     bool has_lens() const { return aperture_ > 0; }
     glm::vec3 forward() const { return forward_; }
     Projection projection() const { return projection_; }
+    // Angle (rad) one pixel subtends at the image centre: the spread of a
+    // pixel's ray cone (its width at distance t is about t times this); 0
+    // for the orthographic camera (parallel rays: no cone to track).
+    float pixel_spread() const { return projection_ == Projection::Orthographic ? 0.0f : std::abs(sy_scale_); }
 
 private:
     Projection projection_ = Projection::Perspective;

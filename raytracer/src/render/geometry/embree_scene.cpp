@@ -53,10 +53,13 @@ void validate_mesh(const TriangleMesh& m, const std::string& name) {
 
 // Every scene is RTC_SCENE_FLAG_ROBUST: Embree's fast triangle test is not
 // watertight, and 10 km from the origin rays spawned inside a closed mesh
-// leaked out through the cracks between its triangles (SpawnedRays).
+// leaked out through the cracks between its triangles (SpawnedRays). Every
+// scene also admits a context filter: a walk's host query (contact.cpp)
+// filters hits in the instanced scenes it traverses too (Embree asserts the
+// flag in each); rays without a filter pay nothing for it.
 RTCScene new_robust_scene(RTCDevice dev) {
     RTCScene s = rtcNewScene(dev);
-    rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
     return s;
 }
 
@@ -200,6 +203,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
         const int index = int(objects_.size());
         triangles_ += mo.mesh->triangle_count();
         const bool walk = has_subsurface(o.material);
+        o.walks = walk;
         if (mo.placement.motion.empty()) {
             o.world_positions.resize(mo.mesh->positions.size());
             for (size_t i = 0; i < o.world_positions.size(); ++i)
@@ -258,6 +262,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
         o.spheres = &ss;
         o.material = material_of(ss.material, ss.name);
         o.object_id = ss.object_id;
+        o.walks = has_subsurface(o.material);
         RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
         auto* b = static_cast<glm::vec4*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
                                                                   sizeof(glm::vec4), ss.xyzr.size()));
@@ -285,6 +290,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
             validate_mesh(*p.mesh, is.name);
             const int mat = material_of(p.material, is.name);
             o.prototype_material.push_back(mat);
+            o.walks = o.walks || has_subsurface(mat);
             o.prototype_extent.push_back(bbox_diagonal(p.mesh->positions.data(), p.mesh->positions.size()));
             RTCScene s = mesh_scene(device_, *p.mesh, p.mesh->positions.data());
             owned_scenes_.push_back(s);
@@ -307,6 +313,10 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
         objects_.push_back(std::move(o));
     }
     prototype_scenes_.resize(objects_.size());
+    // Walks look for the opaque surfaces their snow lies on (contact.cpp):
+    // a context filter skips the objects with walks of their own.
+    opaque_ref_.resize(top_refs_.size());
+    for (size_t i = 0; i < top_refs_.size(); ++i) opaque_ref_[i] = !objects_[size_t(top_refs_[i].object)].walks;
     rtcCommitScene(top_);
     check(device_, "building the scene");
 }
@@ -327,6 +337,7 @@ void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* 
     h->object_id = o.object_id;
     h->instance = 0;  // every field is set: a reused SurfaceHit keeps nothing stale
     h->prototype = 0;
+    h->footprint = 0;  // the integrator sets it for camera-cone hits
     switch (o.kind) {
     case RenderObject::Kind::Mesh:
         h->material = o.material;

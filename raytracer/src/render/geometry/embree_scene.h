@@ -54,6 +54,7 @@ struct RenderObject {
     const InstanceSet* instances = nullptr;       // Instances
     std::vector<int> prototype_material;          // Instances: material per prototype
     int material = -1;                            // Mesh / Spheres
+    bool walks = false;                           // a material with a subsurface walk (any prototype's)
     uint32_t object_id = 0;
     int area_light = -1;                          // emissive static mesh -> light index
     RTCScene local = nullptr;                     // Mesh (moving or subsurface): object-space scene
@@ -110,6 +111,14 @@ public:
     std::vector<RenderObject>& objects() { return objects_; }
     // Tracer for walks inside the object of `hit` (nullptr if it has none).
     std::unique_ptr<ObjectTracer> object_tracer(const SurfaceHit& hit) const;
+    // The nearest surface along `ray` of an object without a walk of its
+    // own (an opaque host a snow walk meets), its hit built (contact.cpp);
+    // `skip` (or nullptr): a hit whose triangle (object, prim_id) is passed over.
+    bool contact(const Ray& ray, const SurfaceHit* skip, SurfaceHit* hit) const;
+    // The object of top-level geometry `id`.
+    int object_of_geometry(unsigned id) const { return id < top_refs_.size() ? top_refs_[id].object : -1; }
+    // Whether the top-level geometry `id` belongs to such an object.
+    bool opaque_geometry(unsigned id) const { return id < opaque_ref_.size() && opaque_ref_[id]; }
     RTCScene scene() const { return top_; }
     RTCDevice device() const { return device_; }
     size_t triangle_count() const { return triangles_; }
@@ -122,6 +131,7 @@ private:
     std::vector<RTCScene> owned_scenes_;
     std::vector<RenderObject> objects_;
     std::vector<GeomRef> top_refs_;                       // by top-level geomID
+    std::vector<uint8_t> opaque_ref_;                     // by top-level geomID: its object has no walk
     std::vector<std::vector<RTCScene>> prototype_scenes_; // per object (Instances)
     size_t triangles_ = 0;
 };

@@ -37,6 +37,10 @@ struct SurfaceHit {
     // vertex-attribute textures; nullptr for non-mesh hits (spheres).
     const TriangleMesh* mesh = nullptr;
     glm::vec2 bary{0.0f};
+    // Width (m) of the camera pixel's ray cone where it meets this hit, for
+    // materials whose look depends on how much surface a pixel sees
+    // (glints); 0: not tracked (after a rough bounce the cone is wide).
+    float footprint = 0.0f;
 };
 
 // Spawning rays is inline: every path vertex spawns two (shadow, bounce).

@@ -31,6 +31,20 @@ glm::dvec3 nudged_inward(const glm::dvec3& p, const glm::dvec3& inward) {
     return p + (8 * kRoundoff * m) * inward;
 }
 
+// The host a walk meets (RenderGeometry::contact), queried in float world
+// space: finding which surface the snow lies on needs no walk-step precision.
+bool host_along(const RenderGeometry& geo, const glm::dvec3& o, const glm::dvec3& d, double tmax, float time,
+                const SurfaceHit* skip, SurfaceHit* hit, double* t) {
+    Ray ray;
+    ray.o = glm::vec3(o);
+    ray.d = glm::vec3(d);
+    ray.tmax = float(std::min(tmax, 1e30));
+    ray.time = time;
+    if (!geo.contact(ray, skip, hit)) return false;
+    *t = double(hit->t);
+    return true;
+}
+
 // Barycentric interpolation of triangle `prim` of positions `pos` in double.
 glm::dvec3 point_on(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, glm::vec2 bary) {
     const uint32_t* i = &m.indices[3 * size_t(prim)];
@@ -41,8 +55,8 @@ glm::dvec3 point_on(const TriangleMesh& m, const glm::vec3* pos, uint32_t prim, 
 class LocalTracer : public ObjectTracer {
 public:
     // A static mesh: its walk scene is in world space less o.local_origin.
-    LocalTracer(RTCScene s, const RenderObject& o, float extent, const SurfaceHit& entry)
-        : scene_(s), static_(&o), mesh_(o.mesh), transformed_(false), extent_(extent), entry_(entry) {
+    LocalTracer(const RenderGeometry& geo, RTCScene s, const RenderObject& o, float extent, const SurfaceHit& entry)
+        : geo_(geo), scene_(s), static_(&o), mesh_(o.mesh), transformed_(false), extent_(extent), entry_(entry) {
         const glm::dvec3 origin = o.local_origin;
         glm::dvec3 corners[3];
         const HitTriangle& t = o.hit_triangles[entry.prim_id];
@@ -53,8 +67,9 @@ public:
         first_origin_ = nudged_inward(entry_local_, -glm::dvec3(entry.ng));
     }
     // An object-space mesh placed by xf (the walk's time).
-    LocalTracer(RTCScene s, const TriangleMesh& m, const glm::mat4& xf, float extent, const SurfaceHit& entry)
-        : scene_(s), mesh_(&m), transformed_(true), xf_(xf), xf_d_(glm::dmat4(xf)), inv_d_(glm::inverse(glm::dmat4(xf))),
+    LocalTracer(const RenderGeometry& geo, RTCScene s, const TriangleMesh& m, const glm::mat4& xf, float extent,
+                const SurfaceHit& entry)
+        : geo_(geo), scene_(s), mesh_(&m), transformed_(true), xf_(xf), xf_d_(glm::dmat4(xf)), inv_d_(glm::inverse(glm::dmat4(xf))),
           extent_(extent), entry_(entry) {
         entry_local_ = point_on(m, m.positions.data(), entry.prim_id, entry.bary);
         entry_world_ = glm::dvec3(xf_d_ * glm::dvec4(entry_local_, 1));
@@ -87,6 +102,10 @@ public:
         *t = double(rh.ray.tfar);
         return true;
     }
+    bool contact(const glm::dvec3& o, const glm::dvec3& d, double tmax, const SurfaceHit* skip, SurfaceHit* hit,
+                 double* t) const override {
+        return host_along(geo_, o, d, tmax, entry_.time, skip, hit, t);
+    }
     float extent() const override { return extent_; }
 
 private:
@@ -107,6 +126,7 @@ private:
         return rh->hit.geomID != RTC_INVALID_GEOMETRY_ID;
     }
 
+    const RenderGeometry& geo_;
     RTCScene scene_;
     const RenderObject* static_ = nullptr;
     const TriangleMesh* mesh_;
@@ -122,7 +142,8 @@ private:
 // walk sees only its own mesh. The exit is the far root.
 class SphereTracer : public ObjectTracer {
 public:
-    SphereTracer(glm::vec4 sphere, const SurfaceHit& entry) : c_(glm::vec3(sphere)), r_(sphere.w), entry_(entry) {
+    SphereTracer(const RenderGeometry& geo, glm::vec4 sphere, const SurfaceHit& entry)
+        : geo_(geo), c_(glm::vec3(sphere)), r_(sphere.w), entry_(entry) {
         // The entry point projected onto the sphere (its float position is a rounding off it).
         const glm::dvec3 n = glm::dvec3(entry.p) - c_;
         const double len = glm::length(n);
@@ -148,9 +169,14 @@ public:
         *t_out = t;
         return true;
     }
+    bool contact(const glm::dvec3& o, const glm::dvec3& d, double tmax, const SurfaceHit* skip, SurfaceHit* hit,
+                 double* t) const override {
+        return host_along(geo_, o, d, tmax, entry_.time, skip, hit, t);
+    }
     float extent() const override { return float(2 * r_); }
 
 private:
+    const RenderGeometry& geo_;
     glm::dvec3 c_;
     double r_;
     SurfaceHit entry_;
@@ -170,17 +196,17 @@ std::unique_ptr<ObjectTracer> RenderGeometry::object_tracer(const SurfaceHit& hi
         return extent * k;
     };
     if (o.kind == RenderObject::Kind::Mesh && o.local) {
-        if (o.motion.empty()) return std::make_unique<LocalTracer>(o.local, o, o.extent, hit);
+        if (o.motion.empty()) return std::make_unique<LocalTracer>(*this, o.local, o, o.extent, hit);
         const glm::mat4 xf = interpolate_transform(o.motion.data(), uint32_t(o.motion.size()), hit.time);
-        return std::make_unique<LocalTracer>(o.local, *o.mesh, xf, scaled(o.extent, xf), hit);
+        return std::make_unique<LocalTracer>(*this, o.local, *o.mesh, xf, scaled(o.extent, xf), hit);
     }
-    if (o.kind == RenderObject::Kind::Spheres) return std::make_unique<SphereTracer>(o.spheres->xyzr[hit.prim_id], hit);
+    if (o.kind == RenderObject::Kind::Spheres) return std::make_unique<SphereTracer>(*this, o.spheres->xyzr[hit.prim_id], hit);
     if (o.kind == RenderObject::Kind::Instances) {
         const InstanceSet& is = *o.instances;
         const uint32_t steps = std::max(1u, is.motion_steps);
         const glm::mat4 xf = interpolate_transform(&is.transforms[size_t(hit.instance) * steps], steps, hit.time);
         const TriangleMesh& m = *is.prototypes[hit.prototype].mesh;
-        return std::make_unique<LocalTracer>(prototype_scenes_[hit.object][hit.prototype], m, xf,
+        return std::make_unique<LocalTracer>(*this, prototype_scenes_[hit.object][hit.prototype], m, xf,
                                              scaled(o.prototype_extent[hit.prototype], xf), hit);
     }
     return nullptr;

@@ -101,6 +101,9 @@ struct PathState {
     float prev_pdf = 0;         // solid-angle pdf of the previous BSDF sample
     glm::vec3 prev_p{0.0f};
     bool at_exit = false;       // current vertex is a subsurface exit (already found)
+    // The camera pixel's ray cone: spread (rad; 0 once a rough bounce has
+    // widened it past tracking) and width at the ray's origin (m).
+    float cone_spread = 0, cone_width = 0;
     // Shading frame of the vertex, from (b) to (d).
     Frame frame{glm::vec3(0, 0, 1)};
     glm::vec3 wo_l{0.0f};
@@ -119,6 +122,7 @@ struct PathStages {
     const RenderGeometry& geo;
     const int max_depth;
     const bool has_lights;
+    float pixel_spread = 0;
     std::vector<PathState> paths;
     std::vector<int> live, next_live, shadow_queue;
     std::vector<int> nee_lanes;            // (b): paths that sample a light
@@ -195,8 +199,14 @@ struct PathStages {
         }
         for (int i : live) {
             PathState& ps = paths[size_t(i)];
-            if (ps.found) geo.build_hit(ps.embree_hit, ps.ray, &ps.hit);
+            if (ps.found) build_hit(ps);
         }
+    }
+
+    // The hit of ps's ray, with its pixel-cone footprint.
+    void build_hit(PathState& ps) {
+        geo.build_hit(ps.embree_hit, ps.ray, &ps.hit);
+        if (ps.cone_spread > 0) ps.hit.footprint = ps.cone_width + ps.cone_spread * ps.hit.t;
     }
 
     // (a) Later bounces: one ray at a time (packets of these incoherent rays
@@ -212,7 +222,7 @@ struct PathStages {
         }
         for (int i : live) {
             PathState& ps = paths[size_t(i)];
-            if (!ps.at_exit && ps.found) geo.build_hit(ps.embree_hit, ps.ray, &ps.hit);
+            if (!ps.at_exit && ps.found) build_hit(ps);
         }
     }
 
@@ -413,9 +423,14 @@ struct PathStages {
         if (is_black(ps.beta)) return false;
 
         // Entering an object with a random walk inside.
+        // A rough lobe widens the pixel's cone past tracking; a delta lobe
+        // carries it on (width at the new origin, same spread).
+        if (bs.specular) ps.cone_width = hit.footprint;
+        else ps.cone_spread = 0;
         if (const Subsurface* ss = ps.mat->subsurface(); ss && glm::dot(wi, hit.ng) * ps.wo_side < 0) {
             auto tracer = geo.object_tracer(hit);
             if (tracer) {
+                ps.cone_spread = 0;  // light leaves the walk diffusely
                 SurfaceHit entry = hit;
                 if (ps.wo_side < 0) { entry.ng = -entry.ng; entry.ns = -entry.ns; }
                 const SubsurfaceExit ex = ss->walk(entry, wi, sampler, *tracer);
@@ -425,6 +440,7 @@ struct PathStages {
                 if (!is_finite(ps.beta)) { r.L = ps.beta; return false; }
                 if (is_black(ps.beta)) return false;
                 ps.hit = ex.hit;
+                ps.hit.footprint = 0;
                 ps.mat = ex.exit_lobe ? ex.exit_lobe : &kExitLambert;
                 ps.wo = ps.hit.ng;
                 ps.at_exit = true;
@@ -511,6 +527,8 @@ struct PathStages {
             ps.prev_pdf = 0;
             ps.prev_p = glm::vec3(0.0f);
             ps.at_exit = false;
+            ps.cone_spread = pixel_spread;
+            ps.cone_width = 0;
             ps.sampler = samplers[k];
             ps.r = &results[k];
             live.push_back(k);
@@ -559,13 +577,17 @@ struct PathStages {
 PathTracer::PathTracer(const FrameScene& fs, int max_depth) : stages_(std::make_unique<PathStages>(fs, max_depth)) {}
 PathTracer::~PathTracer() = default;
 
+void PathTracer::set_pixel_spread(float spread) { stages_->pixel_spread = spread; }
+
 void PathTracer::trace(int n, const Ray* camera_rays, const bool* active, Sampler* const* samplers, bool camera_blocks,
                        PathResult* results) {
     stages_->trace(n, camera_rays, active, samplers, camera_blocks, results);
 }
 
-PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth) {
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth,
+                      float pixel_spread) {
     PathTracer tracer(fs, max_depth);
+    tracer.set_pixel_spread(pixel_spread);
     const bool active = true;
     Sampler* s = &sampler;
     PathResult r;

@@ -54,12 +54,17 @@ public:
     // multiple of 16); otherwise camera rays are intersected one by one.
     void trace(int n, const Ray* camera_rays, const bool* active, Sampler* const* samplers, bool camera_blocks,
                PathResult* results);
+    // Spread (rad) of the camera rays' pixel cones (Camera::pixel_spread):
+    // hits along a camera ray and its mirror/refraction chain get
+    // SurfaceHit::footprint = spread x distance; 0 (the default): not tracked.
+    void set_pixel_spread(float spread);
 
 private:
     std::unique_ptr<PathStages> stages_;
 };
 
 // One path alone (a batch of one); camera_ray.d is a unit vector.
-PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth);
+PathResult trace_path(const FrameScene& fs, const Ray& camera_ray, Sampler& sampler, int max_depth,
+                      float pixel_spread = 0);
 
 }  // namespace snowfx::render

@@ -422,7 +422,10 @@ Film render_frame(const FrameJob& job) {
         const int x1 = std::min(x0 + kTile, W), y1 = std::min(y0 + kTile, H);
         uint64_t tile_nan = 0, tile_inf = 0, tile_rays = 0;
         std::unique_ptr<TileWork>& local_work = workspaces.local();
-        if (!local_work) local_work = std::make_unique<TileWork>(*fs, rs.max_depth);
+        if (!local_work) {
+            local_work = std::make_unique<TileWork>(*fs, rs.max_depth);
+            local_work->tracer.set_pixel_spread(camera.pixel_spread());
+        }
         TileWork& w = *local_work;
         size_t tile_pixels = 0;
 

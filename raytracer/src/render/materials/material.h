@@ -9,8 +9,26 @@
 
 #include <glm/glm.hpp>
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 namespace snowfx::render {
+
+class Material;
+
+// A sun as glints see it: unit direction towards it, angular radius (rad).
+struct GlintSource {
+    glm::vec3 dir{0.0f, 1.0f, 0.0f};
+    float half_angle = 0;
+};
+
+// What a material may look up once the frame's materials and lights exist
+// (Material::bind): the frame's materials by index (SurfaceHit::material)
+// and its suns.
+struct MaterialBinding {
+    const std::vector<std::unique_ptr<Material>>* materials = nullptr;
+    std::vector<GlintSource> suns;
+};
 
 struct BSDFSample {
     glm::vec3 wi{0.0f};      // local
@@ -52,6 +70,9 @@ public:
     void set_emission(const glm::vec3& e) { emission_ = e; }
     // Random walk inside the object, see subsurface.h.
     virtual const Subsurface* subsurface() const { return nullptr; }
+    // Called once per frame after every material and light is built; the
+    // binding outlives the material's use in the frame.
+    virtual void bind(const MaterialBinding&) {}
 
 private:
     glm::vec3 emission_{0.0f};

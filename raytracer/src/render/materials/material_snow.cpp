@@ -3,16 +3,20 @@
 //
 // Volume: random-walk subsurface scattering with a Henyey–Greenstein phase
 // function and an index-matched boundary (snow is mostly air: a smooth
-// IOR-1.31 interface would wrongly darken it, see snow-physics.md). Walks
+// IOR-1.31 interface would wrongly darken it, docs/snow-look.md). Walks
 // intersect only their own object (the integrator's ObjectTracer: a robust
-// per-object Embree scene); the path continues from the exit point with a
-// Lambertian exit lobe and next-event estimation.
+// per-object Embree scene) and the opaque host the snow lies on, which
+// reflects them back in with its albedo (object_boundary.h: thin snow shows
+// its host as much as the layer lets light through); the path continues
+// from the exit point with a Lambertian exit lobe and next-event estimation.
 // Surface: a low-weight rough GGX reflection with ice Fresnel (IOR 1.31):
-// sheen and glints; optionally "sparkle", individual mirror-like facets with
-// random orientations in grain-sized cells. Energy conservation: a sample
-// either reflects off a facet or enters the volume, never both, so what the
-// lobe reflects does not enter the volume (and light a facet reflects into
-// neighbouring facets enters the snow: a white furnace stays exactly 1).
+// the sheen of the grains' facets. In direct sun the facets glint: the lobe
+// is resolved into discrete facets of the grain's size (glints.h), on by
+// default; the glints' mean is the smooth lobe. Energy conservation: a
+// sample either reflects off a facet or enters the volume, never both, so
+// what the lobe reflects does not enter the volume (and light a facet
+// reflects into neighbouring facets enters the snow: a white furnace stays
+// exactly 1).
 //
 // Parameters (names as in scene files; lengths in metres):
 //   mode          Enum    physical | artist | preset | coefficients      default preset
@@ -32,8 +36,10 @@
 //   albedo        Color   coefficients: single-scattering albedo         default [0.9999, 0.99995, 0.99999]
 //   specular      Float   weight of the facet lobe (x Fresnel), [0, 1]   default 1
 //   roughness     Float   facet GGX roughness (alpha = roughness^2)      default 0.45 (ice preset: 0)
-//   sparkle       Float   fraction of cells holding a glinting facet     default 0
-//   sparkle_size  Float   cell size of sparkle facets, m                 default 1.5e-3
+//   sparkle       Float   glints in direct sun, [0, 1]: 0 the smooth lobe,
+//                         1 every facet resolved                         default 1
+//   sparkle_size  Float   glinting facet width, m; 0: the preset's grain
+//                         size (fresh 1 mm), else 6 x the optical radius default 0
 //   max_bounces   Int     bounce cap of a walk, >= 1024                  default 4096
 //                         (exact walks: max_bounces / (1 - g) HG events, the same depth)
 //   walk          Enum    fast | exact                                   default fast
@@ -45,6 +51,7 @@
 #include "media/snow_optics.h"
 #include "media/walk_counters.h"
 #include "render/materials/dielectric_bsdf.h"
+#include "render/materials/glints.h"
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
 #include "render/materials/object_boundary.h"
@@ -53,6 +60,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace snowfx::render {
@@ -71,7 +79,7 @@ public:
         auto bits = [&] { return uint64_t(sampler.get1d() * 16777216.0f); };
         const uint64_t a = bits(), b = bits(), c = bits();
         media::Rng rng(media::mix_seed(a, b, c));
-        ObjectBoundary boundary(object);
+        ObjectBoundary boundary(object, hosts_);
         const media::WalkResult r = media::random_walk(medium_, settings_, boundary.start(),
                                                        glm::normalize(glm::dvec3(wi)), boundary, rng);
         media::global_walk_counters().add(r);
@@ -83,71 +91,48 @@ public:
         ex.weight = glm::vec3(r.weight);
         return ex;
     }
+    // The frame's materials, by SurfaceHit::material: the hosts walks meet.
+    void set_hosts(const std::vector<std::unique_ptr<Material>>* materials) { hosts_ = materials; }
 
 private:
     media::MediumCoefficients medium_;
     media::WalkSettings settings_;
+    const std::vector<std::unique_ptr<Material>>* hosts_ = nullptr;
 };
 
 // ---- the surface: GGX facets with ice Fresnel ----------------------------
 
+// The grains' facet lobe: GGX with ice Fresnel, weight w (w F <= 1).
 struct FacetLobe {
-    Frame frame{glm::vec3(0, 0, 1)};  // facet frame in the local shading frame
     GGX ggx{0.2f};
-    float weight = 0;                 // multiplies Fresnel; w F <= 1
+    float weight = 0;
 };
-
-// Per-cell random numbers for sparkle (hash of the quantised position).
-glm::vec3 cell_random(const glm::vec3& p, float size) {
-    const glm::ivec3 q = glm::ivec3(glm::floor(p / size));
-    uint64_t h = media::mix_seed(uint64_t(int64_t(q.x)), uint64_t(int64_t(q.y)), uint64_t(int64_t(q.z)), 0x5eed);
-    auto next = [&] { h = media::mix_seed(h); return float(h >> 40) * 0x1.0p-24f; };
-    const float a = next(), b = next(), c = next();
-    return {a, b, c};
-}
 
 class Snow : public Material {
 public:
     Snow(const media::MediumCoefficients& m, const media::WalkSettings& s, float specular, float roughness,
-         float sparkle, float sparkle_size)
-        : volume_(m, s), medium_(m), specular_(specular), alpha_(std::max(1e-3f, roughness * roughness)),
-          sparkle_(sparkle), sparkle_size_(sparkle_size) {
+         float sparkle, float facet_size)
+        : volume_(m, s), medium_(m), glints_(facet_size, sparkle, std::max(1e-3f, roughness * roughness)) {
+        lobe_.ggx = GGX(std::max(1e-3f, roughness * roughness));
+        lobe_.weight = specular;
         for (int c = 0; c < 3; ++c) albedo_[c] = float(media::diffuse_albedo_closed_form(m.albedo[c], m.g));
     }
 
-    glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const override {
-        return glm::vec3(facet_eval(lobe(h), wo, wi));
+    void bind(const MaterialBinding& b) override {
+        glints_.set_sources(b.suns);
+        volume_.set_hosts(b.materials);
     }
-    float pdf(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const override {
-        // Sampling is proportional to f cos: see sample().
-        return facet_eval(lobe(h), wo, wi) * abs_cos_theta(wi);
+
+    glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const override {
+        const float f = facet_eval(lobe_, wo, wi);
+        return glm::vec3(f > 0 ? f * glints_.multiplier(h, wo, wi) : 0.0f);
+    }
+    float pdf(const SurfaceHit&, const glm::vec3& wo, const glm::vec3& wi) const override {
+        // Sampling is proportional to the smooth lobe's f cos: see sample().
+        return facet_eval(lobe_, wo, wi) * abs_cos_theta(wi);
     }
     bool sample(const SurfaceHit& h, const glm::vec3& wo, float uc, glm::vec2 u, BSDFSample* s) const override {
-        const FacetLobe l = lobe(h);
-        if (wo.z > 0 && l.weight > 0) {
-            // Visible facet normal; reflect off it with probability w F, and
-            // keep the reflection if the neighbours do not mask it (G2/G1).
-            // pdf(wi) = D_vis/(4 wo.wm) w F G2/G1 = f cos(wi): weight 1.
-            const glm::vec3 wo_f = l.frame.to_local(wo);
-            if (wo_f.z > 0) {
-                const glm::vec3 wm = l.ggx.sample_wm(wo_f, u);
-                const float cos_om = glm::dot(wo_f, wm);
-                const float p_reflect = std::min(1.0f, l.weight * fresnel_dielectric(cos_om, float(media::kIceIor)));
-                if (cos_om > 0 && uc < p_reflect) {
-                    const glm::vec3 wi_f = 2 * cos_om * wm - wo_f;
-                    const float keep = wi_f.z > 0 ? l.ggx.G(wo_f, wi_f) / l.ggx.G1(wo_f) : 0;
-                    const glm::vec3 wi = l.frame.to_world(wi_f);
-                    if (uc < p_reflect * keep && wi.z > 0) {
-                        s->wi = wi;
-                        s->f = glm::vec3(facet_eval(l, wo, wi));
-                        s->pdf = s->f.x * wi.z;
-                        s->weight = glm::vec3(1);
-                        s->specular = false;
-                        return s->pdf > 0;
-                    }
-                }
-            }
-        }
+        if (sample_facet(h, wo, uc, u, s)) return true;
         // Into the volume, straight through (index-matched).
         s->wi = -wo;
         s->f = glm::vec3(0);
@@ -160,42 +145,42 @@ public:
     const Subsurface* subsurface() const override { return &volume_; }
 
 private:
-    // The facet lobe at this point: the regular sheen, or a sparkling facet.
-    FacetLobe lobe(const SurfaceHit& h) const {
-        FacetLobe l;
-        l.ggx = GGX(alpha_);
-        l.weight = specular_;
-        if (sparkle_ > 0) {
-            const glm::vec3 r = cell_random(h.p, sparkle_size_);
-            if (r.x < sparkle_) {
-                // A near-mirror facet tilted up to ~35 deg; brighter so that
-                // glints stand out (still w F <= 1).
-                const float tilt = 0.6f * std::sqrt(r.y), phi = 2 * kPi * r.z;
-                const glm::vec3 n = glm::normalize(glm::vec3(tilt * std::cos(phi), tilt * std::sin(phi), 1.0f));
-                l.frame = Frame(n);
-                l.ggx = GGX(0.02f);
-                l.weight = 1.0f;
-            }
-        }
-        return l;
+    // Reflection off the facet lobe: a visible facet normal, reflected off
+    // with probability w F and kept if the neighbours do not mask it
+    // (G2/G1), so pdf(wi) = D_vis/(4 wo.wm) w F G2/G1 = the smooth f cos(wi).
+    // The weight is the glints' multiplier (1 for the smooth lobe). false:
+    // the sample enters the volume.
+    bool sample_facet(const SurfaceHit& h, const glm::vec3& wo, float uc, glm::vec2 u, BSDFSample* s) const {
+        if (wo.z <= 0 || lobe_.weight <= 0) return false;
+        const glm::vec3 wm = lobe_.ggx.sample_wm(wo, u);
+        const float cos_om = glm::dot(wo, wm);
+        const float p_reflect = std::min(1.0f, lobe_.weight * fresnel_dielectric(cos_om, float(media::kIceIor)));
+        if (!(cos_om > 0 && uc < p_reflect)) return false;
+        const glm::vec3 wi = 2 * cos_om * wm - wo;
+        const float keep = wi.z > 0 ? lobe_.ggx.G(wo, wi) / lobe_.ggx.G1(wo) : 0;
+        if (!(uc < p_reflect * keep && wi.z > 0)) return false;
+        const float f = facet_eval(lobe_, wo, wi);
+        const float glint = glints_.multiplier(h, wo, wi);
+        s->wi = wi;
+        s->f = glm::vec3(f * glint);
+        s->pdf = f * wi.z;
+        s->weight = glm::vec3(glint);
+        s->specular = false;
+        return s->pdf > 0;
     }
-    // f of the facet lobe (wo, wi in the shading frame): w F D G2 / (4 cos_o cos_i).
+    // f of the smooth facet lobe (local shading frame): w F D G2 / (4 cos_o cos_i).
     static float facet_eval(const FacetLobe& l, const glm::vec3& wo, const glm::vec3& wi) {
         if (l.weight <= 0 || wo.z <= 0 || wi.z <= 0) return 0;
-        const glm::vec3 wo_f = l.frame.to_local(wo), wi_f = l.frame.to_local(wi);
-        if (wo_f.z <= 0 || wi_f.z <= 0) return 0;
-        const glm::vec3 wm = glm::normalize(wo_f + wi_f);
-        const float cos_om = glm::dot(wo_f, wm);
+        const glm::vec3 wm = glm::normalize(wo + wi);
+        const float cos_om = glm::dot(wo, wm);
         const float F = std::min(1.0f, l.weight * fresnel_dielectric(cos_om, float(media::kIceIor)));
-        // In the facet frame the lobe is normalised against its own cosines; the
-        // Jacobian between frames is 1 (a rotation), the cosine is wi_f.z.
-        const float f_facet = F * l.ggx.D(wm) * l.ggx.G(wo_f, wi_f) / (4 * wo_f.z * wi_f.z);
-        return f_facet * wi_f.z / wi.z;  // expressed against the shading-frame cosine
+        return F * l.ggx.D(wm) * l.ggx.G(wo, wi) / (4 * wo.z * wi.z);
     }
 
     SnowVolume volume_;
     media::MediumCoefficients medium_;
-    float specular_, alpha_, sparkle_, sparkle_size_;
+    FacetLobe lobe_;
+    GlintField glints_;
     glm::vec3 albedo_{1.0f};
 };
 
@@ -249,8 +234,8 @@ ParamTable params() {
         param_vec("albedo", ParamType::Color, glm::dvec3(0.9999, 0.99995, 0.99999), 0, 1, "", "coefficients: single-scattering albedo"),
         param_float("specular", 1, 0, 1, "", "weight of the ice-facet lobe (times Fresnel, IOR 1.31)"),
         param_float("roughness", 0.45, 0, 1, "", "facet GGX roughness, alpha = roughness^2"),
-        param_float("sparkle", 0, 0, 1, "", "fraction of cells holding a glinting facet"),
-        param_float("sparkle_size", 1.5e-3, 1e-5, 1, "m", "cell size of sparkle facets"),
+        param_float("sparkle", 1, 0, 1, "", "glints in direct sun: 0 the smooth facet lobe, 1 every facet resolved"),
+        param_float("sparkle_size", 0, 0, 1, "m", "glinting facet width; 0: the preset's grain size, else 6 x the optical radius"),
         bounces,
         param_enum("walk", "fast", {"fast", "exact"},
                    "fast: HG for 9 events, then the similarity-reduced isotropic medium (biased: within 0.4 % for "
@@ -290,6 +275,22 @@ media::MediumCoefficients coefficients(const ParamSet& p) {
     return media::physical_coefficients(s);
 }
 
+// Width of a glinting facet: sparkle_size, else the preset's grain size,
+// else (physical mode, or a preset with ssa / grain_radius given) the size
+// of a rounded grain of the optical radius r = 3 / (rho_ice SSA).
+float facet_size(const ParamSet& p) {
+    if (p.get_float("sparkle_size") > 0) return float(p.get_float("sparkle_size"));
+    media::PhysicalSnow s;
+    const bool preset = p.get_string("mode") == "preset";
+    if (preset) s = media::snow_preset(p.get_string("preset"));
+    const bool optical_given = given(p, "ssa") || given(p, "grain_radius");
+    if (preset && s.grain_size > 0 && !optical_given) return float(s.grain_size);
+    if (!preset || given(p, "ssa")) s.ssa = p.get_float("ssa");
+    if (!preset || given(p, "grain_radius")) s.grain_radius = p.get_float("grain_radius");
+    const double r = s.grain_radius > 0 ? s.grain_radius : 3.0 / (media::kIceDensity * s.ssa);
+    return float(media::facet_size_from_optical_radius(r));
+}
+
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext& ctx) {
     try {
         if (p.get_string("mode") == "preset" && p.get_string("preset") == "ice") {
@@ -307,7 +308,7 @@ std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext& ctx) {
         if (!(specular >= 0 && specular <= 1)) throw std::invalid_argument("snow: specular must be in [0, 1]");
         if (!(sparkle >= 0 && sparkle <= 1)) throw std::invalid_argument("snow: sparkle must be in [0, 1]");
         return std::make_unique<Snow>(medium, walk, specular, float(p.get_float("roughness")), sparkle,
-                                      float(p.get_float("sparkle_size")));
+                                      facet_size(p));
     } catch (const std::invalid_argument& e) {
         throw std::runtime_error("material \"" + ctx.name + "\": " + e.what());
     }

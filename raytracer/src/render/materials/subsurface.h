@@ -55,6 +55,15 @@ public:
     // the normals the mesh gives; *t the distance.
     virtual bool intersect(const glm::dvec3& o, const glm::dvec3& d, double tmax, bool from_entry, SurfaceHit* hit,
                            double* t) const = 0;
+    // The nearest opaque surface of another object along o + t d (one with
+    // no walk of its own: the host the snow lies on), t in [0, tmax], passing
+    // over the triangle of `skip` (nullptr: none): its hit fully built (world
+    // space, material, normals as the surface has them), *t the distance;
+    // false: none. Float world precision: the caller allows for it.
+    virtual bool contact(const glm::dvec3& /*o*/, const glm::dvec3& /*d*/, double /*tmax*/, const SurfaceHit* /*skip*/,
+                         SurfaceHit* /*hit*/, double* /*t*/) const {
+        return false;
+    }
     // Length scale of the object (bounding-box diagonal), for step caps.
     virtual float extent() const = 0;
 };

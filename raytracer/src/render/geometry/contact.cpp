@@ -1,0 +1,66 @@
+// RenderGeometry::contact: where a walk inside snow meets the opaque
+// surface the snow lies on. Snow meshes share their lower boundary with the
+// host (or cut slightly into it between vertices), and the walk's own
+// object-only scene cannot see the host: this query finds the host in the
+// top-level scene while skipping every object that has a walk of its own
+// (the snow itself, other snow), through an Embree context filter.
+#include "render/geometry/embree_scene.h"
+
+namespace snowfx::render {
+namespace {
+
+// Embree hands the filter the context it was given: the geometry rides
+// behind it.
+struct ContactContext {
+    RTCIntersectContext ctx;
+    const RenderGeometry* geometry;
+    int skip_object = -1;  // a triangle passed over (the one a walk just left), or -1
+    unsigned skip_prim = 0;
+};
+
+void skip_walking_objects(const RTCFilterFunctionNArguments* args) {
+    const auto* c = reinterpret_cast<const ContactContext*>(args->context);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] == 0) continue;
+        const unsigned inst = RTCHitN_instID(args->hit, args->N, i, 0);
+        const unsigned id = inst != RTC_INVALID_GEOMETRY_ID ? inst : RTCHitN_geomID(args->hit, args->N, i);
+        if (!c->geometry->opaque_geometry(id)) args->valid[i] = 0;
+        else if (c->skip_object >= 0 && c->geometry->object_of_geometry(id) == c->skip_object &&
+                 RTCHitN_primID(args->hit, args->N, i) == c->skip_prim)
+            args->valid[i] = 0;
+    }
+}
+
+}  // namespace
+
+bool RenderGeometry::contact(const Ray& ray, const SurfaceHit* skip, SurfaceHit* hit) const {
+    ContactContext c;
+    rtcInitIntersectContext(&c.ctx);
+    c.ctx.filter = skip_walking_objects;
+    c.geometry = this;
+    if (skip) c.skip_object = skip->object, c.skip_prim = skip->prim_id;
+    RTCRayHit rh;
+    rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
+    rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
+    rh.ray.tnear = 0;
+    rh.ray.tfar = ray.tmax;
+    rh.ray.time = ray.time;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(top_, &c.ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    EmbreeHit eh;
+    eh.t = rh.ray.tfar;
+    eh.u = rh.hit.u;
+    eh.v = rh.hit.v;
+    eh.geom_id = rh.hit.geomID;
+    eh.prim_id = rh.hit.primID;
+    eh.inst_id = rh.hit.instID[0];
+    build_hit(eh, ray, hit);
+    return true;
+}
+
+}  // namespace snowfx::render
