@@ -13,6 +13,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ccache
   python3 python3-numpy blender
+  ffmpeg    # snowfx movie: frames -> H.264 video
 )
 # npm (for the scanned test assets) only when no node/npm is on the machine:
 # an existing Node.js bundles npm and conflicts with Debian's package.

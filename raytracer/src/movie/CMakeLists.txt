@@ -1,0 +1,1 @@
+snowfx_area(movie DEPS stats color frames)
