@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -47,7 +48,12 @@ TEST(FlakeCommand, WritesImageAndMeshFiles) {
     ASSERT_EQ(run("--alpha 1 --beta 0.4 --gamma 0.001 --radius 40 --size 64 --budget 1000 -o " + png + " --mesh " + ply, &out), 0) << out;
     EXPECT_EQ(head(png, 8), std::string("\x89PNG\r\n\x1a\n", 8));
     EXPECT_EQ(head(ply, 3), "ply");
-    EXPECT_NE(out.find("1000 triangles"), std::string::npos) << out;
+    // The mesh fits its budget and uses most of it (12 symmetric wedges: a multiple of 12 triangles below it).
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(out, m, std::regex("\\((\\d+) triangles")) ) << out;
+    const int triangles = std::stoi(m[1]);
+    EXPECT_LE(triangles, 1000) << out;
+    EXPECT_GT(triangles, 800) << out;
 }
 
 TEST(FlakeCommand, ContactSheetForVariations) {

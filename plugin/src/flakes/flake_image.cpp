@@ -1,5 +1,7 @@
 #include "flakes/flake_image.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -32,6 +34,20 @@ void sample(const FlakeRaster& r, double x, double y, double& f, double& h) {
 
 }  // namespace
 
+// The largest change of s across a lattice edge: f = s − 1 interpolated
+// linearly on triangles of unit edges then changes by at most
+// this·2/√3 per cell of distance.
+double steepest_edge(const FlakeRaster& r) {
+    const int L = r.extent();
+    double g = 0;
+    for (int q = -L - 1; q <= L; ++q)
+        for (int k = -L - 1; k <= L; ++k) {
+            const double s0 = r.s(q, k);
+            g = std::max({g, std::abs(r.s(q + 1, k) - s0), std::abs(r.s(q, k + 1) - s0), std::abs(r.s(q - 1, k + 1) - s0)});
+        }
+    return g;
+}
+
 FlakeImage render_flake_image(const FlakeRaster& raster, int size) {
     FlakeImage img;
     img.width = img.height = size;
@@ -50,9 +66,24 @@ FlakeImage render_flake_image(const FlakeRaster& raster, int size) {
     const double light[3] = {-0.45, 0.55, 0.70};  // towards the upper left, above the flake
     const double bg[3] = {0.010, 0.014, 0.030}, ice[3] = {0.80, 0.88, 1.0};
     const double relief_scale = 3.0;  // exaggerates the relief slopes for shading (cells)
-    for (int j = 0; j < size; ++j)
+    // A pixel whose centre is farther below the contour than the field can
+    // climb to its farthest sub-sample is background in all 9: it is written
+    // without sampling them (the same sums, so the same values).
+    const double reach = steepest_edge(raster) * 2 / std::sqrt(3.0) * px * std::sqrt(2.0) / 3 * (1 + 1e-9);
+    tbb::parallel_for(0, size, [&](int j) {
         for (int i = 0; i < size; ++i) {
             double acc[3] = {0, 0, 0};
+            {
+                double f, h;
+                sample(raster, -half + (i + 0.5) * px, half - (j + 0.5) * px, f, h);
+                if (f + reach < 0) {
+                    for (int k = 0; k < 9; ++k)
+                        for (int c = 0; c < 3; ++c) acc[c] += bg[c];
+                    float* p = &img.rgb[(size_t(j) * size + i) * 3];
+                    for (int c = 0; c < 3; ++c) p[c] = float(acc[c] / 9.0);
+                    continue;
+                }
+            }
             for (int sj = 0; sj < 3; ++sj)
                 for (int si = 0; si < 3; ++si) {
                     const double x = -half + (i + (si + 0.5) / 3.0) * px;
@@ -77,6 +108,7 @@ FlakeImage render_flake_image(const FlakeRaster& raster, int size) {
             float* p = &img.rgb[(size_t(j) * size + i) * 3];
             for (int c = 0; c < 3; ++c) p[c] = float(acc[c] / 9.0);
         }
+    });
     return img;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 namespace snowfx::plugin::flakes {
@@ -18,26 +19,39 @@ void validate(const FlakeMeshParams& p) {
 
 FlakeMesh mesh_flake(const FlakeField& field, const FlakeMeshParams& p) {
     validate(p);
-    FlakeRaster raster(field, p.relief);
-    PlanarMesh m = contour_ice(raster);
+    return mesh_flake(FlakeRaster(field, p.relief), p);
+}
+
+// The flake is exactly 12-fold symmetric (the growth computes one wedge),
+// so its outline is contoured and simplified on the 30° wedge and unfolded
+// (planar_mesh.h): 1/12 of the work, and a mesh as symmetric as the crystal.
+// A budget too small for 12 simplified wedges is met by simplifying the
+// unfolded mesh further.
+FlakeMesh mesh_flake(const FlakeRaster& source, const FlakeMeshParams& p) {
+    validate(p);
+    PlanarMesh wedge = contour_ice_wedge(source);
     FlakeMesh out;
-    out.contour_triangles = solid_triangle_count(m);
+    out.contour_triangles = 12 * solid_triangle_count(wedge);
     double extent = 0;
-    for (auto& v : m.xy) extent = std::max(extent, glm::length(v));
+    for (auto& v : wedge.xy) extent = std::max(extent, glm::length(v));
     if (extent <= 0) extent = 0.5;  // a single seed cell
     const double cell = p.diameter / (2.0 * extent);
     const double half_thickness = 0.5 * p.diameter / p.aspect;  // m, at relief 1
     // Heights enter the quadrics in cell units, like x and y.
     const double height_scale = half_thickness / cell;
-    PlanarMesh simplified = m;
-    simplify(simplified, p.triangle_budget, height_scale);
-    const int holes = raster.hole_count();
-    for (int size = 2; solid_triangle_count(simplified) > p.triangle_budget && out.holes_filled < holes; size *= 2) {
+    const int64_t wedge_budget = p.triangle_budget / 12;
+    simplify(wedge, wedge_budget, height_scale);
+    std::unique_ptr<FlakeRaster> filled;  // a copy, once holes must go
+    const int holes = solid_triangle_count(wedge) > wedge_budget ? source.hole_count() : 0;
+    for (int size = 2; solid_triangle_count(wedge) > wedge_budget && out.holes_filled < holes; size *= 2) {
+        if (!filled) filled = std::make_unique<FlakeRaster>(source);
+        FlakeRaster& raster = *filled;
         out.holes_filled = raster.fill_holes_smaller_than(size);
-        simplified = contour_ice(raster);
-        simplify(simplified, p.triangle_budget, height_scale);
+        wedge = contour_ice_wedge(raster);
+        simplify(wedge, wedge_budget, height_scale);
     }
-    m = std::move(simplified);
+    PlanarMesh m = unfold_wedge(wedge);
+    simplify(m, p.triangle_budget, height_scale);  // only when 12 wedges do not fit
     out.cell_size = cell;
 
     const uint32_t nv = uint32_t(m.xy.size());

@@ -42,5 +42,8 @@ struct FlakeMesh {
 };
 
 FlakeMesh mesh_flake(const FlakeField& field, const FlakeMeshParams& p);
+// The same from the field's raster (built once when the image needs it too;
+// p.relief is the raster's). Holes are filled in a copy when needed.
+FlakeMesh mesh_flake(const FlakeRaster& raster, const FlakeMeshParams& p);
 
 }  // namespace snowfx::plugin::flakes

@@ -68,7 +68,8 @@ void append_flake_prototypes(const FlakeSettings& s, const Context* ctx, Output&
     for_each_variation(s.growth, s.spread, s.count, [&](int i, const FlakeField& field) {
         grid_bytes = std::max(grid_bytes, field.memory_bytes());
         const std::string name = "flake_" + std::to_string(i);
-        FlakeMesh fm = mesh_flake(field, s.mesh);
+        const FlakeRaster raster(field, s.mesh.relief);  // shared by the mesh and the image
+        FlakeMesh fm = mesh_flake(raster, s.mesh);
         OutMesh m;
         m.name = name;
         m.material = "ice";
@@ -80,7 +81,7 @@ void append_flake_prototypes(const FlakeSettings& s, const Context* ctx, Output&
         out.stats.push_back({name + ".holes_filled", double(fm.holes_filled), ""});
         out.prototypes.push_back(std::move(m));
         if (s.image_size > 0) {
-            FlakeImage img = render_flake_image(FlakeRaster(field, s.mesh.relief), s.image_size);
+            FlakeImage img = render_flake_image(raster, s.image_size);
             OutImage oi;
             oi.name = name;
             oi.width = uint32_t(img.width);

@@ -3,6 +3,9 @@
 // stays a manifold with boundary: that is what keeps the extruded flake
 // watertight, so every collapse is checked combinatorially (link condition)
 // and geometrically (no triangle around the moved vertex flips in the plane).
+// A wedge mesh (mirror tags set) keeps every vertex on the mirror lines it
+// lies on, and counts only its outline edges towards the budget (its mirror
+// edges are not walls once the wedge is unfolded).
 #include "flakes/planar_mesh.h"
 
 #include <algorithm>
@@ -56,9 +59,11 @@ public:
         quadric_.resize(nv);
         for (uint32_t t = 0; t < m.triangles.size(); ++t)
             for (uint32_t v : m.triangles[t]) vtris_[v].push_back(t);
+        wedge_ = !m.mirror.empty();
+        if (!wedge_) m.mirror.assign(nv, 0);
         for (auto& e : m.boundary_edges()) {
             boundary_[e[0]] = boundary_[e[1]] = 1;
-            ++boundary_count_;
+            boundary_count_ += outline(e[0], e[1]);
         }
         triangle_count_ = int64_t(m.triangles.size());
         for (auto& t : m.triangles) {
@@ -99,6 +104,19 @@ public:
 
 private:
     glm::dvec3 pos(uint32_t v) const { return {m_.xy[v].x, m_.xy[v].y, hs_ * m_.height[v]}; }
+    // A boundary edge a–b that becomes a wall (not one along a mirror line).
+    bool outline(uint32_t a, uint32_t b) const { return (m_.mirror[a] & m_.mirror[b]) == 0; }
+    // Outline edges at v (boundary edges not on a mirror line), and mirror edges.
+    int outline_edges_at(uint32_t v) {
+        int n = 0;
+        for (uint32_t w : neighbours(v)) n += is_boundary_edge(v, w) && outline(v, w);
+        return n;
+    }
+    int mirror_edges_at(uint32_t v) {
+        int n = 0;
+        for (uint32_t w : neighbours(v)) n += is_boundary_edge(v, w) && !outline(v, w);
+        return n;
+    }
 
     // Live triangles around v (dead ones pruned lazily).
     std::vector<uint32_t>& tris(uint32_t v) {
@@ -137,6 +155,10 @@ private:
         std::vector<uint32_t> common;
         std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
         if (common.size() != et.size()) return false;
+        // A wedge's last mirror edge where its outline meets a mirror line must
+        // stay: collapsed, the unfolded copies would touch at one vertex (a pinch).
+        if (boundary_edge && wedge_ && !outline(a, b) && mirror_edges_at(a) == 1 && mirror_edges_at(b) == 1)
+            return false;
         // An isolated triangle (all three edges on the outline) must stay.
         if (boundary_edge) {
             const auto& t = m_.triangles[et[0]];
@@ -145,24 +167,28 @@ private:
         }
         Quadric q = quadric_[a];
         q += quadric_[b];
-        // Candidate positions: a boundary vertex stays put when the other end is interior.
-        struct Option { glm::dvec2 xy; double h; };
+        // Candidate positions: a boundary vertex stays put when the other end
+        // is interior; the merged vertex stays on every mirror line a or b is on.
+        struct Option { glm::dvec2 xy; double h; uint8_t mirror; };
         Option opts[3];
         int n = 0;
-        if (boundary_[a] && !boundary_[b]) opts[n++] = {m_.xy[a], m_.height[a]};
-        else if (boundary_[b] && !boundary_[a]) opts[n++] = {m_.xy[b], m_.height[b]};
+        const uint8_t ma = m_.mirror[a], mb = m_.mirror[b];
+        if (boundary_[a] && !boundary_[b]) opts[n++] = {m_.xy[a], m_.height[a], ma};
+        else if (boundary_[b] && !boundary_[a]) opts[n++] = {m_.xy[b], m_.height[b], mb};
         else {
-            opts[n++] = {m_.xy[a], m_.height[a]};
-            opts[n++] = {m_.xy[b], m_.height[b]};
-            opts[n++] = {0.5 * (m_.xy[a] + m_.xy[b]), 0.5 * (m_.height[a] + m_.height[b])};
+            opts[n++] = {m_.xy[a], m_.height[a], ma};
+            opts[n++] = {m_.xy[b], m_.height[b], mb};
+            opts[n++] = {0.5 * (m_.xy[a] + m_.xy[b]), 0.5 * (m_.height[a] + m_.height[b]), uint8_t(ma & mb)};
         }
         cost = 1e300;
         for (int i = 0; i < n; ++i) {
+            if ((opts[i].mirror & (ma | mb)) != (ma | mb)) continue;
             const double e = q.error(opts[i].xy.x, opts[i].xy.y, hs_ * opts[i].h);
-            if (e < cost) { cost = e; xy = opts[i].xy; h = opts[i].h; }
+            if (e < cost) { cost = e; xy = opts[i].xy; h = opts[i].h; mirror = opts[i].mirror; }
         }
-        return true;
+        return cost < 1e300;
     }
+    uint8_t mirror = 0;  // plan(): the chosen position's mirror lines
 
     void push(uint32_t a, uint32_t b) {
         glm::dvec2 xy;
@@ -191,7 +217,10 @@ private:
         double h, cost;
         if (!plan(a, b, xy, h, cost) || !keeps_orientation(a, b, xy)) return;
         const auto et = edge_tris(a, b);
-        if (et.size() == 1) --boundary_count_;  // two outline edges become one
+        const uint8_t merged_mirror = mirror;
+        // A boundary edge's collapse joins its two neighbouring boundary edges
+        // into one: recount the outline edges there (a mirror line may meet the outline).
+        const int outline_before = et.size() == 1 ? outline_edges_at(a) + outline_edges_at(b) - int(outline(a, b)) : 0;
         for (uint32_t t : et) alive_[t] = 0;
         triangle_count_ -= int64_t(et.size());
         for (uint32_t t : tris(b)) {
@@ -202,6 +231,8 @@ private:
         vtris_[b].clear();
         m_.xy[a] = xy;
         m_.height[a] = h;
+        m_.mirror[a] = merged_mirror;
+        if (et.size() == 1) boundary_count_ += outline_edges_at(a) - outline_before;
         boundary_[a] = boundary_[a] | boundary_[b];
         quadric_[a] += quadric_[b];
         ++stamp_[a];
@@ -223,6 +254,7 @@ private:
                     remap[v] = int32_t(out.xy.size());
                     out.xy.push_back(m_.xy[v]);
                     out.height.push_back(m_.height[v]);
+                    if (wedge_) out.mirror.push_back(m_.mirror[v]);
                 }
                 tr[k] = uint32_t(remap[v]);
             }
@@ -238,7 +270,8 @@ private:
     std::vector<uint32_t> stamp_;
     std::vector<Quadric> quadric_;
     std::priority_queue<Candidate> heap_;
-    int64_t triangle_count_ = 0, boundary_count_ = 0;
+    int64_t triangle_count_ = 0, boundary_count_ = 0;  // boundary_count_: outline edges only
+    bool wedge_ = false;
 };
 
 }  // namespace

@@ -1,0 +1,101 @@
+// Figure for issue 28: `snowfx flake` end to end at radius 200 — what the
+// command asks the plugin's flakes generator for (growth, mesh at the 4000
+// triangle budget, 512 px image) — against a plain implementation measured
+// in the same run: the full-grid Reiter automaton (tests' oracle) followed by
+// the same mesh and image (the oracle's field is the wedge's, bit for bit, so
+// that half is the same work). Medians of `runs` runs of ours; one oracle run.
+//   bench_plugin_flakes_command [runs]
+#include "../tests/plugin_flakes/flake_oracle.h"
+
+#include "flakes/flake_image.h"
+#include "flakes/flake_mesh.h"
+#include "flakes/flake_prototypes.h"
+
+#include <tbb/info.h>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+using namespace snowfx::plugin::flakes;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+// The command's settings: snowfx flake --radius 200 (alpha 1, beta 0.4, gamma 0.001), size 512, budget 4000.
+FlakeSettings command_settings() {
+    FlakeSettings s;
+    s.growth.alpha = 1.0;
+    s.growth.beta = 0.4;
+    s.growth.gamma = 0.001;
+    s.growth.radius = 200;
+    s.growth.seed = 1;
+    s.count = 1;
+    s.mesh.diameter = 0.003;
+    s.mesh.triangle_budget = 4000;
+    s.image_size = 512;
+    return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+    const FlakeSettings s = command_settings();
+    std::printf("threads available to oneTBB: %d\n", tbb::info::default_concurrency());
+
+    // Ours, as the command runs it, and its parts.
+    std::vector<double> total, grow, mesh, image, total_cpu;
+    size_t triangles = 0;
+    for (int r = 0; r < runs; ++r) {
+        const double c0 = cpu_seconds();
+        auto t0 = Clock::now();
+        snowfx::plugin::Output out;
+        append_flake_prototypes(s, nullptr, out);
+        total.push_back(seconds_since(t0));
+        total_cpu.push_back(cpu_seconds() - c0);
+        triangles = out.prototypes[0].indices.size() / 3;
+        t0 = Clock::now();
+        const FlakeField field = grow_flake(s.growth);
+        grow.push_back(seconds_since(t0));
+        t0 = Clock::now();
+        const FlakeRaster raster(field, s.mesh.relief);
+        const FlakeMesh m = mesh_flake(raster, s.mesh);
+        mesh.push_back(seconds_since(t0));
+        t0 = Clock::now();
+        render_flake_image(raster, s.image_size);
+        image.push_back(seconds_since(t0));
+        (void)m;
+    }
+    const double ours = median(total), g = median(grow), mi = median(mesh) + median(image);
+
+    // The plain implementation: full-grid growth, then the same mesh and image.
+    auto t0 = Clock::now();
+    snowfx::test::FullGridFlake oracle(s.growth);
+    const int steps = oracle.run();
+    const double og = seconds_since(t0);
+    const double baseline = og + mi;
+
+    std::printf("snowfx flake --radius 200 (alpha 1, beta 0.4, gamma 0.001; %d steps; 512 px image; %zu triangles)\n",
+                steps, triangles);
+    std::printf("  ours, median of %d: %.3f s wall (%.3f s CPU): growth %.3f s, raster + mesh %.3f s, image %.3f s\n",
+                runs, ours, median(total_cpu), g, median(mesh), median(image));
+    std::printf("  plain full-grid growth %.3f s + the same mesh and image %.3f s = %.3f s\n", og, mi, baseline);
+    std::printf("  speed-up: growth %.1fx, end to end %.1fx\n", og / g, baseline / ours);
+    return 0;
+}
