@@ -1,4 +1,4 @@
-"""ctypes mirror of plugin/include/snowfx/plugin.h, ABI 1.0.
+"""ctypes mirror of plugin/include/snowfx/plugin.h, ABI 1.1.
 
 One class per C struct, fields in the header's order with the header's types
 (C enums are `int` on every ABI we build for). The layouts are checked field by
@@ -8,7 +8,7 @@ Nothing here calls the plugin: see plugin.py.
 import ctypes as C
 
 ABI_VERSION_MAJOR = 1
-ABI_VERSION_MINOR = 0
+ABI_VERSION_MINOR = 1
 ENTRY_NAME = "snowfx_plugin_entry"
 
 # snowfx_status
@@ -119,6 +119,14 @@ class Stat(C.Structure):
     _fields_ = [("struct_size", C.c_uint32), ("name", C.c_char_p), ("value", C.c_double), ("unit", C.c_char_p)]
 
 
+class ParticleMediumOut(C.Structure):
+    _fields_ = [("struct_size", C.c_uint32), ("name", C.c_char_p), ("instances", C.c_uint32),
+                ("particle_min", C.c_float * 3), ("particle_max", C.c_float * 3),
+                ("medium_min", C.c_float * 3), ("medium_max", C.c_float * 3),
+                ("number_density", C.c_double), ("prototype_discs", c_float_p),
+                ("disc_pixels", C.c_float), ("medium_pixels", C.c_float)]
+
+
 class Output(C.Structure):
     _fields_ = [("struct_size", C.c_uint32),
                 ("mesh_count", C.c_uint32), ("meshes", C.POINTER(MeshOut)),
@@ -126,7 +134,8 @@ class Output(C.Structure):
                 ("prototype_count", C.c_uint32), ("prototypes", C.POINTER(MeshOut)),
                 ("instances_count", C.c_uint32), ("instances", C.POINTER(InstancesOut)),
                 ("image_count", C.c_uint32), ("images", C.POINTER(ImageOut)),
-                ("stat_count", C.c_uint32), ("stats", C.POINTER(Stat))]
+                ("stat_count", C.c_uint32), ("stats", C.POINTER(Stat)),
+                ("medium_count", C.c_uint32), ("media", C.POINTER(ParticleMediumOut))]  # ABI 1.1
 
 
 GeneratorFn = C.CFUNCTYPE(C.POINTER(GeneratorDesc), C.c_uint32)
@@ -152,7 +161,7 @@ STRUCTS = {
     "snowfx_param_desc": ParamDesc, "snowfx_generator_desc": GeneratorDesc, "snowfx_host": Host,
     "snowfx_param_value": ParamValue, "snowfx_attribute": Attribute, "snowfx_mesh_in": MeshIn,
     "snowfx_generate_input": GenerateInput, "snowfx_mesh_out": MeshOut, "snowfx_points_out": PointsOut,
-    "snowfx_instances_out": InstancesOut, "snowfx_image_out": ImageOut, "snowfx_stat": Stat,
+    "snowfx_instances_out": InstancesOut, "snowfx_image_out": ImageOut, "snowfx_stat": Stat, "snowfx_particle_medium_out": ParticleMediumOut,
     "snowfx_output": Output, "snowfx_plugin_api": PluginApi,
 }
 

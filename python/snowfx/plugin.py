@@ -1,7 +1,7 @@
 """Opening a snowfx plugin and calling it through the C ABI.
 
 The checks follow the C++ host (raytracer/src/host/plugin_host.cpp): the
-entry point is asked for the ABI this binding was written against (1.0; the
+entry point is asked for the ABI this binding was written against (1.1; the
 plugin refuses another major version with its own message), the function
 table must be large enough to hold last_error, its major version must be ours,
 and every generator and parameter description must be well formed.

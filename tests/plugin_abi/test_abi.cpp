@@ -101,7 +101,7 @@ TEST(PluginAbi, RefusesAnotherMajorVersionWithAClearMessage) {
         ASSERT_NE(err, nullptr);
         std::string e = err;
         EXPECT_NE(e.find("host ABI version " + std::to_string(major) + ".3"), std::string::npos) << e;
-        EXPECT_NE(e.find("plugin's ABI version 1.0"), std::string::npos) << e;
+        EXPECT_NE(e.find("plugin's ABI version " + std::to_string(SNOWFX_ABI_VERSION_MAJOR) + "." + std::to_string(SNOWFX_ABI_VERSION_MINOR)), std::string::npos) << e;
     }
 }
 

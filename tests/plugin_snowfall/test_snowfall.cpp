@@ -56,8 +56,11 @@ struct SnowRun {
 };
 
 // Small, fast prototypes: the tests are about the particles.
+// The original uniform model (scale and fall speed ranges); the physical
+// model has its own tests (test_snowfall_physics.cpp).
 SnowRun small_run(int count, int radius = 20, int budget = 500) {
     SnowRun r;
+    r.set_enum("size_model", "uniform");
     r.set("count", count);
     r.set("radius", radius);
     r.set("triangle_budget", budget);

@@ -389,14 +389,15 @@ class OtherGenerators(Base):
 
     def test_snowfall_instances(self):
         out = self.plugin.generate("snowfall", params={"count": 300, "radius": 12, "flake_count": 3,
+                                                       "aggregate_count": 2, "aggregate_crystals": 4,
                                                        "box_min": (10, 0, 10), "box_max": (12, 2, 12)},
                                    seed=2, time=1.5, shutter=1 / 48.0, fps=24)
-        self.assertEqual(len(out.prototypes), 3)
+        self.assertEqual(len(out.prototypes), 3 + 2)  # crystals, then the physical model's clumps
         inst = out.instances[0]
         self.assertEqual(inst.count, 300)
         self.assertGreaterEqual(inst.motion_steps, 1)
         self.assertEqual(len(inst.transforms), 12 * inst.count * inst.motion_steps)
-        self.assertTrue(all(i < 3 for i in inst.prototype_ids))
+        self.assertTrue(all(i < 5 for i in inst.prototype_ids))
         for i in range(inst.count):
             t = inst.transform(i)
             self.assertTrue(9.9 <= t[9] <= 12.1 and -0.1 <= t[10] <= 2.1 and 9.9 <= t[11] <= 12.1, t[9:])

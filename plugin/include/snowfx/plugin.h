@@ -30,7 +30,7 @@ extern "C" {
 #endif
 
 #define SNOWFX_ABI_VERSION_MAJOR 1u
-#define SNOWFX_ABI_VERSION_MINOR 0u
+#define SNOWFX_ABI_VERSION_MINOR 1u
 
 #if defined(_WIN32)
 #define SNOWFX_EXPORT __declspec(dllexport)
@@ -204,6 +204,32 @@ typedef struct snowfx_stat {
     const char *unit;
 } snowfx_stat;
 
+/* ABI 1.1. Instances that are small particles (falling snow), described as a
+ * medium too, so that a host may draw the far ones as cheaper primitives or
+ * as a homogeneous participating medium with the same statistics: the same
+ * prototypes, sizes and orientations, number_density per m^3, placed
+ * independently. The instances fill particle_min..max uniformly; the medium
+ * extends over medium_min..max (which contains it), where the host draws no
+ * instance itself. */
+typedef struct snowfx_particle_medium_out {
+    uint32_t struct_size;
+    const char *name;
+    uint32_t instances;           /* index into snowfx_output.instances */
+    float particle_min[3], particle_max[3];  /* m */
+    float medium_min[3], medium_max[3];      /* m */
+    double number_density;        /* particles per m^3 */
+    /* 4 floats per prototype of the output: the area (m^2, at instance scale 1)
+     * and unit normal (prototype space) of the flat disc whose cross-section
+     * stands for the prototype's: a plate's own face, or twice the mean
+     * silhouette of a tumbling clump (its discs tumble with it). */
+    const float *prototype_discs;
+    /* Level-of-detail hints: draw an instance as its disc once its projected
+     * diameter is below disc_pixels, and use the medium beyond the distance at
+     * which the mean particle spans medium_pixels; 0 disables either. */
+    float disc_pixels;
+    float medium_pixels;
+} snowfx_particle_medium_out;
+
 typedef struct snowfx_output {
     uint32_t struct_size;
     uint32_t mesh_count;
@@ -218,6 +244,9 @@ typedef struct snowfx_output {
     const snowfx_image_out *images;
     uint32_t stat_count;
     const snowfx_stat *stats;
+    /* ABI 1.1 (present when struct_size covers them) */
+    uint32_t medium_count;
+    const snowfx_particle_medium_out *media;
 } snowfx_output;
 
 typedef struct snowfx_result snowfx_result; /* opaque, plugin-owned */

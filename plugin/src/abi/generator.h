@@ -111,6 +111,15 @@ struct OutInstances {
 };
 struct OutImage { std::string name; uint32_t width = 0, height = 0, channels = 1; std::vector<float> pixels; };
 struct OutStat { std::string name; double value = 0; std::string unit; };
+// snowfx_particle_medium_out (ABI 1.1): the particles of instances[instances] as a snowfall.
+struct OutParticleMedium {
+    std::string name;
+    uint32_t instances = 0;
+    glm::vec3 particle_min{0.0f}, particle_max{0.0f}, medium_min{0.0f}, medium_max{0.0f};
+    double number_density = 0;
+    std::vector<float> prototype_discs;  // 4 per prototype: area, normal
+    float disc_pixels = 0, medium_pixels = 0;
+};
 
 struct Output {
     std::vector<OutMesh> meshes;
@@ -119,6 +128,7 @@ struct Output {
     std::vector<OutInstances> instances;
     std::vector<OutImage> images;
     std::vector<OutStat> stats;
+    std::vector<OutParticleMedium> media;
 };
 
 struct Generator {

@@ -77,6 +77,27 @@ snowfx_result* make_result(Output&& out) {
     }
     for (const auto& s : d.stats)
         r->stats.push_back({sizeof(snowfx_stat), s.name.c_str(), s.value, s.unit.c_str()});
+    for (const auto& m : d.media) {
+        if (m.instances >= d.instances.size())
+            throw std::logic_error("output medium '" + m.name + "': instance set index out of range");
+        if (m.prototype_discs.size() != 4 * d.prototypes.size())
+            throw std::logic_error("output medium '" + m.name + "': expected 4 disc floats per prototype");
+        snowfx_particle_medium_out o{};
+        o.struct_size = sizeof o;
+        o.name = m.name.c_str();
+        o.instances = m.instances;
+        for (int k = 0; k < 3; ++k) {
+            o.particle_min[k] = m.particle_min[k];
+            o.particle_max[k] = m.particle_max[k];
+            o.medium_min[k] = m.medium_min[k];
+            o.medium_max[k] = m.medium_max[k];
+        }
+        o.number_density = m.number_density;
+        o.prototype_discs = ptr_or_null(m.prototype_discs);
+        o.disc_pixels = m.disc_pixels;
+        o.medium_pixels = m.medium_pixels;
+        r->media.push_back(o);
+    }
 
     snowfx_output& v = r->view;
     v.struct_size = sizeof(snowfx_output);
@@ -92,6 +113,8 @@ snowfx_result* make_result(Output&& out) {
     v.images = ptr_or_null(r->images);
     v.stat_count = static_cast<uint32_t>(r->stats.size());
     v.stats = ptr_or_null(r->stats);
+    v.medium_count = static_cast<uint32_t>(r->media.size());
+    v.media = ptr_or_null(r->media);
     return r.release();
 }
 

@@ -13,6 +13,7 @@ struct snowfx_result {
     std::vector<snowfx_instances_out> instances;
     std::vector<snowfx_image_out> images;
     std::vector<snowfx_stat> stats;
+    std::vector<snowfx_particle_medium_out> media;
 };
 
 namespace snowfx::plugin {

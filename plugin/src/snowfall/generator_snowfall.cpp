@@ -1,37 +1,48 @@
 // Generator "snowfall" (animated): falling snow whose particles each carry an
-// instance of a procedural flake prototype (see snowfall_motion.h for the
-// motion model, flakes/ for the prototypes).
+// instance of a procedural flake prototype (snowfall_motion.h: the motion;
+// snowfall_physics.h: sizes, kinds and speeds; flakes/: the prototypes).
 //
 // Parameters:
-//   system            single|multi: one prototype on every particle, or flake_count prototypes
-//                     each particle picks uniformly at random (by id)
-//   mode              count|rate: `count` particles in a periodic box, or `rate` per second from the top face
-//   count, rate, preroll
-//   box_min, box_max  the spawn / periodic volume (m)
-//   fall              single_crystals|aggregates|custom: terminal velocity 0.3–0.5 m/s, 1–2 m/s, or
-//                     fall_speed_min..fall_speed_max
+//   size_model        physical|uniform: flakes from a snowfall rate (below), or the original
+//                     uniform ranges (fall, fall_speed_min/max, scale_min/max)
+//   snowfall_rate     mm/h of water (1: moderate snow, ~1 cm/h of fresh snow)
+//   visibility        m; > 0 overrides snowfall_rate with the rate whose flakes, as drawn, leave this
+//                     horizontal visibility (2 % contrast, Koschmieder)
+//   flake_type        crystals|aggregates|mixed|wet: single crystals, dry aggregates, both
+//                     (crystal_fraction of the flakes are crystals), or wet aggregates (larger, fewer,
+//                     faster: wet_growth)
+//   min_diameter, max_diameter       m: flakes outside are not drawn (the default cut holds ~99 % of the light)
+//   speed_scatter     log-normal spread of each flake's speed about its law
+//   aggregate_count, aggregate_crystals, aggregate_crystal_diameter: the clump prototypes
+//   system            single|multi: one crystal prototype, or flake_count of them
+//   mode              count|rate: particles in a periodic box, or born on its top face
+//   count             particles in the box (-1: physical: density × volume; uniform: 100000)
+//   rate, preroll     rate mode: particles per second (-1: physical flux through the top), start time
+//   box_min, box_max  the particle volume (m)
+//   haze_margin       m: the snowfall continues this far beyond the box (x and z on both sides, y above)
+//                     as a homogeneous medium of the same flakes (the host draws it, ABI 1.1)
+//   lod_disc_pixels, lod_medium_pixels   level-of-detail hints for the host (0: off)
+//   fall, fall_speed_min, fall_speed_max, scale_min, scale_max   uniform model only
 //   wind, gust, gust_period         air motion followed through linear drag τ = v_t/g
 //   flutter_amplitude, flutter_frequency, tilt, tumble_rate
-//   scale_min, scale_max            instance scale relative to the prototype (default 0.2–0.4 as in
-//                                   the seed). With the default prototype diameter of 10 mm this gives
-//                                   2–4 mm flakes, the size of real stellar dendrites; with 3 mm
-//                                   prototypes (the "flakes" default) the same range gives 0.6–1.2 mm.
 //   every "flakes" parameter (alpha, beta, gamma, radius, flake_count, diameter, triangle_budget ...)
-//                     for the prototypes; flake_count defaults to 6, radius to 80 cells.
-// Outputs: prototypes flake_<i> (material "ice"), one OutInstances "snowfall" with motion_steps = 2
-// (transforms at the frame time and at time + shutter, so flakes streak), stats instance_count,
-// bytes_per_instance (4-byte prototype id + 2 × 12 floats = 100 B: instances reference prototypes by id,
-// geometry is never copied), prototype_triangles.
+//                     for the crystal prototypes; flake_count defaults to 6, radius to 80 cells.
+// Outputs: prototypes flake_<i> then aggregate_<i> (material "ice"), one OutInstances "snowfall" with
+// motion_steps = 2 (transforms at the frame time and at time + shutter, so flakes streak), one
+// particle medium "snowfall" (ABI 1.1) describing them; stats instance_count, bytes_per_instance
+// (4-byte prototype id + 2 × 12 floats = 100 B), prototype_triangles, and in physical mode
+// snowfall_rate, number_density, mean_fall_speed, visibility, crystal_fraction.
 #include "snowfall/generator_snowfall.h"
 #include "abi/param_defs.h"
 
-#include "flakes/flake_prototypes.h"
+#include "flakes/flake_population.h"
 #include "snowfall/snowfall_motion.h"
 
 #include <tbb/parallel_for.h>
 
-#include <cstdio>
-#include <mutex>
+#include <algorithm>
+#include <cmath>
+#include <memory>
 
 namespace snowfx::plugin::snowfall {
 namespace {
@@ -39,30 +50,48 @@ namespace {
 constexpr auto& number = number_param;
 constexpr auto& vec3 = vec3_param;
 constexpr auto& choice = enum_param;
+constexpr double kPi = 3.14159265358979323846;
 
 std::vector<ParamDef> snowfall_params() {
     const auto F = SNOWFX_PARAM_FLOAT, I = SNOWFX_PARAM_INT;
     std::vector<ParamDef> t = {
-        choice("system", "multi", "single|multi", "single: one flake prototype on every particle; multi: flake_count prototypes picked at random."),
+        choice("size_model", "physical", "physical|uniform",
+               "physical: flake kinds, sizes and speeds from a snowfall rate; uniform: the scale and fall speed ranges below."),
+        number("snowfall_rate", F, 1.0, 0.01, 10, "mm/h", "Water-equivalent snowfall rate (1 mm/h: moderate snow, about 1 cm/h of fresh snow; 10: the heaviest)."),
+        number("visibility", F, 0, 0, 1e6, "m", "> 0: the snowfall rate whose flakes leave this horizontal visibility (2 % contrast) instead of snowfall_rate."),
+        choice("flake_type", "mixed", "crystals|aggregates|mixed|wet",
+               "Single crystals, dry aggregates, both (crystal_fraction crystals), or wet aggregates (larger, fewer, faster)."),
+        number("crystal_fraction", F, 0.3, 0, 1, "", "mixed: share of the flakes (by number) that are single crystals."),
+        number("wet_growth", F, 1.6, 1, 4, "", "wet: melted flake sizes this many times the dry ones, at the same water flux."),
+        number("min_diameter", F, 0.0005, 1e-5, 0.1, "m", "Smaller flakes are not drawn."),
+        number("max_diameter", F, 0.025, 1e-4, 0.2, "m", "Larger flakes are not drawn."),
+        number("speed_scatter", F, 0.2, 0, 1, "", "Log-normal spread of each flake's fall speed about its law."),
+        number("aggregate_count", I, 6, 0, 64, "", "Aggregate (clump) prototypes, from 3 to aggregate_crystals crystals."),
+        number("aggregate_crystals", I, 16, 3, 200, "", "Crystals in the largest clump prototype."),
+        number("aggregate_crystal_diameter", F, 0.0025, 1e-4, 0.05, "m", "Size of the crystals inside a clump prototype."),
+        choice("system", "multi", "single|multi", "single: one crystal prototype; multi: flake_count crystal prototypes."),
         choice("mode", "count", "count|rate", "count: a fixed number of particles in a periodic box; rate: particles per second from the top face."),
-        number("count", I, 100000, 0, 1e9, "", "Particles in the box (count mode). Real single crystals: ~1e4 per m^3."),
-        number("rate", F, 20000, 1e-3, 1e9, "1/s", "Particles born per second on the top face (rate mode)."),
+        number("count", I, -1, -1, 1e9, "", "Particles in the box (count mode); -1: the physical density times the box volume (uniform model: 100000)."),
+        number("rate", F, -1, -1, 1e9, "1/s", "Particles born per second on the top face (rate mode); -1: the physical flux (uniform model: 20000)."),
         number("preroll", F, -1, -1, 1e6, "s", "Rate mode: the snowfall starts this long before t = 0 (-1: long enough to fill the box)."),
-        vec3("box_min", {-2, 0, -2}, "m", "Lower corner of the snowfall volume."),
-        vec3("box_max", {2, 4, 2}, "m", "Upper corner of the snowfall volume."),
+        vec3("box_min", {-2, 0, -2}, "m", "Lower corner of the particle volume."),
+        vec3("box_max", {2, 4, 2}, "m", "Upper corner of the particle volume."),
+        vec3("haze_margin", {0, 0, 0}, "m", "The snowfall continues this far beyond the box (x and z both sides, y above) as a homogeneous medium."),
+        number("lod_disc_pixels", F, 3, 0, 1e6, "px", "Hint: flakes smaller than this on screen are drawn as discs of the same cross-section (0: never)."),
+        number("lod_medium_pixels", F, 0.5, 0, 1e6, "px", "Hint: beyond the distance where the mean flake spans this many pixels, the medium stands in (0: never)."),
         choice("fall", "single_crystals", "single_crystals|aggregates|custom",
-               "Terminal velocity preset: single crystals 0.3-0.5 m/s, aggregates 1-2 m/s, or custom fall_speed_min..max."),
-        number("fall_speed_min", F, 0.3, 0.01, 20, "m/s", "Custom terminal velocity range, lower end."),
-        number("fall_speed_max", F, 0.5, 0.01, 20, "m/s", "Custom terminal velocity range, upper end."),
+               "Uniform model: terminal velocity 0.3-0.5 m/s, 1-2 m/s, or custom fall_speed_min..max."),
+        number("fall_speed_min", F, 0.3, 0.01, 20, "m/s", "Uniform model, custom fall: terminal velocity range, lower end."),
+        number("fall_speed_max", F, 0.5, 0.01, 20, "m/s", "Uniform model, custom fall: terminal velocity range, upper end."),
         vec3("wind", {0, 0, 0}, "m/s", "Uniform wind the flakes follow through linear drag (tau = v_t / g)."),
         number("gust", F, 0, 0, 50, "m/s", "Amplitude of a sinusoidal gust along the wind."),
         number("gust_period", F, 4, 0.01, 1e4, "s", "Period of the gust."),
-        number("flutter_amplitude", F, 0.01, 0, 1, "m", "Horizontal zig-zag amplitude of falling plates."),
+        number("flutter_amplitude", F, 0.01, 0, 1, "m", "Horizontal zig-zag amplitude of falling flakes."),
         number("flutter_frequency", F, 1.0, 0, 50, "Hz", "Zig-zag frequency (each particle +-30 %)."),
-        number("tilt", F, 20, 0, 90, "deg", "Rocking amplitude of the plate with the zig-zag."),
-        number("tumble_rate", F, 30, 0, 3600, "deg/s", "Largest tumbling rate about a random axis."),
-        number("scale_min", F, 0.2, 1e-4, 100, "", "Instance scale range relative to the prototype, lower end (seed: 0.2)."),
-        number("scale_max", F, 0.4, 1e-4, 100, "", "Instance scale range relative to the prototype, upper end (seed: 0.4)."),
+        number("tilt", F, 20, 0, 90, "deg", "Rocking amplitude of a falling crystal with its zig-zag."),
+        number("tumble_rate", F, 30, 0, 3600, "deg/s", "Largest tumbling rate of aggregates (crystals spin at a quarter of it)."),
+        number("scale_min", F, 0.2, 1e-4, 100, "", "Uniform model: instance scale range relative to the prototype, lower end."),
+        number("scale_max", F, 0.4, 1e-4, 100, "", "Uniform model: instance scale range relative to the prototype, upper end."),
     };
     for (ParamDef& d : flakes::flake_params(6, 0.010)) {
         if (d.name == "radius") d.default_number[0] = 80;
@@ -72,7 +101,20 @@ std::vector<ParamDef> snowfall_params() {
     return t;
 }
 
-SnowfallSettings snowfall_settings(const Params& p, uint64_t seed, uint32_t prototypes) {
+PhysicsSettings physics_settings(const Params& p, double rate, double crystal_ratio) {
+    PhysicsSettings ps;
+    ps.rate = rate;
+    ps.mix = parse_flake_mix(p.get_string("flake_type"));
+    ps.crystal_fraction = p.get_float("crystal_fraction");
+    ps.wet_growth = p.get_float("wet_growth");
+    ps.min_diameter = p.get_float("min_diameter");
+    ps.max_diameter = p.get_float("max_diameter");
+    ps.speed_scatter = p.get_float("speed_scatter");
+    ps.crystal_melted_ratio = crystal_ratio;
+    return ps;
+}
+
+SnowfallSettings motion_settings(const Params& p, uint64_t seed) {
     SnowfallSettings s;
     s.rate_mode = p.get_string("mode") == "rate";
     s.count = p.get_int("count");
@@ -93,53 +135,93 @@ SnowfallSettings snowfall_settings(const Params& p, uint64_t seed, uint32_t prot
     s.tumble_rate = p.get_float("tumble_rate");
     s.scale_min = p.get_float("scale_min");
     s.scale_max = p.get_float("scale_max");
-    s.prototype_count = prototypes;
     s.seed = seed;
     return s;
 }
 
-// Prototypes depend only on the flake parameters, not on time: keep the last
-// set so an animation does not regrow them every frame.
-std::vector<OutMesh> cached_prototypes(const flakes::FlakeSettings& fs, const Context& ctx, const std::string& key) {
-    static std::mutex mutex;
-    static std::string cached_key;
-    static std::vector<OutMesh> cached;
-    std::lock_guard<std::mutex> lock(mutex);
-    if (key != cached_key || cached.empty()) {
-        Output tmp;
-        flakes::append_flake_prototypes(fs, &ctx, tmp);
-        cached = std::move(tmp.prototypes);
-        cached_key = key;
-    }
-    return cached;  // a copy, made under the lock
+// The physical model's motion settings for `rate`: kinds, sizes and speeds,
+// prototype layout, particle count or birth rate.
+SnowfallSettings physical_motion(SnowfallSettings s, const Params& p, double rate, const flakes::FlakePopulation& pop) {
+    auto physics = std::make_shared<SnowfallPhysics>(physics_settings(p, rate, pop.crystal_melted_ratio));
+    s.physics = physics;
+    s.prototype_count = uint32_t(pop.meshes.size());
+    s.crystal_prototypes = uint32_t(pop.crystals);
+    s.prototype_diameter = pop.diameter;
+    // Speeds stay within [½, 2] of their laws: the slowest flake bounds the lifetimes.
+    double slowest = 1e9;
+    for (int k = 0; k < 3; ++k)
+        if (physics->kind_fraction(FlakeKind(k)) > 0)
+            slowest = std::min(slowest, fall_speed_law(FlakeKind(k), physics->settings().min_diameter * 1e3));
+    s.fall_speed_min = 0.5 * slowest;
+    s.fall_speed_max = 1e3;
+    const glm::dvec3 size = s.box_max - s.box_min;
+    if (!s.rate_mode && s.count < 0) s.count = int64_t(std::llround(physics->number_density() * size.x * size.y * size.z));
+    if (s.rate_mode && s.rate < 0) s.rate = physics->number_density() * physics->mean_fall_speed() * size.x * size.z;
+    return s;
 }
 
-// Only the flake parameters (and seed, count) decide the prototypes.
-std::string flake_key(const Params& p, uint64_t seed, uint32_t count) {
-    static const std::vector<ParamDef> flake_table = flakes::flake_params(6, 0.010);
-    std::string key = std::to_string(seed) + "|" + std::to_string(count);
-    for (const auto& [name, v] : p.values()) {
-        bool is_flake = false;
-        for (const ParamDef& d : flake_table) is_flake |= d.name == name;
-        if (!is_flake) continue;
-        char buf[96];  // %a: exact, so no two parameter values share a key
-        std::snprintf(buf, sizeof buf, "%a,%a,%a", v.number[0], v.number[1], v.number[2]);
-        key += "|" + name + "=" + buf + v.string;
+// Flakes per metre of a horizontal line of sight, as the host draws them: the
+// density times each flake's disc area × |cos| to a horizontal direction,
+// averaged over azimuths ((2/π)·|horizontal part of the disc normal|) and over
+// 4096 particles of the model.
+double horizontal_extinction(const SnowfallSettings& s, const flakes::FlakePopulation& pop) {
+    const SnowfallMotion m(s);
+    const int n = 4096;
+    double sum = 0;
+    for (int i = 0; i < n; ++i) {
+        const Particle part = m.particle(uint64_t(i));
+        const glm::dmat3 r = m.state(part, 0).rotation;
+        const float* d = &pop.discs[4 * part.prototype];
+        const glm::dvec3 normal = glm::normalize(r * glm::dvec3(d[1], d[2], d[3]));
+        sum += d[0] * part.scale * part.scale * (2 / kPi) * std::sqrt(std::max(0.0, 1 - normal.y * normal.y));
     }
-    return key;
+    return s.physics->number_density() * sum / n;
+}
+
+// The rate whose drawn flakes leave `visibility` (m): σ·V = 3.912, σ rising
+// with the rate; bisection in log rate over the parameter's range (0.01–10
+// mm/h; beyond, the size cut holds back the largest flakes and σ stops rising).
+double rate_for_visibility(double visibility, SnowfallSettings s, const Params& p, const flakes::FlakePopulation& pop) {
+    const double target = 3.912 / visibility;
+    double lo = std::log(0.01), hi = std::log(10.0);
+    auto sigma = [&](double log_rate) { return horizontal_extinction(physical_motion(s, p, std::exp(log_rate), pop), pop); };
+    if (sigma(hi) < target)
+        throw InvalidArgument("visibility: " + std::to_string(visibility) + " m is less than 10 mm/h of these flakes leave (" +
+                              std::to_string(3.912 / sigma(hi)) + " m)");
+    if (sigma(lo) > target) throw InvalidArgument("visibility: " + std::to_string(visibility) + " m is clearer than 0.01 mm/h of snow leaves");
+    for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (sigma(mid) < target ? lo : hi) = mid;
+    }
+    return std::exp(0.5 * (lo + hi));
 }
 
 void run_snowfall(const Context& ctx, const Params& p, Output& out) {
-    flakes::FlakeSettings fs = flakes::flake_settings(p, ctx.seed());
-    if (p.get_string("system") == "single") fs.count = 1;
-    fs.image_size = 0;
-    const SnowfallMotion motion(snowfall_settings(p, ctx.seed(), uint32_t(fs.count)));
+    const bool physical = p.get_string("size_model") == "physical";
+    flakes::PopulationSettings ps;
+    ps.crystals = flakes::flake_settings(p, ctx.seed());
+    if (p.get_string("system") == "single") ps.crystals.count = 1;
+    ps.crystals.image_size = 0;
+    ps.aggregates = physical && p.get_string("flake_type") != "crystals" ? int(p.get_int("aggregate_count")) : 0;
+    ps.max_crystals = int(p.get_int("aggregate_crystals"));
+    ps.crystal_diameter = p.get_float("aggregate_crystal_diameter");
+    const std::shared_ptr<const flakes::FlakePopulation> pop = flakes::flake_population(ps, &ctx);
 
-    std::vector<OutMesh> protos = cached_prototypes(fs, ctx, flake_key(p, ctx.seed(), uint32_t(fs.count)));
-    int64_t proto_triangles = 0;
-    for (const OutMesh& m : protos) proto_triangles += int64_t(m.indices.size() / 3);
-    out.prototypes = std::move(protos);
+    SnowfallSettings settings = motion_settings(p, ctx.seed());
+    settings.prototype_count = uint32_t(pop->meshes.size());
+    if (!physical) {
+        if (settings.count < 0) settings.count = 100000;
+        if (settings.rate < 0) settings.rate = 20000;
+    }
+    double rate = p.get_float("snowfall_rate");
+    if (physical) {
+        const double visibility = p.get_float("visibility");
+        if (visibility > 0) rate = rate_for_visibility(visibility, settings, p, *pop);
+        settings = physical_motion(settings, p, rate, *pop);
+    }
+    const SnowfallMotion motion(settings);
 
+    out.prototypes = pop->meshes;
     const double t0 = ctx.time(), t1 = ctx.time() + ctx.shutter();
     const std::vector<uint64_t> ids = motion.alive(t0);
     OutInstances inst;
@@ -164,10 +246,41 @@ void run_snowfall(const Context& ctx, const Params& p, Output& out) {
             }
         }
     });
+
+    // The particles as a medium: count mode fills the box uniformly; rate
+    // mode's steady state holds rate × E[1/v] / top area per m³.
+    const glm::dvec3 size = settings.box_max - settings.box_min;
+    double density = double(settings.count) / (size.x * size.y * size.z);
+    if (settings.rate_mode) {
+        double inv_speed = 0;
+        for (int i = 0; i < 4096; ++i) inv_speed += 1 / motion.particle(uint64_t(i)).fall_speed;
+        density = settings.rate * inv_speed / 4096 / (size.x * size.z);
+    }
+    OutParticleMedium medium;
+    medium.name = "snowfall";
+    medium.instances = 0;
+    const glm::dvec3 margin = glm::max(p.get_vec3("haze_margin"), glm::dvec3(0));
+    medium.particle_min = glm::vec3(settings.box_min);
+    medium.particle_max = glm::vec3(settings.box_max);
+    medium.medium_min = glm::vec3(settings.box_min - glm::dvec3(margin.x, 0, margin.z));
+    medium.medium_max = glm::vec3(settings.box_max + margin);
+    medium.number_density = density;
+    medium.prototype_discs = pop->discs;
+    medium.disc_pixels = float(p.get_float("lod_disc_pixels"));
+    medium.medium_pixels = float(p.get_float("lod_medium_pixels"));
+    out.media.push_back(std::move(medium));
+
     const double bytes = double(inst.prototype_ids.size() * sizeof(uint32_t) + inst.transforms.size() * sizeof(float));
     out.stats.push_back({"instance_count", double(ids.size()), ""});
     out.stats.push_back({"bytes_per_instance", ids.empty() ? 0.0 : bytes / double(ids.size()), "B"});
-    out.stats.push_back({"prototype_triangles", double(proto_triangles), "triangles"});
+    out.stats.push_back({"prototype_triangles", double(pop->triangles()), "triangles"});
+    if (physical) {
+        out.stats.push_back({"snowfall_rate", rate, "mm/h"});
+        out.stats.push_back({"number_density", settings.physics->number_density(), "1/m^3"});
+        out.stats.push_back({"mean_fall_speed", settings.physics->mean_fall_speed(), "m/s"});
+        out.stats.push_back({"crystal_fraction", settings.physics->kind_fraction(FlakeKind::Crystal), ""});
+        out.stats.push_back({"visibility", 3.912 / horizontal_extinction(settings, *pop), "m"});
+    }
     out.instances.push_back(std::move(inst));
     ctx.progress("snowfall", 1.0);
 }
@@ -177,9 +290,10 @@ void run_snowfall(const Context& ctx, const Params& p, Output& out) {
 Generator make_snowfall() {
     Generator g;
     g.id = "snowfall";
-    g.doc = "Falling snow: particles with drag-following-wind, flutter and tumbling, deterministic by seed and "
-            "time, each carrying an instance (by id, with motion blur samples) of one of the procedural flake "
-            "prototypes.";
+    g.doc = "Falling snow of a given rate (mm/h) or visibility: single crystals and aggregates with measured size "
+            "distributions and fall speeds, drag-following-wind, flutter and tumbling, deterministic by seed and time; "
+            "each particle an instance (by id, with motion blur samples) of a procedural flake prototype, and the "
+            "whole a particle medium the host may draw far away as haze.";
     g.flags = SNOWFX_GENERATOR_ANIMATED;
     g.params = snowfall_params();
     g.run = run_snowfall;

@@ -21,6 +21,26 @@ std::string num(double v) { return std::to_string(v); }
 glm::dmat3 axis_angle(const glm::dvec3& axis, double angle) {
     return glm::dmat3(glm::rotate(glm::dmat4(1.0), angle, axis));
 }
+
+glm::dvec3 uniform_direction(core::Rng& rng) {
+    const double z = 2 * rng.uniform_double() - 1, phi = 2 * kPi * rng.uniform_double();
+    const double rxy = std::sqrt(std::max(0.0, 1 - z * z));
+    return {rxy * std::cos(phi), z, rxy * std::sin(phi)};
+}
+
+// Uniform random rotation (Shoemake, Graphics Gems III), as a matrix.
+glm::dmat3 uniform_rotation(core::Rng& rng) {
+    const double u1 = rng.uniform_double(), u2 = rng.uniform_double(), u3 = rng.uniform_double();
+    const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+    const double x = a * std::sin(2 * kPi * u2), y = a * std::cos(2 * kPi * u2);
+    const double z = b * std::sin(2 * kPi * u3), w = b * std::cos(2 * kPi * u3);
+    return glm::dmat3(1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y),   // column 0
+                      2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x),   // column 1
+                      2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y));  // column 2
+}
+
+// Prototype z (the flake's normal) → world +Y: a plate falling flat.
+const glm::dmat3 kFlat(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0));  // columns
 }  // namespace
 
 void validate(const SnowfallSettings& s) {
@@ -35,6 +55,13 @@ void validate(const SnowfallSettings& s) {
         throw InvalidArgument("scale_max: expected 0 < scale_min <= scale_max, got " + num(s.scale_min) + ".." + num(s.scale_max));
     if (!(s.gust_period > 0)) throw InvalidArgument("gust_period: expected > 0 s, got " + num(s.gust_period));
     if (s.prototype_count == 0) throw InvalidArgument("flake_count: expected >= 1");
+    if (s.physics) {
+        if (s.prototype_diameter.size() != s.prototype_count || s.crystal_prototypes < 1 ||
+            s.crystal_prototypes > s.prototype_count)
+            throw InvalidArgument("prototypes: physical mode needs crystal prototypes and every prototype's diameter");
+        if (s.physics->kind_fraction(FlakeKind::Crystal) < 1 && s.crystal_prototypes == s.prototype_count)
+            throw InvalidArgument("aggregate_count: expected >= 1 when flake_type has aggregates");
+    }
 }
 
 SnowfallMotion::SnowfallMotion(const SnowfallSettings& s) : s_(s) {
@@ -54,18 +81,50 @@ Particle SnowfallMotion::particle(uint64_t id) const {
         p.start.y = s_.box_max.y;
         p.birth = double(id) / s_.rate - s_.preroll;
     }
+    if (s_.physics) return physical_particle(p, rng);
     p.fall_speed = s_.fall_speed_min + (s_.fall_speed_max - s_.fall_speed_min) * rng.uniform_double();
     p.flutter_phase = 2 * kPi * rng.uniform_double();
     p.flutter_frequency = s_.flutter_frequency * (0.7 + 0.6 * rng.uniform_double());
     p.flutter_angle = 2 * kPi * rng.uniform_double();
-    // Uniform direction on the sphere.
-    const double z = 2 * rng.uniform_double() - 1, phi = 2 * kPi * rng.uniform_double();
-    const double rxy = std::sqrt(std::max(0.0, 1 - z * z));
-    p.tumble_axis = {rxy * std::cos(phi), z, rxy * std::sin(phi)};
+    p.tumble_axis = uniform_direction(rng);
     p.tumble_rate = s_.tumble_rate * kDeg * (2 * rng.uniform_double() - 1);
     p.tumble_phase = 2 * kPi * rng.uniform_double();
     p.scale = s_.scale_min + (s_.scale_max - s_.scale_min) * rng.uniform_double();
     p.prototype = rng.below(s_.prototype_count);
+    return p;
+}
+
+Particle SnowfallMotion::physical_particle(Particle p, core::Rng& rng) const {
+    const double u0 = rng.uniform_double(), u1 = rng.uniform_double(), u2 = rng.uniform_double(),
+                 u3 = rng.uniform_double();
+    const SnowfallPhysics::Flake f = s_.physics->sample(u0, u1, u2, u3);
+    p.kind = f.kind;
+    p.diameter = f.diameter;
+    p.fall_speed = f.fall_speed;
+    p.flutter_phase = 2 * kPi * rng.uniform_double();
+    p.flutter_frequency = s_.flutter_frequency * (0.7 + 0.6 * rng.uniform_double());
+    p.flutter_angle = 2 * kPi * rng.uniform_double();
+    if (f.kind == FlakeKind::Crystal) {
+        // Flat, at a random azimuth, spinning slowly about the vertical.
+        p.tumble_axis = {0, 1, 0};
+        p.tumble_rate = 0.25 * s_.tumble_rate * kDeg * (2 * rng.uniform_double() - 1);
+        p.tumble_phase = 2 * kPi * rng.uniform_double();
+        p.prototype = rng.below(s_.crystal_prototypes);
+    } else {
+        p.base = uniform_rotation(rng);
+        p.tumble_axis = uniform_direction(rng);
+        p.tumble_rate = s_.tumble_rate * kDeg * (2 * rng.uniform_double() - 1);
+        p.tumble_phase = 0;
+        // The clump whose size is nearest in log (clumps are listed by size).
+        const uint32_t first = s_.crystal_prototypes;
+        uint32_t best = first;
+        for (uint32_t k = first; k < s_.prototype_count; ++k)
+            if (std::abs(std::log(s_.prototype_diameter[k] / f.diameter)) <
+                std::abs(std::log(s_.prototype_diameter[best] / f.diameter)))
+                best = k;
+        p.prototype = best;
+    }
+    p.scale = f.diameter / s_.prototype_diameter[p.prototype];
     return p;
 }
 
@@ -88,11 +147,16 @@ ParticleState SnowfallMotion::state(const Particle& p, double t) const {
     st.velocity = drift + gust_dir_ * gust_v + fdir * fv;
     // Orientation: flat plate (prototype z → world +Y), rocking with the
     // zig-zag about the horizontal axis across it, then tumbling.
-    const glm::dmat3 flat(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0));  // columns
     const glm::dvec3 rock_axis(-fdir.z, 0, fdir.x);
-    const glm::dmat3 rock = axis_angle(rock_axis, s_.tilt * kDeg * std::cos(ph));
     const glm::dmat3 tumble = axis_angle(p.tumble_axis, p.tumble_phase + p.tumble_rate * age);
-    st.rotation = tumble * rock * flat;
+    if (s_.physics && p.kind != FlakeKind::Crystal) {
+        st.rotation = tumble * p.base;  // a uniform orientation stays uniform
+        return st;
+    }
+    const glm::dmat3 rock = axis_angle(rock_axis, s_.tilt * kDeg * std::cos(ph));
+    // Crystals rock about the horizontal axis across their zig-zag and spin
+    // about the vertical; the uniform model tumbles them as well.
+    st.rotation = s_.physics ? rock * tumble * kFlat : tumble * rock * kFlat;
     return st;
 }
 

@@ -16,6 +16,18 @@
 // about a random axis at up to tumble_rate. Plates fall flat: the prototype's
 // z axis (flake normal) is world +Y when not rocking or tumbling.
 //
+// Physical mode (SnowfallSettings::physics set, snowfall_physics.h): each
+// particle's kind, size and terminal speed are drawn from the snowfall of the
+// given rate. Single crystals fall flat (prototype z → +Y) at a random
+// azimuth, rocking by up to `tilt` with their zig-zag and spinning slowly
+// about the vertical (at up to tumble_rate / 4); aggregates tumble: a uniform
+// random orientation turning about a random axis at up to tumble_rate, so
+// their orientations stay uniform at any time. Crystals use the first
+// crystal_prototypes prototypes (uniformly); a clump uses the aggregate
+// prototype nearest its size (in log), scaled to its drawn diameter.
+// Uniform mode (no physics): speeds uniform in fall_speed_min..max, scales in
+// scale_min..max of the prototype, every particle tumbling (the original model).
+//
 // Count mode: `count` particles in the box, periodic (leaving one face they
 // re-enter the opposite one; both motion samples are unwrapped together so
 // streaks never jump). Rate mode: `rate` particles per second born on the
@@ -24,8 +36,13 @@
 
 #include <glm/glm.hpp>
 
+#include "snowfall/snowfall_physics.h"
+
 #include <cstdint>
+#include <memory>
 #include <vector>
+
+namespace snowfx::plugin::core { class Rng; }
 
 namespace snowfx::plugin::snowfall {
 
@@ -46,6 +63,10 @@ struct SnowfallSettings {
     double scale_min = 0.2, scale_max = 0.4;  // of the prototype size
     uint32_t prototype_count = 1;
     uint64_t seed = 0;
+    // Physical mode: the snowfall, and the prototypes' layout and sizes.
+    std::shared_ptr<const SnowfallPhysics> physics;  // null: uniform mode
+    uint32_t crystal_prototypes = 1;                 // prototypes [0, this) are crystals, the rest clumps
+    std::vector<double> prototype_diameter;          // m, per prototype
 };
 void validate(const SnowfallSettings& s);  // throws InvalidArgument naming the parameter
 
@@ -60,6 +81,9 @@ struct Particle {
     double tumble_rate = 0, tumble_phase = 0;  // rad/s, rad
     double scale = 1;
     uint32_t prototype = 0;
+    FlakeKind kind = FlakeKind::Crystal;  // physical mode
+    double diameter = 0;                  // m, largest dimension (physical mode; 0 otherwise)
+    glm::dmat3 base{1.0};                 // physical mode: orientation before rocking and tumbling
 };
 
 struct ParticleState {
@@ -81,6 +105,7 @@ public:
     bool alive_at(const Particle& p, double t) const;
 
 private:
+    Particle physical_particle(Particle p, core::Rng& rng) const;
     SnowfallSettings s_;
     glm::dvec3 gust_dir_;
 };
