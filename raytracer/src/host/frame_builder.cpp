@@ -147,7 +147,13 @@ void FrameBuilder::add_generator(size_t g, int frame, FrameGeometry& out) {
         out.meshes.push_back(std::move(m));
     }
     out.spheres.insert(out.spheres.end(), r.geometry.spheres.begin(), r.geometry.spheres.end());
+    const size_t first_instances = out.instances.size();  // media name instance sets of this run
     out.instances.insert(out.instances.end(), r.geometry.instances.begin(), r.geometry.instances.end());
+    out.discs.insert(out.discs.end(), r.geometry.discs.begin(), r.geometry.discs.end());
+    for (ParticleMedium m : r.geometry.media) {
+        m.instances += first_instances;
+        out.media.push_back(std::move(m));
+    }
 }
 
 FrameGeometry FrameBuilder::build(int frame) {

@@ -1,5 +1,7 @@
 #include "host/generator_run.h"
 
+#include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <memory>
 
@@ -212,6 +214,36 @@ GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t inde
         for (size_t k = 0; k < nt; ++k) s.transforms.push_back(from_3x4(o.transforms + 12 * k));
         s.object_id = object_id;
         run.geometry.instances.push_back(std::move(s));
+    }
+    // ABI 1.1: particle media (absent from a 1.0 plugin's smaller output struct).
+    const size_t media_end = offsetof(snowfx_output, media) + sizeof(out->media);
+    const uint32_t media = out->struct_size >= media_end ? out->medium_count : 0;
+    for (uint32_t i = 0; i < media; ++i) {
+        const snowfx_particle_medium_out& o = out->media[i];
+        if (o.struct_size < sizeof(snowfx_particle_medium_out))
+            throw PluginError(where + ": particle medium struct too small (struct_size " + std::to_string(o.struct_size) + ")");
+        if (o.instances >= out->instances_count)
+            throw PluginError(where + ": particle medium names instance set " + std::to_string(o.instances) + " of " +
+                              std::to_string(out->instances_count));
+        if (out->prototype_count && !o.prototype_discs) throw PluginError(where + ": particle medium without prototype discs");
+        ParticleMedium m;
+        m.name = g.name + ":" + (o.name ? o.name : "medium");
+        m.instances = o.instances;  // the caller offsets it into its frame's instance list
+        for (int k = 0; k < 3; ++k) {
+            m.particle_min[k] = o.particle_min[k];
+            m.particle_max[k] = o.particle_max[k];
+            m.medium_min[k] = o.medium_min[k];
+            m.medium_max[k] = o.medium_max[k];
+        }
+        m.number_density = o.number_density;
+        for (uint32_t k = 0; k < out->prototype_count; ++k)
+            m.prototype_discs.emplace_back(o.prototype_discs[4 * k], o.prototype_discs[4 * k + 1],
+                                           o.prototype_discs[4 * k + 2], o.prototype_discs[4 * k + 3]);
+        m.disc_pixels = o.disc_pixels;
+        m.medium_pixels = o.medium_pixels;
+        if (!(m.number_density >= 0) || !std::isfinite(m.number_density))
+            throw PluginError(where + ": particle medium with number density " + std::to_string(m.number_density));
+        run.geometry.media.push_back(std::move(m));
     }
     for (uint32_t i = 0; i < out->stat_count; ++i) {
         const snowfx_stat& s = out->stats[i];

@@ -10,8 +10,15 @@
 
 namespace snowfx::render {
 
-std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeometry& geometry) {
+std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeometry& frame_geometry,
+                                              const ParticleView* view) {
     auto fs = std::make_unique<FrameScene>();
+    const FrameGeometry* lod_input = &frame_geometry;
+    if (view && !frame_geometry.media.empty()) {
+        fs->lod = std::make_unique<LodFrame>(apply_particle_lod(frame_geometry, *view));
+        lod_input = &fs->lod->geometry;
+    }
+    const FrameGeometry& geometry = *lod_input;
     const std::string dir = std::filesystem::path(scene.path).parent_path().string();
 
     const MaterialType* diffuse = find_material_type("diffuse");
@@ -38,6 +45,9 @@ std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeo
     };
     auto has_subsurface = [&](int m) { return fs->materials[m]->subsurface() != nullptr; };
     fs->geometry = std::make_unique<RenderGeometry>(geometry, material_of, has_subsurface);
+    if (fs->lod)
+        for (const HazeDesc& h : fs->lod->hazes)
+            fs->hazes.emplace_back(h, [&](const std::string& m) { return material_of(m, h.name); });
 
     for (size_t i = 0; i < scene.lights.size(); ++i) {
         const LightDesc& l = scene.lights[i];

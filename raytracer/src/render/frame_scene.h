@@ -4,6 +4,8 @@
 #pragma once
 
 #include "render/geometry/embree_scene.h"
+#include "render/geometry/particle_lod.h"
+#include "render/integrator/snowfall_haze.h"
 #include "render/lights/light.h"
 #include "render/lights/light_area.h"
 #include "render/materials/material.h"
@@ -31,10 +33,17 @@ struct FrameScene {
     std::vector<float> object_area_light_pmf;          // per render object (0: none)
     std::unique_ptr<RenderGeometry> geometry;
     TextureCache textures;
+    // Particle snowfall as seen from the camera (particle_lod.h): the frame
+    // geometry the Embree scene was built from, and the distant snowfall.
+    std::unique_ptr<LodFrame> lod;
+    std::vector<SnowfallHaze> hazes;
 };
 
 // Throws std::runtime_error naming the material / light / object on bad input.
-std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeometry& geometry);
+// With `view`, particle media get their level of detail from that camera
+// (discs, haze); without, every particle is drawn as its instance.
+std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeometry& geometry,
+                                              const ParticleView* view = nullptr);
 
 // (Re)computes the light selection tables of `fs` from per-light weights
 // (one per fs.lights entry, >= 0; all zero: uniform).

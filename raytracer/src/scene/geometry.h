@@ -71,10 +71,38 @@ struct InstanceSet {
     uint32_t object_id = 0;
 };
 
+// Oriented discs (Embree's oriented disc points), optionally moving: the
+// cheap stand-ins of small particles (render/geometry/particle_lod.h).
+struct DiscSet {
+    std::string name;
+    uint32_t motion_steps = 1;
+    std::vector<glm::vec4> xyzr;     // count * motion_steps, disc-major: centre (world), radius
+    std::vector<glm::vec3> normals;  // count * motion_steps, unit
+    std::string material;
+    uint32_t object_id = 0;
+    size_t count() const { return motion_steps ? xyzr.size() / motion_steps : 0; }
+};
+
+// A snowfall of small particles (plugin ABI 1.1, snowfx_particle_medium_out):
+// the instance set `instances` (index into FrameGeometry::instances) fills
+// particle_min..max uniformly, number_density per m³, and the same snowfall
+// extends over medium_min..max. Per prototype, the disc that stands for it
+// (x = area at instance scale 1, yzw = unit normal in prototype space).
+struct ParticleMedium {
+    std::string name;
+    size_t instances = 0;
+    glm::vec3 particle_min{0.0f}, particle_max{0.0f}, medium_min{0.0f}, medium_max{0.0f};
+    double number_density = 0;
+    std::vector<glm::vec4> prototype_discs;
+    float disc_pixels = 0, medium_pixels = 0;  // level-of-detail hints (0: off)
+};
+
 struct FrameGeometry {
     std::vector<MeshObject> meshes;
     std::vector<SphereSet> spheres;
     std::vector<InstanceSet> instances;
+    std::vector<DiscSet> discs;
+    std::vector<ParticleMedium> media;
 };
 
 // Every instance's triangles at shutter open copied into one world-space

@@ -1,5 +1,7 @@
 #include "render/geometry/embree_scene.h"
 
+#include "render/geometry/disc_points.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -267,6 +269,18 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
         objects_.push_back(std::move(o));
     }
 
+    for (const DiscSet& ds : g.discs) {
+        if (ds.count() == 0) continue;
+        RenderObject o;
+        o.kind = RenderObject::Kind::Discs;
+        o.name = ds.name;
+        o.discs = &ds;
+        o.material = material_of(ds.material, ds.name);
+        o.object_id = ds.object_id;
+        attach_top(make_disc_points(device_, ds), {int(objects_.size()), 0, 0});
+        objects_.push_back(std::move(o));
+    }
+
     for (const InstanceSet& is : g.instances) {
         const uint32_t steps = std::max(1u, is.motion_steps);
         if (is.transforms.size() != is.prototype_ids.size() * steps)
@@ -349,6 +363,10 @@ void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* 
         h->prototype = ref.prototype;
         break;
     }
+    case RenderObject::Kind::Discs:
+        disc_hit(*o.discs, rh.prim_id, ray, rh.t, h);
+        h->material = o.material;
+        break;
     case RenderObject::Kind::Spheres: {
         const glm::vec4 s = o.spheres->xyzr[rh.prim_id];
         const glm::vec3 c(s);

@@ -4,6 +4,8 @@
 //   - sphere sets: RTC_GEOMETRY_TYPE_SPHERE_POINT in the top scene;
 //   - instance sets: one scene per prototype, one instance geometry each
 //     (motion_steps time steps). Commit order: prototypes, instances, top.
+//   - disc sets: RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT in the top scene
+//     (disc_points.h).
 // Walk tracers (object_tracer, walk_tracer.cpp) intersect one object alone.
 // Hits are rebuilt from barycentrics with error bounds (hit.h). Normals follow
 // the object's whole transform as pbrt-v4's do: vertex normals through its
@@ -43,7 +45,7 @@ struct alignas(64) HitTriangle {
 static_assert(sizeof(HitTriangle) == 64, "one cache line per triangle");
 
 struct RenderObject {
-    enum class Kind { Mesh, Spheres, Instances } kind = Kind::Mesh;
+    enum class Kind { Mesh, Spheres, Instances, Discs } kind = Kind::Mesh;
     std::string name;
     const TriangleMesh* mesh = nullptr;           // Mesh
     std::vector<glm::vec3> world_positions;       // Mesh, static: baked vertices
@@ -52,8 +54,9 @@ struct RenderObject {
     std::vector<glm::mat4> motion;                // Mesh, moving: object->world per time step
     const SphereSet* spheres = nullptr;           // Spheres
     const InstanceSet* instances = nullptr;       // Instances
+    const DiscSet* discs = nullptr;               // Discs
     std::vector<int> prototype_material;          // Instances: material per prototype
-    int material = -1;                            // Mesh / Spheres
+    int material = -1;                            // Mesh / Spheres / Discs
     uint32_t object_id = 0;
     int area_light = -1;                          // emissive static mesh -> light index
     RTCScene local = nullptr;                     // Mesh (moving or subsurface): object-space scene

@@ -216,6 +216,40 @@ struct PathStages {
         }
     }
 
+    // (a') Distant snowfall (snowfall_haze.h): a closest-hit ray crossing a
+    // haze draws one dimension for it, and may be scattered there by one of
+    // its flakes before its hit or escape; a scattered ray draws one more to
+    // pick the flake, whose surface becomes the ray's hit.
+    void scatter_in_hazes() {
+        for (int i : live) {
+            PathState& ps = paths[size_t(i)];
+            if (ps.at_exit) continue;
+            const float tmax = ps.found ? ps.hit.t : ps.ray.tmax;
+            float t_hit = tmax;
+            int chosen = -1;
+            float t0[2], t1[2];
+            for (size_t h = 0; h < fs.hazes.size(); ++h) {
+                if (fs.hazes[h].intervals(ps.ray, tmax, t0, t1) == 0) continue;
+                const float u = ps.sampler->get1d();
+                float t;
+                if (fs.hazes[h].sample_distance(ps.ray, t_hit, u, &t)) {
+                    t_hit = t;
+                    chosen = int(h);
+                }
+            }
+            if (chosen < 0) continue;
+            fs.hazes[size_t(chosen)].flake_hit(ps.ray, t_hit, ps.sampler->get1d(), &ps.hit);
+            ps.found = true;
+        }
+    }
+
+    // Transmittance of the hazes along a shadow ray.
+    float haze_transmittance(const Ray& r) const {
+        float T = 1;
+        for (const SnowfallHaze& h : fs.hazes) T *= h.transmittance(r, r.tmax);
+        return T;
+    }
+
     // (b) The paths whose ray escaped (in `escaped`) end here: each infinite
     // light's radiance and pdf for all of them at once (Light::le_pdf_many),
     // added light by light, in the order a lone path adds them.
@@ -263,7 +297,7 @@ struct PathStages {
             const glm::vec3 Le = ps.mat->emission();
             if (!is_black(Le) && glm::dot(wo, hit.ng) > 0) {
                 float w = 1;
-                const AreaLight* al = fs.object_area_light[size_t(hit.object)];
+                const AreaLight* al = hit.object >= 0 ? fs.object_area_light[size_t(hit.object)] : nullptr;
                 if (!ps.specular && al)
                     w = power_heuristic(ps.prev_pdf,
                                         fs.object_area_light_pmf[size_t(hit.object)] * al->pdf_hit(ps.prev_p, hit));
@@ -345,6 +379,7 @@ struct PathStages {
         const float light_pdf = p_select * ls.pdf;
         const float w = ls.delta ? 1.0f : power_heuristic(light_pdf, bsdf_pdf);
         ps.shadow_L = ps.beta * f * ls.L * (w / light_pdf);
+        if (!fs.hazes.empty()) ps.shadow_L *= haze_transmittance(ps.shadow);
         ps.shadow_coherent = ls.coherent;
         shadow_queue.push_back(int(&ps - paths.data()));
     }
@@ -518,6 +553,7 @@ struct PathStages {
         for (int depth = 0; !live.empty(); ++depth) {
             if (depth == 0) intersect_camera(n, camera_blocks);
             else intersect_rays();
+            if (!fs.hazes.empty()) scatter_in_hazes();
             next_live.clear();
             nee_lanes.clear();
             escaped.clear();

@@ -3,7 +3,8 @@
 // sampling, both combined by MIS with the power heuristic for every
 // non-delta light (infinite, sun, area); Russian
 // roulette from the third vertex; subsurface walks through the material hook
-// (subsurface.h).
+// (subsurface.h); distant snowfall as a medium whose scattering events are
+// flake surfaces (snowfall_haze.h), shadow rays weighted by its transmittance.
 //
 // Paths run as a wavefront (PathTracer): a batch of paths (a tile's pixels)
 // advances one bounce at a time through stages over all its live paths

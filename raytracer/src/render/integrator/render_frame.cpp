@@ -315,7 +315,13 @@ Film render_frame(const FrameJob& job) {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t n_pixels = size_t(W) * H;
 
-    std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry);
+    // Particle snowfall gets its level of detail from a perspective camera
+    // (particle_lod.h); orthographic and environment views draw every flake.
+    ParticleView view;
+    view.eye = glm::vec3(job.camera.position);
+    const bool perspective = job.camera.type == "pinhole" || job.camera.type == "thin_lens";
+    view.pixel_angle = perspective ? 2 * std::tan(float(job.camera.fov) * 0.5f) / float(H) : 0.0f;
+    std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry, &view);
     const Camera camera(job.camera, W, H);
     const Filter filter(rs.filter, float(rs.filter_radius));
     // Fewer samples than replicas: one sample each (still independent).
