@@ -32,6 +32,70 @@ TEST(Sampler, OwenScrambledSobolPairsAreZeroTwoNets) {
     }
 }
 
+// The film pair and its third coordinate (the shutter time) are one
+// Owen-scrambled 3D Sobol net: in 2^m consecutive samples every elementary
+// box of volume 2^(1−m) holds exactly 2 points (t = 1), for every pixel.
+TEST(Sampler, FilmAndShutterTimeFormAThreeDimensionalNet) {
+    for (uint32_t px : {0u, 7u, 1000u})
+        for (int m : {4, 6, 8}) {
+            const uint32_t n = 1u << m;
+            std::vector<glm::vec3> pts;
+            for (uint32_t i = 0; i < n; ++i) {
+                Sampler s(px, 3 * px + 1, i, 99);
+                const glm::vec2 xy = s.get2d();
+                pts.push_back({xy.x, xy.y, s.get_third(0)});
+                EXPECT_EQ(s.dimension(), 2u) << "get_third draws no dimension";
+            }
+            for (int a = 0; a <= m - 1; ++a)
+                for (int b = 0; a + b <= m - 1; ++b) {
+                    const int c = m - 1 - a - b;
+                    std::vector<int> count(size_t(1) << (m - 1), 0);
+                    for (const glm::vec3& p : pts)
+                        ++count[(size_t(p.x * (1 << a)) << (b + c)) | (size_t(p.y * (1 << b)) << c) | size_t(p.z * (1 << c))];
+                    for (int k : count) ASSERT_EQ(k, 2) << "pixel " << px << " m " << m << " box 2^-" << a << " x 2^-" << b << " x 2^-" << c;
+                }
+        }
+}
+
+// What that buys: a disc of radius 0.5 px streaking 4 px across a pixel
+// during the shutter covers exactly πr²/4 of its pixel-time. In (x, t) its
+// coverage is a diagonal band, which the joint (x, y, t) net samples evenly:
+// over 4000 pixels at 64 samples the estimate's mean squared error is well
+// below that of a time from its own padded dimension (measured: 0.39×; for
+// a disc of radius 0.05 px, far smaller than a stratum, both are alike);
+// both are unbiased.
+TEST(Sampler, JointShutterTimeConvergesFasterOnAStreak) {
+    const double r = 0.5, travel = 4, exact = 3.14159265358979 * r * r / travel;
+    double se_joint = 0, se_padded = 0, sum_joint = 0, sum_padded = 0;
+    const int pixels = 4000, spp = 64;
+    for (int p = 0; p < pixels; ++p) {
+        int hit_joint = 0, hit_padded = 0;
+        for (int i = 0; i < spp; ++i) {
+            Sampler s(uint32_t(p % 64), uint32_t(p / 64), uint32_t(i), 5);
+            const glm::vec2 xy = s.get2d();
+            const float t_joint = s.get_third(0);
+            s.skip(2);  // the lens
+            const float t_padded = s.get1d();
+            auto covered = [&](float t) {
+                const double cx = 0.5 - travel / 2 + travel * t, dx = xy.x - cx, dy = xy.y - 0.5;
+                return dx * dx + dy * dy < r * r;
+            };
+            hit_joint += covered(t_joint);
+            hit_padded += covered(t_padded);
+        }
+        const double ej = double(hit_joint) / spp - exact, ep = double(hit_padded) / spp - exact;
+        se_joint += ej * ej;
+        se_padded += ep * ep;
+        sum_joint += ej;
+        sum_padded += ep;
+    }
+    const double mse_joint = se_joint / pixels, mse_padded = se_padded / pixels;
+    EXPECT_LT(mse_joint, 0.6 * mse_padded) << "MSE joint " << mse_joint << " padded " << mse_padded;
+    // Unbiased: the mean error is within 4 standard errors of 0.
+    EXPECT_LT(std::abs(sum_joint / pixels), 4 * std::sqrt(mse_joint / pixels));
+    EXPECT_LT(std::abs(sum_padded / pixels), 4 * std::sqrt(mse_padded / pixels));
+}
+
 TEST(Sampler, DeterministicAndDecorrelatedAcrossPixels) {
     Sampler a(10, 20, 7, 1), b(10, 20, 7, 1), c(11, 20, 7, 1);
     for (int i = 0; i < 50; ++i) {

@@ -2,7 +2,8 @@
 // pixel's samples run in order in one task and its random numbers depend
 // only on (pixel, sample, seed), so the film is bit-identical for any thread
 // count. Camera samples use filter importance sampling (filter.h): every
-// sample has weight 1, so a pixel is a plain mean of its samples.
+// sample has weight 1, so a pixel is a plain mean of its samples. The shutter
+// time is stratified jointly with the film position (Sampler::get_third).
 // A tile runs its sample passes over all its pixels, each pass one batch of
 // 256 paths for the wavefront path tracer (integrator.h): lanes are the
 // pixels block by block, so the camera rays of each 4×4 pixel block are
@@ -458,9 +459,13 @@ Film render_frame(const FrameJob& job) {
                 glm::vec2 lens(0.5f);
                 if (camera.has_lens()) lens = sampler.get2d();
                 else sampler.skip(2);
+                // The shutter time: the film pair's third Sobol coordinate, so
+                // a pixel's samples are stratified in (x, y, time) together
+                // (small moving flakes: their streaks converge faster); its
+                // own dimension is kept so later dimensions stay where they were.
                 float time = 0;
-                if (camera.has_motion()) time = sampler.get1d();
-                else sampler.skip(1);
+                if (camera.has_motion()) time = sampler.get_third(0);
+                sampler.skip(1);
                 w.camera_rays[lane] =
                     camera.generate(glm::vec2(x0 + slot % kTile + 0.5f, y0 + slot / kTile + 0.5f) + off, lens, time);
             }

@@ -59,6 +59,11 @@ inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
 inline uint32_t sobol0(uint32_t i) { return reverse_bits(i); }
 uint32_t sobol1(uint32_t i);
 
+// The third Sobol dimension (primitive polynomial x² + x + 1, m = 1, 3):
+// with sobol0 and sobol1 a (1, 3)-sequence, so every 2^m consecutive points
+// form a (1, m, 3)-net.
+uint32_t sobol2(uint32_t i);
+
 // reverse_bits(sobol1(i)), from byte-indexed tables of reversed direction vectors.
 struct Sobol1ReversedTables { uint32_t t[4][256]; };
 extern const Sobol1ReversedTables kSobol1Reversed;
@@ -111,6 +116,18 @@ public:
         const uint32_t h2 = uint32_t(mix64(h));
         return {to_unit(reverse_bits(lk_permutation(idx, uint32_t(h >> 32)))),
                 to_unit(reverse_bits(lk_permutation(sobol1_reversed(idx), h2)))};
+    }
+    // The third coordinate of the 3D point whose first two are the get2d()
+    // drawn at `pair_dimension` (the same shuffled index, scrambled with its
+    // own seed): a pixel's samples are then stratified jointly in (x, y, this),
+    // e.g. film position and shutter time, so a small moving object's coverage
+    // of a pixel converges faster than with a padded, independent dimension.
+    // Draws no dimension.
+    float get_third(uint32_t pair_dimension) const {
+        using namespace sobol;
+        const uint64_t h = dimension_hash(pair_dimension);
+        const uint32_t idx = reverse_bits(lk_permutation(index_reversed_, uint32_t(h)));
+        return to_unit(nested_uniform_scramble(sobol2(idx), uint32_t(mix64(h ^ 0x7468697264ull))));  // "third"
     }
     // Consumes n dimensions whose values the caller does not need (a pinhole
     // camera's lens sample): later dimensions keep their values, unpaid for.
