@@ -84,9 +84,29 @@ TEST(Generator, IsAnimatedAndEmitsSnowTerrainAndParticles) {
     double depth_max = 0;
     for (float d : snow.attributes[0].data) depth_max = std::max(depth_max, double(d));
     EXPECT_GT(depth_max, 0.0) << "no snow after one second";
-    ASSERT_EQ(o.points.size(), 1u);
-    EXPECT_GT(o.points[0].xyzr.size(), 1000u);
-    for (const auto& p : o.points[0].xyzr) ASSERT_GT(p.w, 0.0f);
+    // The live particles are flake instances (particle_flakes.h), two motion samples each.
+    EXPECT_TRUE(o.points.empty());
+    ASSERT_EQ(o.instances.size(), 1u);
+    const plugin::OutInstances& flakes = o.instances[0];
+    EXPECT_GT(flakes.prototype_ids.size(), 1000u);
+    ASSERT_EQ(flakes.motion_steps, 2u);
+    ASSERT_EQ(flakes.transforms.size(), flakes.prototype_ids.size() * 24);
+    for (uint32_t id : flakes.prototype_ids) ASSERT_LT(id, o.prototypes.size());
+    ASSERT_EQ(o.media.size(), 1u);
+    EXPECT_EQ(o.media[0].prototype_discs.size(), 4 * o.prototypes.size());
+    // The spheres remain on request.
+    std::vector<snowfx_param_value> spheres = small_params();
+    snowfx_param_value look{};
+    look.struct_size = sizeof look;
+    look.name = "particle_look";
+    look.type = SNOWFX_PARAM_ENUM;
+    look.string = "spheres";
+    spheres.push_back(look);
+    clear_accumulation_cache();
+    const plugin::Output os = generate(spheres, 24);
+    ASSERT_EQ(os.points.size(), 1u);
+    EXPECT_EQ(os.points[0].xyzr.size(), flakes.prototype_ids.size());
+    for (const auto& p : os.points[0].xyzr) ASSERT_GT(p.w, 0.0f);
 }
 
 TEST(Generator, SnowMeshIsClosedAndConsistentlyOriented) {
@@ -137,8 +157,8 @@ TEST(Generator, AFrameComputedAloneEqualsTheSameFrameOfAFullRun) {
     const plugin::Output replayed = generate(small_params(), 8);   // ... so this replays from zero
     EXPECT_TRUE(mesh(sequential, "snow").positions == mesh(alone, "snow").positions);
     EXPECT_TRUE(mesh(sequential, "snow").positions == mesh(replayed, "snow").positions);
-    EXPECT_TRUE(sequential.points[0].xyzr == alone.points[0].xyzr);
-    EXPECT_TRUE(sequential.points[0].xyzr == replayed.points[0].xyzr);
+    EXPECT_TRUE(sequential.instances[0].transforms == alone.instances[0].transforms);
+    EXPECT_TRUE(sequential.instances[0].transforms == replayed.instances[0].transforms);
     const plugin::Output later = generate(small_params(), 9);
     EXPECT_FALSE(mesh(later, "snow").positions == mesh(alone, "snow").positions) << "frames do not change";
 }

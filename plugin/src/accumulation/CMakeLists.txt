@@ -1,1 +1,1 @@
-snowfx_plugin_area(accumulation DEPS abi core)
+snowfx_plugin_area(accumulation DEPS abi core flakes)

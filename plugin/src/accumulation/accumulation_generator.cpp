@@ -31,14 +31,16 @@
 //   resolution         heightfield nodes per side (256)
 //   terrain_size, terrain_height, terrain_frequency, terrain_octaves: Perlin fBm hills
 //   color_frequency, color_octaves, color_low, color_high: terrain colour (separate octaves)
-//   particles_output   bool, emit the live particles as points (true); particle_radius m (0.006)
+//   particles_output   bool, emit the live particles (true); particle_look flakes|spheres (flakes:
+//                      snowflake instances, particle_flakes.h); particle_radius m (0.006), half a flake's size
 //   mesh_bias          m, snow mesh sunk into the ground so bare ground shows the terrain (0.002)
 // Outputs: mesh "snow" (closed; "snow_depth", "whiteness"), mesh "terrain"
-// (perlin only; "color"), points "falling_snow", stats.
+// (perlin only; "color"), instances (or points) "falling_snow", stats.
 #include "accumulation/accumulation_generator.h"
 #include "abi/param_defs.h"
 
 #include "accumulation/meshing.h"
+#include "accumulation/particle_flakes.h"
 #include "accumulation/simulation.h"
 #include "accumulation/terrain.h"
 
@@ -99,8 +101,10 @@ std::vector<ParamDef> param_table() {
         num("color_octaves", I, 3, 1, 16, "", "Octaves of the colour noise (separate from height)."),
         vec("color_low", {0.10, 0.13, 0.06}, "", "Terrain colour at one end of the noise (linear Rec.709)."),
         vec("color_high", {0.22, 0.18, 0.11}, "", "Terrain colour at the other end."),
-        num("particles_output", B, 1, 0, 1, "", "Emit the live particles as points."),
-        num("particle_radius", F, 0.006, 0, kInf, "m", "Mean radius of a particle sphere."),
+        num("particles_output", B, 1, 0, 1, "", "Emit the live particles."),
+        choice("particle_look", "flakes", "flakes|spheres",
+               "Live particles as snowflake instances (crystals and aggregates, motion-blurred) or as spheres."),
+        num("particle_radius", F, 0.006, 0, kInf, "m", "Half the mean flake size (or the mean sphere radius)."),
         num("mesh_bias", F, 0.002, 0, kInf, "m", "Snow mesh sunk into the ground so bare ground shows."),
     };
 }
@@ -241,9 +245,16 @@ void run(const plugin::Context& ctx, const plugin::Params& p, plugin::Output& ou
     if (!from_meshes) {
         out.meshes.push_back(terrain_mesh(f, terrain_colors(terrain, f, ctx.seed()), settings.hits_to_white));
     }
-    if (p.get_bool("particles_output"))
+    if (p.get_bool("particles_output") && p.get_string("particle_look") == "spheres")
         out.points.push_back(particle_points(sim.particles().pool(), p.get_float("particle_radius"), ctx.seed(),
                                              sim.steps_done()));
+    if (p.get_bool("particles_output") && p.get_string("particle_look") == "flakes") {
+        ParticleFlakeSettings look;
+        look.radius = p.get_float("particle_radius");
+        look.shutter = ctx.shutter();
+        look.seed = ctx.seed();
+        append_particle_flakes(sim.particles().pool(), look, &ctx, out);
+    }
     double max_depth = 0;
     for (size_t k = 0; k < f.size(); ++k) max_depth = std::max(max_depth, f.depth(k));
     const double area = (f.x1() - f.x0()) * (f.z1() - f.z0());
