@@ -2,7 +2,8 @@
 // pixel's samples run in order in one task and its random numbers depend
 // only on (pixel, sample, seed), so the film is bit-identical for any thread
 // count. Camera samples use filter importance sampling (filter.h): every
-// sample has weight 1, so a pixel is a plain mean of its samples.
+// sample has weight 1, so a pixel is a plain mean of its samples. The shutter
+// time is stratified jointly with the film position (Sampler::get_third).
 // A tile runs its sample passes over all its pixels, each pass one batch of
 // 256 paths for the wavefront path tracer (integrator.h): lanes are the
 // pixels block by block, so the camera rays of each 4×4 pixel block are
@@ -321,7 +322,13 @@ Film render_frame(const FrameJob& job) {
     const auto t0 = std::chrono::steady_clock::now();
     const size_t n_pixels = size_t(W) * H;
 
-    std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry);
+    // Particle snowfall gets its level of detail from a perspective camera
+    // (particle_lod.h); orthographic and environment views draw every flake.
+    ParticleView view;
+    view.eye = glm::vec3(job.camera.position);
+    const bool perspective = job.camera.type == "pinhole" || job.camera.type == "thin_lens";
+    view.pixel_angle = perspective ? 2 * std::tan(float(job.camera.fov) * 0.5f) / float(H) : 0.0f;
+    std::unique_ptr<FrameScene> fs = build_frame_scene(*job.scene, *job.geometry, &view);
     const Camera camera(job.camera, W, H);
     const Filter filter(rs.filter, float(rs.filter_radius));
     // Fewer samples than replicas: one sample each (still independent).
@@ -461,9 +468,13 @@ Film render_frame(const FrameJob& job) {
                 glm::vec2 lens(0.5f);
                 if (camera.has_lens()) lens = sampler.get2d();
                 else sampler.skip(2);
+                // The shutter time: the film pair's third Sobol coordinate, so
+                // a pixel's samples are stratified in (x, y, time) together
+                // (small moving flakes: their streaks converge faster); its
+                // own dimension is kept so later dimensions stay where they were.
                 float time = 0;
-                if (camera.has_motion()) time = sampler.get1d();
-                else sampler.skip(1);
+                if (camera.has_motion()) time = sampler.get_third(0);
+                sampler.skip(1);
                 w.camera_rays[lane] =
                     camera.generate(glm::vec2(x0 + slot % kTile + 0.5f, y0 + slot / kTile + 0.5f) + off, lens, time);
             }
