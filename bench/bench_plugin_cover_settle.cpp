@@ -1,16 +1,26 @@
-// Benchmark (issue 5): angle-of-repose stability on the scanned meshes of
-// scenes/dragon.json and scenes/bunny.json (same transforms and cover
-// parameters): time of each cover stage, the deepest vertical snow depth,
-// mass bookkeeping, and the edges where slid snow stands steeper than repose.
+// Benchmark (issues 5 and 25): the cover of scenes/dragon.json and
+// scenes/bunny.json (same transforms and cover parameters; the ground a
+// target of the same generator, graded), with and without stability: time of
+// the whole cover (resampling, occlusion, stability, cohesion) and of the
+// same run on one thread, peak memory, the mass balance (deposited =
+// retained + landed + left), the snow under a blocked sky, the cover mesh's
+// edges, the deepest vertical snow depth, and the edges where slid snow
+// stands steeper than repose.
 //
 //   bench_plugin_cover_settle [dragon|bunny ...]   (default: both)
 //
-// Vertical depth is thickness / cos(tilt) on faces that can hold snow (tilt
-// below repose - 5 deg), where slid snow comes to rest.
+// Snow under a blocked sky: mass on upward-facing samples whose whole fall
+// cone is blocked (exposure 0), farther than one sample spacing from every
+// open sample (the drip line). Vertical depth is thickness / cos(tilt) on
+// faces that can hold snow (tilt below repose - 5 deg).
 // Needs assets/ (run scripts/fetch-assets.sh).
 #include "core/mesh.h"
 #include "scan_input.h"
+#include "cover/cover_mesh.h"
 #include "cover/coverage.h"
+
+#include <sys/resource.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +28,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 
 using namespace snowfx::plugin;
 using snowfx::bench::read_ascii_ply;
@@ -30,7 +41,7 @@ InputMesh ground_plane(float size) {
     m.name = "ground";
     m.positions = {{-size / 2, 0, -size / 2}, {size / 2, 0, -size / 2}, {-size / 2, 0, size / 2}, {size / 2, 0, size / 2}};
     m.indices = {0, 2, 1, 1, 2, 3};
-    m.flags = SNOWFX_MESH_OCCLUDER;
+    m.flags = SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER;
     m.normals = core::vertex_normals(m.positions, m.indices);
     return m;
 }
@@ -60,6 +71,59 @@ size_t unstable_edges(const cover::CoveredSurface& c, double repose, double spac
     return bad;
 }
 
+// Mass (kg) on samples under a fully blocked fall cone, beyond one spacing
+// from every open sample (a hash grid of the open samples, cells of a spacing).
+double blocked_sky_kg(const cover::Coverage& cov, double density) {
+    const double h = cov.sample_spacing;
+    auto cell = [h](const glm::vec3& p) {
+        return glm::ivec3(int(std::floor(p.x / h)), int(std::floor(p.y / h)), int(std::floor(p.z / h)));
+    };
+    auto key = [](glm::ivec3 c) { return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) | (uint32_t(c.z) & 0x1fffff); };
+    std::unordered_multimap<uint64_t, glm::vec3> open;
+    for (const auto& c : cov.surfaces)
+        for (size_t v = 0; v < c.positions.size(); ++v)
+            if (c.exposure[v] > 0) open.emplace(key(cell(c.positions[v])), c.positions[v]);
+    double kg = 0;
+    for (const auto& c : cov.surfaces)
+        for (size_t v = 0; v < c.positions.size(); ++v) {
+            if (c.exposure[v] > 0 || c.support[v].y < 0.05f || !(c.thickness[v] > 0)) continue;
+            bool near = false;
+            const glm::ivec3 k = cell(c.positions[v]);
+            for (int dz = -1; dz <= 1 && !near; ++dz)
+                for (int dy = -1; dy <= 1 && !near; ++dy)
+                    for (int dx = -1; dx <= 1 && !near; ++dx) {
+                        auto r = open.equal_range(key(k + glm::ivec3(dx, dy, dz)));
+                        for (auto it = r.first; it != r.second && !near; ++it)
+                            near = glm::length(it->second - c.positions[v]) <= h;
+                    }
+            if (!near) kg += c.thickness[v] * c.area[v] * density;
+        }
+    return kg;
+}
+
+// Edges of the cover meshes without a twin, or used twice in one direction,
+// and zero-area triangles.
+void mesh_defects(const cover::Coverage& cov, double depth, size_t& open, size_t& doubled, size_t& zero) {
+    open = doubled = zero = 0;
+    for (const auto& c : cov.surfaces) {
+        const OutMesh m = cover::closed_cover_mesh(c, 1e-2 * depth);
+        std::unordered_map<uint64_t, int> directed;
+        for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+            const uint32_t* t = &m.indices[f];
+            for (int e = 0; e < 3; ++e) directed[(uint64_t(t[e]) << 32) | t[(e + 1) % 3]]++;
+            const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], d = m.positions[t[2]];
+            zero += !(glm::length(glm::cross(b - a, d - a)) > 0);
+        }
+        for (const auto& [k, n] : directed) doubled += n > 1, open += directed.count((k << 32) | (k >> 32)) == 0;
+    }
+}
+
+double peak_rss_mb() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;
+}
+
 int run(const std::string& which) {
     const bool dragon = which == "dragon";
     const std::string path = std::string(SNOWFX_ASSETS_DIR) +
@@ -83,8 +147,16 @@ int run(const std::string& which) {
     s.sample_spacing = dragon ? 0.012 : 0.01;
     s.rays = 24;
     s.spread_deg = 8;
+    s.far_spacing = dragon ? 0.15 : 0.1;  // as in the scenes
     for (bool stability : {false, true}) {
         s.stability = stability;
+        double one_thread_s = 0;
+        {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+            auto t1 = std::chrono::steady_clock::now();
+            cover::compute_coverage(scene, s, nullptr);
+            one_thread_s = seconds_since(t1);
+        }
         auto t0 = std::chrono::steady_clock::now();
         auto cov = cover::compute_coverage(scene, s, nullptr);
         const double total_s = seconds_since(t0);
@@ -101,13 +173,20 @@ int run(const std::string& which) {
         }
         double worst = 0;
         const size_t steep = unstable_edges(c, s.repose_deg, cov.sample_spacing, worst);
-        const double err = cov.mass_deposited_kg - cov.mass_retained_kg - cov.mass_lost_kg;
-        std::printf("%s stability %-3s: %zu samples, %.1f s (deploy incl.), max vertical depth %.3f m at (%.3f %.3f %.3f), "
-                    "max thickness %.3f m, %zu holding vertices deeper than 5 h0; deposited %.4f kg, retained %.4f, "
-                    "lost %.4f, imbalance %.2e relative; %zu holding edges with slid snow above the repose line (largest excess %.4f m)\n",
-                    which.c_str(), stability ? "on" : "off", c.positions.size(), total_s, deepest, c.positions[at].x,
-                    c.positions[at].y, c.positions[at].z, deepest_thick, over5, cov.mass_deposited_kg,
-                    cov.mass_retained_kg, cov.mass_lost_kg, err / cov.mass_deposited_kg, steep, worst);
+        const double err = cov.mass_deposited_kg - cov.mass_retained_kg - cov.mass_landed_kg - cov.mass_left_kg;
+        size_t open = 0, doubled = 0, zero = 0;
+        mesh_defects(cov, s.depth, open, doubled, zero);
+        size_t samples = 0;
+        for (const auto& x : cov.surfaces) samples += x.positions.size();
+        std::printf("%s stability %-3s: %zu samples (%zu on the %s), cover %.2f s (%.2f s on 1 thread, x%.2f), peak RSS %.0f MB; "
+                    "deposited %.4f kg = retained %.4f + landed %.4f + left %.4f (error %.1e relative); "
+                    "snow under a blocked sky %.5f kg; cover mesh: %zu open edges, %zu used twice in one direction, %zu zero-area "
+                    "triangles; max vertical depth %.3f m at (%.3f %.3f %.3f), max thickness %.3f m, %zu holding vertices "
+                    "deeper than 5 h0; %zu holding edges with slid snow above the repose line (largest excess %.4f m)\n",
+                    which.c_str(), stability ? "on" : "off", samples, c.positions.size(), which.c_str(), total_s, one_thread_s,
+                    one_thread_s / total_s, peak_rss_mb(), cov.mass_deposited_kg, cov.mass_retained_kg, cov.mass_landed_kg,
+                    cov.mass_left_kg, std::abs(err) / cov.mass_deposited_kg, blocked_sky_kg(cov, s.density), open, doubled, zero,
+                    deepest, c.positions[at].x, c.positions[at].y, c.positions[at].z, deepest_thick, over5, steep, worst);
         std::fflush(stdout);
     }
     return 0;

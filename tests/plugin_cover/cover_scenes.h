@@ -63,9 +63,13 @@ double mean_over(const plugin::cover::CoveredSurface& c, const std::vector<doubl
 }
 
 // Vertical fall, one ray (no penumbra), stability on with the fluffy repose
-// angle and a 10 % dusting: the settling tests' cover of depth h0.
+// angle and a 10 % dusting: the settling tests' cover of depth h0. These
+// tests look at the settled snow itself, so cohesion (which smooths it at the
+// depth scale afterwards, cohesion.cpp) is off.
 inline plugin::cover::CoverSettings settling_settings(double h0, double spacing) {
     plugin::cover::CoverSettings s;
+    s.cohesion = 0;
+    s.patch_thickness = 0;
     s.depth = h0;
     s.spread_deg = 0;
     s.rays = 1;

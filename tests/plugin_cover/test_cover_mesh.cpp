@@ -23,6 +23,7 @@ CoverSettings base(double depth = 0.1) {
     s.spread_deg = 10;
     s.rays = 32;
     s.sample_spacing = 0.04 * (depth / 0.1);  // scales with the scene in the scale test
+    s.patch_thickness = 0.01 * (depth / 0.1); // (an optical length, absolute by default: scaled here too)
     return s;
 }
 }  // namespace
@@ -47,15 +48,23 @@ TEST(CoverMesh, IsWatertightOrientedAndHoldsTheCoveredVolume) {
     }
     // The prism volume equals sum(thickness * area) up to the dropped thin edge
     // and the curvature of the offset (a few percent here).
-    EXPECT_NEAR(volume, cov.mass_retained_kg / 100.0, 0.05 * cov.mass_retained_kg / 100.0);
+    EXPECT_NEAR(volume, cov.mass_on_targets_kg() / 100.0, 0.05 * cov.mass_on_targets_kg() / 100.0);
 }
 
+// Two runs: the settled snow without cohesion (its resting place is only
+// defined to within the repose tolerance, see below), and cohesion (the
+// smoothing and the patches) without stability, where every sample scales.
 TEST(CoverMesh, ScalingSceneAndDepthScalesTheResult) {
     const float k = 3.0f;
-    auto a = compute_coverage(lantern_like(1), base(0.1), nullptr);
-    auto b = compute_coverage(lantern_like(k), base(0.1 * k), nullptr);
+    for (bool stability : {true, false}) {
+    SCOPED_TRACE(stability ? "stability, no cohesion" : "cohesion, no stability");
+    CoverSettings sa = base(0.1), sb = base(0.1 * k);
+    sa.stability = sb.stability = stability;
+    if (stability) sa.cohesion = sb.cohesion = 0;
+    auto a = compute_coverage(lantern_like(1), sa, nullptr);
+    auto b = compute_coverage(lantern_like(k), sb, nullptr);
     ASSERT_EQ(a.surfaces.size(), b.surfaces.size());
-    EXPECT_NEAR(b.mass_retained_kg, a.mass_retained_kg * k * k * k, 1e-3 * b.mass_retained_kg);
+    EXPECT_NEAR(b.mass_on_targets_kg(), a.mass_on_targets_kg() * k * k * k, 1e-3 * b.mass_on_targets_kg());
     for (size_t i = 0; i < a.surfaces.size(); ++i) {
         ASSERT_EQ(a.surfaces[i].positions.size(), b.surfaces[i].positions.size()) << "same resampling";
         // Samples exactly on a contact line (the post standing on the ground) may go
@@ -68,13 +77,17 @@ TEST(CoverMesh, ScalingSceneAndDepthScalesTheResult) {
         for (size_t v = 0; v < n; ++v) {
             const auto &sa = a.surfaces[i], &sb = b.surfaces[i];
             const double diff = std::abs(sb.thickness[v] - k * sa.thickness[v]);
-            if (sa.thickness[v] > sa.deposit[v] * (1 + 1e-6) || sb.thickness[v] > sb.deposit[v] * (1 + 1e-6)) {
+            // (Loose snow that moved on from a vertex leaves an order-dependent rest too.)
+            const bool moved = stability && (std::abs(sa.thickness[v] - sa.deposit[v]) > 1e-6 * sa.deposit[v] ||
+                                             std::abs(sb.thickness[v] - sb.deposit[v]) > 1e-6 * sb.deposit[v]);
+            if (moved || sa.thickness[v] > sa.deposit[v] * (1 + 1e-6) || sb.thickness[v] > sb.deposit[v] * (1 + 1e-6)) {
                 EXPECT_LT(diff, settled_tol) << sa.name << " vertex " << v;
             } else {
                 off += diff > 1e-4 * k * 0.1;
             }
         }
         EXPECT_LT(double(off), 0.005 * double(n)) << a.surfaces[i].name << ": " << off << " of " << n;
+    }
     }
 }
 

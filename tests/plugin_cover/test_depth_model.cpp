@@ -34,7 +34,7 @@ TEST(CoverDepth, FlatPlaneGetsDepthAndVolume) {
         auto mesh = plugin::cover::closed_cover_mesh(c, 1e-6);
         auto report = plugin::core::check_closed_mesh(mesh.positions, mesh.indices);
         EXPECT_NEAR(report.volume, 0.1 * 16.0, 0.01 * 0.1 * 16.0) << "volume = h0 * area within 1 %";
-        EXPECT_NEAR(cov.mass_retained_kg, 100 * 0.1 * 16.0, 0.01 * 160);
+        EXPECT_NEAR(cov.mass_on_targets_kg(), 100 * 0.1 * 16.0, 0.01 * 160);
         EXPECT_NEAR(cov.horizontal_area_m2, 16.0, 1e-3);
         // Every snow_depth value is the local thickness: h0 everywhere on an open plane.
         for (float d : mesh.attributes[0].data) EXPECT_NEAR(d, 0.1, 1e-3);
@@ -53,7 +53,7 @@ TEST(CoverDepth, TiltedPlanesFollowTheCosineLawWithoutStability) {
             // tolerance from the stratified estimate's spread over samples (measured < 0.5 %).
             EXPECT_NEAR(mean_over(c, c.thickness, all), expect, spread == 0 ? 1e-6 : 0.01 * 0.1);
             // Vertical depth (thickness / cos) stays h0: mass per horizontal area is constant.
-            EXPECT_NEAR(cov.mass_retained_kg / cov.horizontal_area_m2, 100 * 0.1, spread == 0 ? 1e-4 : 0.15);
+            EXPECT_NEAR(cov.mass_on_targets_kg() / cov.horizontal_area_m2, 100 * 0.1, spread == 0 ? 1e-4 : 0.15);
         }
 }
 
@@ -68,7 +68,7 @@ TEST(CoverDepth, RetentionFallsPastTheReposeAngle) {
             s.repose_deg = repose;
             s.dusting = 0.1;
             auto cov = compute_coverage(scene, s, nullptr);
-            const double retained = cov.mass_retained_kg / cov.mass_deposited_kg;
+            const double retained = cov.mass_on_targets_kg() / cov.mass_deposited_kg;
             // (Away from the two break angles, where float normals decide either way.)
             if (deg < repose - 5.5) {
                 EXPECT_NEAR(retained, 1.0, 1e-9) << deg;
@@ -79,7 +79,7 @@ TEST(CoverDepth, RetentionFallsPastTheReposeAngle) {
             EXPECT_LE(retained, previous + 1e-12) << "monotone in the tilt";
             previous = retained;
             // Nothing below catches what slides off an isolated slope: it is lost, and accounted for.
-            EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
+            EXPECT_NEAR(cov.mass_on_targets_kg() + cov.mass_left_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
         }
     }
 }
@@ -92,10 +92,11 @@ TEST(CoverDepth, StabilityConservesMassAndDropsRoofSnowOnTheGround) {
     std::vector<InputMesh> scene = {plane(6, 6), roof};
     CoverSettings s = settings(0.1, 5, true);
     s.sample_spacing = 0.05;
+    s.cohesion = 0;  // the settled pile itself (cohesion smooths it afterwards: test_cohesion.cpp)
     auto cov = compute_coverage(scene, s, nullptr);
     ASSERT_EQ(cov.surfaces.size(), 2u);
-    EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
-    EXPECT_LT(cov.mass_lost_kg, 1e-9) << "all roof snow lands on the ground";
+    EXPECT_NEAR(cov.mass_on_targets_kg() + cov.mass_left_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
+    EXPECT_LT(cov.mass_left_kg, 1e-9) << "all roof snow lands on the ground";
     const auto& ground = cov.surfaces[0];
     const auto& roof_c = cov.surfaces[1];
     double roof_deposit = plugin::cover::surface_mass(roof_c, roof_c.deposit, s.density);

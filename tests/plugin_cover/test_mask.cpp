@@ -19,14 +19,22 @@ InputMesh masked_plane(int components) {
 }
 }  // namespace
 
+// With cohesion (the default) the snow's edge at the painted boundary is
+// rounded over the smoothing length L = cohesion * depth (screened Poisson:
+// its influence decays as exp(-d / L)), so full depth is expected 3 L farther
+// in, within 1 %; without it, exactly. No snow ever crosses into black.
 TEST(CoverMask, NoSnowInBlackBeyondTheFeatherRadius) {
     for (int comps : {1, 3})
-        for (double feather : {0.0, 0.3}) {
-            SCOPED_TRACE(std::to_string(comps) + " components, feather " + std::to_string(feather));
+        for (double feather : {0.0, 0.3})
+            for (double cohesion : {0.0, 0.5}) {
+            SCOPED_TRACE(std::to_string(comps) + " components, feather " + std::to_string(feather) + ", cohesion " +
+                         std::to_string(cohesion));
             CoverSettings s;
             s.spread_deg = 0;
             s.mask_feather = feather;
             s.sample_spacing = 0.05;
+            s.cohesion = cohesion;
+            const double rounded = 3 * cohesion * s.depth;
             std::vector<InputMesh> scene = {masked_plane(comps)};
             auto cov = compute_coverage(scene, s, nullptr);
             const auto& c = cov.surfaces[0];
@@ -38,15 +46,15 @@ TEST(CoverMask, NoSnowInBlackBeyondTheFeatherRadius) {
                     EXPECT_EQ(c.thickness[v], 0.0) << x;
                     ++black;
                 }
-                if (x > feather + cell) {
-                    EXPECT_NEAR(c.thickness[v], s.depth, 1e-6) << x;
+                if (x > feather + cell + rounded) {
+                    EXPECT_NEAR(c.thickness[v], s.depth, cohesion > 0 ? 0.01 * s.depth : 1e-6) << x;
                     ++white;
                 }
             }
             EXPECT_GT(black, 100);
             EXPECT_GT(white, 100);
             // Half the plane is painted out: about half the mass.
-            EXPECT_NEAR(cov.mass_retained_kg, 0.5 * 100 * 0.1 * 16, 0.05 * 80);
+            EXPECT_NEAR(cov.mass_on_targets_kg(), 0.5 * 100 * 0.1 * 16, 0.05 * 80);
         }
 }
 

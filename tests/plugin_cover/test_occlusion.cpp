@@ -45,6 +45,7 @@ TEST(CoverOcclusion, NoSnowUnderAPlateWithAVerticalFall) {
     s.depth = 0.1;
     s.spread_deg = 0;
     s.sample_spacing = 0.05;
+    s.cohesion = 0;  // the deposit alone (cohesion rounds the cap near the rim: test_cohesion.cpp)
     auto cov = compute_coverage(table_scene(1.0f), s, nullptr);
     const auto& ground = cov.surfaces[0];
     const auto& plate = cov.surfaces[1];

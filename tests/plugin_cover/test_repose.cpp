@@ -93,8 +93,8 @@ TEST(CoverRepose, SlopeSweepOntoAnApronStaysBounded) {
         CoverSettings cs = settings(spacing);
         auto cov = compute_coverage(scene, cs, nullptr);
         ASSERT_EQ(cov.surfaces.size(), 2u);
-        EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
-        EXPECT_LT(cov.mass_lost_kg, 1e-9 * cov.mass_deposited_kg) << "the apron catches everything";
+        EXPECT_NEAR(cov.mass_on_targets_kg() + cov.mass_left_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
+        EXPECT_LT(cov.mass_left_kg, 1e-9 * cov.mass_deposited_kg) << "the apron catches everything";
         const auto& ground = cov.surfaces[0];
         const auto& slope = cov.surfaces[1];
         const double slid = plugin::cover::surface_mass(slope, slope.deposit, cs.density) -
@@ -126,8 +126,8 @@ TEST(CoverRepose, PyramidShedsIntoABoundedRing) {
     CoverSettings cs = settings(spacing);
     auto cov = compute_coverage(scene, cs, nullptr);
     ASSERT_EQ(cov.surfaces.size(), 2u);
-    EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
-    EXPECT_LT(cov.mass_lost_kg, 1e-9 * cov.mass_deposited_kg);
+    EXPECT_NEAR(cov.mass_on_targets_kg() + cov.mass_left_kg, cov.mass_deposited_kg, 1e-6 * cov.mass_deposited_kg);
+    EXPECT_LT(cov.mass_left_kg, 1e-9 * cov.mass_deposited_kg);
     const auto& ground = cov.surfaces[0];
     const auto& pyr = cov.surfaces[1];
     const double slid = plugin::cover::surface_mass(pyr, pyr.deposit, cs.density) -
@@ -173,10 +173,12 @@ TEST(CoverRepose, PointDepositSettlesIntoAReposeCone) {
             if (glm::length(c.positions[v]) < glm::length(c.positions[centre])) centre = v;
         // The mass of a repose cone of base radius R: rho * pi R^3 s / 3.
         const double M = cs.density * M_PI * R * R * R * s / 3.0;
+        c.exposure.assign(c.positions.size(), 1.0f);  // open sky (the settling needs it; no occlusion pass here)
         std::vector<std::vector<double>> loose(1, std::vector<double>(c.positions.size(), 0.0));
         loose[0][centre] = M;
-        const double lost = plugin::cover::settle_loose_snow(surfaces, rays, cs, used, 2.0, loose, nullptr);
-        EXPECT_EQ(lost, 0.0);
+        const auto settled = plugin::cover::settle_loose_snow(surfaces, rays, cs, used, 2.0, loose, nullptr);
+        EXPECT_EQ(settled.left_kg, 0.0);
+        EXPECT_EQ(settled.landed_kg, 0.0);
         EXPECT_NEAR(plugin::cover::surface_mass(c, c.thickness, cs.density), M, 1e-9 * M) << "mass conserved";
         // Flank: fit top height against horizontal distance r from the centre, per
         // 45-degree sector, over the middle of the flank (away from apex and toe).

@@ -15,7 +15,8 @@
 //     all touch a shedding vertex, which no rule could relax.)
 //   * The stable state itself: a holding vertex carrying slid snow stands no
 //     higher than a holding neighbour's snow top plus tan(repose) times their
-//     horizontal distance (1 + 0.5 % relaxation tolerance), or it has no slid
+//     horizontal distance (1 + 0.5 % relaxation tolerance), plus tan(repose)
+//     times the settling patch's diameter (a spacing), or it has no slid
 //     snow left to give (its own deposit is fixed and may stand steeper), up to the
 //     smallest move the settler makes: m0 = 1e-3 spacing of depth over a
 //     spacing^2 vertex, which shared between vertices of horizontal areas
@@ -68,7 +69,7 @@ TEST(CoverSettleScan, NoSpikeOnAFineNoisySurface) {
     auto cov = compute_coverage(scene, cs, nullptr);
     ASSERT_EQ(cov.surfaces.size(), 1u);
     const auto& c = cov.surfaces[0];
-    EXPECT_NEAR(cov.mass_retained_kg + cov.mass_lost_kg, cov.mass_deposited_kg, 1e-9 * cov.mass_deposited_kg);
+    EXPECT_NEAR(cov.mass_on_targets_kg() + cov.mass_left_kg, cov.mass_deposited_kg, 1e-9 * cov.mass_deposited_kg);
 
     const double s = std::tan(cs.repose_deg * M_PI / 180.0);
     const double V = kH0 * kRun * (1 - cs.dusting);
@@ -105,7 +106,11 @@ TEST(CoverSettleScan, NoSpikeOnAFineNoisySurface) {
             const double dist = std::hypot(d.x, d.z);
             const double excess = top(v) - top(w) - s * dist * 1.005;
             const double a_v = c.area[v] * c.support[v].y, a_w = c.area[w] * c.support[w].y;
-            const double tolerance = 1e-3 * spacing * spacing * spacing * (1 / a_v + 1 / a_w);
+            // The settler moves snow between patches of radius r = spacing / 2
+            // (cluster_graph.h) and spreads a patch's loose snow evenly over its
+            // vertices, so on the mesh's finer edges the top may stand above the
+            // repose line by up to tan(repose) * 2 r, on top of its smallest move.
+            const double tolerance = 1e-3 * spacing * spacing * spacing * (1 / a_v + 1 / a_w) + s * spacing;
             // Only loose snow moves: a fixed layer (the vertex's own deposit) may stand steeper.
             const double movable = std::min(excess, loose);
             ++checked;

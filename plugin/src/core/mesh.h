@@ -4,6 +4,7 @@
 
 #include <glm/glm.hpp>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace snowfx::plugin::core {
@@ -29,6 +30,20 @@ void weld_exact(TriMesh& mesh);
 // T-junctions) until none is longer, or the vertex count would pass
 // `max_vertices`. Deterministic. Returns the number of passes done.
 int subdivide_to_edge_length(TriMesh& mesh, float max_edge, size_t max_vertices);
+
+// Graded refinement (mesh_refine.cpp): splits triangles by longest-edge
+// bisection (with the closure that keeps the mesh conforming) until no edge
+// is longer than max_edge(its midpoint), or the vertex count would pass
+// max_vertices. Angles stay bounded below whatever the grading; orientation
+// is kept; channels are interpolated. Deterministic. Returns the passes done.
+int refine_longest_edge(TriMesh& mesh, const std::function<float(const glm::vec3&)>& max_edge, size_t max_vertices);
+
+// Removes zero-area triangles (height below `height` times the longest edge)
+// of a welded mesh without changing its topology class: a cap (a vertex on
+// the opposite edge) is flipped with its neighbour across that edge, which
+// covers the same ground; a needle (an edge far shorter than the others) is
+// collapsed when the link condition allows. Returns the repairs made.
+size_t repair_degenerate(TriMesh& mesh, double height = 1e-6);
 
 // Per-vertex area: one third of the area of every incident triangle.
 std::vector<double> vertex_areas(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices);

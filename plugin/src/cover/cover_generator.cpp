@@ -5,10 +5,14 @@
 // Inputs: meshes flagged SNOWFX_MESH_TARGET receive snow (per-vertex "mask"
 // attribute optional); every target and every SNOWFX_MESH_OCCLUDER blocks it.
 // Outputs: one mesh "cover:<target name>" per covered target (material
-// "snow"); stats snow_mass_kg, swe_mm (mass over the horizontal projection of
-// the targets' upward faces), snow_volume_m3, mass_deposited_kg, mass_lost_kg
-// (slid or fell off every target), sample_spacing_m, max_thickness_m (the
-// largest slope-normal snow thickness on any vertex).
+// "snow"), closed, 2-manifold and outward; stats snow_mass_kg (on the
+// targets at the end), swe_mm (mass over the horizontal projection of the
+// targets' upward faces), snow_volume_m3, the mass balance
+// mass_deposited_kg = mass_retained_kg (on the target it fell on) +
+// mass_landed_kg (slid or fell onto another target) + mass_left_kg (fell off
+// every target), mass_balance_error (relative, rounding only),
+// sample_spacing_m, max_thickness_m (the largest slope-normal snow thickness
+// on any vertex).
 #include "cover/cover_mesh.h"
 #include "cover/coverage.h"
 
@@ -18,11 +22,16 @@ namespace snowfx::plugin::cover {
 namespace {
 
 void add_coverage_stats(const Coverage& cov, const CoverSettings& s, Output& out) {
-    out.stats.push_back({"snow_mass_kg", cov.mass_retained_kg, "kg"});
-    out.stats.push_back({"swe_mm", cov.horizontal_area_m2 > 0 ? cov.mass_retained_kg / cov.horizontal_area_m2 : 0.0, "mm"});
-    out.stats.push_back({"snow_volume_m3", cov.mass_retained_kg / s.density, "m^3"});
+    const double on = cov.mass_on_targets_kg();
+    out.stats.push_back({"snow_mass_kg", on, "kg"});
+    out.stats.push_back({"swe_mm", cov.horizontal_area_m2 > 0 ? on / cov.horizontal_area_m2 : 0.0, "mm"});
+    out.stats.push_back({"snow_volume_m3", on / s.density, "m^3"});
     out.stats.push_back({"mass_deposited_kg", cov.mass_deposited_kg, "kg"});
-    out.stats.push_back({"mass_lost_kg", cov.mass_lost_kg, "kg"});
+    out.stats.push_back({"mass_retained_kg", cov.mass_retained_kg, "kg"});
+    out.stats.push_back({"mass_landed_kg", cov.mass_landed_kg, "kg"});
+    out.stats.push_back({"mass_left_kg", cov.mass_left_kg, "kg"});
+    const double balance = cov.mass_deposited_kg - on - cov.mass_left_kg;
+    out.stats.push_back({"mass_balance_error", cov.mass_deposited_kg > 0 ? balance / cov.mass_deposited_kg : 0.0, ""});
     out.stats.push_back({"sample_spacing_m", cov.sample_spacing, "m"});
     double deepest = 0;
     for (const auto& c : cov.surfaces)

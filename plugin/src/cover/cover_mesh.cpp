@@ -1,10 +1,70 @@
+// The closed snow prism of a covered surface. The covered triangles are
+// those whose three vertices carry snow; where two covered fans touch at one
+// vertex only (a "bowtie": two patches meeting at a corner), that vertex is
+// given one copy per fan, so every vertex of the result has a single disk of
+// triangles around it and every wall edge two faces. With a manifold,
+// consistently oriented host (resample.cpp makes it so) the prism is then a
+// closed, oriented 2-manifold.
 #include "cover/cover_mesh.h"
 
 #include "core/mesh.h"
 
+#include <algorithm>
+#include <numeric>
 #include <unordered_map>
 
 namespace snowfx::plugin::cover {
+namespace {
+
+uint64_t key(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+
+// Corner ids of the kept triangles: corner (f, k) -> output vertex. One
+// output vertex per (host vertex, fan of kept triangles around it).
+std::vector<uint32_t> split_fans(const CoveredSurface& c, const std::vector<uint32_t>& kept, std::vector<uint32_t>& host_of) {
+    const size_t nv = c.positions.size();
+    std::vector<uint32_t> start(nv + 1, 0);
+    for (uint32_t f : kept)
+        for (int k = 0; k < 3; ++k) start[c.indices[3 * f + k] + 1]++;
+    for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    std::vector<uint32_t> corner(start[nv]), fill(start.begin(), start.end() - 1);
+    for (uint32_t i = 0; i < kept.size(); ++i)
+        for (int k = 0; k < 3; ++k) corner[fill[c.indices[3 * kept[i] + k]]++] = 3 * i + uint32_t(k);
+    std::vector<uint32_t> out(3 * kept.size());
+    std::vector<int> parent;
+    std::unordered_map<uint32_t, int> seen;
+    for (size_t v = 0; v < nv; ++v) {
+        const uint32_t b = start[v], e = start[v + 1];
+        if (b == e) continue;
+        // Union-find over the corners at v: two kept triangles around v that
+        // share a second vertex share an edge through v.
+        parent.resize(e - b);
+        std::iota(parent.begin(), parent.end(), 0);
+        auto find = [&](int i) {
+            while (parent[i] != i) i = parent[i] = parent[parent[i]];
+            return i;
+        };
+        seen.clear();
+        for (uint32_t j = b; j < e; ++j) {
+            const uint32_t f = kept[corner[j] / 3];
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t o = c.indices[3 * f + k];
+                if (o == v) continue;
+                auto [it, fresh] = seen.emplace(o, int(j - b));
+                if (!fresh) parent[find(int(j - b))] = find(it->second);
+            }
+        }
+        // One output vertex per fan, in the order of the fans' first corners.
+        std::unordered_map<int, uint32_t> id;
+        for (uint32_t j = b; j < e; ++j) {
+            auto [it, fresh] = id.emplace(find(int(j - b)), uint32_t(host_of.size()));
+            if (fresh) host_of.push_back(uint32_t(v));
+            out[corner[j]] = it->second;
+        }
+    }
+    return out;
+}
+
+}  // namespace
 
 OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink) {
     OutMesh out;
@@ -12,56 +72,49 @@ OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const s
     out.material = "snow";
     out.source_object = int32_t(c.object_id);
     const size_t nf = c.indices.size() / 3;
-    std::vector<char> keep(nf, 0);
-    std::vector<int64_t> remap(c.positions.size(), -1);
-    std::vector<uint32_t> used;
+    std::vector<uint32_t> kept;
     for (size_t f = 0; f < nf; ++f) {
         const uint32_t* t = &c.indices[3 * f];
-        keep[f] = c.thickness[t[0]] > min_thickness && c.thickness[t[1]] > min_thickness &&
-                  c.thickness[t[2]] > min_thickness;
-        if (!keep[f]) continue;
-        for (int k = 0; k < 3; ++k)
-            if (remap[t[k]] < 0) remap[t[k]] = int64_t(used.size()), used.push_back(t[k]);
+        if (c.thickness[t[0]] > min_thickness && c.thickness[t[1]] > min_thickness && c.thickness[t[2]] > min_thickness)
+            kept.push_back(uint32_t(f));
     }
+    std::vector<uint32_t> used;  // output vertex -> host vertex
+    const std::vector<uint32_t> corner = split_fans(c, kept, used);
     const uint32_t n = uint32_t(used.size());
     // Vertices: [0, n) top, [n, 2n) bottom.
     out.positions.resize(2 * size_t(n));
     std::vector<float> depth(2 * size_t(n));
     for (uint32_t i = 0; i < n; ++i) {
-        uint32_t v = used[i];
+        const uint32_t v = used[i];
         out.positions[i] = c.positions[v] + c.normals[v] * float(c.thickness[v]);
         out.positions[n + i] = c.positions[v] - c.normals[v] * (sink.empty() ? 0.0f : sink[v]);
         depth[i] = depth[n + i] = float(c.thickness[v]);
     }
     // Directed edges of the kept triangles: a boundary edge has no twin.
     std::unordered_map<uint64_t, int> directed;
-    auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; };
-    for (size_t f = 0; f < nf; ++f) {
-        if (!keep[f]) continue;
-        uint32_t a = uint32_t(remap[c.indices[3 * f]]), b = uint32_t(remap[c.indices[3 * f + 1]]),
-                 d = uint32_t(remap[c.indices[3 * f + 2]]);
+    directed.reserve(3 * kept.size());
+    for (size_t i = 0; i < kept.size(); ++i) {
+        const uint32_t a = corner[3 * i], b = corner[3 * i + 1], d = corner[3 * i + 2];
         out.indices.insert(out.indices.end(), {a, b, d});
         out.indices.insert(out.indices.end(), {n + a, n + d, n + b});
         directed[key(a, b)]++, directed[key(b, d)]++, directed[key(d, a)]++;
     }
-    for (size_t f = 0; f < nf; ++f) {
-        if (!keep[f]) continue;
+    for (size_t i = 0; i < kept.size(); ++i)
         for (int e = 0; e < 3; ++e) {
-            uint32_t a = uint32_t(remap[c.indices[3 * f + e]]), b = uint32_t(remap[c.indices[3 * f + (e + 1) % 3]]);
+            const uint32_t a = corner[3 * i + e], b = corner[3 * i + (e + 1) % 3];
             if (directed.count(key(b, a))) continue;
             // Top has a->b, bottom b'->a': the wall takes b->a on top and a'->b' on the bottom.
             out.indices.insert(out.indices.end(), {b, a, n + a});
             out.indices.insert(out.indices.end(), {b, n + a, n + b});
         }
-    }
     // Smooth normals on the top (the snow's visible side), host normals reversed below.
     out.normals.resize(out.positions.size());
     for (uint32_t i = 0; i < n; ++i) out.normals[n + i] = -c.normals[used[i]];
     {
         std::vector<uint32_t> top_tris;
-        for (size_t f = 0; f < out.indices.size(); f += 3)
-            if (out.indices[f] < n && out.indices[f + 1] < n && out.indices[f + 2] < n)
-                top_tris.insert(top_tris.end(), {out.indices[f], out.indices[f + 1], out.indices[f + 2]});
+        top_tris.reserve(3 * kept.size());
+        for (size_t i = 0; i < kept.size(); ++i)
+            top_tris.insert(top_tris.end(), {corner[3 * i], corner[3 * i + 1], corner[3 * i + 2]});
         auto tn = core::vertex_normals(out.positions, top_tris);
         for (uint32_t i = 0; i < n; ++i) out.normals[i] = glm::length(tn[i]) > 0 ? tn[i] : c.normals[used[i]];
     }

@@ -1,5 +1,6 @@
 // The cover pipeline: resample the targets, mask, occlusion and flux, wind,
-// stability; then the snow mass bookkeeping.
+// stability, cohesion; then the snow mass bookkeeping (deposited = retained +
+// landed + left).
 #include "cover/coverage.h"
 
 namespace snowfx::plugin::cover {
@@ -22,9 +23,15 @@ Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSetti
         for (size_t v = 0; v < c.positions.size(); ++v) c.deposit[v] = s.depth * c.exposure[v] * c.mask[v];
     apply_wind(cov.surfaces, scene, s, scale);
     for (const auto& c : cov.surfaces) cov.mass_deposited_kg += surface_mass(c, c.deposit, s.density);
-    cov.mass_lost_kg = apply_stability(cov.surfaces, scene, s, cov.sample_spacing, scale, ctx);
+    const Settled settled = apply_stability(cov.surfaces, scene, s, cov.sample_spacing, scale, ctx);
+    if (ctx) ctx->check_cancel();
+    apply_cohesion(cov.surfaces, s, cov.sample_spacing);
+    double on_targets = 0;
+    for (const auto& c : cov.surfaces) on_targets += surface_mass(c, c.thickness, s.density);
+    cov.mass_landed_kg = settled.landed_kg;
+    cov.mass_retained_kg = on_targets - settled.landed_kg;
+    cov.mass_left_kg = settled.left_kg;
     for (const auto& c : cov.surfaces) {
-        cov.mass_retained_kg += surface_mass(c, c.thickness, s.density);
         for (size_t f = 0; f + 2 < c.indices.size(); f += 3) {
             glm::dvec3 a = c.positions[c.indices[f]], b = c.positions[c.indices[f + 1]], d = c.positions[c.indices[f + 2]];
             double up = 0.5 * glm::cross(b - a, d - a).y;  // signed horizontal projection

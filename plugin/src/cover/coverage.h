@@ -25,15 +25,25 @@ struct CoveredSurface {
     std::vector<float> exposure;     // flux factor: visible fall flux relative to an open surface facing the fall
     std::vector<double> deposit;     // slope-normal thickness deposited, before stability (m)
     std::vector<double> thickness;   // final slope-normal thickness (m)
+    double landed_kg = 0;            // snow on this target that fell on another one first
 };
 
+// Mass balance: deposited = retained + landed + left (to rounding).
 struct Coverage {
     std::vector<CoveredSurface> surfaces;
     double sample_spacing = 0;     // used (m)
     double mass_deposited_kg = 0;  // after occlusion, mask and wind, before stability
-    double mass_retained_kg = 0;   // on the targets at the end
-    double mass_lost_kg = 0;       // slid or fell off every target
+    double mass_retained_kg = 0;   // at the end on the target it fell on
+    double mass_landed_kg = 0;     // at the end on another target (slid or fell onto it)
+    double mass_left_kg = 0;       // fell off every target (onto a non-target occluder or nothing)
     double horizontal_area_m2 = 0; // horizontal projection of the upward-facing target area
+    double mass_on_targets_kg() const { return mass_retained_kg + mass_landed_kg; }
+};
+
+// What the settling of loose snow did with it (kg).
+struct Settled {
+    double landed_kg = 0;  // came to rest on another target than the one it started on
+    double left_kg = 0;    // fell off every target
 };
 
 // The whole deployment: resampling, mask, occlusion and flux, wind, stability.
@@ -54,18 +64,26 @@ void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScen
 // Wind drift: rescales `deposit`, conserving its mass exactly.
 void apply_wind(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
                 double scene_scale);
-// Angle of repose: fills `thickness` from `deposit`; returns the mass lost (kg).
-double apply_stability(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
-                       double spacing, double scene_scale, const Context* ctx);
+// Angle of repose: fills `thickness` from `deposit` (and each surface's
+// landed_kg); returns where the snow that moved went.
+Settled apply_stability(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                        double spacing, double scene_scale, const Context* ctx);
 
 // The redistribution half of apply_stability (settle.cpp). `loose_kg[i][v]`
 // is mobile snow (kg) at vertex v of surfaces[i], lying on top of the fixed
-// `thickness`; it slides down steep faces, falls over free edges onto the
-// targets below and settles at the angle of repose; the settled snow is added
-// to `thickness`. Returns the mass (kg) that left every target.
-double settle_loose_snow(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
-                         double spacing, double scene_scale, std::vector<std::vector<double>> loose_kg,
-                         const Context* ctx);
+// `thickness`; it slides down faces it rests on, falls where the surface
+// turns under or ends, lands on what lies below (this target, another, or
+// none) and settles at the angle of repose, never where the fall cone is
+// blocked unless it fell there from directly above; the settled snow is
+// added to `thickness` (and landed_kg). Needs `exposure` (0 = blocked cone).
+Settled settle_loose_snow(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                          double spacing, double scene_scale, std::vector<std::vector<double>> loose_kg,
+                          const Context* ctx);
+
+// Cohesion (cohesion.cpp): the snow's top smoothed at the depth scale and
+// layers too thin to hide the host gathered into patches; moves mass within
+// each surface only and conserves it (to rounding).
+void apply_cohesion(std::vector<CoveredSurface>& surfaces, const CoverSettings& s, double spacing);
 
 // Snow mass (kg) of per-vertex thicknesses on a surface.
 double surface_mass(const CoveredSurface& c, const std::vector<double>& thickness, double density);

@@ -53,7 +53,8 @@ void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScen
             if (ctx) ctx->check_cancel();
             for (size_t v = r.begin(); v != r.end(); ++v) {
                 const glm::dvec3 n = c.support[v];  // the face the snow rests on
-                if (c.mask[v] <= 0 || glm::length(n) == 0) { c.exposure[v] = 0; continue; }
+                // (Computed under the mask too: the settling needs to know where the sky is open.)
+                if (glm::length(n) == 0) { c.exposure[v] = 0; continue; }
                 core::Rng rng(s.seed, core::kStreamOcclusion, (uint64_t(si) << 40) ^ v);
                 const double shift1 = rng.uniform_double(), shift2 = rng.uniform_double();
                 double open = 0, reached = 0;

@@ -1,8 +1,10 @@
-// Deployment, step 1: the covered surface of every target, welded and
-// resampled finely enough that occlusion penumbrae are resolved, with its
-// paint mask read and feathered.
+// Deployment, step 1: the covered surface of every target, welded, cleared
+// of zero-area triangles and resampled finely enough that occlusion penumbrae
+// are resolved (graded on a target that reaches far beyond the others,
+// grading.h), with its paint mask read and feathered.
 #include "core/mesh.h"
 #include "cover/coverage.h"
+#include "cover/grading.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,35 +74,64 @@ std::vector<float> feather(const std::vector<glm::vec3>& p, const std::vector<fl
 
 std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshes, const CoverSettings& s,
                                              double& spacing_used) {
+    // Welded, repaired targets (zero-area triangles would make zero-area snow faces).
+    std::vector<core::TriMesh> tms;
+    std::vector<const InputMesh*> src;
     glm::dvec3 lo(1e300), hi(-1e300);
-    size_t target_area_tris = 0;
     double total_area = 0;
-    for (const auto& m : meshes) {
-        if (!(m.flags & SNOWFX_MESH_TARGET)) continue;
-        for (const auto& q : m.positions) lo = glm::min(lo, glm::dvec3(q)), hi = glm::max(hi, glm::dvec3(q));
-        for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
-            glm::dvec3 a = m.positions[m.indices[f]], b = m.positions[m.indices[f + 1]], c = m.positions[m.indices[f + 2]];
-            total_area += 0.5 * glm::length(glm::cross(b - a, c - a));
-            ++target_area_tris;
-        }
-    }
-    std::vector<CoveredSurface> out;
-    if (target_area_tris == 0) return out;
-    double spacing = s.sample_spacing > 0 ? s.sample_spacing : glm::length(hi - lo) / 256.0;
-    // Respect the vertex budget: an equilateral mesh of edge L has about 2.3 A / L^2 vertices.
-    double budget_spacing = std::sqrt(2.3 * total_area / double(std::max<int64_t>(s.max_samples, 3)));
-    spacing = std::max(spacing, budget_spacing);
-    spacing_used = spacing;
-
     for (const auto& m : meshes) {
         if (!(m.flags & SNOWFX_MESH_TARGET)) continue;
         core::TriMesh tm;
         tm.positions = m.positions;
         tm.indices = m.indices;
         tm.channels.push_back(read_mask(m));
+        if (tm.indices.size() < 3) continue;
         core::weld_exact(tm);
-        core::subdivide_to_edge_length(tm, float(spacing), size_t(std::max<int64_t>(s.max_samples, 3)));
-        CoveredSurface c;
+        core::repair_degenerate(tm);
+        for (const auto& q : tm.positions) lo = glm::min(lo, glm::dvec3(q)), hi = glm::max(hi, glm::dvec3(q));
+        for (size_t f = 0; f + 2 < tm.indices.size(); f += 3) {
+            glm::dvec3 a = tm.positions[tm.indices[f]], b = tm.positions[tm.indices[f + 1]], c = tm.positions[tm.indices[f + 2]];
+            total_area += 0.5 * glm::length(glm::cross(b - a, c - a));
+        }
+        tms.push_back(std::move(tm));
+        src.push_back(&m);
+    }
+    std::vector<CoveredSurface> out;
+    if (tms.empty()) return out;
+    const size_t budget = size_t(std::max<int64_t>(s.max_samples, 3));
+    double spacing = s.sample_spacing > 0 ? s.sample_spacing : glm::length(hi - lo) / 256.0;
+    // Respect the vertex budget: an equilateral mesh of edge L has about 2.3 A / L^2 vertices.
+    spacing = std::max(spacing, std::sqrt(2.3 * total_area / double(budget)));
+    // Grading (grading.h): the margin around the other targets' footprint that
+    // keeps the fine spacing covers their penumbra and the pile they shed.
+    const glm::dvec3 up = -s.fall_direction;
+    double h_lo = 1e300, h_hi = -1e300;
+    for (const auto& tm : tms)
+        for (const auto& q : tm.positions) h_lo = std::min(h_lo, glm::dot(glm::dvec3(q), up)), h_hi = std::max(h_hi, glm::dot(glm::dvec3(q), up));
+    std::vector<SpacingField> fields(tms.size());
+    for (int attempt = 0; attempt < 4; ++attempt) {
+        const double far = s.far_spacing > 0 ? s.far_spacing : 16 * spacing;
+        const double margin = 4 * s.depth + (h_hi - h_lo) * std::tan(glm::radians(std::min(s.spread_deg, 80.0))) + 2 * spacing;
+        double estimate = 0;
+        for (size_t i = 0; i < tms.size(); ++i) {
+            std::vector<const core::TriMesh*> others;
+            for (size_t j = 0; j < tms.size(); ++j)
+                if (j != i) others.push_back(&tms[j]);
+            fields[i] = graded_spacing(tms[i], others, s.fall_direction, spacing, far, margin);
+            estimate += fields[i].estimated_vertices;
+        }
+        if (estimate <= double(budget)) break;
+        spacing *= std::sqrt(estimate / double(budget));  // the budget binds: coarser everywhere
+    }
+    spacing_used = spacing;
+
+    out.resize(tms.size());
+    for (size_t i = 0; i < tms.size(); ++i) {
+        core::TriMesh& tm = tms[i];
+        const InputMesh& m = *src[i];
+        if (fields[i].max_edge) core::refine_longest_edge(tm, fields[i].max_edge, budget);
+        else core::subdivide_to_edge_length(tm, float(spacing), budget);
+        CoveredSurface& c = out[i];
         c.name = m.name;
         c.object_id = m.object_id;
         c.positions = std::move(tm.positions);
@@ -123,7 +154,6 @@ std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshe
         c.exposure.assign(n, 0.0f);
         c.deposit.assign(n, 0.0);
         c.thickness.assign(n, 0.0);
-        out.push_back(std::move(c));
     }
     return out;
 }

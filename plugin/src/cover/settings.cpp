@@ -9,6 +9,9 @@
 //   sample_spacing  m     longest edge of the resampled covered surface; 0 = auto (1/256 of the
 //                         targets' bounding-box diagonal), capped by max_samples.
 //   max_samples     -     cap on the number of covered-surface vertices.
+//   far_spacing     m     longest edge on a target farther than a margin from every other target's
+//                         footprint (the ground around a statue): the edges grow gradually from
+//                         sample_spacing to this; 0 = auto (16 * spacing); <= spacing turns it off.
 //   occlusion       bool  cast rays against all occluders (targets included); off = normals only.
 //   mask_feather    m     blur radius of the per-vertex "mask" attribute (0 = black, 1 = full snow;
 //                         3 components: colour, black = no snow). No snow farther than this inside black.
@@ -22,6 +25,11 @@
 //   wind_direction  -     direction the wind blows toward (its horizontal part is used).
 //   wind_fetch      m     distance upwind within which an obstacle shelters; 0 = auto (10 * depth).
 //   density         kg/m3 snow density, for the reported snow_mass_kg and swe_mm.
+//   cohesion        -     smoothing length of the snow's top as a fraction of depth: relief finer
+//                         than about this is bridged (docs/cover.md); 0 = the top follows every
+//                         detail of the host.
+//   patch_thickness m     layers thinner than this (too thin to hide the host) gather into patches
+//                         this thick, mass conserved; at most depth / 2; 0 = keep thin layers.
 #include "cover/settings.h"
 #include "abi/param_defs.h"
 
@@ -76,13 +84,16 @@ std::vector<ParamDef> cover_params() {
                     "Longest edge of the resampled covered surface; 0 = 1/256 of the targets' bounding-box diagonal."));
     t.push_back(num("max_samples", SNOWFX_PARAM_INT, 4000000, 3, 1e9, "",
                     "Cap on the number of covered-surface vertices (the spacing grows to respect it)."));
+    t.push_back(num("far_spacing", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m",
+                    "Longest edge on a target away from every other target's footprint (the ground around a "
+                    "statue), reached gradually; 0 = 16 x sample_spacing; <= sample_spacing: uniform."));
     t.push_back(num("occlusion", SNOWFX_PARAM_BOOL, 1, 0, 1, "",
                     "Cast rays against every occluder (targets included): no snow where the sky is hidden."));
     t.push_back(num("mask_feather", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m",
                     "Blur radius of the per-vertex 'mask' attribute (0 = no snow .. 1; 3 components: black = no snow)."));
     t.push_back(num("stability", SNOWFX_PARAM_BOOL, 1, 0, 1, "",
-                    "Angle-of-repose step: snow on faces steeper than repose slides downhill or falls over edges "
-                    "(mass conserved; losses reported as mass_lost_kg)."));
+                    "Angle-of-repose step: snow on faces steeper than repose slides down and falls onto what "
+                    "lies below (mass reported as mass_retained_kg + mass_landed_kg + mass_left_kg)."));
     ParamDef type;
     type.name = "snow_type";
     type.type = SNOWFX_PARAM_ENUM;
@@ -101,6 +112,12 @@ std::vector<ParamDef> cover_params() {
                     "Distance upwind within which an obstacle shelters the snow; 0 = 10*depth."));
     t.push_back(num("density", SNOWFX_PARAM_FLOAT, 100, 1, 917, "kg/m^3",
                     "Snow density, for the reported snow_mass_kg and swe_mm (fresh snow 50-150)."));
+    t.push_back(num("cohesion", SNOWFX_PARAM_FLOAT, 0.5, 0, 4, "",
+                    "Smoothing length of the snow's top as a fraction of depth: relief finer than the snow "
+                    "is bridged (mass conserved); 0 = the top follows every detail of the host."));
+    t.push_back(num("patch_thickness", SNOWFX_PARAM_FLOAT, 0.01, 0, 1000, "m",
+                    "Layers thinner than this (too thin to hide the host) gather into patches this thick "
+                    "(at most depth/2; mass conserved); 0 = keep thin layers as they are."));
     return t;
 }
 
@@ -111,6 +128,7 @@ CoverSettings cover_settings(const Params& p, uint64_t seed) {
     s.spread_deg = p.get_float("spread");
     s.rays = static_cast<int>(p.get_int("rays"));
     s.sample_spacing = p.get_float("sample_spacing");
+    s.far_spacing = p.get_float("far_spacing");
     s.max_samples = p.get_int("max_samples");
     s.occlusion = p.get_bool("occlusion");
     s.mask_feather = p.get_float("mask_feather");
@@ -122,6 +140,8 @@ CoverSettings cover_settings(const Params& p, uint64_t seed) {
     if (s.wind_bias > 0) s.wind_direction = unit_vector(p, "wind_direction", true);
     s.wind_fetch = p.get_float("wind_fetch");
     s.density = p.get_float("density");
+    s.cohesion = p.get_float("cohesion");
+    s.patch_thickness = p.get_float("patch_thickness");
     s.seed = seed;
     return s;
 }

@@ -13,6 +13,7 @@ struct CoverSettings {
     double spread_deg = 5;                 // half-angle of the fall cone
     int rays = 64;                         // occlusion rays per sample
     double sample_spacing = 0;             // max edge of the covered surface; 0 = auto
+    double far_spacing = 0;                // max edge far from the other targets; 0 = auto (16 x spacing)
     int64_t max_samples = 4000000;         // cap on covered-surface vertices
     bool occlusion = true;
     double mask_feather = 0;               // m
@@ -23,6 +24,8 @@ struct CoverSettings {
     double wind_bias = 0;                  // 0 = no wind
     double wind_fetch = 0;                 // shelter distance (m); 0 = auto
     double density = 100;                  // kg/m^3
+    double cohesion = 0.5;                 // smoothing length of the snow top, as a fraction of depth; 0 = off
+    double patch_thickness = 0.01;         // m: thinner layers gather into patches this thick; 0 = off
     uint64_t seed = 0;
 };
 

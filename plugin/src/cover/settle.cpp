@@ -1,52 +1,60 @@
 // Angle-of-repose stability, step 2: settling the loose snow (the part of the
-// deposit that did not stick, stability.cpp), mass moved over the surface
-// graph of every target (surface_graph.h; vertex mass = thickness * area).
+// deposit that did not stick, stability.cpp), mass moved over the settling
+// graph of every target (cluster_graph.h: small patches of vertices, the
+// vertices themselves on a mesh as coarse as the spacing; below, "vertex" is
+// such a node; its mass = thickness * area).
 //
-// Every vertex is one of:
-//   holding   its face tilts less than repose - 5 deg: loose snow may rest on
-//             it; its snow top is T = y + vertical depth (fixed layer + loose);
-//   shedding  steeper: loose snow passes through it and never stays;
-//   blocked   a holding vertex with a solid directly above it (a foot standing
-//             on the ground): loose snow never enters it.
+// Every vertex is one of (by the face it rests on, `support`):
+//   holding    tilt below repose - 5 deg, open sky: loose snow may rest on it;
+//              its snow top is T = y + vertical depth (fixed layer + loose);
+//   shedding   steeper, but facing up (tilt below 87 deg): snow on it is
+//              pressed onto it by gravity and slides down along it;
+//   free       vertical or overhanging: nothing presses snow onto it, so
+//              snow that reaches it falls straight down from it;
+//   sheltered  would hold, but the whole fall cone is blocked (under a coil,
+//              a roof, a mushroom's cap): loose snow never slides or spreads
+//              onto it; only snow falling from directly above lands on it;
+//   blocked    holding with a solid directly above (a foot on the ground).
+//
+// Falling. Snow leaves a vertex straight down from just outside it (from half
+// a spacing beyond it, horizontally outward); the ray lands on the nearest
+// vertex of the triangle it hits that can take snow, lower than where it
+// started: on the same target lower down, on another target (the snow then
+// counts as landed there), or on nothing or a non-target occluder (it left).
 //
 // The stable state is local and checked on every edge: a holding vertex
 // carrying loose snow stands no higher than each holding neighbour's top, or
-// each lower shedding neighbour's surface (a rim; a rising one is a wall it
-// leans on), plus tan(repose) times their horizontal distance, and no higher
-// than its clearance under an overhang. So at rest no vertex stands above
-// its neighbours by more than one repose step: a spike is not a stable
-// state, whatever the mesh (a fine scan with sliver triangles and pits
-// included). Triangles of holding vertices are also limited by their
-// snow-top gradient (not only edge slopes), so a pile is a cone whatever the
-// mesh's edge directions.
+// each lower shedding or free neighbour's surface (a rim; a rising one is a
+// wall it leans on), plus tan(repose) times their horizontal distance, and no
+// higher than its clearance under an overhang. Triangles of holding vertices
+// are also limited by their snow-top gradient, so a pile is a cone whatever
+// the mesh's edge directions.
 //
-// Rounds until (almost) nothing is on a shedding vertex:
-//   1. Sliding. Shedding vertices, highest first, pass all their loose snow
-//      down to neighbours lower than themselves, in proportion to the drop
-//      per distance (multiple-flow routing: a sheet spreads instead of
-//      converging into one vertex); a holding neighbour takes at most what
-//      lifts its top to the giver's height. What is left, with no lower
-//      neighbour: if the snow around already stands above the vertex, it is
-//      buried (it becomes holding: a pocket fills up and overflows); else it
-//      falls over the edge: straight down from half a spacing beyond, onto
-//      the target below, or it is lost and reported. What arrived on holding
-//      vertices is piled (step 2) each time the pass has come down a spacing.
-//   2. Piling. Every holding vertex with loose snow is brought to the stable
-//      state above: excess above a holding neighbour's repose line is shared
-//      between the two; above a lower shedding neighbour's line it spills onto
-//      it (it slides on); above its clearance it goes to a lower neighbour
-//      with room, or falls; at a free boundary more than half a spacing of
-//      repose slope above its fixed layer falls over the edge. A rising
-//      shedding neighbour that the snow top reaches is buried.
-// On one surface every move takes mass from a higher place to a lower one (a
-// snow top or a surface point; a fall never lands on snow standing above
-// the edge), so the potential energy falls with each move and no parcel can
-// cycle. The rounds stop when one moves less than 1e-4 of the loose mass
-// (what is left stays on its steep vertex, counted). Moves below a
-// thousandth of the spacing in depth over a spacing-sized vertex are not
-// made. Serial and in a fixed order (heights, then a FIFO): deterministic.
+// One loop, until nothing moves:
+//   1. Routing, highest vertex first (a heap): a shedding vertex passes all
+//      its loose snow to the neighbours lower than itself, in proportion to
+//      the drop per distance (a sheet spreads instead of converging into one
+//      vertex); a holding neighbour takes at most what lifts its top to the
+//      giver's height; a free one lets it fall. What is left, with no lower
+//      neighbour that takes it: buried if the snow around stands as high (a
+//      pocket fills up), else it falls.
+//   2. Piling (a FIFO), each time the routing front has come down a spacing:
+//      every holding vertex with loose snow is brought to the stable state:
+//      excess above a holding neighbour's repose line is shared between the
+//      two; above a lower shedding or free neighbour's line it spills onto it
+//      (and slides or falls on); above its clearance it goes to a neighbour
+//      with room, or falls; at a free mesh boundary more than half a spacing
+//      of repose slope above its fixed layer falls over the edge.
+// Every move takes mass from a higher place to a lower one (a fall never lands
+// on snow of its own target standing above the edge), so the potential energy
+// falls with each move and nothing cycles. Moves below a thousandth of the
+// spacing in depth over a spacing-sized vertex are not made.
+//
+// Parallel: the vertex classes, clearance rays and fall rays are computed for
+// all vertices at once; the mass moves are serial in a fixed order (heights,
+// then a FIFO), so the result does not depend on the thread count.
 #include "cover/coverage.h"
-#include "cover/surface_graph.h"
+#include "cover/cluster_graph.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -55,7 +63,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
-#include <numeric>
+#include <queue>
 
 namespace snowfx::plugin::cover {
 namespace {
@@ -64,100 +72,115 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A slope is relaxed when it exceeds tan(repose) * (1 + kTol), to
 // tan(repose) * (1 - kTol): final slopes within ~0.2 deg of the repose angle.
 constexpr double kTol = 0.005;
-constexpr int kMaxRounds = 200;
+// Faces tilted more than acos(kContact) (87 deg) do not carry snow: it falls.
+constexpr double kContact = 0.05;
+constexpr int64_t kUnknown = -2, kLeft = -1;
 
-enum Kind : uint8_t { kShedding, kHolding, kBlocked };
+enum Kind : uint8_t { kShedding, kHolding, kSheltered, kBlocked, kFree };
 
 class Settler {
 public:
-    Settler(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s, double spacing,
-            double scene_scale, const Context* ctx)
-        : surfaces_(surfaces), scene_(scene), ctx_(ctx), g_(build_graph(surfaces)),
-          slope_(std::tan(glm::radians(s.repose_deg))), density_(s.density), spacing_(spacing),
-          lift_(1e-5 * scene_scale) {
-        const size_t nv = g_.nb_start.size() - 1;
-        p_.resize(nv), normal_.resize(nv), kind_.resize(nv), k_.resize(nv), hfix_.resize(nv), cap_.resize(nv);
-        loose_.assign(nv, 0.0);
-        queued_.assign(nv, 0);
+    Settler(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, const core::RayScene& scene,
+            const CoverSettings& s, double spacing, double scene_scale, const Context* ctx)
+        : surfaces_(surfaces), scene_(scene), ctx_(ctx), g_(g), slope_(std::tan(glm::radians(s.repose_deg))),
+          density_(s.density), spacing_(spacing), lift_(1e-5 * scene_scale) {
+        const size_t nn = g_.size();
+        p_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
+        loose_.assign(nn, 0.0);
+        foreign_.assign(nn, 0.0);
+        queued_.assign(nn, 0);
+        in_heap_.assign(nn, 0);
+        land_.assign(nn, kUnknown);
         const double cos_stable = std::cos(glm::radians(s.repose_deg - 5.0));
-        for (size_t si = 0; si < surfaces.size(); ++si) {
-            const CoveredSurface& c = surfaces[si];
-            const uint32_t o = g_.offset[si];
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, c.positions.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
-                for (size_t v = r.begin(); v != r.end(); ++v) {
-                    const uint32_t i = o + uint32_t(v);
-                    p_[i] = c.positions[v];
-                    normal_[i] = c.normals[v];
-                    const double up = c.support[v].y;
-                    // Mass per metre of vertical depth: the horizontal projection of
-                    // the vertex's area, kept >= 0.2 of it so a buried wall has a column.
-                    k_[i] = density_ * c.area[v] * std::max(up, 0.2);
-                    hfix_[i] = p_[i].y + (up > 0.2 ? c.thickness[v] / up : 0.0);
-                    cap_[i] = up > 0 ? clearance(p_[i]) : p_[i].y;
-                    const bool stable = c.area[v] > 0 && up >= cos_stable;
-                    kind_[i] = !stable ? kShedding : (cap_[i] > hfix_[i] ? kHolding : kBlocked);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, nn, 1024), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                const CoveredSurface& c = surfaces[g_.surface[i]];
+                const uint32_t o = g_.offset[g_.surface[i]];
+                double fixed = 0, open = 0, unmasked = 0;
+                for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1]; ++k) {
+                    const uint32_t v = g_.member[k] - o;
+                    fixed += c.thickness[v] * c.area[v];
+                    open = std::max(open, double(c.exposure[v]));
+                    unmasked = std::max(unmasked, double(c.mask[v]));
                 }
-            });
-        }
-        // Sliding order: highest first, ties by index.
-        order_.resize(nv);
-        std::iota(order_.begin(), order_.end(), 0u);
-        std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
-            return p_[a].y != p_[b].y ? p_[a].y > p_[b].y : a < b;
+                p_[i] = c.positions[g_.rep[i] - o];
+                normal_[i] = g_.normal[i];
+                const double up = g_.support[i].y, area = g_.area[i];
+                // Mass per metre of vertical depth: the horizontal projection of
+                // the node's area, kept >= 0.2 of it so a buried wall has a column.
+                k_[i] = density_ * area * std::max(up, 0.2);
+                hfix_[i] = p_[i].y + (up > 0.2 && area > 0 ? fixed / area / up : 0.0);
+                cap_[i] = up > 0 ? clearance(p_[i]) : p_[i].y;
+                if (!(area > 0) || up < kContact) kind_[i] = kFree;
+                else if (up < cos_stable) kind_[i] = kShedding;
+                else if (!(cap_[i] > hfix_[i])) kind_[i] = kBlocked;
+                else if (!(open > 0) || !(unmasked > 0)) kind_[i] = kSheltered;
+                else kind_[i] = kHolding;
+            }
         });
     }
 
-    double run(const std::vector<std::vector<double>>& loose_kg) {
+    Settled run(const std::vector<std::vector<double>>& loose_kg) {
         double total = 0;
         for (const auto& l : loose_kg)
             for (double m : l) total += std::max(m, 0.0);
-        eps_ = 1e-12 * total;
-        min_move_ = std::max(eps_, 1e-3 * spacing_ * density_ * spacing_ * spacing_);
+        min_move_ = std::max(1e-12 * total, 1e-3 * spacing_ * density_ * spacing_ * spacing_);
         for (size_t si = 0; si < surfaces_.size(); ++si)
             for (size_t v = 0; v < loose_kg[si].size(); ++v)
-                if (loose_kg[si][v] > 0) loose_[g_.offset[si] + v] = loose_kg[si][v];
+                if (loose_kg[si][v] > 0) loose_[g_.node_of[g_.offset[si] + v]] += loose_kg[si][v];
+        precompute_falls();
         for (uint32_t i = 0; i < loose_.size(); ++i) touched(i);
-        int round = 0;
-        for (; round < kMaxRounds; ++round) {
-            const double slid = slide();
-            steps_ += pile();
-            // The tail: parcels that spilled over a rim the pass had already passed
-            // take one more round each. Once a round moves less than 1e-4 of the
-            // loose snow, what is still on a steep vertex stays there (counted).
-            if (!(slid > 1e-4 * total)) break;
-            if (ctx_) ctx_->check_cancel();
-        }
-        if (ctx_) {
-            if (round == kMaxRounds)
-                ctx_->log(SNOWFX_LOG_WARNING, "cover: stability stopped after " + std::to_string(kMaxRounds) +
-                                                  " rounds with snow still sliding");
-            ctx_->log(SNOWFX_LOG_INFO, "cover: stability settled in " + std::to_string(round + 1) + " rounds, " +
-                                           std::to_string(steps_) + " piling steps; " + std::to_string(buried_) +
-                                           " steep vertices buried by settled snow");
-        }
-        for (size_t si = 0; si < surfaces_.size(); ++si) {
-            CoveredSurface& c = surfaces_[si];
-            for (size_t v = 0; v < c.positions.size(); ++v) {
-                const uint32_t i = g_.offset[si] + uint32_t(v);
-                if (loose_[i] > 0) c.thickness[v] += loose_[i] / (density_ * c.area[v]);
+
+        // Route highest first; pile what arrived each time the front has come
+        // down a spacing (a cascade down many small ledges then takes one pass).
+        double piled_at = kInf;
+        size_t pops = 0;
+        for (;;) {
+            const bool can_route = !heap_.empty();
+            if (can_route && (fifo_.empty() || p_[heap_.top().second].y > piled_at - spacing_)) {
+                const uint32_t u = heap_.top().second;
+                heap_.pop();
+                in_heap_[u] = 0;
+                route(u);
+                if ((++pops & 0xffff) == 0 && ctx_) ctx_->check_cancel();
+            } else if (!fifo_.empty()) {
+                steps_ += pile();
+                piled_at = heap_.empty() ? -kInf : double(p_[heap_.top().second].y);
+                if (ctx_) ctx_->check_cancel();
+            } else {
+                break;
             }
         }
-        return lost_;
+        if (ctx_)
+            ctx_->log(SNOWFX_LOG_INFO, "cover: stability routed " + std::to_string(pops) + " vertices, " +
+                                           std::to_string(steps_) + " piling steps, " + std::to_string(falls_) +
+                                           " falls; " + std::to_string(buried_) + " steep vertices buried by settled snow");
+        // Each node's loose snow, spread evenly over its vertices.
+        Settled out;
+        std::vector<double> foreign(surfaces_.size(), 0.0);
+        for (size_t i = 0; i < g_.size(); ++i) {
+            foreign[g_.surface[i]] += foreign_[i];
+            if (!(loose_[i] > 0) || !(g_.area[i] > 0)) continue;
+            CoveredSurface& c = surfaces_[g_.surface[i]];
+            const uint32_t o = g_.offset[g_.surface[i]];
+            const double dt = loose_[i] / (density_ * g_.area[i]);
+            for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1]; ++k) c.thickness[g_.member[k] - o] += dt;
+        }
+        for (size_t si = 0; si < surfaces_.size(); ++si) surfaces_[si].landed_kg += foreign[si], out.landed_kg += foreign[si];
+        out.left_kg = left_;
+        return out;
     }
 
 private:
     double top(uint32_t i) const { return hfix_[i] + loose_[i] / k_[i]; }
     // The height loose snow next to i is measured against: the snow top where
-    // snow rests, the surface where it slides.
-    double level(uint32_t i) const { return kind_[i] == kHolding ? top(i) : double(p_[i].y); }
-    bool full(uint32_t i) const { return kind_[i] == kHolding && top(i) >= cap_[i]; }
-    // The smallest move: a thousandth of the spacing in depth over a vertex of
-    // the sample spacing's size (a scan's far smaller vertices do not make
-    // the piling crawl with ever smaller moves).
-    double negligible(uint32_t) const { return min_move_; }
-    double hdist(uint32_t a, uint32_t b) const {
-        return std::hypot(double(p_[a].x) - p_[b].x, double(p_[a].z) - p_[b].z);
-    }
+    // snow rests, the surface where it slides or falls.
+    double level(uint32_t i) const { return rests(i) ? top(i) : double(p_[i].y); }
+    bool rests(uint32_t i) const { return kind_[i] == kHolding || kind_[i] == kSheltered; }
+    bool full(uint32_t i) const { return rests(i) && top(i) >= cap_[i]; }
+    // Can loose snow next to it slide or spread onto it?
+    bool takes(uint32_t i) const { return (kind_[i] == kHolding && !full(i)) || kind_[i] == kShedding || kind_[i] == kFree; }
+    bool negligible(double m) const { return !(m > min_move_); }
 
     // Height of free space above a point: to the first surface above, or the
     // point itself when that surface is seen from behind (inside a solid).
@@ -168,19 +191,37 @@ private:
         return q.y + lift_ + h.t;
     }
 
-    // Vertex i changed: it and its holding neighbours with loose snow may be unstable.
+    // Moves m (kg) of loose snow from a to b, with its share of foreign snow;
+    // all of it is foreign once it has changed targets.
+    void move(uint32_t a, uint32_t b, double m) {
+        const double f = loose_[a] > 0 ? foreign_[a] * std::min(1.0, m / loose_[a]) : 0.0;
+        loose_[a] = std::max(0.0, loose_[a] - m);  // rounding only: m <= loose by construction
+        foreign_[a] = std::max(0.0, foreign_[a] - f);
+        loose_[b] += m;
+        foreign_[b] += g_.surface[a] == g_.surface[b] ? f : m;
+        touched(b);
+    }
+    void leave(uint32_t a, double m) {
+        const double f = loose_[a] > 0 ? foreign_[a] * std::min(1.0, m / loose_[a]) : 0.0;
+        loose_[a] = std::max(0.0, loose_[a] - m);
+        foreign_[a] = std::max(0.0, foreign_[a] - f);
+        left_ += m;
+    }
+
+    // Vertex i changed: it and its resting neighbours with loose snow may be unstable.
     void touched(uint32_t i) {
         queue(i);
         for (uint32_t k = g_.nb_start[i]; k < g_.nb_start[i + 1]; ++k) queue(g_.nb[k]);
     }
     void queue(uint32_t i) {
-        if (kind_[i] == kHolding && !queued_[i] && loose_[i] > negligible(i)) queued_[i] = 1, fifo_.push_back(i);
+        if (negligible(loose_[i])) return;
+        if (rests(i)) {
+            if (!queued_[i]) queued_[i] = 1, fifo_.push_back(i);
+        } else if (kind_[i] != kBlocked && !in_heap_[i]) {
+            in_heap_[i] = 1, heap_.push({p_[i].y, i});
+        }
     }
-    void give(uint32_t from, uint32_t to, double m) {
-        loose_[from] = std::max(0.0, loose_[from] - m);  // rounding only: m <= loose by construction
-        loose_[to] += m;
-    }
-    bool can_bury(uint32_t u) const { return kind_[u] == kShedding && normal_[u].y > 0 && cap_[u] > p_[u].y; }
+    bool can_bury(uint32_t u) const { return kind_[u] == kShedding && cap_[u] > p_[u].y; }
     void bury(uint32_t u) {
         kind_[u] = kHolding;
         ++buried_;
@@ -188,92 +229,19 @@ private:
         touched(u);
     }
 
-    // --- 1. sliding ---------------------------------------------------------------
-    // One pass over the shedding vertices, highest first. Returns the mass
-    // that was on them.
-    double slide() {
-        double moved = 0;
-        double piled_at = kInf;
-        for (uint32_t u : order_) {
-            // Pile what arrived each time the pass has come down one spacing: what
-            // spills over a ledge's rim lands lower, still ahead in this pass, so a
-            // cascade down many small ledges (a scanned surface) takes one pass,
-            // not one round per ledge; and a pile is relaxed once per band of
-            // arrivals, not once per arrival.
-            if (p_[u].y < piled_at - spacing_) steps_ += pile(), piled_at = p_[u].y;
-            if (kind_[u] == kHolding || !(loose_[u] > negligible(u))) continue;
-            moved += loose_[u];
-            slide_from(u);
-        }
-        return moved;
-    }
-
-    void slide_from(uint32_t u) {
-        double m = loose_[u];
-        loose_[u] = 0;
-        const double y = p_[u].y;
-        // Receivers: lower surfaces (take anything) and lower snow tops (up to y).
-        double wsum = 0;
-        for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
-            const uint32_t w = g_.nb[k];
-            if (kind_[w] == kBlocked || full(w)) continue;
-            const double drop = y - level(w);
-            if (drop > 0) wsum += drop / glm::length(glm::dvec3(p_[u]) - glm::dvec3(p_[w]));
-        }
-        if (wsum > 0) {
-            // Shares by drop per distance; a holding receiver capped at its room.
-            double left = m, uncapped = 0;
-            for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
-                const uint32_t w = g_.nb[k];
-                if (kind_[w] == kBlocked || full(w)) continue;
-                const double drop = y - level(w);
-                if (!(drop > 0)) continue;
-                const double share = m * (drop / glm::length(glm::dvec3(p_[u]) - glm::dvec3(p_[w]))) / wsum;
-                double part = share;
-                if (kind_[w] == kHolding) part = std::min(share, k_[w] * std::min(drop, cap_[w] - top(w)));
-                else uncapped += share;
-                part = std::min(part, left);
-                left -= part;
-                loose_[w] += part;
-                touched(w);
-            }
-            // The capped shares' rest goes to the lower surfaces, in the same proportions.
-            if (left > 0 && uncapped > 0) {
-                const double rest = left;
-                uint32_t last = u;
-                for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1] && left > 0; ++k) {
-                    const uint32_t w = g_.nb[k];
-                    if (kind_[w] != kShedding || !(y - p_[w].y > 0)) continue;
-                    const double share = m * ((y - p_[w].y) / glm::length(glm::dvec3(p_[u]) - glm::dvec3(p_[w]))) / wsum;
-                    const double part = std::min(left, rest * share / uncapped);
-                    left -= part;
-                    loose_[w] += part;
-                    last = w;
-                }
-                if (left < 1e-9 * rest) loose_[last] += left, left = 0;  // rounding of the shares
-            }
-            m = left;
-            if (!(m > 0)) return;
-        }
-        // Left over, nothing lower takes it: buried by the snow around, or it falls.
-        if (can_bury(u))
-            for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
-                const uint32_t w = g_.nb[k];
-                if (kind_[w] == kHolding && top(w) >= y - 1e-6 * spacing_) {
-                    loose_[u] = m;
-                    bury(u);
-                    return;
-                }
-            }
+    // --- falling ------------------------------------------------------------------
+    // Horizontal direction snow leaves vertex u by: its normal's, or outward
+    // across a free mesh boundary, or none (straight below a tip).
+    glm::dvec2 outward(uint32_t u) const {
         glm::dvec2 out(normal_[u].x, normal_[u].z);
-        if (glm::length(out) > 1e-3) out = glm::normalize(out);
-        else out = g_.boundary_out[u];
-        fall(u, out, m);
+        if (glm::length(out) > 1e-3) return glm::normalize(out);
+        return g_.boundary_out[u];
     }
 
-    // Snow leaving vertex u over an edge, outward along `out` (horizontal):
-    // straight down from half a spacing beyond, onto the target below or lost.
-    void fall(uint32_t u, glm::dvec2 out, double m) {
+    // Where snow falling from u lands (a global vertex), or kLeft. `dynamic`:
+    // also refuse full vertices and, on u's own target, snow tops standing
+    // above the start (the state of the piles at this moment).
+    int64_t landing(uint32_t u, glm::dvec2 out, bool dynamic) const {
         // Beyond an edge, start just above it: a base edge resting on the ground
         // lands on it. Straight below a tip (no outward direction), just below.
         const bool beyond = glm::length(out) > 0.5;
@@ -282,34 +250,118 @@ private:
         glm::vec3 o = origin;
         for (int tries = 0; tries < 8; ++tries) {
             core::RayHit h = scene_.intersect(o, glm::vec3(0, -1, 0), 0.0f, 1e30f);
-            if (!h.hit || h.geometry >= surfaces_.size()) break;
+            if (!h.hit || h.geometry >= surfaces_.size()) return kLeft;
             const uint32_t first = g_.offset[h.geometry];
-            const bool same = u >= first && u < first + surfaces_[h.geometry].positions.size();
+            const bool same = h.geometry == g_.surface[u];
             const uint32_t* t = &surfaces_[h.geometry].indices[size_t(h.triangle) * 3];
             const float w[3] = {1 - h.u - h.v, h.u, h.v};
             int best = -1;
             for (int k = 0; k < 3; ++k) {  // the nearest vertex lower than u that can take snow
-                const uint32_t i = first + t[k];
+                const uint32_t i = g_.node_of[first + t[k]];
                 // Lower than u; on another target (resting on this one) level with it will do.
                 const bool lower = same ? p_[i].y < p_[u].y : p_[i].y <= origin.y;
+                if (kind_[i] == kBlocked || kind_[i] == kFree || !lower) continue;
                 // On its own target, not onto snow standing above the edge (that
                 // snow would bury it): every move on one surface goes downhill,
                 // so snow cannot cycle between an edge and the pile below it.
-                if (kind_[i] == kBlocked || !lower || full(i) || (same && !(level(i) < origin.y))) continue;
+                if (dynamic && (full(i) || (same && !(level(i) < origin.y)))) continue;
                 if (best < 0 || w[k] > w[best]) best = k;
             }
-            if (best >= 0) {
-                loose_[first + t[best]] += m;
-                touched(first + t[best]);
-                return;
-            }
-            // Only the surface around u itself, no lower: go on below it.
+            if (best >= 0) return int64_t(g_.node_of[first + t[best]]);
+            // Only the surface around u itself, or nothing that takes snow: go on below it.
             o.y -= h.t + float(lift_);
         }
-        lost_ += m;
+        return kLeft;
     }
 
-    // --- 2. piling ------------------------------------------------------------------
+    // Falls of every vertex that snow leaves by falling (free ones), at once.
+    void precompute_falls() {
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, land_.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t i = r.begin(); i != r.end(); ++i) {
+                if (kind_[i] != kFree) continue;
+                bool entered = loose_[i] > 0;  // snow reaches a free vertex from a neighbour that carries it
+                for (uint32_t k = g_.nb_start[i]; k < g_.nb_start[i + 1] && !entered; ++k) entered = kind_[g_.nb[k]] != kFree;
+                if (entered) land_[i] = landing(uint32_t(i), outward(uint32_t(i)), false);
+            }
+        });
+    }
+
+    // Snow leaving vertex u by falling (outward along `out`).
+    void fall(uint32_t u, glm::dvec2 out, double m, bool cached) {
+        ++falls_;
+        int64_t to = kUnknown;
+        if (cached) {
+            if (land_[u] == kUnknown) land_[u] = landing(u, out, false);
+            to = land_[u];
+            // The cached ray ignored the piles: recheck the vertex it chose.
+            if (to >= 0 && (full(uint32_t(to)) || (g_.surface[to] == g_.surface[u] && !(level(uint32_t(to)) < p_[u].y))))
+                to = landing(u, out, true);
+        } else {
+            to = landing(u, out, true);
+        }
+        if (to >= 0) move(u, uint32_t(to), m);
+        else leave(u, m);
+    }
+
+    // --- 1. routing ----------------------------------------------------------------
+    void route(uint32_t u) {
+        const double m = loose_[u];
+        if (negligible(m) || rests(u) || kind_[u] == kBlocked) return;
+        if (kind_[u] == kFree) return fall(u, outward(u), m, true);
+        const double y = p_[u].y;
+        // Receivers: lower surfaces (take anything) and lower snow tops (up to y).
+        double wsum = 0;
+        for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
+            const uint32_t w = g_.nb[k];
+            const double drop = y - level(w);
+            if (takes(w) && drop > 0) wsum += drop / g_.dist[k];
+        }
+        if (wsum > 0) {
+            // Shares by drop per distance; a holding receiver capped at its room,
+            // the rest to the lower surfaces in the same proportions.
+            double capped_rest = 0, uncapped = 0;
+            parts_.clear();
+            for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
+                const uint32_t w = g_.nb[k];
+                const double drop = y - level(w);
+                if (!takes(w) || !(drop > 0)) continue;
+                const double share = m * (drop / g_.dist[k]) / wsum;
+                const double part = kind_[w] == kHolding ? std::min(share, k_[w] * std::min(drop, cap_[w] - top(w))) : share;
+                if (kind_[w] == kHolding) capped_rest += share - part;
+                else uncapped += share;
+                parts_.push_back({w, part});
+            }
+            if (uncapped > 0)
+                for (auto& [w, part] : parts_)
+                    if (kind_[w] != kHolding) part += capped_rest * part / uncapped;
+            for (const auto& [w, part] : parts_)
+                if (part > 0) move(u, w, std::min(part, loose_[u]));
+            // With a surface below to take the rest, what is left is rounding.
+            if (uncapped > 0 && loose_[u] > 0)
+                for (auto it = parts_.rbegin(); it != parts_.rend(); ++it)
+                    if (kind_[it->first] != kHolding) {
+                        move(u, it->first, loose_[u]);
+                        break;
+                    }
+        }
+        const double left = loose_[u];
+        if (!(left > 0)) return;
+        // Left over, nothing lower takes it: buried by the snow around, or it falls.
+        if (can_bury(u)) {
+            bool sheltered_below = false;
+            for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1]; ++k) {
+                const uint32_t w = g_.nb[k];
+                if (kind_[w] == kHolding && top(w) >= y - 1e-6 * spacing_) return bury(u);
+                sheltered_below |= (kind_[w] == kSheltered || kind_[w] == kBlocked) && p_[w].y < y;
+            }
+            // The way down leads in under a shelter: the snow stops here, against
+            // it, instead of falling onto the sheltered ground just below.
+            if (sheltered_below && !(glm::length(g_.boundary_out[u]) > 0)) return bury(u);
+        }
+        fall(u, outward(u), left, false);
+    }
+
+    // --- 2. piling -----------------------------------------------------------------
     size_t pile() {
         size_t steps = 0;
         while (!fifo_.empty()) {
@@ -322,9 +374,9 @@ private:
         return steps;
     }
 
-    // Brings holding vertex v to the stable state (see the top of the file).
+    // Brings resting vertex v to the stable state (see the top of the file).
     void settle(uint32_t v) {
-        if (kind_[v] != kHolding || !(loose_[v] > negligible(v))) return;
+        if (!rests(v) || negligible(loose_[v])) return;
         // Rising shedding neighbours the snow has reached are buried.
         for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) {
             const uint32_t u = g_.nb[k];
@@ -332,12 +384,12 @@ private:
         }
         // Above its clearance (a crevice filled up): the excess leaves, to the
         // lowest neighbour with room, or else it falls from below v.
-        if (k_[v] * (top(v) - cap_[v]) > negligible(v)) {
+        if (!negligible(k_[v] * (top(v) - cap_[v]))) {
             uint32_t low = v;
             double lowest = kInf;
             for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) {
                 const uint32_t w = g_.nb[k];
-                if (kind_[w] == kBlocked || full(w) || !(level(w) < top(v))) continue;
+                if (!takes(w) || !(level(w) < top(v))) continue;
                 if (level(w) < lowest) lowest = level(w), low = w;
             }
             const double m = std::min(loose_[v], k_[v] * (top(v) - std::max(cap_[v], hfix_[v])));
@@ -345,37 +397,28 @@ private:
             // rest (a crevice full to the brim) falls.
             const double room = low == v ? 0.0 : kind_[low] == kHolding ? k_[low] * (cap_[low] - top(low)) : m;
             const double taken = std::clamp(room, 0.0, m);
-            if (taken > 0) {
-                give(v, low, taken);
-                touched(low);
-            }
-            if (m - taken > 0) {
-                loose_[v] = std::max(0.0, loose_[v] - (m - taken));
-                fall(v, glm::dvec2(0), m - taken);
-            }
+            if (taken > 0) move(v, low, taken);
+            if (m - taken > 0) fall(v, glm::dvec2(0), m - taken, false);
             touched(v);
         }
         // Free boundary: half a spacing of repose slope above its layer, the rest falls.
         if (glm::length(g_.boundary_out[v]) > 0) {
             const double allowed = hfix_[v] + slope_ * 0.5 * spacing_;
-            if (k_[v] * (top(v) - allowed) > negligible(v)) {
-                const double m = std::min(loose_[v], k_[v] * (top(v) - allowed));
-                loose_[v] = std::max(0.0, loose_[v] - m);
-                fall(v, g_.boundary_out[v], m);
+            if (!negligible(k_[v] * (top(v) - allowed))) {
+                fall(v, g_.boundary_out[v], std::min(loose_[v], k_[v] * (top(v) - allowed)), false);
                 touched(v);
             }
         }
         for (uint32_t k = g_.tri_start[v]; k < g_.tri_start[v + 1]; ++k) relax_triangle(g_.tri[k]);
-        for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) relax_edge(v, g_.nb[k]);
+        for (uint32_t k = g_.nb_start[v]; k < g_.nb_start[v + 1]; ++k) relax_edge(v, g_.nb[k], g_.hdist[k]);
     }
 
     // The edge condition: top(v) <= level(w) + tan(repose) * distance.
-    void relax_edge(uint32_t v, uint32_t w) {
-        if (kind_[w] == kBlocked || full(w) || !(loose_[v] > negligible(v))) return;
-        // Snow stands against a shedding neighbour that rises (a wall); it spills
-        // only over one that falls away (a rim).
-        if (kind_[w] == kShedding && !(p_[w].y < p_[v].y)) return;
-        const double d = hdist(v, w);
+    void relax_edge(uint32_t v, uint32_t w, double d) {
+        if (!takes(w) || negligible(loose_[v])) return;
+        // Snow stands against a shedding or free neighbour that rises (a wall);
+        // it spills only over one that falls away (a rim).
+        if (kind_[w] != kHolding && !(p_[w].y < p_[v].y)) return;
         const double excess = top(v) - level(w) - slope_ * d * (1 + kTol);
         if (!(excess > 0)) return;
         const double target = slope_ * d * (1 - kTol);
@@ -385,12 +428,12 @@ private:
             m = (top(v) - top(w) - target) / (1 / k_[v] + 1 / k_[w]);
             m = std::min(m, k_[w] * (cap_[w] - top(w)));
         } else {
-            m = k_[v] * (top(v) - (p_[w].y + target));  // spills over the rim; slides on
+            m = k_[v] * (top(v) - (p_[w].y + target));  // spills over the rim; slides or falls on
         }
         m = std::min({m, loose_[v], k_[v] * (top(v) - hfix_[v])});
-        if (!(m > negligible(v))) return;
-        give(v, w, m);
-        touched(v), touched(w);
+        if (negligible(m)) return;
+        move(v, w, m);
+        touched(v);
     }
 
     // Limits the snow-top gradient of triangle t to tan(repose): the tops are
@@ -424,10 +467,13 @@ private:
             if (dm[i] < 0) dm[i] = std::max(dm[i], -loose_[v[i]]), lose -= dm[i];
             else gain += dm[i];
         }
-        if (!(gain > 0) || !(lose > min_move_)) return;
+        if (!(gain > 0) || negligible(lose)) return;
+        // What the donors give, shared among the receivers in proportion (as moves,
+        // so foreign snow keeps its share).
         for (int i = 0; i < 3; ++i) {
-            if (dm[i] < 0) loose_[v[i]] = std::max(0.0, loose_[v[i]] + dm[i]);
-            else loose_[v[i]] += dm[i] * (lose / gain);  // what the donors gave, exactly shared
+            if (!(dm[i] < 0)) continue;
+            for (int j = 0; j < 3; ++j)
+                if (dm[j] > 0) move(v[i], v[j], -dm[i] * (dm[j] / gain));
         }
         for (int i = 0; i < 3; ++i) touched(v[i]);
     }
@@ -435,27 +481,36 @@ private:
     std::vector<CoveredSurface>& surfaces_;
     const core::RayScene& scene_;
     const Context* ctx_;
-    SurfaceGraph g_;
+    const ClusterGraph& g_;
     const double slope_, density_, spacing_, lift_;
     std::vector<glm::vec3> p_, normal_;
-    std::vector<uint8_t> kind_, queued_;
-    std::vector<double> k_, hfix_, cap_, loose_;
-    std::vector<uint32_t> order_;
+    std::vector<uint8_t> kind_, queued_, in_heap_;
+    std::vector<double> k_, hfix_, cap_, loose_, foreign_;
+    std::vector<int64_t> land_;
+    std::priority_queue<std::pair<float, uint32_t>> heap_;  // highest first; ties: larger index first
     std::deque<uint32_t> fifo_;
-    double lost_ = 0, eps_ = 0, min_move_ = 0;
-    size_t buried_ = 0, steps_ = 0;
+    std::vector<std::pair<uint32_t, double>> parts_;
+    double left_ = 0, min_move_ = 0;
+    size_t buried_ = 0, steps_ = 0, falls_ = 0;
 };
 
 }  // namespace
 
-double settle_loose_snow(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
-                         double spacing, double scene_scale, std::vector<std::vector<double>> loose_kg,
-                         const Context* ctx) {
+Settled settle_on(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, const core::RayScene& scene,
+                  const CoverSettings& s, double spacing, double scene_scale,
+                  const std::vector<std::vector<double>>& loose_kg, const Context* ctx) {
     if (ctx) ctx->progress("cover: stability", 0.0);
-    Settler settler(surfaces, scene, s, spacing, scene_scale, ctx);
-    const double lost = settler.run(loose_kg);
+    Settler settler(g, surfaces, scene, s, spacing, scene_scale, ctx);
+    const Settled out = settler.run(loose_kg);
     if (ctx) ctx->progress("cover: stability", 1.0);
-    return lost;
+    return out;
+}
+
+Settled settle_loose_snow(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                          double spacing, double scene_scale, std::vector<std::vector<double>> loose_kg,
+                          const Context* ctx) {
+    const ClusterGraph g = build_clusters(surfaces, cluster_radius(s, spacing));
+    return settle_on(g, surfaces, scene, s, spacing, scene_scale, loose_kg, ctx);
 }
 
 }  // namespace snowfx::plugin::cover

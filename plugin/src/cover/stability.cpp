@@ -1,21 +1,27 @@
 // Angle-of-repose stability, step 1: retention. On a face of tilt theta the
 // deposit keeps a fraction that is 1 below (repose - 5 deg), the dusting
 // fraction above the repose angle, linear between: that part is cohesive and
-// stays where it fell (snow-physics.md check 3). The rest is loose snow; it
-// is handed to settle_loose_snow (settle.cpp), which moves it downhill and
-// lets it come to rest at the angle of repose.
+// stays where it fell (snow-physics.md check 3). The tilt is that of the
+// settling graph's node (cluster_graph.h), the face as the snow sees it, so a
+// scan's millimetre facets do not make a steep face retain in speckles. The
+// rest is loose snow; settle_on (settle.cpp) moves it downhill and lets it
+// come to rest at the angle of repose.
+#include "cover/cluster_graph.h"
 #include "cover/coverage.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 
 namespace snowfx::plugin::cover {
 
-double apply_stability(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
-                       double spacing, double scene_scale, const Context* ctx) {
+Settled apply_stability(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                        double spacing, double scene_scale, const Context* ctx) {
     if (!s.stability) {
         for (auto& c : surfaces) c.thickness = c.deposit;
-        return 0.0;
+        return {};
     }
     const double stable_deg = s.repose_deg - 5.0;
     auto retained = [&](double tilt) {
@@ -24,17 +30,23 @@ double apply_stability(std::vector<CoveredSurface>& surfaces, const core::RaySce
         double x = (tilt - stable_deg) / 5.0;
         return 1.0 + x * (s.dusting - 1.0);
     };
+    const ClusterGraph g = build_clusters(surfaces, cluster_radius(s, spacing));
     std::vector<std::vector<double>> loose_kg(surfaces.size());
-    for (size_t si = 0; si < surfaces.size(); ++si) {
-        CoveredSurface& c = surfaces[si];
-        loose_kg[si].assign(c.positions.size(), 0.0);
-        for (size_t v = 0; v < c.positions.size(); ++v) {
-            const double tilt = glm::degrees(std::acos(std::clamp(double(c.support[v].y), -1.0, 1.0)));
-            c.thickness[v] = c.deposit[v] * retained(tilt);
-            loose_kg[si][v] = std::max(0.0, c.deposit[v] - c.thickness[v]) * c.area[v] * s.density;
+    for (size_t si = 0; si < surfaces.size(); ++si) loose_kg[si].assign(surfaces[si].positions.size(), 0.0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t n = r.begin(); n != r.end(); ++n) {
+            const uint32_t si = g.surface[n], o = g.offset[si];
+            CoveredSurface& c = surfaces[si];
+            const double keep = retained(glm::degrees(std::acos(std::clamp(double(g.support[n].y), -1.0, 1.0))));
+            for (uint32_t k = g.member_start[n]; k < g.member_start[n + 1]; ++k) {
+                const uint32_t v = g.member[k] - o;
+                c.thickness[v] = c.deposit[v] * keep;
+                loose_kg[si][v] = std::max(0.0, c.deposit[v] - c.thickness[v]) * c.area[v] * s.density;
+            }
         }
-    }
-    return settle_loose_snow(surfaces, scene, s, spacing, scene_scale, loose_kg, ctx);
+    });
+    if (ctx) ctx->check_cancel();
+    return settle_on(g, surfaces, scene, s, spacing, scene_scale, loose_kg, ctx);
 }
 
 }  // namespace snowfx::plugin::cover

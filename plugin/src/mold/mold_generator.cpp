@@ -23,7 +23,7 @@
 //
 // Output: one mesh "mold:snow" (material "snow"), watertight, 2-manifold,
 // outward, with per-vertex snow_depth (the local cover depth, m). Stats: the
-// cover's (mass_deposited_kg, mass_lost_kg ...) plus the mold's snow_volume_m3,
+// cover's (mass_deposited_kg = mass_retained_kg + mass_landed_kg + mass_left_kg ...) plus the mold's snow_volume_m3,
 // snow_mass_kg and swe_mm (from the mesh volume), mold_points, mold_triangles.
 #include "mold/mold.h"
 #include "abi/param_defs.h"
@@ -92,9 +92,11 @@ void run_mold(const Context& ctx, const Params& p, Output& out) {
     out.stats.push_back({"snow_volume_m3", r.volume_m3, "m^3"});
     out.stats.push_back({"snow_mass_kg", mass, "kg"});
     out.stats.push_back({"swe_mm", cov.horizontal_area_m2 > 0 ? mass / cov.horizontal_area_m2 : 0.0, "mm"});
-    out.stats.push_back({"cover_mass_kg", cov.mass_retained_kg, "kg"});
+    out.stats.push_back({"cover_mass_kg", cov.mass_on_targets_kg(), "kg"});
     out.stats.push_back({"mass_deposited_kg", cov.mass_deposited_kg, "kg"});
-    out.stats.push_back({"mass_lost_kg", cov.mass_lost_kg, "kg"});
+    out.stats.push_back({"mass_retained_kg", cov.mass_retained_kg, "kg"});
+    out.stats.push_back({"mass_landed_kg", cov.mass_landed_kg, "kg"});
+    out.stats.push_back({"mass_left_kg", cov.mass_left_kg, "kg"});
     out.stats.push_back({"mold_points", double(r.point_count), ""});
     out.stats.push_back({"mold_triangles", double(r.mesh.indices.size() / 3), ""});
     out.stats.push_back({"mold_clamped_vertices", double(r.clamped_vertices), ""});

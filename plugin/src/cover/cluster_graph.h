@@ -1,0 +1,48 @@
+// The settling graph: the covered surfaces' vertices grouped into small
+// patches ("nodes") about 2 r across, so that loose snow moves at the scale
+// the snow itself sees (docs/cover.md: a layer does not feel relief much
+// finer than its cohesion length), not at the scale of a scan's millimetre
+// triangles. A node grows from a seed vertex over mesh edges to vertices
+// within r of the seed that face the same way (normals within 60 degrees),
+// so two sides of a thin fin, or a box's top and its wall, stay apart. On a
+// mesh whose edges are all longer than r every vertex is its own node and
+// the graph is the mesh's.
+#pragma once
+
+#include "cover/coverage.h"
+
+namespace snowfx::plugin::cover {
+
+struct ClusterGraph {
+    // Per fine vertex (global numbering, surfaces one after the other).
+    std::vector<uint32_t> offset;          // first global vertex of each surface
+    std::vector<uint32_t> node_of;         // its node
+    // Per node.
+    std::vector<uint32_t> member_start, member;  // CSR: its vertices (global ids)
+    std::vector<uint32_t> surface;         // the surface it lies on
+    std::vector<uint32_t> rep;             // the member nearest its centroid (ray origin)
+    std::vector<glm::vec3> centroid;       // area-weighted
+    std::vector<double> area;              // m^2
+    std::vector<glm::vec3> support, normal;  // area-weighted means, unit: the face snow rests on, the surface
+    std::vector<glm::dvec2> boundary_out;  // horizontal outward direction where a member is on a free mesh edge, else 0
+    std::vector<uint32_t> nb_start, nb;    // neighbours (CSR)
+    std::vector<float> hdist, dist;        // per neighbour: horizontal and 3D distance between representatives
+    std::vector<uint32_t> tri_start, tri;  // per node: incident node triangles (CSR)
+    std::vector<uint32_t> tris;            // 3 nodes per triangle (fine triangles over three distinct nodes)
+    size_t size() const { return surface.size(); }
+};
+
+// `radius` (m): how far a node reaches from its seed.
+ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double radius);
+
+// Settles loose snow given per fine vertex (kg) over the nodes of `g`
+// (settle.cpp; settle_loose_snow builds the graph and calls this).
+Settled settle_on(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, const core::RayScene& scene,
+                  const CoverSettings& s, double spacing, double scene_scale,
+                  const std::vector<std::vector<double>>& loose_kg, const Context* ctx);
+
+// The settling graph's node radius: half the sample spacing, or a quarter of
+// the cohesion length (cohesion * depth) when that is larger.
+double cluster_radius(const CoverSettings& s, double spacing);
+
+}  // namespace snowfx::plugin::cover

@@ -1,0 +1,206 @@
+// Cohesion: what a layer of snow makes of the relief under it (docs/cover.md).
+//
+// 1. The top is smooth at the depth scale. Fresh snow is cohesive: it bridges
+//    pits and buries bumps smaller than its own depth, so a 4 cm snowfall on
+//    a scanned statue is a smooth cap, not an offset of every scale of the
+//    scan. The thickness t is chosen to minimise
+//        sum_v a_v (t_v - t0_v)^2  +  lambda * sum_e w_e (Phi_v - Phi_w)^2,
+//    Phi_v - Phi_w = (q_v - q_w) . n_e the step of the snow's top q = p + n t
+//    across edge e measured along the edge's mean normal n_e: the host's
+//    relief enters through (p_v - p_w) . n_e, the curvature of a smooth host
+//    does not (for a sphere it is zero), so caps are not shrunk. With
+//    w_e = A_e / |e|^2 the second sum is about (lambda / 2) * integral
+//    |grad Phi|^2 (A_e: the area shared by the edge), a screened Poisson
+//    smoothing of length L = sqrt(lambda / 2) = cohesion * depth. The host
+//    enters only where it bends between neighbouring samples (scan noise,
+//    creases finer than the spacing): relief the mesh resolves is kept in
+//    the top (docs/cover.md).
+//    Both ends of an edge see it at the same angle, so the smoothing moves
+//    mass and creates none; the small rest (the solver's tolerance, layers
+//    clamped at zero) is given back by one scale factor per surface. It acts
+//    where snow can rest (faces up to 87 deg, open sky, not masked); no snow
+//    crosses the edge of that domain.
+// 2. Thin layers gather into patches. A layer a few transport mean free paths
+//    thick (about 3 mm each in fresh snow) lets the host show through: a
+//    uniform 2 mm film renders as grey, while real light snow on a steep
+//    face lies in patches, in hollows and on small ledges, with bare stone
+//    between. Where the smoothed layer is thinner than patch_thickness (tp),
+//    a fraction t / tp of the area is covered tp deep and the rest left bare:
+//    a coherent score (fBm at the depth scale, plus how much more a vertex
+//    faces up than its neighbours), mapped to about uniform on [0, 1], picks
+//    the covered part, with soft edges; one scale factor per surface keeps
+//    the mass exact.
+#include "core/noise.h"
+#include "core/rng.h"
+#include "cover/coverage.h"
+#include "cover/surface_graph.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace snowfx::plugin::cover {
+namespace {
+
+constexpr double kContact = 0.05;  // as in settle.cpp: steeper than 87 deg carries no snow
+constexpr size_t kBlock = 4096;
+
+// Deterministic parallel sum: fixed blocks, added in order.
+template <class F>
+double block_sum(size_t n, F f) {
+    const size_t nb = (n + kBlock - 1) / kBlock;
+    std::vector<double> part(nb, 0.0);
+    tbb::parallel_for(size_t(0), nb, [&](size_t b) {
+        double s = 0;
+        for (size_t i = b * kBlock, e = std::min(n, (b + 1) * kBlock); i < e; ++i) s += f(i);
+        part[b] = s;
+    });
+    return std::accumulate(part.begin(), part.end(), 0.0);
+}
+
+template <class F>
+void parallel_rows(size_t n, F f) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kBlock), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) f(i);
+    });
+}
+
+// Restores the mass of `t` to `target` by scaling the entries `scaled` marks.
+void restore_mass(const CoveredSurface& c, std::vector<double>& t, const std::vector<uint8_t>& scaled, double target) {
+    const double now = block_sum(t.size(), [&](size_t v) { return scaled[v] ? t[v] * c.area[v] : 0.0; });
+    const double fixed = block_sum(t.size(), [&](size_t v) { return scaled[v] ? 0.0 : t[v] * c.area[v]; });
+    if (!(now > 0)) return;
+    const double k = (target - fixed) / now;
+    if (!(k > 0) || !std::isfinite(k)) return;
+    parallel_rows(t.size(), [&](size_t v) { if (scaled[v]) t[v] *= k; });
+}
+
+void smooth_top(CoveredSurface& c, const SurfaceGraph& g, double length) {
+    const size_t n = c.positions.size();
+    // Where snow can rest and take part.
+    std::vector<uint8_t> in(n);
+    parallel_rows(n, [&](size_t v) {
+        in[v] = c.support[v].y > kContact && c.exposure[v] > 0 && c.mask[v] > 0 && c.area[v] > 0;
+    });
+    const double lambda = 2 * length * length;
+    // Per edge entry: weight (lambda w_e c_e^2) and the host step term (lambda w_e c_e g_e), from v's side.
+    std::vector<float> coupling(g.nb.size(), 0.0f);
+    std::vector<double> diag(n, 0.0), rhs(n, 0.0);
+    parallel_rows(n, [&](size_t v) {
+        if (!in[v]) {
+            diag[v] = 1, rhs[v] = c.thickness[v];
+            return;
+        }
+        const uint32_t deg_v = g.nb_start[v + 1] - g.nb_start[v];
+        double d = c.area[v], r = c.area[v] * c.thickness[v];
+        for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+            const uint32_t w = g.nb[k];
+            if (!in[w]) continue;  // no snow moves across the edge of the domain
+            const glm::dvec3 nv = c.normals[v], nw = c.normals[w];
+            glm::dvec3 ne = nv + nw;
+            const double len = glm::length(ne);
+            if (!(len > 1e-6)) continue;
+            ne /= len;
+            const glm::dvec3 e = glm::dvec3(c.positions[v]) - glm::dvec3(c.positions[w]);
+            const double e2 = glm::dot(e, e);
+            if (!(e2 > 0)) continue;
+            const uint32_t deg_w = g.nb_start[w + 1] - g.nb_start[w];
+            const double area_e = c.area[v] / deg_v + c.area[w] / std::max(deg_w, 1u);
+            const double we = lambda * area_e / e2, ce = glm::dot(nv, ne), ge = glm::dot(e, ne);
+            d += we * ce * ce;
+            r -= we * ce * ge;
+            coupling[k] = float(we * ce * ce);
+        }
+        diag[v] = d, rhs[v] = r;
+    });
+    // Conjugate gradients, Jacobi preconditioned, from the unsmoothed layer.
+    auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
+        parallel_rows(n, [&](size_t v) {
+            double s = diag[v] * x[v];
+            if (in[v])
+                for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * x[g.nb[k]];
+            y[v] = s;
+        });
+    };
+    std::vector<double> x = c.thickness, r(n), z(n), p(n), q(n);
+    apply(x, q);
+    parallel_rows(n, [&](size_t v) { r[v] = rhs[v] - q[v], z[v] = r[v] / diag[v], p[v] = z[v]; });
+    double rz = block_sum(n, [&](size_t v) { return r[v] * z[v]; });
+    const double b2 = block_sum(n, [&](size_t v) { return rhs[v] * rhs[v] / diag[v]; });
+    for (int it = 0; it < 1000 && rz > 1e-16 * b2; ++it) {
+        apply(p, q);
+        const double pq = block_sum(n, [&](size_t v) { return p[v] * q[v]; });
+        if (!(pq > 0)) break;
+        const double alpha = rz / pq;
+        parallel_rows(n, [&](size_t v) { x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = r[v] / diag[v]; });
+        const double rz2 = block_sum(n, [&](size_t v) { return r[v] * z[v]; });
+        const double beta = rz2 / rz;
+        rz = rz2;
+        parallel_rows(n, [&](size_t v) { p[v] = z[v] + beta * p[v]; });
+    }
+    const double before = block_sum(n, [&](size_t v) { return in[v] ? c.thickness[v] * c.area[v] : 0.0; });
+    parallel_rows(n, [&](size_t v) { if (in[v]) c.thickness[v] = std::max(0.0, x[v]); });
+    // Outside the domain nothing changed; inside, the mass it had.
+    const double outside = block_sum(n, [&](size_t v) { return in[v] ? 0.0 : c.thickness[v] * c.area[v]; });
+    restore_mass(c, c.thickness, in, before + outside);
+}
+
+void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double scale, uint64_t seed) {
+    const size_t n = c.positions.size();
+    std::vector<uint8_t> thin(n);
+    parallel_rows(n, [&](size_t v) { thin[v] = c.thickness[v] > 0 && c.thickness[v] < tp && c.area[v] > 0; });
+    std::vector<uint32_t> ids;
+    for (uint32_t v = 0; v < n; ++v)
+        if (thin[v]) ids.push_back(v);
+    if (ids.empty()) return;
+    // Score: coherent noise, plus how much more the vertex faces up than its
+    // neighbours (snow lodges on small ledges), ranked to a uniform [0, 1].
+    const uint64_t nseed = core::mix64(seed ^ 0x7061746368ull);
+    std::vector<float> score(ids.size());
+    parallel_rows(ids.size(), [&](size_t i) {
+        const uint32_t v = ids[i];
+        double up = 0, wsum = 0;
+        for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) up += c.support[g.nb[k]].y, wsum += 1;
+        const double ledge = wsum > 0 ? c.support[v].y - up / wsum : 0.0;
+        score[i] = float(0.5 * core::fbm(c.positions[v] / float(scale), nseed, 3) + 4.0 * ledge);
+    });
+    // To about uniform on [0, 1] through the normal distribution of the same
+    // spread (a continuous map: a tiny change of the input is a tiny change of
+    // the patches; a rank would jump).
+    const double var = block_sum(ids.size(), [&](size_t i) { return double(score[i]) * score[i]; }) / double(ids.size());
+    const double sigma = std::sqrt(std::max(var, 1e-12));
+    std::vector<float> rank(ids.size());
+    parallel_rows(ids.size(), [&](size_t i) { rank[i] = float(0.5 * std::erfc(-score[i] / (sigma * std::sqrt(2.0)))); });
+    // Covered where the score beats 1 - t/tp; a soft edge a tenth of it wide.
+    const double before = block_sum(ids.size(), [&](size_t i) { return c.thickness[ids[i]] * c.area[ids[i]]; });
+    std::vector<double> t = c.thickness;
+    parallel_rows(ids.size(), [&](size_t i) {
+        const uint32_t v = ids[i];
+        const double f = c.thickness[v] / tp, x = std::clamp((rank[i] - (1 - f)) / 0.1 + 0.5, 0.0, 1.0);
+        t[v] = tp * x * x * (3 - 2 * x);
+    });
+    const double after = block_sum(ids.size(), [&](size_t i) { return t[ids[i]] * c.area[ids[i]]; });
+    if (!(after > 0)) return;  // too little to make one patch: the film stays
+    const double k = before / after;
+    for (uint32_t v : ids) c.thickness[v] = t[v] * k;
+}
+
+}  // namespace
+
+void apply_cohesion(std::vector<CoveredSurface>& surfaces, const CoverSettings& s, double spacing) {
+    const double length = s.cohesion * s.depth;
+    const double tp = std::min(s.patch_thickness, 0.5 * s.depth);
+    if (!(length > 0) && !(tp > 0)) return;
+    for (size_t si = 0; si < surfaces.size(); ++si) {
+        CoveredSurface& c = surfaces[si];
+        if (c.positions.empty()) continue;
+        const SurfaceGraph g = build_graph(c);
+        if (length > 0) smooth_top(c, g, length);
+        if (tp > 0) gather_patches(c, g, tp, std::max(s.depth, 3 * spacing), core::hash_combine(s.seed, si));
+    }
+}
+
+}  // namespace snowfx::plugin::cover
