@@ -1,5 +1,6 @@
 #include "media/analytic_boundary.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace snowfx::media {
@@ -42,6 +43,26 @@ BoundaryHit SphereBoundary::intersect(const glm::dvec3& o, const glm::dvec3& d, 
     if (t <= 1e-12 * radius_ || t > t_max) return {};
     glm::dvec3 p = o + t * d;
     return make_hit(o, d, t, glm::normalize(p - centre_));
+}
+
+// Distances, less a rounding margin (the walk's positions are sums of many
+// steps; the intersections above are exact in double).
+namespace {
+double bounded(double d, double scale, double r_max) {
+    return std::clamp(d - 1e-12 * scale, 0.0, r_max);
+}
+}  // namespace
+
+double HalfSpaceBoundary::distance(const glm::dvec3& p, double r_max) const {
+    return bounded(-p.y, std::abs(p.y), r_max);
+}
+
+double SlabBoundary::distance(const glm::dvec3& p, double r_max) const {
+    return bounded(std::min(-p.y, p.y + thickness_), thickness_, r_max);
+}
+
+double SphereBoundary::distance(const glm::dvec3& p, double r_max) const {
+    return bounded(radius_ - glm::length(p - centre_), radius_, r_max);
 }
 
 }  // namespace snowfx::media

@@ -9,12 +9,14 @@ namespace snowfx::media {
 class HalfSpaceBoundary : public WalkBoundary {
 public:
     BoundaryHit intersect(const glm::dvec3& o, const glm::dvec3& d, double t_max) const override;
+    double distance(const glm::dvec3& p, double r_max) const override;
 };
 
 class SlabBoundary : public WalkBoundary {
 public:
     explicit SlabBoundary(double thickness) : thickness_(thickness) {}
     BoundaryHit intersect(const glm::dvec3& o, const glm::dvec3& d, double t_max) const override;
+    double distance(const glm::dvec3& p, double r_max) const override;
 private:
     double thickness_;
 };
@@ -23,6 +25,7 @@ class SphereBoundary : public WalkBoundary {
 public:
     SphereBoundary(const glm::dvec3& centre, double radius) : centre_(centre), radius_(radius) {}
     BoundaryHit intersect(const glm::dvec3& o, const glm::dvec3& d, double t_max) const override;
+    double distance(const glm::dvec3& p, double r_max) const override;
 private:
     glm::dvec3 centre_;
     double radius_;

@@ -48,6 +48,9 @@ public:
     virtual ~WalkBoundary() = default;
     // Nearest boundary crossing with t in (0, t_max]; hit = false if none.
     virtual BoundaryHit intersect(const glm::dvec3& origin, const glm::dvec3& dir, double t_max) const = 0;
+    // A lower bound of the distance from p (inside) to the boundary, at most
+    // r_max; 0 when unknown (media/safe_ball.h skips queries inside it).
+    virtual double distance(const glm::dvec3& /*p*/, double /*r_max*/) const { return 0.0; }
 };
 
 struct WalkSettings {
