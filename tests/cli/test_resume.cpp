@@ -272,11 +272,12 @@ protected:
 // the progress records start at the resumed fraction, the checkpoint is gone.
 TEST_F(ResumeCommand, SigtermThenResumeIsBitIdentical) {
     const std::string exr = tmp("term_1.exr"), partial = tmp("term_1.partial.exr");
-    Child c = start("term", {"-o", tmp("term_#.exr")});
+    // JSON records come every second (`line` only every 10 s, after this frame ends).
+    Child c = start("term", {"-o", tmp("term_#.exr"), "--progress", "json"});
     ASSERT_TRUE(wait_for([&] {
         const std::string o = slurp(c.out);
-        return o.find("PROGRESS frame=1 frame_pct=") != std::string::npos &&
-               o.find("frame_pct=0.0 ") != o.rfind("frame_pct=");  // a record past 0 %
+        return o.find("\"event\":\"progress\"") != std::string::npos &&
+               o.find("\"frame_pct\":0.0,") != o.rfind("\"frame_pct\":");  // a record past 0 %
     })) << slurp(c.err);
     kill(c.pid, SIGTERM);
     ASSERT_EQ(finish(c), 128 + SIGTERM) << slurp(c.err);
