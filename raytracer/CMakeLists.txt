@@ -41,3 +41,12 @@ target_include_directories(snowfx PRIVATE ${CMAKE_SOURCE_DIR}/raytracer/src)
 target_compile_options(snowfx PRIVATE ${SNOWFX_WARNINGS})
 set_target_properties(snowfx PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(snowfx snowfx_snow)
+
+# docs/parameters/*.md from the parameter tables (cmake/ParameterDocs.cmake;
+# the test docs.parameters_current fails while they differ).
+add_custom_target(docs_parameters
+  COMMAND ${CMAKE_COMMAND} -DSNOWFX=$<TARGET_FILE:snowfx> -DDOCS_DIR=${CMAKE_SOURCE_DIR}/docs/parameters -DMODE=write
+          -P ${CMAKE_SOURCE_DIR}/cmake/ParameterDocs.cmake
+  DEPENDS snowfx snowfx_snow
+  COMMENT "Writing docs/parameters/*.md from the parameter tables"
+  VERBATIM)
