@@ -1,5 +1,5 @@
 // Anchors of our config.ocio (values from OCIO 2.1 built-in transforms, see
-// shared/reference/rendering-references.md): scene-linear grey through each view.
+// docs/render-tests.md): scene-linear grey through each view.
 #include "color/ocio.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The exact half-space answers (Chandrasekhar H-function, rendering-references.md):
+// The exact half-space answers (Chandrasekhar H-function, docs/render-tests.md):
 // an isotropic, index-matched medium under a uniform sky of radiance 1. A slab
 // of optical depth 1000 stands for the half-space. The reference must lie
 // within 3 standard errors of the estimate, widened on the low side of the

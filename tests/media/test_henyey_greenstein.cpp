@@ -1,5 +1,5 @@
 // Henyey–Greenstein: density, CDF and sampling agree with each other and with
-// the reference moments and backward fractions (rendering-references.md).
+// the reference moments and backward fractions (docs/render-tests.md).
 #include "media/henyey_greenstein.h"
 #include "media/rng.h"
 

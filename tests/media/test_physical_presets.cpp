@@ -1,5 +1,5 @@
 // Physical presets: the walk's measured diffuse albedo per channel matches the
-// closed form exp(-4 sqrt((1-w)/(3(1-g)))) of snow-physics.md within 2e-3.
+// closed form exp(-4 sqrt((1-w)/(3(1-g)))) (docs/snow-optics.md §2.5) within 2e-3.
 // Sample counts come from the standard error needed: a walk returns ~0 or
 // ~1, so var ~ a(1-a); N = a(1-a) / se^2 with se = 6e-4 puts 2e-3 at 3.3 se.
 // Snow barely absorbs (1-w ~ 1e-7 in blue), so walks are long: the cap is

@@ -1,4 +1,4 @@
-// Snow optics formulas against snow-physics.md, and parameter validation.
+// Snow optics formulas against docs/snow-optics.md, and parameter validation.
 #include "media/snow_optics.h"
 
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 using namespace snowfx::media;
 
 TEST(SnowOptics, IceAbsorptionMatchesTable) {
-    // gamma = 4 pi k / lambda, table column of snow-physics.md (3 significant digits).
+    // gamma = 4 pi k / lambda, the table of docs/snow-optics.md §2.2 (3 significant digits).
     const double nm[] = {400, 450, 500, 550, 600, 650, 700};
     const double gamma[] = {7.4e-4, 2.58e-3, 0.0148, 0.0523, 0.120, 0.2765, 0.521};
     for (int i = 0; i < 7; ++i) EXPECT_NEAR(ice_absorption(nm[i]), gamma[i], 0.01 * gamma[i]) << nm[i];
@@ -20,7 +20,7 @@ TEST(SnowOptics, IceAbsorptionMatchesTable) {
 
 TEST(SnowOptics, PresetExtinctionAndAlbedoMatchReferenceTable) {
     struct Row { const char* name; double sigma_t, a550, a650; };
-    // snow-physics.md; its albedos are rounded and approximate (coarse differs by 2e-3).
+    // docs/snow-optics.md §2.5; these albedos are rounded and approximate (coarse differs by 2e-3).
     const Row rows[] = {{"fresh", 3000, 0.989, 0.976}, {"fine", 4000, 0.987, 0.970},
                         {"rounded", 3000, 0.982, 0.958}, {"coarse", 1125, 0.963, 0.918}};
     for (const Row& r : rows) {

@@ -1,6 +1,6 @@
 // Thin geometry: walks leave through the back as well as the front. A pure
 // absorber (omega = 0) slab has the exact Beer–Lambert transmissions of
-// rendering-references.md; a conservative slab returns all energy, split
+// docs/render-tests.md; a conservative slab returns all energy, split
 // between the two faces.
 #include "walk_estimators.h"
 #include "media/analytic_boundary.h"

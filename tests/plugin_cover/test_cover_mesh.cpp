@@ -1,5 +1,5 @@
 // The emitted snow mesh: closed, oriented, consistent with the coverage;
-// scale invariance and determinism (snow-physics.md 9, 10).
+// scale invariance and determinism (docs/cover.md checks 9, 10).
 #include "cover/cover_mesh.h"
 #include "cover_scenes.h"
 

@@ -1,5 +1,5 @@
 // The depth model: flat-plane depth and volume, the cos(theta) law on tilted
-// planes, repose stability and its mass bookkeeping (snow-physics.md 1-3, 7).
+// planes, repose stability and its mass bookkeeping (docs/cover.md checks 1-3, 7).
 #include "cover/cover_mesh.h"
 #include "cover_scenes.h"
 

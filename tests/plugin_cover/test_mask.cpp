@@ -1,4 +1,4 @@
-// The paint mask (snow-physics.md 8) and its input checks.
+// The paint mask (docs/cover.md check 8) and its input checks.
 #include "cover_scenes.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Occlusion: the overhang ("table") test and self-occlusion (snow-physics.md 4, 5).
+// Occlusion: the overhang ("table") test and self-occlusion (docs/cover.md checks 4, 5).
 #include "cover_scenes.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Settling of the snow that slides (settle.cpp): bounded piles below steep
-// faces, no spikes, and the repose pile (snow-physics.md checks 6 and 7).
+// faces, no spikes, and the repose pile (docs/cover.md checks 6 and 7).
 //
 // Bound on a pile. Snow sliding off a steep face of horizontal run R (per
 // unit length of its bottom edge) brings the volume V = h0 * R * (1 - dusting)

@@ -86,7 +86,7 @@ public:
                 if (interior(q, r)) m += s(q, r);
         return m;
     }
-    // The spec's predicted ΔM of the next step (snowflakes.md exact check 3).
+    // The predicted ΔM of the next step (docs/flakes.md, exact check 3).
     double predicted_mass_change() const {
         const double g = plugin::flakes::gamma_at_step(p_, steps_ + 1);
         double flux = 0;

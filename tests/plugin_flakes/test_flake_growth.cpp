@@ -1,4 +1,4 @@
-// Reiter's automaton: the exact checks of shared/reference/snowflakes.md, on
+// Reiter's automaton: the exact checks of docs/flakes.md, on
 // the wedge implementation and on the full-grid oracle, and their agreement.
 #include "plugin_flakes/flake_oracle.h"
 

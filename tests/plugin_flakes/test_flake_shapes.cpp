@@ -1,4 +1,4 @@
-// The shape table of snowflakes.md (radius 100, α = 1 unless noted): fill
+// The habit table of docs/flakes.md (radius 100, α = 1 unless noted): fill
 // fraction = ice cells / full hexagon of the same radius, 3R(R+1) + 1.
 // The table quotes "~" values to two decimals; we accept ± 0.01 (one unit in
 // the last quoted digit). Ranges ("0.5–0.65") are checked as given, at the
@@ -38,7 +38,7 @@ TEST(FlakeShapes, FillFractionsOfTheShapeTable) {
 }
 
 // α ± 0.001: same outline and growth speed, different side branches
-// (snowflakes.md: ice overlap only 50–60 %). We check the speed (steps
+// (docs/flakes.md: ice overlap only 50–60 %). We check the speed (steps
 // within 1 %) and that the ice masks differ substantially.
 TEST(FlakeShapes, AlphaStepsKeepSpeedChangeBranches) {
     GrowthParams p;

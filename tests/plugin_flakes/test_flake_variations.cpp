@@ -34,7 +34,7 @@ TEST(FlakeVariations, DeterministicBoundedAndDistinct) {
 
 // The grown variations repeat bit for bit, differ from each other in their
 // side branches, and keep the habit (fill fraction and step count close to the
-// base, as snowflakes.md says of α ± 0.001).
+// base, as docs/flakes.md says of α ± 0.001).
 TEST(FlakeVariations, StreamedVariationsKeepHabitAndRepeat) {
     const GrowthParams b = base();
     VariationSpread s;

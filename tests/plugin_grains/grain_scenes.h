@@ -52,7 +52,7 @@ inline std::vector<glm::vec3> cloud(size_t n, float extent, uint64_t seed, glm::
 // Pours `count` grains of radius r, one at a time, onto the point (0, 0) of
 // the ground plane y = 0 from just above the pile's top, then lets the pile
 // settle. Pouring (not collapsing a column) is how a repose angle is
-// measured (snow-physics.md check 6: "depositing on a point until steady").
+// measured (docs/cover.md check 6: "deposited on a point until steady").
 inline void pour_pile(snowfx::grains::GrainSolver& solver, int count, float r, float dt, float settle_s,
                       uint64_t seed = 1) {
     int poured = 0;

@@ -1,4 +1,4 @@
-// Piles poured on the ground (snow-physics.md check 6: deposit on a point
+// Piles poured on the ground (docs/cover.md check 6: deposit on a point
 // until steady): the flank angle follows the friction coefficient.
 //
 // Prediction: a pile poured from above fails by its surface layer sliding
@@ -16,21 +16,16 @@
 // under the flank up to e^(k h / r) heavier, so a landing grain cannot
 // displace them, and it alone raised these piles by 8-14 deg.
 //
-// Measured (bench_plugin_grains_pile, this test's seeds 1-4, 8 iterations,
-// mean ± SE), flank angle vs atan μ:
-//   μ                        0.1        0.2         0.3         0.5
-//   atan μ                   5.7        11.3        16.7        26.6
-//   rotating, μr = μ         7.1±0.2    15.5±0.3    19.3±0.9    23.3±1.1
-//   not rotating, stack 0    7.0±0.2    -           22.9±1.7    -
-//   not rotating, stack 0.3  17.0±0.6   30.4±1.2    36.8±1.3    -   (the defaults)
+// Measured flank angles against atan μ, per model (bench_plugin_grains_pile,
+// this test's seeds 1-4): the table in docs/grains.md, "Piles against the
+// Coulomb angle".
 // So the test asserts, at μ 0.1, 0.2, 0.3 and 0.5, |mean - atan μ| < 3 deg
 // (the issue's "few degrees", the model's tolerance) + t₉₉ SE (the
 // statistics), and that frictionless grains spread flat. The offsets are
-// systematic, not noise: +1.4, +4.2, +2.6 deg up to μ 0.3 (interlocking),
-// -3.3 at μ 0.5; μ 0.2's 4.2 is past the 3 deg and inside the bound only by
-// its statistical term (t₉₉ SE ≈ 1.8 deg with 4 seeds). The solver's defaults (no rotation,
+// systematic, not noise (interlocking; μ 0.2's is past the 3 deg and inside
+// the bound only by its statistical term). The solver's defaults (no rotation,
 // stacking 0.3: layers on slopes hold, test_seeded_layer_on_slope.cpp) pour
-// the steeper piles of the last row.
+// steeper piles.
 //
 // Angle measurement (grain_scenes.h pile_angle): per azimuthal sector, a
 // least-squares line through the pile's top surface profile between 20 % and

@@ -1,5 +1,5 @@
 // Repose presets (grains/repose.h): a pile poured with a preset's settings
-// stands at the preset's angle of repose (snow-physics.md check 6: deposit
+// stands at the preset's angle of repose (docs/cover.md check 6: deposit
 // on a point until steady).
 //
 // The presets were calibrated on seeds 100-105 (repose.cpp); this

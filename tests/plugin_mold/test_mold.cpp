@@ -1,5 +1,5 @@
 // The volume mold: closed 2-manifold oriented mesh, contact with the host,
-// volume, determinism, scale, bad parameters (snow-physics.md 9, 10).
+// volume, determinism, scale, bad parameters (docs/cover.md checks 9, 10).
 #include "mold_run.h"
 #include "core/ray_scene.h"
 #include "core/rng.h"

@@ -1,4 +1,4 @@
-// White-furnace tests (rendering-references.md): exact answers of 1.
+// White-furnace tests (docs/render-tests.md): exact answers of 1.
 #include "render_fixture.h"
 
 using namespace snowfx;

@@ -1,27 +1,7 @@
 // Parameters of the cover pipeline ("cover" generator; "mold" extends them).
-//
-//   depth           m     h0: snow depth on an open surface facing the fall (flat ground for a
-//                         vertical fall). Slope-normal thickness is depth * cos(tilt) (flux-correct).
-//   fall_direction  -     direction snow falls in (normalised; not zero).
-//   spread          deg   half-angle of the cone of fall directions around fall_direction (0..90);
-//                         gives the soft penumbra of occluders (about H * tan(spread) wide).
-//   rays            -     stratified occlusion rays per surface sample inside the cone.
-//   sample_spacing  m     longest edge of the resampled covered surface; 0 = auto (1/256 of the
-//                         targets' bounding-box diagonal), capped by max_samples.
-//   max_samples     -     cap on the number of covered-surface vertices.
-//   occlusion       bool  cast rays against all occluders (targets included); off = normals only.
-//   mask_feather    m     blur radius of the per-vertex "mask" attribute (0 = black, 1 = full snow;
-//                         3 components: colour, black = no snow). No snow farther than this inside black.
-//   stability       bool  angle-of-repose step: snow on faces steeper than repose slides downhill,
-//                         or falls over edges onto what lies below (mass conserved, losses reported).
-//   snow_type       enum  repose preset: fluffy 50, fine 48.5, granular 42, coarse 39 degrees.
-//   repose_angle    deg   overrides the preset when > 0.
-//   dusting         -     fraction of the deposit kept on faces steeper than repose.
-//   wind_bias       -     0 = no wind; > 0: windward faces and exposed ground get less, leeward faces
-//                         and sheltered ground more (mass conserved).
-//   wind_direction  -     direction the wind blows toward (its horizontal part is used).
-//   wind_fetch      m     distance upwind within which an obstacle shelters; 0 = auto (10 * depth).
-//   density         kg/m3 snow density, for the reported snow_mass_kg and swe_mm.
+// cover_params() below is their one description (name, type, default, range,
+// unit, doc): `snowfx generators --markdown` prints it as
+// docs/parameters/generators.md#cover; docs/cover.md explains the model.
 #include "cover/settings.h"
 #include "abi/param_defs.h"
 

@@ -1,7 +1,7 @@
 // Angle-of-repose stability, step 1: retention. On a face of tilt theta the
 // deposit keeps a fraction that is 1 below (repose - 5 deg), the dusting
 // fraction above the repose angle, linear between: that part is cohesive and
-// stays where it fell (snow-physics.md check 3). The rest is loose snow; it
+// stays where it fell (docs/cover.md check 3). The rest is loose snow; it
 // is handed to settle_loose_snow (settle.cpp), which moves it downhill and
 // lets it come to rest at the angle of repose.
 #include "cover/coverage.h"

@@ -13,8 +13,9 @@
 namespace snowfx::plugin::flakes {
 
 namespace {
-// Steps with fewer wedge cells than this run on one thread: at ~6 ns per
-// cell that is ~35 µs of work, well above oneTBB's few-µs fork/join cost.
+// Steps with fewer wedge cells than this run on one thread: at the measured
+// cost of a cell update (docs/flakes.md, "Speed") that is tens of µs of work,
+// well above oneTBB's few-µs fork/join cost.
 constexpr int64_t kParallelCells = 6000;
 constexpr uint64_t kGammaStream = 0x67616d6d61ull;  // "gamma"
 

@@ -1,5 +1,5 @@
 // Reiter's snow crystal automaton (Chaos, Solitons & Fractals 23, 2005), as
-// specified in shared/reference/snowflakes.md, computed on one 30° wedge.
+// docs/flakes.md describes it, computed on one 30° wedge.
 //
 // Each step: a cell is receptive if it is ice (s >= 1) or has an ice
 // neighbour; v = s on receptive cells, u = s elsewhere; v' = v + γ;

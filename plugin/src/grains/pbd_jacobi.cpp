@@ -94,7 +94,7 @@ void GrainSolver::apply_and_collide() {
 // cancel the same motion it is cancelled once (the result is never longer
 // than the longer request). Dividing the host's request by the contact
 // count, as before, let a one-grain layer on a 30° host slope with μs 0.7
-// slide 15 r in 1 s (bench_plugin_grains_slope). Each budget is charged with
+// slide (docs/grains.md, "Layers on slopes"). Each budget is charged with
 // what was actually applied at both ends, so whatever is left is corrected
 // by the next iteration within the same Coulomb bound. A fixed sleeper takes
 // no share.

@@ -18,8 +18,8 @@
 //   solvers). Or (gauss_seidel = false, pbd_jacobi.cpp) Jacobi with
 //   averaging and over-relaxation (Macklin §4.2): every grain averages its
 //   contacts' corrections over their count, which also divides the friction
-//   of a grain in the bulk by its count: a seeded layer 10 r thick flowed
-//   down a 30° slope its μs 0.7 should hold (bench_plugin_grains_slope);
+//   of a grain in the bulk by its count (a layer on a slope then flows where
+//   its μs should hold it: docs/grains.md, "Layers on slopes");
 //   v = (p - x) / dt; grains in contact moving slower than the sleep
 //   threshold keep their old position and fall asleep (Macklin §5.4's
 //   particle sleeping).
@@ -52,10 +52,7 @@
 // in contact or near anything (piles, clumps and streams falling together,
 // grains about to land) move at most r per substep, i.e. r / dt; a dense
 // flow of small grains needs more substeps to move faster (dt < r / v).
-// The 101k-grain dragon (r 1.759 mm, bench_plugin_grains 125000) settled in
-// 2.29 s simulated with free flight, 2.58 s without (grains off the dragon
-// reach 3.5 m/s instead of 0.85); the free-flight test costs no measurable
-// time there.
+// What free flight gains on the dragon is measured in docs/grains.md ("Speed").
 //
 // Host collision: at the start of a substep one distance query per grain
 // decides whether the grain can reach the host before the substep ends (a
@@ -82,8 +79,8 @@
 // there: a grain-grain contact that one of its grains rests on alone (its
 // only frictional contact) is one that grain could roll over, so its
 // friction is min(μ, μr); with two or more contacts rolling is frustrated
-// and sliding friction applies. Such piles stand 11-20° above atan μ for
-// μ = 0.1-0.3 (test_pile.cpp), 8-14° of it from the stacking mass scale.
+// and sliding friction applies. Such piles stand well above atan μ, mostly
+// from the stacking mass scale (docs/grains.md, "Piles against the Coulomb angle").
 //
 // Rotation (rotation = true, Gauss–Seidel only; Müller et al. 2020,
 // "Detailed rigid body simulation with extended position based dynamics",
@@ -100,10 +97,9 @@
 // equal and opposite at the contact: momentum and angular momentum are
 // conserved (test_rotation.cpp). A lone sphere then rolls down any slope
 // steeper than atan μr at 5/7 g sin θ, and thin layers of spheres roll as
-// on ball bearings: a seeded layer 10 r thick that holds at 30° without
-// rotation creeps 9 r in 0.75 s with it (μr 0.7; 2.4 r with stacking 0.3),
-// which is why rotation is not the default. With μr = μ and stacking 0 the
-// piles stand within 1.4-4.2° of atan μ for μ 0.1-0.5 (test_pile.cpp). The
+// on ball bearings (a layer that holds at 30° without rotation creeps with
+// it: docs/grains.md), which is why rotation is not the default. With μr = μ
+// and stacking 0 the piles stand within a few degrees of atan μ (test_pile.cpp). The
 // friction of rotating grains uses their true masses (the stacking scale
 // is for the normal solve only).
 #pragma once

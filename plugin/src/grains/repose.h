@@ -1,18 +1,14 @@
 // Repose presets: grain settings whose poured pile stands at the angle of
-// repose of a kind of dry snow (snow-physics.md: coarse 39°, granular 42°,
-// fine 48.5°; fluffy 50° is beyond what the solver's piles hold, see
-// repose.cpp).
+// repose of a kind of dry snow (docs/cover.md: coarse 39°, granular 42°,
+// fine 48.5°; fluffy 50° is beyond what the solver's piles hold).
 //
-// Friction alone (μs 0.7) pours piles of 39±4.5° whose scatter comes from
-// towers of balanced grains under the pour, and raising the rolling
-// resistance builds more of them. Snow's steep piles come from its grains
-// sticking (irregular, sintering crystals), which the solver's cohesion
-// stands for: the presets keep the friction (μs 0.7, μk 0.6, μr 0.1) and
-// set a small cohesion (0.015-0.04). The table is measured, not derived:
-// piles of 1000 grains poured on a point (tests/plugin_grains/grain_scenes.h
-// pour_pile; survey command in bench/bench_plugin_grains_pile.cpp), flank
-// angle per pile = mean over 8 azimuthal sectors; repose.cpp has the survey
-// and tests/plugin_grains/test_repose.cpp checks it.
+// Friction alone pours piles whose scatter comes from towers of balanced
+// grains under the pour. Snow's steep piles come from its grains sticking
+// (irregular, sintering crystals), which the solver's cohesion stands for:
+// the presets keep the friction (μs 0.7, μk 0.6, μr 0.1) and set a small
+// cohesion. The values are measured, not derived: the survey that chose
+// them (bench/bench_plugin_grains_pile.cpp) is in docs/grains.md, and
+// tests/plugin_grains/test_repose.cpp checks them on fresh seeds.
 #pragma once
 
 #include "grains/pbd_solver.h"
@@ -24,7 +20,7 @@ namespace snowfx::grains {
 
 struct ReposePreset {
     std::string name;     // the parameter's value
-    float angle_deg;      // target pile angle (snow-physics.md mean)
+    float angle_deg;      // target pile angle (docs/cover.md repose table)
     float static_friction, kinetic_friction, rolling_resistance, cohesion;
 };
 

@@ -1,25 +1,8 @@
 // Generator "mold": the cover pipeline (every "cover" parameter, see
-// cover/settings.cpp) followed by the OpenVDB volume mold (mold.h):
-//
-//   voxel_size       m     level-set voxel size (> 0): the detail of the snow surface.
-//   adaptivity       -     0..1, volumeToMesh adaptivity: fewer triangles on flat snow.
-//   points           -     spheres scattered on the covered surface; 0 = from point_density.
-//   point_density    1/m2  spheres per square metre of covered surface; 0 = four per sphere
-//                          footprint (4 / (pi r^2), r = point_radius * mean depth), whatever the voxel.
-//   point_radius     -     sphere radius as a fraction of the local snow depth (0 = no spheres).
-//   point_jitter     -     each sphere's top rises by U[0, jitter] * local depth (lumps).
-//   smoothing        m     Gaussian smoothing radius of the level set; 0 = depth / 4.
-//   noise_amplitude  m     fBm displacement of the snow surface (0 = off).
-//   noise_frequency  1/m   fBm base frequency.
-//   clump_amplitude  m     Worley "clump" displacement (0 = off).
-//   clump_frequency  1/m   clump cells per metre.
-//   noise_seed       -     mixed with the generate seed for the scatter and the noise.
-//   depth_limit      m     depths beyond this (a bad cover) are clamped, with a warning; 0 = 10 * depth.
-//   memory_limit_gb  GB    refuse a mold whose estimated peak memory exceeds this (0 = no limit).
-//   vdb_path         -     if set, the final snow level set is also written there: an OpenVDB file
-//                          with one level-set FloatGrid "snow" (voxel_size, metres, world space;
-//                          temporary file + rename). Relative paths are from the working directory.
-//                          Written when the generator runs (not on a host cache hit).
+// cover/settings.cpp) followed by the OpenVDB volume mold (mold.h). The
+// mold's parameters are described once, in the table below (`snowfx
+// generators --markdown`: docs/parameters/generators.md#mold); docs/mold.md
+// explains the steps.
 //
 // Output: one mesh "mold:snow" (material "snow"), watertight, 2-manifold,
 // outward, with per-vertex snow_depth (the local cover depth, m). Stats: the

@@ -2,7 +2,7 @@
 // function of (seed, id, t) only, so any frame computed alone equals the same
 // frame of a full run, in any order, on any number of threads.
 //
-// Motion (snow-physics.md "Flakes and falling snow"): linear drag towards the
+// Motion (docs/snowfall.md, with its sources): linear drag towards the
 // air velocity with time constant τ = v_t / g, so the terminal fall speed is
 // v_t and the flake follows the wind:  dv/dt = (w(t) − v)/τ − g·ŷ.
 // The air is a uniform wind plus a sinusoidal gust along it,

@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Warren & Brandt 2008, imaginary index of ice (snow-physics.md).
+// Warren & Brandt 2008, imaginary index of ice (docs/snow-optics.md §2.2).
 constexpr double kTableNm[] = {400, 450, 500, 550, 600, 650, 700};
 constexpr double kTableK[] = {2.365e-11, 9.239e-11, 5.889e-10, 2.289e-9, 5.730e-9, 1.430e-8, 2.900e-8};
 
@@ -149,7 +149,7 @@ double diffuse_albedo_closed_form(double omega, double g) {
 std::vector<std::string> snow_preset_names() { return {"fresh", "fine", "rounded", "coarse", "wet", "packed"}; }
 
 PhysicalSnow snow_preset(const std::string& name) {
-    PhysicalSnow p;  // B = 1.6, g = 0.85: the values behind snow-physics.md's albedo table
+    PhysicalSnow p;  // B = 1.6, g = 0.85; docs/snow-optics.md §2.5 tabulates what each preset gives
     if (name == "fresh") { p.density = 100; p.ssa = 60; }
     else if (name == "fine") { p.density = 200; p.ssa = 40; }
     else if (name == "rounded") { p.density = 300; p.ssa = 20; }

@@ -15,7 +15,7 @@
 //             van de Hulst similarity / d'Eon inversion (Hitchhiker's Guide
 //             Eq. 53.7), accurate to ~5e-4 for an index-matched half-space.
 //   presets   fresh, fine, rounded, coarse (alias wet), packed: physical
-//             parameters (snow-physics.md table; packed = wind slab).
+//             parameters (docs/snow-optics.md §2.5; packed = wind slab).
 //
 // Bad parameters throw std::invalid_argument naming the parameter.
 #pragma once

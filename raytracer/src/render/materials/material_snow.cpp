@@ -3,7 +3,7 @@
 //
 // Volume: random-walk subsurface scattering with a Henyey–Greenstein phase
 // function and an index-matched boundary (snow is mostly air: a smooth
-// IOR-1.31 interface would wrongly darken it, see snow-physics.md). Walks
+// IOR-1.31 interface would wrongly darken it, docs/snow-optics.md §5). Walks
 // intersect only their own object (the integrator's ObjectTracer: a robust
 // per-object Embree scene); the path continues from the exit point with a
 // Lambertian exit lobe and next-event estimation.
@@ -14,32 +14,11 @@
 // lobe reflects does not enter the volume (and light a facet reflects into
 // neighbouring facets enters the snow: a white furnace stays exactly 1).
 //
-// Parameters (names as in scene files; lengths in metres):
-//   mode          Enum    physical | artist | preset | coefficients      default preset
-//   preset        Enum    fresh | fine | rounded | coarse | wet | packed | ice   default fresh
-//                         (preset mode; physical values given explicitly override the preset's;
-//                          "ice" is solid ice: a dielectric of IOR 1.31, no volume)
-//   density       Float   snow density, kg/m^3, (0, 917]                 default 100
-//   ssa           Float   specific surface area, m^2/kg, > 0             default 60
-//   grain_radius  Float   optical grain radius, m; > 0 replaces ssa      default 0
-//   B             Float   absorption enhancement                         default 1.6
-//   impurity      Float   impurity mass fraction (1e-7 = 100 ppb)        default 0
-//   impurity_type Enum    soot | dust                                    default soot
-//   g             Float   HG asymmetry, (-1, 1)                          default 0.85
-//   color         Color   artist: target diffuse albedo per channel      default [0.95, 0.96, 0.98]
-//   mfp           Vec3    artist: mean free path per channel, m          default [4e-4, 3.5e-4, 3e-4]
-//   sigma_t       Vec3    coefficients: extinction per channel, 1/m      default [3000, 3000, 3000]
-//   albedo        Color   coefficients: single-scattering albedo         default [0.9999, 0.99995, 0.99999]
-//   specular      Float   weight of the facet lobe (x Fresnel), [0, 1]   default 1
-//   roughness     Float   facet GGX roughness (alpha = roughness^2)      default 0.45 (ice preset: 0)
-//   sparkle       Float   fraction of cells holding a glinting facet     default 0
-//   sparkle_size  Float   cell size of sparkle facets, m                 default 1.5e-3
-//   max_bounces   Int     bounce cap of a walk, >= 1024                  default 4096
-//                         (exact walks: max_bounces / (1 - g) HG events, the same depth)
-//   walk          Enum    fast | exact                                   default fast
-//                         fast: HG for 9 events, then the similarity-reduced isotropic medium
-//                         (biased: half-space reflectance within 0.4 % for g <= 0.89, +3.8 %
-//                         at g = 0.95; docs/random-walk.md); exact: HG throughout (6-8x the events)
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema materials --markdown`
+// prints it as docs/parameters/materials.md#snow, and docs/snow-optics.md
+// explains the modes. Physical values given explicitly override a preset's;
+// the ice preset's roughness defaults to 0 (smooth ice).
 #include "media/random_walk.h"
 #include "media/rng.h"
 #include "media/snow_optics.h"
