@@ -18,9 +18,8 @@
 //       samples, then per path the subsurface walk, Russian roulette, next ray.
 // Short loops of independent iterations (all light samples, all BSDF
 // samples) let the CPU overlap the lanes' cache misses and long dependency
-// chains (measured: ~2 % of the render); the baked sky's batches start all
-// their texel reads before using one (its lookups fell from 10 % to 6 % of
-// a render's profile).
+// chains; the baked sky's batches start all their texel reads before using
+// one (both measured: docs/renderer.md, "Measured choices").
 // A path draws its sampler dimensions in the order a lone path would
 // (light 1D+2D in (b), BSDF 1D+2D, walk, roulette in (d); each stage draws
 // for all its paths at once) and adds to its radiance in the same order,

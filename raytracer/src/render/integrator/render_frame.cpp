@@ -136,9 +136,8 @@ constexpr int kLanes = kTile * kTile;
 // local y * kTile + local x) its sampler and sums, per lane of the tile's
 // path batch its camera ray and result. Lanes go block by block: lane =
 // block * 16 + k is pixel (bx + k % 4, by + k / 4) of block (bx, by), so the
-// camera rays of each 4×4 block are one packet. Built on the stack per
-// tile, as they were, these ~90 KB cost ~47 cycles a pixel (each pixel's
-// state zeroed by its own rep stos), ~3 % of a 1-spp render; now ~6.
+// camera rays of each 4×4 block are one packet. Kept per thread, not built
+// on the stack per tile (what that cost: docs/renderer.md, "Measured choices").
 struct TileWork {
     TileWork(const FrameScene& fs, int max_depth) : tracer(fs, max_depth), pixel_samplers(kLanes, Sampler(0, 0, 0, 0)) {
         for (int lane = 0; lane < kLanes; ++lane) {
@@ -470,7 +469,7 @@ Film render_frame(const FrameJob& job) {
         // The film rows the tile writes are cold (8 arrays, 59 MB in all):
         // their cache lines are all requested first, so that the misses
         // overlap instead of the stores waiting for them one by one
-        // (measured: the write-out of a 1280×720 frame 22 -> 19 Mcycles).
+        // (measured: docs/renderer.md, "Measured choices").
         auto prefetch = [](const float* from, const float* to) {  // for writing, every line of [from, to)
             for (const char* a = reinterpret_cast<const char*>(from); a < reinterpret_cast<const char*>(to); a += 64)
                 __builtin_prefetch(a, 1);

@@ -13,9 +13,9 @@
 
 namespace snowfx::render::fast {
 
-// Branch-free selection for sincos's quadrant (random per call; measured:
-// 3 ns against 9 ns with a switch). atan2 keeps its branches: they measured
-// faster than computing both sides.
+// Branch-free selection for sincos's quadrant (random per call: faster than
+// a switch). atan2 keeps its branches: they measured faster than computing
+// both sides (figures: docs/renderer.md, "Measured choices").
 inline uint32_t bits(float x) { uint32_t b; std::memcpy(&b, &x, 4); return b; }
 inline float from_bits(uint32_t b) { float x; std::memcpy(&x, &b, 4); return x; }
 inline float select(bool c, float a, float b) {

@@ -6,9 +6,8 @@
 // array is faulted in 2 MB at a time when it is built. Smaller arrays, or a
 // system without THP, get ordinary pages: the advice is only a hint.
 // advise_huge_pages gives the same advice for a buffer another allocator
-// made (the film's layers, std::vector<float>): a 1280×720 film's zero fill
-// took ~9 700 page faults per frame on small pages, ~0.13 s of set-up here
-// (a VM, where each fault is slow; measured with bench_render --render-only).
+// made (the film's layers, std::vector<float>), whose zero fill otherwise
+// faults page by page (measured: docs/renderer.md, "Measured choices").
 #pragma once
 
 #include <sys/mman.h>
