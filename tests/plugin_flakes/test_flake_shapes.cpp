@@ -38,7 +38,7 @@ TEST(FlakeShapes, FillFractionsOfTheShapeTable) {
 }
 
 // α ± 0.001: same outline and growth speed, different side branches
-// (docs/flakes.md: ice overlap only 50–60 %). We check the speed (steps
+// (docs/flakes.md, Variations). We check the speed (steps
 // within 1 %) and that the ice masks differ substantially.
 TEST(FlakeShapes, AlphaStepsKeepSpeedChangeBranches) {
     GrowthParams p;
