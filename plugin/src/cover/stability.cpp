@@ -1,7 +1,7 @@
 // Angle-of-repose stability, step 1: retention. On a face of tilt theta the
 // deposit keeps a fraction that is 1 below (repose - 5 deg), the dusting
 // fraction above the repose angle, linear between: that part is cohesive and
-// stays where it fell (snow-physics.md check 3). The tilt is that of the
+// stays where it fell (docs/cover.md check 3). The tilt is that of the
 // settling graph's node (cluster_graph.h), the face as the snow sees it, so a
 // scan's millimetre facets do not make a steep face retain in speckles. The
 // rest is loose snow; settle_on (settle.cpp) moves it downhill and lets it

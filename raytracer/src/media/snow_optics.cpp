@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Warren & Brandt 2008, imaginary index of ice (docs/snow-look.md).
+// Warren & Brandt 2008, imaginary index of ice (docs/snow-optics.md §2.2).
 constexpr double kTableNm[] = {400, 450, 500, 550, 600, 650, 700};
 constexpr double kTableK[] = {2.365e-11, 9.239e-11, 5.889e-10, 2.289e-9, 5.730e-9, 1.430e-8, 2.900e-8};
 
