@@ -84,7 +84,7 @@ std::vector<ParamDef> cover_params() {
                     "Distance upwind within which an obstacle shelters the snow; 0 = 10*depth."));
     t.push_back(num("density", SNOWFX_PARAM_FLOAT, 100, 1, 917, "kg/m^3",
                     "Snow density, for the reported snow_mass_kg and swe_mm (fresh snow 50-150)."));
-    t.push_back(num("smoothing", SNOWFX_PARAM_FLOAT, 0.5, 0, 4, "",
+    t.push_back(num("top_smoothing", SNOWFX_PARAM_FLOAT, 0.5, 0, 4, "",
                     "Smoothing length of the snow's top as a fraction of depth: relief finer than the snow "
                     "is bridged (mass conserved); 0 = the top follows every detail of the host."));
     t.push_back(num("patch_thickness", SNOWFX_PARAM_FLOAT, 0.01, 0, 1000, "m",
@@ -112,7 +112,7 @@ CoverSettings cover_settings(const Params& p, uint64_t seed) {
     if (s.wind_bias > 0) s.wind_direction = unit_vector(p, "wind_direction", true);
     s.wind_fetch = p.get_float("wind_fetch");
     s.density = p.get_float("density");
-    s.cohesion = p.get_float("smoothing");
+    s.cohesion = p.get_float("top_smoothing");
     s.patch_thickness = p.get_float("patch_thickness");
     s.seed = seed;
     return s;
