@@ -65,7 +65,7 @@ TEST(GrainsFromMold, CountFollowsRadiusAndMoldVolume) {
     const double fraction = N * 4.0 / 3.0 * M_PI * r * r * r / (V - S * r);
     std::printf("mold V %.5f m3, S %.4f m2: %.0f grains, expected %.0f +- %.0f; packing fraction %.3f (cells %.3f)\n",
                 V, S, N, expected, tolerance, fraction, M_PI / 6 * std::pow(2 / 2.2, 3));
-    EXPECT_GT(N, 1000);
+    EXPECT_GT(N, 5 * tolerance);  // enough grains that the prediction is resolved to 20 %
     EXPECT_NEAR(N, expected, tolerance);
     // Seeded grains lie on the ball's upper side, wholly outside it.
     ASSERT_EQ(run_.out.points.size(), 1u);

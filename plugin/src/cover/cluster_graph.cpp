@@ -32,11 +32,11 @@ ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double 
     // Grow nodes from seeds in index order (deterministic).
     constexpr uint32_t kNone = UINT32_MAX;
     g.node_of.assign(nv, kNone);
-    // A little under r: on a regular mesh many vertices lie exactly r (half a
-    // spacing) from a seed, and float noise (the same host placed by another
-    // transform) must not decide whether they join it; under, not over, so a
-    // patch stays within r of its seed (the settling tolerance assumes it).
-    const float r2 = float(radius * radius * 0.998);
+    // Members lie within r of their seed (the settling tolerance assumes it).
+    // A vertex exactly r away joins or not by float rounding: covers of the
+    // same host placed by different transforms can differ by one patch's
+    // redistribution (tests/blender: 3.3e-5 m on a 4 cm layer).
+    const float r2 = float(radius * radius);
     std::vector<uint32_t> members;
     std::vector<uint32_t> start{0};
     std::deque<uint32_t> q;
