@@ -311,3 +311,57 @@ TEST(Generator, BadParametersGiveAnErrorNamingTheParameter) {
     const std::string e = error_of({nan_wind});
     EXPECT_EQ(e.rfind("wind_direction:", 0), 0u) << e;
 }
+
+// Target meshes are user input: a mesh with no horizontal extent or with a
+// non-finite vertex is an invalid-argument error naming 'terrain', never the
+// heightfield's internal precondition (which reached the ABI as an internal
+// error). The general class: every way the x-z bounds can be empty.
+TEST(Generator, DegenerateTargetMeshesAreInvalidArguments) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<std::pair<std::string, std::vector<float>>> cases{
+        {"a single point", {1, 0, 1, 1, 0, 1, 1, 0, 1}},
+        {"a vertical line", {3, 0, -2, 3, 1, -2, 3, 2, -2}},
+        {"a vertical line far away", {1e4f, 0, 1e4f, 1e4f, 5, 1e4f, 1e4f, 9, 1e4f}},
+        {"a NaN vertex", {0, 0, 0, 1, 0, 0, nan, 0, 1}},      // refused by the context
+        {"an infinite vertex", {0, 0, 0, 1, 0, inf, 0, 0, 1}},  // refused by the context
+    };
+    const std::vector<uint32_t> idx{0, 1, 2};
+    for (const auto& [what, pos] : cases) {
+        snowfx_mesh_in mesh_in{};
+        mesh_in.struct_size = sizeof mesh_in;
+        mesh_in.name = "target";
+        mesh_in.object_id = 1;
+        mesh_in.flags = SNOWFX_MESH_TARGET;
+        const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+        std::copy(identity, identity + 12, mesh_in.transform);
+        mesh_in.vertex_count = 3;
+        mesh_in.positions = pos.data();
+        mesh_in.triangle_count = 1;
+        mesh_in.indices = idx.data();
+        auto params = small_params();
+        params.push_back(text("terrain", SNOWFX_PARAM_ENUM, "meshes"));
+        snowfx_generate_input in{};
+        in.struct_size = sizeof in;
+        in.params = params.data();
+        in.param_count = uint32_t(params.size());
+        in.meshes = &mesh_in;
+        in.mesh_count = 1;
+        in.seed = 3;
+        in.frame = 2;
+        in.fps = 24;
+        clear_accumulation_cache();
+        const plugin::Generator& g = accumulation_generator();
+        plugin::Output out;
+        try {
+            const plugin::Context ctx(in);
+            g.run(ctx, plugin::Params::from_input(g.params, in), out);
+            ADD_FAILURE() << what << ": expected an error";
+        } catch (const plugin::InvalidArgument& e) {
+            const std::string m = e.what();
+            EXPECT_TRUE(m.rfind("terrain:", 0) == 0 || m.rfind("meshes[0]", 0) == 0) << what << ": " << m;
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << what << ": not an invalid-argument error: " << e.what();
+        }
+    }
+}

@@ -12,8 +12,8 @@ namespace snowfx::accumulation {
 
 Heightfield::Heightfield(int nx, int nz, double x0, double z0, double dx)
     : nx_(nx), nz_(nz), x0_(x0), z0_(z0), dx_(dx) {
-    if (nx < 2 || nz < 2) throw std::invalid_argument("heightfield: expected at least 2x2 nodes");
-    if (!(dx > 0)) throw std::invalid_argument("heightfield: expected a positive cell size");
+    if (nx < 2 || nz < 2) throw std::logic_error("heightfield: expected at least 2x2 nodes");
+    if (!(dx > 0)) throw std::logic_error("heightfield: expected a positive cell size");
     ground_.assign(size(), 0.0f);
     snow_.assign(size(), 0);
     top_.assign(size(), 0.0f);

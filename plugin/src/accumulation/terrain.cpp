@@ -1,5 +1,6 @@
 #include "accumulation/terrain.h"
 
+#include "abi/generator.h"
 #include "accumulation/noise.h"
 
 #include <tbb/blocked_range.h>
@@ -49,7 +50,14 @@ Heightfield rasterise_meshes(const std::vector<MeshView>& meshes, int resolution
             lo = glm::min(lo, glm::dvec3(p));
             hi = glm::max(hi, glm::dvec3(p));
         }
-    if (!(hi.x >= lo.x)) throw std::invalid_argument("target meshes: no vertices");
+    // User input (a scene's or a binding's meshes; the context has refused
+    // non-finite vertices): an invalid-argument error naming what was
+    // expected, not a heightfield precondition failure.
+    if (!(hi.x >= lo.x))
+        throw plugin::InvalidArgument("terrain: 'meshes' expected target meshes with vertices, got none");
+    if (!(std::max(hi.x - lo.x, hi.z - lo.z) > 0))
+        throw plugin::InvalidArgument("terrain: 'meshes' expected target meshes spanning a horizontal extent, got a "
+                                      "single point or a vertical line in x-z");
     lo -= margin; hi += margin;
     const double extent = std::max(hi.x - lo.x, hi.z - lo.z);
     const double dx = extent / double(resolution - 1);
