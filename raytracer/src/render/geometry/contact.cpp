@@ -39,26 +39,8 @@ bool RenderGeometry::contact(const Ray& ray, const SurfaceHit* skip, SurfaceHit*
     c.ctx.filter = skip_walking_objects;
     c.geometry = this;
     if (skip) c.skip_object = skip->object, c.skip_prim = skip->prim_id;
-    RTCRayHit rh;
-    rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
-    rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
-    rh.ray.tnear = 0;
-    rh.ray.tfar = ray.tmax;
-    rh.ray.time = ray.time;
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(top_, &c.ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     EmbreeHit eh;
-    eh.t = rh.ray.tfar;
-    eh.u = rh.hit.u;
-    eh.v = rh.hit.v;
-    eh.geom_id = rh.hit.geomID;
-    eh.prim_id = rh.hit.primID;
-    eh.inst_id = rh.hit.instID[0];
+    if (!intersect_embree(ray, &eh, &c.ctx)) return false;
     build_hit(eh, ray, hit);
     return true;
 }

@@ -398,9 +398,12 @@ void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* 
     }
 }
 
-bool RenderGeometry::intersect_embree(const Ray& ray, EmbreeHit* eh) const {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
+bool RenderGeometry::intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx) const {
+    RTCIntersectContext plain;
+    if (!ctx) {
+        rtcInitIntersectContext(&plain);
+        ctx = &plain;
+    }
     RTCRayHit rh;
     rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
     rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
@@ -412,7 +415,7 @@ bool RenderGeometry::intersect_embree(const Ray& ray, EmbreeHit* eh) const {
     rh.ray.flags = 0;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(top_, &ctx, &rh);
+    rtcIntersect1(top_, ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     eh->t = rh.ray.tfar;
     eh->u = rh.hit.u;

@@ -98,7 +98,8 @@ public:
     void intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const;
     // The two halves of intersect(): the closest hit (false: none), then the
     // SurfaceHit built from it (every field set).
-    bool intersect_embree(const Ray& ray, EmbreeHit* eh) const;
+    // `ctx` (optional) carries a filter, e.g. contact()'s that skips snow.
+    bool intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx = nullptr) const;
     void build_hit(const EmbreeHit& eh, const Ray& ray, SurfaceHit* hit) const;
     // The same halves for a packet: found[k] tells whether eh[k] holds a hit.
     void intersect_packet_embree(const Ray* rays, const bool* active, EmbreeHit* eh, bool* found) const;
