@@ -97,11 +97,11 @@ TEST(SnowfallPhysics, SizesFollowGunnMarshallForEveryTypeAndRate) {
 }
 
 // The slope 2.55 R^-0.48 mm⁻¹ and the intercept: N0 carries exactly the rate
-// as water flux; for dry aggregates it lands within 5 % of Gunn and
+// as water flux in the flakes up to the largest (max_diameter); for dry aggregates it lands within 5 % of Gunn and
 // Marshall's own 3800 R^-0.87 at 1 mm/h (their flakes fell at ~1 m/s).
 TEST(SnowfallPhysics, InterceptCarriesTheRateAsWaterFlux) {
     for (FlakeMix mix : {FlakeMix::Crystals, FlakeMix::Aggregates, FlakeMix::Mixed, FlakeMix::Wet})
-        for (double rate : {0.2, 1.0, 4.0}) {
+        for (double rate : {0.2, 1.0, 4.0, 10.0}) {
             PhysicsSettings ps;
             ps.rate = rate;
             ps.mix = mix;
@@ -118,7 +118,7 @@ TEST(SnowfallPhysics, InterceptCarriesTheRateAsWaterFlux) {
                 const double L = ph.lambda(kind);
                 double prev_x = 0, prev_f = 0, sum = 0;
                 for (int i = 0; i <= 20000; ++i) {
-                    const double x = 1e-4 * std::pow(60.0 / L / 1e-4, i / 20000.0);
+                    const double x = 1e-4 * std::pow(ph.melted_max(kind) / 1e-4, i / 20000.0);
                     const double f = std::exp(-L * x) * kPi / 6 * x * x * x * fall_speed_law(kind, flake_diameter(kind, x, 0.15));
                     sum += 0.5 * (f + prev_f) * (x - prev_x);
                     prev_x = x;

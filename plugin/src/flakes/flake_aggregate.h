@@ -28,7 +28,10 @@ struct CrystalMesh {
 struct AggregateParams {
     int crystals = 8;
     double crystal_diameter = 2e-3;  // m, each crystal's size in the clump
-    double crystal_spacing = 0.45;   // centre distance to the crystal it sticks to, in crystal diameters
+    // Centre distance to the crystal it sticks to, in crystal diameters: the
+    // crystals interlock deeply, so a clump shows ~0.3 of the disc of its
+    // largest dimension, as measured for aggregates (docs/snowfall.md).
+    double crystal_spacing = 0.25;
     uint64_t seed = 0;
     int index = 0;                   // which aggregate (random numbers from (seed, index) only)
 };

@@ -75,6 +75,51 @@ double mean_silhouette_area(const std::vector<glm::vec3>& p, const std::vector<u
     return sum / directions;
 }
 
+namespace {
+// Largest distance between two of the points: over their convex hull
+// (Andrew's monotone chain), whose few vertices are compared pairwise.
+double planar_diameter(std::vector<glm::dvec2> q) {
+    std::sort(q.begin(), q.end(), [](const glm::dvec2& a, const glm::dvec2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    auto cross = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+        return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    };
+    std::vector<glm::dvec2> hull(2 * q.size() + 1);
+    size_t k = 0;
+    for (size_t i = 0; i < q.size(); ++i) {
+        while (k >= 2 && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+        hull[k++] = q[i];
+    }
+    for (size_t i = q.size() - 1, t = k + 1; i-- > 0;) {
+        while (k >= t && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+        hull[k++] = q[i];
+    }
+    double d2 = 0;
+    for (size_t i = 0; i < k; ++i)
+        for (size_t j = i + 1; j < k; ++j) d2 = std::max(d2, glm::dot(hull[i] - hull[j], hull[i] - hull[j]));
+    return std::sqrt(d2);
+}
+}  // namespace
+
+double projected_span(const std::vector<glm::vec3>& p, glm::dvec3 dir) {
+    if (p.size() < 2) return 0;
+    dir = glm::normalize(dir);
+    const glm::dvec3 helper = std::abs(dir.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    const glm::dvec3 u = glm::normalize(glm::cross(helper, dir)), v = glm::cross(dir, u);
+    std::vector<glm::dvec2> q(p.size());
+    for (size_t i = 0; i < p.size(); ++i) q[i] = {glm::dot(glm::dvec3(p[i]), u), glm::dot(glm::dvec3(p[i]), v)};
+    return planar_diameter(std::move(q));
+}
+
+double mean_projected_span(const std::vector<glm::vec3>& p, int directions) {
+    const double golden = 3.14159265358979323846 * (3 - std::sqrt(5.0));
+    double sum = 0;
+    for (int i = 0; i < directions; ++i) {
+        const double z = (i + 0.5) / directions, r = std::sqrt(1 - z * z), phi = golden * i;
+        sum += projected_span(p, {r * std::cos(phi), r * std::sin(phi), z});
+    }
+    return sum / directions;
+}
+
 double span(const std::vector<glm::vec3>& p) {
     if (p.empty()) return 0;
     glm::dvec3 c(0);

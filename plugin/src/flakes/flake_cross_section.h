@@ -25,6 +25,12 @@ double silhouette_area(const std::vector<glm::vec3>& p, const std::vector<uint32
 // hemisphere (a silhouette is the same seen from both sides).
 double mean_silhouette_area(const std::vector<glm::vec3>& p, const std::vector<uint32_t>& indices,
                             int directions = 64, int resolution = 256);
+// Largest dimension of the points seen along `dir`: the largest distance
+// between two of them projected on the image plane (what a photograph of a
+// flake measures as its "maximum dimension").
+double projected_span(const std::vector<glm::vec3>& p, glm::dvec3 dir);
+// Mean of projected_span over `directions` well-spread directions of a hemisphere.
+double mean_projected_span(const std::vector<glm::vec3>& p, int directions = 64);
 // Largest distance between a vertex and the centroid of the vertices, × 2.
 double span(const std::vector<glm::vec3>& p);
 

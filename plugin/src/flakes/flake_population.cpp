@@ -51,7 +51,12 @@ std::shared_ptr<FlakePopulation> build(const PopulationSettings& s, const Contex
         m.material = "ice";
         m.positions = std::move(am.positions);
         m.indices = std::move(am.indices);
-        pop->diameter.push_back(am.diameter);
+        // Its size as the measurements that give the snowfall its sizes saw it
+        // (Gunn and Marshall's and Holroyd's photographs and stains; Mitchell's
+        // areas): the largest dimension of its silhouette, averaged over views,
+        // not the 3-D extent (2 × its farthest vertex), which is ~1.2 times larger
+        // and would draw each flake too small for its mass.
+        pop->diameter.push_back(mean_projected_span(m.positions));
         pop->ice_volume.push_back(enclosed_volume(m.positions, m.indices));
         const float area = float(2 * mean_silhouette_area(m.positions, m.indices));
         pop->discs.insert(pop->discs.end(), {area, 0.0f, 0.0f, 1.0f});

@@ -29,7 +29,7 @@ struct PopulationSettings {
 struct FlakePopulation {
     std::vector<OutMesh> meshes;     // crystals 0 .. crystals-1, then clumps
     int crystals = 0;
-    std::vector<double> diameter;    // m, per prototype: crystals tip to tip, clumps measured
+    std::vector<double> diameter;    // m, per prototype: crystals tip to tip, clumps their mean projected span
     std::vector<double> ice_volume;  // m³, per prototype
     std::vector<float> discs;        // 4 per prototype: area (m²), normal (prototype space)
     // Dm / D of the crystals: melted diameter over tip-to-tip diameter, by

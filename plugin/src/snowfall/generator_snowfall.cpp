@@ -7,7 +7,7 @@
 //                     uniform ranges (fall, fall_speed_min/max, scale_min/max)
 //   snowfall_rate     mm/h of water (1: moderate snow, ~1 cm/h of fresh snow)
 //   visibility        m; > 0 overrides snowfall_rate with the rate whose flakes, as drawn, leave this
-//                     horizontal visibility (2 % contrast, Koschmieder)
+//                     horizontal meteorological visibility (2 % contrast, Koschmieder, Q_ext = 2)
 //   flake_type        crystals|aggregates|mixed|wet: single crystals, dry aggregates, both
 //                     (crystal_fraction of the flakes are crystals), or wet aggregates (larger, fewer,
 //                     faster: wet_growth)
@@ -31,7 +31,9 @@
 // motion_steps = 2 (transforms at the frame time and at time + shutter, so flakes streak), one
 // particle medium "snowfall" (ABI 1.1) describing them; stats instance_count, bytes_per_instance
 // (4-byte prototype id + 2 × 12 floats = 100 B), prototype_triangles, and in physical mode
-// snowfall_rate, number_density, mean_fall_speed, visibility, crystal_fraction.
+// snowfall_rate, number_density, mean_fall_speed, water_content (g/m³), extinction (the drawn
+// flakes' geometric σ along a horizontal line of sight, 1/m: what the image loses per metre),
+// visibility (meteorological, Q_ext = 2), crystal_fraction.
 #include "snowfall/generator_snowfall.h"
 #include "abi/param_defs.h"
 
@@ -62,6 +64,7 @@ std::string format_count(double n) {
 constexpr auto& vec3 = vec3_param;
 constexpr auto& choice = enum_param;
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kExtinctionEfficiency = 2.0;  // Q_ext of flakes ≫ the wavelength (van de Hulst 1957)
 
 std::vector<ParamDef> snowfall_params() {
     const auto F = SNOWFX_PARAM_FLOAT, I = SNOWFX_PARAM_INT;
@@ -171,10 +174,12 @@ SnowfallSettings physical_motion(SnowfallSettings s, const Params& p, double rat
     return s;
 }
 
-// Flakes per metre of a horizontal line of sight, as the host draws them: the
-// density times each flake's disc area × |cos| to a horizontal direction,
-// averaged over azimuths ((2/π)·|horizontal part of the disc normal|) and over
-// 4096 particles of the model.
+// Geometric extinction (1/m) of a horizontal line of sight, as the host draws
+// the flakes: the density times each flake's disc area × |cos| to a
+// horizontal direction, averaged over azimuths ((2/π)·|horizontal part of the
+// disc normal|) and over 4096 particles of the model. This is what the image
+// loses per metre: the diffracted light (as much again) leaves a flake of
+// D ≫ λ within ~λ/D ≈ 0.1–1 mrad of its direction, inside one pixel.
 double horizontal_extinction(const SnowfallSettings& s, const flakes::FlakePopulation& pop) {
     const SnowfallMotion m(s);
     const int n = 4096;
@@ -189,16 +194,22 @@ double horizontal_extinction(const SnowfallSettings& s, const flakes::FlakePopul
     return s.physics->number_density() * sum / n;
 }
 
-// The rate whose drawn flakes leave `visibility` (m): σ·V = 3.912, σ rising
-// with the rate; bisection in log rate over the parameter's range (0.01–10
-// mm/h; beyond, the size cut holds back the largest flakes and σ stops rising).
+// Meteorological visibility (m) of a geometric extinction σ: Koschmieder's
+// 2 % contrast, Q_ext·σ·V = 3.912, with the extinction efficiency Q_ext = 2
+// of particles much larger than the wavelength (the diffracted light is lost
+// to a visibility meter or an observer's threshold as much as the blocked).
+double meteorological_visibility(double sigma_geometric) { return 3.912 / (kExtinctionEfficiency * sigma_geometric); }
+
+// The rate whose drawn flakes leave `visibility` (m), σ rising with the rate;
+// bisection in log rate over the parameter's range (0.01–10 mm/h; beyond,
+// the size cut holds back the largest flakes and σ stops rising).
 double rate_for_visibility(double visibility, SnowfallSettings s, const Params& p, const flakes::FlakePopulation& pop) {
-    const double target = 3.912 / visibility;
+    const double target = 3.912 / (kExtinctionEfficiency * visibility);
     double lo = std::log(0.01), hi = std::log(10.0);
     auto sigma = [&](double log_rate) { return horizontal_extinction(physical_motion(s, p, std::exp(log_rate), pop), pop); };
     if (sigma(hi) < target)
         throw InvalidArgument("visibility: " + std::to_string(visibility) + " m is less than 10 mm/h of these flakes leave (" +
-                              std::to_string(3.912 / sigma(hi)) + " m)");
+                              std::to_string(meteorological_visibility(sigma(hi))) + " m)");
     if (sigma(lo) > target) throw InvalidArgument("visibility: " + std::to_string(visibility) + " m is clearer than 0.01 mm/h of snow leaves");
     for (int it = 0; it < 40; ++it) {
         const double mid = 0.5 * (lo + hi);
@@ -295,8 +306,10 @@ void run_snowfall(const Context& ctx, const Params& p, Output& out) {
         out.stats.push_back({"snowfall_rate", rate, "mm/h"});
         out.stats.push_back({"number_density", settings.physics->number_density(), "1/m^3"});
         out.stats.push_back({"mean_fall_speed", settings.physics->mean_fall_speed(), "m/s"});
+        out.stats.push_back({"water_content", settings.physics->water_content() * 1e3, "g/m^3"});
+        out.stats.push_back({"extinction", horizontal_extinction(settings, *pop), "1/m"});
         out.stats.push_back({"crystal_fraction", settings.physics->kind_fraction(FlakeKind::Crystal), ""});
-        out.stats.push_back({"visibility", 3.912 / horizontal_extinction(settings, *pop), "m"});
+        out.stats.push_back({"visibility", meteorological_visibility(horizontal_extinction(settings, *pop)), "m"});
     }
     out.instances.push_back(std::move(inst));
     ctx.progress("snowfall", 1.0);

@@ -17,11 +17,12 @@ constexpr double kMmPerHourToMm3PerM2s = 1e6 / 3600;  // 1 mm/h of water = 277.8
 
 std::string num(double v) { return std::to_string(v); }
 
-// ∫_0^∞ e^{−Λx}·(π/6)x³·v(D(x)) dx by Simpson's rule (the integrand is smooth and
-// negligible beyond 40/Λ).
-double water_flux_per_n0(FlakeKind k, double lambda, double crystal_ratio) {
+// ∫_0^b e^{−Λx}·(π/6)x³·v(D(x)) dx by Simpson's rule (the integrand is smooth and
+// negligible beyond 40/Λ): the water the flakes up to melted size b carry.
+double water_flux_per_n0(FlakeKind k, double lambda, double b, double crystal_ratio) {
     const int n = 4000;
-    const double b = 40.0 / lambda, h = b / n;
+    b = std::min(b, 40.0 / lambda);
+    const double h = b / n;
     double sum = 0;
     for (int i = 0; i <= n; ++i) {
         const double x = i * h;
@@ -100,11 +101,24 @@ SnowfallPhysics::SnowfallPhysics(const PhysicsSettings& s) : s_(s) {
     case FlakeMix::Mixed: share[0] = s_.crystal_fraction; share[1] = 1 - s_.crystal_fraction; break;
     case FlakeMix::Wet: share[2] = 1; break;
     }
-    // N0 from the water flux: R = N0·Σ f_k ∫ e^{−Λ_k x}(π/6)x³ v_k dx.
+    // N0 from the water flux of the flakes that exist, up to max_diameter (the
+    // exponential is cut there: at 10 mm/h it would put ~40 % of the water in
+    // flakes larger than 25 mm): R = N0·Σ f_k ∫_0^{b_k} e^{−Λ_k x}(π/6)x³ v_k dx.
     double flux = 0;
     for (int k = 0; k < 3; ++k)
-        if (share[k] > 0) flux += share[k] * water_flux_per_n0(FlakeKind(k), lambda(FlakeKind(k)), s_.crystal_melted_ratio);
+        if (share[k] > 0)
+            flux += share[k] * water_flux_per_n0(FlakeKind(k), lambda(FlakeKind(k)), melted_max(FlakeKind(k)),
+                                                 s_.crystal_melted_ratio);
     n0_ = s_.rate * kMmPerHourToMm3PerM2s / flux;
+    // Water content: N0·Σ f_k ∫_0^{b_k} e^{−Λ_k x}(π/6)x³ dx = N0·Σ f_k·(π/Λ_k⁴)·P(4, Λ_k b_k)
+    // mm³ per m³, P the regularised lower incomplete gamma function.
+    water_ = 0;
+    for (int k = 0; k < 3; ++k) {
+        if (share[k] <= 0) continue;
+        const double L = lambda(FlakeKind(k)), y = L * melted_max(FlakeKind(k));
+        const double p4 = 1 - std::exp(-y) * (1 + y + y * y / 2 + y * y * y / 6);
+        water_ += share[k] * n0_ * kPi / std::pow(L, 4) * p4 * 1e-6;  // kg/m³
+    }
     double count[3] = {0, 0, 0}, speed = 0;
     for (int k = 0; k < 3; ++k) {
         if (share[k] <= 0) continue;

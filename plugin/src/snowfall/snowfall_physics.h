@@ -79,6 +79,9 @@ public:
     double n0() const { return n0_; }
     // Drawn flakes per m³ (all kinds, D within the cut).
     double number_density() const { return density_; }
+    // Snow in the air: kg of water per m³, over all sizes (the rate over the
+    // mass-weighted fall speed).
+    double water_content() const { return water_; }
     // Mean fall speed of the drawn flakes (m/s).
     double mean_fall_speed() const { return mean_speed_; }
 
@@ -90,7 +93,7 @@ public:
 private:
     PhysicsSettings s_;
     double fraction_[3] = {0, 0, 0};
-    double n0_ = 0, density_ = 0, mean_speed_ = 0;
+    double n0_ = 0, density_ = 0, mean_speed_ = 0, water_ = 0;
 };
 
 }  // namespace snowfx::plugin::snowfall
