@@ -24,9 +24,10 @@
 // Each flake's speed scatters about its law by a log-normal factor of mean 1
 // (the measurements scatter by ±20–40 % at one size), kept within [½, 2].
 //
-// Visibility. Koschmieder: a black object at distance V keeps 2 % contrast
-// when σ·V = 3.912, σ the extinction per metre of the flakes as drawn
-// (number density × mean cross-section along a horizontal line of sight).
+// Visibility (generator_snowfall.cpp). Koschmieder: a black object at distance
+// V keeps 2 % contrast when 2σ·V = 3.912, σ the geometric extinction per metre
+// of the flakes as drawn (number density × mean cross-section along a
+// horizontal line of sight) and 2 the extinction efficiency of flakes ≫ λ.
 #pragma once
 
 #include <cstdint>
@@ -79,6 +80,9 @@ public:
     double n0() const { return n0_; }
     // Drawn flakes per m³ (all kinds, D within the cut).
     double number_density() const { return density_; }
+    // Snow in the air: kg of water per m³, over all sizes (the rate over the
+    // mass-weighted fall speed).
+    double water_content() const { return water_; }
     // Mean fall speed of the drawn flakes (m/s).
     double mean_fall_speed() const { return mean_speed_; }
 
@@ -90,7 +94,7 @@ public:
 private:
     PhysicsSettings s_;
     double fraction_[3] = {0, 0, 0};
-    double n0_ = 0, density_ = 0, mean_speed_ = 0;
+    double n0_ = 0, density_ = 0, mean_speed_ = 0, water_ = 0;
 };
 
 }  // namespace snowfx::plugin::snowfall
