@@ -11,6 +11,7 @@
 #include "snowfall/generator_snowfall.h"
 #include "snowfall/snowfall_motion.h"
 #include "snowfall/snowfall_physics.h"
+#include "snowfall_run.h"
 
 #include <gtest/gtest.h>
 
@@ -217,42 +218,10 @@ TEST(SnowfallPhysics, CrystalsFallFlatAndAggregatesTumbleUniformly) {
 
 namespace {
 
-struct SnowfallRun {
-    std::vector<snowfx_param_value> values;
-    std::vector<std::string> names, strings;
-    double time = 1.0, shutter = 1.0 / 48;
-    void set(const std::string& n, double v) { add(n, SNOWFX_PARAM_FLOAT, v, v, v, ""); }
-    void set3(const std::string& n, double x, double y, double z) { add(n, SNOWFX_PARAM_VEC3, x, y, z, ""); }
-    void set_enum(const std::string& n, const std::string& s) { add(n, SNOWFX_PARAM_ENUM, 0, 0, 0, s); }
-    void add(const std::string& n, snowfx_param_type type, double x, double y, double z, const std::string& s) {
-        names.push_back(n);
-        strings.push_back(s);
-        snowfx_param_value pv{};
-        pv.struct_size = sizeof pv;
-        pv.type = type;
-        pv.number[0] = x; pv.number[1] = y; pv.number[2] = z;
-        values.push_back(pv);
-    }
-    Output run(uint64_t seed = 4) {
-        for (size_t i = 0; i < values.size(); ++i) {
-            values[i].name = names[i].c_str();
-            values[i].string = values[i].type == SNOWFX_PARAM_ENUM ? strings[i].c_str() : nullptr;
-        }
-        snowfx_generate_input in{};
-        in.struct_size = sizeof in;
-        in.param_count = uint32_t(values.size());
-        in.params = values.data();
-        in.seed = seed;
-        in.time = time;
-        in.shutter = shutter;
-        in.fps = 24;
-        static const Generator g = make_snowfall();
-        Params p = Params::from_input(g.params, in);
-        Context ctx(in);
-        Output out;
-        g.run(ctx, p, out);
-        return out;
-    }
+// The generator's runs at t = 1 s; seed 4 unless a test says otherwise.
+struct SnowfallRun : test::SnowfallRun {
+    SnowfallRun() { time = 1.0; }
+    Output run(uint64_t seed = 4) { return test::SnowfallRun::run(seed); }
 };
 
 // Small prototypes: cheap to grow; a 1 m³ box far from the origin unless given.
