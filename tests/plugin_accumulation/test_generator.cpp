@@ -63,6 +63,23 @@ const plugin::OutMesh& mesh(const plugin::Output& o, const std::string& name) {
     throw std::runtime_error("no mesh " + name);
 }
 
+// One input mesh over `pos` (x, y, z triples) and `idx`, untransformed.
+snowfx_mesh_in input_mesh(const char* name, const std::vector<float>& pos, const std::vector<uint32_t>& idx,
+                          uint32_t flags = SNOWFX_MESH_TARGET) {
+    snowfx_mesh_in m{};
+    m.struct_size = sizeof m;
+    m.name = name;
+    m.object_id = 1;
+    m.flags = flags;
+    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    std::copy(identity, identity + 12, m.transform);
+    m.vertex_count = uint32_t(pos.size() / 3);
+    m.positions = pos.data();
+    m.triangle_count = uint32_t(idx.size() / 3);
+    m.indices = idx.data();
+    return m;
+}
+
 }  // namespace
 
 TEST(Generator, IsAnimatedAndEmitsSnowTerrainAndParticles) {
@@ -171,17 +188,7 @@ TEST(Generator, RasterisesTargetMeshesIntoTheHeightfield) {
     const std::vector<float> pos{-2, 0, -2, 2, 0, -2, 2, 0, 2, -2, 0, 2,
                                  -0.5f, 0.5f, -0.5f, 0.5f, 0.5f, -0.5f, 0.5f, 0.5f, 0.5f, -0.5f, 0.5f, 0.5f};
     const std::vector<uint32_t> idx{0, 2, 1, 0, 3, 2, 4, 6, 5, 4, 7, 6};
-    snowfx_mesh_in mesh_in{};
-    mesh_in.struct_size = sizeof mesh_in;
-    mesh_in.name = "ground";
-    mesh_in.object_id = 1;
-    mesh_in.flags = SNOWFX_MESH_TARGET;
-    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    std::copy(identity, identity + 12, mesh_in.transform);
-    mesh_in.vertex_count = 8;
-    mesh_in.positions = pos.data();
-    mesh_in.triangle_count = 4;
-    mesh_in.indices = idx.data();
+    snowfx_mesh_in mesh_in = input_mesh("ground", pos, idx);
     auto params = small_params();
     snowfx_param_value terrain{};
     terrain.struct_size = sizeof terrain;
@@ -247,17 +254,7 @@ TEST(Generator, AMeshEmitterPoursOnlyUnderItselfAndIsNotTerrain) {
     // emitter (an occluder input); the snow lands under it only.
     const std::vector<float> pos{0.8f, 1.2f, 0.8f, 1.4f, 1.2f, 0.8f, 1.4f, 1.2f, 1.4f, 0.8f, 1.2f, 1.4f};
     const std::vector<uint32_t> idx{0, 2, 1, 0, 3, 2};
-    snowfx_mesh_in mesh_in{};
-    mesh_in.struct_size = sizeof mesh_in;
-    mesh_in.name = "sieve";
-    mesh_in.object_id = 1;
-    mesh_in.flags = SNOWFX_MESH_OCCLUDER;
-    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-    std::copy(identity, identity + 12, mesh_in.transform);
-    mesh_in.vertex_count = 4;
-    mesh_in.positions = pos.data();
-    mesh_in.triangle_count = 2;
-    mesh_in.indices = idx.data();
+    snowfx_mesh_in mesh_in = input_mesh("sieve", pos, idx, SNOWFX_MESH_OCCLUDER);
     auto params = small_params();
     params.push_back(number("terrain_height", SNOWFX_PARAM_FLOAT, 0.0));
     params.push_back(number("flurry", SNOWFX_PARAM_FLOAT, 0.0));
@@ -328,17 +325,7 @@ TEST(Generator, DegenerateTargetMeshesAreInvalidArguments) {
     };
     const std::vector<uint32_t> idx{0, 1, 2};
     for (const auto& [what, pos] : cases) {
-        snowfx_mesh_in mesh_in{};
-        mesh_in.struct_size = sizeof mesh_in;
-        mesh_in.name = "target";
-        mesh_in.object_id = 1;
-        mesh_in.flags = SNOWFX_MESH_TARGET;
-        const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-        std::copy(identity, identity + 12, mesh_in.transform);
-        mesh_in.vertex_count = 3;
-        mesh_in.positions = pos.data();
-        mesh_in.triangle_count = 1;
-        mesh_in.indices = idx.data();
+        snowfx_mesh_in mesh_in = input_mesh("target", pos, idx);
         auto params = small_params();
         params.push_back(text("terrain", SNOWFX_PARAM_ENUM, "meshes"));
         snowfx_generate_input in{};

@@ -7,6 +7,7 @@
 #include "flakes/flake_cross_section.h"
 #include "flakes/flake_population.h"
 #include "snowfall/generator_snowfall.h"
+#include "snowfall_run.h"
 
 #include <gtest/gtest.h>
 
@@ -24,28 +25,13 @@ constexpr double kPi = 3.14159265358979323846;
 // The generator with its default prototypes (what a user gets), over a
 // small box: the visibility is computed from the model, not the box.
 Output run_snowfall(const std::string& type, double rate) {
-    std::vector<snowfx_param_value> v(4);
-    for (auto& x : v) { x = snowfx_param_value{}; x.struct_size = sizeof x; }
-    v[0].name = "flake_type"; v[0].type = SNOWFX_PARAM_ENUM; v[0].string = type.c_str();
-    v[1].name = "snowfall_rate"; v[1].type = SNOWFX_PARAM_FLOAT; v[1].number[0] = rate;
-    v[2].name = "box_min"; v[2].type = SNOWFX_PARAM_VEC3;
-    v[2].number[0] = -300; v[2].number[1] = 20; v[2].number[2] = 40;
-    v[3].name = "box_max"; v[3].type = SNOWFX_PARAM_VEC3;
-    v[3].number[0] = -299.5; v[3].number[1] = 20.5; v[3].number[2] = 40.5;
-    snowfx_generate_input in{};
-    in.struct_size = sizeof in;
-    in.param_count = uint32_t(v.size());
-    in.params = v.data();
-    in.seed = 11;
-    in.time = 0.5;
-    in.shutter = 1.0 / 48;
-    in.fps = 24;
-    static const Generator g = snowfall::make_snowfall();
-    Params p = Params::from_input(g.params, in);
-    Context ctx(in);
-    Output out;
-    g.run(ctx, p, out);
-    return out;
+    test::SnowfallRun r;
+    r.set_enum("flake_type", type);
+    r.set("snowfall_rate", rate);
+    r.set3("box_min", -300, 20, 40);
+    r.set3("box_max", -299.5, 20.5, 40.5);
+    r.time = 0.5;
+    return r.run(11);
 }
 
 double stat(const Output& o, const std::string& name) {
