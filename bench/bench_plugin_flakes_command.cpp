@@ -4,6 +4,10 @@
 // in the same run: the full-grid Reiter automaton (tests' oracle) followed by
 // the same mesh and image (the oracle's field is the wedge's, bit for bit, so
 // that half is the same work). Medians of `runs` runs of ours; one oracle run.
+// Then the command itself as a user runs it (`snowfx flake --radius 200 -o
+// PNG --mesh PLY`, a new process: loading, plugin, generator, writing the
+// files) and the executable's floor (`snowfx --help`: the dynamic loading of
+// its libraries); the plain command is charged the same non-growth time.
 //   bench_plugin_flakes_command [runs]
 #include "../tests/plugin_flakes/flake_oracle.h"
 
@@ -19,6 +23,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 using namespace snowfx::plugin::flakes;
@@ -31,6 +37,15 @@ double cpu_seconds() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
     return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+// Wall time of a shell command (a new process), seconds; exits on failure.
+double run_process(const std::string& cmd) {
+    const auto t0 = Clock::now();
+    if (std::system((cmd + " > /dev/null 2>&1").c_str()) != 0) {
+        std::fprintf(stderr, "failed: %s\n", cmd.c_str());
+        std::exit(1);
+    }
+    return seconds_since(t0);
 }
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -96,6 +111,20 @@ int main(int argc, char** argv) {
     std::printf("  ours, median of %d: %.3f s wall (%.3f s CPU): growth %.3f s, raster + mesh %.3f s, image %.3f s\n",
                 runs, ours, median(total_cpu), g, median(mesh), median(image));
     std::printf("  plain full-grid growth %.3f s + the same mesh and image %.3f s = %.3f s\n", og, mi, baseline);
-    std::printf("  speed-up: growth %.1fx, end to end %.1fx\n", og / g, baseline / ours);
+    std::printf("  speed-up: growth %.1fx, end to end in the plugin %.1fx\n", og / g, baseline / ours);
+
+    // The command as a process, and the executable's floor.
+    const std::string bin = SNOWFX_BIN, dir = std::filesystem::temp_directory_path().string();
+    std::vector<double> cmd, floor;
+    for (int r = 0; r < runs; ++r) {
+        cmd.push_back(run_process(bin + " flake --radius 200 -o " + dir + "/bench_flake.png --mesh " + dir + "/bench_flake.ply"));
+        floor.push_back(run_process(bin + " --help"));
+    }
+    const double c = median(cmd), f = median(floor), rest = c - f - ours;
+    const double plain_cmd = og + (c - g);  // the same command with the full-grid growth
+    std::printf("snowfx flake --radius 200 -o PNG --mesh PLY, median of %d processes: %.3f s wall\n", runs, c);
+    std::printf("  executable floor (snowfx --help) %.3f s + generator %.3f s + plugin load and file writing %.3f s\n", f, ours, rest);
+    std::printf("  plain command (full-grid growth) %.3f s; speed-up end to end (command) %.1fx\n", plain_cmd, plain_cmd / c);
+    std::printf("  without the executable floor: %.1fx\n", (plain_cmd - f) / (c - f));
     return 0;
 }
