@@ -32,11 +32,14 @@ std::vector<snowfx_param_value> small_params() {
             number("accumulation_rate", SNOWFX_PARAM_FLOAT, 0.05)};
 }
 
-plugin::Output generate(std::vector<snowfx_param_value> params, int frame, uint64_t seed = 11) {
+plugin::Output generate(std::vector<snowfx_param_value> params, int frame, uint64_t seed = 11,
+                        const snowfx_mesh_in* mesh = nullptr) {
     snowfx_generate_input in{};
     in.struct_size = sizeof in;
     in.params = params.data();
     in.param_count = uint32_t(params.size());
+    in.meshes = mesh;
+    in.mesh_count = mesh ? 1 : 0;
     in.seed = seed;
     in.frame = frame;
     in.fps = 24;
@@ -328,21 +331,9 @@ TEST(Generator, DegenerateTargetMeshesAreInvalidArguments) {
         snowfx_mesh_in mesh_in = input_mesh("target", pos, idx);
         auto params = small_params();
         params.push_back(text("terrain", SNOWFX_PARAM_ENUM, "meshes"));
-        snowfx_generate_input in{};
-        in.struct_size = sizeof in;
-        in.params = params.data();
-        in.param_count = uint32_t(params.size());
-        in.meshes = &mesh_in;
-        in.mesh_count = 1;
-        in.seed = 3;
-        in.frame = 2;
-        in.fps = 24;
         clear_accumulation_cache();
-        const plugin::Generator& g = accumulation_generator();
-        plugin::Output out;
         try {
-            const plugin::Context ctx(in);
-            g.run(ctx, plugin::Params::from_input(g.params, in), out);
+            generate(params, 2, 3, &mesh_in);
             ADD_FAILURE() << what << ": expected an error";
         } catch (const plugin::InvalidArgument& e) {
             const std::string m = e.what();
