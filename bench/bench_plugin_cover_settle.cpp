@@ -187,6 +187,9 @@ int run(const std::string& which) {
                     one_thread_s / total_s, peak_rss_mb(), cov.mass_deposited_kg, cov.mass_retained_kg, cov.mass_landed_kg,
                     cov.mass_left_kg, std::abs(err) / cov.mass_deposited_kg, blocked_sky_kg(cov, s.density), open, doubled, zero,
                     deepest, c.positions[at].x, c.positions[at].y, c.positions[at].z, deepest_thick, over5, steep, worst);
+        std::printf("    stages (s):");
+        for (const auto& [name, sec] : cov.stage_seconds) std::printf(" %s %.2f", name.c_str(), sec);
+        std::printf("\n");
         std::fflush(stdout);
     }
     return 0;

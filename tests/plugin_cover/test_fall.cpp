@@ -15,6 +15,7 @@
 // a spacing) should be zero; it is on the mushroom and the table, and on at
 // most a thousandth of the sheltered samples (1e-4 of the deposit) elsewhere.
 #include "cover_scenes.h"
+#include "cover/cover_mesh.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -285,17 +286,33 @@ TEST(CoverFall, MassBalanceAcrossTargetsAndTheGround) {
             }
 }
 
-// Settling (and cohesion) give the same snow whatever the thread count.
+// Settling (and cohesion) give the same snow, and the same cover mesh to the
+// bit, whatever the thread count.
 TEST(CoverFall, SameSnowForOneAndTwoThreads) {
     const auto shapes = overhang_shapes(glm::vec3(0.25f, 0, -0.5f));
     for (const Shape& shape : shapes) {
         SCOPED_TRACE(shape.name);
         std::vector<std::vector<double>> t[2];
+        std::vector<std::vector<glm::vec3>> p[2];
+        std::vector<std::vector<uint32_t>> f[2];
         for (int threads : {1, 2}) {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-            const Coverage cov = compute_coverage(shape.meshes, fall_settings(), nullptr);
-            for (const auto& c : cov.surfaces) t[threads - 1].push_back(c.thickness);
+            const CoverSettings s = fall_settings();
+            const Coverage cov = compute_coverage(shape.meshes, s, nullptr);
+            for (const auto& c : cov.surfaces) {
+                t[threads - 1].push_back(c.thickness);
+                const snowfx::plugin::OutMesh m = closed_cover_mesh(c, 1e-2 * s.depth);
+                p[threads - 1].push_back(m.positions);
+                f[threads - 1].push_back(m.indices);
+            }
         }
         EXPECT_EQ(t[0], t[1]);
+        ASSERT_EQ(p[0].size(), p[1].size());
+        for (size_t i = 0; i < p[0].size(); ++i) {
+            EXPECT_EQ(f[0][i], f[1][i]) << "surface " << i;
+            ASSERT_EQ(p[0][i].size(), p[1][i].size()) << "surface " << i;
+            for (size_t v = 0; v < p[0][i].size(); ++v)
+                ASSERT_TRUE(p[0][i][v] == p[1][i][v]) << "surface " << i << " vertex " << v;
+        }
     }
 }

@@ -105,38 +105,43 @@ void smooth_top(CoveredSurface& c, const SurfaceGraph& g, double length) {
             if (!(len > 1e-6)) continue;
             ne /= len;
             const glm::dvec3 e = glm::dvec3(c.positions[v]) - glm::dvec3(c.positions[w]);
-            const double e2 = glm::dot(e, e);
-            if (!(e2 > 0)) continue;
+            // An edge shorter than a tenth of the length binds its ends as one a
+            // tenth long would (still 200 times their area): scan slivers then
+            // do not make the system stiff (the dragon's never converged).
+            const double e2 = std::max(glm::dot(e, e), 0.01 * length * length);
             const uint32_t deg_w = g.nb_start[w + 1] - g.nb_start[w];
             const double area_e = c.area[v] / deg_v + c.area[w] / std::max(deg_w, 1u);
-            const double we = lambda * area_e / e2, ce = glm::dot(nv, ne), ge = glm::dot(e, ne);
+            // ce from both ends, summed in an order-free way: the matrix is then
+            // exactly symmetric (conjugate gradients stall on a slightly
+            // asymmetric one: the dragon's never converged in 1000 iterations).
+            const double we = lambda * area_e / e2, ce = 0.5 * (glm::dot(nv, ne) + glm::dot(nw, ne)), ge = glm::dot(e, ne);
             d += we * ce * ce;
             r -= we * ce * ge;
             coupling[k] = float(we * ce * ce);
         }
         diag[v] = d, rhs[v] = r;
     });
-    // Conjugate gradients, Jacobi preconditioned, from the unsmoothed layer.
-    auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
-        parallel_rows(n, [&](size_t v) {
-            double s = diag[v] * x[v];
-            if (in[v])
-                for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * x[g.nb[k]];
-            y[v] = s;
-        });
+    // Conjugate gradients, Jacobi preconditioned, from the unsmoothed layer;
+    // three passes over the vertices per iteration (products fused into the
+    // sums, which use fixed blocks: the same result on any thread count).
+    auto apply_row = [&](const std::vector<double>& x, size_t v) {
+        double s = diag[v] * x[v];
+        if (in[v])
+            for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * x[g.nb[k]];
+        return s;
     };
     std::vector<double> x = c.thickness, r(n), z(n), p(n), q(n);
-    apply(x, q);
-    parallel_rows(n, [&](size_t v) { r[v] = rhs[v] - q[v], z[v] = r[v] / diag[v], p[v] = z[v]; });
+    parallel_rows(n, [&](size_t v) { r[v] = rhs[v] - apply_row(x, v), z[v] = r[v] / diag[v], p[v] = z[v]; });
     double rz = block_sum(n, [&](size_t v) { return r[v] * z[v]; });
     const double b2 = block_sum(n, [&](size_t v) { return rhs[v] * rhs[v] / diag[v]; });
     for (int it = 0; it < 1000 && rz > 1e-16 * b2; ++it) {
-        apply(p, q);
-        const double pq = block_sum(n, [&](size_t v) { return p[v] * q[v]; });
+        const double pq = block_sum(n, [&](size_t v) { return p[v] * (q[v] = apply_row(p, v)); });
         if (!(pq > 0)) break;
         const double alpha = rz / pq;
-        parallel_rows(n, [&](size_t v) { x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = r[v] / diag[v]; });
-        const double rz2 = block_sum(n, [&](size_t v) { return r[v] * z[v]; });
+        const double rz2 = block_sum(n, [&](size_t v) {
+            x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = r[v] / diag[v];
+            return r[v] * z[v];
+        });
         const double beta = rz2 / rz;
         rz = rz2;
         parallel_rows(n, [&](size_t v) { p[v] = z[v] + beta * p[v]; });

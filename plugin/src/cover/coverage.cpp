@@ -3,13 +3,31 @@
 // landed + left).
 #include "cover/coverage.h"
 
+#include <chrono>
+
 namespace snowfx::plugin::cover {
+namespace {
+
+// Appends the wall time since the last call to `out`.
+struct StageClock {
+    std::vector<std::pair<std::string, double>>& out;
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+    void operator()(const char* stage) {
+        const auto now = std::chrono::steady_clock::now();
+        out.emplace_back(stage, std::chrono::duration<double>(now - last).count());
+        last = now;
+    }
+};
+
+}  // namespace
 
 Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSettings& s, const Context* ctx) {
     Coverage cov;
+    StageClock stage{cov.stage_seconds};
     if (ctx) ctx->progress("cover: resampling", 0.0);
     cov.surfaces = resample_targets(meshes, s, cov.sample_spacing, ctx);
     if (ctx) ctx->check_cancel();
+    stage("resample");
 
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const auto& m : meshes)
@@ -19,13 +37,17 @@ Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSetti
     core::RayScene scene;
     build_occluder_scene(scene, cov.surfaces, meshes);
     compute_exposure(cov.surfaces, scene, s, scale, ctx);
+    stage("occlusion");
     for (auto& c : cov.surfaces)
         for (size_t v = 0; v < c.positions.size(); ++v) c.deposit[v] = s.depth * c.exposure[v] * c.mask[v];
     apply_wind(cov.surfaces, scene, s, scale);
+    stage("wind");
     for (const auto& c : cov.surfaces) cov.mass_deposited_kg += surface_mass(c, c.deposit, s.density);
     const Settled settled = apply_stability(cov.surfaces, scene, s, cov.sample_spacing, scale, ctx);
     if (ctx) ctx->check_cancel();
+    stage("stability");
     apply_cohesion(cov.surfaces, s, cov.sample_spacing);
+    stage("cohesion");
     double on_targets = 0;
     for (const auto& c : cov.surfaces) on_targets += surface_mass(c, c.thickness, s.density);
     cov.mass_landed_kg = settled.landed_kg;

@@ -37,6 +37,7 @@ struct Coverage {
     double mass_landed_kg = 0;     // at the end on another target (slid or fell onto it)
     double mass_left_kg = 0;       // fell off every target (onto a non-target occluder or nothing)
     double horizontal_area_m2 = 0; // horizontal projection of the upward-facing target area
+    std::vector<std::pair<std::string, double>> stage_seconds;  // wall time per stage (for bench/)
     double mass_on_targets_kg() const { return mass_retained_kg + mass_landed_kg; }
 };
 
