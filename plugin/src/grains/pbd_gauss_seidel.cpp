@@ -224,12 +224,12 @@ glm::vec3 tangential(const glm::vec3& v, const glm::vec3& n) { return v - glm::d
 // displacement di and rotation ti of its substep (see the top of this file).
 void GrainSolver::grain_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
     const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction, mu_r = s_.rolling_resistance;
-    if (!(mu_s > 0)) return;  // no friction: no torque either
+    if (!(mu_s > 0) || steep_[i]) return;  // no friction: no torque either
     const float ri = r_a_[i], wi = w_a_[i];
     for (uint32_t k = nbr_.offset[i], e = nbr_.offset[i + 1]; k < e; ++k) {
         float lam;
         glm::vec3 nrm;
-        if (!frictional_contact(i, k, di, lam, nrm)) continue;
+        if (steep_[nbr_.list[k]] || !frictional_contact(i, k, di, lam, nrm)) continue;
         const uint32_t m = mirror_[k], j = nbr_.list[k];
         const float rj = r_a_[j], wj = w_a_[j];
         // Slip: the relative displacement of the contact points, i's at
@@ -257,7 +257,7 @@ void GrainSolver::grain_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
 // The same against the host (static: i takes every correction).
 void GrainSolver::host_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
     const float mu_s = s_.static_friction, mu_k = s_.kinetic_friction, mu_r = s_.rolling_resistance;
-    if (!(mu_s > 0) || !(host_depth_[i] >= 0) || !(host_lambda_[i] > 0)) return;
+    if (!(mu_s > 0) || steep_[i] || !(host_depth_[i] >= 0) || !(host_lambda_[i] > 0)) return;
     const glm::vec3 nrm = host_normal_[i];
     const float ri = r_a_[i], wi = w_a_[i];
     const glm::vec3 slip = tangential(di - glm::cross(ri * ti, nrm), nrm);
@@ -283,11 +283,11 @@ void GrainSolver::friction_without_rotation(uint32_t i, glm::vec3& di) {
     for (uint32_t k = begin; k < end; ++k) nf += depth_[k] >= 0 && lambda(k) > 0;
     nf += host_depth_[i] >= 0 && host_lambda_[i] > 0;
     friction_count_[i] = nf;
-    if (!(mu_s > 0) || nf == 0) return;
+    if (!(mu_s > 0) || nf == 0 || steep_[i]) return;  // steep: the slope limit (pbd_slope_limit.cpp)
     for (uint32_t k = begin; k < end; ++k) {
         float lam;
         glm::vec3 nrm;
-        if (!frictional_contact(i, k, di, lam, nrm)) continue;
+        if (steep_[nbr_.list[k]] || !frictional_contact(i, k, di, lam, nrm)) continue;
         const uint32_t j = nbr_.list[k];
         const glm::vec3 t = tangential(di - d_[j], nrm);
         const float len = glm::length(t);

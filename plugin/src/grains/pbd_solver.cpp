@@ -57,6 +57,8 @@ void validate(const SolverSettings& s) {
     require(finite(s.stacking) && s.stacking >= 0, "stacking", "a finite number >= 0", s.stacking);
     require(finite(s.relaxation) && s.relaxation > 0 && s.relaxation < 2, "relaxation", "a number in (0, 2)",
             s.relaxation);
+    require(finite(s.max_slope) && s.max_slope >= 0 && s.max_slope < float(M_PI) / 2, "max_slope",
+            "an angle in [0, 90) degrees", s.max_slope);
 }
 
 GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host)
@@ -231,6 +233,7 @@ bool GrainSolver::gather_active(float dt) {
         near_host_[a] = moves_[a] && host_ && host_start_[a] < host_reach * r_a_[a];
     });
     choose_free_flights(dt, margin);
+    mark_steep();
     return true;
 }
 

@@ -66,6 +66,12 @@
 // fixed order and writes only its own entries). Either way results are
 // bit-identical whatever the thread count.
 //
+// Slope limit (max_slope > 0, pbd_slope_limit.cpp): a surface grain on a
+// free surface steeper than max_slope has no friction this substep (the
+// failing surface layer of a pile steeper than its repose angle); grains
+// inside the pile are untouched. Friction is the Gauss–Seidel solver's only
+// (Jacobi ignores the limit).
+//
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest
 // active grain (only ratios of neighbours' masses matter), so a grain rests
@@ -131,6 +137,8 @@ struct SolverSettings {
     float stacking = 0.3f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
     bool gauss_seidel = true;               // false: Jacobi iterations with averaging
     bool rotation = false;                  // Gauss–Seidel: grains rotate (top of this file); Jacobi: ignored
+    float max_slope = 0.0f;                 // rad in [0, π/2): surface grains on a steeper free surface neither
+                                            // hold by friction nor sleep (0: no limit; pbd_slope_limit.cpp)
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting
@@ -301,6 +309,10 @@ private:
     // correction of its grain contacts and of its host contact (solve_friction).
     std::vector<float> friction_weight_, host_weight_;
     std::vector<uint8_t> touching_;
+    // On a free surface steeper than max_slope this substep (pbd_slope_limit.cpp):
+    // no friction, no sleep.
+    std::vector<uint8_t> steep_;
+    void mark_steep();
     // May touch the host this substep (its distance at the start leaves less
     // than a substep's reach); the others skip the host queries.
     std::vector<uint8_t> near_host_;

@@ -8,7 +8,10 @@
 // the presets keep the friction (μs 0.7, μk 0.6, μr 0.1) and set a small
 // cohesion. The values are measured, not derived: the survey that chose
 // them (bench/bench_plugin_grains_pile.cpp) is in docs/grains.md, and
-// tests/plugin_grains/test_repose.cpp checks them on fresh seeds.
+// tests/plugin_grains/test_repose.cpp checks them on fresh seeds. Packed
+// piles of these grains hold much steeper slopes than a pour builds; the
+// solver's slope limit (pbd_slope_limit.cpp, off by default: it makes a
+// 30° layer creep) erodes them to the angle.
 #pragma once
 
 #include "grains/pbd_solver.h"

@@ -1,0 +1,84 @@
+// The slope limit (SolverSettings::max_slope, grains/pbd_slope_limit.cpp;
+// off by default): with it at a repose preset's angle, piles of the preset
+// built as a poured stream (grains/grain_emitter.h), a packed 68° or 80°
+// cone or a packed column (height = 2 radius) settle within 4 s and none
+// keeps a flank steeper than the angle. This is the limit's guarantee, not
+// issue 26 part 4's requirement (the flank at the angle from every shape,
+// at default settings), which is not met: docs/grains.md, "Pile angles".
+//
+// Flank: grain_scenes.h pile_angle (per azimuthal sector, a least-squares
+// line through the top profile between 20 % and 80 % of the peak; the mean
+// over 8 sectors), as the survey bench_plugin_grains_shapes reports it.
+// Tolerance: Student's t (99 %, kSeeds - 1 degrees of freedom) times the
+// standard error of the mean over the seeds (independent piles), measured
+// here.
+#include "pile_shapes.h"
+
+#include "grains/grains_generator.h"
+#include "grains/repose.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+using namespace snowfx::grains;
+
+namespace {
+
+constexpr float kR = 0.01f;
+constexpr int kGrains = 400, kSeeds = 4;
+constexpr double kT = 5.841;  // t(0.995, 3)
+constexpr float kMaxS = 4.0f;
+constexpr double kSteepMargin = 5.0;  // degrees (printed: grains asleep on a steeper surface)
+
+struct Case {
+    const char* preset;
+    const char* shape;
+};
+
+class PileShapes : public ::testing::TestWithParam<Case> {};
+
+TEST_P(PileShapes, SlopeLimitLeavesNoFlankSteeperThanThePresetAngle) {
+    const ReposePreset& preset = repose_preset(GetParam().preset);
+    grains_test::PileShape shape;
+    ASSERT_TRUE(grains_test::parse_shape(GetParam().shape, shape)) << GetParam().shape;
+    std::vector<double> a;
+    for (int k = 0; k < kSeeds; ++k) {
+        SolverSettings s = default_settings();
+        apply(preset, s);
+        s.max_slope = glm::radians(preset.angle_deg);
+        GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+        const grains_test::PileRun run = grains_test::run_pile(solver, shape, kGrains, kR, kDefaultDt, kMaxS,
+                                                               uint64_t(31 + k), preset.angle_deg + kSteepMargin);
+        std::printf("%s %s seed %d: %.1f deg, peak %.3f m, settled at %.2f s, asleep beyond %.0f deg: %zu\n",
+                    preset.name.c_str(), shape.name().c_str(), 31 + k, run.angle_deg, run.peak, run.settled_s,
+                    preset.angle_deg + kSteepMargin, run.steep_asleep_max);
+        EXPECT_GT(run.settled_s, 0) << preset.name << " " << shape.name() << " seed " << 31 + k
+                                    << ": not settled within " << kMaxS << " s";
+        a.push_back(run.angle_deg);
+    }
+    double m = 0, v = 0;
+    for (double x : a) m += x;
+    m /= kSeeds;
+    for (double x : a) v += (x - m) * (x - m);
+    const double se = std::sqrt(v / (kSeeds - 1) / kSeeds);
+    std::printf("%s %s: flank %.2f +- %.2f deg (SE over %d seeds), target %.1f\n", preset.name.c_str(),
+                shape.name().c_str(), m, se, kSeeds, preset.angle_deg);
+    EXPECT_LE(m, preset.angle_deg + kT * se) << preset.name << " " << shape.name();
+}
+
+std::vector<Case> cases() {
+    std::vector<Case> out;
+    for (const char* p : {"coarse", "granular", "fine"})
+        for (const char* s : {"emit", "cone68", "cone80", "column20"}) out.push_back({p, s});
+    return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Repose, PileShapes, ::testing::ValuesIn(cases()), [](const auto& info) {
+    return std::string(info.param.preset) + "_" + info.param.shape;
+});
+
+}  // namespace
