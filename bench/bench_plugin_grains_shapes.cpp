@@ -11,7 +11,7 @@
 // Overrides of the preset's settings for surveys (unset: the preset's):
 //   GRAINS_MU, GRAINS_MUK, GRAINS_MUR, GRAINS_COHESION, GRAINS_STACKING,
 //   GRAINS_ITERATIONS, GRAINS_SLEEP, GRAINS_SLEEP_TIME, GRAINS_ROTATION,
-//   GRAINS_DAMPING. GRAINS_PNG=dir writes a side splat of seed 0's piles.
+//   GRAINS_DAMPING, GRAINS_MAX_SLOPE (degrees; the slope limit, 0: none). GRAINS_PNG=dir writes a side splat of seed 0's piles.
 #include "../tests/plugin_grains/pile_shapes.h"
 #include "../tests/plugin_grains/splat_png.h"
 #include "grains/grains_generator.h"
@@ -82,6 +82,9 @@ int main() {
                 override_float("GRAINS_SLEEP", s.sleep_velocity);
                 override_float("GRAINS_SLEEP_TIME", s.sleep_time);
                 override_float("GRAINS_DAMPING", s.damping);
+                float slope_deg = glm::degrees(s.max_slope);
+                override_float("GRAINS_MAX_SLOPE", slope_deg);  // degrees, 0: no limit (the default)
+                s.max_slope = glm::radians(slope_deg);
                 if (std::getenv("GRAINS_ITERATIONS")) s.iterations = std::atoi(std::getenv("GRAINS_ITERATIONS"));
                 if (std::getenv("GRAINS_ROTATION")) s.rotation = std::atoi(std::getenv("GRAINS_ROTATION")) != 0;
                 GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
