@@ -58,7 +58,7 @@ void validate(const SolverSettings& s) {
     require(finite(s.relaxation) && s.relaxation > 0 && s.relaxation < 2, "relaxation", "a number in (0, 2)",
             s.relaxation);
     require(finite(s.max_slope) && s.max_slope >= 0 && s.max_slope < float(M_PI) / 2, "max_slope",
-            "an angle in [0, 90) degrees", s.max_slope);
+            "radians in [0, pi/2)", s.max_slope);
 }
 
 GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host)
