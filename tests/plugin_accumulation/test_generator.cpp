@@ -199,20 +199,8 @@ TEST(Generator, RasterisesTargetMeshesIntoTheHeightfield) {
     terrain.type = SNOWFX_PARAM_ENUM;
     terrain.string = "meshes";
     params.push_back(terrain);
-    snowfx_generate_input in{};
-    in.struct_size = sizeof in;
-    in.params = params.data();
-    in.param_count = uint32_t(params.size());
-    in.meshes = &mesh_in;
-    in.mesh_count = 1;
-    in.seed = 3;
-    in.frame = 48;
-    in.fps = 24;
     clear_accumulation_cache();
-    const plugin::Generator& g = accumulation_generator();
-    const plugin::Context ctx(in);
-    plugin::Output out;
-    g.run(ctx, plugin::Params::from_input(g.params, in), out);
+    const plugin::Output out = generate(params, 48, 3, &mesh_in);
     ASSERT_EQ(out.meshes.size(), 1u);
     const plugin::OutMesh& snow = out.meshes[0];
     EXPECT_EQ(snow.name, "snow");
@@ -232,11 +220,8 @@ TEST(Generator, RasterisesTargetMeshesIntoTheHeightfield) {
     EXPECT_GT(on_plateau, 10);
     EXPECT_GT(on_ground, 100);
     // Without target meshes, 'meshes' is an error naming the parameter.
-    in.mesh_count = 0;
-    const plugin::Context empty(in);
-    plugin::Output none;
     try {
-        g.run(empty, plugin::Params::from_input(g.params, in), none);
+        generate(params, 48, 3);
         ADD_FAILURE() << "expected an error";
     } catch (const plugin::InvalidArgument& e) {
         EXPECT_EQ(std::string(e.what()).rfind("terrain:", 0), 0u) << e.what();
@@ -264,20 +249,8 @@ TEST(Generator, AMeshEmitterPoursOnlyUnderItselfAndIsNotTerrain) {
     params.push_back(text("emitter", SNOWFX_PARAM_ENUM, "mesh"));
     params.push_back(text("emitter_mesh", SNOWFX_PARAM_STRING, "sieve"));
     params.push_back(number("emitter_rate", SNOWFX_PARAM_FLOAT, 0.01));
-    snowfx_generate_input in{};
-    in.struct_size = sizeof in;
-    in.params = params.data();
-    in.param_count = uint32_t(params.size());
-    in.meshes = &mesh_in;
-    in.mesh_count = 1;
-    in.seed = 3;
-    in.frame = 48;
-    in.fps = 24;
     clear_accumulation_cache();
-    const plugin::Generator& g = accumulation_generator();
-    const plugin::Context ctx(in);
-    plugin::Output out;
-    g.run(ctx, plugin::Params::from_input(g.params, in), out);
+    const plugin::Output out = generate(params, 48, 3, &mesh_in);
     const plugin::OutMesh& snow = mesh(out, "snow");
     double under = 0, elsewhere = 0;
     for (size_t k = 0; k < snow.positions.size() / 2; ++k) {
@@ -289,10 +262,8 @@ TEST(Generator, AMeshEmitterPoursOnlyUnderItselfAndIsNotTerrain) {
     EXPECT_EQ(elsewhere, 0.0) << "snow away from the emitter";
     // An emitter name that is not an input is an error naming the parameter.
     params[params.size() - 2] = text("emitter_mesh", SNOWFX_PARAM_STRING, "nothing");
-    in.params = params.data();
-    const plugin::Context ctx2(in);
     try {
-        g.run(ctx2, plugin::Params::from_input(g.params, in), out);
+        generate(params, 48, 3, &mesh_in);
         ADD_FAILURE() << "expected an error";
     } catch (const plugin::InvalidArgument& e) {
         EXPECT_EQ(std::string(e.what()).rfind("emitter_mesh:", 0), 0u) << e.what();
