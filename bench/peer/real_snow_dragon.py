@@ -7,7 +7,7 @@
 # "Standard" view, as snowfx's default PNG). snowfx is Y-up, Blender Z-up:
 # (x, y, z) -> (x, -z, y). Real Snow's height has a hard minimum of 0.1 m;
 # the scene's cover depth (0.04 m) is below it, so the minimum is used.
-# The ground snow is a 0.06 m slab (the scene's ground cover depth) with Real
+# The ground snow is a slab as deep as the scene's ground cover, with Real
 # Snow's own snow material: covering a 14 m plane with Real Snow metaballs
 # would take ~10^6 of them.
 import json
@@ -82,7 +82,13 @@ snow_material = snow.data.materials[0]
 dg = bpy.context.evaluated_depsgraph_get()
 print("real_snow: snow mesh %d faces" % len(snow.evaluated_get(dg).data.polygons))
 
-ground_snow_depth = next(x for x in scene["generators"] if x["name"] == "ground_snow")["params"]["depth"]
+# The depth of the generator that covers the ground (one cover generator may
+# cover the dragon and the ground together).
+ground_gen = next((x for x in scene["generators"] if "ground" in x.get("targets", [])
+                   or x.get("target") == "ground"), None)
+if ground_gen is None:
+    sys.exit("real_snow_dragon: no generator covers the ground in " + scene_path)
+ground_snow_depth = ground_gen["params"]["depth"]
 bpy.ops.mesh.primitive_cube_add(size=1)
 slab = bpy.context.active_object
 slab.scale = (g["width"], g["depth"], ground_snow_depth)
