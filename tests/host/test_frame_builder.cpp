@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
 #include <filesystem>
 
 using namespace snowfx;
@@ -112,4 +113,52 @@ TEST(FrameBuilder, HideTargetsAndCancel) {
     cancel = false;
     FrameGeometry f = b.build(1);
     EXPECT_FALSE(f.meshes[0].visible);
+}
+
+// One trip per generator: a static generator's inputs are prepared once per
+// process and go to the cache's hash and the run alike; frames after the
+// first reuse the result; a second process with the cache only hashes.
+TEST(FrameBuilder, StaticGeneratorRunsOncePerProcessAndTheCacheOnlyHashes) {
+    void* so = dlopen(SNOWFX_TEST_COUNTING, RTLD_NOW | RTLD_LOCAL);
+    ASSERT_NE(so, nullptr) << "test plugin not built: " << SNOWFX_TEST_COUNTING << ": " << dlerror();
+    auto calls = reinterpret_cast<void (*)(int*, int*)>(dlsym(so, "counting_calls"));
+    auto reset = reinterpret_cast<void (*)()>(dlsym(so, "counting_reset"));
+    ASSERT_TRUE(calls && reset);
+    auto counts = [&] {
+        int h = 0, g = 0;
+        calls(&h, &g);
+        return std::make_pair(h, g);
+    };
+
+    PluginRegistry plugins(true);  // the scene names the test plugin by path
+    std::string text = scene_text(tri_file(), "");
+    const std::string cover = R"("generator": "cover", "targets": ["block"], "params": {"depth": 0.1, "rays": 4, "sample_spacing": 0.05})";
+    text.replace(text.find(cover), cover.size(),
+                 std::string(R"("plugin": ")") + SNOWFX_TEST_COUNTING + R"(", "generator": "count", "targets": ["block"], "params": {"size": 2})");
+    Scene s = load_scene_text(text, "t.json", "", schemas(plugins), {});
+
+    reset();
+    {
+        FrameBuilder b(s, plugins);  // no cache
+        for (int frame = 1; frame <= 3; ++frame) EXPECT_EQ(b.build(frame).meshes.size(), 4u);  // 3 objects + the output
+        EXPECT_EQ(counts(), std::make_pair(0, 1)) << "(hashes, runs) without a cache";
+    }
+    HostServices cached;
+    cached.cache_dir = std::string(SNOWFX_TEST_TMP) + "/one_trip_cache";
+    std::filesystem::remove_all(cached.cache_dir);
+    reset();
+    {
+        FrameBuilder b(s, plugins, cached);
+        b.build(1), b.build(2);
+        EXPECT_EQ(counts(), std::make_pair(1, 1)) << "(hashes, runs) on a cache miss";
+    }
+    reset();
+    {
+        FrameBuilder b(s, plugins, cached);  // as a second process would
+        const FrameGeometry f = b.build(1);
+        ASSERT_EQ(f.meshes.size(), 4u);
+        EXPECT_EQ(f.meshes[3].mesh->triangle_count(), 1u);
+        EXPECT_EQ(counts(), std::make_pair(1, 0)) << "(hashes, runs) on a cache hit";
+    }
+    dlclose(so);
 }

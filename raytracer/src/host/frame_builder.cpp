@@ -11,7 +11,8 @@ namespace snowfx::host {
 
 FrameBuilder::FrameBuilder(const Scene& scene, PluginRegistry& plugins, HostServices services)
     : scene_(scene), plugins_(plugins), services_(std::move(services)), meshes_(scene.objects.size()),
-      cache_(services_.cache_dir, [](const std::string& w) { std::fprintf(stderr, "warning: %s\n", w.c_str()); }) {
+      cache_(services_.cache_dir, [](const std::string& w) { std::fprintf(stderr, "warning: %s\n", w.c_str()); }),
+      plugin_of_(scene.generators.size()), info_of_(scene.generators.size()) {
     const TurntableDesc& t = scene.turntable;
     if (t.enabled && t.target != "camera")
         for (auto& o : scene.objects)
@@ -92,57 +93,64 @@ GeneratorTime FrameBuilder::time_of(int frame) const {
     return t;
 }
 
-GeneratorRun FrameBuilder::run(size_t g, int frame, bool rest_pose) {
+const GeneratorInfo& FrameBuilder::info(size_t g) {
+    if (info_of_[g]) return *info_of_[g];
     const GeneratorDesc& gd = scene_.generators[g];
-    auto plugin = plugins_.get(gd.plugin);
+    plugin_of_[g] = plugins_.get(gd.plugin);
+    info_of_[g] = plugin_of_[g]->find(gd.generator);
+    if (!info_of_[g])
+        throw PluginError("generator " + gd.name + ": no generator \"" + gd.generator + "\" in plugin " + gd.plugin);
+    return *info_of_[g];
+}
+
+std::unique_ptr<GeneratorJob> FrameBuilder::prepare(size_t g, int frame, bool rest_pose) {
+    const GeneratorInfo& entry = info(g);
     std::vector<MeshObject> placed = place_objects(frame, rest_pose);
-    uint32_t id = uint32_t(scene_.objects.size() + 1 + g);
-    return run_generator(*plugin, scene_, g, generator_inputs(g, placed), time_of(frame), id, services_);
+    const std::vector<GeneratorMesh> inputs = generator_inputs(g, placed);
+    return std::make_unique<GeneratorJob>(plugin_of_[g], entry, scene_, g, std::move(placed), inputs, time_of(frame),
+                                          object_id_of_generator(g), services_);
 }
 
 // Static generators: computed once per process, on the rest pose. This is
-// the single call site for the on-disk cache (key: generator_output_hash()).
+// the single call site for the on-disk cache (key: the job's output_hash()).
 const GeneratorRun& FrameBuilder::static_output(size_t g) {
     auto it = static_runs_.find(g);
     if (it != static_runs_.end()) return it->second;
-    const int f0 = scene_.render.frame_start;
-    if (!cache_.enabled()) return static_runs_[g] = run(g, f0, true);
+    const std::unique_ptr<GeneratorJob> job = prepare(g, scene_.render.frame_start, true);
+    if (!cache_.enabled()) return static_runs_[g] = job->run();
 
     const GeneratorDesc& gd = scene_.generators[g];
-    auto plugin = plugins_.get(gd.plugin);
-    const std::vector<MeshObject> placed = place_objects(f0, true);
-    const uint64_t h = generator_output_hash(*plugin, scene_, g, generator_inputs(g, placed), time_of(f0));
+    const Plugin& plugin = job->plugin();
+    const uint64_t h = job->output_hash();
     // The host assigns material and object id after the plugin runs, so the
     // plugin's hash does not cover them: they go into the salt.
     // The library's size and time stamp too: a rebuilt plugin with the same
     // version string must not read the old build's snow.
     std::error_code ec;
-    const auto bytes = std::filesystem::file_size(plugin->path(), ec);
-    const auto stamp = std::filesystem::last_write_time(plugin->path(), ec).time_since_epoch().count();
-    const std::string salt = plugin->name() + " " + plugin->version() + " " + std::to_string(bytes) + " " +
+    const auto bytes = std::filesystem::file_size(plugin.path(), ec);
+    const auto stamp = std::filesystem::last_write_time(plugin.path(), ec).time_since_epoch().count();
+    const std::string salt = plugin.name() + " " + plugin.version() + " " + std::to_string(bytes) + " " +
                              std::to_string(stamp) + "|" + gd.name + "|" + gd.material + "|" +
-                             std::to_string(scene_.objects.size() + 1 + g);
+                             std::to_string(object_id_of_generator(g));
     if (auto hit = cache_.load(h, salt)) {
         std::fprintf(stderr, "generator %s: cached output %s\n", gd.name.c_str(),
                      cache_.path_of(cache_.key(h, salt)).c_str());
         return static_runs_[g] = GeneratorRun{std::move(hit->geometry), std::move(hit->mesh_sources),
-                                              std::move(hit->stats), h};
+                                              std::move(hit->stats)};
     }
-    GeneratorRun r = run(g, f0, true);
+    GeneratorRun r = job->run();
     cache_.store(h, salt, {r.geometry, r.mesh_sources, r.stats});
     return static_runs_[g] = std::move(r);
 }
 
 void FrameBuilder::add_generator(size_t g, int frame, FrameGeometry& out) {
-    const GeneratorDesc& gd = scene_.generators[g];
-    const GeneratorInfo* info = plugins_.get(gd.plugin)->find(gd.generator);
-    if (!info) throw PluginError("generator " + gd.name + ": no generator \"" + gd.generator + "\" in plugin " + gd.plugin);
-    GeneratorRun animated;
-    const GeneratorRun& r = info->animated() ? (animated = run(g, frame, false)) : static_output(g);
+    const bool animated = info(g).animated();
+    GeneratorRun moving;
+    const GeneratorRun& r = animated ? (moving = prepare(g, frame, false)->run()) : static_output(g);
     for (size_t i = 0; i < r.geometry.meshes.size(); ++i) {
         MeshObject m = r.geometry.meshes[i];
         // Snow made on the rest pose of a turntable object turns with it.
-        if (!info->animated() && turntable_object_id_ && r.mesh_sources[i] == int32_t(turntable_object_id_))
+        if (!animated && turntable_object_id_ && r.mesh_sources[i] == int32_t(turntable_object_id_))
             m.placement = turntable_placement(glm::mat4(1.0f), frame);
         out.meshes.push_back(std::move(m));
     }

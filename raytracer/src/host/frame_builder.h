@@ -4,7 +4,8 @@
 // SNOWFX_GENERATOR_ANIMATED run every frame with the frame's time; the
 // others run once per process on the rest pose (static_output() is the one
 // place the on-disk cache plugs in) and follow the turntable object they
-// came from.
+// came from. Each generator run is one trip: prepare() a GeneratorJob
+// (plugin entry, inputs), then the cache lookup, the run and the store.
 #pragma once
 
 #include "cache/generator_cache.h"
@@ -36,8 +37,13 @@ private:
     std::vector<MeshObject> place_objects(int frame, bool rest_pose);
     std::vector<GeneratorMesh> generator_inputs(size_t g, const std::vector<MeshObject>& placed) const;
     GeneratorTime time_of(int frame) const;
+    uint32_t object_id_of_generator(size_t g) const { return uint32_t(scene_.objects.size() + 1 + g); }
+    // Generator g's plugin entry, looked up once per process.
+    const GeneratorInfo& info(size_t g);
+    // Generator g's job at `frame`: its inputs built once, for the cache's
+    // hash and the run alike.
+    std::unique_ptr<GeneratorJob> prepare(size_t g, int frame, bool rest_pose);
     const GeneratorRun& static_output(size_t g);
-    GeneratorRun run(size_t g, int frame, bool rest_pose);
     // Appends generator g's outputs at `frame` to `out`.
     void add_generator(size_t g, int frame, FrameGeometry& out);
     Placement turntable_placement(const glm::mat4& xf, int frame) const;
@@ -49,6 +55,8 @@ private:
     std::map<std::string, std::shared_ptr<const TriangleMesh>> files_;  // one load per file
     std::map<size_t, GeneratorRun> static_runs_;
     cache::GeneratorCache cache_;  // static outputs across processes (farm chunks)
+    std::vector<std::shared_ptr<Plugin>> plugin_of_;  // per generator, once resolved
+    std::vector<const GeneratorInfo*> info_of_;
     uint32_t turntable_object_id_ = 0;  // 0: the turntable moves the camera (or is off)
 };
 

@@ -24,6 +24,8 @@ glm::mat4 from_3x4(const float* t) {
     return m;
 }
 
+}  // namespace
+
 // The C input structs and the storage they point into.
 struct CInputs {
     std::vector<snowfx_param_value> params;
@@ -32,6 +34,8 @@ struct CInputs {
     snowfx_host host{};
     snowfx_generate_input in{};
 };
+
+namespace {
 
 void host_log(void*, snowfx_log_level level, const char* message) {
     static const char* names[] = {"debug", "info", "warning", "error"};
@@ -48,9 +52,9 @@ int host_cancelled(void* user) {
     return s->cancel && s->cancel->load() ? 1 : 0;
 }
 
-std::unique_ptr<CInputs> make_inputs(const GeneratorInfo& info, const GeneratorDesc& g, const Scene& scene,
+std::unique_ptr<CInputs> make_inputs(const GeneratorInfo& info, const GeneratorDesc& g,
                                      const std::vector<GeneratorMesh>& meshes, const GeneratorTime& time,
-                                     const HostServices* services) {
+                                     const HostServices& services) {
     auto c = std::make_unique<CInputs>();
     for (const ParamSpec& s : info.params) {
         snowfx_param_value v{};
@@ -104,11 +108,11 @@ std::unique_ptr<CInputs> make_inputs(const GeneratorInfo& info, const GeneratorD
         c->meshes.push_back(mi);
     }
     c->host.struct_size = sizeof c->host;
-    c->host.user = const_cast<HostServices*>(services);
+    c->host.user = const_cast<HostServices*>(&services);
     c->host.log = host_log;
-    c->host.progress = services ? host_progress : nullptr;
-    c->host.cancelled = services ? host_cancelled : nullptr;
-    c->host.memory_limit = services ? services->memory_limit : 0;
+    c->host.progress = host_progress;
+    c->host.cancelled = host_cancelled;
+    c->host.memory_limit = services.memory_limit;
     snowfx_generate_input& in = c->in;
     in.struct_size = sizeof in;
     in.mesh_count = uint32_t(c->meshes.size());
@@ -120,7 +124,7 @@ std::unique_ptr<CInputs> make_inputs(const GeneratorInfo& info, const GeneratorD
     in.time = time.time;
     in.shutter = time.shutter;
     in.fps = time.fps;
-    in.host = services ? &c->host : nullptr;
+    in.host = &c->host;
     return c;
 }
 
@@ -197,29 +201,48 @@ void check_output_memory(const snowfx_output& out, const Scene& scene, size_t in
 
 }  // namespace
 
-GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t index, const std::vector<GeneratorMesh>& meshes,
-                           const GeneratorTime& time, uint32_t object_id, const HostServices& services) {
-    const GeneratorDesc& g = scene.generators[index];
-    std::string where = "generator " + g.name + " (" + g.generator + ")";
-    const GeneratorInfo* info = plugin.find(g.generator);
-    if (!info) throw PluginError(where + ": not in plugin " + plugin.path());
-    auto c = make_inputs(*info, g, scene, meshes, time, &services);
-    const snowfx_plugin_api& api = plugin.api();
+GeneratorJob::GeneratorJob(std::shared_ptr<const Plugin> plugin, const GeneratorInfo& info, const Scene& scene,
+                           size_t index, std::vector<MeshObject> placed, const std::vector<GeneratorMesh>& meshes,
+                           const GeneratorTime& time, uint32_t object_id, const HostServices& services)
+    : plugin_(std::move(plugin)), info_(info), scene_(scene), index_(index), object_id_(object_id),
+      services_(services), placed_(std::move(placed)) {  // a moved vector keeps its elements where they are
+    inputs_ = make_inputs(info_, scene_.generators[index_], meshes, time, services_);
+}
+
+GeneratorJob::~GeneratorJob() = default;
+
+std::string GeneratorJob::where() const {
+    const GeneratorDesc& g = scene_.generators[index_];
+    return "generator " + g.name + " (" + g.generator + ")";
+}
+
+uint64_t GeneratorJob::output_hash() const {
+    uint64_t h = 0;
+    const std::string& id = scene_.generators[index_].generator;
+    const snowfx_status st = plugin_->api().output_hash(id.c_str(), &inputs_->in, &h);
+    if (st != SNOWFX_OK) throw_status(st, plugin_->api().last_error(), info_, scene_, index_, where());
+    return h;
+}
+
+GeneratorRun GeneratorJob::run() const {
+    const GeneratorDesc& g = scene_.generators[index_];
+    const std::string where = this->where();
+    const snowfx_plugin_api& api = plugin_->api();
     snowfx_result* result = nullptr;
-    snowfx_status st = api.generate(g.generator.c_str(), &c->in, &result);
+    snowfx_status st = api.generate(g.generator.c_str(), &inputs_->in, &result);
     if (st == SNOWFX_ERROR_CANCELLED) throw GeneratorCancelled(where + ": cancelled");
-    if (st != SNOWFX_OK) throw_status(st, api.last_error(), *info, scene, index, where);
+    if (st != SNOWFX_OK) throw_status(st, api.last_error(), info_, scene_, index_, where);
     if (!result) throw PluginError(where + ": returned no result");
     std::unique_ptr<snowfx_result, void (*)(snowfx_result*)> owned(result, api.release);
     const snowfx_output* out = api.result_output(result);
     if (!out) throw PluginError(where + ": no output");
-    check_output_memory(*out, scene, index, services.memory_limit);
+    check_output_memory(*out, scene_, index_, services_.memory_limit);
 
     auto material_for = [&](const char* suggested) {
         std::string m = !g.material.empty() ? g.material : suggested ? suggested : "";
-        if (!scene.material(m))
+        if (!scene_.material(m))
             throw PluginError(where + ": its output material \"" + m + "\" is not defined in the scene (add it to "
-                              "/materials or set /generators/" + std::to_string(index) + "/material)");
+                              "/materials or set /generators/" + std::to_string(index_) + "/material)");
         return m;
     };
 
@@ -230,7 +253,7 @@ GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t inde
         mo.mesh = copy_mesh(o, where);
         mo.name = g.name + ":" + mo.mesh->name;
         mo.material = material_for(o.material);
-        mo.object_id = object_id;
+        mo.object_id = object_id_;
         run.geometry.meshes.push_back(std::move(mo));
         run.mesh_sources.push_back(o.source_object);
     }
@@ -239,7 +262,7 @@ GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t inde
         SphereSet s;
         s.name = g.name + ":" + (p.name ? p.name : "points");
         s.material = material_for(p.material);
-        s.object_id = object_id;
+        s.object_id = object_id_;
         s.xyzr.resize(p.count);
         for (size_t k = 0; k < p.count; ++k) s.xyzr[k] = {p.xyzr[4 * k], p.xyzr[4 * k + 1], p.xyzr[4 * k + 2], p.xyzr[4 * k + 3]};
         run.geometry.spheres.push_back(std::move(s));
@@ -259,7 +282,7 @@ GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t inde
         size_t nt = size_t(o.count) * s.motion_steps;
         s.transforms.reserve(nt);
         for (size_t k = 0; k < nt; ++k) s.transforms.push_back(from_3x4(o.transforms + 12 * k));
-        s.object_id = object_id;
+        s.object_id = object_id_;
         run.geometry.instances.push_back(std::move(s));
     }
     // ABI 1.1: particle media (absent from a 1.0 plugin's smaller output struct).
@@ -298,19 +321,6 @@ GeneratorRun run_generator(const Plugin& plugin, const Scene& scene, size_t inde
         std::fprintf(stderr, "%s: %s = %g %s\n", where.c_str(), s.name ? s.name : "", s.value, s.unit ? s.unit : "");
     }
     return run;
-}
-
-uint64_t generator_output_hash(const Plugin& plugin, const Scene& scene, size_t index,
-                               const std::vector<GeneratorMesh>& meshes, const GeneratorTime& time) {
-    const GeneratorDesc& g = scene.generators[index];
-    const GeneratorInfo* info = plugin.find(g.generator);
-    if (!info) throw PluginError("generator " + g.name + ": not in plugin " + plugin.path());
-    auto c = make_inputs(*info, g, scene, meshes, time, nullptr);
-    uint64_t h = 0;
-    const snowfx_status st = plugin.api().output_hash(g.generator.c_str(), &c->in, &h);
-    if (st != SNOWFX_OK)
-        throw_status(st, plugin.api().last_error(), *info, scene, index, "generator " + g.name + " (" + g.generator + ")");
-    return h;
 }
 
 }  // namespace snowfx::host
