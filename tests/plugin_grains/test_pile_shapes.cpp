@@ -70,6 +70,37 @@ TEST_P(PileShapes, SlopeLimitLeavesNoFlankSteeperThanThePresetAngle) {
     EXPECT_LE(m, preset.angle_deg + kT * se) << preset.name << " " << shape.name();
 }
 
+// sleep_on_steep = false: no grain falls asleep in a substep that found it
+// on a free surface steeper than the limit (the solver's own estimate,
+// GrainSolver::on_steep_surface). A packed 68° cone of the granular preset
+// under the limit at 42°; with sleep_on_steep (the default) such grains
+// do fall asleep there, which the second half checks, so the count can fail.
+TEST(PileShapesSleep, NoGrainSleepsOnASurfaceTheLimitReadsOverSteep) {
+    grains_test::PileShape cone;
+    ASSERT_TRUE(grains_test::parse_shape("cone68", cone));
+    const std::vector<glm::vec3> packed = grains_test::packed_shape(cone, kGrains, kR, 31);
+    size_t counts[2] = {0, 0};
+    for (int sleep_on_steep = 0; sleep_on_steep < 2; ++sleep_on_steep) {
+        SolverSettings s = default_settings();
+        apply(repose_preset("granular"), s);
+        s.max_slope = glm::radians(42.0f);
+        s.sleep_on_steep = sleep_on_steep != 0;
+        GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+        for (auto& p : packed) solver.add_grain(p, kR);
+        size_t asleep = 0;
+        for (int k = 0; k < int(1.5f / kDefaultDt); ++k) {
+            solver.substep(kDefaultDt);
+            for (size_t i = 0; i < solver.size(); ++i)
+                counts[sleep_on_steep] += solver.asleep()[i] && solver.on_steep_surface()[i];
+        }
+        for (uint8_t a : solver.asleep()) asleep += a;
+        std::printf("sleep_on_steep %d: %zu grains, %zu asleep after 1.5 s; asleep on a steep surface: %zu grain-substeps\n",
+                    sleep_on_steep, solver.size(), asleep, counts[sleep_on_steep]);
+    }
+    EXPECT_EQ(counts[0], 0u);
+    EXPECT_GT(counts[1], 0u) << "the check found nothing with sleeping on steep surfaces allowed";
+}
+
 std::vector<Case> cases() {
     std::vector<Case> out;
     for (const char* p : {"coarse", "granular", "fine"})

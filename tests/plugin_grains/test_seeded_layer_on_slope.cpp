@@ -35,13 +35,17 @@ struct Creep {
     float overlap = 0;     // worst seed overlap left by the relaxation
 };
 
-Creep seeded_layer(float deg, uint64_t seed = 7) {
+// limit_deg > 0: the slope limit (pbd_slope_limit.cpp) at that angle, its
+// failing layer with kinetic friction `slide`.
+Creep seeded_layer(float deg, uint64_t seed = 7, float limit_deg = 0, float slide = 0) {
     const float r = 0.005f, a = glm::radians(deg), dt = 1.0f / 480;
     const glm::vec3 n(std::sin(a), std::cos(a), 0), u(std::cos(a), -std::sin(a), 0);
     SlabSdf slab(n, u, 4 * kSeedSpacing * r + r, 0.1f);
     SolverSettings s;
     s.damping = 1.0f, s.sleep_velocity = 0.005f;
     apply(repose_preset("granular"), s);
+    s.max_slope = glm::radians(limit_deg);
+    s.slide_friction = slide;
     GrainSolver solver(s, std::make_shared<PlaneSdf>(n, 0.0f));
     for (auto& g : seed_grains(slab, glm::vec3(-0.2f), glm::vec3(0.2f), r, seed)) solver.add_grain(glm::vec3(g), g.w);
     Creep c;
@@ -94,6 +98,22 @@ TEST(SeededLayer, HoldsAtThirtyDegrees) {
         const Creep c = seeded_layer(30, seed);
         std::printf("30 deg seed %d: %zu grains, %.1f %% kept, mean creep %.2f r\n", int(seed), c.grains,
                     100 * c.kept, c.mean_r);
+        EXPECT_GE(c.kept, 0.9) << "seed " << seed;
+        EXPECT_LT(c.mean_r, 2.0) << "seed " << seed;
+    }
+}
+
+// The slope limit at the preset's angle (42°) reads the surface of a 30°
+// layer as steeper for a few grains (its estimate is noisy). With a
+// frictionless failing layer those grains slid and the layer crept (62-75 %
+// kept, seeds 1-6); with the failing layer sliding at μk (0.6 > tan 30°)
+// it holds as without the limit (93-98 % measured, seeds 1-6).
+TEST(SeededLayer, HoldsAtThirtyDegreesUnderTheSlopeLimitWithSlidingFriction) {
+    const float mu_k = repose_preset("granular").kinetic_friction;
+    for (uint64_t seed : {1, 2, 3}) {
+        const Creep c = seeded_layer(30, seed, 42, mu_k);
+        std::printf("30 deg, limit 42 deg, slide mu %.2f, seed %d: %zu grains, %.1f %% kept, mean creep %.2f r\n",
+                    mu_k, int(seed), c.grains, 100 * c.kept, c.mean_r);
         EXPECT_GE(c.kept, 0.9) << "seed " << seed;
         EXPECT_LT(c.mean_r, 2.0) << "seed " << seed;
     }

@@ -283,18 +283,23 @@ void GrainSolver::friction_without_rotation(uint32_t i, glm::vec3& di) {
     for (uint32_t k = begin; k < end; ++k) nf += depth_[k] >= 0 && lambda(k) > 0;
     nf += host_depth_[i] >= 0 && host_lambda_[i] > 0;
     friction_count_[i] = nf;
-    if (!(mu_s > 0) || nf == 0 || steep_[i]) return;  // steep: the slope limit (pbd_slope_limit.cpp)
+    if (nf == 0) return;
+    // A contact of a sliding surface grain (the slope limit, pbd_slope_limit.cpp)
+    // has kinetic friction only: the failing layer slides with μ = slide_friction.
+    const float mu_slide = std::min(s_.slide_friction, mu_s);
     for (uint32_t k = begin; k < end; ++k) {
         float lam;
         glm::vec3 nrm;
-        if (steep_[nbr_.list[k]] || !frictional_contact(i, k, di, lam, nrm)) continue;
+        const bool slides = steep_[i] || steep_[nbr_.list[k]];
+        if (!((slides ? mu_slide : mu_s) > 0) || !frictional_contact(i, k, di, lam, nrm)) continue;
         const uint32_t j = nbr_.list[k];
         const glm::vec3 t = tangential(di - d_[j], nrm);
         const float len = glm::length(t);
         if (!(len > 0)) continue;
         const uint32_t nf_j = moves_[j] ? friction_count_[j] : 0;
         const bool rolls = nf == 1 || nf_j == 1;
-        const float ms = rolls ? std::min(mu_s, mu_r) : mu_s, mk = rolls ? std::min(mu_k, mu_r) : mu_k;
+        float ms = rolls ? std::min(mu_s, mu_r) : mu_s, mk = rolls ? std::min(mu_k, mu_r) : mu_k;
+        if (slides) ms = mk = std::min(mk, mu_slide);
         const float spent = spent_[k] + (mirror_[k] != kNoMirror ? spent_[mirror_[k]] : 0.0f);
         const float c = budgeted(len, lam, spent, ms, mk);
         const float si = wi / (wi + w_stack_[j]);
@@ -302,11 +307,12 @@ void GrainSolver::friction_without_rotation(uint32_t i, glm::vec3& di) {
         if (mirror_[k] != kNoMirror) reaction_[mirror_[k]] += ((1 - si) * c / len) * t;
         spent_[k] += c;
     }
-    if (host_depth_[i] >= 0 && host_lambda_[i] > 0) {
+    if (host_depth_[i] >= 0 && host_lambda_[i] > 0 && mu_s > 0) {
         const glm::vec3 t = tangential(di, host_normal_[i]);
         const float len = glm::length(t);
         if (len > 0) {
-            const float c = budgeted(len, host_lambda_[i], host_spent_[i], mu_s, mu_k);
+            const float ms = steep_[i] ? std::min(mu_k, mu_slide) : mu_s, mk = steep_[i] ? ms : mu_k;
+            const float c = budgeted(len, host_lambda_[i], host_spent_[i], ms, mk);
             di -= (c / len) * t;
             host_spent_[i] += c;
         }

@@ -11,13 +11,18 @@
 // grains from creeping): a 68° cone stayed at 64°, a column stood (docs/
 // grains.md). So the material's angle is imposed where it acts, at the free
 // surface: a grain on a surface steeper than max_slope is part of a failing
-// layer, so this substep its contacts have no friction. It rolls or slides
-// down until it rests where the surface is no steeper than max_slope, there
-// friction holds it as before. One that stays put without friction (held by
-// its contacts' normals alone) may sleep: forbidding it kept grains wedged
-// where the estimate reads steep awake for ever, and their neighbours with
-// them. Grains inside the pile are untouched, so the rule erodes an
-// over-steep shape from its surface, as an avalanche does.
+// layer, so this substep its contacts have kinetic friction slide_friction
+// only (at most μk, no static cone; 0 by default: frictionless), and it
+// slides or rolls down until it rests where the surface is no steeper than
+// max_slope, where static friction holds it as before. Grains inside the
+// pile are untouched, so the rule erodes an over-steep shape from its
+// surface, as an avalanche does. A grain that stays put on a steep surface
+// (held by its contacts' normals) may sleep unless sleep_on_steep is false.
+// What the settings do (docs/grains.md, "Pile angles"): frictionless, the
+// cones erode but poured piles run out below the angle and a 30° layer
+// creeps where the noisy estimate reads a few grains as steep; with μk
+// (0.6) the layer holds (95-98 % kept) but the cones keep their shape, and
+// without sleep on steep surfaces piles no longer settle within 4 s.
 //
 // The free surface at a grain (start of the substep): s = the unit sum of
 // the directions from each touching neighbour to the grain. A buried
@@ -27,8 +32,8 @@
 // a pile's toe is flat whatever leans on the grain). s is then averaged
 // twice over the touching neighbours' (a patch about 4 r across: one
 // pocket's tilt is not the surface's); over-steep: more than max_slope from
-// up (−gravity). Off by default: docs/grains.md ("Pile angles") gives what
-// it does and what it does not yet do.
+// up (−gravity). Off by default. Only the non-rotating Gauss–Seidel
+// friction slides; rotating grains' contacts on a steep surface have none.
 #include "grains/pbd_solver.h"
 #include "grains/pbd_solver_detail.h"
 

@@ -59,6 +59,10 @@ void validate(const SolverSettings& s) {
             s.relaxation);
     require(finite(s.max_slope) && s.max_slope >= 0 && s.max_slope < float(M_PI) / 2, "max_slope",
             "radians in [0, pi/2)", s.max_slope);
+    require(finite(s.slide_friction) && s.slide_friction >= 0, "slide_friction", "a finite number >= 0",
+            s.slide_friction);
+    require(finite(s.slide_damping) && s.slide_damping >= 0, "slide_damping", "a finite number >= 0 (1/s)",
+            s.slide_damping);
 }
 
 GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host)
@@ -405,9 +409,11 @@ SubstepStats GrainSolver::finish(float dt) {
     const float ball = s_.sleep_velocity * std::max(s_.sleep_time, dt), ball2 = ball * ball;
     const float inv_dt = 1.0f / dt;
     const size_t m = ids_.size();
+    on_steep_.resize(size(), 0);
     for_grains(m, [&](size_t a) {
         if (!moves_[a]) return;
         const uint32_t i = ids_[a];
+        on_steep_[i] = steep_[a];
         glm::vec3 v = d_[a] * inv_dt;
         // Asleep once in contact and within a ball of radius sleep_velocity x
         // sleep_time around where it last left one, for sleep_time: a grain
@@ -416,9 +422,12 @@ SubstepStats GrainSolver::finish(float dt) {
         // again (sleep_time 0: asleep as soon as slower than the threshold).
         // A woken grain keeps its count: it sleeps again at once if it stays
         // put, so a wake does not spread through a resting pile.
+        // A sliding surface grain (pbd_slope_limit.cpp) loses speed to its
+        // slide and, unless sleep_on_steep, does not sleep there.
+        if (steep_[a]) v *= std::max(0.0f, 1.0f - s_.slide_damping * dt);
         const glm::vec3 to = x_a_[a] + d_[a];
         const glm::vec3 drift = to - anchor_[i];
-        if (touching_[a] && glm::dot(drift, drift) < ball2) {
+        if (touching_[a] && glm::dot(drift, drift) < ball2 && (s_.sleep_on_steep || !steep_[a])) {
             slow_[i] += dt;
             if (slow_[i] >= s_.sleep_time) {
                 v_[i] = omega_[i] = glm::vec3(0.0f);
@@ -565,11 +574,13 @@ size_t GrainSolver::remove_grains(Drop&& drop) {
         x_[out] = x_[i], v_[out] = v_[i], omega_[out] = omega_[i];
         r_[out] = r_[i], w_[out] = w_[i], asleep_[out] = asleep_[i], slow_[out] = slow_[i];
         anchor_[out] = anchor_[i];
+        if (i < on_steep_.size()) on_steep_[out] = on_steep_[i];
         ++out;
     }
     size_t removed = size() - out;
     x_.resize(out), v_.resize(out), omega_.resize(out), r_.resize(out), w_.resize(out), asleep_.resize(out);
     slow_.resize(out), anchor_.resize(out);
+    if (on_steep_.size() > out) on_steep_.resize(out);
     if (removed) rebuild_sleep_sets(sleepers_.cell());
     return removed;
 }

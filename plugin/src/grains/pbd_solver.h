@@ -66,11 +66,12 @@
 // fixed order and writes only its own entries). Either way results are
 // bit-identical whatever the thread count.
 //
-// Slope limit (max_slope > 0, pbd_slope_limit.cpp): a surface grain on a
-// free surface steeper than max_slope has no friction this substep (the
-// failing surface layer of a pile steeper than its repose angle); grains
-// inside the pile are untouched. Friction is the Gauss–Seidel solver's only
-// (Jacobi ignores the limit).
+// Slope limit (max_slope > 0, pbd_slope_limit.cpp; off by default): a
+// surface grain on a free surface steeper than max_slope slides this
+// substep, its contacts with kinetic friction slide_friction only (the
+// failing surface layer of a pile steeper than its repose angle), and, with
+// sleep_on_steep false, does not sleep; grains inside the pile are
+// untouched. Gauss–Seidel only (Jacobi ignores the limit).
 //
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest
@@ -137,8 +138,12 @@ struct SolverSettings {
     float stacking = 0.3f;                  // shock propagation k >= 0: mass scale exp(-k h / r_max)
     bool gauss_seidel = true;               // false: Jacobi iterations with averaging
     bool rotation = false;                  // Gauss–Seidel: grains rotate (top of this file); Jacobi: ignored
-    float max_slope = 0.0f;                 // rad in [0, π/2): surface grains on a steeper free surface neither
-                                            // hold by friction nor sleep (0: no limit; pbd_slope_limit.cpp)
+    float max_slope = 0.0f;                 // rad in [0, π/2): surface grains on a steeper free surface slide
+                                            // (0: no limit, the default; pbd_slope_limit.cpp)
+    float slide_friction = 0.0f;            // μ >= 0 of a sliding (over-steep) surface grain's contacts, kinetic
+                                            // only and at most μk (0: frictionless)
+    float slide_damping = 0.0f;             // 1/s >= 0: extra velocity decay of a sliding surface grain
+    bool sleep_on_steep = true;             // false: a grain on an over-steep free surface does not sleep
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting
@@ -211,6 +216,10 @@ public:
 
     // 1 for a grain asleep after the last substep.
     const std::vector<uint8_t>& asleep() const { return asleep_; }
+    // 1 for a grain the last substep that moved it found on a free surface
+    // steeper than max_slope (pbd_slope_limit.cpp); one entry per grain once
+    // a substep has run.
+    const std::vector<uint8_t>& on_steep_surface() const { return on_steep_; }
 
     // Checkpoints (GrainState above; pbd_solver_state.cpp). restore replaces
     // every grain; it throws InvalidArgument naming the first inconsistent
@@ -312,6 +321,7 @@ private:
     // On a free surface steeper than max_slope this substep (pbd_slope_limit.cpp):
     // no friction, no sleep.
     std::vector<uint8_t> steep_;
+    std::vector<uint8_t> on_steep_;  // per grain: steep_ of the last substep that moved it
     void mark_steep();
     // May touch the host this substep (its distance at the start leaves less
     // than a substep's reach); the others skip the host queries.

@@ -42,6 +42,7 @@ void GrainSolver::restore(GrainState s) {
     slow_ = std::move(s.slow);
     anchor_ = std::move(s.anchor);
     r_max_ = s.r_max;
+    on_steep_.clear();  // a diagnostic of the last substep, not state
     rebuild_sleep_sets(sleepers_.cell());
 }
 
