@@ -11,13 +11,15 @@
 // ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up. Per thread
 // count, replay and render alternate --repeat times (default 3): each pair's
 // ratio, and their median (raw Embree swings between runs on a shared machine).
-// Usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit]
+// Usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit] [--classes]
 //   --images DIR: also renders preview PNGs of the dragon under sun + sky and
 //   under a procedural HDR environment; --render-only: only the path-tracer
 //   render (no recording, no replay), for profiling with perf; --fit: at 1
 //   thread, replay + render pairs at 1, 2, 4, 8, 16 spp (two rounds),
 //   render CPU time fitted as fixed + per_sample·spp (least squares), and
-//   the ratio per CPU second at each spp: where a low-spp ratio loss comes from.
+//   the ratio per CPU second at each spp: where a low-spp ratio loss comes from;
+//   --classes: the replay's ns per ray for camera, other closest-hit and shadow
+//   rays apart (to set beside a profile of the render's Embree calls).
 #include "bench_render_scene.h"
 #include "render/api.h"
 #include "render/geometry/embree_scene.h"
@@ -143,6 +145,21 @@ ReplayTime replay(const render::RenderGeometry& rg, const std::vector<render::Re
     return {now() - t0, cpu_seconds() - cpu0};
 }
 
+// --classes: the replay's CPU time per ray class at 1 thread, each class
+// replayed alone in its recorded order: camera rays (their origin is the
+// pinhole), the other closest-hit rays, shadow rays.
+void replay_classes(const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& log, glm::vec3 eye) {
+    std::vector<render::RecordedRay> cls[3];
+    for (const auto& r : log) cls[r.shadow ? 2 : (r.ray.o == eye ? 0 : 1)].push_back(r);
+    const char* names[3] = {"camera", "other closest-hit", "shadow"};
+    for (int c = 0; c < 3; ++c) {
+        double best = 1e30;
+        for (int i = 0; i < 3; ++i) best = std::min(best, replay(rg, cls[c], 1).cpu);
+        std::printf("classes: %-17s %8zu rays, %.1f ns/ray (best of 3)\n", names[c], cls[c].size(),
+                    1e9 * best / double(cls[c].size()));
+    }
+}
+
 // --fit: render CPU time against spp at 1 thread, each render after a replay
 // as in the ratio's pairs. Fixed + per-sample by least squares over all
 // renders; the ratio per CPU second per render.
@@ -175,7 +192,7 @@ int main(int argc, char** argv) {
     std::string images;
     int render_only = 0;
     int repeat = 3;
-    bool fit = false;
+    bool fit = false, classes = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--spp" && i + 1 < argc) spp = std::atoi(argv[++i]);
@@ -183,8 +200,9 @@ int main(int argc, char** argv) {
         else if (a == "--render-only" && i + 1 < argc) render_only = std::atoi(argv[++i]);
         else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else if (a == "--fit") fit = true;
+        else if (a == "--classes") classes = true;
         else {
-            std::cerr << "usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit]\n";
+            std::cerr << "usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit] [--classes]\n";
             return 2;
         }
     }
@@ -249,6 +267,10 @@ int main(int argc, char** argv) {
     };
     if (fit) {
         fit_spp(b, rg, log);
+        return 0;
+    }
+    if (classes) {
+        replay_classes(rg, log, glm::vec3(b.scene.camera.position));
         return 0;
     }
     double raw_median[3] = {0, 0, 0}, samples_median[3] = {0, 0, 0};
