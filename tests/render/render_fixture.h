@@ -133,6 +133,35 @@ inline TestScene plane_scene(double albedo) {
     return t;
 }
 
+// White furnace: an albedo-1 Lambertian unit sphere under a uniform sky of
+// radiance 1, seen from 3 m (every pixel renders 1).
+inline TestScene furnace_sphere_under_sky(int size) {
+    TestScene t(size, size);
+    t.scene.camera.position = {0, 0, 3};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.fov = 0.5;
+    t.scene.render.max_depth = 64;
+    t.material("white", "diffuse").set("color", constant_texture(glm::dvec3(1)));
+    t.mesh(uv_sphere(1, 48), "white");
+    t.light("sky");  // constant radiance 1
+    return t;
+}
+
+// White furnace: the camera inside a closed unit sphere of Kd = 0.5 and
+// emission 0.5: L = 0.5 + 0.5 L, so L = 1.
+inline TestScene furnace_inside_emissive_sphere(int size) {
+    TestScene t(size, size);
+    t.scene.camera.position = {0, 0, 0.3};
+    t.scene.camera.look_at = {0, 0, 0};
+    t.scene.camera.fov = 1.2;
+    t.scene.render.max_depth = 100;
+    ParamSet& m = t.material("wall", "diffuse");
+    m.set("color", constant_texture(glm::dvec3(0.5)));
+    m.set("emission", glm::dvec3(0.5));
+    t.mesh(uv_sphere(1, 48, /*inward=*/true), "wall");
+    return t;
+}
+
 inline const std::vector<float>& layer(const render::Film& f, const std::string& n) { return f.layers.at(n).data; }
 
 // Mean over pixels (channel c) of a film's beauty and its standard error,

@@ -16,29 +16,11 @@ void expect_one(const render::Film& f) {
 }  // namespace
 
 TEST(Furnace, AlbedoOneSphereUnderUniformEnvironmentRendersOne) {
-    TestScene t(24, 24);
-    t.scene.camera.position = {0, 0, 3};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.fov = 0.5;
-    t.scene.render.max_depth = 64;
-    t.material("white", "diffuse").set("color", constant_texture(glm::dvec3(1)));
-    t.mesh(uv_sphere(1, 48), "white");
-    t.light("sky");  // constant radiance 1
-    expect_one(t.render(16));
+    expect_one(furnace_sphere_under_sky(24).render(16));
 }
 
 TEST(Furnace, InsideEmissiveClosedSphereRendersOne) {
-    // Kd = 0.5, emission 0.5: L = 0.5 + 0.5 L  =>  L = 1.
-    TestScene t(16, 16);
-    t.scene.camera.position = {0, 0, 0.3};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.fov = 1.2;
-    t.scene.render.max_depth = 100;
-    ParamSet& m = t.material("wall", "diffuse");
-    m.set("color", constant_texture(glm::dvec3(0.5)));
-    m.set("emission", glm::dvec3(0.5));
-    t.mesh(uv_sphere(1, 48, /*inward=*/true), "wall");
-    expect_one(t.render(32));
+    expect_one(furnace_inside_emissive_sphere(16).render(32));
 }
 
 TEST(Furnace, PointLightOfIntensityPiAtCentreOfUnitSphereRendersOne) {

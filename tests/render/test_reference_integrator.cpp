@@ -141,28 +141,13 @@ void sun_and_sky(TestScene& t) {
 }  // namespace
 
 TEST(ReferenceIntegrator, FurnaceAlbedoOneSphereUnderUniformSky) {
-    TestScene t(24, 24);
-    t.scene.camera.position = {0, 0, 3};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.fov = 0.5;
-    t.scene.render.max_depth = 64;
-    t.material("white", "diffuse").set("color", constant_texture(glm::dvec3(1)));
-    t.mesh(uv_sphere(1, 48), "white");
-    t.light("sky");
+    const TestScene t = furnace_sphere_under_sky(24);
     expect_reference_one(t, kSpp);
     expect_agree(t, kSpp);
 }
 
 TEST(ReferenceIntegrator, FurnaceInsideEmissiveSphere) {
-    TestScene t(24, 24);  // Kd = 0.5, emission 0.5: L = 0.5 + 0.5 L = 1
-    t.scene.camera.position = {0, 0, 0.3};
-    t.scene.camera.look_at = {0, 0, 0};
-    t.scene.camera.fov = 1.2;
-    t.scene.render.max_depth = 100;
-    ParamSet& m = t.material("wall", "diffuse");
-    m.set("color", constant_texture(glm::dvec3(0.5)));
-    m.set("emission", glm::dvec3(0.5));
-    t.mesh(uv_sphere(1, 48, /*inward=*/true), "wall");
+    const TestScene t = furnace_inside_emissive_sphere(24);
     expect_reference_one(t, kSpp);
     expect_agree(t, kSpp);
 }
