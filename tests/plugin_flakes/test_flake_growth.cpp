@@ -161,7 +161,9 @@ TEST(FlakeGrowth, Invariants) {
             for (int r = -o.extent(); r <= o.extent(); ++r) {
                 const double s = o.s(q, r);
                 ASSERT_GE(s, 0.0);
-                if (!o.interior(q, r)) ASSERT_EQ(s, p.beta) << "far field must stay at beta";
+                if (!o.interior(q, r)) {
+                    ASSERT_EQ(s, p.beta) << "far field must stay at beta";
+                }
                 if (!o.ice(q, r)) continue;
                 for (int k = 0; k < 6; ++k) {
                     const int nq = q + kNeighbourDq[k], nr = r + kNeighbourDr[k];

@@ -200,8 +200,12 @@ TEST(PrimitiveTransforms, TurnedEmissivePlaneEmitsAndLightsAsThePlyQuad) {
                 EXPECT_NEAR(seen[ply][1], down ? 2.0 : 0.0, 1e-3) << which << " turned " << deg << " deg, seen from below";
                 EXPECT_NEAR(seen[ply][0], up ? 2.0 : 0.0, 1e-3) << which << " turned " << deg << " deg, seen from above";
             }
-            if (down) EXPECT_GT(lit[ply][0], 0.05) << which << " turned " << deg << " deg: the floor below is dark";
-            if (up) EXPECT_LT(lit[ply][0], 1e-6) << which << " turned " << deg << " deg: lights the floor through its back";
+            if (down) {
+                EXPECT_GT(lit[ply][0], 0.05) << which << " turned " << deg << " deg: the floor below is dark";
+            }
+            if (up) {
+                EXPECT_LT(lit[ply][0], 1e-6) << which << " turned " << deg << " deg: lights the floor through its back";
+            }
         }
         EXPECT_NEAR(lit[0][0], lit[1][0], 3 * std::hypot(lit[0][1], lit[1][1]) + 1e-6) << "turned " << deg << " deg";
         RecordProperty("floor_" + std::to_string(int(deg)), std::to_string(lit[0][0]));

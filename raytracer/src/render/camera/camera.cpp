@@ -18,7 +18,7 @@ Camera::Camera(const CameraDesc& d, int width, int height) {
     const float w = float(width), h = float(height), aspect = w / h;
     // Half extents of the image plane: at distance 1 (perspective), in metres
     // (orthographic), or the angles: azimuth ±π, polar angle 0..π (environment).
-    float half_x, half_y;
+    float half_x = 0, half_y = 0;
     switch (projection_) {
     case Projection::Perspective:
         half_y = std::tan(float(d.fov) * 0.5f);
