@@ -3,6 +3,7 @@
 #include "accumulation/accumulation_generator.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -185,6 +186,50 @@ TEST(Generator, AFrameComputedAloneEqualsTheSameFrameOfAFullRun) {
     EXPECT_FALSE(mesh(later, "snow").positions == mesh(alone, "snow").positions) << "frames do not change";
 }
 
+snowfx_param_value text(const char* name, snowfx_param_type type, const char* v) {
+    snowfx_param_value p{};
+    p.struct_size = sizeof p;
+    p.name = name;
+    p.type = type;
+    p.string = v;
+    return p;
+}
+
+// Determinism: the snow is the same bit for bit on one thread and on two,
+// for snow from the sky with wind (settling, drift, repose passes) and for a
+// pour (snow rolling down a growing cone). 64 rows: several bands of the
+// repose solver's parallel passes.
+TEST(Generator, OneThreadAndTwoThreadsGiveTheSameSnow) {
+    snowfx_param_value centre = number("emitter_position", SNOWFX_PARAM_VEC3, 0.3);
+    centre.number[1] = 1.5;
+    centre.number[2] = -0.2;
+    const std::vector<std::vector<snowfx_param_value>> scenes{
+        {number("resolution", SNOWFX_PARAM_INT, 64), number("wind", SNOWFX_PARAM_BOOL, 1),
+         number("accumulation_rate", SNOWFX_PARAM_FLOAT, 0.2)},
+        {number("resolution", SNOWFX_PARAM_INT, 64), text("emitter", SNOWFX_PARAM_ENUM, "disc"), centre,
+         number("emitter_radius", SNOWFX_PARAM_FLOAT, 0.2), number("emitter_rate", SNOWFX_PARAM_FLOAT, 0.02)},
+    };
+    for (size_t scene = 0; scene < scenes.size(); ++scene) {
+        std::vector<snowfx_param_value> params = small_params();
+        for (const snowfx_param_value& v : scenes[scene]) {  // override or add
+            auto same = [&](const snowfx_param_value& q) { return std::string(q.name) == v.name; };
+            const auto at = std::find_if(params.begin(), params.end(), same);
+            if (at != params.end()) *at = v; else params.push_back(v);
+        }
+        auto snow_on = [&](int threads) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+            clear_accumulation_cache();
+            return mesh(generate(params, 48), "snow");
+        };
+        const plugin::OutMesh one = snow_on(1), two = snow_on(2);
+        double depth_max = 0;
+        for (float d : one.attributes[0].data) depth_max = std::max(depth_max, double(d));
+        ASSERT_GT(depth_max, 0.05) << "scene " << scene << ": too little snow to test anything";
+        EXPECT_TRUE(one.positions == two.positions) << "scene " << scene;
+        EXPECT_TRUE(one.attributes[0].data == two.attributes[0].data) << "scene " << scene;
+    }
+}
+
 TEST(Generator, RasterisesTargetMeshesIntoTheHeightfield) {
     // A 4 m ground quad with a 1 m box-like plateau (a raised quad at 0.5 m)
     // as one target mesh; snow falls on it, no terrain mesh is emitted.
@@ -226,15 +271,6 @@ TEST(Generator, RasterisesTargetMeshesIntoTheHeightfield) {
     } catch (const plugin::InvalidArgument& e) {
         EXPECT_EQ(std::string(e.what()).rfind("terrain:", 0), 0u) << e.what();
     }
-}
-
-snowfx_param_value text(const char* name, snowfx_param_type type, const char* v) {
-    snowfx_param_value p{};
-    p.struct_size = sizeof p;
-    p.name = name;
-    p.type = type;
-    p.string = v;
-    return p;
 }
 
 TEST(Generator, AMeshEmitterPoursOnlyUnderItselfAndIsNotTerrain) {
