@@ -6,8 +6,10 @@
 // that half is the same work). Medians of `runs` runs of ours; one oracle run.
 // Then the command itself as a user runs it (`snowfx flake --radius 200 -o
 // PNG --mesh PLY`, a new process: loading, plugin, generator, writing the
-// files) and the executable's floor (`snowfx --help`: the dynamic loading of
-// its libraries); the plain command is charged the same non-growth time.
+// files) and the executable's floor (`snowfx --version`: the dynamic loading
+// of its libraries); the plain command is charged the same non-growth time.
+// Then two commands that load the command module (src/cli/command_module.h),
+// `snowfx --help` and `snowfx schema objects`, for their start-up.
 //   bench_plugin_flakes_command [runs]
 #include "../tests/plugin_flakes/flake_oracle.h"
 
@@ -115,16 +117,20 @@ int main(int argc, char** argv) {
 
     // The command as a process, and the executable's floor.
     const std::string bin = SNOWFX_BIN, dir = std::filesystem::temp_directory_path().string();
-    std::vector<double> cmd, floor;
+    std::vector<double> cmd, floor, help, schema;
     for (int r = 0; r < runs; ++r) {
         cmd.push_back(run_process(bin + " flake --radius 200 -o " + dir + "/bench_flake.png --mesh " + dir + "/bench_flake.ply"));
-        floor.push_back(run_process(bin + " --help"));
+        floor.push_back(run_process(bin + " --version"));
+        help.push_back(run_process(bin + " --help"));
+        schema.push_back(run_process(bin + " schema objects"));
     }
     const double c = median(cmd), f = median(floor), rest = c - f - ours;
     const double plain_cmd = og + (c - g);  // the same command with the full-grid growth
     std::printf("snowfx flake --radius 200 -o PNG --mesh PLY, median of %d processes: %.3f s wall\n", runs, c);
-    std::printf("  executable floor (snowfx --help) %.3f s + generator %.3f s + plugin load and file writing %.3f s\n", f, ours, rest);
+    std::printf("  executable floor (snowfx --version) %.3f s + generator %.3f s + plugin load and file writing %.3f s\n", f, ours, rest);
     std::printf("  plain command (full-grid growth) %.3f s; speed-up end to end (command) %.1fx\n", plain_cmd, plain_cmd / c);
     std::printf("  without the executable floor: %.1fx\n", (plain_cmd - f) / (c - f));
+    std::printf("commands that load the command module, median of %d: snowfx --help %.3f s, snowfx schema objects %.3f s\n",
+                runs, median(help), median(schema));
     return 0;
 }

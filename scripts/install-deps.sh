@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libembree-dev libtbb-dev
   libopenimageio-dev openimageio-tools
+  libpng-dev  # snowfx flake: its PNG without loading OpenImageIO
   libopencolorio-dev
   libopenvdb-dev libboost-iostreams-dev
   libglm-dev nlohmann-json3-dev

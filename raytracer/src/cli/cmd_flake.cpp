@@ -1,16 +1,18 @@
 // snowfx flake: grows a procedural snow crystal (or N variations of one)
 // with the snow plugin's "flakes" generator — through the C ABI only, via the
 // host's plugin loader — and writes its image (a contact sheet for N > 1)
-// and its closed ice mesh.
+// and its closed ice mesh. Part of the snowfx executable itself, not of the
+// command module (command_module.h): a PNG goes through libpng, so the
+// command never loads OpenImageIO; other formats go through the module.
+#include "cli/command_module.h"
 #include "cli/support.h"
 #include "host/plugin_host.h"
-#include "io/image_output.h"
+#include "io/png_output.h"
 #include "scene/errors.h"
 #include "scene/mesh_io.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -68,15 +70,28 @@ float srgb_encode(float x) {
     return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
 }
 
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
 // Writes linear RGB: 8-bit formats get the sRGB transfer, float formats stay linear.
 void write_image(const std::string& path, int w, int h, const std::vector<float>& rgb) {
-    const std::string ext = std::filesystem::path(path).extension().string();
+    const std::string ext = lower_extension(path);
     const bool linear = ext == ".exr" || ext == ".hdr";
-    OIIO::ImageSpec spec(w, h, 3, linear ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     std::vector<float> px(rgb);
     if (!linear)
         for (float& v : px) v = srgb_encode(v);
-    io::write_image_atomic(path, spec, OIIO::TypeDesc::FLOAT, px.data());  // OutputError (exit 4) on failure
+    if (ext == ".png") {
+        // OpenImageIO's float -> 8-bit rule, so the image is the one it wrote: round(255 v).
+        std::vector<uint8_t> bytes(px.size());
+        for (size_t i = 0; i < px.size(); ++i) bytes[i] = uint8_t(std::round(px[i] * 255.0f));
+        io::write_png_atomic(path, w, h, 3, bytes.data());  // OutputError (exit 4) on failure
+        return;
+    }
+    const std::string error = command_module().write_image(path, w, h, 3, px.data(), !linear);
+    if (!error.empty()) throw OutputError(error);
 }
 
 int run(const std::vector<std::string>& args) {

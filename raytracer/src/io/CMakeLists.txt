@@ -1,1 +1,1 @@
-snowfx_area(io LIBS PkgConfig::OIIO)
+snowfx_area(io LIBS PkgConfig::OIIO PNG::PNG)
