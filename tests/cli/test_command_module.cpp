@@ -57,8 +57,9 @@ std::vector<float> read_pixels(const std::string& path, int& w, int& h) {
     return px;
 }
 
+// LD_DEBUG=libs prints "find library=NAME [0]; searching" for each needed library.
 bool loads(const std::string& ld_debug_output, const char* library) {
-    return ld_debug_output.find(std::string("file=") + library) != std::string::npos;
+    return ld_debug_output.find(std::string("find library=") + library) != std::string::npos;
 }
 
 const char* kFlake = "flake --radius 40 --size 64 --budget 1000 --noise 0.01 --seed 3 --variations 3";
@@ -71,7 +72,7 @@ TEST(CommandModule, FlakePngLoadsNeitherOiioNorOcio) {
     EXPECT_TRUE(loads(f.err, "libtbb")) << "LD_DEBUG=libs printed no library loads: " << f.err.substr(0, 500);
     EXPECT_FALSE(loads(f.err, "libOpenImageIO")) << "snowfx flake -o PNG loaded OpenImageIO";
     EXPECT_FALSE(loads(f.err, "libOpenColorIO")) << "snowfx flake -o PNG loaded OpenColorIO";
-    EXPECT_FALSE(loads(f.err, "snowfx_commands.so"));
+    EXPECT_EQ(f.err.find("snowfx_commands.so"), std::string::npos) << "snowfx flake -o PNG loaded the command module";
     // A command of the module does load it (and OIIO with it).
     Result r = run("render --help", "LD_DEBUG=libs");
     ASSERT_EQ(r.code, 0) << r.err;

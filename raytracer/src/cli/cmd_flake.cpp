@@ -81,8 +81,20 @@ void write_image(const std::string& path, int w, int h, const std::vector<float>
     const std::string ext = lower_extension(path);
     const bool linear = ext == ".exr" || ext == ".hdr";
     std::vector<float> px(rgb);
-    if (!linear)
-        for (float& v : px) v = srgb_encode(v);
+    if (!linear) {
+        // Most pixels repeat the channel value of their left neighbour (the
+        // uniform ground): reuse its encoding rather than call pow again.
+        float in[3] = {-1, -1, -1}, out[3] = {0, 0, 0};
+        for (size_t i = 0; i < px.size(); ++i) {
+            float& v = px[i];
+            const size_t c = i % 3;
+            if (v != in[c]) {
+                in[c] = v;
+                out[c] = srgb_encode(v);
+            }
+            v = out[c];
+        }
+    }
     if (ext == ".png") {
         // OpenImageIO's float -> 8-bit rule, so the image is the one it wrote: round(255 v).
         std::vector<uint8_t> bytes(px.size());
