@@ -16,6 +16,7 @@
 // Needs assets/ (run scripts/fetch-assets.sh).
 #include "core/mesh.h"
 #include "scan_input.h"
+#include "cover/cluster_graph.h"
 #include "cover/cover_mesh.h"
 #include "cover/coverage.h"
 
@@ -49,9 +50,10 @@ InputMesh ground_plane(float size) {
 // The stable state, per edge between holding vertices (as in
 // tests/plugin_cover/test_settle_scan.cpp): slid snow standing above a
 // neighbour's top by more than tan(repose) * distance (+0.5 %), beyond the
-// settler's smallest move. Returns the number of such edges; `worst` the
-// largest excess (m).
-size_t unstable_edges(const cover::CoveredSurface& c, double repose, double spacing, double& worst) {
+// settler's smallest move and the step it may make inside one settling
+// patch (tan(repose) times the patch's diameter, `patch`). Returns the
+// number of such edges; `worst` the largest excess (m).
+size_t unstable_edges(const cover::CoveredSurface& c, double repose, double spacing, double patch, double& worst) {
     const double cos_hold = std::cos(glm::radians(repose - 5)), s = std::tan(glm::radians(repose));
     auto top = [&](uint32_t v) { return c.positions[v].y + c.thickness[v] / c.support[v].y; };
     size_t bad = 0;
@@ -64,7 +66,7 @@ size_t unstable_edges(const cover::CoveredSurface& c, double repose, double spac
             const glm::vec3 d = c.positions[w] - c.positions[v];
             const double excess = std::min(loose, top(v) - top(w) - s * std::hypot(d.x, d.z) * 1.005);
             const double a_v = c.area[v] * c.support[v].y, a_w = c.area[w] * c.support[w].y;
-            const double tolerance = 1e-3 * spacing * spacing * spacing * (1 / a_v + 1 / a_w);
+            const double tolerance = 1e-3 * spacing * spacing * spacing * (1 / a_v + 1 / a_w) + s * patch;
             worst = std::max(worst, excess);
             bad += excess > tolerance;
         }
@@ -172,7 +174,8 @@ int run(const std::string& which) {
             if (d > deepest) deepest = d, at = v;
         }
         double worst = 0;
-        const size_t steep = unstable_edges(c, s.repose_deg, cov.sample_spacing, worst);
+        const size_t steep =
+            unstable_edges(c, s.repose_deg, cov.sample_spacing, 2 * cover::cluster_radius(s, cov.sample_spacing), worst);
         const double err = cov.mass_deposited_kg - cov.mass_retained_kg - cov.mass_landed_kg - cov.mass_left_kg;
         size_t open = 0, doubled = 0, zero = 0;
         mesh_defects(cov, s.depth, open, doubled, zero);

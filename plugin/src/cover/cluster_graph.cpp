@@ -16,6 +16,13 @@ double cluster_radius(const CoverSettings& s, double spacing) {
     return std::max(0.5 * spacing, 0.25 * s.cohesion * s.depth);
 }
 
+double retention_radius(const CoverSettings& s, double spacing) {
+    // The cohesion length L = top_smoothing * depth (half the depth by
+    // default): a patch about the depth across, the scale the layer bridges
+    // (docs/cover.md, "Retention at the depth scale").
+    return std::max(0.5 * spacing, s.cohesion * s.depth);
+}
+
 ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double radius) {
     ClusterGraph g;
     const SurfaceGraph fine = build_graph(surfaces);
@@ -23,11 +30,13 @@ ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double 
     const uint32_t nv = uint32_t(fine.nb_start.size() - 1);
     std::vector<glm::vec3> p(nv), sup(nv), nrm(nv);
     std::vector<double> a(nv);
+    std::vector<uint8_t> open(nv);  // under open sky and unmasked: snow can fall on it
     for (size_t si = 0; si < surfaces.size(); ++si)
         for (size_t v = 0; v < surfaces[si].positions.size(); ++v) {
             const uint32_t i = fine.offset[si] + uint32_t(v);
             p[i] = surfaces[si].positions[v], sup[i] = surfaces[si].support[v], nrm[i] = surfaces[si].normals[v];
             a[i] = surfaces[si].area[v];
+            open[i] = surfaces[si].exposure[v] > 0 && surfaces[si].mask[v] > 0;
         }
     // Grow nodes from seeds in index order (deterministic).
     constexpr uint32_t kNone = UINT32_MAX;
@@ -53,7 +62,9 @@ ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double 
                 const uint32_t w = fine.nb[k];
                 if (g.node_of[w] != kNone) continue;
                 const glm::vec3 d = p[w] - p[seed];
-                if (glm::dot(d, d) > r2 || glm::dot(sup[w], sup[seed]) < 0.5f) continue;
+                // A node does not cross the drip line (open sky to fully blocked) or
+                // a mask's edge: snow spread over it would reach under the shelter.
+                if (glm::dot(d, d) > r2 || glm::dot(sup[w], sup[seed]) < 0.5f || open[w] != open[seed]) continue;
                 g.node_of[w] = id;
                 members.push_back(w);
                 q.push_back(w);

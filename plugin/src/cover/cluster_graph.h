@@ -4,7 +4,8 @@
 // finer than its cohesion length), not at the scale of a scan's millimetre
 // triangles. A node grows from a seed vertex over mesh edges to vertices
 // within r of the seed that face the same way (normals within 60 degrees),
-// so two sides of a thin fin, or a box's top and its wall, stay apart. On a
+// so two sides of a thin fin, or a box's top and its wall, stay apart, and
+// that are, like the seed, under open sky or not (the drip line). On a
 // mesh whose edges are all longer than r every vertex is its own node and
 // the graph is the mesh's.
 #pragma once
@@ -44,5 +45,10 @@ Settled settle_on(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, 
 // The settling graph's node radius: half the sample spacing, or a quarter of
 // the cohesion length (cohesion * depth) when that is larger.
 double cluster_radius(const CoverSettings& s, double spacing);
+
+// The radius of the patches whose tilt decides how much of the deposit stays
+// (stability.cpp): half the spacing, or the cohesion length (cohesion *
+// depth, half the depth by default) when that is larger.
+double retention_radius(const CoverSettings& s, double spacing);
 
 }  // namespace snowfx::plugin::cover

@@ -1,10 +1,12 @@
 // Angle-of-repose stability, step 1: retention. On a face of tilt theta the
 // deposit keeps a fraction that is 1 below (repose - 5 deg), the dusting
 // fraction above the repose angle, linear between: that part is cohesive and
-// stays where it fell (docs/cover.md check 3). The tilt is that of the
-// settling graph's node (cluster_graph.h), the face as the snow sees it, so a
-// scan's millimetre facets do not make a steep face retain in speckles. The
-// rest is loose snow; settle_on (settle.cpp) moves it downhill and lets it
+// stays where it fell (docs/cover.md check 3). The tilt is that of a patch
+// about the depth across (retention_radius, cluster_graph.h): the face as a
+// cohesive layer of that depth sees it, so a scan's small scales facing up
+// on a steep flank do not each hold a fleck of the full deposit (the grey
+// salt and pepper of issue 25). The rest is loose snow; settle_on
+// (settle.cpp) moves it downhill, over the finer settling graph, and lets it
 // come to rest at the angle of repose.
 #include "cover/cluster_graph.h"
 #include "cover/coverage.h"
@@ -30,22 +32,26 @@ Settled apply_stability(std::vector<CoveredSurface>& surfaces, const core::RaySc
         double x = (tilt - stable_deg) / 5.0;
         return 1.0 + x * (s.dusting - 1.0);
     };
-    const ClusterGraph g = build_clusters(surfaces, cluster_radius(s, spacing));
     std::vector<std::vector<double>> loose_kg(surfaces.size());
     for (size_t si = 0; si < surfaces.size(); ++si) loose_kg[si].assign(surfaces[si].positions.size(), 0.0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t n = r.begin(); n != r.end(); ++n) {
-            const uint32_t si = g.surface[n], o = g.offset[si];
-            CoveredSurface& c = surfaces[si];
-            const double keep = retained(glm::degrees(std::acos(std::clamp(double(g.support[n].y), -1.0, 1.0))));
-            for (uint32_t k = g.member_start[n]; k < g.member_start[n + 1]; ++k) {
-                const uint32_t v = g.member[k] - o;
-                c.thickness[v] = c.deposit[v] * keep;
-                loose_kg[si][v] = std::max(0.0, c.deposit[v] - c.thickness[v]) * c.area[v] * s.density;
+    {
+        const ClusterGraph patches = build_clusters(surfaces, retention_radius(s, spacing));
+        const ClusterGraph& g = patches;
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t n = r.begin(); n != r.end(); ++n) {
+                const uint32_t si = g.surface[n], o = g.offset[si];
+                CoveredSurface& c = surfaces[si];
+                const double keep = retained(glm::degrees(std::acos(std::clamp(double(g.support[n].y), -1.0, 1.0))));
+                for (uint32_t k = g.member_start[n]; k < g.member_start[n + 1]; ++k) {
+                    const uint32_t v = g.member[k] - o;
+                    c.thickness[v] = c.deposit[v] * keep;
+                    loose_kg[si][v] = std::max(0.0, c.deposit[v] - c.thickness[v]) * c.area[v] * s.density;
+                }
             }
-        }
-    });
+        });
+    }
     if (ctx) ctx->check_cancel();
+    const ClusterGraph g = build_clusters(surfaces, cluster_radius(s, spacing));
     return settle_on(g, surfaces, scene, s, spacing, scene_scale, loose_kg, ctx);
 }
 
