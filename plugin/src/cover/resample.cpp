@@ -108,7 +108,10 @@ std::vector<CoveredSurface> resample_targets(const std::vector<InputMesh>& meshe
     const size_t budget = size_t(std::max<int64_t>(s.max_samples, 3));
     double spacing = s.sample_spacing > 0 ? s.sample_spacing : glm::length(hi - lo) / 256.0;
     // Respect the vertex budget: an equilateral mesh of edge L has about 2.3 A / L^2 vertices.
-    spacing = std::max(spacing, std::sqrt(2.3 * total_area / double(budget)));
+    // With several targets the graded estimate below decides (a large ground
+    // round a statue is mostly sampled at far_spacing: its whole area at the
+    // fine spacing would coarsen the statue for nothing).
+    if (tms.size() == 1) spacing = std::max(spacing, std::sqrt(2.3 * total_area / double(budget)));
     // Grading (grading.h): the margin around the other targets' footprint that
     // keeps the fine spacing covers their penumbra and the pile they shed.
     const glm::dvec3 up = -s.fall_direction;
