@@ -38,8 +38,9 @@ TEST(CoverCohesion, ASmoothCapKeepsItsDepth) {
     const auto cov = compute_coverage({m}, cohesion_settings(1.0), nullptr);
     const auto& c = cov.surfaces.at(0);
     for (size_t v = 0; v < c.positions.size(); ++v)
-        if (std::hypot(c.positions[v].x, c.positions[v].z) < 0.3f)
+        if (std::hypot(c.positions[v].x, c.positions[v].z) < 0.3f) {
             EXPECT_NEAR(c.thickness[v], c.deposit[v], 0.02 * kDepth) << c.positions[v].x << " " << c.positions[v].z;
+        }
 }
 
 // A layer thinner than patch_thickness (a steep face's film: 0.1 m of fall on
