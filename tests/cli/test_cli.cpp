@@ -2,6 +2,8 @@
 // scenes, outputs, progress records, signals.
 #include "scene/mesh_io.h"
 
+#include "cli_run.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -17,33 +19,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-std::string tmp(const std::string& name) { return std::string(SNOWFX_TEST_TMP) + "/" + name; }
+using cli_test::Result;
+using cli_test::slurp;
+using cli_test::tmp;
 std::string scenes(const std::string& name) { return std::string(SNOWFX_TEST_DATA) + "/scenes/" + name; }
 
-Result run(const std::string& args) {
-    static int n = 0;
-    // Named by process too: ctest runs these tests as parallel processes in
-    // one scratch folder, and a counter alone let them share (and truncate) logs.
-    const std::string id = std::to_string(getpid()) + "_" + std::to_string(++n);
-    std::string o = tmp("stdout" + id), e = tmp("stderr" + id);
-    std::string cmd = std::string(SNOWFX_BIN) + " " + args + " >" + o + " 2>" + e;
-    int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
-}
+Result run(const std::string& args) { return cli_test::run_snowfx(args); }
 
 fs::path fresh_dir(const std::string& name) {
     fs::path d = tmp(name);

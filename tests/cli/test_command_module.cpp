@@ -5,6 +5,8 @@
 // module is a one-line error that does not stop the executable's own commands.
 #include <OpenImageIO/imageio.h>
 
+#include "cli_run.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,29 +23,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-std::string tmp(const std::string& name) { return std::string(SNOWFX_TEST_TMP) + "/" + name; }
+using cli_test::Result;
+using cli_test::slurp;
+using cli_test::tmp;
 
 // `env` precedes the executable (e.g. "LD_DEBUG=libs").
 Result run(const std::string& args, const std::string& env = "", const std::string& bin = SNOWFX_BIN) {
-    static int n = 0;
-    const std::string id = std::to_string(getpid()) + "_" + std::to_string(++n);
-    const std::string o = tmp("module_out" + id), e = tmp("module_err" + id);
-    const int status = std::system((env + " " + bin + " " + args + " >" + o + " 2>" + e).c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+    return cli_test::run_snowfx(args, env, bin);
 }
 
 std::vector<float> read_pixels(const std::string& path, int& w, int& h) {

@@ -2,6 +2,8 @@
 // element, x y z radius, that reads back as the generator made it.
 #include "scene/mesh_io.h"
 
+#include "cli_run.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -15,15 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), {});
-}
+using cli_test::Result;
+using cli_test::slurp;
 
 std::string scene(const std::string& name) { return std::string(SNOWFX_TEST_DATA) + "/scenes/" + name; }
 
@@ -35,16 +30,9 @@ fs::path fresh_dir(const std::string& name) {
     return d;
 }
 
+// Its own generator cache: the runs must compute, not read each other's.
 Result run(const fs::path& dir, const std::string& args) {
-    const std::string o = (dir / "stdout").string(), e = (dir / "stderr").string();
-    // Its own generator cache: the runs must compute, not read each other's.
-    const std::string cmd = "SNOWFX_CACHE=" + (dir / "cache").string() + " " + SNOWFX_BIN + " " + args + " >" + o +
-                            " 2>" + e;
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o), r.err = slurp(e);
-    return r;
+    return cli_test::run_snowfx(args, "SNOWFX_CACHE=" + (dir / "cache").string());
 }
 
 // The value the generator printed for a stat ("...: NAME = VALUE ...").
