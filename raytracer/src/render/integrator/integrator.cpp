@@ -21,7 +21,7 @@
 // chains; the baked sky's batches start all their texel reads before using
 // one (both measured: docs/renderer.md, "Measured choices").
 // A path draws its sampler dimensions in the order a lone path would
-// (light 1D+2D in (b), BSDF 1D+2D, walk, roulette in (d); each stage draws
+// (light 2D in (b), BSDF 1D+2D, walk, roulette in (d); each stage draws
 // for all its paths at once) and adds to its radiance in the same order,
 // so batching does not change any result. Rays
 // are counted and logged (g_ray_log) when cast: per bounce, the batch's
@@ -153,11 +153,19 @@ struct PathStages {
     }
 
     // The next 1D and 2D dimensions of each of `lanes`' samplers, into u1, u2
-    // (a light choice and sample, or a lobe choice and BSDF sample), all at once.
+    // (a lobe choice and BSDF sample), all at once.
     void draw(const std::vector<int>& lanes) {
         gather_samplers(lanes);
         u2.resize(lanes.size());
         draw_1d_2d(int(lanes.size()), draw_samplers.data(), u1.data(), u2.data());
+    }
+
+    // The next 2D dimension of each of `lanes`' samplers, into u2 (a light
+    // choice and sample).
+    void draw_2d_only(const std::vector<int>& lanes) {
+        gather_samplers(lanes);
+        u2.resize(lanes.size());
+        draw_2d(int(lanes.size()), draw_samplers.data(), u2.data());
     }
 
     // draw_samplers = the samplers of `lanes`; u1 sized to match.
@@ -329,7 +337,7 @@ struct PathStages {
     }
 
     // (b) Next-event estimation of the paths in nee_lanes with their light
-    // dimensions (u1, u2), in two passes: first every lane's light sample,
+    // dimensions (u2: light choice and sample), in two passes: first every lane's light sample,
     // light by light (Light::sample_many: a baked sky overlaps its lanes'
     // texel reads), each lane's as a lone path's; then the BSDF
     // evaluations; the shadow rays are queued for (c).
@@ -339,7 +347,11 @@ struct PathStages {
         chosen_pmf.resize(n);
         chosen_light.resize(n);
         for (size_t j = 0; j < n; ++j) {
-            const int chosen = fs.light_selection->sample_bin(u1[j]);
+            // The light is chosen by the light sample's first coordinate,
+            // rescaled within the light's share (Distribution1D::sample_bin_remap):
+            // each light's samples are then a stratified 2D set (measured:
+            // docs/peer-comparison.md, "Why snowfx's noise fell slower").
+            const int chosen = fs.light_selection->sample_bin_remap(&u2[j].x);
             chosen_pmf[j] = fs.light_pmf[size_t(chosen)];
             chosen_light[j] = chosen_pmf[j] > 0 ? chosen : int(n_lights);  // last: no light to sample
             light_samples[j] = LightSample();  // pdf 0: a failed, black or unchosen sample
@@ -584,7 +596,7 @@ struct PathStages {
                 if ((ps.at_exit || ps.found) && shade(ps, depth)) next_live.push_back(i);
             }
             live.swap(next_live);
-            draw(nee_lanes);
+            draw_2d_only(nee_lanes);
             sample_lights();
             occlude(depth == 0 && camera_blocks);
             draw(live);

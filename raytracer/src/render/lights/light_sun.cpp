@@ -29,8 +29,11 @@ public:
         cos_max_ = std::cos(half_angle);
         delta_ = half_angle <= 0;
         cone_pdf_ = delta_ ? 0 : 1 / (2 * kPi * (1 - cos_max_));
-        const float s = std::sin(half_angle);
-        radiance_ = delta_ ? irradiance : irradiance / (kPi * s * s);
+        // The solid angle from the float cos_max_ the cone is sampled and tested
+        // with: for the real sun 1 - cos α ≈ 1e-5 is a few hundred float steps,
+        // and sin²α of the exact angle put the disc's irradiance 0.25 % low.
+        const double c = cos_max_;
+        radiance_ = delta_ ? irradiance : irradiance / float(kPi * (1 - c * c));
     }
     bool sample(const SurfaceHit& ref, glm::vec2 u, LightSample* s) const override {
         const SurfaceHit* r = &ref;  // one lane of sample_many's kernel, so both agree bit for bit

@@ -78,6 +78,17 @@ public:
         for (int k = 1; k < n; ++k) i += entries_[size_t(k)].cdf <= u;
         return i;
     }
+    // sample_bin(*u), and *u rescaled to its position within that bin, in
+    // [0, 1): one uniform number both picks an item and samples it, so the
+    // samples each item receives keep the stratification of the sequence u
+    // came from (those of a bin chosen by an independent number are a random
+    // subset of it: no better than independent samples).
+    int sample_bin_remap(float* u) const {
+        const int i = sample_bin(*u);
+        const float lo = entries_[size_t(i)].cdf, width = entries_[size_t(i) + 1].cdf - lo;
+        *u = width > 0 ? std::min((*u - lo) / width, 0x1.fffffep-1f) : 0.0f;
+        return i;
+    }
     float integral() const { return integral_; }
     int size() const { return int(f_.size()); }
     float value(int i) const { return f_[i]; }
