@@ -114,7 +114,9 @@ TEST(LightStratification, SunAndSkyUnbiasedAndBetterThanIndependent) {
         // chosen by an independent dimension they measured a ratio of 0.077
         // (0.042 chosen by the sample's own coordinate; the ratio's standard
         // error over 1000 replicas is about 5 % of it).
-        if (elevation == 10.0) EXPECT_LT(e.rqmc_variance, 0.06 * e.mc_variance) << "light choice not stratified";
+        if (elevation == 10.0) {
+            EXPECT_LT(e.rqmc_variance, 0.06 * e.mc_variance) << "light choice not stratified";
+        }
     }
 }
 
