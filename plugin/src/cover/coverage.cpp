@@ -3,27 +3,13 @@
 // landed + left).
 #include "cover/coverage.h"
 
-#include <chrono>
+#include "core/stage_clock.h"
 
 namespace snowfx::plugin::cover {
-namespace {
-
-// Appends the wall time since the last call to `out`.
-struct StageClock {
-    std::vector<std::pair<std::string, double>>& out;
-    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
-    void operator()(const char* stage) {
-        const auto now = std::chrono::steady_clock::now();
-        out.emplace_back(stage, std::chrono::duration<double>(now - last).count());
-        last = now;
-    }
-};
-
-}  // namespace
 
 Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSettings& s, const Context* ctx) {
     Coverage cov;
-    StageClock stage{cov.stage_seconds};
+    core::StageClock stage{cov.stage_seconds};
     if (ctx) ctx->progress("cover: resampling", 0.0);
     cov.surfaces = resample_targets(meshes, s, cov.sample_spacing, ctx);
     if (ctx) ctx->check_cancel();

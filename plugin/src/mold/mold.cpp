@@ -26,6 +26,7 @@
 #include "core/noise.h"
 #include "core/ray_scene.h"
 #include "core/rng.h"
+#include "core/stage_clock.h"
 #include "mold/vdb_grid.h"
 
 #include <openvdb/tools/Composite.h>
@@ -36,7 +37,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -137,16 +137,6 @@ double mean_depth(const cover::Coverage& cov, double min_thickness, double limit
     return area > 0 ? vol / area : 0.0;
 }
 
-// Appends the wall time since the last call to result.stage_seconds.
-struct StageClock {
-    std::vector<std::pair<std::string, double>>& out;
-    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
-    void operator()(const char* stage) {
-        const auto now = std::chrono::steady_clock::now();
-        out.emplace_back(stage, std::chrono::duration<double>(now - last).count());
-        last = now;
-    }
-};
 
 std::string gb(double bytes) {
     char b[32];
@@ -443,7 +433,7 @@ MoldResult build_mold(const cover::Coverage& cov, const std::vector<InputMesh>& 
     if (!(s.depth_limit >= 0)) throw InvalidArgument("depth_limit: expected >= 0, got " + std::to_string(s.depth_limit));
     ensure_openvdb();
     MoldResult result;
-    StageClock stage{result.stage_seconds};
+    core::StageClock stage{result.stage_seconds};
     const MoldPlan plan = plan_mold(s, cover_depth);
     result.band_voxels = plan.band;
 
