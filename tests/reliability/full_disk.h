@@ -8,6 +8,7 @@
 
 #include "harness.h"
 
+#include <cstdlib>
 #include <set>
 
 namespace reliability {
@@ -66,7 +67,11 @@ inline FullDiskRun run_on_full_disk(const std::string& dir, size_t bytes, const 
         o.env["LD_PRELOAD"] = SNOWFX_ENOSPC_SHIM;
         o.env["SNOWFX_FULL_DIR"] = fs::canonical(dir).string();
         o.env["SNOWFX_FULL_BYTES"] = std::to_string(bytes);
-        o.env["ASAN_OPTIONS"] = "verify_asan_link_order=0";  // the shim comes before ASan's runtime
+        // The shim comes before ASan's runtime. Keep the sanitizer run's own
+        // options (detect_leaks=0 among them): without them LeakSanitizer's
+        // exit-time scan ran, and its tracer thread crashed now and then.
+        const char* asan = std::getenv("ASAN_OPTIONS");
+        o.env["ASAN_OPTIONS"] = std::string(asan && *asan ? std::string(asan) + ":" : "") + "verify_asan_link_order=0";
         r.result = snowfx(args, o);
         for (auto& e : fs::directory_iterator(dir)) r.files.insert(e.path().filename().string());
     }
