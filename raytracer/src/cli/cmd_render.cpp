@@ -174,6 +174,116 @@ const CommandRegistrar reg({"render", "render frames of a scene to EXR + PNG pre
 std::string preview_path(const std::string& exr) { return exr.substr(0, exr.size() - 4) + ".png"; }
 std::string partial_path(const std::string& exr) { return exr.substr(0, exr.size() - 4) + ".partial.exr"; }
 
+namespace {
+
+// The frames to render: --frames clamped to the scene's range, else all of it.
+std::vector<int> frames_to_render(const RenderOptions& o, const Scene& scene) {
+    const int first = scene.render.frame_start, last = scene.render.frame_end;
+    std::vector<int> frames;
+    if (!o.frames) {
+        for (int f = first; f <= last; ++f) frames.push_back(f);
+        return frames;
+    }
+    std::vector<int> asked = parse_frame_spec(*o.frames);
+    frames = clamp_frames(asked, first, last);
+    if (frames.size() != asked.size())
+        std::fprintf(stderr, "snowfx render: %zu of the requested frames lie outside the scene's range %d-%d and are skipped\n",
+                     asked.size() - frames.size(), first, last);
+    if (frames.empty())
+        throw UsageError("--frames " + *o.frames + ": no requested frame lies in the scene's range " +
+                         std::to_string(first) + "-" + std::to_string(last));
+    return frames;
+}
+
+// What every frame of one run shares.
+struct FrameRun {
+    const RenderOptions& o;
+    const Scene& scene;
+    host::FrameBuilder& builder;
+    Progress& progress;
+    const std::map<std::string, std::string>& identity;  // written into every frame and checkpoint
+    const std::atomic<bool>& cancel;
+};
+
+int signal_exit() { return 128 + (cancel_signal() ? cancel_signal() : 15); }
+
+// Renders frame `frame` (the i-th of the run) to `out`. Returns 0 when the
+// frame is written, or the exit code of a signal that stopped it (its
+// partial frame written beside `out` when possible). Throws what failed.
+int render_one_frame(const FrameRun& run, int frame, size_t i, const std::string& out) {
+    const RenderOptions& o = run.o;
+    const Scene& scene = run.scene;
+    Progress& progress = run.progress;
+    FrameGeometry geometry = run.builder.build(frame);
+    render::FrameJob job;
+    job.scene = &scene;
+    job.geometry = &geometry;
+    job.camera = run.builder.camera(frame);
+    job.frame = frame;
+    job.spp = scene.render.spp;
+    job.seed = scene.render.seed;
+    job.threads = o.threads;
+    job.progress = [&progress](double f) { progress.update(f); };
+    job.cancel = &run.cancel;
+    job.metadata = run.identity;
+    job.metadata["snowfx:scene"] = o.scene_file;
+    const std::string partial = partial_path(out);
+    make_parent_dirs(out);
+
+    // 1. Resume from a checkpoint of this same render, if asked.
+    std::optional<render::Film> checkpoint;
+    if (o.resume) checkpoint = load_checkpoint(partial, checkpoint_keys(job));
+    const size_t resumed = checkpoint ? done_pixels(*checkpoint) : 0;
+    const double resumed_fraction = double(resumed) / (double(scene.render.width) * scene.render.height);
+    if (checkpoint) {
+        job.resume = &*checkpoint;
+        std::fprintf(stderr, "snowfx render: frame %d: resuming from %s (%.1f%% of the pixels done)\n", frame,
+                     partial.c_str(), 100 * resumed_fraction);
+    }
+    // 2. Periodic checkpoints while it renders.
+    if (o.checkpoint_seconds > 0) {
+        job.checkpoint_seconds = o.checkpoint_seconds;
+        job.checkpoint = [&partial, frame](const render::Film& snapshot) {
+            try {
+                render::write_exr(snapshot, partial);  // temp + rename: never half-written
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "snowfx render: warning: frame %d: checkpoint not written: %s\n", frame, e.what());
+            }
+        };
+    }
+    // 3. Render. The first record means the frame's rendering started.
+    progress.begin_frame(frame, i, resumed_fraction);
+    render::Film film = render::render_frame(job);
+    checkpoint.reset();
+    // 4. Stopped by a signal: keep what was done as the partial frame.
+    if (film.partial) {
+        try {
+            render::write_exr(film, partial);
+            progress.wrote(partial);
+            std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d in %s\n", cancel_signal(),
+                         frame, partial.c_str());
+        } catch (const OutputError& e) {  // still the signal's exit: the farm requeues on it
+            std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d not written: %s\n",
+                         cancel_signal(), frame, e.what());
+        }
+        return signal_exit();
+    }
+    // 5. Write. The preview first: the EXR is what --skip-existing takes for a finished frame.
+    render::write_png(film, preview_path(out), scene.render.view, scene.render.exposure);
+    render::write_exr(film, out);
+    // A complete frame supersedes the partial one an interrupted run left.
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    progress.end_frame();
+    std::fprintf(stderr, "snowfx render: frame %d: %dx%d at %d spp in %.2fs\n", frame, film.width, film.height,
+                 scene.render.spp, film.seconds);
+    progress.wrote(out);
+    progress.wrote(preview_path(out));
+    return 0;
+}
+
+}  // namespace
+
 int render_frames(const RenderOptions& o) {
     const std::atomic<bool>& cancel = install_cancel_handlers();
     host::PluginRegistry plugins(o.scene_options.allow_plugin_paths);
@@ -187,21 +297,8 @@ int render_frames(const RenderOptions& o) {
     if (!ends_with_exr(pattern))
         throw InputError(o.scene_file + ": /render/output: expected an .exr file pattern, got \"" + pattern + "\"");
 
-    const int first = scene.render.frame_start, last = scene.render.frame_end;
-    std::vector<int> frames;
-    if (o.frames) {
-        std::vector<int> asked = parse_frame_spec(*o.frames);
-        frames = clamp_frames(asked, first, last);
-        if (frames.size() != asked.size())
-            std::fprintf(stderr, "snowfx render: %zu of the requested frames lie outside the scene's range %d-%d and are skipped\n",
-                         asked.size() - frames.size(), first, last);
-        if (frames.empty())
-            throw UsageError("--frames " + *o.frames + ": no requested frame lies in the scene's range " +
-                             std::to_string(first) + "-" + std::to_string(last));
-    } else {
-        for (int f = first; f <= last; ++f) frames.push_back(f);
-    }
-    const bool multi_frame = last > first || frames.size() > 1;
+    const std::vector<int> frames = frames_to_render(o, scene);
+    const bool multi_frame = scene.render.frame_end > scene.render.frame_start || frames.size() > 1;
 
     Progress progress(o.progress, frames.size());
     host::HostServices services;
@@ -211,11 +308,11 @@ int render_frames(const RenderOptions& o) {
     // hash, so farm chunks and re-renders don't recompute it.
     services.cache_dir = cache::GeneratorCache::default_dir(pattern);
     host::FrameBuilder builder(scene, plugins, services);
-    // Written into every frame and checkpoint; a checkpoint resumes only with these.
-    // (Always: a frame interrupted by Ctrl-C without --checkpoint can still be resumed.)
+    // A checkpoint resumes only with this identity. (Always written: a frame
+    // interrupted by Ctrl-C without --checkpoint can still be resumed.)
     const std::map<std::string, std::string> identity = render_identity(scene, o.overrides, plugins);
+    const FrameRun run{o, scene, builder, progress, identity, cancel};
     int failed = 0, first_failure_code = kExitOk;
-    auto signal_exit = [&] { return 128 + (cancel_signal() ? cancel_signal() : 15); };
 
     for (size_t i = 0; i < frames.size(); ++i) {
         if (cancel.load()) return signal_exit();
@@ -226,67 +323,7 @@ int render_frames(const RenderOptions& o) {
             continue;
         }
         try {
-            FrameGeometry geometry = builder.build(frame);
-            render::FrameJob job;
-            job.scene = &scene;
-            job.geometry = &geometry;
-            job.camera = builder.camera(frame);
-            job.frame = frame;
-            job.spp = scene.render.spp;
-            job.seed = scene.render.seed;
-            job.threads = o.threads;
-            job.progress = [&progress](double f) { progress.update(f); };
-            job.cancel = &cancel;
-            job.metadata = identity;
-            job.metadata["snowfx:scene"] = o.scene_file;
-            const std::string partial = partial_path(out);
-            make_parent_dirs(out);
-            std::optional<render::Film> checkpoint;
-            if (o.resume) checkpoint = load_checkpoint(partial, checkpoint_keys(job));
-            const size_t resumed = checkpoint ? done_pixels(*checkpoint) : 0;
-            const double resumed_fraction = double(resumed) / (double(scene.render.width) * scene.render.height);
-            if (checkpoint) {
-                job.resume = &*checkpoint;
-                std::fprintf(stderr, "snowfx render: frame %d: resuming from %s (%.1f%% of the pixels done)\n", frame,
-                             partial.c_str(), 100 * resumed_fraction);
-            }
-            if (o.checkpoint_seconds > 0) {
-                job.checkpoint_seconds = o.checkpoint_seconds;
-                job.checkpoint = [&partial, frame](const render::Film& snapshot) {
-                    try {
-                        render::write_exr(snapshot, partial);  // temp + rename: never half-written
-                    } catch (const std::exception& e) {
-                        std::fprintf(stderr, "snowfx render: warning: frame %d: checkpoint not written: %s\n", frame, e.what());
-                    }
-                };
-            }
-            // The first record means the frame's rendering started.
-            progress.begin_frame(frame, i, resumed_fraction);
-            render::Film film = render::render_frame(job);
-            checkpoint.reset();
-            if (film.partial) {
-                try {
-                    render::write_exr(film, partial);
-                    progress.wrote(partial);
-                    std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d in %s\n",
-                                 cancel_signal(), frame, partial.c_str());
-                } catch (const OutputError& e) {  // still the signal's exit: the farm requeues on it
-                    std::fprintf(stderr, "snowfx render: stopped by signal %d; partial frame %d not written: %s\n",
-                                 cancel_signal(), frame, e.what());
-                }
-                return signal_exit();
-            }
-            // The preview first: the EXR is what --skip-existing takes for a finished frame.
-            render::write_png(film, preview_path(out), scene.render.view, scene.render.exposure);
-            render::write_exr(film, out);
-            // A complete frame supersedes the partial one an interrupted run left.
-            std::error_code ignored;
-            std::filesystem::remove(partial, ignored);
-            progress.end_frame();
-            std::fprintf(stderr, "snowfx render: frame %d: %dx%d at %d spp in %.2fs\n", frame, film.width, film.height,
-                         scene.render.spp, film.seconds);
-            progress.wrote(out);
-            progress.wrote(preview_path(out));
+            if (const int stopped = render_one_frame(run, frame, i, out)) return stopped;
         } catch (const host::GeneratorCancelled&) {
             std::fprintf(stderr, "snowfx render: stopped by signal %d while generating frame %d\n", cancel_signal(), frame);
             return signal_exit();

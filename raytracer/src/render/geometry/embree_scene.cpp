@@ -126,20 +126,30 @@ glm::vec3 triangle_normal(const glm::vec3& p0, const glm::vec3& p1, const glm::v
     return glm::normalize(glm::cross(p1 - p0, p2 - p0));
 }
 
-// Hit on triangle `prim` with corners p0..p2 and vertex indices i0..i2 (for
-// normals and uvs). `normals`: per-vertex normals in the corners' space (null:
-// none). xf null: the corners are world space and unit_ng is their oriented
-// unit normal (HitTriangle::ng). Otherwise they are object space placed by
-// *xf, and the normals go through its inverse transpose, which keeps the
-// object-space side of both the winding and the vertex normals.
-// plane_error: triangle_plane_error of the corners (in their space).
-void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i2, const glm::vec3& p0,
-                     const glm::vec3& p1, const glm::vec3& p2, const glm::vec3* normals, const glm::vec3* unit_ng,
-                     float plane_error, uint32_t prim, float u, float v, const glm::mat4* xf, SurfaceHit* h) {
+// One triangle as the hit needs it: its vertex indices (for normals and
+// uvs), its corners, and what is known of its plane.
+struct TriangleCorners {
+    uint32_t i0, i1, i2;
+    glm::vec3 p0, p1, p2;
+    const glm::vec3* normals;  // per-vertex normals in the corners' space; null: none
+    const glm::vec3* unit_ng;  // oriented unit normal when the corners are world space (HitTriangle::ng)
+    float plane_error;         // triangle_plane_error of the corners (in their space)
+};
+
+// Hit on triangle `prim` at barycentrics (u, v). xf null: the corners are
+// world space and c.unit_ng is their normal. Otherwise they are object space
+// placed by *xf, and the normals go through its inverse transpose, which
+// keeps the object-space side of both the winding and the vertex normals.
+void triangle_hit_at(const TriangleMesh& m, const TriangleCorners& c, uint32_t prim, float u, float v,
+                     const glm::mat4* xf, SurfaceHit* h) {
+    const uint32_t i0 = c.i0, i1 = c.i1, i2 = c.i2;
+    const glm::vec3 &p0 = c.p0, &p1 = c.p1, &p2 = c.p2;
+    const glm::vec3* normals = c.normals;
+    const float plane_error = c.plane_error;
     const float b0 = 1 - u - v;
     glm::vec3 p = b0 * p0 + u * p1 + v * p2;
     glm::vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(u * p1) + glm::abs(v * p2)) + plane_error;
-    glm::vec3 ng = xf ? glm::cross(p1 - p0, p2 - p0) : *unit_ng;
+    glm::vec3 ng = xf ? glm::cross(p1 - p0, p2 - p0) : *c.unit_ng;
     glm::vec3 ns = normals ? b0 * normals[i0] + u * normals[i1] + v * normals[i2] : ng;
     if (xf) {
         glm::vec3 e2;
@@ -170,14 +180,16 @@ void triangle_hit_at(const TriangleMesh& m, uint32_t i0, uint32_t i1, uint32_t i
 void triangle_hit(const TriangleMesh& m, uint32_t prim, float u, float v, const glm::mat4& xf, SurfaceHit* h) {
     const uint32_t i0 = m.indices[3 * prim], i1 = m.indices[3 * prim + 1], i2 = m.indices[3 * prim + 2];
     const glm::vec3* pos = m.positions.data();
-    triangle_hit_at(m, i0, i1, i2, pos[i0], pos[i1], pos[i2], m.normals.empty() ? nullptr : m.normals.data(), nullptr,
-                    triangle_plane_error(pos[i0], pos[i1], pos[i2]), prim, u, v, &xf, h);
+    const TriangleCorners c{i0, i1, i2, pos[i0], pos[i1], pos[i2], m.normals.empty() ? nullptr : m.normals.data(),
+                            nullptr, triangle_plane_error(pos[i0], pos[i1], pos[i2])};
+    triangle_hit_at(m, c, prim, u, v, &xf, h);
 }
 
 void triangle_hit(const RenderObject& o, uint32_t prim, float u, float v, SurfaceHit* h) {
     const HitTriangle& t = o.hit_triangles[prim];
-    triangle_hit_at(*o.mesh, t.i0, t.i1, t.i2, t.p0, t.p1, t.p2, o.world_normals.empty() ? nullptr : o.world_normals.data(),
-                    &t.ng, t.plane_error, prim, u, v, nullptr, h);
+    const TriangleCorners c{t.i0, t.i1, t.i2, t.p0, t.p1, t.p2,
+                            o.world_normals.empty() ? nullptr : o.world_normals.data(), &t.ng, t.plane_error};
+    triangle_hit_at(*o.mesh, c, prim, u, v, nullptr, h);
 }
 
 RenderGeometry::RenderGeometry(const FrameGeometry& g,
