@@ -28,7 +28,9 @@ std::string read_text(const std::string& path) {
 // Runs `script` as array task `task_id` (Slurm's variables set as sbatch
 // would) with a stand-in snowfx that prints its arguments one per line.
 std::vector<std::string> run_task(const ArrayPlan& plan, JobOptions o, int task_id) {
-    const fs::path dir = fs::path(SNOWFX_TEST_TMP) / "fake";
+    // One folder per test: ctest runs the tests of this file in parallel
+    // (a shared one let one test's script run the other's).
+    const fs::path dir = fs::path(SNOWFX_TEST_TMP) / "fake" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::create_directories(dir);
     const std::string fake = (dir / "snowfx").string();
     {
