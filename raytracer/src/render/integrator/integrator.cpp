@@ -547,14 +547,20 @@ struct PathStages {
 
     // (d) Russian roulette of the paths in roulette_lanes, their 1D dimensions
     // drawn all at once; survivors (in lane order) are appended to next_live.
+    // A path goes on with probability min(1, sqrt(max component of beta)), as
+    // in Cycles. pbrt-v4's min(1, max component) keeps a path that met the
+    // dragon's bronze (albedo 0.32) one time in three and triples the light it
+    // gathers later, mostly from the bright snow: on the covered dragon the
+    // square root keeps 57 % of them for 1 % more rays and lowers the bronze's
+    // variance by a quarter (docs/peer-comparison.md).
     void roulette() {
         gather_samplers(roulette_lanes);
         draw_1d(int(roulette_lanes.size()), draw_samplers.data(), u1.data());
         for (size_t j = 0; j < roulette_lanes.size(); ++j) {
             PathState& ps = paths[size_t(roulette_lanes[j])];
-            const float q = std::max(0.0f, 1 - max_component(ps.beta));
-            if (u1[j] < q) continue;
-            ps.beta /= 1 - q;
+            const float survive = std::min(1.0f, std::sqrt(max_component(ps.beta)));
+            if (!(u1[j] < survive)) continue;
+            ps.beta /= survive;
             next_live.push_back(roulette_lanes[j]);
         }
     }
