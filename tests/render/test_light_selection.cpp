@@ -66,8 +66,8 @@ TEST(LightSelection, ProbabilitiesFollowPower) {
     const TestScene t = two_lights();
     const auto fs = render::build_frame_scene(t.scene, t.geometry);
     ASSERT_EQ(fs->lights.size(), 2u);
-    // Sun: π R² E, R = half the diagonal of the 4 m quad's bounding box; point: 4π I.
-    const float R = 0.5f * std::sqrt(32.0f), p_sun = render::kPi * R * R, p_point = 4 * render::kPi * kPointIntensity;
+    // Sun: 4π R² E, R = half the diagonal of the 4 m quad's bounding box; point: 4π I.
+    const float R = 0.5f * std::sqrt(32.0f), p_sun = 4 * render::kPi * R * R, p_point = 4 * render::kPi * kPointIntensity;
     EXPECT_NEAR(fs->light_pmf[0], p_sun / (p_sun + p_point), 1e-4);
     EXPECT_NEAR(fs->light_pmf[1], p_point / (p_sun + p_point), 1e-4);
     EXPECT_NEAR(fs->infinite_light_pmf.at(0), fs->light_pmf[0], 0);
@@ -90,4 +90,44 @@ TEST(LightSelection, PowerSelectionIsUnbiasedAndLowersVariance) {
     // The point light contributes ~3 % of the light and has ~1 % of the power:
     // picking it half the time wastes samples. Expected variance ratio ≈ 10.
     EXPECT_LT(power.variance, 0.5 * uniform.variance);
+}
+
+// Snow-like lighting: a diffuse ground under a low sun and a constant sky that
+// give it about the same irradiance. The sun weighed by the irradiance it
+// gives a surface facing it (4π R² E, as the sky's 4π R² πL) is picked about
+// twice as often as by pbrt-v4's π R² E, and the pixel's variance drops: a
+// sky sample from next-event estimation is a poor one (uniform over the
+// sphere) where BSDF sampling already finds the sky with MIS. Every sun
+// elevation and albedo the test runs gives the analytic radiance either way.
+TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
+    for (const double elevation : {15.0, 28.0, 60.0}) {
+        for (const float albedo : {0.2f, 0.8f}) {
+            TestScene t(4, 4);
+            t.scene.render.max_depth = 1;  // direct light (the sky found by BSDF sampling included)
+            t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(albedo)));
+            t.mesh(quad(2), "ground");
+            ParamSet& sun = t.light("sun");
+            sun.set("elevation", elevation);
+            sun.set("angular_diameter", 0.53);
+            sun.set("irradiance", 2.5);
+            const double L_sky = 0.36;
+            ParamSet& sky = t.light("sky");
+            sky.set("model", std::string("constant"));
+            sky.set("radiance", glm::dvec3(L_sky));
+            auto fs = render::build_frame_scene(t.scene, t.geometry);
+            ASSERT_EQ(fs->lights.size(), 2u);
+            const int n = 16384;
+            const Estimate now = estimate(*fs, n);
+            const float R = 0.5f * std::sqrt(32.0f);
+            render::set_light_selection(*fs, {render::kPi * R * R * 2.5f, 4 * render::kPi * render::kPi * R * R * float(L_sky)});
+            const Estimate phi = estimate(*fs, n);
+            const double L = albedo / M_PI * (2.5 * std::sin(elevation * M_PI / 180) + M_PI * L_sky);
+            std::printf("sun %.0f° albedo %.1f: expected %.5f | irradiance-weighted %.5f ± %.5f, variance %.3g | "
+                        "pbrt-v4 power %.5f ± %.5f, variance %.3g\n",
+                        elevation, albedo, L, now.mean, now.se, now.variance, phi.mean, phi.se, phi.variance);
+            EXPECT_NEAR(now.mean, L, 4 * now.se) << "sun " << elevation << "°";
+            EXPECT_NEAR(phi.mean, L, 4 * phi.se) << "sun " << elevation << "°";
+            EXPECT_LT(now.variance, 0.8 * phi.variance) << "sun " << elevation << "°, albedo " << albedo;
+        }
+    }
 }

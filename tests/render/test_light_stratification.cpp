@@ -10,6 +10,7 @@
 #include "render/frame_scene.h"
 #include "render/integrator/integrator.h"
 #include "render/sampling/distribution.h"
+#include "render/sampling/sampling.h"
 #include "render_fixture.h"
 
 #include <algorithm>
@@ -104,6 +105,11 @@ TEST(LightStratification, SunAndSkyUnbiasedAndBetterThanIndependent) {
         const TestScene t = sun_and_sky(elevation);
         const auto fs = render::build_frame_scene(t.scene, t.geometry);
         ASSERT_EQ(fs->lights.size(), 2u);
+        // pbrt-v4's weights (sun π R² E, sky 4π² R² L: the sky chosen most
+        // often), which the thresholds below were measured with. The frame's
+        // own (light.h) pick the sun more and leave less variance in the
+        // choice for stratification to remove (LightSelection tests).
+        render::set_light_selection(*fs, {render::kPi * 1.0f, 4 * render::kPi * render::kPi * float(kSky)});
         const double L = expected_radiance(elevation);
         const Error e = measure(*fs, 64, 1000);
         std::printf("elevation %4.0f: expected %.6f, mean %.6f ± %.6f, error variance %.3g (independent %.3g, ratio %.3f)\n",

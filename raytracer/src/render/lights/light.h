@@ -55,9 +55,12 @@ public:
     }
     virtual bool is_infinite() const { return false; }
     // Estimated power (luminance) reaching a scene bounded by a sphere of
-    // radius scene_radius (pbrt-v4's Light::Phi): next-event estimation picks
-    // lights in proportion to it. Distant and infinite lights scale with the
-    // scene's cross-section (sun: π R² E; sky: its mean radiance · 4π² R²).
+    // radius scene_radius (after pbrt-v4's Light::Phi): next-event estimation
+    // picks lights in proportion to it. Distant and infinite lights count the
+    // irradiance they give a surface facing them over the sphere's 4π R²
+    // (sun: 4π R² E; sky: 4π R² · π × its mean radiance), not pbrt-v4's
+    // power through the cross-section (π R² E for the sun), which undersamples
+    // the sun against a sky by 4x.
     virtual float power(float scene_radius) const = 0;
     virtual bool is_delta() const { return false; }
 };
