@@ -12,7 +12,7 @@
 //   GRAINS_MU, GRAINS_MUK, GRAINS_MUR, GRAINS_COHESION, GRAINS_STACKING,
 //   GRAINS_ITERATIONS, GRAINS_SLEEP, GRAINS_SLEEP_TIME, GRAINS_ROTATION,
 //   GRAINS_DAMPING, GRAINS_MAX_SLOPE (degrees; the slope limit, 0: none), GRAINS_SLIDE_MU,
-//   GRAINS_SLIDE_DAMPING, GRAINS_SLEEP_STEEP (0/1). GRAINS_PNG=dir writes a side splat of seed 0's piles.
+//   GRAINS_SLIDE_DAMPING, GRAINS_SLEEP_STEEP (0/1), GRAINS_SLIDE_DEPTH, GRAINS_SLIDE_COHESION (0/1). GRAINS_PNG=dir writes a side splat of seed 0's piles.
 #include "../tests/plugin_grains/pile_shapes.h"
 #include "../tests/plugin_grains/splat_png.h"
 #include "grains/grains_generator.h"
@@ -89,6 +89,9 @@ int main() {
                 override_float("GRAINS_SLIDE_MU", s.slide_friction);
                 override_float("GRAINS_SLIDE_DAMPING", s.slide_damping);
                 if (std::getenv("GRAINS_SLEEP_STEEP")) s.sleep_on_steep = std::atoi(std::getenv("GRAINS_SLEEP_STEEP")) != 0;
+                if (std::getenv("GRAINS_SLIDE_DEPTH")) s.slide_depth = std::atoi(std::getenv("GRAINS_SLIDE_DEPTH"));
+                if (std::getenv("GRAINS_SLIDE_COHESION"))
+                    s.slide_cohesion = std::atoi(std::getenv("GRAINS_SLIDE_COHESION")) != 0;
                 if (std::getenv("GRAINS_ITERATIONS")) s.iterations = std::atoi(std::getenv("GRAINS_ITERATIONS"));
                 if (std::getenv("GRAINS_ROTATION")) s.rotation = std::atoi(std::getenv("GRAINS_ROTATION")) != 0;
                 GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));

@@ -342,6 +342,8 @@ TEST(GrainSolver, BadSettingsAreRejectedNamingTheParameter) {
     EXPECT_NE(with([](SolverSettings& s) { s.damping = -1; }).find("damping"), std::string::npos);
     EXPECT_NE(with([](SolverSettings& s) { s.sleep_velocity = std::nanf(""); }).find("sleep_threshold"),
               std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.slide_depth = -1; }).find("slide_depth"), std::string::npos);
+    EXPECT_NE(with([](SolverSettings& s) { s.slide_depth = 9; }).find("slide_depth"), std::string::npos);
     GrainSolver solver(SolverSettings{}, nullptr);
     EXPECT_NE(message_of([&] { solver.add_grain({0, 0, 0}, 0.0f); }).find("radius"), std::string::npos);
     EXPECT_NE(message_of([&] { solver.add_grain({0, 0, 0}, -1.0f); }).find("radius"), std::string::npos);

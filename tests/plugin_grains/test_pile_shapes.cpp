@@ -101,6 +101,56 @@ TEST(PileShapesSleep, NoGrainSleepsOnASurfaceTheLimitReadsOverSteep) {
     EXPECT_GT(counts[1], 0u) << "the check found nothing with sleeping on steep surfaces allowed";
 }
 
+// slide_depth and slide_cohesion (pbd_slope_limit.cpp): a packed column
+// (height = 2 radius) of the granular preset under the limit at 42°, its
+// failing layer sliding at μk with no sleep on steep surfaces, stands
+// (cohesion holds the surface grains against its side); with a failing
+// layer three grains thick and without cohesion it slumps: its peak drops
+// and its grains spread out. Measured on both in the same run, per seed;
+// the difference of the means must exceed t99 x its standard error.
+TEST(PileShapesSlideLayer, AThickCohesionFreeFailingLayerSlumpsAPackedColumn) {
+    grains_test::PileShape column;
+    ASSERT_TRUE(grains_test::parse_shape("column20", column));
+    constexpr int kColumnSeeds = 5;
+    constexpr double kT4 = 4.604;  // t(0.995, 4)
+    std::vector<double> peak[2], spread[2];
+    for (int thick = 0; thick < 2; ++thick)
+        for (int k = 0; k < kColumnSeeds; ++k) {
+            SolverSettings s = default_settings();
+            apply(repose_preset("granular"), s);
+            s.max_slope = glm::radians(42.0f);
+            s.slide_friction = 0.6f;
+            s.sleep_on_steep = false;
+            s.slide_depth = thick ? 2 : 0;
+            s.slide_cohesion = !thick;
+            GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+            const grains_test::PileRun run =
+                grains_test::run_pile(solver, column, kGrains, kR, kDefaultDt, kMaxS, uint64_t(31 + k), 47.0);
+            double r2 = 0;
+            for (auto& p : solver.positions()) r2 += double(p.x) * p.x + double(p.z) * p.z;
+            peak[thick].push_back(run.peak);
+            spread[thick].push_back(std::sqrt(r2 / double(solver.size())));
+            std::printf("column, failing layer %s: seed %d: peak %.3f m, rms radius %.3f m, flank %.1f deg\n",
+                        thick ? "3 grains, no cohesion" : "1 grain, cohesion", 31 + k, run.peak, spread[thick].back(),
+                        run.angle_deg);
+        }
+    auto mean_se = [](const std::vector<double>& a, const std::vector<double>& b, double& se) {
+        double m = 0, v = 0;
+        std::vector<double> d;
+        for (size_t i = 0; i < a.size(); ++i) d.push_back(a[i] - b[i]), m += d.back();
+        m /= double(d.size());
+        for (double x : d) v += (x - m) * (x - m);
+        se = std::sqrt(v / double(d.size() - 1) / double(d.size()));
+        return m;
+    };
+    double se_peak, se_spread;
+    const double drop = mean_se(peak[0], peak[1], se_peak), out = mean_se(spread[1], spread[0], se_spread);
+    std::printf("thick cohesion-free layer: peak lower by %.4f +- %.4f m, rms radius larger by %.4f +- %.4f m\n", drop,
+                se_peak, out, se_spread);
+    EXPECT_GT(drop, kT4 * se_peak);
+    EXPECT_GT(out, kT4 * se_spread);
+}
+
 std::vector<Case> cases() {
     std::vector<Case> out;
     for (const char* p : {"coarse", "granular", "fine"})

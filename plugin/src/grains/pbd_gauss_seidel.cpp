@@ -131,7 +131,9 @@ void GrainSolver::relax_grain(uint32_t i, float cohesion) {
         if (depth > -kTouch * rest) depth_[k] = std::max(depth, 0.0f);
         // The pair's correction along nrm: apart by the overlap, or back
         // towards touching by cohesion's share of the gap.
-        const float c = depth > 0 ? omega * depth : omega * cohesion * depth;
+        // The failing layer's bonds are broken (slide_cohesion false).
+        const float coh = !s_.slide_cohesion && (steep_[i] || steep_[j]) ? 0.0f : cohesion;
+        const float c = depth > 0 ? omega * depth : omega * coh * depth;
         const float si = share(j);
         di += (si * c) * nrm;
         if (mirror_[k] != kNoMirror) reaction_[mirror_[k]] -= ((1 - si) * c) * nrm;

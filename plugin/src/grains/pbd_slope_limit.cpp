@@ -18,6 +18,10 @@
 // pile are untouched, so the rule erodes an over-steep shape from its
 // surface, as an avalanche does. A grain that stays put on a steep surface
 // (held by its contacts' normals) may sleep unless sleep_on_steep is false.
+// slide_depth thickens the failing layer by that many touching grains into
+// the pile (interlocked spheres hold a one-grain layer on the one below it),
+// and slide_cohesion false breaks the failing layer's cohesive bonds (a
+// sheared layer does not stick; with them a packed column stood).
 // What the settings do (docs/grains.md, "Pile angles"): frictionless, the
 // cones erode but poured piles run out below the angle and a 30° layer
 // creeps where the noisy estimate reads a few grains as steep; with μk
@@ -106,6 +110,22 @@ void GrainSolver::mark_steep() {
         out.swap(sum);
     }
     detail::for_grains(m, [&](size_t a) { steep_[a] = out[a] != glm::vec3(0.0f) && glm::dot(out[a], up) < cos_max; });
+    // A thicker failing layer (slide_depth): each pass adds the moving
+    // grains touching a failing one, except those on the host (the ground
+    // under the toe holds).
+    for (int pass = 0; pass < s_.slide_depth; ++pass) {
+        std::vector<uint8_t> next(steep_);
+        detail::for_grains(m, [&](size_t a) {
+            if (steep_[a] || !moves_[a] || (near_host_[a] && host_start_[a] < r_a_[a] * (1 + kShell))) return;
+            glm::vec3 dir;
+            for (uint32_t k = nbr_.offset[a], e = nbr_.offset[a + 1]; k < e; ++k)
+                if (steep_[nbr_.list[k]] && touching(a, nbr_.list[k], dir)) {
+                    next[a] = 1;
+                    return;
+                }
+        });
+        steep_.swap(next);
+    }
 }
 
 }  // namespace snowfx::grains

@@ -61,6 +61,7 @@ void validate(const SolverSettings& s) {
             "radians in [0, pi/2)", s.max_slope);
     require(finite(s.slide_friction) && s.slide_friction >= 0, "slide_friction", "a finite number >= 0",
             s.slide_friction);
+    require(s.slide_depth >= 0 && s.slide_depth <= 8, "slide_depth", "an integer in [0, 8]", float(s.slide_depth));
     require(finite(s.slide_damping) && s.slide_damping >= 0, "slide_damping", "a finite number >= 0 (1/s)",
             s.slide_damping);
 }

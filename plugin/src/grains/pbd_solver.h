@@ -71,7 +71,9 @@
 // substep, its contacts with kinetic friction slide_friction only (the
 // failing surface layer of a pile steeper than its repose angle), and, with
 // sleep_on_steep false, does not sleep; grains inside the pile are
-// untouched. Gauss–Seidel only (Jacobi ignores the limit).
+// untouched, except the slide_depth grains below (a thicker failing
+// layer). With slide_cohesion false the failing layer's contacts do not
+// cohere. Gauss–Seidel only (Jacobi ignores the limit).
 //
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest
@@ -144,6 +146,9 @@ struct SolverSettings {
                                             // only and at most μk (0: frictionless)
     float slide_damping = 0.0f;             // 1/s >= 0: extra velocity decay of a sliding surface grain
     bool sleep_on_steep = true;             // false: a grain on an over-steep free surface does not sleep
+    int slide_depth = 0;                    // 0..8: the failing layer reaches this many touching grains below an
+                                            // over-steep surface grain (0: the surface grains only)
+    bool slide_cohesion = true;             // false: no cohesion across a contact of the failing layer
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting
