@@ -175,7 +175,7 @@ int run(const std::string& which) {
         }
         double worst = 0;
         const size_t steep =
-            unstable_edges(c, s.repose_deg, cov.sample_spacing, 2 * cover::cluster_radius(s, cov.sample_spacing), worst);
+            unstable_edges(c, s.repose_deg, cov.sample_spacing, 2 * cover::retention_radius(s, cov.sample_spacing), worst);
         const double err = cov.mass_deposited_kg - cov.mass_retained_kg - cov.mass_landed_kg - cov.mass_left_kg;
         size_t open = 0, doubled = 0, zero = 0;
         mesh_defects(cov, s.depth, open, doubled, zero);

@@ -106,10 +106,11 @@ TEST(CoverSettleScan, NoSpikeOnAFineNoisySurface) {
             const double dist = std::hypot(d.x, d.z);
             const double excess = top(v) - top(w) - s * dist * 1.005;
             const double a_v = c.area[v] * c.support[v].y, a_w = c.area[w] * c.support[w].y;
-            // The settler moves snow between patches of radius r = spacing / 2
-            // (cluster_graph.h) and spreads a patch's loose snow evenly over its
-            // vertices, so on the mesh's finer edges the top may stand above the
-            // repose line by up to tan(repose) * 2 r, on top of its smallest move.
+            // The settler moves snow between patches of radius r (retention_radius,
+            // cluster_graph.h: 2 cm here) and spreads a patch's loose snow evenly
+            // over its vertices, so on the mesh's finer edges the top may stand
+            // above the repose line by up to tan(repose) * 2 r, on top of its
+            // smallest move; the bound kept is the tighter tan(repose) * spacing.
             const double tolerance = 1e-3 * spacing * spacing * spacing * (1 / a_v + 1 / a_w) + s * spacing;
             // Only loose snow moves: a fixed layer (the vertex's own deposit) may stand steeper.
             const double movable = std::min(excess, loose);

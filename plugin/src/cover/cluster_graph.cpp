@@ -12,10 +12,6 @@
 
 namespace snowfx::plugin::cover {
 
-double cluster_radius(const CoverSettings& s, double spacing) {
-    return std::max(0.5 * spacing, 0.25 * s.cohesion * s.depth);
-}
-
 double retention_radius(const CoverSettings& s, double spacing) {
     // The cohesion length L = top_smoothing * depth (half the depth by
     // default): a patch about the depth across, the scale the layer bridges
@@ -76,7 +72,7 @@ ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double 
     g.member = std::move(members);
     const size_t nn = g.member_start.size() - 1;
     g.surface.resize(nn), g.rep.resize(nn), g.centroid.resize(nn), g.area.resize(nn);
-    g.support.resize(nn), g.normal.resize(nn), g.boundary_out.assign(nn, glm::dvec2(0));
+    g.spill.resize(nn), g.support.resize(nn), g.normal.resize(nn), g.boundary_out.assign(nn, glm::dvec2(0));
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nn, 1024), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t n = r.begin(); n != r.end(); ++n) {
             glm::dvec3 c(0), s(0), m(0);
@@ -104,6 +100,18 @@ ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double 
                 if (d < bd) bd = d, best = g.member[k];
             }
             g.rep[n] = best;
+            uint32_t spill = best;
+            bool rim = false;
+            for (uint32_t k = g.member_start[n]; k < g.member_start[n + 1]; ++k) {
+                const uint32_t v = g.member[k];
+                bool entry = false;
+                for (uint32_t e = fine.nb_start[v]; e < fine.nb_start[v + 1] && !entry; ++e) {
+                    const uint32_t w = fine.nb[e];
+                    entry = g.node_of[w] != n && sup[w].y > kFacesUp;
+                }
+                if (entry && (!rim || p[v].y > p[spill].y || (p[v].y == p[spill].y && v < spill))) spill = v, rim = true;
+            }
+            g.spill[n] = spill;
             g.surface[n] = fine.surface_of(best);
         }
     });

@@ -21,7 +21,8 @@ struct ClusterGraph {
     // Per node.
     std::vector<uint32_t> member_start, member;  // CSR: its vertices (global ids)
     std::vector<uint32_t> surface;         // the surface it lies on
-    std::vector<uint32_t> rep;             // the member nearest its centroid (ray origin)
+    std::vector<uint32_t> rep;             // the member nearest its centroid (heights, clearance)
+    std::vector<uint32_t> spill;           // the member snow that reaches the node from outside leaves it by (see below)
     std::vector<glm::vec3> centroid;       // area-weighted
     std::vector<double> area;              // m^2
     std::vector<glm::vec3> support, normal;  // area-weighted means, unit: the face snow rests on, the surface
@@ -33,6 +34,15 @@ struct ClusterGraph {
     size_t size() const { return surface.size(); }
 };
 
+// A node's spill member: snow reaches a node that cannot carry it (a wall, an
+// overhang's underside) over its rim, from a neighbour that faces up, and
+// falls from there, not from the node's middle: the highest member with a
+// fine edge to a vertex of another node whose support faces up (y >
+// kFacesUp), the lowest id among equals; the representative if there is none.
+// On a 2 cm patch under an eave the middle can lie over a post that holds
+// the eave up, where a fall ray starts inside the post (issue 25).
+constexpr float kFacesUp = 0.05f;
+
 // `radius` (m): how far a node reaches from its seed.
 ClusterGraph build_clusters(const std::vector<CoveredSurface>& surfaces, double radius);
 
@@ -42,13 +52,10 @@ Settled settle_on(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, 
                   const CoverSettings& s, double spacing, double scene_scale,
                   const std::vector<std::vector<double>>& loose_kg, const Context* ctx);
 
-// The settling graph's node radius: half the sample spacing, or a quarter of
-// the cohesion length (cohesion * depth) when that is larger.
-double cluster_radius(const CoverSettings& s, double spacing);
-
 // The radius of the patches whose tilt decides how much of the deposit stays
-// (stability.cpp): half the spacing, or the cohesion length (cohesion *
-// depth, half the depth by default) when that is larger.
+// and over which the rest settles (stability.cpp, settle.cpp): half the
+// spacing, or the cohesion length (cohesion * depth, half the depth by
+// default) when that is larger.
 double retention_radius(const CoverSettings& s, double spacing);
 
 }  // namespace snowfx::plugin::cover

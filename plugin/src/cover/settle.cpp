@@ -73,7 +73,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // tan(repose) * (1 - kTol): final slopes within ~0.2 deg of the repose angle.
 constexpr double kTol = 0.005;
 // Faces tilted more than acos(kContact) (87 deg) do not carry snow: it falls.
-constexpr double kContact = 0.05;
+constexpr double kContact = kFacesUp;
 constexpr int64_t kUnknown = -2, kLeft = -1;
 
 enum Kind : uint8_t { kShedding, kHolding, kSheltered, kBlocked, kFree };
@@ -85,7 +85,7 @@ public:
         : surfaces_(surfaces), scene_(scene), ctx_(ctx), g_(g), slope_(std::tan(glm::radians(s.repose_deg))),
           density_(s.density), spacing_(spacing), lift_(1e-5 * scene_scale) {
         const size_t nn = g_.size();
-        p_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
+        p_.resize(nn), spill_.resize(nn), from_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
         loose_.assign(nn, 0.0);
         foreign_.assign(nn, 0.0);
         queued_.assign(nn, 0);
@@ -104,6 +104,7 @@ public:
                     unmasked = std::max(unmasked, double(c.mask[v]));
                 }
                 p_[i] = c.positions[g_.rep[i] - o];
+                spill_[i] = from_[i] = c.positions[g_.spill[i] - o];
                 normal_[i] = g_.normal[i];
                 const double up = g_.support[i].y, area = g_.area[i];
                 // Mass per metre of vertical depth: the horizontal projection of
@@ -242,11 +243,7 @@ private:
     // also refuse full vertices and, on u's own target, snow tops standing
     // above the start (the state of the piles at this moment).
     int64_t landing(uint32_t u, glm::dvec2 out, bool dynamic) const {
-        // Beyond an edge, start just above it: a base edge resting on the ground
-        // lands on it. Straight below a tip (no outward direction), just below.
-        const bool beyond = glm::length(out) > 0.5;
-        const glm::vec3 origin = p_[u] + glm::vec3(float(out.x), 0, float(out.y)) * float(0.5 * spacing_) +
-                                 glm::vec3(0, float(beyond ? lift_ : -lift_), 0);
+        const glm::vec3 origin = fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out);
         glm::vec3 o = origin;
         for (int tries = 0; tries < 8; ++tries) {
             core::RayHit h = scene_.intersect(o, glm::vec3(0, -1, 0), 0.0f, 1e30f);
@@ -274,6 +271,38 @@ private:
         return kLeft;
     }
 
+    // Where a fall from point q leaves along `out` starts. Beyond an edge, just
+    // above it: a base edge resting on the ground lands on it. Straight below
+    // a tip (no outward direction), just below.
+    glm::vec3 fall_origin(const glm::vec3& q, glm::dvec2 out) const {
+        const bool beyond = glm::length(out) > 0.5;
+        return q + glm::vec3(float(out.x), 0, float(out.y)) * float(0.5 * spacing_) +
+               glm::vec3(0, float(beyond ? lift_ : -lift_), 0);
+    }
+    // Where snow that reaches free node i falls from, and where it lands: from
+    // where it came over the node's rim (its spill member, cluster_graph.h); if
+    // that fall leaves the scene, from the first of its representative and its
+    // other members whose fall lands. The node is a patch about the depth
+    // across, so where in it the snow goes over is known to that size only; a
+    // patch under an eave can reach over the post that holds the eave up, and
+    // a ray from there meets the post, not the ground around it (issue 25: 0.16
+    // kg left the scene of CoverFall.MassBalanceAcrossTargetsAndTheGround).
+    void free_fall(uint32_t i) {
+        const glm::dvec2 out = outward(i);
+        land_[i] = landing(i, out, false);
+        if (land_[i] != kLeft) return;
+        const CoveredSurface& c = surfaces_[g_.surface[i]];
+        const uint32_t o = g_.offset[g_.surface[i]];
+        from_[i] = p_[i];
+        land_[i] = landing(i, out, false);
+        for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1] && land_[i] == kLeft; ++k) {
+            from_[i] = c.positions[g_.member[k] - o];
+            land_[i] = landing(i, out, false);
+        }
+        if (land_[i] != kLeft) return;
+        from_[i] = spill_[i], land_[i] = kLeft;
+    }
+
     // Falls of every vertex that snow leaves by falling (free ones), at once.
     void precompute_falls() {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, land_.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
@@ -281,7 +310,7 @@ private:
                 if (kind_[i] != kFree) continue;
                 bool entered = loose_[i] > 0;  // snow reaches a free vertex from a neighbour that carries it
                 for (uint32_t k = g_.nb_start[i]; k < g_.nb_start[i + 1] && !entered; ++k) entered = kind_[g_.nb[k]] != kFree;
-                if (entered) land_[i] = landing(uint32_t(i), outward(uint32_t(i)), false);
+                if (entered) free_fall(uint32_t(i));
             }
         });
     }
@@ -483,7 +512,7 @@ private:
     const Context* ctx_;
     const ClusterGraph& g_;
     const double slope_, density_, spacing_, lift_;
-    std::vector<glm::vec3> p_, normal_;
+    std::vector<glm::vec3> p_, spill_, from_, normal_;  // from_: where a free node's snow falls from
     std::vector<uint8_t> kind_, queued_, in_heap_;
     std::vector<double> k_, hfix_, cap_, loose_, foreign_;
     std::vector<int64_t> land_;
@@ -509,7 +538,7 @@ Settled settle_on(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, 
 Settled settle_loose_snow(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
                           double spacing, double scene_scale, std::vector<std::vector<double>> loose_kg,
                           const Context* ctx) {
-    const ClusterGraph g = build_clusters(surfaces, cluster_radius(s, spacing));
+    const ClusterGraph g = build_clusters(surfaces, retention_radius(s, spacing));  // as apply_stability
     return settle_on(g, surfaces, scene, s, spacing, scene_scale, loose_kg, ctx);
 }
 
