@@ -26,6 +26,13 @@ static double seconds_since(Clock::time_point t0) {
 // Process CPU time: on a shared machine wall time depends on the other load,
 // CPU time (summed over our threads) does not.
 static double cpu_since(std::clock_t c0) { return double(std::clock() - c0) / CLOCKS_PER_SEC; }
+// FNV-1a over the snow depths: an optimisation must leave the snow bit for bit the same.
+static uint64_t snow_hash(const Heightfield& f) {
+    uint64_t h = 1469598103934665603ull;
+    for (int64_t q : f.snow())
+        for (int b = 0; b < 8; ++b) h = (h ^ ((uint64_t(q) >> (8 * b)) & 0xff)) * 1099511628211ull;
+    return h;
+}
 
 int main(int argc, char** argv) {
     const int64_t particles = argc > 1 ? std::atoll(argv[1]) : 1000000;
@@ -50,10 +57,11 @@ int main(int argc, char** argv) {
         per_step[stab] = seconds_since(t0) / steps;
         cpu_per_step[stab] = cpu_since(c0) / steps;
         std::printf("  stabilisation %-3s: wall %8.2f ms/step (%6.2f steps/s), cpu %8.2f ms/step (%6.2f steps/s per core)"
-                    "  deposits so far %lld, steepest snow slope %.2f deg (repose %.0f)\n",
+                    "  deposits so far %lld, steepest snow slope %.2f deg (repose %.0f), snow hash %016llx\n",
                     stab ? "on" : "off", 1e3 * per_step[stab], 1.0 / per_step[stab], 1e3 * cpu_per_step[stab],
                     1.0 / cpu_per_step[stab], (long long)sim.totals().deposits,
-                    std::atan(max_snow_slope(sim.field())) * 180 / M_PI, s.repose.angle_deg);
+                    std::atan(max_snow_slope(sim.field())) * 180 / M_PI, s.repose.angle_deg,
+                    (unsigned long long)snow_hash(sim.field()));
         if (stab == 1) {
             const std::clock_t c1 = std::clock();
             for (int k = 0; k < 5; ++k) sim.stabilise();

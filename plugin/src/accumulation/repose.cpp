@@ -5,6 +5,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,24 +62,32 @@ struct ReposeStencil {
     }
     int64_t height(size_t k) const { return ground_quanta(g[k]) + s[k]; }
 
-    // Fills n[] with the neighbours of (i, j); returns how many.
+    // Fills n[] with the neighbours of (i, j); returns how many. The 3 x 3
+    // grounds around the node are read once: the neighbours' heights and the
+    // diagonals' gates all come from them (clamped to the grid, as ground()).
     int gather(int i, int j, Neighbour* n) const {
-        const int64_t own = ground_quanta(g[f.index(i, j)]);
+        const int nx = f.nx(), nz = f.nz();
+        const bool interior = i > 0 && j > 0 && i < nx - 1 && j < nz - 1;
+        int64_t gq[3][3];  // gq[1 + di][1 + dj]
+        for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di)
+                gq[1 + di][1 + dj] = interior ? ground_quanta(g[f.index(i + di, j + dj)]) : ground(i + di, j + dj);
+        const int64_t own = gq[1][1];
         int c = 0;
         for (int d = 0; d < kDirs; ++d) {
             const Dir& D = kStencil[d];
             const int a = i + D.di, b = j + D.dj;
-            const bool inside = a >= 0 && b >= 0 && a < f.nx() && b < f.nz();
+            const bool inside = interior || (a >= 0 && b >= 0 && a < nx && b < nz);
             if (!inside && !open) continue;
             Neighbour& x = n[c++];
             if (inside) {
                 x.k = f.index(a, b);
-                x.h = height(x.k);
+                x.h = gq[1 + D.di][1 + D.dj] + s[x.k];
             } else {  // beyond an open border: the border's ground, no snow
                 x.k = SIZE_MAX;
-                x.h = ground(a, b);
+                x.h = gq[1 + D.di][1 + D.dj];
             }
-            x.gate = D.gated ? std::min(ground(i + D.g1i, j + D.g1j), ground(i + D.g2i, j + D.g2j)) : kNoGate;
+            x.gate = D.gated ? std::min(gq[1 + D.g1i][1 + D.g1j], gq[1 + D.g2i][1 + D.g2j]) : kNoGate;
             x.floor = std::max(own, x.gate);
             x.rise = rise[d];
             x.len = D.len;
@@ -125,7 +134,7 @@ int64_t ReposeSolver::roll(const ReposeStencil& st, Heightfield& f, size_t k, in
         const int64_t keep = std::clamp(ReposeStencil::limit(n, c) - h0, int64_t(0), g);
         if (keep) {
             snow[k] += keep;
-            touched_.push_back(k);
+            f.refresh_top_at(k);  // roll() reads ground and snow only, so this can be done at once
             g -= keep;
             if (g == 0) return 0;
         }
@@ -155,10 +164,21 @@ int64_t ReposeSolver::place(Heightfield& f, const ReposeSettings& settings) {
     const ReposeStencil st(f, settings);
     // Lowest node first: snow that lands low has settled when snow from
     // higher up rolls onto it, so each node fills to its limit in one pass.
-    std::vector<std::pair<int64_t, uint32_t>> order;
-    for (size_t k = 0; k < pending_.size(); ++k)
-        if (pending_[k] != 0) order.push_back({st.height(k), uint32_t(k)});
-    std::sort(order.begin(), order.end());
+    // The queued nodes are gathered in parallel; (height, node) is a strict
+    // order, so the sorted list is the same whatever the thread count.
+    using Order = std::vector<std::pair<int64_t, uint32_t>>;
+    Order order = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, pending_.size(), size_t(1) << 14), Order{},
+        [&](const tbb::blocked_range<size_t>& r, Order acc) {
+            for (size_t k = r.begin(); k != r.end(); ++k)
+                if (pending_[k] != 0) acc.push_back({st.height(k), uint32_t(k)});
+            return acc;
+        },
+        [](Order a, const Order& b) {
+            a.insert(a.end(), b.begin(), b.end());
+            return a;
+        });
+    tbb::parallel_sort(order.begin(), order.end());
     StreamRng rng(seed_ ^ 0x524F4C4Cull, 0, epoch_++);
     // Grains of about a node's capacity, one at a time (so a large load
     // builds a cone, not a sheet pushed outwards).
@@ -169,10 +189,6 @@ int64_t ReposeSolver::place(Heightfield& f, const ReposeSettings& settings) {
         for (int64_t p = pending_[k]; p > 0; p -= grain) outflow += roll(st, f, k, std::min(p, grain), rng);
         pending_[k] = 0;
     }
-    std::sort(touched_.begin(), touched_.end());
-    touched_.erase(std::unique(touched_.begin(), touched_.end()), touched_.end());
-    for (size_t k : touched_) f.refresh_top_at(k);
-    touched_.clear();
     return outflow;
 }
 

@@ -25,8 +25,10 @@
 //  - stabilise(): any surface. The largest stable surface below it (the
 //    minimal height reduction; a priority flood from the lowest node up,
 //    Dijkstra-like, exact), then the removed snow placed downhill by place().
-// Both are serial and ordered by (height, node index), with a seeded random
-// stream: the result does not depend on the thread count. The work grows as
+// Both settle serially in (height, node index) order, with a seeded random
+// stream (only the scan for queued nodes and its sort run in parallel, and a
+// strict order sorts the same on any thread count): the result does not
+// depend on the thread count. The work grows as
 // 1 / tan(angle)^2 (wider piles, smaller grains), so angles start at 10 degrees.
 //
 // Border: closed (the grid edge is a mirror: snow neither leaves nor leans on
