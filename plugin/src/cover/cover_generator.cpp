@@ -46,7 +46,8 @@ void run_cover(const Context& ctx, const Params& p, Output& out) {
         // Faces thinner than 1 % of the flat-ground depth (vertical walls, where
         // h0*cos(tilt) -> 0) are left out of the mesh: a layer that thin lies on
         // the host within ray offsets and z-fights; its mass is still reported.
-        OutMesh m = closed_cover_mesh(c, 1e-2 * s.depth);
+        // The ground's cover runs on to a foot standing on it (meet_host).
+        OutMesh m = closed_cover_mesh(c, 1e-2 * s.depth, {}, /*meet_host=*/true);
         if (!m.indices.empty()) out.meshes.push_back(std::move(m));
     }
     add_coverage_stats(cov, s, out);

@@ -66,18 +66,37 @@ std::vector<uint32_t> split_fans(const CoveredSurface& c, const std::vector<uint
 
 }  // namespace
 
-OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink) {
+OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink, bool meet_host) {
     OutMesh out;
     out.name = "cover:" + c.name;
     out.material = "snow";
     out.source_object = int32_t(c.object_id);
     const size_t nf = c.indices.size() / 3;
+    // A triangle is kept when its vertices carry snow, or some do and the
+    // others lie inside a solid (a foot standing on the ground): there the
+    // snow beside the foot is carried on into it, so the cover meets the
+    // host instead of ending up to a spacing short of it; the part inside
+    // the host is hidden by it. Those vertices take the largest thickness of
+    // their covered neighbours in kept triangles.
+    auto covered = [&](uint32_t v) { return c.thickness[v] > min_thickness; };
+    auto inside = [&](uint32_t v) { return meet_host && !c.inside.empty() && c.inside[v]; };
+    std::vector<double> thickness = c.thickness;
     std::vector<uint32_t> kept;
     for (size_t f = 0; f < nf; ++f) {
         const uint32_t* t = &c.indices[3 * f];
-        if (c.thickness[t[0]] > min_thickness && c.thickness[t[1]] > min_thickness && c.thickness[t[2]] > min_thickness)
-            kept.push_back(uint32_t(f));
+        const int n_cov = covered(t[0]) + covered(t[1]) + covered(t[2]);
+        const int n_in = (!covered(t[0]) && inside(t[0])) + (!covered(t[1]) && inside(t[1])) + (!covered(t[2]) && inside(t[2]));
+        if (n_cov == 3 || (n_cov > 0 && n_cov + n_in == 3)) kept.push_back(uint32_t(f));
     }
+    for (uint32_t f : kept)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = c.indices[3 * f + k];
+            if (covered(v)) continue;
+            for (int j = 0; j < 3; ++j) {
+                const uint32_t w = c.indices[3 * f + j];
+                if (covered(w)) thickness[v] = std::max(thickness[v], c.thickness[w]);
+            }
+        }
     std::vector<uint32_t> used;  // output vertex -> host vertex
     const std::vector<uint32_t> corner = split_fans(c, kept, used);
     const uint32_t n = uint32_t(used.size());
@@ -86,9 +105,9 @@ OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const s
     std::vector<float> depth(2 * size_t(n));
     for (uint32_t i = 0; i < n; ++i) {
         const uint32_t v = used[i];
-        out.positions[i] = c.positions[v] + c.normals[v] * float(c.thickness[v]);
+        out.positions[i] = c.positions[v] + c.normals[v] * float(thickness[v]);
         out.positions[n + i] = c.positions[v] - c.normals[v] * (sink.empty() ? 0.0f : sink[v]);
-        depth[i] = depth[n + i] = float(c.thickness[v]);
+        depth[i] = depth[n + i] = float(thickness[v]);
     }
     // Directed edges of the kept triangles: a boundary edge has no twin.
     std::unordered_map<uint64_t, int> directed;

@@ -15,6 +15,11 @@ namespace snowfx::plugin::cover {
 // surface along the normal: the mold smooths a prism sunk into the host and
 // cuts the host away afterwards, so smoothing erodes the layer's top only,
 // never a thin layer's whole depth.
-OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink = {});
+// `meet_host`: a triangle whose other vertices lie inside a solid
+// (CoveredSurface::inside) is kept too, so the cover runs on into a foot
+// standing on it and meets the host (docs/cover.md "Snow against the host");
+// the cover route does so, the mold (whose level set is cut by the host) not.
+OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink = {},
+                          bool meet_host = false);
 
 }  // namespace snowfx::plugin::cover

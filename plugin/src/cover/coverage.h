@@ -25,6 +25,10 @@ struct CoveredSurface {
     std::vector<float> exposure;     // flux factor: visible fall flux relative to an open surface facing the fall
     std::vector<double> deposit;     // slope-normal thickness deposited, before stability (m)
     std::vector<double> thickness;   // final slope-normal thickness (m)
+    // 1 where the vertex lies inside a solid (straight up from it the first
+    // surface is met from behind): a statue's foot stands on it. The mesh
+    // carries the snow beside the foot up to it (cover_mesh.h).
+    std::vector<uint8_t> inside;
     double landed_kg = 0;            // snow on this target that fell on another one first
 };
 

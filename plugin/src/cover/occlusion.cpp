@@ -49,9 +49,19 @@ void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScen
     std::atomic<size_t> done{0};
     for (size_t si = 0; si < surfaces.size(); ++si) {
         CoveredSurface& c = surfaces[si];
+        c.inside.assign(c.positions.size(), 0);
         tbb::parallel_for(tbb::blocked_range<size_t>(0, c.positions.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
             if (ctx) ctx->check_cancel();
             for (size_t v = r.begin(); v != r.end(); ++v) {
+                {
+                    // Inside a solid: the vertex faces the sky (an underside's own
+                    // solid is above it) and the first surface straight up is
+                    // seen from behind (a foot standing on it).
+                    if (glm::dot(glm::dvec3(c.normals[v]), axis) > 0) {
+                        const core::RayHit h = scene.intersect(c.positions[v] + glm::vec3(axis) * offset, glm::vec3(axis), 0.0f, 1e30f);
+                        c.inside[v] = h.hit && glm::dot(glm::dvec3(h.geometric_normal), axis) > 0;
+                    }
+                }
                 const glm::dvec3 n = c.support[v];  // the face the snow rests on
                 // (Computed under the mask too: the settling needs to know where the sky is open.)
                 if (glm::length(n) == 0) { c.exposure[v] = 0; continue; }
