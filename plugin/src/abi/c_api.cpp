@@ -118,6 +118,8 @@ snowfx_status guarded(const char* id, F&& body) {
         return fail(SNOWFX_ERROR_CANCELLED, prefix + e.what());
     } catch (const OutputFailed& e) {
         return fail(SNOWFX_ERROR_OUTPUT, prefix + e.what());
+    } catch (const Unavailable& e) {
+        return fail(SNOWFX_ERROR_INTERNAL, prefix + e.what());
     } catch (const std::bad_alloc&) {
         return fail(SNOWFX_ERROR_OUT_OF_MEMORY, prefix + "out of memory");
     } catch (const std::exception& e) {

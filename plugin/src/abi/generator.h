@@ -27,6 +27,9 @@ struct Cancelled : std::runtime_error { Cancelled() : std::runtime_error("cancel
 // A file the generator writes (e.g. the mold's vdb_path) could not be
 // written: SNOWFX_ERROR_OUTPUT. The message names the parameter first.
 struct OutputFailed : std::runtime_error { using std::runtime_error::runtime_error; };
+// A part of the plugin could not be loaded (e.g. snowfx_snow_vdb.so, the
+// library of the OpenVDB generators): SNOWFX_ERROR_INTERNAL, message as is.
+struct Unavailable : std::runtime_error { using std::runtime_error::runtime_error; };
 
 // One parameter description (the table drives the published C schema,
 // validation, defaults and the host's --help / docs).
