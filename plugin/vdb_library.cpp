@@ -3,6 +3,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <string>
@@ -10,12 +11,22 @@
 namespace snowfx::plugin {
 namespace {
 
-// The folder of the loaded snowfx_snow (its own file name, from the loader).
-std::string this_library_dir() {
+// The folder of the loaded snowfx_snow (its file name, from the loader),
+// made absolute when the plugin's entry point is first called, so a host that
+// loaded it by a relative path and then changed directory still finds it.
+std::string& library_dir() {
+    static std::string dir;
+    return dir;
+}
+std::string find_library_dir() {
     static const char anchor = 0;
     Dl_info info{};
     if (!dladdr(&anchor, &info) || !info.dli_fname) return ".";
-    const std::string path = info.dli_fname;
+    std::string path = info.dli_fname;
+    if (char* real = realpath(info.dli_fname, nullptr)) {
+        path = real;
+        std::free(real);
+    }
     const size_t slash = path.rfind('/');
     return slash == std::string::npos ? "." : path.substr(0, slash);
 }
@@ -35,7 +46,7 @@ const std::vector<Generator>& vdb_registry() {
     static const std::vector<Generator>* registry = nullptr;
     std::lock_guard<std::mutex> lock(mutex);
     if (registry) return *registry;
-    const std::string path = this_library_dir() + "/" SNOWFX_VDB_LIBRARY;
+    const std::string path = library_dir() + "/" SNOWFX_VDB_LIBRARY;
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
         const char* e = dlerror();
@@ -65,6 +76,7 @@ const std::vector<Generator>& vdb_registry() {
 void register_vdb_generators() {
     static std::once_flag once;
     std::call_once(once, [] {
+        library_dir() = find_library_dir();
         for (Generator g : vdb_generator_manifest()) {
             if (find_generator(g.id)) continue;  // the plugin has it itself
             const std::string id = g.id;
