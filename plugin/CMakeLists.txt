@@ -81,7 +81,9 @@ target_compile_options(snowfx_vdb_manifest PRIVATE ${SNOWFX_WARNINGS})
 set(SNOWFX_VDB_MANIFEST ${CMAKE_CURRENT_BINARY_DIR}/vdb_manifest.cpp)
 add_custom_command(
   OUTPUT ${SNOWFX_VDB_MANIFEST}
-  COMMAND snowfx_vdb_manifest $<TARGET_FILE:snowfx_snow_vdb> ${SNOWFX_VDB_MANIFEST}
+  # (Under -DSNOWFX_SANITIZE the tool is instrumented too: OpenVDB's process-lifetime singletons are not leaks.)
+  COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+          $<TARGET_FILE:snowfx_vdb_manifest> $<TARGET_FILE:snowfx_snow_vdb> ${SNOWFX_VDB_MANIFEST}
   DEPENDS snowfx_vdb_manifest snowfx_snow_vdb $<TARGET_FILE:snowfx_snow_vdb>
   COMMENT "Describing the generators of snowfx_snow_vdb"
   VERBATIM)
