@@ -3,34 +3,27 @@
 // (farm chunk) reads the entry instead. Prints the generator's time, the
 // entry's store/load times and size, and the saving for a 120-frame
 // turntable rendered in chunks of 10 (12 processes).
-//   bench_cache [SCENE]   (default tests/data/snow_turntable_120.json)
 #include "cache/generator_cache.h"
+#include "harness/harness.h"
+#include "harness/scene_input.h"
 #include "host/frame_builder.h"
-#include "host/plugin_host.h"
-#include "render/api.h"
-#include "scene/scene_loader.h"
 
-#include <chrono>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 using namespace snowfx;
-using Clock = std::chrono::steady_clock;
+using namespace snowfx::bench;
 
-static double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+SNOWFX_BENCHMARK("bench_cache", Kind::speed,
+                 "What the on-disk generator cache saves a farm: generate once, then load per chunk process.",
+                 {{"scene", "<source>/tests/data/snow_turntable_120.json", "scene with a static generator"},
+                  {"chunk", "10", "frames per farm process"}});
 
-int main(int argc, char** argv) {
-    const std::string file = argc > 1 ? argv[1] : std::string(SNOWFX_SOURCE_DIR) + "/tests/data/snow_turntable_120.json";
+int run(Run& b) {
+    const std::string file = b.input(b.text("scene"), "pass scene=FILE");
     host::PluginRegistry plugins;
-    SceneSchemas s;
-    s.material_types = render::material_types;
-    s.material = render::material_params;
-    s.light_types = render::light_types;
-    s.light = render::light_params;
-    s.generator = [&](const std::string& p, const std::string& g) -> const ParamTable& {
-        return plugins.generator_params(p, g);
-    };
-    const Scene scene = load_scene(file, s, {});
+    const Scene scene = load_bench_scene(file, plugins);
 
     host::FrameBuilder builder(scene, plugins);
     auto t0 = Clock::now();
@@ -49,23 +42,26 @@ int main(int argc, char** argv) {
         t0 = Clock::now();
         auto hit = cache.load(1234, "bench");
         t_load = std::min(t_load, seconds_since(t0));
-        if (!hit) {
-            std::fprintf(stderr, "bench_cache: the entry did not load back\n");
-            return 1;
-        }
+        if (!hit) throw Error("the cache entry did not load back");
     }
     size_t triangles = 0;
     for (auto& m : out.geometry.meshes) triangles += m.mesh ? m.mesh->triangle_count() : 0;
     const auto bytes = std::filesystem::file_size(cache.path_of(cache.key(1234, "bench")));
-    const int frames = scene.render.frame_end - scene.render.frame_start + 1, chunk = 10;
+    const int frames = scene.render.frame_end - scene.render.frame_start + 1;
+    const int chunk = int(b.integer("chunk"));
+    if (chunk < 1) throw Error("option chunk: expected >= 1");
     const int processes = (frames + chunk - 1) / chunk;
     std::printf("scene %s: %d frames; static generator output %zu triangles\n", file.c_str(), frames, triangles);
-    std::printf("generate %.3f s   cache store %.4f s   cache load %.4f s   entry %.2f MB\n", t_generate, t_store,
-                t_load, bytes / 1e6);
-    std::printf("%d frames in chunks of %d = %d processes: without the disk cache %.2f s of generation, with it "
-                "%.2f s (1 generate + store, %d loads): saves %.2f s\n",
-                frames, chunk, processes, processes * t_generate, t_generate + t_store + (processes - 1) * t_load,
-                processes - 1, processes * t_generate - (t_generate + t_store + (processes - 1) * t_load));
+    const double without = processes * t_generate, with = t_generate + t_store + (processes - 1) * t_load;
+    b.figure("generate (static generators, once)", t_generate, "s");
+    b.figure("cache store", t_store, "s");
+    b.figure("cache load, best of 5", t_load, "s");
+    b.figure("cache entry", bytes / 1e6, "MB");
+    std::printf("%d frames in chunks of %d = %d processes (1 generate + store, %d loads):\n", frames, chunk, processes,
+                processes - 1);
+    b.figure("generation without the disk cache", without, "s");
+    b.figure("generation with it", with, "s");
+    b.figure("saved", without - with, "s");
     std::filesystem::remove_all(dir);
     return 0;
 }

@@ -5,22 +5,25 @@
 // with the checkpoint layer added. Prints process CPU seconds (all threads:
 // OpenEXR compresses on its own pool) and wall seconds per checkpoint; the
 // overhead of --checkpoint N on C cores is about cpu / (N * C).
+#include "harness/harness.h"
 #include "render/api.h"
 #include "stats/exr_image.h"
 
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 
 using namespace snowfx;
+using namespace snowfx::bench;
 
-int main(int argc, char** argv) {
-    const std::string in = argc > 1 ? argv[1] : std::string(SNOWFX_SOURCE_DIR) + "/out/default_0001.exr";
-    if (!std::filesystem::exists(in)) {
-        std::fprintf(stderr, "bench_farm_checkpoint: %s does not exist (render the default scene first, or pass an EXR)\n", in.c_str());
-        return 1;
-    }
+SNOWFX_BENCHMARK("bench_farm_checkpoint", Kind::speed,
+                 "CPU and wall seconds of one frame checkpoint (partial EXR), zip-compressed and uncompressed.",
+                 {{"exr", "<source>/out/default_0001.exr", "a rendered frame whose size the film takes"},
+                  {"repeats", "10", "checkpoints written per compression"}});
+
+int run(Run& b) {
+    const std::string in = b.input(b.text("exr"), "render the default scene first (scripts/render-default.sh), or pass exr=FILE");
+    const int reps = int(b.integer("repeats"));
+    if (reps < 1) throw Error("option repeats: expected >= 1");
     const stats::ExrImage img = stats::read_exr(in);
     render::Film film;
     film.width = img.width;
@@ -48,14 +51,15 @@ int main(int argc, char** argv) {
                 in.c_str());
     for (const char* compression : {"zip", "none"}) {
         film.metadata["compression"] = compression;  // write_exr passes metadata to the EXR header
-        const int reps = 10;
-        const std::clock_t c0 = std::clock();
-        const auto w0 = std::chrono::steady_clock::now();
-        for (int i = 0; i < reps; ++i) render::write_exr(film, out);
-        const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC / reps;
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / reps;
-        std::printf("  %-5s cpu %.3f s  wall %.3f s  file %.1f MB  -> --checkpoint 1 on 2 cores: %.1f %%, --checkpoint 60: %.3f %%\n",
-                    compression, cpu, wall, std::filesystem::file_size(out) / 1e6, 100 * cpu / 2, 100 * cpu / 120);
+        const double c0 = process_cpu_seconds();
+        const double wall = median(time_repeats(reps, [&] { render::write_exr(film, out); }));
+        const double cpu = (process_cpu_seconds() - c0) / reps;
+        const std::string c = compression;
+        b.figure(c + ": cpu per checkpoint", cpu, "s");
+        b.figure(c + ": wall per checkpoint (median)", wall, "s");
+        b.figure(c + ": file", std::filesystem::file_size(out) / 1e6, "MB");
+        b.figure(c + ": overhead of --checkpoint 1 on 2 cores", 100 * cpu / 2, "%");
+        b.figure(c + ": overhead of --checkpoint 60 on 2 cores", 100 * cpu / 120, "%");
     }
     std::filesystem::remove(out);
     return 0;

@@ -3,9 +3,9 @@
 // generator, through the C ABI), two motion steps each, against the same
 // flakes flattened into one mesh where that fits: scene build time, memory
 // and samples per second of a 320×180 × 4 spp render.
-//   bench_instancing [--max-flat-gb G]   (default 4: flattened runs projected above it are skipped)
 // Each configuration runs in a fresh child process (this program re-executed
-// with --child) so its peak RSS is its own.
+// with child=flat|instanced) so its peak RSS is its own.
+#include "harness/harness.h"
 #include "host/plugin_host.h"
 #include "render/api.h"
 #include "render/frame_scene.h"
@@ -14,10 +14,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include <sys/resource.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,7 +26,14 @@
 #include <vector>
 
 using namespace snowfx;
-using Clock = std::chrono::steady_clock;
+using namespace snowfx::bench;
+
+SNOWFX_BENCHMARK("bench_instancing", Kind::speed,
+                 "Embree scene with 1k-1M instances of 6 flake prototypes against the same flakes flattened: build time, memory, samples/s.",
+                 {{"max_flat_gb", "4", "flattened runs projected above this many GB are skipped"},
+                  {"child", "", "internal: flat or instanced, one configuration in this process"},
+                  {"count", "0", "internal: the child's flake count"},
+                  {"prototypes", "", "internal: the child's prototype PLY files, ';'-separated"}});
 
 namespace {
 
@@ -40,12 +45,7 @@ size_t resident_bytes() {
     f >> total >> resident;
     return resident * size_t(sysconf(_SC_PAGESIZE));
 }
-double peak_rss_bytes() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) * 1024.0;
-}
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double peak_rss_bytes() { return peak_rss_mb() * 1048576.0; }
 
 // 6 flake prototypes from the plugin (3 mm, ≤ 4000 triangles each), written as PLY for the children.
 std::vector<std::string> make_prototypes(const std::string& dir) {
@@ -174,8 +174,9 @@ struct Row {
 };
 
 Row run_config(const std::string& self, bool flat, size_t count, const std::vector<std::string>& ply) {
-    std::string cmd = self + " --child " + (flat ? "flat " : "instanced ") + std::to_string(count);
-    for (auto& p : ply) cmd += " " + p;
+    std::string cmd = self + " child=" + (flat ? "flat" : "instanced") + " count=" + std::to_string(count) + " 'prototypes=";
+    for (size_t i = 0; i < ply.size(); ++i) cmd += (i ? ";" : "") + ply[i];
+    cmd += "'";
     Row r;
     FILE* f = popen(cmd.c_str(), "r");
     if (!f) return r;
@@ -195,14 +196,21 @@ void print_row(const char* mode, size_t n, const Row& r) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    try {
-        if (argc >= 4 && std::strcmp(argv[1], "--child") == 0) {
-            std::vector<std::string> ply(argv + 4, argv + argc);
-            return run_child(std::strcmp(argv[2], "flat") == 0, std::strtoull(argv[3], nullptr, 10), ply);
+int run(Run& b) {
+    if (b.given("child")) {
+        const std::string mode = b.text("child");
+        if (mode != "flat" && mode != "instanced") throw Error("option child: expected flat or instanced");
+        std::vector<std::string> ply;
+        std::string list = b.text("prototypes");
+        for (size_t at = 0; at <= list.size();) {
+            const size_t end = std::min(list.find(';', at), list.size());
+            if (end > at) ply.push_back(list.substr(at, end - at));
+            at = end + 1;
         }
-        double max_flat_gb = 4;
-        if (argc == 3 && std::strcmp(argv[1], "--max-flat-gb") == 0) max_flat_gb = std::atof(argv[2]);
+        return run_child(mode == "flat", size_t(b.integer("count")), ply);
+    }
+    {
+        const double max_flat_gb = b.number("max_flat_gb");
         char tmpl[] = "/tmp/bench_instancing_XXXXXX";
         if (!mkdtemp(tmpl)) throw std::runtime_error("cannot create a temporary folder");
         const auto t0 = Clock::now();
@@ -241,21 +249,20 @@ int main(int argc, char** argv) {
         std::printf("\nratios flattened / instanced (same flakes):\n");
         for (int i = 0; i < kRuns; ++i)
             if (inst[i].ok && flat[i].ok)
-                std::printf("  %7zu flakes: memory (input+scene) %.1fx, peak %.1fx, build %.1fx, samples/s %.2fx\n",
-                            counts[i], (flat[i].geometry_mb + flat[i].scene_mb) / (inst[i].geometry_mb + inst[i].scene_mb),
-                            flat[i].peak_mb / inst[i].peak_mb, flat[i].build_s / inst[i].build_s, flat[i].sps / inst[i].sps);
+            {
+                const std::string n = std::to_string(counts[i]) + " flakes, flattened / instanced: ";
+                b.ratio(n + "memory (input + scene)", flat[i].geometry_mb + flat[i].scene_mb, inst[i].geometry_mb + inst[i].scene_mb);
+                b.ratio(n + "peak RSS", flat[i].peak_mb, inst[i].peak_mb);
+                b.ratio(n + "build time", flat[i].build_s, inst[i].build_s);
+                b.ratio(n + "samples/s", flat[i].sps, inst[i].sps);
+            }
         for (int i = 0; i < kRuns; ++i)
             if (inst[i].ok)
                 std::printf("instanced %7zu: %.0f bytes per instance (input+scene)\n", counts[i],
                             (inst[i].geometry_mb + inst[i].scene_mb) * 1e6 / double(counts[i]));
-        if (inst[kRuns - 1].ok)
-            std::printf("target 1M instances under 1 GB peak: %s (%.0f MB)\n", inst[kRuns - 1].peak_mb < 1000 ? "met" : "NOT met",
-                        inst[kRuns - 1].peak_mb);
+        if (inst[kRuns - 1].ok) b.figure("1M instances: peak RSS (target < 1000)", inst[kRuns - 1].peak_mb, "MB");
         for (auto& p : ply) std::remove(p.c_str());
         rmdir(tmpl);
         return 0;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench_instancing: %s\n", e.what());
-        return 1;
     }
 }

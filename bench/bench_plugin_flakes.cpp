@@ -3,6 +3,7 @@
 // and time / peak memory of 10 variations at radius 200.
 //   bench_plugin_flakes [--oracle-400]   (the radius-400 oracle takes minutes)
 #include "../tests/plugin_flakes/flake_oracle.h"
+#include "harness/harness.h"
 
 #include "flakes/flake_mesh.h"
 #include "flakes/flake_image.h"
@@ -11,29 +12,18 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include <sys/resource.h>
-
-#include <chrono>
 #include <cstdio>
-#include <cstring>
 
 using namespace snowfx::plugin::flakes;
-using Clock = std::chrono::steady_clock;
+using namespace snowfx::bench;
+
+SNOWFX_BENCHMARK("bench_plugin_flakes", Kind::speed,
+                 "Flake growth: wedge automaton against the full-grid oracle (same run), ns per cell update; 10 variations' time and memory.",
+                 {{"oracle_400", "off", "also time the radius-400 oracle (minutes)"}});
 
 namespace {
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-// Process CPU time (user + system): robust to other jobs sharing the cores.
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-long peak_rss_kb() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_maxrss;
-}
+double cpu_seconds() { return process_cpu_seconds(); }
 GrowthParams dendrite(int radius) {
     GrowthParams p;
     p.alpha = 1.0; p.beta = 0.4; p.gamma = 0.001; p.radius = radius;
@@ -58,13 +48,13 @@ WedgeRun run_wedge(int R) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    const bool oracle400 = argc > 1 && std::strcmp(argv[1], "--oracle-400") == 0;
+int run(Run& b) {
+    const bool oracle400 = b.yes("oracle_400");
     std::printf("threads available to oneTBB: %d\n\n", tbb::info::default_concurrency());
 
     // 1. Variations first, so the process's peak RSS is theirs.
     {
-        const long rss0 = peak_rss_kb();
+        const double rss0 = peak_rss_mb();
         const double cpu0 = cpu_seconds();
         auto t0 = Clock::now();
         size_t grid = 0;
@@ -83,8 +73,12 @@ int main(int argc, char** argv) {
         std::printf("10 variations, radius 200 (alpha 1 +- 0.002, beta 0.4 +- 0.002, gamma 0.001 +- 10 %%):\n");
         std::printf("  growth %.2f s (%.3f s per flake), growth + mesh (4k budget) + 256 px image %.2f s wall, %.2f s CPU\n",
                     grow_s, grow_s / 10, total, cpu);
-        std::printf("  peak RSS %.1f MB (was %.1f MB before), wedge grid %.2f MB, %lld triangles in all\n\n",
-                    peak_rss_kb() / 1024.0, rss0 / 1024.0, grid / 1048576.0, (long long)triangles);
+        std::printf("  peak RSS %.1f MB (was %.1f MB before), wedge grid %.2f MB, %lld triangles in all\n",
+                    peak_rss_mb(), rss0, grid / 1048576.0, (long long)triangles);
+        b.figure("10 variations: growth per flake", grow_s / 10, "s");
+        b.figure("10 variations: growth + mesh + image, wall", total, "s");
+        b.figure("10 variations: peak RSS", peak_rss_mb(), "MB");
+        std::printf("\n");
     }
 
     // 2. Wedge vs full grid, alpha 1, beta 0.4, gamma 0.001.
@@ -118,6 +112,9 @@ int main(int argc, char** argv) {
                     w1.seconds, w1.cpu, w1.cpu * 1e9 / double(w1.updates), ocpu,
                     ocpu > 0 ? ocpu * 1e9 / (double(w.steps) * double(disc)) : -1.0, ocpu > 0 ? ocpu / w1.cpu : -1.0,
                     100.0 * double(w.updates) / (double(w.steps) * double(disc)));
+        const std::string r = "radius " + std::to_string(R) + ": ";
+        b.figure(r + "wedge ns per cell update", w.seconds * 1e9 / double(w.updates), "ns");
+        if (os >= 0) b.ratio(r + "speed-up over the full-grid oracle", os, w.seconds);
     }
     std::printf("\nns/upd: wall time per cell actually computed (wedge: 1/12 of the disc and only the\n"
                 "disturbed rows; oracle: every disc cell every step, mask recomputed each step).\n");

@@ -10,8 +10,8 @@
 // of its libraries); the plain command is charged the same non-growth time.
 // Then two commands that load the command module (src/cli/command_module.h),
 // `snowfx --help` and `snowfx schema objects`, for their start-up.
-//   bench_plugin_flakes_command [runs]
 #include "../tests/plugin_flakes/flake_oracle.h"
+#include "harness/harness.h"
 
 #include "flakes/flake_image.h"
 #include "flakes/flake_mesh.h"
@@ -19,10 +19,7 @@
 
 #include <tbb/info.h>
 
-#include <sys/resource.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -30,28 +27,20 @@
 #include <vector>
 
 using namespace snowfx::plugin::flakes;
-using Clock = std::chrono::steady_clock;
+using namespace snowfx::bench;
+
+SNOWFX_BENCHMARK("bench_plugin_flakes_command", Kind::speed,
+                 "`snowfx flake --radius 200` end to end, in the plugin and as a process, against the plain full-grid automaton in the same run.",
+                 {{"runs", "5", "runs of ours (medians); the oracle runs once"}});
 
 namespace {
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-// Wall time of a shell command (a new process), seconds; exits on failure.
+double cpu_seconds() { return process_cpu_seconds(); }
+// Wall time of a shell command (a new process), seconds.
 double run_process(const std::string& cmd) {
     const auto t0 = Clock::now();
-    if (std::system((cmd + " > /dev/null 2>&1").c_str()) != 0) {
-        std::fprintf(stderr, "failed: %s\n", cmd.c_str());
-        std::exit(1);
-    }
+    if (std::system((cmd + " > /dev/null 2>&1").c_str()) != 0) throw Error("failed: " + cmd);
     return seconds_since(t0);
-}
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
 }
 
 // The command's settings: snowfx flake --radius 200 (alpha 1, beta 0.4, gamma 0.001), size 512, budget 4000.
@@ -71,8 +60,9 @@ FlakeSettings command_settings() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+int run(Run& b) {
+    const int runs = int(b.integer("runs"));
+    if (runs < 1) throw Error("option runs: expected >= 1");
     const FlakeSettings s = command_settings();
     std::printf("threads available to oneTBB: %d\n", tbb::info::default_concurrency());
 
@@ -113,7 +103,8 @@ int main(int argc, char** argv) {
     std::printf("  ours, median of %d: %.3f s wall (%.3f s CPU): growth %.3f s, raster + mesh %.3f s, image %.3f s\n",
                 runs, ours, median(total_cpu), g, median(mesh), median(image));
     std::printf("  plain full-grid growth %.3f s + the same mesh and image %.3f s = %.3f s\n", og, mi, baseline);
-    std::printf("  speed-up: growth %.1fx, end to end in the plugin %.1fx\n", og / g, baseline / ours);
+    b.ratio("growth speed-up over the full-grid automaton", og, g);
+    b.ratio("speed-up end to end in the plugin", baseline, ours);
 
     // The command as a process, and the executable's floor.
     const std::string bin = SNOWFX_BIN, dir = std::filesystem::temp_directory_path().string();
@@ -128,8 +119,10 @@ int main(int argc, char** argv) {
     const double plain_cmd = og + (c - g);  // the same command with the full-grid growth
     std::printf("snowfx flake --radius 200 -o PNG --mesh PLY, median of %d processes: %.3f s wall\n", runs, c);
     std::printf("  executable floor (snowfx --version) %.3f s + generator %.3f s + plugin load and file writing %.3f s\n", f, ours, rest);
-    std::printf("  plain command (full-grid growth) %.3f s; speed-up end to end (command) %.1fx\n", plain_cmd, plain_cmd / c);
-    std::printf("  without the executable floor: %.1fx\n", (plain_cmd - f) / (c - f));
+    std::printf("  plain command (full-grid growth) %.3f s\n", plain_cmd);
+    b.figure("the command as a process (median)", c, "s");
+    b.ratio("speed-up end to end (command)", plain_cmd, c);
+    b.ratio("the same without the executable floor", plain_cmd - f, c - f);
     std::printf("commands that load the command module, median of %d: snowfx --help %.3f s, snowfx schema objects %.3f s\n",
                 runs, median(help), median(schema));
     return 0;

@@ -3,10 +3,8 @@
 // deployment + occlusion + mold at voxel sizes 10, 5 and 2.5 mm, and the
 // mold's triangle count.
 //
-//   bench_plugin_mold [--stability on|off] [--timeout S] [voxel_mm ...]   (default: on, 900 s, 10 5 2.5)
-//
 // Each voxel size runs in its own child process (this program re-executed
-// with --one MM), so each row's peak memory is that run's own high-water mark
+// with one=MM), so each row's peak memory is that run's own high-water mark
 // (the child's VmHWM, and the kernel's ru_maxrss from wait4 as a check). A
 // child past the timeout is killed and reported. The machine's load average
 // is printed with each row: other work on the 2 cores slows the figures.
@@ -22,16 +20,23 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <cstdlib>
 #include <string>
 
 using namespace snowfx::plugin;
-using snowfx::bench::read_ascii_ply;
-using snowfx::bench::seconds_since;
+using namespace snowfx::bench;
+
+SNOWFX_BENCHMARK("bench_plugin_mold", Kind::speed,
+                 "The 10x Stanford Dragon under 10 cm of snow: time and peak memory of deployment + occlusion + mold per voxel size.",
+                 {{"stability", "on", "the cover's stability pass"},
+                  {"timeout", "900", "seconds before a voxel size's process is killed"},
+                  {"voxels", "10 5 2.5", "voxel sizes, mm, space-separated"},
+                  {"vdb", "", "also write the level set to this .vdb file"},
+                  {"one", "0", "internal: run one voxel size (mm) in this process"}});
 
 namespace {
 
@@ -55,7 +60,7 @@ std::string load_average() {
 int run_one(double mm, bool stability, const std::string& vdb) {
     const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
     InputMesh dragon;
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = Clock::now();
     if (!read_ascii_ply(path, dragon.positions, dragon.indices)) {
         std::fprintf(stderr, "bench_plugin_mold: cannot read %s: run scripts/fetch-assets.sh\n", path.c_str());
         return 1;
@@ -77,7 +82,7 @@ int run_one(double mm, bool stability, const std::string& vdb) {
     ms.voxel_size = mm / 1000.0;
     ms.vdb_path = vdb;
     ms.memory_limit_gb = 0;  // measure, do not refuse
-    auto a = std::chrono::steady_clock::now();
+    auto a = Clock::now();
     auto cov = cover::compute_coverage(scene, cs, nullptr);
     const double cover_s = seconds_since(a);
     const double cover_gb = vm_hwm_gb();
@@ -92,7 +97,7 @@ int run_one(double mm, bool stability, const std::string& vdb) {
     std::sort(depths.begin(), depths.end());
     const double p99 = depths.empty() ? 0 : depths[size_t(0.99 * double(depths.size() - 1))];
     const double dmax = depths.empty() ? 0 : depths.back();
-    auto b = std::chrono::steady_clock::now();
+    auto b = Clock::now();
     auto r = mold::build_mold(cov, scene, ms, cs.depth, nullptr);
     const double mold_s = seconds_since(b);
     std::string stages;
@@ -106,22 +111,22 @@ int run_one(double mm, bool stability, const std::string& vdb) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    bool stability = true;
-    double timeout_s = 900;
+int run(Run& opt) {
+    const bool stability = opt.yes("stability");
+    const double timeout_s = opt.number("timeout");
+    const std::string vdb = opt.text("vdb");
+    if (opt.number("one") > 0) return run_one(opt.number("one"), stability, vdb);
     std::vector<double> voxels_mm;
-    double one = 0;
-    std::string vdb;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--stability" && i + 1 < argc) stability = std::string(argv[++i]) != "off";
-        else if (a == "--timeout" && i + 1 < argc) timeout_s = std::atof(argv[++i]);
-        else if (a == "--one" && i + 1 < argc) one = std::atof(argv[++i]);
-        else if (a == "--vdb" && i + 1 < argc) vdb = argv[++i];
-        else voxels_mm.push_back(std::atof(a.c_str()));
+    {
+        std::istringstream list(opt.text("voxels"));
+        for (std::string w; list >> w;) {
+            char* end = nullptr;
+            const double mm = std::strtod(w.c_str(), &end);
+            if (*end != '\0' || !(mm > 0)) throw Error("option voxels: expected positive sizes in mm, got \"" + w + "\"");
+            voxels_mm.push_back(mm);
+        }
     }
-    if (one > 0) return run_one(one, stability, vdb);
-    if (voxels_mm.empty()) voxels_mm = {10, 5, 2.5};
+    opt.input(std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply", "run scripts/fetch-assets.sh");
 
     std::printf("Stanford dragon (871,414 triangles) x10, 10 cm of snow, spread 10 deg, 64 rays, sample spacing 4 mm, "
                 "stability %s; each row its own process; 2 cores shared\n",
@@ -132,18 +137,18 @@ int main(int argc, char** argv) {
     for (double mm : voxels_mm) {
         const std::string load = load_average();
         int out[2];
-        if (pipe(out) != 0) return 1;
+        if (pipe(out) != 0) throw Error("cannot create a pipe to the child process");
         const pid_t pid = fork();
         if (pid == 0) {
             dup2(out[1], STDOUT_FILENO);
             close(out[0]), close(out[1]);
-            const std::string mm_s = std::to_string(mm);
-            execl("/proc/self/exe", argv[0], "--one", mm_s.c_str(), "--stability", stability ? "on" : "off",
-                  (char*)nullptr);
+            const std::string one = "one=" + std::to_string(mm), st = std::string("stability=") + (stability ? "on" : "off"),
+                              file = "vdb=" + vdb;
+            execl("/proc/self/exe", "bench_plugin_mold", one.c_str(), st.c_str(), file.c_str(), (char*)nullptr);
             _exit(127);
         }
         close(out[1]);
-        auto start = std::chrono::steady_clock::now();
+        auto start = Clock::now();
         std::string text;
         bool killed = false;
         int status = 0;
@@ -195,6 +200,10 @@ int main(int argc, char** argv) {
                     "%.3f m; mold stages, s:%s)\n",
                     cpu_s, load_s, cover_gb, samples, p99, stages.c_str());
         std::fflush(stdout);
+        char row[32];
+        std::snprintf(row, sizeof row, "%g mm: ", mm);
+        opt.figure(std::string(row) + "deployment + mold", cover_s + mold_s, "s");
+        opt.figure(std::string(row) + "peak memory", std::max(peak_gb, kernel_peak_gb), "GB");
     }
     std::printf("load average after: %s\n", load_average().c_str());
     return 0;

@@ -4,18 +4,21 @@
 // renderer's BVH build, peak memory and samples per second are measured in
 // the renderer's own benchmark.
 #include "abi/generator.h"
+#include "harness/harness.h"
 #include "snowfall/generator_snowfall.h"
 
-#include <sys/resource.h>
-
-#include <chrono>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 using namespace snowfx::plugin;
+using namespace snowfx::bench;
 
-int main() {
+SNOWFX_BENCHMARK("bench_plugin_snowfall", Kind::speed,
+                 "Time and bytes of one frame's snowfall instances (10k, 100k, 1M flakes of 6 prototypes) against flattened copies.",
+                 {});
+
+int run(Run& b) {
     const Generator gen = snowfall::make_snowfall();
     const Generator* g = &gen;
     std::printf("%-9s %-10s %-12s %-14s %-16s %-10s\n", "flakes", "frame s", "instances MB", "B/instance",
@@ -38,10 +41,10 @@ int main() {
         Context ctx(in);
         // The first call also grows the 6 prototypes (cached afterwards, like an animation).
         { Output warm; g->run(ctx, p, warm); }
-        const auto t0 = std::chrono::steady_clock::now();
+        const auto t0 = Clock::now();
         Output out;
         g->run(ctx, p, out);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s = seconds_since(t0);
         const auto& inst = out.instances.at(0);
         const double bytes = double(inst.transforms.size() * 4 + inst.prototype_ids.size() * 4);
         double tri = 0, verts = 0;
@@ -50,9 +53,11 @@ int main() {
         const double flat = count * (12 * verts + 12 * tri) / out.prototypes.size();
         std::printf("%-9.0f %-10.3f %-12.1f %-14.1f %-16.1f %-10.0f\n", count, s, bytes / 1048576.0, bytes / count,
                     flat / 1048576.0, flat / bytes);
+        const std::string n = std::to_string(long(count)) + " flakes: ";
+        b.figure(n + "frame", s, "s");
+        b.figure(n + "bytes per instance", bytes / count, "B");
+        b.ratio(n + "flattened / instanced bytes", flat, bytes);
     }
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    std::printf("peak RSS %.1f MB\n", u.ru_maxrss / 1024.0);
+    b.figure("peak RSS", peak_rss_mb(), "MB");
     return 0;
 }

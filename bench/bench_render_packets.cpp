@@ -11,6 +11,7 @@
 // packets and singles agree (hit distances bit for bit on all 3.7 M rays).
 // Usage: bench_render_packets [--passes N]
 #include "bench_render_scene.h"
+#include "harness/harness.h"
 #include "render/camera/camera.h"
 #include "render/geometry/embree_scene.h"
 #include "render/lights/light.h"
@@ -25,6 +26,10 @@
 
 using namespace snowfx;
 using namespace snowfx::bench;
+
+SNOWFX_BENCHMARK("bench_render_packets", Kind::speed,
+                 "Packet potential of the coherent first bounce: camera and sun shadow rays as singles against 8/16-ray packets and streams.",
+                 {{"passes", "4", "jittered passes over the image per variant"}});
 
 namespace {
 
@@ -82,17 +87,13 @@ double best_of_3(F&& f) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    int passes = 4;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--passes" && i + 1 < argc) passes = std::atoi(argv[++i]);
-        else { std::cerr << "usage: bench_render_packets [--passes N]\n"; return 2; }
-    }
+int run(Run& opt) {
+    const int passes = int(opt.integer("passes"));
+    if (passes < 1) throw Error("option passes: expected >= 1");
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
     auto dragon = load_dragon();
-    if (!dragon) return 1;
+    if (!dragon) throw Error("the dragon did not load (see above)");
     Bench b;
     setup(b, dragon, kW, kH);
     sun_and_sky(b.scene);
@@ -153,6 +154,8 @@ int main(int argc, char** argv) {
     line("rtcIntersect8  4x2 coherent", t8, t1);
     line("rtcIntersect16 4x4 coherent", t16, t1);
     line("rtcIntersect1M 16x16 coherent", t1m, t1);
+    opt.figure("camera rays, rtcIntersect1", t1 / double(n) * 1e9, "ns/ray");
+    opt.ratio("camera rays, rtcIntersect16 4x4 speed-up", t1, t16);
     std::printf("  packet/single hit distance mismatches: %zu of %zu\n", mismatches, n);
 
     // Sun shadow rays from the first hits (misses: inactive lanes).
@@ -193,5 +196,6 @@ int main(int argc, char** argv) {
     std::printf("  %-34s %7.2f Mrays/s  %6.1f ns/ray\n", "rtcOccluded1", n_shadow / s1 / 1e6, s1 / n_shadow * 1e9);
     std::printf("  %-34s %7.2f Mrays/s  %6.1f ns/ray  x%.2f\n", "rtcOccluded16 4x4 coherent", n_shadow / s16 / 1e6,
                 s16 / n_shadow * 1e9, s1 / s16);
+    opt.ratio("sun shadow rays, rtcOccluded16 4x4 speed-up", s1, s16);
     return 0;
 }

@@ -11,7 +11,7 @@ PACKAGES=(
   libopencolorio-dev
   libopenvdb-dev libboost-iostreams-dev
   libglm-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev
   ccache
   python3 python3-numpy blender
   ffmpeg    # snowfx movie: frames -> H.264 video

@@ -5,6 +5,7 @@
 #include "render/integrator/integrator.h"
 #include "render/sampling/sampling.h"
 #include "render_fixture.h"
+#include "sun_sky_ground.h"
 
 #include <cstdio>
 
@@ -102,18 +103,13 @@ TEST(LightSelection, PowerSelectionIsUnbiasedAndLowersVariance) {
 TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
     for (const double elevation : {15.0, 28.0, 60.0}) {
         for (const float albedo : {0.2f, 0.8f}) {
-            TestScene t(4, 4);
-            t.scene.render.max_depth = 1;  // direct light (the sky found by BSDF sampling included)
-            t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(albedo)));
-            t.mesh(quad(2), "ground");
-            ParamSet& sun = t.light("sun");
-            sun.set("elevation", elevation);
-            sun.set("angular_diameter", 0.53);
-            sun.set("irradiance", 2.5);
-            const double L_sky = 0.36;
-            ParamSet& sky = t.light("sky");
-            sky.set("model", std::string("constant"));
-            sky.set("radiance", glm::dvec3(L_sky));
+            SunSkyGround g;
+            g.elevation_deg = elevation;
+            g.albedo = albedo;
+            g.sun_irradiance = 2.5;
+            g.sky_radiance = 0.36;
+            const double L_sky = g.sky_radiance;
+            TestScene t = sun_sky_ground(g);
             auto fs = render::build_frame_scene(t.scene, t.geometry);
             ASSERT_EQ(fs->lights.size(), 2u);
             const int n = 16384;
@@ -121,7 +117,7 @@ TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
             const float R = 0.5f * std::sqrt(32.0f);
             render::set_light_selection(*fs, {render::kPi * R * R * 2.5f, 4 * render::kPi * render::kPi * R * R * float(L_sky)});
             const Estimate phi = estimate(*fs, n);
-            const double L = albedo / M_PI * (2.5 * std::sin(elevation * M_PI / 180) + M_PI * L_sky);
+            const double L = sun_sky_ground_radiance(g);
             std::printf("sun %.0f° albedo %.1f: expected %.5f | irradiance-weighted %.5f ± %.5f, variance %.3g | "
                         "pbrt-v4 power %.5f ± %.5f, variance %.3g\n",
                         elevation, albedo, L, now.mean, now.se, now.variance, phi.mean, phi.se, phi.variance);

@@ -12,6 +12,7 @@
 #include "render/sampling/distribution.h"
 #include "render/sampling/sampling.h"
 #include "render_fixture.h"
+#include "sun_sky_ground.h"
 
 #include <algorithm>
 #include <cmath>
@@ -26,24 +27,16 @@ constexpr double kAlbedo = 0.5, kSky = 0.3;
 
 // Diffuse ground under the real sun's disc (0.53°) and a constant sky, direct
 // light only (an analytic answer): each sample chooses between the two.
-TestScene sun_and_sky(double sun_elevation_deg) {
-    TestScene t(4, 4);
-    t.scene.render.max_depth = 1;
-    t.material("ground", "diffuse").set("color", constant_texture(glm::dvec3(kAlbedo)));
-    t.mesh(quad(2), "ground");
-    ParamSet& sun = t.light("sun");
-    sun.set("elevation", sun_elevation_deg);
-    sun.set("angular_diameter", 0.53);
-    sun.set("irradiance", 1.0);
-    t.light("sky").set("radiance", glm::dvec3(kSky));
-    return t;
+SunSkyGround sun_and_sky_at(double sun_elevation_deg) {
+    SunSkyGround g;
+    g.elevation_deg = sun_elevation_deg;
+    g.albedo = kAlbedo;
+    g.sun_irradiance = 1.0;
+    g.sky_radiance = kSky;
+    return g;
 }
-
-// ρ/π (E_sun sin(elevation) + π L_sky): the sky's whole upper hemisphere is
-// seen, the sun's disc is wholly above the horizon.
-double expected_radiance(double sun_elevation_deg) {
-    return kAlbedo / M_PI * (std::sin(sun_elevation_deg * M_PI / 180) + M_PI * kSky);
-}
+TestScene sun_and_sky(double sun_elevation_deg) { return sun_sky_ground(sun_and_sky_at(sun_elevation_deg)); }
+double expected_radiance(double sun_elevation_deg) { return sun_sky_ground_radiance(sun_and_sky_at(sun_elevation_deg)); }
 
 struct Error {
     double mean, se;  // grand mean over the replicas, its standard error

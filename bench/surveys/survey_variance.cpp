@@ -1,11 +1,8 @@
 // How honest is the per-pixel variance every EXR carries, and how small a
 // change can `snowfx compare` detect with it?
 //
-//   bench_variance [--snowfx BIN] [--scene FILE] [--size WxH] [--spp N] [--seeds S]
-//                  [--ref-spp N] [-D path=value]... [--out DIR]
-//
 // Renders the scene (frame 1) with the given snowfx binary: a reference at
-// --ref-spp (seed 1000) and S test renders at --spp (seeds 1..S). Prints
+// ref_spp (seed 1000) and S test renders at spp (seeds 1..S). Prints
 //   - honesty: the variance the renders report / the variance the S seeds
 //     actually show, pooled over pixels and over the 4x4 grid's region means
 //     (1 = honest; > 1 conservative; < 1 overconfident);
@@ -13,8 +10,10 @@
 //     `compare` against the reference at alpha = 0.01 (default options);
 //   - power: per seed, the smallest brightness change of the bottom-left
 //     quarter (0.05 % steps) that `compare` detects; median and range.
-// --snowfx selects the binary, so an older build is measured the same way
-// (the baseline of a change); -D passes overrides (e.g. -D render/replicas=4).
+// snowfx= selects the binary, so an older build is measured the same way
+// (the baseline of a change); overrides= passes -D overrides (e.g.
+// overrides=render/replicas=4).
+#include "harness/harness.h"
 #include "stats/compare.h"
 #include "stats/exr_image.h"
 
@@ -23,20 +22,32 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
 using namespace snowfx::stats;
+using namespace snowfx::bench;
 namespace fs = std::filesystem;
+
+SNOWFX_BENCHMARK("survey_variance", Kind::survey,
+                 "Is the variance every EXR carries honest, and how small a change does `snowfx compare` detect with it?",
+                 {{"snowfx", "<bin>/snowfx", "the snowfx binary to measure"},
+                  {"scene", "<source>/scenes/default.json", "scene file"},
+                  {"size", "160x90", "image size, WxH"},
+                  {"spp", "16", "samples per pixel of the test renders"},
+                  {"seeds", "20", "test renders (seeds 1..S), >= 3"},
+                  {"ref_spp", "256", "samples per pixel of the reference (seed 1000)"},
+                  {"overrides", "", "scene overrides passed as -D, space-separated path=value"},
+                  {"out", "bench_variance_out", "folder of the renders (a render of the same command is reused)"}});
 
 namespace {
 
 struct Options {
-    std::string snowfx = SNOWFX_BIN;
-    std::string scene = std::string(SNOWFX_SOURCE_DIR) + "/scenes/default.json";
-    int width = 160, height = 90, spp = 16, seeds = 20, ref_spp = 256;
+    std::string snowfx, scene;
+    int width = 0, height = 0, spp = 0, seeds = 0, ref_spp = 0;
     std::vector<std::string> overrides;
-    std::string out = "bench_variance_out";
+    std::string out;
 };
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
@@ -78,26 +89,21 @@ EstimateImage brighter(EstimateImage img, double k) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(Run& b) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) { std::fprintf(stderr, "bench_variance: %s needs a value\n", a.c_str()); std::exit(2); }
-            return argv[++i];
-        };
-        if (a == "--snowfx") o.snowfx = next();
-        else if (a == "--scene") o.scene = next();
-        else if (a == "--size") { const std::string s = next(); std::sscanf(s.c_str(), "%dx%d", &o.width, &o.height); }
-        else if (a == "--spp") o.spp = std::atoi(next().c_str());
-        else if (a == "--seeds") o.seeds = std::atoi(next().c_str());
-        else if (a == "--ref-spp") o.ref_spp = std::atoi(next().c_str());
-        else if (a == "-D") o.overrides.push_back(next());
-        else if (a == "--out") o.out = next();
-        else { std::fprintf(stderr, "bench_variance: unknown option %s\n", a.c_str()); return 2; }
-    }
-    if (o.seeds < 3) { std::fprintf(stderr, "bench_variance: --seeds must be >= 3\n"); return 2; }
-    try {
+    o.snowfx = b.input(b.text("snowfx"), "build snowfx or pass snowfx=BIN");
+    o.scene = b.input(b.text("scene"), "pass scene=FILE");
+    if (std::sscanf(b.text("size").c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 4 || o.height < 4)
+        throw Error("option size: expected WxH of at least 4x4, got \"" + b.text("size") + "\"");
+    o.spp = int(b.integer("spp"));
+    o.seeds = int(b.integer("seeds"));
+    o.ref_spp = int(b.integer("ref_spp"));
+    if (o.spp < 1 || o.ref_spp < 1) throw Error("spp and ref_spp: expected >= 1");
+    if (o.seeds < 3) throw Error("option seeds: expected >= 3");
+    std::istringstream list(b.text("overrides"));
+    for (std::string d; list >> d;) o.overrides.push_back(d);
+    o.out = b.text("out");
+    {
         fs::create_directories(o.out);
         const EstimateImage ref = render(o, o.ref_spp, 1000);
         std::vector<EstimateImage> tests;
@@ -164,9 +170,10 @@ int main(int argc, char** argv) {
         std::printf("false positives at alpha 0.01: %d of %d unchanged renders\n", false_positives, S);
         std::printf("smallest detected brightening of the bottom-left quarter: median %.2f %%, range %.2f-%.2f %%\n",
                     100 * smallest[smallest.size() / 2], 100 * smallest.front(), 100 * smallest.back());
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench_variance: %s\n", e.what());
-        return 1;
+        b.figure("variance reported / actual, pixels", reported / actual, "x");
+        b.figure("variance reported / actual, 4x4 region means", reg_reported / reg_actual, "x");
+        b.figure("false positives at alpha 0.01", double(false_positives) / S, "of renders");
+        b.figure("smallest detected brightening, median", 100 * smallest[smallest.size() / 2], "%");
     }
     return 0;
 }
