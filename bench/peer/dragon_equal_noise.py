@@ -14,7 +14,8 @@ results in docs/peer-comparison.md).
    snow, bare bronze. OUT/regions.png shows them.
 4. Noise of one image in a region: the standard deviation over its pixels of
    (A - B) / sqrt(2), A and B the two seeds' luminance, relative to the
-   region's mean. Fitted as k / sqrt(spp) over the ladder.
+   region's mean. Fitted as k / sqrt(spp) over the ladder; the free log-log
+   slope is printed over the ladder and between consecutive rungs.
 5. Time per sample: the slope of a line fitted to each renderer's own render
    wall time against spp (snowfx: the EXR's render_seconds; Cycles: the
    render call's wall time, scene sync excluded by a warm-up render).
@@ -302,8 +303,9 @@ def main():
         print("  %-6s %s -> %.3f s + %.4f s/sample" % (who, " ".join("%d:%.2f" % p for p in zip(xs, ts)), c0, c1))
 
     print("\nRelative noise of one image per region (std of (A - B)/sqrt 2 over its pixels / mean):")
-    print("| region | pixels | renderer | mean | " + " | ".join("%d spp" % n for n in ladder) + " | slope | k |")
-    print("|---|---|---|---|" + "---|" * len(ladder) + "---|---|")
+    print("| region | pixels | renderer | mean | " + " | ".join("%d spp" % n for n in ladder) +
+          " | slope | slope per rung | k |")
+    print("|---|---|---|---|" + "---|" * len(ladder) + "---|---|---|")
     k = {}
     for name in REGIONS:
         sel = reg[name]
@@ -312,11 +314,16 @@ def main():
             mean = res[-1][0]
             logs = [math.log(r[1]) for r in res]
             _, slope = fit_line([math.log(n) for n in ladder], logs)
+            # Between consecutive rungs: a free fit over the ladder is pulled by
+            # its lowest rung (Cycles' 4-spp images are noisier than its rate
+            # above 16 spp predicts), these show where the rate differs.
+            rungs = " / ".join("%.2f" % ((logs[j + 1] - logs[j]) / math.log(ladder[j + 1] / ladder[j]))
+                               for j in range(len(ladder) - 1))
             # k / sqrt(spp) with the exponent held at -1/2 (the Monte Carlo rate).
             k[(name, who)] = math.exp(sum(l + 0.5 * math.log(n) for l, n in zip(logs, ladder)) / len(ladder))
             k[(name, who, "top")] = res[-1][1] * math.sqrt(ladder[-1])  # the top rung alone
-            print("| %s | %d | %s | %.4f | %s | %.2f | %.3f |" % (name, len(sel), who, mean,
-                  " | ".join("%.4f" % r[1] for r in res), slope, k[(name, who)]))
+            print("| %s | %d | %s | %.4f | %s | %.2f | %s | %.3f |" % (name, len(sel), who, mean,
+                  " | ".join("%.4f" % r[1] for r in res), slope, rungs, k[(name, who)]))
 
     print("\nTime to %.3g %% relative noise (s/sample x (k / e)^2; ratio = Cycles / snowfx):" % (100 * a.target))
     print("| region | snowfx s | Cycles s | ratio | ratio from %d spp alone |" % ladder[-1])

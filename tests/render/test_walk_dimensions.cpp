@@ -1,0 +1,68 @@
+// The snow's random walk draws a fixed number of the pixel sampler's
+// dimensions (the seed of its own stream), whatever its length: the
+// dimensions that follow it (the light sample and the exit lobe's sample at
+// the walk's exit) are then the same in every sample of a pixel, so they
+// stay stratified over the pixel's samples. A walk drawing the sampler per
+// step would shift them by its length and turn them into plain random
+// numbers (docs/peer-comparison.md, "Why the noise fell faster in Cycles at
+// low spp").
+#include "render/frame_scene.h"
+#include "render/integrator/integrator.h"
+#include "render_fixture.h"
+
+#include <set>
+
+using namespace snowfx;
+using namespace snowfx::test;
+
+namespace {
+
+// A snow ball of 20 mean free paths' radius (albedo 1: no walk is absorbed,
+// and short enough that none is capped) under a sky.
+TestScene snow_ball(double roughness) {
+    TestScene t(4, 4);
+    ParamSet& s = t.material("snow", "snow");
+    s.set("mode", std::string("coefficients"));
+    s.set("sigma_t", glm::dvec3(20));
+    s.set("albedo", glm::dvec3(1));
+    s.set("roughness", roughness);
+    s.set("sparkle", 0.0);
+    t.mesh(uv_sphere(1, 48), "snow");
+    t.light("sky");
+    return t;
+}
+
+}  // namespace
+
+// At max_depth 1 a path that walked ends at its walk's exit, where the next
+// bounce would draw its light sample: every walk, short or long, must leave
+// the sampler at the same dimension, from normal to grazing incidence and
+// for smooth and rough facets.
+TEST(WalkDimensions, ExitDimensionDoesNotDependOnTheWalksLength) {
+    for (double roughness : {0.1, 0.45, 0.9}) {
+        const TestScene t = snow_ball(roughness);
+        const auto fs = render::build_frame_scene(t.scene, t.geometry);
+        for (double offset : {0.0, 0.5, 0.9, 0.99}) {  // impact parameter: normal to grazing incidence
+            render::Ray ray;
+            ray.o = {float(offset), 3, 0.1f};
+            ray.d = {0, -1, 0};
+            std::set<uint32_t> dims;
+            uint64_t fewest = ~0ull, most = 0;
+            for (uint32_t i = 0; i < 256; ++i) {
+                render::Sampler s(1, 2, i, 7);
+                const render::PathResult r = render::trace_path(*fs, ray, s, 1);
+                // A walk casts a ray per step; a facet reflection casts at
+                // most three (camera, shadow, reflected): more is a walk.
+                if (r.rays <= 4) continue;
+                dims.insert(s.dimension());
+                fewest = std::min(fewest, r.rays);
+                most = std::max(most, r.rays);
+            }
+            const std::string where = "roughness " + std::to_string(roughness) + ", offset " + std::to_string(offset);
+            ASSERT_FALSE(dims.empty()) << where << ": no sample walked";
+            EXPECT_GT(most, 4 * fewest) << where << ": the walks' lengths hardly differ, the test shows nothing";
+            EXPECT_EQ(dims.size(), 1u) << where << ": walks of " << fewest << " to " << most
+                                       << " rays left the sampler at " << dims.size() << " different dimensions";
+        }
+    }
+}
