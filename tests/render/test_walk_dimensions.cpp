@@ -66,3 +66,60 @@ TEST(WalkDimensions, ExitDimensionDoesNotDependOnTheWalksLength) {
         }
     }
 }
+
+namespace {
+
+struct Spread {
+    double mean, rqmc, mc;  // grand mean; variance of an n-sample mean from R scramblings; sample variance / n
+};
+
+// R independent scramblings (seeds) of an n-sample estimate along one ray.
+Spread spread(const render::FrameScene& fs, const render::Ray& ray, int n, int replicas, int max_depth) {
+    double sm = 0, sm2 = 0, sv = 0;
+    for (int r = 0; r < replicas; ++r) {
+        double s1 = 0, s2 = 0;
+        for (int i = 0; i < n; ++i) {
+            render::Sampler s(0, 0, uint32_t(i), 1000 + uint64_t(r));
+            const glm::vec3 L = render::trace_path(fs, ray, s, max_depth).L;
+            const double v = 0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z;
+            s1 += v;
+            s2 += v * v;
+        }
+        const double m = s1 / n;
+        sm += m;
+        sm2 += m * m;
+        sv += (s2 / n - m * m) * n / (n - 1);
+    }
+    const double mean = sm / replicas;
+    return {mean, (sm2 / replicas - mean * mean) * replicas / (replicas - 1), sv / replicas / n};
+}
+
+}  // namespace
+
+// What that buys: the light sample at the exit of a walk under the sun and a
+// sky stays stratified over a pixel's samples, so the true error variance of
+// a 64-sample mean on thick snow is well below independent sampling's
+// (measured: 0.24 of it seen from above, 0.07 at 20 degrees; the ratio's
+// standard error over 200 scramblings is about 10 % of it). A walk that drew
+// one dimension per step from the pixel sampler left the exits' light
+// samples unstratified: 0.99 seen from above.
+TEST(WalkDimensions, ExitLightSampleStaysStratified) {
+    TestScene t(4, 4);
+    t.material("snow", "snow").set("sparkle", 0.0);  // the default preset, its facets smooth
+    t.mesh(uv_sphere(1, 64), "snow", glm::translate(glm::mat4(1), glm::vec3(0, -1, 0)));
+    ParamSet& sun = t.light("sun");
+    sun.set("elevation", 28.0);
+    sun.set("irradiance", 2.5);
+    t.light("sky").set("radiance", glm::dvec3(0.3, 0.37, 0.5));
+    const auto fs = render::build_frame_scene(t.scene, t.geometry);
+    for (bool grazing : {false, true}) {
+        render::Ray ray;
+        ray.d = grazing ? glm::normalize(glm::vec3(0, -0.34f, 0.94f)) : glm::vec3(0, -1, 0);
+        ray.o = glm::vec3(0.0f, 0.0f, 0.01f) - 3.0f * ray.d;
+        const Spread e = spread(*fs, ray, 64, 200, 8);
+        std::printf("%s: mean %.4f, relative error of a 64-sample mean %.4f (independent samples %.4f), ratio %.3f\n",
+                    grazing ? "20 degrees" : "from above", e.mean, std::sqrt(e.rqmc) / e.mean,
+                    std::sqrt(e.mc) / e.mean, e.rqmc / e.mc);
+        EXPECT_LT(e.rqmc, 0.45 * e.mc) << (grazing ? "20 degrees" : "from above") << ": the exit's light sample is not stratified";
+    }
+}
