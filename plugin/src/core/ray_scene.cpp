@@ -77,6 +77,29 @@ bool RayScene::occluded(const glm::vec3& o, const glm::vec3& d, float tnear, flo
     return ray.tfar < 0;  // Embree sets tfar = -inf on a hit
 }
 
+void RayScene::occluded_fan(const glm::vec3& o, const glm::vec3* dirs, const uint8_t* active, size_t n, float tnear,
+                            float tfar, uint8_t* blocked) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    for (size_t b = 0; b < n; b += 8) {
+        alignas(32) RTCRay8 ray;
+        alignas(32) int valid[8];
+        for (int k = 0; k < 8; ++k) {
+            const size_t i = b + k;
+            const bool on = i < n && active[i];
+            valid[k] = on ? -1 : 0;
+            const glm::vec3 d = on ? dirs[i] : glm::vec3(0, 1, 0);
+            ray.org_x[k] = o.x, ray.org_y[k] = o.y, ray.org_z[k] = o.z;
+            ray.dir_x[k] = d.x, ray.dir_y[k] = d.y, ray.dir_z[k] = d.z;
+            ray.tnear[k] = tnear, ray.tfar[k] = tfar, ray.time[k] = 0;
+            ray.mask[k] = 0xffffffffu, ray.id[k] = 0, ray.flags[k] = 0;
+        }
+        rtcOccluded8(valid, impl_->scene, &ctx, &ray);
+        for (int k = 0; k < 8 && b + k < n; ++k) blocked[b + k] = valid[k] && ray.tfar[k] < 0;  // tfar = -inf on a hit
+    }
+}
+
 RayHit RayScene::intersect(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);

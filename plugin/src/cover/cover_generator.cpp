@@ -47,7 +47,7 @@ void run_cover(const Context& ctx, const Params& p, Output& out) {
         // h0*cos(tilt) -> 0) are left out of the mesh: a layer that thin lies on
         // the host within ray offsets and z-fights; its mass is still reported.
         // The ground's cover runs on to a foot standing on it (meet_host).
-        OutMesh m = closed_cover_mesh(c, 1e-2 * s.depth, {}, /*meet_host=*/true);
+        OutMesh m = closed_cover_mesh(c, mesh_min_thickness(s), {}, /*meet_host=*/true);
         if (!m.indices.empty()) out.meshes.push_back(std::move(m));
     }
     add_coverage_stats(cov, s, out);

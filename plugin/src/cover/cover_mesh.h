@@ -19,6 +19,7 @@ namespace snowfx::plugin::cover {
 // (CoveredSurface::inside) is kept too, so the cover runs on into a foot
 // standing on it and meets the host (docs/cover.md "Snow against the host");
 // the cover route does so, the mold (whose level set is cut by the host) not.
+// compute_coverage marks `inside` for min_thickness = mesh_min_thickness(s).
 OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink = {},
                           bool meet_host = false);
 

@@ -22,6 +22,7 @@ Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSetti
 
     core::RayScene scene;
     build_occluder_scene(scene, cov.surfaces, meshes);
+    stage("bvh");
     compute_exposure(cov.surfaces, scene, s, scale, ctx);
     stage("occlusion");
     for (auto& c : cov.surfaces)
@@ -34,6 +35,8 @@ Coverage compute_coverage(const std::vector<InputMesh>& meshes, const CoverSetti
     stage("stability");
     apply_cohesion(cov.surfaces, s, cov.sample_spacing);
     stage("cohesion");
+    mark_inside(cov.surfaces, scene, s, scale);
+    stage("inside");
     double on_targets = 0;
     for (const auto& c : cov.surfaces) on_targets += surface_mass(c, c.thickness, s.density);
     cov.mass_landed_kg = settled.landed_kg;

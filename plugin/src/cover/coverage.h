@@ -27,7 +27,8 @@ struct CoveredSurface {
     std::vector<double> thickness;   // final slope-normal thickness (m)
     // 1 where the vertex lies inside a solid (straight up from it the first
     // surface is met from behind): a statue's foot stands on it. The mesh
-    // carries the snow beside the foot up to it (cover_mesh.h).
+    // carries the snow beside the foot up to it (cover_mesh.h). Known only
+    // where that mesh asks (mark_inside); 0 elsewhere.
     std::vector<uint8_t> inside;
     double landed_kg = 0;            // snow on this target that fell on another one first
 };
@@ -69,6 +70,14 @@ void build_occluder_scene(core::RayScene& scene, const std::vector<CoveredSurfac
 // Flux factor per vertex (writes `exposure`), by ray casting when s.occlusion.
 void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
                       double scene_scale, const Context* ctx);
+// Faces thinner than this are left out of the cover route's mesh
+// (cover_generator.cpp): 1 % of the flat-ground depth.
+inline double mesh_min_thickness(const CoverSettings& s) { return 1e-2 * s.depth; }
+// Writes `inside` (after the final thickness is known) where
+// closed_cover_mesh(c, mesh_min_thickness(s), {}, true) reads it: at vertices
+// without snow in a triangle with a covered vertex; 0 everywhere else.
+void mark_inside(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                 double scene_scale);
 // Wind drift: rescales `deposit`, conserving its mass exactly.
 void apply_wind(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
                 double scene_scale);

@@ -5,6 +5,9 @@
 // surface normal and the ray. Normalised by the same sum for a surface facing
 // the fall, so an open surface facing the fall gets exactly 1, a tilted one
 // cos(tilt) (flux-correct), a shaded one 0, with a soft penumbra in between.
+// The rays of one sample start at one point in a narrow cone: they are traced
+// as packets. Also here: which samples at the edge of the cover lie inside a
+// solid (mark_inside), one ray straight up each.
 #include "core/rng.h"
 #include "cover/coverage.h"
 
@@ -49,42 +52,73 @@ void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScen
     std::atomic<size_t> done{0};
     for (size_t si = 0; si < surfaces.size(); ++si) {
         CoveredSurface& c = surfaces[si];
-        c.inside.assign(c.positions.size(), 0);
         tbb::parallel_for(tbb::blocked_range<size_t>(0, c.positions.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
             if (ctx) ctx->check_cancel();
+            // One vertex's fan of cone rays, traced together (RayScene::occluded_fan).
+            std::vector<glm::vec3> dirs(rays);
+            std::vector<double> ct(rays), cn(rays);
+            std::vector<uint8_t> active(rays), blocked(rays);
             for (size_t v = r.begin(); v != r.end(); ++v) {
-                {
-                    // Inside a solid: the vertex faces the sky (an underside's own
-                    // solid is above it) and the first surface straight up is
-                    // seen from behind (a foot standing on it).
-                    if (glm::dot(glm::dvec3(c.normals[v]), axis) > 0) {
-                        const core::RayHit h = scene.intersect(c.positions[v] + glm::vec3(axis) * offset, glm::vec3(axis), 0.0f, 1e30f);
-                        c.inside[v] = h.hit && glm::dot(glm::dvec3(h.geometric_normal), axis) > 0;
-                    }
-                }
                 const glm::dvec3 n = c.support[v];  // the face the snow rests on
                 // (Computed under the mask too: the settling needs to know where the sky is open.)
                 if (glm::length(n) == 0) { c.exposure[v] = 0; continue; }
                 core::Rng rng(s.seed, core::kStreamOcclusion, (uint64_t(si) << 40) ^ v);
                 const double shift1 = rng.uniform_double(), shift2 = rng.uniform_double();
-                double open = 0, reached = 0;
-                const glm::vec3 origin = c.positions[v] + c.normals[v] * offset;
                 for (int k = 0; k < rays; ++k) {
-                    double u1 = std::fmod((k + 0.5) / rays + shift1, 1.0);
-                    double u2 = std::fmod(k * golden + shift2, 1.0);
-                    double ct = 1.0 - u1 * (1.0 - cos_spread), st = std::sqrt(std::max(0.0, 1 - ct * ct));
-                    double phi = 2 * M_PI * u2;
-                    glm::dvec3 d = st * std::cos(phi) * tu + st * std::sin(phi) * tv + ct * axis;
-                    open += ct;  // a surface facing the fall: cos to the axis
-                    double cn = glm::dot(n, d);
-                    if (cn <= 0) continue;
-                    if (s.occlusion && scene.occluded(origin, glm::vec3(d), 0.0f, 1e30f)) continue;
-                    reached += cn;
+                    // x mod 1 for x >= 0; x - floor(x) is exact there (what
+                    // std::fmod returns, at a fraction of the cost).
+                    const double x1 = (k + 0.5) / rays + shift1, x2 = k * golden + shift2;
+                    const double u1 = x1 - std::floor(x1), u2 = x2 - std::floor(x2);
+                    ct[k] = 1.0 - u1 * (1.0 - cos_spread);
+                    const double st = std::sqrt(std::max(0.0, 1 - ct[k] * ct[k]));
+                    const double phi = 2 * M_PI * u2;
+                    const glm::dvec3 d = st * std::cos(phi) * tu + st * std::sin(phi) * tv + ct[k] * axis;
+                    cn[k] = glm::dot(n, d);
+                    dirs[k] = glm::vec3(d);
+                    active[k] = cn[k] > 0;  // rays the support faces away from add nothing
+                    blocked[k] = 0;
+                }
+                if (s.occlusion)
+                    scene.occluded_fan(c.positions[v] + c.normals[v] * offset, dirs.data(), active.data(), size_t(rays), 0.0f,
+                                       1e30f, blocked.data());
+                double open = 0, reached = 0;
+                for (int k = 0; k < rays; ++k) {
+                    open += ct[k];  // a surface facing the fall: cos to the axis
+                    if (active[k] && !blocked[k]) reached += cn[k];
                 }
                 c.exposure[v] = float(reached / open);
             }
             size_t d = done.fetch_add(r.size()) + r.size();
             if (ctx) ctx->progress("cover: occlusion", double(d) / double(std::max<size_t>(total, 1)));
+        });
+    }
+}
+
+void mark_inside(std::vector<CoveredSurface>& surfaces, const core::RayScene& scene, const CoverSettings& s,
+                 double scene_scale) {
+    const glm::dvec3 axis = -s.fall_direction;
+    const float offset = float(1e-5 * scene_scale);
+    const double min_thickness = mesh_min_thickness(s);
+    for (CoveredSurface& c : surfaces) {
+        // Only closed_cover_mesh (meet_host) reads it, and only at a vertex
+        // without snow in a triangle with a covered vertex: those get the ray.
+        auto covered = [&](uint32_t v) { return c.thickness[v] > min_thickness; };
+        c.inside.assign(c.positions.size(), 0);
+        std::vector<uint8_t> asked(c.positions.size(), 0);
+        for (size_t f = 0; f + 2 < c.indices.size(); f += 3) {
+            const uint32_t* t = &c.indices[f];
+            if (!covered(t[0]) && !covered(t[1]) && !covered(t[2])) continue;
+            for (int k = 0; k < 3; ++k) asked[t[k]] |= !covered(t[k]);
+        }
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, c.positions.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t v = r.begin(); v != r.end(); ++v) {
+                // Inside a solid: the vertex faces the sky (an underside's own solid
+                // is above it) and the first surface straight up is seen from
+                // behind (a foot standing on it).
+                if (!asked[v] || !(glm::dot(glm::dvec3(c.normals[v]), axis) > 0)) continue;
+                const core::RayHit h = scene.intersect(c.positions[v] + glm::vec3(axis) * offset, glm::vec3(axis), 0.0f, 1e30f);
+                c.inside[v] = h.hit && glm::dot(glm::dvec3(h.geometric_normal), axis) > 0;
+            }
         });
     }
 }
