@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstring>
 #include <unordered_map>
 
 namespace snowfx::plugin::core {
@@ -31,26 +31,37 @@ std::vector<glm::vec3> vertex_normals(const std::vector<glm::vec3>& p, const std
 }
 
 void weld_exact(TriMesh& m) {
-    struct Key {
-        float x, y, z;
-        bool operator<(const Key& o) const {
-            if (x != o.x) return x < o.x;
-            if (y != o.y) return y < o.y;
-            return z < o.z;
-        }
+    // Equal positions (0 and -0 equal, as ==), first occurrence kept, in
+    // input order: an open-addressing hash table of kept vertex ids (a
+    // std::map cost the 437k-vertex dragon 0.5 s).
+    auto bits = [](float x) {
+        uint32_t u;
+        x = x == 0 ? 0.0f : x;
+        std::memcpy(&u, &x, sizeof u);
+        return uint64_t(u);
     };
-    std::map<Key, uint32_t> first;
+    auto hash = [&](const glm::vec3& q) {
+        uint64_t h = (bits(q.x) * 0x9E3779B97F4A7C15ull) ^ (bits(q.y) * 0xC2B2AE3D27D4EB4Full) ^ (bits(q.z) * 0x165667B19E3779F9ull);
+        return h ^ (h >> 29);
+    };
+    size_t cap = 16;
+    while (cap < 2 * m.positions.size()) cap *= 2;
+    constexpr uint32_t kEmpty = UINT32_MAX;
+    std::vector<uint32_t> table(cap, kEmpty);
     std::vector<uint32_t> remap(m.positions.size());
     std::vector<glm::vec3> pos;
+    pos.reserve(m.positions.size());
     std::vector<std::vector<float>> ch(m.channels.size());
     for (size_t i = 0; i < m.positions.size(); ++i) {
         const glm::vec3& q = m.positions[i];
-        auto [it, inserted] = first.emplace(Key{q.x, q.y, q.z}, static_cast<uint32_t>(pos.size()));
-        if (inserted) {
+        size_t slot = hash(q) & (cap - 1);
+        while (table[slot] != kEmpty && !(pos[table[slot]] == q)) slot = (slot + 1) & (cap - 1);
+        if (table[slot] == kEmpty) {
+            table[slot] = uint32_t(pos.size());
             pos.push_back(q);
             for (size_t c = 0; c < ch.size(); ++c) ch[c].push_back(m.channels[c][i]);
         }
-        remap[i] = it->second;
+        remap[i] = table[slot];
     }
     std::vector<uint32_t> ix;
     ix.reserve(m.indices.size());
@@ -98,9 +109,12 @@ int subdivide_to_edge_length(TriMesh& m, float max_edge, size_t max_vertices, co
             int64_t mids[3];
             int count = 0;
             for (int e = 0; e < 3; ++e) {
-                auto it = mid.find(edge_key(v[e], v[(e + 1) % 3]));
-                mids[e] = it == mid.end() ? int64_t(-1) : int64_t(it->second);
-                count += mids[e] >= 0;
+                // Only long edges were split: a short one needs no look-up.
+                const glm::vec3 d = m.positions[v[e]] - m.positions[v[(e + 1) % 3]];
+                mids[e] = -1;
+                if (glm::dot(d, d) <= max2) continue;
+                mids[e] = int64_t(mid.at(edge_key(v[e], v[(e + 1) % 3])));
+                count += 1;
             }
             auto tri = [&](uint32_t a, uint32_t b, uint32_t c) { out.insert(out.end(), {a, b, c}); };
             if (count == 0) {
