@@ -120,6 +120,23 @@ void mesh_defects(const cover::Coverage& cov, double depth, size_t& open, size_t
     }
 }
 
+// FNV-1a over the final thicknesses, exposures and the cover meshes as the
+// generator emits them (meet_host): equal hashes = the same snow, bit for bit.
+uint64_t cover_hash(const cover::Coverage& cov, double depth) {
+    uint64_t h = 1469598103934665603ull;
+    auto add = [&h](const void* p, size_t n) {
+        for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+    };
+    for (const auto& c : cov.surfaces) {
+        add(c.thickness.data(), c.thickness.size() * sizeof(double));
+        add(c.exposure.data(), c.exposure.size() * sizeof(float));
+        const OutMesh m = cover::closed_cover_mesh(c, 1e-2 * depth, {}, true);
+        add(m.positions.data(), m.positions.size() * sizeof(glm::vec3));
+        add(m.indices.data(), m.indices.size() * sizeof(uint32_t));
+    }
+    return h;
+}
+
 double peak_rss_mb() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
@@ -190,6 +207,7 @@ int run(const std::string& which) {
                     one_thread_s / total_s, peak_rss_mb(), cov.mass_deposited_kg, cov.mass_retained_kg, cov.mass_landed_kg,
                     cov.mass_left_kg, std::abs(err) / cov.mass_deposited_kg, blocked_sky_kg(cov, s.density), open, doubled, zero,
                     deepest, c.positions[at].x, c.positions[at].y, c.positions[at].z, deepest_thick, over5, steep, worst);
+        std::printf("    snow hash %016llx\n", (unsigned long long)cover_hash(cov, s.depth));
         std::printf("    stages (s):");
         for (const auto& [name, sec] : cov.stage_seconds) std::printf(" %s %.2f", name.c_str(), sec);
         std::printf("\n");
