@@ -152,12 +152,22 @@ TEST(Simulation, OneThreadAndTwoThreadsGiveIdenticalResults) {
 }
 
 TEST(Simulation, FrameComputedAloneEqualsFrameOfAFullRun) {
-    const SimulationSettings s = small_settings();
-    Simulation full(s, make_perlin_terrain(small_terrain(), 2), 2);
-    for (int frame = 1; frame <= 10; ++frame) full.advance_to(full.steps_for_frame(frame, 24.0));
-    Simulation alone(s, make_perlin_terrain(small_terrain(), 2), 2);
-    alone.advance_to(alone.steps_for_frame(10, 24.0));
-    expect_same(full, alone);
+    // Frame by frame, step by step or at once (each call returns settled; the
+    // next step must see the same lagged surface), without and with wind (a
+    // drift pass then falls on every frame boundary).
+    for (bool wind : {false, true}) {
+        SimulationSettings s = small_settings();
+        s.wind.enabled = wind;
+        Simulation full(s, make_perlin_terrain(small_terrain(), 2), 2);
+        for (int frame = 1; frame <= 10; ++frame) full.advance_to(full.steps_for_frame(frame, 24.0));
+        Simulation steps(s, make_perlin_terrain(small_terrain(), 2), 2);
+        while (steps.steps_done() < full.steps_done()) steps.step();
+        Simulation alone(s, make_perlin_terrain(small_terrain(), 2), 2);
+        alone.advance_to(alone.steps_for_frame(10, 24.0));
+        ASSERT_GT(alone.totals().deposits, 100) << "wind " << wind;
+        expect_same(full, alone);
+        expect_same(steps, alone);
+    }
 }
 
 TEST(Simulation, BadParametersNameTheParameter) {

@@ -29,12 +29,12 @@ void Heightfield::corners(double x, double z, size_t k[4], double w[4]) const {
     w[0] = (1 - tx) * (1 - tz); w[1] = tx * (1 - tz); w[2] = (1 - tx) * tz; w[3] = tx * tz;
 }
 
-float Heightfield::surface_at(float x, float z) const {
+float Heightfield::surface_at(float x, float z, const float* top) const {
     const float fx = std::clamp((x - float(x0_)) / float(dx_), 0.0f, float(nx_ - 1));
     const float fz = std::clamp((z - float(z0_)) / float(dx_), 0.0f, float(nz_ - 1));
     const int i = std::min(int(fx), nx_ - 2), j = std::min(int(fz), nz_ - 2);
     const float tx = fx - float(i), tz = fz - float(j);
-    const float* r0 = &top_[index(i, j)];
+    const float* r0 = top + index(i, j);
     const float* r1 = r0 + nx_;
     return (1 - tz) * ((1 - tx) * r0[0] + tx * r0[1]) + tz * ((1 - tx) * r1[0] + tx * r1[1]);
 }

@@ -46,7 +46,9 @@ public:
     double depth(size_t k) const { return double(snow_[k]) * kQuantum; }
     double surface(size_t k) const { return double(ground_[k]) + depth(k); }
     // Bilinear surface height (ground + snow) at a point, clamped to the grid.
-    float surface_at(float x, float z) const;
+    float surface_at(float x, float z) const { return surface_at(x, z, top_.data()); }
+    // The same over another copy of top() on this grid (an earlier surface).
+    float surface_at(float x, float z, const float* top) const;
     // Fraction of "white" at a node: hits / hits_to_white, capped at 1.
     float whiteness(size_t k, double hits_to_white) const;
 

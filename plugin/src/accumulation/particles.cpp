@@ -24,9 +24,9 @@ struct Ceiling {
     int tx = 0, tz = 0;
     std::vector<float> max;
     float min_top = 0;
-    explicit Ceiling(const Heightfield& f) : tx((f.nx() - 2) / kTile + 1), tz((f.nz() - 2) / kTile + 1) {
+    Ceiling(const Heightfield& f, const std::vector<float>& top)
+        : tx((f.nx() - 2) / kTile + 1), tz((f.nz() - 2) / kTile + 1) {
         max.assign(size_t(tx) * size_t(tz), -std::numeric_limits<float>::infinity());
-        const std::vector<float>& top = f.top();
         std::vector<float> row_min(size_t(tz), std::numeric_limits<float>::infinity());
         tbb::parallel_for(tbb::blocked_range<int>(0, tz), [&](const tbb::blocked_range<int>& r) {
             for (int b = r.begin(); b != r.end(); ++b) {
@@ -93,7 +93,7 @@ void ParticleSystem::spawn(size_t i, uint64_t step, const WindField& wind) {
 }
 
 StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& wind, Heightfield& field,
-                                  int64_t* queue) {
+                                  int64_t* queue, const std::vector<float>* surface) {
     const ParticleSettings& s = settings_;
     const float t = float(double(step) * dt);
     const float tau = float(s.terminal_speed / kGravity);
@@ -101,7 +101,8 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
     const float jitter = float(s.flurry) * std::sqrt(std::max(0.0f, 1.0f - decay * decay));
     const float max_sub_len = float(0.5 * field.dx());
     const float eps = float(s.epsilon);
-    const Ceiling ceiling(field);
+    const float* top = surface ? surface->data() : field.top().data();
+    const Ceiling ceiling(field, surface ? *surface : field.top());
     // The air of this step on a lattice over the grid and the emitter.
     const glm::dvec3 elo = s.emitter.lo(), ehi = s.emitter.hi();
     const WindLattice air(wind, t,
@@ -144,14 +145,14 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
         const int subs = std::clamp(int(std::ceil(glm::length(disp) / max_sub_len)), 1, s.max_substeps);
         const float inf = std::numeric_limits<float>::infinity();
         glm::vec3 p0 = p;
-        float f0 = field.contains(p0.x, p0.z) ? p0.y - field.surface_at(p0.x, p0.z) - eps : inf;
+        float f0 = field.contains(p0.x, p0.z) ? p0.y - field.surface_at(p0.x, p0.z, top) - eps : inf;
         for (int k = 1; k <= subs; ++k) {
             const glm::vec3 p1 = p + disp * (float(k) / float(subs));
             if (!field.contains(p1.x, p1.z)) {
                 // Outside the grid and below the border's surface (clamped
                 // lookup): it would have landed on ground beyond the grid,
                 // so it must not blow in at the border and pile up there.
-                if (p1.y < floor_y || p1.y < field.surface_at(p1.x, p1.z)) {
+                if (p1.y < floor_y || p1.y < field.surface_at(p1.x, p1.z, top)) {
                     pool_.alive[i] = 0;
                     ++c.lost;
                     c.lost_quanta += carried(i, dt);
@@ -160,7 +161,7 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
                 p0 = p1; f0 = inf;
                 continue;
             }
-            const float f1 = p1.y - field.surface_at(p1.x, p1.z) - eps;
+            const float f1 = p1.y - field.surface_at(p1.x, p1.z, top) - eps;
             if (f1 <= 0.0f) {
                 if (f0 == inf) {  // came in from outside the grid below the surface: see above
                     pool_.alive[i] = 0;

@@ -71,8 +71,12 @@ public:
     // Advances every particle by dt (the step starts at time step*dt) and
     // deposits the snow of those that reached the surface: onto the field, or
     // into `queue` (one entry per node) when given, for the caller to settle.
+    // `surface`, when given with a queue, is the surface the particles collide
+    // with (a copy of the field's top(), e.g. an earlier one): then the step
+    // reads nothing of the field but its grid and writes only its hits() and
+    // the queue, so the caller may change the field's snow and top() meanwhile.
     StepCounters step(uint64_t step, double dt, const WindField& wind, Heightfield& field,
-                      int64_t* queue = nullptr);
+                      int64_t* queue = nullptr, const std::vector<float>* surface = nullptr);
     const ParticlePool& pool() const { return pool_; }
     ParticlePool& pool() { return pool_; }
     const ParticleSettings& settings() const { return settings_; }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace snowfx::accumulation {
 namespace {
@@ -116,6 +117,12 @@ void ReposeSolver::queue(const Heightfield& f, size_t k, int64_t quanta) {
 int64_t* ReposeSolver::queue_data(const Heightfield& f) {
     resize(f);
     return pending_.data();
+}
+
+void ReposeSolver::swap_queue(const Heightfield& f, std::vector<int64_t>& other) {
+    resize(f);
+    if (other.size() != pending_.size()) throw std::logic_error("repose: a queue of another size");
+    pending_.swap(other);
 }
 
 // One grain of `g` quanta lands on node k and rolls: each node it reaches

@@ -60,6 +60,9 @@ public:
     void queue(const Heightfield& field, size_t k, int64_t quanta);
     // The queue as a raw array (one entry per node), for bulk deposits.
     int64_t* queue_data(const Heightfield& field);
+    // Exchanges the queue with `other` (one entry per node): new snow can be
+    // gathered in one while place() settles the other.
+    void swap_queue(const Heightfield& field, std::vector<int64_t>& other);
     // Settles the queued snow on a stable surface; refreshes top() where the
     // snow changed. Returns the quanta that left the grid (open border).
     int64_t place(Heightfield& field, const ReposeSettings& settings);

@@ -2,6 +2,8 @@
 
 #include "abi/generator.h"
 
+#include <tbb/task_group.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -126,20 +128,55 @@ Simulation::Simulation(const SimulationSettings& settings, Heightfield ground, u
     settings_.drift.wind_x = d.x;
     settings_.drift.wind_z = d.y;
     // The starting snow (normally none) obeys the rule from the start.
-    if (settings_.stabilisation) totals_.outflow_quanta += repose_.stabilise(field_, settings_.repose);
+    if (settings_.stabilisation) {
+        totals_.outflow_quanta += repose_.stabilise(field_, settings_.repose);
+        surface_ = field_.top();
+        inbox_.assign(field_.size(), 0);
+    }
 }
 
 void Simulation::stabilise() {
+    settle();
     if (wind_.enabled())
         for (int k = 0; k < settings_.drift_sweeps && settings_.drift.rate > 0; ++k) drift_.sweep(field_, settings_.drift);
     totals_.outflow_quanta += repose_.stabilise(field_, settings_.repose);
 }
 
-void Simulation::step() {
-    const bool stable = settings_.stabilisation;
-    const StepCounters c =
-        particles_.step(steps_, dt(), wind_, field_, stable ? repose_.queue_data(field_) : nullptr);
-    if (stable) totals_.outflow_quanta += repose_.place(field_, settings_.repose);
+void Simulation::settle_now() {
+    totals_.outflow_quanta += repose_.place(field_, settings_.repose);
+    settled_ = true;
+    if (drift_due_) stabilise();
+}
+
+void Simulation::settle() {
+    if (settled_) return;
+    surface_ = field_.top();  // the surface the next step's particles see
+    settle_now();
+}
+
+void Simulation::move_particles() {
+    StepCounters c;
+    if (!settings_.stabilisation) {
+        c = particles_.step(steps_, dt(), wind_, field_);
+    } else {
+        if (settled_) {
+            c = particles_.step(steps_, dt(), wind_, field_, inbox_.data(), &surface_);
+        } else {
+            surface_ = field_.top();
+            tbb::task_group settling;
+            settling.run([&] { settle_now(); });
+            try {
+                c = particles_.step(steps_, dt(), wind_, field_, inbox_.data(), &surface_);
+            } catch (...) {
+                settling.wait();
+                throw;
+            }
+            settling.wait();
+        }
+        repose_.swap_queue(field_, inbox_);  // inbox_ gets the empty queue back
+        settled_ = false;
+        drift_due_ = wind_.enabled() && (steps_ + 1) % uint64_t(settings_.drift_every) == 0;
+    }
     totals_.births += c.births;
     totals_.deposits += c.deposits;
     totals_.expired += c.expired;
@@ -147,14 +184,19 @@ void Simulation::step() {
     totals_.deposited_quanta += c.deposited_quanta;
     totals_.lost_quanta += c.lost_quanta;
     ++steps_;
-    if (stable && wind_.enabled() && steps_ % uint64_t(settings_.drift_every) == 0) stabilise();
 }
 
 void Simulation::advance_to(uint64_t target, const std::function<void(uint64_t)>& poll) {
-    while (steps_ < target) {
-        step();
-        if (poll) poll(steps_);
+    try {
+        while (steps_ < target) {
+            move_particles();
+            if (poll) poll(steps_);
+        }
+    } catch (...) {
+        settle();  // leave a whole state behind
+        throw;
     }
+    settle();
 }
 
 }  // namespace snowfx::accumulation

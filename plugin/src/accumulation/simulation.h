@@ -4,6 +4,15 @@
 // steps, and with wind a drift pass every few steps (followed by an exact
 // repose pass). Fixed time step, simulated forward from step 0, so frame N
 // (time N / fps) is the same whichever frames were computed before.
+//
+// With stabilisation on, the particles of a step collide with the surface as
+// it was before the previous step's deposits were settled (one step, dt,
+// earlier; the first two steps see the starting surface). So settling step
+// n's deposits (serial, see repose.h) runs beside step n + 1's particles
+// (parallel): it only changes the snow the particles do not read. The lag is
+// a fixed rule, not a race, so the result is the same on any thread count and
+// whether the frames are computed one by one or at once; step() and
+// advance_to() return with everything settled.
 #pragma once
 
 #include "accumulation/drift.h"
@@ -16,6 +25,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <vector>
 
 namespace snowfx::accumulation {
 
@@ -76,9 +86,10 @@ public:
     uint64_t steps_for_frame(int frame, double fps) const {
         return uint64_t(std::llround(double(frame) / (fps * settings_.time_step)));
     }
-    void step();
+    void step() { advance_to(steps_ + 1); }
     // Steps until steps_done() == target (must not be behind); `poll` runs
-    // between steps (cancellation, progress).
+    // between steps (cancellation, progress; the field may be mid-settling
+    // then, so poll must not read it).
     void advance_to(uint64_t target, const std::function<void(uint64_t)>& poll = {});
     // One stabilisation pass: wind drift (when the wind is on), then an exact
     // repose pass; step() runs it every `drift_every` steps when the wind is on.
@@ -92,6 +103,9 @@ public:
     double quanta_volume(int64_t quanta) const { return double(quanta) * Heightfield::kQuantum * field_.cell_area(); }
 
 private:
+    void move_particles();  // one step's particles (settling the previous step's deposits meanwhile)
+    void settle();          // settles the last step's deposits (and its drift pass when due)
+    void settle_now();
     SimulationSettings settings_;
     uint64_t seed_;
     Heightfield field_;
@@ -101,6 +115,10 @@ private:
     DriftSolver drift_;
     uint64_t steps_ = 0;
     SimulationTotals totals_;
+    std::vector<float> surface_;  // what the next step's particles collide with
+    std::vector<int64_t> inbox_;  // the deposits of the step in flight
+    bool settled_ = true;         // false: the last step's deposits wait in repose_'s queue
+    bool drift_due_ = false;      // and a drift pass follows them
 };
 
 // The particle settings a simulation derives from its settings and ground
