@@ -18,8 +18,9 @@
 // aged by the fall they are placed along.
 //
 // Determinism: particle i's random numbers at step s depend on (seed, i, s)
-// only; collisions read the surface as it was at the start of the step and
-// deposits are integer atomic adds applied after all particles moved.
+// only; collisions read the surface as it was at the start of the step (or
+// a copy the caller gives) and deposits are integer atomic adds applied
+// after all particles moved.
 #pragma once
 
 #include "accumulation/emitter.h"
