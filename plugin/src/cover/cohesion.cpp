@@ -30,6 +30,11 @@
 //    faces up than its neighbours), mapped to about uniform on [0, 1], picks
 //    the covered part, with soft edges; one scale factor per surface keeps
 //    the mass exact.
+// 3. No flecks on steep faces. A piece of the visible snow smaller than the
+//    depth across is not a patch: one made of the film's patches goes to
+//    the other patches; any other on host that is steeper than the repose
+//    angle at the depth scale (no ledge of that size holds it) goes to the
+//    rest of the surface's snow. Both conserve the mass.
 #include "core/noise.h"
 #include "core/rng.h"
 #include "cover/coverage.h"
@@ -78,6 +83,38 @@ void restore_mass(const CoveredSurface& c, std::vector<double>& t, const std::ve
     parallel_rows(t.size(), [&](size_t v) { if (scaled[v]) t[v] *= k; });
 }
 
+// Solves (D - C) x = rhs by conjugate gradients, Jacobi preconditioned, from
+// the given x: D = diag, C the per-edge couplings of the rows `in` marks (the
+// other rows are diagonal). Three passes over the vertices per iteration
+// (products fused into the sums, which use fixed blocks: the same result on
+// any thread count).
+void solve_spd(const SurfaceGraph& g, const std::vector<uint8_t>& in, const std::vector<double>& diag,
+               const std::vector<float>& coupling, const std::vector<double>& rhs, std::vector<double>& x) {
+    const size_t n = x.size();
+    auto apply_row = [&](const std::vector<double>& y, size_t v) {
+        double s = diag[v] * y[v];
+        if (in[v])
+            for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * y[g.nb[k]];
+        return s;
+    };
+    std::vector<double> r(n), z(n), p(n), q(n);
+    parallel_rows(n, [&](size_t v) { r[v] = rhs[v] - apply_row(x, v), z[v] = r[v] / diag[v], p[v] = z[v]; });
+    double rz = block_sum(n, [&](size_t v) { return r[v] * z[v]; });
+    const double b2 = block_sum(n, [&](size_t v) { return rhs[v] * rhs[v] / diag[v]; });
+    for (int it = 0; it < 1000 && rz > 1e-16 * b2; ++it) {
+        const double pq = block_sum(n, [&](size_t v) { return p[v] * (q[v] = apply_row(p, v)); });
+        if (!(pq > 0)) break;
+        const double alpha = rz / pq;
+        const double rz2 = block_sum(n, [&](size_t v) {
+            x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = r[v] / diag[v];
+            return r[v] * z[v];
+        });
+        const double beta = rz2 / rz;
+        rz = rz2;
+        parallel_rows(n, [&](size_t v) { p[v] = z[v] + beta * p[v]; });
+    }
+}
+
 void smooth_top(CoveredSurface& c, const SurfaceGraph& g, double length) {
     const size_t n = c.positions.size();
     // Where snow can rest and take part.
@@ -121,31 +158,8 @@ void smooth_top(CoveredSurface& c, const SurfaceGraph& g, double length) {
         }
         diag[v] = d, rhs[v] = r;
     });
-    // Conjugate gradients, Jacobi preconditioned, from the unsmoothed layer;
-    // three passes over the vertices per iteration (products fused into the
-    // sums, which use fixed blocks: the same result on any thread count).
-    auto apply_row = [&](const std::vector<double>& x, size_t v) {
-        double s = diag[v] * x[v];
-        if (in[v])
-            for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * x[g.nb[k]];
-        return s;
-    };
-    std::vector<double> x = c.thickness, r(n), z(n), p(n), q(n);
-    parallel_rows(n, [&](size_t v) { r[v] = rhs[v] - apply_row(x, v), z[v] = r[v] / diag[v], p[v] = z[v]; });
-    double rz = block_sum(n, [&](size_t v) { return r[v] * z[v]; });
-    const double b2 = block_sum(n, [&](size_t v) { return rhs[v] * rhs[v] / diag[v]; });
-    for (int it = 0; it < 1000 && rz > 1e-16 * b2; ++it) {
-        const double pq = block_sum(n, [&](size_t v) { return p[v] * (q[v] = apply_row(p, v)); });
-        if (!(pq > 0)) break;
-        const double alpha = rz / pq;
-        const double rz2 = block_sum(n, [&](size_t v) {
-            x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = r[v] / diag[v];
-            return r[v] * z[v];
-        });
-        const double beta = rz2 / rz;
-        rz = rz2;
-        parallel_rows(n, [&](size_t v) { p[v] = z[v] + beta * p[v]; });
-    }
+    std::vector<double> x = c.thickness;
+    solve_spd(g, in, diag, coupling, rhs, x);
     const double before = block_sum(n, [&](size_t v) { return in[v] ? c.thickness[v] * c.area[v] : 0.0; });
     parallel_rows(n, [&](size_t v) { if (in[v]) c.thickness[v] = std::max(0.0, x[v]); });
     // Outside the domain nothing changed; inside, the mass it had.
@@ -153,7 +167,86 @@ void smooth_top(CoveredSurface& c, const SurfaceGraph& g, double length) {
     restore_mass(c, c.thickness, in, before + outside);
 }
 
-void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double scale, uint64_t seed) {
+// The pieces of the visible snow: sets of the triangles whose three vertices
+// are thicker than `visible` (the ones the mesh keeps), joined where they
+// touch, at an edge or at a corner (the mesh splits a shared corner, but two
+// triangles meeting there are not isolated from each other).
+struct Pieces {
+    static constexpr uint32_t kNone = UINT32_MAX;
+    std::vector<uint32_t> of_face;  // per triangle: its piece (the lowest triangle id in it), kNone if not shown
+    std::vector<double> area;       // per piece id (indexed like of_face): m^2
+};
+
+Pieces find_pieces(const CoveredSurface& c, const std::vector<double>& t, double visible) {
+    const size_t nf = c.indices.size() / 3;
+    auto shown = [&](size_t f) {
+        return t[c.indices[3 * f]] > visible && t[c.indices[3 * f + 1]] > visible && t[c.indices[3 * f + 2]] > visible;
+    };
+    std::vector<uint32_t> parent(nf);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    std::vector<uint32_t> first(c.positions.size(), Pieces::kNone);  // per vertex: a shown triangle on it
+    for (size_t f = 0; f < nf; ++f) {
+        if (!shown(f)) continue;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t& h = first[c.indices[3 * f + k]];
+            if (h == Pieces::kNone) { h = uint32_t(f); continue; }
+            const uint32_t x = find(uint32_t(f)), y = find(h);
+            if (x != y) parent[std::max(x, y)] = std::min(x, y);
+        }
+    }
+    Pieces p;
+    p.of_face.assign(nf, Pieces::kNone);
+    p.area.assign(nf, 0.0);
+    for (size_t f = 0; f < nf; ++f) {
+        if (!shown(f)) continue;
+        const uint32_t* i = &c.indices[3 * f];
+        const glm::dvec3 p0 = c.positions[i[0]], p1 = c.positions[i[1]], p2 = c.positions[i[2]];
+        p.of_face[f] = find(uint32_t(f));
+        p.area[p.of_face[f]] += 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0));
+    }
+    return p;
+}
+
+// A piece's area against a bound: below it by more than rounding (a piece
+// of exactly the bound's area, common on a regular grid, must not go one way
+// in a scene and the other in the same scene scaled).
+bool smaller(double area, double bound) { return area < bound * (1 - 1e-6); }
+
+// Marks in `drop` the vertices of the pieces `gone` marks (per piece id).
+void mark_dropped(const CoveredSurface& c, const Pieces& p, const std::vector<uint8_t>& gone, std::vector<uint8_t>& drop) {
+    for (size_t f = 0; f < p.of_face.size(); ++f)
+        if (p.of_face[f] != Pieces::kNone && gone[p.of_face[f]])
+            for (int k = 0; k < 3; ++k) drop[c.indices[3 * f + k]] = 1;
+}
+
+// Marks in `drop` the vertices of the pieces smaller than `min_area` made of
+// thin vertices only (a piece that reaches thicker snow is part of it);
+// returns whether any was found.
+bool find_small_pieces(const CoveredSurface& c, const std::vector<uint8_t>& thin,
+                       const std::vector<double>& t, double visible, double min_area, std::vector<uint8_t>& drop) {
+    const Pieces p = find_pieces(c, t, visible);
+    std::vector<uint8_t> all_thin(p.of_face.size(), 1), gone(p.of_face.size(), 0);
+    for (size_t f = 0; f < p.of_face.size(); ++f)
+        if (p.of_face[f] != Pieces::kNone)
+            for (int k = 0; k < 3; ++k)
+                if (!thin[c.indices[3 * f + k]]) all_thin[p.of_face[f]] = 0;
+    bool any = false;
+    for (size_t r = 0; r < gone.size(); ++r)
+        if (p.area[r] > 0 && smaller(p.area[r], min_area) && all_thin[r]) gone[r] = 1, any = true;
+    if (any) mark_dropped(c, p, gone, drop);
+    return any;
+}
+
+// `tp`: the patch thickness; `depth`: the scale of the patches (the snow's
+// depth, or three spacings where the mesh cannot resolve that); a piece
+// smaller than `min_area` is not a patch; `visible`: the thinnest layer the
+// mesh shows.
+void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double depth, double min_area, double visible,
+                    uint64_t seed) {
     const size_t n = c.positions.size();
     std::vector<uint8_t> thin(n);
     parallel_rows(n, [&](size_t v) { thin[v] = c.thickness[v] > 0 && c.thickness[v] < tp && c.area[v] > 0; });
@@ -163,6 +256,8 @@ void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double 
     if (ids.empty()) return;
     // Score: coherent noise, plus how much more the vertex faces up than its
     // neighbours (snow lodges on small ledges), ranked to a uniform [0, 1].
+    // On a scan this varies at the scan's scale; the pieces it leaves smaller
+    // than the depth are removed below.
     const uint64_t nseed = core::mix64(seed ^ 0x7061746368ull);
     std::vector<float> score(ids.size());
     parallel_rows(ids.size(), [&](size_t i) {
@@ -170,7 +265,7 @@ void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double 
         double up = 0, wsum = 0;
         for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) up += c.support[g.nb[k]].y, wsum += 1;
         const double ledge = wsum > 0 ? c.support[v].y - up / wsum : 0.0;
-        score[i] = float(0.5 * core::fbm(c.positions[v] / float(scale), nseed, 3) + 4.0 * ledge);
+        score[i] = float(0.5 * core::fbm(c.positions[v] / float(depth), nseed, 3) + 4.0 * ledge);
     });
     // To about uniform on [0, 1] through the normal distribution of the same
     // spread (a continuous map: a tiny change of the input is a tiny change of
@@ -187,10 +282,92 @@ void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double 
         const double f = c.thickness[v] / tp, x = std::clamp((rank[i] - (1 - f)) / 0.1 + 0.5, 0.0, 1.0);
         t[v] = tp * x * x * (3 - 2 * x);
     });
-    const double after = block_sum(ids.size(), [&](size_t i) { return t[ids[i]] * c.area[ids[i]]; });
-    if (!(after > 0)) return;  // too little to make one patch: the film stays
-    const double k = before / after;
-    for (uint32_t v : ids) c.thickness[v] = t[v] * k;
+    // A piece smaller than the depth across is not a patch: its mass goes to
+    // the others (the scale factor below). Scaling can lift a patch's fringe
+    // over `visible`, so the pieces are looked for again after it.
+    auto scale_to = [&](std::vector<double>& u) {
+        const double after = block_sum(ids.size(), [&](size_t i) { return u[ids[i]] * c.area[ids[i]]; });
+        if (!(after > 0)) return false;
+        const double k = before / after;
+        for (uint32_t v : ids) u[v] *= k;
+        return true;
+    };
+    std::vector<uint8_t> drop(n, 0);
+    for (int pass = 0; pass < 4; ++pass) {
+        std::vector<double> u = t;
+        if (!scale_to(u)) return;  // too little to make one patch: the film stays
+        std::fill(drop.begin(), drop.end(), 0);
+        if (!find_small_pieces(c, thin, u, visible, min_area, drop)) break;
+        std::vector<double> kept = t;
+        for (uint32_t v : ids)
+            if (drop[v]) kept[v] = 0;
+        if (!scale_to(kept)) break;  // every piece small: keep them rather than the film
+        t = std::move(kept);
+    }
+    if (!scale_to(t)) return;
+    for (uint32_t v : ids) c.thickness[v] = t[v];
+}
+
+// A visible piece smaller than the depth across (area < depth^2) that no
+// ledge of the depth's scale holds: where the host within `reach` of its
+// middle, seen as the layer sees it (the area-weighted support of the
+// vertices there facing within 60 degrees of the piece's), is steeper than
+// the repose angle. Such a fleck (settled snow on one scan facet facing up,
+// a patch's cut-off fringe) is not something snow makes on a steep face: its
+// mass goes to the rest of the surface's snow, in proportion (mass exact).
+void shed_flecks(CoveredSurface& c, const SurfaceGraph& g, double depth, double reach, double cos_repose, double visible) {
+    const size_t n = c.positions.size(), nf = c.indices.size() / 3;
+    const Pieces p = find_pieces(c, c.thickness, visible);
+    // Each small piece's vertices and its area-weighted middle.
+    std::vector<std::vector<uint32_t>> verts(nf);
+    std::vector<glm::dvec3> mid(nf, glm::dvec3(0));
+    for (size_t f = 0; f < nf; ++f) {
+        const uint32_t r = p.of_face[f];
+        if (r == Pieces::kNone || !smaller(p.area[r], depth * depth)) continue;
+        const uint32_t* i = &c.indices[3 * f];
+        const glm::dvec3 p0 = c.positions[i[0]], p1 = c.positions[i[1]], p2 = c.positions[i[2]];
+        mid[r] += 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0)) * (p0 + p1 + p2) / 3.0;
+        verts[r].insert(verts[r].end(), i, i + 3);
+    }
+    std::vector<uint8_t> gone(nf, 0);
+    std::vector<uint32_t> seen(n, Pieces::kNone);
+    bool any = false;
+    for (uint32_t r = 0; r < nf; ++r) {
+        if (verts[r].empty()) continue;
+        const glm::dvec3 centre = mid[r] / p.area[r];
+        glm::dvec3 own(0);
+        for (uint32_t v : verts[r]) own += c.area[v] * glm::dvec3(c.support[v]);
+        if (!(glm::length(own) > 0)) continue;
+        own = glm::normalize(own);
+        // The host round it, over the surface (not through the air: a fin's far side is not its host).
+        glm::dvec3 sum(0);
+        std::vector<uint32_t> queue;
+        for (uint32_t v : verts[r])
+            if (seen[v] != r) seen[v] = r, queue.push_back(v);
+        for (size_t q = 0; q < queue.size(); ++q) {
+            const uint32_t v = queue[q];
+            sum += c.area[v] * glm::dvec3(c.support[v]);
+            for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+                const uint32_t w = g.nb[k];
+                if (seen[w] == r || glm::length(glm::dvec3(c.positions[w]) - centre) > reach ||
+                    glm::dot(glm::dvec3(c.support[w]), own) < 0.5)
+                    continue;
+                seen[w] = r, queue.push_back(w);
+            }
+        }
+        const double len = glm::length(sum);
+        if (len > 0 && sum.y / len < cos_repose) gone[r] = 1, any = true;
+    }
+    if (!any) return;
+    std::vector<uint8_t> drop(n, 0);
+    mark_dropped(c, p, gone, drop);
+    const double before = block_sum(n, [&](size_t v) { return c.thickness[v] * c.area[v]; });
+    std::vector<uint8_t> rest(n);
+    for (size_t v = 0; v < n; ++v) {
+        if (drop[v]) c.thickness[v] = 0;
+        rest[v] = c.thickness[v] > 0;
+    }
+    restore_mass(c, c.thickness, rest, before);
 }
 
 }  // namespace
@@ -204,7 +381,10 @@ void apply_cohesion(std::vector<CoveredSurface>& surfaces, const CoverSettings& 
         if (c.positions.empty()) continue;
         const SurfaceGraph g = build_graph(c);
         if (length > 0) smooth_top(c, g, length);
-        if (tp > 0) gather_patches(c, g, tp, std::max(s.depth, 3 * spacing), core::hash_combine(s.seed, si));
+        const double scale = std::max(s.depth, 3 * spacing);
+        // Flecks are judged by the depth itself (a fleck is smaller than the depth across).
+        if (tp > 0) gather_patches(c, g, tp, scale, s.depth * s.depth, mesh_min_thickness(s), core::hash_combine(s.seed, si));
+        shed_flecks(c, g, s.depth, 0.75 * s.depth, std::cos(glm::radians(s.repose_deg)), mesh_min_thickness(s));
     }
 }
 
