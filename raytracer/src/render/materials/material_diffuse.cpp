@@ -13,20 +13,15 @@
 namespace snowfx::render {
 namespace {
 
-// sample_cosine_hemisphere of the lanes [0, n), n a multiple of 8, on wo's
-// side, and its density. One compiled copy (not inlined) for sample() and
-// sample_many(): inlined into each, the compiler may round them differently.
-[[gnu::noinline]] void cosine_lanes(int n, const float* ux, const float* uy, const float* woz, float* wix, float* wiy,
-                                    float* wiz, float* pdf) {
-    for (int k = 0; k < n; k += 8) {
-        simd::f8 px, py;
-        simd::concentric_disk(simd::load(ux + k), simd::load(uy + k), &px, &py);
-        const simd::f8 z = simd::sqrt(simd::max(simd::splat(0.0f), 1.0f - px * px - py * py));
-        simd::store(wix + k, px);
-        simd::store(wiy + k, py);
-        simd::store(wiz + k, simd::select(simd::load(woz + k) < 0.0f, -z, z));  // wo's side
-        simd::store(pdf + k, z * kInvPi);
-    }
+// sample_cosine_hemisphere on wo's side and its density, written once over
+// the float type F: float for one lane (sample()), simd::f8 for eight
+// (sample_many()), so both give the same bits by construction.
+template <class F>
+void sample_cosine(F ux, F uy, F woz, F* wix, F* wiy, F* wiz, F* pdf) {
+    simd::concentric_disk(ux, uy, wix, wiy);
+    const F z = simd::sqrt(simd::max(simd::broadcast<F>(0.0f), 1.0f - *wix * *wix - *wiy * *wiy));
+    *wiz = simd::select(woz < 0.0f, -z, z);  // wo's side
+    *pdf = z * kInvPi;
 }
 
 class Diffuse : public Material {
@@ -44,39 +39,47 @@ public:
         *pdf_out = same ? abs_cos_theta(wi) * kInvPi : 0;
         return same ? color_(h) * kInvPi : glm::vec3(0);
     }
-    bool sample(const SurfaceHit& h, const glm::vec3& wo, float uc, glm::vec2 u, BSDFSample* s) const override {
-        const SurfaceHit* hp = &h;  // one lane of sample_many's kernel, so both agree bit for bit
-        uint8_t ok;
-        sample_many(1, &hp, &wo, &uc, &u, s, &ok);
-        return ok;
+    bool sample(const SurfaceHit& h, const glm::vec3& wo, float, glm::vec2 u, BSDFSample* s) const override {
+        sample_cosine(u.x, u.y, wo.z, &s->wi.x, &s->wi.y, &s->wi.z, &s->pdf);
+        if (!(s->pdf > 0)) return false;
+        finish(h, s);
+        return true;
     }
-    // The cosine-weighted direction of eight lanes at a time (simd8.h).
+    // The same kernel eight lanes at a time (an optional speed-up: sample()
+    // alone is a complete material).
     void sample_many(int n, const SurfaceHit* const* hits, const glm::vec3* wo, const float*, const glm::vec2* u,
                      BSDFSample* out, uint8_t* ok) const override {
         constexpr int kChunk = 64;
-        float ux[kChunk], uy[kChunk], woz[kChunk], wix[kChunk], wiy[kChunk], wiz[kChunk], pdf[kChunk];
+        float ux[kChunk], uy[kChunk], woz[kChunk];
         simd::for_chunks<kChunk>(n, [&](int base, int m, int m8) {
             for (int k = 0; k < m8; ++k) {
                 const int i = base + std::min(k, m - 1);
                 ux[k] = u[i].x; uy[k] = u[i].y; woz[k] = wo[i].z;
             }
-            cosine_lanes(m8, ux, uy, woz, wix, wiy, wiz, pdf);
-            for (int k = 0; k < m; ++k) {
-                BSDFSample& s = out[base + k];
-                s.wi = {wix[k], wiy[k], wiz[k]};
-                s.pdf = pdf[k];
-                ok[base + k] = pdf[k] > 0;
-                if (!ok[base + k]) continue;
-                const glm::vec3 rho = color_(*hits[base + k]);  // once: textures can be costly (noise)
-                s.f = rho * kInvPi;
-                s.weight = rho;
-                s.specular = false;
+            for (int k = 0; k < m8; k += 8) {
+                simd::f8 wix, wiy, wiz, pdf;
+                sample_cosine(simd::load(ux + k), simd::load(uy + k), simd::load(woz + k), &wix, &wiy, &wiz, &pdf);
+                for (int l = 0; l < 8 && k + l < m; ++l) {
+                    BSDFSample& s = out[base + k + l];
+                    s.wi = {wix[l], wiy[l], wiz[l]};
+                    s.pdf = pdf[l];
+                    ok[base + k + l] = s.pdf > 0;
+                    if (ok[base + k + l]) finish(*hits[base + k + l], &s);
+                }
             }
         });
     }
     glm::vec3 albedo(const SurfaceHit& h) const override { return color_(h); }
 
 private:
+    // The sample's value and weight, f·cos/pdf = albedo.
+    void finish(const SurfaceHit& h, BSDFSample* s) const {
+        const glm::vec3 rho = color_(h);  // once: textures can be costly (noise)
+        s->f = rho * kInvPi;
+        s->weight = rho;
+        s->specular = false;
+    }
+
     TextureLookup color_;
 };
 

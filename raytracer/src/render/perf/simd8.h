@@ -6,11 +6,20 @@
 // (min/max, Fresnel's total internal reflection, the lobe choice).
 // Each function is the lane-wise form of the scalar one named beside it,
 // with the same operations in the same order.
+//
+// A kernel is written once, as a template over its float type F (float or
+// f8, as Mitsuba 3 writes its plugins over Float): the helpers below have a
+// float overload beside each f8 one, so the same source compiles to scalar
+// code for one lane and to vector code for eight, with the same IEEE
+// operations in the same order (docs/renderer.md, "Writing a kernel once").
 #pragma once
+
+#include "render/perf/fast_trig.h"
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 namespace snowfx::render::simd {
 
@@ -21,6 +30,25 @@ typedef uint32_t u8 __attribute__((vector_size(32)));
 inline f8 splat(float x) { return f8{x, x, x, x, x, x, x, x}; }
 inline f8 load(const float* p) { f8 v; std::memcpy(&v, p, sizeof v); return v; }
 inline void store(float* p, f8 v) { std::memcpy(p, &v, sizeof v); }
+
+// The mask a comparison of two F gives: bool for float, i8 for f8.
+template <class F>
+using mask_t = decltype(F{} < F{});
+
+// The constant x in every lane of an F.
+template <class F>
+inline F broadcast(float x) {
+    if constexpr (std::is_same_v<F, float>) return x;
+    else return splat(x);
+}
+
+// The scalar twins of the lane-wise helpers below (float, bool masks).
+inline float select(bool m, float a, float b) { return fast::select(m, a, b); }  // branch-free
+inline float min(float a, float b) { return b < a ? b : a; }
+inline float max(float a, float b) { return a < b ? b : a; }
+inline float abs(float a) { return std::abs(a); }
+inline float sqrt(float a) { return std::sqrt(a); }
+inline void sincos(float x, float* s, float* c) { fast::sincos(x, s, c); }
 
 // m ? a : b per lane (m from a comparison).
 inline f8 select(i8 m, f8 a, f8 b) { return m ? a : b; }
@@ -55,17 +83,19 @@ inline void sincos(f8 x, f8* s, f8* c) {
     *c = f8(u8(select(odd, sr, cr)) ^ (u8((k + 1) & 2) << 30));
 }
 
-// sample_concentric_disk (sampling.h) of the lanes' u = (ux, uy).
-inline void concentric_disk(f8 ux, f8 uy, f8* px, f8* py) {
-    const f8 dx = 2.0f * ux - 1.0f, dy = 2.0f * uy - 1.0f;
-    const i8 x_wedge = abs(dx) > abs(dy);
-    const f8 r = select(x_wedge, dx, dy);
-    const f8 t = 0.78539816339744831f * (select(x_wedge, dy, dx) / r);  // π/4
-    f8 sn, cs;
+// sample_concentric_disk (sampling.h) of u = (ux, uy): one lane (F = float)
+// or eight (F = f8).
+template <class F>
+inline void concentric_disk(F ux, F uy, F* px, F* py) {
+    const F dx = 2.0f * ux - 1.0f, dy = 2.0f * uy - 1.0f;
+    const auto x_wedge = abs(dx) > abs(dy);
+    const F r = select(x_wedge, dx, dy);
+    const F t = 0.78539816339744831f * (select(x_wedge, dy, dx) / r);  // π/4
+    F sn, cs;
     sincos(select(x_wedge, t, 1.57079632679489662f - t), &sn, &cs);
-    const i8 centre = (dx == 0.0f) & (dy == 0.0f);
-    *px = select(centre, splat(0.0f), r * cs);
-    *py = select(centre, splat(0.0f), r * sn);
+    const auto centre = (dx == 0.0f) & (dy == 0.0f);
+    *px = select(centre, broadcast<F>(0.0f), r * cs);
+    *py = select(centre, broadcast<F>(0.0f), r * sn);
 }
 
 // Runs body(base, m, m8) over the lanes [0, n) in chunks of at most `chunk`
