@@ -35,30 +35,30 @@ public:
         const double c = cos_max_;
         radiance_ = delta_ ? irradiance : irradiance / float(kPi * (1 - c * c));
     }
-    bool sample(const SurfaceHit& ref, glm::vec2 u, LightSample* s) const override {
-        const SurfaceHit* r = &ref;  // one lane of sample_many's kernel, so both agree bit for bit
-        sample_many(1, &r, &u, &s);
+    bool sample(const SurfaceHit&, glm::vec2 u, LightSample* s) const override {
+        if (delta_) s->wi = dir_;
+        else cone(u.x, u.y, &s->wi.x, &s->wi.y, &s->wi.z);
+        finish(s);
         return true;
     }
-    // Directions uniform in the disc's cone, eight lanes at a time (simd8.h).
+    // The same kernel eight lanes at a time (simd8.h).
     void sample_many(int n, const SurfaceHit* const*, const glm::vec2* u, LightSample* const* out) const override {
         constexpr int kChunk = 64;
-        float ux[kChunk], uy[kChunk], wx[kChunk], wy[kChunk], wz[kChunk];
+        float ux[kChunk], uy[kChunk];
         simd::for_chunks<kChunk>(n, [&](int base, int m, int m8) {
             for (int k = 0; k < m8; ++k) {
                 const glm::vec2& uk = u[base + std::min(k, m - 1)];
                 ux[k] = uk.x;
                 uy[k] = uk.y;
             }
-            if (!delta_) cone_lanes(m8, ux, uy, wx, wy, wz);
-            for (int k = 0; k < m; ++k) {
-                LightSample& s = *out[base + k];
-                s.wi = delta_ ? dir_ : glm::vec3(wx[k], wy[k], wz[k]);
-                s.pdf = delta_ ? 1.0f : cone_pdf_;
-                s.L = radiance_;
-                s.infinite = true;
-                s.delta = delta_;
-                s.coherent = true;
+            for (int k = 0; k < m8; k += 8) {
+                simd::f8 wx{}, wy{}, wz{};
+                if (!delta_) cone(simd::load(ux + k), simd::load(uy + k), &wx, &wy, &wz);
+                for (int l = 0; l < 8 && k + l < m; ++l) {
+                    LightSample& s = *out[base + k + l];
+                    s.wi = delta_ ? dir_ : glm::vec3(wx[l], wy[l], wz[l]);
+                    finish(&s);
+                }
             }
         });
     }
@@ -82,26 +82,31 @@ public:
     float power(float R) const override { return 4 * kPi * R * R * luminance(irradiance_); }
 
 private:
-    // glm::normalize(frame_.to_world(sample_uniform_cone(u, cos_max_))) of
-    // the lanes [0, n), n a multiple of 8. One compiled copy (not inlined)
-    // for sample() and sample_many(): inlined into each, the compiler may
-    // round them differently (fused multiply-adds).
-    [[gnu::noinline]] void cone_lanes(int n, const float* ux, const float* uy, float* wx, float* wy, float* wz) const {
-        for (int k = 0; k < n; k += 8) {
-            const simd::f8 vx = simd::load(ux + k);
-            const simd::f8 c = (1.0f - vx) + vx * cos_max_;
-            const simd::f8 sn = simd::sqrt(simd::max(simd::splat(0.0f), 1.0f - c * c));
-            simd::f8 sp, cp;
-            simd::sincos((2 * kPi) * simd::load(uy + k), &sp, &cp);
-            const simd::f8 lx = sn * cp, ly = sn * sp;
-            const simd::f8 x = lx * frame_.x.x + ly * frame_.y.x + c * frame_.z.x;
-            const simd::f8 y = lx * frame_.x.y + ly * frame_.y.y + c * frame_.z.y;
-            const simd::f8 z = lx * frame_.x.z + ly * frame_.y.z + c * frame_.z.z;
-            const simd::f8 inv = 1.0f / simd::sqrt(x * x + y * y + z * z);
-            simd::store(wx + k, x * inv);
-            simd::store(wy + k, y * inv);
-            simd::store(wz + k, z * inv);
-        }
+    // glm::normalize(frame_.to_world(sample_uniform_cone(u, cos_max_))),
+    // written once over the float type F: float for sample(), simd::f8 for
+    // sample_many(), so one lane and a batch agree by construction.
+    template <class F>
+    void cone(F ux, F uy, F* wx, F* wy, F* wz) const {
+        const F c = (1.0f - ux) + ux * cos_max_;
+        const F sn = simd::sqrt(simd::max(simd::broadcast<F>(0.0f), 1.0f - c * c));
+        F sp, cp;
+        simd::sincos((2 * kPi) * uy, &sp, &cp);
+        const F lx = sn * cp, ly = sn * sp;
+        const F x = lx * frame_.x.x + ly * frame_.y.x + c * frame_.z.x;
+        const F y = lx * frame_.x.y + ly * frame_.y.y + c * frame_.z.y;
+        const F z = lx * frame_.x.z + ly * frame_.y.z + c * frame_.z.z;
+        const F inv = 1.0f / simd::sqrt(x * x + y * y + z * z);
+        *wx = x * inv;
+        *wy = y * inv;
+        *wz = z * inv;
+    }
+    // Everything but the direction: the same for every sample.
+    void finish(LightSample* s) const {
+        s->pdf = delta_ ? 1.0f : cone_pdf_;
+        s->L = radiance_;
+        s->infinite = true;
+        s->delta = delta_;
+        s->coherent = true;
     }
 
     glm::vec3 dir_;
