@@ -26,6 +26,7 @@ foreach(src ${SNOWFX_BENCH_SOURCES})
       target_link_libraries(${name} PRIVATE snowfx_${a})
     endforeach()
   endif()
+  target_link_libraries(${name} PRIVATE snowfx_common)
   # Until every program is in the harness, those with their own main() keep it.
   file(READ ${src} body)
   string(FIND "${body}" "SNOWFX_BENCHMARK(" in_harness)

@@ -14,6 +14,13 @@
 # A folder declares itself in its own CMakeLists.txt with
 #   snowfx_plugin_area(<name> [DEPS <other areas>] [LIBS <imported targets>])
 set(SNOWFX_PLUGIN_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# The utilities the plugin and the renderer share (include/snowfx/common/:
+# hash, RNG, constants, noise, snow types): header-only, so linking it adds
+# only the include folder (docs/architecture.md, "Shared code").
+add_library(snowfx_common INTERFACE)
+target_include_directories(snowfx_common INTERFACE ${SNOWFX_PLUGIN_INCLUDE})
+target_compile_features(snowfx_common INTERFACE cxx_std_17)
 set_property(GLOBAL PROPERTY SNOWFX_PLUGIN_AREAS "")
 set_property(GLOBAL PROPERTY SNOWFX_PLUGIN_VDB_AREAS "")
 
@@ -27,7 +34,7 @@ function(snowfx_plugin_area name)
   endif()
   add_library(${lib} STATIC ${sources})
   target_include_directories(${lib} PUBLIC ${SNOWFX_PLUGIN_INCLUDE} ${CMAKE_SOURCE_DIR}/plugin/src)
-  target_link_libraries(${lib} PUBLIC TBB::tbb ${SNOWFX_GLM} Threads::Threads ${A_LIBS})
+  target_link_libraries(${lib} PUBLIC snowfx_common TBB::tbb ${SNOWFX_GLM} Threads::Threads ${A_LIBS})
   foreach(d ${A_DEPS})
     target_link_libraries(${lib} PUBLIC snowfx_plugin_${d})
   endforeach()

@@ -24,7 +24,7 @@ foreach(dir ${SNOWFX_TEST_DIRS})
         target_link_libraries(${exe} PRIVATE snowfx_${a})
       endforeach()
     endif()
-    target_link_libraries(${exe} PRIVATE GTest::gtest_main GTest::gmock)
+    target_link_libraries(${exe} PRIVATE snowfx_common GTest::gtest_main GTest::gmock)
     target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/plugin/include ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_options(${exe} PRIVATE ${SNOWFX_WARNINGS})
     target_compile_definitions(${exe} PRIVATE

@@ -3,6 +3,7 @@
 
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
+#include "snowfx/common/hash.h"
 
 #include <glm/glm.hpp>
 #include <algorithm>
@@ -32,13 +33,7 @@ private:
 };
 
 
-inline uint64_t hash64(uint64_t h) {
-    h += 0x9e3779b97f4a7c15ull;
-    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
-    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
-    return h ^ (h >> 31);
-}
-inline float unit(uint64_t h) { return float(hash64(h) >> 40) * (1.0f / float(1ull << 24)); }
+inline float unit(uint64_t h) { return snowfx::common::unit_float(snowfx::common::mix64(h)); }
 
 // n points uniform in the cube of side `extent` centred on `offset`.
 inline std::vector<glm::vec3> cloud(size_t n, float extent, uint64_t seed, glm::vec3 offset = glm::vec3(0.0f)) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "stats/exr_image.h"
+#include "snowfx/common/rng.h"
 
 #include <cmath>
 #include <cstdint>
@@ -15,18 +16,7 @@
 namespace synthetic {
 
 // splitmix64: a tiny seedable generator, one per pixel (order-independent).
-struct SplitMix {
-    using result_type = uint64_t;
-    uint64_t s;
-    static constexpr uint64_t min() { return 0; }
-    static constexpr uint64_t max() { return ~0ull; }
-    uint64_t operator()() {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-};
+using SplitMix = snowfx::common::SplitMix64;
 
 enum class Layout { kVarianceOfMean, kSampleVariance, kSumSq, kNoVariance };
 

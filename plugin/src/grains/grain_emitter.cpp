@@ -2,6 +2,7 @@
 #include "grains/grain_emitter.h"
 
 #include "abi/generator.h"
+#include "snowfx/common/hash.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,13 +16,8 @@ namespace {
 constexpr int kAttempts = 8;        // spots tried per due grain and substep
 constexpr float kClearance = 0.2f;  // gap (radii) a new grain keeps from every other
 
-uint64_t mix(uint64_t h) {
-    h += 0x9e3779b97f4a7c15ull;
-    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
-    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
-    return h ^ (h >> 31);
-}
-float unit(uint64_t h) { return float(mix(h) >> 40) * (1.0f / float(1ull << 24)); }
+using common::mix64;
+float unit(uint64_t h) { return common::unit_float(mix64(h)); }
 
 void require(bool ok, const std::string& name, const char* expected, double got) {
     if (ok) return;
@@ -84,7 +80,7 @@ size_t GrainEmitter::emit(GrainSolver& solver, double t_end) {
     for (; emitted_ < target; ++emitted_) {
         bool placed = false;
         for (int a = 0; a < kAttempts && !placed; ++a) {
-            const uint64_t key = mix(s_.seed ^ mix(uint64_t(emitted_) * kAttempts + uint64_t(a)));
+            const uint64_t key = mix64(s_.seed ^ mix64(uint64_t(emitted_) * kAttempts + uint64_t(a)));
             // Uniform over the disc (radius ∝ √u), or a point jittered by r / 10.
             const float rho = (s_.radius > 0 ? s_.radius : 0.1f * r) * std::sqrt(unit(key));
             const float phi = 2.0f * float(M_PI) * unit(key + 1);

@@ -2,6 +2,7 @@
 #include "grains/grain_seeding.h"
 
 #include "abi/generator.h"
+#include "snowfx/common/hash.h"
 
 #include <tbb/parallel_for.h>
 
@@ -11,14 +12,8 @@
 namespace snowfx::grains {
 namespace {
 
-uint64_t mix(uint64_t h) {  // splitmix64 finaliser
-    h += 0x9e3779b97f4a7c15ull;
-    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
-    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
-    return h ^ (h >> 31);
-}
-
-float unit(uint64_t h) { return float(h >> 40) * (1.0f / float(1ull << 24)); }  // [0, 1)
+using common::mix64;
+using common::unit_float;
 
 }  // namespace
 
@@ -47,10 +42,10 @@ std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, c
         auto& out = slabs[static_cast<size_t>(kz)];
         for (int y = first.y; y <= last.y; ++y)
             for (int x = first.x; x <= last.x; ++x) {
-                uint64_t h = mix(seed ^ mix(uint64_t(uint32_t(x)) | uint64_t(uint32_t(y)) << 32) ^
-                                 mix(uint64_t(uint32_t(z)) + 0x51ed27ull));
+                uint64_t h = mix64(seed ^ mix64(uint64_t(uint32_t(x)) | uint64_t(uint32_t(y)) << 32) ^
+                                   mix64(uint64_t(uint32_t(z)) + 0x51ed27ull));
                 // A uniform point of the cell.
-                glm::vec3 u(unit(mix(h)), unit(mix(h + 1)), unit(mix(h + 2)));
+                glm::vec3 u(unit_float(mix64(h)), unit_float(mix64(h + 1)), unit_float(mix64(h + 2)));
                 glm::vec3 p = (glm::vec3(x, y, z) + u) * spacing;
                 if (region.distance(p) <= -radius) out.emplace_back(p, radius);
             }

@@ -12,6 +12,8 @@
 // depend on the thread count.
 #pragma once
 
+#include "snowfx/common/hash.h"
+
 #include <glm/glm.hpp>
 #include <algorithm>
 #include <cstdint>
@@ -64,15 +66,8 @@ public:
     void renumber(const std::vector<uint32_t>& order);
 
 private:
-    static uint32_t mix(int x, int y, int z) {
-        uint64_t h = uint64_t(uint32_t(x)) * 0x9e3779b97f4a7c15ull ^ uint64_t(uint32_t(y)) * 0xc2b2ae3d27d4eb4full ^
-                     uint64_t(uint32_t(z)) * 0x165667b19e3779f9ull;
-        h ^= h >> 29;
-        h *= 0xbf58476d1ce4e5b9ull;
-        return uint32_t(h ^ (h >> 32));
-    }
     glm::ivec3 cell(const glm::vec3& p) const { return glm::ivec3(glm::floor(p * inv_cell_)); }
-    uint32_t bucket(int x, int y, int z) const { return mix(x, y, z) & mask_; }
+    uint32_t bucket(int x, int y, int z) const { return common::hash_cell(x, y, z) & mask_; }
 
     float cell_ = 1, inv_cell_ = 1;
     bool dense_ = true;

@@ -10,6 +10,7 @@
 // snow_mass_kg and swe_mm (from the mesh volume), mold_points, mold_triangles.
 #include "mold/mold.h"
 #include "abi/param_defs.h"
+#include "snowfx/common/hash.h"
 
 namespace snowfx::plugin::mold {
 namespace {
@@ -58,7 +59,7 @@ MoldSettings mold_settings(const Params& p, uint64_t seed) {
     s.noise_frequency = p.get_float("noise_frequency");
     s.clump_amplitude = p.get_float("clump_amplitude");
     s.clump_frequency = p.get_float("clump_frequency");
-    s.seed = seed ^ (uint64_t(p.get_int("noise_seed")) * 0x9e3779b97f4a7c15ull);
+    s.seed = seed ^ (uint64_t(p.get_int("noise_seed")) * common::kSplitMixGamma);
     s.depth_limit = p.get_float("depth_limit");
     s.memory_limit_gb = p.get_float("memory_limit_gb");
     s.vdb_path = p.get_string("vdb_path");

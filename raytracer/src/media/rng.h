@@ -4,6 +4,8 @@
 // which keeps renders bit-identical whatever the thread count.
 #pragma once
 
+#include "snowfx/common/hash.h"
+
 #include <cstdint>
 
 namespace snowfx::media {
@@ -38,15 +40,7 @@ private:
     uint64_t state_ = 0, inc_ = 1;
 };
 
-// Mixes several integers into one seed (splitmix64 finaliser per step).
-inline uint64_t mix_seed(uint64_t a, uint64_t b = 0, uint64_t c = 0, uint64_t d = 0) {
-    auto mix = [](uint64_t z) {
-        z += 0x9e3779b97f4a7c15ULL;
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    };
-    return mix(mix(mix(mix(a) ^ b) ^ c) ^ d);
-}
+// Mixes several integers into one seed (snowfx/common/hash.h).
+using common::mix_seed;
 
 }  // namespace snowfx::media

@@ -1,17 +1,13 @@
 #include "scene/noise.h"
 
+#include "snowfx/common/rng.h"
+
 #include <cmath>
 #include <numeric>
 
 namespace snowfx {
 
 namespace {
-uint64_t splitmix64(uint64_t& s) {
-    uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
 double fade(double t) { return t * t * t * (t * (t * 6 - 15) + 10); }
 double lerp(double t, double a, double b) { return a + t * (b - a); }
 double grad(int hash, double x, double y, double z) {
@@ -25,9 +21,9 @@ double grad(int hash, double x, double y, double z) {
 PerlinNoise::PerlinNoise(uint64_t seed) {
     std::array<uint8_t, 256> p;
     std::iota(p.begin(), p.end(), 0);
-    uint64_t s = seed;
+    common::SplitMix64 rng(seed);
     for (int i = 255; i > 0; --i) {  // Fisher-Yates with our own generator: portable
-        int j = int(splitmix64(s) % uint64_t(i + 1));
+        int j = int(rng.next_u64() % uint64_t(i + 1));
         std::swap(p[size_t(i)], p[size_t(j)]);
     }
     for (size_t i = 0; i < 512; ++i) perm_[i] = p[i & 255];

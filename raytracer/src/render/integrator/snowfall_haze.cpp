@@ -1,5 +1,7 @@
 #include "render/integrator/snowfall_haze.h"
 
+#include "snowfx/common/rng.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -44,16 +46,6 @@ void ball_interval(const Ray& r, const glm::vec3& c, float radius, float* t0, fl
     *t1 = float((-b + s) / a);
 }
 
-// A small counter-based generator for the flake choice (splitmix64).
-struct SplitMix {
-    uint64_t s;
-    double next() {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-    }
-};
 
 }  // namespace
 
@@ -160,14 +152,14 @@ void SnowfallHaze::flake_hit(const Ray& ray, float t, float u, SurfaceHit* h) co
         const double ud = double(u);
         std::memcpy(&bits, &ud, sizeof bits);
     }
-    SplitMix rng{bits ^ 0x68617a65ull};  // "haze"
+    common::SplitMix64 rng(bits ^ 0x68617a65ull);  // "haze"
     // A disc ∝ area, kept with probability |n·ω|: ∝ area·|n·ω| (≤ 256 tries,
     // then the last one: the chance of getting there is negligible).
     size_t i = 0;
     for (int attempt = 0; attempt < 256; ++attempt) {
-        i = size_t(std::upper_bound(area_cdf_.begin(), area_cdf_.end(), rng.next()) - area_cdf_.begin());
+        i = size_t(std::upper_bound(area_cdf_.begin(), area_cdf_.end(), rng.uniform_double()) - area_cdf_.begin());
         i = std::min(i, discs_.size() - 1);
-        if (rng.next() < std::abs(glm::dot(glm::vec3(discs_[i]), w))) break;
+        if (rng.uniform_double() < std::abs(glm::dot(glm::vec3(discs_[i]), w))) break;
     }
     glm::vec3 n(discs_[i]);
     if (glm::dot(n, w) > 0) n = -n;

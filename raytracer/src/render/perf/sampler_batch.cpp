@@ -1,5 +1,7 @@
 #include "render/perf/sampler_batch.h"
 
+#include "snowfx/common/hash.h"
+
 // GCC 12's AVX-512 headers trip -Wuninitialized on their own undefined
 // registers (_mm512_undefined_*) when inlined: a known false positive.
 #pragma GCC diagnostic ignored "-Wuninitialized"
@@ -29,11 +31,12 @@ bool cpu_has_vector_draws() {
 
 #define SNOWFX_DRAW_TARGET __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw,gfni,avx2")))
 
-// mix64 (sampler.h) of eight 64-bit lanes.
+// common::mix64 (snowfx/common/hash.h) of eight 64-bit lanes.
 SNOWFX_DRAW_TARGET inline __m512i mix64_x8(__m512i x) {
-    x = _mm512_add_epi64(x, _mm512_set1_epi64(int64_t(0x9e3779b97f4a7c15ull)));
-    x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 30)), _mm512_set1_epi64(int64_t(0xbf58476d1ce4e5b9ull)));
-    x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 27)), _mm512_set1_epi64(int64_t(0x94d049bb133111ebull)));
+    using namespace common;
+    x = _mm512_add_epi64(x, _mm512_set1_epi64(int64_t(kSplitMixGamma)));
+    x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 30)), _mm512_set1_epi64(int64_t(kSplitMixMul1)));
+    x = _mm512_mullo_epi64(_mm512_xor_si512(x, _mm512_srli_epi64(x, 27)), _mm512_set1_epi64(int64_t(kSplitMixMul2)));
     return _mm512_xor_si512(x, _mm512_srli_epi64(x, 31));
 }
 

@@ -13,18 +13,15 @@
 // (reverse_bits / nested_uniform_scramble / sobol0 / sobol1 below).
 #pragma once
 
+#include "snowfx/common/hash.h"
+
 #include <glm/glm.hpp>
 #include <cstdint>
 
 namespace snowfx::render {
 
-// 64-bit mixing hash (splitmix64 finaliser), for seeds.
-inline uint64_t mix64(uint64_t x) {
-    x += 0x9e3779b97f4a7c15ull;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
+// 64-bit mixing hash (splitmix64 finaliser), for seeds (snowfx/common/hash.h).
+using common::mix64;
 
 namespace sobol {
 
