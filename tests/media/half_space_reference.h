@@ -37,6 +37,7 @@
 #pragma once
 
 #include <algorithm>
+#include "snowfx/common/constants.h"
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -50,7 +51,7 @@ struct HalfSpaceReflectance {
 
 namespace half_space_detail {
 
-constexpr double kPi = 3.14159265358979323846;
+using snowfx::common::kPi;
 
 // Gauss–Legendre nodes and weights on (0, 1).
 inline void gauss_legendre01(int n, std::vector<double>* x, std::vector<double>* w) {

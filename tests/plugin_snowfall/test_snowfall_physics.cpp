@@ -5,6 +5,7 @@
 // crystals fall flat and aggregates tumble uniformly, visibility inverts to
 // the rate, aggregates are clumps of closed crystals.
 #include "abi/generator.h"
+#include "snowfx/common/constants.h"
 #include "flakes/flake_aggregate.h"
 #include "flakes/flake_cross_section.h"
 #include "flakes/flake_population.h"
@@ -27,7 +28,7 @@ using namespace snowfx::plugin::snowfall;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using snowfx::common::kPi;
 
 // Kolmogorov–Smirnov distance of a sample from a continuous CDF; at
 // significance 0.001 the critical value is 1.949 / √n.

@@ -4,6 +4,7 @@
 // the clumps' cross-sections against the measured area ratio of aggregates.
 // The physics and the sources: docs/snowfall.md, "Visibility".
 #include "abi/generator.h"
+#include "snowfx/common/constants.h"
 #include "flakes/flake_cross_section.h"
 #include "flakes/flake_population.h"
 #include "snowfall/generator_snowfall.h"
@@ -20,7 +21,7 @@ using namespace snowfx::plugin;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using snowfx::common::kPi;
 
 // The generator with its default prototypes (what a user gets), over a
 // small box: the visibility is computed from the model, not the box.

@@ -5,6 +5,7 @@
 // and uniform sampling agree with the exact texel sum, and the Preetham sky's
 // mean luminance agrees with an equal-area bake of the same sky.
 #include "chi_square.h"
+#include "snowfx/common/constants.h"
 #include "render/lights/cube_map.h"
 #include "render/perf/half_float.h"
 #include "render/lights/light.h"
@@ -31,7 +32,7 @@ using snowfx::test::gamma_q;
 
 namespace {
 
-constexpr double kPiD = 3.14159265358979323846;
+constexpr double kPiD = snowfx::common::kPi;
 
 // Sun at 20° elevation, a little ground light: the horizon and the
 // circumsolar peak are both in the map.

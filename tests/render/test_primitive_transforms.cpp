@@ -10,6 +10,7 @@
 // sampling density and lighting of a receiver (an emissive plane turned 180
 // degrees about X lights what is below it, as a ceiling panel does).
 #include "render/geometry/embree_scene.h"
+#include "snowfx/common/constants.h"
 #include "render/lights/light_area.h"
 #include "render_fixture.h"
 #include "scene/mesh_io.h"
@@ -26,7 +27,7 @@ using namespace snowfx::render;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180;
+constexpr double kDeg = snowfx::common::kDegToRad;
 
 std::shared_ptr<TriangleMesh> primitive(const std::string& kind) {
     ParamSet p = default_params(*primitive_params(kind));

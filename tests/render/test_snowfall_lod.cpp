@@ -6,6 +6,7 @@
 // statistics (block means: the realisation's noise included); determinism
 // with discs and haze; a single flake's streak is velocity × shutter long.
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include "render/frame_scene.h"
 #include "render/geometry/particle_lod.h"
@@ -24,7 +25,7 @@ using namespace snowfx::test;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using snowfx::common::kPi;
 
 // A closed hexagonal plate in the x–y plane: tip-to-tip diameter d, thickness d/aspect.
 std::shared_ptr<TriangleMesh> hex_plate(float d, float aspect) {

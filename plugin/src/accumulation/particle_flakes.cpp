@@ -1,4 +1,5 @@
 #include "accumulation/particle_flakes.h"
+#include "snowfx/common/constants.h"
 
 #include "core/rng.h"
 #include "flakes/flake_population.h"
@@ -11,7 +12,7 @@ namespace snowfx::accumulation {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 constexpr uint64_t kStreamLook = 0x6c6f6f6bull;  // "look"
 
 glm::dmat3 axis_angle(const glm::dvec3& axis, double angle) {

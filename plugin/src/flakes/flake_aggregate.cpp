@@ -1,4 +1,5 @@
 #include "flakes/flake_aggregate.h"
+#include "snowfx/common/constants.h"
 
 #include "abi/generator.h"
 #include "core/rng.h"
@@ -11,7 +12,7 @@
 namespace snowfx::plugin::flakes {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 constexpr uint64_t kStreamAggregate = 0x61676772ull;  // "aggr", within kStreamFlakes
 
 glm::dvec3 uniform_direction(core::Rng& rng) {

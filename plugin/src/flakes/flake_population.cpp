@@ -1,4 +1,5 @@
 #include "flakes/flake_population.h"
+#include "snowfx/common/constants.h"
 
 #include "flakes/flake_aggregate.h"
 #include "flakes/flake_cross_section.h"
@@ -11,7 +12,7 @@ namespace snowfx::plugin::flakes {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 
 std::shared_ptr<FlakePopulation> build(const PopulationSettings& s, const Context* ctx) {
     auto pop = std::make_shared<FlakePopulation>();

@@ -35,6 +35,7 @@
 // flakes' geometric σ along a horizontal line of sight, 1/m: what the image loses per metre),
 // visibility (meteorological, Q_ext = 2), crystal_fraction.
 #include "snowfall/generator_snowfall.h"
+#include "snowfx/common/constants.h"
 #include "abi/param_defs.h"
 
 #include "flakes/flake_population.h"
@@ -63,7 +64,7 @@ std::string format_count(double n) {
 }
 constexpr auto& vec3 = vec3_param;
 constexpr auto& choice = enum_param;
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 constexpr double kExtinctionEfficiency = 2.0;  // Q_ext of flakes ≫ the wavelength (van de Hulst 1957)
 
 std::vector<ParamDef> snowfall_params() {

@@ -1,4 +1,5 @@
 #include "snowfall/snowfall_motion.h"
+#include "snowfx/common/constants.h"
 
 #include "abi/generator.h"
 #include "core/rng.h"
@@ -13,8 +14,8 @@ namespace snowfx::plugin::snowfall {
 
 namespace {
 constexpr double kG = 9.81;  // m/s²
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+using common::kPi;
+constexpr double kDeg = common::kDegToRad;
 
 std::string num(double v) { return std::to_string(v); }
 

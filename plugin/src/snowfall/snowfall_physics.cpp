@@ -1,4 +1,5 @@
 #include "snowfall/snowfall_physics.h"
+#include "snowfx/common/constants.h"
 
 #include "abi/generator.h"
 
@@ -9,7 +10,7 @@
 namespace snowfx::plugin::snowfall {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 constexpr double kIceOverWater = 0.917;        // ice / water density
 constexpr double kHolroyd = 0.17;              // aggregate density 0.17/D g/cm³, D in mm
 constexpr double kCrystalSpeed = 0.3;          // m/s, single plane dendrites

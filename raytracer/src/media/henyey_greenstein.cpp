@@ -1,4 +1,5 @@
 #include "media/henyey_greenstein.h"
+#include "snowfx/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,7 @@
 namespace snowfx::media {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 // Below this |g| the inverse CDF loses precision (division by 2g); the
 // distribution is then uniform in mu to within O(g).
 constexpr double kIsotropicG = 1e-4;

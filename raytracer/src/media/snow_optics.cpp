@@ -1,4 +1,5 @@
 #include "media/snow_optics.h"
+#include "snowfx/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@ namespace snowfx::media {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 
 // Warren & Brandt 2008, imaginary index of ice (docs/snow-optics.md §2.2).
 constexpr double kTableNm[] = {400, 450, 500, 550, 600, 650, 700};

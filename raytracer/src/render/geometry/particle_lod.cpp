@@ -1,4 +1,5 @@
 #include "render/geometry/particle_lod.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 #include <limits>
@@ -9,7 +10,6 @@ namespace snowfx::render {
 
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
 constexpr size_t kMaxHazeDiscs = 1 << 14;  // the haze's population: an even subset of this many
 
 float uniform_scale(const glm::mat4& m) { return glm::length(glm::vec3(m[0])); }
@@ -84,7 +84,7 @@ LodFrame apply_particle_lod(const FrameGeometry& in, const ParticleView& view) {
             }
             DiscSet& ds = out.geometry.discs[it->second];
             const glm::vec4& d = pm->prototype_discs[k];
-            const float r = scale * std::sqrt(std::max(0.0f, d.x) / kPi);
+            const float r = scale * std::sqrt(std::max(0.0f, d.x) / common::kPiF);
             for (uint32_t t = 0; t < steps; ++t) {
                 const glm::mat3 nt = glm::transpose(glm::inverse(glm::mat3(xf[t])));
                 ds.xyzr.emplace_back(glm::vec3(xf[t][3]), r);

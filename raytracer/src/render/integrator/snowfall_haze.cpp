@@ -1,5 +1,6 @@
 #include "render/integrator/snowfall_haze.h"
 
+#include "snowfx/common/constants.h"
 #include "snowfx/common/rng.h"
 
 #include <algorithm>
@@ -13,7 +14,6 @@ namespace snowfx::render {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kTwoPi = 6.28318530717959f;
 
 // [t0, t1] of the ray inside the box (empty: t0 > t1).
 void box_interval(const Ray& r, const glm::vec3& lo, const glm::vec3& hi, float* t0, float* t1) {
@@ -66,7 +66,7 @@ SnowfallHaze::SnowfallHaze(const HazeDesc& d, const std::function<int(const std:
     table_.resize(size_t(kMu) * kPhi);
     for (int i = 0; i < kMu; ++i)
         for (int j = 0; j < kPhi; ++j) {
-            const float mu = float(i) / (kMu - 1), phi = kTwoPi * float(j) / kPhi, st = std::sqrt(1 - mu * mu);
+            const float mu = float(i) / (kMu - 1), phi = common::kTwoPiF * float(j) / kPhi, st = std::sqrt(1 - mu * mu);
             table_[size_t(i) * kPhi + j] = float(sigma_t_exact({st * std::cos(phi), mu, st * std::sin(phi)}));
         }
 }
@@ -81,8 +81,8 @@ float SnowfallHaze::sigma_t(const glm::vec3& w0) const {
     const glm::vec3 w = w0.y < 0 ? -w0 : w0;  // σ_t(ω) = σ_t(−ω)
     const float mu = std::clamp(w.y, 0.0f, 1.0f) * (kMu - 1);
     float phi = std::atan2(w.z, w.x);
-    if (phi < 0) phi += kTwoPi;
-    phi *= kPhi / kTwoPi;
+    if (phi < 0) phi += common::kTwoPiF;
+    phi *= kPhi / common::kTwoPiF;
     const int i = std::min(int(mu), kMu - 2), j = int(phi) % kPhi, j1 = (j + 1) % kPhi;
     const float fu = mu - float(i), fp = phi - std::floor(phi);
     const float* a = &table_[size_t(i) * kPhi];

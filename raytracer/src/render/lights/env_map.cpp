@@ -1,4 +1,5 @@
 #include "render/lights/env_map.h"
+#include "snowfx/common/constants.h"
 
 #include "render/sampling/sampling.h"
 
@@ -50,12 +51,12 @@ EnvironmentMap::EnvironmentMap(Image img, float rotation, bool importance_sampli
 }
 
 inline glm::vec2 EnvironmentMap::to_uv(const glm::vec3& d) const {
-    constexpr float kInv2Pi = 1 / (2 * kPi);  // multiplications: divisions cost ~4x on every lookup
+    // Multiplies by 1/(2 pi): divisions cost ~4x on every lookup.
     float phi = fast::atan2(d.x, d.z) - rotation_;
-    phi = phi - 2 * kPi * std::floor(phi * kInv2Pi);
+    phi = phi - 2 * kPi * std::floor(phi * common::kInv2PiF);
     // θ = acos(y) as atan2(sin θ, cos θ): no libm call, and accurate near the poles.
     const float v = fast::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y) * (1 / kPi);
-    return {std::clamp(phi * kInv2Pi, 0.0f, 0x1.fffffep-1f), std::clamp(v, 0.0f, 0x1.fffffep-1f)};
+    return {std::clamp(phi * common::kInv2PiF, 0.0f, 0x1.fffffep-1f), std::clamp(v, 0.0f, 0x1.fffffep-1f)};
 }
 
 inline const EnvironmentMap::Texel& EnvironmentMap::texel_at(glm::vec2 uv) const {

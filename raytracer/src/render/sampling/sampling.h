@@ -4,6 +4,7 @@
 #pragma once
 
 #include "render/perf/fast_trig.h"
+#include "snowfx/common/constants.h"
 
 #include <glm/glm.hpp>
 #include <algorithm>
@@ -11,8 +12,9 @@
 
 namespace snowfx::render {
 
-constexpr float kPi = 3.14159265358979323846f;
-constexpr float kInvPi = 0.31830988618379067154f;
+// The renderer works in float: its names for common::kPiF and kInvPiF.
+constexpr float kPi = common::kPiF;
+constexpr float kInvPi = common::kInvPiF;
 
 inline float safe_sqrt(float x) { return std::sqrt(std::max(0.0f, x)); }
 inline float max_component(const glm::vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
