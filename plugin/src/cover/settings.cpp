@@ -4,8 +4,11 @@
 // docs/parameters/generators.md#cover; docs/cover.md explains the model.
 #include "cover/settings.h"
 #include "abi/param_defs.h"
+#include "snowfx/common/snow_types.h"
 
 #include <cmath>
+#include <iterator>
+#include <sstream>
 
 namespace snowfx::plugin::cover {
 namespace {
@@ -31,14 +34,31 @@ glm::dvec3 unit_vector(const Params& p, const char* name, bool horizontal) {
     return v / len;
 }
 
+// The snow types of the shared table, steepest first (the parameter's order):
+// "fluffy|fine|granular|coarse".
+std::string snow_type_names() {
+    std::string names;
+    for (auto t = std::rbegin(common::kSnowTypes); t != std::rend(common::kSnowTypes); ++t)
+        names += (names.empty() ? "" : "|") + std::string(t->name);
+    return names;
+}
+
+// "Repose angle preset: fluffy 50, fine 48.5, ... degrees."
+std::string snow_type_doc() {
+    std::ostringstream doc;
+    doc << "Repose angle preset:";
+    const char* sep = " ";
+    for (auto t = std::rbegin(common::kSnowTypes); t != std::rend(common::kSnowTypes); ++t, sep = ", ")
+        doc << sep << t->name << ' ' << t->repose_deg;
+    doc << " degrees.";
+    return doc.str();
+}
+
 }  // namespace
 
 double repose_preset(const std::string& t) {
-    if (t == "fluffy") return 50.0;
-    if (t == "fine") return 48.5;
-    if (t == "granular") return 42.0;
-    if (t == "coarse") return 39.0;
-    throw InvalidArgument("snow_type: expected fluffy|fine|granular|coarse, got '" + t + "'");
+    if (const common::SnowType* type = common::find_snow_type(t)) return type->repose_deg;
+    throw InvalidArgument("snow_type: expected " + snow_type_names() + ", got '" + t + "'");
 }
 
 std::vector<ParamDef> cover_params() {
@@ -70,8 +90,8 @@ std::vector<ParamDef> cover_params() {
     type.name = "snow_type";
     type.type = SNOWFX_PARAM_ENUM;
     type.default_string = "fluffy";
-    type.enum_values = "fluffy|fine|granular|coarse";
-    type.doc = "Repose angle preset: fluffy 50, fine 48.5, granular 42, coarse 39 degrees.";
+    type.enum_values = snow_type_names();
+    type.doc = snow_type_doc();
     t.push_back(type);
     t.push_back(num("repose_angle", SNOWFX_PARAM_FLOAT, 0, 0, 90, "deg", "Overrides the snow_type preset when > 0."));
     t.push_back(num("dusting", SNOWFX_PARAM_FLOAT, 0.1, 0, 1, "",

@@ -3,14 +3,21 @@
 #include "grains/repose.h"
 
 #include "abi/generator.h"
+#include "snowfx/common/snow_types.h"
 
 namespace snowfx::grains {
+namespace {
+
+// The angle of the shared snow-type table (snowfx/common/snow_types.h).
+float repose_deg(const char* snow_type) { return float(common::find_snow_type(snow_type)->repose_deg); }
+
+}  // namespace
 
 const std::vector<ReposePreset>& repose_presets() {
     static const std::vector<ReposePreset> presets = {
-        {"coarse", 39.0f, 0.7f, 0.6f, 0.1f, 0.015f},
-        {"granular", 42.0f, 0.7f, 0.6f, 0.1f, 0.02f},
-        {"fine", 48.5f, 0.7f, 0.6f, 0.1f, 0.04f},
+        {"coarse", repose_deg("coarse"), 0.7f, 0.6f, 0.1f, 0.015f},
+        {"granular", repose_deg("granular"), 0.7f, 0.6f, 0.1f, 0.02f},
+        {"fine", repose_deg("fine"), 0.7f, 0.6f, 0.1f, 0.04f},
     };
     return presets;
 }

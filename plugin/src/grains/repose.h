@@ -26,7 +26,7 @@ constexpr const char* kDefaultRepose = "granular";
 
 struct ReposePreset {
     std::string name;     // the parameter's value
-    float angle_deg;      // target pile angle (docs/cover.md repose table)
+    float angle_deg;      // target pile angle (snowfx/common/snow_types.h)
     float static_friction, kinetic_friction, rolling_resistance, cohesion;
 };
 
