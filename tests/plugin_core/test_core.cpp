@@ -111,24 +111,21 @@ TEST(CoreRng, CounterBasedAndUniform) {
     EXPECT_NEAR(s / n, 0.5, 5.0 / std::sqrt(12.0 * n));
 }
 
-TEST(CoreNoise, DeterministicBoundedAndSeeded) {
-    float lo = 1e9f, hi = -1e9f, wmax = 0;
+// (Perlin noise and fBm are snowfx/common/perlin.h's: tests/common/test_perlin.cpp.)
+TEST(CoreNoise, WorleyIsDeterministicBoundedAndSeeded) {
+    float wmax = 0;
+    int differ = 0;
     for (int i = 0; i < 5000; ++i) {
         glm::vec3 p(i * 0.173f, i * 0.0711f, i * 0.031f);
-        float v = fbm(p, 3);
-        EXPECT_EQ(v, fbm(p, 3));
-        lo = std::min(lo, v), hi = std::max(hi, v);
         float w = worley(p, 3);
+        EXPECT_EQ(w, worley(p, 3));
         EXPECT_GE(w, 0.0f);
         wmax = std::max(wmax, w);
+        differ += w != worley(p, 4);
     }
-    EXPECT_GE(lo, -1.5f);
-    EXPECT_LE(hi, 1.5f);
-    EXPECT_LT(lo, -0.2f);
-    EXPECT_GT(hi, 0.2f);
-    EXPECT_LE(wmax, std::sqrt(3.0f) * 1.5f);
-    EXPECT_NE(perlin({0.3f, 0.4f, 0.5f}, 1), perlin({0.3f, 0.4f, 0.5f}, 2));
-    EXPECT_FLOAT_EQ(perlin({1, 2, 3}, 5), 0.0f) << "Perlin noise vanishes on the lattice";
+    // A feature point in each of the 27 cells around p: never farther than a cell diagonal.
+    EXPECT_LE(wmax, std::sqrt(3.0f));
+    EXPECT_GT(differ, 4500) << "another seed moves the feature points";
 }
 
 TEST(CoreRays, OccludedAndIntersect) {

@@ -1,4 +1,3 @@
-#include "scene/noise.h"
 #include "scene/param_reader.h"
 #include "scene/primitives.h"
 
@@ -82,11 +81,3 @@ TEST(Primitives, TerrainIsDeterministicAndColourIndependentOfHeight) {
     EXPECT_NE(make_primitive("terrain", p).positions, a.positions);
 }
 
-TEST(Noise, PerlinIsZeroOnTheLatticeAndBounded) {
-    PerlinNoise n(42);
-    EXPECT_DOUBLE_EQ(n.noise(3, -2, 7), 0.0);
-    double m = 0;
-    for (int i = 0; i < 10000; ++i) m = std::max(m, std::fabs(n.noise(i * 0.137, i * 0.071, i * 0.029)));
-    EXPECT_LE(m, 1.1);
-    EXPECT_GT(m, 0.3);
-}

@@ -1,7 +1,7 @@
 #include "accumulation/terrain.h"
 
 #include "abi/generator.h"
-#include "accumulation/noise.h"
+#include "snowfx/common/perlin.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -16,7 +16,7 @@ namespace snowfx::accumulation {
 Heightfield make_perlin_terrain(const TerrainSettings& s, uint64_t seed) {
     const double dx = s.size / double(s.resolution - 1);
     Heightfield f(s.resolution, s.resolution, -0.5 * s.size, -0.5 * s.size, dx);
-    const PerlinNoise noise(seed ^ 0x7465727261696Eull);
+    const common::Perlin<float> noise(seed ^ 0x7465727261696Eull);
     tbb::parallel_for(tbb::blocked_range<int>(0, f.nz(), 8), [&](const tbb::blocked_range<int>& r) {
         for (int j = r.begin(); j != r.end(); ++j)
             for (int i = 0; i < f.nx(); ++i) {
@@ -30,7 +30,7 @@ Heightfield make_perlin_terrain(const TerrainSettings& s, uint64_t seed) {
 }
 
 std::vector<glm::vec3> terrain_colors(const TerrainSettings& s, const Heightfield& f, uint64_t seed) {
-    const PerlinNoise noise(seed ^ 0x636F6C6F72ull);  // separate octaves: colour is not altitude
+    const common::Perlin<float> noise(seed ^ 0x636F6C6F72ull);  // separate octaves: colour is not altitude
     std::vector<glm::vec3> c(f.size());
     const glm::vec3 lo(s.color_low), hi(s.color_high);
     for (int j = 0; j < f.nz(); ++j)

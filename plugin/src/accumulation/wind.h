@@ -5,7 +5,7 @@
 // crosswind component of half that size. Wind off gives still air.
 #pragma once
 
-#include "accumulation/noise.h"
+#include "snowfx/common/perlin.h"
 
 #include <glm/glm.hpp>
 #include <cstdint>
@@ -34,7 +34,7 @@ private:
     bool enabled_;
     glm::vec2 dir_;
     float speed_, gust_, inv_scale_, inv_period_;
-    PerlinNoise noise_;
+    common::Perlin<float> noise_;
 };
 
 // The wind of one instant sampled on a regular lattice over a box and

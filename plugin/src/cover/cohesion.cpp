@@ -30,10 +30,10 @@
 //    faces up than its neighbours), mapped to about uniform on [0, 1], picks
 //    the covered part, with soft edges; one scale factor per surface keeps
 //    the mass exact.
-#include "core/noise.h"
 #include "core/rng.h"
 #include "cover/coverage.h"
 #include "cover/surface_graph.h"
+#include "snowfx/common/perlin.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -163,14 +163,15 @@ void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double 
     if (ids.empty()) return;
     // Score: coherent noise, plus how much more the vertex faces up than its
     // neighbours (snow lodges on small ledges), ranked to a uniform [0, 1].
-    const uint64_t nseed = core::mix64(seed ^ 0x7061746368ull);
+    const common::Perlin<float> noise(core::mix64(seed ^ 0x7061746368ull));
     std::vector<float> score(ids.size());
     parallel_rows(ids.size(), [&](size_t i) {
         const uint32_t v = ids[i];
         double up = 0, wsum = 0;
         for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) up += c.support[g.nb[k]].y, wsum += 1;
         const double ledge = wsum > 0 ? c.support[v].y - up / wsum : 0.0;
-        score[i] = float(0.5 * core::fbm(c.positions[v] / float(scale), nseed, 3) + 4.0 * ledge);
+        const glm::vec3 q = c.positions[v] / float(scale);
+        score[i] = float(0.5 * noise.fbm(q.x, q.y, q.z, 3) + 4.0 * ledge);
     });
     // To about uniform on [0, 1] through the normal distribution of the same
     // spread (a continuous map: a tiny change of the input is a tiny change of

@@ -28,6 +28,7 @@
 #include "core/rng.h"
 #include "core/stage_clock.h"
 #include "mold/vdb_grid.h"
+#include "snowfx/common/perlin.h"
 
 #include <openvdb/tools/Composite.h>
 #include <openvdb/tools/LevelSetFilter.h>
@@ -353,12 +354,16 @@ void add_noise(openvdb::FloatGrid& snow, const MoldSettings& s, const openvdb::m
     std::vector<openvdb::FloatTree::LeafNodeType*> leaves;
     snow.tree().getNodes(leaves);
     const uint64_t nseed = core::mix64(s.seed ^ 0x6e6f697365ull);
+    const common::Perlin<float> noise(nseed);
     tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
         for (auto it = leaves[i]->beginValueOn(); it; ++it) {
             openvdb::Vec3d w = xform.indexToWorld(it.getCoord());
             glm::vec3 p(float(w.x()), float(w.y()), float(w.z()));
             double d = 0;
-            if (s.noise_amplitude > 0) d += s.noise_amplitude * core::fbm(p * float(s.noise_frequency), nseed);
+            if (s.noise_amplitude > 0) {
+                const glm::vec3 q = p * float(s.noise_frequency);
+                d += s.noise_amplitude * noise.fbm(q.x, q.y, q.z, 4);
+            }
             if (s.clump_amplitude > 0)
                 d += s.clump_amplitude * 2.0 * (0.5 - core::worley(p * float(s.clump_frequency), nseed + 1));
             it.setValue(float(it.getValue() - d));

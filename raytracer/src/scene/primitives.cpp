@@ -1,7 +1,7 @@
 #include "scene/primitives.h"
 
-#include "scene/noise.h"
 #include "snowfx/common/hash.h"
+#include "snowfx/common/perlin.h"
 
 #include <glm/gtc/constants.hpp>
 #include <functional>
@@ -203,9 +203,9 @@ TriangleMesh make_cylinder(double r, double height, double top_scale, int segmen
 }
 
 TriangleMesh make_terrain(const ParamSet& p) {
-    PerlinNoise height_noise(uint64_t(p.get_int("seed")));
+    const common::Perlin<double> height_noise(uint64_t(p.get_int("seed")));
     // The colour uses its own permutation and octaves (not correlated with altitude).
-    PerlinNoise color_noise(uint64_t(p.get_int("seed")) * common::kSplitMixGamma + 0x632BE59BD9B4E019ull);
+    const common::Perlin<double> color_noise(uint64_t(p.get_int("seed")) * common::kSplitMixGamma + 0x632BE59BD9B4E019ull);
     double amp = p.get_float("height"), f = p.get_float("frequency"), lac = p.get_float("lacunarity"),
            gain = p.get_float("gain");
     int oct = int(p.get_int("octaves"));

@@ -2,6 +2,7 @@
 
 #include "color/ocio.h"
 #include "scene/geometry.h"
+#include "snowfx/common/perlin.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -46,9 +47,10 @@ private:
 class NoiseTexture : public Texture {
 public:
     explicit NoiseTexture(const TextureDesc& d)
-        : a_(d.color_a), b_(d.color_b), freq_(float(d.frequency)), octaves_(d.octaves), seed_(d.seed) {}
+        : a_(d.color_a), b_(d.color_b), freq_(float(d.frequency)), octaves_(d.octaves), noise_(d.seed) {}
     glm::vec3 eval(const SurfaceHit& h) const override {
-        const float t = std::clamp(0.5f + 0.5f * perlin_fbm(h.p * freq_, octaves_, seed_), 0.0f, 1.0f);
+        const glm::vec3 q = h.p * freq_;
+        const float t = std::clamp(0.5f + 0.5f * noise_.fbm(q.x, q.y, q.z, octaves_), 0.0f, 1.0f);
         return a_ + t * (b_ - a_);
     }
 
@@ -56,7 +58,7 @@ private:
     glm::vec3 a_, b_;
     float freq_;
     int octaves_;
-    uint64_t seed_;
+    common::Perlin<float> noise_;
 };
 
 // Per-vertex mesh attribute, interpolated with the hit's barycentrics.
@@ -84,52 +86,7 @@ private:
     glm::vec3 fallback_;
 };
 
-uint32_t hash3(int x, int y, int z, uint64_t seed) {
-    uint64_t h = seed * 0x9e3779b97f4a7c15ull;
-    h ^= uint64_t(uint32_t(x)) * 0xbf58476d1ce4e5b9ull;
-    h = (h ^ (h >> 31)) * 0x94d049bb133111ebull;
-    h ^= uint64_t(uint32_t(y)) * 0xd6e8feb86659fd93ull;
-    h = (h ^ (h >> 29)) * 0xbf58476d1ce4e5b9ull;
-    h ^= uint64_t(uint32_t(z)) * 0x9e3779b97f4a7c15ull;
-    h = (h ^ (h >> 32)) * 0x94d049bb133111ebull;
-    return uint32_t(h ^ (h >> 29));
-}
-
-float grad(uint32_t h, float x, float y, float z) {
-    // 12 edge gradients of the cube (Perlin 2002).
-    switch (h % 12) {
-    case 0: return x + y;  case 1: return -x + y; case 2: return x - y;  case 3: return -x - y;
-    case 4: return x + z;  case 5: return -x + z; case 6: return x - z;  case 7: return -x - z;
-    case 8: return y + z;  case 9: return -y + z; case 10: return y - z; default: return -y - z;
-    }
-}
-
-float fade(float t) { return t * t * t * (t * (t * 6 - 15) + 10); }
-
-float perlin(const glm::vec3& p, uint64_t seed) {
-    const int xi = int(std::floor(p.x)), yi = int(std::floor(p.y)), zi = int(std::floor(p.z));
-    const float x = p.x - xi, y = p.y - yi, z = p.z - zi;
-    const float u = fade(x), v = fade(y), w = fade(z);
-    auto g = [&](int dx, int dy, int dz) {
-        return grad(hash3(xi + dx, yi + dy, zi + dz, seed), x - dx, y - dy, z - dz);
-    };
-    auto lerp = [](float a, float b, float t) { return a + t * (b - a); };
-    return lerp(lerp(lerp(g(0, 0, 0), g(1, 0, 0), u), lerp(g(0, 1, 0), g(1, 1, 0), u), v),
-                lerp(lerp(g(0, 0, 1), g(1, 0, 1), u), lerp(g(0, 1, 1), g(1, 1, 1), u), v), w);
-}
-
 }  // namespace
-
-float perlin_fbm(const glm::vec3& p, int octaves, uint64_t seed) {
-    float sum = 0, amp = 0.5f, norm = 0, f = 1;
-    for (int i = 0; i < octaves; ++i) {
-        sum += amp * perlin(p * f, seed + i);
-        norm += amp;
-        amp *= 0.5f;
-        f *= 2;
-    }
-    return norm > 0 ? sum / norm : 0;
-}
 
 Image load_image_linear(const std::string& path, const std::string& colorspace) {
     OIIO::ImageBuf buf(path);

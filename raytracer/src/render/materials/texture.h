@@ -66,7 +66,4 @@ private:
 
 std::shared_ptr<const Texture> make_texture(const TextureDesc& desc, TextureCache* cache);
 
-// Perlin fBm in about [-1, 1] (octaves of gradient noise, lacunarity 2, gain 0.5).
-float perlin_fbm(const glm::vec3& p, int octaves, uint64_t seed);
-
 }  // namespace snowfx::render
