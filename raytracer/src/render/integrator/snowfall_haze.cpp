@@ -1,5 +1,8 @@
 #include "render/integrator/snowfall_haze.h"
 
+#include "snowfx/common/constants.h"
+#include "snowfx/common/rng.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,7 +14,6 @@ namespace snowfx::render {
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kTwoPi = 6.28318530717959f;
 
 // [t0, t1] of the ray inside the box (empty: t0 > t1).
 void box_interval(const Ray& r, const glm::vec3& lo, const glm::vec3& hi, float* t0, float* t1) {
@@ -44,16 +46,6 @@ void ball_interval(const Ray& r, const glm::vec3& c, float radius, float* t0, fl
     *t1 = float((-b + s) / a);
 }
 
-// A small counter-based generator for the flake choice (splitmix64).
-struct SplitMix {
-    uint64_t s;
-    double next() {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-    }
-};
 
 }  // namespace
 
@@ -74,7 +66,7 @@ SnowfallHaze::SnowfallHaze(const HazeDesc& d, const std::function<int(const std:
     table_.resize(size_t(kMu) * kPhi);
     for (int i = 0; i < kMu; ++i)
         for (int j = 0; j < kPhi; ++j) {
-            const float mu = float(i) / (kMu - 1), phi = kTwoPi * float(j) / kPhi, st = std::sqrt(1 - mu * mu);
+            const float mu = float(i) / (kMu - 1), phi = common::kTwoPiF * float(j) / kPhi, st = std::sqrt(1 - mu * mu);
             table_[size_t(i) * kPhi + j] = float(sigma_t_exact({st * std::cos(phi), mu, st * std::sin(phi)}));
         }
 }
@@ -89,8 +81,8 @@ float SnowfallHaze::sigma_t(const glm::vec3& w0) const {
     const glm::vec3 w = w0.y < 0 ? -w0 : w0;  // σ_t(ω) = σ_t(−ω)
     const float mu = std::clamp(w.y, 0.0f, 1.0f) * (kMu - 1);
     float phi = std::atan2(w.z, w.x);
-    if (phi < 0) phi += kTwoPi;
-    phi *= kPhi / kTwoPi;
+    if (phi < 0) phi += common::kTwoPiF;
+    phi *= kPhi / common::kTwoPiF;
     const int i = std::min(int(mu), kMu - 2), j = int(phi) % kPhi, j1 = (j + 1) % kPhi;
     const float fu = mu - float(i), fp = phi - std::floor(phi);
     const float* a = &table_[size_t(i) * kPhi];
@@ -160,14 +152,14 @@ void SnowfallHaze::flake_hit(const Ray& ray, float t, float u, SurfaceHit* h) co
         const double ud = double(u);
         std::memcpy(&bits, &ud, sizeof bits);
     }
-    SplitMix rng{bits ^ 0x68617a65ull};  // "haze"
+    common::SplitMix64 rng(bits ^ 0x68617a65ull);  // "haze"
     // A disc ∝ area, kept with probability |n·ω|: ∝ area·|n·ω| (≤ 256 tries,
     // then the last one: the chance of getting there is negligible).
     size_t i = 0;
     for (int attempt = 0; attempt < 256; ++attempt) {
-        i = size_t(std::upper_bound(area_cdf_.begin(), area_cdf_.end(), rng.next()) - area_cdf_.begin());
+        i = size_t(std::upper_bound(area_cdf_.begin(), area_cdf_.end(), rng.uniform_double()) - area_cdf_.begin());
         i = std::min(i, discs_.size() - 1);
-        if (rng.next() < std::abs(glm::dot(glm::vec3(discs_[i]), w))) break;
+        if (rng.uniform_double() < std::abs(glm::dot(glm::vec3(discs_[i]), w))) break;
     }
     glm::vec3 n(discs_[i]);
     if (glm::dot(n, w) > 0) n = -n;
