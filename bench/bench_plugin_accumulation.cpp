@@ -17,7 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-using namespace snowfx::accumulation;
+using namespace snowfx::plugin::accumulation;
 using Clock = std::chrono::steady_clock;
 
 static double seconds_since(Clock::time_point t0) {

@@ -47,7 +47,7 @@
 #include <sstream>
 #include <string>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 using Clock = std::chrono::steady_clock;
 
 // The solver choice and iteration count from the environment (above).

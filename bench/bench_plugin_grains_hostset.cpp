@@ -20,7 +20,7 @@
 #include <cstdlib>
 #include <string>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {

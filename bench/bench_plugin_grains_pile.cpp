@@ -17,7 +17,7 @@
 #include <sstream>
 #include <string>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 int main() {
     auto env = [](const char* name, const char* def) {

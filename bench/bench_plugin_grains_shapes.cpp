@@ -28,7 +28,7 @@
 #include <sstream>
 #include <string>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

@@ -30,7 +30,7 @@
 #include <memory>
 #include <string>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 using grains_test::SlabSdf;
 
 namespace {

@@ -5,7 +5,7 @@
 // the renderer's own benchmark.
 #include "abi/generator.h"
 #include "harness/harness.h"
-#include "snowfall/generator_snowfall.h"
+#include "snowfall/snowfall_generator.h"
 
 #include <cstdio>
 #include <string>

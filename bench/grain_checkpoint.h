@@ -39,7 +39,7 @@ bool get(std::ifstream& f, std::vector<T>& v) {
 }  // namespace detail
 
 // Returns "" on success, else what went wrong.
-inline std::string write_checkpoint(const std::string& path, const grains::GrainState& s, const SettleCounters& c) {
+inline std::string write_checkpoint(const std::string& path, const plugin::grains::GrainState& s, const SettleCounters& c) {
     const std::string tmp = path + ".tmp";
     {
         std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
@@ -56,7 +56,7 @@ inline std::string write_checkpoint(const std::string& path, const grains::Grain
 }
 
 // Returns "" on success, else what went wrong (a missing file included).
-inline std::string read_checkpoint(const std::string& path, grains::GrainState& s, SettleCounters& c) {
+inline std::string read_checkpoint(const std::string& path, plugin::grains::GrainState& s, SettleCounters& c) {
     std::ifstream f(path, std::ios::binary);
     if (!f) return "cannot open " + path;
     char magic[sizeof detail::kCheckpointMagic];

@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-namespace snowfx::accumulation::test {
+namespace snowfx::plugin::accumulation::test {
 
 inline Heightfield flat_field(int n, double dx, double y = 0.0) {
     Heightfield f(n, n, -0.5 * dx * (n - 1), -0.5 * dx * (n - 1), dx);
@@ -108,4 +108,4 @@ inline double rim_flank_deg(const Heightfield& f, double x0, double x1, double z
     return deg(std::atan(fit_slope(x, y)));
 }
 
-}  // namespace snowfx::accumulation::test
+}  // namespace snowfx::plugin::accumulation::test

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-using namespace snowfx::accumulation;
-using namespace snowfx::accumulation::test;
+using namespace snowfx::plugin::accumulation;
+using namespace snowfx::plugin::accumulation::test;
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 
-using namespace snowfx::accumulation;
-using namespace snowfx::accumulation::test;
+using namespace snowfx::plugin::accumulation;
+using namespace snowfx::plugin::accumulation::test;
 
 namespace {
 constexpr int kSamples = 20000;

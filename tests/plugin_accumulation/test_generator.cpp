@@ -14,7 +14,7 @@
 #include <vector>
 
 using namespace snowfx;
-using namespace snowfx::accumulation;
+using namespace snowfx::plugin::accumulation;
 
 namespace {
 

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-using namespace snowfx::accumulation;
-using namespace snowfx::accumulation::test;
+using namespace snowfx::plugin::accumulation;
+using namespace snowfx::plugin::accumulation::test;
 
 namespace {
 

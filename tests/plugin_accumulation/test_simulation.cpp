@@ -11,8 +11,8 @@
 #include <cmath>
 #include <limits>
 
-using namespace snowfx::accumulation;
-using namespace snowfx::accumulation::test;
+using namespace snowfx::plugin::accumulation;
+using namespace snowfx::plugin::accumulation::test;
 using Shape = EmitterSettings::Shape;
 
 namespace {

@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-using namespace snowfx::accumulation;
+using namespace snowfx::plugin::accumulation;
 
 TEST(Terrain, PerlinHillsHaveTheRequestedScaleAndColoursStayInRange) {
     TerrainSettings t;

@@ -1,7 +1,7 @@
 // The "flakes" generator through the internal generator interface: prototypes,
 // images, stats, parameter errors.
 #include "abi/generator.h"
-#include "flakes/generator_flakes.h"
+#include "flakes/flakes_generator.h"
 
 #include <gtest/gtest.h>
 

@@ -43,7 +43,7 @@ struct Run {
 inline Run run_grains(const std::vector<snowfx_mesh_in>& meshes, const std::vector<snowfx_param_value>& params,
                       uint64_t seed) {
     using namespace snowfx::plugin;
-    static const Generator g = snowfx::grains::make_grains_generator();
+    static const Generator g = snowfx::plugin::grains::make_grains_generator();
     snowfx_generate_input in{};
     in.struct_size = sizeof in;
     in.mesh_count = uint32_t(meshes.size());

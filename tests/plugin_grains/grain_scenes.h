@@ -16,7 +16,7 @@ namespace grains_test {
 
 // The slab 0 < h < thickness above a plane (h along n), |u|, |z| < half: a
 // tilted host of finite size with an exact distance and normal.
-class SlabSdf final : public snowfx::grains::HostSdf {
+class SlabSdf final : public snowfx::plugin::grains::HostSdf {
 public:
     SlabSdf(const glm::vec3& n, const glm::vec3& u, float thickness, float half)
         : n_(n), u_(u), t_(thickness), half_(half) {}
@@ -53,7 +53,7 @@ inline std::vector<glm::vec3> cloud(size_t n, float extent, uint64_t seed, glm::
 // the ground plane y = 0 from just above the pile's top, then lets the pile
 // settle. Pouring (not collapsing a column) is how a repose angle is
 // measured (docs/cover.md check 6: "deposited on a point until steady").
-inline void pour_pile(snowfx::grains::GrainSolver& solver, int count, float r, float dt, float settle_s,
+inline void pour_pile(snowfx::plugin::grains::GrainSolver& solver, int count, float r, float dt, float settle_s,
                       uint64_t seed = 1) {
     int poured = 0;
     float top = 0;

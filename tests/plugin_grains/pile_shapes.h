@@ -20,7 +20,7 @@ namespace grains_test {
 
 // A solid cone standing on y = 0, apex up: base radius R, flank angle θ.
 // The distance is exact inside (what seeding reads) and a bound outside.
-class ConeSdf final : public snowfx::grains::HostSdf {
+class ConeSdf final : public snowfx::plugin::grains::HostSdf {
 public:
     ConeSdf(float base_radius, float angle_rad)
         : s_(std::sin(angle_rad)), c_(std::cos(angle_rad)), h_(base_radius * std::tan(angle_rad)) {}
@@ -35,7 +35,7 @@ private:
 };
 
 // A solid upright cylinder on y = 0 (radius R, height H).
-class CylinderSdf final : public snowfx::grains::HostSdf {
+class CylinderSdf final : public snowfx::plugin::grains::HostSdf {
 public:
     CylinderSdf(float radius, float height) : r_(radius), h_(height) {}
     float distance(const glm::vec3& p) const override {
@@ -49,7 +49,7 @@ private:
 
 // The inside of a cup: the ground y = 0 and an upright cylindrical wall of
 // radius R around the y axis (a container grains settle in).
-class CupSdf final : public snowfx::grains::HostSdf {
+class CupSdf final : public snowfx::plugin::grains::HostSdf {
 public:
     explicit CupSdf(float radius) : r_(radius) {}
     float distance(const glm::vec3& p) const override { return std::min(p.y, r_ - std::hypot(p.x, p.z)); }
@@ -99,8 +99,8 @@ inline bool parse_shape(std::string s, PileShape& out) {
 
 // The shape's solid, sized to hold about `count` grains of radius r at the
 // seeding lattice's density (one grain per (2.2 r)³).
-inline std::unique_ptr<snowfx::grains::HostSdf> shape_region(const PileShape& shape, int count, float r, float& extent) {
-    const float cell = snowfx::grains::kSeedSpacing * r;
+inline std::unique_ptr<snowfx::plugin::grains::HostSdf> shape_region(const PileShape& shape, int count, float r, float& extent) {
+    const float cell = snowfx::plugin::grains::kSeedSpacing * r;
     const float volume = float(count) * cell * cell * cell;
     if (shape.kind == PileShape::Cone) {
         const float a = glm::radians(shape.value);
@@ -119,10 +119,10 @@ inline std::unique_ptr<snowfx::grains::HostSdf> shape_region(const PileShape& sh
 // Seeds the shape with grains of radius r as the generator seeds a mold
 // (grain_seeding.h, then the overlap relaxation), all at rest: a loose fill
 // (packing 0.39) that first collapses under its own weight.
-inline void seed_shape(snowfx::grains::GrainSolver& solver, const PileShape& shape, int count, float r, uint64_t seed) {
+inline void seed_shape(snowfx::plugin::grains::GrainSolver& solver, const PileShape& shape, int count, float r, uint64_t seed) {
     float extent = 0;
     auto region = shape_region(shape, count, r, extent);
-    for (auto& g : snowfx::grains::seed_grains(*region, glm::vec3(-extent, 0, -extent),
+    for (auto& g : snowfx::plugin::grains::seed_grains(*region, glm::vec3(-extent, 0, -extent),
                                                glm::vec3(extent, 2 * extent, extent), r, seed))
         solver.add_grain(glm::vec3(g), g.w);
     solver.relax_overlaps(64, 8);
@@ -134,7 +134,7 @@ inline void seed_shape(snowfx::grains::GrainSolver& solver, const PileShape& sha
 // outside the shape removed, as sand is carved into a cone or a tube is
 // lifted off a column. Packing of the settled fill: about 0.6.
 inline std::vector<glm::vec3> packed_shape(const PileShape& shape, int count, float r, uint64_t seed) {
-    using namespace snowfx::grains;
+    using namespace snowfx::plugin::grains;
     const double grain = 4.0 / 3.0 * M_PI * double(r) * r * r, bulk = double(count) * grain / 0.6;
     float R, H;  // base radius, height of the shape
     std::unique_ptr<HostSdf> region;
@@ -225,7 +225,7 @@ inline std::vector<double> surface_slopes(const std::vector<glm::vec3>& pos, flo
 }
 
 // Surface grains asleep on a local slope steeper than `max_deg`.
-inline size_t steep_sleepers(const snowfx::grains::GrainSolver& solver, float r, double max_deg) {
+inline size_t steep_sleepers(const snowfx::plugin::grains::GrainSolver& solver, float r, double max_deg) {
     const std::vector<double> slope = surface_slopes(solver.positions(), r, 5 * r);
     size_t n = 0;
     for (size_t i = 0; i < slope.size(); ++i) n += solver.asleep()[i] && slope[i] > max_deg;
@@ -243,7 +243,7 @@ struct PileRun {
 // Builds the pile (seeded shape, or poured), then steps it until >= 99 %
 // of its grains sleep or max_s has passed; every `check_s` counts the grains
 // asleep on a slope steeper than max_deg.
-inline PileRun run_pile(snowfx::grains::GrainSolver& solver, const PileShape& shape, int count, float r, float dt,
+inline PileRun run_pile(snowfx::plugin::grains::GrainSolver& solver, const PileShape& shape, int count, float r, float dt,
                         float max_s, uint64_t seed, double max_deg, float check_s = 0.05f) {
     PileRun out;
     double t = 0;
@@ -254,14 +254,14 @@ inline PileRun run_pile(snowfx::grains::GrainSolver& solver, const PileShape& sh
         // peak, pouring 300 grains a second.
         const double grain = 4.0 / 3.0 * M_PI * double(r) * r * r;
         const float peak = float(std::cbrt(3 * count * grain / 0.6 / M_PI));
-        snowfx::grains::EmitterSettings e;
+        snowfx::plugin::grains::EmitterSettings e;
         e.position = glm::vec3(0, 1.6f * peak + 4 * r, 0);
         e.radius = 3 * r;
         e.rate = float(300 * grain);
         e.duration = float(count / 300.0);
         e.grain_radius = r;
         e.seed = seed;
-        snowfx::grains::GrainEmitter pour(e);
+        snowfx::plugin::grains::GrainEmitter pour(e);
         for (int k = 0; pour.emitted() < pour.total() && t < 4 * e.duration; ++k) {
             t += dt;
             pour.emit(solver, t);

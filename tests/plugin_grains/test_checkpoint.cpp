@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

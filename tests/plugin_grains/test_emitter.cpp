@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

@@ -18,7 +18,7 @@
 #include <memory>
 #include <vector>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

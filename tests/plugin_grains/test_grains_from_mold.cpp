@@ -59,7 +59,7 @@ TEST(GrainsFromMold, CountFollowsRadiusAndMoldVolume) {
     ASSERT_EQ(run_.error, "");
     const double V = stat(run_.out, "snow_volume_m3"), S = stat(run_.out, "snow_area_m2");
     const double N = stat(run_.out, "grain_count");
-    const double s = snowfx::grains::kSeedSpacing * r;
+    const double s = snowfx::plugin::grains::kSeedSpacing * r;
     const double expected = (V - S * r) / (s * s * s);
     const double tolerance = 3 * std::sqrt(S / (s * s));
     const double fraction = N * 4.0 / 3.0 * M_PI * r * r * r / (V - S * r);

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

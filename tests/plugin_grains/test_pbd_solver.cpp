@@ -17,7 +17,7 @@
 #include <functional>
 #include <memory>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 using snowfx::plugin::InvalidArgument;
 
 namespace {

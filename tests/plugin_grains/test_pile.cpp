@@ -35,7 +35,7 @@
 
 #include <gtest/gtest.h>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

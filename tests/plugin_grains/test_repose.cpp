@@ -19,7 +19,7 @@
 #include <cmath>
 #include <cstdio>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

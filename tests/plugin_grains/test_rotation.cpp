@@ -18,7 +18,7 @@
 #include <cstdio>
 #include <memory>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

@@ -23,7 +23,7 @@
 #include <cstdio>
 #include <memory>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 using grains_test::SlabSdf;
 
 namespace {

@@ -14,7 +14,7 @@
 #include <cstring>
 #include <map>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

@@ -17,7 +17,7 @@
 #include <set>
 #include <string>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

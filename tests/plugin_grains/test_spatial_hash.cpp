@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <set>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

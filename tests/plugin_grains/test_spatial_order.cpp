@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <cstdio>
 
-using namespace snowfx::grains;
+using namespace snowfx::plugin::grains;
 
 namespace {
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "abi/generator.h"
-#include "snowfall/generator_snowfall.h"
+#include "snowfall/snowfall_generator.h"
 
 #include <cmath>
 #include <cstdint>

@@ -1,7 +1,7 @@
 // Snowfall: instance counts, prototype choice (χ²), scales, determinism by
 // frame, streaks = velocity × shutter, memory per instance.
 #include "abi/generator.h"
-#include "snowfall/generator_snowfall.h"
+#include "snowfall/snowfall_generator.h"
 #include "snowfall/snowfall_motion.h"
 #include "snowfall_run.h"
 

@@ -8,7 +8,7 @@
 #include "flakes/flake_aggregate.h"
 #include "flakes/flake_cross_section.h"
 #include "flakes/flake_population.h"
-#include "snowfall/generator_snowfall.h"
+#include "snowfall/snowfall_generator.h"
 #include "snowfall/snowfall_motion.h"
 #include "snowfall/snowfall_physics.h"
 #include "snowfall_run.h"

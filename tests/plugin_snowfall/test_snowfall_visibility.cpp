@@ -6,7 +6,7 @@
 #include "abi/generator.h"
 #include "flakes/flake_cross_section.h"
 #include "flakes/flake_population.h"
-#include "snowfall/generator_snowfall.h"
+#include "snowfall/snowfall_generator.h"
 #include "snowfall_run.h"
 
 #include <gtest/gtest.h>

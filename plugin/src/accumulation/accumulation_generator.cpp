@@ -57,7 +57,7 @@
 #include <memory>
 #include <mutex>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 namespace {
 
 using plugin::ParamDef;
@@ -365,4 +365,4 @@ void clear_accumulation_cache() {
     cp.key = 0;
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

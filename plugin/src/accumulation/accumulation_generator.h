@@ -3,10 +3,10 @@
 
 #include "abi/generator.h"
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 const plugin::Generator& accumulation_generator();
 // Drops the per-process checkpoint (tests: "a frame computed alone").
 void clear_accumulation_cache();
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

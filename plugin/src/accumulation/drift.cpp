@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 int64_t DriftSolver::sweep(Heightfield& f, const DriftSettings& s) {
     const double norm = std::fabs(s.wind_x) + std::fabs(s.wind_z);
@@ -50,4 +50,4 @@ int64_t DriftSolver::sweep(Heightfield& f, const DriftSettings& s) {
     return moved;
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 struct DriftSettings {
     double wind_x = 1.0, wind_z = 0.0;  // wind direction in x-z (normalised internally)
@@ -29,4 +29,4 @@ private:
     std::vector<int64_t> out_x_, out_z_;
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 Emitter Emitter::box(glm::dvec3 lo, glm::dvec3 hi) {
     Emitter e;
@@ -72,4 +72,4 @@ glm::dvec3 Emitter::sample(StreamRng& rng) const {
     return centroid_;
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

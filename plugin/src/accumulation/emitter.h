@@ -14,7 +14,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 class Emitter {
 public:
@@ -39,4 +39,4 @@ private:
     std::vector<double> cdf_;  // cumulative triangle areas, normalised
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

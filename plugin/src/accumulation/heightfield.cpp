@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 Heightfield::Heightfield(int nx, int nz, double x0, double z0, double dx)
     : nx_(nx), nz_(nz), x0_(x0), z0_(z0), dx_(dx) {
@@ -122,4 +122,4 @@ void Heightfield::transfer(const std::vector<int64_t>& out_x, const std::vector<
     });
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

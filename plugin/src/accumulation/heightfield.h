@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 class Heightfield {
 public:
@@ -87,4 +87,4 @@ private:
 // are non-negative and sum exactly to `total`.
 void split_units(int64_t total, const double w[4], int64_t parts[4]);
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

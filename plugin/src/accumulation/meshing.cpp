@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 namespace {
 
 glm::vec3 grid_normal(const Heightfield& f, int i, int j, bool with_snow) {
@@ -114,4 +114,4 @@ plugin::OutPoints particle_points(const ParticlePool& pool, double radius, uint6
     return p;
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

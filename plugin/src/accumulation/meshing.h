@@ -11,7 +11,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 // `bias` (m) sinks the snow mesh into the ground so bare ground (depth below
 // bias) shows the terrain instead of a coincident snow surface. The mesh is
@@ -23,4 +23,4 @@ plugin::OutMesh terrain_mesh(const Heightfield& field, const std::vector<glm::ve
 // tumbling flakes), deterministically.
 plugin::OutPoints particle_points(const ParticlePool& pool, double radius, uint64_t seed, uint64_t step);
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 PerlinNoise::PerlinNoise(uint64_t seed) {
     std::array<uint8_t, 256> p;
@@ -54,4 +54,4 @@ float PerlinNoise::fbm(float x, float y, float z, int octaves, float gain) const
     return norm > 0 ? sum / norm : 0.0f;
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

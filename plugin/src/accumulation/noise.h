@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 class PerlinNoise {
 public:
@@ -21,4 +21,4 @@ private:
     std::array<uint8_t, 512> perm_;
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 namespace {
 
@@ -98,4 +98,4 @@ void append_particle_flakes(const ParticlePool& pool, const ParticleFlakeSetting
     out.media.push_back(std::move(medium));
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -13,7 +13,7 @@
 #include "abi/generator.h"
 #include "accumulation/particles.h"
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 struct ParticleFlakeSettings {
     double radius = 0.006;       // m, half the mean flake size
@@ -26,4 +26,4 @@ struct ParticleFlakeSettings {
 void append_particle_flakes(const ParticlePool& pool, const ParticleFlakeSettings& s, const plugin::Context* ctx,
                             plugin::Output& out);
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

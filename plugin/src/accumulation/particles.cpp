@@ -10,7 +10,7 @@
 #include <cmath>
 #include <limits>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 namespace {
 constexpr double kGravity = 9.81;
 constexpr size_t kGrain = 4096;
@@ -211,4 +211,4 @@ StepCounters ParticleSystem::step(uint64_t step, double dt, const WindField& win
     return counters;
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -31,7 +31,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 struct ParticleSettings {
     int64_t pool = 100000;
@@ -88,4 +88,4 @@ private:
     ParticlePool pool_;
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 // SplitMix64 finaliser: a fast, well-mixed 64-bit bijection.
 inline uint64_t mix64(uint64_t x) {
@@ -36,4 +36,4 @@ private:
     uint64_t state_;
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <limits>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 namespace {
 
 constexpr int kDirs = 8;
@@ -298,4 +298,4 @@ double max_snow_slope(const Heightfield& f) {
         [](double a, double b) { return std::max(a, b); });
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -42,7 +42,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 struct ReposeSettings {
     double angle_deg = 50.0;  // repose angle, degrees from horizontal, [10, 90)
@@ -86,4 +86,4 @@ private:
 double snow_slope(const Heightfield& field, int i, int j);
 double max_snow_slope(const Heightfield& field);
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <sstream>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 namespace {
 
 template <class T>
@@ -157,4 +157,4 @@ void Simulation::advance_to(uint64_t target, const std::function<void(uint64_t)>
     }
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -17,7 +17,7 @@
 #include <functional>
 #include <memory>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 // Where the snow comes from (emitter.h). The sky covers the grid (shifted
 // upwind by the mean drift of a fall) between spawn_height and spawn_height +
@@ -108,4 +108,4 @@ private:
 // Throws InvalidArgument when an emitter is not above the ground under it.
 ParticleSettings derive_particle_settings(const SimulationSettings& settings, const Heightfield& ground);
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

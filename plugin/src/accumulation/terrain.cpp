@@ -11,7 +11,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 Heightfield make_perlin_terrain(const TerrainSettings& s, uint64_t seed) {
     const double dx = s.size / double(s.resolution - 1);
@@ -96,4 +96,4 @@ Heightfield rasterise_meshes(const std::vector<MeshView>& meshes, int resolution
     return f;
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 struct TerrainSettings {
     double size = 20.0;          // m, square extent centred on the origin
@@ -38,4 +38,4 @@ struct MeshView {
 // triangle covers get the lowest height of the meshes.
 Heightfield rasterise_meshes(const std::vector<MeshView>& meshes, int resolution, double margin);
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

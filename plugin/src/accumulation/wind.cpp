@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 WindField::WindField(const WindSettings& s, uint64_t seed)
     : enabled_(s.enabled && s.speed > 0),
@@ -74,4 +74,4 @@ glm::vec3 WindLattice::at(glm::vec3 p) const {
     return glm::vec3(v.x, 0.0f, v.y);
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 struct WindSettings {
     bool enabled = false;
@@ -53,4 +53,4 @@ private:
     std::vector<glm::vec2> v_;  // x-z velocity per node
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

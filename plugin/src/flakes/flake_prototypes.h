@@ -2,7 +2,7 @@
 // meshed (material "ice") and optionally imaged, streamed one at a time.
 // Shared by the "flakes" generator and the "snowfall" generator, which
 // instances them. The parameter table (flake_params) is documented in
-// generator_flakes.cpp.
+// flakes_generator.cpp.
 #pragma once
 
 #include "abi/generator.h"

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>& positions, const uint8_t* include,
                            ColourSchedule& out) {
@@ -66,4 +66,4 @@ void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>
     out.run_start[runs.size()] = cursor;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -26,7 +26,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 struct ColourSchedule {
     std::vector<uint32_t> grains;     // grouped by run, runs grouped by colour
@@ -39,4 +39,4 @@ struct ColourSchedule {
 void build_colour_schedule(const SpatialHash& hash, const std::vector<glm::vec3>& positions, const uint8_t* include,
                            ColourSchedule& out);
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 namespace {
 
 constexpr int kAttempts = 8;        // spots tried per due grain and substep
@@ -104,4 +104,4 @@ size_t GrainEmitter::emit(GrainSolver& solver, double t_end) {
     return added;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

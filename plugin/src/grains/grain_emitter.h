@@ -19,7 +19,7 @@
 #include <glm/glm.hpp>
 #include <cstdint>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 struct EmitterSettings {
     glm::vec3 position{0.0f};  // m: the disc's centre
@@ -54,4 +54,4 @@ private:
     size_t emitted_ = 0;
 };
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 namespace {
 
 // The particle-list concept ParticlesToLevelSet reads.
@@ -77,4 +77,4 @@ FusedMesh fuse_grains(const std::vector<glm::vec4>& grains, float voxel_size, fl
     return out;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

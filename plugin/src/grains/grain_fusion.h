@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 struct FusedMesh {
     std::vector<glm::vec3> positions, normals;
@@ -23,4 +23,4 @@ struct FusedMesh {
 // drops spheres under 1.5 voxels). host may be null.
 FusedMesh fuse_grains(const std::vector<glm::vec4>& grains, float voxel_size, float closing, const HostSdf* host);
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 namespace {
 
 uint64_t mix(uint64_t h) {  // splitmix64 finaliser
@@ -68,4 +68,4 @@ std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, c
     return grains;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

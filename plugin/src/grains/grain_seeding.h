@@ -26,7 +26,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 constexpr float kSeedSpacing = 2.2f;  // cell side in radii
 
@@ -36,4 +36,4 @@ constexpr float kSeedSpacing = 2.2f;  // cell side in radii
 std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, const glm::vec3& hi, float radius,
                                    uint64_t seed, size_t max_grains = 50'000'000);
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

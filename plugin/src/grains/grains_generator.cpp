@@ -99,7 +99,7 @@
 #include <memory>
 #include <sstream>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 // The generator's defaults besides friction (which the default preset sets).
 SolverSettings default_settings() {
@@ -456,4 +456,4 @@ Generator make_grains_generator() {
 
 static const Registrar registrar(make_grains_generator());
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -5,7 +5,7 @@
 #include "abi/generator.h"
 #include "grains/pbd_solver.h"
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 plugin::Generator make_grains_generator();
 
@@ -17,4 +17,4 @@ SolverSettings default_settings();
 // The generator's time step at its defaults: 20 substeps of a 24 fps frame.
 constexpr float kDefaultDt = 1.0f / 480;
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

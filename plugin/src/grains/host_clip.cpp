@@ -1,7 +1,7 @@
 // Clipping host triangles to a vertical prism (see host_clip.h).
 #include "grains/host_clip.h"
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 void clip_to_columns(const std::vector<glm::vec3>& pos, const std::vector<uint32_t>& idx, const glm::vec2& lo,
                      const glm::vec2& hi, std::vector<glm::vec3>& out_pos, std::vector<uint32_t>& out_idx) {
@@ -44,4 +44,4 @@ void clip_to_columns(const std::vector<glm::vec3>& pos, const std::vector<uint32
     }
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 // Appends the triangles (pos, idx) clipped to the vertical prism
 // lo.x <= x <= hi.x, lo.z <= z <= hi.z (y is not clipped) to (out_pos,
@@ -24,4 +24,4 @@ namespace snowfx::grains {
 void clip_to_columns(const std::vector<glm::vec3>& pos, const std::vector<uint32_t>& idx, const glm::vec2& lo,
                      const glm::vec2& hi, std::vector<glm::vec3>& out_pos, std::vector<uint32_t>& out_idx);
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -8,7 +8,7 @@
 #include <limits>
 #include "abi/generator.h"
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 // ---- plane -----------------------------------------------------------------
 PlaneSdf::PlaneSdf(const glm::vec3& normal, float offset) : n_(glm::normalize(normal)), offset_(offset) {}
@@ -157,4 +157,4 @@ float LevelSetSdf::distance_and_normal(const glm::vec3& p, glm::vec3& n) const {
     return d;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -15,7 +15,7 @@
 #include <memory>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 class HostSdf {
 public:
@@ -98,4 +98,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

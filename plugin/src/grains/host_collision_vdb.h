@@ -6,7 +6,7 @@
 
 #include <openvdb/openvdb.h>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 struct LevelSetSdf::Impl {
     openvdb::FloatGrid::ConstPtr grid;
@@ -16,4 +16,4 @@ struct LevelSetSdf::Impl {
     explicit Impl(openvdb::FloatGrid::ConstPtr g);
 };
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

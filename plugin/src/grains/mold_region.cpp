@@ -4,10 +4,10 @@
 #include "grains/host_collision_vdb.h"
 #include "mold/vdb_grid.h"  // mold::Sdf::Impl (the grid), read only
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 std::shared_ptr<const LevelSetSdf> mold_region(const plugin::mold::Sdf& mold) {
     return std::make_shared<LevelSetSdf>(std::make_unique<LevelSetSdf::Impl>(mold.impl().grid));
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -11,9 +11,9 @@
 
 #include <memory>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 // Shares (does not copy) the mold's grid; the mold may be released after.
 std::shared_ptr<const LevelSetSdf> mold_region(const plugin::mold::Sdf& mold);
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -44,7 +44,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 using detail::budgeted;
 using detail::for_grains;
@@ -359,4 +359,4 @@ void GrainSolver::solve_gauss_seidel() {
     });
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

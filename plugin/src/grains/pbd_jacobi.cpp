@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 using detail::budgeted;
 using detail::for_grains;
@@ -202,4 +202,4 @@ void GrainSolver::solve_friction() {
     });
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -44,7 +44,7 @@
 #include <cmath>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 namespace {
 
@@ -128,4 +128,4 @@ void GrainSolver::mark_steep() {
     }
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 namespace {
 
 using plugin::InvalidArgument;
@@ -596,4 +596,4 @@ size_t GrainSolver::remove_below(float y) {
     return remove_grains([&](const glm::vec3& p) { return p.y < y; });
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -123,7 +123,7 @@
 #include <memory>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 struct SolverSettings {
     glm::vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s²
@@ -347,4 +347,4 @@ private:
     std::vector<glm::vec3> reaction_, reaction_turn_;
 };
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cstddef>
 
-namespace snowfx::grains::detail {
+namespace snowfx::plugin::grains::detail {
 
 template <class F>
 void for_grains(size_t n, F&& f) {
@@ -32,12 +32,12 @@ inline float budgeted(float len, float lambda, float spent, float mu_s, float mu
     return std::clamp(mu_k * lambda - spent, 0.0f, len);
 }
 
-}  // namespace snowfx::grains::detail
+}  // namespace snowfx::plugin::grains::detail
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 inline bool GrainSolver::host_out_of_reach(uint32_t a, const glm::vec3& d) const {
     return host_start_[a] - 2.0f * glm::length(d) > r_a_[a] * (1 + detail::kTouch);
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 namespace {
 
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
@@ -46,4 +46,4 @@ void GrainSolver::restore(GrainState s) {
     rebuild_sleep_sets(sleepers_.cell());
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

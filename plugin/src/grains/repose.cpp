@@ -4,7 +4,7 @@
 
 #include "abi/generator.h"
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 const std::vector<ReposePreset>& repose_presets() {
     static const std::vector<ReposePreset> presets = {
@@ -31,4 +31,4 @@ void apply(const ReposePreset& preset, SolverSettings& s) {
     s.cohesion = preset.cohesion;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

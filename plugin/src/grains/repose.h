@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 // The generator's default preset.
 constexpr const char* kDefaultRepose = "granular";
@@ -40,4 +40,4 @@ const ReposePreset& repose_preset(const std::string& name);
 // Writes the preset's friction and cohesion into `s`.
 void apply(const ReposePreset& preset, SolverSettings& s);
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 void SleeperIndex::reset(float cell) {
     cell_ = cell;
@@ -41,4 +41,4 @@ void SleeperIndex::gather(uint64_t k, std::vector<uint32_t>& out) const {
     if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -13,7 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 class SleeperIndex {
 public:
@@ -38,4 +38,4 @@ private:
     std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
 };
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

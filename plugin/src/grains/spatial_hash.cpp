@@ -9,7 +9,7 @@
 #include <limits>
 #include <utility>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 void SpatialHash::build(const std::vector<glm::vec3>& positions, float cell_size) {
     cell_ = cell_size;
@@ -170,4 +170,4 @@ void neighbour_lists(const SpatialHash& hash, const std::vector<glm::vec3>& posi
     });
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

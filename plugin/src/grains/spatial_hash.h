@@ -17,7 +17,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 class SpatialHash {
 public:
@@ -136,4 +136,4 @@ void SpatialHash::for_each_candidate_slot(const glm::vec3& p, F&& f) const {
             }
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

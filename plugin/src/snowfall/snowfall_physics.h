@@ -24,7 +24,7 @@
 // Each flake's speed scatters about its law by a log-normal factor of mean 1
 // (the measurements scatter by ±20–40 % at one size), kept within [½, 2].
 //
-// Visibility (generator_snowfall.cpp). Koschmieder: a black object at distance
+// Visibility (snowfall_generator.cpp). Koschmieder: a black object at distance
 // V keeps 2 % contrast when 2σ·V = 3.912, σ the geometric extinction per metre
 // of the flakes as drawn (number density × mean cross-section along a
 // horizontal line of sight) and 2 the extinction efficiency of flakes ≫ λ.

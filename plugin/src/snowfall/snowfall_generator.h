@@ -1,4 +1,4 @@
-// The "snowfall" generator (documented in generator_snowfall.cpp). It
+// The "snowfall" generator (documented in snowfall_generator.cpp). It
 // registers itself; tests and benchmarks that link the static library call
 // make_snowfall() directly (which also pulls the registration in).
 #pragma once

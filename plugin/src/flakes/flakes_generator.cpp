@@ -19,7 +19,7 @@
 // the x-y plane centred at the origin, material "ice", IOR 1.31), images
 // flake_<i> (RGB, linear), stats flake_<i>.steps/.fill_fraction/.triangles,
 // flakes_grid_bytes.
-#include "flakes/generator_flakes.h"
+#include "flakes/flakes_generator.h"
 
 #include "flakes/flake_prototypes.h"
 

@@ -34,7 +34,7 @@
 // snowfall_rate, number_density, mean_fall_speed, water_content (g/m³), extinction (the drawn
 // flakes' geometric σ along a horizontal line of sight, 1/m: what the image loses per metre),
 // visibility (meteorological, Q_ext = 2), crystal_fraction.
-#include "snowfall/generator_snowfall.h"
+#include "snowfall/snowfall_generator.h"
 #include "abi/param_defs.h"
 
 #include "flakes/flake_population.h"

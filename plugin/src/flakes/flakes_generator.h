@@ -1,4 +1,4 @@
-// The "flakes" generator (documented in generator_flakes.cpp). It registers
+// The "flakes" generator (documented in flakes_generator.cpp). It registers
 // itself; tests and benchmarks that link the static library call
 // make_flakes() directly (which also pulls the registration in).
 #pragma once
