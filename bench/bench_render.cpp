@@ -11,7 +11,7 @@
 // ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up. Per thread
 // count, replay and render alternate --repeat times (default 3): each pair's
 // ratio, and their median (raw Embree swings between runs on a shared machine).
-// Usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit] [--classes]
+// Options (bench_render --help):
 //   --images DIR: also renders preview PNGs of the dragon under sun + sky and
 //   under a procedural HDR environment; --render-only: only the path-tracer
 //   render (no recording, no replay), for profiling with perf; --fit: at 1
@@ -21,6 +21,7 @@
 //   --classes: the replay's ns per ray for camera, other closest-hit and shadow
 //   rays apart (to set beside a profile of the render's Embree calls).
 #include "bench_render_scene.h"
+#include "harness/harness.h"
 #include "render/api.h"
 #include "render/geometry/embree_scene.h"
 #include "render/integrator/integrator.h"
@@ -36,8 +37,6 @@
 #include <pmmintrin.h>
 
 #include <algorithm>
-#include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -48,6 +47,15 @@
 
 using namespace snowfx;
 using namespace snowfx::bench;
+
+SNOWFX_BENCHMARK("bench_render", Kind::speed,
+                 "Path-tracer ray rate on the Stanford Dragon at 1280x720 against raw Embree replaying the same rays (target >= 0.85), 1 and 2 threads.",
+                 {{"spp", "2", "samples per pixel of the timed renders"},
+                  {"repeat", "3", "replay + render pairs per thread count (the median is the figure)"},
+                  {"images", "", "also render preview PNGs into this folder"},
+                  {"render_only", "0", "only the path-tracer render on this many threads (for perf; SNOWFX_PERF_CTL=<fifo> gates the profile)"},
+                  {"fit", "off", "1 thread: render CPU fitted as fixed + per-sample cost over 1..16 spp"},
+                  {"classes", "off", "replay's ns per ray for camera, other closest-hit and shadow rays apart"}});
 
 namespace {
 
@@ -105,11 +113,7 @@ render::Film render_bench(const Bench& b, int spp, int threads, std::function<vo
     return render::render_frame(job);
 }
 
-double cpu_seconds() {
-    timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
+double cpu_seconds() { return process_cpu_seconds(); }
 
 long minor_faults() {
     rusage u;
@@ -187,27 +191,14 @@ void fit_spp(const Bench& b, const render::RenderGeometry& rg, const std::vector
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    int spp = 2;
-    std::string images;
-    int render_only = 0;
-    int repeat = 3;
-    bool fit = false, classes = false;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (a == "--spp" && i + 1 < argc) spp = std::atoi(argv[++i]);
-        else if (a == "--images" && i + 1 < argc) images = argv[++i];
-        else if (a == "--render-only" && i + 1 < argc) render_only = std::atoi(argv[++i]);
-        else if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-        else if (a == "--fit") fit = true;
-        else if (a == "--classes") classes = true;
-        else {
-            std::cerr << "usage: bench_render [--spp N] [--repeat N] [--images DIR] [--render-only THREADS] [--fit] [--classes]\n";
-            return 2;
-        }
-    }
+int run(Run& opt) {
+    const int spp = int(opt.integer("spp"));
+    const std::string images = opt.text("images");
+    const int render_only = int(opt.integer("render_only"));
+    const int repeat = int(opt.integer("repeat"));
+    const bool fit = opt.yes("fit"), classes = opt.yes("classes");
+    if (spp < 1 || repeat < 1 || render_only < 0) throw Error("spp and repeat: expected >= 1; render_only: >= 0");
     auto dragon = load_dragon();
-    if (!dragon) return 1;
 
     Bench b;
     setup(b, dragon, 1280, 720);
@@ -260,11 +251,6 @@ int main(int argc, char** argv) {
     // jobs does not count) is given too: it is what a dedicated machine sees.
     render::RenderGeometry rg(b.geo, [](const std::string&, const std::string&) { return 0; },
                               [](int) { return false; });
-    auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        const size_t n = v.size();
-        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-    };
     if (fit) {
         fit_spp(b, rg, log);
         return 0;
@@ -299,6 +285,10 @@ int main(int argc, char** argv) {
                     threads, repeat, raw_median[threads] / 1e6, median(pt_rays) / 1e6, samples_median[threads] / 1e6,
                     median(ratio), *std::min_element(ratio.begin(), ratio.end()),
                     *std::max_element(ratio.begin(), ratio.end()), median(cpu_ratio));
+        const std::string t = std::to_string(threads) + (threads == 1 ? " thread: " : " threads: ");
+        opt.figure(t + "path tracer / raw Embree rays per second (median)", median(ratio), "x");
+        opt.figure(t + "the same per CPU second (median)", median(cpu_ratio), "x");
+        opt.figure(t + "path tracer samples per second (median)", samples_median[threads], "samples/s");
     }
     std::printf("speed-up 1 -> 2 threads (medians): raw %.2fx, path tracer %.2fx\n", raw_median[2] / raw_median[1],
                 samples_median[2] / samples_median[1]);

@@ -93,7 +93,6 @@ int run(Run& opt) {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
     auto dragon = load_dragon();
-    if (!dragon) throw Error("the dragon did not load (see above)");
     Bench b;
     setup(b, dragon, kW, kH);
     sun_and_sky(b.scene);

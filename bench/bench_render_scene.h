@@ -4,6 +4,8 @@
 // Preetham sky, max depth 8.
 #pragma once
 
+#include "harness/harness.h"
+
 #include "render/api.h"
 #include "scene/mesh_io.h"
 #include "scene/param_reader.h"
@@ -77,13 +79,10 @@ inline void sun_and_sky(Scene& s) {
 }
 
 // The dragon scaled to 1 m long, standing on y = 0, without vertex normals;
-// nullptr (and a message naming the file) when the asset is missing.
+// throws Error naming the file when the asset is missing.
 inline std::shared_ptr<TriangleMesh> load_dragon() {
     const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
-    if (!std::filesystem::exists(path)) {
-        std::cerr << "bench_render: missing " << path << "\n  fetch it with: scripts/fetch-assets.sh\n";
-        return nullptr;
-    }
+    if (!std::filesystem::exists(path)) throw Error(path + " is missing: run scripts/fetch-assets.sh");
     double t0 = now();
     auto dragon = std::make_shared<TriangleMesh>(read_mesh(path));
     std::printf("dragon: %zu triangles, loaded in %.2f s\n", dragon->triangle_count(), now() - t0);
