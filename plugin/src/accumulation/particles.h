@@ -18,8 +18,9 @@
 // aged by the fall they are placed along.
 //
 // Determinism: particle i's random numbers at step s depend on (seed, i, s)
-// only; collisions read the surface as it was at the start of the step and
-// deposits are integer atomic adds applied after all particles moved.
+// only; collisions read the surface as it was at the start of the step (or
+// a copy the caller gives) and deposits are integer atomic adds applied
+// after all particles moved.
 #pragma once
 
 #include "accumulation/emitter.h"
@@ -71,8 +72,12 @@ public:
     // Advances every particle by dt (the step starts at time step*dt) and
     // deposits the snow of those that reached the surface: onto the field, or
     // into `queue` (one entry per node) when given, for the caller to settle.
+    // `surface`, when given with a queue, is the surface the particles collide
+    // with (a copy of the field's top(), e.g. an earlier one): then the step
+    // reads nothing of the field but its grid and writes only its hits() and
+    // the queue, so the caller may change the field's snow and top() meanwhile.
     StepCounters step(uint64_t step, double dt, const WindField& wind, Heightfield& field,
-                      int64_t* queue = nullptr);
+                      int64_t* queue = nullptr, const std::vector<float>* surface = nullptr);
     const ParticlePool& pool() const { return pool_; }
     ParticlePool& pool() { return pool_; }
     const ParticleSettings& settings() const { return settings_; }
