@@ -7,8 +7,6 @@
 // edges, the deepest vertical snow depth, and the edges where slid snow
 // stands steeper than repose.
 //
-//   bench_plugin_cover_settle [dragon|bunny ...]   (default: both)
-//
 // Snow under a blocked sky: mass on upward-facing samples whose whole fall
 // cone is blocked (exposure 0), farther than one sample spacing from every
 // open sample (the drip line). Vertical depth is thickness / cos(tilt) on
@@ -20,11 +18,9 @@
 #include "cover/cover_mesh.h"
 #include "cover/coverage.h"
 
-#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -32,8 +28,11 @@
 #include <unordered_map>
 
 using namespace snowfx::plugin;
-using snowfx::bench::read_ascii_ply;
-using snowfx::bench::seconds_since;
+using namespace snowfx::bench;
+
+SNOWFX_BENCHMARK("bench_plugin_cover_settle", Kind::speed,
+                 "The covers of scenes/dragon.json and scenes/bunny.json with and without stability: time (2 threads and 1), stages, peak memory, mass balance, snow under a blocked sky, mesh defects (target: dragon with stability <= 3 s on 2 cores).",
+                 {{"scans", "bunny dragon", "which covers, space-separated: bunny, dragon"}});
 
 namespace {
 
@@ -137,21 +136,13 @@ uint64_t cover_hash(const cover::Coverage& cov, double depth) {
     return h;
 }
 
-double peak_rss_mb() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) / 1024.0;
-}
-
-int run(const std::string& which) {
+int cover_scan(Run& b, const std::string& which) {
     const bool dragon = which == "dragon";
     const std::string path = std::string(SNOWFX_ASSETS_DIR) +
                              (dragon ? "/stanford-dragon/dragon_vrip.ply" : "/bunny/bunny.ply");
     InputMesh m;
-    if (!read_ascii_ply(path, m.positions, m.indices)) {
-        std::fprintf(stderr, "bench_plugin_cover_settle: cannot read %s: run scripts/fetch-assets.sh\n", path.c_str());
-        return 1;
-    }
+    b.input(path, "run scripts/fetch-assets.sh");
+    if (!read_ascii_ply(path, m.positions, m.indices)) throw Error("cannot read " + path);
     // The transforms of scenes/dragon.json and scenes/bunny.json.
     const float scale = dragon ? 10.0f : 0.1f;
     const glm::vec3 translate = dragon ? glm::vec3(0.06f, -0.52f, 0.04f) : glm::vec3(0, -0.005f, 0);
@@ -172,11 +163,11 @@ int run(const std::string& which) {
         double one_thread_s = 0;
         {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-            auto t1 = std::chrono::steady_clock::now();
+            auto t1 = Clock::now();
             cover::compute_coverage(scene, s, nullptr);
             one_thread_s = seconds_since(t1);
         }
-        auto t0 = std::chrono::steady_clock::now();
+        auto t0 = Clock::now();
         auto cov = cover::compute_coverage(scene, s, nullptr);
         const double total_s = seconds_since(t0);
         const auto& c = cov.surfaces.at(0);
@@ -211,6 +202,12 @@ int run(const std::string& which) {
         std::printf("    stages (s):");
         for (const auto& [name, sec] : cov.stage_seconds) std::printf(" %s %.2f", name.c_str(), sec);
         std::printf("\n");
+        const std::string k = which + ", stability " + (stability ? "on" : "off") + ": ";
+        b.figure(k + "cover, 2 threads", total_s, "s");
+        b.figure(k + "cover, 1 thread", one_thread_s, "s");
+        b.figure(k + "peak RSS so far", peak_rss_mb(), "MB");
+        b.figure(k + "mass balance error (relative)", std::abs(err) / cov.mass_deposited_kg, "");
+        b.figure(k + "snow under a blocked sky", blocked_sky_kg(cov, s.density), "kg");
         std::fflush(stdout);
     }
     return 0;
@@ -218,11 +215,14 @@ int run(const std::string& which) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(Run& b) {
     std::vector<std::string> which;
-    for (int i = 1; i < argc; ++i) which.push_back(argv[i]);
-    if (which.empty()) which = {"bunny", "dragon"};
+    std::istringstream list(b.text("scans"));
+    for (std::string w; list >> w;) {
+        if (w != "bunny" && w != "dragon") throw Error("option scans: expected bunny and/or dragon, got \"" + w + "\"");
+        which.push_back(w);
+    }
     int rc = 0;
-    for (const auto& w : which) rc |= run(w);
+    for (const auto& w : which) rc |= cover_scan(b, w);
     return rc;
 }
