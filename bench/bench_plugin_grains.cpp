@@ -2,15 +2,10 @@
 // 1M grains on 2 cores; time to settle the dragon's mold at a grain radius
 // giving ~1M grains; peak memory.
 //
-//   bench_plugin_grains [target_grains=1000000] [max_wall_s=600] [png_dir=.] [stability=1] [throughput=1] [trace=0]
-//   bench_plugin_grains throughput      (the throughput figures only)
-//   environment: GRAINS_BENCH_SOLVER=jacobi (default Gauss–Seidel),
-//   GRAINS_BENCH_ITERATIONS=n (default the solver's, 8), GRAINS_BENCH_1M=0
-//   (throughput at 100k grains only), GRAINS_BENCH_CHECKPOINT=FILE (the
-//   ~1M settle saves its state to FILE after every frame and, when FILE
-//   exists, resumes from it: a settle longer than one sitting is measured
-//   in segments, bit-identically, wall and CPU seconds summed; no
-//   extrapolation run then)
+// checkpoint=FILE: the ~1M settle saves its state to FILE after every frame
+// and, when FILE exists, resumes from it: a settle longer than one sitting is
+// measured in segments, bit-identically, wall and CPU seconds summed; no
+// extrapolation run then.
 //
 // The dragon (dragon_vrip_res2.ply, scaled to 1 m long, standing on y = 0)
 // is covered (cover::compute_coverage, 3 cm of snow; with the cover's
@@ -35,11 +30,8 @@
 #include "mold/mold.h"
 #include "scan_input.h"
 
-#include <sys/resource.h>
 #include <tbb/global_control.h>
 
-#include <chrono>
-#include <ctime>
 #include <filesystem>
 #include <cstdio>
 #include <cstdlib>
@@ -48,28 +40,34 @@
 #include <string>
 
 using namespace snowfx::plugin::grains;
-using Clock = std::chrono::steady_clock;
+using namespace snowfx::bench;
 
-// The solver choice and iteration count from the environment (above).
+SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
+                 "Grain solver: grains per second per substep at 100k and 1M grains on 2 cores; time and peak memory to settle the dragon's mold at ~1M grains (target <= 10 min).",
+                 {{"target_grains", "1000000", "grains the dragon's mold is filled with (sets the radius)"},
+                  {"max_wall", "600", "wall-time cap of the dragon settle, s"},
+                  {"png_dir", ".", "folder of the settled grains' side and top splats"},
+                  {"stability", "on", "the cover's stability pass"},
+                  {"throughput", "on", "the throughput figures first"},
+                  {"throughput_1m", "on", "throughput at 1M grains too (off: 100k only)"},
+                  {"settle", "on", "the dragon settle (off: throughput only)"},
+                  {"trace", "off", "print the fastest grain every frame"},
+                  {"solver", "gauss_seidel", "gauss_seidel or jacobi"},
+                  {"iterations", "", "solver iterations per substep (default: the solver's)"},
+                  {"checkpoint", "", "a settle's state file: saved every frame, resumed when it exists"}});
+
+namespace {
+// The solver choice and iteration count (options solver, iterations).
+bool g_gauss_seidel = true;
+int g_iterations = 0;
+}  // namespace
+
 static void bench_solver(SolverSettings& s) {
-    const char* solver = std::getenv("GRAINS_BENCH_SOLVER");
-    const char* iterations = std::getenv("GRAINS_BENCH_ITERATIONS");
-    s.gauss_seidel = !(solver && std::string(solver) == "jacobi");
-    if (iterations) s.iterations = std::atoi(iterations);
-}
-using snowfx::bench::seconds_since;
-
-static double peak_rss_mb() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) / 1024.0;
+    s.gauss_seidel = g_gauss_seidel;
+    if (g_iterations > 0) s.iterations = g_iterations;
 }
 
-static double cpu_seconds() {
-    timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
+static double cpu_seconds() { return process_cpu_seconds(); }
 
 // A settle's counters (summed over its segments; relax_wall, the seeds'
 // relaxation, is not in wall) and how it ended.
@@ -210,34 +208,36 @@ static void throughput(size_t target, int substeps) {
     std::fflush(stdout);
 }
 
-int main(int argc, char** argv) {
+int run(Run& opt) {
     namespace cover = snowfx::plugin::cover;
     namespace mold = snowfx::plugin::mold;
-    const double target = argc > 1 ? std::atof(argv[1]) : 1e6;
-    const double max_wall = argc > 2 ? std::atof(argv[2]) : 600;
-    const std::string out_dir = std::string(argc > 3 ? argv[3] : ".");
-    const bool stability = argc > 4 ? std::atoi(argv[4]) != 0 : true;
+    const double target = opt.number("target_grains");
+    const double max_wall = opt.number("max_wall");
+    const std::string out_dir = opt.text("png_dir");
+    const bool stability = opt.yes("stability");
+    if (opt.text("solver") != "gauss_seidel" && opt.text("solver") != "jacobi")
+        throw Error("option solver: expected gauss_seidel or jacobi");
+    g_gauss_seidel = opt.text("solver") == "gauss_seidel";
+    if (opt.given("iterations")) g_iterations = int(opt.integer("iterations"));
+    if (!(target >= 1) || !(max_wall > 0)) throw Error("target_grains: expected >= 1; max_wall: > 0");
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
     std::printf("threads: 2\n");
 
-    const bool trace = argc > 6 && std::atoi(argv[6]) != 0;  // print the fastest grain every frame
-    if (!(argc > 5 && std::atoi(argv[5]) == 0)) {
+    const bool trace = opt.yes("trace");  // print the fastest grain every frame
+    if (opt.yes("throughput")) {
         throughput(100'000, 10);
-        const char* big = std::getenv("GRAINS_BENCH_1M");
-        if (!(big && std::string(big) == "0")) throughput(1'000'000, 3);
+        if (opt.yes("throughput_1m")) throughput(1'000'000, 3);
         std::printf("peak RSS after throughput runs: %.0f MB\n", peak_rss_mb());
     }
-    if (argc > 1 && std::string(argv[1]) == "throughput") return 0;
+    if (!opt.yes("settle")) return 0;
 
     const std::string ply = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip_res2.ply";
     snowfx::plugin::InputMesh dragon;
     dragon.name = "dragon";
     dragon.flags = SNOWFX_MESH_TARGET;
-    if (!snowfx::bench::read_ascii_ply(ply, dragon.positions, dragon.indices)) {
-        std::fprintf(stderr, "error: cannot read %s (run scripts/fetch-assets.sh)\n", ply.c_str());
-        return 1;
-    }
+    opt.input(ply, "run scripts/fetch-assets.sh");
+    if (!read_ascii_ply(ply, dragon.positions, dragon.indices)) throw Error("cannot read " + ply);
     // Scale to 1 m long, standing on y = 0; area-weighted vertex normals.
     auto& pos = dragon.positions;
     glm::vec3 lo(1e30f), hi(-1e30f);
@@ -282,8 +282,9 @@ int main(int argc, char** argv) {
 
     std::printf("dragon settle at radius %.3f mm (target %.0f grains):\n", radius * 1e3, target);
     GrainSolver* solver = nullptr;
-    const char* checkpoint = std::getenv("GRAINS_BENCH_CHECKPOINT");
-    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver, trace, checkpoint ? checkpoint : "");
+    const std::string checkpoint_file = opt.text("checkpoint");
+    const char* checkpoint = checkpoint_file.empty() ? nullptr : checkpoint_file.c_str();
+    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver, trace, checkpoint_file);
     const double per_sim_s = big.wall / big.simulated;
     std::printf("dragon settle: %zu grains (%zu fell off), simulated %.3f s, %zu substeps, wall %.1f s (%.3g grains/s "
                 "per substep), sleeping %.1f %%: %s\n",
@@ -293,6 +294,10 @@ int main(int argc, char** argv) {
     std::printf("dragon settle: CPU %.1f s over %zu segment%s (%.2f cores on average)\n", big.cpu, big.segments,
                 big.segments == 1 ? "" : "s", big.cpu / std::max(big.wall, 1e-9));
     std::printf("peak RSS: %.0f MB\n", peak_rss_mb());
+    opt.figure("dragon settle: grains", double(big.grains), "");
+    opt.figure("dragon settle: wall (target <= 600)", big.wall, "s");
+    opt.figure("dragon settle: fell off", 100.0 * double(big.lost) / double(std::max<size_t>(big.grains, 1)), "% of the grains");
+    opt.figure("peak RSS", peak_rss_mb(), "MB");
     grains_test::splat_grains(out_dir + "/dragon_grains_side.png", solver->positions(), solver->radii(), 2, 1024);
     grains_test::splat_grains(out_dir + "/dragon_grains_top.png", solver->positions(), solver->radii(), 1, 1024);
     std::printf("wrote %s/dragon_grains_{side,top}.png\n", out_dir.c_str());

@@ -2,8 +2,6 @@
 // the 10x dragon (dragon_vrip_res3) and the scene's 14 m x 14 m ground
 // plane (every visible object is an occluder), as an OpenVDB narrow band.
 //
-//   bench_plugin_grains_hostset VOXEL_M full|clipped
-//
 // full: both meshes as the generator used to pass them; clipped: the ground
 // cut to the columns over the dragon's box widened by the generator's
 // margin (grains_generator.cpp gather_host, host_clip.h). Prints build time
@@ -12,7 +10,6 @@
 #include "grains/host_collision.h"
 #include "scan_input.h"
 
-#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include <cmath>
@@ -21,23 +18,24 @@
 #include <string>
 
 using namespace snowfx::plugin::grains;
-using Clock = std::chrono::steady_clock;
+using namespace snowfx::bench;
 
-int main(int argc, char** argv) {
-    if (argc < 3) {
-        std::fprintf(stderr, "usage: bench_plugin_grains_hostset VOXEL_M full|clipped\n");
-        return 2;
-    }
-    const float voxel = float(std::atof(argv[1]));
-    const bool clipped = std::string(argv[2]) == "clipped";
+SNOWFX_BENCHMARK("bench_plugin_grains_hostset", Kind::speed,
+                 "Build time and peak memory of the grains' host level set (the 10x dragon and a 14 m ground) with the ground full or clipped.",
+                 {{"voxel", "0.0025", "voxel size, m"},
+                  {"ground", "clipped", "full or clipped (run once per mode: peak RSS is per process)"}});
+
+int run(Run& b) {
+    const float voxel = float(b.number("voxel"));
+    if (!(voxel > 0)) throw Error("option voxel: expected > 0");
+    if (b.text("ground") != "full" && b.text("ground") != "clipped") throw Error("option ground: expected full or clipped");
+    const bool clipped = b.text("ground") == "clipped";
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
     std::vector<glm::vec3> dragon;
     std::vector<uint32_t> dragon_idx;
     const std::string ply = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip_res3.ply";
-    if (!snowfx::bench::read_ascii_ply(ply, dragon, dragon_idx)) {
-        std::fprintf(stderr, "error: cannot read %s (run scripts/fetch-assets.sh)\n", ply.c_str());
-        return 1;
-    }
+    b.input(ply, "run scripts/fetch-assets.sh");
+    if (!read_ascii_ply(ply, dragon, dragon_idx)) throw Error("cannot read " + ply);
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (auto& p : dragon) {
         p = p * 10.0f + glm::vec3(0.06f, -0.52f, 0.04f);  // the scene's transform
@@ -59,13 +57,14 @@ int main(int argc, char** argv) {
     const float band_voxels = std::max(3.0f, std::ceil(2.5f * radius / voxel) + 1);
     auto t0 = Clock::now();
     LevelSetSdf host(pos, idx, voxel, band_voxels);
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
+    const double build_s = seconds_since(t0);
     glm::vec3 blo, bhi;
     host.bounds(blo, bhi);
     std::printf("host level set (%s ground), voxel %.2f mm, band %.0f voxels: %.1f s, peak RSS %.0f MB; "
                 "active box %.2f x %.2f x %.2f m\n",
-                clipped ? "clipped" : "full", voxel * 1e3, band_voxels, snowfx::bench::seconds_since(t0),
-                double(u.ru_maxrss) / 1024.0, bhi.x - blo.x, bhi.y - blo.y, bhi.z - blo.z);
+                clipped ? "clipped" : "full", voxel * 1e3, band_voxels, build_s, peak_rss_mb(), bhi.x - blo.x,
+                bhi.y - blo.y, bhi.z - blo.z);
+    b.figure("level set build", build_s, "s");
+    b.figure("peak RSS", peak_rss_mb(), "MB");
     return 0;
 }

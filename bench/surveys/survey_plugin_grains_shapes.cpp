@@ -5,18 +5,12 @@
 // settle time and the most surface grains asleep on a slope steeper than the
 // preset's angle + 5 deg; per preset and shape the mean and standard error
 // over seeds.
-//
-//   GRAINS_PRESETS="coarse granular fine" GRAINS_SHAPES="pour cone68 cone80 column10"
-//   GRAINS_SEEDS=5 GRAINS_SEED0=1 GRAINS_N=1000 GRAINS_MAX_S=4 bench_plugin_grains_shapes
-// Overrides of the preset's settings for surveys (unset: the preset's):
-//   GRAINS_MU, GRAINS_MUK, GRAINS_MUR, GRAINS_COHESION, GRAINS_STACKING,
-//   GRAINS_ITERATIONS, GRAINS_SLEEP, GRAINS_SLEEP_TIME, GRAINS_ROTATION,
-//   GRAINS_DAMPING, GRAINS_MAX_SLOPE (degrees; the slope limit, 0: none), GRAINS_SLIDE_MU,
-//   GRAINS_SLIDE_DAMPING, GRAINS_SLEEP_STEEP (0/1), GRAINS_SLIDE_DEPTH, GRAINS_SLIDE_COHESION (0/1). GRAINS_PNG=dir writes a side splat of seed 0's piles.
+// Options override the preset's settings for surveys (unset: the preset's).
 #include "../tests/plugin_grains/pile_shapes.h"
 #include "../tests/plugin_grains/splat_png.h"
 #include "grains/grains_generator.h"
 #include "grains/repose.h"
+#include "harness/harness.h"
 
 #include <tbb/global_control.h>
 
@@ -30,70 +24,93 @@
 
 using namespace snowfx::plugin::grains;
 
+SNOWFX_BENCHMARK("survey_plugin_grains_shapes", Kind::survey,
+                 "Pile angle of each repose preset from several initial shapes (pour, steep cones, a collapsing column) at the generator's defaults: per pile and per preset and shape, mean and SE over seeds.",
+                 {{"presets", "coarse granular fine", "repose presets, space-separated"},
+                  {"shapes", "pour cone68 cone80 column10", "initial shapes (tests/plugin_grains/pile_shapes.h)"},
+                  {"seeds", "5", "piles per preset and shape"},
+                  {"seed0", "1", "first seed"},
+                  {"n", "1000", "grains per pile"},
+                  {"max_s", "4", "longest settle, simulated seconds"},
+                  {"threads", "1", "oneTBB threads"},
+                  {"png", "", "folder for a side splat (PNG) and positions (.xyz) of seed 0's piles"},
+                  {"mu", "", "static friction"},
+                  {"muk", "", "kinetic friction"},
+                  {"mur", "", "rolling resistance"},
+                  {"cohesion", "", "cohesion"},
+                  {"stacking", "", "stacking"},
+                  {"iterations", "", "solver iterations"},
+                  {"sleep", "", "sleep velocity, m/s"},
+                  {"sleep_time", "", "sleep time, s"},
+                  {"rotation", "", "1: grains rotate"},
+                  {"damping", "", "damping, 1/s"},
+                  {"max_slope", "", "the slope limit, degrees (0: none)"},
+                  {"slide_mu", "", "sliding friction of the failing layer"},
+                  {"slide_damping", "", "damping of the failing layer"},
+                  {"sleep_steep", "", "0/1: grains may sleep on over-steep slopes"},
+                  {"slide_depth", "", "failing layer depth, grains"},
+                  {"slide_cohesion", "", "0/1: cohesion in the failing layer"}});
+
 namespace {
 
-// A variable's value, ',' and ':' read as spaces (lists).
-std::string env(const char* name, const char* def) {
-    const char* v = std::getenv(name);
-    std::string s(v && *v ? v : def);
+// An option's list, ',' and ':' read as spaces.
+std::string list(const snowfx::bench::Run& b, const char* name) {
+    std::string s = b.text(name);
     for (char& c : s)
         if (c == ',' || c == ':') c = ' ';
     return s;
 }
 
-void override_float(const char* name, float& v) {
-    const char* e = std::getenv(name);
-    if (e && *e) v = float(std::atof(e));
+void override_float(const snowfx::bench::Run& b, const char* name, float& v) {
+    if (b.given(name)) v = float(b.number(name));
 }
 
 }  // namespace
 
-int main() {
+int run(snowfx::bench::Run& b) {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism,
-                                size_t(std::atoi(env("GRAINS_THREADS", "1").c_str())));
+                                size_t(int(b.integer("threads"))));
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
-    const int seeds = std::atoi(env("GRAINS_SEEDS", "5").c_str());
-    const uint64_t seed0 = uint64_t(std::atoi(env("GRAINS_SEED0", "1").c_str()));
-    const int n = std::atoi(env("GRAINS_N", "1000").c_str());
-    const float max_s = float(std::atof(env("GRAINS_MAX_S", "4").c_str()));
+    const int seeds = int(b.integer("seeds"));
+    const uint64_t seed0 = uint64_t(int(b.integer("seed0")));
+    const int n = int(b.integer("n"));
+    const float max_s = float(b.number("max_s"));
     const float r = 0.01f, dt = kDefaultDt;
-    const std::string png = env("GRAINS_PNG", "");
-    std::istringstream presets(env("GRAINS_PRESETS", "coarse granular fine"));
+    const std::string png = b.text("png");
+    std::istringstream presets(list(b, "presets"));
     std::string preset_name;
     while (presets >> preset_name) {
         const ReposePreset& preset = repose_preset(preset_name);
-        std::istringstream shapes(env("GRAINS_SHAPES", "pour cone68 cone80 column10"));
+        std::istringstream shapes(list(b, "shapes"));
         std::string shape_name;
         while (shapes >> shape_name) {
             grains_test::PileShape shape;
             if (!grains_test::parse_shape(shape_name, shape)) {
-                std::fprintf(stderr, "error: GRAINS_SHAPES: unknown shape '%s'\n", shape_name.c_str());
-                return 1;
+                throw snowfx::bench::Error("option shapes: unknown shape \"" + shape_name + "\"");
             }
             std::vector<double> angles;
             size_t steep_total = 0;
             for (int k = 0; k < seeds; ++k) {
                 SolverSettings s = default_settings();
                 apply(preset, s);
-                override_float("GRAINS_MU", s.static_friction);
-                override_float("GRAINS_MUK", s.kinetic_friction);
-                override_float("GRAINS_MUR", s.rolling_resistance);
-                override_float("GRAINS_COHESION", s.cohesion);
-                override_float("GRAINS_STACKING", s.stacking);
-                override_float("GRAINS_SLEEP", s.sleep_velocity);
-                override_float("GRAINS_SLEEP_TIME", s.sleep_time);
-                override_float("GRAINS_DAMPING", s.damping);
+                override_float(b, "mu", s.static_friction);
+                override_float(b, "muk", s.kinetic_friction);
+                override_float(b, "mur", s.rolling_resistance);
+                override_float(b, "cohesion", s.cohesion);
+                override_float(b, "stacking", s.stacking);
+                override_float(b, "sleep", s.sleep_velocity);
+                override_float(b, "sleep_time", s.sleep_time);
+                override_float(b, "damping", s.damping);
                 float slope_deg = glm::degrees(s.max_slope);
-                override_float("GRAINS_MAX_SLOPE", slope_deg);  // degrees, 0: no limit (the default)
+                override_float(b, "max_slope", slope_deg);  // degrees, 0: no limit (the default)
                 s.max_slope = glm::radians(slope_deg);
-                override_float("GRAINS_SLIDE_MU", s.slide_friction);
-                override_float("GRAINS_SLIDE_DAMPING", s.slide_damping);
-                if (std::getenv("GRAINS_SLEEP_STEEP")) s.sleep_on_steep = std::atoi(std::getenv("GRAINS_SLEEP_STEEP")) != 0;
-                if (std::getenv("GRAINS_SLIDE_DEPTH")) s.slide_depth = std::atoi(std::getenv("GRAINS_SLIDE_DEPTH"));
-                if (std::getenv("GRAINS_SLIDE_COHESION"))
-                    s.slide_cohesion = std::atoi(std::getenv("GRAINS_SLIDE_COHESION")) != 0;
-                if (std::getenv("GRAINS_ITERATIONS")) s.iterations = std::atoi(std::getenv("GRAINS_ITERATIONS"));
-                if (std::getenv("GRAINS_ROTATION")) s.rotation = std::atoi(std::getenv("GRAINS_ROTATION")) != 0;
+                override_float(b, "slide_mu", s.slide_friction);
+                override_float(b, "slide_damping", s.slide_damping);
+                if (b.given("sleep_steep")) s.sleep_on_steep = b.integer("sleep_steep") != 0;
+                if (b.given("slide_depth")) s.slide_depth = int(b.integer("slide_depth"));
+                if (b.given("slide_cohesion")) s.slide_cohesion = b.integer("slide_cohesion") != 0;
+                if (b.given("iterations")) s.iterations = int(b.integer("iterations"));
+                if (b.given("rotation")) s.rotation = b.integer("rotation") != 0;
                 GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
                 const auto t0 = std::chrono::steady_clock::now();
                 const grains_test::PileRun run = grains_test::run_pile(solver, shape, n, r, dt, max_s,
@@ -127,6 +144,8 @@ int main() {
                         "%zu in all\n",
                         preset.name.c_str(), shape.name().c_str(), m, sd / std::sqrt(double(angles.size())), seeds,
                         sd, preset.angle_deg, preset.angle_deg + 5, steep_total);
+            b.figure(preset.name + " " + shape.name() + ": flank angle (mean over seeds)", m, "deg");
+            b.figure(preset.name + " " + shape.name() + ": its standard error", sd / std::sqrt(double(angles.size())), "deg");
         }
     }
     return 0;

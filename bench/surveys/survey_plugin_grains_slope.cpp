@@ -1,9 +1,6 @@
 // Survey (issue 9, item 2): does a settled layer of grains stay on a host
 // slope flatter than its repose angle, and slide off a steeper one?
 //
-//   bench_plugin_grains_slope [preset=granular] [seconds=1] [iterations=8] [stacking=0.3] [rolling=preset]
-//                             [hosts=both|plane] [solver=gauss_seidel|jacobi]
-//
 // A patch (0.2 m square) of grains of radius 5 mm, `layers` seeding cells
 // thick, is seeded on a plane tilted by θ and settles for `seconds`; printed
 // per θ and thickness: the fraction of grains that moved less than two radii
@@ -20,6 +17,7 @@
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
 #include "grains/repose.h"
+#include "harness/harness.h"
 
 #include <tbb/global_control.h>
 
@@ -32,6 +30,16 @@
 
 using namespace snowfx::plugin::grains;
 using grains_test::SlabSdf;
+
+SNOWFX_BENCHMARK("survey_plugin_grains_slope", Kind::survey,
+                 "Does a settled layer of grains stay on a host slope flatter than its repose angle, and slide off a steeper one? (20-60 deg, plane and level set)",
+                 {{"preset", "granular", "repose preset, or custom"},
+                  {"seconds", "1", "settle time"},
+                  {"iterations", "8", "solver iterations per substep"},
+                  {"stacking", "0.3", "stacking"},
+                  {"rolling", "", "rolling resistance (default: the preset's)"},
+                  {"hosts", "both", "both: plane and level set; plane: the analytic plane only"},
+                  {"solver", "gauss_seidel", "gauss_seidel or jacobi"}});
 
 namespace {
 
@@ -91,21 +99,25 @@ double kept_fraction(const std::shared_ptr<const HostSdf>& host, float deg, int 
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    const std::string preset = argc > 1 ? argv[1] : "granular";
-    const float seconds = argc > 2 ? float(std::atof(argv[2])) : 1.0f;
+int run(snowfx::bench::Run& b) {
+    using snowfx::bench::Error;
+    const std::string preset = b.text("preset");
+    const float seconds = float(b.number("seconds"));
+    if (b.text("hosts") != "both" && b.text("hosts") != "plane") throw Error("option hosts: expected both or plane");
+    if (b.text("solver") != "gauss_seidel" && b.text("solver") != "jacobi")
+        throw Error("option solver: expected gauss_seidel or jacobi");
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
     SolverSettings s;
     s.damping = 1.0f, s.sleep_velocity = 0.005f;
-    s.iterations = argc > 3 ? std::atoi(argv[3]) : 8;
-    s.stacking = argc > 4 ? float(std::atof(argv[4])) : 0.3f;
+    s.iterations = int(b.integer("iterations"));
+    s.stacking = float(b.number("stacking"));
     if (preset != "custom") apply(repose_preset(preset), s);
-    if (argc > 5) s.rolling_resistance = float(std::atof(argv[5]));
-    s.gauss_seidel = !(argc > 7 && std::string(argv[7]) == "jacobi");
+    if (b.given("rolling")) s.rolling_resistance = float(b.number("rolling"));
+    s.gauss_seidel = b.text("solver") == "gauss_seidel";
     std::printf("preset %s: mu_s %.2f mu_k %.2f mu_r %.2f cohesion %.2f, %d %s iterations, stacking %.2f; %.1f s settle\n",
                 preset.c_str(), s.static_friction, s.kinetic_friction, s.rolling_resistance, s.cohesion, s.iterations,
                 s.gauss_seidel ? "Gauss-Seidel" : "Jacobi", s.stacking, seconds);
-    const bool level_sets = !(argc > 6 && std::string(argv[6]) == "plane");
+    const bool level_sets = b.text("hosts") == "both";
     for (float deg : {20.0f, 30.0f, 40.0f, 50.0f, 60.0f}) {
         std::vector<glm::vec3> pos;
         std::vector<uint32_t> idx;
