@@ -92,13 +92,11 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         GrainState state;
         const std::string err = snowfx::bench::read_checkpoint(checkpoint, state, c);
         if (err.empty() && c.radius != radius) {
-            std::fprintf(stderr, "error: %s: grain radius %.6f m, this run's is %.6f m (another target?)\n",
-                         checkpoint.c_str(), double(c.radius), double(radius));
-            std::exit(1);
+            throw Error(checkpoint + ": grain radius " + std::to_string(c.radius) + " m, this run's is " +
+                        std::to_string(radius) + " m (another target?)");
         }
         if (!err.empty()) {
-            std::fprintf(stderr, "error: GRAINS_BENCH_CHECKPOINT: %s\n", err.c_str());
-            std::exit(1);
+            throw Error("checkpoint: " + err);
         }
         solver->restore(std::move(state));
         std::printf("  resuming %s: segment %llu, t %.3f s simulated, %llu substeps, %zu grains left, %.1f s wall "
@@ -138,8 +136,7 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         if (!checkpoint.empty()) {
             const std::string err = snowfx::bench::write_checkpoint(checkpoint, solver->state(), c);
             if (!err.empty()) {
-                std::fprintf(stderr, "error: GRAINS_BENCH_CHECKPOINT: %s\n", err.c_str());
-                std::exit(1);
+                throw Error("checkpoint: " + err);
             }
         }
         if (trace) {  // the fastest grain: where it is and what holds it

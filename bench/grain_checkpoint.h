@@ -1,4 +1,4 @@
-// A settle's checkpoint file for bench_plugin_grains (GRAINS_BENCH_CHECKPOINT):
+// A settle's checkpoint file for bench_plugin_grains (its option checkpoint):
 // the solver's GrainState (pbd_solver.h) and the run's counters, so a settle
 // longer than one sitting is stopped and resumed bit-identically, its wall and
 // CPU seconds summed over the segments. Written to FILE.tmp, then renamed.

@@ -1,6 +1,6 @@
 // Checkpoints (GrainState, pbd_solver.h): a solver restored from a state
 // taken mid-run continues bit-identically to the run it was taken from, so a
-// long settle can be stopped and resumed (bench_plugin_grains --checkpoint).
+// long settle can be stopped and resumed (bench_plugin_grains checkpoint=FILE).
 #include "abi/generator.h"
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"

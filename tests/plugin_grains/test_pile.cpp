@@ -16,7 +16,7 @@
 // under the flank up to e^(k h / r) heavier, so a landing grain cannot
 // displace them, and it alone raised these piles by 8-14 deg.
 //
-// Measured flank angles against atan μ, per model (bench_plugin_grains_pile,
+// Measured flank angles against atan μ, per model (survey_plugin_grains_pile,
 // this test's seeds 1-4): the table in docs/grains.md, "Piles against the
 // Coulomb angle".
 // So the test asserts, at μ 0.1, 0.2, 0.3 and 0.5, |mean - atan μ| < 3 deg

@@ -8,7 +8,7 @@
 //
 // Flank: grain_scenes.h pile_angle (per azimuthal sector, a least-squares
 // line through the top profile between 20 % and 80 % of the peak; the mean
-// over 8 sectors), as the survey bench_plugin_grains_shapes reports it.
+// over 8 sectors), as the survey survey_plugin_grains_shapes reports it.
 // Tolerance: Student's t (99 %, kSeeds - 1 degrees of freedom) times the
 // standard error of the mean over the seeds (independent piles), measured
 // here.

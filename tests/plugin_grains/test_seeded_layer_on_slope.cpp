@@ -4,7 +4,7 @@
 // 8 Gauss–Seidel iterations, stacking 0.3, 20 substeps at 24 fps). The loose
 // seeded fill (packing 0.39) first compacts: a grain that drops straight
 // down by h moves h sin θ downhill, which is not sliding; so the layer's
-// creep is measured from 0.25 s on (bench_plugin_grains_slope prints both).
+// creep is measured from 0.25 s on (survey_plugin_grains_slope prints both).
 // Measured (plane host, seed 7): at 20° 100 % of the grains creep less than
 // 2 r over the next 0.75 s; at 30° 96-98 % (seeds 1-6 below); at 50° none
 // (mean 251 r).
