@@ -26,14 +26,9 @@ foreach(src ${SNOWFX_BENCH_SOURCES})
       target_link_libraries(${name} PRIVATE snowfx_${a})
     endforeach()
   endif()
-  # Until every program is in the harness, those with their own main() keep it.
-  file(READ ${src} body)
-  string(FIND "${body}" "SNOWFX_BENCHMARK(" in_harness)
-  if(NOT in_harness EQUAL -1)
-    target_link_libraries(${name} PRIVATE snowfx_bench_harness)
-    list(APPEND SNOWFX_HARNESS_PROGRAMS $<TARGET_FILE:${name}>)
-    list(APPEND SNOWFX_HARNESS_TARGETS ${name})
-  endif()
+  target_link_libraries(${name} PRIVATE snowfx_bench_harness)  # main() and the declared options
+  list(APPEND SNOWFX_HARNESS_PROGRAMS $<TARGET_FILE:${name}>)
+  list(APPEND SNOWFX_HARNESS_TARGETS ${name})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/plugin/include ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SNOWFX_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets"
