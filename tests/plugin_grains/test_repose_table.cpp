@@ -26,8 +26,8 @@ TEST(ReposeTable, CoverSnowTypesAreTheSharedTable) {
 }
 
 TEST(ReposeTable, GrainPresetsStandAtTheSharedAngles) {
-    ASSERT_FALSE(snowfx::grains::repose_presets().empty());
-    for (const auto& p : snowfx::grains::repose_presets()) {
+    ASSERT_FALSE(snowfx::plugin::grains::repose_presets().empty());
+    for (const auto& p : snowfx::plugin::grains::repose_presets()) {
         const SnowType* t = find_snow_type(p.name);
         ASSERT_NE(t, nullptr) << p.name << " is not a snow type of the shared table";
         EXPECT_EQ(p.angle_deg, float(t->repose_deg)) << p.name;

@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 namespace {
 
@@ -99,4 +99,4 @@ void append_particle_flakes(const ParticlePool& pool, const ParticleFlakeSetting
     out.media.push_back(std::move(medium));
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

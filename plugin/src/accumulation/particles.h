@@ -32,7 +32,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 struct ParticleSettings {
     int64_t pool = 100000;
@@ -93,4 +93,4 @@ private:
     ParticlePool pool_;
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

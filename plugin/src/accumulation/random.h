@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 
 using common::mix64;
 
@@ -31,4 +31,4 @@ public:
     }
 };
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -12,7 +12,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 namespace {
 
 constexpr int kDirs = 8;
@@ -305,4 +305,4 @@ double max_snow_slope(const Heightfield& f) {
         [](double a, double b) { return std::max(a, b); });
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

@@ -9,7 +9,7 @@
 #include <numeric>
 #include <sstream>
 
-namespace snowfx::accumulation {
+namespace snowfx::plugin::accumulation {
 namespace {
 
 template <class T>
@@ -199,4 +199,4 @@ void Simulation::advance_to(uint64_t target, const std::function<void(uint64_t)>
     settle();
 }
 
-}  // namespace snowfx::accumulation
+}  // namespace snowfx::plugin::accumulation

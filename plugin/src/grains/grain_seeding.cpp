@@ -9,7 +9,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 namespace {
 
 using common::mix64;
@@ -63,4 +63,4 @@ std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, c
     return grains;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

@@ -5,7 +5,7 @@
 #include "abi/generator.h"
 #include "snowfx/common/snow_types.h"
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 namespace {
 
 // The angle of the shared snow-type table (snowfx/common/snow_types.h).
@@ -38,4 +38,4 @@ void apply(const ReposePreset& preset, SolverSettings& s) {
     s.cohesion = preset.cohesion;
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains

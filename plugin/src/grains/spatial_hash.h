@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace snowfx::grains {
+namespace snowfx::plugin::grains {
 
 class SpatialHash {
 public:
@@ -131,4 +131,4 @@ void SpatialHash::for_each_candidate_slot(const glm::vec3& p, F&& f) const {
             }
 }
 
-}  // namespace snowfx::grains
+}  // namespace snowfx::plugin::grains
