@@ -11,6 +11,7 @@
 #include "render/integrator/integrator.h"
 #include "render/sampling/distribution.h"
 #include "render/sampling/sampling.h"
+#include "ray_replicas.h"
 #include "render_fixture.h"
 #include "sun_sky_ground.h"
 
@@ -38,33 +39,13 @@ SunSkyGround sun_and_sky_at(double sun_elevation_deg) {
 TestScene sun_and_sky(double sun_elevation_deg) { return sun_sky_ground(sun_and_sky_at(sun_elevation_deg)); }
 double expected_radiance(double sun_elevation_deg) { return sun_sky_ground_radiance(sun_and_sky_at(sun_elevation_deg)); }
 
-struct Error {
-    double mean, se;  // grand mean over the replicas, its standard error
-    double rqmc_variance;  // variance of one n-sample mean, from the replicas' spread
-    double mc_variance;    // what n independent samples would give: sample variance / n
-};
+using Error = RayReplicas;
 
 Error measure(const render::FrameScene& fs, int n, int replicas) {
     render::Ray ray;
     ray.o = {0.3f, 2, -0.2f};
     ray.d = {0, -1, 0};
-    double sum_m = 0, sum_m2 = 0, sum_v = 0;
-    for (int r = 0; r < replicas; ++r) {
-        double s1 = 0, s2 = 0;
-        for (int i = 0; i < n; ++i) {
-            render::Sampler s(0, 0, uint32_t(i), 1000 + uint64_t(r));
-            const double v = render::trace_path(fs, ray, s, 1).L.x;
-            s1 += v;
-            s2 += v * v;
-        }
-        const double m = s1 / n;
-        sum_m += m;
-        sum_m2 += m * m;
-        sum_v += (s2 / n - m * m) * n / (n - 1);
-    }
-    const double mean = sum_m / replicas;
-    const double var_of_mean = (sum_m2 / replicas - mean * mean) * replicas / (replicas - 1);
-    return {mean, std::sqrt(std::max(0.0, var_of_mean) / replicas), var_of_mean, sum_v / replicas / n};
+    return ray_replicas(fs, ray, n, replicas, 1, [](const glm::vec3& L) { return double(L.x); });
 }
 
 }  // namespace

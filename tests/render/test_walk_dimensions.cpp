@@ -8,6 +8,7 @@
 // low spp").
 #include "render/frame_scene.h"
 #include "render/integrator/integrator.h"
+#include "ray_replicas.h"
 #include "render_fixture.h"
 
 #include <set>
@@ -67,34 +68,6 @@ TEST(WalkDimensions, ExitDimensionDoesNotDependOnTheWalksLength) {
     }
 }
 
-namespace {
-
-struct Spread {
-    double mean, rqmc, mc;  // grand mean; variance of an n-sample mean from R scramblings; sample variance / n
-};
-
-// R independent scramblings (seeds) of an n-sample estimate along one ray.
-Spread spread(const render::FrameScene& fs, const render::Ray& ray, int n, int replicas, int max_depth) {
-    double sm = 0, sm2 = 0, sv = 0;
-    for (int r = 0; r < replicas; ++r) {
-        double s1 = 0, s2 = 0;
-        for (int i = 0; i < n; ++i) {
-            render::Sampler s(0, 0, uint32_t(i), 1000 + uint64_t(r));
-            const glm::vec3 L = render::trace_path(fs, ray, s, max_depth).L;
-            const double v = 0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z;
-            s1 += v;
-            s2 += v * v;
-        }
-        const double m = s1 / n;
-        sm += m;
-        sm2 += m * m;
-        sv += (s2 / n - m * m) * n / (n - 1);
-    }
-    const double mean = sm / replicas;
-    return {mean, (sm2 / replicas - mean * mean) * replicas / (replicas - 1), sv / replicas / n};
-}
-
-}  // namespace
 
 // What that buys: the light sample at the exit of a walk under the sun and a
 // sky stays stratified over a pixel's samples, so the true error variance of
@@ -116,10 +89,13 @@ TEST(WalkDimensions, ExitLightSampleStaysStratified) {
         render::Ray ray;
         ray.d = grazing ? glm::normalize(glm::vec3(0, -0.34f, 0.94f)) : glm::vec3(0, -1, 0);
         ray.o = glm::vec3(0.0f, 0.0f, 0.01f) - 3.0f * ray.d;
-        const Spread e = spread(*fs, ray, 64, 200, 8);
+        const RayReplicas r = ray_replicas(*fs, ray, 64, 200, 8, [](const glm::vec3& L) {
+            return 0.2126 * L.x + 0.7152 * L.y + 0.0722 * L.z;  // luminance
+        });
+        const double rqmc = r.rqmc_variance, mc = r.mc_variance;
         std::printf("%s: mean %.4f, relative error of a 64-sample mean %.4f (independent samples %.4f), ratio %.3f\n",
-                    grazing ? "20 degrees" : "from above", e.mean, std::sqrt(e.rqmc) / e.mean,
-                    std::sqrt(e.mc) / e.mean, e.rqmc / e.mc);
-        EXPECT_LT(e.rqmc, 0.45 * e.mc) << (grazing ? "20 degrees" : "from above") << ": the exit's light sample is not stratified";
+                    grazing ? "20 degrees" : "from above", r.mean, std::sqrt(rqmc) / r.mean, std::sqrt(mc) / r.mean,
+                    rqmc / mc);
+        EXPECT_LT(rqmc, 0.45 * mc) << (grazing ? "20 degrees" : "from above") << ": the exit's light sample is not stratified";
     }
 }
