@@ -23,7 +23,6 @@ SNOWFX_BENCHMARK("bench_plugin_flakes", Kind::speed,
 
 namespace {
 
-double cpu_seconds() { return process_cpu_seconds(); }
 GrowthParams dendrite(int radius) {
     GrowthParams p;
     p.alpha = 1.0; p.beta = 0.4; p.gamma = 0.001; p.radius = radius;
@@ -40,10 +39,10 @@ int64_t disc_cells(int R) {
 struct WedgeRun { double seconds, cpu; int steps; int64_t updates; double fill; };
 WedgeRun run_wedge(int R) {
     const auto t0 = Clock::now();
-    const double c0 = cpu_seconds();
+    const double c0 = process_cpu_seconds();
     FlakeGrowth g(dendrite(R));
     g.run();
-    return {seconds_since(t0), cpu_seconds() - c0, g.field().steps(), g.cell_updates(), g.field().fill_fraction()};
+    return {seconds_since(t0), process_cpu_seconds() - c0, g.field().steps(), g.cell_updates(), g.field().fill_fraction()};
 }
 
 }  // namespace
@@ -55,7 +54,7 @@ int run(Run& b) {
     // 1. Variations first, so the process's peak RSS is theirs.
     {
         const double rss0 = peak_rss_mb();
-        const double cpu0 = cpu_seconds();
+        const double cpu0 = process_cpu_seconds();
         auto t0 = Clock::now();
         size_t grid = 0;
         int64_t triangles = 0;
@@ -69,7 +68,7 @@ int run(Run& b) {
             render_flake_image(FlakeRaster(f), 256);
             tg = Clock::now();
         });
-        const double total = seconds_since(t0), cpu = cpu_seconds() - cpu0;
+        const double total = seconds_since(t0), cpu = process_cpu_seconds() - cpu0;
         std::printf("10 variations, radius 200 (alpha 1 +- 0.002, beta 0.4 +- 0.002, gamma 0.001 +- 10 %%):\n");
         std::printf("  growth %.2f s (%.3f s per flake), growth + mesh (4k budget) + 256 px image %.2f s wall, %.2f s CPU\n",
                     grow_s, grow_s / 10, total, cpu);
@@ -97,10 +96,10 @@ int run(Run& b) {
         if (R <= 200 || oracle400) {
             snowfx::test::FullGridFlake o(dendrite(R));
             const auto t0 = Clock::now();
-            const double c0 = cpu_seconds();
+            const double c0 = process_cpu_seconds();
             const int steps = o.run();
             os = seconds_since(t0);
-            ocpu = cpu_seconds() - c0;
+            ocpu = process_cpu_seconds() - c0;
             ons = os * 1e9 / (double(steps) * double(disc));
             if (steps != w.steps) std::printf("  !! oracle took %d steps, wedge %d\n", steps, w.steps);
         }

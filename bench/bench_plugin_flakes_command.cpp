@@ -35,7 +35,6 @@ SNOWFX_BENCHMARK("bench_plugin_flakes_command", Kind::speed,
 
 namespace {
 
-double cpu_seconds() { return process_cpu_seconds(); }
 // Wall time of a shell command (a new process), seconds.
 double run_process(const std::string& cmd) {
     const auto t0 = Clock::now();
@@ -70,12 +69,12 @@ int run(Run& b) {
     std::vector<double> total, grow, mesh, image, total_cpu;
     size_t triangles = 0;
     for (int r = 0; r < runs; ++r) {
-        const double c0 = cpu_seconds();
+        const double c0 = process_cpu_seconds();
         auto t0 = Clock::now();
         snowfx::plugin::Output out;
         append_flake_prototypes(s, nullptr, out);
         total.push_back(seconds_since(t0));
-        total_cpu.push_back(cpu_seconds() - c0);
+        total_cpu.push_back(process_cpu_seconds() - c0);
         triangles = out.prototypes[0].indices.size() / 3;
         t0 = Clock::now();
         const FlakeField field = grow_flake(s.growth);

@@ -67,7 +67,6 @@ static void bench_solver(SolverSettings& s) {
     if (g_iterations > 0) s.iterations = g_iterations;
 }
 
-static double cpu_seconds() { return process_cpu_seconds(); }
 
 // A settle's counters (summed over its segments; relax_wall, the seeds'
 // relaxation, is not in wall) and how it ended.
@@ -121,14 +120,14 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     const int substeps_per_frame = 20;
     const float dt = 1.0f / (24.0f * substeps_per_frame);
     t0 = Clock::now();
-    const double wall0 = c.wall, cpu_start = cpu_seconds(), cpu0 = c.cpu;
+    const double wall0 = c.wall, cpu_start = process_cpu_seconds(), cpu0 = c.cpu;
     SubstepStats st;
     while (seconds_since(t0) < max_wall) {
         for (int k = 0; k < substeps_per_frame; ++k, ++c.substeps) st = solver->substep(dt);
         c.simulated += substeps_per_frame * dt;
         c.lost += solver->remove_outside(keep_lo, keep_hi);
         c.wall = wall0 + seconds_since(t0);
-        c.cpu = cpu0 + cpu_seconds() - cpu_start;
+        c.cpu = cpu0 + process_cpu_seconds() - cpu_start;
         out.sleeping = double(st.sleeping) / double(std::max<size_t>(1, solver->size()));
         std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, active %zu (woken %zu) in the last substep, "
                     "wall %.1f s\n",

@@ -113,7 +113,6 @@ render::Film render_bench(const Bench& b, int spp, int threads, std::function<vo
     return render::render_frame(job);
 }
 
-double cpu_seconds() { return process_cpu_seconds(); }
 
 long minor_faults() {
     rusage u;
@@ -125,7 +124,8 @@ long minor_faults() {
 struct ReplayTime { double wall, cpu; };
 ReplayTime replay(const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& rays, int threads) {
     tbb::task_arena arena(threads);
-    const double t0 = now(), cpu0 = cpu_seconds();
+    const auto t0 = Clock::now();
+    const double cpu0 = process_cpu_seconds();
     arena.execute([&] {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
             _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -146,7 +146,7 @@ ReplayTime replay(const render::RenderGeometry& rg, const std::vector<render::Re
             }
         });
     });
-    return {now() - t0, cpu_seconds() - cpu0};
+    return {seconds_since(t0), process_cpu_seconds() - cpu0};
 }
 
 // --classes: the replay's CPU time per ray class at 1 thread, each class
@@ -218,10 +218,10 @@ int run(Run& opt) {
             if (started) return;
             started = true;
             if (ctl) { std::fputs("enable\n", ctl); std::fflush(ctl); }
-            cpu0 = cpu_seconds();
+            cpu0 = process_cpu_seconds();
             faults0 = minor_faults();
         });
-        const double cpu = cpu_seconds() - cpu0;
+        const double cpu = process_cpu_seconds() - cpu0;
         const long faults = minor_faults() - faults0;
         if (ctl) { std::fputs("disable\n", ctl); std::fclose(ctl); }
         const double rays = std::stod(f.metadata.at("snowfx:rays"));

@@ -78,9 +78,9 @@ template <class F>
 double best_of_3(F&& f) {
     double best = 1e30;
     for (int k = 0; k < 3; ++k) {
-        const double t0 = now();
+        const auto t0 = Clock::now();
         f();
-        best = std::min(best, now() - t0);
+        best = std::min(best, seconds_since(t0));
     }
     return best;
 }

@@ -19,7 +19,6 @@
 
 namespace snowfx::bench {
 
-inline double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 inline std::shared_ptr<TriangleMesh> ground(float half) {
     auto m = std::make_shared<TriangleMesh>();
@@ -83,9 +82,9 @@ inline void sun_and_sky(Scene& s) {
 inline std::shared_ptr<TriangleMesh> load_dragon() {
     const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
     if (!std::filesystem::exists(path)) throw Error(path + " is missing: run scripts/fetch-assets.sh");
-    double t0 = now();
+    const auto t0 = Clock::now();
     auto dragon = std::make_shared<TriangleMesh>(read_mesh(path));
-    std::printf("dragon: %zu triangles, loaded in %.2f s\n", dragon->triangle_count(), now() - t0);
+    std::printf("dragon: %zu triangles, loaded in %.2f s\n", dragon->triangle_count(), seconds_since(t0));
     // Scale to 1 m long, standing on y = 0.
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (auto& p : dragon->positions) { lo = glm::min(lo, p); hi = glm::max(hi, p); }
