@@ -15,9 +15,9 @@
 //   --images DIR: also renders preview PNGs of the dragon under sun + sky and
 //   under a procedural HDR environment; --render-only: only the path-tracer
 //   render (no recording, no replay), for profiling with perf; --fit: at 1
-//   thread, replay + render pairs at 1, 2, 4, 8, 16 spp (two rounds),
-//   render CPU time fitted as fixed + per_sample·spp (least squares), and
-//   the ratio per CPU second at each spp: where a low-spp ratio loss comes from;
+//   thread, over max_depth 0, 1, 2, 8 and 1, 2, 4 spp, the render's and the
+//   replay's CPU time fitted as per frame + per camera sample + per ray
+//   (least squares): how much of a ray's cost is per-sample work;
 //   --classes: the replay's ns per ray for camera, other closest-hit and shadow
 //   rays apart (to set beside a profile of the render's Embree calls).
 #include "bench_render_scene.h"
@@ -37,6 +37,7 @@
 #include <pmmintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -54,7 +55,7 @@ SNOWFX_BENCHMARK("bench_render", Kind::speed,
                   {"repeat", "3", "replay + render pairs per thread count (the median is the figure)"},
                   {"images", "", "also render preview PNGs into this folder"},
                   {"render_only", "0", "only the path-tracer render on this many threads (for perf; SNOWFX_PERF_CTL=<fifo> gates the profile)"},
-                  {"fit", "off", "1 thread: render CPU fitted as fixed + per-sample cost over 1..16 spp"},
+                  {"fit", "off", "1 thread: render and replay CPU fitted as per frame + per sample + per ray over max_depth 0..8, 1..4 spp"},
                   {"classes", "off", "replay's ns per ray for camera, other closest-hit and shadow rays apart"}});
 
 namespace {
@@ -164,29 +165,109 @@ void replay_classes(const render::RenderGeometry& rg, const std::vector<render::
     }
 }
 
-// --fit: render CPU time against spp at 1 thread, each render after a replay
-// as in the ratio's pairs. Fixed + per-sample by least squares over all
-// renders; the ratio per CPU second per render.
-void fit_spp(const Bench& b, const render::RenderGeometry& rg, const std::vector<render::RecordedRay>& log) {
-    const int spps[] = {1, 2, 4, 8, 16};
-    double sx = 0, sy = 0, sxx = 0, sxy = 0, sr = 0;
-    int n = 0;
-    for (int round = 0; round < 2; ++round)
-        for (int spp : spps) {
-            const ReplayTime rt = replay(rg, log, 1);
-            const render::Film f = render_bench(b, spp, 1);
-            const double rays = std::stod(f.metadata.at("snowfx:rays"));
-            const double cpu = std::stod(f.metadata.at("snowfx:render_cpu_seconds"));
-            const double raw_ns = 1e9 * rt.cpu / double(log.size()), ns = 1e9 * cpu / rays;
-            std::printf("fit: %2d spp | render CPU %.3f s, %.3f Mrays (%.3f rays/sample), %.1f ns/ray | replay %.1f "
-                        "ns/ray | ratio per CPU second %.3f\n",
-                        spp, cpu, rays / 1e6, rays / (double(f.width) * f.height * spp), ns, raw_ns, raw_ns / ns);
-            sx += spp; sy += cpu; sxx += double(spp) * spp; sxy += spp * cpu; sr += rays / spp;
-            ++n;
+// --fit: where the render's time goes, per camera sample and per ray. At 1
+// thread, for max_depth 0, 1, 2 and 8 (rays per sample 1, 2.39, 2.61, 2.67:
+// depth 0 is the camera ray alone) and 1, 2, 4 spp (two rounds), the
+// render's CPU time T, its samples S and rays R; the replay's CPU time of
+// the same rays (the 1-spp log of that depth: its ns per ray times R).
+//   - Per depth, T = per frame + per sample · S (least squares over spp).
+//     Depth 0 gives what a camera sample costs with its ray (camera, sampler,
+//     filter, film sums, the ray's packet, first-hit record and AOVs); depth
+//     8 minus depth 0, per extra ray, what every later ray costs (NEE,
+//     shadow ray, BSDF, bounce): the replay's ns per ray for both beside them.
+//   - T = c + a·S + b·R over all runs (render, replay and their difference):
+//     a single per-ray cost b cannot hold camera rays and later rays at once
+//     (the replay, which has no per-sample work, gets a < 0 from that mix).
+struct Fit3 { double c, a, b; };
+Fit3 least_squares(const std::vector<std::array<double, 3>>& x, const std::vector<double>& y) {
+    double m[3][4] = {};  // normal equations [X'X | X'y]
+    for (size_t i = 0; i < x.size(); ++i)
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) m[r][c] += x[i][r] * x[i][c];
+            m[r][3] += x[i][r] * y[i];
         }
-    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx), fixed = (sy - slope * sx) / n;
-    std::printf("fit: render CPU = %.4f s fixed + %.4f s per sample per pixel (%.1f ns per ray of %.3f Mrays/spp)\n",
-                fixed, slope, 1e9 * slope / (sr / n), sr / n / 1e6);
+    for (int k = 0; k < 3; ++k) {  // Gauss-Jordan with partial pivoting
+        int p = k;
+        for (int r = k + 1; r < 3; ++r)
+            if (std::abs(m[r][k]) > std::abs(m[p][k])) p = r;
+        for (int c = 0; c < 4; ++c) std::swap(m[k][c], m[p][c]);
+        for (int r = 0; r < 3; ++r) {
+            if (r == k) continue;
+            const double f = m[r][k] / m[k][k];
+            for (int c = k; c < 4; ++c) m[r][c] -= f * m[k][c];
+        }
+    }
+    return {m[0][3] / m[0][0], m[1][3] / m[1][1], m[2][3] / m[2][2]};
+}
+
+// Least-squares line y = c + s·x; returns s (c into *c).
+double slope(const std::vector<double>& x, const std::vector<double>& y, double* c) {
+    double mx = 0, my = 0, sxy = 0, sxx = 0;
+    for (size_t i = 0; i < x.size(); ++i) mx += x[i], my += y[i];
+    mx /= double(x.size());
+    my /= double(x.size());
+    for (size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+    *c = my - sxy / sxx * mx;
+    return sxy / sxx;
+}
+
+void fit_cost(Bench& b, const render::RenderGeometry& rg) {
+    const int depths[] = {0, 1, 2, 8}, spps[] = {1, 2, 4};
+    const int bench_depth = b.scene.render.max_depth;
+    struct Depth { double ns_per_sample, rays_per_sample, replay_ns; };
+    std::vector<Depth> per_depth;
+    std::vector<std::array<double, 3>> x;  // 1, samples, rays (millions)
+    std::vector<double> render_cpu, replay_cpu, extra;
+    for (int depth : depths) {
+        b.scene.render.max_depth = depth;
+        std::vector<render::RecordedRay> log;
+        log.reserve(3'000'000);
+        render::g_ray_log = &log;
+        render_bench(b, 1, 1);
+        render::g_ray_log = nullptr;
+        double replay_ns = 1e30;  // best of two: the replay has no per-sample work to fit
+        for (int i = 0; i < 2; ++i) replay_ns = std::min(replay_ns, 1e9 * replay(rg, log, 1).cpu / double(log.size()));
+        std::vector<double> samples_d, cpu_d;
+        double rays_per_sample = 0;
+        for (int round = 0; round < 2; ++round)
+            for (int spp : spps) {
+                const render::Film f = render_bench(b, spp, 1);
+                const double rays = std::stod(f.metadata.at("snowfx:rays"));
+                const double cpu = std::stod(f.metadata.at("snowfx:render_cpu_seconds"));
+                const double samples = double(f.width) * f.height * spp;
+                x.push_back({1.0, samples * 1e-6, rays * 1e-6});  // millions: a better-conditioned fit
+                render_cpu.push_back(cpu);
+                replay_cpu.push_back(1e-9 * replay_ns * rays);
+                extra.push_back(cpu - replay_cpu.back());
+                samples_d.push_back(samples);
+                cpu_d.push_back(cpu);
+                rays_per_sample = rays / samples;
+                std::printf("fit: depth %d, %d spp | %.3f rays/sample | render CPU %.3f s, %.1f ns/ray | replay %.1f "
+                            "ns/ray | ratio per CPU second %.3f\n",
+                            depth, spp, rays / samples, cpu, 1e9 * cpu / rays, replay_ns, replay_ns / (1e9 * cpu / rays));
+            }
+        double per_frame;
+        const double ns = 1e9 * slope(samples_d, cpu_d, &per_frame);
+        per_depth.push_back({ns, rays_per_sample, replay_ns});
+        std::printf("fit: depth %d: render CPU = %.4f s per frame + %.1f ns per sample (%.1f ns per ray; replay %.1f: "
+                    "ratio %.3f without the per-frame part)\n",
+                    depth, per_frame, ns, ns / rays_per_sample, replay_ns, replay_ns * rays_per_sample / ns);
+    }
+    b.scene.render.max_depth = bench_depth;
+    const Depth& d0 = per_depth.front();
+    const Depth& d8 = per_depth.back();
+    const double later = d8.rays_per_sample - d0.rays_per_sample;
+    std::printf("fit: a camera sample with its ray: render %.1f ns, replay %.1f ns | each later ray (%.3f per sample): "
+                "render %.1f ns, replay %.1f ns\n",
+                d0.ns_per_sample, d0.replay_ns, later, (d8.ns_per_sample - d0.ns_per_sample) / later,
+                (d8.replay_ns * d8.rays_per_sample - d0.replay_ns * d0.rays_per_sample) / later);
+    const char* names[3] = {"render", "replay", "render - replay"};
+    const std::vector<double>* ys[3] = {&render_cpu, &replay_cpu, &extra};
+    for (int k = 0; k < 3; ++k) {
+        const Fit3 f = least_squares(x, *ys[k]);
+        std::printf("fit: %-15s CPU = %.4f s per frame + %.1f ns per sample + %.1f ns per ray\n", names[k], f.c,
+                    1e3 * f.a, 1e3 * f.b);
+    }
 }
 
 }  // namespace
@@ -252,7 +333,7 @@ int run(Run& opt) {
     render::RenderGeometry rg(b.geo, [](const std::string&, const std::string&) { return 0; },
                               [](int) { return false; });
     if (fit) {
-        fit_spp(b, rg, log);
+        fit_cost(b, rg);
         return 0;
     }
     if (classes) {
