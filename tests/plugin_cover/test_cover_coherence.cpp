@@ -12,7 +12,9 @@
 //     normal of the host within about a depth), is steeper than the repose
 //     angle but faces up (snow falls on it): there a fleck is what the eye
 //     reads as grey speckle;
-//   * speckle = flecks per square metre of such steep host.
+//   * speckle = flecks per square metre of such steep host;
+//   * reported with it (no bound yet): the outline of the pieces of at least
+//     depth^2 on steep host against disks of the same areas (1 for disks).
 // Real snow leaves none: a layer h deep holds on a steep face only where a
 // ledge or hollow about h across seats it (a pile w wide stands at most
 // (w / 2) tan(repose) high, so a piece 1-2 cm thick needs a seat 2-3 cm
@@ -45,6 +47,11 @@ struct Speckle {
     int flecks = 0;
     int components = 0;
     double top_area_m2 = 0, top_covered_m2 = 0;  // host at the depth scale within repose - 5 deg of level, and its covered part
+    // Outlines of the patches (pieces of at least depth^2) on steep host: their
+    // summed length against that of disks of the same areas (1 for disks).
+    double outline_m = 0, disk_outline_m = 0;
+    int patches = 0;
+    double raggedness() const { return disk_outline_m > 0 ? outline_m / disk_outline_m : 0; }
     double per_m2() const { return steep_area_m2 > 0 ? flecks / steep_area_m2 : 0; }
 };
 
@@ -146,8 +153,31 @@ Speckle measure_speckle(const plugin::cover::CoveredSurface& c, const CoverSetti
             a += af, m += af * centroid(f);
         }
     out.components = int(comp.size());
-    for (const auto& [root, am] : comp)
-        if (am.first < s.depth * s.depth && steep(am.second / am.first)) ++out.flecks;
+    // Each piece's outline: the edges of its triangles that no other covered triangle shares.
+    std::unordered_map<uint64_t, std::pair<int, uint32_t>> edges;  // (a, b) -> uses, a face
+    for (size_t f = 0; f < nf; ++f) {
+        if (!covered[f]) continue;
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = c.indices[3 * f + k], b = c.indices[3 * f + (k + 1) % 3];
+            if (a > b) std::swap(a, b);
+            auto& e = edges[(uint64_t(a) << 32) | b];
+            ++e.first, e.second = uint32_t(f);
+        }
+    }
+    std::unordered_map<uint32_t, double> outline;
+    for (const auto& [key, e] : edges)
+        if (e.first == 1)
+            outline[find(e.second)] += glm::length(glm::dvec3(c.positions[key >> 32]) - glm::dvec3(c.positions[key & 0xffffffffu]));
+    for (const auto& [root, am] : comp) {
+        if (!steep(am.second / am.first)) continue;
+        if (am.first < s.depth * s.depth) {
+            ++out.flecks;
+        } else {
+            ++out.patches;
+            out.outline_m += outline[root];
+            out.disk_outline_m += 2 * std::sqrt(M_PI * am.first);
+        }
+    }
     return out;
 }
 
@@ -262,8 +292,10 @@ bool read_ascii_ply(const std::string& path, InputMesh& m, std::string& why) {
 }
 
 void report(const char* what, const Speckle& sp) {
-    std::printf("  %s: %d flecks on %.3f m^2 of steep host = %.1f per m^2 (%d components); tops %.4f of %.4f m^2 covered\n",
-                what, sp.flecks, sp.steep_area_m2, sp.per_m2(), sp.components, sp.top_covered_m2, sp.top_area_m2);
+    std::printf("  %s: %d flecks on %.3f m^2 of steep host = %.1f per m^2 (%d components); tops %.4f of %.4f m^2 covered;"
+                " %d patches on steep host, outline %.3f m = %.2f x disks\n",
+                what, sp.flecks, sp.steep_area_m2, sp.per_m2(), sp.components, sp.top_covered_m2, sp.top_area_m2, sp.patches,
+                sp.outline_m, sp.raggedness());
 }
 
 }  // namespace
