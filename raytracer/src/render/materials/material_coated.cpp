@@ -17,7 +17,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 
 namespace snowfx::render {
@@ -35,116 +34,131 @@ float internal_diffuse_fresnel(float eta) {
     return float(2 * sum / n);
 }
 
-// A rough coat's sample() for lanes in struct-of-arrays form.
-struct CoatLanes {
-    static constexpr int kChunk = 64;
+// A rough coat's sample() for one lane (F = float) or eight (F = simd::f8).
+template <class F>
+struct CoatSample {
     // In: wo (local), the lobe choice uc, the direction's u; per channel the
     // base albedo ρ and the diffuse denominator π η² (1 - ρ F_dr,int).
-    float wox[kChunk], woy[kChunk], woz[kChunk], uc[kChunk], ux[kChunk], uy[kChunk];
-    float rho[3][kChunk], den[3][kChunk];
+    F wox, woy, woz, uc, ux, uy, rho[3], den[3];
     // Out: wi (local), f, the weight f·cos θi / pdf, pdf, and whether a direction was produced.
-    float wix[kChunk], wiy[kChunk], wiz[kChunk], f[3][kChunk], w[3][kChunk], pdf[kChunk];
-    int32_t ok[kChunk];
+    F wix, wiy, wiz, f[3], w[3], pdf;
+    simd::mask_t<F> ok;
 };
 
-using simd::f8;
-using simd::i8;
+// The kernels below spell every product that feeds a sum with simd::fmadd
+// (one rounding, in both instantiations), so the compiler has no
+// contraction of its own to choose (docs/renderer.md, "Writing a kernel
+// once"). Products by ±1 (flip) and by powers of two are exact and need not.
 
-// fresnel_dielectric per lane (inv_eta = 1 / eta).
-inline f8 fresnel_lanes(f8 cos_i, float eta, float inv_eta) {
-    cos_i = simd::min(simd::max(cos_i, simd::splat(-1.0f)), simd::splat(1.0f));
-    const f8 e = simd::select(cos_i < 0.0f, simd::splat(inv_eta), simd::splat(eta));
-    const f8 c = simd::abs(cos_i);
-    const f8 sin2_t = (1.0f - c * c) / (e * e);
-    const f8 cos_t = simd::sqrt(simd::max(simd::splat(0.0f), 1.0f - sin2_t));
-    const f8 r_parl = (e * c - cos_t) / (e * c + cos_t);
-    const f8 r_perp = (c - e * cos_t) / (c + e * cos_t);
-    return simd::select(sin2_t >= 1.0f, simd::splat(1.0f), (r_parl * r_parl + r_perp * r_perp) / 2.0f);
+// a · b of 3-vectors given by components: (ax bx + ay by) + az bz.
+template <class F>
+F dot(F ax, F ay, F az, F bx, F by, F bz) {
+    return simd::fmadd(az, bz, simd::fmadd(ay, by, ax * bx));
 }
 
-// GGX::lambda per lane, from cos θ.
-inline f8 lambda_lanes(f8 cos_theta, float alpha2) {
-    const f8 c2 = cos_theta * cos_theta;
-    const f8 tan2 = simd::max(simd::splat(0.0f), 1.0f - c2) / c2;
-    const f8 l = (simd::sqrt(1.0f + alpha2 * tan2) - 1.0f) / 2.0f;
-    return simd::select((c2 <= 0.0f) | (tan2 > std::numeric_limits<float>::max()), simd::splat(0.0f), l);
+// 1 - x² - y², the z² of a unit vector (x, y, z).
+template <class F>
+F one_minus_squares(F x, F y) {
+    return simd::fmadd(-y, y, simd::fmadd(-x, x, simd::broadcast<F>(1.0f)));
 }
 
-// The lanes [0, n) of L, n a multiple of 8, eight at a time: the lobe
-// chosen by uc against p_specular(F(θo)), the coat's visible normal
-// (GGX::sample_wm) or the base's cosine direction from one concentric-disk
-// point, then the value and density of both lobes (eval_pdf_upper). Both
-// lobes are computed and one selected: the lobe choice is random per lane.
-// One compiled copy (not inlined) for sample() and sample_many(): inlined
-// into each, the compiler may round them differently (fused multiply-adds).
-[[gnu::noinline]] void rough_sample_lanes(int n, CoatLanes& L, float alpha, float eta) {
+// fresnel_dielectric (inv_eta = 1 / eta).
+template <class F>
+F fresnel(F cos_i, float eta, float inv_eta) {
+    using simd::broadcast;
+    using simd::fmadd;
+    const F one = broadcast<F>(1.0f);
+    cos_i = simd::min(simd::max(cos_i, broadcast<F>(-1.0f)), one);
+    const F e = simd::select(cos_i < 0.0f, broadcast<F>(inv_eta), broadcast<F>(eta));
+    const F c = simd::abs(cos_i);
+    const F sin2_t = fmadd(-c, c, one) / (e * e);
+    const F cos_t = simd::sqrt(simd::max(broadcast<F>(0.0f), 1.0f - sin2_t));
+    const F r_parl = fmadd(e, c, -cos_t) / fmadd(e, c, cos_t);
+    const F r_perp = fmadd(-e, cos_t, c) / fmadd(e, cos_t, c);
+    return simd::select(sin2_t >= 1.0f, one, fmadd(r_parl, r_parl, r_perp * r_perp) / 2.0f);
+}
+
+// GGX::lambda, from cos θ.
+template <class F>
+F lambda(F cos_theta, float alpha2) {
+    const F one = simd::broadcast<F>(1.0f), zero = simd::broadcast<F>(0.0f);
+    const F c2 = cos_theta * cos_theta;
+    const F tan2 = simd::max(zero, simd::fmadd(-cos_theta, cos_theta, one)) / c2;
+    const F l = (simd::sqrt(simd::fmadd(simd::broadcast<F>(alpha2), tan2, one)) - 1.0f) / 2.0f;
+    return simd::select((c2 <= 0.0f) | (tan2 > std::numeric_limits<float>::max()), zero, l);
+}
+
+// The lobe chosen by uc against p_specular(F(θo)), the coat's visible
+// normal (GGX::sample_wm) or the base's cosine direction from one
+// concentric-disk point, then the value and density of both lobes
+// (eval_pdf_upper). Both lobes are computed and one selected: the lobe
+// choice is random per lane. Written once over F: sample() runs it with
+// float, sample_many() with simd::f8, so both agree by construction.
+template <class F>
+void rough_sample(CoatSample<F>& S, float alpha, float eta) {
+    using simd::broadcast;
+    using simd::fmadd;
     const float inv_eta = 1 / eta, alpha2 = alpha * alpha;
-    const f8 zero = simd::splat(0.0f), one = simd::splat(1.0f);
-    for (int k = 0; k < n; k += 8) {
-        const f8 woz = simd::load(L.woz + k);
-        // wo flipped to the upper hemisphere (wi flips back at the end).
-        const f8 flip = simd::select(woz < 0.0f, simd::splat(-1.0f), one);
-        const f8 ox = simd::load(L.wox + k) * flip, oy = simd::load(L.woy + k) * flip, oz = woz * flip;
-        const f8 Fo = fresnel_lanes(oz, eta, inv_eta);
-        const f8 ps = simd::min(simd::max(Fo, simd::splat(0.05f)), simd::splat(0.95f));  // p_specular
+    const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), a2 = broadcast<F>(alpha2);
+    const F woz = S.woz;
+    // wo flipped to the upper hemisphere (wi flips back at the end).
+    const F flip = simd::select(woz < 0.0f, broadcast<F>(-1.0f), one);
+    const F ox = S.wox * flip, oy = S.woy * flip, oz = woz * flip;
+    const F Fo = fresnel(oz, eta, inv_eta);
+    const F ps = simd::min(simd::max(Fo, broadcast<F>(0.05f)), broadcast<F>(0.95f));  // p_specular
 
-        // The concentric-disk point of u, for both lobes.
-        f8 px, py;
-        simd::concentric_disk(simd::load(L.ux + k), simd::load(L.uy + k), &px, &py);
+    // The concentric-disk point of u, for both lobes.
+    F px, py;
+    simd::concentric_disk(S.ux, S.uy, &px, &py);
 
-        // Coat: the visible normal of the stretched configuration (Heitz 2018), wo reflected about it.
-        const f8 hl = 1.0f / simd::sqrt(alpha2 * (ox * ox + oy * oy) + oz * oz);
-        const f8 hx = alpha * ox * hl, hy = alpha * oy * hl, hz = oz * hl;
-        const i8 pole = !(hz < 0.99999f);
-        const f8 tl = 1.0f / simd::sqrt(hy * hy + hx * hx);
-        const f8 t1x = simd::select(pole, one, -hy * tl), t1y = simd::select(pole, zero, hx * tl);
-        const f8 t2x = -hz * t1y, t2y = hz * t1x, t2z = hx * t1y - hy * t1x;
-        const f8 hh = simd::sqrt(simd::max(zero, 1.0f - px * px));
-        const f8 s = (1.0f + hz) / 2.0f;
-        const f8 qy = (1.0f - s) * hh + s * py;
-        const f8 qz = simd::sqrt(simd::max(zero, 1.0f - px * px - qy * qy));
-        const f8 nx = alpha * (px * t1x + qy * t2x + qz * hx), ny = alpha * (px * t1y + qy * t2y + qz * hy);
-        const f8 nz = simd::max(simd::splat(1e-6f), qy * t2z + qz * hz);
-        const f8 nl = 1.0f / simd::sqrt(nx * nx + ny * ny + nz * nz);
-        const f8 mx = nx * nl, my = ny * nl, mz = nz * nl;
-        const f8 om2 = 2.0f * (ox * mx + oy * my + oz * mz);
-        // Base: the cosine-weighted direction.
-        const f8 dz = simd::sqrt(simd::max(zero, 1.0f - px * px - py * py));
-        const i8 coat = simd::load(L.uc + k) < ps;
-        const f8 ix = simd::select(coat, om2 * mx - ox, px), iy = simd::select(coat, om2 * my - oy, py);
-        const f8 iz = simd::select(coat, om2 * mz - oz, dz);
+    // Coat: the visible normal of the stretched configuration (Heitz 2018), wo reflected about it.
+    const F hl = 1.0f / simd::sqrt(fmadd(a2, fmadd(oy, oy, ox * ox), oz * oz));
+    const F hx = alpha * ox * hl, hy = alpha * oy * hl, hz = oz * hl;
+    const auto pole = !(hz < 0.99999f);
+    const F tl = 1.0f / simd::sqrt(fmadd(hx, hx, hy * hy));
+    const F t1x = simd::select(pole, one, -hy * tl), t1y = simd::select(pole, zero, hx * tl);
+    const F t2x = -hz * t1y, t2y = hz * t1x, t2z = fmadd(hx, t1y, -(hy * t1x));
+    const F hh = simd::sqrt(simd::max(zero, fmadd(-px, px, one)));
+    const F s = (1.0f + hz) / 2.0f;
+    const F qy = fmadd(1.0f - s, hh, s * py);
+    const F qz = simd::sqrt(simd::max(zero, one_minus_squares(px, qy)));
+    const F nx = alpha * dot(px, qy, qz, t1x, t2x, hx), ny = alpha * dot(px, qy, qz, t1y, t2y, hy);
+    const F nz = simd::max(broadcast<F>(1e-6f), fmadd(qy, t2z, qz * hz));
+    const F nl = 1.0f / simd::sqrt(dot(nx, ny, nz, nx, ny, nz));
+    const F mx = nx * nl, my = ny * nl, mz = nz * nl;
+    const F om2 = 2.0f * dot(ox, oy, oz, mx, my, mz);
+    // Base: the cosine-weighted direction.
+    const F dz = simd::sqrt(simd::max(zero, one_minus_squares(px, py)));
+    const auto coat = S.uc < ps;
+    const F ix = simd::select(coat, fmadd(om2, mx, -ox), px), iy = simd::select(coat, fmadd(om2, my, -oy), py);
+    const F iz = simd::select(coat, fmadd(om2, mz, -oz), dz);
 
-        // Value and density of both lobes (eval_pdf_upper).
-        f8 p = (1.0f - ps) * iz * kInvPi;
-        const f8 tr = (1.0f - fresnel_lanes(iz, eta, inv_eta)) * (1.0f - Fo);
-        const f8 hx2 = ox + ix, hy2 = oy + iy, hz2 = oz + iz;
-        const f8 h2 = hx2 * hx2 + hy2 * hy2 + hz2 * hz2;
-        const f8 il = 1.0f / simd::sqrt(h2);
-        const f8 wx = hx2 * il, wy = hy2 * il, wz = hz2 * il;
-        const f8 c2 = wz * wz;
-        const f8 tan2 = simd::max(zero, 1.0f - c2) / c2;
-        const f8 e = tan2 / alpha2;
-        const f8 D0 = 1.0f / (kPi * alpha2 * (c2 * c2) * (1.0f + e) * (1.0f + e));
-        const f8 D = simd::select((c2 <= 0.0f) | (tan2 > std::numeric_limits<float>::max()), zero, D0);
-        const f8 lo = lambda_lanes(oz, alpha2), li = lambda_lanes(iz, alpha2);
-        const i8 half = h2 > 0.0f;
-        p += simd::select(half, ps * (D / (4.0f * oz * (1.0f + lo))), zero);
-        const f8 fs = simd::select(
-            half, D * fresnel_lanes(ox * wx + oy * wy + oz * wz, eta, inv_eta) / (4.0f * oz * iz * (1.0f + lo + li)),
-            zero);
-        const i8 ok = (woz != 0.0f) & (iz > 0.0f) & (p > 0.0f);
-        simd::store(L.wix + k, ix * flip);
-        simd::store(L.wiy + k, iy * flip);
-        simd::store(L.wiz + k, iz * flip);
-        for (int c = 0; c < 3; ++c) {
-            const f8 f = simd::load(L.rho[c] + k) * tr / simd::load(L.den[c] + k) + fs;
-            simd::store(L.f[c] + k, f);
-            simd::store(L.w[c] + k, f * iz / p);
-        }
-        simd::store(L.pdf + k, p);
-        i8 okv = ok & 1;
-        std::memcpy(L.ok + k, &okv, sizeof okv);
+    // Value and density of both lobes (eval_pdf_upper).
+    const F tr = (1.0f - fresnel(iz, eta, inv_eta)) * (1.0f - Fo);
+    const F hx2 = ox + ix, hy2 = oy + iy, hz2 = oz + iz;
+    const F h2 = dot(hx2, hy2, hz2, hx2, hy2, hz2);
+    const F il = 1.0f / simd::sqrt(h2);
+    const F wx = hx2 * il, wy = hy2 * il, wz = hz2 * il;
+    const F c2 = wz * wz;
+    const F tan2 = simd::max(zero, fmadd(-wz, wz, one)) / c2;
+    const F e = tan2 / alpha2;
+    const F D0 = 1.0f / (kPi * alpha2 * (c2 * c2) * (1.0f + e) * (1.0f + e));
+    const F D = simd::select((c2 <= 0.0f) | (tan2 > std::numeric_limits<float>::max()), zero, D0);
+    const F lo = lambda(oz, alpha2), li = lambda(iz, alpha2);
+    const auto half = h2 > 0.0f;
+    const F p_coat = simd::select(half, ps * (D / (4.0f * oz * (1.0f + lo))), zero);
+    const F p = fmadd((1.0f - ps) * iz, broadcast<F>(kInvPi), p_coat);
+    const F fs = simd::select(
+        half, D * fresnel(dot(ox, oy, oz, wx, wy, wz), eta, inv_eta) / (4.0f * oz * iz * (1.0f + lo + li)), zero);
+    S.ok = (woz != 0.0f) & (iz > 0.0f) & (p > 0.0f);
+    S.wix = ix * flip;
+    S.wiy = iy * flip;
+    S.wiz = iz * flip;
+    for (int c = 0; c < 3; ++c) {
+        S.f[c] = S.rho[c] * tr / S.den[c] + fs;
+        S.w[c] = S.f[c] * iz / p;
     }
+    S.pdf = p;
 }
 
 class CoatedDiffuse : public Material {
@@ -169,11 +183,19 @@ public:
         return pdf_upper(wo, wi, p_specular(fresnel_dielectric(wo.z, eta_)));
     }
     bool sample(const SurfaceHit& h, const glm::vec3& wo0, float uc, glm::vec2 u, BSDFSample* s) const override {
-        if (!ggx_.effectively_smooth()) {  // a rough coat: one lane of sample_many's kernel, so both agree bit for bit
-            const SurfaceHit* hp = &h;
-            uint8_t ok;
-            sample_many(1, &hp, &wo0, &uc, &u, s, &ok);
-            return ok;
+        if (!ggx_.effectively_smooth()) {  // a rough coat
+            CoatSample<float> c;
+            c.wox = wo0.x; c.woy = wo0.y; c.woz = wo0.z;
+            c.uc = uc; c.ux = u.x; c.uy = u.y;
+            const glm::vec3 rho = color_(h);
+            for (int ch = 0; ch < 3; ++ch) { c.rho[ch] = rho[ch]; c.den[ch] = base_den(rho[ch]); }
+            rough_sample(c, ggx_.alpha(), eta_);
+            s->wi = {c.wix, c.wiy, c.wiz};
+            s->f = {c.f[0], c.f[1], c.f[2]};
+            s->weight = {c.w[0], c.w[1], c.w[2]};
+            s->pdf = c.pdf;
+            s->specular = false;
+            return c.ok;
         }
         if (wo0.z == 0) return false;
         const float flip = wo0.z < 0 ? -1.0f : 1.0f;
@@ -202,27 +224,26 @@ public:
     void sample_many(int n, const SurfaceHit* const* hits, const glm::vec3* wo, const float* uc, const glm::vec2* u,
                      BSDFSample* out, uint8_t* ok) const override {
         if (ggx_.effectively_smooth()) { Material::sample_many(n, hits, wo, uc, u, out, ok); return; }
-        CoatLanes L;
-        simd::for_chunks<CoatLanes::kChunk>(n, [&](int base, int m, int m8) {
-            for (int k = 0; k < m8; ++k) {
-                const int i = base + std::min(k, m - 1);
-                L.wox[k] = wo[i].x; L.woy[k] = wo[i].y; L.woz[k] = wo[i].z;
-                L.uc[k] = uc[i]; L.ux[k] = u[i].x; L.uy[k] = u[i].y;
+        // The rough coat's kernel eight lanes at a time; the last group's
+        // padding repeats its last lane.
+        simd::for_chunks<8>(n, [&](int base, int m, int) {
+            CoatSample<simd::f8> c;
+            for (int l = 0; l < 8; ++l) {
+                const int i = base + std::min(l, m - 1);
+                c.wox[l] = wo[i].x; c.woy[l] = wo[i].y; c.woz[l] = wo[i].z;
+                c.uc[l] = uc[i]; c.ux[l] = u[i].x; c.uy[l] = u[i].y;
                 const glm::vec3 rho = color_(*hits[i]);
-                for (int c = 0; c < 3; ++c) {
-                    L.rho[c][k] = rho[c];
-                    L.den[c][k] = kPi * eta_ * eta_ * (1 - rho[c] * fdr_int_);
-                }
+                for (int ch = 0; ch < 3; ++ch) { c.rho[ch][l] = rho[ch]; c.den[ch][l] = base_den(rho[ch]); }
             }
-            rough_sample_lanes(m8, L, ggx_.alpha(), eta_);
-            for (int k = 0; k < m; ++k) {
-                BSDFSample& s = out[base + k];
-                s.wi = {L.wix[k], L.wiy[k], L.wiz[k]};
-                s.f = {L.f[0][k], L.f[1][k], L.f[2][k]};
-                s.weight = {L.w[0][k], L.w[1][k], L.w[2][k]};
-                s.pdf = L.pdf[k];
+            rough_sample(c, ggx_.alpha(), eta_);
+            for (int l = 0; l < m; ++l) {
+                BSDFSample& s = out[base + l];
+                s.wi = {c.wix[l], c.wiy[l], c.wiz[l]};
+                s.f = {c.f[0][l], c.f[1][l], c.f[2][l]};
+                s.weight = {c.w[0][l], c.w[1][l], c.w[2][l]};
+                s.pdf = c.pdf[l];
                 s.specular = false;
-                ok[base + k] = uint8_t(L.ok[k] != 0);
+                ok[base + l] = uint8_t(c.ok[l] != 0);
             }
         });
     }
@@ -233,6 +254,9 @@ private:
     // within [0.05, 0.95] so neither lobe starves.
     // Fo: the coat's Fresnel reflectance F(θo).
     static float p_specular(float Fo) { return std::clamp(Fo, 0.05f, 0.95f); }
+    // The diffuse base's denominator π η² (1 - ρ F_dr,int) of one channel.
+    // One function for both paths, its product-sum spelled out (no contraction choice).
+    float base_den(float rho) const { return kPi * eta_ * eta_ * simd::fmadd(-rho, fdr_int_, 1.0f); }
     // eval and pdf with wo, wi both in the upper hemisphere. Value and density
     // at once: the half vector, D and Λ(wo) are shared by the coat's value
     // and density (Λ: G = 1 / (1 + Λo + Λi), G1 = 1 / (1 + Λo); the density

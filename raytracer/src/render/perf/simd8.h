@@ -49,6 +49,11 @@ inline float max(float a, float b) { return a < b ? b : a; }
 inline float abs(float a) { return std::abs(a); }
 inline float sqrt(float a) { return std::sqrt(a); }
 inline void sincos(float x, float* s, float* c) { fast::sincos(x, s, c); }
+// a·b + c rounded once (IEEE fused multiply-add), in both types: a kernel
+// spells every product that feeds a sum with it, so the compiler has no
+// contraction of a * b + c left to choose differently for a float and an
+// f8 (docs/renderer.md, "Writing a kernel once"). c - a·b is fmadd(-a, b, c).
+inline float fmadd(float a, float b, float c) { return std::fma(a, b, c); }
 
 // m ? a : b per lane (m from a comparison).
 inline f8 select(i8 m, f8 a, f8 b) { return m ? a : b; }
@@ -59,6 +64,27 @@ inline f8 abs(f8 a) { return f8(u8(a) & 0x7fffffffu); }
 // std::min and std::clamp of integer lanes.
 inline i8 min(i8 a, i8 b) { return b < a ? b : a; }
 inline i8 clamp(i8 v, i8 lo, i8 hi) { return v < lo ? lo : (hi < v ? hi : v); }
+// Integer lanes beside an F (int32_t for a float, i8 for an f8) and their
+// scalar twins: truncation to integer and back, 1 where a mask is true.
+template <class F>
+using int_t = std::conditional_t<std::is_same_v<F, float>, int32_t, i8>;
+inline int32_t to_int(float x) { return int32_t(x); }
+inline i8 to_int(f8 x) { return __builtin_convertvector(x, i8); }
+inline float to_float(int32_t x) { return float(x); }
+inline f8 to_float(i8 x) { return __builtin_convertvector(x, f8); }
+inline int32_t ones(bool m) { return m; }
+inline int32_t ones(int m) { return m != 0; }
+inline i8 ones(i8 m) { return m & 1; }
+inline int32_t min(int32_t a, int32_t b) { return b < a ? b : a; }
+inline int32_t clamp(int32_t v, int32_t lo, int32_t hi) { return v < lo ? lo : (hi < v ? hi : v); }
+inline f8 fmadd(f8 a, f8 b, f8 c) {
+#if defined(__FMA__)
+    return __builtin_ia32_vfmaddps256(a, b, c);
+#else
+    for (int i = 0; i < 8; ++i) a[i] = std::fma(a[i], b[i], c[i]);
+    return a;
+#endif
+}
 inline f8 sqrt(f8 a) {
 #if defined(__AVX__)
     return __builtin_ia32_sqrtps256(a);
