@@ -16,7 +16,3 @@ target_compile_options(snowfx_render PRIVATE -fno-math-errno)
 # warn that they would change a calling convention: they only pass between
 # inline functions, never across an interface.
 target_compile_options(snowfx_render PRIVATE -Wno-psabi)
-# The cube map's lookups run one lane at a time (radiance_pdf) and eight at
-# a time (radiance_pdf_many) and must find the same texel: without fused
-# multiply-adds both round a·s + h the same way.
-set_source_files_properties(lights/cube_map.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -130,15 +130,24 @@ double CubeMap::texel_solid_angle(int i, int j) const {
            corner_solid_angle(a0, b0);
 }
 
-inline CubeMap::Footprint CubeMap::footprint(int face, float X, float Y) const {
+// The kernels below (corner, locate_k, sample_k) are written once over the
+// float type F (float for one lane, simd::f8 for eight; I its integer
+// lanes), so the single and the batched calls agree by construction:
+// selects, not indexed loads, for the major axis, and every product that
+// feeds a sum spelled simd::fmadd (docs/renderer.md, "Writing a kernel once").
+template <class F, class I>
+void CubeMap::corner(I face, F X, F Y, I* corner, F* tx, F* ty) const {
     // Texel i's centre is at X = i + 1/2: the corners are i0 = floor(X - 1/2)
     // and i0 + 1, i.e. int(X + 1/2) - 1 ∈ [-1, n - 1] (X + 1/2 > 0), the
     // border ring holding i0 = -1 and i0 + 1 = n. The clamps keep NaN and
     // rounding inside, as locate's do.
-    const float xh = X + 0.5f, yh = Y + 0.5f;
-    const int ip = std::clamp(int(xh), 0, n_), jp = std::clamp(int(yh), 0, n_);
-    const float tx = std::min(1.0f, std::max(0.0f, xh - float(ip))), ty = std::min(1.0f, std::max(0.0f, yh - float(jp)));
-    return {int(padded(face, ip - 1, jp - 1)), tx, ty};
+    const F xh = X + 0.5f, yh = Y + 0.5f;
+    const I lo = I{}, hi = I{} + n_;
+    const I ip = simd::clamp(simd::to_int(xh), lo, hi), jp = simd::clamp(simd::to_int(yh), lo, hi);
+    const F one = simd::broadcast<F>(1.0f), zero = simd::broadcast<F>(0.0f);
+    *tx = simd::min(one, simd::max(zero, xh - simd::to_float(ip)));
+    *ty = simd::min(one, simd::max(zero, yh - simd::to_float(jp)));
+    *corner = padded_index(face, ip - 1, jp - 1);
 }
 
 inline glm::vec3 CubeMap::radiance_at(const Footprint& fp) const {
@@ -155,20 +164,33 @@ inline void CubeMap::prefetch(const Footprint& fp) const {
     __builtin_prefetch(&texels_[size_t(fp.corner + p_)]);
 }
 
-// The major axis as an index, not branches: escaped rays come from every
+// The major axis by selects, not branches: escaped rays come from every
 // direction, and a mispredicted axis costs more than the lookup itself.
-inline CubeMap::Ref CubeMap::locate(const glm::vec3& d) const {
-    const float ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
-    const int x_major = (ax >= ay) & (ax >= az), y_major = (1 - x_major) & (ay >= az);
-    const int k = 2 - 2 * x_major - y_major;
-    const float c[3] = {d.x, d.y, d.z};  // indexed loads (glm's operator[] is a switch)
-    const float major = c[k], p = c[kNext[k]], q = c[kAfter[k]];
-    const int face = 2 * k + (major < 0);
-    const float inv = 1 / std::abs(major), h = 0.5f * float(n_), s = inv * h;
+// Out: the texel index, 1 / |d[k]| and the footprint's corner and weights.
+template <class F, class I>
+void CubeMap::locate_k(F x, F y, F z, I* texel, F* inv_major, I* fp_corner, F* tx, F* ty) const {
+    const F ax = simd::abs(x), ay = simd::abs(y), az = simd::abs(z);
+    const auto x_major = (ax >= ay) & (ax >= az), y_major = (!x_major) & (ay >= az);
+    const F major = simd::select(x_major, x, simd::select(y_major, y, z));
+    const F p = simd::select(x_major, y, simd::select(y_major, z, x));
+    const F q = simd::select(x_major, z, simd::select(y_major, x, y));
+    const I axis = 2 - 2 * simd::ones(x_major) - simd::ones(y_major);  // 0 for x, 1 for y, 2 for z
+    const I face = 2 * axis + simd::ones(major < 0.0f);
+    const F h = simd::broadcast<F>(0.5f * float(n_));
+    const F inv = 1.0f / simd::abs(major), s = inv * h;
     // X = (a + 1) n/2 with a = p / |major|; the clamps keep rounding (and NaN) inside.
-    const float X = p * s + h, Y = q * s + h;
-    const int i = std::clamp(int(X), 0, n_ - 1), j = std::clamp(int(Y), 0, n_ - 1);
-    return {int(padded(face, i, j)), inv, footprint(face, X, Y)};
+    const F X = simd::fmadd(p, s, h), Y = simd::fmadd(q, s, h);
+    const I lo = I{}, hi = I{} + (n_ - 1);
+    const I i = simd::clamp(simd::to_int(X), lo, hi), j = simd::clamp(simd::to_int(Y), lo, hi);
+    *texel = padded_index(face, i, j);
+    *inv_major = inv;
+    corner(face, X, Y, fp_corner, tx, ty);
+}
+
+inline CubeMap::Ref CubeMap::locate(const glm::vec3& d) const {
+    Ref r;
+    locate_k(d.x, d.y, d.z, &r.texel, &r.inv_major, &r.fp.corner, &r.fp.tx, &r.fp.ty);
+    return r;
 }
 
 inline float CubeMap::texel_pdf(uint64_t h) const { return half_to_float(uint32_t(h >> 48)) * pdf_scale_; }
@@ -191,20 +213,39 @@ glm::vec3 CubeMap::radiance_pdf(const glm::vec3& dir, float* pdf) const {
     return radiance_at(r.fp);
 }
 
+// sample_texel() after the CDF: (su, v) the grid point; out the texel
+// index, the unit direction, the Jacobian and the footprint.
+template <class F, class I>
+void CubeMap::sample_k(F su, F v, I* texel, F* jacobian, F* dx, F* dy, F* dz, I* fp_corner, F* tx, F* ty) const {
+    const F fv = 6.0f * v;
+    const I face = simd::min(simd::to_int(fv), I{} + 5);
+    const F sv = fv - simd::to_float(face);  // su = (a + 1) / 2, sv = (b + 1) / 2
+    const F X = su * float(n_), Y = sv * float(n_);
+    const I hi = I{} + (n_ - 1);
+    const I i = simd::min(simd::to_int(X), hi), j = simd::min(simd::to_int(Y), hi);
+    const F a = 2.0f * su - 1.0f, b = 2.0f * sv - 1.0f;  // products by 2: exact
+    // face_point() by selects.
+    const I axis = face >> 1;
+    const auto x_axis = axis == 0, y_axis = axis == 1;
+    const F sgn = simd::select((face & 1) != 0, simd::broadcast<F>(-1.0f), simd::broadcast<F>(1.0f));
+    const F ex = simd::select(x_axis, sgn, simd::select(y_axis, b, a));
+    const F ey = simd::select(x_axis, a, simd::select(y_axis, sgn, b));
+    const F ez = simd::select(x_axis, b, simd::select(y_axis, a, sgn));
+    const F len2 = simd::fmadd(ez, ez, simd::fmadd(ey, ey, ex * ex)), len = simd::sqrt(len2), inv = 1.0f / len;
+    *jacobian = len2 * len;
+    *dx = ex * inv;
+    *dy = ey * inv;
+    *dz = ez * inv;
+    *texel = padded_index(face, i, j);
+    corner(face, X, Y, fp_corner, tx, ty);
+}
+
 inline int CubeMap::sample_texel(glm::vec2 u, glm::vec3* dir, float* jacobian, Footprint* fp) const {
     float grid_pdf;  // unused: the block's density is what the texel holds
     const glm::vec2 uv = dist_->sample(u, &grid_pdf);
-    const float fv = 6 * uv.y;
-    const int face = std::min(int(fv), 5);
-    const float su = uv.x, sv = fv - float(face);  // (a + 1) / 2, (b + 1) / 2
-    const float X = su * float(n_), Y = sv * float(n_);
-    const int i = std::min(int(X), n_ - 1), j = std::min(int(Y), n_ - 1);
-    const glm::vec3 e = face_point(face, 2 * su - 1, 2 * sv - 1);
-    const float len2 = glm::dot(e, e), len = std::sqrt(len2);
-    *jacobian = len2 * len;
-    *dir = e * (1 / len);
-    *fp = footprint(face, X, Y);
-    return int(padded(face, i, j));
+    int texel;
+    sample_k(uv.x, uv.y, &texel, jacobian, &dir->x, &dir->y, &dir->z, &fp->corner, &fp->tx, &fp->ty);
+    return texel;
 }
 
 glm::vec3 CubeMap::sample(glm::vec2 u, float* pdf, glm::vec3* L) const {
@@ -241,81 +282,32 @@ void CubeMap::sample_many(int n, const glm::vec2* u, glm::vec3* dirs, float* pdf
     });
 }
 
-// locate() of the lanes [0, n), n a multiple of 8, eight at a time: the
-// same operations lane by lane (selects for the major axis), so the same
-// texels, 1 / |d[k]| and footprints (this file is built without fused
-// multiply-adds, which the compiler could form differently in the two).
+// locate() of the lanes [0, n), n a multiple of 8, eight at a time.
 void CubeMap::locate_lanes(int n, const float* dx, const float* dy, const float* dz, int32_t* texel,
                            float* inv_major, Footprint* fp) const {
-    using simd::f8;
-    using simd::i8;
-    const float h = 0.5f * float(n_);
-    const i8 zero_i = i8{}, hi = zero_i + (n_ - 1);
     for (int k = 0; k < n; k += 8) {
-        const f8 x = simd::load(dx + k), y = simd::load(dy + k), z = simd::load(dz + k);
-        const f8 ax = simd::abs(x), ay = simd::abs(y), az = simd::abs(z);
-        const i8 x_major = (ax >= ay) & (ax >= az), y_major = ~x_major & (ay >= az);
-        const f8 major = simd::select(x_major, x, simd::select(y_major, y, z));
-        const f8 p = simd::select(x_major, y, simd::select(y_major, z, x));
-        const f8 q = simd::select(x_major, z, simd::select(y_major, x, y));
-        const i8 axis = 2 + 2 * x_major + y_major;  // masks are -1: 0 for x, 1 for y, 2 for z
-        const i8 face = 2 * axis - (major < 0.0f);
-        const f8 inv = 1.0f / simd::abs(major), s = inv * h;
-        const f8 X = p * s + h, Y = q * s + h;
-        const i8 i = simd::clamp(__builtin_convertvector(X, i8), zero_i, hi);
-        const i8 j = simd::clamp(__builtin_convertvector(Y, i8), zero_i, hi);
-        const i8 t = padded_lanes(face, i, j);
+        simd::i8 t, c;
+        simd::f8 inv, tx, ty;
+        locate_k(simd::load(dx + k), simd::load(dy + k), simd::load(dz + k), &t, &inv, &c, &tx, &ty);
         std::memcpy(texel + k, &t, sizeof t);
         simd::store(inv_major + k, inv);
-        footprint_lanes(face, X, Y, fp + k);
+        for (int l = 0; l < 8; ++l) fp[k + l] = {c[l], tx[l], ty[l]};
     }
 }
 
-// footprint() of eight lanes into fp[0, 8).
-inline void CubeMap::footprint_lanes(simd::i8 face, simd::f8 X, simd::f8 Y, Footprint* fp) const {
-    using simd::f8;
-    using simd::i8;
-    const i8 zero_i = i8{}, n_i = zero_i + n_;
-    const f8 xh = X + 0.5f, yh = Y + 0.5f;
-    const i8 ip = simd::clamp(__builtin_convertvector(xh, i8), zero_i, n_i);
-    const i8 jp = simd::clamp(__builtin_convertvector(yh, i8), zero_i, n_i);
-    const f8 one = simd::splat(1.0f), zero = simd::splat(0.0f);
-    const f8 tx = simd::min(one, simd::max(zero, xh - __builtin_convertvector(ip, f8)));
-    const f8 ty = simd::min(one, simd::max(zero, yh - __builtin_convertvector(jp, f8)));
-    const i8 corner = padded_lanes(face, ip - 1, jp - 1);
-    for (int l = 0; l < 8; ++l) fp[l] = {corner[l], tx[l], ty[l]};
-}
-
-// sample_texel() after the CDF of the lanes [0, n), n a multiple of 8, eight
-// at a time: (su, v) the grid point, out the texel index, the Jacobian, the
-// unit direction (x, y, z apart) and the footprint; the same operations
-// lane by lane (selects for face_point's axis), so the same results.
-void CubeMap::sample_lanes(int n, const float* su_in, const float* v_in, int32_t* texel, float* jacobian, float* dx,
+// sample_texel() after the CDF of the lanes [0, n), n a multiple of 8, eight at a time.
+void CubeMap::sample_lanes(int n, const float* su, const float* v, int32_t* texel, float* jacobian, float* dx,
                            float* dy, float* dz, Footprint* fp) const {
-    using simd::f8;
-    using simd::i8;
-    const i8 five = i8{} + 5, hi = i8{} + (n_ - 1);
-    const float nf = float(n_);
     for (int k = 0; k < n; k += 8) {
-        const f8 su = simd::load(su_in + k), fv = 6.0f * simd::load(v_in + k);
-        const i8 face = simd::min(__builtin_convertvector(fv, i8), five);
-        const f8 sv = fv - __builtin_convertvector(face, f8);
-        const f8 X = su * nf, Y = sv * nf;
-        const i8 i = simd::min(__builtin_convertvector(X, i8), hi), j = simd::min(__builtin_convertvector(Y, i8), hi);
-        const f8 a = 2.0f * su - 1.0f, b = 2.0f * sv - 1.0f;
-        const i8 axis = face >> 1, x_axis = axis == 0, y_axis = axis == 1;
-        const f8 sgn = simd::select((face & 1) != 0, simd::splat(-1.0f), simd::splat(1.0f));
-        const f8 ex = simd::select(x_axis, sgn, simd::select(y_axis, b, a));  // face_point()
-        const f8 ey = simd::select(x_axis, a, simd::select(y_axis, sgn, b));
-        const f8 ez = simd::select(x_axis, b, simd::select(y_axis, a, sgn));
-        const f8 len2 = ex * ex + ey * ey + ez * ez, len = simd::sqrt(len2), inv = 1.0f / len;
-        simd::store(jacobian + k, len2 * len);
-        simd::store(dx + k, ex * inv);
-        simd::store(dy + k, ey * inv);
-        simd::store(dz + k, ez * inv);
-        const i8 t = padded_lanes(face, i, j);
+        simd::i8 t, c;
+        simd::f8 jac, x, y, z, tx, ty;
+        sample_k(simd::load(su + k), simd::load(v + k), &t, &jac, &x, &y, &z, &c, &tx, &ty);
         std::memcpy(texel + k, &t, sizeof t);
-        footprint_lanes(face, X, Y, fp + k);
+        simd::store(jacobian + k, jac);
+        simd::store(dx + k, x);
+        simd::store(dy + k, y);
+        simd::store(dz + k, z);
+        for (int l = 0; l < 8; ++l) fp[k + l] = {c[l], tx[l], ty[l]};
     }
 }
 

@@ -82,12 +82,20 @@ private:
     // lower corner's index (the others are +1, +p_, +p_ + 1) and the
     // weights of the next column and row.
     struct Footprint { int corner; float tx, ty; };
-    // Footprint at X = (a + 1) n/2, Y = (b + 1) n/2 (texel units) on `face`.
-    Footprint footprint(int face, float X, float Y) const;
-    // footprint() of eight lanes into fp[0, 8) (simd8.h vectors).
-    void footprint_lanes(simd::i8 face, simd::f8 X, simd::f8 Y, Footprint* fp) const;
+    // The kernels, written once over the float type F (float or simd::f8)
+    // and its integer lanes I (int32_t or simd::i8): one lane and eight
+    // agree bit for bit by construction (cube_map.cpp).
+    // The footprint at X = (a + 1) n/2, Y = (b + 1) n/2 (texel units) on `face`.
+    template <class F, class I>
+    void corner(I face, F X, F Y, I* corner, F* tx, F* ty) const;
     // A direction's texel index (whose block density is the pdf), 1 / |d[k]|
     // and footprint.
+    template <class F, class I>
+    void locate_k(F x, F y, F z, I* texel, F* inv_major, I* fp_corner, F* tx, F* ty) const;
+    // sample_texel() after its CDF step: the texel index, the Jacobian, the
+    // unit direction and the footprint of the grid point (su, v).
+    template <class F, class I>
+    void sample_k(F su, F v, I* texel, F* jacobian, F* dx, F* dy, F* dz, I* fp_corner, F* tx, F* ty) const;
     struct Ref { int texel; float inv_major; Footprint fp; };
     Ref locate(const glm::vec3& d) const;
     // locate() of n directions (x, y, z apart), n a multiple of 8, in SIMD.
@@ -105,7 +113,9 @@ private:
     float texel_pdf(uint64_t texel) const;  // its block's density per unit (a, b) area
     // Index of texel (i, j) of `face`, i and j in [-1, n] (the border ring).
     size_t padded(int face, int i, int j) const { return (size_t(face) * p_ + size_t(j + 1)) * p_ + size_t(i + 1); }
-    simd::i8 padded_lanes(simd::i8 face, simd::i8 i, simd::i8 j) const { return (face * p_ + j + 1) * p_ + i + 1; }
+    // padded() of int32_t or simd::i8 lanes.
+    template <class I>
+    I padded_index(I face, I i, I j) const { return (face * p_ + j + 1) * p_ + i + 1; }
     int n_, p_, block_shift_;   // p = n + 2 (a face with its border), B = 2^block_shift_
     // R, G, B halves of L / half_scale_, then the half of the block's density
     // / pdf_scale_ (0 on the border); (face, j + 1, i + 1) row-major, p_ × p_ a face.
