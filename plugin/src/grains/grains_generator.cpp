@@ -246,10 +246,59 @@ SolverSettings solver_settings(const Params& p) {
     return s;
 }
 
-// What the grains start from and land on.
+// The run's settings read from the parameters (the solver's apart).
+struct RunSettings {
+    float radius = 0;
+    SolverSettings solver;
+    int frames = 0, substeps = 0;
+    float voxel = 0;         // m, the level sets' voxel
+    float band_voxels = 0;   // their narrow band's half-width, voxels
+    std::string source, output;
+    float repose_deg = 0;    // the preset's angle (0 for custom)
+    double max_grains = 0;
+};
+
+RunSettings run_settings(const Params& p) {
+    RunSettings rs;
+    rs.radius = float(p.get_float("grain_radius"));
+    if (!(rs.radius > 0))
+        throw InvalidArgument("grain_radius: expected a number > 0 (m), got " + str(rs.radius));
+    rs.solver = solver_settings(p);
+    rs.frames = int(p.get_int("frames"));
+    rs.substeps = int(p.get_int("substeps"));
+    if (rs.substeps < 1) throw InvalidArgument("substeps: expected an integer >= 1, got " + str(rs.substeps));
+    rs.voxel = p.get_float("host_voxel_size") > 0 ? float(p.get_float("host_voxel_size")) : 0.5f * rs.radius;
+    rs.source = p.get_string("source");
+    rs.output = p.get_string("output");
+    rs.repose_deg = p.get_string("repose") == "custom" ? 0.0f : repose_preset(p.get_string("repose")).angle_deg;
+    rs.max_grains = double(p.get_int("max_grains"));
+    // Bands wide enough for a grain plus a substep's motion (one radius).
+    rs.band_voxels = std::max(3.0f, std::ceil(2.5f * rs.radius / rs.voxel) + 1);
+    return rs;
+}
+
+// Refuses, before any level set is built, a run needing more grains than
+// max_grains or more memory than the host allows.
+void check_grain_count(const Context& ctx, const RunSettings& rs, double estimate) {
+    if (estimate > rs.max_grains)
+        throw InvalidArgument("grain_radius: " + str(rs.radius) + " m would need about " +
+                              str(std::round(estimate)) + " grains, more than max_grains = " + str(rs.max_grains));
+    // The solver's per-grain arrays and contacts, the output point and its copy: ~600 B a grain.
+    require_memory(&ctx, "grain_radius", 600.0 * std::min(estimate, rs.max_grains),
+                   str(std::round(estimate)) + " grains");
+    if (rs.voxel < 1e-5f)
+        throw InvalidArgument("host_voxel_size: expected >= 1e-5 m (or 0 with grain_radius >= 2e-5 m), got " +
+                              str(rs.voxel));
+}
+
+// What the grains start from and land on: the host, and either the region
+// to seed (with its box) or the pour.
 struct Start {
     std::shared_ptr<const HostSdf> host;
     glm::vec3 host_lo{0.0f}, host_hi{0.0f};
+    std::shared_ptr<const HostSdf> region;  // the snow volume to seed (mold, mesh)
+    glm::vec3 lo{0.0f}, hi{0.0f};           // its box, or the pour's reach
+    std::unique_ptr<GrainEmitter> pour;
     std::vector<glm::vec4> seeds;  // empty for a pour
 };
 
@@ -262,155 +311,153 @@ void make_host(const std::vector<glm::vec3>& pos, const std::vector<uint32_t>& i
     st.host = ls;
 }
 
-void run_grains(const Context& ctx, const Params& p, Output& out) {
-    const float radius = float(p.get_float("grain_radius"));
-    if (!(radius > 0)) throw InvalidArgument("grain_radius: expected a number > 0 (m), got " + str(radius));
-    const SolverSettings s = solver_settings(p);
-    const int frames = int(p.get_int("frames")), substeps = int(p.get_int("substeps"));
-    if (substeps < 1) throw InvalidArgument("substeps: expected an integer >= 1, got " + str(substeps));
-    const float voxel = p.get_float("host_voxel_size") > 0 ? float(p.get_float("host_voxel_size")) : 0.5f * radius;
-    const std::string source = p.get_string("source"), output = p.get_string("output");
-    const float repose_deg =
-        p.get_string("repose") == "custom" ? 0.0f : repose_preset(p.get_string("repose")).angle_deg;
-
-    const double max_grains = double(p.get_int("max_grains"));
-    // Refuse before any level set is built.
-    auto too_many = [&](double estimate) {
-        if (estimate > max_grains)
-            throw InvalidArgument("grain_radius: " + str(radius) + " m would need about " + str(std::round(estimate)) +
-                                  " grains, more than max_grains = " + str(max_grains));
-        // The solver's per-grain arrays and contacts, the output point and its copy: ~600 B a grain.
-        require_memory(&ctx, "grain_radius", 600.0 * std::min(estimate, max_grains),
-                       str(std::round(estimate)) + " grains");
-        if (voxel < 1e-5f)
-            throw InvalidArgument("host_voxel_size: expected >= 1e-5 m (or 0 with grain_radius >= 2e-5 m), got " +
-                                  str(voxel));
-    };
-    // Bands wide enough for a grain plus a substep's motion (one radius).
-    const float band_voxels = std::max(3.0f, std::ceil(2.5f * radius / voxel) + 1);
-
+// source "mold": the cover and the mold on the TARGET meshes give the snow
+// volume; the host is the TARGET and OCCLUDER meshes.
+Start start_from_mold(const Context& ctx, const Params& p, const RunSettings& rs, Output& out) {
+    cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
+    if (rs.repose_deg > 0 && !(p.get_float("repose_angle") > 0)) cs.repose_deg = rs.repose_deg;
+    mold::MoldSettings ms = mold::mold_settings(p, ctx.seed());
+    if (!std::any_of(ctx.meshes().begin(), ctx.meshes().end(),
+                     [](const InputMesh& m) { return (m.flags & SNOWFX_MESH_TARGET) != 0; }))
+        throw InvalidArgument("meshes: source 'mold' expects at least one TARGET mesh (the object to cover)");
+    ctx.progress("grains: cover and mold", 0.0);
+    cover::Coverage cov = cover::compute_coverage(ctx.meshes(), cs, &ctx);
+    mold::MoldResult mr = mold::build_mold(cov, ctx.meshes(), ms, cs.depth, &ctx);
+    if (!mr.snow || mr.mesh.indices.empty())
+        throw InvalidArgument("meshes: the cover left no snow on the TARGET meshes (nothing to fill with grains)");
+    out.stats.push_back({"snow_volume_m3", mr.volume_m3, "m^3"});
+    out.stats.push_back({"snow_area_m2", mesh_area(mr.mesh), "m^2"});
+    check_grain_count(ctx, rs, mr.volume_m3 / std::pow(double(kSeedSpacing) * rs.radius, 3));
     Start st;
-    std::shared_ptr<const HostSdf> region;
-    glm::vec3 lo, hi;
-    std::unique_ptr<GrainEmitter> pour;
+    mr.snow->bounds(st.lo, st.hi);
+    st.region = mold_region(*mr.snow);
+    // The host as our own level set (lock-free reads): mold::Sdf's
+    // reads register an OpenVDB accessor per call, which serialises the
+    // solver's threads. Needs closed TARGET / OCCLUDER meshes.
     std::vector<glm::vec3> host_pos;
     std::vector<uint32_t> host_idx;
-    if (source == "mold") {
-        cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
-        if (repose_deg > 0 && !(p.get_float("repose_angle") > 0)) cs.repose_deg = repose_deg;
-        mold::MoldSettings ms = mold::mold_settings(p, ctx.seed());
-        if (!std::any_of(ctx.meshes().begin(), ctx.meshes().end(),
-                         [](const InputMesh& m) { return (m.flags & SNOWFX_MESH_TARGET) != 0; }))
-            throw InvalidArgument("meshes: source 'mold' expects at least one TARGET mesh (the object to cover)");
-        ctx.progress("grains: cover and mold", 0.0);
-        cover::Coverage cov = cover::compute_coverage(ctx.meshes(), cs, &ctx);
-        mold::MoldResult mr = mold::build_mold(cov, ctx.meshes(), ms, cs.depth, &ctx);
-        if (!mr.snow || mr.mesh.indices.empty())
-            throw InvalidArgument("meshes: the cover left no snow on the TARGET meshes (nothing to fill with grains)");
-        out.stats.push_back({"snow_volume_m3", mr.volume_m3, "m^3"});
-        out.stats.push_back({"snow_area_m2", mesh_area(mr.mesh), "m^2"});
-        too_many(mr.volume_m3 / std::pow(double(kSeedSpacing) * radius, 3));
-        mr.snow->bounds(lo, hi);
-        region = mold_region(*mr.snow);
-        // The host as our own level set (lock-free reads): mold::Sdf's
-        // reads register an OpenVDB accessor per call, which serialises the
-        // solver's threads. Needs closed TARGET / OCCLUDER meshes.
-        gather_host(ctx.meshes(), SNOWFX_MESH_TARGET, SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
-        make_host(host_pos, host_idx, voxel, band_voxels, st);
-    } else if (source == "mesh") {
-        std::vector<glm::vec3> snow_pos;
-        std::vector<uint32_t> snow_idx;
-        gather(ctx.meshes(), SNOWFX_MESH_TARGET, snow_pos, snow_idx);
-        if (snow_idx.empty())
-            throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
-        // The lattice holds one grain per (2.2 r)³ of the snow volume (the
-        // mesh's signed volume).
-        double volume_m3 = 0;
-        for (size_t i = 0; i + 2 < snow_idx.size(); i += 3)
-            volume_m3 += glm::dot(glm::dvec3(snow_pos[snow_idx[i]]), glm::cross(glm::dvec3(snow_pos[snow_idx[i + 1]]),
-                                                                                glm::dvec3(snow_pos[snow_idx[i + 2]]))) /
-                         6;
-        too_many(std::abs(volume_m3) / std::pow(double(kSeedSpacing) * radius, 3));
-        ctx.progress("grains: level sets", 0.0);
-        auto snow = std::make_shared<LevelSetSdf>(snow_pos, snow_idx, voxel, band_voxels);
-        snow->bounds(lo, hi);
-        region = snow;
-        gather_host(ctx.meshes(), 0, SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
-        make_host(host_pos, host_idx, voxel, band_voxels, st);
-    } else {  // pour
-        EmitterSettings e;
-        e.position = glm::vec3(p.get_vec3("pour_position"));
-        e.radius = float(p.get_float("pour_radius"));
-        e.rate = float(p.get_float("pour_rate"));
-        e.duration = float(p.get_float("pour_time"));
-        e.velocity = glm::vec3(0.0f, -float(p.get_float("pour_speed")), 0.0f);
-        e.grain_radius = radius;
-        e.seed = ctx.seed();
-        pour = std::make_unique<GrainEmitter>(e);
-        too_many(double(pour->total()));
-        // The box a cone of the poured bulk volume could cover, at the
-        // preset's angle (30° for custom settings: wider), under the disc.
-        const double bulk = double(e.rate) * e.duration / kPilePacking;
-        const double tan_a = std::tan(glm::radians(repose_deg > 0 ? double(repose_deg) : 30.0));
-        const float reach = e.radius + float(2 * std::cbrt(3 * bulk / (M_PI * tan_a))) + 4 * radius;
-        lo = e.position - glm::vec3(reach, 0, reach);
-        hi = e.position + glm::vec3(reach, 0, reach);
-        gather_host(ctx.meshes(), 0, SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, lo, hi, radius, host_pos, host_idx);
-        if (host_idx.empty())
-            throw InvalidArgument("meshes: source 'pour' expects a TARGET or OCCLUDER mesh under pour_position (the "
-                                  "ground the grains land on)");
-        make_host(host_pos, host_idx, voxel, band_voxels, st);
-    }
+    gather_host(ctx.meshes(), SNOWFX_MESH_TARGET, SNOWFX_MESH_OCCLUDER, st.lo, st.hi, rs.radius, host_pos, host_idx);
+    make_host(host_pos, host_idx, rs.voxel, rs.band_voxels, st);
+    return st;
+}
 
-    GrainSolver solver(s, st.host);
-    if (region) {
-        st.seeds = seed_grains(*region, lo, hi, radius, ctx.seed(), size_t(max_grains));
-        ctx.log(SNOWFX_LOG_INFO,
-                "grains: seeded " + std::to_string(st.seeds.size()) + " grains of radius " + str(radius));
-        solver.reserve(st.seeds.size());
-        for (auto& g : st.seeds) solver.add_grain(glm::vec3(g), g.w);
-        ctx.progress("grains: relaxing the seeds", 0.0);
-        const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
-        out.stats.push_back({"seed_overlap", double(overlap), ""});
-    } else {
-        solver.reserve(pour->total());
-    }
+// source "mesh": the TARGET meshes are the closed snow volume; the host is
+// the OCCLUDER meshes.
+Start start_from_mesh(const Context& ctx, const RunSettings& rs) {
+    std::vector<glm::vec3> snow_pos;
+    std::vector<uint32_t> snow_idx;
+    gather(ctx.meshes(), SNOWFX_MESH_TARGET, snow_pos, snow_idx);
+    if (snow_idx.empty())
+        throw InvalidArgument("meshes: expected at least one TARGET mesh (the closed snow volume to fill)");
+    // The lattice holds one grain per (2.2 r)³ of the snow volume (the
+    // mesh's signed volume).
+    double volume_m3 = 0;
+    for (size_t i = 0; i + 2 < snow_idx.size(); i += 3)
+        volume_m3 += glm::dot(glm::dvec3(snow_pos[snow_idx[i]]), glm::cross(glm::dvec3(snow_pos[snow_idx[i + 1]]),
+                                                                            glm::dvec3(snow_pos[snow_idx[i + 2]]))) /
+                     6;
+    check_grain_count(ctx, rs, std::abs(volume_m3) / std::pow(double(kSeedSpacing) * rs.radius, 3));
+    ctx.progress("grains: level sets", 0.0);
+    Start st;
+    auto snow = std::make_shared<LevelSetSdf>(snow_pos, snow_idx, rs.voxel, rs.band_voxels);
+    snow->bounds(st.lo, st.hi);
+    st.region = snow;
+    std::vector<glm::vec3> host_pos;
+    std::vector<uint32_t> host_idx;
+    gather_host(ctx.meshes(), 0, SNOWFX_MESH_OCCLUDER, st.lo, st.hi, rs.radius, host_pos, host_idx);
+    make_host(host_pos, host_idx, rs.voxel, rs.band_voxels, st);
+    return st;
+}
 
-    // Grains past the host's box (below it, or beside it by more than a few
-    // radii) are in free fall with nothing left to land on: dropped.
-    const float inf = std::numeric_limits<float>::max();
+// source "pour": the emitter, and the host (TARGET and OCCLUDER meshes)
+// clipped to the box a pile of the poured volume could cover.
+Start start_from_pour(const Context& ctx, const Params& p, const RunSettings& rs) {
+    EmitterSettings e;
+    e.position = glm::vec3(p.get_vec3("pour_position"));
+    e.radius = float(p.get_float("pour_radius"));
+    e.rate = float(p.get_float("pour_rate"));
+    e.duration = float(p.get_float("pour_time"));
+    e.velocity = glm::vec3(0.0f, -float(p.get_float("pour_speed")), 0.0f);
+    e.grain_radius = rs.radius;
+    e.seed = ctx.seed();
+    Start st;
+    st.pour = std::make_unique<GrainEmitter>(e);
+    check_grain_count(ctx, rs, double(st.pour->total()));
+    // The box a cone of the poured bulk volume could cover, at the
+    // preset's angle (30° for custom settings: wider), under the disc.
+    const double bulk = double(e.rate) * e.duration / kPilePacking;
+    const double tan_a = std::tan(glm::radians(rs.repose_deg > 0 ? double(rs.repose_deg) : 30.0));
+    const float reach = e.radius + float(2 * std::cbrt(3 * bulk / (M_PI * tan_a))) + 4 * rs.radius;
+    st.lo = e.position - glm::vec3(reach, 0, reach);
+    st.hi = e.position + glm::vec3(reach, 0, reach);
+    std::vector<glm::vec3> host_pos;
+    std::vector<uint32_t> host_idx;
+    gather_host(ctx.meshes(), 0, SNOWFX_MESH_TARGET | SNOWFX_MESH_OCCLUDER, st.lo, st.hi, rs.radius, host_pos,
+                host_idx);
+    if (host_idx.empty())
+        throw InvalidArgument("meshes: source 'pour' expects a TARGET or OCCLUDER mesh under pour_position (the "
+                              "ground the grains land on)");
+    make_host(host_pos, host_idx, rs.voxel, rs.band_voxels, st);
+    return st;
+}
+
+// Seeds the region (relaxing the seeds' overlaps), or makes room for the pour.
+void seed_solver(const Context& ctx, const RunSettings& rs, Start& st, GrainSolver& solver, Output& out) {
+    if (!st.region) {
+        solver.reserve(st.pour->total());
+        return;
+    }
+    st.seeds = seed_grains(*st.region, st.lo, st.hi, rs.radius, ctx.seed(), size_t(rs.max_grains));
+    ctx.log(SNOWFX_LOG_INFO,
+            "grains: seeded " + std::to_string(st.seeds.size()) + " grains of radius " + str(rs.radius));
+    solver.reserve(st.seeds.size());
+    for (auto& g : st.seeds) solver.add_grain(glm::vec3(g), g.w);
+    ctx.progress("grains: relaxing the seeds", 0.0);
+    const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
+    out.stats.push_back({"seed_overlap", double(overlap), ""});
+}
+
+// How the frames went.
+struct SettleResult {
+    size_t lost = 0;      // grains removed past the host's box
+    double settled = -1;  // s: end of the first frame with kSettledFraction asleep (-1: never)
+    SubstepStats last;    // the last substep's
+};
+
+// The frames: substeps (the pour emitting before each), then the grains
+// past the host's box (below it, or beside it by more than a few radii: in
+// free fall with nothing left to land on) dropped.
+SettleResult settle_frames(const Context& ctx, const RunSettings& rs, const Start& st, GrainSolver& solver) {
+    const float inf = std::numeric_limits<float>::max(), radius = rs.radius;
     const glm::vec3 keep_lo = st.host ? st.host_lo - 4 * radius : glm::vec3(-inf);
     const glm::vec3 keep_hi =
         st.host ? glm::vec3(st.host_hi.x + 4 * radius, inf, st.host_hi.z + 4 * radius) : glm::vec3(inf);
-    const double dt = 1.0 / (ctx.fps() * substeps);
-    size_t lost = 0;
-    double settled = -1;
-    SubstepStats last;
-    for (int f = 0; f < frames; ++f) {
-        for (int k = 0; k < substeps; ++k) {
+    const double dt = 1.0 / (ctx.fps() * rs.substeps);
+    SettleResult res;
+    for (int f = 0; f < rs.frames; ++f) {
+        for (int k = 0; k < rs.substeps; ++k) {
             ctx.check_cancel();
-            if (pour) pour->emit(solver, (double(f) * substeps + k + 1) * dt);
-            last = solver.substep(float(dt));
+            if (st.pour) st.pour->emit(solver, (double(f) * rs.substeps + k + 1) * dt);
+            res.last = solver.substep(float(dt));
         }
-        lost += solver.remove_outside(keep_lo, keep_hi);
-        const bool pouring = pour && pour->emitted() < pour->total();
-        if (settled < 0 && !pouring && last.sleeping >= kSettledFraction * double(solver.size()))
-            settled = (f + 1) / ctx.fps();
-        ctx.progress("grains: settling", double(f + 1) / frames);
+        res.lost += solver.remove_outside(keep_lo, keep_hi);
+        const bool pouring = st.pour && st.pour->emitted() < st.pour->total();
+        if (res.settled < 0 && !pouring && res.last.sleeping >= kSettledFraction * double(solver.size()))
+            res.settled = (f + 1) / ctx.fps();
+        ctx.progress("grains: settling", double(f + 1) / rs.frames);
     }
+    return res;
+}
 
+// The settled grains as the outputs the parameter "output" asks for.
+void write_grains(const Context& ctx, const Params& p, const RunSettings& rs, const Start& st,
+                  const GrainSolver& solver, Output& out) {
     std::vector<glm::vec4> grains;
     grains.reserve(solver.size());
-    double volume = 0;
-    for (size_t i = 0; i < solver.size(); ++i) {
-        float r = solver.radii()[i];
-        grains.emplace_back(solver.positions()[i], r);
-        volume += 4.0 / 3.0 * M_PI * double(r) * r * r;
-    }
-    const size_t count = grains.size();
-    if (output != "points") {
+    for (size_t i = 0; i < solver.size(); ++i) grains.emplace_back(solver.positions()[i], solver.radii()[i]);
+    if (rs.output != "points") {
         ctx.progress("grains: fusing", 0.0);
-        FusedMesh fused = fuse_grains(grains, 0.5f * radius, radius, st.host.get());
+        FusedMesh fused = fuse_grains(grains, 0.5f * rs.radius, rs.radius, st.host.get());
         OutMesh m;
         m.name = "grains:fused";
         m.material = p.get_string("material");
@@ -420,26 +467,49 @@ void run_grains(const Context& ctx, const Params& p, Output& out) {
         m.attributes.push_back({"snow_depth", 1, std::move(fused.snow_depth)});
         out.meshes.push_back(std::move(m));
     }
-    if (output != "fused") {
+    if (rs.output != "fused") {
         OutPoints pts;
         pts.name = "grains";
         pts.material = p.get_string("material");
         pts.xyzr = std::move(grains);
         out.points.push_back(std::move(pts));
     }
+}
+
+// The run's stats (the header's list).
+void push_stats(const RunSettings& rs, const Context& ctx, const Start& st, const GrainSolver& solver,
+                const SettleResult& res, Output& out) {
+    const size_t count = solver.size();
+    double volume = 0;
+    for (float r : solver.radii()) volume += 4.0 / 3.0 * M_PI * double(r) * r * r;
     out.stats.push_back({"grain_count", double(count), ""});
-    if (pour) {
-        out.stats.push_back({"grains_poured", double(pour->emitted()), ""});
-        out.stats.push_back({"pour_late", double(pour->total() - pour->emitted()), ""});
+    if (st.pour) {
+        out.stats.push_back({"grains_poured", double(st.pour->emitted()), ""});
+        out.stats.push_back({"pour_late", double(st.pour->total() - st.pour->emitted()), ""});
     } else {
         out.stats.push_back({"grains_seeded", double(st.seeds.size()), ""});
     }
-    out.stats.push_back({"grains_lost", double(lost), ""});
-    out.stats.push_back({"sleeping_fraction", count ? double(last.sleeping) / double(count) : 0.0, ""});
-    out.stats.push_back({"simulated_time_s", frames / ctx.fps(), "s"});
-    out.stats.push_back({"settled_time_s", settled, "s"});
-    out.stats.push_back({"max_speed", double(last.max_speed), "m/s"});
+    out.stats.push_back({"grains_lost", double(res.lost), ""});
+    out.stats.push_back(
+        {"sleeping_fraction", count ? double(res.last.sleeping) / double(count) : 0.0, ""});
+    out.stats.push_back({"simulated_time_s", rs.frames / ctx.fps(), "s"});
+    out.stats.push_back({"settled_time_s", res.settled, "s"});
+    out.stats.push_back({"max_speed", double(res.last.max_speed), "m/s"});
     out.stats.push_back({"grain_volume_m3", volume, "m^3"});
+}
+
+// 1. settings, 2. the snow volume (or pour) and the host, 3. seeding,
+// 4. the frames, 5. output and stats.
+void run_grains(const Context& ctx, const Params& p, Output& out) {
+    const RunSettings rs = run_settings(p);
+    Start st = rs.source == "mold"   ? start_from_mold(ctx, p, rs, out)
+               : rs.source == "mesh" ? start_from_mesh(ctx, rs)
+                                     : start_from_pour(ctx, p, rs);
+    GrainSolver solver(rs.solver, st.host);
+    seed_solver(ctx, rs, st, solver, out);
+    const SettleResult res = settle_frames(ctx, rs, st, solver);
+    write_grains(ctx, p, rs, st, solver, out);
+    push_stats(rs, ctx, st, solver, res, out);
 }
 
 }  // namespace

@@ -235,10 +235,24 @@ public:
 private:
     // One density: mass ∝ r³ (add_grain, restore).
     static float inverse_mass(float r) { return 1.0f / (r * r * r); }
+    // The active set's steps, in order (pbd_solver.cpp, gather_active).
+    struct NeighbourReach {
+        float margin;  // m, beyond contact: cohesion's reach plus the iterations' corrections
+        float reach;   // m, 2 r_max + margin: the neighbour hash's cell
+    };
+    NeighbourReach neighbour_reach() const;
     bool gather_active(float dt);
+    void choose_active_ids(float dt, float reach);
+    void mark_cells_near_awake(float dt, float reach);
+    void copy_active(float dt);
+    void wake_sleepers(float dt, const NeighbourReach& nr);
+    void build_neighbour_lists(const NeighbourReach& nr);
+    void prepare_host_queries();
     void sort_active_by_cell();
-    // Grain i's step under gravity and damping alone (no guard).
+    // Grain i's step under gravity and damping alone (no guard), and capped
+    // at its radius (the tunnelling guard).
     glm::vec3 free_step(uint32_t i, float dt) const;
+    glm::vec3 capped_step(uint32_t i, float dt) const;
     // Free flight (the top of this file; pbd_solver.cpp).
     void choose_free_flights(float dt, float margin);
     bool host_clear_along(uint32_t a, const glm::vec3& step) const;

@@ -19,6 +19,10 @@ void for_grains(size_t n, F&& f) {
     });
 }
 
+// Free flight's longest sweep, in neighbour reaches (pbd_solver.cpp,
+// choose_free_flights; the active set gathers the sleepers along it).
+constexpr float kMaxFreeStep = 64;
+
 // Gap (fraction of the contact distance) within which a contact still
 // counts as touching for friction.
 constexpr float kTouch = 0.01f;
