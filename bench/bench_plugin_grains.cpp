@@ -32,9 +32,12 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -75,9 +78,39 @@ struct Settle : snowfx::bench::SettleCounters {
 };
 
 // Seeds the mold with grains of `radius` and settles them on the host.
+// Where the grains that fell off were seeded: the host's slope there (the
+// gradient of `slope_host`, a level set of the host with a band wide enough
+// to reach every seed), in 10° bins, against every seed's.
+static void print_fall_origins(const HostSdf& slope_host, const std::vector<glm::vec3>& seeds,
+                               const std::vector<glm::vec3>& fallen) {
+    constexpr int kBins = 18;
+    auto bin_of = [&](const glm::vec3& p) {
+        const glm::vec3 n = slope_host.normal(p);
+        if (glm::length(n) < 0.5f) return -1;  // outside the band
+        const float deg = glm::degrees(std::acos(std::clamp(n.y / glm::length(n), -1.0f, 1.0f)));
+        return std::min(kBins - 1, int(deg / 10));
+    };
+    size_t all[kBins] = {}, off[kBins] = {}, none_all = 0, none_off = 0;
+    for (auto& p : seeds) {
+        const int b = bin_of(p);
+        b < 0 ? ++none_all : ++all[b];
+    }
+    for (auto& p : fallen) {
+        const int b = bin_of(p);
+        b < 0 ? ++none_off : ++off[b];
+    }
+    std::printf("  fell off by the host's slope at the seed point (0 = flat top, 90 = wall, > 90 = overhang):\n");
+    for (int b = 0; b < kBins; ++b)
+        if (all[b])
+            std::printf("    %3d-%3d deg: %7zu seeds, %6zu fell off (%.1f %%)\n", 10 * b, 10 * b + 10, all[b], off[b],
+                        100.0 * double(off[b]) / double(all[b]));
+    if (none_all) std::printf("    no slope (beyond the band): %zu seeds, %zu fell off\n", none_all, none_off);
+}
+
 static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3& hi,
                      const std::shared_ptr<const LevelSetSdf>& host, float radius, double max_wall,
-                     GrainSolver** keep = nullptr, bool trace = false, const std::string& checkpoint = "") {
+                     GrainSolver** keep = nullptr, bool trace = false, const std::string& checkpoint = "",
+                     const HostSdf* slope_host = nullptr) {
     auto t0 = Clock::now();
     glm::vec3 hlo, hhi;
     host->bounds(hlo, hhi);
@@ -87,6 +120,9 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     auto* solver = new GrainSolver(s, host);
     Settle out;
     snowfx::bench::SettleCounters& c = out;  // this and earlier segments
+    // Each grain's seed (a fresh run only): where the fallen ones came from.
+    std::vector<glm::vec3> seed_at, fallen_from;
+    std::vector<uint32_t> origin;
     if (!checkpoint.empty() && std::filesystem::exists(checkpoint)) {
         GrainState state;
         const std::string err = snowfx::bench::read_checkpoint(checkpoint, state, c);
@@ -108,6 +144,9 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
                     seconds_since(t0));
         solver->reserve(seeds.size());
         for (auto& g : seeds) solver->add_grain(glm::vec3(g), g.w);
+        for (auto& g : seeds) seed_at.push_back(glm::vec3(g));
+        origin.resize(seeds.size());
+        for (size_t i = 0; i < origin.size(); ++i) origin[i] = uint32_t(i);
         t0 = Clock::now();
         const float overlap = solver->relax_overlaps(64, 8);
         c.relax_wall = seconds_since(t0);
@@ -125,6 +164,17 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     while (seconds_since(t0) < max_wall) {
         for (int k = 0; k < substeps_per_frame; ++k, ++c.substeps) st = solver->substep(dt);
         c.simulated += substeps_per_frame * dt;
+        if (!origin.empty()) {  // remove_outside's test, to follow the seeds
+            size_t k = 0;
+            for (size_t i = 0; i < solver->size(); ++i) {
+                const glm::vec3 p = solver->positions()[i];
+                if (glm::any(glm::lessThan(p, keep_lo)) || glm::any(glm::greaterThan(p, keep_hi)))
+                    fallen_from.push_back(seed_at[origin[i]]);
+                else
+                    origin[k++] = origin[i];
+            }
+            origin.resize(k);
+        }
         c.lost += solver->remove_outside(keep_lo, keep_hi);
         c.wall = wall0 + seconds_since(t0);
         c.cpu = cpu0 + process_cpu_seconds() - cpu_start;
@@ -162,6 +212,16 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
                 "relaxing; %zu segment%s): %s\n",
                 out.grains, out.lost, out.simulated, out.substeps, out.wall, out.cpu, out.relax_wall, out.segments,
                 out.segments == 1 ? "" : "s", out.settled > 0 ? "settled (>= 99 % asleep)" : "not settled");
+    if (slope_host && !seed_at.empty()) print_fall_origins(*slope_host, seed_at, fallen_from);
+    // FNV-1a over the positions' bits: two builds settle identically when these agree.
+    uint64_t h = 1469598103934665603ull;
+    for (const glm::vec3& x : solver->positions())
+        for (float f : {x.x, x.y, x.z}) {
+            uint32_t b;
+            std::memcpy(&b, &f, 4);
+            h = (h ^ b) * 1099511628211ull;
+        }
+    std::printf("  positions hash %016llx\n", (unsigned long long)h);
     if (keep) *keep = solver; else delete solver;
     return out;
 }
@@ -280,7 +340,11 @@ int run(Run& opt) {
     GrainSolver* solver = nullptr;
     const std::string checkpoint_file = opt.text("checkpoint");
     const char* checkpoint = checkpoint_file.empty() ? nullptr : checkpoint_file.c_str();
-    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver, trace, checkpoint_file);
+    // A coarse level set of the dragon whose band reaches every seed (the
+    // snow is 3 cm deep): the host's slope under each seed, for the fall-off
+    // figures only.
+    const LevelSetSdf slope_host(dragon.positions, dragon.indices, 0.004f, 16.0f);
+    Settle big = settle(region, slo, shi, host, radius, max_wall, &solver, trace, checkpoint_file, &slope_host);
     const double per_sim_s = big.wall / big.simulated;
     std::printf("dragon settle: %zu grains (%zu fell off), simulated %.3f s, %zu substeps, wall %.1f s (%.3g grains/s "
                 "per substep), sleeping %.1f %%: %s\n",
