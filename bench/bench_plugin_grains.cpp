@@ -51,6 +51,7 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"max_wall", "600", "wall-time cap of the dragon settle, s"},
                   {"png_dir", ".", "folder of the settled grains' side and top splats"},
                   {"stability", "on", "the cover's stability pass"},
+                  {"cover_repose", "", "the cover's angle of repose, deg (default: the grains' preset's, as the generator)"},
                   {"throughput", "on", "the throughput figures first"},
                   {"throughput_1m", "on", "throughput at 1M grains too (off: 100k only)"},
                   {"settle", "on", "the dragon settle (off: throughput only)"},
@@ -317,6 +318,7 @@ int run(Run& opt) {
     // As the generator does for source "mold": the cover keeps only slopes
     // the grains' preset holds.
     cs.repose_deg = repose_preset(kDefaultRepose).angle_deg;
+    if (opt.given("cover_repose")) cs.repose_deg = opt.number("cover_repose");
     cover::Coverage cov = cover::compute_coverage(meshes, cs, nullptr);
     mold::MoldSettings ms;
     ms.voxel_size = 0.004;
