@@ -113,8 +113,12 @@ TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
             auto fs = render::build_frame_scene(t.scene, t.geometry);
             ASSERT_EQ(fs->lights.size(), 2u);
             const int n = 16384;
-            const Estimate now = estimate(*fs, n);
+            // Both weightings set here: by default the constant sky takes no
+            // light samples at all (ConstantSkyIsLeftToBsdfSampling).
             const float R = 0.5f * std::sqrt(32.0f);
+            render::set_light_selection(*fs, {4 * render::kPi * R * R * 2.5f,
+                                              4 * render::kPi * render::kPi * R * R * float(L_sky)});
+            const Estimate now = estimate(*fs, n);
             render::set_light_selection(*fs, {render::kPi * R * R * 2.5f, 4 * render::kPi * render::kPi * R * R * float(L_sky)});
             const Estimate phi = estimate(*fs, n);
             const double L = sun_sky_ground_radiance(g);
@@ -124,6 +128,45 @@ TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
             EXPECT_NEAR(now.mean, L, 4 * now.se) << "sun " << elevation << "°";
             EXPECT_NEAR(phi.mean, L, 4 * phi.se) << "sun " << elevation << "°";
             EXPECT_LT(now.variance, 0.8 * phi.variance) << "sun " << elevation << "°, albedo " << albedo;
+        }
+    }
+}
+
+// A constant sky is left to BSDF sampling (its selection weight is 0, light.h):
+// a cosine-weighted BSDF sample finds it with a density proportional to the
+// integrand, where a light sample would be uniform over the sphere (half of
+// it below the ground), and every light sample goes to the sun, whose
+// estimate is then nearly constant. On the sun-and-sky ground, at every sun
+// elevation and albedo run, the pixel's mean stays the analytic radiance and
+// its variance is a small fraction of the irradiance-weighted selection's
+// (the one before: sun 4π R² E against sky 4π R² πL).
+TEST(LightSelection, ConstantSkyIsLeftToBsdfSampling) {
+    for (const double elevation : {15.0, 28.0, 60.0}) {
+        for (const float albedo : {0.2f, 0.8f}) {
+            SunSkyGround g;
+            g.elevation_deg = elevation;
+            g.albedo = albedo;
+            g.sun_irradiance = 2.5;
+            g.sky_radiance = 0.36;
+            TestScene t = sun_sky_ground(g);
+            auto fs = render::build_frame_scene(t.scene, t.geometry);
+            ASSERT_EQ(fs->lights.size(), 2u);
+            EXPECT_EQ(fs->light_pmf[0], 1.0f) << "the sun takes every light sample";
+            EXPECT_EQ(fs->light_pmf[1], 0.0f) << "the constant sky is left to the BSDF";
+            const int n = 16384;
+            const Estimate now = estimate(*fs, n);
+            const float R = 0.5f * std::sqrt(32.0f);
+            render::set_light_selection(*fs, {4 * render::kPi * R * R * 2.5f,
+                                              4 * render::kPi * render::kPi * R * R * float(g.sky_radiance)});
+            const Estimate before = estimate(*fs, n);
+            const double L = sun_sky_ground_radiance(g);
+            std::printf("sun %.0f° albedo %.1f: expected %.5f | sky left to the BSDF %.5f ± %.5f, variance %.3g | "
+                        "sky sampled %.5f ± %.5f, variance %.3g (ratio %.3f)\n",
+                        elevation, albedo, L, now.mean, now.se, now.variance, before.mean, before.se, before.variance,
+                        now.variance / before.variance);
+            EXPECT_NEAR(now.mean, L, 4 * now.se) << "sun " << elevation << "°";
+            EXPECT_NEAR(before.mean, L, 4 * before.se) << "sun " << elevation << "°";
+            EXPECT_LT(now.variance, 0.01 * before.variance) << "sun " << elevation << "°, albedo " << albedo;
         }
     }
 }

@@ -8,6 +8,7 @@
 // low spp").
 #include "render/frame_scene.h"
 #include "render/integrator/integrator.h"
+#include "render/sampling/sampling.h"
 #include "ray_replicas.h"
 #include "render_fixture.h"
 
@@ -84,7 +85,14 @@ TEST(WalkDimensions, ExitLightSampleStaysStratified) {
     sun.set("elevation", 28.0);
     sun.set("irradiance", 2.5);
     t.light("sky").set("radiance", glm::dvec3(0.3, 0.37, 0.5));
-    const auto fs = render::build_frame_scene(t.scene, t.geometry);
+    auto fs = render::build_frame_scene(t.scene, t.geometry);
+    // The sun and the sky both light-sampled (main's weights before stop 38:
+    // sun 4π R² E, sky 4π² R² L; R cancels), which the thresholds were
+    // measured with: by default the constant sky is left to the exit lobe's
+    // samples (light.h) and the sun's tiny disc leaves the light sample
+    // almost nothing to stratify (ratio 1.03 from above).
+    render::set_light_selection(*fs, {4 * render::kPi * 2.5f,
+                                      4 * render::kPi * render::kPi * (0.2126f * 0.3f + 0.7152f * 0.37f + 0.0722f * 0.5f)});
     for (bool grazing : {false, true}) {
         render::Ray ray;
         ray.d = grazing ? glm::normalize(glm::vec3(0, -0.34f, 0.94f)) : glm::vec3(0, -1, 0);

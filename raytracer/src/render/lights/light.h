@@ -60,7 +60,12 @@ public:
     // irradiance they give a surface facing them over the sphere's 4π R²
     // (sun: 4π R² E; sky: 4π R² · π × its mean radiance), not pbrt-v4's
     // power through the cross-section (π R² E for the sun), which undersamples
-    // the sun against a sky by 4x.
+    // the sun against a sky by 4x. A constant sky returns 0: next-event
+    // estimation leaves it to BSDF sampling, which finds it with a density
+    // proportional to the BSDF's (a light sample would be uniform over the
+    // sphere), and gives its light samples to the other lights (on the
+    // covered dragon: docs/peer-comparison.md). With no other light it is
+    // sampled all the same (all weights 0: uniform selection).
     virtual float power(float scene_radius) const = 0;
     virtual bool is_delta() const { return false; }
 };

@@ -29,6 +29,8 @@ namespace {
 
 constexpr int kSkyFaceSize = 64;
 
+// Sampled uniformly over the sphere when it is the only light; beside others
+// its selection weight is 0 (power(), light.h).
 class ConstantSky : public Light {
 public:
     explicit ConstantSky(glm::vec3 L) : L_(L) {}
@@ -42,7 +44,9 @@ public:
     glm::vec3 le(const glm::vec3&) const override { return L_; }
     float pdf(const glm::vec3&) const override { return 1 / (4 * kPi); }
     bool is_infinite() const override { return true; }
-    float power(float R) const override { return 4 * kPi * kPi * R * R * luminance(L_); }
+    // Left to BSDF sampling beside other lights (light.h); 4π² R² L before,
+    // as a baked sky's.
+    float power(float) const override { return 0; }
 
 private:
     glm::vec3 L_;
