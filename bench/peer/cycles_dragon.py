@@ -13,7 +13,17 @@ data; a 1-sample warm-up render first (scene sync and BVH; printed as
 CYCLES_WARMUP). For each SPP and
 SEED it writes OUT_DIR/cycles_sSPP_SEED.exr (linear, 32-bit) and prints
   CYCLES_RENDER seed=S spp=N seconds=T
-(T: the wall time of that render call).
+(T: the wall time of that render call). Then, untimed, the top SPP again per
+SEED with Cycles' light passes (diffuse, glossy, transmission, each direct
+and indirect; subsurface goes to the diffuse ones) and light groups (the sun,
+the sky) as OUT_DIR/cycles_passes_sSPP_SEED.exr (multilayer): the light-path
+decomposition of noise_components.py (branch walk38-wip; with
+SNOWFX_CYCLES_PASSES_ONLY=1 in the environment: those alone). Cycles' light
+passes are the light without the surface's colour: DiffDir × DiffCol is the
+image's share.
+
+The pixel filter: Cycles' Gaussian of width w has σ = w/4 px (film.cpp:
+exp(-2 (6x / 3w)²) over |x| < 1.5 w), so width 2 is snowfx's σ = 0.5 px.
 
   blender -b --factory-startup -noaudio --python-exit-code 1 --python bench/peer/cycles_dragon.py -- \\
       SNOW.ply OUT_DIR WIDTH HEIGHT SPP[,SPP...] SEED [SEED...]"""
@@ -220,15 +230,33 @@ def main():
     c.max_bounces = c.diffuse_bounces = c.glossy_bounces = c.transmission_bounces = depth
     c.sample_clamp_direct = c.sample_clamp_indirect = 0.0
     c.caustics_reflective = c.caustics_refractive = True
-    c.pixel_filter_type = "GAUSSIAN"  # snowfx's default pixel filter (radius 1.5 px)
-    c.filter_width = 3.0
+    c.pixel_filter_type = "GAUSSIAN"  # snowfx's default pixel filter: σ = 0.5 px (radius 1.5 px = 3σ)
+    c.filter_width = 2.0  # Cycles' σ = width / 4 (the docstring)
     scene.render.threads_mode = "FIXED"
     scene.render.threads = 2
     scene.render.use_persistent_data = True  # the warm-up below then holds the sync and BVH
     render(scene, 1, seeds[0], None, "CYCLES_WARMUP")
-    for spp in ladder:
+    for spp in ([] if os.environ.get("SNOWFX_CYCLES_PASSES_ONLY") else ladder):
         for s in seeds:
             render(scene, spp, s, os.path.join(out_dir, "cycles_s%d_%d.exr" % (spp, s)))
+    # The light passes and light groups (untimed: passes cost time). A fresh
+    # sync: with persistent data the passes came out black and both seeds'
+    # images identical.
+    scene.render.use_persistent_data = False
+    layer = scene.view_layers[0]
+    for kind in ("diffuse", "glossy", "transmission"):
+        for part in ("direct", "indirect", "color"):
+            setattr(layer, "use_pass_%s_%s" % (kind, part), True)
+    for name in ("sun", "sky"):
+        layer.lightgroups.add(name=name)
+    bpy.data.objects["sun"].lightgroup = "sun"
+    scene.world.lightgroup = "sky"
+    scene.render.image_settings.file_format = "OPEN_EXR_MULTILAYER"
+    scene.render.image_settings.color_depth = "32"
+    for s in seeds:
+        render(scene, ladder[-1], s, None, "CYCLES_PASSES")
+        bpy.data.images["Render Result"].save_render(
+            os.path.join(out_dir, "cycles_passes_s%d_%d.exr" % (ladder[-1], s)), scene=scene)
 
 
 main()

@@ -334,4 +334,5 @@ def main():
         print("| %s | %.1f | %.1f | %.2f | %.2f |" % (name, ts, tc, tc / ts, top))
 
 
-main()
+if __name__ == "__main__":
+    main()
