@@ -15,7 +15,7 @@ using namespace snowfx::host;
 namespace {
 
 SceneSchemas schemas(PluginRegistry& plugins) {
-    static const ParamTable diffuse = {make_spec("color", ParamType::Texture, {0.8}, 0, 1, "", "")};
+    static const ParamTable diffuse = {ParamRow::bounded_vec3("color", ParamType::Texture, {0.8, 0.8, 0.8}, 0, 1, "", "")};
     SceneSchemas s;
     s.material_types = [] { return std::vector<std::string>{"diffuse"}; };
     s.material = [](const std::string& t) { return t == "diffuse" ? &diffuse : nullptr; };

@@ -12,15 +12,15 @@ namespace snowfx::test {
 
 inline SceneSchemas fake_schemas() {
     static const ParamTable diffuse = {
-        make_spec("color", ParamType::Texture, {0.8}, 0, 1, "", "reflectance"),
-        make_spec("emission", ParamType::Color, {0}, 0, 1e300, "", "emitted radiance")};
-    static const ParamTable sky = {make_spec("radiance", ParamType::Color, {1}, 0, 1e6, "", "radiance")};
-    static const ParamTable sun = {make_spec("elevation", ParamType::Float, {45}, -90, 90, "deg", "elevation")};
+        ParamRow::bounded_vec3("color", ParamType::Texture, {0.8, 0.8, 0.8}, 0, 1, "", "reflectance"),
+        ParamRow::bounded_vec3("emission", ParamType::Color, {0, 0, 0}, 0, 1e300, "", "emitted radiance")};
+    static const ParamTable sky = {ParamRow::bounded_vec3("radiance", ParamType::Color, {1, 1, 1}, 0, 1e6, "", "radiance")};
+    static const ParamTable sun = {ParamRow::number("elevation", ParamType::Float, 45, -90, 90, "deg", "elevation")};
     static const ParamTable cover = {
-        make_spec("depth", ParamType::Float, {0.1}, 0, 1000, "m", "depth"),
-        make_spec("rays", ParamType::Int, {64}, 1, 4096, "", "rays"),
-        make_spec("sample_spacing", ParamType::Float, {0}, 0, 1e6, "m", "spacing"),
-        make_spec("fall_direction", ParamType::Vec3, {0, -1, 0}, -1e6, 1e6, "", "direction")};
+        ParamRow::number("depth", ParamType::Float, 0.1, 0, 1000, "m", "depth"),
+        ParamRow::number("rays", ParamType::Int, 64, 1, 4096, "", "rays"),
+        ParamRow::number("sample_spacing", ParamType::Float, 0, 0, 1e6, "m", "spacing"),
+        ParamRow::bounded_vec3("fall_direction", ParamType::Vec3, {0, -1, 0}, -1e6, 1e6, "", "direction")};
     SceneSchemas s;
     s.material_types = [] { return std::vector<std::string>{"diffuse"}; };
     s.material = [](const std::string& t) { return t == "diffuse" ? &diffuse : nullptr; };

@@ -10,10 +10,10 @@ using namespace snowfx;
 
 namespace {
 ParamTable table() {
-    ParamTable t = {make_spec("flag", ParamType::Bool, {1}, 0, 1, "", ""),
-                    make_spec("count", ParamType::Int, {3}, 1, 10, "", ""),
-                    make_spec("size", ParamType::Float, {0.5}, 0, 2, "m", ""),
-                    make_spec("dir", ParamType::Vec3, {0, 1, 0}, -1, 1, "", "")};
+    ParamTable t = {ParamRow::number("flag", ParamType::Bool, 1, 0, 1, "", ""),
+                    ParamRow::number("count", ParamType::Int, 3, 1, 10, "", ""),
+                    ParamRow::number("size", ParamType::Float, 0.5, 0, 2, "m", ""),
+                    ParamRow::bounded_vec3("dir", ParamType::Vec3, {0, 1, 0}, -1, 1, "", "")};
     ParamSpec e;
     e.name = "mode";
     e.type = ParamType::Enum;

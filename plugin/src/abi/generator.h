@@ -10,6 +10,7 @@
 //   static const snowfx::plugin::Registrar reg(make_my_generator());
 #pragma once
 
+#include "snowfx/common/param_rows.h"
 #include "snowfx/plugin.h"
 
 #include <glm/glm.hpp>
@@ -43,6 +44,23 @@ struct ParamDef {
     std::string unit;
     std::string doc;
 };
+
+}  // namespace snowfx::plugin
+
+namespace snowfx::common {
+template <>
+struct ParamRowTypes<plugin::ParamDef> {
+    using Type = snowfx_param_type;
+    static constexpr Type Bool = SNOWFX_PARAM_BOOL, Float = SNOWFX_PARAM_FLOAT, Vec3 = SNOWFX_PARAM_VEC3,
+                          Enum = SNOWFX_PARAM_ENUM;
+};
+}  // namespace snowfx::common
+
+namespace snowfx::plugin {
+
+// The row builders of the tables: ParamRow::number("depth", SNOWFX_PARAM_FLOAT,
+// 0.1, 0, 1000, "m", "..."), ParamRow::choice(...) (snowfx/common/param_rows.h).
+using ParamRow = common::ParamRows<ParamDef>;
 
 // Validated parameter values; every parameter of the table is present.
 class Params {

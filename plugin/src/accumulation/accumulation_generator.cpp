@@ -45,7 +45,7 @@
 // (perlin only; "color"), instances (or points) "falling_snow", stats (snow volume and depth,
 // the steepest snow slope, snow over the border, particle counts).
 #include "accumulation/accumulation_generator.h"
-#include "abi/param_defs.h"
+#include "abi/generator.h"
 
 #include "accumulation/meshing.h"
 #include "accumulation/particle_flakes.h"
@@ -62,10 +62,9 @@ namespace {
 
 using plugin::ParamDef;
 
-constexpr auto& num = plugin::number_param;
-constexpr auto& vec = plugin::vec3_param;
-constexpr auto& choice = plugin::enum_param;
-constexpr auto& string = plugin::string_param;
+constexpr auto& num = ParamRow::number;
+constexpr auto& vec = ParamRow::vec3;
+constexpr auto& choice = ParamRow::choice;
 
 constexpr double kInf = 1e300;
 constexpr auto F = SNOWFX_PARAM_FLOAT;
@@ -89,7 +88,7 @@ std::vector<ParamDef> param_table() {
         vec("emitter_position", {0, 3, 0}, "m", "Point, disc or rectangle emitter: centre (y is its height)."),
         num("emitter_radius", F, 0.1, 0, kInf, "m", "Disc emitter: radius."),
         vec("emitter_size", {1, 0, 1}, "m", "Rectangle emitter: sides along x and z (y unused)."),
-        string("emitter_mesh", "", "Mesh emitter: name of an input mesh (a target or occluder) whose surface emits."),
+        ParamRow::text("emitter_mesh", SNOWFX_PARAM_STRING, "", "Mesh emitter: name of an input mesh (a target or occluder) whose surface emits."),
         num("emitter_rate", F, 0.01, 0, kInf, "m^3/s", "Point, disc, rectangle or mesh emitter: lying snow per second."),
         num("hits_to_white", F, 4, 0, kInf, "", "Particle hits that turn the ground white."),
         num("epsilon", F, 1e-3, 0, kInf, "m", "Collision tolerance above the surface."),

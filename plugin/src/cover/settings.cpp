@@ -3,7 +3,7 @@
 // unit, doc): `snowfx generators --markdown` prints it as
 // docs/parameters/generators.md#cover; docs/cover.md explains the model.
 #include "cover/settings.h"
-#include "abi/param_defs.h"
+#include "abi/generator.h"
 #include "snowfx/common/snow_types.h"
 
 #include <cmath>
@@ -13,12 +13,11 @@
 namespace snowfx::plugin::cover {
 namespace {
 
-constexpr auto& num = number_param;
+constexpr auto& num = ParamRow::number;
 
-ParamDef vec3(const char* name, glm::dvec3 def, const char* doc) {
-    ParamDef d = num(name, SNOWFX_PARAM_VEC3, 0, -1e6, 1e6, "", doc);
-    d.default_number[0] = def.x, d.default_number[1] = def.y, d.default_number[2] = def.z;
-    return d;
+// A direction: each component in [-1e6, 1e6], no unit.
+ParamDef direction(const char* name, glm::dvec3 def, const char* doc) {
+    return ParamRow::bounded_vec3(name, SNOWFX_PARAM_VEC3, def, -1e6, 1e6, "", doc);
 }
 
 glm::dvec3 unit_vector(const Params& p, const char* name, bool horizontal) {
@@ -67,7 +66,7 @@ std::vector<ParamDef> cover_params() {
     t.push_back(num("depth", SNOWFX_PARAM_FLOAT, 0.1, 0, 1000, "m",
                     "Snow depth on an open surface facing the fall (flat ground for a vertical fall); "
                     "slope-normal thickness is depth*cos(tilt)."));
-    t.push_back(vec3("fall_direction", {0, -1, 0}, "Direction the snow falls in (normalised; must not be zero)."));
+    t.push_back(direction("fall_direction", {0, -1, 0}, "Direction the snow falls in (normalised; must not be zero)."));
     t.push_back(num("spread", SNOWFX_PARAM_FLOAT, 5, 0, 90, "deg",
                     "Half-angle of the cone of fall directions; occluders cast a penumbra about H*tan(spread) wide."));
     t.push_back(num("rays", SNOWFX_PARAM_INT, 64, 1, 4096, "",
@@ -86,20 +85,14 @@ std::vector<ParamDef> cover_params() {
     t.push_back(num("stability", SNOWFX_PARAM_BOOL, 1, 0, 1, "",
                     "Angle-of-repose step: snow on faces steeper than repose slides down and falls onto what "
                     "lies below (mass reported as mass_retained_kg + mass_landed_kg + mass_left_kg)."));
-    ParamDef type;
-    type.name = "snow_type";
-    type.type = SNOWFX_PARAM_ENUM;
-    type.default_string = "fluffy";
-    type.enum_values = snow_type_names();
-    type.doc = snow_type_doc();
-    t.push_back(type);
+    t.push_back(ParamRow::choice("snow_type", "fluffy", snow_type_names(), snow_type_doc()));
     t.push_back(num("repose_angle", SNOWFX_PARAM_FLOAT, 0, 0, 90, "deg", "Overrides the snow_type preset when > 0."));
     t.push_back(num("dusting", SNOWFX_PARAM_FLOAT, 0.1, 0, 1, "",
                     "Fraction of the deposit kept on faces steeper than the repose angle."));
     t.push_back(num("wind_bias", SNOWFX_PARAM_FLOAT, 0, 0, 1, "",
                     "Wind drift strength: windward faces and exposed ground get less, leeward and sheltered more "
                     "(mass conserved); 0 = no wind."));
-    t.push_back(vec3("wind_direction", {1, 0, 0}, "Direction the wind blows toward (horizontal part used)."));
+    t.push_back(direction("wind_direction", {1, 0, 0}, "Direction the wind blows toward (horizontal part used)."));
     t.push_back(num("wind_fetch", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m",
                     "Distance upwind within which an obstacle shelters the snow; 0 = 10*depth."));
     t.push_back(num("density", SNOWFX_PARAM_FLOAT, 100, 1, 917, "kg/m^3",

@@ -1,6 +1,6 @@
 #include "flakes/flake_prototypes.h"
 
-#include "abi/param_defs.h"
+#include "abi/generator.h"
 #include "flakes/flake_image.h"
 
 #include <algorithm>
@@ -8,7 +8,7 @@
 namespace snowfx::plugin::flakes {
 
 std::vector<ParamDef> flake_params(int count_default, double diameter_default) {
-    const auto num = number_param;
+    const auto num = ParamRow::number;
     const auto F = SNOWFX_PARAM_FLOAT, I = SNOWFX_PARAM_INT;
     std::vector<ParamDef> t = {
         num("alpha", F, 1.0, 0.0, 1e9, "", "Diffusion rate alpha of Reiter's automaton; stable up to 8/3 (rejected above), warns above 2."),
@@ -28,7 +28,7 @@ std::vector<ParamDef> flake_params(int count_default, double diameter_default) {
         num("triangle_budget", I, 4000, 100, 1e7, "triangles", "Upper bound on each prototype's triangle count (outline and relief simplified to fit)."),
         num("image_size", I, 256, 0, 8192, "px", "Side of each crystal image output (0: no images)."),
     };
-    t.push_back(enum_param("relief", "auto", "auto|age|freeze",
+    t.push_back(ParamRow::choice("relief", "auto", "auto|age|freeze",
                            "Thickness relief source: age map s-1 (auto when gamma > 0), or freeze time (auto when gamma = 0)."));
     return t;
 }

@@ -83,7 +83,7 @@
 // 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
 #include "grains/grains_generator.h"
 
-#include "abi/param_defs.h"
+#include "abi/generator.h"
 #include "grains/grain_emitter.h"
 #include "grains/grain_fusion.h"
 #include "grains/grain_seeding.h"
@@ -133,43 +133,43 @@ std::vector<ParamDef> grains_params() {
     for (auto& p : repose_presets()) presets += "|" + p.name;
     static const std::string repose_values = "custom" + presets;
     return {
-        enum_param("source", "mesh", "mold|mesh|pour",
+        ParamRow::choice("source", "mesh", "mold|mesh|pour",
                    "Snow: 'mold' builds cover + mold on the TARGET meshes and fills it with grains; 'mesh': the "
                    "TARGET meshes are the closed snow volume to fill; 'pour': grains poured from pour_position."),
-        enum_param("output", "fused", "fused|points|both",
+        ParamRow::choice("output", "fused", "fused|points|both",
                    "'fused': the settled grains as one snow mesh (grains closed by one radius); 'points': the grains "
                    "as sphere points; 'both'."),
-        number_param("grain_radius", F, 0.005, 0, 1, "m", "Grain radius (> 0)."),
-        enum_param("material", "snow", "snow|ice", "Material of the output."),
-        enum_param("repose", kDefaultRepose, repose_values.c_str(),
+        ParamRow::number("grain_radius", F, 0.005, 0, 1, "m", "Grain radius (> 0)."),
+        ParamRow::choice("material", "snow", "snow|ice", "Material of the output."),
+        ParamRow::choice("repose", kDefaultRepose, repose_values.c_str(),
                    "A dry snow's repose preset (coarse 39, granular 42, fine 48.5 deg): friction and cohesion measured "
                    "so that a poured pile stands at that angle; with source 'mold' also the cover's "
                    "repose angle unless repose_angle is set. 'custom': the friction settings as given."),
-        number_param("static_friction", F, d.static_friction, 0, 10, "", "Static friction (repose 'custom')."),
-        number_param("kinetic_friction", F, d.kinetic_friction, 0, 10, "",
+        ParamRow::number("static_friction", F, d.static_friction, 0, 10, "", "Static friction (repose 'custom')."),
+        ParamRow::number("kinetic_friction", F, d.kinetic_friction, 0, 10, "",
                      "Kinetic friction (<= static_friction; repose 'custom')."),
-        number_param("rolling_resistance", F, d.rolling_resistance, 0, 10, "",
+        ParamRow::number("rolling_resistance", F, d.rolling_resistance, 0, 10, "",
                      "Rolling resistance (repose 'custom'): friction of a contact a grain could roll over."),
-        number_param("cohesion", F, d.cohesion, 0, 1, "", "Wet-snow cohesion, 0..1 (repose 'custom')."),
-        number_param("frames", I, 48, 0, 1e6, "", "Frames simulated before output."),
-        number_param("substeps", I, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
-        number_param("iterations", I, d.iterations, 1, 1000, "", "Constraint iterations per substep."),
-        number_param("damping", F, d.damping, 0, 1000, "1/s", "Velocity decay rate."),
-        number_param("sleep_threshold", F, d.sleep_velocity, 0, 100, "m/s",
+        ParamRow::number("cohesion", F, d.cohesion, 0, 1, "", "Wet-snow cohesion, 0..1 (repose 'custom')."),
+        ParamRow::number("frames", I, 48, 0, 1e6, "", "Frames simulated before output."),
+        ParamRow::number("substeps", I, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
+        ParamRow::number("iterations", I, d.iterations, 1, 1000, "", "Constraint iterations per substep."),
+        ParamRow::number("damping", F, d.damping, 0, 1000, "1/s", "Velocity decay rate."),
+        ParamRow::number("sleep_threshold", F, d.sleep_velocity, 0, 100, "m/s",
                      "Grains in contact slower than this for sleep_time fall asleep."),
-        number_param("sleep_time", F, d.sleep_time, 0, 100, "s",
+        ParamRow::number("sleep_time", F, d.sleep_time, 0, 100, "s",
                      "How long a grain stays slow before it falls asleep."),
-        number_param("stacking", F, d.stacking, 0, 100, "", "Shock-propagation strength (0 = off)."),
-        number_param("rotation", B, d.rotation, 0, 1, "",
+        ParamRow::number("stacking", F, d.stacking, 0, 100, "", "Shock-propagation strength (0 = off)."),
+        ParamRow::number("rotation", B, d.rotation, 0, 1, "",
                      "Grains rotate like spheres (friction at the contact points, rolling resisted by "
                      "rolling_resistance); off: grains cannot roll (angular snow grains)."),
-        vec3_param("pour_position", {0, 0.5, 0}, "m", "Centre of the pour's disc (source 'pour')."),
-        number_param("pour_radius", F, 0.02, 0, 100, "m", "Radius of the pour's disc; 0: a point."),
-        number_param("pour_rate", F, 1e-4, 0, 1e3, "m^3/s", "Grain volume poured per second."),
-        number_param("pour_time", F, 1.0, 0, 1e6, "s", "How long the pour runs (from t = 0)."),
-        number_param("pour_speed", F, 0.5, 0, 100, "m/s", "Downward speed of a poured grain."),
-        number_param("host_voxel_size", F, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
-        number_param("max_grains", I, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
+        ParamRow::vec3("pour_position", {0, 0.5, 0}, "m", "Centre of the pour's disc (source 'pour')."),
+        ParamRow::number("pour_radius", F, 0.02, 0, 100, "m", "Radius of the pour's disc; 0: a point."),
+        ParamRow::number("pour_rate", F, 1e-4, 0, 1e3, "m^3/s", "Grain volume poured per second."),
+        ParamRow::number("pour_time", F, 1.0, 0, 1e6, "s", "How long the pour runs (from t = 0)."),
+        ParamRow::number("pour_speed", F, 0.5, 0, 100, "m/s", "Downward speed of a poured grain."),
+        ParamRow::number("host_voxel_size", F, 0.0, 0, 10, "m", "Level-set voxel; 0 = radius / 2."),
+        ParamRow::number("max_grains", I, 5e6, 1, 2e9, "", "Upper limit on the grain count."),
     };
 }
 

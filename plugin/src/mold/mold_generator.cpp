@@ -9,13 +9,13 @@
 // cover's (mass_deposited_kg = mass_retained_kg + mass_landed_kg + mass_left_kg ...) plus the mold's snow_volume_m3,
 // snow_mass_kg and swe_mm (from the mesh volume), mold_points, mold_triangles.
 #include "mold/mold.h"
-#include "abi/param_defs.h"
+#include "abi/generator.h"
 #include "snowfx/common/hash.h"
 
 namespace snowfx::plugin::mold {
 namespace {
 
-constexpr auto& num = number_param;
+constexpr auto& num = ParamRow::number;
 
 }  // namespace
 
@@ -36,12 +36,9 @@ std::vector<ParamDef> mold_params() {
     t.push_back(num("noise_seed", SNOWFX_PARAM_INT, 0, 0, 1e9, "", "Mixed with the generate seed for the scatter and the noise."));
     t.push_back(num("depth_limit", SNOWFX_PARAM_FLOAT, 0, 0, 1e6, "m", "Depths beyond this (a bad cover) are clamped with a warning; 0 = 10 x depth."));
     t.push_back(num("memory_limit_gb", SNOWFX_PARAM_FLOAT, 16, 0, 1e6, "GB", "Refuse a mold whose estimated peak memory exceeds this (0 = no limit)."));
-    ParamDef vdb;
-    vdb.name = "vdb_path";
-    vdb.type = SNOWFX_PARAM_STRING;
-    vdb.doc = "If set, also write the snow level set there: an OpenVDB file with one level-set FloatGrid 'snow' "
-              "(voxel_size, metres; temp file + rename). Not written on a host cache hit.";
-    t.push_back(vdb);
+    t.push_back(ParamRow::text("vdb_path", SNOWFX_PARAM_STRING, "",
+                               "If set, also write the snow level set there: an OpenVDB file with one level-set "
+                               "FloatGrid 'snow' (voxel_size, metres; temp file + rename). Not written on a host cache hit."));
     return t;
 }
 

@@ -36,7 +36,7 @@
 // visibility (meteorological, Q_ext = 2), crystal_fraction.
 #include "snowfall/snowfall_generator.h"
 #include "snowfx/common/constants.h"
-#include "abi/param_defs.h"
+#include "abi/generator.h"
 
 #include "flakes/flake_population.h"
 #include "snowfall/snowfall_motion.h"
@@ -50,7 +50,7 @@
 namespace snowfx::plugin::snowfall {
 namespace {
 
-constexpr auto& number = number_param;
+constexpr auto& number = ParamRow::number;
 
 // What one particle costs through a render: here its id, prototype id and
 // two 3x4 transforms (108 B), in the host its copy and instance in the BVH:
@@ -62,8 +62,8 @@ std::string format_count(double n) {
     std::snprintf(b, sizeof b, n < 1e15 ? "%.0f" : "%.3g", n);
     return b;
 }
-constexpr auto& vec3 = vec3_param;
-constexpr auto& choice = enum_param;
+constexpr auto& vec3 = ParamRow::vec3;
+constexpr auto& choice = ParamRow::choice;
 using common::kPi;
 constexpr double kExtinctionEfficiency = 2.0;  // Q_ext of flakes ≫ the wavelength (van de Hulst 1957)
 

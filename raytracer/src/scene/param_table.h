@@ -4,6 +4,8 @@
 // generators, so every parameter in a scene file is checked the same way.
 #pragma once
 
+#include "snowfx/common/param_rows.h"
+
 #include <glm/glm.hpp>
 #include <cstdint>
 #include <map>
@@ -50,6 +52,23 @@ struct ParamSpec {
 };
 
 using ParamTable = std::vector<ParamSpec>;
+
+}  // namespace snowfx
+
+namespace snowfx::common {
+template <>
+struct ParamRowTypes<ParamSpec> {
+    using Type = ParamType;
+    static constexpr Type Bool = ParamType::Bool, Float = ParamType::Float, Vec3 = ParamType::Vec3,
+                          Enum = ParamType::Enum;
+};
+}  // namespace snowfx::common
+
+namespace snowfx {
+
+// The row builders of the tables: ParamRow::real("ior", 1.5, 1, 3, "", "..."),
+// ParamRow::bounded_vec3(...) (snowfx/common/param_rows.h).
+using ParamRow = common::ParamRows<ParamSpec>;
 
 // A validated set of values: every spec in its table has a value (given or default).
 class ParamSet {

@@ -10,56 +10,44 @@
 
 namespace snowfx {
 
-ParamSpec make_spec(std::string name, ParamType type, std::vector<double> def, double lo, double hi, std::string unit,
-                    std::string doc) {
-    ParamSpec s;
-    s.name = std::move(name);
-    s.type = type;
-    for (size_t i = 0; i < 3; ++i) s.default_number[i] = def.empty() ? 0 : def[std::min(i, def.size() - 1)];
-    s.min_value = lo;
-    s.max_value = hi;
-    s.unit = std::move(unit);
-    s.doc = std::move(doc);
-    return s;
-}
-
 namespace {
 
 constexpr double kInf = 1e300;
 using T = ParamType;
+using R = ParamRow;
 
 const std::map<std::string, ParamTable>& tables() {
     static const std::map<std::string, ParamTable> t = {
         {"plane",
-         {make_spec("width", T::Float, {10}, 1e-6, kInf, "m", "Extent along X."),
-          make_spec("depth", T::Float, {10}, 1e-6, kInf, "m", "Extent along Z."),
-          make_spec("segments", T::Int, {1}, 1, 4096, "", "Subdivisions along each side.")}},
-        {"box", {make_spec("size", T::Vec3, {1}, 1e-6, kInf, "m", "Edge lengths along X, Y, Z.")}},
+         {R::number("width", T::Float, 10, 1e-6, kInf, "m", "Extent along X."),
+          R::number("depth", T::Float, 10, 1e-6, kInf, "m", "Extent along Z."),
+          R::number("segments", T::Int, 1, 1, 4096, "", "Subdivisions along each side.")}},
+        {"box", {R::bounded_vec3("size", T::Vec3, {1, 1, 1}, 1e-6, kInf, "m", "Edge lengths along X, Y, Z.")}},
         {"sphere",
-         {make_spec("radius", T::Float, {0.5}, 1e-6, kInf, "m", "Radius."),
-          make_spec("segments", T::Int, {64}, 3, 4096, "", "Divisions around Y."),
-          make_spec("rings", T::Int, {32}, 2, 4096, "", "Divisions from pole to pole.")}},
+         {R::number("radius", T::Float, 0.5, 1e-6, kInf, "m", "Radius."),
+          R::number("segments", T::Int, 64, 3, 4096, "", "Divisions around Y."),
+          R::number("rings", T::Int, 32, 2, 4096, "", "Divisions from pole to pole.")}},
         {"cylinder",
-         {make_spec("radius", T::Float, {0.5}, 1e-6, kInf, "m", "Radius of the bottom."),
-          make_spec("height", T::Float, {1}, 1e-6, kInf, "m", "Height along Y."),
-          make_spec("top_scale", T::Float, {1}, 0, 1e6, "", "Top radius / bottom radius (0: cone)."),
-          make_spec("segments", T::Int, {48}, 3, 4096, "", "Divisions around Y."),
-          make_spec("caps", T::Bool, {1}, 0, 1, "", "Close the ends."),
-          make_spec("smooth", T::Bool, {1}, 0, 1, "", "Smooth side normals (false: faceted, for prisms).")}},
+         {R::number("radius", T::Float, 0.5, 1e-6, kInf, "m", "Radius of the bottom."),
+          R::number("height", T::Float, 1, 1e-6, kInf, "m", "Height along Y."),
+          R::number("top_scale", T::Float, 1, 0, 1e6, "", "Top radius / bottom radius (0: cone)."),
+          R::number("segments", T::Int, 48, 3, 4096, "", "Divisions around Y."),
+          R::number("caps", T::Bool, 1, 0, 1, "", "Close the ends."),
+          R::number("smooth", T::Bool, 1, 0, 1, "", "Smooth side normals (false: faceted, for prisms).")}},
         {"terrain",
-         {make_spec("width", T::Float, {20}, 1e-6, kInf, "m", "Extent along X."),
-          make_spec("depth", T::Float, {20}, 1e-6, kInf, "m", "Extent along Z."),
-          make_spec("resolution", T::Int, {128}, 1, 8192, "", "Grid cells along each side."),
-          make_spec("height", T::Float, {1}, 0, kInf, "m", "Height amplitude of the fBm."),
-          make_spec("frequency", T::Float, {0.15}, 1e-9, kInf, "1/m", "Base frequency of the height noise."),
-          make_spec("octaves", T::Int, {5}, 1, 16, "", "Octaves of the height noise."),
-          make_spec("lacunarity", T::Float, {2}, 1, 8, "", "Frequency ratio between octaves."),
-          make_spec("gain", T::Float, {0.5}, 0, 1, "", "Amplitude ratio between octaves."),
-          make_spec("seed", T::Int, {1}, 0, 9e15, "", "Noise seed."),
-          make_spec("color_a", T::Color, {0.16, 0.13, 0.1}, 0, 1, "", "Colour where the colour noise is low."),
-          make_spec("color_b", T::Color, {0.3, 0.27, 0.2}, 0, 1, "", "Colour where the colour noise is high."),
-          make_spec("color_frequency", T::Float, {0.4}, 1e-9, kInf, "1/m", "Frequency of the colour noise."),
-          make_spec("color_octaves", T::Int, {3}, 1, 16, "", "Octaves of the colour noise.")}},
+         {R::number("width", T::Float, 20, 1e-6, kInf, "m", "Extent along X."),
+          R::number("depth", T::Float, 20, 1e-6, kInf, "m", "Extent along Z."),
+          R::number("resolution", T::Int, 128, 1, 8192, "", "Grid cells along each side."),
+          R::number("height", T::Float, 1, 0, kInf, "m", "Height amplitude of the fBm."),
+          R::number("frequency", T::Float, 0.15, 1e-9, kInf, "1/m", "Base frequency of the height noise."),
+          R::number("octaves", T::Int, 5, 1, 16, "", "Octaves of the height noise."),
+          R::number("lacunarity", T::Float, 2, 1, 8, "", "Frequency ratio between octaves."),
+          R::number("gain", T::Float, 0.5, 0, 1, "", "Amplitude ratio between octaves."),
+          R::number("seed", T::Int, 1, 0, 9e15, "", "Noise seed."),
+          R::bounded_vec3("color_a", T::Color, {0.16, 0.13, 0.1}, 0, 1, "", "Colour where the colour noise is low."),
+          R::bounded_vec3("color_b", T::Color, {0.3, 0.27, 0.2}, 0, 1, "", "Colour where the colour noise is high."),
+          R::number("color_frequency", T::Float, 0.4, 1e-9, kInf, "1/m", "Frequency of the colour noise."),
+          R::number("color_octaves", T::Int, 3, 1, 16, "", "Octaves of the colour noise.")}},
     };
     return t;
 }

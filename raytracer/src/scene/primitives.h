@@ -29,8 +29,4 @@ TriangleMesh make_primitive(const std::string& kind, const ParamSet& params);
 struct PrimitiveSize { double vertices = 0, triangles = 0, floats_per_vertex = 8; };
 PrimitiveSize primitive_size(const std::string& kind, const ParamSet& params);
 
-// A small helper to write parameter tables compactly.
-ParamSpec make_spec(std::string name, ParamType type, std::vector<double> def, double lo, double hi, std::string unit,
-                    std::string doc);
-
 }  // namespace snowfx

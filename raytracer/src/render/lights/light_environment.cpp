@@ -7,7 +7,7 @@
 //   importance_sampling  Bool    false: uniform sphere sampling (for tests)   default true
 #include "render/lights/env_map.h"
 #include "render/lights/light.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 
 namespace snowfx::render {
@@ -33,11 +33,11 @@ private:
 };
 
 ParamTable params() {
-    return {param_string("file", ParamType::Path, "", "latitude-longitude HDR image", true),
-            param_string("colorspace", ParamType::String, "Linear Rec.709", "OCIO colour space of the file"),
-            param_float("intensity", 1, 0, 1e6, "", "multiplier"),
-            param_float("rotation", 0, -360, 360, "deg", "rotation about +Y"),
-            param_bool("importance_sampling", true, "false: uniform sphere sampling (tests)")};
+    return {ParamRow::text("file", ParamType::Path, "", "latitude-longitude HDR image", true),
+            ParamRow::text("colorspace", ParamType::String, "Linear Rec.709", "OCIO colour space of the file"),
+            ParamRow::real("intensity", 1, 0, 1e6, "", "multiplier"),
+            ParamRow::real("rotation", 0, -360, 360, "deg", "rotation about +Y"),
+            ParamRow::flag("importance_sampling", true, "false: uniform sphere sampling (tests)")};
 }
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext&) {

@@ -3,7 +3,7 @@
 //   intensity  Float  radiant intensity (per sr)      default 1
 //   color      Color  tint                            default 1
 #include "render/lights/light.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 
 namespace snowfx::render {
@@ -31,9 +31,9 @@ private:
 };
 
 ParamTable params() {
-    return {param_vec("position", ParamType::Vec3, {0, 2, 0}, -1e300, 1e300, "m", "position"),
-            param_float("intensity", 1, 0, 1e12, "", "radiant intensity per steradian"),
-            param_vec("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint")};
+    return {ParamRow::bounded_vec3("position", ParamType::Vec3, {0, 2, 0}, -1e300, 1e300, "m", "position"),
+            ParamRow::real("intensity", 1, 0, 1e12, "", "radiant intensity per steradian"),
+            ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint")};
 }
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext&) {

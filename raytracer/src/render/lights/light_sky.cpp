@@ -18,7 +18,7 @@
 
 #include "render/lights/cube_map.h"
 #include "render/lights/light.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 
 #include <algorithm>
@@ -134,13 +134,11 @@ glm::vec3 PreethamSky::operator()(const glm::vec3& d) const {
 namespace {
 
 ParamTable params() {
-    ParamSpec model = param_string("model", ParamType::Enum, "constant", "constant | preetham");
-    model.enum_values = {"constant", "preetham"};
-    return {model,
-            param_vec("radiance", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "constant model: radiance"),
-            param_float("turbidity", 3, 1.7, 10, "", "preetham: atmospheric turbidity"),
-            param_float("intensity", 1, 0, 1e6, "", "preetham: multiplier"),
-            param_vec("ground", ParamType::Color, glm::dvec3(0), 0, 1e6, "", "preetham: radiance below the horizon")};
+    return {ParamRow::choice("model", "constant", "constant|preetham", "constant | preetham"),
+            ParamRow::bounded_vec3("radiance", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "constant model: radiance"),
+            ParamRow::real("turbidity", 3, 1.7, 10, "", "preetham: atmospheric turbidity"),
+            ParamRow::real("intensity", 1, 0, 1e6, "", "preetham: multiplier"),
+            ParamRow::bounded_vec3("ground", ParamType::Color, glm::dvec3(0), 0, 1e6, "", "preetham: radiance below the horizon")};
 }
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext& ctx) {

@@ -7,7 +7,7 @@
 //   color             Color  tint                              default 1
 //   angular_diameter  Float  degrees (the real sun: 0.53); 0 = delta light   default 0.53
 #include "render/lights/light.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 #include "render/perf/simd8.h"
 
@@ -119,11 +119,11 @@ private:
 };
 
 ParamTable params() {
-    return {param_float("elevation", 45, -90, 90, "deg", "angle above the horizon"),
-            param_float("azimuth", 0, -360, 360, "deg", "0 = towards +Z, 90 = towards +X"),
-            param_float("irradiance", 1, 0, 1e6, "", "irradiance on a plane facing the sun (1 = 100 klux)"),
-            param_vec("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint"),
-            param_float("angular_diameter", 0.53, 0, 30, "deg", "apparent diameter of the disc; 0 = delta light")};
+    return {ParamRow::real("elevation", 45, -90, 90, "deg", "angle above the horizon"),
+            ParamRow::real("azimuth", 0, -360, 360, "deg", "0 = towards +Z, 90 = towards +X"),
+            ParamRow::real("irradiance", 1, 0, 1e6, "", "irradiance on a plane facing the sun (1 = 100 klux)"),
+            ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint"),
+            ParamRow::real("angular_diameter", 0.53, 0, 30, "deg", "apparent diameter of the disc; 0 = delta light")};
 }
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext&) {

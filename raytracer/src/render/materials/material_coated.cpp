@@ -9,7 +9,7 @@
 //   roughness  Float    coat GGX alpha = roughness²; 0: smooth coat   default 0
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 #include "render/perf/simd8.h"
 #include "render/materials/texture.h"
@@ -299,9 +299,9 @@ private:
 };
 
 ParamTable params() {
-    return {param_vec("color", ParamType::Texture, glm::dvec3(0.5), 0, 1, "", "base albedo"),
-            param_float("ior", 1.5, 1.0, 3.0, "", "coat index of refraction"),
-            param_float("roughness", 0.0, 0, 1, "", "coat GGX alpha = roughness²; 0 = smooth")};
+    return {ParamRow::bounded_vec3("color", ParamType::Texture, glm::dvec3(0.5), 0, 1, "", "base albedo"),
+            ParamRow::real("ior", 1.5, 1.0, 3.0, "", "coat index of refraction"),
+            ParamRow::real("roughness", 0.0, 0, 1, "", "coat GGX alpha = roughness²; 0 = smooth")};
 }
 
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext& ctx) {

@@ -5,7 +5,7 @@
 //   roughness  Float  GGX alpha = roughness², [0, 1]; < ~0.03 is a perfect mirror   default 0.2
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 
 namespace snowfx::render {
@@ -65,9 +65,9 @@ private:
 };
 
 ParamTable params() {
-    return {param_vec("eta", ParamType::Color, {0.143, 0.375, 1.442}, 0.01, 100, "", "real part of the complex IOR"),
-            param_vec("k", ParamType::Color, {3.983, 2.386, 1.603}, 0, 100, "", "extinction coefficient"),
-            param_float("roughness", 0.2, 0, 1, "", "GGX alpha = roughness²")};
+    return {ParamRow::bounded_vec3("eta", ParamType::Color, {0.143, 0.375, 1.442}, 0.01, 100, "", "real part of the complex IOR"),
+            ParamRow::bounded_vec3("k", ParamType::Color, {3.983, 2.386, 1.603}, 0, 100, "", "extinction coefficient"),
+            ParamRow::real("roughness", 0.2, 0, 1, "", "GGX alpha = roughness²")};
 }
 
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext&) {

@@ -5,7 +5,7 @@
 //   tint       Color  multiplier on transmitted light                  default 1
 #include "render/materials/dielectric_bsdf.h"
 #include "render/materials/material_registry.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 
 namespace snowfx::render {
 namespace {
@@ -35,9 +35,9 @@ private:
 };
 
 ParamTable params() {
-    return {param_float("ior", 1.5, 1.0, 4.0, "", "index of refraction of the inside (ice: 1.31)"),
-            param_float("roughness", 0.0, 0, 1, "", "GGX alpha = roughness²; 0 = smooth"),
-            param_vec("tint", ParamType::Color, glm::dvec3(1), 0, 1, "", "multiplier on transmitted light")};
+    return {ParamRow::real("ior", 1.5, 1.0, 4.0, "", "index of refraction of the inside (ice: 1.31)"),
+            ParamRow::real("roughness", 0.0, 0, 1, "", "GGX alpha = roughness²; 0 = smooth"),
+            ParamRow::bounded_vec3("tint", ParamType::Color, glm::dvec3(1), 0, 1, "", "multiplier on transmitted light")};
 }
 
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext&) {

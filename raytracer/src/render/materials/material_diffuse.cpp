@@ -3,7 +3,7 @@
 //   (+ emission, emission_strength: see material_registry.h)
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
-#include "render/param_helpers.h"
+#include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 #include "render/perf/simd8.h"
 #include "render/materials/texture.h"
@@ -84,7 +84,7 @@ private:
 };
 
 ParamTable params() {
-    ParamSpec c = param_vec("color", ParamType::Texture, glm::dvec3(0.8), 0, 1, "", "reflectance (albedo)");
+    ParamSpec c = ParamRow::bounded_vec3("color", ParamType::Texture, glm::dvec3(0.8), 0, 1, "", "reflectance (albedo)");
     return {c};
 }
 

@@ -11,21 +11,12 @@ std::map<std::string, MaterialType>& registry() {
 }  // namespace
 
 ParamTable common_material_params() {
-    ParamTable t;
-    ParamSpec e;
-    e.name = "emission";
-    e.type = ParamType::Color;
-    e.min_value = 0;
-    e.doc = "radiance emitted by the front side (linear Rec.709); non-zero makes the mesh an area light sampled by next-event estimation (static, moving and instanced meshes; emissive sphere points emit when hit but are not sampled)";
-    t.push_back(e);
-    ParamSpec s;
-    s.name = "emission_strength";
-    s.type = ParamType::Float;
-    s.default_number[0] = 1;
-    s.min_value = 0;
-    s.doc = "multiplier of emission";
-    t.push_back(s);
-    return t;
+    constexpr double kInf = 1e300;  // no upper bound
+    return {ParamRow::bounded_vec3("emission", ParamType::Color, 0.0, 0, kInf, "",
+                                   "radiance emitted by the front side (linear Rec.709); non-zero makes the mesh an area "
+                                   "light sampled by next-event estimation (static, moving and instanced meshes; "
+                                   "emissive sphere points emit when hit but are not sampled)"),
+            ParamRow::real("emission_strength", 1, 0, kInf, "", "multiplier of emission")};
 }
 
 MaterialRegistrar::MaterialRegistrar(std::string name, ParamTable params, MaterialFactory create) {
