@@ -1,5 +1,7 @@
 #include "core/mesh.h"
 
+#include "core/disjoint_sets.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -180,26 +182,23 @@ ClosedMeshReport check_closed_mesh(const std::vector<glm::vec3>& p, const std::v
     std::vector<std::vector<uint32_t>> vtris(p.size());
     for (size_t f = 0; f + 2 < ix.size(); f += 3)
         for (int e = 0; e < 3; ++e) vtris[ix[f + e]].push_back(static_cast<uint32_t>(f / 3));
+    DisjointSets fans;
     for (size_t v = 0; v < p.size(); ++v) {
         const auto& tris = vtris[v];
         if (tris.size() < 2) continue;
-        // Union-find over the fan: two triangles are linked if they share an edge through v.
-        std::vector<int> parent(tris.size());
-        for (size_t i = 0; i < parent.size(); ++i) parent[i] = int(i);
-        auto find = [&](int i) { while (parent[i] != i) i = parent[i] = parent[parent[i]]; return i; };
-        std::unordered_map<uint32_t, int> other_first;  // other vertex -> fan index seen
-        for (size_t i = 0; i < tris.size(); ++i) {
+        // The fans around v: two triangles are linked if they share an edge through v.
+        fans.reset(tris.size());
+        std::unordered_map<uint32_t, uint32_t> other_first;  // other vertex -> fan index seen
+        for (uint32_t i = 0; i < tris.size(); ++i) {
             size_t f = size_t(tris[i]) * 3;
             for (int e = 0; e < 3; ++e) {
                 uint32_t o = ix[f + e];
                 if (o == v) continue;
-                auto [it, ins] = other_first.emplace(o, int(i));
-                if (!ins) parent[find(int(i))] = find(it->second);
+                auto [it, ins] = other_first.emplace(o, i);
+                if (!ins) fans.unite(i, it->second);
             }
         }
-        int roots = 0;
-        for (size_t i = 0; i < tris.size(); ++i) roots += find(int(i)) == int(i);
-        if (roots > 1) ++r.nonmanifold_vertices;
+        if (fans.sets() > 1) ++r.nonmanifold_vertices;
     }
     return r;
 }

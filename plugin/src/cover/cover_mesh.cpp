@@ -7,10 +7,10 @@
 // closed, oriented 2-manifold.
 #include "cover/cover_mesh.h"
 
+#include "core/disjoint_sets.h"
 #include "core/mesh.h"
 
 #include <algorithm>
-#include <numeric>
 #include <unordered_map>
 
 namespace snowfx::plugin::cover {
@@ -30,33 +30,28 @@ std::vector<uint32_t> split_fans(const CoveredSurface& c, const std::vector<uint
     for (uint32_t i = 0; i < kept.size(); ++i)
         for (int k = 0; k < 3; ++k) corner[fill[c.indices[3 * kept[i] + k]]++] = 3 * i + uint32_t(k);
     std::vector<uint32_t> out(3 * kept.size());
-    std::vector<int> parent;
-    std::unordered_map<uint32_t, int> seen;
+    core::DisjointSets fans;
+    std::unordered_map<uint32_t, uint32_t> seen;
     for (size_t v = 0; v < nv; ++v) {
         const uint32_t b = start[v], e = start[v + 1];
         if (b == e) continue;
-        // Union-find over the corners at v: two kept triangles around v that
+        // The fans of the corners at v: two kept triangles around v that
         // share a second vertex share an edge through v.
-        parent.resize(e - b);
-        std::iota(parent.begin(), parent.end(), 0);
-        auto find = [&](int i) {
-            while (parent[i] != i) i = parent[i] = parent[parent[i]];
-            return i;
-        };
+        fans.reset(e - b);
         seen.clear();
         for (uint32_t j = b; j < e; ++j) {
             const uint32_t f = kept[corner[j] / 3];
             for (int k = 0; k < 3; ++k) {
                 const uint32_t o = c.indices[3 * f + k];
                 if (o == v) continue;
-                auto [it, fresh] = seen.emplace(o, int(j - b));
-                if (!fresh) parent[find(int(j - b))] = find(it->second);
+                auto [it, fresh] = seen.emplace(o, j - b);
+                if (!fresh) fans.unite(j - b, it->second);
             }
         }
         // One output vertex per fan, in the order of the fans' first corners.
-        std::unordered_map<int, uint32_t> id;
+        std::unordered_map<uint32_t, uint32_t> id;
         for (uint32_t j = b; j < e; ++j) {
-            auto [it, fresh] = id.emplace(find(int(j - b)), uint32_t(host_of.size()));
+            auto [it, fresh] = id.emplace(fans.find(j - b), uint32_t(host_of.size()));
             if (fresh) host_of.push_back(uint32_t(v));
             out[corner[j]] = it->second;
         }
