@@ -142,7 +142,7 @@ int cover_scan(Run& b, const std::string& which) {
                              (dragon ? "/stanford-dragon/dragon_vrip.ply" : "/bunny/bunny.ply");
     InputMesh m;
     b.input(path, "run scripts/fetch-assets.sh");
-    if (!read_ascii_ply(path, m.positions, m.indices)) throw Error("cannot read " + path);
+    if (!read_scan(path, m.positions, m.indices)) throw Error("cannot read " + path);
     // The transforms of scenes/dragon.json and scenes/bunny.json.
     const float scale = dragon ? 10.0f : 0.1f;
     const glm::vec3 translate = dragon ? glm::vec3(0.06f, -0.52f, 0.04f) : glm::vec3(0, -0.005f, 0);

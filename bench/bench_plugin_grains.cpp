@@ -294,7 +294,7 @@ int run(Run& opt) {
     dragon.name = "dragon";
     dragon.flags = SNOWFX_MESH_TARGET;
     opt.input(ply, "run scripts/fetch-assets.sh");
-    if (!read_ascii_ply(ply, dragon.positions, dragon.indices)) throw Error("cannot read " + ply);
+    if (!read_scan(ply, dragon.positions, dragon.indices)) throw Error("cannot read " + ply);
     // Scale to 1 m long, standing on y = 0; area-weighted vertex normals.
     auto& pos = dragon.positions;
     glm::vec3 lo(1e30f), hi(-1e30f);

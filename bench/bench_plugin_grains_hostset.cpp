@@ -35,7 +35,7 @@ int run(Run& b) {
     std::vector<uint32_t> dragon_idx;
     const std::string ply = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip_res3.ply";
     b.input(ply, "run scripts/fetch-assets.sh");
-    if (!read_ascii_ply(ply, dragon, dragon_idx)) throw Error("cannot read " + ply);
+    if (!read_scan(ply, dragon, dragon_idx)) throw Error("cannot read " + ply);
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (auto& p : dragon) {
         p = p * 10.0f + glm::vec3(0.06f, -0.52f, 0.04f);  // the scene's transform

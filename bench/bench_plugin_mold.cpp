@@ -61,7 +61,7 @@ int run_one(double mm, bool stability, const std::string& vdb) {
     const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
     InputMesh dragon;
     auto t0 = Clock::now();
-    if (!read_ascii_ply(path, dragon.positions, dragon.indices)) {
+    if (!read_scan(path, dragon.positions, dragon.indices)) {
         std::fprintf(stderr, "bench_plugin_mold: cannot read %s: run scripts/fetch-assets.sh\n", path.c_str());
         return 1;
     }

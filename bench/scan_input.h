@@ -17,7 +17,7 @@
 namespace snowfx::bench {
 
 // False (and the reader's error on stderr) when the file cannot be read.
-inline bool read_ascii_ply(const std::string& path, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
+inline bool read_scan(const std::string& path, std::vector<glm::vec3>& pos, std::vector<uint32_t>& idx) {
     try {
         TriangleMesh m = read_mesh(path);
         pos = std::move(m.positions);
