@@ -58,7 +58,7 @@ void append_particle_flakes(const ParticlePool& pool, const ParticleFlakeSetting
     const glm::dmat3 flat(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0));  // z → +Y
     for (size_t i = 0; i < pool.size(); ++i) {
         if (!pool.alive[i]) continue;
-        plugin::core::Rng rng(s.seed, plugin::core::kStreamAccumulation, plugin::core::hash_combine(kStreamLook, i));
+        plugin::core::Rng rng(s.seed, plugin::core::kStreamAccumulation, common::hash_combine(kStreamLook, i));
         const bool crystal = rng.uniform_double() < 0.3;
         const uint32_t k = crystal ? rng.below(uint32_t(pop->crystals))
                                    : uint32_t(pop->crystals) + rng.below(uint32_t(pop->meshes.size() - pop->crystals));

@@ -8,10 +8,10 @@ namespace snowfx::plugin::core {
 namespace {
 
 uint64_t lattice_hash(int x, int y, int z, uint64_t seed) {
-    uint64_t h = mix64(seed ^ 0x5f3759df);
-    h = mix64(h ^ static_cast<uint32_t>(x));
-    h = mix64(h ^ static_cast<uint32_t>(y));
-    return mix64(h ^ static_cast<uint32_t>(z));
+    uint64_t h = common::mix64(seed ^ 0x5f3759df);
+    h = common::mix64(h ^ static_cast<uint32_t>(x));
+    h = common::mix64(h ^ static_cast<uint32_t>(y));
+    return common::mix64(h ^ static_cast<uint32_t>(z));
 }
 
 }  // namespace

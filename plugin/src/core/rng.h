@@ -10,9 +10,6 @@
 
 namespace snowfx::plugin::core {
 
-using common::hash_combine;
-using common::mix64;
-
 // A small sequential generator (SplitMix64) seeded from (seed, stream, index):
 // use one per element (sample, point, pixel...), not one per thread. The
 // state starts one Weyl step past the key's hash (the generator's sequence
@@ -20,7 +17,7 @@ using common::mix64;
 class Rng : public common::SplitMix64 {
 public:
     Rng(uint64_t seed, uint64_t stream, uint64_t index = 0)
-        : SplitMix64(hash_combine(hash_combine(seed, stream), index) + common::kSplitMixGamma) {}
+        : SplitMix64(common::hash_combine(common::hash_combine(seed, stream), index) + common::kSplitMixGamma) {}
 };
 
 // Well-known stream ids so generators never share random sequences by accident.

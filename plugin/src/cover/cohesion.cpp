@@ -258,7 +258,7 @@ void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double 
     // neighbours (snow lodges on small ledges), ranked to a uniform [0, 1].
     // On a scan this varies at the scan's scale; the pieces it leaves smaller
     // than the depth are removed below.
-    const common::Perlin<float> noise(core::mix64(seed ^ 0x7061746368ull));
+    const common::Perlin<float> noise(common::mix64(seed ^ 0x7061746368ull));
     std::vector<float> score(ids.size());
     parallel_rows(ids.size(), [&](size_t i) {
         const uint32_t v = ids[i];
@@ -384,7 +384,7 @@ void apply_cohesion(std::vector<CoveredSurface>& surfaces, const CoverSettings& 
         if (length > 0) smooth_top(c, g, length);
         const double scale = std::max(s.depth, 3 * spacing);
         // Flecks are judged by the depth itself (a fleck is smaller than the depth across).
-        if (tp > 0) gather_patches(c, g, tp, scale, s.depth * s.depth, mesh_min_thickness(s), core::hash_combine(s.seed, si));
+        if (tp > 0) gather_patches(c, g, tp, scale, s.depth * s.depth, mesh_min_thickness(s), common::hash_combine(s.seed, si));
         shed_flecks(c, g, s.depth, 0.75 * s.depth, std::cos(glm::radians(s.repose_deg)), mesh_min_thickness(s));
     }
 }

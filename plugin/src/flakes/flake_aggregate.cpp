@@ -42,7 +42,7 @@ void validate(const AggregateParams& p) {
 AggregateMesh build_aggregate(const std::vector<CrystalMesh>& crystals, const AggregateParams& p) {
     validate(p);
     if (crystals.empty()) throw InvalidArgument("aggregate: no crystal meshes to build from");
-    core::Rng rng(p.seed, core::kStreamFlakes, core::hash_combine(kStreamAggregate, uint64_t(p.index)));
+    core::Rng rng(p.seed, core::kStreamFlakes, common::hash_combine(kStreamAggregate, uint64_t(p.index)));
     const double step = p.crystal_spacing * p.crystal_diameter;
     std::vector<glm::dvec3> centres;
     std::vector<glm::dmat3> rotations;

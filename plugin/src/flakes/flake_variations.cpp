@@ -24,7 +24,7 @@ GrowthParams variation(const GrowthParams& base, const VariationSpread& s, int i
     p.beta = std::clamp(base.beta + s.beta * sym(), 0.0, 0.999);
     p.gamma = std::clamp(base.gamma * (1.0 + s.gamma * sym()), 0.0, 1.0);
     p.noise = std::clamp(base.noise + s.noise * rng.uniform_double(), 0.0, 0.999);
-    p.seed = core::hash_combine(base.seed, uint64_t(index));
+    p.seed = common::hash_combine(base.seed, uint64_t(index));
     return p;
 }
 

@@ -353,7 +353,7 @@ void add_noise(openvdb::FloatGrid& snow, const MoldSettings& s, const openvdb::m
     if (!(s.noise_amplitude > 0 || s.clump_amplitude > 0)) return;
     std::vector<openvdb::FloatTree::LeafNodeType*> leaves;
     snow.tree().getNodes(leaves);
-    const uint64_t nseed = core::mix64(s.seed ^ 0x6e6f697365ull);
+    const uint64_t nseed = common::mix64(s.seed ^ 0x6e6f697365ull);
     const common::Perlin<float> noise(nseed);
     tbb::parallel_for(size_t(0), leaves.size(), [&](size_t i) {
         for (auto it = leaves[i]->beginValueOn(); it; ++it) {
