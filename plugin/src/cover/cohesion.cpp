@@ -35,6 +35,7 @@
 //    the other patches; any other on host that is steeper than the repose
 //    angle at the depth scale (no ledge of that size holds it) goes to the
 //    rest of the surface's snow. Both conserve the mass.
+#include "core/disjoint_sets.h"
 #include "core/rng.h"
 #include "cover/coverage.h"
 #include "cover/surface_graph.h"
@@ -182,22 +183,23 @@ Pieces find_pieces(const CoveredSurface& c, const std::vector<double>& t, double
     auto shown = [&](size_t f) {
         return t[c.indices[3 * f]] > visible && t[c.indices[3 * f + 1]] > visible && t[c.indices[3 * f + 2]] > visible;
     };
-    std::vector<uint32_t> parent(nf);
-    std::iota(parent.begin(), parent.end(), 0u);
-    auto find = [&](uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
+    core::DisjointSets sets(nf);
     std::vector<uint32_t> first(c.positions.size(), Pieces::kNone);  // per vertex: a shown triangle on it
     for (size_t f = 0; f < nf; ++f) {
         if (!shown(f)) continue;
         for (int k = 0; k < 3; ++k) {
             uint32_t& h = first[c.indices[3 * f + k]];
-            if (h == Pieces::kNone) { h = uint32_t(f); continue; }
-            const uint32_t x = find(uint32_t(f)), y = find(h);
-            if (x != y) parent[std::max(x, y)] = std::min(x, y);
+            if (h == Pieces::kNone) h = uint32_t(f);
+            else sets.unite(uint32_t(f), h);
         }
     }
+    // A piece is named by its lowest triangle id, whatever the union order.
+    std::vector<uint32_t> lowest(nf, Pieces::kNone);
+    for (size_t f = 0; f < nf; ++f)
+        if (shown(f)) {
+            uint32_t& l = lowest[sets.find(uint32_t(f))];
+            if (l == Pieces::kNone) l = uint32_t(f);
+        }
     Pieces p;
     p.of_face.assign(nf, Pieces::kNone);
     p.area.assign(nf, 0.0);
@@ -205,7 +207,7 @@ Pieces find_pieces(const CoveredSurface& c, const std::vector<double>& t, double
         if (!shown(f)) continue;
         const uint32_t* i = &c.indices[3 * f];
         const glm::dvec3 p0 = c.positions[i[0]], p1 = c.positions[i[1]], p2 = c.positions[i[2]];
-        p.of_face[f] = find(uint32_t(f));
+        p.of_face[f] = lowest[sets.find(uint32_t(f))];
         p.area[p.of_face[f]] += 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0));
     }
     return p;
