@@ -182,10 +182,26 @@ struct ContactImpulse {
     float spent = 0, rolled = 0;
 };
 
-ContactImpulse contact_impulse(const glm::vec3& nrm, const glm::vec3& slip, const glm::vec3& roll, float wi,
-                               float wj, float ri, float rj, float normal, float spent, float rolled,
-                               float mu_s, float mu_k, float mu_r) {
+// A contact as friction sees it: its normal, the contact points' slip and
+// the relative rotation (tangential), the grains' inverse masses and radii
+// (the host: wj = 0, rj = ri), the substep's normal impulse and the budgets
+// the pair has used this substep.
+struct FrictionContact {
+    glm::vec3 nrm, slip, roll;
+    float wi, wj, ri, rj;
+    float normal, spent, rolled;
+};
+
+// The material's coefficients: static and kinetic friction, rolling resistance.
+struct FrictionCoefficients {
+    float mu_s, mu_k, mu_r;
+};
+
+ContactImpulse contact_impulse(const FrictionContact& c, const FrictionCoefficients& m) {
     using detail::budgeted;
+    const glm::vec3 &nrm = c.nrm, &slip = c.slip, &roll = c.roll;
+    const float wi = c.wi, wj = c.wj, ri = c.ri, rj = c.rj, normal = c.normal, spent = c.spent, rolled = c.rolled;
+    const float mu_s = m.mu_s, mu_k = m.mu_k, mu_r = m.mu_r;
     ContactImpulse out;
     const float w = wi + wj, r_eff = wj > 0 ? ri * rj / (ri + rj) : ri;
     // Angular inverse masses, and the coupling of a tangential impulse u
@@ -240,10 +256,10 @@ void GrainSolver::grain_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
         // correction, the impulse times the summed inverse mass.
         const glm::vec3 slip = tangential((di - d_[j]) - glm::cross(ri * ti + rj * theta_[j], nrm), nrm);
         const glm::vec3 roll = tangential(ti - theta_[j], nrm);
-        const ContactImpulse c =
-            contact_impulse(nrm, slip, roll, wi, wj, ri, rj, lam / (wi + wj),
-                            spent_[k] + (m != kNoMirror ? spent_[m] : 0.0f),
-                            roll_spent_[k] + (m != kNoMirror ? roll_spent_[m] : 0.0f), mu_s, mu_k, mu_r);
+        const FrictionContact contact{nrm, slip, roll, wi, wj, ri, rj, lam / (wi + wj),
+                                      spent_[k] + (m != kNoMirror ? spent_[m] : 0.0f),
+                                      roll_spent_[k] + (m != kNoMirror ? roll_spent_[m] : 0.0f)};
+        const ContactImpulse c = contact_impulse(contact, {mu_s, mu_k, mu_r});
         const glm::vec3 spin = glm::cross(nrm, c.force);
         di -= wi * c.force;
         ti += (kSpin * wi / ri) * spin - (kSpin * wi / (ri * ri)) * c.torque;
@@ -264,8 +280,9 @@ void GrainSolver::host_friction(uint32_t i, glm::vec3& di, glm::vec3& ti) {
     const float ri = r_a_[i], wi = w_a_[i];
     const glm::vec3 slip = tangential(di - glm::cross(ri * ti, nrm), nrm);
     const glm::vec3 roll = tangential(ti, nrm);
-    const ContactImpulse c = contact_impulse(nrm, slip, roll, wi, 0.0f, ri, ri, host_lambda_[i] / wi,
-                                             host_spent_[i], host_roll_spent_[i], mu_s, mu_k, mu_r);
+    const FrictionContact contact{nrm, slip, roll, wi, 0.0f, ri, ri, host_lambda_[i] / wi,
+                                  host_spent_[i], host_roll_spent_[i]};
+    const ContactImpulse c = contact_impulse(contact, {mu_s, mu_k, mu_r});
     di -= wi * c.force;
     ti += (kSpin * wi / ri) * glm::cross(nrm, c.force) - (kSpin * wi / (ri * ri)) * c.torque;
     host_spent_[i] += c.spent;
