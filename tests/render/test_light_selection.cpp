@@ -61,6 +61,25 @@ Estimate estimate(const render::FrameScene& fs, int n) {
     return {mean, var, std::sqrt(var / n)};
 }
 
+// The sun-and-sky ground both selection tests run: a low or high sun and a
+// constant sky that give the ground about the same irradiance.
+SunSkyGround snow_like_ground(double elevation_deg, float albedo) {
+    SunSkyGround g;
+    g.elevation_deg = elevation_deg;
+    g.albedo = albedo;
+    g.sun_irradiance = 2.5;
+    g.sky_radiance = 0.36;
+    return g;
+}
+
+// Sun and sky weighed by the irradiance they give a surface facing them over
+// the scene's sphere (sun 4π R² E, sky 4π R² πL), R that of sun_sky_ground.
+void select_by_irradiance(render::FrameScene& fs, const SunSkyGround& g) {
+    const float R = 0.5f * std::sqrt(32.0f);
+    render::set_light_selection(fs, {4 * render::kPi * R * R * float(g.sun_irradiance),
+                                     4 * render::kPi * render::kPi * R * R * float(g.sky_radiance)});
+}
+
 }  // namespace
 
 TEST(LightSelection, ProbabilitiesFollowPower) {
@@ -103,11 +122,7 @@ TEST(LightSelection, PowerSelectionIsUnbiasedAndLowersVariance) {
 TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
     for (const double elevation : {15.0, 28.0, 60.0}) {
         for (const float albedo : {0.2f, 0.8f}) {
-            SunSkyGround g;
-            g.elevation_deg = elevation;
-            g.albedo = albedo;
-            g.sun_irradiance = 2.5;
-            g.sky_radiance = 0.36;
+            const SunSkyGround g = snow_like_ground(elevation, albedo);
             const double L_sky = g.sky_radiance;
             TestScene t = sun_sky_ground(g);
             auto fs = render::build_frame_scene(t.scene, t.geometry);
@@ -115,10 +130,9 @@ TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
             const int n = 16384;
             // Both weightings set here: by default the constant sky takes no
             // light samples at all (ConstantSkyIsLeftToBsdfSampling).
-            const float R = 0.5f * std::sqrt(32.0f);
-            render::set_light_selection(*fs, {4 * render::kPi * R * R * 2.5f,
-                                              4 * render::kPi * render::kPi * R * R * float(L_sky)});
+            select_by_irradiance(*fs, g);
             const Estimate now = estimate(*fs, n);
+            const float R = 0.5f * std::sqrt(32.0f);
             render::set_light_selection(*fs, {render::kPi * R * R * 2.5f, 4 * render::kPi * render::kPi * R * R * float(L_sky)});
             const Estimate phi = estimate(*fs, n);
             const double L = sun_sky_ground_radiance(g);
@@ -143,11 +157,7 @@ TEST(LightSelection, SunOverSkyIsPickedByItsIrradiance) {
 TEST(LightSelection, ConstantSkyIsLeftToBsdfSampling) {
     for (const double elevation : {15.0, 28.0, 60.0}) {
         for (const float albedo : {0.2f, 0.8f}) {
-            SunSkyGround g;
-            g.elevation_deg = elevation;
-            g.albedo = albedo;
-            g.sun_irradiance = 2.5;
-            g.sky_radiance = 0.36;
+            const SunSkyGround g = snow_like_ground(elevation, albedo);
             TestScene t = sun_sky_ground(g);
             auto fs = render::build_frame_scene(t.scene, t.geometry);
             ASSERT_EQ(fs->lights.size(), 2u);
@@ -155,9 +165,7 @@ TEST(LightSelection, ConstantSkyIsLeftToBsdfSampling) {
             EXPECT_EQ(fs->light_pmf[1], 0.0f) << "the constant sky is left to the BSDF";
             const int n = 16384;
             const Estimate now = estimate(*fs, n);
-            const float R = 0.5f * std::sqrt(32.0f);
-            render::set_light_selection(*fs, {4 * render::kPi * R * R * 2.5f,
-                                              4 * render::kPi * render::kPi * R * R * float(g.sky_radiance)});
+            select_by_irradiance(*fs, g);
             const Estimate before = estimate(*fs, n);
             const double L = sun_sky_ground_radiance(g);
             std::printf("sun %.0f° albedo %.1f: expected %.5f | sky left to the BSDF %.5f ± %.5f, variance %.3g | "
