@@ -94,6 +94,18 @@ inline f8 sqrt(f8 a) {
 #endif
 }
 
+// Products feeding sums, spelled (one rounding each, in both types).
+// a · b of 3-vectors given by components: (ax bx + ay by) + az bz.
+template <class F>
+inline F dot3(F ax, F ay, F az, F bx, F by, F bz) {
+    return fmadd(az, bz, fmadd(ay, by, ax * bx));
+}
+// 1 - x² - y², the z² of a unit vector (x, y, z).
+template <class F>
+inline F one_minus_squares(F x, F y) {
+    return fmadd(-y, y, fmadd(-x, x, broadcast<F>(1.0f)));
+}
+
 // fast::sincos (fast_trig.h): Cephes polynomials on x reduced by multiples of π/2.
 inline void sincos(f8 x, f8* s, f8* c) {
     const f8 q = x * 0.63661977236758134f;
