@@ -4,6 +4,7 @@
 #include "chi_square.h"
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
+#include "render/perf/simd8.h"
 #include "scene/param_reader.h"
 
 #include <gtest/gtest.h>
@@ -259,6 +260,55 @@ TEST(BsdfSampling, SampleManyIsSampleLaneByLane) {
                     << type << " roughness " << roughness << " lane " << k;
             }
             EXPECT_GT(produced, n / 4) << type << " roughness " << roughness;
+        }
+    }
+}
+
+// The kernels eval()/pdf() run for one lane and sample_many() for eight are
+// one template each (microfacet.h, simd8.h): a float call and an f8 lane
+// give the same bits, over the whole range of their arguments (both sides of
+// the interface, total internal reflection, grazing and normal incidence,
+// every quadrant of sincos, every wedge of the disc and its centre).
+TEST(Microfacet, KernelsGiveALaneAndABatchTheSameBits) {
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> U(0, 1);
+    const int n = 4096;
+    std::vector<float> a(n), ux(n), uy(n), x(n);
+    for (int k = 0; k < n; ++k) {
+        a[k] = 2.4f * U(rng) - 1.2f;  // cosines, and beyond [-1, 1] (clamped)
+        ux[k] = U(rng);
+        uy[k] = U(rng);
+        x[k] = 8 * kPi * (U(rng) - 0.5f);  // sincos over [-4π, 4π]
+    }
+    const float edges[] = {-1.0f, -0.5f, 0.0f, 1e-7f, 0.5f, 1.0f};
+    for (int k = 0; k < 6; ++k) a[k] = edges[k];
+    ux[2] = uy[2] = 0.5f;  // the disc's centre
+    x[3] = 0;
+    auto same = [](float p, float q) { return std::memcmp(&p, &q, sizeof p) == 0; };
+    for (int k = 0; k < n; k += 8) {
+        const simd::f8 c = simd::load(&a[k]);
+        for (float eta : {1.0001f, 1.31f, 1.5f, 2.4f}) {
+            const simd::f8 f = fresnel_dielectric(c, eta);
+            for (int l = 0; l < 8; ++l)
+                ASSERT_TRUE(same(f[l], fresnel_dielectric(a[k + l], eta))) << "eta " << eta << " cos " << a[k + l];
+        }
+        for (float alpha : {1e-4f, 0.09f, 0.5f, 1.0f}) {
+            const GGX g(alpha);
+            const simd::f8 d = g.D(c), lam = g.lambda(c);
+            for (int l = 0; l < 8; ++l) {
+                const glm::vec3 w(0, 0, a[k + l]);
+                ASSERT_TRUE(same(d[l], g.D(w)) && same(lam[l], g.lambda(w))) << "alpha " << alpha << " cos " << a[k + l];
+            }
+        }
+        simd::f8 sn, cs, px, py;
+        simd::sincos(simd::load(&x[k]), &sn, &cs);
+        simd::concentric_disk(simd::load(&ux[k]), simd::load(&uy[k]), &px, &py);
+        for (int l = 0; l < 8; ++l) {
+            float s1, c1;
+            fast::sincos(x[k + l], &s1, &c1);
+            const glm::vec2 p = sample_concentric_disk({ux[k + l], uy[k + l]});
+            ASSERT_TRUE(same(sn[l], s1) && same(cs[l], c1)) << "x " << x[k + l];
+            ASSERT_TRUE(same(px[l], p.x) && same(py[l], p.y)) << "u " << ux[k + l] << " " << uy[k + l];
         }
     }
 }

@@ -231,7 +231,7 @@ void CubeMap::sample_k(F su, F v, I* texel, F* jacobian, F* dx, F* dy, F* dz, I*
     const F ex = simd::select(x_axis, sgn, simd::select(y_axis, b, a));
     const F ey = simd::select(x_axis, a, simd::select(y_axis, sgn, b));
     const F ez = simd::select(x_axis, b, simd::select(y_axis, a, sgn));
-    const F len2 = simd::fmadd(ez, ez, simd::fmadd(ey, ey, ex * ex)), len = simd::sqrt(len2), inv = 1.0f / len;
+    const F len2 = simd::dot3(ex, ey, ez, ex, ey, ez), len = simd::sqrt(len2), inv = 1.0f / len;
     *jacobian = len2 * len;
     *dx = ex * inv;
     *dy = ey * inv;

@@ -84,18 +84,23 @@ public:
 private:
     // glm::normalize(frame_.to_world(sample_uniform_cone(u, cos_max_))),
     // written once over the float type F: float for sample(), simd::f8 for
-    // sample_many(), so one lane and a batch agree by construction.
+    // sample_many(), so one lane and a batch agree by construction (every
+    // product feeding a sum spelled simd::fmadd, simd::dot3).
     template <class F>
     void cone(F ux, F uy, F* wx, F* wy, F* wz) const {
-        const F c = (1.0f - ux) + ux * cos_max_;
-        const F sn = simd::sqrt(simd::max(simd::broadcast<F>(0.0f), 1.0f - c * c));
+        using simd::broadcast;
+        using simd::dot3;
+        const F c = simd::fmadd(ux, broadcast<F>(cos_max_), 1.0f - ux);  // (1 - u) + u cos α
+        // 1 - c² rounded once: for the real sun c is within 1.1e-5 of 1, where
+        // rounding c² first would put sin² off by up to ~1e-3 relative.
+        const F sn = simd::sqrt(simd::max(broadcast<F>(0.0f), simd::fmadd(-c, c, broadcast<F>(1.0f))));
         F sp, cp;
         simd::sincos((2 * kPi) * uy, &sp, &cp);
         const F lx = sn * cp, ly = sn * sp;
-        const F x = lx * frame_.x.x + ly * frame_.y.x + c * frame_.z.x;
-        const F y = lx * frame_.x.y + ly * frame_.y.y + c * frame_.z.y;
-        const F z = lx * frame_.x.z + ly * frame_.y.z + c * frame_.z.z;
-        const F inv = 1.0f / simd::sqrt(x * x + y * y + z * z);
+        const F x = dot3(lx, ly, c, broadcast<F>(frame_.x.x), broadcast<F>(frame_.y.x), broadcast<F>(frame_.z.x));
+        const F y = dot3(lx, ly, c, broadcast<F>(frame_.x.y), broadcast<F>(frame_.y.y), broadcast<F>(frame_.z.y));
+        const F z = dot3(lx, ly, c, broadcast<F>(frame_.x.z), broadcast<F>(frame_.y.z), broadcast<F>(frame_.z.z));
+        const F inv = 1.0f / simd::sqrt(dot3(x, y, z, x, y, z));
         *wx = x * inv;
         *wy = y * inv;
         *wz = z * inv;

@@ -45,48 +45,12 @@ struct CoatSample {
     simd::mask_t<F> ok;
 };
 
-// The kernels below spell every product that feeds a sum with simd::fmadd
+// The kernel below spells every product that feeds a sum with simd::fmadd
 // (one rounding, in both instantiations), so the compiler has no
 // contraction of its own to choose (docs/renderer.md, "Writing a kernel
 // once"). Products by ±1 (flip) and by powers of two are exact and need not.
-
-// a · b of 3-vectors given by components: (ax bx + ay by) + az bz.
-template <class F>
-F dot(F ax, F ay, F az, F bx, F by, F bz) {
-    return simd::fmadd(az, bz, simd::fmadd(ay, by, ax * bx));
-}
-
-// 1 - x² - y², the z² of a unit vector (x, y, z).
-template <class F>
-F one_minus_squares(F x, F y) {
-    return simd::fmadd(-y, y, simd::fmadd(-x, x, simd::broadcast<F>(1.0f)));
-}
-
-// fresnel_dielectric (inv_eta = 1 / eta).
-template <class F>
-F fresnel(F cos_i, float eta, float inv_eta) {
-    using simd::broadcast;
-    using simd::fmadd;
-    const F one = broadcast<F>(1.0f);
-    cos_i = simd::min(simd::max(cos_i, broadcast<F>(-1.0f)), one);
-    const F e = simd::select(cos_i < 0.0f, broadcast<F>(inv_eta), broadcast<F>(eta));
-    const F c = simd::abs(cos_i);
-    const F sin2_t = fmadd(-c, c, one) / (e * e);
-    const F cos_t = simd::sqrt(simd::max(broadcast<F>(0.0f), 1.0f - sin2_t));
-    const F r_parl = fmadd(e, c, -cos_t) / fmadd(e, c, cos_t);
-    const F r_perp = fmadd(-e, cos_t, c) / fmadd(e, cos_t, c);
-    return simd::select(sin2_t >= 1.0f, one, fmadd(r_parl, r_parl, r_perp * r_perp) / 2.0f);
-}
-
-// GGX::lambda, from cos θ.
-template <class F>
-F lambda(F cos_theta, float alpha2) {
-    const F one = simd::broadcast<F>(1.0f), zero = simd::broadcast<F>(0.0f);
-    const F c2 = cos_theta * cos_theta;
-    const F tan2 = simd::max(zero, simd::fmadd(-cos_theta, cos_theta, one)) / c2;
-    const F l = (simd::sqrt(simd::fmadd(simd::broadcast<F>(alpha2), tan2, one)) - 1.0f) / 2.0f;
-    return simd::select((c2 <= 0.0f) | (tan2 > std::numeric_limits<float>::max()), zero, l);
-}
+// Its Fresnel, D and Λ are microfacet.h's, the same kernels eval() and pdf()
+// run for one lane.
 
 // The lobe chosen by uc against p_specular(F(θo)), the coat's visible
 // normal (GGX::sample_wm) or the base's cosine direction from one
@@ -95,16 +59,17 @@ F lambda(F cos_theta, float alpha2) {
 // choice is random per lane. Written once over F: sample() runs it with
 // float, sample_many() with simd::f8, so both agree by construction.
 template <class F>
-void rough_sample(CoatSample<F>& S, float alpha, float eta) {
+void rough_sample(CoatSample<F>& S, const GGX& ggx, float eta) {
     using simd::broadcast;
+    using simd::dot3;
     using simd::fmadd;
-    const float inv_eta = 1 / eta, alpha2 = alpha * alpha;
+    const float alpha = ggx.alpha(), alpha2 = alpha * alpha;
     const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f), a2 = broadcast<F>(alpha2);
     const F woz = S.woz;
     // wo flipped to the upper hemisphere (wi flips back at the end).
     const F flip = simd::select(woz < 0.0f, broadcast<F>(-1.0f), one);
     const F ox = S.wox * flip, oy = S.woy * flip, oz = woz * flip;
-    const F Fo = fresnel(oz, eta, inv_eta);
+    const F Fo = fresnel_dielectric(oz, eta);
     const F ps = simd::min(simd::max(Fo, broadcast<F>(0.05f)), broadcast<F>(0.95f));  // p_specular
 
     // The concentric-disk point of u, for both lobes.
@@ -121,35 +86,31 @@ void rough_sample(CoatSample<F>& S, float alpha, float eta) {
     const F hh = simd::sqrt(simd::max(zero, fmadd(-px, px, one)));
     const F s = (1.0f + hz) / 2.0f;
     const F qy = fmadd(1.0f - s, hh, s * py);
-    const F qz = simd::sqrt(simd::max(zero, one_minus_squares(px, qy)));
-    const F nx = alpha * dot(px, qy, qz, t1x, t2x, hx), ny = alpha * dot(px, qy, qz, t1y, t2y, hy);
+    const F qz = simd::sqrt(simd::max(zero, simd::one_minus_squares(px, qy)));
+    const F nx = alpha * dot3(px, qy, qz, t1x, t2x, hx), ny = alpha * dot3(px, qy, qz, t1y, t2y, hy);
     const F nz = simd::max(broadcast<F>(1e-6f), fmadd(qy, t2z, qz * hz));
-    const F nl = 1.0f / simd::sqrt(dot(nx, ny, nz, nx, ny, nz));
+    const F nl = 1.0f / simd::sqrt(dot3(nx, ny, nz, nx, ny, nz));
     const F mx = nx * nl, my = ny * nl, mz = nz * nl;
-    const F om2 = 2.0f * dot(ox, oy, oz, mx, my, mz);
+    const F om2 = 2.0f * dot3(ox, oy, oz, mx, my, mz);
     // Base: the cosine-weighted direction.
-    const F dz = simd::sqrt(simd::max(zero, one_minus_squares(px, py)));
+    const F dz = simd::sqrt(simd::max(zero, simd::one_minus_squares(px, py)));
     const auto coat = S.uc < ps;
     const F ix = simd::select(coat, fmadd(om2, mx, -ox), px), iy = simd::select(coat, fmadd(om2, my, -oy), py);
     const F iz = simd::select(coat, fmadd(om2, mz, -oz), dz);
 
     // Value and density of both lobes (eval_pdf_upper).
-    const F tr = (1.0f - fresnel(iz, eta, inv_eta)) * (1.0f - Fo);
+    const F tr = (1.0f - fresnel_dielectric(iz, eta)) * (1.0f - Fo);
     const F hx2 = ox + ix, hy2 = oy + iy, hz2 = oz + iz;
-    const F h2 = dot(hx2, hy2, hz2, hx2, hy2, hz2);
+    const F h2 = dot3(hx2, hy2, hz2, hx2, hy2, hz2);
     const F il = 1.0f / simd::sqrt(h2);
     const F wx = hx2 * il, wy = hy2 * il, wz = hz2 * il;
-    const F c2 = wz * wz;
-    const F tan2 = simd::max(zero, fmadd(-wz, wz, one)) / c2;
-    const F e = tan2 / alpha2;
-    const F D0 = 1.0f / (kPi * alpha2 * (c2 * c2) * (1.0f + e) * (1.0f + e));
-    const F D = simd::select((c2 <= 0.0f) | (tan2 > std::numeric_limits<float>::max()), zero, D0);
-    const F lo = lambda(oz, alpha2), li = lambda(iz, alpha2);
+    const F D = ggx.D(wz);
+    const F lo = ggx.lambda(oz), li = ggx.lambda(iz);
     const auto half = h2 > 0.0f;
     const F p_coat = simd::select(half, ps * (D / (4.0f * oz * (1.0f + lo))), zero);
     const F p = fmadd((1.0f - ps) * iz, broadcast<F>(kInvPi), p_coat);
     const F fs = simd::select(
-        half, D * fresnel(dot(ox, oy, oz, wx, wy, wz), eta, inv_eta) / (4.0f * oz * iz * (1.0f + lo + li)), zero);
+        half, D * fresnel_dielectric(dot3(ox, oy, oz, wx, wy, wz), eta) / (4.0f * oz * iz * (1.0f + lo + li)), zero);
     S.ok = (woz != 0.0f) & (iz > 0.0f) & (p > 0.0f);
     S.wix = ix * flip;
     S.wiy = iy * flip;
@@ -189,7 +150,7 @@ public:
             c.uc = uc; c.ux = u.x; c.uy = u.y;
             const glm::vec3 rho = color_(h);
             for (int ch = 0; ch < 3; ++ch) { c.rho[ch] = rho[ch]; c.den[ch] = base_den(rho[ch]); }
-            rough_sample(c, ggx_.alpha(), eta_);
+            rough_sample(c, ggx_, eta_);
             s->wi = {c.wix, c.wiy, c.wiz};
             s->f = {c.f[0], c.f[1], c.f[2]};
             s->weight = {c.w[0], c.w[1], c.w[2]};
@@ -235,7 +196,7 @@ public:
                 const glm::vec3 rho = color_(*hits[i]);
                 for (int ch = 0; ch < 3; ++ch) { c.rho[ch][l] = rho[ch]; c.den[ch][l] = base_den(rho[ch]); }
             }
-            rough_sample(c, ggx_.alpha(), eta_);
+            rough_sample(c, ggx_, eta_);
             for (int l = 0; l < m; ++l) {
                 BSDFSample& s = out[base + l];
                 s.wi = {c.wix[l], c.wiy[l], c.wiz[l]};
@@ -270,7 +231,7 @@ private:
             wm = glm::normalize(wm);
             const float D = ggx_.D(wm), lo = ggx_.lambda(wo);
             p += ps * (D / (4 * wo.z * (1 + lo)));
-            f += glm::vec3(D * fresnel_dielectric(glm::dot(wo, wm), eta_) /
+            f += glm::vec3(D * fresnel_dielectric(simd::dot3(wo.x, wo.y, wo.z, wm.x, wm.y, wm.z), eta_) /
                            (4 * wo.z * wi.z * (1 + lo + ggx_.lambda(wi))));
         }
         *pdf = p;
@@ -284,7 +245,7 @@ private:
     glm::vec3 diffuse(const SurfaceHit& h, const glm::vec3& wi, float Fo) const {
         const glm::vec3 rho = color_(h);
         const float t = (1 - fresnel_dielectric(wi.z, eta_)) * (1 - Fo);
-        return rho * t / (kPi * eta_ * eta_ * (glm::vec3(1) - rho * fdr_int_));
+        return rho * t / glm::vec3(base_den(rho.x), base_den(rho.y), base_den(rho.z));
     }
     float spec_pdf(const glm::vec3& wo, const glm::vec3& wi) const {
         glm::vec3 wm = wo + wi;

@@ -19,7 +19,7 @@ namespace {
 template <class F>
 void sample_cosine(F ux, F uy, F woz, F* wix, F* wiy, F* wiz, F* pdf) {
     simd::concentric_disk(ux, uy, wix, wiy);
-    const F z = simd::sqrt(simd::max(simd::broadcast<F>(0.0f), 1.0f - *wix * *wix - *wiy * *wiy));
+    const F z = simd::sqrt(simd::max(simd::broadcast<F>(0.0f), simd::one_minus_squares(*wix, *wiy)));
     *wiz = simd::select(woz < 0.0f, -z, z);  // wo's side
     *pdf = z * kInvPi;
 }

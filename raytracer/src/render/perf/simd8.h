@@ -14,8 +14,6 @@
 // operations in the same order (docs/renderer.md, "Writing a kernel once").
 #pragma once
 
-#include "render/perf/fast_trig.h"
-
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -43,12 +41,19 @@ inline F broadcast(float x) {
 }
 
 // The scalar twins of the lane-wise helpers below (float, bool masks).
-inline float select(bool m, float a, float b) { return fast::select(m, a, b); }  // branch-free
+// select is branch-free: the lane-dependent choices it makes (sincos's
+// quadrant, the disc's wedge) are random per call, and a mispredicted
+// branch cost more than the rest of the warp (perf).
+inline uint32_t bits(float x) { uint32_t b; std::memcpy(&b, &x, 4); return b; }
+inline float from_bits(uint32_t b) { float x; std::memcpy(&x, &b, 4); return x; }
+inline float select(bool m, float a, float b) {
+    const uint32_t k = 0u - uint32_t(m);
+    return from_bits((bits(a) & k) | (bits(b) & ~k));
+}
 inline float min(float a, float b) { return b < a ? b : a; }
 inline float max(float a, float b) { return a < b ? b : a; }
 inline float abs(float a) { return std::abs(a); }
 inline float sqrt(float a) { return std::sqrt(a); }
-inline void sincos(float x, float* s, float* c) { fast::sincos(x, s, c); }
 // a·b + c rounded once (IEEE fused multiply-add), in both types: a kernel
 // spells every product that feeds a sum with it, so the compiler has no
 // contraction of a * b + c left to choose differently for a float and an
@@ -94,6 +99,10 @@ inline f8 sqrt(f8 a) {
 #endif
 }
 
+// v with its sign flipped where bit 1 of b is set (sincos's quadrant).
+inline float flip_sign(float v, int32_t b) { return from_bits(bits(v) ^ (uint32_t(b & 2) << 30)); }
+inline f8 flip_sign(f8 v, i8 b) { return f8(u8(v) ^ (u8(b & 2) << 30)); }
+
 // Products feeding sums, spelled (one rounding each, in both types).
 // a · b of 3-vectors given by components: (ax bx + ay by) + az bz.
 template <class F>
@@ -106,31 +115,46 @@ inline F one_minus_squares(F x, F y) {
     return fmadd(-y, y, fmadd(-x, x, broadcast<F>(1.0f)));
 }
 
-// fast::sincos (fast_trig.h): Cephes polynomials on x reduced by multiples of π/2.
-inline void sincos(f8 x, f8* s, f8* c) {
-    const f8 q = x * 0.63661977236758134f;
-    const i8 k = __builtin_convertvector(q + select(q >= 0.0f, splat(0.5f), splat(-0.5f)), i8);  // truncation, as int()
-    const f8 kf = __builtin_convertvector(k, f8);
-    const f8 r = ((x - kf * 1.5703125f) - kf * 4.837512969970703125e-4f) - kf * 7.549789954891882e-8f;
-    const f8 z = r * r;
-    const f8 sr = ((-1.9515295891e-4f * z + 8.3321608736e-3f) * z - 1.6666654611e-1f) * z * r + r;
-    const f8 cr =
-        ((2.443315711809948e-5f * z - 1.388731625493765e-3f) * z + 4.166664568298827e-2f) * z * z - 0.5f * z + 1.0f;
-    const i8 odd = (k & 1) != 0;
-    *s = f8(u8(select(odd, cr, sr)) ^ (u8(k & 2) << 30));
-    *c = f8(u8(select(odd, sr, cr)) ^ (u8((k + 1) & 2) << 30));
+// sin(x) and cos(x), one lane (F = float) or eight (F = f8): the Cephes
+// single-precision approximations (S. L. Moshier), polynomials on x reduced
+// by multiples of π/2 in three parts (exact for |x| < 2^13 or so, far beyond
+// what sampling needs); about 1-2 ulp from the true value for the arguments
+// used here (tests/render/test_fast_trig.cpp measures the error). Every
+// product feeding a sum is one fmadd: the reduction x - k·π/2 is then the
+// FMA form of Cody and Waite's (each step exact but its last rounding), the
+// polynomials Horner steps.
+template <class F>
+inline void sincos(F x, F* s, F* c) {
+    // Nearest multiple of π/2 by truncation (cvttss2si; nearbyint is a libm call without SSE4.1).
+    const F q = x * 0.63661977236758134f;  // 2/π
+    const int_t<F> k = to_int(q + select(q >= 0.0f, broadcast<F>(0.5f), broadcast<F>(-0.5f)));
+    const F kf = to_float(k);
+    const F r = fmadd(-kf, broadcast<F>(7.549789954891882e-8f),
+                      fmadd(-kf, broadcast<F>(4.837512969970703125e-4f), fmadd(-kf, broadcast<F>(1.5703125f), x)));
+    const F z = r * r;
+    const F ps = fmadd(fmadd(broadcast<F>(-1.9515295891e-4f), z, broadcast<F>(8.3321608736e-3f)), z,
+                       broadcast<F>(-1.6666654611e-1f));
+    const F sr = fmadd(ps * z, r, r);
+    const F pc = fmadd(fmadd(broadcast<F>(2.443315711809948e-5f), z, broadcast<F>(-1.388731625493765e-3f)), z,
+                       broadcast<F>(4.166664568298827e-2f));
+    const F cr = fmadd(pc * z, z, -0.5f * z) + 1.0f;  // 0.5 z is exact
+    // Quadrant k: odd swaps sin and cos; sin is negated in quadrants 2, 3, cos in 1, 2.
+    const auto odd = (k & 1) != 0;
+    *s = flip_sign(select(odd, cr, sr), k);
+    *c = flip_sign(select(odd, sr, cr), k + 1);
 }
 
 // sample_concentric_disk (sampling.h) of u = (ux, uy): one lane (F = float)
 // or eight (F = f8).
 template <class F>
 inline void concentric_disk(F ux, F uy, F* px, F* py) {
-    const F dx = 2.0f * ux - 1.0f, dy = 2.0f * uy - 1.0f;
+    const F dx = 2.0f * ux - 1.0f, dy = 2.0f * uy - 1.0f;  // 2u exact: nothing to fuse
     const auto x_wedge = abs(dx) > abs(dy);
     const F r = select(x_wedge, dx, dy);
-    const F t = 0.78539816339744831f * (select(x_wedge, dy, dx) / r);  // π/4
+    const F t = select(x_wedge, dy, dx) / r;
+    const F pi4 = broadcast<F>(0.78539816339744831f);
     F sn, cs;
-    sincos(select(x_wedge, t, 1.57079632679489662f - t), &sn, &cs);
+    sincos(select(x_wedge, pi4 * t, fmadd(-pi4, t, broadcast<F>(1.57079632679489662f))), &sn, &cs);  // π/4 t, π/2 - π/4 t
     const auto centre = (dx == 0.0f) & (dy == 0.0f);
     *px = select(centre, broadcast<F>(0.0f), r * cs);
     *py = select(centre, broadcast<F>(0.0f), r * sn);

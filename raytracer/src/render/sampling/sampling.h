@@ -4,6 +4,7 @@
 #pragma once
 
 #include "render/perf/fast_trig.h"
+#include "render/perf/simd8.h"
 #include "snowfx/common/constants.h"
 
 #include <glm/glm.hpp>
@@ -20,23 +21,17 @@ inline float safe_sqrt(float x) { return std::sqrt(std::max(0.0f, x)); }
 inline float max_component(const glm::vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 inline float luminance(const glm::vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
+// Shirley-Chiu concentric map of the square onto the unit disc: the one-lane
+// instance of simd::concentric_disk (one kernel for a lane and a batch).
 inline glm::vec2 sample_concentric_disk(glm::vec2 u) {
-    const glm::vec2 o = 2.0f * u - 1.0f;
-    if (o.x == 0 && o.y == 0) return {0, 0};
-    // Which wedge (|x| > |y|) is random per sample: selected, not branched
-    // (a mispredicted branch cost more than the rest of the warp, perf).
-    const bool x_wedge = std::abs(o.x) > std::abs(o.y);
-    const float r = fast::select(x_wedge, o.x, o.y);
-    const float t = kPi / 4 * (fast::select(x_wedge, o.y, o.x) / r);
-    const float theta = fast::select(x_wedge, t, kPi / 2 - t);
-    float s, c;
-    fast::sincos(theta, &s, &c);
-    return r * glm::vec2(c, s);
+    glm::vec2 p;
+    simd::concentric_disk(u.x, u.y, &p.x, &p.y);
+    return p;
 }
 
 inline glm::vec3 sample_cosine_hemisphere(glm::vec2 u) {
     const glm::vec2 d = sample_concentric_disk(u);
-    return {d.x, d.y, safe_sqrt(1 - d.x * d.x - d.y * d.y)};
+    return {d.x, d.y, safe_sqrt(simd::one_minus_squares(d.x, d.y))};
 }
 
 inline glm::vec3 sample_uniform_sphere(glm::vec2 u) {
