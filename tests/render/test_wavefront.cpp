@@ -228,13 +228,16 @@ TEST(Wavefront, RayOriginsStepToTheNextFloats) {
         h.p_error = 1e-6f * scale * glm::abs(glm::vec3(U(rng), U(rng), U(rng)));
         h.ng = glm::normalize(glm::vec3(U(rng), U(rng), U(rng)));
         const glm::vec3 w(U(rng), U(rng), U(rng));
-        // pbrt-v4's OffsetRayOrigin with std::nextafter.
-        glm::vec3 offset = glm::dot(glm::abs(h.ng), h.p_error) * h.ng;
-        if (glm::dot(w, h.ng) < 0) offset = -offset;
-        glm::vec3 expected = h.p + offset;
+        // pbrt-v4's OffsetRayOrigin with std::nextafter, its sums spelled as
+        // offset_ray_origin spells them (std::fma, left to right).
+        const glm::vec3 n = h.ng, an = glm::abs(n);
+        float d = std::fma(an.z, h.p_error.z, std::fma(an.y, h.p_error.y, an.x * h.p_error.x));
+        if (std::fma(w.z, n.z, std::fma(w.y, n.y, w.x * n.x)) < 0) d = -d;
+        glm::vec3 expected;
         for (int c = 0; c < 3; ++c) {
-            if (offset[c] > 0) expected[c] = std::nextafter(expected[c], INFINITY);
-            else if (offset[c] < 0) expected[c] = std::nextafter(expected[c], -INFINITY);
+            expected[c] = std::fma(d, n[c], h.p[c]);
+            if (d * n[c] > 0) expected[c] = std::nextafter(expected[c], INFINITY);
+            else if (d * n[c] < 0) expected[c] = std::nextafter(expected[c], -INFINITY);
         }
         const glm::vec3 got = offset_ray_origin(h, w);
         for (int c = 0; c < 3; ++c) ASSERT_EQ(bits(got[c]), bits(expected[c])) << "case " << i << " axis " << c;

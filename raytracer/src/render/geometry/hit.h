@@ -71,17 +71,21 @@ inline float next_float_down(float v) {
 }  // namespace detail
 
 // Origin for a ray leaving `h` in direction w: p pushed along ng, to the side
-// of w, by the projected error bound, then rounded away from p.
+// of w, by the projected error bound, then rounded away from p. Each product
+// that feeds a sum is one std::fma (rounded once), so no contraction is left
+// for the compiler to choose per caller: a path traced alone and in a batch
+// spawn the same origins (integrator/path_math.h).
 inline glm::vec3 offset_ray_origin(const SurfaceHit& h, const glm::vec3& w) {
-    const glm::vec3 n = h.ng;
-    const float d = glm::dot(glm::abs(n), h.p_error);
-    glm::vec3 offset = d * n;
-    if (glm::dot(w, n) < 0) offset = -offset;
-    glm::vec3 po = h.p + offset;
+    const glm::vec3 n = h.ng, e = h.p_error;
+    const float d = std::fma(std::abs(n.z), e.z, std::fma(std::abs(n.y), e.y, std::abs(n.x) * e.x));
+    const float side = std::fma(w.z, n.z, std::fma(w.y, n.y, w.x * n.x)) < 0 ? -d : d;
+    glm::vec3 po;
     // Round away from p so the offset survives the float addition.
     for (int i = 0; i < 3; ++i) {
-        if (offset[i] > 0) po[i] = detail::next_float_up(po[i]);
-        else if (offset[i] < 0) po[i] = detail::next_float_down(po[i]);
+        po[i] = std::fma(side, n[i], h.p[i]);
+        const float offset = side * n[i];
+        if (offset > 0) po[i] = detail::next_float_up(po[i]);
+        else if (offset < 0) po[i] = detail::next_float_down(po[i]);
     }
     return po;
 }

@@ -29,15 +29,23 @@
 // 4×4 block of camera lanes, packet lanes first at the first bounce).
 #include "render/integrator/integrator.h"
 
+#include "render/integrator/path_math.h"
 #include "render/perf/sampler_batch.h"
 #include "render/sampling/sampling.h"
 
 #include <algorithm>
 #include <cmath>
-#include <new>
 
 namespace snowfx::render {
 namespace {
+
+// Every product that feeds a sum is spelled (path_math.h).
+using path_math::dot;
+using path_math::fmadd;
+using path_math::normalize;
+using path_math::set_frame;
+using path_math::to_local;
+using path_math::to_world;
 
 // Lambertian transmission out of a subsurface exit (local z = outward normal).
 class ExitLambert : public Material {
@@ -213,7 +221,7 @@ struct PathStages {
     // The hit of ps's ray, with its pixel-cone footprint.
     void build_hit(PathState& ps) {
         geo.build_hit(ps.embree_hit, ps.ray, &ps.hit);
-        if (ps.cone_spread > 0) ps.hit.footprint = ps.cone_width + ps.cone_spread * ps.hit.t;
+        if (ps.cone_spread > 0) ps.hit.footprint = fmadd(ps.cone_spread, ps.hit.t, ps.cone_width);
     }
 
     // (a) Later bounces: one ray at a time (packets of these incoherent rays
@@ -283,9 +291,9 @@ struct PathStages {
                 const glm::vec3& Le = escape_Le[j];
                 if (is_black(Le)) continue;
                 PathState& ps = paths[size_t(escaped[j])];
-                const float w =
-                    ps.specular ? 1.0f : power_heuristic(ps.prev_pdf, fs.infinite_light_pmf[i] * escape_pdf[j]);
-                ps.r->L += ps.beta * w * Le;
+                const float light_pdf = fs.infinite_light_pmf[i] * escape_pdf[j];
+                const float w = ps.specular ? 1.0f : path_math::power_heuristic(ps.prev_pdf, light_pdf);
+                ps.r->L = fmadd(ps.beta * w, Le, ps.r->L);
             }
         }
     }
@@ -312,13 +320,13 @@ struct PathStages {
                 r.object_id = hit.object_id;
             }
             const glm::vec3 Le = ps.mat->emission();
-            if (!is_black(Le) && glm::dot(wo, hit.ng) > 0) {
+            if (!is_black(Le) && dot(wo, hit.ng) > 0) {
                 float w = 1;
                 const AreaLight* al = hit.object >= 0 ? fs.object_area_light[size_t(hit.object)] : nullptr;
                 if (!ps.specular && al)
-                    w = power_heuristic(ps.prev_pdf,
-                                        fs.object_area_light_pmf[size_t(hit.object)] * al->pdf_hit(ps.prev_p, hit));
-                r.L += ps.beta * w * Le;
+                    w = path_math::power_heuristic(
+                        ps.prev_pdf, fs.object_area_light_pmf[size_t(hit.object)] * al->pdf_hit(ps.prev_p, hit));
+                r.L = fmadd(ps.beta * w, Le, r.L);
             }
         }
         ps.at_exit = false;
@@ -328,9 +336,9 @@ struct PathStages {
         const Material* mat = ps.mat;
         // Built in place: assigning a Frame went through a stack temporary
         // whose 16-byte reloads stalled on store forwarding (perf).
-        const Frame& frame = *new (&ps.frame) Frame(hit.ns);
-        ps.wo_l = frame.to_local(wo);
-        ps.wo_side = glm::dot(wo, hit.ng);
+        set_frame(hit.ns, &ps.frame);
+        ps.wo_l = to_local(ps.frame, wo);
+        ps.wo_side = dot(wo, hit.ng);
 
         if (has_lights && !mat->is_specular(hit)) nee_lanes.push_back(int(&ps - paths.data()));
         return true;
@@ -385,11 +393,11 @@ struct PathStages {
     // (b) The BSDF side of a light sample ls chosen with probability p_select.
     void shade_light(PathState& ps, const LightSample& ls, float p_select) {
         const SurfaceHit& hit = ps.hit;
-        const glm::vec3 wi_l = ps.frame.to_local(ls.wi);
+        const glm::vec3 wi_l = to_local(ps.frame, ls.wi);
         float bsdf_pdf;  // with the value: one call shares their work (and its misses)
         glm::vec3 f = ps.mat->eval_pdf(hit, ps.wo_l, wi_l, &bsdf_pdf) * std::abs(wi_l.z);
         // Shading and geometric normals must agree on the side of wi (no leaks).
-        const bool reflect_geo = glm::dot(ls.wi, hit.ng) * ps.wo_side > 0;
+        const bool reflect_geo = dot(ls.wi, hit.ng) * ps.wo_side > 0;
         const bool reflect_sh = wi_l.z * ps.wo_l.z > 0;
         if (reflect_geo != reflect_sh) f = glm::vec3(0);
         if (is_black(f)) return;
@@ -398,7 +406,7 @@ struct PathStages {
         // The MIS weight before the shadow ray: computing it for occluded rays
         // too costs a few flops; keeping the BSDF's inputs until (c) cost loads.
         const float light_pdf = p_select * ls.pdf;
-        const float w = ls.delta ? 1.0f : power_heuristic(light_pdf, bsdf_pdf);
+        const float w = ls.delta ? 1.0f : path_math::power_heuristic(light_pdf, bsdf_pdf);
         ps.shadow_L = ps.beta * f * ls.L * (w / light_pdf);
         if (!fs.hazes.empty()) ps.shadow_L *= haze_transmittance(ps.shadow);
         ps.shadow_coherent = ls.coherent;
@@ -457,8 +465,8 @@ struct PathStages {
         Sampler& sampler = *ps.sampler;
         const SurfaceHit& hit = ps.hit;
         if (!sampled) return false;
-        const glm::vec3 wi = glm::normalize(ps.frame.to_world(bs.wi));
-        if ((glm::dot(wi, hit.ng) * ps.wo_side > 0) != (bs.wi.z * ps.wo_l.z > 0)) return false;
+        const glm::vec3 wi = normalize(to_world(ps.frame, bs.wi));
+        if ((dot(wi, hit.ng) * ps.wo_side > 0) != (bs.wi.z * ps.wo_l.z > 0)) return false;
         ps.beta *= bs.weight;
         // A NaN/Inf weight poisons the sample: hand it to the film, which counts
         // it and keeps it out of the image (never hide it as black).
@@ -473,7 +481,7 @@ struct PathStages {
         // carries it on (width at the new origin, same spread).
         if (bs.specular) ps.cone_width = hit.footprint;
         else ps.cone_spread = 0;
-        if (const Subsurface* ss = ps.mat->subsurface(); ss && glm::dot(wi, hit.ng) * ps.wo_side < 0) {
+        if (const Subsurface* ss = ps.mat->subsurface(); ss && dot(wi, hit.ng) * ps.wo_side < 0) {
             auto tracer = geo.object_tracer(hit);
             if (tracer) {
                 ps.cone_spread = 0;  // light leaves the walk diffusely
