@@ -29,6 +29,7 @@
 // 4×4 block of camera lanes, packet lanes first at the first bounce).
 #include "render/integrator/integrator.h"
 
+#include "render/integrator/exit_lobe.h"
 #include "render/integrator/path_math.h"
 #include "render/perf/sampler_batch.h"
 #include "render/sampling/sampling.h"
@@ -46,28 +47,6 @@ using path_math::normalize;
 using path_math::set_frame;
 using path_math::to_local;
 using path_math::to_world;
-
-// Lambertian transmission out of a subsurface exit (local z = outward normal).
-class ExitLambert : public Material {
-public:
-    glm::vec3 eval(const SurfaceHit&, const glm::vec3&, const glm::vec3& wi) const override {
-        return wi.z > 0 ? glm::vec3(kInvPi) : glm::vec3(0);
-    }
-    float pdf(const SurfaceHit&, const glm::vec3&, const glm::vec3& wi) const override {
-        return wi.z > 0 ? wi.z * kInvPi : 0;
-    }
-    bool sample(const SurfaceHit&, const glm::vec3&, float, glm::vec2 u, BSDFSample* s) const override {
-        s->wi = sample_cosine_hemisphere(u);
-        s->pdf = s->wi.z * kInvPi;
-        s->f = glm::vec3(kInvPi);
-        s->weight = glm::vec3(1);
-        s->specular = false;
-        return s->pdf > 0;
-    }
-    glm::vec3 albedo(const SurfaceHit&) const override { return glm::vec3(1); }
-};
-
-const ExitLambert kExitLambert;
 
 // A path's starting result, copied from here: building PathResult() in
 // place went through a stack temporary whose 16-byte reloads stalled on
@@ -495,7 +474,7 @@ struct PathStages {
                 if (is_black(ps.beta)) return false;
                 ps.hit = ex.hit;
                 ps.hit.footprint = 0;
-                ps.mat = ex.exit_lobe ? ex.exit_lobe : &kExitLambert;
+                ps.mat = ex.exit_lobe ? ex.exit_lobe : &kLambertianExit;
                 ps.wo = ps.hit.ng;
                 ps.at_exit = true;
                 ps.specular = false;

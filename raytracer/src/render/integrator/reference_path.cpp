@@ -9,6 +9,7 @@
 #include "render/integrator/reference_path.h"
 
 #include "render/camera/camera.h"
+#include "render/integrator/exit_lobe.h"
 #include "render/sampling/filter.h"
 #include "render/sampling/sampling.h"
 
@@ -20,28 +21,6 @@ namespace {
 
 bool is_black(const glm::vec3& v) { return !(v.x > 0 || v.y > 0 || v.z > 0); }
 bool is_finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-// Where a walk leaves its object the path goes on with Lambertian
-// transmission into the outer hemisphere, albedo 1 (subsurface.h, step 4).
-class LambertianExit : public Material {
-public:
-    glm::vec3 eval(const SurfaceHit&, const glm::vec3&, const glm::vec3& wi) const override {
-        return glm::vec3(wi.z > 0 ? kInvPi : 0.0f);
-    }
-    float pdf(const SurfaceHit&, const glm::vec3&, const glm::vec3& wi) const override {
-        return wi.z > 0 ? wi.z * kInvPi : 0.0f;
-    }
-    bool sample(const SurfaceHit& h, const glm::vec3& wo, float, glm::vec2 u, BSDFSample* s) const override {
-        s->wi = sample_cosine_hemisphere(u);
-        s->f = eval(h, wo, s->wi);
-        s->pdf = pdf(h, wo, s->wi);
-        s->weight = glm::vec3(1);  // f cos / pdf
-        s->specular = false;
-        return s->pdf > 0;
-    }
-    glm::vec3 albedo(const SurfaceHit&) const override { return glm::vec3(1); }
-};
-const LambertianExit kLambertianExit;
 
 // The geometric and the shading normal agree on whether wi is on wo's side
 // (reflection) or not (transmission); if not, the path would leak.
