@@ -31,7 +31,7 @@ inline glm::vec3 fmadd(float a, const glm::vec3& b, const glm::vec3& c) {
     return {fmadd(a, b.x, c.x), fmadd(a, b.y, c.y), fmadd(a, b.z, c.z)};
 }
 
-inline float dot(const glm::vec3& a, const glm::vec3& b) { return fmadd(a.z, b.z, fmadd(a.y, b.y, a.x * b.x)); }
+inline float dot(const glm::vec3& a, const glm::vec3& b) { return simd::dot3(a.x, a.y, a.z, b.x, b.y, b.z); }
 
 // glm::normalize's v · (1 / sqrt(v·v)).
 inline glm::vec3 normalize(const glm::vec3& v) { return v * (1.0f / std::sqrt(dot(v, v))); }
