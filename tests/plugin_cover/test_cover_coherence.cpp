@@ -13,8 +13,10 @@
 //     angle but faces up (snow falls on it): there a fleck is what the eye
 //     reads as grey speckle;
 //   * speckle = flecks per square metre of such steep host;
-//   * reported with it (no bound yet): the outline of the pieces of at least
-//     depth^2 on steep host against disks of the same areas (1 for disks).
+//   * with it, the outline of the pieces of at least depth^2 on steep host
+//     (their triangles' edges no other covered triangle shares), reported
+//     against disks of the same areas (1 for disks) and bounded on the
+//     dragon (below: outline_bound).
 // Real snow leaves none: a layer h deep holds on a steep face only where a
 // ledge or hollow about h across seats it (a pile w wide stands at most
 // (w / 2) tan(repose) high, so a piece 1-2 cm thick needs a seat 2-3 cm
@@ -49,9 +51,12 @@ struct Speckle {
     double top_area_m2 = 0, top_covered_m2 = 0;  // host at the depth scale within repose - 5 deg of level, and its covered part
     // Outlines of the patches (pieces of at least depth^2) on steep host: their
     // summed length against that of disks of the same areas (1 for disks).
-    double outline_m = 0, disk_outline_m = 0;
+    double outline_m = 0, disk_outline_m = 0, patch_area_m2 = 0;
     int patches = 0;
     double raggedness() const { return disk_outline_m > 0 ? outline_m / disk_outline_m : 0; }
+    // The outline against 4 A / depth, the most a union of disks of radius
+    // depth / 2 can have (the bound below).
+    double outline_per_bound(double depth) const { return patch_area_m2 > 0 ? outline_m / (4 * patch_area_m2 / depth) : 0; }
     double per_m2() const { return steep_area_m2 > 0 ? flecks / steep_area_m2 : 0; }
 };
 
@@ -176,6 +181,7 @@ Speckle measure_speckle(const plugin::cover::CoveredSurface& c, const CoverSetti
             ++out.patches;
             out.outline_m += outline[root];
             out.disk_outline_m += 2 * std::sqrt(M_PI * am.first);
+            out.patch_area_m2 += am.first;
         }
     }
     return out;
@@ -291,17 +297,28 @@ bool read_ascii_ply(const std::string& path, InputMesh& m, std::string& why) {
     return true;
 }
 
-void report(const char* what, const Speckle& sp) {
+void report(const char* what, const Speckle& sp, double depth) {
     std::printf("  %s: %d flecks on %.3f m^2 of steep host = %.1f per m^2 (%d components); tops %.4f of %.4f m^2 covered;"
-                " %d patches on steep host, outline %.3f m = %.2f x disks\n",
+                " %d patches (%.4f m^2) on steep host, outline %.3f m = %.2f x disks = %.3f x 4A/depth\n",
                 what, sp.flecks, sp.steep_area_m2, sp.per_m2(), sp.components, sp.top_covered_m2, sp.top_area_m2, sp.patches,
-                sp.outline_m, sp.raggedness());
+                sp.patch_area_m2, sp.outline_m, sp.raggedness(), sp.outline_per_bound(depth));
 }
 
 }  // namespace
 
 // The bound of the file's header: at most one fleck per (5 depth)^2 of steep host.
 double speckle_bound(const CoverSettings& s) { return 1.0 / (25 * s.depth * s.depth); }
+
+// Patches coherent at the depth scale are unions of disks of radius depth/2
+// (no part narrower than the depth, no notch sharper). The outline P of such
+// a union of area A is at most 2 A / r = 4 A / depth: the sectors from each
+// disk's centre to its exposed arcs are disjoint and lie inside it, so
+// A >= P r / 2 (a single disk: equality). Drawn on the triangles, a
+// curve is replaced by a path along their edges, up to sqrt(2) longer (a
+// square grid's worst case, at 45 degrees to it). Bound, as a fraction of
+// 4 A / depth: sqrt(2). An outline ragged at the scan's scale passes it by
+// the ratio of the depth to that scale.
+constexpr double kOutlineBound = 1.4142135623730951;
 
 // A rough sphere (radius 25 cm, mesh 2.6 mm: relief the spacing cannot
 // follow, as on a scan) at the origin and far from it, and rough 60- and
@@ -323,7 +340,7 @@ TEST(CoverCoherence, RoughHostsShowNoSpeckleOnSteepFaces) {
         SCOPED_TRACE(name);
         const auto cov = compute_coverage({mesh}, s, nullptr);
         const Speckle sp = measure_speckle(cov.surfaces.at(0), s);
-        report(name.c_str(), sp);
+        report(name.c_str(), sp, s.depth);
         ASSERT_GT(sp.steep_area_m2, 0.1) << "the host has steep faces";
         EXPECT_LE(sp.per_m2(), speckle_bound(s)) << sp.flecks << " flecks smaller than the depth on steep faces";
     }
@@ -345,8 +362,11 @@ TEST(CoverCoherence, DragonFlanksShowNoSpeckle) {
     const auto it = std::find_if(cov.surfaces.begin(), cov.surfaces.end(), [](const auto& c) { return c.name == "dragon"; });
     ASSERT_NE(it, cov.surfaces.end());
     const Speckle sp = measure_speckle(*it, s);
-    report("dragon", sp);
+    report("dragon", sp, s.depth);
     ASSERT_GT(sp.steep_area_m2, 1.0) << "the dragon has steep flanks";
     EXPECT_LE(sp.per_m2(), speckle_bound(s)) << sp.flecks << " flecks smaller than the depth on the dragon's steep faces";
+    ASSERT_GT(sp.patches, 0) << "patches on the dragon's flanks";
+    EXPECT_LE(sp.outline_per_bound(s.depth), kOutlineBound)
+        << "patch outlines " << sp.outline_m << " m for " << sp.patch_area_m2 << " m^2: ragged finer than the depth";
 }
 

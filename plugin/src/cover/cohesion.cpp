@@ -26,10 +26,13 @@
 //    face lies in patches, in hollows and on small ledges, with bare stone
 //    between. Where the smoothed layer is thinner than patch_thickness (tp),
 //    a fraction t / tp of the area is covered tp deep and the rest left bare:
-//    a coherent score (fBm at the depth scale, plus how much more a vertex
-//    faces up than its neighbours), mapped to about uniform on [0, 1], picks
-//    the covered part, with soft edges; one scale factor per surface keeps
-//    the mass exact.
+//    a coherent score, all at the depth scale (how much more the host faces
+//    up over a patch about the depth across than over the face a few depths
+//    across, plus fBm of the depth's wavelength), mapped to about uniform on
+//    [0, 1], picks the covered part, with soft edges; one scale factor per
+//    surface keeps the mass exact. Relief finer than the depth (one scan
+//    facet facing up) does not enter it: the patches' outlines are smooth
+//    at the depth scale, not ragged at the scan's.
 // 3. No flecks on steep faces. A piece of the visible snow smaller than the
 //    depth across is not a patch: one made of the film's patches goes to
 //    the other patches; any other on host that is steeper than the repose
@@ -168,6 +171,37 @@ void smooth_top(CoveredSurface& c, const SurfaceGraph& g, double length) {
     restore_mass(c, c.thickness, in, before + outside);
 }
 
+// The field u0 smoothed over `length` on the vertices `in` marks (screened
+// Poisson, the weights of smooth_top without the host's step): what u0 is at
+// that scale. Edges between vertices whose supports differ by more than 60
+// degrees do not couple (a fin's two sides, as in shed_flecks).
+std::vector<double> smooth_field(const CoveredSurface& c, const SurfaceGraph& g, const std::vector<uint8_t>& in,
+                                 const std::vector<double>& u0, double length) {
+    const size_t n = u0.size();
+    const double lambda = 2 * length * length;
+    std::vector<float> coupling(g.nb.size(), 0.0f);
+    std::vector<double> diag(n, 1.0), rhs(u0);
+    parallel_rows(n, [&](size_t v) {
+        if (!in[v]) return;
+        const uint32_t deg_v = g.nb_start[v + 1] - g.nb_start[v];
+        double d = c.area[v];
+        for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) {
+            const uint32_t w = g.nb[k];
+            if (!in[w] || glm::dot(c.support[v], c.support[w]) < 0.5f) continue;
+            const glm::dvec3 e = glm::dvec3(c.positions[v]) - glm::dvec3(c.positions[w]);
+            const double e2 = std::max(glm::dot(e, e), 0.01 * length * length);  // (as in smooth_top)
+            const uint32_t deg_w = g.nb_start[w + 1] - g.nb_start[w];
+            const double we = lambda * (c.area[v] / deg_v + c.area[w] / std::max(deg_w, 1u)) / e2;
+            d += we;
+            coupling[k] = float(we);
+        }
+        diag[v] = d, rhs[v] = c.area[v] * u0[v];
+    });
+    std::vector<double> u = u0;
+    solve_spd(g, in, diag, coupling, rhs, u);
+    return u;
+}
+
 // The pieces of the visible snow: sets of the triangles whose three vertices
 // are thicker than `visible` (the ones the mesh keeps), joined where they
 // touch, at an edge or at a corner (the mesh splits a shared corner, but two
@@ -256,19 +290,21 @@ void gather_patches(CoveredSurface& c, const SurfaceGraph& g, double tp, double 
     for (uint32_t v = 0; v < n; ++v)
         if (thin[v]) ids.push_back(v);
     if (ids.empty()) return;
-    // Score: coherent noise, plus how much more the vertex faces up than its
-    // neighbours (snow lodges on small ledges), ranked to a uniform [0, 1].
-    // On a scan this varies at the scan's scale; the pieces it leaves smaller
-    // than the depth are removed below.
+    // Score, all at the depth scale: how much more the host, seen over a patch
+    // about the depth across, faces up than the face round it a few depths
+    // across (snow lodges on ledges and in hollows of the layer's own size;
+    // one scan facet facing up on a flank is not one), plus a coherent noise
+    // of the depth's wavelength; mapped to about uniform on [0, 1] below.
+    std::vector<double> up(n);
+    parallel_rows(n, [&](size_t v) { up[v] = c.support[v].y; });
+    const std::vector<double> near = smooth_field(c, g, thin, up, 0.5 * depth);
+    const std::vector<double> far = smooth_field(c, g, thin, up, 2.0 * depth);
     const common::Perlin<float> noise(common::mix64(seed ^ 0x7061746368ull));
     std::vector<float> score(ids.size());
     parallel_rows(ids.size(), [&](size_t i) {
         const uint32_t v = ids[i];
-        double up = 0, wsum = 0;
-        for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) up += c.support[g.nb[k]].y, wsum += 1;
-        const double ledge = wsum > 0 ? c.support[v].y - up / wsum : 0.0;
         const glm::vec3 q = c.positions[v] / float(depth);
-        score[i] = float(0.5 * noise.fbm(q.x, q.y, q.z, 3) + 4.0 * ledge);
+        score[i] = float(0.5 * noise.fbm(q.x, q.y, q.z, 2) + 4.0 * (near[v] - far[v]));
     });
     // To about uniform on [0, 1] through the normal distribution of the same
     // spread (a continuous map: a tiny change of the input is a tiny change of
