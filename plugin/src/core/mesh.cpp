@@ -79,8 +79,7 @@ void weld_exact(TriMesh& m) {
 
 int subdivide_to_edge_length(TriMesh& m, float max_edge, size_t max_vertices, const std::function<void()>& poll) {
     if (!(max_edge > 0)) return 0;
-    // Squared, with the tie margin (mesh.h): an edge the target length long is not split.
-    const float max2 = float(double(max_edge) * max_edge * (1 + kLengthTie) * (1 + kLengthTie));
+    const float max2 = max_edge * max_edge;
     int passes = 0;
     auto check = [&](size_t f) {
         if (poll && (f & ((size_t(1) << 20) - 1)) < 3) poll();
@@ -135,13 +134,10 @@ int subdivide_to_edge_length(TriMesh& m, float max_edge, size_t max_vertices, co
                 uint32_t a = v[e], b = v[(e + 1) % 3], c = v[(e + 2) % 3];
                 uint32_t mab = uint32_t(mids[e]), mbc = uint32_t(mids[(e + 1) % 3]);
                 tri(mab, b, mbc);
-                // Quad a, mab, mbc, c: split along its shorter diagonal. The two
-                // are often equal (a right triangle's hypotenuse and long leg
-                // split, the short one not): then (a, mbc), whatever the rounding.
-                const double d1 = glm::length(glm::dvec3(m.positions[a]) - glm::dvec3(m.positions[mbc]));
-                const double d2 = glm::length(glm::dvec3(m.positions[mab]) - glm::dvec3(m.positions[c]));
-                const bool first = !(d2 < d1 * (1 - kLengthTie));
-                if (first) tri(a, mab, mbc), tri(a, mbc, c);
+                // Quad a, mab, mbc, c: split along its shorter diagonal.
+                float d1 = glm::length(m.positions[a] - m.positions[mbc]);
+                float d2 = glm::length(m.positions[mab] - m.positions[c]);
+                if (d1 <= d2) tri(a, mab, mbc), tri(a, mbc, c);
                 else tri(a, mab, c), tri(mab, mbc, c);
             }
         }

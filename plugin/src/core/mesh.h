@@ -25,19 +25,7 @@ std::vector<glm::vec3> vertex_normals(const std::vector<glm::vec3>& positions, c
 // and drops triangles that become degenerate.
 void weld_exact(TriMesh& mesh);
 
-// The refinement below is scale- and translation-exact (docs/cover.md "The
-// scale-exactness rule"): the same mesh scaled or moved is split into the
-// same triangles. Its decisions compare lengths, and a tie of the ideal
-// geometry (a rectangle's two diagonals, a right triangle's equal legs, an
-// edge exactly the target length) must not be broken by float rounding,
-// which differs between the scene and the scene scaled. So two lengths
-// within this relative margin are equal, and a tie goes by the connectivity
-// alone (the lower vertex-id key, a fixed diagonal), the same in both. 1 %: above the rounding of float positions (2^-24 of the
-// distance from the origin: under 1 % of an edge longer than 6e-6 of that
-// distance, 6 cm at 10 km), far below a difference that matters.
-constexpr double kLengthTie = 1e-2;
-
-// Splits edges longer than `max_edge` (by more than kLengthTie; red-green refinement: a triangle with
+// Splits edges longer than `max_edge` (red-green refinement: a triangle with
 // 1, 2 or 3 split edges becomes 2, 3 or 4 triangles, so the result has no
 // T-junctions) until none is longer, or the vertex count would pass
 // `max_vertices`. Deterministic. Returns the number of passes done.
@@ -47,7 +35,7 @@ int subdivide_to_edge_length(TriMesh& mesh, float max_edge, size_t max_vertices,
 
 // Graded refinement (mesh_refine.cpp): splits triangles by longest-edge
 // bisection (with the closure that keeps the mesh conforming) until no edge
-// is longer than max_edge(its midpoint) (by more than kLengthTie), or the vertex count would pass
+// is longer than max_edge(its midpoint), or the vertex count would pass
 // max_vertices. Angles stay bounded below whatever the grading; orientation
 // is kept; channels are interpolated. Deterministic. Returns the passes done.
 int refine_longest_edge(TriMesh& mesh, const std::function<float(const glm::vec3&)>& max_edge, size_t max_vertices);

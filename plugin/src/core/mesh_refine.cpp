@@ -24,20 +24,17 @@ uint64_t undirected(uint32_t a, uint32_t b) {
 }
 uint64_t directed(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
 
-// Local index (0..2) of triangle f's longest edge (v_i, v_i+1): of the
-// edges within kLengthTie of the longest (mesh.h), the one of lowest key, so
-// a right triangle's equal legs are not told apart by rounding.
+// Local index (0..2) of triangle f's longest edge (v_i, v_i+1); ties by key.
 int longest_edge(const TriMesh& m, size_t f) {
-    double len[3], longest = 0;
-    for (int e = 0; e < 3; ++e) {
-        const glm::dvec3 d = glm::dvec3(m.positions[m.indices[3 * f + e]]) - glm::dvec3(m.positions[m.indices[3 * f + (e + 1) % 3]]);
-        len[e] = glm::length(d), longest = std::max(longest, len[e]);
-    }
-    int best = -1;
+    int best = 0;
+    float best_len = -1;
     uint64_t best_key = 0;
     for (int e = 0; e < 3; ++e) {
-        const uint64_t k = undirected(m.indices[3 * f + e], m.indices[3 * f + (e + 1) % 3]);
-        if (len[e] >= longest * (1 - kLengthTie) && (best < 0 || k < best_key)) best = e, best_key = k;
+        const uint32_t a = m.indices[3 * f + e], b = m.indices[3 * f + (e + 1) % 3];
+        const glm::vec3 d = m.positions[a] - m.positions[b];
+        const float len = glm::dot(d, d);
+        const uint64_t k = undirected(a, b);
+        if (len > best_len || (len == best_len && k < best_key)) best = e, best_len = len, best_key = k;
     }
     return best;
 }
@@ -55,8 +52,8 @@ int refine_longest_edge(TriMesh& m, const std::function<float(const glm::vec3&)>
             bool split = false;
             for (int e = 0; e < 3 && !split; ++e) {
                 const uint32_t a = m.indices[3 * f + e], b = m.indices[3 * f + (e + 1) % 3];
-                const glm::dvec3 d = glm::dvec3(m.positions[a]) - glm::dvec3(m.positions[b]);
-                const double lim = max_edge(0.5f * (m.positions[a] + m.positions[b])) * (1 + kLengthTie);
+                const glm::vec3 d = m.positions[a] - m.positions[b];
+                const float lim = max_edge(0.5f * (m.positions[a] + m.positions[b]));
                 split = glm::dot(d, d) > lim * lim;
             }
             if (split)

@@ -42,7 +42,6 @@ SpacingField graded_spacing(const core::TriMesh& target, const std::vector<const
     if (lo.x >= olo.x - reach && lo.y >= olo.y - reach && hi.x <= ohi.x + reach && hi.y <= ohi.y + reach) return out;
 
     const double cell = std::max(spacing, std::max(hi.x - lo.x, hi.y - lo.y) / 2048.0);
-    constexpr double kPad = 0.1;
     const int nx = int(std::ceil((hi.x - lo.x) / cell)) + 1, ny = int(std::ceil((hi.y - lo.y) / cell)) + 1;
     const float inf = std::numeric_limits<float>::max();
     std::vector<float> dist(size_t(nx) * ny, inf);
@@ -54,10 +53,8 @@ SpacingField graded_spacing(const core::TriMesh& target, const std::vector<const
                 const glm::dvec2 q = uv(m.positions[m.indices[f + k]]);
                 b0 = glm::min(b0, q), b1 = glm::max(b1, q);
             }
-            // (Padded by a tenth of a cell: a box edge exactly on a cell
-            // boundary, common on regular meshes, marks both cells at every scale.)
-            const int i0 = std::max(0, int(std::floor((b0.x - lo.x) / cell - kPad))), i1 = std::min(nx - 1, int(std::floor((b1.x - lo.x) / cell + kPad)));
-            const int j0 = std::max(0, int(std::floor((b0.y - lo.y) / cell - kPad))), j1 = std::min(ny - 1, int(std::floor((b1.y - lo.y) / cell + kPad)));
+            const int i0 = std::max(0, int(std::floor((b0.x - lo.x) / cell))), i1 = std::min(nx - 1, int(std::floor((b1.x - lo.x) / cell)));
+            const int j0 = std::max(0, int(std::floor((b0.y - lo.y) / cell))), j1 = std::min(ny - 1, int(std::floor((b1.y - lo.y) / cell)));
             for (int j = j0; j <= j1; ++j)
                 for (int i = i0; i <= i1; ++i) mark(size_t(j) * nx + i);
         }
@@ -87,19 +84,12 @@ SpacingField graded_spacing(const core::TriMesh& target, const std::vector<const
     estimate *= 2.3 * area / projected;  // (the target's area per projected area: a tilted terrain has more)
     if (estimate > 0.8 * out.estimated_vertices) return out;  // little to gain
     out.estimated_vertices = estimate;
-    // The edge length at a point: bilinear between the cells' centres, so it
-    // is continuous (a midpoint exactly on a cell boundary, common on regular
-    // meshes, gets the same length at every scale; a nearest-cell look-up
-    // jumped there by half a cell).
-    auto grid = std::make_shared<std::vector<float>>(dist.size());
-    for (size_t c = 0; c < dist.size(); ++c) (*grid)[c] = edge_at(dist[c]);
+    auto grid = std::make_shared<std::vector<float>>(std::move(dist));
     out.max_edge = [=](const glm::vec3& p) {
         const glm::dvec2 q = uv(p);
-        const double x = std::clamp((q.x - lo.x) / cell - 0.5, 0.0, double(nx - 1)), y = std::clamp((q.y - lo.y) / cell - 0.5, 0.0, double(ny - 1));
-        const int i = std::min(int(x), nx - 2 < 0 ? 0 : nx - 2), j = std::min(int(y), ny - 2 < 0 ? 0 : ny - 2);
-        const double fx = x - i, fy = y - j;
-        auto at = [&](int a, int b) { return double((*grid)[size_t(std::min(b, ny - 1)) * nx + std::min(a, nx - 1)]); };
-        return float((1 - fy) * ((1 - fx) * at(i, j) + fx * at(i + 1, j)) + fy * ((1 - fx) * at(i, j + 1) + fx * at(i + 1, j + 1)));
+        const int i = std::clamp(int(std::floor((q.x - lo.x) / cell)), 0, nx - 1);
+        const int j = std::clamp(int(std::floor((q.y - lo.y) / cell)), 0, ny - 1);
+        return edge_at((*grid)[size_t(j) * nx + i]);
     };
     return out;
 }
