@@ -6,45 +6,17 @@
 // per process, and a frame earlier than the checkpoint restarts from zero, so
 // any frame computed alone equals the same frame of a full run.
 //
-// Parameters (metres, seconds, degrees):
-//   pool               particles in the fixed pool (100000; 1M+ works)
-//   fall_preset        custom | crystal_slow (0.3 m/s) | crystal (0.5) | aggregate (1.0) |
-//                      aggregate_heavy (1.5): terminal speed preset; custom uses terminal_speed
-//   terminal_speed     m/s, still-air fall speed for fall_preset = custom (1.0)
-//   flurry             m/s, std of the horizontal jitter velocity (0.15)
-//   lifespan           s, maximum particle life (30)
-//   birth_ramp         s, the pool comes alive progressively over this time (0: full sky at t = 0)
-//   emitter            sky | point | disc | rectangle | mesh: where the snow is born (sky: over the whole grid)
-//   spawn_height       m, sky bottom above the highest ground (3)
-//   spawn_depth        m, sky thickness (1)
-//   accumulation_rate  m/s of flat-ground depth in steady state, sky (0.04: exaggerated, as in the seed)
-//   emitter_position   point / disc / rectangle centre, y its height (0, 3, 0)
-//   emitter_radius     m, disc (0.1); emitter_size: rectangle sides along x and z (1, -, 1)
-//   emitter_mesh       name of an input mesh whose surface emits (list it in the generator's
-//                      targets or occluders so the host passes it; it is never terrain)
-//   emitter_rate       m^3/s of lying snow from a point, disc, rectangle or mesh (0.01)
-//   hits_to_white      particle hits that turn the ground white (4, as in the seed)
-//   epsilon            m, collision tolerance (0.001)
-//   wind               bool, wind on/off (false)
-//   wind_direction     x and z used (1, 0, 0); wind_speed m/s (2); wind_gust relative (0.3);
-//   wind_gust_scale    m (4); wind_gust_period s (3)
-//   stabilisation      bool: exact angle of repose at every step, wind drift every drift_every steps (true)
-//   repose_angle       deg (50: fresh snow, 48-53; granular 41-44; coarse 37-41), 10 to 89.9
-//   border             closed (a mirror: snow stays on the grid) | open (snow slides off the edge and is counted)
-//   drift_threshold    deg, lee slopes steeper than this lose snow downwind (15);
-//   drift_rate         fraction per sweep (0.3); drift_sweeps per pass (1); drift_every steps (4)
-//   time_step          s, fixed simulation step dt (1/48)
-//   terrain            perlin | meshes (rasterise the SNOWFX_MESH_TARGET inputs from above)
-//   resolution         heightfield nodes per side (256)
-//   terrain_size, terrain_height, terrain_frequency, terrain_octaves: Perlin fBm hills
-//   color_frequency, color_octaves, color_low, color_high: terrain colour (separate octaves)
-//   particles_output   bool, emit the live particles (true); particle_look flakes|spheres (flakes:
-//                      snowflake instances, particle_flakes.h); particle_radius m (0.006), half a flake's size
-//   mesh_bias          m, snow mesh sunk into the ground so bare ground shows the terrain (0.002)
+// Parameters (metres, seconds, degrees): the table in param_table() below is
+// their one description (name, type, default, range, unit, doc); `snowfx
+// generators --markdown` prints it as docs/parameters/generators.md#accumulation,
+// and docs/accumulation.md explains the model. An emitter_mesh is an input
+// mesh (list it in the generator's targets or occluders so the host passes
+// it); it emits and is never terrain.
 // Outputs: mesh "snow" (closed; "snow_depth", "whiteness"), mesh "terrain"
 // (perlin only; "color"), instances (or points) "falling_snow", stats (snow volume and depth,
 // the steepest snow slope, snow over the border, particle counts).
 #include "accumulation/accumulation_generator.h"
+#include "snowfx/common/snow_types.h"
 #include "abi/generator.h"
 
 #include "accumulation/meshing.h"
@@ -54,8 +26,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <memory>
 #include <mutex>
+#include <sstream>
 
 namespace snowfx::plugin::accumulation {
 namespace {
@@ -70,6 +44,18 @@ constexpr double kInf = 1e300;
 constexpr auto F = SNOWFX_PARAM_FLOAT;
 constexpr auto I = SNOWFX_PARAM_INT;
 constexpr auto B = SNOWFX_PARAM_BOOL;
+
+// The angles of the shared snow-type table (the cover's snow_type presets),
+// steepest first; the default is fresh, fluffy snow's.
+std::string repose_doc() {
+    std::ostringstream doc;
+    doc << "Angle of repose of the lying snow (loose dry snow:";
+    const char* sep = " ";
+    for (auto t = std::rbegin(common::kSnowTypes); t != std::rend(common::kSnowTypes); ++t, sep = ", ")
+        doc << sep << t->name << ' ' << t->repose_deg;
+    doc << ").";
+    return doc.str();
+}
 
 std::vector<ParamDef> param_table() {
     return {
@@ -99,7 +85,7 @@ std::vector<ParamDef> param_table() {
         num("wind_gust_scale", F, 4, 0, kInf, "m", "Size of a gust."),
         num("wind_gust_period", F, 3, 0, kInf, "s", "Time scale of gust changes."),
         num("stabilisation", B, 1, 0, 1, "", "Exact angle of repose at every step, and wind drift of the lying snow."),
-        num("repose_angle", F, 50, 10, 89.9, "deg", "Angle of repose: fresh snow 48-53, granular 41-44, coarse 37-41."),
+        num("repose_angle", F, common::find_snow_type("fluffy")->repose_deg, 10, 89.9, "deg", repose_doc()),
         choice("border", "closed", "closed|open",
                "Grid edge: closed (a mirror, snow stays) or open (snow slides off and is counted)."),
         num("drift_every", I, 4, 1, 1e9, "steps", "Steps between wind-drift passes."),
