@@ -10,6 +10,7 @@
 #include "accumulation/simulation.h"
 #include "accumulation/terrain.h"
 #include "harness/harness.h"
+#include "snowfx/common/constants.h"
 
 #include <tbb/info.h>
 
@@ -66,7 +67,7 @@ int run(Run& b) {
             std::printf("  round %d, stabilisation %-3s: wall %8.2f ms/step, cpu %8.2f ms/step  deposits so far %lld, "
                         "steepest snow slope %.2f deg (repose %.0f), snow hash %016llx\n",
                         round + 1, stab ? "on" : "off", 1e3 * per_step[stab].back(), 1e3 * cpu_per_step[stab].back(),
-                        (long long)sim.totals().deposits, std::atan(max_snow_slope(sim.field())) * 180 / M_PI,
+                        (long long)sim.totals().deposits, std::atan(max_snow_slope(sim.field())) * 180 / snowfx::common::kPi,
                         s.repose.angle_deg, (unsigned long long)snow_hash(sim.field()));
             if (stab == 1 && round + 1 == rounds) {
                 const double c1 = process_cpu_seconds();
@@ -88,7 +89,7 @@ int run(Run& b) {
                             1e3 * t_snow, snow.indices.size() / 3, 1e3 * t_terrain, 1e3 * t_points, points.xyzr.size(),
                             1e3 * (process_cpu_seconds() - c2));
                 (void)ground;
-                b.figure("steepest snow slope at the end, stabilisation on", std::atan(max_snow_slope(sim.field())) * 180 / M_PI, "deg");
+                b.figure("steepest snow slope at the end, stabilisation on", std::atan(max_snow_slope(sim.field())) * 180 / snowfx::common::kPi, "deg");
             }
         }
     }

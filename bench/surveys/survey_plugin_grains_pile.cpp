@@ -5,6 +5,7 @@
 // resistance equal to the friction). mu and rolling take lists / "mu".
 #include "../tests/plugin_grains/grain_scenes.h"
 #include "harness/harness.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 #include <cstdio>
@@ -69,7 +70,7 @@ int run(snowfx::bench::Run& b) {
         for (double x : a) v += (x - m) * (x - m);
         double se = a.size() > 1 ? std::sqrt(v / double(a.size() - 1) / double(a.size())) : 0.0;
         std::printf("mu %.2f: %.2f +- %.2f deg (SE over %d seeds), atan(mu) %.1f\n", mu, m, se, seeds,
-                    std::atan(mu) * 180 / M_PI);
+                    std::atan(mu) * 180 / snowfx::common::kPi);
         b.figure("mu " + std::to_string(mu).substr(0, 4) + ": flank angle (mean over seeds)", m, "deg");
         b.figure("mu " + std::to_string(mu).substr(0, 4) + ": its standard error", se, "deg");
     }

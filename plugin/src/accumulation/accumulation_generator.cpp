@@ -16,6 +16,7 @@
 // (perlin only; "color"), instances (or points) "falling_snow", stats (snow volume and depth,
 // the steepest snow slope, snow over the border, particle counts).
 #include "accumulation/accumulation_generator.h"
+#include "snowfx/common/constants.h"
 #include "snowfx/common/snow_types.h"
 #include "abi/generator.h"
 
@@ -313,7 +314,7 @@ void run(const plugin::Context& ctx, const plugin::Params& p, plugin::Output& ou
     out.stats.push_back({"snow_volume", f.snow_volume(), "m^3"});
     out.stats.push_back({"mean_depth", f.snow_volume() / area, "m"});
     out.stats.push_back({"max_depth", max_depth, "m"});
-    out.stats.push_back({"max_snow_slope", std::atan(max_snow_slope(f)) * 180.0 / M_PI, "deg"});
+    out.stats.push_back({"max_snow_slope", std::atan(max_snow_slope(f)) * 180.0 / common::kPi, "deg"});
     out.stats.push_back({"snow_outflow", sim.quanta_volume(sim.totals().outflow_quanta), "m^3"});
     out.stats.push_back({"snow_off_grid", sim.quanta_volume(sim.totals().lost_quanta), "m^3"});
     out.stats.push_back({"particles_alive", double(alive), ""});

@@ -1,4 +1,5 @@
 #include "accumulation/drift.h"
+#include "snowfx/common/constants.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,7 +16,7 @@ int64_t DriftSolver::sweep(Heightfield& f, const DriftSettings& s) {
     const int nx = f.nx(), nz = f.nz();
     const double ax = std::fabs(s.wind_x) / norm, az = std::fabs(s.wind_z) / norm;
     const int sx = s.wind_x > 0 ? 1 : -1, sz = s.wind_z > 0 ? 1 : -1;
-    const double tan_t = std::tan(s.threshold_deg * M_PI / 180.0);
+    const double tan_t = std::tan(s.threshold_deg * common::kPi / 180.0);
     const double dx = f.dx();
     out_x_.resize(f.size());
     out_z_.resize(f.size());

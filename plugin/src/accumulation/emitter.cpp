@@ -1,4 +1,5 @@
 #include "accumulation/emitter.h"
+#include "snowfx/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -57,7 +58,7 @@ glm::dvec3 Emitter::sample(StreamRng& rng) const {
             return lo_ + (hi_ - lo_) * glm::dvec3(u, w, v);
         }
         case Kind::disc: {
-            const double r = radius_ * std::sqrt(u), phi = 2.0 * M_PI * v;
+            const double r = radius_ * std::sqrt(u), phi = 2.0 * common::kPi * v;
             return centroid_ + glm::dvec3(r * std::cos(phi), 0.0, r * std::sin(phi));
         }
         case Kind::mesh: {

@@ -1,4 +1,5 @@
 #include "accumulation/repose.h"
+#include "snowfx/common/constants.h"
 
 #include "accumulation/random.h"
 
@@ -53,7 +54,7 @@ struct ReposeStencil {
 
     ReposeStencil(const Heightfield& field, const ReposeSettings& settings)
         : f(field), open(settings.open_border), g(field.ground().data()), s(field.snow().data()) {
-        const double t = std::tan(settings.angle_deg * M_PI / 180.0);
+        const double t = std::tan(settings.angle_deg * common::kPi / 180.0);
         // rise[d] >= 1: a move always descends, so rolling snow stops.
         for (int d = 0; d < kDirs; ++d)
             rise[d] = std::max<int64_t>(1, int64_t(t * kStencil[d].len * f.dx() / Heightfield::kQuantum));
