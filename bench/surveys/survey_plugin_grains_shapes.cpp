@@ -14,7 +14,6 @@
 
 #include <tbb/global_control.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -112,11 +111,10 @@ int run(snowfx::bench::Run& b) {
                 if (b.given("iterations")) s.iterations = int(b.integer("iterations"));
                 if (b.given("rotation")) s.rotation = b.integer("rotation") != 0;
                 GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
-                const auto t0 = std::chrono::steady_clock::now();
+                const auto t0 = snowfx::bench::Clock::now();
                 const grains_test::PileRun run = grains_test::run_pile(solver, shape, n, r, dt, max_s,
                                                                        seed0 + uint64_t(k), preset.angle_deg + 5);
-                const double wall =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                const double wall = snowfx::bench::seconds_since(t0);
                 angles.push_back(run.angle_deg);
                 steep_total += run.steep_asleep_max;
                 std::printf("  %s %s seed %d: %.1f deg, peak %.3f m, %zu grains, settled %.2f s, asleep beyond "
