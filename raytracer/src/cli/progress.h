@@ -18,7 +18,7 @@ namespace snowfx::cli {
 
 enum class ProgressMode { Bar, Line, Alf, Json, None };
 
-// Parses "bar|line|json|none"; throws UsageError.
+// Parses "bar|line|alf|json|none"; throws UsageError.
 ProgressMode parse_progress_mode(const std::string& s);
 ProgressMode default_progress_mode();
 
