@@ -10,6 +10,7 @@
 // solid (mark_inside), one ray straight up each.
 #include "core/rng.h"
 #include "cover/coverage.h"
+#include "snowfx/common/constants.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -71,7 +72,7 @@ void compute_exposure(std::vector<CoveredSurface>& surfaces, const core::RayScen
                     const double u1 = x1 - std::floor(x1), u2 = x2 - std::floor(x2);
                     ct[k] = 1.0 - u1 * (1.0 - cos_spread);
                     const double st = std::sqrt(std::max(0.0, 1 - ct[k] * ct[k]));
-                    const double phi = 2 * M_PI * u2;
+                    const double phi = 2 * common::kPi * u2;
                     const glm::dvec3 d = st * std::cos(phi) * tu + st * std::sin(phi) * tv + ct[k] * axis;
                     cn[k] = glm::dot(n, d);
                     dirs[k] = glm::vec3(d);

@@ -1,5 +1,7 @@
 #include "flakes/flake_cross_section.h"
 
+#include "snowfx/common/constants.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -66,7 +68,7 @@ double silhouette_area(const std::vector<glm::vec3>& p, const std::vector<uint32
 double mean_silhouette_area(const std::vector<glm::vec3>& p, const std::vector<uint32_t>& idx, int directions,
                             int res) {
     // A Fibonacci spiral over the upper hemisphere: equal-area, deterministic.
-    const double golden = 3.14159265358979323846 * (3 - std::sqrt(5.0));
+    const double golden = common::kPi * (3 - std::sqrt(5.0));
     double sum = 0;
     for (int i = 0; i < directions; ++i) {
         const double z = (i + 0.5) / directions, r = std::sqrt(1 - z * z), phi = golden * i;
@@ -111,7 +113,7 @@ double projected_span(const std::vector<glm::vec3>& p, glm::dvec3 dir) {
 }
 
 double mean_projected_span(const std::vector<glm::vec3>& p, int directions) {
-    const double golden = 3.14159265358979323846 * (3 - std::sqrt(5.0));
+    const double golden = common::kPi * (3 - std::sqrt(5.0));
     double sum = 0;
     for (int i = 0; i < directions; ++i) {
         const double z = (i + 0.5) / directions, r = std::sqrt(1 - z * z), phi = golden * i;

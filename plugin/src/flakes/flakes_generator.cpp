@@ -22,6 +22,7 @@
 #include "flakes/flakes_generator.h"
 
 #include "flakes/flake_prototypes.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 
@@ -34,7 +35,7 @@ OutInstances arranged_row(int count, double diameter) {
     in.name = "flakes";
     in.motion_steps = 1;
     for (int i = 0; i < count; ++i) {
-        const double tilt = (i % 2 ? 8.0 : -8.0) * 3.14159265358979 / 180.0, c = std::cos(tilt), s = std::sin(tilt);
+        const double tilt = (i % 2 ? 8.0 : -8.0) * common::kPi / 180.0, c = std::cos(tilt), s = std::sin(tilt);
         // Columns: images of the prototype x, y, z axes, then the translation.
         const double m[12] = {1, 0, 0,  0, -s, -c,  0, c, -s,
                               (i - 0.5 * (count - 1)) * 1.2 * diameter, ((i % 3) - 1) * 0.6 * diameter, 0};

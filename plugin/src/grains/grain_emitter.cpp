@@ -2,6 +2,7 @@
 #include "grains/grain_emitter.h"
 
 #include "abi/generator.h"
+#include "snowfx/common/constants.h"
 #include "snowfx/common/hash.h"
 
 #include <algorithm>
@@ -47,7 +48,7 @@ void validate(const EmitterSettings& e, const char* prefix) {
 GrainEmitter::GrainEmitter(const EmitterSettings& settings) : s_(settings) {
     validate(s_);
     const double r = s_.grain_radius;
-    per_second_ = double(s_.rate) / (4.0 / 3.0 * M_PI * r * r * r);
+    per_second_ = double(s_.rate) / (4.0 / 3.0 * common::kPi * r * r * r);
 }
 
 size_t GrainEmitter::due(double t_end) const {
@@ -83,7 +84,7 @@ size_t GrainEmitter::emit(GrainSolver& solver, double t_end) {
             const uint64_t key = mix64(s_.seed ^ mix64(uint64_t(emitted_) * kAttempts + uint64_t(a)));
             // Uniform over the disc (radius ∝ √u), or a point jittered by r / 10.
             const float rho = (s_.radius > 0 ? s_.radius : 0.1f * r) * std::sqrt(unit(key));
-            const float phi = 2.0f * float(M_PI) * unit(key + 1);
+            const float phi = 2.0f * float(common::kPi) * unit(key + 1);
             const glm::vec3 p = s_.position + glm::vec3(rho * std::cos(phi), 0.0f, rho * std::sin(phi));
             placed = std::none_of(near.begin(), near.end(), [&](const glm::vec4& q) {
                 const float gap = q.w + r + kClearance * r;

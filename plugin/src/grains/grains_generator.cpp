@@ -92,6 +92,7 @@
 #include "grains/mold_region.h"
 #include "grains/repose.h"
 #include "mold/mold.h"
+#include "snowfx/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -387,7 +388,7 @@ Start start_from_pour(const Context& ctx, const Params& p, const RunSettings& rs
     // preset's angle (30° for custom settings: wider), under the disc.
     const double bulk = double(e.rate) * e.duration / kPilePacking;
     const double tan_a = std::tan(glm::radians(rs.repose_deg > 0 ? double(rs.repose_deg) : 30.0));
-    const float reach = e.radius + float(2 * std::cbrt(3 * bulk / (M_PI * tan_a))) + 4 * rs.radius;
+    const float reach = e.radius + float(2 * std::cbrt(3 * bulk / (common::kPi * tan_a))) + 4 * rs.radius;
     st.lo = e.position - glm::vec3(reach, 0, reach);
     st.hi = e.position + glm::vec3(reach, 0, reach);
     std::vector<glm::vec3> host_pos;
@@ -481,7 +482,7 @@ void push_stats(const RunSettings& rs, const Context& ctx, const Start& st, cons
                 const SettleResult& res, Output& out) {
     const size_t count = solver.size();
     double volume = 0;
-    for (float r : solver.radii()) volume += 4.0 / 3.0 * M_PI * double(r) * r * r;
+    for (float r : solver.radii()) volume += 4.0 / 3.0 * common::kPi * double(r) * r * r;
     out.stats.push_back({"grain_count", double(count), ""});
     if (st.pour) {
         out.stats.push_back({"grains_poured", double(st.pour->emitted()), ""});

@@ -3,6 +3,7 @@
 
 #include "abi/generator.h"
 #include "grains/pbd_solver_detail.h"
+#include "snowfx/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -56,7 +57,7 @@ void validate(const SolverSettings& s) {
     require(finite(s.stacking) && s.stacking >= 0, "stacking", "a finite number >= 0", s.stacking);
     require(finite(s.relaxation) && s.relaxation > 0 && s.relaxation < 2, "relaxation", "a number in (0, 2)",
             s.relaxation);
-    require(finite(s.max_slope) && s.max_slope >= 0 && s.max_slope < float(M_PI) / 2, "max_slope",
+    require(finite(s.max_slope) && s.max_slope >= 0 && s.max_slope < float(common::kPi) / 2, "max_slope",
             "radians in [0, pi/2)", s.max_slope);
     require(finite(s.slide_friction) && s.slide_friction >= 0, "slide_friction", "a finite number >= 0",
             s.slide_friction);

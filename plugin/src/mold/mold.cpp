@@ -28,6 +28,7 @@
 #include "core/rng.h"
 #include "core/stage_clock.h"
 #include "mold/vdb_grid.h"
+#include "snowfx/common/constants.h"
 #include "snowfx/common/perlin.h"
 
 #include <openvdb/tools/Composite.h>
@@ -246,7 +247,7 @@ Spheres scatter_spheres(const cover::Coverage& cov, const MoldSettings& s, const
                         const Context* ctx, double& sphere_area) {
     const double mean = mean_depth(cov, plan.min_thickness, plan.depth_limit);
     const double r_mean = s.point_radius * mean;
-    const double density = s.point_density > 0 ? s.point_density : (r_mean > 0 ? 4.0 / (M_PI * r_mean * r_mean) : 0.0);
+    const double density = s.point_density > 0 ? s.point_density : (r_mean > 0 ? 4.0 / (common::kPi * r_mean * r_mean) : 0.0);
     const size_t count = s.points > 0 ? size_t(s.points) : size_t(std::llround(density * covered_area));
     Spheres sph;
     sphere_area = 0;
@@ -265,7 +266,7 @@ Spheres scatter_spheres(const cover::Coverage& cov, const MoldSettings& s, const
         glm::dvec3 c = glm::dvec3(p.position) + glm::dvec3(p.normal) * (top - r);
         sph.centre.emplace_back(c.x, c.y, c.z);
         sph.radius.push_back(r);
-        sphere_area += 4 * M_PI * r * r;
+        sphere_area += 4 * common::kPi * r * r;
     }
     return sph;
 }

@@ -1,6 +1,7 @@
 #include "media/random_walk.h"
 
 #include "media/henyey_greenstein.h"
+#include "snowfx/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +35,7 @@ bool roulette(glm::dvec3& albedo_product, const glm::dvec3& log_ratio, const Wal
 
 // Cosine-distributed direction about the unit normal n.
 glm::dvec3 sample_cosine_about(const glm::dvec3& n, double u1, double u2) {
-    const double r = std::sqrt(u1), phi = 2.0 * 3.14159265358979323846 * u2;
+    const double r = std::sqrt(u1), phi = 2.0 * common::kPi * u2;
     const glm::dvec3 a = std::abs(n.x) > 0.5 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
     const glm::dvec3 x = glm::normalize(glm::cross(a, n)), y = glm::cross(n, x);
     return glm::normalize(r * std::cos(phi) * x + r * std::sin(phi) * y + std::sqrt(std::max(0.0, 1.0 - u1)) * n);

@@ -1,5 +1,7 @@
 #include "render/camera/camera.h"
 
+#include "snowfx/common/constants.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -29,8 +31,8 @@ Camera::Camera(const CameraDesc& d, int width, int height) {
         half_x = half_y * aspect;
         break;
     case Projection::Environment:
-        half_x = float(M_PI);
-        half_y = -float(M_PI) * 0.5f;  // sy = π y / height: row 0 looks at `up`
+        half_x = float(common::kPi);
+        half_y = -float(common::kPi) * 0.5f;  // sy = π y / height: row 0 looks at `up`
         break;
     }
     sx_scale_ = 2 * half_x / w;

@@ -1,6 +1,7 @@
 #include "render/geometry/embree_scene.h"
 
 #include "render/geometry/disc_points.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 #include <limits>
@@ -400,7 +401,7 @@ void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* 
         h->p = c + s.w * n;  // re-projected onto the sphere (pbrt)
         h->p_error = gamma(5) * (glm::abs(h->p) + glm::vec3(std::abs(s.w)));
         h->ng = h->ns = n;
-        h->uv = {std::atan2(n.x, n.z) / (2 * 3.14159265f) + 0.5f, std::acos(std::clamp(n.y, -1.0f, 1.0f)) / 3.14159265f};
+        h->uv = {std::atan2(n.x, n.z) / (2 * common::kPiF) + 0.5f, std::acos(std::clamp(n.y, -1.0f, 1.0f)) / common::kPiF};
         h->prim_id = rh.prim_id;
         h->mesh = nullptr;
         h->bary = glm::vec2(0.0f);
