@@ -5,6 +5,7 @@
 
 #include "render/api.h"
 #include "scene/param_reader.h"
+#include "snowfx/common/constants.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -53,7 +54,7 @@ inline std::shared_ptr<TriangleMesh> hex_plate() {
     for (float y : {-0.15f, 0.15f}) {
         m->positions.push_back({0, y, 0});
         for (int k = 0; k < 6; ++k) {
-            const float a = float(k) * 3.14159265f / 3;
+            const float a = float(k) * snowfx::common::kPiF / 3;
             m->positions.push_back({std::cos(a), y, std::sin(a)});
         }
     }

@@ -2,6 +2,7 @@
 // the reference moments and backward fractions (docs/render-tests.md).
 #include "media/henyey_greenstein.h"
 #include "media/rng.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <algorithm>
@@ -59,7 +60,7 @@ TEST(HenyeyGreenstein, DensityIntegratesToOneAndMatchesCdf) {
         EXPECT_NEAR(hg_cdf_mu(-1.0, g), 0.0, 1e-12);
         EXPECT_NEAR(hg_cdf_mu(1.0, g), 1.0, 1e-12);
     }
-    EXPECT_NEAR(hg_pdf(0.3, 0.0), 1.0 / (4.0 * 3.14159265358979323846), 1e-12);  // isotropic: 1/(4 pi) sr^-1
+    EXPECT_NEAR(hg_pdf(0.3, 0.0), 1.0 / (4.0 * snowfx::common::kPi), 1e-12);  // isotropic: 1/(4 pi) sr^-1
 }
 
 TEST(HenyeyGreenstein, InverseCdfInvertsCdf) {
@@ -117,9 +118,9 @@ TEST(HenyeyGreenstein, ChiSquareOverMuAndPhi) {
             glm::dvec3 t, b;
             orthonormal_basis(w_in, t, b);
             double mu = glm::dot(w, w_in);
-            double phi = std::atan2(glm::dot(w, b), glm::dot(w, t)) + 3.14159265358979323846;
+            double phi = std::atan2(glm::dot(w, b), glm::dot(w, t)) + snowfx::common::kPi;
             int i = int(std::upper_bound(edges.begin(), edges.end(), mu) - edges.begin()) - 1;
-            int j = std::min(int(phi / (2 * 3.14159265358979323846) * nphi), nphi - 1);
+            int j = std::min(int(phi / (2 * snowfx::common::kPi) * nphi), nphi - 1);
             counts[std::clamp(i, 0, nmu - 1) * nphi + j] += 1.0;
         }
         double expected = double(n) / (nmu * nphi), chi2 = 0.0;

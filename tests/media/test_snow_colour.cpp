@@ -7,6 +7,7 @@
 #include "media/analytic_boundary.h"
 #include "media/random_walk.h"
 #include "media/snow_optics.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <cmath>
@@ -27,7 +28,7 @@ Colour slab_colour(double thickness, int n, uint64_t seed) {
     double rt = 0, rb = 0, dt = 0, db = 0, qt = 0, qb = 0;
     for (int i = 0; i < n; ++i) {
         Rng rng(mix_seed(seed, uint64_t(i)));
-        const double r = std::sqrt(rng.uniform()), phi = 2 * 3.14159265358979323846 * rng.uniform();
+        const double r = std::sqrt(rng.uniform()), phi = 2 * snowfx::common::kPi * rng.uniform();
         const glm::dvec3 dir(r * std::cos(phi), -std::sqrt(1 - r * r), r * std::sin(phi));  // diffuse sky light
         const WalkResult w = random_walk(m, settings, glm::dvec3(0.0), dir, slab, rng);
         if (!w.exited) continue;

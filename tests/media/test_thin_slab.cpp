@@ -4,6 +4,7 @@
 // between the two faces.
 #include "walk_estimators.h"
 #include "media/analytic_boundary.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <cmath>
@@ -23,7 +24,7 @@ Split measure(const MediumCoefficients& m, double thickness, Incidence inc, int 
         Rng rng(mix_seed(seed, uint64_t(i)));
         glm::dvec3 dir(0, -1, 0);
         if (inc == Incidence::Diffuse) {
-            double r = std::sqrt(rng.uniform()), phi = 2.0 * 3.14159265358979323846 * rng.uniform();
+            double r = std::sqrt(rng.uniform()), phi = 2.0 * snowfx::common::kPi * rng.uniform();
             dir = glm::dvec3(r * std::cos(phi), -std::sqrt(1.0 - r * r), r * std::sin(phi));
         }
         WalkResult w = random_walk(m, settings, glm::dvec3(0.0), dir, slab, rng);

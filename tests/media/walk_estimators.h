@@ -5,6 +5,7 @@
 
 #include "media/henyey_greenstein.h"
 #include "media/random_walk.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 
@@ -31,7 +32,7 @@ inline Estimate estimate_albedo(const MediumCoefficients& medium, const WalkSett
         Rng rng(mix_seed(seed, uint64_t(i)));
         glm::dvec3 dir(0, -1, 0);
         if (incidence == Incidence::Diffuse) {  // cosine-weighted into the medium
-            double r = std::sqrt(rng.uniform()), phi = 2.0 * 3.14159265358979323846 * rng.uniform();
+            double r = std::sqrt(rng.uniform()), phi = 2.0 * snowfx::common::kPi * rng.uniform();
             dir = glm::dvec3(r * std::cos(phi), -std::sqrt(std::max(0.0, 1.0 - r * r)), r * std::sin(phi));
         }
         WalkResult w = random_walk(medium, settings, entry, dir, boundary, rng);

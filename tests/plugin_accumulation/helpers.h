@@ -3,6 +3,7 @@
 
 #include "accumulation/heightfield.h"
 #include "accumulation/repose.h"
+#include "snowfx/common/constants.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +40,7 @@ inline void pour_pile(Heightfield& f, const ReposeSettings& r, double total_m3, 
     }
 }
 
-inline double deg(double rad) { return rad * 180.0 / M_PI; }
+inline double deg(double rad) { return rad * 180.0 / snowfx::common::kPi; }
 inline double max_slope_deg(const Heightfield& f) { return deg(std::atan(max_snow_slope(f))); }
 
 // Least-squares slope of y against x.

@@ -2,6 +2,7 @@
 // every placement, any starting shape, raised tops and thin walls, borders,
 // levelling, mass.
 #include "helpers.h"
+#include "snowfx/common/constants.h"
 
 #include "accumulation/random.h"
 
@@ -20,7 +21,7 @@ int64_t quanta(const Heightfield& f, double m3) { return int64_t(m3 / (Heightfie
 
 // The solver's bound, tan(angle), plus the rounding of heights to quanta
 // (a few nm per cell) that measuring in metres sees.
-double bound(double angle_deg, const Heightfield& f) { return std::tan(angle_deg * M_PI / 180.0) + 4e-9 / f.dx(); }
+double bound(double angle_deg, const Heightfield& f) { return std::tan(angle_deg * snowfx::common::kPi / 180.0) + 4e-9 / f.dx(); }
 
 // Potential energy of the snow (per unit density and g): sum of depth times
 // the height of its centre. Snow that moves downhill lowers it.
@@ -108,7 +109,7 @@ TEST(Repose, SnowOnARaisedTopSpillsOverTheRimAtTheAngle) {
         EXPECT_NEAR(rim_flank_deg(f, -0.6, 0.6, -0.6, 0.6, 1.0), angle, 2.0);
         // The middle of the top keeps the full depth; the rim holds a rim's worth.
         EXPECT_NEAR(f.depth(f.index(60, 60)), 0.3, 1e-6);
-        EXPECT_LE(f.depth(f.index(60, 36)), std::tan(angle * M_PI / 180.0) * f.dx() * 1.001);
+        EXPECT_LE(f.depth(f.index(60, 36)), std::tan(angle * snowfx::common::kPi / 180.0) * f.dx() * 1.001);
     }
 }
 
@@ -163,7 +164,7 @@ TEST(Repose, AnOpenBorderCountsTheSnowThatLeaves) {
         EXPECT_EQ(f.total_snow() + left, poured);
         if (open) {
             EXPECT_GT(left, poured / 10);
-            EXPECT_LE(f.depth(f.index(0, 20)), std::tan(40 * M_PI / 180.0) * f.dx() * 1.001);
+            EXPECT_LE(f.depth(f.index(0, 20)), std::tan(40 * snowfx::common::kPi / 180.0) * f.dx() * 1.001);
         } else {
             EXPECT_EQ(left, 0);
         }

@@ -4,6 +4,7 @@
 #include "accumulation/terrain.h"
 #include "abi/generator.h"
 #include "helpers.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -233,7 +234,7 @@ TEST(Simulation, NoSlopeIsSteeperThanTheAngleAtAnyStepForAnyRate) {
             s.wind.enabled = scene == 0;
             s.spawn_height = 1.5;  // above the deepest snow
             Simulation sim(s, scene == 0 ? make_perlin_terrain(small_terrain(), 7) : table_ground(0.05), 7);
-            const double limit = std::tan((s.repose.angle_deg + 1.0) * M_PI / 180.0);
+            const double limit = std::tan((s.repose.angle_deg + 1.0) * snowfx::common::kPi / 180.0);
             double worst = 0;
             for (int k = 0; k < 48; ++k) {
                 sim.step();
@@ -259,7 +260,7 @@ TEST(Simulation, SnowOntoARaisedTableSpillsOverItsRimAtTheReposeAngle) {
         Simulation sim(s, table_ground(0.02), 4);
         const double depth = 0.25;  // flat depth to reach (about; the sky starts full)
         const uint64_t steps = uint64_t(depth / c.rate / sim.dt());
-        const double limit = std::tan((c.angle + 1.0) * M_PI / 180.0);
+        const double limit = std::tan((c.angle + 1.0) * snowfx::common::kPi / 180.0);
         double worst = 0;
         for (uint64_t k = 0; k < steps; ++k) {
             sim.step();
@@ -290,7 +291,7 @@ TEST(Simulation, PouredPilesStandAtTheReposeAngleAtAnyRate) {
         Simulation sim(s, field_of(151, 0.02, -1.5, -1.5, [](double, double) { return 0.0; }), 9);
         const double volume = 0.12;
         const uint64_t steps = uint64_t(volume / c.rate / sim.dt()) + 48;
-        const double limit = std::tan((c.angle + 1.0) * M_PI / 180.0);
+        const double limit = std::tan((c.angle + 1.0) * snowfx::common::kPi / 180.0);
         double worst = 0;
         for (uint64_t k = 0; k < steps; ++k) {
             sim.step();

@@ -5,6 +5,7 @@
 #include "abi/generator.h"
 #include "core/mesh.h"
 #include "cover/coverage.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 
@@ -36,7 +37,7 @@ inline InputMesh plane(float size, int n, float y = 0, const char* name = "groun
 // A plane tilted by `deg` about the z axis (rising toward +x), centred at the origin.
 inline InputMesh tilted_plane(float size, int n, double deg) {
     InputMesh m = plane(size, n, 0, "slope", 1);
-    const double a = deg * M_PI / 180.0;
+    const double a = deg * snowfx::common::kPi / 180.0;
     for (auto& p : m.positions) p = {float(p.x * std::cos(a)), float(p.x * std::sin(a)), p.z};
     return finish(std::move(m), "slope", 1);
 }

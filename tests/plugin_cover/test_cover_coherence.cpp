@@ -23,6 +23,7 @@
 // bit of snow; several on one face read as a texture), i.e. 1 / (25 depth^2)
 // per m^2 = 25 m^-2 at 4 cm.
 #include "cover_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -103,8 +104,8 @@ private:
 
 Speckle measure_speckle(const plugin::cover::CoveredSurface& c, const CoverSettings& s) {
     const double min_thickness = 1e-2 * s.depth;  // cover_generator.cpp's mesh threshold
-    const double cos_repose = std::cos(s.repose_deg * M_PI / 180.0);
-    const double cos_top = std::cos((s.repose_deg - 5) * M_PI / 180.0);
+    const double cos_repose = std::cos(s.repose_deg * snowfx::common::kPi / 180.0);
+    const double cos_top = std::cos((s.repose_deg - 5) * snowfx::common::kPi / 180.0);
     const DepthScaleNormals host(c, s.depth);
     const size_t nf = c.indices.size() / 3;
     auto centroid = [&](size_t f) {
@@ -175,7 +176,7 @@ Speckle measure_speckle(const plugin::cover::CoveredSurface& c, const CoverSetti
         } else {
             ++out.patches;
             out.outline_m += outline[root];
-            out.disk_outline_m += 2 * std::sqrt(M_PI * am.first);
+            out.disk_outline_m += 2 * std::sqrt(snowfx::common::kPi * am.first);
         }
     }
     return out;
@@ -191,7 +192,7 @@ double relief(glm::dvec3 p) {
     for (double lambda : {0.008, 0.016, 0.032})
         for (int d = 0; d < 3; ++d, ++k) {
             const glm::dvec3 dir = glm::normalize(glm::dvec3(std::sin(1.7 * k + 0.3), std::cos(2.3 * k), std::sin(0.9 * k + 1.1)));
-            h += 0.1 * lambda / 3.0 * std::sin(2 * M_PI * glm::dot(dir, p) / lambda + 1.3 * k);
+            h += 0.1 * lambda / 3.0 * std::sin(2 * snowfx::common::kPi * glm::dot(dir, p) / lambda + 1.3 * k);
         }
     return h;
 }
@@ -240,7 +241,7 @@ InputMesh rough_sphere(double r, int n, glm::dvec3 centre) {
 // axis at azimuth `az_deg`, displaced along its normal by relief(), centred at `centre`.
 InputMesh rough_slope(double size, int n, double deg, double az_deg, glm::dvec3 centre) {
     InputMesh m = plane(float(size), n, 0, "slope", 1);
-    const double a = deg * M_PI / 180.0, az = az_deg * M_PI / 180.0;
+    const double a = deg * snowfx::common::kPi / 180.0, az = az_deg * snowfx::common::kPi / 180.0;
     const glm::dvec3 t(std::cos(az), 0, std::sin(az)), b(-std::sin(az), 0, std::cos(az));
     const glm::dvec3 e1 = std::cos(a) * t + std::sin(a) * glm::dvec3(0, 1, 0);
     const glm::dvec3 nrm = glm::cross(b, e1) * (glm::cross(b, e1).y > 0 ? 1.0 : -1.0);

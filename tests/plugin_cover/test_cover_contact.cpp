@@ -3,6 +3,7 @@
 // of a wall, so the ground's cover meets the host, with no bare slit between.
 #include "cover/cover_mesh.h"
 #include "cover_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +20,7 @@ namespace {
 InputMesh cylinder(double r, double y0, double y1, int n, double cx, double cz) {
     InputMesh m;
     for (int k = 0; k < n; ++k) {
-        const double a = 2 * M_PI * k / n;
+        const double a = 2 * snowfx::common::kPi * k / n;
         m.positions.push_back({float(cx + r * std::cos(a)), float(y0), float(cz + r * std::sin(a))});
         m.positions.push_back({float(cx + r * std::cos(a)), float(y1), float(cz + r * std::sin(a))});
     }
@@ -80,7 +81,7 @@ TEST(CoverContact, GroundSnowMeetsAColumnsFoot) {
             int bare = 0, low = 0;
             const int N = 360;
             for (int k = 0; k < N; ++k) {
-                const double a = 2 * M_PI * (k + 0.5) / N;
+                const double a = 2 * snowfx::common::kPi * (k + 0.5) / N;
                 // The polygon's flat sides are inside the circle by at most R (1 - cos(pi / 64)).
                 const double h = top_height(o.x + (R + d) * std::cos(a), o.z + (R + d) * std::sin(a));
                 bare += h < 0, low += h >= 0 && h < 0.4 * s.depth;

@@ -2,6 +2,7 @@
 // planes, repose stability and its mass bookkeeping (docs/cover.md checks 1-3, 7).
 #include "cover/cover_mesh.h"
 #include "cover_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -48,7 +49,7 @@ TEST(CoverDepth, TiltedPlanesFollowTheCosineLawWithoutStability) {
             std::vector<InputMesh> scene = {tilted_plane(2, 2, deg)};
             auto cov = compute_coverage(scene, settings(0.1, spread, false), nullptr);
             const auto& c = cov.surfaces[0];
-            const double expect = 0.1 * std::cos(deg * M_PI / 180.0);
+            const double expect = 0.1 * std::cos(deg * snowfx::common::kPi / 180.0);
             // Zero cone: exact. A symmetric cone: E[n.d] = cos(theta) E[a.d] (theta + spread < 90);
             // tolerance from the stratified estimate's spread over samples (measured < 0.5 %).
             EXPECT_NEAR(mean_over(c, c.thickness, all), expect, spread == 0 ? 1e-6 : 0.01 * 0.1);
@@ -109,7 +110,7 @@ TEST(CoverDepth, StabilityConservesMassAndDropsRoofSnowOnTheGround) {
     // penumbra: up to 0.13 m wide under the high eave), and rests there as a pile at
     // the repose slope s against the roof's shadow: its toe is within h / s of the
     // eave, h = sqrt(2 s V), V the slid volume per metre of eave (test_repose.cpp).
-    const double slope = std::tan(s.repose_deg * M_PI / 180.0);
+    const double slope = std::tan(s.repose_deg * snowfx::common::kPi / 180.0);
     const double V = (roof_deposit - roof_final) / s.density / 1.2;
     const double reach = std::sqrt(2 * slope * V) / slope + 3 * s.sample_spacing;
     double landed_beyond_eave = 0;

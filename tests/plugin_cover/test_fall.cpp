@@ -16,6 +16,7 @@
 // most a thousandth of the sheltered samples (1e-4 of the deposit) elsewhere.
 #include "cover_scenes.h"
 #include "cover/cover_mesh.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -50,7 +51,7 @@ InputMesh revolve(const std::vector<glm::dvec2>& profile, int segments, glm::dve
     for (size_t k = 0; k < profile.size(); ++k) {
         const int n = profile[k].x > 0 ? segments : 1;
         for (int j = 0; j < n; ++j) {
-            const double a = 2 * M_PI * j / segments;
+            const double a = 2 * snowfx::common::kPi * j / segments;
             ring[k].push_back(uint32_t(m.positions.size()));
             m.positions.push_back({float(centre.x + profile[k].x * std::cos(a)), float(profile[k].y),
                                    float(centre.y + profile[k].x * std::sin(a))});
@@ -71,14 +72,14 @@ InputMesh coil(double R, double a, double P, double turns, double y0) {
     InputMesh m;
     const int along = int(48 * turns), around = 16;
     for (int i = 0; i <= along; ++i) {
-        const double t = turns * 2 * M_PI * i / along;
-        const glm::dvec3 c(R * std::cos(t), y0 + P * t / (2 * M_PI), R * std::sin(t));
-        const glm::dvec3 tangent = glm::normalize(glm::dvec3(-R * std::sin(t), P / (2 * M_PI), R * std::cos(t)));
+        const double t = turns * 2 * snowfx::common::kPi * i / along;
+        const glm::dvec3 c(R * std::cos(t), y0 + P * t / (2 * snowfx::common::kPi), R * std::sin(t));
+        const glm::dvec3 tangent = glm::normalize(glm::dvec3(-R * std::sin(t), P / (2 * snowfx::common::kPi), R * std::cos(t)));
         const glm::dvec3 radial(std::cos(t), 0, std::sin(t));
         const glm::dvec3 up = glm::normalize(glm::cross(tangent, radial));
         const glm::dvec3 side = glm::cross(up, tangent);
         for (int j = 0; j < around; ++j) {
-            const double b = 2 * M_PI * j / around;
+            const double b = 2 * snowfx::common::kPi * j / around;
             m.positions.push_back(glm::vec3(c + a * (std::cos(b) * side + std::sin(b) * up)));
         }
     }
@@ -117,7 +118,7 @@ std::vector<Shape> overhang_shapes(glm::vec3 at) {
         }
         return s;
     };
-    const double cone = std::tan(60 * M_PI / 180.0);
+    const double cone = std::tan(60 * snowfx::common::kPi / 180.0);
     out.push_back({"mushroom", shift({plane(3, 6), revolve({{0, 0}, {0.35, 0}, {0.35, 0.05}, {0.1, 0.05}, {0.1, 0.6},
                                                              {0.6, 0.6}, {0.6, 0.66}, {0, 0.66 + 0.6 * cone}},
                                                             48, {0, 0}, "mushroom", 2)})});
@@ -224,7 +225,7 @@ TEST(CoverFall, SlidSnowArrivesOnTheSurfaceBelow) {
         // On the plate's top, outside the roof's shadow, within the toe's reach
         // of the low eave (x = -0.25, |z| <= 0.5: a segment, the pile wraps its ends).
         const auto& p = cov.surfaces[1];
-        const double slope = std::tan(s.repose_deg * M_PI / 180.0);
+        const double slope = std::tan(s.repose_deg * snowfx::common::kPi / 180.0);
         const double reach = std::sqrt(2 * slope * slid / s.density / 1.0) / slope + 3 * s.sample_spacing;
         double there = 0, under = 0;
         for (size_t v = 0; v < p.positions.size(); ++v) {
@@ -241,7 +242,7 @@ TEST(CoverFall, SlidSnowArrivesOnTheSurfaceBelow) {
     // One target: a 60-degree pyramid and the ground it stands on, one mesh:
     // what slides off the pyramid stays retained, on the ground part.
     InputMesh step = plane(4, 8);
-    const float h = float(0.5 * std::tan(60 * M_PI / 180.0));
+    const float h = float(0.5 * std::tan(60 * snowfx::common::kPi / 180.0));
     const uint32_t o = uint32_t(step.positions.size());
     for (glm::vec3 q : {glm::vec3(-0.5f, 0, -0.5f), glm::vec3(0.5f, 0, -0.5f), glm::vec3(0.5f, 0, 0.5f),
                         glm::vec3(-0.5f, 0, 0.5f), glm::vec3(0, h, 0)})

@@ -1,5 +1,6 @@
 // Occlusion: the overhang ("table") test and self-occlusion (docs/cover.md checks 4, 5).
 #include "cover_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -22,13 +23,13 @@ std::vector<InputMesh> table_scene(float H) {
 // cosine-weighted fraction of the cap whose rays pass beyond the edge. Direct
 // quadrature, independent of the plugin's sampling.
 double expected_exposure(double x, double H, double sigma_deg) {
-    const double cs = std::cos(sigma_deg * M_PI / 180.0);
+    const double cs = std::cos(sigma_deg * snowfx::common::kPi / 180.0);
     const int nt = 200, np = 200;
     double open = 0, seen = 0;
     for (int i = 0; i < nt; ++i) {
         double ct = 1 - (i + 0.5) / nt * (1 - cs), st = std::sqrt(1 - ct * ct);
         for (int j = 0; j < np; ++j) {
-            double phi = 2 * M_PI * (j + 0.5) / np;
+            double phi = 2 * snowfx::common::kPi * (j + 0.5) / np;
             double dx = st * std::cos(phi);  // + = away from the plate
             open += ct;
             // The ray crosses height H at horizontal offset x + H*dx/ct; blocked if that is under the plate.
@@ -77,7 +78,7 @@ TEST(CoverOcclusion, ConePenumbraMatchesHTanSigma) {
     s.sample_spacing = 0.04;
     auto cov = compute_coverage(table_scene(H), s, nullptr);
     const auto& ground = cov.surfaces[0];
-    const double pen = H * std::tan(sigma * M_PI / 180.0);
+    const double pen = H * std::tan(sigma * snowfx::common::kPi / 180.0);
     int checked = 0;
     for (size_t v = 0; v < ground.positions.size(); ++v) {
         glm::vec3 p = ground.positions[v];

@@ -17,6 +17,7 @@
 // vertex makes a slope of about d / spacing, so this bounds any vertex to its
 // neighbours' snow top plus tan(repose + 1 deg) * edge length.
 #include "cover_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -65,7 +66,7 @@ double max_loose_slope_deg(const CoveredSurface& c, double repose, Keep keep) {
 // A closed square pyramid (outward normals), base half-width b on y = 0, faces at `deg`.
 InputMesh pyramid(float b, double deg) {
     InputMesh m;
-    const float h = float(b * std::tan(deg * M_PI / 180.0));
+    const float h = float(b * std::tan(deg * snowfx::common::kPi / 180.0));
     m.positions = {{-b, 0, -b}, {b, 0, -b}, {b, 0, b}, {-b, 0, b}, {0, h, 0}};
     m.indices = {0, 4, 1, 1, 4, 2, 2, 4, 3, 3, 4, 0, 0, 1, 2, 0, 2, 3};
     return finish(std::move(m), "pyramid", 2);
@@ -81,12 +82,12 @@ TEST(CoverRepose, PyramidIsClosedAndOutward) {
 }
 
 TEST(CoverRepose, SlopeSweepOntoAnApronStaysBounded) {
-    const double spacing = 0.05, W = 1.2, s = std::tan(50 * M_PI / 180.0);
+    const double spacing = 0.05, W = 1.2, s = std::tan(50 * snowfx::common::kPi / 180.0);
     for (double deg : {30.0, 47.0, 55.0, 65.0, 80.0}) {
         SCOPED_TRACE("tilt " + std::to_string(deg));
         // A ramp of slope length W whose low edge (x = x0) rests on the ground.
         InputMesh ramp = tilted_plane(float(W), 4, deg);
-        const double a = deg * M_PI / 180.0, x0 = -0.5 * W * std::cos(a);
+        const double a = deg * snowfx::common::kPi / 180.0, x0 = -0.5 * W * std::cos(a);
         for (auto& p : ramp.positions) p.y += float(0.5 * W * std::sin(a));
         ramp = finish(ramp, "ramp", 2);
         std::vector<InputMesh> scene = {plane(4, 4), ramp};
@@ -121,7 +122,7 @@ TEST(CoverRepose, SlopeSweepOntoAnApronStaysBounded) {
 }
 
 TEST(CoverRepose, PyramidShedsIntoABoundedRing) {
-    const double spacing = 0.04, b = 0.5, s = std::tan(50 * M_PI / 180.0);
+    const double spacing = 0.04, b = 0.5, s = std::tan(50 * snowfx::common::kPi / 180.0);
     std::vector<InputMesh> scene = {plane(4, 4), pyramid(float(b), 60)};
     CoverSettings cs = settings(spacing);
     auto cov = compute_coverage(scene, cs, nullptr);
@@ -159,7 +160,7 @@ TEST(CoverRepose, PyramidShedsIntoABoundedRing) {
 TEST(CoverRepose, PointDepositSettlesIntoAReposeCone) {
     for (double repose : {50.0, 39.0}) {
         SCOPED_TRACE("repose " + std::to_string(repose));
-        const double spacing = 0.02, s = std::tan(repose * M_PI / 180.0), R = 0.5;
+        const double spacing = 0.02, s = std::tan(repose * snowfx::common::kPi / 180.0), R = 0.5;
         std::vector<InputMesh> scene = {plane(2, 2)};
         CoverSettings cs = settings(spacing);
         cs.repose_deg = repose;
@@ -172,7 +173,7 @@ TEST(CoverRepose, PointDepositSettlesIntoAReposeCone) {
         for (size_t v = 0; v < c.positions.size(); ++v)
             if (glm::length(c.positions[v]) < glm::length(c.positions[centre])) centre = v;
         // The mass of a repose cone of base radius R: rho * pi R^3 s / 3.
-        const double M = cs.density * M_PI * R * R * R * s / 3.0;
+        const double M = cs.density * snowfx::common::kPi * R * R * R * s / 3.0;
         c.exposure.assign(c.positions.size(), 1.0f);  // open sky (the settling needs it; no occlusion pass here)
         std::vector<std::vector<double>> loose(1, std::vector<double>(c.positions.size(), 0.0));
         loose[0][centre] = M;
@@ -192,7 +193,7 @@ TEST(CoverRepose, PointDepositSettlesIntoAReposeCone) {
             for (size_t v = 0; v < c.positions.size(); ++v) {
                 const glm::vec3 d = c.positions[v] - o;
                 const double r = std::hypot(d.x, d.z);
-                int sec = int(std::floor((std::atan2(d.z, d.x) + M_PI) / (M_PI / 4))) % 8;
+                int sec = int(std::floor((std::atan2(d.z, d.x) + snowfx::common::kPi) / (snowfx::common::kPi / 4))) % 8;
                 if (sec != sector || r < 0.25 * rmax || r > 0.75 * rmax) continue;
                 const double h = c.thickness[v];
                 n += 1, sr += r, sh += h, srr += r * r, srh += r * h;

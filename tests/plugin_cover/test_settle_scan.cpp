@@ -23,6 +23,7 @@
 //     a_v, a_w leaves an excess of at most m0 (1 / a_v + 1 / a_w) in depth.
 //   * Mass: retained + lost = deposited to 1e-9 relative.
 #include "cover_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -42,11 +43,11 @@ constexpr double kH0 = 0.04, kNoise = 0.004, kRun = 0.25, kFaceDeg = 60, kGround
 // noise in [-noise, noise] (a fixed hash).
 InputMesh noisy_step(int n) {
     InputMesh m;
-    const double s = std::tan(kFaceDeg * M_PI / 180.0);
+    const double s = std::tan(kFaceDeg * snowfx::common::kPi / 180.0);
     for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i) {
             const double x = -0.5 + double(i) / n, z = -0.5 + double(j) / n;
-            double y = s * std::clamp(x, 0.0, kRun) + std::tan(kGroundDeg * M_PI / 180.0) * std::min(x, 0.0);
+            double y = s * std::clamp(x, 0.0, kRun) + std::tan(kGroundDeg * snowfx::common::kPi / 180.0) * std::min(x, 0.0);
             uint32_t h = uint32_t(i * 73856093u) ^ uint32_t(j * 19349663u);
             h ^= h >> 13, h *= 0x5bd1e995u, h ^= h >> 15;
             y += kNoise * (2.0 * (h & 0xffffff) / double(0xffffff) - 1.0);
@@ -71,10 +72,10 @@ TEST(CoverSettleScan, NoSpikeOnAFineNoisySurface) {
     const auto& c = cov.surfaces[0];
     EXPECT_NEAR(cov.mass_on_targets_kg() + cov.mass_left_kg, cov.mass_deposited_kg, 1e-9 * cov.mass_deposited_kg);
 
-    const double s = std::tan(cs.repose_deg * M_PI / 180.0);
+    const double s = std::tan(cs.repose_deg * snowfx::common::kPi / 180.0);
     const double V = kH0 * kRun * (1 - cs.dusting);
     const double bound = kH0 + std::sqrt(2 * s * V) + s * spacing + 2 * kNoise;
-    const double cos_hold = std::cos((cs.repose_deg - 5) * M_PI / 180.0);
+    const double cos_hold = std::cos((cs.repose_deg - 5) * snowfx::common::kPi / 180.0);
     double deepest = 0, slid_on_ground = 0;
     size_t holding = 0, shedding = 0;
     for (size_t v = 0; v < c.positions.size(); ++v) {

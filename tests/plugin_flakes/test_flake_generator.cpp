@@ -2,6 +2,7 @@
 // images, stats, parameter errors.
 #include "abi/generator.h"
 #include "flakes/flakes_generator.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -93,7 +94,7 @@ TEST(FlakesGenerator, ArrangeEmitsOneInstancePerPrototype) {
     ASSERT_EQ(in.motion_steps, 1u);
     ASSERT_EQ(in.transforms.size(), 3u * 12u);
     // Flakes lie flat (prototype z → world ±Y within the 8° tilt), 1.2 diameters apart.
-    for (int i = 0; i < 3; ++i) EXPECT_GT(in.transforms[i * 12 + 7], std::cos(9.0 * 3.14159265 / 180.0));
+    for (int i = 0; i < 3; ++i) EXPECT_GT(in.transforms[i * 12 + 7], std::cos(9.0 * snowfx::common::kPi / 180.0));
     EXPECT_NEAR(in.transforms[12 + 9] - in.transforms[9], 1.2 * 0.003, 1e-7);
 }
 

@@ -3,6 +3,7 @@
 
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
+#include "snowfx/common/constants.h"
 #include "snowfx/common/hash.h"
 
 #include <glm/glm.hpp>
@@ -56,7 +57,7 @@ inline void pour_pile(snowfx::plugin::grains::GrainSolver& solver, int count, fl
         // A small hopper: seven spots (a centre and a ring of six) just
         // above the pile's top; a spot emits when it is free.
         for (int spot = 0; spot < 7 && poured < count; ++spot) {
-            float a = float(spot) * float(M_PI) / 3, ring = spot == 0 ? 0.0f : 2.3f * r;
+            float a = float(spot) * float(snowfx::common::kPi) / 3, ring = spot == 0 ? 0.0f : 2.3f * r;
             uint64_t key = seed * 1000003ull + uint64_t(step) * 7 + uint64_t(spot);
             glm::vec3 spout(ring * std::cos(a) + 0.3f * r * (unit(key * 3) - 0.5f), top + 4 * r,
                             ring * std::sin(a) + 0.3f * r * (unit(key * 3 + 1) - 0.5f));
@@ -99,8 +100,8 @@ inline PileAngle pile_angle(const std::vector<glm::vec3>& pos, float r, int sect
     for (int s = 0; s < sectors; ++s) {
         std::vector<double> top(size_t(bins), 0.0);
         for (auto& p : pos) {
-            double a = std::atan2(double(p.z), double(p.x)) + M_PI;
-            int sec = std::min(sectors - 1, int(a / (2 * M_PI) * sectors));
+            double a = std::atan2(double(p.z), double(p.x)) + snowfx::common::kPi;
+            int sec = std::min(sectors - 1, int(a / (2 * snowfx::common::kPi) * sectors));
             if (sec != s) continue;
             int b = std::min(bins - 1, int(std::hypot(p.x, p.z) / bin));
             top[size_t(b)] = std::max(top[size_t(b)], double(p.y + r));
@@ -118,7 +119,7 @@ inline PileAngle pile_angle(const std::vector<glm::vec3>& pos, float r, int sect
             continue;
         }
         double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-        angles.push_back(std::atan(std::max(0.0, -slope)) * 180 / M_PI);
+        angles.push_back(std::atan(std::max(0.0, -slope)) * 180 / snowfx::common::kPi);
     }
     double m = 0;
     for (double a : angles) m += a;

@@ -8,6 +8,7 @@
 #include "grain_scenes.h"
 #include "grains/grain_emitter.h"
 #include "grains/grain_seeding.h"
+#include "snowfx/common/constants.h"
 
 #include <glm/glm.hpp>
 #include <algorithm>
@@ -106,12 +107,12 @@ inline std::unique_ptr<snowfx::plugin::grains::HostSdf> shape_region(const PileS
         const float a = glm::radians(shape.value);
         // V = π R² (R tan θ) / 3 for the cone shrunk by r (seeding keeps
         // centres a radius inside): about one radius added back.
-        const float R = std::cbrt(3 * volume / (float(M_PI) * std::tan(a))) + r;
+        const float R = std::cbrt(3 * volume / (float(snowfx::common::kPi) * std::tan(a))) + r;
         extent = std::max(R, R * std::tan(a));
         return std::make_unique<ConeSdf>(R, a);
     }
     // Column: V = π R² (a R).
-    const float R = std::cbrt(volume / (float(M_PI) * shape.value)) + r;
+    const float R = std::cbrt(volume / (float(snowfx::common::kPi) * shape.value)) + r;
     extent = std::max(R, shape.value * R) + r;
     return std::make_unique<CylinderSdf>(R, shape.value * R + r);
 }
@@ -135,16 +136,16 @@ inline void seed_shape(snowfx::plugin::grains::GrainSolver& solver, const PileSh
 // lifted off a column. Packing of the settled fill: about 0.6.
 inline std::vector<glm::vec3> packed_shape(const PileShape& shape, int count, float r, uint64_t seed) {
     using namespace snowfx::plugin::grains;
-    const double grain = 4.0 / 3.0 * M_PI * double(r) * r * r, bulk = double(count) * grain / 0.6;
+    const double grain = 4.0 / 3.0 * snowfx::common::kPi * double(r) * r * r, bulk = double(count) * grain / 0.6;
     float R, H;  // base radius, height of the shape
     std::unique_ptr<HostSdf> region;
     if (shape.kind == PileShape::Cone) {
         const float a = glm::radians(shape.value);
-        R = float(std::cbrt(3 * bulk / (M_PI * std::tan(a))));
+        R = float(std::cbrt(3 * bulk / (snowfx::common::kPi * std::tan(a))));
         H = R * std::tan(a);
         region = std::make_unique<ConeSdf>(R, a);
     } else {
-        R = float(std::cbrt(bulk / (M_PI * shape.value)));
+        R = float(std::cbrt(bulk / (snowfx::common::kPi * shape.value)));
         H = shape.value * R;
         region = std::make_unique<CylinderSdf>(R, H);
     }
@@ -252,8 +253,8 @@ inline PileRun run_pile(snowfx::plugin::grains::GrainSolver& solver, const PileS
     } else if (shape.kind == PileShape::Emit) {
         // A disc of 3 r above where a 45° cone of the poured grains would
         // peak, pouring 300 grains a second.
-        const double grain = 4.0 / 3.0 * M_PI * double(r) * r * r;
-        const float peak = float(std::cbrt(3 * count * grain / 0.6 / M_PI));
+        const double grain = 4.0 / 3.0 * snowfx::common::kPi * double(r) * r * r;
+        const float peak = float(std::cbrt(3 * count * grain / 0.6 / snowfx::common::kPi));
         snowfx::plugin::grains::EmitterSettings e;
         e.position = glm::vec3(0, 1.6f * peak + 4 * r, 0);
         e.radius = 3 * r;

@@ -2,6 +2,7 @@
 // inside the disc, never overlapping; a mouth too narrow for the rate makes
 // grains late instead; the stream is fixed by the seed.
 #include "grains/grain_emitter.h"
+#include "snowfx/common/constants.h"
 
 #include "abi/generator.h"
 
@@ -17,7 +18,7 @@ using namespace snowfx::plugin::grains;
 namespace {
 
 constexpr float kR = 0.005f;
-const double kGrain = 4.0 / 3.0 * M_PI * double(kR) * kR * kR;
+const double kGrain = 4.0 / 3.0 * snowfx::common::kPi * double(kR) * kR * kR;
 
 EmitterSettings source(double grains_per_s, float radius, const glm::vec3& at) {
     EmitterSettings e;

@@ -5,6 +5,7 @@
 // guard: a fast grain still lands on a thin host and on another grain
 // instead of passing through them.
 #include "grain_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include "grains/grain_seeding.h"
 #include "grains/host_collision.h"
@@ -105,7 +106,7 @@ TEST(FreeFlight, FastGrainLandsOnASleepingGrain) {
     GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
     solver.add_grain({0, r, 0}, r);
     for (int k = 0; k < 8; ++k) {
-        const float a = float(k) * float(M_PI) / 4;
+        const float a = float(k) * float(snowfx::common::kPi) / 4;
         solver.add_grain({0.05f * std::cos(a), r, 0.05f * std::sin(a)}, r);
     }
     solver.substep(kDt);

@@ -1,6 +1,7 @@
 // source = "mold": the grains generator builds the cover and the mold on a
 // covered object and fills the mold's level set with grains.
 #include "grain_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include "generator_run.h"
 #include "grains/grain_seeding.h"
@@ -62,9 +63,9 @@ TEST(GrainsFromMold, CountFollowsRadiusAndMoldVolume) {
     const double s = snowfx::plugin::grains::kSeedSpacing * r;
     const double expected = (V - S * r) / (s * s * s);
     const double tolerance = 3 * std::sqrt(S / (s * s));
-    const double fraction = N * 4.0 / 3.0 * M_PI * r * r * r / (V - S * r);
+    const double fraction = N * 4.0 / 3.0 * snowfx::common::kPi * r * r * r / (V - S * r);
     std::printf("mold V %.5f m3, S %.4f m2: %.0f grains, expected %.0f +- %.0f; packing fraction %.3f (cells %.3f)\n",
-                V, S, N, expected, tolerance, fraction, M_PI / 6 * std::pow(2 / 2.2, 3));
+                V, S, N, expected, tolerance, fraction, snowfx::common::kPi / 6 * std::pow(2 / 2.2, 3));
     EXPECT_GT(N, 5 * tolerance);  // enough grains that the prediction is resolved to 20 %
     EXPECT_NEAR(N, expected, tolerance);
     // Seeded grains lie on the ball's upper side, wholly outside it.

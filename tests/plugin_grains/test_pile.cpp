@@ -31,6 +31,7 @@
 // least-squares line through the pile's top surface profile between 20 % and
 // 80 % of the peak height; the pile's angle is the mean over 8 sectors.
 #include "grain_scenes.h"
+#include "snowfx/common/constants.h"
 #include "splat_png.h"
 
 #include <gtest/gtest.h>
@@ -97,7 +98,7 @@ TEST_P(GrainPileAngle, MatchesTheCoulombAngle) {
     m /= kSeeds;
     for (double x : a) v += (x - m) * (x - m);
     const double se = std::sqrt(v / (kSeeds - 1) / kSeeds);
-    const double predicted = std::atan(double(mu)) * 180 / M_PI;
+    const double predicted = std::atan(double(mu)) * 180 / snowfx::common::kPi;
     std::printf("mu %.1f: pile angle %.2f +- %.2f deg (SE over %d seeds), predicted atan(mu) = %.2f\n", mu, m, se,
                 kSeeds, predicted);
     EXPECT_LT(std::abs(m - predicted), 3.0 + kT * se) << "mu " << mu << ": not at the Coulomb angle atan(mu)";

@@ -1,5 +1,6 @@
 // Seeding grains inside a level set, and re-fusing grains into a mesh.
 #include "grain_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include "abi/generator.h"
 #include "grains/grain_fusion.h"
@@ -42,9 +43,9 @@ TEST(GrainSeeding, FillsALevelSetAtTheCellDensity) {
     glm::vec3 lo, hi;
     sphere.bounds(lo, hi);
     auto grains = seed_grains(sphere, lo, hi, r, 7);
-    const double Re = std::cbrt(3 * signed_volume(pos, idx) / (4 * M_PI)), s = kSeedSpacing * r;
-    const double expected = 4.0 / 3.0 * M_PI * std::pow(Re - r, 3) / std::pow(s, 3);
-    const double sigma = std::sqrt(4 * M_PI * (Re - r) * (Re - r) / (s * s)) / 2;
+    const double Re = std::cbrt(3 * signed_volume(pos, idx) / (4 * snowfx::common::kPi)), s = kSeedSpacing * r;
+    const double expected = 4.0 / 3.0 * snowfx::common::kPi * std::pow(Re - r, 3) / std::pow(s, 3);
+    const double sigma = std::sqrt(4 * snowfx::common::kPi * (Re - r) * (Re - r) / (s * s)) / 2;
     std::printf("%zu grains, expected %.0f +- %.0f (1 sigma)\n", grains.size(), expected, sigma);
     EXPECT_NEAR(double(grains.size()), expected, 4 * sigma);
     for (auto& g : grains) {
@@ -100,7 +101,7 @@ TEST(GrainSeeding, SettledGrainsShowNoSeedingGrid) {
     auto structure = [&](int axis) {
         double c = 0, sn = 0;
         for (auto& p : solver.positions()) {
-            double a = 2 * M_PI * double(p[axis]) / s;
+            double a = 2 * snowfx::common::kPi * double(p[axis]) / s;
             c += std::cos(a), sn += std::sin(a);
         }
         return (c * c + sn * sn) / double(solver.size());
@@ -160,7 +161,7 @@ TEST(GrainFusion, FusedBallIsClosedOutwardAndOfTheRightSize) {
     double vol = signed_volume(m.positions, m.indices);
     // The envelope of the grains: the ball of grain centres (radius ~0.04 − r
     // to 0.04) grown by r, within the closing's rounding.
-    const double lo = 4.0 / 3.0 * M_PI * std::pow(0.04 - 1.1 * r, 3), hi = 4.0 / 3.0 * M_PI * std::pow(0.04 + 1.5 * r, 3);
+    const double lo = 4.0 / 3.0 * snowfx::common::kPi * std::pow(0.04 - 1.1 * r, 3), hi = 4.0 / 3.0 * snowfx::common::kPi * std::pow(0.04 + 1.5 * r, 3);
     EXPECT_GT(vol, lo);
     EXPECT_LT(vol, hi);
     size_t outward = 0;

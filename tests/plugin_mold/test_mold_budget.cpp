@@ -3,6 +3,7 @@
 // is clamped, and an absurd memory estimate is refused with a clear error.
 #include "mold_run.h"
 #include "mold/vdb_grid.h"
+#include "snowfx/common/constants.h"
 
 using namespace snowfx;
 using namespace snowfx::test;
@@ -12,7 +13,7 @@ TEST(MoldBudget, SphereCountFollowsTheSnowNotTheVoxel) {
     auto coarse = run(scene, 0.1, 0.025);
     auto fine = run(scene, 0.1, 0.0125);
     // Four spheres per footprint pi r^2 with r = 0.5 * 0.1 m over the 4 m^2 plane.
-    const double expected = 4.0 / (M_PI * 0.05 * 0.05) * 4.0;
+    const double expected = 4.0 / (snowfx::common::kPi * 0.05 * 0.05) * 4.0;
     EXPECT_NEAR(double(coarse.mold.point_count), expected, 0.01 * expected);
     EXPECT_EQ(coarse.mold.point_count, fine.mold.point_count);
     expect_closed(fine.mold.mesh);

@@ -4,6 +4,7 @@
 #include "snowfall/snowfall_generator.h"
 #include "snowfall/snowfall_motion.h"
 #include "snowfall_run.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -157,7 +158,7 @@ TEST(Snowfall, StreakFollowsClosedFormVelocity) {
     const SnowfallMotion m(s);
     const double T = 1.0 / 48;
     // |v''| ≤ flutter A·ω_f³ (ω_f up to 1.3 × 2π·1.5 Hz) + gust Ω² (gain ≤ 1).
-    const double wf = 1.3 * 2 * M_PI * 1.5, W = 2 * M_PI / 2.0;
+    const double wf = 1.3 * 2 * snowfx::common::kPi * 1.5, W = 2 * snowfx::common::kPi / 2.0;
     const double bound = (0.02 * wf * wf * wf + 1.0 * W * W) * T * T * T / 24;
     for (uint64_t id = 0; id < 500; ++id) {
         const auto p = m.particle(id);
@@ -191,7 +192,7 @@ TEST(Snowfall, DragFollowsWindAndDampsGusts) {
         vmin = std::min(vmin, vx);
         mean += vx / n;
     }
-    const double omega_tau = 2 * 3.14159265358979 / 0.5 * (2.0 / 9.81);
+    const double omega_tau = 2 * snowfx::common::kPi / 0.5 * (2.0 / 9.81);
     EXPECT_NEAR(mean, 2.0, 1e-3);
     EXPECT_NEAR(0.5 * (vmax - vmin), 1.0 / std::sqrt(1 + omega_tau * omega_tau), 1e-3);
 }

@@ -4,6 +4,7 @@
 
 #include "render/api.h"
 #include "scene/param_reader.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -38,7 +39,7 @@ inline std::shared_ptr<TriangleMesh> uv_sphere(float r, int seg, bool inward = f
     const int rings = seg / 2;
     for (int j = 0; j <= rings; ++j)
         for (int i = 0; i <= seg; ++i) {
-            const float th = 3.14159265f * j / rings, ph = 2 * 3.14159265f * i / seg;
+            const float th = snowfx::common::kPiF * j / rings, ph = 2 * snowfx::common::kPiF * i / seg;
             m->positions.push_back(r * glm::vec3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)));
         }
     auto id = [&](int i, int j) { return uint32_t(j * (seg + 1) + i); };

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 
@@ -33,7 +34,7 @@ inline TestScene sun_sky_ground(const SunSkyGround& g) {
 // ρ/π (E sin(elevation) + π L_sky): the sky's whole upper hemisphere is seen,
 // the sun's disc is wholly above the horizon.
 inline double sun_sky_ground_radiance(const SunSkyGround& g) {
-    return g.albedo / M_PI * (g.sun_irradiance * std::sin(g.elevation_deg * M_PI / 180) + M_PI * g.sky_radiance);
+    return g.albedo / snowfx::common::kPi * (g.sun_irradiance * std::sin(g.elevation_deg * snowfx::common::kPi / 180) + snowfx::common::kPi * g.sky_radiance);
 }
 
 }  // namespace snowfx::test

@@ -6,6 +6,7 @@
 #include "render/materials/microfacet.h"
 #include "render/perf/simd8.h"
 #include "scene/param_reader.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -45,8 +46,8 @@ double chi2_pvalue(const Material& m, const glm::vec3& wo, int n_samples, uint32
         if (!m.sample(h, wo, U(rng), {U(rng), U(rng)}, &s) || s.specular) continue;
         const glm::vec3 w = glm::normalize(s.wi);
         float phi = std::atan2(w.y, w.x);
-        if (phi < 0) phi += 2 * float(M_PI);
-        const int it = std::min(nt - 1, int((w.z + 1) / 2 * nt)), ip = std::min(np - 1, int(phi / (2 * M_PI) * np));
+        if (phi < 0) phi += 2 * float(snowfx::common::kPi);
+        const int it = std::min(nt - 1, int((w.z + 1) / 2 * nt)), ip = std::min(np - 1, int(phi / (2 * snowfx::common::kPi) * np));
         observed[it * np + ip] += 1;
     }
     const int sub = 24;
@@ -56,10 +57,10 @@ double chi2_pvalue(const Material& m, const glm::vec3& wo, int n_samples, uint32
             for (int a = 0; a < sub; ++a)
                 for (int b = 0; b < sub; ++b) {
                     const float c = -1 + 2 * (it + (a + 0.5f) / sub) / nt;
-                    const float ph = 2 * float(M_PI) * (ip + (b + 0.5f) / sub) / np;
+                    const float ph = 2 * float(snowfx::common::kPi) * (ip + (b + 0.5f) / sub) / np;
                     sum += m.pdf(h, wo, dir(c, ph));
                 }
-            const double area = (2.0 / nt) * (2 * M_PI / np);
+            const double area = (2.0 / nt) * (2 * snowfx::common::kPi / np);
             expected[it * np + ip] = sum / (sub * sub) * area * n_samples;
         }
     // Merge bins with expected < 5 into one pooled bin.
@@ -121,8 +122,8 @@ TEST(BsdfSampling, SampledPdfAndValueMatchEvalAndPdf) {
 TEST(Dielectric, SmoothConservesEnergyAndMatchesFresnel) {
     EXPECT_NEAR(fresnel_dielectric(1.0f, 1.31f), 0.01801f, 2e-5f);
     // Critical angle from inside: 49.76°.
-    EXPECT_LT(fresnel_dielectric(-std::cos(49.7f * float(M_PI) / 180), 1.31f), 1.0f);
-    EXPECT_EQ(fresnel_dielectric(-std::cos(49.85f * float(M_PI) / 180), 1.31f), 1.0f);
+    EXPECT_LT(fresnel_dielectric(-std::cos(49.7f * float(snowfx::common::kPi) / 180), 1.31f), 1.0f);
+    EXPECT_EQ(fresnel_dielectric(-std::cos(49.85f * float(snowfx::common::kPi) / 180), 1.31f), 1.0f);
     auto m = make("dielectric", [](ParamSet& p) { p.set("ior", 1.31); });
     SurfaceHit h;
     std::mt19937 rng(3);

@@ -3,6 +3,7 @@
 // (environment) of a black sphere against a sky of radiance 1.
 #include "render/camera/camera.h"
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 
@@ -62,7 +63,7 @@ TEST(EnvironmentCamera, DirectionsFollowTheLatitudeLongitudeMapping) {
             const render::Ray r = cam.generate(glm::vec2(x, y), glm::vec2(0.5f), 0);
             EXPECT_NEAR(glm::length(r.d), 1, 1e-6);
             EXPECT_EQ(r.o, glm::vec3(1, 2, 3));
-            const double theta = M_PI * y / H, phi = 2 * M_PI * (double(x) / W - 0.5);
+            const double theta = snowfx::common::kPi * y / H, phi = 2 * snowfx::common::kPi * (double(x) / W - 0.5);
             EXPECT_NEAR(std::acos(std::clamp(double(glm::dot(r.d, up)), -1.0, 1.0)), theta, 2e-3) << x << "," << y;
             if (y > 0 && y < H) {  // azimuth from forward towards right
                 EXPECT_NEAR(std::sin(phi), glm::dot(r.d, right) / std::sin(theta), 1e-5) << x << "," << y;
@@ -90,7 +91,7 @@ TEST(OrthographicCamera, BlackSphereCoversExactlyItsDisc) {
     t.scene.camera.view_height = view_h;
     const render::Film f = t.render(16);
     const ImageStat s = image_stat(f, 1);
-    const double expected = 1 - M_PI * r * r / (view_w * view_h);
+    const double expected = 1 - snowfx::common::kPi * r * r / (view_w * view_h);
     EXPECT_NEAR(s.mean, expected, 3 * s.se + 1e-6) << "se " << s.se;
     EXPECT_GT(s.se, 0);  // edge pixels are noisy: the test has power
     const auto& b = layer(f, "beauty");
@@ -125,7 +126,7 @@ TEST(EnvironmentCamera, BlackSphereCoversExactlyItsSolidAngle) {
     const auto& b = layer(f, "beauty");
     const auto& var = layer(f, "variance");
     double sum = 0, sum_var = 0, bias_bound = 0;
-    const double dphi = 2 * M_PI / W, dth = M_PI / H;
+    const double dphi = 2 * snowfx::common::kPi / W, dth = snowfx::common::kPi / H;
     for (int y = 0; y < H; ++y) {
         const double t0 = y * dth, t1 = (y + 1) * dth;
         const double omega = dphi * (std::cos(t0) - std::cos(t1));  // the pixel's solid angle
@@ -139,12 +140,12 @@ TEST(EnvironmentCamera, BlackSphereCoversExactlyItsSolidAngle) {
             if (v > 0 && v < 1) bias_bound += omega * (s_max - s_min) / std::max(s_min, 1e-9);
         }
     }
-    const double cap = 2 * M_PI * (1 - std::sqrt(1 - (r / D) * (r / D)));
+    const double cap = 2 * snowfx::common::kPi * (1 - std::sqrt(1 - (r / D) * (r / D)));
     const double se = std::sqrt(sum_var);
-    EXPECT_NEAR(sum, 4 * M_PI - cap, 3 * se + bias_bound) << "se " << se << " bias bound " << bias_bound;
+    EXPECT_NEAR(sum, 4 * snowfx::common::kPi - cap, 3 * se + bias_bound) << "se " << se << " bias bound " << bias_bound;
     EXPECT_LT(bias_bound, 0.01 * cap);  // the bound is small next to what is measured
     // The sphere is seen where the mapping says: the pixel of its centre is black.
     const double theta = std::acos(dir.y), phi = std::atan2(dir.x, -dir.z);  // from forward (-z) towards +x
-    const int cx = int((phi / (2 * M_PI) + 0.5) * W), cy = int(theta / M_PI * H);
+    const int cx = int((phi / (2 * snowfx::common::kPi) + 0.5) * W), cy = int(theta / snowfx::common::kPi * H);
     EXPECT_EQ(b[3 * size_t(cy * W + cx) + 1], 0.0f);
 }

@@ -4,6 +4,7 @@
 // sampling and BSDF-sampled rays escaping to the sky are weighted by MIS with
 // the light's pdf: an inconsistent sample()/pdf() pair would bias the mean.
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include "render/lights/cube_map.h"
 #include "render/lights/light_sky.h"
@@ -39,7 +40,7 @@ TEST(CubeMapSky, LambertianPlaneUnderThePreethamSky) {
     for (int c = 0; c < 3; ++c) {
         const ImageStat s = image_stat(film, c);
         ASSERT_GT(s.se, 0);
-        EXPECT_NEAR(s.mean, a / M_PI * E[c], 4 * s.se) << "channel " << c << ": E " << E[c];
+        EXPECT_NEAR(s.mean, a / snowfx::common::kPi * E[c], 4 * s.se) << "channel " << c << ": E " << E[c];
     }
     EXPECT_EQ(film.nan_samples, 0u);
 }

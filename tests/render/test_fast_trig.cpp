@@ -3,6 +3,7 @@
 // errors are measured relative to the float spacing at the result (ulp) or,
 // near zero, absolutely.
 #include "render/perf/fast_trig.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -27,7 +28,7 @@ TEST(FastTrig, SinCosWithinFewUlpOverSeveralTurns) {
     double worst_s = 0, worst_c = 0;
     const int n = 400000;
     for (int i = 0; i <= n; ++i) {
-        const float x = float(-4 * M_PI + 8 * M_PI * i / n);
+        const float x = float(-4 * snowfx::common::kPi + 8 * snowfx::common::kPi * i / n);
         float s, c;
         fast::sincos(x, &s, &c);
         worst_s = std::max(worst_s, ulp_error(s, std::sin(double(x))));
@@ -46,7 +47,7 @@ TEST(FastTrig, Atan2WithinFewUlpInEveryQuadrant) {
     double worst = 0;
     const int n = 2000;
     for (int i = 0; i < n; ++i) {
-        const double a = 2 * M_PI * (i + 0.37) / n;
+        const double a = 2 * snowfx::common::kPi * (i + 0.37) / n;
         for (double r : {1e-3, 1.0, 7.5}) {
             const float y = float(r * std::sin(a)), x = float(r * std::cos(a));
             worst = std::max(worst, ulp_error(fast::atan2(y, x), std::atan2(double(y), double(x))));
@@ -55,9 +56,9 @@ TEST(FastTrig, Atan2WithinFewUlpInEveryQuadrant) {
     EXPECT_LT(worst, 4.0);
     EXPECT_EQ(fast::atan2(0.0f, 0.0f), 0.0f);
     EXPECT_EQ(fast::atan2(0.0f, 1.0f), 0.0f);
-    EXPECT_NEAR(fast::atan2(1.0f, 0.0f), float(M_PI / 2), 1e-7f);
-    EXPECT_NEAR(fast::atan2(0.0f, -1.0f), float(M_PI), 1e-6f);
-    EXPECT_NEAR(fast::atan2(-1.0f, -1.0f), float(-3 * M_PI / 4), 1e-6f);
+    EXPECT_NEAR(fast::atan2(1.0f, 0.0f), float(snowfx::common::kPi / 2), 1e-7f);
+    EXPECT_NEAR(fast::atan2(0.0f, -1.0f), float(snowfx::common::kPi), 1e-6f);
+    EXPECT_NEAR(fast::atan2(-1.0f, -1.0f), float(-3 * snowfx::common::kPi / 4), 1e-6f);
 }
 
 TEST(FastTrig, Atan2OfSinCosIsTheAcosOfTheEnvironmentLookup) {

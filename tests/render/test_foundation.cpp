@@ -1,6 +1,7 @@
 // Foundation renderer: Lambertian plane under a constant sky, thread
 // determinism, sun irradiance, depth AOV, EXR/PNG output.
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -66,7 +67,7 @@ TEST(Foundation, SunIrradianceOnHorizontalPlane) {
     sun.set("elevation", el);
     sun.set("angular_diameter", 5.0);  // wide disc: also exercises cone sampling
     const render::Film f = t.render(16);
-    const double expected = a / M_PI * E * std::sin(el * M_PI / 180);
+    const double expected = a / snowfx::common::kPi * E * std::sin(el * snowfx::common::kPi / 180);
     const ImageStat s = image_stat(f, 0);
     EXPECT_NEAR(s.mean, expected, 4 * s.se + 1e-6) << "se " << s.se;
 }

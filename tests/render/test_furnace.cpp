@@ -1,5 +1,6 @@
 // White-furnace tests (docs/render-tests.md): exact answers of 1.
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 using namespace snowfx;
 using namespace snowfx::test;
@@ -35,7 +36,7 @@ TEST(Furnace, PointLightOfIntensityPiAtCentreOfUnitSphereRendersOne) {
     t.mesh(uv_sphere(1, 256, true), "wall");
     ParamSet& p = t.light("point");
     p.set("position", glm::dvec3(0));
-    p.set("intensity", M_PI);
+    p.set("intensity", snowfx::common::kPi);
     const render::Film f = t.render(32);
     // Tessellation: vertices on r = 1, face centres at r >= cos²(π/256): < 2e-4 relative.
     for (int c = 0; c < 3; ++c) {

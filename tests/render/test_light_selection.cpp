@@ -5,6 +5,7 @@
 #include "render/integrator/integrator.h"
 #include "render/sampling/sampling.h"
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 #include "sun_sky_ground.h"
 
 #include <cstdio>
@@ -38,10 +39,10 @@ TestScene two_lights() {
 // A cap of half-angle α wholly above the horizon has projected solid angle
 // π sin²α cos θc, so the sun gives irradiance·cos θc on the ground.
 double expected_radiance() {
-    const double e_sun = std::cos(kSunZenithDeg * M_PI / 180);
+    const double e_sun = std::cos(kSunZenithDeg * snowfx::common::kPi / 180);
     const glm::vec3 d = kPointPos;
     const double e_point = kPointIntensity * (d.y / glm::length(d)) / glm::dot(d, d);
-    return kAlbedo / M_PI * (e_sun + e_point);
+    return kAlbedo / snowfx::common::kPi * (e_sun + e_point);
 }
 
 struct Estimate { double mean, variance, se; };

@@ -13,6 +13,7 @@
 #include "render/sampling/sampling.h"
 #include "ray_replicas.h"
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 #include "sun_sky_ground.h"
 
 #include <algorithm>
@@ -117,7 +118,7 @@ TEST(LightStratification, SunDiscGivesItsIrradiance) {
         sun.set("irradiance", 1.0);
         const auto fs = render::build_frame_scene(t.scene, t.geometry);
         // A cap of half-angle α about the normal: projected solid angle π sin²α.
-        const double L = kAlbedo / M_PI;
+        const double L = kAlbedo / snowfx::common::kPi;
         const Error e = measure(*fs, 64, 16);
         std::printf("sun diameter %.2f: expected %.7f, mean %.7f ± %.2g\n", diameter, L, e.mean, e.se);
         EXPECT_NEAR(e.mean, L, 5e-4 * L) << "diameter " << diameter;

@@ -5,6 +5,7 @@
 #include "render/sampling/sampling.h"
 #include "scene/param_reader.h"
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -26,7 +27,7 @@ std::string write_env(const std::string& name) {
     const glm::vec3 spot = glm::normalize(glm::vec3(0.5f, 0.6f, 0.4f));
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
-            const float th = float(M_PI) * (y + 0.5f) / H, ph = 2 * float(M_PI) * (x + 0.5f) / W;
+            const float th = float(snowfx::common::kPi) * (y + 0.5f) / H, ph = 2 * float(snowfx::common::kPi) * (x + 0.5f) / W;
             const glm::vec3 d{std::sin(th) * std::sin(ph), std::cos(th), std::sin(th) * std::cos(ph)};
             glm::vec3 c = d.y > 0 ? glm::vec3(0.3f, 0.5f, 1.0f) * (0.5f + d.y) : glm::vec3(0.1f, 0.08f, 0.05f);
             if (glm::dot(d, spot) > 0.98f) c = glm::vec3(50.0f, 45.0f, 40.0f);

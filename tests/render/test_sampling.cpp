@@ -3,6 +3,7 @@
 #include "render/sampling/filter.h"
 #include "render/sampling/sampler.h"
 #include "render/materials/texture.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <OpenImageIO/imageio.h>
@@ -65,7 +66,7 @@ TEST(Sampler, FilmAndShutterTimeFormAThreeDimensionalNet) {
 // a disc of radius 0.05 px, far smaller than a stratum, both are alike);
 // both are unbiased.
 TEST(Sampler, JointShutterTimeConvergesFasterOnAStreak) {
-    const double r = 0.5, travel = 4, exact = 3.14159265358979 * r * r / travel;
+    const double r = 0.5, travel = 4, exact = snowfx::common::kPi * r * r / travel;
     double se_joint = 0, se_padded = 0, sum_joint = 0, sum_padded = 0;
     const int pixels = 4000, spp = 64;
     for (int p = 0; p < pixels; ++p) {

@@ -12,6 +12,7 @@
 //   - the walk tracer's first ray from the entry point does the same.
 #include "render/geometry/embree_scene.h"
 #include "render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -152,7 +153,7 @@ bool exact_exit(const Scene& sc, Shape s, const glm::dvec3& o, const glm::dvec3&
         if (!far_root(r, t_hi)) return false;
         *cos_exit = std::abs(glm::dot(glm::normalize(o + *t_hi * d - sc.centre), d));
         *t_lo = *t_hi;
-        if (s == Shape::MeshSphere && !far_root(sc.r_min * std::cos(1.5 * 3.14159265358979 / kSegments), t_lo)) *t_lo = 0;
+        if (s == Shape::MeshSphere && !far_root(sc.r_min * std::cos(1.5 * snowfx::common::kPi / kSegments), t_lo)) *t_lo = 0;
         return true;
     }
     bool found = false;

@@ -1,4 +1,5 @@
 #include "schemas.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -36,7 +37,7 @@ TEST(Overrides, CreateMissingKeysAndSections) {
     Scene s = load({"camera={\"fov\": 20, \"position\": [0, 0, 9]}", "render/width=100"});
     EXPECT_EQ(s.render.width, 100);
     EXPECT_NEAR(s.camera.position.z, 9, 0);
-    EXPECT_NEAR(s.camera.fov, 20 * 3.14159265358979 / 180, 1e-12);
+    EXPECT_NEAR(s.camera.fov, 20 * snowfx::common::kPi / 180, 1e-12);
 }
 
 TEST(Overrides, AppendToArrays) {

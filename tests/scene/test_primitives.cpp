@@ -1,5 +1,6 @@
 #include "scene/param_reader.h"
 #include "scene/primitives.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -33,7 +34,7 @@ TEST(Primitives, BoxIsClosedWithOutwardNormals) {
 }
 
 TEST(Primitives, SphereAndCylinderVolumesConverge) {
-    const double pi = 3.14159265358979;
+    const double pi = snowfx::common::kPi;
     TriangleMesh s = make_primitive("sphere", params("sphere", {{"radius", 2.0}, {"segments", int64_t(256)}, {"rings", int64_t(128)}}));
     EXPECT_NEAR(signed_volume(s), 4.0 / 3.0 * pi * 8, 4.0 / 3.0 * pi * 8 * 1e-3);
     TriangleMesh c = make_primitive("cylinder", params("cylinder", {{"radius", 1.0}, {"height", 2.0}, {"segments", int64_t(512)}}));

@@ -11,6 +11,7 @@
 // (This folder is not tests/snow/: a folder named "snow" would link the
 // snowfx_snow plugin MODULE, which CMake refuses.)
 #include "render/render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include "media/rng.h"
 #include "media/walk_counters.h"
@@ -190,9 +191,9 @@ TEST(SnowSurface, FacetLobeSamplingMatchesEvalAndConservesEnergy) {
                     ASSERT_NEAR(glm::length(s.wi + wo), 0.0f, 1e-6f);  // index-matched entry
                 }
                 // Uniform hemisphere estimate of the reflected energy.
-                const double z = rng.uniform(), phi = 2 * 3.14159265358979 * rng.uniform(), r = std::sqrt(1 - z * z);
+                const double z = rng.uniform(), phi = 2 * snowfx::common::kPi * rng.uniform(), r = std::sqrt(1 - z * z);
                 const glm::vec3 wi(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
-                const double v = mat->eval(h, wo, wi).x * z * 2 * 3.14159265358979;
+                const double v = mat->eval(h, wo, wi).x * z * 2 * snowfx::common::kPi;
                 integral += v;
                 integral_sq += v * v;
             }

@@ -8,6 +8,7 @@
 // analytic slab with no host at all. The host shows through only as much
 // as T_s lets it; thick snow hides it.
 #include "render/render_fixture.h"
+#include "snowfx/common/constants.h"
 
 #include "media/analytic_boundary.h"
 #include "media/random_walk.h"
@@ -59,7 +60,7 @@ Split slab_split(double thickness, bool diffuse, int n, uint64_t seed) {
         media::Rng rng(media::mix_seed(seed, uint64_t(i)));
         glm::dvec3 dir(0, -1, 0);
         if (diffuse) {
-            const double r = std::sqrt(rng.uniform()), phi = 2 * 3.14159265358979323846 * rng.uniform();
+            const double r = std::sqrt(rng.uniform()), phi = 2 * snowfx::common::kPi * rng.uniform();
             dir = glm::dvec3(r * std::cos(phi), -std::sqrt(1 - r * r), r * std::sin(phi));
         }
         const media::WalkResult w = media::random_walk(medium(), settings, glm::dvec3(0.0), dir, slab, rng);
