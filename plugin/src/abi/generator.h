@@ -10,6 +10,7 @@
 //   static const snowfx::plugin::Registrar reg(make_my_generator());
 #pragma once
 
+#include "snowfx/common/memory_limit.h"
 #include "snowfx/common/param_rows.h"
 #include "snowfx/plugin.h"
 
@@ -127,9 +128,10 @@ private:
 // so the host reports the parameter's JSON path and exit code 3.
 // `ctx` may be null (unit tests): the default limit applies.
 void require_memory(const Context* ctx, const std::string& param, double bytes, const std::string& what);
-// 80 % of the machine's memory (or of the cgroup's limit, when lower).
-uint64_t default_memory_limit();
-std::string format_gb(double bytes);  // "19.9 GB" (1 GB = 1e9 bytes)
+// 80 % of the machine's memory (or of the cgroup's limit, when lower) and
+// "19.9 GB": shared with the renderer (snowfx/common/memory_limit.h).
+using common::default_memory_limit;
+using common::format_gb;
 
 // Generator outputs; owned by the plugin until the host releases them.
 struct OutMesh {

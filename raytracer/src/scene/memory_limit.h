@@ -11,16 +11,19 @@
 // Generators get it through snowfx_host.memory_limit and check their own.
 #pragma once
 
+#include "snowfx/common/memory_limit.h"
+
 #include <cstdint>
 #include <string>
 
 namespace snowfx {
 
-// 80 % of physical memory, or of the cgroup (v2 memory.max / v1) limit.
-uint64_t default_memory_limit();
+// 80 % of physical memory, or of the cgroup (v2 memory.max / v1) limit, and
+// "19.9 GB" (1 GB = 1e9 bytes): shared with the plugin's generators.
+using common::default_memory_limit;
+using common::format_gb;
 // `gb` > 0: gb * 1e9 bytes; else default_memory_limit().
 uint64_t memory_limit_bytes(double gb);
-std::string format_gb(double bytes);  // "19.9 GB" (1 GB = 1e9 bytes)
 
 // Throws InputError "FILE: JSON_PATH: WHAT would need an estimated X, above
 // the memory limit of Y (...)" when bytes > limit (NaN and inf included).
