@@ -27,10 +27,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <iterator>
 #include <memory>
 #include <mutex>
-#include <sstream>
 
 namespace snowfx::plugin::accumulation {
 namespace {
@@ -49,13 +47,7 @@ constexpr auto B = SNOWFX_PARAM_BOOL;
 // The angles of the shared snow-type table (the cover's snow_type presets),
 // steepest first; the default is fresh, fluffy snow's.
 std::string repose_doc() {
-    std::ostringstream doc;
-    doc << "Angle of repose of the lying snow (loose dry snow:";
-    const char* sep = " ";
-    for (auto t = std::rbegin(common::kSnowTypes); t != std::rend(common::kSnowTypes); ++t, sep = ", ")
-        doc << sep << t->name << ' ' << t->repose_deg;
-    doc << ").";
-    return doc.str();
+    return "Angle of repose of the lying snow (loose dry snow: " + common::snow_type_angles() + ").";
 }
 
 std::vector<ParamDef> param_table() {

@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <iterator>
-#include <sstream>
 
 namespace snowfx::plugin::cover {
 namespace {
@@ -42,15 +41,9 @@ std::string snow_type_names() {
     return names;
 }
 
-// "Repose angle preset: fluffy 50, fine 48.5, ... degrees."
+// snow_type's doc: the presets and their angles, steepest first.
 std::string snow_type_doc() {
-    std::ostringstream doc;
-    doc << "Repose angle preset:";
-    const char* sep = " ";
-    for (auto t = std::rbegin(common::kSnowTypes); t != std::rend(common::kSnowTypes); ++t, sep = ", ")
-        doc << sep << t->name << ' ' << t->repose_deg;
-    doc << " degrees.";
-    return doc.str();
+    return "Repose angle preset: " + common::snow_type_angles() + " degrees.";
 }
 
 }  // namespace

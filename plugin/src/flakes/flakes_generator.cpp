@@ -1,20 +1,11 @@
 // Generator "flakes": procedural snow crystals (Reiter's automaton, see
 // flake_growth.h) as instanceable prototypes.
 //
-// Parameters (flake_prototypes.cpp holds the table):
-//   alpha, beta, gamma      Reiter's diffusion rate, background vapour, added vapour
-//   radius                  growth domain radius in cells (resolution)
-//   noise, gamma_jitter     background noise and per-step gamma jitter (by seed, 12-fold symmetric)
-//   max_steps               growth cap
-//   flake_count             N prototypes: variation 0 = the base, others bounded offsets
-//   variation_alpha/_beta/_gamma/_noise   the offset ranges (flake_variations.h)
-//   diameter, aspect        physical size (m) and diameter/thickness
-//   triangle_budget         per-prototype triangle bound
-//   relief                  auto|age|freeze thickness source
-//   image_size              crystal image side (px), 0 = none
-//   arrange                 also emit one instance per prototype, laid flat (flake normal +Y, like a
-//                           falling plate) in a row along X, 1.2 diameters apart, heights staggered by
-//                           ±0.6 diameter and tilted a few degrees: a ready close-up (depth of field)
+// Parameters: the table in flake_prototypes.cpp is their one description
+// (name, type, default, range, unit, doc); `snowfx generators --markdown`
+// prints it as docs/parameters/generators.md#flakes, and docs/flakes.md
+// explains the model. "arrange" also emits one instance per prototype, laid
+// flat in a row: a ready close-up.
 // Outputs: prototypes flake_<i> (closed meshes in prototype space, the flake in
 // the x-y plane centred at the origin, material "ice", IOR 1.31), images
 // flake_<i> (RGB, linear), stats flake_<i>.steps/.fill_fraction/.triangles,

@@ -25,54 +25,12 @@
 //   fall more than four radii below the host's lowest point, or beyond its
 //   (clipped) sides, are removed (stat grains_lost): nothing brings them back.
 //
-// Parameters (plus the cover's and the mold's for source = "mold"):
-//   source            "mold", "mesh" or "pour" (above).
-//   output            "fused" (default): one mesh "grains:fused", the
-//                     grains' union closed by one radius (grain_fusion.h):
-//                     a continuous snow body whose surface keeps the grains'
-//                     relief, loose grains standing out as grains; "points":
-//                     the grains as sphere points "grains" (x, y, z, r);
-//                     "both".
-//   grain_radius      m, > 0. For mold and mesh, grain count ≈ 0.39 V' /
-//                     (4/3 π r³), V' the snow volume shrunk by one radius:
-//                     one uniform random grain per cubic cell of side 2.2 r
-//                     (packing fraction π/6 (2/2.2)³ ≈ 0.39,
-//                     grain_seeding.h), the overlaps relaxed away before the
-//                     simulation.
-//   material          "snow" or "ice": the material the output carries.
-//   repose            a dry snow's repose preset, "coarse" (39°), "granular"
-//                     (42°, the default) or "fine" (48.5°): friction and
-//                     cohesion measured so that a poured pile stands at that
-//                     angle (grains/repose.h); or "custom": the
-//                     four settings below as given. With source = "mold" the
-//                     preset's angle is also the cover's angle of repose (its
-//                     stability step) unless the cover's repose_angle is set,
-//                     so the cover leaves only slopes the grains can hold.
-//   static_friction   μs >= 0, grain-grain and grain-host (repose "custom").
-//   kinetic_friction  μk >= 0, <= static_friction: friction while sliding.
-//   rolling_resistance μr >= 0: grains that do not rotate: friction of a
-//                     grain-grain contact a grain rests on alone (it could
-//                     roll over it); with rotation, the limit on a contact's
-//                     rolling torque, μr r N.
-//   cohesion          0..1: pull between nearly touching grains (wet snow;
-//                     0 in every dry preset).
-//   rotation          grains rotate (pbd_solver.h).
-//   frames            frames simulated (at the host's fps) before output.
-//   substeps          PBD substeps per frame (>= 1); keep the fastest grain
-//                     in contact under one radius per substep.
-//   iterations        constraint iterations per substep (>= 1, Gauss–Seidel).
-//   damping           1/s, velocity decay.
-//   sleep_threshold   m/s and sleep_time s: grains in contact slower than
-//                     sleep_threshold for sleep_time fall asleep (stay put at
-//                     no cost until something moving comes near).
-//   stacking          shock-propagation strength (0 = off).
-//   pour_position, pour_radius, pour_rate (m³/s of grain volume), pour_time
-//   (s), pour_speed (m/s, downwards): the pour source.
-//   host_voxel_size   m; 0 = half the grain radius. Voxel of the host's and
-//                     the snow volume's level sets.
-//   max_grains        refuse radii that would need more grains than this.
-//   seed              the host's seed (jitter of the seeding lattice, the
-//                     pour's spots).
+// Parameters: the table in grains_params() below is their one description
+// (name, type, default, range, unit, doc), with the cover's and the mold's
+// (cover/settings.cpp, mold/mold_generator.cpp) for source = "mold"; `snowfx
+// generators --markdown` prints it as docs/parameters/generators.md#grains,
+// and docs/grains.md explains the model (the seeding's grain count, the repose
+// presets' survey, sleeping, the pour).
 // Outputs: mesh "grains:fused" with per-vertex snow_depth (output fused or
 // both), points "grains" (output points or both).
 // Stats: snow_volume_m3 and snow_area_m2 (the mold's mesh, source = "mold"),
@@ -93,6 +51,7 @@
 #include "grains/repose.h"
 #include "mold/mold.h"
 #include "snowfx/common/constants.h"
+#include "snowfx/common/snow_types.h"
 
 #include <algorithm>
 #include <cmath>
@@ -127,12 +86,24 @@ constexpr double kSettledFraction = 0.99;
 // Bulk packing of a settled pile (the pour's extent estimate only).
 constexpr double kPilePacking = 0.6;
 
+// Snow types the grains have a repose preset for (fluffy's 50 degrees is beyond
+// what the solver's piles hold: grains/repose.h).
+bool has_repose_preset(const common::SnowType& t) {
+    for (const ReposePreset& p : repose_presets())
+        if (p.name == t.name) return true;
+    return false;
+}
+
 std::vector<ParamDef> grains_params() {
     const SolverSettings d = default_settings();
     const auto F = SNOWFX_PARAM_FLOAT, I = SNOWFX_PARAM_INT, B = SNOWFX_PARAM_BOOL;
     std::string presets;
     for (auto& p : repose_presets()) presets += "|" + p.name;
     static const std::string repose_values = "custom" + presets;
+    const std::string repose_doc = "A dry snow's repose preset (" + common::snow_type_angles(has_repose_preset) +
+                                   " deg): friction and cohesion measured so that a poured pile stands at that "
+                                   "angle; with source 'mold' also the cover's repose angle unless repose_angle is "
+                                   "set. 'custom': the friction settings as given.";
     return {
         ParamRow::choice("source", "mesh", "mold|mesh|pour",
                    "Snow: 'mold' builds cover + mold on the TARGET meshes and fills it with grains; 'mesh': the "
@@ -142,10 +113,7 @@ std::vector<ParamDef> grains_params() {
                    "as sphere points; 'both'."),
         ParamRow::number("grain_radius", F, 0.005, 0, 1, "m", "Grain radius (> 0)."),
         ParamRow::choice("material", "snow", "snow|ice", "Material of the output."),
-        ParamRow::choice("repose", kDefaultRepose, repose_values.c_str(),
-                   "A dry snow's repose preset (coarse 39, granular 42, fine 48.5 deg): friction and cohesion measured "
-                   "so that a poured pile stands at that angle; with source 'mold' also the cover's "
-                   "repose angle unless repose_angle is set. 'custom': the friction settings as given."),
+        ParamRow::choice("repose", kDefaultRepose, repose_values.c_str(), repose_doc),
         ParamRow::number("static_friction", F, d.static_friction, 0, 10, "", "Static friction (repose 'custom')."),
         ParamRow::number("kinetic_friction", F, d.kinetic_friction, 0, 10, "",
                      "Kinetic friction (<= static_friction; repose 'custom')."),

@@ -1,6 +1,6 @@
 // Repose presets: grain settings whose poured pile stands at the angle of
-// repose of a kind of dry snow (docs/cover.md: coarse 39°, granular 42°,
-// fine 48.5°; fluffy 50° is beyond what the solver's piles hold).
+// repose of a kind of dry snow (the angles: snowfx/common/snow_types.h; every
+// type but fluffy, whose angle is beyond what the solver's piles hold).
 //
 // Friction alone pours piles whose scatter comes from towers of balanced
 // grains under the pour. Snow's steep piles come from its grains sticking

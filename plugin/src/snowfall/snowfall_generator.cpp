@@ -2,31 +2,11 @@
 // instance of a procedural flake prototype (snowfall_motion.h: the motion;
 // snowfall_physics.h: sizes, kinds and speeds; flakes/: the prototypes).
 //
-// Parameters:
-//   size_model        physical|uniform: flakes from a snowfall rate (below), or the original
-//                     uniform ranges (fall, fall_speed_min/max, scale_min/max)
-//   snowfall_rate     mm/h of water (1: moderate snow, ~1 cm/h of fresh snow)
-//   visibility        m; > 0 overrides snowfall_rate with the rate whose flakes, as drawn, leave this
-//                     horizontal meteorological visibility (2 % contrast, Koschmieder, Q_ext = 2)
-//   flake_type        crystals|aggregates|mixed|wet: single crystals, dry aggregates, both
-//                     (crystal_fraction of the flakes are crystals), or wet aggregates (larger, fewer,
-//                     faster: wet_growth)
-//   min_diameter, max_diameter       m: flakes outside are not drawn (the default cut holds ~99 % of the light)
-//   speed_scatter     log-normal spread of each flake's speed about its law
-//   aggregate_count, aggregate_crystals, aggregate_crystal_diameter: the clump prototypes
-//   system            single|multi: one crystal prototype, or flake_count of them
-//   mode              count|rate: particles in a periodic box, or born on its top face
-//   count             particles in the box (-1: physical: density × volume; uniform: 100000)
-//   rate, preroll     rate mode: particles per second (-1: physical flux through the top), start time
-//   box_min, box_max  the particle volume (m)
-//   haze_margin       m: the snowfall continues this far beyond the box (x and z on both sides, y above)
-//                     as a homogeneous medium of the same flakes (the host draws it, ABI 1.1)
-//   lod_disc_pixels, lod_medium_pixels   level-of-detail hints for the host (0: off)
-//   fall, fall_speed_min, fall_speed_max, scale_min, scale_max   uniform model only
-//   wind, gust, gust_period         air motion followed through linear drag τ = v_t/g
-//   flutter_amplitude, flutter_frequency, tilt, tumble_rate
-//   every "flakes" parameter (alpha, beta, gamma, radius, flake_count, diameter, triangle_budget ...)
-//                     for the crystal prototypes; flake_count defaults to 6, radius to 80 cells.
+// Parameters: the table in snowfall_params() below is their one description
+// (name, type, default, range, unit, doc), with every "flakes" parameter for
+// the crystal prototypes; `snowfx generators --markdown` prints it as
+// docs/parameters/generators.md#snowfall, and docs/snowfall.md explains the
+// model (flake sizes and speeds from a snowfall rate, visibility, wind, haze).
 // Outputs: prototypes flake_<i> then aggregate_<i> (material "ice"), one OutInstances "snowfall" with
 // motion_steps = 2 (transforms at the frame time and at time + shutter, so flakes streak), one
 // particle medium "snowfall" (ABI 1.1) describing them; stats instance_count, bytes_per_instance

@@ -8,6 +8,8 @@
 // to stand at these angles (docs/grains.md).
 #pragma once
 
+#include <sstream>
+#include <string>
 #include <string_view>
 
 namespace snowfx::common {
@@ -30,6 +32,24 @@ constexpr const SnowType* find_snow_type(std::string_view name) {
     for (const SnowType& t : kSnowTypes)
         if (name == t.name) return &t;
     return nullptr;
+}
+
+// The types and their angles for a parameter's doc string, steepest first:
+// "fluffy 50, fine 48.5, granular 42, coarse 39" (degrees). `keep` picks the
+// types listed (e.g. only those a generator has presets for).
+template <class Keep>
+std::string snow_type_angles(Keep keep) {
+    std::ostringstream s;
+    const char* sep = "";
+    for (auto t = std::rbegin(kSnowTypes); t != std::rend(kSnowTypes); ++t)
+        if (keep(*t)) {
+            s << sep << t->name << ' ' << t->repose_deg;
+            sep = ", ";
+        }
+    return s.str();
+}
+inline std::string snow_type_angles() {
+    return snow_type_angles([](const SnowType&) { return true; });
 }
 
 }  // namespace snowfx::common
