@@ -1,10 +1,9 @@
 // "environment": HDR latitude-longitude map (see env_map.h for the mapping),
-// radiance bilinear between texel centres, importance sampled.
-//   file                 Path    image (EXR, HDR, ...), required
-//   colorspace           String  OCIO colour space of the file   default "Linear Rec.709"
-//   intensity            Float   multiplier                      default 1
-//   rotation             Float   degrees about +Y                default 0
-//   importance_sampling  Bool    false: uniform sphere sampling (for tests)   default true
+// radiance bilinear between texel centres, importance sampled. The file is
+// any image OpenImageIO reads (EXR, HDR, ...).
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema lights --markdown` prints it
+// as docs/parameters/lights.md#environment.
 #include "render/lights/env_map.h"
 #include "render/lights/light.h"
 #include "scene/param_table.h"
@@ -12,6 +11,14 @@
 
 namespace snowfx::render {
 namespace {
+
+ParamTable params() {
+    return {ParamRow::text("file", ParamType::Path, "", "latitude-longitude HDR image", true),
+            ParamRow::text("colorspace", ParamType::String, "Linear Rec.709", "OCIO colour space of the file"),
+            ParamRow::real("intensity", 1, 0, 1e6, "", "multiplier"),
+            ParamRow::real("rotation", 0, -360, 360, "deg", "rotation about +Y"),
+            ParamRow::flag("importance_sampling", true, "false: uniform sphere sampling (tests)")};
+}
 
 class EnvironmentLight : public Light {
 public:
@@ -31,14 +38,6 @@ public:
 private:
     std::unique_ptr<EnvironmentMap> map_;
 };
-
-ParamTable params() {
-    return {ParamRow::text("file", ParamType::Path, "", "latitude-longitude HDR image", true),
-            ParamRow::text("colorspace", ParamType::String, "Linear Rec.709", "OCIO colour space of the file"),
-            ParamRow::real("intensity", 1, 0, 1e6, "", "multiplier"),
-            ParamRow::real("rotation", 0, -360, 360, "deg", "rotation about +Y"),
-            ParamRow::flag("importance_sampling", true, "false: uniform sphere sampling (tests)")};
-}
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext&) {
     Image img = load_image_linear(p.get_string("file"), p.get_string("colorspace"));

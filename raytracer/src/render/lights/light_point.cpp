@@ -1,13 +1,19 @@
 // "point": isotropic point light.
-//   position   Vec3   metres                          default (0, 2, 0)
-//   intensity  Float  radiant intensity (per sr)      default 1
-//   color      Color  tint                            default 1
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema lights --markdown` prints it
+// as docs/parameters/lights.md#point.
 #include "render/lights/light.h"
 #include "scene/param_table.h"
 #include "render/sampling/sampling.h"
 
 namespace snowfx::render {
 namespace {
+
+ParamTable params() {
+    return {ParamRow::bounded_vec3("position", ParamType::Vec3, {0, 2, 0}, -1e300, 1e300, "m", "position"),
+            ParamRow::real("intensity", 1, 0, 1e12, "", "radiant intensity per steradian"),
+            ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint")};
+}
 
 class PointLight : public Light {
 public:
@@ -29,12 +35,6 @@ public:
 private:
     glm::vec3 p_, I_;
 };
-
-ParamTable params() {
-    return {ParamRow::bounded_vec3("position", ParamType::Vec3, {0, 2, 0}, -1e300, 1e300, "m", "position"),
-            ParamRow::real("intensity", 1, 0, 1e12, "", "radiant intensity per steradian"),
-            ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint")};
-}
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext&) {
     return std::make_unique<PointLight>(glm::vec3(p.get_vec3("position")),

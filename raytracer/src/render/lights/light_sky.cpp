@@ -1,9 +1,4 @@
-// "sky": the sky dome.
-//   model      Enum   constant | preetham                       default constant
-//   radiance   Color  constant model: radiance from every direction   default 1
-//   turbidity  Float  preetham: atmospheric turbidity, [1.7, 10]       default 3
-//   intensity  Float  preetham: multiplier                            default 1
-//   ground     Color  preetham: radiance from below the horizon       default 0
+// "sky": the sky dome, constant or Preetham.
 // The Preetham model (Preetham, Shirley, Smits 1999) takes the sun direction
 // from the scene's first "sun" light (elevation 45° if none), so sky and sun
 // agree. Its luminance in kcd/m² is divided by 100 so that 1.0 ≈ 100 klux
@@ -14,6 +9,10 @@
 // equal-area map it replaced; radiance bilinear between texel centres, so
 // the sky seen directly shows no texel bands), importance sampled by
 // 4×4-texel blocks.
+//
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema lights --markdown` prints it
+// as docs/parameters/lights.md#sky.
 #include "render/lights/light_sky.h"
 
 #include "render/lights/cube_map.h"
@@ -26,6 +25,14 @@
 
 namespace snowfx::render {
 namespace {
+
+ParamTable params() {
+    return {ParamRow::choice("model", "constant", "constant|preetham", "constant | preetham"),
+            ParamRow::bounded_vec3("radiance", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "constant model: radiance"),
+            ParamRow::real("turbidity", 3, 1.7, 10, "", "preetham: atmospheric turbidity"),
+            ParamRow::real("intensity", 1, 0, 1e6, "", "preetham: multiplier"),
+            ParamRow::bounded_vec3("ground", ParamType::Color, glm::dvec3(0), 0, 1e6, "", "preetham: radiance below the horizon")};
+}
 
 constexpr int kSkyFaceSize = 64;
 
@@ -132,14 +139,6 @@ glm::vec3 PreethamSky::operator()(const glm::vec3& d) const {
 }
 
 namespace {
-
-ParamTable params() {
-    return {ParamRow::choice("model", "constant", "constant|preetham", "constant | preetham"),
-            ParamRow::bounded_vec3("radiance", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "constant model: radiance"),
-            ParamRow::real("turbidity", 3, 1.7, 10, "", "preetham: atmospheric turbidity"),
-            ParamRow::real("intensity", 1, 0, 1e6, "", "preetham: multiplier"),
-            ParamRow::bounded_vec3("ground", ParamType::Color, glm::dvec3(0), 0, 1e6, "", "preetham: radiance below the horizon")};
-}
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext& ctx) {
     if (p.get_string("model") == "constant") return std::make_unique<ConstantSky>(glm::vec3(p.get_vec3("radiance")));

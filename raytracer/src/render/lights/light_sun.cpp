@@ -1,11 +1,10 @@
 // "sun": a distant disc light with an angular size. Radiance is uniform over
 // the disc, chosen so the irradiance on a plane facing the sun is
-// `irradiance`·color (for a cap of half-angle α: E = π sin²α · L).
-//   elevation         Float  degrees above the horizon        default 45
-//   azimuth           Float  degrees, 0 = towards +Z, 90 = +X   default 0
-//   irradiance        Float  on a plane facing the sun (1 ≈ 100 klux)   default 1
-//   color             Color  tint                              default 1
-//   angular_diameter  Float  degrees (the real sun: 0.53); 0 = delta light   default 0.53
+// `irradiance`·color (for a cap of half-angle α: E = π sin²α · L); the real
+// sun's angular diameter is 0.53°, 0 makes a delta light.
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema lights --markdown` prints it
+// as docs/parameters/lights.md#sun.
 #include "render/lights/light.h"
 #include "scene/param_table.h"
 #include "render/sampling/sampling.h"
@@ -22,6 +21,14 @@ glm::vec3 sun_direction(const ParamSet& p) {
 }
 
 namespace {
+
+ParamTable params() {
+    return {ParamRow::real("elevation", 45, -90, 90, "deg", "angle above the horizon"),
+            ParamRow::real("azimuth", 0, -360, 360, "deg", "0 = towards +Z, 90 = towards +X"),
+            ParamRow::real("irradiance", 1, 0, 1e6, "", "irradiance on a plane facing the sun (1 = 100 klux)"),
+            ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint"),
+            ParamRow::real("angular_diameter", 0.53, 0, 30, "deg", "apparent diameter of the disc; 0 = delta light")};
+}
 
 class Sun : public Light {
 public:
@@ -122,14 +129,6 @@ private:
     glm::vec3 radiance_;
     glm::vec3 irradiance_;  // on a plane facing the sun
 };
-
-ParamTable params() {
-    return {ParamRow::real("elevation", 45, -90, 90, "deg", "angle above the horizon"),
-            ParamRow::real("azimuth", 0, -360, 360, "deg", "0 = towards +Z, 90 = towards +X"),
-            ParamRow::real("irradiance", 1, 0, 1e6, "", "irradiance on a plane facing the sun (1 = 100 klux)"),
-            ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(1), 0, 1e6, "", "tint"),
-            ParamRow::real("angular_diameter", 0.53, 0, 30, "deg", "apparent diameter of the disc; 0 = delta light")};
-}
 
 std::unique_ptr<Light> make(const ParamSet& p, const LightContext&) {
     const glm::vec3 E = glm::vec3(p.get_vec3("color")) * float(p.get_float("irradiance"));

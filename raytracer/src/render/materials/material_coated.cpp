@@ -3,10 +3,11 @@
 // with exact Fresnel F. Base: light refracts in, scatters diffusely with
 // internal re-reflections at the coat (Weidlich-Wilkie / Mitsuba "plastic"):
 //   f_d = (1 - F(θi)) (1 - F(θo)) ρ / (π η² (1 - ρ F_dr,int))
-// with F_dr,int the coat's internal diffuse Fresnel reflectance.
-//   color      Texture  base albedo ρ, [0, 1]                         default 0.5
-//   ior        Float    coat index of refraction                      default 1.5
-//   roughness  Float    coat GGX alpha = roughness²; 0: smooth coat   default 0
+// with F_dr,int the coat's internal diffuse Fresnel reflectance, ρ the base's
+// colour and η the coat's ior.
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema materials --markdown` prints it
+// as docs/parameters/materials.md#coated_diffuse.
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
 #include "scene/param_table.h"
@@ -21,6 +22,12 @@
 
 namespace snowfx::render {
 namespace {
+
+ParamTable params() {
+    return {ParamRow::bounded_vec3("color", ParamType::Texture, glm::dvec3(0.5), 0, 1, "", "base albedo"),
+            ParamRow::real("ior", 1.5, 1.0, 3.0, "", "coat index of refraction"),
+            ParamRow::real("roughness", 0.0, 0, 1, "", "coat GGX alpha = roughness²; 0 = smooth")};
+}
 
 // Hemispherical average of Fresnel reflectance for light hitting the coat
 // from inside (cosine-weighted).
@@ -258,12 +265,6 @@ private:
     GGX ggx_;
     float fdr_int_;
 };
-
-ParamTable params() {
-    return {ParamRow::bounded_vec3("color", ParamType::Texture, glm::dvec3(0.5), 0, 1, "", "base albedo"),
-            ParamRow::real("ior", 1.5, 1.0, 3.0, "", "coat index of refraction"),
-            ParamRow::real("roughness", 0.0, 0, 1, "", "coat GGX alpha = roughness²; 0 = smooth")};
-}
 
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext& ctx) {
     const float r = float(p.get_float("roughness"));

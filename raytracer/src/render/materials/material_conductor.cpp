@@ -1,8 +1,9 @@
 // "conductor": GGX microfacet metal with the exact conductor Fresnel term
-// (complex index eta + i·k per channel; defaults: gold).
-//   eta        Color  real part of the index of refraction   default (0.143, 0.375, 1.442)
-//   k          Color  extinction coefficient                 default (3.983, 2.386, 1.603)
-//   roughness  Float  GGX alpha = roughness², [0, 1]; < ~0.03 is a perfect mirror   default 0.2
+// (complex index eta + i·k per channel; defaults: gold). A roughness below
+// ~0.03 is a perfect mirror.
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema materials --markdown` prints it
+// as docs/parameters/materials.md#conductor.
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
 #include "scene/param_table.h"
@@ -10,6 +11,12 @@
 
 namespace snowfx::render {
 namespace {
+
+ParamTable params() {
+    return {ParamRow::bounded_vec3("eta", ParamType::Color, {0.143, 0.375, 1.442}, 0.01, 100, "", "real part of the complex IOR"),
+            ParamRow::bounded_vec3("k", ParamType::Color, {3.983, 2.386, 1.603}, 0, 100, "", "extinction coefficient"),
+            ParamRow::real("roughness", 0.2, 0, 1, "", "GGX alpha = roughness²")};
+}
 
 class Conductor : public Material {
 public:
@@ -63,12 +70,6 @@ private:
     glm::vec3 eta_, k_;
     GGX ggx_;
 };
-
-ParamTable params() {
-    return {ParamRow::bounded_vec3("eta", ParamType::Color, {0.143, 0.375, 1.442}, 0.01, 100, "", "real part of the complex IOR"),
-            ParamRow::bounded_vec3("k", ParamType::Color, {3.983, 2.386, 1.603}, 0, 100, "", "extinction coefficient"),
-            ParamRow::real("roughness", 0.2, 0, 1, "", "GGX alpha = roughness²")};
-}
 
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext&) {
     const float r = float(p.get_float("roughness"));

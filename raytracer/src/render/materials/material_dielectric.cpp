@@ -1,14 +1,20 @@
 // "dielectric": glass/ice interface, smooth or rough (GGX), exact Fresnel.
 // The mesh's winding normal points to the outside (index 1).
-//   ior        Float  index of refraction of the inside (ice 1.31)   default 1.5
-//   roughness  Float  GGX alpha = roughness², [0, 1]; 0: smooth        default 0
-//   tint       Color  multiplier on transmitted light                  default 1
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema materials --markdown` prints it
+// as docs/parameters/materials.md#dielectric.
 #include "render/materials/dielectric_bsdf.h"
 #include "render/materials/material_registry.h"
 #include "scene/param_table.h"
 
 namespace snowfx::render {
 namespace {
+
+ParamTable params() {
+    return {ParamRow::real("ior", 1.5, 1.0, 4.0, "", "index of refraction of the inside (ice: 1.31)"),
+            ParamRow::real("roughness", 0.0, 0, 1, "", "GGX alpha = roughness²; 0 = smooth"),
+            ParamRow::bounded_vec3("tint", ParamType::Color, glm::dvec3(1), 0, 1, "", "multiplier on transmitted light")};
+}
 
 class Dielectric : public Material {
 public:
@@ -33,12 +39,6 @@ private:
     DielectricBSDF bsdf_;
     glm::vec3 tint_;
 };
-
-ParamTable params() {
-    return {ParamRow::real("ior", 1.5, 1.0, 4.0, "", "index of refraction of the inside (ice: 1.31)"),
-            ParamRow::real("roughness", 0.0, 0, 1, "", "GGX alpha = roughness²; 0 = smooth"),
-            ParamRow::bounded_vec3("tint", ParamType::Color, glm::dvec3(1), 0, 1, "", "multiplier on transmitted light")};
-}
 
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext&) {
     const float r = float(p.get_float("roughness"));

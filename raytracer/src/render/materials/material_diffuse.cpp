@@ -1,6 +1,9 @@
-// "diffuse": Lambertian reflector.
-//   color  Texture  reflectance (albedo), linear Rec.709, [0, 1]   default 0.8
-//   (+ emission, emission_strength: see material_registry.h)
+// "diffuse": Lambertian reflector; its colour is a linear Rec.709 albedo
+// (every material also takes emission and emission_strength:
+// material_registry.h).
+// Parameters: the table in params() below is their one description (name,
+// type, default, range, unit, doc); `snowfx schema materials --markdown` prints it
+// as docs/parameters/materials.md#diffuse.
 #include "render/materials/material_registry.h"
 #include "render/materials/microfacet.h"
 #include "scene/param_table.h"
@@ -12,6 +15,11 @@
 
 namespace snowfx::render {
 namespace {
+
+ParamTable params() {
+    ParamSpec c = ParamRow::bounded_vec3("color", ParamType::Texture, glm::dvec3(0.8), 0, 1, "", "reflectance (albedo)");
+    return {c};
+}
 
 // sample_cosine_hemisphere on wo's side and its density, written once over
 // the float type F: float for one lane (sample()), simd::f8 for eight
@@ -82,11 +90,6 @@ private:
 
     TextureLookup color_;
 };
-
-ParamTable params() {
-    ParamSpec c = ParamRow::bounded_vec3("color", ParamType::Texture, glm::dvec3(0.8), 0, 1, "", "reflectance (albedo)");
-    return {c};
-}
 
 std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext& ctx) {
     return std::make_unique<Diffuse>(make_texture(p.get_texture("color"), ctx.textures));

@@ -43,6 +43,34 @@
 namespace snowfx::render {
 namespace {
 
+ParamTable params() {
+    return {
+        ParamRow::choice("mode", "preset", "physical|artist|preset|coefficients", "how the snow is described"),
+        ParamRow::choice("preset", "fresh", "fresh|fine|rounded|coarse|wet|packed|ice",
+                         "preset mode: snow type; ice = solid ice dielectric (IOR 1.31)"),
+        ParamRow::real("density", 100, 1e-3, 917, "kg/m^3", "snow density"),
+        ParamRow::real("ssa", 60, 1e-6, 1e6, "m^2/kg", "specific surface area"),
+        ParamRow::real("grain_radius", 0, 0, 1, "m", "optical grain radius; > 0 replaces ssa"),
+        ParamRow::real("B", 1.6, 1e-3, 10, "", "absorption enhancement of ice grains"),
+        ParamRow::real("impurity", 0, 0, 0.999, "kg/kg", "impurity mass fraction (1e-7 = 100 ppb)"),
+        ParamRow::choice("impurity_type", "soot", "soot|dust", "soot: MAC 7.5 m^2/g, AAE 1; dust: 0.1 m^2/g, AAE 3"),
+        ParamRow::real("g", 0.85, -0.999, 0.999, "", "Henyey-Greenstein asymmetry"),
+        ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(0.95, 0.96, 0.98), 1e-3, 1, "", "artist: target diffuse albedo"),
+        ParamRow::bounded_vec3("mfp", ParamType::Vec3, glm::dvec3(4e-4, 3.5e-4, 3e-4), 1e-7, 1e3, "m", "artist: mean free path per channel"),
+        ParamRow::bounded_vec3("sigma_t", ParamType::Vec3, glm::dvec3(3000), 1e-6, 1e9, "1/m", "coefficients: extinction"),
+        ParamRow::bounded_vec3("albedo", ParamType::Color, glm::dvec3(0.9999, 0.99995, 0.99999), 0, 1, "", "coefficients: single-scattering albedo"),
+        ParamRow::real("specular", 1, 0, 1, "", "weight of the ice-facet lobe (times Fresnel, IOR 1.31)"),
+        ParamRow::real("roughness", 0.45, 0, 1, "", "facet GGX roughness, alpha = roughness^2"),
+        ParamRow::real("sparkle", 1, 0, 1, "", "glints in direct sun: 0 the smooth facet lobe, 1 every facet resolved"),
+        ParamRow::real("sparkle_size", 0, 0, 1, "m", "glinting facet width; 0: the preset's grain size, else 6 x the optical radius"),
+        ParamRow::number("max_bounces", ParamType::Int, 4096, 1024, 1 << 24, "",
+                         "bounce cap of a random walk (energy beyond it is lost and counted); exact walks: max_bounces / (1 - g) events"),
+        ParamRow::choice("walk", "fast", "fast|exact",
+                         "fast: HG for 9 events, then the similarity-reduced isotropic medium (biased: within 0.4 % for "
+                         "g <= 0.89, +3.8 % at g = 0.95); exact: HG throughout (6-8x the scattering events)"),
+    };
+}
+
 // ---- the volume: a random walk against the object's own tracer ------------
 
 class SnowVolume : public Subsurface {
@@ -178,34 +206,6 @@ private:
 };
 
 // ---- parameters ----------------------------------------------------------
-
-ParamTable params() {
-    return {
-        ParamRow::choice("mode", "preset", "physical|artist|preset|coefficients", "how the snow is described"),
-        ParamRow::choice("preset", "fresh", "fresh|fine|rounded|coarse|wet|packed|ice",
-                         "preset mode: snow type; ice = solid ice dielectric (IOR 1.31)"),
-        ParamRow::real("density", 100, 1e-3, 917, "kg/m^3", "snow density"),
-        ParamRow::real("ssa", 60, 1e-6, 1e6, "m^2/kg", "specific surface area"),
-        ParamRow::real("grain_radius", 0, 0, 1, "m", "optical grain radius; > 0 replaces ssa"),
-        ParamRow::real("B", 1.6, 1e-3, 10, "", "absorption enhancement of ice grains"),
-        ParamRow::real("impurity", 0, 0, 0.999, "kg/kg", "impurity mass fraction (1e-7 = 100 ppb)"),
-        ParamRow::choice("impurity_type", "soot", "soot|dust", "soot: MAC 7.5 m^2/g, AAE 1; dust: 0.1 m^2/g, AAE 3"),
-        ParamRow::real("g", 0.85, -0.999, 0.999, "", "Henyey-Greenstein asymmetry"),
-        ParamRow::bounded_vec3("color", ParamType::Color, glm::dvec3(0.95, 0.96, 0.98), 1e-3, 1, "", "artist: target diffuse albedo"),
-        ParamRow::bounded_vec3("mfp", ParamType::Vec3, glm::dvec3(4e-4, 3.5e-4, 3e-4), 1e-7, 1e3, "m", "artist: mean free path per channel"),
-        ParamRow::bounded_vec3("sigma_t", ParamType::Vec3, glm::dvec3(3000), 1e-6, 1e9, "1/m", "coefficients: extinction"),
-        ParamRow::bounded_vec3("albedo", ParamType::Color, glm::dvec3(0.9999, 0.99995, 0.99999), 0, 1, "", "coefficients: single-scattering albedo"),
-        ParamRow::real("specular", 1, 0, 1, "", "weight of the ice-facet lobe (times Fresnel, IOR 1.31)"),
-        ParamRow::real("roughness", 0.45, 0, 1, "", "facet GGX roughness, alpha = roughness^2"),
-        ParamRow::real("sparkle", 1, 0, 1, "", "glints in direct sun: 0 the smooth facet lobe, 1 every facet resolved"),
-        ParamRow::real("sparkle_size", 0, 0, 1, "m", "glinting facet width; 0: the preset's grain size, else 6 x the optical radius"),
-        ParamRow::number("max_bounces", ParamType::Int, 4096, 1024, 1 << 24, "",
-                         "bounce cap of a random walk (energy beyond it is lost and counted); exact walks: max_bounces / (1 - g) events"),
-        ParamRow::choice("walk", "fast", "fast|exact",
-                         "fast: HG for 9 events, then the similarity-reduced isotropic medium (biased: within 0.4 % for "
-                         "g <= 0.89, +3.8 % at g = 0.95); exact: HG throughout (6-8x the scattering events)"),
-    };
-}
 
 bool given(const ParamSet& p, const std::string& name) {
     return std::find(p.explicit_names.begin(), p.explicit_names.end(), name) != p.explicit_names.end();
