@@ -13,7 +13,9 @@
 //              snow that reaches it falls straight down from it;
 //   sheltered  would hold, but the whole fall cone is blocked (under a coil,
 //              a roof, a mushroom's cap): loose snow never slides or spreads
-//              onto it; only snow falling from directly above lands on it;
+//              onto it; only snow falling from directly above lands on it
+//              (a fall from a vertex that is itself under a blocked sky, snow
+//              that slid in under the shelter, passes on: deliver);
 //   blocked    holding with a solid directly above (a foot on the ground).
 //
 // Falling. Snow leaves a vertex straight down from just outside it (from half
@@ -37,7 +39,8 @@
 //      vertex); a holding neighbour takes at most what lifts its top to the
 //      giver's height; a free one lets it fall. What is left, with no lower
 //      neighbour that takes it: buried if the snow around stands as high (a
-//      pocket fills up), else it falls.
+//      pocket fills up), else it falls; under a blocked sky (it slid there)
+//      it is not buried for leading in under a shelter: it falls on.
 //   2. Piling (a FIFO), each time the routing front has come down a spacing:
 //      every holding vertex with loose snow is brought to the stable state:
 //      excess above a holding neighbour's repose line is shared between the
@@ -75,6 +78,9 @@ constexpr double kTol = 0.005;
 // Faces tilted more than acos(kContact) (87 deg) do not carry snow: it falls.
 constexpr double kContact = kFacesUp;
 constexpr int64_t kUnknown = -2, kLeft = -1;
+// Steps (a spacing each) snow that may not rest where it fell passes on
+// before it leaves the scene.
+constexpr int kPassOn = 64;
 
 enum Kind : uint8_t { kShedding, kHolding, kSheltered, kBlocked, kFree };
 
@@ -85,7 +91,7 @@ public:
         : surfaces_(surfaces), scene_(scene), ctx_(ctx), g_(g), slope_(std::tan(glm::radians(s.repose_deg))),
           density_(s.density), spacing_(spacing), lift_(1e-5 * scene_scale) {
         const size_t nn = g_.size();
-        p_.resize(nn), spill_.resize(nn), from_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
+        p_.resize(nn), spill_.resize(nn), dark_.resize(nn), from_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
         loose_.assign(nn, 0.0);
         foreign_.assign(nn, 0.0);
         queued_.assign(nn, 0);
@@ -117,6 +123,7 @@ public:
                 else if (!(cap_[i] > hfix_[i])) kind_[i] = kBlocked;
                 else if (!(open > 0) || !(unmasked > 0)) kind_[i] = kSheltered;
                 else kind_[i] = kHolding;
+                dark_[i] = !(open > 0);  // nodes are all open or all dark (cluster_graph.h)
             }
         });
     }
@@ -155,7 +162,8 @@ public:
         if (ctx_)
             ctx_->log(SNOWFX_LOG_INFO, "cover: stability routed " + std::to_string(pops) + " vertices, " +
                                            std::to_string(steps_) + " piling steps, " + std::to_string(falls_) +
-                                           " falls; " + std::to_string(buried_) + " steep vertices buried by settled snow");
+                                           " falls; " + std::to_string(buried_) + " steep vertices buried by settled snow; " +
+                                           std::to_string(unplaced_) + " kg that slid in under a shelter found no open place");
         // Each node's loose snow, spread evenly over its vertices.
         Settled out;
         std::vector<double> foreign(surfaces_.size(), 0.0);
@@ -239,11 +247,13 @@ private:
         return g_.boundary_out[u];
     }
 
-    // Where snow falling from u lands (a global vertex), or kLeft. `dynamic`:
-    // also refuse full vertices and, on u's own target, snow tops standing
-    // above the start (the state of the piles at this moment).
+    // Where snow falling from u lands (a fine vertex, global id), or kLeft.
+    // `dynamic`: also refuse full vertices and, on u's own target, snow tops
+    // standing above the start (the state of the piles at this moment).
     int64_t landing(uint32_t u, glm::dvec2 out, bool dynamic) const {
-        const glm::vec3 origin = fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out);
+        return landing_from(u, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out), dynamic);
+    }
+    int64_t landing_from(uint32_t u, const glm::vec3& origin, bool dynamic) const {
         glm::vec3 o = origin;
         for (int tries = 0; tries < 8; ++tries) {
             core::RayHit h = scene_.intersect(o, glm::vec3(0, -1, 0), 0.0f, 1e30f);
@@ -264,7 +274,7 @@ private:
                 if (dynamic && (full(i) || (same && !(level(i) < origin.y)))) continue;
                 if (best < 0 || w[k] > w[best]) best = k;
             }
-            if (best >= 0) return int64_t(g_.node_of[first + t[best]]);
+            if (best >= 0) return int64_t(first + t[best]);
             // Only the surface around u itself, or nothing that takes snow: go on below it.
             o.y -= h.t + float(lift_);
         }
@@ -323,13 +333,46 @@ private:
             if (land_[u] == kUnknown) land_[u] = landing(u, out, false);
             to = land_[u];
             // The cached ray ignored the piles: recheck the vertex it chose.
-            if (to >= 0 && (full(uint32_t(to)) || (g_.surface[to] == g_.surface[u] && !(level(uint32_t(to)) < p_[u].y))))
-                to = landing(u, out, true);
+            if (to >= 0) {
+                const uint32_t n = g_.node_of[to];
+                if (full(n) || (g_.surface[n] == g_.surface[u] && !(level(n) < p_[u].y))) to = landing(u, out, true);
+            }
         } else {
             to = landing(u, out, true);
         }
-        if (to >= 0) move(u, uint32_t(to), m);
-        else leave(u, m);
+        deliver(u, to, m, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out).y, out);
+    }
+
+    // Snow leaving u slid in under a shelter: u is under a blocked sky and
+    // carries snow (a free node's snow came over its rim from a neighbour
+    // that faces up, and falls from there: from directly above what it
+    // lands on).
+    bool slid_in(uint32_t u) const { return dark_[u] && kind_[u] != kFree; }
+
+    // Snow falling from u (from height `height`, along `out`) reaches fine
+    // vertex f (global id; kLeft: nothing). A sheltered vertex does not keep
+    // a fall from a vertex that is itself under a blocked sky (that snow slid
+    // in under the shelter, it did not fall from the sky): it passes on a
+    // spacing beyond f along the fall (or f's own outward direction) and falls
+    // again from there, until it lands where it may rest or leaves the scene.
+    // Where none turns up in kPassOn steps it stays where it last landed
+    // (counted: unplaced_).
+    void deliver(uint32_t u, int64_t f, double m, float height, glm::dvec2 out) {
+        for (int step = 0;; ++step) {
+            if (f < 0) return leave(u, m);
+            const uint32_t n = g_.node_of[f];
+            if (!(slid_in(u) && kind_[n] == kSheltered)) return move(u, n, m);
+            glm::dvec2 dir = glm::length(out) > 0.5 ? out : outward(n);
+            if (!(glm::length(dir) > 0.5)) dir = outward(u);
+            if (step + 1 >= kPassOn || !(glm::length(dir) > 0.5)) {
+                unplaced_ += m;
+                return move(u, n, m);
+            }
+            const glm::vec3 q = surfaces_[g_.surface[n]].positions[f - g_.offset[g_.surface[n]]];
+            height = std::max(height, float(top(n) + lift_));
+            out = dir;
+            f = landing_from(u, glm::vec3(q.x + float(dir.x * spacing_), height, q.z + float(dir.y * spacing_)), true);
+        }
     }
 
     // --- 1. routing ----------------------------------------------------------------
@@ -384,8 +427,10 @@ private:
                 sheltered_below |= (kind_[w] == kSheltered || kind_[w] == kBlocked) && p_[w].y < y;
             }
             // The way down leads in under a shelter: the snow stops here, against
-            // it, instead of falling onto the sheltered ground just below.
-            if (sheltered_below && !(glm::length(g_.boundary_out[u]) > 0)) return bury(u);
+            // it, instead of falling onto the sheltered ground just below;
+            // unless it is under the shelter already (it slid there, it did
+            // not fall there from above): then it falls on (deliver).
+            if (sheltered_below && !dark_[u] && !(glm::length(g_.boundary_out[u]) > 0)) return bury(u);
         }
         fall(u, outward(u), left, false);
     }
@@ -513,13 +558,13 @@ private:
     const ClusterGraph& g_;
     const double slope_, density_, spacing_, lift_;
     std::vector<glm::vec3> p_, spill_, from_, normal_;  // from_: where a free node's snow falls from
-    std::vector<uint8_t> kind_, queued_, in_heap_;
+    std::vector<uint8_t> kind_, dark_, queued_, in_heap_;  // dark_: the whole fall cone blocked
     std::vector<double> k_, hfix_, cap_, loose_, foreign_;
     std::vector<int64_t> land_;
     std::priority_queue<std::pair<float, uint32_t>> heap_;  // highest first; ties: larger index first
     std::deque<uint32_t> fifo_;
     std::vector<std::pair<uint32_t, double>> parts_;
-    double left_ = 0, min_move_ = 0;
+    double left_ = 0, min_move_ = 0, unplaced_ = 0;
     size_t buried_ = 0, steps_ = 0, falls_ = 0;
 };
 
