@@ -49,7 +49,12 @@ SNOWFX_BENCHMARK("survey_plugin_grains_shapes", Kind::survey,
                   {"slide_damping", "", "damping of the failing layer"},
                   {"sleep_steep", "", "0/1: grains may sleep on over-steep slopes"},
                   {"slide_depth", "", "failing layer depth, grains"},
-                  {"slide_cohesion", "", "0/1: cohesion in the failing layer"}});
+                  {"slide_cohesion", "", "0/1: cohesion in the failing layer"},
+                  {"avalanche", "", "the avalanche projection's angle, degrees (0: off); 'preset': the preset's"},
+                  {"av_cell", "", "the projection's column width, largest radii"},
+                  {"av_baseline", "", "columns over which the projection measures a slope"},
+                  {"av_every", "", "substeps between projections"},
+                  {"av_deposit", "", "0/1: a moved grain is deposited asleep"}});
 
 namespace {
 
@@ -109,6 +114,14 @@ int run(snowfx::bench::Run& b) {
                 if (b.given("sleep_steep")) s.sleep_on_steep = b.integer("sleep_steep") != 0;
                 if (b.given("slide_depth")) s.slide_depth = int(b.integer("slide_depth"));
                 if (b.given("slide_cohesion")) s.slide_cohesion = b.integer("slide_cohesion") != 0;
+                if (b.given("avalanche")) {
+                    const std::string a = b.text("avalanche");
+                    s.avalanche_angle = glm::radians(a == "preset" ? float(preset.angle_deg) : std::stof(a));
+                }
+                override_float(b, "av_cell", s.avalanche_cell);
+                if (b.given("av_baseline")) s.avalanche_baseline = int(b.integer("av_baseline"));
+                if (b.given("av_every")) s.avalanche_every = int(b.integer("av_every"));
+                if (b.given("av_deposit")) s.avalanche_deposit = b.integer("av_deposit") != 0;
                 if (b.given("iterations")) s.iterations = int(b.integer("iterations"));
                 if (b.given("rotation")) s.rotation = b.integer("rotation") != 0;
                 GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));

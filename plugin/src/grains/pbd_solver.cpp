@@ -63,6 +63,13 @@ void validate(const SolverSettings& s) {
     require(s.slide_depth >= 0 && s.slide_depth <= 8, "slide_depth", "an integer in [0, 8]", float(s.slide_depth));
     require(finite(s.slide_damping) && s.slide_damping >= 0, "slide_damping", "a finite number >= 0 (1/s)",
             s.slide_damping);
+    require(finite(s.avalanche_angle) && s.avalanche_angle >= 0 && s.avalanche_angle < float(M_PI) / 2,
+            "avalanche_angle", "radians in [0, pi/2)", s.avalanche_angle);
+    require(s.avalanche_every >= 1, "avalanche_every", "an integer >= 1", float(s.avalanche_every));
+    require(finite(s.avalanche_cell) && s.avalanche_cell > 0, "avalanche_cell", "a finite number > 0 (radii)",
+            s.avalanche_cell);
+    require(s.avalanche_baseline >= 1 && s.avalanche_baseline <= 16, "avalanche_baseline", "an integer in [1, 16]",
+            float(s.avalanche_baseline));
 }
 
 GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host)
@@ -330,6 +337,8 @@ void GrainSolver::scale_masses(float r_max) {
 SubstepStats GrainSolver::substep(float dt) {
     require(std::isfinite(dt) && dt > 0, "dt", "a finite time step > 0 (s)", dt);
     if (size() == 0) return {};
+    const size_t avalanched = avalanche();
+    ++substeps_;
     if (!gather_active(dt)) {
         SubstepStats st;
         st.sleeping = size();
@@ -348,7 +357,9 @@ SubstepStats GrainSolver::substep(float dt) {
         solve_gauss_seidel();
     else
         solve_jacobi();
-    return finish(dt);
+    SubstepStats st = finish(dt);
+    st.avalanched = avalanched;
+    return st;
 }
 
 float GrainSolver::worst_overlap() {
@@ -367,7 +378,9 @@ float GrainSolver::worst_overlap() {
 
 float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) {
     const SolverSettings keep = s_;
+    const uint64_t substeps = substeps_;
     s_.gravity = glm::vec3(0.0f);
+    s_.avalanche_angle = 0;
     s_.static_friction = s_.kinetic_friction = s_.cohesion = 0;
     s_.damping = s_.sleep_velocity = s_.stacking = 0;
     if (iterations > 0) s_.iterations = iterations;
@@ -389,6 +402,7 @@ float GrainSolver::relax_overlaps(int max_passes, int iterations, float target) 
         worst = worst_overlap();
     }
     s_ = keep;
+    substeps_ = substeps;
     std::fill(v_.begin(), v_.end(), glm::vec3(0.0f));
     std::fill(omega_.begin(), omega_.end(), glm::vec3(0.0f));
     std::fill(asleep_.begin(), asleep_.end(), uint8_t(0));

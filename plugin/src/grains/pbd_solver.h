@@ -75,6 +75,17 @@
 // layer). With slide_cohesion false the failing layer's contacts do not
 // cohere. Gauss–Seidel only (Jacobi ignores the limit).
 //
+// Avalanche projection (avalanche_angle > 0; off by default, opt-in: it
+// does not yet bring piles to the angle, docs/grains.md): every
+// avalanche_every substeps, and once when every grain has fallen asleep, the
+// pile's free surface is projected to no steeper than the angle
+// (surface_avalanche.h: top grains of over-steep columns, avalanche_cell
+// radii wide, slopes measured to the columns up to avalanche_baseline away,
+// dropped onto the lowest column of the over-steep run); the moved grains
+// start at rest and the grains around them are woken, so the contacts settle
+// the new surface, or with avalanche_deposit the moved grains are deposited
+// asleep where the projection put them and nothing is woken.
+//
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest
 // active grain (only ratios of neighbours' masses matter), so a grain rests
@@ -149,6 +160,12 @@ struct SolverSettings {
     int slide_depth = 0;                    // 0..8: the failing layer reaches this many touching grains below an
                                             // over-steep surface grain (0: the surface grains only)
     bool slide_cohesion = true;             // false: no cohesion across a contact of the failing layer
+    float avalanche_angle = 0.0f;           // rad in [0, π/2): the free surface is projected to no steeper
+                                            // (surface_avalanche.h; 0: off, the default)
+    int avalanche_every = 24;               // >= 1: substeps between projections (and when all fall asleep)
+    float avalanche_cell = 4.0f;            // > 0: the height map's column width, in largest radii
+    int avalanche_baseline = 1;             // >= 1: columns over which a slope is measured
+    bool avalanche_deposit = false;         // true: a moved grain is deposited asleep (its neighbours stay)
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting
@@ -161,6 +178,7 @@ struct SubstepStats {
     size_t woken = 0;         // sleepers woken at its start
     size_t contacts = 0;      // grain-grain and grain-host contacts in the last iteration
     float max_speed = 0;      // m/s after the substep
+    size_t avalanched = 0;    // grain moves of the avalanche projection at its start
 };
 
 // Everything a solver carries from one substep to the next (all else is
@@ -173,6 +191,8 @@ struct GrainState {
     std::vector<float> slow;         // s each grain has stayed put in contact (sleep_time)
     std::vector<glm::vec3> anchor;   // m, where that began
     float r_max = 0;  // the largest radius ever added (the stacking scale keeps it after removals)
+    uint64_t substeps = 0;         // substeps run (the avalanche projection's cadence)
+    bool surface_checked = false;  // all asleep, and the projection found nothing to move since
 };
 
 class GrainSolver {
@@ -288,6 +308,10 @@ private:
     void host_friction(uint32_t i, glm::vec3& di, glm::vec3& ti);
     void friction_without_rotation(uint32_t i, glm::vec3& di);
     SubstepStats finish(float dt);
+    // The avalanche projection (pbd_avalanche.cpp): returns the grains moved.
+    size_t avalanche();
+    uint64_t substeps_ = 0;
+    bool surface_checked_ = false;
 
     SolverSettings s_;
     std::shared_ptr<const HostSdf> host_;

@@ -18,7 +18,7 @@ void check(bool ok, const std::string& what) {
 
 }  // namespace
 
-GrainState GrainSolver::state() const { return {x_, v_, omega_, r_, asleep_, slow_, anchor_, r_max_}; }
+GrainState GrainSolver::state() const { return {x_, v_, omega_, r_, asleep_, slow_, anchor_, r_max_, substeps_, surface_checked_}; }
 
 void GrainSolver::restore(GrainState s) {
     const size_t n = s.x.size();
@@ -42,6 +42,8 @@ void GrainSolver::restore(GrainState s) {
     slow_ = std::move(s.slow);
     anchor_ = std::move(s.anchor);
     r_max_ = s.r_max;
+    substeps_ = s.substeps;
+    surface_checked_ = s.surface_checked;
     on_steep_.clear();  // a diagnostic of the last substep, not state
     rebuild_sleep_sets(sleepers_.cell());
 }

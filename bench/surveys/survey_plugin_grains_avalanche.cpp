@@ -1,0 +1,147 @@
+// Where a pile's degrees go under the avalanche projection
+// (grains/surface_avalanche.h): a packed pile (tests/plugin_grains/
+// pile_shapes.h) projected with the dynamics frozen, its flank measured
+// (grain_scenes.h pile_angle) right after the projection converges, then
+// again after the solver has settled it at the preset's settings (with or
+// without the projection running in the solver, and with the projected
+// grains starting asleep or awake). Per pile and per shape: mean and SE
+// over seeds of each stage.
+#include "../tests/plugin_grains/pile_shapes.h"
+#include "grains/grains_generator.h"
+#include "grains/repose.h"
+#include "grains/surface_avalanche.h"
+#include "harness/harness.h"
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace snowfx::plugin::grains;
+
+SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
+                 "Flank angle of packed piles right after the avalanche projection (dynamics frozen) and after the "
+                 "solver settles them: per pile, and mean and SE over seeds.",
+                 {{"preset", "granular", "repose preset"},
+                  {"shapes", "cone68 cone80 column20", "initial shapes (tests/plugin_grains/pile_shapes.h)"},
+                  {"seeds", "2", "piles per shape"},
+                  {"seed0", "1", "first seed"},
+                  {"n", "2000", "grains per pile"},
+                  {"cell", "4", "the projection's column width, radii"},
+                  {"baseline", "3", "columns over which the projection measures a slope"},
+                  {"settle_s", "3", "longest settle after the projection, simulated seconds (0: none)"},
+                  {"asleep", "0", "0/1: the projected grains start asleep"},
+                  {"in_solver", "1", "0/1: the projection also runs in the solver while it settles"},
+                  {"threads", "1", "oneTBB threads"}});
+
+namespace {
+
+std::string list(const snowfx::bench::Run& b, const char* name) {
+    std::string s = b.text(name);
+    for (char& c : s)
+        if (c == ',' || c == ':') c = ' ';
+    return s;
+}
+
+struct Stats {
+    std::vector<double> v;
+    void add(double x) { v.push_back(x); }
+    double mean() const {
+        double m = 0;
+        for (double x : v) m += x;
+        return v.empty() ? 0 : m / double(v.size());
+    }
+    double se() const {
+        if (v.size() < 2) return 0;
+        const double m = mean();
+        double s = 0;
+        for (double x : v) s += (x - m) * (x - m);
+        return std::sqrt(s / double(v.size() - 1) / double(v.size()));
+    }
+};
+
+}  // namespace
+
+int run(snowfx::bench::Run& b) {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, size_t(int(b.integer("threads"))));
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
+    const ReposePreset& preset = repose_preset(b.text("preset"));
+    const int seeds = int(b.integer("seeds")), n = int(b.integer("n"));
+    const uint64_t seed0 = uint64_t(b.integer("seed0"));
+    const float r = 0.01f, dt = kDefaultDt, settle_s = float(b.number("settle_s"));
+    const glm::vec3 up(0, 1, 0);
+    const PlaneSdf ground(up, 0.0f);
+    std::istringstream shapes(list(b, "shapes"));
+    std::string name;
+    while (shapes >> name) {
+        grains_test::PileShape shape;
+        if (!grains_test::parse_shape(name, shape) || shape.kind == grains_test::PileShape::Pour ||
+            shape.kind == grains_test::PileShape::Emit)
+            throw snowfx::bench::Error("option shapes: \"" + name + "\" is not a packed cone or column");
+        Stats start, projected, settled, peak_p, peak_s;
+        for (int k = 0; k < seeds; ++k) {
+            const uint64_t seed = seed0 + uint64_t(k);
+            std::vector<glm::vec3> x = grains_test::packed_shape(shape, n, r, seed);
+            const std::vector<float> rad(x.size(), r);
+            const std::vector<glm::vec3> v(x.size(), glm::vec3(0.0f));
+            AvalancheSettings a;
+            a.tan_angle = std::tan(glm::radians(float(preset.angle_deg)));
+            a.cell = float(b.number("cell")) * r;
+            a.baseline = int(b.integer("baseline"));
+            a.rest_speed = 1.0f;
+            a.max_passes = 1 << 16;
+            const grains_test::PileAngle a0 = grains_test::pile_angle(x, r);
+            const float steep0 = steepest_surface_slope(x, rad, v, &ground, up, a);
+            const AvalancheResult out = avalanche_surface(x, rad, v, &ground, up, a);
+            const float steep1 = steepest_surface_slope(x, rad, v, &ground, up, a);
+            const grains_test::PileAngle a1 = grains_test::pile_angle(x, r);
+            start.add(a0.mean_deg), projected.add(a1.mean_deg), peak_p.add(a1.peak);
+            std::printf("  %s seed %d: %zu grains; start %.1f deg (peak %.3f m, steepest column %.1f deg); projected "
+                        "(%s, %d passes, %zu moves): %.1f deg (peak %.3f m, steepest column %.1f deg)",
+                        shape.name().c_str(), int(seed), x.size(), a0.mean_deg, a0.peak,
+                        glm::degrees(std::atan(steep0)), out.converged ? "converged" : "NOT converged", out.passes,
+                        out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)));
+            if (settle_s > 0) {
+                SolverSettings s = default_settings();
+                apply(preset, s);
+                if (b.integer("in_solver") != 0) {
+                    s.avalanche_angle = glm::radians(float(preset.angle_deg));
+                    s.avalanche_cell = float(b.number("cell"));
+                    s.avalanche_baseline = a.baseline;
+                } else {
+                    s.avalanche_angle = 0;
+                }
+                GrainSolver solver(s, std::make_shared<PlaneSdf>(up, 0.0f));
+                for (const glm::vec3& p : x) solver.add_grain(p, r);
+                if (b.integer("asleep") != 0) {  // every grain asleep where the projection left it
+                    GrainState st = solver.state();
+                    std::fill(st.asleep.begin(), st.asleep.end(), uint8_t(1));
+                    st.anchor = st.x;
+                    solver.restore(std::move(st));
+                }
+                double t = 0;
+                while (t < settle_s) {
+                    const SubstepStats st = solver.substep(dt);
+                    t += dt;
+                    if (st.sleeping >= 0.99 * double(solver.size()) && t > 0.1) break;
+                }
+                const grains_test::PileAngle a2 = grains_test::pile_angle(solver.positions(), r);
+                settled.add(a2.mean_deg), peak_s.add(a2.peak);
+                std::printf("; settled %.1f deg (peak %.3f m) at %.2f s", a2.mean_deg, a2.peak, t);
+            }
+            std::printf("\n");
+        }
+        std::printf("%s %s, %d seeds, cell %.0f r, baseline %d: start %.2f +- %.2f, projected %.2f +- %.2f (peak "
+                    "%.3f m), settled %.2f +- %.2f deg (peak %.3f m); target %.1f\n",
+                    preset.name.c_str(), shape.name().c_str(), seeds, b.number("cell"), int(b.integer("baseline")),
+                    start.mean(), start.se(), projected.mean(), projected.se(), peak_p.mean(), settled.mean(),
+                    settled.se(), peak_s.mean(), preset.angle_deg);
+        b.figure(shape.name() + ": flank after the projection", projected.mean(), "deg");
+        b.figure(shape.name() + ": flank after the settle", settled.mean(), "deg");
+    }
+    return 0;
+}

@@ -1,0 +1,398 @@
+// The avalanche projection (surface_avalanche.h).
+#include "grains/surface_avalanche.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace snowfx::plugin::grains {
+namespace {
+
+constexpr float kNone = -std::numeric_limits<float>::infinity();
+// The eight neighbours, axis ones first (ties go to them).
+constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+constexpr int kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+// Steps of a distance-field march down to the host.
+constexpr int kMarch = 64;
+// Bulk packing fraction of a settled pile of spheres (random packing,
+// between loose 0.55 and close 0.64; the solver's packed piles hold about 0.6).
+constexpr float kPacking = 0.6f;
+
+uint64_t mix(uint64_t h) {
+    h += 0x9e3779b97f4a7c15ull;
+    h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+    h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+    return h ^ (h >> 31);
+}
+
+struct Column {
+    int ix = 0, iz = 0;
+    std::vector<uint32_t> rest;  // resting grains, by top height (ascending)
+    std::vector<uint32_t> all;   // every grain whose centre lies in the column
+    float floor = kNone;         // the host's surface under the centre (kNone: none found)
+    bool floor_done = false;
+    float volume = 0;            // m³: the resting grains' volume above the floor
+};
+
+class HeightMap {
+public:
+    HeightMap(std::vector<glm::vec3>& x, const std::vector<float>& r, const std::vector<glm::vec3>& v,
+              const HostSdf* host, const glm::vec3& up, const AvalancheSettings& s)
+        : x_(x), r_(r), host_(host), up_(up), s_(s) {
+        // A frame across up (e1, e2).
+        const glm::vec3 a = std::abs(up.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
+        e1_ = glm::normalize(glm::cross(up, a));
+        e2_ = glm::cross(e1_, up);
+        for (size_t i = 0; i < x.size(); ++i) {
+            const int c = column_at(x[i]);
+            cols_[size_t(c)].all.push_back(uint32_t(i));
+            if (glm::length(v[i]) < s.rest_speed) cols_[size_t(c)].rest.push_back(uint32_t(i));
+        }
+        const size_t n = cols_.size();
+        for (size_t c = 0; c < n; ++c) {
+            auto& rest = cols_[c].rest;
+            std::sort(rest.begin(), rest.end(), [&](uint32_t i, uint32_t j) {
+                const float hi = top(i), hj = top(j);
+                return hi < hj || (hi == hj && i < j);
+            });
+            if (rest.empty()) continue;
+            add_neighbours(int(c));
+            // The floor under an occupied column: the host below its top
+            // grain (grains under an overhang of the host are not this
+            // surface's), or with no host the lowest grain's bottom.
+            Column& col = cols_[c];
+            col.floor_done = true;
+            const uint32_t t = col.rest.back();
+            col.floor = march_down(x[t], 0.0f);
+            if (col.floor == kNone) col.floor = glm::dot(x[col.rest.front()], up) - r[col.rest.front()];
+            for (uint32_t i : col.rest)
+                if (glm::dot(x[i], up) >= col.floor) col.volume += grain_volume(i);
+        }
+    }
+
+    size_t size() const { return cols_.size(); }
+    Column& col(int c) { return cols_[size_t(c)]; }
+    float top(uint32_t i) const { return glm::dot(x_[i], up_) + r_[i]; }
+
+    int find(int ix, int iz) const {
+        auto it = index_.find(key(ix, iz));
+        return it == index_.end() ? -1 : it->second;
+    }
+    int neighbour(int c, int k) const { return find(cols_[size_t(c)].ix + kDx[k], cols_[size_t(c)].iz + kDz[k]); }
+    float distance_to(int k) const { return s_.cell * (k < 4 ? 1.0f : std::sqrt(2.0f)); }
+
+    float grain_volume(uint32_t i) const { return 4.18879f * r_[i] * r_[i] * r_[i]; }
+    // The height a grain adds to a column (its volume spread over the
+    // column at the bulk packing).
+    float layer(uint32_t i) const { return grain_volume(i) / (kPacking * s_.cell * s_.cell); }
+
+    // The column's surface height: the floor plus its resting grains'
+    // volume spread over the column at the bulk packing (the sandpile's
+    // height is its mass: continuous in steps of a grain's share, where the
+    // top grain's height comes in layers of a diameter); an empty column's
+    // is the host under its centre (kNone: none found).
+    float height(int c) {
+        Column& col = cols_[size_t(c)];
+        if (!col.floor_done) {
+            // Found once; an empty column none of whose neighbours holds a
+            // grain yet has no start to march from: looked for again later
+            // (the pile's foot grows into it).
+            float start = kNone;
+            for (int k = 0; k < 8; ++k) {
+                const int n = neighbour(c, k);
+                if (n >= 0 && !cols_[size_t(n)].rest.empty()) start = std::max(start, top(cols_[size_t(n)].rest.back()));
+            }
+            if (start > kNone) {
+                col.floor = march_down(centre(col) + up_ * (start + s_.cell), 0.0f);
+                col.floor_done = true;
+            }
+        }
+        if (col.floor == kNone) return kNone;
+        return col.floor + col.volume / (kPacking * s_.cell * s_.cell);
+    }
+
+    // The neighbour of column c that moving its top grain to brings the
+    // steepest over-steep slope nearest to tan θr (its index), or -1. A
+    // grain's move lowers the difference by 2 u (u: the height one grain
+    // adds): made when the difference exceeds tan θr d + u, so the slopes
+    // end within u / d of tan θr either side, rounded to the nearest grain
+    // (not always below it, which would leave them lower by u / d on
+    // average). `slope`: the steepest slope (tan) against any neighbour.
+    int steepest_neighbour(int c, float& slope, float rounding) {
+        const float h = height(c);
+        int best = -1;
+        float most = 0;
+        slope = 0;
+        const int K = std::max(1, s_.baseline);
+        for (int k = 0; k < 8; ++k) {
+            // Along direction k, the slope to each column up to K away: a
+            // slope over j columns resolves steps of u / (j d), where the
+            // next column alone rounds it to whole grains.
+            int lowest = -1;
+            float h_lowest = 0;
+            for (int j = 1; j <= K; ++j) {
+                const int n = find(cols_[size_t(c)].ix + j * kDx[k], cols_[size_t(c)].iz + j * kDz[k]);
+                if (n < 0) break;
+                const float hn = height(n);
+                if (hn == kNone) break;
+                if (lowest < 0 || hn < h_lowest) lowest = n, h_lowest = hn;
+                const float d = float(j) * distance_to(k), sl = (h - hn) / d;
+                slope = std::max(slope, sl);
+                const float excess = (h - hn - rounding) / d - s_.tan_angle;
+                // The grain goes to the lowest column of the over-steep run.
+                if (excess > most) most = excess, best = lowest;
+            }
+        }
+        return best;
+    }
+
+    // Where column c's top grain may go, in the order to try: every column
+    // of an over-steep run (up to `baseline` away along any of the eight
+    // directions, steeper than tan θr by more than `rounding`), lowest
+    // first; then on along the steepest descent from the lowest of them
+    // (each next column the lowest of the current one's neighbours, while
+    // that is lower), so a grain that cannot land low enough in the run's
+    // columns runs on down the flank. Empty when c is not over-steep.
+    std::vector<int> destinations(int c, float rounding) {
+        std::vector<std::pair<float, int>> run;
+        const float h = height(c);
+        const int K = std::max(1, s_.baseline);
+        for (int k = 0; k < 8; ++k)
+            for (int j = 1; j <= K; ++j) {
+                const int n = find(cols_[size_t(c)].ix + j * kDx[k], cols_[size_t(c)].iz + j * kDz[k]);
+                if (n < 0) break;
+                const float hn = height(n);
+                if (hn == kNone) break;
+                if ((h - hn - rounding) / (float(j) * distance_to(k)) > s_.tan_angle) run.push_back({hn, n});
+            }
+        if (run.empty()) return {};
+        std::sort(run.begin(), run.end());
+        run.erase(std::unique(run.begin(), run.end()), run.end());
+        std::vector<int> out;
+        for (const auto& [hn, n] : run) out.push_back(n);
+        // The descent: bounded by the map's size (heights strictly fall).
+        int at = out.front();
+        float h_at = run.front().first;
+        for (size_t step = 0; step < cols_.size(); ++step) {
+            int next = -1;
+            float h_next = h_at;
+            for (int k = 0; k < 8; ++k) {
+                const int n = neighbour(at, k);
+                if (n < 0) continue;
+                const float hn = height(n);
+                if (hn != kNone && hn < h_next) next = n, h_next = hn;
+            }
+            if (next < 0) break;
+            // Grow the map ahead of the descent (a pile's foot: empty columns).
+            add_neighbours(next);
+            at = next, h_at = h_next;
+            if (std::find(out.begin(), out.end(), at) == out.end()) out.push_back(at);
+        }
+        return out;
+    }
+
+    // Moves column c's top grain onto column n (see the header). False
+    // when it would not come to rest lower (it stays).
+    bool move_top(int c, int n, int pass) {
+        Column &from = cols_[size_t(c)], &to = cols_[size_t(n)];
+        const uint32_t g = from.rest.back();
+        const float rg = r_[g];
+        const float y_old = glm::dot(x_[g], up_);
+        // Dropped where it lands lowest in the destination column (it rolls
+        // into the column's lowest spot): of nine points across it, each
+        // where the grain comes to touch the highest grain under it, or the
+        // host. Jittered by up to a quarter radius, so that grains dropped
+        // onto one spot do not balance on top of one another.
+        const uint64_t h = mix(uint64_t(g) * 0x100000001b3ull + uint64_t(pass));
+        const glm::vec3 jitter = e1_ * ((float(h & 0xffff) / 65535.0f - 0.5f) * 0.5f * rg) +
+                                 e2_ * ((float((h >> 16) & 0xffff) / 65535.0f - 0.5f) * 0.5f * rg);
+        float y = kNone;
+        glm::vec3 across(0.0f);
+        for (int p = 0; p < 9; ++p) {
+            const glm::vec3 at = centre(to) + jitter + e1_ * (float(p % 3 - 1) * s_.cell / 3) +
+                                 e2_ * (float(p / 3 - 1) * s_.cell / 3);
+            const float land = landing(at, g, to, y_old);
+            if (land != kNone && (y == kNone || land < y)) y = land, across = at;
+        }
+        if (y == kNone || y > y_old - 0.5f * rg) return false;
+        x_[g] = across + up_ * y;
+        if (y_old >= from.floor) from.volume -= grain_volume(g);
+        if (to.floor != kNone && y >= to.floor) to.volume += grain_volume(g);
+        from.rest.pop_back();
+        from.all.erase(std::find(from.all.begin(), from.all.end(), g));
+        to.all.push_back(g);
+        auto& rest = to.rest;
+        const float hg = top(g);
+        auto at = std::upper_bound(rest.begin(), rest.end(), g, [&](uint32_t a, uint32_t b) {
+            const float ha = hg, hb = top(b);
+            return ha < hb || (ha == hb && a < b);
+        });
+        rest.insert(at, g);
+        add_neighbours(n);
+        return true;
+    }
+
+    // The height grain g comes to rest at, dropped at `at` (across up) from
+    // y_old: touching the highest grain under it (in the 3 x 3 columns
+    // around `to`, which hold every grain within reach), or the host.
+    float landing(const glm::vec3& at, uint32_t g, const Column& to, float y_old) const {
+        const float rg = r_[g];
+        float y = kNone;
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int m = find(to.ix + dx, to.iz + dz);
+                if (m < 0) continue;
+                for (uint32_t j : cols_[size_t(m)].all) {
+                    if (j == g) continue;
+                    // Offset across up from its components (not |d|² - (d·up)²,
+                    // which cancels catastrophically far from the origin).
+                    const glm::vec3 d = x_[j] - at;
+                    const float a = glm::dot(d, e1_), b = glm::dot(d, e2_), q2 = a * a + b * b, rr = rg + r_[j];
+                    if (q2 < rr * rr) y = std::max(y, glm::dot(x_[j], up_) + std::sqrt(rr * rr - q2));
+                }
+            }
+        if (host_) y = std::max(y, march_down(at + up_ * y_old, rg));
+        return y;
+    }
+
+    // A grain touching the host is held by it (not moved).
+    bool on_host(uint32_t g) const { return host_ && host_->distance(x_[g]) < r_[g] * 1.1f; }
+
+private:
+    static uint64_t key(int ix, int iz) { return (uint64_t(uint32_t(ix)) << 32) | uint64_t(uint32_t(iz)); }
+    int add(int ix, int iz) {
+        auto [it, fresh] = index_.emplace(key(ix, iz), int(cols_.size()));
+        if (fresh) {
+            cols_.emplace_back();
+            cols_.back().ix = ix, cols_.back().iz = iz;
+        }
+        return it->second;
+    }
+    int column_at(const glm::vec3& p) {
+        return add(int(std::floor(glm::dot(p, e1_) / s_.cell)), int(std::floor(glm::dot(p, e2_) / s_.cell)));
+    }
+    void add_neighbours(int c) {
+        const int ix = cols_[size_t(c)].ix, iz = cols_[size_t(c)].iz;
+        for (int k = 0; k < 8; ++k) add(ix + kDx[k], iz + kDz[k]);
+    }
+    glm::vec3 centre(const Column& c) const {
+        return e1_ * ((float(c.ix) + 0.5f) * s_.cell) + e2_ * ((float(c.iz) + 0.5f) * s_.cell);
+    }
+    // Marches from p down (against up) to where the host is within `lift`
+    // of it, by distance-field steps (a distance never exceeds the vertical
+    // distance to the surface below). Returns that height along up, or kNone
+    // (no host within kMarch steps or 64 columns' widths, or p inside it).
+    float march_down(glm::vec3 p, float lift) const {
+        if (!host_) return kNone;
+        const float tol = 0.02f * s_.cell, start = glm::dot(p, up_);
+        for (int q = 0; q < kMarch; ++q) {
+            const float d = host_->distance(p) - lift;
+            if (d < 0 && q == 0) return kNone;
+            if (d < tol) return glm::dot(p, up_) - std::max(d, 0.0f);
+            p -= up_ * d;
+            if (start - glm::dot(p, up_) > 64 * s_.cell) return kNone;
+        }
+        return kNone;
+    }
+
+    std::vector<glm::vec3>& x_;
+    const std::vector<float>& r_;
+    const HostSdf* host_;
+    glm::vec3 up_, e1_, e2_;
+    AvalancheSettings s_;
+    std::vector<Column> cols_;
+    std::unordered_map<uint64_t, int> index_;
+};
+
+}  // namespace
+
+AvalancheResult avalanche_surface(std::vector<glm::vec3>& x, const std::vector<float>& r,
+                                  const std::vector<glm::vec3>& v, const HostSdf* host, const glm::vec3& up,
+                                  const AvalancheSettings& s) {
+    AvalancheResult out;
+    if (x.empty() || !(s.tan_angle > 0) || !(s.cell > 0)) {
+        out.converged = true;
+        return out;
+    }
+    HeightMap map(x, r, v, host, up, s);
+    std::vector<uint8_t> dirty(map.size(), 1), touched;
+    for (out.passes = 0; out.passes < s.max_passes;) {
+        ++out.passes;
+        // The over-steep columns, from the heights at the pass's start.
+        std::vector<int> steep;
+        for (int c = 0; c < int(map.size()); ++c) {
+            if (c < int(dirty.size()) && !dirty[size_t(c)]) continue;
+            if (map.col(c).rest.empty()) continue;
+            float slope;
+            const uint32_t top = map.col(c).rest.back();
+            if (map.steepest_neighbour(c, slope, map.layer(top)) < 0 || map.on_host(top)) continue;
+            steep.push_back(c);
+        }
+        if (steep.empty()) {
+            out.converged = true;
+            break;
+        }
+        // Applied in column order, on one thread: each moves the top grain
+        // its column has then to the first destination it lands in at least
+        // half a radius lower (a column may give and receive in one pass).
+        std::vector<int> changed, blocked;
+        for (const int c : steep) {
+            if (map.col(c).rest.empty()) continue;
+            const uint32_t g = map.col(c).rest.back();
+            if (map.on_host(g)) continue;
+            bool moved = false;
+            for (const int n : map.destinations(c, map.layer(g)))
+                if (map.move_top(c, n, out.passes)) {
+                    out.moved_ids.push_back(g);
+                    changed.push_back(c), changed.push_back(n);
+                    moved = true;
+                    break;
+                }
+            if (!moved) blocked.push_back(c);
+        }
+        out.moved += changed.size() / 2;
+        // The next pass looks at the changed columns and their neighbours.
+        dirty.assign(map.size(), 0);
+        touched.resize(map.size(), 0);
+        for (int c : changed) {
+            dirty[size_t(c)] = touched[size_t(c)] = 1;
+            for (int k = 0; k < 8; ++k) {
+                const int n = map.neighbour(c, k);
+                if (n >= 0) dirty[size_t(n)] = touched[size_t(n)] = 1;
+            }
+        }
+        // A blocked column is looked at again (a neighbour's move may free it).
+        for (int c : blocked) dirty[size_t(c)] = 1;
+        // Every over-steep column blocked (no destination lower by half a
+        // radius): nothing more moves, not converged.
+        if (changed.empty()) break;
+    }
+    for (size_t c = 0; c < touched.size(); ++c)
+        if (touched[c])
+            for (uint32_t g : map.col(int(c)).all) out.disturbed.push_back(g);
+    std::sort(out.moved_ids.begin(), out.moved_ids.end());
+    out.moved_ids.erase(std::unique(out.moved_ids.begin(), out.moved_ids.end()), out.moved_ids.end());
+    std::sort(out.disturbed.begin(), out.disturbed.end());
+    out.disturbed.erase(std::unique(out.disturbed.begin(), out.disturbed.end()), out.disturbed.end());
+    return out;
+}
+
+float steepest_surface_slope(const std::vector<glm::vec3>& x, const std::vector<float>& r,
+                             const std::vector<glm::vec3>& v, const HostSdf* host, const glm::vec3& up,
+                             const AvalancheSettings& s) {
+    std::vector<glm::vec3> copy = x;
+    AvalancheSettings any = s;
+    any.tan_angle = 0;
+    HeightMap map(copy, r, v, host, up, any);
+    float worst = 0;
+    for (int c = 0; c < int(map.size()); ++c) {
+        if (map.col(c).rest.empty()) continue;
+        float slope;
+        map.steepest_neighbour(c, slope, 0.0f);
+        worst = std::max(worst, slope);
+    }
+    return worst;
+}
+
+}  // namespace snowfx::plugin::grains

@@ -1,0 +1,99 @@
+// The avalanche projection (grains/surface_avalanche.h) on its own, without
+// the solver: a packed column and a packed 80° cone of resting grains, far
+// steeper than the angle, projected once. Its guarantee: afterwards no
+// column of the height map is steeper than tan θr against a neighbour by
+// more than one grain's share of a column's height (the rounding to whole
+// grains), the grains keep their count, none overlaps another or the host.
+// Checked with the ground's normal along y at the origin and along x 100 m
+// away (the projection works in the frame of `up`, not of the axes).
+#include "grains/host_collision.h"
+#include "grains/surface_avalanche.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/glm.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace snowfx::plugin::grains;
+
+namespace {
+
+constexpr float kR = 0.01f;
+
+struct Frame {
+    glm::vec3 origin, up, e1, e2;
+};
+
+// Grains on a simple cubic lattice of spacing 2 r (touching), inside a
+// solid of revolution about `up` through the origin: radius at height h
+// given by `radius_at` (negative: nothing), at rest on the ground plane.
+template <class F>
+std::vector<glm::vec3> lattice(const Frame& f, int layers, float base, F radius_at) {
+    std::vector<glm::vec3> out;
+    const int n = int(base / (2 * kR)) + 1;
+    for (int j = 0; j < layers; ++j) {
+        const float h = kR + 2 * kR * float(j), rad = radius_at(h);
+        for (int i = -n; i <= n; ++i)
+            for (int k = -n; k <= n; ++k) {
+                const float a = 2 * kR * float(i), b = 2 * kR * float(k);
+                if (rad >= 0 && a * a + b * b <= rad * rad) out.push_back(f.origin + f.e1 * a + f.e2 * b + f.up * h);
+            }
+    }
+    return out;
+}
+
+void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what) {
+    SCOPED_TRACE(std::string(what) + ", up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y));
+    const PlaneSdf ground(f.up, glm::dot(f.up, f.origin));
+    const std::vector<float> r(x.size(), kR);
+    const std::vector<glm::vec3> v(x.size(), glm::vec3(0.0f));
+    AvalancheSettings s;
+    s.tan_angle = std::tan(glm::radians(42.0f));
+    s.cell = 4 * kR;
+    s.rest_speed = 0.3f;
+    // One grain's share of a column's height at the projection's packing
+    // (0.6): the rounding of its stop rule, over the shortest distance.
+    const float share = 4.18879f * kR * kR * kR / (0.6f * s.cell * s.cell);
+    const float bound = s.tan_angle + share / s.cell;
+    const float before = steepest_surface_slope(x, r, v, &ground, f.up, s);
+    ASSERT_GT(before, 2 * bound) << "the test pile is not over-steep";
+    const size_t n = x.size();
+    const AvalancheResult out = avalanche_surface(x, r, v, &ground, f.up, s);
+    EXPECT_TRUE(out.converged) << out.passes << " passes";
+    EXPECT_GT(out.moved, 0u);
+    ASSERT_EQ(x.size(), n);
+    const float after = steepest_surface_slope(x, r, v, &ground, f.up, s);
+    EXPECT_LE(after, bound * 1.001f) << "steepest column slope " << glm::degrees(std::atan(after)) << " deg, bound "
+                                     << glm::degrees(std::atan(bound)) << " deg";
+    // Placed grains touch what they land on and overlap nothing (float
+    // rounding of positions 100 m from the origin: 1e-5 m).
+    float worst = 0;
+    std::string where;
+    for (size_t i = 0; i < n; ++i) {
+        if (kR - ground.distance(x[i]) > worst)
+            worst = kR - ground.distance(x[i]), where = "grain " + std::to_string(i) + " and the ground";
+        for (size_t j = i + 1; j < n; ++j)
+            if (2 * kR - glm::length(x[i] - x[j]) > worst)
+                worst = 2 * kR - glm::length(x[i] - x[j]),
+                where = "grains " + std::to_string(i) + " and " + std::to_string(j) + " (" +
+                        std::to_string(glm::dot(x[i], f.up)) + ", " + std::to_string(glm::dot(x[j], f.up)) + " m up)";
+    }
+    EXPECT_LT(worst, 0.01f * kR) << "deepest overlap " << worst << " m, " << where << "; " << out.moved << " moved";
+}
+
+TEST(SurfaceAvalanche, ProjectsOverSteepPilesToTheAngleInAnyFrame) {
+    const Frame frames[2] = {{glm::vec3(0.0f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
+                             {glm::vec3(100.0f, -3.0f, 57.0f), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)}};
+    for (const Frame& f : frames) {
+        const float R = 8 * kR;
+        // A column of height 2 R (the requirement's collapsing column).
+        check_projection(f, lattice(f, 16, R, [&](float) { return R; }), "column");
+        // An 80° cone of base radius R.
+        const float t = std::tan(glm::radians(80.0f));
+        check_projection(f, lattice(f, 40, R, [&](float h) { return R - h / t; }), "cone 80");
+    }
+}
+
+}  // namespace
