@@ -36,6 +36,7 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                   {"settle_s", "3", "longest settle after the projection, simulated seconds (0: none)"},
                   {"asleep", "0", "0/1: the projected grains start asleep"},
                   {"in_solver", "1", "0/1: the projection also runs in the solver while it settles"},
+                  {"profile", "0", "1: print the projected pile's radial profile (highest grain top per 2 r bin, all azimuths)"},
                   {"threads", "1", "oneTBB threads"}});
 
 namespace {
@@ -100,6 +101,20 @@ int run(snowfx::bench::Run& b) {
             const float steep1 = steepest_surface_slope(x, rad, v, &ground, up, a);
             const grains_test::PileAngle a1 = grains_test::pile_angle(x, r);
             start.add(a0.mean_deg), projected.add(a1.mean_deg), peak_p.add(a1.peak);
+            if (b.integer("profile") != 0) {
+                // Highest grain top and grain count per radial bin of 2 r,
+                // over all azimuths: the shape pile_angle's sectors see.
+                std::vector<double> top(64, 0.0);
+                std::vector<int> count(64, 0);
+                for (const glm::vec3& p : x) {
+                    const size_t bin = std::min<size_t>(63, size_t(std::hypot(p.x, p.z) / (2 * r)));
+                    top[bin] = std::max(top[bin], double(p.y + r)), ++count[bin];
+                }
+                std::printf("  profile (radius m: highest top m, grains):");
+                for (size_t i = 0; i < 64; ++i)
+                    if (count[i] > 0) std::printf(" %.2f: %.3f, %d;", (double(i) + 0.5) * 2 * r, top[i], count[i]);
+                std::printf("\n");
+            }
             std::printf("  %s seed %d: %zu grains; start %.1f deg (peak %.3f m, steepest column %.1f deg); projected "
                         "(%s, %d passes, %zu moves): %.1f deg (peak %.3f m, steepest column %.1f deg)",
                         shape.name().c_str(), int(seed), x.size(), a0.mean_deg, a0.peak,
