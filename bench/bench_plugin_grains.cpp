@@ -29,6 +29,7 @@
 #include "grains/repose.h"
 #include "mold/mold.h"
 #include "scan_input.h"
+#include "snowfx/common/constants.h"
 
 #include <tbb/global_control.h>
 
@@ -327,8 +328,8 @@ int run(Run& opt) {
                 "volume %.5f m3\n",
                 dragon.indices.size() / 3, stability ? "on" : "off", cs.repose_deg, seconds_since(t0), mr.volume_m3);
     // N = f V / (4/3 pi r^3), f the lattice's packing fraction.
-    const double fraction = M_PI / 6 * std::pow(2 / double(kSeedSpacing), 3);
-    const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * M_PI * target)));
+    const double fraction = snowfx::common::kPi / 6 * std::pow(2 / double(kSeedSpacing), 3);
+    const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * snowfx::common::kPi * target)));
     t0 = Clock::now();
     // The host as the solver's own level set (lock-free reads).
     auto host = std::make_shared<LevelSetSdf>(dragon.positions, dragon.indices, radius, 6.0f);

@@ -27,6 +27,7 @@
 #include "render/integrator/integrator.h"
 #include "scene/mesh_io.h"
 #include "scene/param_reader.h"
+#include "snowfx/common/constants.h"
 
 #include <OpenImageIO/imageio.h>
 #include <tbb/parallel_for.h>
@@ -65,7 +66,7 @@ std::shared_ptr<TriangleMesh> sphere(float r, int seg) {
     const int rings = seg / 2;
     for (int j = 0; j <= rings; ++j)
         for (int i = 0; i <= seg; ++i) {
-            const float th = float(M_PI) * j / rings, ph = 2 * float(M_PI) * i / seg;
+            const float th = snowfx::common::kPiF * j / rings, ph = 2 * snowfx::common::kPiF * i / seg;
             const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
             m->positions.push_back(r * n);
             m->normals.push_back(n);
@@ -86,7 +87,7 @@ std::string write_env_map(const std::string& dir) {
     const glm::vec3 spot = glm::normalize(glm::vec3(-0.6f, 0.45f, 0.5f));
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
-            const float th = float(M_PI) * (y + 0.5f) / H, ph = 2 * float(M_PI) * (x + 0.5f) / W;
+            const float th = snowfx::common::kPiF * (y + 0.5f) / H, ph = 2 * snowfx::common::kPiF * (x + 0.5f) / W;
             const glm::vec3 d{std::sin(th) * std::sin(ph), std::cos(th), std::sin(th) * std::cos(ph)};
             glm::vec3 c = d.y > 0 ? glm::mix(glm::vec3(0.9f, 0.95f, 1.0f), glm::vec3(0.25f, 0.45f, 0.9f), d.y)
                                   : glm::vec3(0.15f, 0.12f, 0.1f);
@@ -399,7 +400,7 @@ int run(Run& opt) {
         m.scene.render.max_depth = 12;
         m.scene.camera.position = {0, 0.9, 4.2};
         m.scene.camera.look_at = {0, 0.45, 0};
-        m.scene.camera.fov = 30 * M_PI / 180;
+        m.scene.camera.fov = 30 * snowfx::common::kPi / 180;
         auto mat = [&](const std::string& name, const std::string& type) -> ParamSet& {
             m.scene.materials.push_back({name, type, defaults_of(render::material_params(type))});
             return m.scene.materials.back().params;

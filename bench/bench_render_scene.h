@@ -9,8 +9,8 @@
 #include "render/api.h"
 #include "scene/mesh_io.h"
 #include "scene/param_reader.h"
+#include "snowfx/common/constants.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,7 +47,7 @@ inline void setup(Bench& b, std::shared_ptr<TriangleMesh> dragon, int w, int h) 
     b.scene.render.max_depth = 8;
     b.scene.camera.position = {0.2, 0.55, 1.6};
     b.scene.camera.look_at = {0, 0.3, 0};
-    b.scene.camera.fov = 40 * M_PI / 180;
+    b.scene.camera.fov = 40 * snowfx::common::kPi / 180;
     MaterialDesc md{"dragon", "coated_diffuse", defaults_of(render::material_params("coated_diffuse"))};
     md.params.set("color", constant_texture(glm::dvec3(0.65, 0.55, 0.4)));
     md.params.set("roughness", 0.3);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include "cover_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <string>
 #include <vector>
@@ -34,7 +35,7 @@ inline InputMesh revolve(const std::vector<glm::dvec2>& profile, int segments, g
     for (size_t k = 0; k < profile.size(); ++k) {
         const int n = profile[k].x > 0 ? segments : 1;
         for (int j = 0; j < n; ++j) {
-            const double a = 2 * M_PI * j / segments;
+            const double a = 2 * snowfx::common::kPi * j / segments;
             ring[k].push_back(uint32_t(m.positions.size()));
             m.positions.push_back({float(centre.x + profile[k].x * std::cos(a)), float(profile[k].y),
                                    float(centre.y + profile[k].x * std::sin(a))});
@@ -55,14 +56,14 @@ inline InputMesh coil(double R, double a, double P, double turns, double y0) {
     InputMesh m;
     const int along = int(48 * turns), around = 16;
     for (int i = 0; i <= along; ++i) {
-        const double t = turns * 2 * M_PI * i / along;
-        const glm::dvec3 c(R * std::cos(t), y0 + P * t / (2 * M_PI), R * std::sin(t));
-        const glm::dvec3 tangent = glm::normalize(glm::dvec3(-R * std::sin(t), P / (2 * M_PI), R * std::cos(t)));
+        const double t = turns * 2 * snowfx::common::kPi * i / along;
+        const glm::dvec3 c(R * std::cos(t), y0 + P * t / (2 * snowfx::common::kPi), R * std::sin(t));
+        const glm::dvec3 tangent = glm::normalize(glm::dvec3(-R * std::sin(t), P / (2 * snowfx::common::kPi), R * std::cos(t)));
         const glm::dvec3 radial(std::cos(t), 0, std::sin(t));
         const glm::dvec3 up = glm::normalize(glm::cross(tangent, radial));
         const glm::dvec3 side = glm::cross(up, tangent);
         for (int j = 0; j < around; ++j) {
-            const double b = 2 * M_PI * j / around;
+            const double b = 2 * snowfx::common::kPi * j / around;
             m.positions.push_back(glm::vec3(c + a * (std::cos(b) * side + std::sin(b) * up)));
         }
     }
@@ -105,7 +106,7 @@ inline std::vector<Shape> overhang_shapes(glm::vec3 at, double yaw = 0) {
         }
         return s;
     };
-    const double cone = std::tan(60 * M_PI / 180.0);
+    const double cone = std::tan(60 * snowfx::common::kPi / 180.0);
     out.push_back({"mushroom", shift({plane(3, 6), revolve({{0, 0}, {0.35, 0}, {0.35, 0.05}, {0.1, 0.05}, {0.1, 0.6},
                                                              {0.6, 0.6}, {0.6, 0.66}, {0, 0.66 + 0.6 * cone}},
                                                             48, {0, 0}, "mushroom", 2)})});

@@ -13,6 +13,7 @@
 // (The overhang shapes: CoverFall.NoSnowUnderABlockedFallCone, test_fall.cpp.)
 #include "cover_scenes.h"
 #include "overhang_scenes.h"
+#include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
 
@@ -119,7 +120,7 @@ TEST(CoverBlockedSky, SnowSlidInUnderAShelterIsNotBuriedThere) {
         CoverSettings s = fall_settings();
         s.sample_spacing = 0.02;
         // Profile in x: ramp from (-0.4, 0.4) down to (0, 0) at 45 deg... 60 deg, then a flat floor to x = 0.5.
-        const double t = std::tan(60 * M_PI / 180.0), run = 0.25;
+        const double t = std::tan(60 * snowfx::common::kPi / 180.0), run = 0.25;
         InputMesh m;
         const int nz = 10;
         const double xs[3] = {-run, 0.0, 0.5};
@@ -134,7 +135,7 @@ TEST(CoverBlockedSky, SnowSlidInUnderAShelterIsNotBuriedThere) {
         InputMesh roof = box({-0.12f, 0.3f, -0.6f}, {0.8f, 0.32f, 0.6f}, "roof", 2);
         roof.flags = SNOWFX_MESH_OCCLUDER;
         std::vector<InputMesh> scene = {m, roof};
-        const float c = float(std::cos(yaw * M_PI / 180)), sn = float(std::sin(yaw * M_PI / 180));
+        const float c = float(std::cos(yaw * snowfx::common::kPi / 180)), sn = float(std::sin(yaw * snowfx::common::kPi / 180));
         for (auto& mm : scene) {
             for (auto& p : mm.positions) p = glm::vec3(c * p.x - sn * p.z, p.y, sn * p.x + c * p.z);
             mm.normals = plugin::core::vertex_normals(mm.positions, mm.indices);

@@ -64,7 +64,7 @@ void validate(const SolverSettings& s) {
     require(s.slide_depth >= 0 && s.slide_depth <= 8, "slide_depth", "an integer in [0, 8]", float(s.slide_depth));
     require(finite(s.slide_damping) && s.slide_damping >= 0, "slide_damping", "a finite number >= 0 (1/s)",
             s.slide_damping);
-    require(finite(s.avalanche_angle) && s.avalanche_angle >= 0 && s.avalanche_angle < float(M_PI) / 2,
+    require(finite(s.avalanche_angle) && s.avalanche_angle >= 0 && s.avalanche_angle < snowfx::common::kPiF / 2,
             "avalanche_angle", "radians in [0, pi/2)", s.avalanche_angle);
     require(s.avalanche_every >= 1, "avalanche_every", "an integer >= 1", float(s.avalanche_every));
     require(finite(s.avalanche_cell) && s.avalanche_cell > 0, "avalanche_cell", "a finite number > 0 (radii)",

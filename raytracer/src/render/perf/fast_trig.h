@@ -10,6 +10,7 @@
 #pragma once
 
 #include "render/perf/simd8.h"
+#include "snowfx/common/constants.h"
 
 #include <cmath>
 
@@ -38,7 +39,7 @@ inline float atan2(float y, float x) {
     if (hi == 0) return 0;
     float a = atan_unit(lo / hi);
     if (ay > ax) a = 1.57079632679489662f - a;
-    if (x < 0) a = 3.14159265358979324f - a;
+    if (x < 0) a = snowfx::common::kPiF - a;
     return std::copysign(a, y);
 }
 
