@@ -14,6 +14,7 @@
 // Needs assets/ (run scripts/fetch-assets.sh).
 #include "core/mesh.h"
 #include "scan_input.h"
+#include "../tests/plugin_cover/blocked_sky_measure.h"
 #include "cover/cluster_graph.h"
 #include "cover/cover_mesh.h"
 #include "cover/coverage.h"
@@ -72,34 +73,10 @@ size_t unstable_edges(const cover::CoveredSurface& c, double repose, double spac
     return bad;
 }
 
-// Mass (kg) on samples under a fully blocked fall cone, beyond one spacing
-// from every open sample (a hash grid of the open samples, cells of a spacing).
+// Mass (kg) on samples under a fully blocked fall cone beyond the drip line
+// (the tests' measure, tests/plugin_cover/blocked_sky_measure.h).
 double blocked_sky_kg(const cover::Coverage& cov, double density) {
-    const double h = cov.sample_spacing;
-    auto cell = [h](const glm::vec3& p) {
-        return glm::ivec3(int(std::floor(p.x / h)), int(std::floor(p.y / h)), int(std::floor(p.z / h)));
-    };
-    auto key = [](glm::ivec3 c) { return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) | (uint32_t(c.z) & 0x1fffff); };
-    std::unordered_multimap<uint64_t, glm::vec3> open;
-    for (const auto& c : cov.surfaces)
-        for (size_t v = 0; v < c.positions.size(); ++v)
-            if (c.exposure[v] > 0) open.emplace(key(cell(c.positions[v])), c.positions[v]);
-    double kg = 0;
-    for (const auto& c : cov.surfaces)
-        for (size_t v = 0; v < c.positions.size(); ++v) {
-            if (c.exposure[v] > 0 || c.support[v].y < 0.05f || !(c.thickness[v] > 0)) continue;
-            bool near = false;
-            const glm::ivec3 k = cell(c.positions[v]);
-            for (int dz = -1; dz <= 1 && !near; ++dz)
-                for (int dy = -1; dy <= 1 && !near; ++dy)
-                    for (int dx = -1; dx <= 1 && !near; ++dx) {
-                        auto r = open.equal_range(key(k + glm::ivec3(dx, dy, dz)));
-                        for (auto it = r.first; it != r.second && !near; ++it)
-                            near = glm::length(it->second - c.positions[v]) <= h;
-                    }
-            if (!near) kg += c.thickness[v] * c.area[v] * density;
-        }
-    return kg;
+    return snowfx::test::under_blocked_sky(cov.surfaces, cov.sample_spacing, density).kg;
 }
 
 // Edges of the cover meshes without a twin, or used twice in one direction,

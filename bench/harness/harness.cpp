@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 
 namespace snowfx::bench {
 
@@ -126,6 +127,16 @@ const std::string& Run::text(const std::string& option) const {
     for (const auto& v : values_)
         if (v.first == option) return v.second;
     throw std::logic_error("unreachable");
+}
+
+std::vector<std::string> Run::words(const std::string& option) const {
+    std::string s = text(option);
+    for (char& ch : s)
+        if (ch == ',' || ch == ':') ch = ' ';
+    std::istringstream in(s);
+    std::vector<std::string> out;
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
 }
 
 bool Run::given(const std::string& option) const {

@@ -62,6 +62,8 @@ public:
     long integer(const std::string& option) const;
     bool yes(const std::string& option) const;  // 1/0, on/off, yes/no, true/false
     bool given(const std::string& option) const;
+    // A list option's words: its value with ',' and ':' read as spaces.
+    std::vector<std::string> words(const std::string& option) const;
 
     // An input file that must exist; throws Error saying how to get it.
     std::string input(const std::string& path, const std::string& how_to_get) const;

@@ -17,7 +17,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -40,13 +39,6 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                   {"threads", "1", "oneTBB threads"}});
 
 namespace {
-
-std::string list(const snowfx::bench::Run& b, const char* name) {
-    std::string s = b.text(name);
-    for (char& c : s)
-        if (c == ',' || c == ':') c = ' ';
-    return s;
-}
 
 struct Stats {
     std::vector<double> v;
@@ -76,9 +68,7 @@ int run(snowfx::bench::Run& b) {
     const float r = 0.01f, dt = kDefaultDt, settle_s = float(b.number("settle_s"));
     const glm::vec3 up(0, 1, 0);
     const PlaneSdf ground(up, 0.0f);
-    std::istringstream shapes(list(b, "shapes"));
-    std::string name;
-    while (shapes >> name) {
+    for (const std::string& name : b.words("shapes")) {
         grains_test::PileShape shape;
         if (!grains_test::parse_shape(name, shape) || shape.kind == grains_test::PileShape::Pour ||
             shape.kind == grains_test::PileShape::Emit)

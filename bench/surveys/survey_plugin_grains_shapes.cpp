@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
-#include <sstream>
 #include <string>
 
 using namespace snowfx::plugin::grains;
@@ -57,14 +56,6 @@ SNOWFX_BENCHMARK("survey_plugin_grains_shapes", Kind::survey,
 
 namespace {
 
-// An option's list, ',' and ':' read as spaces.
-std::string list(const snowfx::bench::Run& b, const char* name) {
-    std::string s = b.text(name);
-    for (char& c : s)
-        if (c == ',' || c == ':') c = ' ';
-    return s;
-}
-
 void override_float(const snowfx::bench::Run& b, const char* name, float& v) {
     if (b.given(name)) v = float(b.number(name));
 }
@@ -81,13 +72,9 @@ int run(snowfx::bench::Run& b) {
     const float max_s = float(b.number("max_s"));
     const float r = 0.01f, dt = kDefaultDt;
     const std::string png = b.text("png");
-    std::istringstream presets(list(b, "presets"));
-    std::string preset_name;
-    while (presets >> preset_name) {
+    for (const std::string& preset_name : b.words("presets")) {
         const ReposePreset& preset = repose_preset(preset_name);
-        std::istringstream shapes(list(b, "shapes"));
-        std::string shape_name;
-        while (shapes >> shape_name) {
+        for (const std::string& shape_name : b.words("shapes")) {
             grains_test::PileShape shape;
             if (!grains_test::parse_shape(shape_name, shape)) {
                 throw snowfx::bench::Error("option shapes: unknown shape \"" + shape_name + "\"");

@@ -13,6 +13,7 @@
 // (The overhang shapes: CoverFall.NoSnowUnderABlockedFallCone, test_fall.cpp.)
 #include "cover_scenes.h"
 #include "overhang_scenes.h"
+#include "blocked_sky_measure.h"
 #include "snowfx/common/constants.h"
 
 #include <gtest/gtest.h>
@@ -28,52 +29,6 @@ using plugin::cover::CoveredSurface;
 using plugin::cover::compute_coverage;
 
 namespace {
-
-struct UnderBlockedSky {
-    size_t samples = 0;  // upward-facing, exposure 0, beyond a spacing of the drip line
-    size_t snowy = 0;    // of which carry snow
-    double kg = 0;       // their snow
-};
-
-// The measure of the file's header, over a hash grid of the open samples
-// (cells of a spacing, positions relative to the first sample so the grid
-// works far from the origin).
-UnderBlockedSky under_blocked_sky(const std::vector<CoveredSurface>& surfaces, double spacing, double density) {
-    const double h = spacing;
-    glm::dvec3 o(0);
-    for (const auto& c : surfaces)
-        if (!c.positions.empty()) {
-            o = glm::dvec3(c.positions[0]);
-            break;
-        }
-    auto cell = [&](const glm::vec3& p) { return glm::ivec3(glm::floor((glm::dvec3(p) - o) / h)); };
-    auto key = [](glm::ivec3 c) {
-        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
-               (uint32_t(c.z) & 0x1fffff);
-    };
-    std::unordered_multimap<uint64_t, glm::vec3> open;
-    for (const auto& c : surfaces)
-        for (size_t v = 0; v < c.positions.size(); ++v)
-            if (c.exposure[v] > 0) open.emplace(key(cell(c.positions[v])), c.positions[v]);
-    UnderBlockedSky out;
-    for (const auto& c : surfaces)
-        for (size_t v = 0; v < c.positions.size(); ++v) {
-            if (c.exposure[v] > 0 || c.support[v].y < 0.05f) continue;
-            bool near = false;
-            const glm::ivec3 k = cell(c.positions[v]);
-            for (int dz = -1; dz <= 1 && !near; ++dz)
-                for (int dy = -1; dy <= 1 && !near; ++dy)
-                    for (int dx = -1; dx <= 1 && !near; ++dx) {
-                        auto r = open.equal_range(key(k + glm::ivec3(dx, dy, dz)));
-                        for (auto it = r.first; it != r.second && !near; ++it)
-                            near = glm::length(glm::dvec3(it->second) - glm::dvec3(c.positions[v])) <= h;
-                    }
-            if (near) continue;
-            ++out.samples;
-            if (c.thickness[v] > 0) ++out.snowy, out.kg += c.thickness[v] * c.area[v] * density;
-        }
-    return out;
-}
 
 std::string describe(const UnderBlockedSky& u) {
     char b[160];

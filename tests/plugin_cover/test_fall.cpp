@@ -3,18 +3,15 @@
 // fall cone is blocked, and every kilogram is accounted for:
 // deposited = retained + landed on another target + left the scene.
 //
-// Shapes with overhangs, each standing on a ground that is a target too:
-//   mushroom  one closed mesh: a steep conical cap (60 deg, past the 50 deg
-//             repose) over a stem that flares into an upward-facing flange
-//             under the cap (the old settler slid the cap's snow over the rim,
-//             down the underside and the stem onto the flange);
-//   table     a flat table top under a steep gable roof on four posts;
-//   coil      a tube wound in a helix whose turns shelter the ones below.
+// The shapes with overhangs (mushroom, table, coil) are overhang_scenes.h's;
+// on the mushroom the old settler slid the cap's snow over the rim, down the
+// underside and the stem onto the flange.
 // Snow under a blocked cone (exposure 0: no fall ray reaches the sky) farther
 // than one sample spacing from every open sample (the drip line, resolved to
 // a spacing) should be zero; it is on the mushroom and the table, and on at
 // most a thousandth of the sheltered samples (1e-4 of the deposit) elsewhere.
 #include "cover_scenes.h"
+#include "overhang_scenes.h"
 #include "cover/cover_mesh.h"
 #include "snowfx/common/constants.h"
 
@@ -28,132 +25,6 @@ using namespace snowfx::test;
 using plugin::cover::Coverage;
 using plugin::cover::CoverSettings;
 using plugin::cover::compute_coverage;
-
-namespace {
-
-// Orients a closed mesh outward (by its signed volume).
-InputMesh outward(InputMesh m, const char* name, uint32_t id) {
-    double vol = 0;
-    for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
-        const glm::dvec3 a = m.positions[m.indices[f]], b = m.positions[m.indices[f + 1]], c = m.positions[m.indices[f + 2]];
-        vol += glm::dot(a, glm::cross(b, c)) / 6;
-    }
-    if (vol < 0)
-        for (size_t f = 0; f + 2 < m.indices.size(); f += 3) std::swap(m.indices[f + 1], m.indices[f + 2]);
-    return finish(std::move(m), name, id);
-}
-
-// A closed surface of revolution about the y axis through (cx, cz): the
-// profile (r, y) runs from the axis at the bottom to the axis at the top.
-InputMesh revolve(const std::vector<glm::dvec2>& profile, int segments, glm::dvec2 centre, const char* name, uint32_t id) {
-    InputMesh m;
-    std::vector<std::vector<uint32_t>> ring(profile.size());
-    for (size_t k = 0; k < profile.size(); ++k) {
-        const int n = profile[k].x > 0 ? segments : 1;
-        for (int j = 0; j < n; ++j) {
-            const double a = 2 * snowfx::common::kPi * j / segments;
-            ring[k].push_back(uint32_t(m.positions.size()));
-            m.positions.push_back({float(centre.x + profile[k].x * std::cos(a)), float(profile[k].y),
-                                   float(centre.y + profile[k].x * std::sin(a))});
-        }
-    }
-    for (size_t k = 0; k + 1 < profile.size(); ++k)
-        for (int j = 0; j < segments; ++j) {
-            auto at = [&](size_t r, int i) { return ring[r].size() == 1 ? ring[r][0] : ring[r][size_t(i % segments)]; };
-            const uint32_t a = at(k, j), b = at(k, j + 1), c = at(k + 1, j), d = at(k + 1, j + 1);
-            if (a != b) m.indices.insert(m.indices.end(), {a, b, c});
-            if (c != d) m.indices.insert(m.indices.end(), {b, d, c});
-        }
-    return outward(std::move(m), name, id);
-}
-
-// A tube of radius a along a helix of radius R and pitch P (turns), ends capped.
-InputMesh coil(double R, double a, double P, double turns, double y0) {
-    InputMesh m;
-    const int along = int(48 * turns), around = 16;
-    for (int i = 0; i <= along; ++i) {
-        const double t = turns * 2 * snowfx::common::kPi * i / along;
-        const glm::dvec3 c(R * std::cos(t), y0 + P * t / (2 * snowfx::common::kPi), R * std::sin(t));
-        const glm::dvec3 tangent = glm::normalize(glm::dvec3(-R * std::sin(t), P / (2 * snowfx::common::kPi), R * std::cos(t)));
-        const glm::dvec3 radial(std::cos(t), 0, std::sin(t));
-        const glm::dvec3 up = glm::normalize(glm::cross(tangent, radial));
-        const glm::dvec3 side = glm::cross(up, tangent);
-        for (int j = 0; j < around; ++j) {
-            const double b = 2 * snowfx::common::kPi * j / around;
-            m.positions.push_back(glm::vec3(c + a * (std::cos(b) * side + std::sin(b) * up)));
-        }
-    }
-    for (int i = 0; i < along; ++i)
-        for (int j = 0; j < around; ++j) {
-            const uint32_t p = uint32_t(i * around + j), q = uint32_t(i * around + (j + 1) % around);
-            m.indices.insert(m.indices.end(), {p, q, p + around, q, q + around, p + around});
-        }
-    for (int end : {0, along}) {  // caps: fans to the centre of the end ring
-        glm::vec3 c(0);
-        for (int j = 0; j < around; ++j) c += m.positions[size_t(end * around + j)] / float(around);
-        const uint32_t ci = uint32_t(m.positions.size());
-        m.positions.push_back(c);
-        for (int j = 0; j < around; ++j) {
-            const uint32_t p = uint32_t(end * around + j), q = uint32_t(end * around + (j + 1) % around);
-            if (end == 0) m.indices.insert(m.indices.end(), {ci, q, p});
-            else m.indices.insert(m.indices.end(), {ci, p, q});
-        }
-    }
-    return outward(std::move(m), "coil", 2);
-}
-
-// The three overhang scenes, at an arbitrary place in the world (the code
-// must not care where), each on a target ground.
-struct Shape {
-    const char* name;
-    std::vector<InputMesh> meshes;
-};
-
-std::vector<Shape> overhang_shapes(glm::vec3 at) {
-    std::vector<Shape> out;
-    auto shift = [&](std::vector<InputMesh> s) {
-        for (auto& m : s) {
-            for (auto& p : m.positions) p += at;
-            m.normals = plugin::core::vertex_normals(m.positions, m.indices);
-        }
-        return s;
-    };
-    const double cone = std::tan(60 * snowfx::common::kPi / 180.0);
-    out.push_back({"mushroom", shift({plane(3, 6), revolve({{0, 0}, {0.35, 0}, {0.35, 0.05}, {0.1, 0.05}, {0.1, 0.6},
-                                                             {0.6, 0.6}, {0.6, 0.66}, {0, 0.66 + 0.6 * cone}},
-                                                            48, {0, 0}, "mushroom", 2)})});
-    // Gable roof: a closed triangular prism, 60-degree faces, eaves at 1.0 m.
-    InputMesh roof;
-    const float h = float(0.5 * cone);
-    roof.positions = {{-0.5f, 1.0f, -0.6f}, {0.5f, 1.0f, -0.6f}, {0, 1.0f + h, -0.6f},
-                      {-0.5f, 1.0f, 0.6f},  {0.5f, 1.0f, 0.6f},  {0, 1.0f + h, 0.6f}};
-    roof.indices = {0, 2, 1, 3, 4, 5, 0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 2, 0, 3, 2, 3, 5};
-    std::vector<InputMesh> table = {plane(3, 6), outward(roof, "roof", 2),
-                                    box({-0.3f, 0.5f, -0.4f}, {0.3f, 0.55f, 0.4f}, "table", 3)};
-    for (int k = 0; k < 4; ++k) {
-        const float x = k & 1 ? 0.42f : -0.48f, z = k & 2 ? 0.52f : -0.58f;
-        table.push_back(box({x, 0, z}, {x + 0.06f, 1.0f, z + 0.06f}, "post", 4 + k));
-    }
-    out.push_back({"table", shift(table)});
-    out.push_back({"coil", shift({plane(3, 6), coil(0.5, 0.1, 0.3, 2.5, 0.15)})});
-    return out;
-}
-
-CoverSettings fall_settings() {
-    CoverSettings s;  // defaults: stability, cohesion, patches on
-    s.depth = 0.05;
-    s.spread_deg = 8;
-    s.rays = 32;
-    s.sample_spacing = 0.03;
-    return s;
-}
-
-double balance_error(const Coverage& cov) {
-    return std::abs(cov.mass_deposited_kg - cov.mass_retained_kg - cov.mass_landed_kg - cov.mass_left_kg) /
-           cov.mass_deposited_kg;
-}
-
-}  // namespace
 
 TEST(CoverFall, NoSnowUnderABlockedFallCone) {
     for (glm::vec3 at : {glm::vec3(0), glm::vec3(-730.5f, 212.25f, 1540.75f)})
