@@ -44,9 +44,6 @@ namespace {
 using path_math::dot;
 using path_math::fmadd;
 using path_math::normalize;
-using path_math::set_frame;
-using path_math::to_local;
-using path_math::to_world;
 
 // A path's starting result, copied from here: building PathResult() in
 // place went through a stack temporary whose 16-byte reloads stalled on
@@ -271,7 +268,7 @@ struct PathStages {
                 if (is_black(Le)) continue;
                 PathState& ps = paths[size_t(escaped[j])];
                 const float light_pdf = fs.infinite_light_pmf[i] * escape_pdf[j];
-                const float w = ps.specular ? 1.0f : path_math::power_heuristic(ps.prev_pdf, light_pdf);
+                const float w = ps.specular ? 1.0f : power_heuristic(ps.prev_pdf, light_pdf);
                 ps.r->L = fmadd(ps.beta * w, Le, ps.r->L);
             }
         }
@@ -303,7 +300,7 @@ struct PathStages {
                 float w = 1;
                 const AreaLight* al = hit.object >= 0 ? fs.object_area_light[size_t(hit.object)] : nullptr;
                 if (!ps.specular && al)
-                    w = path_math::power_heuristic(
+                    w = power_heuristic(
                         ps.prev_pdf, fs.object_area_light_pmf[size_t(hit.object)] * al->pdf_hit(ps.prev_p, hit));
                 r.L = fmadd(ps.beta * w, Le, r.L);
             }
@@ -313,10 +310,8 @@ struct PathStages {
 
         const SurfaceHit& hit = ps.hit;
         const Material* mat = ps.mat;
-        // Built in place: assigning a Frame went through a stack temporary
-        // whose 16-byte reloads stalled on store forwarding (perf).
-        set_frame(hit.ns, &ps.frame);
-        ps.wo_l = to_local(ps.frame, wo);
+        ps.frame.set(hit.ns);  // in place (Frame::set says why)
+        ps.wo_l = ps.frame.to_local(wo);
         ps.wo_side = dot(wo, hit.ng);
 
         if (has_lights && !mat->is_specular(hit)) nee_lanes.push_back(int(&ps - paths.data()));
@@ -372,7 +367,7 @@ struct PathStages {
     // (b) The BSDF side of a light sample ls chosen with probability p_select.
     void shade_light(PathState& ps, const LightSample& ls, float p_select) {
         const SurfaceHit& hit = ps.hit;
-        const glm::vec3 wi_l = to_local(ps.frame, ls.wi);
+        const glm::vec3 wi_l = ps.frame.to_local(ls.wi);
         float bsdf_pdf;  // with the value: one call shares their work (and its misses)
         glm::vec3 f = ps.mat->eval_pdf(hit, ps.wo_l, wi_l, &bsdf_pdf) * std::abs(wi_l.z);
         // Shading and geometric normals must agree on the side of wi (no leaks).
@@ -385,7 +380,7 @@ struct PathStages {
         // The MIS weight before the shadow ray: computing it for occluded rays
         // too costs a few flops; keeping the BSDF's inputs until (c) cost loads.
         const float light_pdf = p_select * ls.pdf;
-        const float w = ls.delta ? 1.0f : path_math::power_heuristic(light_pdf, bsdf_pdf);
+        const float w = ls.delta ? 1.0f : power_heuristic(light_pdf, bsdf_pdf);
         ps.shadow_L = ps.beta * f * ls.L * (w / light_pdf);
         if (!fs.hazes.empty()) ps.shadow_L *= haze_transmittance(ps.shadow);
         ps.shadow_coherent = ls.coherent;
@@ -444,7 +439,7 @@ struct PathStages {
         Sampler& sampler = *ps.sampler;
         const SurfaceHit& hit = ps.hit;
         if (!sampled) return false;
-        const glm::vec3 wi = normalize(to_world(ps.frame, bs.wi));
+        const glm::vec3 wi = normalize(ps.frame.to_world(bs.wi));
         if ((dot(wi, hit.ng) * ps.wo_side > 0) != (bs.wi.z * ps.wo_l.z > 0)) return false;
         ps.beta *= bs.weight;
         // A NaN/Inf weight poisons the sample: hand it to the film, which counts

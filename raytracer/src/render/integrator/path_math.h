@@ -10,11 +10,11 @@
 // in the last bits. With the sums spelled out both copies (and any build,
 // -ffp-contract=off included) compute the same bits (docs/renderer.md,
 // "Writing a kernel once"). Sums are taken left to right, as glm writes
-// them: x, then + y, then + z.
+// them: x, then + y, then + z. The shading frame and the power heuristic
+// are sampling.h's Frame and power_heuristic, spelled the same way there.
 #pragma once
 
 #include "render/perf/simd8.h"
-#include "render/sampling/sampling.h"
 
 #include <glm/glm.hpp>
 #include <cmath>
@@ -35,28 +35,5 @@ inline float dot(const glm::vec3& a, const glm::vec3& b) { return simd::dot3(a.x
 
 // glm::normalize's v · (1 / sqrt(v·v)).
 inline glm::vec3 normalize(const glm::vec3& v) { return v * (1.0f / std::sqrt(dot(v, v))); }
-
-// The orthonormal frame of sampling.h's Frame(n) (Duff et al. 2017), built
-// in place into *f (assigning a Frame went through a stack temporary whose
-// reloads stalled on store forwarding, perf).
-inline void set_frame(const glm::vec3& n, Frame* f) {
-    const float sign = std::copysign(1.0f, n.z);
-    const float a = -1.0f / (sign + n.z), b = n.x * n.y * a;
-    f->x = {fmadd(sign * n.x * n.x, a, 1.0f), sign * b, -sign * n.x};
-    f->y = {b, fmadd(n.y * n.y, a, sign), -n.y};
-    f->z = n;
-}
-inline glm::vec3 to_local(const Frame& f, const glm::vec3& v) { return {dot(v, f.x), dot(v, f.y), dot(v, f.z)}; }
-inline glm::vec3 to_world(const Frame& f, const glm::vec3& v) {
-    return fmadd(v.z, f.z, fmadd(v.y, f.y, v.x * f.x));
-}
-
-// sampling.h's power_heuristic(f, g) = f² / (f² + g²).
-inline float power_heuristic(float f, float g) {
-    const float f2 = f * f;
-    if (std::isinf(f2)) return 1.0f;
-    const float sum = fmadd(g, g, f2);
-    return sum > 0 ? f2 / sum : 0.0f;
-}
 
 }  // namespace snowfx::render::path_math

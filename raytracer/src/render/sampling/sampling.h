@@ -49,23 +49,44 @@ inline glm::vec3 sample_uniform_cone(glm::vec2 u, float cos_max) {
     return {s * cp, s * sp, c};
 }
 
+// The MIS power heuristic (β = 2): f² / (f² + g²). Its sum is spelled as
+// f² + g·g rounded once, as every product-sum the path loop shares is
+// (docs/renderer.md, "Writing a kernel once").
 inline float power_heuristic(float f, float g) {
-    const float f2 = f * f, g2 = g * g;
+    const float f2 = f * f;
     if (std::isinf(f2)) return 1.0f;
-    return f2 + g2 > 0 ? f2 / (f2 + g2) : 0.0f;
+    const float sum = simd::fmadd(g, g, f2);
+    return sum > 0 ? f2 / sum : 0.0f;
 }
 
-// Orthonormal frame with z = n (Duff et al. 2017).
+// Orthonormal frame with z = n (Duff et al. 2017), used by every material,
+// light and the path loop. Every product that feeds a sum is spelled
+// simd::fmadd, so the frame has the same bits wherever it is inlined (the
+// path loop is compiled more than once; docs/renderer.md, "Writing a kernel
+// once"); sums run left to right, as glm writes them.
 struct Frame {
     glm::vec3 x, y, z;
-    explicit Frame(const glm::vec3& n) : z(n) {
+    explicit Frame(const glm::vec3& n) { set(n); }
+    // Rebuilds the frame in place: the path loop keeps one per path, and
+    // assigning it a new Frame went through a stack temporary whose 16-byte
+    // reloads stalled on store forwarding (perf).
+    void set(const glm::vec3& n) {
         const float sign = std::copysign(1.0f, n.z);
         const float a = -1.0f / (sign + n.z), b = n.x * n.y * a;
-        x = {1 + sign * n.x * n.x * a, sign * b, -sign * n.x};
-        y = {b, sign + n.y * n.y * a, -n.y};
+        x = {simd::fmadd(sign * n.x * n.x, a, 1.0f), sign * b, -sign * n.x};
+        y = {b, simd::fmadd(n.y * n.y, a, sign), -n.y};
+        z = n;
     }
-    glm::vec3 to_local(const glm::vec3& v) const { return {glm::dot(v, x), glm::dot(v, y), glm::dot(v, z)}; }
-    glm::vec3 to_world(const glm::vec3& v) const { return v.x * x + v.y * y + v.z * z; }
+    glm::vec3 to_local(const glm::vec3& v) const {
+        return {simd::dot3(v.x, v.y, v.z, x.x, x.y, x.z), simd::dot3(v.x, v.y, v.z, y.x, y.y, y.z),
+                simd::dot3(v.x, v.y, v.z, z.x, z.y, z.z)};
+    }
+    // v.x·x + v.y·y + v.z·z per component.
+    glm::vec3 to_world(const glm::vec3& v) const {
+        return {simd::fmadd(v.z, z.x, simd::fmadd(v.y, y.x, v.x * x.x)),
+                simd::fmadd(v.z, z.y, simd::fmadd(v.y, y.y, v.x * x.y)),
+                simd::fmadd(v.z, z.z, simd::fmadd(v.y, y.z, v.x * x.z))};
+    }
 };
 
 }  // namespace snowfx::render
