@@ -8,7 +8,7 @@
 //
 // Paths run as a wavefront (PathTracer): a batch of paths (a tile's pixels)
 // advances one bounce at a time through stages over all its live paths
-// (integrator.cpp). Each path keeps its own Sampler and draws its dimensions
+// (integrator.cpp; the stages in path_stages.h). Each path keeps its own Sampler and draws its dimensions
 // in the order a path traced alone draws them, and its radiance sums are
 // added in the same order: a path's result does not depend on the batch it
 // ran in (trace_path is a batch of one).

@@ -2,14 +2,15 @@
 // spelled as a fused multiply-add (simd::fmadd, rounded once), so that no
 // contraction of a * b + c is left to the compiler.
 //
-// Why: the wavefront's path loop (integrator.cpp) is compiled more than once
-// (as PathTracer::trace, and inlined into trace_path with n = 1), and GCC
-// contracts a * b + c per copy, after inlining, at its own choice
-// (-ffp-contract=fast is the default): two copies of the same source fused
-// 18 and 11 products, so a lone path and the same path in a batch differed
-// in the last bits. With the sums spelled out both copies (and any build,
-// -ffp-contract=off included) compute the same bits (docs/renderer.md,
-// "Writing a kernel once"). Sums are taken left to right, as glm writes
+// Why: GCC contracts a * b + c per copy of inlined code, at its own choice
+// (-ffp-contract=fast is the default). When the wavefront's path loop was
+// one function compiled twice (as PathTracer::trace, and inlined into
+// trace_path with n = 1), the two copies of the same source fused 18 and 11
+// products, so a lone path and the same path in a batch differed in the
+// last bits. The stages now live in their own files (path_stages.h), but
+// any inlining may copy them again. With the sums spelled out every copy
+// (and any build, -ffp-contract=off included) computes the same bits
+// (docs/renderer.md, "Writing a kernel once"). Sums are taken left to right, as glm writes
 // them: x, then + y, then + z. The shading frame and the power heuristic
 // are sampling.h's Frame and power_heuristic, spelled the same way there.
 #pragma once
