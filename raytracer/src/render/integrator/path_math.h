@@ -2,19 +2,20 @@
 // spelled as a fused multiply-add (simd::fmadd, rounded once), so that no
 // contraction of a * b + c is left to the compiler.
 //
-// Why: the wavefront's path loop (integrator.cpp) is compiled more than once
-// (as PathTracer::trace, and inlined into trace_path with n = 1), and GCC
-// contracts a * b + c per copy, after inlining, at its own choice
-// (-ffp-contract=fast is the default): two copies of the same source fused
-// 18 and 11 products, so a lone path and the same path in a batch differed
-// in the last bits. With the sums spelled out both copies (and any build,
-// -ffp-contract=off included) compute the same bits (docs/renderer.md,
-// "Writing a kernel once"). Sums are taken left to right, as glm writes
-// them: x, then + y, then + z.
+// Why: GCC contracts a * b + c per copy of inlined code, at its own choice
+// (-ffp-contract=fast is the default). When the wavefront's path loop was
+// one function compiled twice (as PathTracer::trace, and inlined into
+// trace_path with n = 1), the two copies of the same source fused 18 and 11
+// products, so a lone path and the same path in a batch differed in the
+// last bits. The stages now live in their own files (path_stages.h), but
+// any inlining may copy them again. With the sums spelled out every copy
+// (and any build, -ffp-contract=off included) computes the same bits
+// (docs/renderer.md, "Writing a kernel once"). Sums are taken left to right, as glm writes
+// them: x, then + y, then + z. The shading frame and the power heuristic
+// are sampling.h's Frame and power_heuristic, spelled the same way there.
 #pragma once
 
 #include "render/perf/simd8.h"
-#include "render/sampling/sampling.h"
 
 #include <glm/glm.hpp>
 #include <cmath>
@@ -35,28 +36,5 @@ inline float dot(const glm::vec3& a, const glm::vec3& b) { return simd::dot3(a.x
 
 // glm::normalize's v · (1 / sqrt(v·v)).
 inline glm::vec3 normalize(const glm::vec3& v) { return v * (1.0f / std::sqrt(dot(v, v))); }
-
-// The orthonormal frame of sampling.h's Frame(n) (Duff et al. 2017), built
-// in place into *f (assigning a Frame went through a stack temporary whose
-// reloads stalled on store forwarding, perf).
-inline void set_frame(const glm::vec3& n, Frame* f) {
-    const float sign = std::copysign(1.0f, n.z);
-    const float a = -1.0f / (sign + n.z), b = n.x * n.y * a;
-    f->x = {fmadd(sign * n.x * n.x, a, 1.0f), sign * b, -sign * n.x};
-    f->y = {b, fmadd(n.y * n.y, a, sign), -n.y};
-    f->z = n;
-}
-inline glm::vec3 to_local(const Frame& f, const glm::vec3& v) { return {dot(v, f.x), dot(v, f.y), dot(v, f.z)}; }
-inline glm::vec3 to_world(const Frame& f, const glm::vec3& v) {
-    return fmadd(v.z, f.z, fmadd(v.y, f.y, v.x * f.x));
-}
-
-// sampling.h's power_heuristic(f, g) = f² / (f² + g²).
-inline float power_heuristic(float f, float g) {
-    const float f2 = f * f;
-    if (std::isinf(f2)) return 1.0f;
-    const float sum = fmadd(g, g, f2);
-    return sum > 0 ? f2 / sum : 0.0f;
-}
 
 }  // namespace snowfx::render::path_math
