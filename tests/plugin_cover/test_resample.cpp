@@ -126,3 +126,19 @@ TEST(Resample, MovedSceneGivesTheMovedSamples) {
         expect_exact(c, [t](const glm::dvec3& p) { return p + t; }, 1.0, "x20, moved to 1e4 m");
     }
 }
+
+TEST(Resample, TurnedSceneGivesTheTurnedSamples) {
+    // Snow falls along -y, so a turn about the vertical leaves the problem
+    // as it was. Quarter turns are exact in float (they swap and negate
+    // coordinates), so every coordinate plane a face can lie in (x = c,
+    // z = c) maps onto the other: the samples must turn with the scene.
+    for (const Case& c : cases())
+        for (int q : {1, 2, 3}) {
+            const Transform T = [q](const glm::dvec3& p) {
+                glm::dvec3 r = p;
+                for (int i = 0; i < q; ++i) r = {r.z, r.y, -r.x};
+                return r;
+            };
+            expect_exact(c, T, 1.0, q == 1 ? "turned 90 deg" : q == 2 ? "turned 180 deg" : "turned 270 deg");
+        }
+}
