@@ -15,6 +15,7 @@
 #include "core/mesh.h"
 #include "scan_input.h"
 #include "../tests/plugin_cover/blocked_sky_measure.h"
+#include "../tests/plugin_cover/repose_measure.h"
 #include "cover/cluster_graph.h"
 #include "cover/cover_mesh.h"
 #include "cover/coverage.h"
@@ -51,13 +52,37 @@ InputMesh ground_plane(float size) {
 // tests/plugin_cover/test_settle_scan.cpp): slid snow standing above a
 // neighbour's top by more than tan(repose) * distance (+0.5 %), beyond the
 // settler's smallest move and the step it may make inside one settling
-// patch (tan(repose) times the patch's diameter, `patch`). Returns the
-// number of such edges; `worst` the largest excess (m).
-size_t unstable_edges(const cover::CoveredSurface& c, double repose, double spacing, double patch, double& worst) {
+// patch (tan(repose) times the patch's diameter, `patch`). Such an edge
+// breaks the settle's own rule (settle.cpp) only where the neighbour takes
+// snow: not where its patch is under a blocked sky (slid snow never spreads
+// there, issue 25: the pile stands against the drip line), not where its
+// top is at its clearance (no room under an overhang), not where its patch
+// is a shedding one rising above v's (a wall the pile leans on). Those are
+// counted apart; `breaks` is the rest, `worst` / `worst_break` the largest
+// excesses (m).
+struct Steep {
+    size_t edges = 0, blocked_sky = 0, clearance = 0, wall = 0, breaks = 0;
+    double worst = 0, worst_break = 0;
+};
+Steep unstable_edges(const std::vector<cover::CoveredSurface>& surfaces, const std::vector<InputMesh>& meshes,
+                     const cover::CoverSettings& st, double spacing, double scene_scale) {
+    const auto& c = surfaces[0];
+    const double repose = st.repose_deg, patch = 2 * cover::retention_radius(st, spacing);
     const double cos_hold = std::cos(glm::radians(repose - 5)), s = std::tan(glm::radians(repose));
+    const cover::ClusterGraph g = cover::build_clusters(surfaces, cover::retention_radius(st, spacing));  // the settle's
+    std::vector<std::vector<double>> none(surfaces.size());
+    for (size_t si = 0; si < surfaces.size(); ++si) none[si].assign(surfaces[si].positions.size(), 0.0);
+    const snowfx::test::NodeTops nodes = snowfx::test::node_tops(g, surfaces, none, repose, st.density);
+    core::RayScene rays;
+    cover::build_occluder_scene(rays, surfaces, meshes);
+    const float lift = float(1e-5 * scene_scale);  // as settle.cpp's clearance
     auto top = [&](uint32_t v) { return c.positions[v].y + c.thickness[v] / c.support[v].y; };
-    size_t bad = 0;
-    worst = 0;
+    auto clearance = [&](uint32_t v) {
+        const glm::vec3 q = c.positions[v];
+        const core::RayHit h = rays.intersect(q + glm::vec3(0, lift, 0), glm::vec3(0, 1, 0), 0.0f, 1e30f);
+        return !h.hit ? 1e300 : h.geometric_normal.y > 0 ? double(q.y) : double(q.y) + lift + h.t;
+    };
+    Steep r;
     for (size_t f = 0; f + 2 < c.indices.size(); f += 3)
         for (int e = 0; e < 6; ++e) {  // both directions of the triangle's three edges
             const uint32_t v = c.indices[f + e % 3], w = c.indices[f + (e % 3 + (e < 3 ? 1 : 2)) % 3];
@@ -67,10 +92,17 @@ size_t unstable_edges(const cover::CoveredSurface& c, double repose, double spac
             const double excess = std::min(loose, top(v) - top(w) - s * std::hypot(d.x, d.z) * 1.005);
             const double a_v = c.area[v] * c.support[v].y, a_w = c.area[w] * c.support[w].y;
             const double tolerance = 1e-3 * spacing * spacing * spacing * (1 / a_v + 1 / a_w) + s * patch;
-            worst = std::max(worst, excess);
-            bad += excess > tolerance;
+            r.worst = std::max(r.worst, excess);
+            if (!(excess > tolerance)) continue;
+            ++r.edges;
+            const uint32_t nv = g.node_of[v], nw = g.node_of[w];
+            using snowfx::test::NodeClass;
+            if (nodes.cls[nw] == NodeClass::sheltered) ++r.blocked_sky;
+            else if (nodes.cls[nw] != NodeClass::holding && !(nodes.y[nw] < nodes.y[nv])) ++r.wall;
+            else if (top(w) >= clearance(w) - 1e-3 * spacing) ++r.clearance;
+            else ++r.breaks, r.worst_break = std::max(r.worst_break, excess);
         }
-    return bad;
+    return r;
 }
 
 // Mass (kg) on samples under a fully blocked fall cone beyond the drip line
@@ -158,9 +190,10 @@ int cover_scan(Run& b, const std::string& which) {
             over5 += d > 5 * s.depth;
             if (d > deepest) deepest = d, at = v;
         }
-        double worst = 0;
-        const size_t steep =
-            unstable_edges(c, s.repose_deg, cov.sample_spacing, 2 * cover::retention_radius(s, cov.sample_spacing), worst);
+        glm::dvec3 lo(1e300), hi(-1e300);  // the scene's scale, as compute_coverage's
+        for (const auto& x : scene)
+            for (const auto& q : x.positions) lo = glm::min(lo, glm::dvec3(q)), hi = glm::max(hi, glm::dvec3(q));
+        const Steep steep = unstable_edges(cov.surfaces, scene, s, cov.sample_spacing, glm::length(hi - lo));
         const double err = cov.mass_deposited_kg - cov.mass_retained_kg - cov.mass_landed_kg - cov.mass_left_kg;
         size_t open = 0, doubled = 0, zero = 0;
         mesh_defects(cov, s.depth, open, doubled, zero);
@@ -170,11 +203,14 @@ int cover_scan(Run& b, const std::string& which) {
                     "deposited %.4f kg = retained %.4f + landed %.4f + left %.4f (error %.1e relative); "
                     "snow under a blocked sky %.5f kg; cover mesh: %zu open edges, %zu used twice in one direction, %zu zero-area "
                     "triangles; max vertical depth %.3f m at (%.3f %.3f %.3f), max thickness %.3f m, %zu holding vertices "
-                    "deeper than 5 h0; %zu holding edges with slid snow above the repose line (largest excess %.4f m)\n",
+                    "deeper than 5 h0; %zu holding edges with slid snow above the repose line (largest excess %.4f m): %zu against a "
+                    "blocked sky, %zu at a full neighbour's clearance, %zu against a rising shedding patch (the settle's rule "
+                    "leaves those), %zu breaking it (largest excess %.4f m)\n",
                     which.c_str(), stability ? "on" : "off", samples, c.positions.size(), which.c_str(), total_s, one_thread_s,
                     one_thread_s / total_s, peak_rss_mb(), cov.mass_deposited_kg, cov.mass_retained_kg, cov.mass_landed_kg,
                     cov.mass_left_kg, std::abs(err) / cov.mass_deposited_kg, blocked_sky_kg(cov, s.density), open, doubled, zero,
-                    deepest, c.positions[at].x, c.positions[at].y, c.positions[at].z, deepest_thick, over5, steep, worst);
+                    deepest, c.positions[at].x, c.positions[at].y, c.positions[at].z, deepest_thick, over5, steep.edges, steep.worst, steep.blocked_sky, steep.clearance, steep.wall,
+                    steep.breaks, steep.worst_break);
         std::printf("    snow hash %016llx\n", (unsigned long long)cover_hash(cov, s.depth));
         std::printf("    stages (s):");
         for (const auto& [name, sec] : cov.stage_seconds) std::printf(" %s %.2f", name.c_str(), sec);
@@ -185,6 +221,7 @@ int cover_scan(Run& b, const std::string& which) {
         b.figure(k + "peak RSS so far", peak_rss_mb(), "MB");
         b.figure(k + "mass balance error (relative)", std::abs(err) / cov.mass_deposited_kg, "");
         b.figure(k + "snow under a blocked sky", blocked_sky_kg(cov, s.density), "kg");
+        b.figure(k + "holding edges breaking the repose rule", double(steep.breaks), "");
         std::fflush(stdout);
     }
     return 0;
