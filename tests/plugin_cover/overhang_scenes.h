@@ -128,6 +128,32 @@ inline std::vector<Shape> overhang_shapes(glm::vec3 at, double yaw = 0) {
 }
 
 
+// A table top under a low flat roof (an occluder) with a skylight crossed by
+// a bar, on four posts over a target ground. The table's samples under the
+// skylight see the sky; those under the bar and the skylight's edges see it
+// past the bar or the edge but have the roof 5 cm above them: once snow
+// reaches them they are full holding patches, and what they cannot hold must
+// not come to rest under the roof or under the table (the settling test puts
+// the loose snow on them: settle_loose_snow).
+inline std::vector<InputMesh> skylit_table() {
+    std::vector<InputMesh> out = {plane(3, 6), box({-0.5f, 0.5f, -0.5f}, {0.5f, 0.55f, 0.5f}, "table", 2)};
+    for (int k = 0; k < 4; ++k) {
+        const float x = k & 1 ? 0.42f : -0.48f, z = k & 2 ? 0.42f : -0.48f;
+        out.push_back(box({x, 0, z}, {x + 0.06f, 0.5f, z + 0.06f}, "post", 3 + uint32_t(k)));
+    }
+    // Roof slab 0.60..0.62 over |x|, |z| < 0.7 with a hole |x|, |z| < 0.12 and a bar |x| < 0.02 across it.
+    const float y0 = 0.60f, y1 = 0.62f, R = 0.7f, a = 0.12f, b = 0.02f;
+    const glm::vec3 lo[] = {{-R, y0, -R}, {-R, y0, a}, {-R, y0, -a}, {a, y0, -a}, {-b, y0, -a}};
+    const glm::vec3 hi[] = {{R, y1, -a}, {R, y1, R}, {-a, y1, a}, {R, y1, a}, {b, y1, a}};
+    for (int k = 0; k < 5; ++k) {
+        InputMesh r = box(lo[k], hi[k], "roof", 7 + uint32_t(k));
+        r.flags = SNOWFX_MESH_OCCLUDER;
+        out.push_back(r);
+    }
+    return out;
+}
+
+
 // The blocked-sky tests' cover: default settings (stability, cohesion,
 // patches on), a 5 cm fall through an 8-degree cone, 3 cm spacing.
 inline plugin::cover::CoverSettings fall_settings() {

@@ -7,10 +7,12 @@
 // resolve to a spacing). It is zero: snow falling off an edge from directly
 // above lands within half a spacing of the edge and stays where it lands.
 //
-// The case here: snow sliding down a steep ramp in under a roof (it used to
-// be buried on the ramp's last patch under the roof, "the way down leads in
-// under a shelter"), at two yaws, with deposited = retained + left to 1e-9.
-// (The overhang shapes: CoverFall.NoSnowUnderABlockedFallCone, test_fall.cpp.)
+// The cases: a table top under a roof with a barred skylight (whose open
+// patches fill up to the roof above them), at the origin and at 1e4 m and
+// at several yaws; and snow sliding
+// down a steep ramp in under a roof (it used to be buried on the ramp's last
+// patch under the roof, "the way down leads in under a shelter"). Each keeps
+// deposited = retained + landed + left to 1e-9.
 #include "cover_scenes.h"
 #include "overhang_scenes.h"
 #include "blocked_sky_measure.h"
@@ -29,6 +31,23 @@ using plugin::cover::CoveredSurface;
 using plugin::cover::compute_coverage;
 
 namespace {
+
+constexpr double kDeg = snowfx::common::kPi / 180.0;
+
+// The places and turns every case is run at: the code must not care where a
+// scene stands or which way it faces about the vertical.
+const glm::vec3 kPlaces[] = {glm::vec3(0), glm::vec3(1.0e4f, 37.25f, -1.0e4f)};
+const double kYawsDeg[] = {0.0, 37.0, 123.0, 250.0};
+
+// Turns a scene by `yaw` (radians) about the vertical through its origin,
+// then moves it to `at`.
+void place(std::vector<InputMesh>& scene, glm::vec3 at, double yaw) {
+    const float c = float(std::cos(yaw)), sn = float(std::sin(yaw));
+    for (auto& m : scene) {
+        for (auto& p : m.positions) p = glm::vec3(c * p.x - sn * p.z, p.y, sn * p.x + c * p.z) + at;
+        m.normals = plugin::core::vertex_normals(m.positions, m.indices);
+    }
+}
 
 std::string describe(const UnderBlockedSky& u) {
     char b[160];
@@ -64,14 +83,59 @@ double total_mass(const std::vector<CoveredSurface>& surfaces, double density) {
 
 }  // namespace
 
+// A full holding patch: the table's samples under the skylight's edges
+// (and the bar's) see the sky but have the roof 5 cm above them. Loose snow put on
+// every skylit sample (20 cm of it) fills them to the roof; what they cannot
+// hold must not fall through the table onto the sheltered ground under it,
+// nor spread onto the sheltered table top under the roof.
+TEST(CoverBlockedSky, AFullPatchUnderASkylightSendsNoSnowUnderTheRoof) {
+    for (glm::vec3 at : kPlaces)
+        for (double yaw : kYawsDeg) {
+            const std::string where = "yaw " + std::to_string(int(yaw)) + (at.x != 0 ? ", at 1e4 m" : ", at the origin");
+            SCOPED_TRACE(where);
+            const CoverSettings s = fall_settings();
+            std::vector<InputMesh> scene = skylit_table();
+            place(scene, at, yaw * kDeg);
+            Prepared pr;
+            prepare(scene, s, pr);
+            std::vector<std::vector<double>> loose(pr.surfaces.size());
+            double added = 0;
+            size_t skylit = 0;
+            for (size_t si = 0; si < pr.surfaces.size(); ++si) {
+                const auto& c = pr.surfaces[si];
+                loose[si].assign(c.positions.size(), 0.0);
+                for (size_t v = 0; v < c.positions.size(); ++v)
+                    if (c.exposure[v] > 0 && c.support[v].y > 0.9f && std::abs(c.positions[v].y - at.y - 0.55f) < 1e-3f) {
+                        loose[si][v] = 0.2 * c.area[v] * s.density;
+                        added += loose[si][v], ++skylit;
+                    }
+            }
+            ASSERT_GT(skylit, 10u) << "the skylight lets the sky onto the table";
+            const UnderBlockedSky before = under_blocked_sky(pr.surfaces, pr.spacing, s.density);
+            ASSERT_GT(before.samples, 100u) << "the roof and the table shelter something";
+            const double m0 = total_mass(pr.surfaces, s.density);
+            const auto settled = plugin::cover::settle_loose_snow(pr.surfaces, pr.rays, s, pr.spacing, 1.0, loose, nullptr);
+            EXPECT_NEAR(total_mass(pr.surfaces, s.density) + settled.left_kg, m0 + added, 1e-9 * (m0 + added));
+            // The open samples under the roof's and the bar's edges fill up to the
+            // roof, 5 cm above them, and what they cannot hold has no place
+            // on the targets: some of it leaves (the case is a full patch).
+            EXPECT_GT(settled.left_kg, 0.0) << "the skylit patches under the roof's edges fill up and overflow";
+            const UnderBlockedSky u = under_blocked_sky(pr.surfaces, pr.spacing, s.density);
+            std::printf("[ figures  ] skylit table, %s: %s; %.3g kg added, %.3g kg left\n", where.c_str(), describe(u).c_str(),
+                        added, settled.left_kg);
+            EXPECT_EQ(u.kg, 0.0) << describe(u);
+        }
+}
+
 // Defect B. A 60-degree ramp runs down in under an opaque roof onto a floor
 // (one mesh). Snow put on the ramp's open upper part slides down; under the
 // roof it must not be buried on the ramp's lowest patch (it slid there, it
 // did not fall from above), nor rest on the sheltered floor: it goes on down,
 // here over the floor's free edge beyond the roof, or out of the scene.
 TEST(CoverBlockedSky, SnowSlidInUnderAShelterIsNotBuriedThere) {
+    for (glm::vec3 at : kPlaces)
     for (double yaw : {0.0, 123.0}) {
-        SCOPED_TRACE("yaw " + std::to_string(int(yaw)));
+        SCOPED_TRACE("yaw " + std::to_string(int(yaw)) + (at.x != 0 ? ", at 1e4 m" : ""));
         CoverSettings s = fall_settings();
         s.sample_spacing = 0.02;
         // Profile in x: ramp from (-0.4, 0.4) down to (0, 0) at 45 deg... 60 deg, then a flat floor to x = 0.5.
@@ -90,11 +154,7 @@ TEST(CoverBlockedSky, SnowSlidInUnderAShelterIsNotBuriedThere) {
         InputMesh roof = box({-0.12f, 0.3f, -0.6f}, {0.8f, 0.32f, 0.6f}, "roof", 2);
         roof.flags = SNOWFX_MESH_OCCLUDER;
         std::vector<InputMesh> scene = {m, roof};
-        const float c = float(std::cos(yaw * snowfx::common::kPi / 180)), sn = float(std::sin(yaw * snowfx::common::kPi / 180));
-        for (auto& mm : scene) {
-            for (auto& p : mm.positions) p = glm::vec3(c * p.x - sn * p.z, p.y, sn * p.x + c * p.z);
-            mm.normals = plugin::core::vertex_normals(mm.positions, mm.indices);
-        }
+        place(scene, at, yaw * kDeg);
         Prepared pr;
         prepare(scene, s, pr);
         ASSERT_EQ(pr.surfaces.size(), 1u);
@@ -102,11 +162,12 @@ TEST(CoverBlockedSky, SnowSlidInUnderAShelterIsNotBuriedThere) {
         std::vector<std::vector<double>> loose(1, std::vector<double>(r.positions.size(), 0.0));
         double added = 0;
         for (size_t v = 0; v < r.positions.size(); ++v)
-            if (r.exposure[v] > 0 && r.support[v].y < 0.9f && r.positions[v].y > 0.35f) loose[0][v] = 0.01, added += 0.01;
+            if (r.exposure[v] > 0 && r.support[v].y < 0.9f && r.positions[v].y - at.y > 0.35f) loose[0][v] = 0.01, added += 0.01;
         ASSERT_GT(added, 0.0) << "the ramp's upper part is open";
         const UnderBlockedSky before = under_blocked_sky(pr.surfaces, pr.spacing, s.density);
         ASSERT_GT(before.samples, 50u) << "the ramp's foot and the floor are sheltered";
         const double m0 = total_mass(pr.surfaces, s.density);
+        // Scene scale 1 m, as compute_coverage takes it (the bounding box's diagonal).
         const auto settled = plugin::cover::settle_loose_snow(pr.surfaces, pr.rays, s, pr.spacing, 1.0, loose, nullptr);
         EXPECT_NEAR(total_mass(pr.surfaces, s.density) + settled.left_kg, m0 + added, 1e-9 * (m0 + added));
         const UnderBlockedSky u = under_blocked_sky(pr.surfaces, pr.spacing, s.density);

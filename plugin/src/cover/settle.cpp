@@ -15,7 +15,9 @@
 //              a roof, a mushroom's cap): loose snow never slides or spreads
 //              onto it; only snow falling from directly above lands on it
 //              (a fall from a vertex that is itself under a blocked sky, snow
-//              that slid in under the shelter, passes on: deliver);
+//              that slid in under the shelter, passes on: deliver), and it
+//              rests as a repose cone where the fall landed, not spread over
+//              the patch (fall_landing.h);
 //   blocked    holding with a solid directly above (a foot on the ground).
 //
 // Falling. Snow leaves a vertex straight down from just outside it (from half
@@ -45,9 +47,10 @@
 //      every holding vertex with loose snow is brought to the stable state:
 //      excess above a holding neighbour's repose line is shared between the
 //      two; above a lower shedding or free neighbour's line it spills onto it
-//      (and slides or falls on); above its clearance it goes to a neighbour
-//      with room, or falls; at a free mesh boundary more than half a spacing
-//      of repose slope above its fixed layer falls over the edge.
+//      (and slides or falls on); above its clearance it goes to lower
+//      neighbours with room, or leaves (not through the host: overflow); at
+//      a free mesh boundary more than half a spacing of repose slope above
+//      its fixed layer falls over the edge.
 // Every move takes mass from a higher place to a lower one (a fall never lands
 // on snow of its own target standing above the edge), so the potential energy
 // falls with each move and nothing cycles. Moves below a thousandth of the
@@ -58,6 +61,7 @@
 // then a FIFO), so the result does not depend on the thread count.
 #include "cover/coverage.h"
 #include "cover/cluster_graph.h"
+#include "cover/fall_landing.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -164,14 +168,29 @@ public:
                                            std::to_string(steps_) + " piling steps, " + std::to_string(falls_) +
                                            " falls; " + std::to_string(buried_) + " steep vertices buried by settled snow; " +
                                            std::to_string(unplaced_) + " kg that slid in under a shelter found no open place");
-        // Each node's loose snow, spread evenly over its vertices.
+        // Each node's loose snow, spread evenly over its vertices; on a
+        // sheltered node, as repose cones around where the falls landed.
+        std::stable_sort(landings_.begin(), landings_.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+        size_t next_landing = 0;
+        std::vector<Landing> here;
+        std::vector<uint32_t> members;
         Settled out;
         std::vector<double> foreign(surfaces_.size(), 0.0);
         for (size_t i = 0; i < g_.size(); ++i) {
             foreign[g_.surface[i]] += foreign_[i];
-            if (!(loose_[i] > 0) || !(g_.area[i] > 0)) continue;
             CoveredSurface& c = surfaces_[g_.surface[i]];
             const uint32_t o = g_.offset[g_.surface[i]];
+            here.clear();
+            for (; next_landing < landings_.size() && landings_[next_landing].first == i; ++next_landing)
+                here.push_back({landings_[next_landing].second.vertex - o, landings_[next_landing].second.kg});
+            if (!(loose_[i] > 0) || !(g_.area[i] > 0)) continue;
+            if (kind_[i] == kSheltered && !here.empty()) {
+                members.assign(g_.member.begin() + g_.member_start[i], g_.member.begin() + g_.member_start[i + 1]);
+                for (uint32_t& v : members) v -= o;
+                pile_at_landings(c, members, here, loose_[i], slope_, density_);
+                continue;
+            }
             const double dt = loose_[i] / (density_ * g_.area[i]);
             for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1]; ++k) c.thickness[g_.member[k] - o] += dt;
         }
@@ -327,6 +346,7 @@ private:
 
     // Snow leaving vertex u by falling (outward along `out`).
     void fall(uint32_t u, glm::dvec2 out, double m, bool cached) {
+        if (rests(u) && !(glm::length(out) > 0.5)) return overflow(u, m);
         ++falls_;
         int64_t to = kUnknown;
         if (cached) {
@@ -349,6 +369,32 @@ private:
     // lands on).
     bool slid_in(uint32_t u) const { return dark_[u] && kind_[u] != kFree; }
 
+    // A fall from u comes to rest on node n at fine vertex f (global id):
+    // on a sheltered node where it landed (fall_landing.h).
+    void land(uint32_t u, uint32_t n, uint32_t f, double m) {
+        if (kind_[n] == kSheltered) landings_.push_back({n, Landing{f, m}});
+        move(u, n, m);
+    }
+
+    // Snow a full resting node cannot hold (it stands up to the overhang
+    // above it, and nothing lower beside it has room: a crevice full to the
+    // brim). It does not fall through the node's own support (a ray from
+    // under an upward face runs through the host, and the snow landed under
+    // it, under a blocked sky: issue 25, 0.011 kg on the dragon): the
+    // holding neighbours whose tops are lower take what fits under their
+    // clearance and their top, in order; what none takes has no place on the
+    // targets (it stays against the overhang, above the brim) and leaves.
+    void overflow(uint32_t u, double m) {
+        for (uint32_t k = g_.nb_start[u]; k < g_.nb_start[u + 1] && !negligible(m); ++k) {
+            const uint32_t w = g_.nb[k];
+            if (kind_[w] != kHolding || full(w) || !(top(w) < top(u))) continue;
+            const double room = std::min(k_[w] * (cap_[w] - top(w)), k_[w] * (top(u) - top(w)));
+            const double part = std::clamp(room, 0.0, std::min(m, loose_[u]));
+            if (part > 0) move(u, w, part), m -= part;
+        }
+        if (m > 0) leave(u, std::min(m, loose_[u]));
+    }
+
     // Snow falling from u (from height `height`, along `out`) reaches fine
     // vertex f (global id; kLeft: nothing). A sheltered vertex does not keep
     // a fall from a vertex that is itself under a blocked sky (that snow slid
@@ -361,12 +407,12 @@ private:
         for (int step = 0;; ++step) {
             if (f < 0) return leave(u, m);
             const uint32_t n = g_.node_of[f];
-            if (!(slid_in(u) && kind_[n] == kSheltered)) return move(u, n, m);
+            if (!(slid_in(u) && kind_[n] == kSheltered)) return land(u, n, uint32_t(f), m);
             glm::dvec2 dir = glm::length(out) > 0.5 ? out : outward(n);
             if (!(glm::length(dir) > 0.5)) dir = outward(u);
             if (step + 1 >= kPassOn || !(glm::length(dir) > 0.5)) {
                 unplaced_ += m;
-                return move(u, n, m);
+                return land(u, n, uint32_t(f), m);
             }
             const glm::vec3 q = surfaces_[g_.surface[n]].positions[f - g_.offset[g_.surface[n]]];
             height = std::max(height, float(top(n) + lift_));
@@ -564,6 +610,7 @@ private:
     std::priority_queue<std::pair<float, uint32_t>> heap_;  // highest first; ties: larger index first
     std::deque<uint32_t> fifo_;
     std::vector<std::pair<uint32_t, double>> parts_;
+    std::vector<std::pair<uint32_t, Landing>> landings_;  // (sheltered node, where a fall rested on it)
     double left_ = 0, min_move_ = 0, unplaced_ = 0;
     size_t buried_ = 0, steps_ = 0, falls_ = 0;
 };
