@@ -343,13 +343,32 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
     // Walks look for the opaque surfaces their snow lies on (contact.cpp):
     // a context filter skips the objects with walks of their own.
     opaque_ref_.resize(top_refs_.size());
-    for (size_t i = 0; i < top_refs_.size(); ++i) opaque_ref_[i] = !objects_[size_t(top_refs_[i].object)].walks;
+    bool any_walk = false;
+    for (size_t i = 0; i < top_refs_.size(); ++i) {
+        opaque_ref_[i] = !objects_[size_t(top_refs_[i].object)].walks;
+        any_walk = any_walk || !opaque_ref_[i];
+    }
+    if (any_walk) {
+        // Walks ask for hosts at every step: a scene of the hosts alone spares
+        // those queries the traversal of the snow they start in (and a filter
+        // call per snow triangle within reach).
+        hosts_ = new_robust_scene(device_);
+        for (size_t i = 0; i < top_refs_.size(); ++i) {
+            if (!opaque_ref_[i]) continue;
+            rtcAttachGeometryByID(hosts_, rtcGetGeometry(top_, unsigned(i)), unsigned(i));
+            const RenderObject& o = objects_[size_t(top_refs_[i].object)];
+            hosts_move_ = hosts_move_ || !o.motion.empty() ||
+                          (o.kind == RenderObject::Kind::Instances && o.instances->motion_steps > 1);
+        }
+        rtcCommitScene(hosts_);
+    }
     rtcCommitScene(top_);
     check(device_, "building the scene");
 }
 
 RenderGeometry::~RenderGeometry() {
     for (RTCScene s : owned_scenes_) rtcReleaseScene(s);
+    if (hosts_) rtcReleaseScene(hosts_);
     if (top_) rtcReleaseScene(top_);
     if (device_) rtcReleaseDevice(device_);
 }
@@ -411,7 +430,7 @@ void RenderGeometry::build_hit(const EmbreeHit& rh, const Ray& ray, SurfaceHit* 
     }
 }
 
-bool RenderGeometry::intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx) const {
+bool RenderGeometry::intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx, RTCScene scene) const {
     RTCIntersectContext plain;
     if (!ctx) {
         rtcInitIntersectContext(&plain);
@@ -428,7 +447,7 @@ bool RenderGeometry::intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersec
     rh.ray.flags = 0;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(top_, ctx, &rh);
+    rtcIntersect1(scene ? scene : top_, ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     eh->t = rh.ray.tfar;
     eh->u = rh.hit.u;

@@ -98,8 +98,10 @@ public:
     void intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const;
     // The two halves of intersect(): the closest hit (false: none), then the
     // SurfaceHit built from it (every field set).
-    // `ctx` (optional) carries a filter, e.g. contact()'s that skips snow.
-    bool intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx = nullptr) const;
+    // `ctx` (optional) carries a filter, e.g. contact()'s skipped triangle;
+    // `scene` (optional): another scene of the same geometry IDs (hosts_).
+    bool intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx = nullptr,
+                          RTCScene scene = nullptr) const;
     void build_hit(const EmbreeHit& eh, const Ray& ray, SurfaceHit* hit) const;
     // The same halves for a packet: found[k] tells whether eh[k] holds a hit.
     void intersect_packet_embree(const Ray* rays, const bool* active, EmbreeHit* eh, bool* found) const;
@@ -119,6 +121,10 @@ public:
     // own (an opaque host a snow walk meets), its hit built (contact.cpp);
     // `skip` (or nullptr): a hit whose triangle (object, prim_id) is passed over.
     bool contact(const Ray& ray, const SurfaceHit* skip, SurfaceHit* hit) const;
+    // A lower bound of the distance from p to those surfaces (contact()
+    // finds none along a segment within it), at most r_max; 0 when a shape
+    // other than a static mesh is within r_max (contact.cpp).
+    double host_distance(const glm::dvec3& p, double r_max) const;
     // The object of top-level geometry `id`.
     int object_of_geometry(unsigned id) const { return id < top_refs_.size() ? top_refs_[id].object : -1; }
     // Whether the top-level geometry `id` belongs to such an object.
@@ -132,6 +138,11 @@ private:
 
     RTCDevice device_ = nullptr;
     RTCScene top_ = nullptr;
+    // The top-level geometries of the objects without walks, under their
+    // top-level IDs (the same RTCGeometry attached twice): the hosts a walk
+    // meets, without the snow it walks in (contact.cpp). Null when no object walks.
+    RTCScene hosts_ = nullptr;
+    bool hosts_move_ = false;  // a host has motion: host_distance's query at one time would not bound it
     std::vector<RTCScene> owned_scenes_;
     std::vector<RenderObject> objects_;
     std::vector<GeomRef> top_refs_;                       // by top-level geomID
