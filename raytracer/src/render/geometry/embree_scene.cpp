@@ -353,13 +353,8 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
         // those queries the traversal of the snow they start in (and a filter
         // call per snow triangle within reach).
         hosts_ = new_robust_scene(device_);
-        for (size_t i = 0; i < top_refs_.size(); ++i) {
-            if (!opaque_ref_[i]) continue;
-            rtcAttachGeometryByID(hosts_, rtcGetGeometry(top_, unsigned(i)), unsigned(i));
-            const RenderObject& o = objects_[size_t(top_refs_[i].object)];
-            hosts_move_ = hosts_move_ || !o.motion.empty() ||
-                          (o.kind == RenderObject::Kind::Instances && o.instances->motion_steps > 1);
-        }
+        for (size_t i = 0; i < top_refs_.size(); ++i)
+            if (opaque_ref_[i]) rtcAttachGeometryByID(hosts_, rtcGetGeometry(top_, unsigned(i)), unsigned(i));
         rtcCommitScene(hosts_);
     }
     rtcCommitScene(top_);

@@ -121,10 +121,6 @@ public:
     // own (an opaque host a snow walk meets), its hit built (contact.cpp);
     // `skip` (or nullptr): a hit whose triangle (object, prim_id) is passed over.
     bool contact(const Ray& ray, const SurfaceHit* skip, SurfaceHit* hit) const;
-    // A lower bound of the distance from p to those surfaces (contact()
-    // finds none along a segment within it), at most r_max; 0 when a shape
-    // other than a static mesh is within r_max (contact.cpp).
-    double host_distance(const glm::dvec3& p, double r_max) const;
     // The object of top-level geometry `id`.
     int object_of_geometry(unsigned id) const { return id < top_refs_.size() ? top_refs_[id].object : -1; }
     // Whether the top-level geometry `id` belongs to such an object.
@@ -142,7 +138,6 @@ private:
     // top-level IDs (the same RTCGeometry attached twice): the hosts a walk
     // meets, without the snow it walks in (contact.cpp). Null when no object walks.
     RTCScene hosts_ = nullptr;
-    bool hosts_move_ = false;  // a host has motion: host_distance's query at one time would not bound it
     std::vector<RTCScene> owned_scenes_;
     std::vector<RenderObject> objects_;
     std::vector<GeomRef> top_refs_;                       // by top-level geomID

@@ -106,7 +106,6 @@ public:
                  double* t) const override {
         return host_along(geo_, o, d, tmax, entry_.time, skip, hit, t);
     }
-    double host_distance(const glm::dvec3& p, double r_max) const override { return geo_.host_distance(p, r_max); }
     float extent() const override { return extent_; }
 
 private:
@@ -174,7 +173,6 @@ public:
                  double* t) const override {
         return host_along(geo_, o, d, tmax, entry_.time, skip, hit, t);
     }
-    double host_distance(const glm::dvec3& p, double r_max) const override { return geo_.host_distance(p, r_max); }
     float extent() const override { return float(2 * r_); }
 
 private:

@@ -25,7 +25,6 @@
 // the ice preset's roughness defaults to 0 (smooth ice).
 #include "media/random_walk.h"
 #include "media/rng.h"
-#include "media/safe_ball.h"
 #include "media/snow_optics.h"
 #include "media/walk_counters.h"
 #include "render/materials/dielectric_bsdf.h"
@@ -76,8 +75,7 @@ ParamTable params() {
 
 class SnowVolume : public Subsurface {
 public:
-    SnowVolume(const media::MediumCoefficients& m, const media::WalkSettings& s)
-        : medium_(m), settings_(s), host_reach_(media::safe_ball_reach(m)) {}
+    SnowVolume(const media::MediumCoefficients& m, const media::WalkSettings& s) : medium_(m), settings_(s) {}
 
     SubsurfaceExit walk(const SurfaceHit& /*entry: the tracer's*/, const glm::vec3& wi, Sampler& sampler,
                         const ObjectTracer& object) const override {
@@ -86,8 +84,7 @@ public:
         auto bits = [&] { return uint64_t(sampler.get1d() * 16777216.0f); };
         const uint64_t a = bits(), b = bits(), c = bits();
         media::Rng rng(media::mix_seed(a, b, c));
-        // Host balls: steps far from the host skip its query (the walk is unchanged).
-        ObjectBoundary boundary(object, hosts_, host_reach_);
+        ObjectBoundary boundary(object, hosts_);
         const media::WalkResult r = media::random_walk(medium_, settings_, boundary.start(),
                                                        glm::normalize(glm::dvec3(wi)), boundary, rng);
         media::global_walk_counters().add(r);
@@ -105,7 +102,6 @@ public:
 private:
     media::MediumCoefficients medium_;
     media::WalkSettings settings_;
-    double host_reach_;
     const std::vector<std::unique_ptr<Material>>* hosts_ = nullptr;
 };
 

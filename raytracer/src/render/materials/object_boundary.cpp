@@ -13,31 +13,9 @@ double max_abs(const glm::dvec3& p) { return std::max({std::abs(p.x), std::abs(p
 
 }  // namespace
 
-ObjectBoundary::ObjectBoundary(const ObjectTracer& tracer, const std::vector<std::unique_ptr<Material>>* hosts,
-                               double host_reach)
+ObjectBoundary::ObjectBoundary(const ObjectTracer& tracer, const std::vector<std::unique_ptr<Material>>* hosts)
     : tracer_(tracer), hosts_(hosts), slack_(1e-5 * double(tracer.extent())),
-      inset_(8 * kFloatRoundoff * double(tracer.extent())), host_reach_(host_reach) {}
-
-bool ObjectBoundary::in_host_ball(const glm::dvec3& a, const glm::dvec3& b) const {
-    if (!(host_reach_ > 0)) return false;
-    auto inside = [&](const glm::dvec3& x) { return glm::dot(x - centre_, x - centre_) <= radius2_; };
-    if (radius2_ >= 0 && inside(a) && inside(b)) return true;
-    if (wait_ > 0) {
-        --wait_;
-        return false;
-    }
-    const double r = tracer_.host_distance(a, host_reach_);
-    ++counts_.balls;
-    centre_ = a;
-    radius2_ = r > 0 ? r * r : -1.0;
-    if (radius2_ >= 0 && inside(b)) {
-        backoff_ = 1;
-        return true;
-    }
-    wait_ = backoff_;
-    backoff_ = std::min(2 * backoff_, 16);
-    return false;
-}
+      inset_(8 * kFloatRoundoff * double(tracer.extent())) {}
 
 media::BoundaryHit ObjectBoundary::intersect(const glm::dvec3& o, const glm::dvec3& d, double t_max) const {
     const bool from_entry = first_;
@@ -64,12 +42,6 @@ bool ObjectBoundary::host_contact(const glm::dvec3& o, const glm::dvec3& d, doub
     const SurfaceHit* skip = reflected_ ? &last_contact_ : nullptr;
     const double rounding = 2 * kFloatRoundoff * max_abs(o);  // of the float world query's origin
     const double reach = own ? t_own + slack_ + rounding : t_max;
-    // Both queries below look along o - rounding d .. o + reach d.
-    if (in_host_ball(o - rounding * d, o + reach * d)) {
-        ++counts_.skipped;
-        return false;
-    }
-    ++counts_.queries;
     SurfaceHit c;
     double tc = 0;
     bool found = tracer_.contact(o - rounding * d, d, reach + rounding, skip, &c, &tc);

@@ -17,17 +17,6 @@
 // into), and the query after a reflection passes over the triangle it left.
 // The walk carries on from a few float roundoffs of the object's own size
 // inside the snow, which the object's own (local-frame) queries resolve.
-//
-// Host balls (`host_reach` > 0): the host query of every step is skipped
-// while the step stays inside a ball that holds no host (a lower bound of
-// the distance to the hosts, ObjectTracer::host_distance, at most
-// host_reach): its answer, "none", is known. The walk is unchanged (the same
-// events, exit and weight: tests/snow_shader/test_host_balls.cpp). Snow lies
-// centimetres deep on its host and most walks leave within a few transport
-// mean free paths of their entry, so one ball at the entry often serves the
-// whole walk. A step that leaves the ball asks for a new one at its start;
-// after a ball too small for its step, the next 1, 2, 4 ... 16 steps go
-// straight to the query (as media/safe_ball.h's balls do).
 #pragma once
 
 #include "media/random_walk.h"
@@ -41,19 +30,12 @@ namespace snowfx::render {
 
 class ObjectBoundary : public media::WalkBoundary {
 public:
-    explicit ObjectBoundary(const ObjectTracer& tracer, const std::vector<std::unique_ptr<Material>>* hosts = nullptr,
-                            double host_reach = 0.0);
+    explicit ObjectBoundary(const ObjectTracer& tracer, const std::vector<std::unique_ptr<Material>>* hosts = nullptr);
     // Where the walk starts: the entry point on the surface.
     glm::dvec3 start() const { return tracer_.entry_point(); }
     media::BoundaryHit intersect(const glm::dvec3& o, const glm::dvec3& d, double t_max) const override;
     // The surface hit of the last crossing found (the walk's exit).
     const SurfaceHit& last_hit() const { return last_; }
-    struct HostCounts {
-        uint64_t queries = 0;    // host ray queries cast
-        uint64_t skipped = 0;    // steps a host ball answered
-        uint64_t balls = 0;      // distance queries
-    };
-    const HostCounts& host_counts() const { return counts_; }
 
 private:
     // An opaque host along o + t d before the own crossing at t_own (or
@@ -69,13 +51,6 @@ private:
     mutable bool reflected_ = false;                       // the last hit was a host reflection
     mutable SurfaceHit last_contact_;
     mutable SurfaceHit last_;
-    // Whether the segment a..b lies in a host ball (asking for one at a if due).
-    bool in_host_ball(const glm::dvec3& a, const glm::dvec3& b) const;
-    double host_reach_;
-    mutable glm::dvec3 centre_{0.0};
-    mutable double radius2_ = -1.0;  // < 0: no ball
-    mutable int wait_ = 0, backoff_ = 1;
-    mutable HostCounts counts_;
 };
 
 }  // namespace snowfx::render

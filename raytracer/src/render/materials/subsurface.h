@@ -64,10 +64,6 @@ public:
                          SurfaceHit* /*hit*/, double* /*t*/) const {
         return false;
     }
-    // A lower bound of the distance from p to those opaque surfaces, at most
-    // r_max (contact() finds none along a segment inside that ball); 0 when
-    // unknown.
-    virtual double host_distance(const glm::dvec3& /*p*/, double /*r_max*/) const { return 0.0; }
     // Length scale of the object (bounding-box diagonal), for step caps.
     virtual float extent() const = 0;
 };
