@@ -2,8 +2,10 @@
 // surface the snow lies on. Snow meshes share their lower boundary with the
 // host (or cut slightly into it between vertices), and the walk's own
 // object-only scene cannot see the host: this query finds the host in the
-// top-level scene while skipping every object that has a walk of its own
-// (the snow itself, other snow), through an Embree context filter.
+// hosts' scene (the top-level geometries of every object without a walk of
+// its own, under the same IDs), an Embree context filter passing over the
+// triangle a walk just left. Asked at every step of every walk, it used to
+// traverse the top-level scene and filter the snow out hit by hit.
 #include "render/geometry/embree_scene.h"
 
 namespace snowfx::render {
@@ -36,11 +38,12 @@ void skip_walking_objects(const RTCFilterFunctionNArguments* args) {
 bool RenderGeometry::contact(const Ray& ray, const SurfaceHit* skip, SurfaceHit* hit) const {
     ContactContext c;
     rtcInitIntersectContext(&c.ctx);
-    c.ctx.filter = skip_walking_objects;
     c.geometry = this;
+    // Without a triangle to pass over, the hosts' scene needs no filter (it holds no walking object).
+    if (skip || !hosts_) c.ctx.filter = skip_walking_objects;
     if (skip) c.skip_object = skip->object, c.skip_prim = skip->prim_id;
     EmbreeHit eh;
-    if (!intersect_embree(ray, &eh, &c.ctx)) return false;
+    if (!intersect_embree(ray, &eh, &c.ctx, hosts_)) return false;
     build_hit(eh, ray, hit);
     return true;
 }

@@ -98,8 +98,10 @@ public:
     void intersect_packet(const Ray* rays, const bool* active, SurfaceHit* hits, bool* found) const;
     // The two halves of intersect(): the closest hit (false: none), then the
     // SurfaceHit built from it (every field set).
-    // `ctx` (optional) carries a filter, e.g. contact()'s that skips snow.
-    bool intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx = nullptr) const;
+    // `ctx` (optional) carries a filter, e.g. contact()'s skipped triangle;
+    // `scene` (optional): another scene of the same geometry IDs (hosts_).
+    bool intersect_embree(const Ray& ray, EmbreeHit* eh, RTCIntersectContext* ctx = nullptr,
+                          RTCScene scene = nullptr) const;
     void build_hit(const EmbreeHit& eh, const Ray& ray, SurfaceHit* hit) const;
     // The same halves for a packet: found[k] tells whether eh[k] holds a hit.
     void intersect_packet_embree(const Ray* rays, const bool* active, EmbreeHit* eh, bool* found) const;
@@ -132,6 +134,10 @@ private:
 
     RTCDevice device_ = nullptr;
     RTCScene top_ = nullptr;
+    // The top-level geometries of the objects without walks, under their
+    // top-level IDs (the same RTCGeometry attached twice): the hosts a walk
+    // meets, without the snow it walks in (contact.cpp). Null when no object walks.
+    RTCScene hosts_ = nullptr;
     std::vector<RTCScene> owned_scenes_;
     std::vector<RenderObject> objects_;
     std::vector<GeomRef> top_refs_;                       // by top-level geomID
