@@ -3,7 +3,8 @@
 // dragon and bunny; snowfall_far's export would also hold its million falling
 // flakes) export closed, consistently oriented 2-manifold snow: every
 // directed edge once and its reverse once (no open edge, no edge used twice
-// in one direction), and no zero-area triangle. Runs `snowfx generate`, as a
+// in one direction), every shell outward (positive signed volume), and no
+// zero-area triangle. Runs `snowfx generate`, as a
 // user would, and reads the exported PLY back.
 #include "scene/mesh_io.h"
 
@@ -59,6 +60,28 @@ TEST(CoverScenes, ShippedCoverScenesGiveClosedManifoldSnow) {
             const uint64_t twin = (key << 32) | (key >> 32);
             open += directed.count(twin) == 0;
         }
+        // Every closed shell bounds its solid outward: a whole-mesh volume
+        // hides a small inside-out shell, so the volume is taken per shell
+        // (vertices linked by triangles), about a point of the shell.
+        std::vector<uint32_t> shell(m.positions.size());
+        for (uint32_t v = 0; v < shell.size(); ++v) shell[v] = v;
+        auto root = [&](uint32_t v) {
+            while (shell[v] != v) v = shell[v] = shell[shell[v]];
+            return v;
+        };
+        for (size_t f = 0; f + 2 < m.indices.size(); f += 3)
+            for (int e = 1; e < 3; ++e) shell[root(m.indices[f + e])] = root(m.indices[f]);
+        std::unordered_map<uint32_t, std::pair<glm::dvec3, double>> volume;
+        for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+            const uint32_t* t = &m.indices[f];
+            auto it = volume.emplace(root(t[0]), std::make_pair(glm::dvec3(m.positions[t[0]]), 0.0)).first;
+            const glm::dvec3 o = it->second.first;
+            it->second.second += glm::dot(glm::dvec3(m.positions[t[0]]) - o,
+                                          glm::cross(glm::dvec3(m.positions[t[1]]) - o, glm::dvec3(m.positions[t[2]]) - o));
+        }
+        size_t inside_out = 0;
+        for (const auto& [r, ov] : volume) inside_out += !(ov.second > 0);
+        EXPECT_EQ(inside_out, 0u) << "shells of " << volume.size() << " bound their solid inward (signed volume <= 0)";
         EXPECT_EQ(open, 0u) << "edges without a twin";
         EXPECT_EQ(doubled, 0u) << "edges used twice in one direction";
         EXPECT_EQ(zero_area, 0u) << "zero-area triangles";

@@ -105,3 +105,57 @@ TEST(CoverMesh, SameSeedSameOutputOtherSeedOtherJitter) {
     }
     EXPECT_TRUE(any_diff);
 }
+
+// A patch whose triangles wind against their vertices' normals (a fold of a
+// scan: the prism runs along the normals, so it comes out inside out) gives a
+// shell that bounds its solid outward all the same, with its shading normals
+// turned with it; next to a patch wound with its normals, which stays as it
+// is. At the origin and 1e4 m out, in each coordinate plane.
+TEST(CoverMesh, EveryShellBoundsItsSolidOutward) {
+    for (double far : {0.0, 1e4})
+        for (int axis = 0; axis < 3; ++axis) {
+            SCOPED_TRACE("axis " + std::to_string(axis) + ", " + std::to_string(far) + " m out");
+            plugin::cover::CoveredSurface c;
+            c.name = "fold";
+            // Two separate triangles in the plane normal to `axis`.
+            auto at = [&](double u, double v) {
+                glm::dvec3 p(far, far, far);
+                p[(axis + 1) % 3] += u, p[(axis + 2) % 3] += v;
+                return glm::vec3(p);
+            };
+            glm::vec3 n(0.0f);
+            n[axis] = 1.0f;
+            c.positions = {at(0, 0), at(0.1, 0), at(0, 0.1), at(0.5, 0), at(0.6, 0), at(0.5, 0.1)};
+            c.normals.assign(6, n);
+            c.support = c.normals;
+            c.indices = {0, 1, 2, 3, 5, 4};  // the first with its normals, the second against them
+            c.area.assign(6, 0.005 / 3);
+            c.mask.assign(6, 1.0f);
+            c.exposure.assign(6, 1.0f);
+            c.deposit.assign(6, 0.02);
+            c.thickness.assign(6, 0.02);
+            auto m = plugin::cover::closed_cover_mesh(c, 1e-5);
+            auto r = plugin::core::check_closed_mesh(m.positions, m.indices);
+            EXPECT_TRUE(r.watertight() && r.oriented());
+            ASSERT_EQ(m.positions.size(), 12u);  // tops of both, then bottoms
+            // Each shell's volume, about its own first vertex.
+            for (int shell = 0; shell < 2; ++shell) {
+                double v6 = 0;
+                const glm::dvec3 o(m.positions[3 * shell]);
+                for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+                    if ((m.indices[f] % 6) / 3 != uint32_t(shell)) continue;
+                    v6 += glm::dot(glm::dvec3(m.positions[m.indices[f]]) - o,
+                                   glm::cross(glm::dvec3(m.positions[m.indices[f + 1]]) - o,
+                                              glm::dvec3(m.positions[m.indices[f + 2]]) - o));
+                }
+                // 0.005 m^2 x 0.02 m. Every coordinate is rounded to half a
+                // float step h of the largest coordinate (2^-10 m at 1e4 m):
+                // the depth 0.02 and both 0.1 m legs by up to h/2 each.
+                const double h = std::ldexp(1.0, std::ilogb(std::max(far, 0.6)) - 23);
+                const double tol = 1e-4 * (h / 2) * (1 / 0.02 + 2 / 0.1);
+                EXPECT_NEAR(v6 / 6, 1e-4, tol) << "shell " << shell;
+                // The top's shading normals point out of the solid: along n.
+                EXPECT_GT(glm::dot(m.normals[3 * shell], n), 0.99f) << "shell " << shell;
+            }
+        }
+}

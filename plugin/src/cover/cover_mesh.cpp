@@ -59,6 +59,34 @@ std::vector<uint32_t> split_fans(const CoveredSurface& c, const std::vector<uint
     return out;
 }
 
+// Each closed shell of the prism is turned so that it bounds its solid
+// outward (signed volume > 0). The prism runs along the vertex normals, so a
+// shell comes out inside out where its triangles wind against their vertices'
+// normals: a few isolated patches on the folds of a scan (the dragon had
+// three, of 8 to 24 faces). Volumes are summed about a point of the shell, so
+// the sign holds far from the origin.
+void orient_shells_outward(OutMesh& m) {
+    core::DisjointSets shells;
+    shells.reset(m.positions.size());
+    for (size_t f = 0; f + 2 < m.indices.size(); f += 3)
+        shells.unite(m.indices[f], m.indices[f + 1]), shells.unite(m.indices[f], m.indices[f + 2]);
+    std::unordered_map<uint32_t, std::pair<glm::dvec3, double>> volume;  // shell -> (reference point, 6 V)
+    for (size_t f = 0; f + 2 < m.indices.size(); f += 3) {
+        auto [it, fresh] = volume.emplace(shells.find(m.indices[f]), std::make_pair(glm::dvec3(m.positions[m.indices[f]]), 0.0));
+        const glm::dvec3 o = it->second.first, a = glm::dvec3(m.positions[m.indices[f]]) - o,
+                         b = glm::dvec3(m.positions[m.indices[f + 1]]) - o, c = glm::dvec3(m.positions[m.indices[f + 2]]) - o;
+        it->second.second += glm::dot(a, glm::cross(b, c));
+    }
+    std::vector<uint8_t> flipped(m.positions.size(), 0);
+    for (size_t f = 0; f + 2 < m.indices.size(); f += 3)
+        if (volume[shells.find(m.indices[f])].second < 0) {
+            std::swap(m.indices[f + 1], m.indices[f + 2]);
+            for (int k = 0; k < 3; ++k) flipped[m.indices[f + k]] = 1;
+        }
+    for (size_t v = 0; v < m.positions.size(); ++v)
+        if (flipped[v]) m.normals[v] = -m.normals[v];
+}
+
 }  // namespace
 
 OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const std::vector<float>& sink, bool meet_host) {
@@ -132,6 +160,7 @@ OutMesh closed_cover_mesh(const CoveredSurface& c, double min_thickness, const s
         auto tn = core::vertex_normals(out.positions, top_tris);
         for (uint32_t i = 0; i < n; ++i) out.normals[i] = glm::length(tn[i]) > 0 ? tn[i] : c.normals[used[i]];
     }
+    orient_shells_outward(out);
     out.attributes.push_back({"snow_depth", 1, std::move(depth)});
     return out;
 }
