@@ -4,8 +4,9 @@
 // (grain_scenes.h pile_angle) right after the projection converges, then
 // again after the solver has settled it at the preset's settings (with or
 // without the projection running in the solver, and with the projected
-// grains starting asleep or awake). Per pile and per shape: mean and SE
-// over seeds of each stage.
+// grains starting asleep or awake); or a pile poured at those settings
+// (pour, emit) and settled. Per pile and per shape: mean and SE over seeds
+// of each stage.
 #include "../tests/plugin_grains/pile_shapes.h"
 #include "grains/grains_generator.h"
 #include "grains/repose.h"
@@ -26,7 +27,7 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                  "Flank angle of packed piles right after the avalanche projection (dynamics frozen) and after the "
                  "solver settles them: per pile, and mean and SE over seeds.",
                  {{"preset", "granular", "repose preset"},
-                  {"shapes", "cone68 cone80 column20", "initial shapes (tests/plugin_grains/pile_shapes.h)"},
+                  {"shapes", "cone68 cone80 column20", "initial shapes (tests/plugin_grains/pile_shapes.h; pour and emit: poured, then settled)"},
                   {"seeds", "2", "piles per shape"},
                   {"seed0", "1", "first seed"},
                   {"n", "2000", "grains per pile"},
@@ -57,6 +58,21 @@ struct Stats {
     }
 };
 
+// The generator's settings at the preset, the projection in the solver
+// (at the preset's angle and the survey's cell and baseline) or not.
+SolverSettings pile_settings(snowfx::bench::Run& b, const ReposePreset& preset) {
+    SolverSettings s = default_settings();
+    apply(preset, s);
+    if (b.integer("in_solver") != 0) {
+        s.avalanche_angle = glm::radians(float(preset.angle_deg));
+        s.avalanche_cell = float(b.number("cell"));
+        s.avalanche_baseline = int(b.integer("baseline"));
+    } else {
+        s.avalanche_angle = 0;
+    }
+    return s;
+}
+
 }  // namespace
 
 int run(snowfx::bench::Run& b) {
@@ -70,11 +86,25 @@ int run(snowfx::bench::Run& b) {
     const PlaneSdf ground(up, 0.0f);
     for (const std::string& name : b.words("shapes")) {
         grains_test::PileShape shape;
-        if (!grains_test::parse_shape(name, shape) || shape.kind == grains_test::PileShape::Pour ||
-            shape.kind == grains_test::PileShape::Emit)
-            throw snowfx::bench::Error("option shapes: \"" + name + "\" is not a packed cone or column");
+        if (!grains_test::parse_shape(name, shape) || shape.loose)
+            throw snowfx::bench::Error("option shapes: \"" + name + "\" is not pour, emit, a packed cone or column");
         Stats start, projected, settled, peak_p, peak_s;
-        for (int k = 0; k < seeds; ++k) {
+        const bool poured = shape.kind == grains_test::PileShape::Pour || shape.kind == grains_test::PileShape::Emit;
+        for (int k = 0; k < seeds && poured; ++k) {
+            // A poured pile has no start to project: poured at the preset's
+            // settings (the projection in the solver or not), then settled.
+            const uint64_t seed = seed0 + uint64_t(k);
+            GrainSolver solver(pile_settings(b, preset), std::make_shared<PlaneSdf>(up, 0.0f));
+            const float pour_s = shape.kind == grains_test::PileShape::Emit ? float(n) / 300.0f : 0.0f;
+            const grains_test::PileRun run = grains_test::run_pile(solver, shape, n, r, dt, pour_s + settle_s, seed,
+                                                                   preset.angle_deg + 5.0);
+            settled.add(run.angle_deg), peak_s.add(run.peak);
+            std::printf("  %s seed %d: %zu grains; settled %.1f deg (peak %.3f m) at %.2f s; asleep beyond %.0f deg: "
+                        "%zu\n",
+                        shape.name().c_str(), int(seed), run.grains, run.angle_deg, run.peak, run.settled_s,
+                        preset.angle_deg + 5.0, run.steep_asleep_max);
+        }
+        for (int k = 0; k < seeds && !poured; ++k) {
             const uint64_t seed = seed0 + uint64_t(k);
             std::vector<glm::vec3> x = grains_test::packed_shape(shape, n, r, seed);
             const std::vector<float> rad(x.size(), r);
@@ -111,16 +141,7 @@ int run(snowfx::bench::Run& b) {
                         glm::degrees(std::atan(steep0)), out.converged ? "converged" : "NOT converged", out.passes,
                         out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)));
             if (settle_s > 0) {
-                SolverSettings s = default_settings();
-                apply(preset, s);
-                if (b.integer("in_solver") != 0) {
-                    s.avalanche_angle = glm::radians(float(preset.angle_deg));
-                    s.avalanche_cell = float(b.number("cell"));
-                    s.avalanche_baseline = a.baseline;
-                } else {
-                    s.avalanche_angle = 0;
-                }
-                GrainSolver solver(s, std::make_shared<PlaneSdf>(up, 0.0f));
+                GrainSolver solver(pile_settings(b, preset), std::make_shared<PlaneSdf>(up, 0.0f));
                 for (const glm::vec3& p : x) solver.add_grain(p, r);
                 if (b.integer("asleep") != 0) {  // every grain asleep where the projection left it
                     GrainState st = solver.state();

@@ -4,14 +4,19 @@
 // column of the height map is steeper than tan θr against a neighbour by
 // more than one grain's share of a column's height (the rounding to whole
 // grains), the grains keep their count, none overlaps another or the host.
-// Checked with the ground's normal along y at the origin and along x 100 m
-// away (the projection works in the frame of `up`, not of the axes).
+// Checked with the ground's normal along y at the origin, along x 100 m
+// away, and along y and along z 1e4 m away (the projection works in the
+// frame of `up`, not of the axes). Far out the positions themselves are
+// floats: at 1e4 m a coordinate is rounded to half an ulp (0.49 mm, a
+// twentieth of a radius), so both bounds widen by what that rounding can
+// do (below), not by a tuned margin.
 #include "grains/host_collision.h"
 #include "grains/surface_avalanche.h"
 
 #include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -44,8 +49,15 @@ std::vector<glm::vec3> lattice(const Frame& f, int layers, float base, F radius_
     return out;
 }
 
+// The spacing of floats around the frame's largest coordinate (m).
+float ulp_at(const Frame& f) {
+    const float m = std::max({std::abs(f.origin.x), std::abs(f.origin.y), std::abs(f.origin.z), 1.0f}) + 1.0f;
+    return std::nextafter(m, 2 * m) - m;
+}
+
 void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what) {
-    SCOPED_TRACE(std::string(what) + ", up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y));
+    SCOPED_TRACE(std::string(what) + ", up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y) + " " +
+                 std::to_string(f.up.z) + ", origin " + std::to_string(f.origin.x));
     const PlaneSdf ground(f.up, glm::dot(f.up, f.origin));
     const std::vector<float> r(x.size(), kR);
     const std::vector<glm::vec3> v(x.size(), glm::vec3(0.0f));
@@ -56,7 +68,11 @@ void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what
     // One grain's share of a column's height at the projection's packing
     // (0.6): the rounding of its stop rule, over the shortest distance.
     const float share = 4.18879f * kR * kR * kR / (0.6f * s.cell * s.cell);
-    const float bound = s.tan_angle + share / s.cell;
+    // Rounded positions: a grain's height along up is off by up to half an
+    // ulp, so a step between two columns by up to one ulp, a slope over the
+    // shortest distance by ulp / cell.
+    const float ulp = ulp_at(f);
+    const float bound = s.tan_angle + share / s.cell + ulp / s.cell;
     const float before = steepest_surface_slope(x, r, v, &ground, f.up, s);
     ASSERT_GT(before, 2 * bound) << "the test pile is not over-steep";
     const size_t n = x.size();
@@ -67,8 +83,9 @@ void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what
     const float after = steepest_surface_slope(x, r, v, &ground, f.up, s);
     EXPECT_LE(after, bound * 1.001f) << "steepest column slope " << glm::degrees(std::atan(after)) << " deg, bound "
                                      << glm::degrees(std::atan(bound)) << " deg";
-    // Placed grains touch what they land on and overlap nothing (float
-    // rounding of positions 100 m from the origin: 1e-5 m).
+    // Placed grains touch what they land on and overlap nothing: within a
+    // hundredth of a radius, plus the rounding of two positions (each
+    // coordinate by half an ulp: their distance by up to √3 ulp).
     float worst = 0;
     std::string where;
     for (size_t i = 0; i < n; ++i) {
@@ -80,12 +97,14 @@ void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what
                 where = "grains " + std::to_string(i) + " and " + std::to_string(j) + " (" +
                         std::to_string(glm::dot(x[i], f.up)) + ", " + std::to_string(glm::dot(x[j], f.up)) + " m up)";
     }
-    EXPECT_LT(worst, 0.01f * kR) << "deepest overlap " << worst << " m, " << where << "; " << out.moved << " moved";
+    EXPECT_LT(worst, 0.01f * kR + std::sqrt(3.0f) * ulp) << "deepest overlap " << worst << " m, " << where << "; " << out.moved << " moved";
 }
 
 TEST(SurfaceAvalanche, ProjectsOverSteepPilesToTheAngleInAnyFrame) {
-    const Frame frames[2] = {{glm::vec3(0.0f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
-                             {glm::vec3(100.0f, -3.0f, 57.0f), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)}};
+    const Frame frames[4] = {{glm::vec3(0.0f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
+                             {glm::vec3(100.0f, -3.0f, 57.0f), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)},
+                             {glm::vec3(1e4f, 0.0f, -1e4f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
+                             {glm::vec3(-37.0f, 1e4f, 1e4f), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}};
     for (const Frame& f : frames) {
         const float R = 8 * kR;
         // A column of height 2 R (the requirement's collapsing column).

@@ -81,10 +81,11 @@
 // pile's free surface is projected to no steeper than the angle
 // (surface_avalanche.h: top grains of over-steep columns, avalanche_cell
 // radii wide, slopes measured to the columns up to avalanche_baseline away,
-// dropped onto the lowest column of the over-steep run); the moved grains
-// start at rest and the grains around them are woken, so the contacts settle
-// the new surface, or with avalanche_deposit the moved grains are deposited
-// asleep where the projection put them and nothing is woken.
+// dropped at the nearest column down the steepest descent that takes them);
+// the moved grains start at rest and the grains around them are woken, so
+// the contacts settle the new surface, or with avalanche_deposit the moved
+// grains are deposited asleep where the projection put them and nothing is
+// woken.
 //
 // Stacking (Macklin §5.3, "shock propagation"): within the contact solve,
 // masses are scaled by exp(-k h / r_max), h the height above the lowest

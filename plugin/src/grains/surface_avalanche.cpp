@@ -112,51 +112,19 @@ public:
         return col.floor + col.volume / (kPacking * s_.cell * s_.cell);
     }
 
-    // The neighbour of column c that moving its top grain to brings the
-    // steepest over-steep slope nearest to tan θr (its index), or -1. A
-    // grain's move lowers the difference by 2 u (u: the height one grain
-    // adds): made when the difference exceeds tan θr d + u, so the slopes
-    // end within u / d of tan θr either side, rounded to the nearest grain
-    // (not always below it, which would leave them lower by u / d on
-    // average). `slope`: the steepest slope (tan) against any neighbour.
-    int steepest_neighbour(int c, float& slope, float rounding) {
+    // Whether column c is over-steep: its step to some column j columns
+    // away (up to `baseline`, along one of the eight directions) exceeds
+    // tan θr j d + rounding. A grain's move lowers the difference by 2 u
+    // (u: the height one grain adds): made when the difference exceeds
+    // tan θr d + u, so the slopes end within u / d of tan θr either side,
+    // rounded to the nearest grain (not always below it, which would leave
+    // them lower by u / d on average); a slope over j columns resolves
+    // steps of u / (j d), where the next column alone rounds it to whole
+    // grains. `slope`: the steepest slope (tan) against any of them.
+    bool over_steep(int c, float& slope, float rounding) {
         const float h = height(c);
-        int best = -1;
-        float most = 0;
+        bool steep = false;
         slope = 0;
-        const int K = std::max(1, s_.baseline);
-        for (int k = 0; k < 8; ++k) {
-            // Along direction k, the slope to each column up to K away: a
-            // slope over j columns resolves steps of u / (j d), where the
-            // next column alone rounds it to whole grains.
-            int lowest = -1;
-            float h_lowest = 0;
-            for (int j = 1; j <= K; ++j) {
-                const int n = find(cols_[size_t(c)].ix + j * kDx[k], cols_[size_t(c)].iz + j * kDz[k]);
-                if (n < 0) break;
-                const float hn = height(n);
-                if (hn == kNone) break;
-                if (lowest < 0 || hn < h_lowest) lowest = n, h_lowest = hn;
-                const float d = float(j) * distance_to(k), sl = (h - hn) / d;
-                slope = std::max(slope, sl);
-                const float excess = (h - hn - rounding) / d - s_.tan_angle;
-                // The grain goes to the lowest column of the over-steep run.
-                if (excess > most) most = excess, best = lowest;
-            }
-        }
-        return best;
-    }
-
-    // Where column c's top grain may go, in the order to try: every column
-    // of an over-steep run (up to `baseline` away along any of the eight
-    // directions, steeper than tan θr by more than `rounding`), lowest
-    // first; then on along the steepest descent from the lowest of them
-    // (each next column the lowest of the current one's neighbours, while
-    // that is lower), so a grain that cannot land low enough in the run's
-    // columns runs on down the flank. Empty when c is not over-steep.
-    std::vector<int> destinations(int c, float rounding) {
-        std::vector<std::pair<float, int>> run;
-        const float h = height(c);
         const int K = std::max(1, s_.baseline);
         for (int k = 0; k < 8; ++k)
             for (int j = 1; j <= K; ++j) {
@@ -164,31 +132,69 @@ public:
                 if (n < 0) break;
                 const float hn = height(n);
                 if (hn == kNone) break;
-                if ((h - hn - rounding) / (float(j) * distance_to(k)) > s_.tan_angle) run.push_back({hn, n});
+                const float d = float(j) * distance_to(k);
+                slope = std::max(slope, (h - hn) / d);
+                if ((h - hn - rounding) / d > s_.tan_angle) steep = true;
             }
-        if (run.empty()) return {};
-        std::sort(run.begin(), run.end());
-        run.erase(std::unique(run.begin(), run.end()), run.end());
-        std::vector<int> out;
-        for (const auto& [hn, n] : run) out.push_back(n);
-        // The descent: bounded by the map's size (heights strictly fall).
-        int at = out.front();
-        float h_at = run.front().first;
+        return steep;
+    }
+
+    // Whether column n, given one grain more (its height up by u), would
+    // still not be over-steep: its step to every column up to `baseline`
+    // away along each direction is at most tan θr times their distance (the
+    // stop rule, h + u - h_m - u <= tan θr d, so the grain does not start a
+    // new avalanche where it lands).
+    bool takes(int n) {
+        const float h = height(n);
+        if (h == kNone) return false;
+        const int K = std::max(1, s_.baseline);
+        for (int k = 0; k < 8; ++k)
+            for (int j = 1; j <= K; ++j) {
+                const int m = find(cols_[size_t(n)].ix + j * kDx[k], cols_[size_t(n)].iz + j * kDz[k]);
+                if (m < 0) break;
+                const float hm = height(m);
+                if (hm == kNone) break;
+                if ((h - hm) / (float(j) * distance_to(k)) > s_.tan_angle) return false;
+            }
+        return true;
+    }
+
+    // Where column c's top grain may go, in the order to try: the path of
+    // steepest descent from c (each next column the neighbour the current
+    // one falls to most steeply, while one is lower), and on it first the
+    // columns that take the grain without becoming over-steep, nearest
+    // first, then the path's end (its lowest column). The nearest such
+    // column is where a rolling grain stops (the flank below an over-steep
+    // column is built up from the foot at the angle, and no material is
+    // carried past a place that holds it); an over-steep column is never
+    // left because one destination refused the grain. Empty when no
+    // neighbour of c is lower.
+    std::vector<int> destinations(int c) {
+        std::vector<int> path;
+        int at = c;
+        float h_at = height(c);
+        // Bounded by the map's size (heights strictly fall along the path).
         for (size_t step = 0; step < cols_.size(); ++step) {
             int next = -1;
-            float h_next = h_at;
+            float most = 0, h_next = 0;
             for (int k = 0; k < 8; ++k) {
                 const int n = neighbour(at, k);
                 if (n < 0) continue;
                 const float hn = height(n);
-                if (hn != kNone && hn < h_next) next = n, h_next = hn;
+                if (hn == kNone || !(hn < h_at)) continue;
+                const float sl = (h_at - hn) / distance_to(k);
+                if (sl > most) most = sl, next = n, h_next = hn;
             }
             if (next < 0) break;
             // Grow the map ahead of the descent (a pile's foot: empty columns).
             add_neighbours(next);
             at = next, h_at = h_next;
-            if (std::find(out.begin(), out.end(), at) == out.end()) out.push_back(at);
+            path.push_back(at);
         }
+        std::vector<int> out;
+        for (int n : path)
+            if (takes(n)) out.push_back(n);
+        if (!path.empty() && (out.empty() || out.back() != path.back())) out.push_back(path.back());
         return out;
     }
 
@@ -326,7 +332,7 @@ AvalancheResult avalanche_surface(std::vector<glm::vec3>& x, const std::vector<f
             if (map.col(c).rest.empty()) continue;
             float slope;
             const uint32_t top = map.col(c).rest.back();
-            if (map.steepest_neighbour(c, slope, map.layer(top)) < 0 || map.on_host(top)) continue;
+            if (!map.over_steep(c, slope, map.layer(top)) || map.on_host(top)) continue;
             steep.push_back(c);
         }
         if (steep.empty()) {
@@ -342,7 +348,7 @@ AvalancheResult avalanche_surface(std::vector<glm::vec3>& x, const std::vector<f
             const uint32_t g = map.col(c).rest.back();
             if (map.on_host(g)) continue;
             bool moved = false;
-            for (const int n : map.destinations(c, map.layer(g)))
+            for (const int n : map.destinations(c))
                 if (map.move_top(c, n, out.passes)) {
                     out.moved_ids.push_back(g);
                     changed.push_back(c), changed.push_back(n);
@@ -389,7 +395,7 @@ float steepest_surface_slope(const std::vector<glm::vec3>& x, const std::vector<
     for (int c = 0; c < int(map.size()); ++c) {
         if (map.col(c).rest.empty()) continue;
         float slope;
-        map.steepest_neighbour(c, slope, 0.0f);
+        map.over_steep(c, slope, 0.0f);
         worst = std::max(worst, slope);
     }
     return worst;

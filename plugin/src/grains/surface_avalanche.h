@@ -27,13 +27,16 @@
 // Each pass, every column steeper than tan θr, by more than one grain's
 // share, against a column up to `baseline` away along one of its eight
 // directions (a longer baseline resolves slopes finer than one grain per
-// column) moves its top grain down: to the lowest column of its over-steep
-// runs where it lands at least half a radius lower, else the next lowest,
-// else on down the steepest descent from the lowest of them (column by
-// column to the flank's foot), so an over-steep column is never left
-// because one destination was too high. The grain is dropped at the lowest
-// of nine spots across the destination (it comes to touch the highest grain
-// under it, or the host), so it overlaps nothing. A grain touching the host
+// column) moves its top grain down its path of steepest descent (column to
+// column, to the most steeply falling neighbour, to the flank's foot): to
+// the nearest column on it that takes the grain without becoming over-steep
+// itself (as a rolling grain stops at the first place that holds it, so
+// the flank is built up from the foot at the angle and no material is
+// carried past it), else the next such, else the path's lowest column, so
+// an over-steep column is never left because one destination was too high.
+// The grain is dropped at the lowest of nine spots across the destination
+// (it comes to touch the highest grain under it, or the host), so it
+// overlaps nothing. A grain touching the host
 // is not moved (the host holds it). Passes run until no column is
 // over-steep (converged), or no over-steep column can move (not converged),
 // or max_passes: every move lowers a grain by half a radius, so they end. The grains keep their count (mass is conserved); the solver's
