@@ -21,33 +21,49 @@
 #include <glm/gtc/constants.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace snowfx::test {
 
 struct ReposeState {
     size_t checked = 0;     // holding node edges (and rims) next to a node with loose snow
+    size_t full = 0;        // edges to a resting neighbour up to its clearance (not checked: it takes nothing)
     size_t above = 0;       // of them, standing above tan(repose) (1 + tol) beyond the settler's smallest move
     double worst = 0;       // largest excess above the line (m), loose snow only
     size_t triangles = 0, steep_triangles = 0;  // node triangles carrying loose snow, and steeper than the limit
     double worst_gradient = 0;                  // largest snow-top gradient of those (tan)
+    // The offending node edges (v, w) and triangles (three nodes), for a failure message.
+    std::vector<std::pair<uint32_t, uint32_t>> above_edges;
+    std::vector<std::array<uint32_t, 3>> steep;
 };
 
-enum class NodeClass { free, shedding, holding, sheltered };
+// buried: a shedding node carrying loose snow: the settler buries a steep
+// patch once the pile beside it stands above it (settle_pile.cpp), and from
+// then on it is part of the pile's bed: the snow on it is free to move and
+// is measured as on a holding node (top = its surface + loose depth).
+enum class NodeClass { free, shedding, holding, sheltered, buried };
 
 struct NodeTops {
     std::vector<NodeClass> cls;
     std::vector<double> top, loose_depth, k, y;  // m, m, kg per m of depth, m
     std::vector<glm::dvec3> p;                   // representatives
+    std::vector<double> cap;                     // clearance above the representative (y of the surface above; inf: none)
+    // Rests (the snow on it is measured): holding or buried.
+    bool rests(size_t i) const { return cls[i] == NodeClass::holding || cls[i] == NodeClass::buried; }
 };
 
 // `fixed[si][v]`: the thickness under the loose snow (before settling).
+// `cap_fine` (per global fine vertex, optional): the clearance above it, as
+// the settler's clearance ray finds it. `buried_kg`: a shedding node with
+// more loose snow than this is buried (default: none is).
 inline NodeTops node_tops(const plugin::cover::ClusterGraph& g, const std::vector<plugin::cover::CoveredSurface>& surfaces,
-                          const std::vector<std::vector<double>>& fixed, double repose_deg, double density) {
+                          const std::vector<std::vector<double>>& fixed, double repose_deg, double density,
+                          const std::vector<double>* cap_fine = nullptr, double buried_kg = HUGE_VAL) {
     const double cos_hold = std::cos((repose_deg - 5) * glm::pi<double>() / 180.0);
     NodeTops t;
     const size_t n = g.size();
-    t.cls.resize(n), t.p.resize(n), t.top.resize(n), t.loose_depth.resize(n), t.k.resize(n), t.y.resize(n);
+    t.cls.resize(n), t.p.resize(n), t.top.resize(n), t.loose_depth.resize(n), t.k.resize(n), t.y.resize(n), t.cap.resize(n);
     for (size_t i = 0; i < n; ++i) {
         const auto& c = surfaces[g.surface[i]];
         const uint32_t o = g.offset[g.surface[i]];
@@ -69,6 +85,11 @@ inline NodeTops node_tops(const plugin::cover::ClusterGraph& g, const std::vecto
                    : up < cos_hold                             ? NodeClass::shedding
                    : open > 0 && unmasked > 0                  ? NodeClass::holding
                                                                : NodeClass::sheltered;
+        t.cap[i] = cap_fine ? (*cap_fine)[g.rep[i]] : HUGE_VAL;
+        if (t.cls[i] == NodeClass::shedding && t.loose_depth[i] * t.k[i] > buried_kg) {
+            t.cls[i] = NodeClass::buried;
+            t.top[i] = t.y[i] + t.loose_depth[i];  // settle.cpp's bury: its own layer is not counted
+        }
     }
     return t;
 }
@@ -85,18 +106,21 @@ inline ReposeState repose_state(const plugin::cover::ClusterGraph& g, const Node
     const double s = std::tan(repose_deg * glm::pi<double>() / 180.0);
     ReposeState r;
     for (uint32_t v = 0; v < g.size(); ++v) {
-        if (t.cls[v] != NodeClass::holding || !(t.loose_depth[v] * t.k[v] > min_move)) continue;
+        if (!t.rests(v) || !(t.loose_depth[v] * t.k[v] > min_move)) continue;
         for (uint32_t q = g.nb_start[v]; q < g.nb_start[v + 1]; ++q) {
             const uint32_t w = g.nb[q];
             double level;
-            if (t.cls[w] == NodeClass::holding) level = t.top[w];
+            const double allowance = min_move * (1 / t.k[v] + (t.k[w] > 0 ? 1 / t.k[w] : 0.0));
+            if (t.rests(w) && t.top[w] >= t.cap[w] - allowance) {
+                ++r.full;  // w stands up to the overhang above it: it takes no more (the settler's takes())
+                continue;
+            } else if (t.rests(w)) level = t.top[w];
             else if ((t.cls[w] == NodeClass::shedding || t.cls[w] == NodeClass::free) && t.y[w] < t.y[v]) level = t.y[w];
             else continue;
             ++r.checked;
             const double excess = std::min(t.top[v] - level - s * g.hdist[q] * (1 + tol), t.loose_depth[v]);
-            const double allowance = min_move * (1 / t.k[v] + (t.k[w] > 0 ? 1 / t.k[w] : 0.0));
             r.worst = std::max(r.worst, excess);
-            r.above += excess > allowance;
+            if (excess > allowance) ++r.above, r.above_edges.push_back({v, w});
         }
     }
     for (size_t f = 0; f + 2 < g.tris.size(); f += 3) {
@@ -104,7 +128,7 @@ inline ReposeState repose_state(const plugin::cover::ClusterGraph& g, const Node
         bool ok = true;
         double K = 0, KH = 0;
         for (int i = 0; i < 3; ++i) {
-            ok &= t.cls[n[i]] == NodeClass::holding && t.loose_depth[n[i]] * t.k[n[i]] > min_move;
+            ok &= t.rests(n[i]) && t.loose_depth[n[i]] * t.k[n[i]] > min_move;
             K += t.k[n[i]], KH += t.k[n[i]] * t.top[n[i]];
         }
         for (int i = 0; i < 3 && ok; ++i) ok &= t.y[n[i]] < KH / K;  // no fixed host above the mean top
@@ -115,11 +139,13 @@ inline ReposeState repose_state(const plugin::cover::ClusterGraph& g, const Node
         if (!(std::abs(0.5 * det) > 0.05 * 0.5 * glm::length(glm::cross(p1 - p0, p2 - p0)))) continue;  // edge-on
         const double d1 = t.top[n[1]] - t.top[n[0]], d2 = t.top[n[2]] - t.top[n[0]];
         const double grad = std::hypot((d1 * e2z - e1z * d2) / det, (e1x * d2 - e2x * d1) / det);
-        // The smallest move, over the triangle's shortest edge, in gradient.
-        const double hmin = std::min({std::hypot(e1x, e1z), std::hypot(e2x, e2z), std::hypot(e2x - e1x, e2z - e1z)});
+        // The smallest move (a depth of min_move / k at one node) tilts the
+        // top plane by that depth over the node's altitude in the projected
+        // triangle; the smallest altitude is |det| over the longest edge.
+        const double hmin = std::abs(det) / std::max({std::hypot(e1x, e1z), std::hypot(e2x, e2z), std::hypot(e2x - e1x, e2z - e1z)});
         const double kmin = std::min({t.k[n[0]], t.k[n[1]], t.k[n[2]]});
         r.worst_gradient = std::max(r.worst_gradient, grad);
-        r.steep_triangles += grad > s * (1 + tol) + 3 * min_move / kmin / hmin;
+        if (grad > s * (1 + tol) + 3 * min_move / kmin / hmin) ++r.steep_triangles, r.steep.push_back({n[0], n[1], n[2]});
         ++r.triangles;
     }
     return r;

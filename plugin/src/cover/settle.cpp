@@ -61,6 +61,8 @@
 // then a FIFO), so the result does not depend on the thread count.
 #include "cover/settler.h"
 
+#include "cover/clearance.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -180,12 +182,7 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
     return out;
 }
 
-double Settler::clearance(const glm::vec3& q) const {
-    core::RayHit h = scene_.intersect(q + glm::vec3(0, float(lift_), 0), glm::vec3(0, 1, 0), 0.0f, 1e30f);
-    if (!h.hit) return kInf;
-    if (h.geometric_normal.y > 0) return q.y;
-    return q.y + lift_ + h.t;
-}
+double Settler::clearance(const glm::vec3& q) const { return clearance_above(scene_, q, lift_); }
 
 void Settler::move(uint32_t a, uint32_t b, double m) {
     const double f = loose_[a] > 0 ? foreign_[a] * std::min(1.0, m / loose_[a]) : 0.0;
