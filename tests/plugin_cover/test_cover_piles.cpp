@@ -1,4 +1,37 @@
 // Piles made by settling stand at the repose angle (issue 25; settle_pile.cpp).
+//
+// Snow poured on one point of a host (a flat patch; a raised table, so it
+// spills over the rim onto the ground; a rough heightfield) is settled alone
+// (settle_loose_snow), at the origin and at 1e4 m, level or with the whole
+// scene tilted about x or about z (25 deg, or repose - 10 where that is
+// less, so the host still holds) and turned about y, at repose angles of 30,
+// 38 and 45 deg. Measured at the settle's own scale (repose_measure.h), on
+// the snow that is free to move:
+//  * upper: every resting node edge with loose snow stands at most
+//    tan(repose) (1 + 0.5 %) above its neighbour's top (or a lower rim's
+//    surface), beyond the smallest move; node triangles whose three nodes
+//    carry loose snow have a top gradient of at most tan(repose) (1 + 0.5 %)
+//    beyond what the smallest move tilts them by. Not measured, and why:
+//    a neighbour under a blocked sky (slid snow may not spread there,
+//    issue 25), one standing up to the overhang above it (no room: the
+//    snow beside it leans on the overhang), a shedding patch rising above
+//    (a wall the pile leans on). A steep patch the pile has buried is
+//    measured: it is the pile's bed now.
+//  * not below: where the pile is supply-limited (a cone poured from one
+//    point; on the table, its top up to the rim) its flank stands at the
+//    repose angle: the median snow-top gradient of the node triangles on the
+//    flank (loose snow deeper than a quarter of the deepest, away from the
+//    apex) is within 1.5 deg of it. The settler relaxes a slope above
+//    tan (1 + tol) to tan (1 - tol), so a flank it shaped lies within
+//    +-0.2 deg; 1.5 deg leaves room for the node triangles' shapes (a
+//    triangle across the cone's ridge lines reads lower) and is still far
+//    below the 5 deg a pile stopping early (the retention band) would show.
+//  * mass: poured = on the targets + left, to 1e-9 relative.
+// On main (7ddea93) the table tilted 25 deg about z failed: the ground node
+// on the foot line of the table's vertical side wall got 4.7 mm of
+// clearance from a vertical ray grazing that wall, so it took no snow and
+// the pile beside it stood 0.07-0.10 m above it (triangles at 81-84 deg);
+// clearance.h now looks past such a face.
 #include "cover/clearance.h"
 #include "cover_scenes.h"
 #include "repose_measure.h"
@@ -11,28 +44,6 @@
 using namespace snowfx;
 using namespace snowfx::test;
 
-// --- Piles made by settling stand at the repose angle (issue 25) ----------------
-// Snow poured on one point of a host (a flat patch; a raised table, so it
-// spills over the rim onto the ground; a rough heightfield) is settled alone
-// (settle_loose_snow), at the origin and at 1e4 m, with the whole scene
-// level or tilted 15 deg about x (the top leaning toward the yz plane) or
-// up to 25 deg about z (toward the xy plane) and turned 30 deg about y, at
-// repose angles of 30, 38 and 45 deg. Measured at the settle's own scale
-// (repose_measure.h):
-//  * upper: every holding node edge with loose snow stands at most
-//    tan(repose) (1 + 0.5 %) above its neighbour's top (or a lower rim's
-//    surface), beyond the smallest move; node triangles whose three nodes
-//    carry loose snow have a top gradient of at most tan(repose) (1 + 0.5 %);
-//  * not below: where the pile is supply-limited (a cone poured from one
-//    point; on the table, its top up to the rim) its flank stands at the
-//    repose angle: the median snow-top gradient of the node triangles on the
-//    flank (loose snow deeper than a quarter of the deepest, away from the
-//    apex) is within 1.5 deg of it. The settler relaxes a slope above
-//    tan (1 + tol) to tan (1 - tol), so a flank it shaped lies within
-//    +-0.2 deg; 1.5 deg leaves room for the node triangles' shapes (a
-//    triangle across the cone's ridge lines reads lower) and is still far
-//    below the 5 deg a pile stopping early (the retention band) would show.
-//  * mass: poured = on the targets + left, to 1e-9 relative.
 namespace {
 
 enum class Host { flat, table, rough };
