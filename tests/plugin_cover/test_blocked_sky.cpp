@@ -7,9 +7,10 @@
 // resolve to a spacing). It is zero: snow falling off an edge from directly
 // above lands within half a spacing of the edge and stays where it lands.
 //
-// The cases: a table top under a roof with a barred skylight (whose open
-// patches fill up to the roof above them), at the origin and at 1e4 m and
-// at several yaws; and snow sliding
+// The cases: the overhang shapes of overhang_scenes.h (mushroom, roofed
+// table, coil) and a table top under a roof with a barred skylight (whose
+// open patches fill up to the bar above them), covered with default
+// settings at the origin and at 1e4 m and at several yaws; and snow sliding
 // down a steep ramp in under a roof (it used to be buried on the ramp's last
 // patch under the roof, "the way down leads in under a shelter"). Each keeps
 // deposited = retained + landed + left to 1e-9.
@@ -82,6 +83,26 @@ double total_mass(const std::vector<CoveredSurface>& surfaces, double density) {
 }
 
 }  // namespace
+
+// The overhang shapes (overhang_shapes.h), default settings: after
+// stability no sample under a fully blocked fall cone beyond the drip line
+// holds snow, at the origin and at 1e4 m, at four yaws.
+TEST(CoverBlockedSky, NoSnowUnderTheOverhangShapesAnywhereAtAnyYaw) {
+    for (glm::vec3 at : kPlaces)
+        for (double yaw : kYawsDeg)
+            for (const Shape& shape : overhang_shapes(at, yaw * kDeg)) {
+                const std::string where = std::string(shape.name) + ", yaw " + std::to_string(int(yaw)) +
+                                          (at.x != 0 ? ", at 1e4 m" : ", at the origin");
+                SCOPED_TRACE(where);
+                const CoverSettings s = fall_settings();
+                const Coverage cov = compute_coverage(shape.meshes, s, nullptr);
+                EXPECT_LT(balance_error(cov), 1e-9);
+                const UnderBlockedSky u = under_blocked_sky(cov.surfaces, cov.sample_spacing, s.density);
+                std::printf("[ figures  ] %s: %s; balance error %.2g\n", where.c_str(), describe(u).c_str(), balance_error(cov));
+                EXPECT_GT(u.samples, 20u) << "the shape shelters something";
+                EXPECT_EQ(u.snowy, 0u) << describe(u);
+            }
+}
 
 // A full holding patch: the table's samples under the skylight's edges
 // (and the bar's) see the sky but have the roof 5 cm above them. Loose snow put on

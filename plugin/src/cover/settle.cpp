@@ -111,6 +111,27 @@ Settler::Settler(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, c
             dark_[i] = !(open > 0);  // nodes are all open or all dark (cluster_graph.h)
         }
     });
+    // A free node's fall direction: its own normal's horizontal part plus
+    // the mean downhill direction of the up-facing faces around it, which
+    // its snow came off. Under a roof's eave or at the bottom of a coil's
+    // end the free face looks straight down: the snow still leaves moving
+    // outward, not straight down from under the host (issue 25).
+    free_out_.assign(nn, glm::dvec2(0));
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nn, 1024), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            if (kind_[i] != kFree) continue;
+            glm::dvec2 down(0);
+            double area = 0;
+            for (uint32_t k = g_.nb_start[i]; k < g_.nb_start[i + 1]; ++k) {
+                const uint32_t w = g_.nb[k];
+                if (kind_[w] == kFree) continue;
+                down += g_.area[w] * glm::dvec2(g_.support[w].x, g_.support[w].z);
+                area += g_.area[w];
+            }
+            glm::dvec2 out = glm::dvec2(normal_[i].x, normal_[i].z) + (area > 0 ? down / area : glm::dvec2(0));
+            free_out_[i] = glm::length(out) > 1e-3 ? glm::normalize(out) : g_.boundary_out[i];
+        }
+    });
 }
 
 Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {

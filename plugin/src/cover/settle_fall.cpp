@@ -13,9 +13,14 @@
 namespace snowfx::plugin::cover::settling {
 
 glm::dvec2 Settler::outward(uint32_t u) const {
+    if (kind_[u] == kFree) return free_out_[u];
     glm::dvec2 out(normal_[u].x, normal_[u].z);
     if (glm::length(out) > 1e-3) return glm::normalize(out);
     return g_.boundary_out[u];
+}
+
+bool Settler::under_cover(const glm::vec3& q) const {
+    return scene_.intersect(q, glm::vec3(0, 1, 0), 0.0f, 1e30f).hit;
 }
 
 int64_t Settler::landing(uint32_t u, glm::dvec2 out, bool dynamic) const {
@@ -98,7 +103,7 @@ void Settler::fall(uint32_t u, glm::dvec2 out, double m, bool cached) {
     } else {
         to = landing(u, out, true);
     }
-    deliver(u, to, m, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out).y, out);
+    deliver(u, to, m, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out), out);
 }
 
 void Settler::land(uint32_t u, uint32_t n, uint32_t f, double m) {
@@ -117,11 +122,17 @@ void Settler::overflow(uint32_t u, double m) {
     if (m > 0) leave(u, std::min(m, loose_[u]));
 }
 
-void Settler::deliver(uint32_t u, int64_t f, double m, float height, glm::dvec2 out) {
+void Settler::deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, glm::dvec2 out) {
+    // Slid in: u is under a blocked sky, or the host stands straight above
+    // where the fall starts (asked only when it matters: a sheltered landing).
+    int slid = slid_in(u) ? 1 : -1;
+    float height = origin.y;
     for (int step = 0;; ++step) {
         if (f < 0) return leave(u, m);
         const uint32_t n = g_.node_of[f];
-        if (!(slid_in(u) && kind_[n] == kSheltered)) return land(u, n, uint32_t(f), m);
+        if (kind_[n] != kSheltered) return land(u, n, uint32_t(f), m);
+        if (slid < 0) slid = under_cover(origin) ? 1 : 0;
+        if (!slid) return land(u, n, uint32_t(f), m);
         glm::dvec2 dir = glm::length(out) > 0.5 ? out : outward(n);
         if (!(glm::length(dir) > 0.5)) dir = outward(u);
         if (step + 1 >= kPassOn || !(glm::length(dir) > 0.5)) {

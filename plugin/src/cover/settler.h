@@ -69,8 +69,13 @@ private:
 
     // --- falling ------------------------------------------------------------------
     // Horizontal direction snow leaves vertex u by: its normal's, or outward
-    // across a free mesh boundary, or none (straight below a tip).
+    // across a free mesh boundary, or none (straight below a tip). A free
+    // node's snow came over its rim off the faces above it, and leaves along
+    // their downhill direction too (free_out_).
     glm::dvec2 outward(uint32_t u) const;
+    // Is there anything straight above point q (the fall then starts under
+    // the host: the snow got there along its underside, not from the sky)?
+    bool under_cover(const glm::vec3& q) const;
 
     // Where snow falling from u lands (a fine vertex, global id), or kLeft.
     // `dynamic`: also refuse full vertices and, on u's own target, snow tops
@@ -118,15 +123,16 @@ private:
     // targets (it stays against the overhang, above the brim) and leaves.
     void overflow(uint32_t u, double m);
 
-    // Snow falling from u (from height `height`, along `out`) reaches fine
-    // vertex f (global id; kLeft: nothing). A sheltered vertex does not keep
-    // a fall from a vertex that is itself under a blocked sky (that snow slid
-    // in under the shelter, it did not fall from the sky): it passes on a
+    // Snow falling from u (from `origin`, along `out`) reaches fine vertex f
+    // (global id; kLeft: nothing). A sheltered vertex does not keep a fall
+    // from a vertex that is itself under a blocked sky, nor one that starts
+    // with the host straight above it (that snow slid in under the shelter,
+    // it did not fall from the sky): it passes on a
     // spacing beyond f along the fall (or f's own outward direction) and falls
     // again from there, until it lands where it may rest or leaves the scene.
     // Where none turns up in kPassOn steps it stays where it last landed
     // (counted: unplaced_).
-    void deliver(uint32_t u, int64_t f, double m, float height, glm::dvec2 out);
+    void deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, glm::dvec2 out);
 
     // --- 1. routing ----------------------------------------------------------------
     void route(uint32_t u);
@@ -151,6 +157,7 @@ private:
     const ClusterGraph& g_;
     const double slope_, density_, spacing_, lift_;
     std::vector<glm::vec3> p_, spill_, from_, normal_;  // from_: where a free node's snow falls from
+    std::vector<glm::dvec2> free_out_;                  // a free node's fall direction (outward)
     std::vector<uint8_t> kind_, dark_, queued_, in_heap_;  // dark_: the whole fall cone blocked
     std::vector<double> k_, hfix_, cap_, loose_, foreign_;
     std::vector<int64_t> land_;
