@@ -84,7 +84,7 @@ double total_mass(const std::vector<CoveredSurface>& surfaces, double density) {
 
 }  // namespace
 
-// The overhang shapes (overhang_shapes.h), default settings: after
+// The overhang shapes (overhang_scenes.h), default settings: after
 // stability no sample under a fully blocked fall cone beyond the drip line
 // holds snow, at the origin and at 1e4 m, at four yaws.
 TEST(CoverBlockedSky, NoSnowUnderTheOverhangShapesAnywhereAtAnyYaw) {
