@@ -87,35 +87,89 @@ void restore_mass(const CoveredSurface& c, std::vector<double>& t, const std::ve
     parallel_rows(t.size(), [&](size_t v) { if (scaled[v]) t[v] *= k; });
 }
 
+// The rows a solve works on (ascending), and where each fixed block of
+// kBlock row numbers starts among them: a sum over them uses the blocks of
+// block_sum, each added in row order, so it is bit for bit the sum over all
+// rows when the others add exact zeros.
+struct Rows {
+    std::vector<uint32_t> id;
+    std::vector<uint32_t> block_start;  // per block of kBlock row numbers (and one past the last)
+};
+
+Rows rows_of(const std::vector<uint8_t>& in) {
+    const size_t n = in.size(), nb = (n + kBlock - 1) / kBlock;
+    Rows r;
+    r.block_start.assign(nb + 1, 0);
+    tbb::parallel_for(size_t(0), nb, [&](size_t b) {
+        uint32_t m = 0;
+        for (size_t v = b * kBlock, e = std::min(n, (b + 1) * kBlock); v < e; ++v) m += in[v] != 0;
+        r.block_start[b + 1] = m;
+    });
+    for (size_t b = 0; b < nb; ++b) r.block_start[b + 1] += r.block_start[b];
+    r.id.resize(r.block_start[nb]);
+    tbb::parallel_for(size_t(0), nb, [&](size_t b) {
+        uint32_t k = r.block_start[b];
+        for (size_t v = b * kBlock, e = std::min(n, (b + 1) * kBlock); v < e; ++v)
+            if (in[v]) r.id[k++] = uint32_t(v);
+    });
+    return r;
+}
+
+template <class F>
+double rows_sum(const Rows& rows, F f) {
+    const size_t nb = rows.block_start.size() - 1;
+    std::vector<double> part(nb, 0.0);
+    tbb::parallel_for(size_t(0), nb, [&](size_t b) {
+        double s = 0;
+        for (uint32_t k = rows.block_start[b]; k < rows.block_start[b + 1]; ++k) s += f(rows.id[k]);
+        part[b] = s;
+    });
+    return std::accumulate(part.begin(), part.end(), 0.0);
+}
+
+template <class F>
+void rows_each(const Rows& rows, F f) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows.id.size(), kBlock), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t k = r.begin(); k != r.end(); ++k) f(rows.id[k]);
+    });
+}
+
 // Solves (D - C) x = rhs by conjugate gradients, Jacobi preconditioned, from
-// the given x: D = diag, C the per-edge couplings of the rows `in` marks (the
-// other rows are diagonal). Three passes over the vertices per iteration
-// (products fused into the sums, which use fixed blocks: the same result on
-// any thread count).
+// the given x: D = diag, C the per-edge couplings of the rows `in` marks,
+// which couple only to rows `in` marks (the others are diagonal, solved
+// directly: with x = rhs / diag there, as the callers start, their residual
+// is zero and conjugate gradients would leave them). The iterations run
+// over the marked rows only (on the dragon's top 40 % of the rows, its
+// patches' 28 %), three passes per iteration (products fused into the sums,
+// which use fixed blocks: the same result on any thread count, and the
+// same as iterating over every row). The stopping test is relative to the
+// whole right-hand side.
 void solve_spd(const SurfaceGraph& g, const std::vector<uint8_t>& in, const std::vector<double>& diag,
                const std::vector<float>& coupling, const std::vector<double>& rhs, std::vector<double>& x) {
     const size_t n = x.size();
+    const Rows rows = rows_of(in);
     auto apply_row = [&](const std::vector<double>& y, size_t v) {
         double s = diag[v] * y[v];
-        if (in[v])
-            for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * y[g.nb[k]];
+        for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * y[g.nb[k]];
         return s;
     };
-    std::vector<double> r(n), z(n), p(n), q(n);
-    parallel_rows(n, [&](size_t v) { r[v] = rhs[v] - apply_row(x, v), z[v] = r[v] / diag[v], p[v] = z[v]; });
-    double rz = block_sum(n, [&](size_t v) { return r[v] * z[v]; });
+    parallel_rows(n, [&](size_t v) { if (!in[v]) x[v] = rhs[v] / diag[v]; });
+    // Zero outside the marked rows, where a marked row's product reads them.
+    std::vector<double> r(n, 0.0), z(n, 0.0), p(n, 0.0), q(n, 0.0);
+    rows_each(rows, [&](size_t v) { r[v] = rhs[v] - apply_row(x, v), z[v] = r[v] / diag[v], p[v] = z[v]; });
+    double rz = rows_sum(rows, [&](size_t v) { return r[v] * z[v]; });
     const double b2 = block_sum(n, [&](size_t v) { return rhs[v] * rhs[v] / diag[v]; });
     for (int it = 0; it < 1000 && rz > 1e-16 * b2; ++it) {
-        const double pq = block_sum(n, [&](size_t v) { return p[v] * (q[v] = apply_row(p, v)); });
+        const double pq = rows_sum(rows, [&](size_t v) { return p[v] * (q[v] = apply_row(p, v)); });
         if (!(pq > 0)) break;
         const double alpha = rz / pq;
-        const double rz2 = block_sum(n, [&](size_t v) {
+        const double rz2 = rows_sum(rows, [&](size_t v) {
             x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = r[v] / diag[v];
             return r[v] * z[v];
         });
         const double beta = rz2 / rz;
         rz = rz2;
-        parallel_rows(n, [&](size_t v) { p[v] = z[v] + beta * p[v]; });
+        rows_each(rows, [&](size_t v) { p[v] = z[v] + beta * p[v]; });
     }
 }
 
