@@ -91,22 +91,34 @@ SurfaceGraph build(const std::vector<const CoveredSurface*>& list) {
         return free_edge[size_t(it - g.nb.begin())] != 0;
     };
     std::vector<glm::dvec3> pos(nv);
-    for (size_t si = 0; si < surfaces.size(); ++si)
-        for (size_t v = 0; v < surfaces[si].positions.size(); ++v) pos[g.offset[si] + v] = surfaces[si].positions[v];
-    for (size_t t = 0; t < nt; ++t) {
-        const uint32_t* v = &g.tris[3 * t];
-        for (int e = 0; e < 3; ++e) {
-            const uint32_t a = v[e], b = v[(e + 1) % 3], d = v[(e + 2) % 3];
-            if (!is_free(a, b)) continue;
-            const glm::dvec3 along = glm::normalize(pos[b] - pos[a]), out = (pos[a] - pos[d]) - along * glm::dot(pos[a] - pos[d], along);
-            glm::dvec2 h(out.x, out.z);
-            if (glm::length(h) > 0) h = glm::normalize(h);
-            g.boundary_out[a] += h;
-            g.boundary_out[b] += h;
-        }
+    for (size_t si = 0; si < surfaces.size(); ++si) {
+        const auto& p = surfaces[si].positions;
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, p.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t v = r.begin(); v != r.end(); ++v) pos[g.offset[si] + v] = p[v];
+        });
     }
-    for (auto& d : g.boundary_out)
-        if (glm::length(d) > 1e-9) d = glm::normalize(d);
+    // Per vertex, over its triangles in triangle order and their edges in
+    // edge order: the sums of a loop over all triangles scattering to both
+    // ends of each free edge, term for term, in parallel.
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, nv, 4096), [&](const tbb::blocked_range<uint32_t>& r) {
+        for (uint32_t u = r.begin(); u != r.end(); ++u) {
+            glm::dvec2 sum(0);
+            for (uint32_t k = g.tri_start[u]; k < g.tri_start[u + 1]; ++k) {
+                if (k > g.tri_start[u] && g.tri[k] == g.tri[k - 1]) continue;  // a triangle listing u twice
+                const uint32_t* v = &g.tris[3 * size_t(g.tri[k])];
+                for (int e = 0; e < 3; ++e) {
+                    const uint32_t a = v[e], b = v[(e + 1) % 3], d = v[(e + 2) % 3];
+                    if ((a != u && b != u) || !is_free(a, b)) continue;
+                    const glm::dvec3 along = glm::normalize(pos[b] - pos[a]), out = (pos[a] - pos[d]) - along * glm::dot(pos[a] - pos[d], along);
+                    glm::dvec2 h(out.x, out.z);
+                    if (glm::length(h) > 0) h = glm::normalize(h);
+                    if (a == u) sum += h;
+                    if (b == u) sum += h;
+                }
+            }
+            g.boundary_out[u] = glm::length(sum) > 1e-9 ? glm::normalize(sum) : sum;
+        }
+    });
     g.free_edge = std::move(free_edge);
     return g;
 }
