@@ -170,11 +170,13 @@ int cover_scan(Run& b, const std::string& which) {
     for (bool stability : {false, true}) {
         s.stability = stability;
         double one_thread_s = 0;
+        uint64_t one_thread_hash = 0;  // determinism: the same snow on 1 thread as on 2
         {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
             auto t1 = Clock::now();
-            cover::compute_coverage(scene, s, nullptr);
+            const auto cov1 = cover::compute_coverage(scene, s, nullptr);
             one_thread_s = seconds_since(t1);
+            one_thread_hash = cover_hash(cov1, s.depth);
         }
         auto t0 = Clock::now();
         auto cov = cover::compute_coverage(scene, s, nullptr);
@@ -211,7 +213,9 @@ int cover_scan(Run& b, const std::string& which) {
                     cov.mass_left_kg, std::abs(err) / cov.mass_deposited_kg, blocked_sky_kg(cov, s.density), open, doubled, zero,
                     deepest, c.positions[at].x, c.positions[at].y, c.positions[at].z, deepest_thick, over5, steep.edges, steep.worst, steep.blocked_sky, steep.clearance, steep.wall,
                     steep.breaks, steep.worst_break);
-        std::printf("    snow hash %016llx\n", (unsigned long long)cover_hash(cov, s.depth));
+        const uint64_t hash = cover_hash(cov, s.depth);
+        std::printf("    snow hash %016llx (1 thread: %s)\n", (unsigned long long)hash,
+                    hash == one_thread_hash ? "the same" : "DIFFERENT");
         std::printf("    stages (s):");
         for (const auto& [name, sec] : cov.stage_seconds) std::printf(" %s %.2f", name.c_str(), sec);
         std::printf("\n");
@@ -222,6 +226,7 @@ int cover_scan(Run& b, const std::string& which) {
         b.figure(k + "mass balance error (relative)", std::abs(err) / cov.mass_deposited_kg, "");
         b.figure(k + "snow under a blocked sky", blocked_sky_kg(cov, s.density), "kg");
         b.figure(k + "holding edges breaking the repose rule", double(steep.breaks), "");
+        b.figure(k + "1 and 2 threads give the same snow", hash == one_thread_hash ? 1.0 : 0.0, "");
         std::fflush(stdout);
     }
     return 0;
