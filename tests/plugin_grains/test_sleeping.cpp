@@ -9,9 +9,11 @@
 #include "grains/sleeper_index.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <random>
 #include <set>
@@ -140,4 +142,144 @@ TEST(GrainSleeping, SleepersFarFromAwakeGrainsTakeNoPart) {
     st = solver.substep(kDefaultDt);
     EXPECT_GE(st.active, 3u) << "the bed under the falling grain must be an obstacle";
     EXPECT_LT(st.active, 100u) << "far sleepers took part";
+}
+
+namespace {
+
+// A sleeper of radius kR resting on the ground y = 0 at `at` (asleep after
+// sleep_time + 0.1 s alone); returns the solver.
+GrainSolver sleeper_on_ground(const SolverSettings& s, const glm::vec3& at) {
+    GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+    solver.add_grain(glm::vec3(at.x, kR, at.z), kR);
+    for (int k = 0; k < int((s.sleep_time + 0.1f) / kDefaultDt); ++k) solver.substep(kDefaultDt);
+    return solver;
+}
+
+}  // namespace
+
+// The wake rule's hysteresis: a grain set down at rest on a sleeping bed
+// (in the pocket of four sleepers) counts as moving for its first substep
+// only; while it settles inside its sleep ball it wakes none of the bed, and
+// it falls asleep itself. At the origin and 1e4 m out. The old rule (wake
+// every sleeper within reach of an awake grain) woke the four every substep
+// until the newcomer slept.
+TEST(GrainSleeping, AGrainSettlingOnSleepersWakesNone) {
+    const SolverSettings s = default_settings();
+    for (const glm::vec3& at : {glm::vec3(0.0f), glm::vec3(1e4f, 0.0f, -1e4f)}) {
+        GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+        const float pitch = 2.02f * kR;
+        for (int i = 0; i < 2; ++i)
+            for (int k = 0; k < 2; ++k) solver.add_grain(at + glm::vec3(pitch * i, kR, pitch * k), kR);
+        SubstepStats st;
+        for (int k = 0; k < int((s.sleep_time + 0.1f) / kDefaultDt); ++k) st = solver.substep(kDefaultDt);
+        ASSERT_EQ(st.sleeping, 4u) << "the bed did not fall asleep";
+        // In the pocket, touching all four: height above the bed's centres
+        // sqrt((2r)² - (pitch/√2)²).
+        const float h = std::sqrt(4 * kR * kR - 0.5f * pitch * pitch);
+        solver.add_grain(at + glm::vec3(0.5f * pitch, kR + h, 0.5f * pitch), kR);
+        solver.substep(kDefaultDt);
+        size_t woken = 0;
+        bool slept = false;
+        int k = 0;
+        for (; k < int((s.sleep_time + 0.1f) / kDefaultDt) && !slept; ++k) {
+            st = solver.substep(kDefaultDt);
+            woken += st.woken;
+            slept = solver.asleep()[4] != 0;
+        }
+        EXPECT_TRUE(slept) << "the newcomer never slept (at " << at.x << ")";
+        EXPECT_EQ(woken, 0u) << "a grain settling in its ball woke the bed over " << k << " substeps (at " << at.x
+                             << ")";
+        for (int i = 0; i < 4; ++i) EXPECT_TRUE(solver.asleep()[i]) << "bed grain " << i;
+    }
+}
+
+// A sleeper loaded by a moving neighbour wakes: a grain falling onto it,
+// at the origin and 1e4 m out (the fall is vertical, which floats resolve
+// there).
+TEST(GrainSleeping, ASleeperAGrainLandsOnWakes) {
+    const SolverSettings s = default_settings();
+    for (const glm::vec3& at : {glm::vec3(0.0f), glm::vec3(1e4f, 0.0f, -1e4f)}) {
+        GrainSolver solver = sleeper_on_ground(s, at);
+        ASSERT_TRUE(solver.asleep()[0]) << "the sleeper did not fall asleep";
+        solver.add_grain(glm::vec3(at.x, 4 * kR, at.z), kR, glm::vec3(0, -0.5f, 0));
+        bool woke = false;
+        for (int k = 0; k < int(0.1f / kDefaultDt); ++k) woke = woke || solver.substep(kDefaultDt).woken > 0;
+        EXPECT_TRUE(woke) << "a grain landing on the sleeper did not wake it (at " << at.x << ")";
+    }
+}
+
+// The counterpart: a sleeper nothing loads stays asleep. A grain slides
+// past it along the ground on a track 2.45 radii from its centre: within
+// neighbour reach (2.7 radii at the default cohesion range), so the sleeper
+// takes part in the substeps, beyond contact (2) and cohesion's reach (2.2).
+// Along x, -z and a diagonal, at the origin and 1e4 m out. The sleeper must
+// be asleep after every substep and must not move (a woken grain that its
+// neighbours do not push sleeps again where it lay).
+TEST(GrainSleeping, AnUndisturbedSleeperStaysAsleep) {
+    const SolverSettings s = default_settings();
+    const glm::vec3 dirs[] = {glm::vec3(1, 0, 0), glm::vec3(0, 0, -1), glm::normalize(glm::vec3(1, 0, 1))};
+    for (const glm::vec3& at : {glm::vec3(0.0f), glm::vec3(1e4f, 0.0f, -1e4f)})
+        for (const glm::vec3& dir : dirs) {
+            GrainSolver solver = sleeper_on_ground(s, at);
+            ASSERT_TRUE(solver.asleep()[0]) << "the sleeper did not fall asleep";
+            const glm::vec3 start = solver.positions()[0];
+            const glm::vec3 side = glm::normalize(glm::cross(dir, glm::vec3(0, 1, 0)));
+            // 0.8 m/s: friction (mu_k g) stops it after about 11 radii.
+            solver.add_grain(start - 4.0f * kR * dir + 2.45f * kR * side, kR, 0.8f * dir);
+            size_t most_active = 0;
+            bool always_asleep = true;
+            for (int k = 0; k < int(0.1f / kDefaultDt); ++k) {
+                most_active = std::max(most_active, solver.substep(kDefaultDt).active);
+                always_asleep = always_asleep && solver.asleep()[0];
+            }
+            const glm::vec3 passed = solver.positions()[1] - start;
+            EXPECT_GT(glm::dot(passed, dir), 2.0f * kR) << "the slider did not pass the sleeper";
+            EXPECT_EQ(most_active, 2u) << "the sleeper never took part: the test tests nothing";
+            EXPECT_TRUE(always_asleep) << "an undisturbed sleeper woke and moved on (dir " << dir.x << " " << dir.z
+                                       << ", at " << at.x << ")";
+            EXPECT_EQ(glm::length(solver.positions()[0] - start), 0.0f) << "the sleeper moved (dir " << dir.x << " "
+                                                                         << dir.z << ", at " << at.x << ")";
+        }
+}
+
+// The sleepers' bookkeeping runs in parallel (SleeperIndex::gather_around,
+// the sorted cell keys and awake list): a sleeping bed of 1600 grains with
+// a shower of 400 grains landing on it, woken and falling asleep again, ends
+// bit-identical on 1, 2 and 4 threads (positions and sleep flags), at the
+// origin and 1e4 m out. 400 awake cells are more than one parallel chunk.
+TEST(GrainSleeping, SleeperBookkeepingIsTheSameOnAnyThreadCount) {
+    const SolverSettings s = default_settings();
+    for (const glm::vec3& at : {glm::vec3(0.0f), glm::vec3(1e4f, 0.0f, -1e4f)}) {
+        auto run = [&](int threads) {
+            tbb::task_arena arena(threads);
+            std::pair<std::vector<glm::vec3>, std::vector<uint8_t>> out;
+            arena.execute([&] {
+                GrainSolver solver(s, std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), 0.0f));
+                for (int i = 0; i < 40; ++i)
+                    for (int k = 0; k < 40; ++k) solver.add_grain(at + glm::vec3(2.1f * kR * i, kR, 2.1f * kR * k), kR);
+                for (int k = 0; k < int((s.sleep_time + 0.05f) / kDefaultDt); ++k) solver.substep(kDefaultDt);
+                std::mt19937 rng(7);
+                std::uniform_real_distribution<float> u(0.0f, 1.0f);
+                for (int i = 0; i < 20; ++i)
+                    for (int k = 0; k < 20; ++k)
+                        solver.add_grain(at + glm::vec3(4.2f * kR * (i + u(rng)), 3 * kR + 4 * kR * u(rng),
+                                                        4.2f * kR * (k + u(rng))),
+                                         kR);
+                for (int k = 0; k < int(0.4f / kDefaultDt); ++k) solver.substep(kDefaultDt);
+                out = {solver.positions(), solver.asleep()};
+            });
+            return out;
+        };
+        const auto one = run(1), two = run(2), four = run(4);
+        ASSERT_EQ(one.first.size(), two.first.size());
+        EXPECT_EQ(0, std::memcmp(one.first.data(), two.first.data(), one.first.size() * sizeof(glm::vec3)))
+            << "1 vs 2 threads (at " << at.x << ")";
+        EXPECT_EQ(0, std::memcmp(one.first.data(), four.first.data(), one.first.size() * sizeof(glm::vec3)))
+            << "1 vs 4 threads (at " << at.x << ")";
+        EXPECT_EQ(one.second, two.second);
+        EXPECT_EQ(one.second, four.second);
+        size_t asleep = 0;
+        for (uint8_t a : one.second) asleep += a;
+        EXPECT_GT(asleep, 0u) << "nothing slept: the bookkeeping was not exercised";
+    }
 }

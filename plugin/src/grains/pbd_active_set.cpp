@@ -5,8 +5,12 @@
 
 #include "grains/pbd_solver_detail.h"
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace snowfx::plugin::grains {
 
@@ -58,68 +62,63 @@ bool GrainSolver::gather_active(float dt) {
     return true;
 }
 
-// ids_: the awake grains and the sleepers that may matter, in grain order.
-// Those sleepers lie within two reaches of an awake grain's prediction (one
-// to be woken, one more to be an obstacle of a woken grain): the ones in the
-// 27 cells (of side 2 reach) around an awake cell, looked up in the
-// sleepers' index (the others cost nothing). When most grains are awake,
-// simply all of them.
+// ids_: the awake grains and the sleepers within one neighbour reach of an
+// awake grain's prediction (the ones that may be woken or be its obstacles),
+// in grain order: the sleepers in the 27 index cells (of side one reach)
+// around each awake grain's predicted cell. The sleepers a woken grain needs
+// as obstacles are added once the wakes are known (wake_sleepers). Every
+// other sleeper costs nothing.
 void GrainSolver::choose_active_ids(float dt, float reach) {
-    const size_t n = size(), awake = awake_ids_.size();
     ids_.clear();
-    if (awake * 4 >= n) {
-        ids_.resize(n);
-        for (size_t i = 0; i < n; ++i) ids_[i] = uint32_t(i);
+    if (sleepers_.cell() != reach) rebuild_sleep_sets(reach);
+    if (sleepers_.size() == 0) {
+        ids_ = awake_ids_;
         return;
     }
-    if (sleepers_.cell() != 2 * reach) rebuild_sleep_sets(2 * reach);
-    mark_cells_near_awake(dt, reach);
+    cells_of_predictions(awake_ids_, dt, true);
     std::vector<uint32_t> near;
-    for (uint64_t k : near_awake_) sleepers_.gather(k, near);
-    std::sort(near.begin(), near.end());
-    ids_.resize(awake + near.size());
+    sleepers_.gather_around(centres_, near);
+    ids_.resize(awake_ids_.size() + near.size());
     std::merge(awake_ids_.begin(), awake_ids_.end(), near.begin(), near.end(), ids_.begin());
 }
 
-// near_awake_: the cells (of side 2 reach) an awake grain's prediction lies
-// in, and their 26 neighbours, as sorted unique keys.
-void GrainSolver::mark_cells_near_awake(float dt, float reach) {
-    const float inv = 1.0f / (2 * reach);
-    auto key_at = [&](const glm::vec3& p) { return SleeperIndex::key(glm::ivec3(glm::floor(p * inv))); };
-    std::vector<uint64_t> cells;
-    cells.reserve(awake_ids_.size());
-    for (uint32_t i : awake_ids_) {
-        cells.push_back(key_at(x_[i] + capped_step(i, dt)));
+// centres_: the index cells (of side one reach) the given grains'
+// predictions lie in, as sorted unique keys; the 27 cells around them hold
+// every point within one reach of a prediction. In parallel: each grain's
+// key in its own slot, then a parallel sort (of unique values after the
+// erase, so the same whatever the thread count).
+void GrainSolver::cells_of_predictions(const std::vector<uint32_t>& grains, float dt, bool sweeps) {
+    const float reach = sleepers_.cell();
+    centres_.resize(grains.size());
+    tbb::enumerable_thread_specific<std::vector<uint64_t>> swept;
+    for_grains(grains.size(), [&](size_t g) {
+        const uint32_t i = grains[g];
+        centres_[g] = sleepers_.key(x_[i] + capped_step(i, dt));
+        if (!sweeps) return;
         // A grain that may fly free sweeps its full step: the sleepers
-        // along all of it take part too (choose_free_flights looks for
-        // grains within 1.5 reach of the sweep; samples at most a reach
-        // apart put each of them within 2 reach of one).
+        // within 1.5 reach of all of it take part too (choose_free_flights
+        // looks that far along the sweep). Samples at most a reach apart
+        // put each of them within 1.6 reach of one: two cells around it.
         const glm::vec3 full = free_step(i, dt);
         const float len = glm::length(full);
         if (len > r_[i] && len <= kMaxFreeStep * reach) {
+            std::vector<uint64_t>& mine = swept.local();
             const int k = int(std::ceil(len / reach));
             for (int t = 0; t <= k; ++t) {
-                const uint64_t key = key_at(x_[i] + full * (float(t) / float(k)));
-                if (key != cells.back()) cells.push_back(key);
+                const glm::ivec3 c = sleepers_.cell_of(x_[i] + full * (float(t) / float(k)));
+                for (int dx = -1; dx <= 1; ++dx)
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dz = -1; dz <= 1; ++dz) mine.push_back(SleeperIndex::key(c + glm::ivec3(dx, dy, dz)));
             }
         }
-    }
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    near_awake_.clear();
-    near_awake_.reserve(cells.size() * 27);
-    const uint64_t one_x = uint64_t(1) << 42, one_y = uint64_t(1) << 21;
-    for (uint64_t k : cells)
-        for (int dx = -1; dx <= 1; ++dx)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dz = -1; dz <= 1; ++dz)
-                    near_awake_.push_back(k + uint64_t(int64_t(dx)) * one_x + uint64_t(int64_t(dy)) * one_y +
-                                          uint64_t(int64_t(dz)));
-    std::sort(near_awake_.begin(), near_awake_.end());
-    near_awake_.erase(std::unique(near_awake_.begin(), near_awake_.end()), near_awake_.end());
+    });
+    for (const auto& v : swept) centres_.insert(centres_.end(), v.begin(), v.end());
+    tbb::parallel_sort(centres_.begin(), centres_.end());
+    centres_.erase(std::unique(centres_.begin(), centres_.end()), centres_.end());
 }
 
-// The compact per-slot arrays of ids_: movers predicted, sleepers at rest.
+// The compact per-slot arrays of ids_: movers (awake, or woken this
+// substep: woken_) predicted, sleepers at rest.
 void GrainSolver::copy_active(float dt) {
     const size_t m = ids_.size();
     const float keep = std::max(0.0f, 1.0f - s_.damping * dt);
@@ -128,10 +127,12 @@ void GrainSolver::copy_active(float dt) {
     host_normal_.resize(m), host_depth_.resize(m), host_lambda_.resize(m), host_spent_.resize(m);
     host_roll_spent_.resize(m);
     near_host_.resize(m), host_start_.resize(m), friction_weight_.resize(m), host_weight_.resize(m);
+    woken_.resize(size(), 0);
     for_grains(m, [&](size_t a) {
         const uint32_t i = ids_[a];
         x_a_[a] = x_[i], r_a_[a] = r_[i];
-        awake_[a] = moves_[a] = !asleep_[i];
+        awake_[a] = !asleep_[i];
+        moves_[a] = awake_[a] || woken_[i];
         d_[a] = moves_[a] ? capped_step(i, dt) : glm::vec3(0.0f);
         // Rotation: damped like the velocity (sleepers have none).
         theta_[a] = moves_[a] ? omega_[i] * (keep * dt) : glm::vec3(0.0f);
@@ -139,42 +140,77 @@ void GrainSolver::copy_active(float dt) {
     });
 }
 
-// Wakes a sleeper within an awake grain's reach (the neighbour relation is
-// symmetric, so its own list, against the awake grains, decides): it moves
-// from rest this substep, with one substep of gravity (the margin covers it).
+// The wake rule, with hysteresis (docs/grains.md, "Sleeping"). A sleeper
+// within neighbour reach of an awake grain's prediction wakes when
+//   - that grain moves by the sleep rule's own measure: its sleep clock is
+//     not running (slow_ 0: it left its ball last substep, touches nothing,
+//     or is in a failing layer that may not sleep), so a grain settling
+//     inside its ball, about to sleep, wakes nobody; or
+//   - it loads the sleeper: their predictions overlap so that the sleeper's
+//     share of the push (by mass) exceeds one substep of gravity, g dt² (the
+//     most a grain resting on it presses), plus the sleep threshold's step
+//     v_sleep dt. A grain striking the sleeper restarts its own ball every
+//     other substep, so this, not its clock, is what wakes the sleeper the
+//     substep the two meet (else the sleeper is a fixed wall that stops it).
+// A woken grain moves from rest this substep, with one substep of gravity
+// (the margin covers it), and keeps its sleep count. The sleepers within
+// reach of a woken grain, which choose_active_ids may not have gathered,
+// join the active set as its obstacles.
 void GrainSolver::wake_sleepers(float dt, const NeighbourReach& nr) {
     const size_t m = ids_.size();
+    if (m == awake_ids_.size()) return;  // no sleeper near
     hash_.build(p_, std::max(nr.reach, 1e-6f));
     hash_.pack(p_, r_a_);
     std::vector<uint8_t> asleep_near(m);
     for_grains(m, [&](size_t a) { asleep_near[a] = !awake_[a]; });
     neighbour_lists(hash_, p_, r_a_, nr.margin, asleep_near.data(), nbr_);
+    const float push_limit = s_.sleep_velocity * dt + glm::length(s_.gravity) * dt * dt;
+    std::vector<uint8_t> wake(m, 0);
     for_grains(m, [&](size_t a) {
         if (awake_[a]) return;
-        for (uint32_t k = nbr_.offset[a], e = nbr_.offset[a + 1]; k < e; ++k)
-            if (awake_[nbr_.list[k]]) {
-                moves_[a] = 1;
-                d_[a] = capped_step(ids_[a], dt);
+        const uint32_t i = ids_[a];
+        for (uint32_t k = nbr_.offset[a], e = nbr_.offset[a + 1]; k < e; ++k) {
+            const uint32_t b = nbr_.list[k];
+            if (!awake_[b]) continue;
+            const uint32_t j = ids_[b];
+            // Differences of nearby positions: exact far from the origin.
+            const float overlap = r_a_[a] + r_a_[b] - glm::length((x_a_[a] - x_a_[b]) - d_[b]);
+            if (overlap * (w_[i] / (w_[i] + w_[j])) > push_limit) {
+                wake[a] = 1;
                 return;
             }
+            if (slow_[j] == 0) {
+                wake[a] = 1;
+                return;
+            }
+        }
     });
-    for_grains(m, [&](size_t a) { p_[a] = x_a_[a] + d_[a]; });
+    std::vector<uint32_t> woken;
+    for (size_t a = 0; a < m; ++a)
+        if (wake[a]) woken.push_back(ids_[a]), woken_[ids_[a]] = wake[a];
+    if (woken.empty()) return;
+    // The woken grains' obstacles: sleepers within reach of their predictions.
+    cells_of_predictions(woken, dt, false);
+    std::vector<uint32_t> near;
+    sleepers_.gather_around(centres_, near);
+    std::vector<uint32_t> merged;
+    merged.reserve(m + near.size());
+    std::set_union(ids_.begin(), ids_.end(), near.begin(), near.end(), std::back_inserter(merged));
+    ids_.swap(merged);
+    copy_active(dt);
+    woke_ = true;
 }
 
 // The movers' neighbour lists over the active set, in spatial order.
 // Gauss–Seidel's colours need each grain's neighbours in the 27 cells
-// around the cell it is stored in: the woken grains' predictions are
-// re-hashed first.
+// around the cell it is stored in: the hash is built here unless
+// wake_sleepers built it on these very predictions (nothing woke).
 void GrainSolver::build_neighbour_lists(const NeighbourReach& nr) {
-    const size_t m = ids_.size();
-    if (s_.gauss_seidel) {
-        bool woken = false;
-        for (size_t a = 0; a < m && !woken; ++a) woken = moves_[a] && !awake_[a];
-        if (woken) {
-            hash_.build(p_, std::max(nr.reach, 1e-6f));
-            hash_.pack(p_, r_a_);
-        }
+    if (woke_ || ids_.size() == awake_ids_.size()) {
+        hash_.build(p_, std::max(nr.reach, 1e-6f));
+        hash_.pack(p_, r_a_);
     }
+    woke_ = false;
     sort_active_by_cell();
     neighbour_lists(hash_, p_, r_a_, nr.margin, moves_.data(), nbr_);
 }

@@ -5,6 +5,8 @@
 #include "grains/pbd_solver_detail.h"
 #include "snowfx/common/constants.h"
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -261,7 +263,10 @@ SubstepStats GrainSolver::finish(float dt) {
         // asleep, one that slides or accelerates leaves its ball and starts
         // again (sleep_time 0: asleep as soon as slower than the threshold).
         // A woken grain keeps its count: it sleeps again at once if it stays
-        // put, so a wake does not spread through a resting pile.
+        // within its ball, so a wake does not spread through a resting pile,
+        // but it keeps the push it took (a grain pushed on by a slow
+        // neighbour substep after substep is carried along, and wakes the
+        // others once it has left its ball).
         // A sliding surface grain (pbd_slope_limit.cpp) loses speed to its
         // slide and, unless sleep_on_steep, does not sleep there.
         if (steep_[a]) v *= std::max(0.0f, 1.0f - s_.slide_damping * dt);
@@ -272,6 +277,7 @@ SubstepStats GrainSolver::finish(float dt) {
             if (slow_[i] >= s_.sleep_time) {
                 v_[i] = omega_[i] = glm::vec3(0.0f);
                 asleep_[i] = 1;  // keeps x until woken
+                if (!awake_[a]) x_[i] = to;
                 return;
             }
         } else {
@@ -283,6 +289,7 @@ SubstepStats GrainSolver::finish(float dt) {
         omega_[i] = theta_[a] * inv_dt;
         x_[i] += d_[a];
     });
+    for_grains(m, [&](size_t a) { woken_[ids_[a]] = 0; });
     // The awake list and the sleepers' index follow the substep's outcome.
     awake_ids_.clear();
     for (size_t a = 0; a < m; ++a) {
@@ -292,8 +299,12 @@ SubstepStats GrainSolver::finish(float dt) {
         if (sleepers_.cell() == 0) continue;
         if (!awake_[a] && !asleep_[i]) sleepers_.erase(i, x_a_[a]);  // woken and moving
         else if (awake_[a] && asleep_[i]) sleepers_.insert(i, x_[i]);
+        else if (!awake_[a] && sleepers_.key(x_[i]) != sleepers_.key(x_a_[a])) {  // woken, pushed, asleep
+            sleepers_.erase(i, x_a_[a]);
+            sleepers_.insert(i, x_[i]);
+        }
     }
-    std::sort(awake_ids_.begin(), awake_ids_.end());
+    tbb::parallel_sort(awake_ids_.begin(), awake_ids_.end());  // unique ids: the same for any thread count
     SubstepStats st;
     st.active = m;
     size_t moved = 0;

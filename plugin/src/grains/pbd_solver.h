@@ -25,16 +25,18 @@
 //   particle sleeping).
 //
 // Sleeping grains cost (almost) nothing: a substep works on the awake grains
-// and the sleepers near them only (the "active" set, copied into compact
-// arrays). A sleeper wakes when an awake grain comes within neighbour range
-// of it (the woken grain then moves with the others and falls asleep again
-// if it stays slow); sleepers a little further away take part as fixed
+// and the sleepers within one neighbour reach of them only (the "active"
+// set, copied into compact arrays, whatever the fraction asleep). A sleeper
+// wakes, with hysteresis, only when a grain near it moves by the sleep
+// rule's own measure (its sleep clock is not running) or pushes it by more
+// than the sleep ball plus g dt² (pbd_active_set.cpp, wake_sleepers); the
+// woken grain moves with the others and falls asleep again if it stays in
+// its ball. The other sleepers near awake or woken grains take part as fixed
 // obstacles (zero inverse mass), and all the others are not touched: no
 // prediction, host query, hashing or projection. What remains per sleeper is
-// one flag test and, while few grains are awake, one cell lookup (is it near
-// an awake grain?). Sleeping is persistent: a grain that fell asleep stays
-// where it is until woken, so gravity does not creep it down a slope
-// substep by substep.
+// its entry in the sleepers' cell index. Sleeping is persistent: a grain that
+// fell asleep stays where it is until woken, so gravity does not creep it
+// down a slope substep by substep.
 //
 // Tunnelling guard and free flight: a grain's predicted step is capped at
 // its radius, so it cannot pass through a thin host or another grain within
@@ -264,7 +266,7 @@ private:
     NeighbourReach neighbour_reach() const;
     bool gather_active(float dt);
     void choose_active_ids(float dt, float reach);
-    void mark_cells_near_awake(float dt, float reach);
+    void cells_of_predictions(const std::vector<uint32_t>& grains, float dt, bool sweeps);
     void copy_active(float dt);
     void wake_sleepers(float dt, const NeighbourReach& nr);
     void build_neighbour_lists(const NeighbourReach& nr);
@@ -325,7 +327,7 @@ private:
     std::vector<glm::vec3> anchor_;   // the ball's centre
     float r_max_ = 0;
     // The awake grains in index order, and the sleepers by cell (cells of
-    // twice the neighbour reach; 0 until a substep needs it).
+    // one neighbour reach; 0 until a substep needs it).
     std::vector<uint32_t> awake_ids_;
     SleeperIndex sleepers_;
     void rebuild_sleep_sets(float cell);
@@ -371,9 +373,13 @@ private:
     // than a substep's reach); the others skip the host queries.
     std::vector<uint8_t> near_host_;
     std::vector<float> host_start_;  // the host distance at the substep's start (near_host_ grains)
-    // Cells (of twice the neighbour reach) holding an awake grain, and their
-    // neighbours: sorted keys.
-    std::vector<uint64_t> near_awake_;
+    // Cells (of one neighbour reach) holding an awake (or woken) grain's
+    // prediction: sorted unique keys.
+    std::vector<uint64_t> centres_;
+    // Per grain: woken this substep (set in wake_sleepers, cleared in
+    // finish); and whether this substep woke any (the hash is then rebuilt).
+    std::vector<uint8_t> woken_;
+    bool woke_ = false;
     SpatialHash hash_;
     NeighbourLists nbr_;
     // Gauss–Seidel: each slot's partner slot (the same contact seen from

@@ -4,11 +4,13 @@
 // resting region costs nothing until something moving comes near.
 //
 // Cells are cubes of side `cell` on the global grid (keys: 21 bits per
-// coordinate, as GrainSolver's cell_key). A cell's list is unordered:
-// callers sort what they gather (the solver keeps grain order).
+// coordinate, wrapped: cells 2^21 apart share a key, which only adds far
+// sleepers to a gather, never drops a near one). A cell's list is unordered;
+// gather_around returns grain order.
 #pragma once
 
 #include <glm/glm.hpp>
+#include <atomic>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -31,11 +33,21 @@ public:
     void erase(uint32_t grain, const glm::vec3& x);  // x: where it was inserted
     // Appends the sleepers of the cell with key k to out.
     void gather(uint64_t k, std::vector<uint32_t>& out) const;
+    // The sleepers in the 27 cells around each of the cells `centres`
+    // (keys), each once, in increasing grain order, into out. In parallel
+    // (the first thread to reach a cell takes its sleepers; the sort makes
+    // the result the same whatever the thread count).
+    void gather_around(const std::vector<uint64_t>& centres, std::vector<uint32_t>& out) const;
 
 private:
+    struct Cell {
+        std::vector<uint32_t> grains;
+        mutable std::atomic<uint32_t> taken{0};  // the gather that last took it
+    };
     float cell_ = 0, inv_ = 0;
     size_t count_ = 0;
-    std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+    mutable uint32_t gathers_ = 0;
+    std::unordered_map<uint64_t, Cell> cells_;
 };
 
 }  // namespace snowfx::plugin::grains
