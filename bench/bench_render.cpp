@@ -8,7 +8,7 @@
 //      then its shadow rays in lane order (the first bounce's sun rays of a
 //      block, one packet, before the block's other shadow rays));
 //   2. the path tracer's rays/s and samples/s, in the same run;
-// ratio 2/1 (target >= 0.6) and the 1 -> 2 thread speed-up. Per thread
+// ratio 2/1 (target >= 0.85) and the 1 -> 2 thread speed-up. Per thread
 // count, replay and render alternate --repeat times (default 3): each pair's
 // ratio, and their median (raw Embree swings between runs on a shared machine).
 // Options (bench_render --help):
