@@ -19,6 +19,8 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <cstdio>
 #include <random>
 
@@ -210,5 +212,54 @@ TEST(PrimitiveTransforms, TurnedEmissivePlaneEmitsAndLightsAsThePlyQuad) {
         }
         EXPECT_NEAR(lit[0][0], lit[1][0], 3 * std::hypot(lit[0][1], lit[1][1]) + 1e-6) << "turned " << deg << " deg";
         RecordProperty("floor_" + std::to_string(int(deg)), std::to_string(lit[0][0]));
+    }
+}
+
+// Every emissive primitive (not only the plane), under every rotation and
+// mirror of transforms(), lights a receiver below it exactly as the same
+// triangles from a PLY file do: next-event estimation samples the light's
+// triangles by their placed area and takes the emitting side from the placed
+// normal, so a primitive whose normals or areas did not follow the transform
+// would light the floor differently (or not at all through its back). Both
+// renders use the same seed, so their difference is far below the combined
+// standard error the tolerance takes (3 SE: a false alarm once in ~370).
+TEST(PrimitiveTransforms, TurnedEmissivePrimitivesLightAsTheirPlyMeshes) {
+    for (const std::string kind : {"plane", "box", "sphere", "cylinder", "terrain"}) {
+        const auto mesh = primitive(kind);
+        const auto ply = as_ply(*mesh);
+        int dark_both = 0, cases = 0;
+        for (const Transform& tf : transforms()) {
+            double lit[2][2];
+            for (int p = 0; p < 2; ++p) {
+                test::TestScene t(8, 8);
+                // A diffuse floor at y = 0 seen from below the emitter, which
+                // is lifted 1.8 m above it: the floor's light is all from it.
+                t.scene.camera.position = {0.3, 0.4, 0.1};
+                t.scene.camera.look_at = {0.3, 0, 0.1};
+                t.scene.camera.up = {0, 0, -1};
+                t.scene.camera.fov = 0.3;
+                t.scene.render.max_depth = 2;
+                t.material("emitter", "diffuse").set("emission", glm::dvec3(2.0));
+                t.material("floor", "diffuse").set("color", test::constant_texture(glm::dvec3(0.5)));
+                const glm::mat4 lift = glm::translate(glm::mat4(1), glm::vec3(0, 2.0f, 0));
+                t.mesh(p ? ply : mesh, "emitter", lift * tf.xf, 2);
+                t.mesh(test::quad(20), "floor", glm::mat4(1), 3);
+                const test::ImageStat s = test::image_stat(t.render(32), 0);
+                lit[p][0] = s.mean;
+                lit[p][1] = s.se;
+            }
+            ++cases;
+            if (lit[0][0] < 1e-4 && lit[1][0] < 1e-4) ++dark_both;
+            EXPECT_NEAR(lit[0][0], lit[1][0], 3 * std::hypot(lit[0][1], lit[1][1]) + 1e-6)
+                << kind << ", " << tf.label << ": primitive " << lit[0][0] << " PLY " << lit[1][0];
+        }
+        // The terrain and the plane are one-sided sheets; turned face-up
+        // they light nothing below, but most of these turns face them down
+        // or sideways. The closed shapes light the floor in every case.
+        if (kind == "box" || kind == "sphere" || kind == "cylinder") {
+            EXPECT_EQ(dark_both, 0) << kind << ": the floor is dark in " << dark_both << " of " << cases << " cases";
+        } else {
+            EXPECT_LT(dark_both, cases) << kind << ": the floor is dark in every case";
+        }
     }
 }

@@ -340,8 +340,10 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
         objects_.push_back(std::move(o));
     }
     prototype_scenes_.resize(objects_.size());
-    // Walks look for the opaque surfaces their snow lies on (contact.cpp):
-    // a context filter skips the objects with walks of their own.
+    // Walks look for the opaque surfaces their snow lies on (contact.cpp).
+    // opaque_ref_ marks them: the hosts' scene below is built from it, and a
+    // context filter uses it only where that scene cannot serve (a query that
+    // skips a triangle, or a frame with no hosts' scene).
     opaque_ref_.resize(top_refs_.size());
     bool any_walk = false;
     for (size_t i = 0; i < top_refs_.size(); ++i) {
