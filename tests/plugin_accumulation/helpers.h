@@ -86,7 +86,7 @@ inline double rim_flank_deg(const Heightfield& f, double x0, double x1, double z
         for (int i = 0; i < f.nx(); ++i) {
             const double x = f.x0() + i * f.dx(), z = f.z0() + j * f.dx();
             const double d = std::min({x - x0, x1 - x, z - z0, z1 - z});
-            if (d < -1e-9 || f.ground()[f.index(i, j)] < top_y) continue;
+            if (d < -1e-9 || f.ground()[f.index(i, j)] < float(top_y)) continue;  // the ground is stored as float
             const size_t band = size_t(std::lround(d / f.dx()));
             if (band >= bands.size()) bands.resize(band + 1);
             bands[band].push_back(f.depth(f.index(i, j)));

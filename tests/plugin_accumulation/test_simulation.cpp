@@ -306,3 +306,52 @@ TEST(Simulation, PouredPilesStandAtTheReposeAngleAtAnyRate) {
         EXPECT_LE(worst, limit) << "rate " << c.rate << ": " << deg(std::atan(worst)) << " deg";
     }
 }
+
+// The same pour and the same table 1e4 m from the origin and 1 km up: the
+// simulation's positions, cells and slopes must not depend on where the
+// grid lies (a float position there is ~1 mm coarse, a cell 20 mm).
+TEST(Simulation, PilesFarFromTheOriginStandAtTheReposeAngle) {
+    const glm::dvec3 o(1e4, 1e3, -2.5e3);
+    {
+        SimulationSettings s;
+        s.pool = 3000;
+        s.emitter.shape = Shape::point;
+        s.emitter.position = o + glm::dvec3(0.1, 1.0, -0.05);
+        s.emitter.rate = 0.02;
+        s.repose.angle_deg = 40;
+        Simulation sim(s, field_of(151, 0.02, o.x - 1.5, o.z - 1.5, [&](double, double) { return o.y; }), 9);
+        const uint64_t steps = uint64_t(0.12 / s.emitter.rate / sim.dt()) + 48;
+        double worst = 0;
+        for (uint64_t k = 0; k < steps; ++k) {
+            sim.step();
+            worst = std::max(worst, max_snow_slope(sim.field()));
+        }
+        const double t = double(steps) * sim.dt();
+        EXPECT_NEAR(sim.field().snow_volume(), s.emitter.rate * t, s.emitter.rate * 0.6 + 0.03 * s.emitter.rate * t);
+        EXPECT_NEAR(pile_flank_deg(sim.field()), 40.0, 2.0) << "poured pile far from the origin";
+        EXPECT_LE(worst, std::tan(41.0 * snowfx::common::kPi / 180.0)) << deg(std::atan(worst)) << " deg";
+    }
+    {
+        SimulationSettings s;
+        s.pool = 60000;
+        s.spawn_height = 1.0;
+        s.accumulation_rate = 0.3;
+        s.repose.angle_deg = 40;
+        const double dx = 0.02;
+        const int n = int(std::lround(3.0 / dx)) + 1;
+        Simulation sim(s, field_of(n, dx, o.x - 1.5, o.z - 1.5, [&](double x, double z) {
+                           return std::fabs(x - o.x) <= kTableHalf && std::fabs(z - o.z) <= kTableHalf ? o.y + kTableHeight : o.y;
+                       }), 4);
+        const uint64_t steps = uint64_t(0.25 / s.accumulation_rate / sim.dt());
+        double worst = 0;
+        for (uint64_t k = 0; k < steps; ++k) {
+            sim.step();
+            worst = std::max(worst, max_snow_slope(sim.field()));
+        }
+        const Heightfield& f = sim.field();
+        ASSERT_GT(f.depth(f.index(f.nx() / 2, f.nz() / 2)), 0.15) << "too little snow on the table";
+        EXPECT_NEAR(rim_flank_deg(f, o.x - kTableHalf, o.x + kTableHalf, o.z - kTableHalf, o.z + kTableHalf,
+                                  o.y + kTableHeight), 40.0, 2.0) << "table far from the origin";
+        EXPECT_LE(worst, std::tan(41.0 * snowfx::common::kPi / 180.0)) << deg(std::atan(worst)) << " deg";
+    }
+}
