@@ -112,6 +112,23 @@ public:
         return col.floor + col.volume / (kPacking * s_.cell * s_.cell);
     }
 
+    // Visits the columns within reach of column c: up to `baseline` away
+    // along each of the eight directions, a direction ending at the first
+    // missing column or one without a height (no floor found). Calls
+    // visit(height, distance) for each; a false return ends the walk.
+    template <class Visit>
+    void walk_reach(int c, Visit&& visit) {
+        const int K = std::max(1, s_.baseline);
+        for (int k = 0; k < 8; ++k)
+            for (int j = 1; j <= K; ++j) {
+                const int n = find(cols_[size_t(c)].ix + j * kDx[k], cols_[size_t(c)].iz + j * kDz[k]);
+                if (n < 0) break;
+                const float hn = height(n);
+                if (hn == kNone) break;
+                if (!visit(hn, float(j) * distance_to(k))) return;
+            }
+    }
+
     // Whether column c is over-steep: its step to some column j columns
     // away (up to `baseline`, along one of the eight directions) exceeds
     // tan θr j d + rounding. A grain's move lowers the difference by 2 u
@@ -125,38 +142,24 @@ public:
         const float h = height(c);
         bool steep = false;
         slope = 0;
-        const int K = std::max(1, s_.baseline);
-        for (int k = 0; k < 8; ++k)
-            for (int j = 1; j <= K; ++j) {
-                const int n = find(cols_[size_t(c)].ix + j * kDx[k], cols_[size_t(c)].iz + j * kDz[k]);
-                if (n < 0) break;
-                const float hn = height(n);
-                if (hn == kNone) break;
-                const float d = float(j) * distance_to(k);
-                slope = std::max(slope, (h - hn) / d);
-                if ((h - hn - rounding) / d > s_.tan_angle) steep = true;
-            }
+        walk_reach(c, [&](float hn, float d) {
+            slope = std::max(slope, (h - hn) / d);
+            if ((h - hn - rounding) / d > s_.tan_angle) steep = true;
+            return true;
+        });
         return steep;
     }
 
     // Whether column n, given one grain more (its height up by u), would
-    // still not be over-steep: its step to every column up to `baseline`
-    // away along each direction is at most tan θr times their distance (the
-    // stop rule, h + u - h_m - u <= tan θr d, so the grain does not start a
-    // new avalanche where it lands).
+    // still not be over-steep: its step to every column within reach is at
+    // most tan θr times their distance (the stop rule, h + u - h_m - u <=
+    // tan θr d, so the grain does not start a new avalanche where it lands).
     bool takes(int n) {
         const float h = height(n);
         if (h == kNone) return false;
-        const int K = std::max(1, s_.baseline);
-        for (int k = 0; k < 8; ++k)
-            for (int j = 1; j <= K; ++j) {
-                const int m = find(cols_[size_t(n)].ix + j * kDx[k], cols_[size_t(n)].iz + j * kDz[k]);
-                if (m < 0) break;
-                const float hm = height(m);
-                if (hm == kNone) break;
-                if ((h - hm) / (float(j) * distance_to(k)) > s_.tan_angle) return false;
-            }
-        return true;
+        bool ok = true;
+        walk_reach(n, [&](float hm, float d) { return ok = !((h - hm) / d > s_.tan_angle); });
+        return ok;
     }
 
     // Where column c's top grain may go, in the order to try: the path of
