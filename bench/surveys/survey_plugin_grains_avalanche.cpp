@@ -33,6 +33,7 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                   {"n", "2000", "grains per pile"},
                   {"cell", "4", "the projection's column width, radii"},
                   {"baseline", "3", "columns over which the projection measures a slope"},
+                  {"height", "surface", "the frozen projection's column height: surface (where a dropped grain rests; what the solver's projection uses) or mass (volume at packing 0.6)"},
                   {"settle_s", "3", "longest settle after the projection, simulated seconds (0: none)"},
                   {"asleep", "0", "0/1: the projected grains start asleep"},
                   {"in_solver", "1", "0/1: the projection also runs in the solver while it settles"},
@@ -83,6 +84,11 @@ int run(snowfx::bench::Run& b) {
     const uint64_t seed0 = uint64_t(b.integer("seed0"));
     const float r = 0.01f, dt = kDefaultDt, settle_s = float(b.number("settle_s"));
     const glm::vec3 up(0, 1, 0);
+    const std::string height_name = b.text("height");
+    if (height_name != "surface" && height_name != "mass")
+        throw snowfx::bench::Error("option height: expected surface or mass; got \"" + height_name + "\"");
+    const AvalancheSettings::Height height =
+        height_name == "surface" ? AvalancheSettings::Height::surface : AvalancheSettings::Height::mass;
     const PlaneSdf ground(up, 0.0f);
     for (const std::string& name : b.words("shapes")) {
         grains_test::PileShape shape;
@@ -115,6 +121,7 @@ int run(snowfx::bench::Run& b) {
             a.baseline = int(b.integer("baseline"));
             a.rest_speed = 1.0f;
             a.max_passes = 1 << 16;
+            a.height = height;
             const grains_test::PileAngle a0 = grains_test::pile_angle(x, r);
             const float steep0 = steepest_surface_slope(x, rad, v, &ground, up, a);
             const AvalancheResult out = avalanche_surface(x, rad, v, &ground, up, a);

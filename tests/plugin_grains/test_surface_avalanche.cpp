@@ -4,7 +4,8 @@
 // column of the height map is steeper than tan θr against a neighbour by
 // more than one grain's share of a column's height (the rounding to whole
 // grains), the grains keep their count, none overlaps another or the host.
-// Checked with the ground's normal along y at the origin, along x 100 m
+// Both height measures (mass, surface: surface_avalanche.h) are checked,
+// each against the same measure after. Checked with the ground's normal along y at the origin, along x 100 m
 // away, and along y and along z 1e4 m away (the projection works in the
 // frame of `up`, not of the axes). Far out the positions themselves are
 // floats: at 1e4 m a coordinate is rounded to half an ulp (0.49 mm, a
@@ -55,8 +56,8 @@ float ulp_at(const Frame& f) {
     return std::nextafter(m, 2 * m) - m;
 }
 
-void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what) {
-    SCOPED_TRACE(std::string(what) + ", up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y) + " " +
+void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what, AvalancheSettings::Height height) {
+    SCOPED_TRACE(std::string(what) + (height == AvalancheSettings::Height::mass ? ", mass" : ", surface") + " heights, up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y) + " " +
                  std::to_string(f.up.z) + ", origin " + std::to_string(f.origin.x));
     const PlaneSdf ground(f.up, glm::dot(f.up, f.origin));
     const std::vector<float> r(x.size(), kR);
@@ -65,6 +66,7 @@ void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what
     s.tan_angle = std::tan(glm::radians(42.0f));
     s.cell = 4 * kR;
     s.rest_speed = 0.3f;
+    s.height = height;
     // One grain's share of a column's height at the projection's packing
     // (0.6): the rounding of its stop rule, over the shortest distance.
     const float share = 4.18879f * kR * kR * kR / (0.6f * s.cell * s.cell);
@@ -105,14 +107,15 @@ TEST(SurfaceAvalanche, ProjectsOverSteepPilesToTheAngleInAnyFrame) {
                              {glm::vec3(100.0f, -3.0f, 57.0f), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)},
                              {glm::vec3(1e4f, 0.0f, -1e4f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
                              {glm::vec3(-37.0f, 1e4f, 1e4f), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}};
-    for (const Frame& f : frames) {
-        const float R = 8 * kR;
-        // A column of height 2 R (the requirement's collapsing column).
-        check_projection(f, lattice(f, 16, R, [&](float) { return R; }), "column");
-        // An 80° cone of base radius R.
-        const float t = std::tan(glm::radians(80.0f));
-        check_projection(f, lattice(f, 40, R, [&](float h) { return R - h / t; }), "cone 80");
-    }
+    for (const auto height : {AvalancheSettings::Height::mass, AvalancheSettings::Height::surface})
+        for (const Frame& f : frames) {
+            const float R = 8 * kR;
+            // A column of height 2 R (the requirement's collapsing column).
+            check_projection(f, lattice(f, 16, R, [&](float) { return R; }), "column", height);
+            // An 80° cone of base radius R.
+            const float t = std::tan(glm::radians(80.0f));
+            check_projection(f, lattice(f, 40, R, [&](float h) { return R - h / t; }), "cone 80", height);
+        }
 }
 
 }  // namespace

@@ -21,6 +21,9 @@ size_t GrainSolver::avalanche() {
     a.tan_angle = std::tan(s_.avalanche_angle);
     a.cell = s_.avalanche_cell * r_max_;
     a.baseline = s_.avalanche_baseline;
+    // Heights where a dropped grain comes to rest: the surface the grain
+    // tops make, loose deposits included (surface_avalanche.h).
+    a.height = AvalancheSettings::Height::surface;
     // Grains faster than the speed of a fall through one radius are in
     // flight or flowing, not the pile's surface.
     a.rest_speed = std::sqrt(2 * g * r_max_);

@@ -33,6 +33,8 @@ struct Column {
     float floor = kNone;         // the host's surface under the centre (kNone: none found)
     bool floor_done = false;
     float volume = 0;            // m³: the resting grains' volume above the floor
+    float surface = 0;           // Height::surface: the cached height
+    bool surface_done = false;
 };
 
 class HeightMap {
@@ -45,6 +47,7 @@ public:
         e1_ = glm::normalize(glm::cross(up, a));
         e2_ = glm::cross(e1_, up);
         for (size_t i = 0; i < x.size(); ++i) {
+            r_max_ = std::max(r_max_, r[i]);
             const int c = column_at(x[i]);
             cols_[size_t(c)].all.push_back(uint32_t(i));
             if (glm::length(v[i]) < s.rest_speed) cols_[size_t(c)].rest.push_back(uint32_t(i));
@@ -109,7 +112,45 @@ public:
             }
         }
         if (col.floor == kNone) return kNone;
-        return col.floor + col.volume / (kPacking * s_.cell * s_.cell);
+        if (s_.height == AvalancheSettings::Height::mass) return col.floor + col.volume / (kPacking * s_.cell * s_.cell);
+        if (!col.surface_done) col.surface = surface_height(col), col.surface_done = true;
+        return col.surface;
+    }
+
+    // Height::surface: the top of a grain of the largest radius dropped
+    // onto the column, averaged over nine spots across it (the same spots
+    // a moved grain is dropped at): touching the highest resting grain
+    // under the spot, or on the column's floor.
+    float surface_height(const Column& col) const {
+        const float rp = r_max_;
+        double sum = 0;
+        for (int p = 0; p < 9; ++p) {
+            const glm::vec3 at = centre(col) + e1_ * (float(p % 3 - 1) * s_.cell / 3) +
+                                 e2_ * (float(p / 3 - 1) * s_.cell / 3);
+            float y = col.floor + rp;
+            for (int dz = -1; dz <= 1; ++dz)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int m = find(col.ix + dx, col.iz + dz);
+                    if (m < 0) continue;
+                    for (uint32_t j : cols_[size_t(m)].rest) {
+                        const glm::vec3 d = x_[j] - at;
+                        const float a = glm::dot(d, e1_), b = glm::dot(d, e2_), q2 = a * a + b * b, rr = rp + r_[j];
+                        if (q2 < rr * rr) y = std::max(y, glm::dot(x_[j], up_) + std::sqrt(rr * rr - q2));
+                    }
+                }
+            sum += double(y + rp);
+        }
+        return float(sum / 9);
+    }
+
+    // A move changed the grains of column c: the surface heights that see
+    // them (its own and its eight neighbours') are found again.
+    void surface_changed(int c) {
+        cols_[size_t(c)].surface_done = false;
+        for (int k = 0; k < 8; ++k) {
+            const int n = neighbour(c, k);
+            if (n >= 0) cols_[size_t(n)].surface_done = false;
+        }
     }
 
     // Visits the columns within reach of column c: up to `baseline` away
@@ -239,6 +280,7 @@ public:
         });
         rest.insert(at, g);
         add_neighbours(n);
+        surface_changed(c), surface_changed(n);
         return true;
     }
 
@@ -310,6 +352,7 @@ private:
     const HostSdf* host_;
     glm::vec3 up_, e1_, e2_;
     AvalancheSettings s_;
+    float r_max_ = 0;
     std::vector<Column> cols_;
     std::unordered_map<uint64_t, int> index_;
 };

@@ -24,6 +24,10 @@
 // grain's share, where the top grain's height comes in layers of a
 // diameter. A column that holds no resting grain has the host's surface
 // under its centre (a distance-field march down from the neighbours' tops).
+// Or (Height::surface, what the solver uses) a column's height is the top of
+// a grain dropped onto it, averaged over nine spots across it: the grain
+// tops' surface, whose moved grains rest looser than 0.6 (the mass heights
+// read a projected flank at 42-44° where its tops stand at 26-38°).
 // Each pass, every column steeper than tan θr, by more than one grain's
 // share, against a column up to `baseline` away along one of its eight
 // directions (a longer baseline resolves slopes finer than one grain per
@@ -59,6 +63,11 @@ struct AvalancheSettings {
     float rest_speed = 0;  // m/s: grains at least this fast are not the surface
     int max_passes = 512;
     int baseline = 1;      // >= 1: a slope is measured to each column up to this many away along each direction
+    // A column's height: its resting grains' volume over the floor at the
+    // bulk packing (mass), or where a grain dropped onto it comes to rest,
+    // averaged over nine spots across it (surface: what a look at the
+    // grain tops sees, loose deposits included).
+    enum class Height { mass, surface } height = Height::mass;
 };
 
 struct AvalancheResult {
