@@ -2,7 +2,9 @@
 // scene rendered with the "snow" material (random walk + facet lobe) versus
 // the same scene with Lambertian snow, plus the walk statistics (mean walk
 // length in bounces and metres, fraction of walks stopped at the bounce cap,
-// energy lost there).
+// energy lost there), and the subsurface snow again without the walks'
+// occupancy grids (render/geometry/occupancy_grid.h: the same image, every
+// boundary and host query asked).
 // Default scene: scenes/dragon.json if the scanned assets exist, else
 // scenes/default.json (the program says which it rendered).
 // Every material named "snow" (or used by generators) is swapped.
@@ -10,6 +12,7 @@
 #include "harness/scene_input.h"
 #include "host/frame_builder.h"
 #include "media/walk_counters.h"
+#include "render/geometry/occupancy_grid.h"
 #include "scene/param_reader.h"
 
 #include <cstdio>
@@ -61,6 +64,7 @@ double render_once(const Scene& scene, const FrameGeometry& geo, int w, int h, i
     job.spp = spp;
     job.seed = 1;
     media::global_walk_counters().reset();
+    render::reset_walk_grid_counts();
     const auto t0 = Clock::now();
     render::Film f = render::render_frame(job);
     const double sec = seconds_since(t0);
@@ -73,6 +77,11 @@ double render_once(const Scene& scene, const FrameGeometry& geo, int w, int h, i
                     " energy lost at the cap R %.2e G %.2e B %.2e of the exiting energy\n",
                     (unsigned long long)ws.walks, double(ws.walks) / (double(w) * h * spp), ws.mean_bounces(),
                     1e3 * ws.length / double(ws.walks), 100.0 * ws.capped_fraction(), loss.x, loss.y, loss.z);
+        const render::GridCounts hc = render::walk_grid_counts();
+        auto pct = [](uint64_t part, uint64_t whole) { return whole ? 100.0 * double(part) / double(whole) : 0.0; };
+        std::printf("           queries per walk: own boundary %.1f (%.1f%% skipped by its grid), hosts %.1f (%.1f%% skipped)\n",
+                    double(hc.own_asked) / double(ws.walks), pct(hc.own_skipped, hc.own_asked),
+                    double(hc.host_asked) / double(ws.walks), pct(hc.host_skipped, hc.host_asked));
     }
     return sps;
 }
@@ -96,9 +105,14 @@ int run(Run& b) {
     swap_snow(scene, "diffuse");
     const double lambert = render_once(scene, geo, w, h, spp, "lambertian");
     swap_snow(scene, "snow");
+    render::set_walk_grids_enabled(false);
+    const double no_grid = render_once(scene, geo, w, h, spp, "no grids");
+    render::set_walk_grids_enabled(true);
     const double snow = render_once(scene, geo, w, h, spp, "snow");
     b.figure("Lambertian snow", lambert, "samples/s");
     b.figure("subsurface snow", snow, "samples/s");
+    b.figure("subsurface snow without walk grids", no_grid, "samples/s");
     b.ratio("subsurface snow's render time / Lambertian's", lambert, snow);
+    b.ratio("render time with walk grids / without", no_grid, snow);
     return 0;
 }

@@ -356,6 +356,7 @@ RenderGeometry::RenderGeometry(const FrameGeometry& g,
         for (size_t i = 0; i < top_refs_.size(); ++i)
             if (opaque_ref_[i]) rtcAttachGeometryByID(hosts_, rtcGetGeometry(top_, unsigned(i)), unsigned(i));
         rtcCommitScene(hosts_);
+        if (walk_grids_enabled()) build_walk_grids();
     }
     rtcCommitScene(top_);
     check(device_, "building the scene");

@@ -17,6 +17,7 @@
 #pragma once
 
 #include "render/geometry/hit.h"
+#include "render/geometry/occupancy_grid.h"
 #include "render/perf/huge_pages.h"
 #include "render/materials/subsurface.h"
 #include "scene/geometry.h"
@@ -66,6 +67,9 @@ struct RenderObject {
     // object space otherwise); per prototype for instances. Computed once: walks ask per entry.
     float extent = 0;
     std::vector<float> prototype_extent;
+    // Mesh, static, walks (occupancy_grid.h): where its own triangles are
+    // not, and where the hosts are not (null when a host is not a static mesh).
+    std::shared_ptr<const OccupancyGrid> own_grid, host_grid;
 };
 
 // A closest hit as Embree reports it, before the SurfaceHit is built: lets
@@ -130,6 +134,8 @@ public:
     size_t triangle_count() const { return triangles_; }
 
 private:
+    // The occupancy grids of every static walking mesh (occupancy_grid.cpp).
+    void build_walk_grids();
     struct GeomRef { int object; uint32_t instance; uint32_t prototype; };
 
     RTCDevice device_ = nullptr;

@@ -56,7 +56,9 @@ class LocalTracer : public ObjectTracer {
 public:
     // A static mesh: its walk scene is in world space less o.local_origin.
     LocalTracer(const RenderGeometry& geo, RTCScene s, const RenderObject& o, float extent, const SurfaceHit& entry)
-        : geo_(geo), scene_(s), static_(&o), mesh_(o.mesh), transformed_(false), extent_(extent), entry_(entry) {
+        : geo_(geo), scene_(s), static_(&o), mesh_(o.mesh), transformed_(false), own_grid_(o.own_grid.get()),
+          host_grid_(o.host_grid.get()),
+          extent_(extent), entry_(entry) {
         const glm::dvec3 origin = o.local_origin;
         glm::dvec3 corners[3];
         const HitTriangle& t = o.hit_triangles[entry.prim_id];
@@ -82,6 +84,9 @@ public:
 
     bool intersect(const glm::dvec3& o, const glm::dvec3& d, double tmax, bool from_entry, SurfaceHit* hit,
                    double* t) const override {
+        ++counts_.own_asked;
+        // A segment in cells none of the object's triangles touches: no crossing.
+        if (!from_entry && own_grid_ && own_grid_->segment_free(o, d, tmax)) return ++counts_.own_skipped, false;
         glm::dvec3 ol, dl = d;  // not normalised in object space: t is preserved
         if (from_entry) ol = first_origin_;
         else if (transformed_) ol = glm::dvec3(inv_d_ * glm::dvec4(o, 1));
@@ -104,9 +109,13 @@ public:
     }
     bool contact(const glm::dvec3& o, const glm::dvec3& d, double tmax, const SurfaceHit* skip, SurfaceHit* hit,
                  double* t) const override {
+        ++counts_.host_asked;
+        // A segment in cells without a host: the query's answer is known.
+        if (host_grid_ && host_grid_->segment_free(o, d, tmax)) return ++counts_.host_skipped, false;
         return host_along(geo_, o, d, tmax, entry_.time, skip, hit, t);
     }
     float extent() const override { return extent_; }
+    ~LocalTracer() override { add_walk_grid_counts(counts_); }
 
 private:
     bool cast(const glm::vec3& o, const glm::vec3& d, float tnear, float tfar, RTCRayHit* rh) const {
@@ -131,6 +140,9 @@ private:
     const RenderObject* static_ = nullptr;
     const TriangleMesh* mesh_;
     bool transformed_;
+    const OccupancyGrid* own_grid_ = nullptr;   // static meshes: where its own triangles are not
+    const OccupancyGrid* host_grid_ = nullptr;  // static meshes: where the hosts are not
+    mutable GridCounts counts_;
     glm::mat4 xf_{1.0f};
     glm::dmat4 xf_d_{1.0}, inv_d_{1.0};
     float extent_;
