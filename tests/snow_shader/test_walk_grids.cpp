@@ -88,7 +88,9 @@ TEST(WalkGrids, SkipOnlyQueriesWhoseAnswerIsKnown) {
             // their float margin, 16 float steps of 1e4 m, covers these layers).
             if (std::string(where).find("1e4") == std::string::npos) {
                 EXPECT_GT(skipped.host_skipped, skipped.host_asked / 4) << "host queries skipped";
-                if (c.thickness > 0.01) EXPECT_GT(skipped.own_skipped, 0u) << "boundary queries skipped";
+                if (c.thickness > 0.01) {
+                    EXPECT_GT(skipped.own_skipped, 0u) << "boundary queries skipped";
+                }
             }
         }
     render::set_walk_grids_enabled(true);

@@ -43,8 +43,8 @@ OccupancyGrid::OccupancyGrid(const glm::dvec3& lo, const glm::dvec3& hi, uint64_
     // queried segment includes), the hosts' vertices are floats; 16 float
     // steps of the largest coordinate cover that with room.
     margin_ = 16 * double(FLT_EPSILON) * std::max(max_abs(lo), max_abs(hi));
-    const uint64_t n = uint64_t(dims_.x) * uint64_t(dims_.y) * uint64_t(dims_.z);
-    bits_.assign((n + 63) / 64, 0);
+    bricks_ = (dims_ + 3) / 4;
+    bits_.assign(uint64_t(bricks_.x) * uint64_t(bricks_.y) * uint64_t(bricks_.z), 0);
 }
 
 void OccupancyGrid::add_triangle(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {

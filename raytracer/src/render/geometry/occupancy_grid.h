@@ -48,18 +48,18 @@ public:
     double blocked_fraction() const;
 
 private:
-    bool blocked(int x, int y, int z) const {
-        const uint64_t i = (uint64_t(z) * uint64_t(dims_.y) + uint64_t(y)) * uint64_t(dims_.x) + uint64_t(x);
-        return (bits_[i >> 6] >> (i & 63)) & 1u;
+    // Cells are stored in 4 x 4 x 4 bricks, one 64-bit word each: the few
+    // neighbouring cells a step looks up are mostly in one word.
+    uint64_t word(int x, int y, int z) const {
+        return (uint64_t(z >> 2) * uint64_t(bricks_.y) + uint64_t(y >> 2)) * uint64_t(bricks_.x) + uint64_t(x >> 2);
     }
-    void mark(int x, int y, int z) {
-        const uint64_t i = (uint64_t(z) * uint64_t(dims_.y) + uint64_t(y)) * uint64_t(dims_.x) + uint64_t(x);
-        bits_[i >> 6] |= uint64_t(1) << (i & 63);
-    }
+    static int bit(int x, int y, int z) { return ((z & 3) << 4) | ((y & 3) << 2) | (x & 3); }
+    bool blocked(int x, int y, int z) const { return (bits_[word(x, y, z)] >> bit(x, y, z)) & 1u; }
+    void mark(int x, int y, int z) { bits_[word(x, y, z)] |= uint64_t(1) << bit(x, y, z); }
 
     glm::dvec3 lo_{0.0};
     double h_ = 1, inv_h_ = 1, margin_ = 0;
-    glm::ivec3 dims_{1};
+    glm::ivec3 dims_{1}, bricks_{1};
     glm::dvec3 dims_d_{1.0};
     std::vector<uint64_t> bits_;
 };
