@@ -8,6 +8,7 @@
 // analytic slab with no host at all. The host shows through only as much
 // as T_s lets it; thick snow hides it.
 #include "render/render_fixture.h"
+#include "axis_placements.h"
 #include "snowfx/common/constants.h"
 
 #include "media/analytic_boundary.h"
@@ -122,20 +123,8 @@ ImageStat render_layer(double thickness, double bottom, double a, uint64_t seed,
     return image_stat(t.render(256, seed), 1);
 }
 
-// The set-up facing each of the six axis directions, and turned obliquely
-// 1 km from the origin.
-std::vector<std::pair<std::string, glm::mat4>> placements() {
-    const glm::mat4 I(1);
-    const float q = glm::half_pi<float>();
-    return {{"+y", I},
-            {"-y", glm::rotate(I, 2 * q, glm::vec3(1, 0, 0))},
-            {"+x", glm::rotate(I, -q, glm::vec3(0, 0, 1))},
-            {"-x", glm::rotate(I, q, glm::vec3(0, 0, 1))},
-            {"+z", glm::rotate(I, q, glm::vec3(1, 0, 0))},
-            {"-z", glm::rotate(I, -q, glm::vec3(1, 0, 0))},
-            {"oblique, 1 km away",
-             glm::translate(I, glm::vec3(700, -500, 600)) * glm::rotate(I, 0.7f, glm::normalize(glm::vec3(1, 2, 3)))}};
-}
+// The set-up facing each axis direction, and turned obliquely 1 km from the origin.
+std::vector<std::pair<std::string, glm::mat4>> placements() { return axis_placements(glm::vec3(700, -500, 600), "oblique, 1 km away"); }
 
 }  // namespace
 

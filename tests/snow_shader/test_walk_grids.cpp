@@ -5,6 +5,7 @@
 // whose lower boundary cuts into the host; facing every axis direction, and
 // turned obliquely 1e4 m from the origin.
 #include "render/render_fixture.h"
+#include "axis_placements.h"
 
 #include "render/geometry/occupancy_grid.h"
 #include "scene/primitives.h"
@@ -47,18 +48,7 @@ TestScene layer_scene(double thickness, double bottom, const glm::mat4& place) {
     return t;
 }
 
-std::vector<std::pair<std::string, glm::mat4>> placements() {
-    const glm::mat4 I(1);
-    const float q = glm::half_pi<float>();
-    return {{"+y", I},
-            {"-y", glm::rotate(I, 2 * q, glm::vec3(1, 0, 0))},
-            {"+x", glm::rotate(I, -q, glm::vec3(0, 0, 1))},
-            {"-x", glm::rotate(I, q, glm::vec3(0, 0, 1))},
-            {"+z", glm::rotate(I, q, glm::vec3(1, 0, 0))},
-            {"-z", glm::rotate(I, -q, glm::vec3(1, 0, 0))},
-            {"oblique, 1e4 m away",
-             glm::translate(I, glm::vec3(7000, -5000, 6000)) * glm::rotate(I, 0.7f, glm::normalize(glm::vec3(1, 2, 3)))}};
-}
+std::vector<std::pair<std::string, glm::mat4>> placements() { return axis_placements(glm::vec3(7000, -5000, 6000), "oblique, 1e4 m away"); }
 
 struct Case { const char* name; double thickness, bottom; };
 
