@@ -95,6 +95,24 @@ FrameGeometry placed(std::shared_ptr<TriangleMesh> m, const glm::mat4& xf, bool 
     return g;
 }
 
+// A diffuse floor (albedo 0.5, `half` m each side of the origin) at y = 0,
+// lit only by `emitter` (emission 2) placed by `xf`, seen straight down from
+// `height` above point `at` with one bounce: its mean and standard error.
+test::ImageStat floor_lit_by(std::shared_ptr<TriangleMesh> emitter, const glm::mat4& xf, const glm::vec3& at,
+                             float height, float half, int spp) {
+    test::TestScene t(8, 8);
+    t.scene.camera.position = at + glm::vec3(0, height, 0);
+    t.scene.camera.look_at = at;
+    t.scene.camera.up = {0, 0, -1};
+    t.scene.camera.fov = 0.3;
+    t.scene.render.max_depth = 2;
+    t.material("emitter", "diffuse").set("emission", glm::dvec3(2.0));
+    t.material("floor", "diffuse").set("color", test::constant_texture(glm::dvec3(0.5)));
+    t.mesh(std::move(emitter), "emitter", xf, 2);
+    t.mesh(test::quad(half), "floor", glm::mat4(1), 3);
+    return test::image_stat(t.render(spp), 0);
+}
+
 }  // namespace
 
 TEST(PrimitiveTransforms, NormalsFollowTheWholeTransformAsAMeshFilesDo) {
@@ -175,22 +193,11 @@ TEST(PrimitiveTransforms, TurnedEmissivePlaneEmitsAndLightsAsThePlyQuad) {
                 seen[ply][below] = test::image_stat(f, 0).mean;
             }
             // A diffuse receiver at y = 0 seen from the side above it, lit only by the panel.
-            test::TestScene t(8, 8);
-            t.scene.camera.position = {0, 0.5, 0};
-            t.scene.camera.look_at = {0, 0, 0};
-            t.scene.camera.up = {0, 0, -1};
-            t.scene.camera.fov = 0.3;
-            t.scene.render.max_depth = 2;
-            t.material("panel", "diffuse").set("emission", glm::dvec3(2.0));
-            t.material("floor", "diffuse").set("color", test::constant_texture(glm::dvec3(0.5)));
             TransformDesc d;
             d.rotate.x = deg * kDeg;
             d.translate = {0, 1, 0};
             const auto quad = primitive("plane");
-            t.mesh(ply ? as_ply(*quad) : quad, "panel", d.matrix(), 2);
-            t.mesh(test::quad(3), "floor", glm::mat4(1), 3);
-            const render::Film f = t.render(64);
-            const test::ImageStat s = test::image_stat(f, 0);
+            const test::ImageStat s = floor_lit_by(ply ? as_ply(*quad) : quad, d.matrix(), {0, 0, 0}, 0.5f, 3, 64);
             lit[ply][0] = s.mean;
             lit[ply][1] = s.se;
         }
@@ -231,20 +238,10 @@ TEST(PrimitiveTransforms, TurnedEmissivePrimitivesLightAsTheirPlyMeshes) {
         for (const Transform& tf : transforms()) {
             double lit[2][2];
             for (int p = 0; p < 2; ++p) {
-                test::TestScene t(8, 8);
-                // A diffuse floor at y = 0 seen from below the emitter, which
-                // is lifted 1.8 m above it: the floor's light is all from it.
-                t.scene.camera.position = {0.3, 0.4, 0.1};
-                t.scene.camera.look_at = {0.3, 0, 0.1};
-                t.scene.camera.up = {0, 0, -1};
-                t.scene.camera.fov = 0.3;
-                t.scene.render.max_depth = 2;
-                t.material("emitter", "diffuse").set("emission", glm::dvec3(2.0));
-                t.material("floor", "diffuse").set("color", test::constant_texture(glm::dvec3(0.5)));
+                // The floor seen from below the emitter, which is lifted 1.8 m
+                // above it: the floor's light is all from it.
                 const glm::mat4 lift = glm::translate(glm::mat4(1), glm::vec3(0, 2.0f, 0));
-                t.mesh(p ? ply : mesh, "emitter", lift * tf.xf, 2);
-                t.mesh(test::quad(20), "floor", glm::mat4(1), 3);
-                const test::ImageStat s = test::image_stat(t.render(32), 0);
+                const test::ImageStat s = floor_lit_by(p ? ply : mesh, lift * tf.xf, {0.3f, 0, 0.1f}, 0.4f, 20, 32);
                 lit[p][0] = s.mean;
                 lit[p][1] = s.se;
             }
