@@ -1,7 +1,9 @@
 // Where a pile's degrees go under the avalanche projection
 // (grains/surface_avalanche.h): a packed pile (tests/plugin_grains/
 // pile_shapes.h) projected with the dynamics frozen, its flank measured
-// (grain_scenes.h pile_angle) right after the projection converges, then
+// (grain_scenes.h pile_angle, and pile_shapes.h flank_angle: the top
+// surface grains' fit, which reads a carved cone at its angle; project=0
+// measures the carved pile itself) right after the projection converges, then
 // again after the solver has settled it at the preset's settings (with or
 // without the projection running in the solver, and with the projected
 // grains starting asleep or awake); or a pile poured at those settings
@@ -37,6 +39,7 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                   {"settle_s", "3", "longest settle after the projection, simulated seconds (0: none)"},
                   {"asleep", "0", "0/1: the projected grains start asleep"},
                   {"in_solver", "1", "0/1: the projection also runs in the solver while it settles"},
+                  {"project", "1", "0/1: project the packed pile (0: measure the carved pile as it is; the reference)"},
                   {"profile", "0", "1: print the projected pile's radial profile (highest grain top per 2 r bin, all azimuths)"},
                   {"threads", "1", "oneTBB threads"}});
 
@@ -95,6 +98,7 @@ int run(snowfx::bench::Run& b) {
         if (!grains_test::parse_shape(name, shape) || shape.loose)
             throw snowfx::bench::Error("option shapes: \"" + name + "\" is not pour, emit, a packed cone or column");
         Stats start, projected, settled, peak_p, peak_s;
+        Stats f_start, f_projected, f_settled;  // flank_angle (the top surface grains' fit)
         const bool poured = shape.kind == grains_test::PileShape::Pour || shape.kind == grains_test::PileShape::Emit;
         for (int k = 0; k < seeds && poured; ++k) {
             // A poured pile has no start to project: poured at the preset's
@@ -104,10 +108,10 @@ int run(snowfx::bench::Run& b) {
             const float pour_s = shape.kind == grains_test::PileShape::Emit ? float(n) / 300.0f : 0.0f;
             const grains_test::PileRun run = grains_test::run_pile(solver, shape, n, r, dt, pour_s + settle_s, seed,
                                                                    preset.angle_deg + 5.0);
-            settled.add(run.angle_deg), peak_s.add(run.peak);
-            std::printf("  %s seed %d: %zu grains; settled %.1f deg (peak %.3f m) at %.2f s; asleep beyond %.0f deg: "
-                        "%zu\n",
-                        shape.name().c_str(), int(seed), run.grains, run.angle_deg, run.peak, run.settled_s,
+            settled.add(run.angle_deg), peak_s.add(run.peak), f_settled.add(run.flank_deg);
+            std::printf("  %s seed %d: %zu grains; settled %.1f deg (top grains %.1f deg, peak %.3f m) at %.2f s; "
+                        "asleep beyond %.0f deg: %zu\n",
+                        shape.name().c_str(), int(seed), run.grains, run.angle_deg, run.flank_deg, run.peak, run.settled_s,
                         preset.angle_deg + 5.0, run.steep_asleep_max);
         }
         for (int k = 0; k < seeds && !poured; ++k) {
@@ -124,10 +128,14 @@ int run(snowfx::bench::Run& b) {
             a.height = height;
             const grains_test::PileAngle a0 = grains_test::pile_angle(x, r);
             const float steep0 = steepest_surface_slope(x, rad, v, &ground, up, a);
-            const AvalancheResult out = avalanche_surface(x, rad, v, &ground, up, a);
+            const double fa0 = grains_test::flank_angle(x, r).mean_deg;
+            const AvalancheResult out =
+                b.integer("project") != 0 ? avalanche_surface(x, rad, v, &ground, up, a) : AvalancheResult{};
             const float steep1 = steepest_surface_slope(x, rad, v, &ground, up, a);
             const grains_test::PileAngle a1 = grains_test::pile_angle(x, r);
+            const double fa1 = grains_test::flank_angle(x, r).mean_deg;
             start.add(a0.mean_deg), projected.add(a1.mean_deg), peak_p.add(a1.peak);
+            f_start.add(fa0), f_projected.add(fa1);
             if (b.integer("profile") != 0) {
                 // Highest grain top and grain count per radial bin of 2 r,
                 // over all azimuths: the shape pile_angle's sectors see.
@@ -143,10 +151,11 @@ int run(snowfx::bench::Run& b) {
                 std::printf("\n");
             }
             std::printf("  %s seed %d: %zu grains; start %.1f deg (peak %.3f m, steepest column %.1f deg); projected "
-                        "(%s, %d passes, %zu moves): %.1f deg (peak %.3f m, steepest column %.1f deg)",
+                        "(%s, %d passes, %zu moves): %.1f deg (peak %.3f m, steepest column %.1f deg); top grains "
+                        "%.1f -> %.1f deg",
                         shape.name().c_str(), int(seed), x.size(), a0.mean_deg, a0.peak,
                         glm::degrees(std::atan(steep0)), out.converged ? "converged" : "NOT converged", out.passes,
-                        out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)));
+                        out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)), fa0, fa1);
             if (settle_s > 0) {
                 GrainSolver solver(pile_settings(b, preset), std::make_shared<PlaneSdf>(up, 0.0f));
                 for (const glm::vec3& p : x) solver.add_grain(p, r);
@@ -163,8 +172,9 @@ int run(snowfx::bench::Run& b) {
                     if (st.sleeping >= 0.99 * double(solver.size()) && t > 0.1) break;
                 }
                 const grains_test::PileAngle a2 = grains_test::pile_angle(solver.positions(), r);
-                settled.add(a2.mean_deg), peak_s.add(a2.peak);
-                std::printf("; settled %.1f deg (peak %.3f m) at %.2f s", a2.mean_deg, a2.peak, t);
+                const double fa2 = grains_test::flank_angle(solver.positions(), r).mean_deg;
+                settled.add(a2.mean_deg), peak_s.add(a2.peak), f_settled.add(fa2);
+                std::printf("; settled %.1f deg (top grains %.1f deg, peak %.3f m) at %.2f s", a2.mean_deg, fa2, a2.peak, t);
             }
             std::printf("\n");
         }
@@ -173,8 +183,13 @@ int run(snowfx::bench::Run& b) {
                     preset.name.c_str(), shape.name().c_str(), seeds, b.number("cell"), int(b.integer("baseline")),
                     start.mean(), start.se(), projected.mean(), projected.se(), peak_p.mean(), settled.mean(),
                     settled.se(), peak_s.mean(), preset.angle_deg);
+        std::printf("%s %s top grains (flank_angle): start %.2f +- %.2f, projected %.2f +- %.2f, settled %.2f +- %.2f "
+                    "deg\n",
+                    preset.name.c_str(), shape.name().c_str(), f_start.mean(), f_start.se(), f_projected.mean(),
+                    f_projected.se(), f_settled.mean(), f_settled.se());
         b.figure(shape.name() + ": flank after the projection", projected.mean(), "deg");
         b.figure(shape.name() + ": flank after the settle", settled.mean(), "deg");
+        b.figure(shape.name() + ": top grains' flank after the settle", f_settled.mean(), "deg");
     }
     return 0;
 }

@@ -225,6 +225,81 @@ inline std::vector<double> surface_slopes(const std::vector<glm::vec3>& pos, flo
     return out;
 }
 
+// Flank angle of a pile around the y axis, fitted to its top surface
+// grains: the highest grain top in each square column of side 2 r (columns
+// of one area everywhere, so the top grain sits as far below the true
+// surface at the foot as near the apex; pile_angle's radial bins within a
+// sector grow with the radius, so their highest top reads the surface
+// better at the foot than near the apex, which flattens the fit: a carved
+// 42° cone read 38.7° there). In each of `sectors` azimuthal sectors (by
+// the top grain's azimuth), a least-squares line top = a - tan θ ρ through
+// those grains, ρ their centre's distance from the axis, over the flank:
+// tops between 20 % and 80 % of the peak (the top fifth is the rounded or
+// truncated apex, the bottom fifth the toe, where grains lie on the ground
+// beyond the cone), the band taken on the fitted line (below). Mean over
+// sectors and its standard error.
+inline PileAngle flank_angle(const std::vector<glm::vec3>& pos, float r, int sectors = 8) {
+    PileAngle out;
+    out.sectors = sectors;
+    if (pos.empty()) return out;
+    const float cell = 2 * r;
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    double peak = 0;
+    for (auto& p : pos) {
+        lo = glm::min(lo, glm::vec2(p.x, p.z)), hi = glm::max(hi, glm::vec2(p.x, p.z));
+        peak = std::max(peak, double(p.y + r));
+    }
+    out.peak = peak;
+    const int nx = int((hi.x - lo.x) / cell) + 1, nz = int((hi.y - lo.y) / cell) + 1;
+    std::vector<int> top(size_t(nx) * size_t(nz), -1);
+    for (size_t i = 0; i < pos.size(); ++i) {
+        const int ix = std::min(nx - 1, int((pos[i].x - lo.x) / cell)), iz = std::min(nz - 1, int((pos[i].z - lo.y) / cell));
+        int& t = top[size_t(iz) * size_t(nx) + size_t(ix)];
+        if (t < 0 || pos[i].y > pos[size_t(t)].y) t = int(i);
+    }
+    // Per sector: the top grains' (ρ, top), then the line through those on
+    // the flank. The flank is chosen by the fitted line's height at a grain's
+    // ρ, not by its own top (after a first fit by the tops): a band on the
+    // fitted variable cuts the scatter about the line unevenly at its ends
+    // and flattens the slope (truncation on the response), a band on ρ does not.
+    std::vector<std::vector<glm::dvec2>> pts(static_cast<size_t>(sectors));
+    for (int t : top) {
+        if (t < 0) continue;
+        const glm::vec3& p = pos[size_t(t)];
+        const double a = std::atan2(double(p.z), double(p.x)) + snowfx::common::kPi;
+        const size_t s = size_t(std::min(sectors - 1, int(a / (2 * snowfx::common::kPi) * sectors)));
+        pts[s].push_back(glm::dvec2(std::hypot(double(p.x), double(p.z)), double(p.y + r)));
+    }
+    std::vector<double> angles;
+    for (const auto& sec : pts) {
+        double a0 = 0, slope = 0;
+        bool fitted = false;
+        for (int pass = 0; pass < 4; ++pass) {
+            double sx = 0, sy = 0, sxx = 0, sxy = 0;
+            int n = 0;
+            for (const glm::dvec2& q : sec) {
+                const double h = pass == 0 ? q.y : a0 + slope * q.x;
+                if (h < 0.2 * peak || h > 0.8 * peak) continue;
+                sx += q.x, sy += q.y, sxx += q.x * q.x, sxy += q.x * q.y, ++n;
+            }
+            const double d = n * sxx - sx * sx;
+            if (n < 3 || !(d > 0)) break;
+            slope = (n * sxy - sx * sy) / d;
+            a0 = (sy - slope * sx) / n;
+            fitted = true;
+            if (!(slope < 0)) break;  // no falling flank to select by
+        }
+        angles.push_back(fitted ? glm::degrees(std::atan(std::max(0.0, -slope))) : 0.0);  // unfitted: flat
+    }
+    double m = 0, v = 0;
+    for (double a : angles) m += a;
+    m /= double(angles.size());
+    for (double a : angles) v += (a - m) * (a - m);
+    out.mean_deg = m;
+    out.stderr_deg = angles.size() > 1 ? std::sqrt(v / double(angles.size() - 1) / double(angles.size())) : 0.0;
+    return out;
+}
+
 // Surface grains asleep on a local slope steeper than `max_deg`.
 inline size_t steep_sleepers(const snowfx::plugin::grains::GrainSolver& solver, float r, double max_deg) {
     const std::vector<double> slope = surface_slopes(solver.positions(), r, 5 * r);
@@ -234,7 +309,8 @@ inline size_t steep_sleepers(const snowfx::plugin::grains::GrainSolver& solver, 
 }
 
 struct PileRun {
-    double angle_deg = 0, peak = 0;
+    double angle_deg = 0, peak = 0;  // pile_angle (grain_scenes.h)
+    double flank_deg = 0;            // flank_angle (fitted to the top surface grains)
     double settled_s = -1;         // simulated time when >= 99 % of the grains slept (-1: not within max_s)
     size_t steep_asleep_max = 0;   // the most surface grains asleep beyond max_deg at any check
     double steep_asleep_at = -1;   // when that was (s)
@@ -289,6 +365,7 @@ inline PileRun run_pile(snowfx::plugin::grains::GrainSolver& solver, const PileS
     const PileAngle a = pile_angle(solver.positions(), r);
     out.angle_deg = a.mean_deg;
     out.peak = a.peak;
+    out.flank_deg = flank_angle(solver.positions(), r).mean_deg;
     out.grains = solver.size();
     return out;
 }
