@@ -32,8 +32,9 @@ public:
 
     bool occluded(const glm::vec3& origin, const glm::vec3& dir, float tnear, float tfar) const;
     // Occlusion of n rays from one origin (a fan: directions dirs[0..n), only
-    // where active[i]), traced in packets of 8 that share the BVH traversal:
-    // rays in a narrow cone are coherent. blocked[i] = 1 where occluded (0
+    // where active[i]), traced in packets of 8 that share the BVH traversal
+    // while enough of their lanes are alive (Embree's hybrid mode).
+    // blocked[i] = 1 where occluded (0
     // where inactive); the same answers as occluded() one ray at a time.
     void occluded_fan(const glm::vec3& origin, const glm::vec3* dirs, const uint8_t* active, size_t n, float tnear,
                       float tfar, uint8_t* blocked) const;
