@@ -85,6 +85,8 @@ std::unique_ptr<FrameScene> build_frame_scene(const Scene& scene, const FrameGeo
     // its walks meet, glints).
     MaterialBinding binding;
     binding.materials = &fs->materials;
+    binding.infinite_lights = &fs->infinite_lights;
+    binding.infinite_light_pmf = &fs->infinite_light_pmf;
     for (const LightDesc& l : scene.lights)
         if (l.type == "sun")
             binding.suns.push_back({sun_direction(l.params), float(l.params.get_float("angular_diameter")) * kPi / 360});

@@ -115,6 +115,8 @@ public:
         return host_along(geo_, o, d, tmax, entry_.time, skip, hit, t);
     }
     float extent() const override { return extent_; }
+    bool escapes(const SurfaceHit& from, const glm::vec3& d) const override { return !geo_.occluded(spawn_ray(from, d)); }
+    bool can_escape() const override { return true; }
     ~LocalTracer() override { add_walk_grid_counts(counts_); }
 
 private:
@@ -186,6 +188,8 @@ public:
         return host_along(geo_, o, d, tmax, entry_.time, skip, hit, t);
     }
     float extent() const override { return float(2 * r_); }
+    bool escapes(const SurfaceHit& from, const glm::vec3& d) const override { return !geo_.occluded(spawn_ray(from, d)); }
+    bool can_escape() const override { return true; }
 
 private:
     const RenderGeometry& geo_;

@@ -59,6 +59,7 @@ void PathStages::trace(int n, const Ray* camera_rays, const bool* active, Sample
         ps.prev_pdf = 0;
         ps.prev_p = glm::vec3(0.0f);
         ps.at_exit = false;
+        ps.split_exit = false;
         ps.cone_spread = pixel_spread;
         ps.cone_width = 0;
         ps.sampler = samplers[k];

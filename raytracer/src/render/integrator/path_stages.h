@@ -32,6 +32,7 @@ struct PathState {
     float prev_pdf = 0;         // solid-angle pdf of the previous BSDF sample
     glm::vec3 prev_p{0.0f};
     bool at_exit = false;       // current vertex is a subsurface exit (already found)
+    bool split_exit = false;    // the walk split its exit: the next escape skips pmf-0 infinite lights (subsurface.h)
     // The camera pixel's ray cone: spread (rad; 0 once a rough bounce has
     // widened it past tracking) and width at the ray's origin (m).
     float cone_spread = 0, cone_width = 0;

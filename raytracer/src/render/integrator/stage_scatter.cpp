@@ -132,15 +132,19 @@ bool PathStages::scatter(PathState& ps, int depth, const BSDFSample& bs, bool sa
     if (const Subsurface* ss = ps.mat->subsurface(); ss && dot(wi, hit.ng) * ps.wo_side < 0) {
         auto tracer = geo.object_tracer(hit);
         if (tracer) {
+            tracer->path_depth = depth;
             ps.cone_spread = 0;  // light leaves the walk diffusely
             SurfaceHit entry = hit;
             if (ps.wo_side < 0) { entry.ng = -entry.ng; entry.ns = -entry.ns; }
             const SubsurfaceExit ex = ss->walk(entry, wi, sampler, *tracer);
-            r.rays += uint64_t(ex.bounces) + 1;
+            r.rays += uint64_t(ex.bounces) + 1 + uint64_t(ex.split_rays);
             if (!ex.exited) return false;
             ps.beta *= ex.weight;
             if (!is_finite(ps.beta)) { r.L = ps.beta; return false; }
             if (is_black(ps.beta)) return false;
+            // A split exit (subsurface.h): its sky is added here, not by the exit lobe's ray.
+            ps.split_exit = ex.split_rays > 0 && fs.hazes.empty();
+            if (ps.split_exit && depth + 1 < max_depth) r.L = path_math::fmadd(ps.beta, ex.split_L, r.L);
             ps.hit = ex.hit;
             ps.hit.footprint = 0;
             ps.mat = ex.exit_lobe ? ex.exit_lobe : &kLambertianExit;

@@ -47,6 +47,7 @@ void PathStages::shade_escapes() {
             const glm::vec3& Le = escape_Le[j];
             if (is_black(Le)) continue;
             PathState& ps = paths[size_t(escaped[j])];
+            if (ps.split_exit && fs.infinite_light_pmf[i] == 0) continue;  // the walk's split counted it
             const float light_pdf = fs.infinite_light_pmf[i] * escape_pdf[j];
             const float w = ps.specular ? 1.0f : power_heuristic(ps.prev_pdf, light_pdf);
             ps.r->L = fmadd(ps.beta * w, Le, ps.r->L);
@@ -68,6 +69,7 @@ bool PathStages::shade(PathState& ps, int depth) {
         wo = -dir;
         ps.wo = wo;
         ps.mat = fs.materials[size_t(hit.material)].get();
+        ps.split_exit = false;
         if (depth == 0) {
             r.hit = true;
             r.albedo = ps.mat->albedo(hit);

@@ -15,6 +15,7 @@
 namespace snowfx::render {
 
 class Material;
+class Light;
 
 // A sun as glints see it: unit direction towards it, angular radius (rad).
 struct GlintSource {
@@ -28,6 +29,10 @@ struct GlintSource {
 struct MaterialBinding {
     const std::vector<std::unique_ptr<Material>>* materials = nullptr;
     std::vector<GlintSource> suns;
+    // The frame's infinite lights and their selection pmf (FrameScene; read
+    // at render time, so set_light_selection after bind() is seen).
+    const std::vector<const Light*>* infinite_lights = nullptr;
+    const std::vector<float>* infinite_light_pmf = nullptr;
 };
 
 struct BSDFSample {

@@ -30,6 +30,7 @@
 #include "render/materials/dielectric_bsdf.h"
 #include "render/materials/glints.h"
 #include "render/materials/material_registry.h"
+#include "render/lights/light.h"
 #include "render/materials/microfacet.h"
 #include "render/materials/object_boundary.h"
 #include "scene/param_table.h"
@@ -38,6 +39,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <numeric>
 #include <stdexcept>
 
 namespace snowfx::render {
@@ -68,6 +70,9 @@ ParamTable params() {
         ParamRow::choice("walk", "fast", "fast|exact",
                          "fast: HG for 9 events, then the similarity-reduced isotropic medium (biased: within 0.4 % for "
                          "g <= 0.89, +3.8 % at g = 0.95); exact: HG throughout (6-8x the scattering events)"),
+        ParamRow::number("exit_rays", ParamType::Int, 2, 0, 64, "",
+                         "rays toward the sky (the lights only BSDF sampling finds) at each walk exit, averaged; "
+                         "0: the exit lobe's one ray finds them"),
     };
 }
 
@@ -84,6 +89,10 @@ public:
         auto bits = [&] { return uint64_t(sampler.get1d() * 16777216.0f); };
         const uint64_t a = bits(), b = bits(), c = bits();
         media::Rng rng(media::mix_seed(a, b, c));
+        // The split's shift: a pixel-sampler dimension (the same one in every
+        // sample, whatever the walk's length), so that a pixel's exits see
+        // the sky through a stratified set as the exit lobe's own ray did.
+        const glm::vec2 shift = exit_rays_ > 0 ? sampler.get2d() : glm::vec2(0.0f);
         ObjectBoundary boundary(object, hosts_);
         const media::WalkResult r = media::random_walk(medium_, settings_, boundary.start(),
                                                        glm::normalize(glm::dvec3(wi)), boundary, rng);
@@ -94,15 +103,75 @@ public:
         ex.exited = true;
         ex.hit = boundary.last_hit();
         ex.weight = glm::vec3(r.weight);
+        // Not at the camera ray's walks: there the exit lobe's one ray finds
+        // the sky where it escapes and the bright snow around where it does
+        // not, two terms of like radiance that one direction couples; split
+        // apart, each keeps its own variance (measured: docs/walk-speed.md).
+        if (exit_rays_ > 0 && lights_ && object.path_depth > 0 && object.can_escape())
+            split_exit(object, shift, &ex);
         return ex;
     }
     // The frame's materials, by SurfaceHit::material: the hosts walks meet.
     void set_hosts(const std::vector<std::unique_ptr<Material>>* materials) { hosts_ = materials; }
+    void set_lights(const std::vector<const Light*>* lights, const std::vector<float>* pmf) {
+        lights_ = lights && pmf ? lights : nullptr;
+        pmf_ = pmf;
+    }
+    void set_exit_rays(int n) { exit_rays_ = n; }
 
 private:
+    // Splitting at the exit: the exit lobe (Lambertian, cosine about ns)
+    // would find the lights only BSDF sampling finds with one ray; here
+    // exit_rays_ rays of the same density do, and the integrator drops the
+    // exit lobe's own find (subsurface.h). The rays' 2D points are a rank-1
+    // (Fibonacci) lattice of n points shifted by the sampler's point `shift`
+    // (Cranley–Patterson rotation): each point is uniform, so the average
+    // of their n values has the mean of one: unbiased. Independent points
+    // from the walk's own stream were measured first and made the snow
+    // noisier (docs/walk-speed.md): over a pixel's samples they lose the
+    // stratification the exit lobe's sampler dimension had.
+    void split_exit(const ObjectTracer& object, glm::vec2 shift, SubsurfaceExit* ex) const {
+        const std::vector<const Light*>& lights = *lights_;
+        const std::vector<float>& pmf = *pmf_;
+        bool any = false;
+        for (size_t i = 0; i < lights.size() && i < pmf.size(); ++i) any = any || pmf[i] == 0;
+        if (!any) return;
+        const SurfaceHit& h = ex->hit;
+        const Frame frame(h.ns);
+        glm::vec3 sum(0.0f);
+        const int n = exit_rays_, g = lattice_generator(n);
+        for (int k = 0; k < n; ++k) {
+            float u1 = shift.x + float(k) / float(n), u2 = shift.y + float((k * g) % n) / float(n);
+            u1 -= std::floor(u1);
+            u2 -= std::floor(u2);
+            const glm::vec3 wi = glm::normalize(frame.to_world(sample_cosine_hemisphere({u1, u2})));
+            if (!(glm::dot(wi, h.ng) > 0) || !object.escapes(h, wi)) continue;
+            for (size_t i = 0; i < lights.size() && i < pmf.size(); ++i)
+                if (pmf[i] == 0) sum += lights[i]->le(wi);
+        }
+        ex->split_rays = exit_rays_;
+        ex->split_L = sum / float(exit_rays_);
+    }
+
+    // The second coordinate's generator of an n-point rank-1 lattice: the
+    // Fibonacci one (F_{m-1} for n = F_m), else the integer nearest n / phi
+    // that is coprime with n.
+    static int lattice_generator(int n) {
+        if (n <= 2) return 1;
+        int a = 1, b = 2;
+        while (b < n) { const int c = a + b; a = b; b = c; }
+        if (b == n) return a;
+        for (int d = 0;; ++d)
+            for (int g : {int(std::lround(n / 1.6180339887)) + d, int(std::lround(n / 1.6180339887)) - d})
+                if (g >= 1 && g < n && std::gcd(g, n) == 1) return g;
+    }
+
     media::MediumCoefficients medium_;
     media::WalkSettings settings_;
     const std::vector<std::unique_ptr<Material>>* hosts_ = nullptr;
+    const std::vector<const Light*>* lights_ = nullptr;
+    const std::vector<float>* pmf_ = nullptr;
+    int exit_rays_ = 0;
 };
 
 // ---- the surface: GGX facets with ice Fresnel ----------------------------
@@ -116,8 +185,9 @@ struct FacetLobe {
 class Snow : public Material {
 public:
     Snow(const media::MediumCoefficients& m, const media::WalkSettings& s, float specular, float roughness,
-         float sparkle, float facet_size)
+         float sparkle, float facet_size, int exit_rays)
         : volume_(m, s), medium_(m), glints_(facet_size, sparkle, std::max(1e-3f, roughness * roughness)) {
+        volume_.set_exit_rays(exit_rays);
         lobe_.ggx = GGX(std::max(1e-3f, roughness * roughness));
         lobe_.weight = specular;
         for (int c = 0; c < 3; ++c) albedo_[c] = float(media::diffuse_albedo_closed_form(m.albedo[c], m.g));
@@ -126,6 +196,7 @@ public:
     void bind(const MaterialBinding& b) override {
         glints_.set_sources(b.suns);
         volume_.set_hosts(b.materials);
+        volume_.set_lights(b.infinite_lights, b.infinite_light_pmf);
     }
 
     glm::vec3 eval(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi) const override {
@@ -272,7 +343,7 @@ std::unique_ptr<Material> make(const ParamSet& p, const MaterialContext& ctx) {
         if (!(specular >= 0 && specular <= 1)) throw std::invalid_argument("snow: specular must be in [0, 1]");
         if (!(sparkle >= 0 && sparkle <= 1)) throw std::invalid_argument("snow: sparkle must be in [0, 1]");
         return std::make_unique<Snow>(medium, walk, specular, float(p.get_float("roughness")), sparkle,
-                                      facet_size(p));
+                                      facet_size(p), int(p.get_int("exit_rays")));
     } catch (const std::invalid_argument& e) {
         throw std::runtime_error("material \"" + ctx.name + "\": " + e.what());
     }

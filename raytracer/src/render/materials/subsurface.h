@@ -66,6 +66,14 @@ public:
     }
     // Length scale of the object (bounding-box diagonal), for step caps.
     virtual float extent() const = 0;
+    // Whether the ray the integrator would spawn from `from` along d (unit,
+    // world) leaves the scene: the full frame scene's occlusion query, as a
+    // shadow ray to an infinite light. false where unknown (see can_escape).
+    virtual bool escapes(const SurfaceHit& /*from*/, const glm::vec3& /*d*/) const { return false; }
+    virtual bool can_escape() const { return false; }
+    // The path depth of the vertex the walk enters at (0: the camera ray's
+    // hit); set by the integrator. Exit splitting is for deeper walks only.
+    int path_depth = 0;
 };
 
 struct SubsurfaceExit {
@@ -74,6 +82,16 @@ struct SubsurfaceExit {
     glm::vec3 weight{0.0f};            // throughput multiplier of the whole walk
     const Material* exit_lobe = nullptr;  // BSDF at the exit; nullptr: Lambertian transmission
     int bounces = 0;                   // scattering events, for statistics
+    // Exit splitting (material_snow.cpp, docs/walk-speed.md): the radiance
+    // of the infinite lights that only BSDF sampling finds (selection pmf 0),
+    // averaged over split_rays directions drawn as the Lambertian exit lobe
+    // draws them (cosine about ns, none below ng), each seen if its ray
+    // escapes. When split_rays > 0 the integrator adds beta * split_L (beta
+    // after `weight`; only if the exit vertex is within max_depth) and the
+    // exit lobe's own ray, if it escapes, adds none of those lights: the
+    // split replaces that one-sample estimate of the same term.
+    int split_rays = 0;
+    glm::vec3 split_L{0.0f};
 };
 
 class Subsurface {
