@@ -14,6 +14,7 @@
 #include "render/render_fixture.h"
 #include "axis_placements.h"
 
+#include "media/walk_counters.h"
 #include "scene/primitives.h"
 
 #include <gtest/gtest.h>
@@ -41,7 +42,7 @@ std::shared_ptr<TriangleMesh> box(glm::dvec3 size) {
 
 struct Result {
     ImageStat stat;
-    double rays = 0;
+    uint64_t split_exits = 0;  // exits whose sky was split
 };
 
 Result render_floor(int exit_rays, uint64_t seed, const glm::mat4& place) {
@@ -66,10 +67,11 @@ Result render_floor(int exit_rays, uint64_t seed, const glm::mat4& place) {
     sun.set("irradiance", 1.0);
     t.mesh(box({4, 1, 4}), "floor", place * glm::translate(glm::mat4(1), glm::vec3(0, -0.5f, 0)), 1);
     t.mesh(box({0.5, 0.3, 0.5}), "snow", place * glm::translate(glm::mat4(1), glm::vec3(0.3f, 0.15f, 0)), 2);
+    media::global_walk_counters().reset();
     const render::Film f = t.render(256, seed);
     Result r;
     r.stat = image_stat(f, 1);
-    r.rays = std::stod(f.metadata.at("snowfx:rays"));
+    r.split_exits = media::global_walk_counters().split_exits();
     return r;
 }
 
@@ -88,7 +90,8 @@ TEST(ExitSplit, SplitExitsKeepTheMeanInEveryCoordinatePlaneAndFarAway) {
             EXPECT_NEAR(split.stat.mean, plain.stat.mean, tol)
                 << "facing " << where << ", " << n << " exit rays: split " << split.stat.mean << " +- "
                 << split.stat.se << ", one exit ray " << plain.stat.mean << " +- " << plain.stat.se;
-            EXPECT_GT(split.rays, plain.rays) << "facing " << where << ": no exit was split";
+            EXPECT_EQ(plain.split_exits, 0u) << "facing " << where;
+            EXPECT_GT(split.split_exits, 1000u) << "facing " << where << ": few exits were split";
             // A useful check, not a bound: the snow's light is a good part of the floor's.
             EXPECT_LT(plain.stat.se, 0.01 * plain.stat.mean) << "facing " << where;
         }

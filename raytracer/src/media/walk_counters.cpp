@@ -23,7 +23,7 @@ void WalkCounters::add(const WalkResult& r) {
 }
 
 void WalkCounters::reset() {
-    walks_ = 0; exited_ = 0; capped_ = 0; bounces_ = 0; contacts_ = 0; length_um_ = 0;
+    walks_ = 0; exited_ = 0; capped_ = 0; bounces_ = 0; contacts_ = 0; length_um_ = 0; split_exits_ = 0;
     for (int c = 0; c < 3; ++c) { exit_weight_[c] = 0; capped_weight_[c] = 0; }
 }
 

@@ -149,6 +149,7 @@ private:
             for (size_t i = 0; i < lights.size() && i < pmf.size(); ++i)
                 if (pmf[i] == 0) sum += lights[i]->le(wi);
         }
+        media::global_walk_counters().add_split_exit();
         ex->split_rays = exit_rays_;
         ex->split_L = sum / float(exit_rays_);
     }
