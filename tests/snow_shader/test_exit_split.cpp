@@ -12,6 +12,7 @@
 // Lit by a constant sky of radiance 1 and a sun (the sky's selection pmf is
 // then 0: the case splitting handles).
 #include "render/render_fixture.h"
+#include "scene_helpers.h"
 #include "axis_placements.h"
 
 #include "media/walk_counters.h"
@@ -28,17 +29,6 @@ using namespace snowfx;
 using namespace snowfx::test;
 
 namespace {
-
-void set(ParamSet& p, const std::string& name, ParamSet::Value v) {
-    p.set(name, std::move(v));
-    p.explicit_names.push_back(name);
-}
-
-std::shared_ptr<TriangleMesh> box(glm::dvec3 size) {
-    ParamSet p = default_params(*primitive_params("box"));
-    p.set("size", size);
-    return std::make_shared<TriangleMesh>(make_primitive("box", p));
-}
 
 struct Result {
     ImageStat stat;

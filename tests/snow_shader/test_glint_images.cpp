@@ -7,6 +7,7 @@
 // image). And they are there: many pixels differ from the smooth lobe's
 // render by far more than their noise (their mean: test_glints.cpp).
 #include "render/render_fixture.h"
+#include "scene_helpers.h"
 
 #include "scene/primitives.h"
 #include "stats/compare.h"
@@ -18,11 +19,6 @@ using namespace snowfx;
 using namespace snowfx::test;
 
 namespace {
-
-void set(ParamSet& p, const std::string& name, ParamSet::Value v) {
-    p.set(name, std::move(v));
-    p.explicit_names.push_back(name);
-}
 
 // 40 x 24 pixels of a snow slab towards a low sun (the glints' forward
 // highlight and its tail), 1 mm facets, short walks (omega 0.99) to keep it cheap.

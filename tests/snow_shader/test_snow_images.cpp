@@ -11,6 +11,7 @@
 // (This folder is not tests/snow/: a folder named "snow" would link the
 // snowfx_snow plugin MODULE, which CMake refuses.)
 #include "render/render_fixture.h"
+#include "scene_helpers.h"
 #include "snowfx/common/constants.h"
 
 #include "media/rng.h"
@@ -25,17 +26,6 @@ using namespace snowfx;
 using namespace snowfx::test;
 
 namespace {
-
-void set(ParamSet& p, const std::string& name, ParamSet::Value v) {
-    p.set(name, std::move(v));
-    p.explicit_names.push_back(name);
-}
-
-std::shared_ptr<TriangleMesh> box(glm::dvec3 size) {
-    ParamSet p = default_params(*primitive_params("box"));
-    p.set("size", size);
-    return std::make_shared<TriangleMesh>(make_primitive("box", p));
-}
 
 // Camera straight down at the centre of the top face (y = 0.5) of a unit box.
 void look_down(TestScene& t) {

@@ -8,6 +8,7 @@
 // analytic slab with no host at all. The host shows through only as much
 // as T_s lets it; thick snow hides it.
 #include "render/render_fixture.h"
+#include "scene_helpers.h"
 #include "axis_placements.h"
 #include "snowfx/common/constants.h"
 
@@ -30,17 +31,6 @@ using namespace snowfx::test;
 namespace {
 
 constexpr double kSigmaT = 1000.0, kOmega = 0.999, kG = 0.85;  // mean free path 1 mm
-
-void set(ParamSet& p, const std::string& name, ParamSet::Value v) {
-    p.set(name, std::move(v));
-    p.explicit_names.push_back(name);
-}
-
-std::shared_ptr<TriangleMesh> box(glm::dvec3 size) {
-    ParamSet p = default_params(*primitive_params("box"));
-    p.set("size", size);
-    return std::make_shared<TriangleMesh>(make_primitive("box", p));
-}
 
 media::MediumCoefficients medium() {
     media::MediumCoefficients m;

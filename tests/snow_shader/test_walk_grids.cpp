@@ -5,6 +5,7 @@
 // whose lower boundary cuts into the host; facing every axis direction, and
 // turned obliquely 1e4 m from the origin.
 #include "render/render_fixture.h"
+#include "scene_helpers.h"
 #include "axis_placements.h"
 
 #include "render/geometry/occupancy_grid.h"
@@ -22,12 +23,6 @@ using namespace snowfx;
 using namespace snowfx::test;
 
 namespace {
-
-std::shared_ptr<TriangleMesh> box(glm::dvec3 size) {
-    ParamSet p = default_params(*primitive_params("box"));
-    p.set("size", size);
-    return std::make_shared<TriangleMesh>(make_primitive("box", p));
-}
 
 // A 4 x 4 m host box (top at y = 0 before `place`), fresh snow from
 // y = bottom to bottom + thickness on it, seen obliquely under sun and sky.
