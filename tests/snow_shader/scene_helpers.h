@@ -25,4 +25,15 @@ inline std::shared_ptr<TriangleMesh> box(glm::dvec3 size) {
     return std::make_shared<TriangleMesh>(make_primitive("box", p));
 }
 
+// Points the test camera, set up facing +y, through the rigid placement
+// `place`: position and look-at are placed as points, up as a direction.
+inline void place_camera(TestScene& t, const glm::mat4& place, glm::vec3 position, glm::vec3 look_at, glm::vec3 up,
+                         double fov) {
+    auto at = [&](glm::vec3 v) { return glm::dvec3(glm::vec3(place * glm::vec4(v, 1))); };
+    t.scene.camera.position = at(position);
+    t.scene.camera.look_at = at(look_at);
+    t.scene.camera.up = glm::dvec3(glm::vec3(place * glm::vec4(up, 0)));
+    t.scene.camera.fov = fov;
+}
+
 }  // namespace snowfx::test

@@ -37,12 +37,7 @@ struct Result {
 
 Result render_floor(int exit_rays, uint64_t seed, const glm::mat4& place) {
     TestScene t(8, 8);
-    auto at = [&](glm::vec3 v) { return glm::dvec3(glm::vec3(place * glm::vec4(v, 1))); };
-    auto along = [&](glm::vec3 v) { return glm::dvec3(glm::vec3(place * glm::vec4(v, 0))); };
-    t.scene.camera.position = at({0, 1.5f, 0});
-    t.scene.camera.look_at = at({0, 0, 0});
-    t.scene.camera.up = along({0, 0, -1});
-    t.scene.camera.fov = 0.5;
+    place_camera(t, place, {0, 1.5f, 0}, {0, 0, 0}, {0, 0, -1}, 0.5);
     t.material("floor", "diffuse").set("color", constant_texture(glm::dvec3(0.5)));
     ParamSet& m = t.material("snow", "snow");
     set(m, "mode", std::string("coefficients"));

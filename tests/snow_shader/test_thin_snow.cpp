@@ -93,12 +93,7 @@ Reference adding(double thickness, double a) {
 // straight at it along -y; `place` (rigid) moves the whole set-up.
 ImageStat render_layer(double thickness, double bottom, double a, uint64_t seed, const glm::mat4& place = glm::mat4(1)) {
     TestScene t(8, 8);
-    auto at = [&](glm::vec3 v) { return glm::dvec3(glm::vec3(place * glm::vec4(v, 1))); };
-    auto along = [&](glm::vec3 v) { return glm::dvec3(glm::vec3(place * glm::vec4(v, 0))); };
-    t.scene.camera.position = at({0, 1.5f, 0});
-    t.scene.camera.look_at = at({0, 0, 0});
-    t.scene.camera.up = along({0, 0, -1});
-    t.scene.camera.fov = 0.02;
+    place_camera(t, place, {0, 1.5f, 0}, {0, 0, 0}, {0, 0, -1}, 0.02);
     t.material("host", "diffuse").set("color", constant_texture(glm::dvec3(a)));
     ParamSet& m = t.material("snow", "snow");
     set(m, "mode", std::string("coefficients"));

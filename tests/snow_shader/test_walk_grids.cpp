@@ -28,12 +28,7 @@ namespace {
 // y = bottom to bottom + thickness on it, seen obliquely under sun and sky.
 TestScene layer_scene(double thickness, double bottom, const glm::mat4& place) {
     TestScene t(16, 16);
-    auto at = [&](glm::vec3 v) { return glm::dvec3(glm::vec3(place * glm::vec4(v, 1))); };
-    auto along = [&](glm::vec3 v) { return glm::dvec3(glm::vec3(place * glm::vec4(v, 0))); };
-    t.scene.camera.position = at({0.4f, 1.2f, 0.3f});
-    t.scene.camera.look_at = at({0, 0, 0});
-    t.scene.camera.up = along({0, 0, -1});
-    t.scene.camera.fov = 30;
+    place_camera(t, place, {0.4f, 1.2f, 0.3f}, {0, 0, 0}, {0, 0, -1}, 30);
     t.material("host", "diffuse").set("color", constant_texture(glm::dvec3(0.2, 0.18, 0.15)));
     t.material("snow", "snow");  // fresh snow, the defaults
     t.light("sky");
