@@ -22,6 +22,7 @@
 #include "../tests/plugin_grains/splat_png.h"
 #include "grain_checkpoint.h"
 #include "grains/grain_seeding.h"
+#include "grains/grain_start.h"
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
 #include "grains/pbd_solver.h"
@@ -40,6 +41,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -57,6 +59,12 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"throughput_1m", "on", "throughput at 1M grains too (off: 100k only)"},
                   {"settle", "on", "the dragon settle (off: throughput only)"},
                   {"trace", "off", "print the fastest grain every frame"},
+                  {"start", "rest", "rest: the generator's start (grain_start.h: compacted, the buried grains asleep); loose: the jittered fill as seeded (main before)"},
+                  {"packing", "0.55", "start=rest: the packing fraction the fill is compacted to"},
+                  {"buried_depth", "3", "start=rest: radii under the column's top a grain starts asleep"},
+                  {"buried_slope", "30", "start=rest: the steepest floor, deg, a grain starts asleep on"},
+                  {"heights", "", "a file for the settled surface: per 8 mm x-z cell the highest grain top"},
+                  {"motion", "off", "print how many grains move (per substep early on, per frame later)"},
                   {"solver", "gauss_seidel", "gauss_seidel or jacobi"},
                   {"iterations", "", "solver iterations per substep (default: the solver's)"},
                   {"checkpoint", "", "a settle's state file: saved every frame, resumed when it exists"}});
@@ -65,6 +73,10 @@ namespace {
 // The solver choice and iteration count (options solver, iterations).
 bool g_gauss_seidel = true;
 int g_iterations = 0;
+bool g_motion = false;  // option motion
+bool g_rest = false;     // option start=rest
+float g_packing = 0.55f; // option packing
+std::string g_heights;   // option heights
 }  // namespace
 
 static void bench_solver(SolverSettings& s) {
@@ -77,7 +89,44 @@ static void bench_solver(SolverSettings& s) {
 // relaxation, is not in wall) and how it ended.
 struct Settle : snowfx::bench::SettleCounters {
     double settled = -1, sleeping = 0;
+    size_t half_asleep = 0;  // option motion: substeps until half the grains first slept (0: not yet)
 };
+
+// Option motion: how many grains moved in the substep just run, by more
+// than 0.05 r (about ten times the sleep threshold's step) and how: falling
+// (the move mostly down), sliding (mostly sideways) or rising, and the
+// mean drop of the moving grains in r. Early substeps every one, later every
+// 20th; the substep at which half the grains first sleep.
+// start=rest: the grains that start asleep are this deep under their
+// column's top (radii), on floors no steeper than this (rad).
+float g_buried_depth = kBuriedDepth, g_buried_slope = kBuriedSlope;
+bool keep_heights_written = false;
+
+static void print_motion(const GrainSolver& s, const std::vector<glm::vec3>& before, size_t substep, float radius,
+                         const SubstepStats& st, size_t& half_asleep, double wall) {
+    if (half_asleep == 0 && 2 * st.sleeping >= s.size()) {
+        half_asleep = substep + 1;
+        std::printf("      half asleep after substep %zu, wall %.1f s\n", substep + 1, wall);
+    }
+    if (!(substep < 12 || (substep < 100 && substep % 10 == 0) || substep % 40 == 0)) return;
+    size_t moving = 0, down = 0, side = 0, up = 0, free = 0;
+    double drop = 0;
+    const float g_dt2 = 9.81f / (480.0f * 480.0f);  // the step of a grain falling freely from rest
+    for (size_t i = 0; i < before.size() && i < s.size(); ++i) {
+        const glm::vec3 d = s.positions()[i] - before[i];
+        if (glm::length(d) <= 0.05f * radius) continue;
+        ++moving;
+        drop -= d.y;
+        const float h = std::sqrt(d.x * d.x + d.z * d.z);
+        if (-d.y >= h) ++down; else if (d.y >= h) ++up; else ++side;
+        // no contact at all: the step is the free fall's (v dt + g dt^2, v down)
+        if (std::abs(d.x) < 1e-3f * radius && std::abs(d.z) < 1e-3f * radius && d.y < -0.9f * g_dt2) ++free;
+    }
+    std::printf("      substep %zu: moved > 0.05 r: %zu (%.1f %%): down %zu (free-falling %zu), sideways %zu, up %zu; "
+                "mean drop %.3f r; asleep %zu, active %zu\n",
+                substep, moving, 100.0 * double(moving) / double(s.size()), down, free, side, up,
+                moving ? drop / double(moving) / radius : 0.0, st.sleeping, st.active);
+}
 
 // Seeds the mold with grains of `radius` and settles them on the host.
 // Where the grains that fell off were seeded: the host's slope there (the
@@ -142,15 +191,22 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
                     (unsigned long long)c.substeps, solver->size(), c.wall, c.cpu);
     } else {
         auto seeds = seed_grains(region, lo, hi, radius, 1);
+        std::vector<SeedColumn> columns;
+        if (g_rest) columns = compact_seeds(region, host.get(), seeds, g_packing);
         std::printf("  seeding: %zu grains of radius %.3f mm in %.2f s\n", seeds.size(), radius * 1e3,
                     seconds_since(t0));
         solver->reserve(seeds.size());
         for (auto& g : seeds) solver->add_grain(glm::vec3(g), g.w);
-        for (auto& g : seeds) seed_at.push_back(glm::vec3(g));
+        for (auto& g : seeds) seed_at.push_back(glm::vec3(g));  // (compacted with start=rest)
         origin.resize(seeds.size());
         for (size_t i = 0; i < origin.size(); ++i) origin[i] = uint32_t(i);
         t0 = Clock::now();
         const float overlap = solver->relax_overlaps(64, 8);
+        if (g_rest) {  // the buried grains start asleep
+            const size_t n = start_buried_asleep(*solver, columns, g_packing, g_buried_depth, g_buried_slope);
+            std::printf("  start at rest: compacted to packing %.2f, %zu grains (%.1f %%) start asleep\n", g_packing, n,
+                        100.0 * double(n) / double(solver->size()));
+        }
         c.relax_wall = seconds_since(t0);
         c.grains = seeds.size();
         c.radius = radius;
@@ -163,8 +219,13 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     t0 = Clock::now();
     const double wall0 = c.wall, cpu_start = process_cpu_seconds(), cpu0 = c.cpu;
     SubstepStats st;
+    std::vector<glm::vec3> before;
     while (seconds_since(t0) < max_wall) {
-        for (int k = 0; k < substeps_per_frame; ++k, ++c.substeps) st = solver->substep(dt);
+        for (int k = 0; k < substeps_per_frame; ++k, ++c.substeps) {
+            if (g_motion) before = solver->positions();
+            st = solver->substep(dt);
+            if (g_motion) print_motion(*solver, before, c.substeps, radius, st, out.half_asleep, seconds_since(t0));
+        }
         c.simulated += substeps_per_frame * dt;
         if (!origin.empty()) {  // remove_outside's test, to follow the seeds
             size_t k = 0;
@@ -224,6 +285,19 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
             h = (h ^ b) * 1099511628211ull;
         }
     std::printf("  positions hash %016llx\n", (unsigned long long)h);
+    if (!g_heights.empty() && !keep_heights_written) {
+        keep_heights_written = true;
+        std::map<std::pair<int, int>, float> top;
+        for (size_t i = 0; i < solver->size(); ++i) {
+            const glm::vec3 p = solver->positions()[i];
+            const auto key = std::make_pair(int(std::floor(p.x / 0.008f)), int(std::floor(p.z / 0.008f)));
+            auto it = top.find(key);
+            const float y = p.y + solver->radii()[i];
+            if (it == top.end()) top.emplace(key, y); else it->second = std::max(it->second, y);
+        }
+        std::ofstream f(g_heights);
+        for (auto& [k, y] : top) f << k.first << ' ' << k.second << ' ' << y << '\n';
+    }
     if (keep) *keep = solver; else delete solver;
     return out;
 }
@@ -277,6 +351,14 @@ int run(Run& opt) {
         throw Error("option solver: expected gauss_seidel or jacobi");
     g_gauss_seidel = opt.text("solver") == "gauss_seidel";
     if (opt.given("iterations")) g_iterations = int(opt.integer("iterations"));
+    g_motion = opt.yes("motion");
+    if (opt.text("start") != "loose" && opt.text("start") != "rest") throw Error("option start: expected loose or rest");
+    g_rest = opt.text("start") == "rest";
+    g_packing = float(opt.number("packing"));
+    if (!(g_packing > 0.2f && g_packing < 0.74f)) throw Error("option packing: expected a fraction in (0.2, 0.74)");
+    g_heights = opt.text("heights");
+    g_buried_depth = float(opt.number("buried_depth"));
+    g_buried_slope = float(opt.number("buried_slope")) * 3.14159265f / 180.0f;
     if (!(target >= 1) || !(max_wall > 0)) throw Error("target_grains: expected >= 1; max_wall: > 0");
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -328,7 +410,7 @@ int run(Run& opt) {
                 "volume %.5f m3\n",
                 dragon.indices.size() / 3, stability ? "on" : "off", cs.repose_deg, seconds_since(t0), mr.volume_m3);
     // N = f V / (4/3 pi r^3), f the lattice's packing fraction.
-    const double fraction = snowfx::common::kPi / 6 * std::pow(2 / double(kSeedSpacing), 3);
+    const double fraction = kSeedPacking;  // π/6 (2 / 2.2)^3
     const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * snowfx::common::kPi * target)));
     t0 = Clock::now();
     // The host as the solver's own level set (lock-free reads).

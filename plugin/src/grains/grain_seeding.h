@@ -17,7 +17,8 @@
 //
 // Neighbouring candidates may overlap (nothing stops two from landing near
 // a shared cell face): GrainSolver::relax_overlaps pushes them apart before
-// the simulation starts.
+// the simulation starts. The generator first compacts the fill to a settled
+// layer's packing and starts its buried grains asleep (grain_start.h).
 #pragma once
 
 #include "grains/host_collision.h"
@@ -28,12 +29,14 @@
 
 namespace snowfx::plugin::grains {
 
-constexpr float kSeedSpacing = 2.2f;  // cell side in radii
+constexpr float kSeedSpacing = 2.2f;      // cell side in radii
+constexpr float kSeedPacking = 0.39343f;  // π/6 (2 / 2.2)³, the fill's packing fraction
 
 // Grains (x, y, z, r) inside `region` within the box [lo, hi], in cell
 // order (z, then y, then x). Throws plugin::InvalidArgument for a bad radius
 // or for a region that would need more than max_grains grains.
 std::vector<glm::vec4> seed_grains(const HostSdf& region, const glm::vec3& lo, const glm::vec3& hi, float radius,
                                    uint64_t seed, size_t max_grains = 50'000'000);
+
 
 }  // namespace snowfx::plugin::grains

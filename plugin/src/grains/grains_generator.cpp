@@ -45,6 +45,7 @@
 #include "grains/grain_emitter.h"
 #include "grains/grain_fusion.h"
 #include "grains/grain_seeding.h"
+#include "grains/grain_start.h"
 #include "grains/host_clip.h"
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
@@ -379,11 +380,15 @@ void seed_solver(const Context& ctx, const RunSettings& rs, Start& st, GrainSolv
     st.seeds = seed_grains(*st.region, st.lo, st.hi, rs.radius, ctx.seed(), size_t(rs.max_grains));
     ctx.log(SNOWFX_LOG_INFO,
             "grains: seeded " + std::to_string(st.seeds.size()) + " grains of radius " + str(rs.radius));
+    // At a settled layer's packing, the buried grains asleep (grain_start.h).
+    const std::vector<SeedColumn> columns = compact_seeds(*st.region, st.host.get(), st.seeds, kStartPacking);
     solver.reserve(st.seeds.size());
     for (auto& g : st.seeds) solver.add_grain(glm::vec3(g), g.w);
     ctx.progress("grains: relaxing the seeds", 0.0);
     const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
     out.stats.push_back({"seed_overlap", double(overlap), ""});
+    const size_t asleep = start_buried_asleep(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+    out.stats.push_back({"seeds_asleep", double(asleep), "grains"});
 }
 
 // How the frames went.

@@ -1,0 +1,96 @@
+// Starting the fill at rest: compaction of the jittered seeds and the grains
+// that may start asleep (grain_seeding.h).
+#include "grains/grain_start.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace snowfx::plugin::grains {
+namespace {
+
+// Distance along dir from p (inside region) to the region's boundary: sphere
+// tracing, each step the region's distance there (nothing nearer), at least
+// `least` so it ends at the boundary within that. Negative: not found.
+float to_boundary(const HostSdf& region, const glm::vec3& p, const glm::vec3& dir, float least) {
+    float t = 0;
+    for (int k = 0; k < 512; ++k) {
+        const float d = region.distance(p + t * dir);
+        if (d >= 0) return t;
+        t += std::max(-d, least);
+    }
+    return -1;
+}
+
+}  // namespace
+
+SeedColumn seed_column(const HostSdf& region, const HostSdf* host, const glm::vec3& p, float radius) {
+    SeedColumn c;
+    const float least = 0.05f * radius;
+    const float down = to_boundary(region, p, glm::vec3(0, -1, 0), least);
+    const float up = to_boundary(region, p, glm::vec3(0, 1, 0), least);
+    if (down < 0 || up < 0) return c;
+    c.floor = p.y - down, c.top = p.y + up;
+    // The floor's slope is the host's there; a floor that is not the host
+    // (air under the region) holds nothing: slope π.
+    c.floor_slope = 3.1415927f;
+    const glm::vec3 at(p.x, c.floor, p.z);
+    if (host && std::abs(host->distance(at)) <= radius) {
+        const glm::vec3 n = host->normal(at);
+        const float len = glm::length(n);
+        if (len > 0.5f) c.floor_slope = std::acos(std::clamp(n.y / len, -1.0f, 1.0f));
+    }
+    c.closed = true;
+    return c;
+}
+
+std::vector<SeedColumn> compact_seeds(const HostSdf& region, const HostSdf* host, std::vector<glm::vec4>& grains,
+                                      float packing) {
+    std::vector<SeedColumn> cols(grains.size());
+    const float f = std::clamp(kSeedPacking / packing, 0.0f, 1.0f);
+    tbb::parallel_for(size_t(0), grains.size(), [&](size_t i) {
+        glm::vec4& g = grains[i];
+        const float r = g.w;
+        cols[i] = seed_column(region, host, glm::vec3(g), r);
+        if (!cols[i].closed) return;
+        // The seeds' centres span [floor + r, top - r]; keep each grain's
+        // height above floor + r, scaled by f.
+        const float base = cols[i].floor + r;
+        g.y = base + f * std::max(0.0f, g.y - base);
+    });
+    return cols;
+}
+
+std::vector<uint8_t> buried_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec3>& positions,
+                                  const std::vector<float>& radii, float packing, float depth_radii, float max_slope) {
+    std::vector<uint8_t> out(positions.size(), 0);
+    const float f = std::clamp(kSeedPacking / packing, 0.0f, 1.0f);
+    for (size_t i = 0; i < positions.size() && i < columns.size(); ++i) {
+        const SeedColumn& c = columns[i];
+        if (!c.closed || c.floor_slope > max_slope) continue;
+        const float r = radii[i];
+        // The compacted column's surface: its highest centre plus r.
+        const float surface = c.floor + r + f * std::max(0.0f, c.top - c.floor - 2 * r) + r;
+        out[i] = surface - positions[i].y >= depth_radii * r;
+    }
+    return out;
+}
+
+size_t start_buried_asleep(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
+                           float depth_radii, float max_slope) {
+    GrainState state = solver.state();
+    const auto buried = buried_seeds(columns, state.x, state.r, packing, depth_radii, max_slope);
+    size_t n = 0;
+    for (size_t i = 0; i < buried.size(); ++i) {
+        if (!buried[i]) continue;
+        // Asleep, its sleep clock full and its ball around where it rests.
+        state.asleep[i] = 1, state.slow[i] = solver.settings().sleep_time, state.anchor[i] = state.x[i];
+        state.v[i] = glm::vec3(0.0f), state.omega[i] = glm::vec3(0.0f);
+        ++n;
+    }
+    solver.restore(std::move(state));
+    return n;
+}
+
+}  // namespace snowfx::plugin::grains
