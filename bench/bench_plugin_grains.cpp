@@ -410,7 +410,7 @@ int run(Run& opt) {
                 "volume %.5f m3\n",
                 dragon.indices.size() / 3, stability ? "on" : "off", cs.repose_deg, seconds_since(t0), mr.volume_m3);
     // N = f V / (4/3 pi r^3), f the lattice's packing fraction.
-    const double fraction = kSeedPacking;  // π/6 (2 / 2.2)^3
+    const double fraction = snowfx::common::kPi / 6 * std::pow(2 / double(kSeedSpacing), 3);
     const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * snowfx::common::kPi * target)));
     t0 = Clock::now();
     // The host as the solver's own level set (lock-free reads).

@@ -150,3 +150,67 @@ TEST(GrainStart, TheStartIsTheSameOnAnyThreadCount) {
     for (size_t i = 0; i < x[0].size(); ++i) ASSERT_EQ(x[0][i], x[1][i]) << "grain " << i;
     EXPECT_EQ(asleep[0], asleep[1]);
 }
+
+namespace {
+
+// The settled surface of a layer on the ground: mean and standard error of
+// the highest grain top per 2 r cell over the middle 20 r square (the
+// layer's edges spill and are left out).
+struct Surface {
+    double mean = 0, se = 0;
+    size_t asleep_substeps = 0, active = 0;  // grain-substeps the solve worked on
+};
+
+Surface settle_layer(const glm::vec3& at, bool rest) {
+    const BoxSdf region = layer(at);
+    const glm::vec3 lo = at - glm::vec3(21 * kR, 0, 21 * kR), hi = at + glm::vec3(21 * kR, 13 * kR, 21 * kR);
+    auto seeds = seed_grains(region, lo, hi, kR, 11);
+    const auto host = std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), at.y);
+    std::vector<SeedColumn> columns;
+    if (rest) columns = compact_seeds(region, host.get(), seeds, kStartPacking);
+    GrainSolver solver(default_settings(), host);
+    for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
+    solver.relax_overlaps(64, 8);
+    if (rest) start_buried_asleep(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+    Surface out;
+    for (int k = 0; k < 480; ++k) {  // 1 s
+        const SubstepStats st = solver.substep(1.0f / 480);
+        out.active += st.active;
+        if (st.sleeping >= solver.size()) break;
+    }
+    std::map<std::pair<int, int>, float> top;
+    for (size_t i = 0; i < solver.size(); ++i) {
+        const glm::vec3 p = solver.positions()[i] - at;
+        if (std::abs(p.x) >= 10 * kR || std::abs(p.z) >= 10 * kR) continue;
+        const auto key = std::make_pair(int(std::floor(p.x / (2 * kR))), int(std::floor(p.z / (2 * kR))));
+        auto it = top.find(key);
+        if (it == top.end()) top.emplace(key, p.y + kR); else it->second = std::max(it->second, p.y + kR);
+    }
+    double s = 0, s2 = 0;
+    for (auto& [k, y] : top) s += y, s2 += double(y) * y;
+    const double n = double(top.size());
+    out.mean = s / n;
+    out.se = std::sqrt(std::max(0.0, s2 / n - out.mean * out.mean) / (n - 1));
+    return out;
+}
+
+}  // namespace
+
+// A layer started at rest settles to the surface the loose fill settles to
+// (the same grains), and the solve works on fewer grains on the way.
+// Tolerance: half a radius (below the fusion's resolution: the fused mesh
+// closes the grains by one radius) plus three standard errors of the
+// difference of the two mean surfaces (cell-to-cell scatter). Measured:
+// 7.79 ± 0.13 r loose against 8.12 ± 0.11 r at rest (origin), 8.15 ± 0.15
+// against 8.31 ± 0.10 r (1e4 m); the grain-substeps in the solve 0.57 and
+// 0.54 of the loose start's.
+TEST(GrainStart, ALayerStartedAtRestSettlesToTheLooseFillsSurface) {
+    for (const glm::vec3& at : {glm::vec3(0.0f), glm::vec3(1e4f, 0, 0), glm::vec3(0, 0, -1e4f)}) {
+        const Surface loose = settle_layer(at, false), rest = settle_layer(at, true);
+        const double se = std::hypot(loose.se, rest.se);
+        EXPECT_NEAR(rest.mean, loose.mean, 0.5 * kR + 3 * se)
+            << "at " << at.x << "," << at.z << ": loose surface " << loose.mean / kR << " r, rest " << rest.mean / kR
+            << " r";
+        EXPECT_LT(double(rest.active), 0.8 * double(loose.active)) << "at " << at.x << "," << at.z;
+    }
+}

@@ -30,7 +30,8 @@
 namespace snowfx::plugin::grains {
 
 constexpr float kSeedSpacing = 2.2f;      // cell side in radii
-constexpr float kSeedPacking = 0.39343f;  // π/6 (2 / 2.2)³, the fill's packing fraction
+// π/6 (2 / 2.2)³ ≈ 0.393, the fill's packing fraction
+constexpr float kSeedPacking = float(3.14159265358979 / 6 * (2 / 2.2) * (2 / 2.2) * (2 / 2.2));
 
 // Grains (x, y, z, r) inside `region` within the box [lo, hi], in cell
 // order (z, then y, then x). Throws plugin::InvalidArgument for a bad radius
