@@ -1,5 +1,5 @@
 // Starting the fill at rest: compaction of the jittered seeds and the grains
-// that may start asleep (grain_seeding.h).
+// that may start asleep (grain_start.h).
 #include "grains/grain_start.h"
 
 #include <tbb/parallel_for.h>

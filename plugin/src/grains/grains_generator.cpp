@@ -36,7 +36,8 @@
 // Stats: snow_volume_m3 and snow_area_m2 (the mold's mesh, source = "mold"),
 // grain_count, grains_seeded (or poured), grains_lost, pour_late (grains the
 // pour could not place by its end), seed_overlap (worst overlap left by the
-// relaxation, fraction of the contact distance), sleeping_fraction,
+// relaxation, fraction of the contact distance), seeds_asleep (seeds started
+// asleep, grain_start.h), sleeping_fraction,
 // simulated_time_s, settled_time_s (end of the first frame with at least
 // 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
 #include "grains/grains_generator.h"
