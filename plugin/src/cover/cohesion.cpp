@@ -50,6 +50,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 namespace snowfx::plugin::cover {
 namespace {
@@ -115,62 +116,88 @@ Rows rows_of(const std::vector<uint8_t>& in) {
     return r;
 }
 
+// A sum of products over the marked rows in their local numbering (0..m-1
+// in row order), in the fixed blocks of block_sum: block b holds the local
+// rows block_start[b] to block_start[b + 1], added in order. f gives each
+// row's two factors; each is added as one fused multiply-add, written out
+// so the rounding does not hang on whether the compiler contracts a product
+// returned by f into the sum (with the compact rows it stopped doing so for
+// one of the three sums, and the dragon's top moved by 2e-16 m).
 template <class F>
 double rows_sum(const Rows& rows, F f) {
     const size_t nb = rows.block_start.size() - 1;
     std::vector<double> part(nb, 0.0);
     tbb::parallel_for(size_t(0), nb, [&](size_t b) {
         double s = 0;
-        for (uint32_t k = rows.block_start[b]; k < rows.block_start[b + 1]; ++k) s += f(rows.id[k]);
+        for (uint32_t i = rows.block_start[b]; i < rows.block_start[b + 1]; ++i) {
+            const auto [u, w] = f(i);
+            s = std::fma(u, w, s);
+        }
         part[b] = s;
     });
     return std::accumulate(part.begin(), part.end(), 0.0);
-}
-
-template <class F>
-void rows_each(const Rows& rows, F f) {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rows.id.size(), kBlock), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t k = r.begin(); k != r.end(); ++k) f(rows.id[k]);
-    });
 }
 
 // Solves (D - C) x = rhs by conjugate gradients, Jacobi preconditioned, from
 // the given x: D = diag, C the per-edge couplings of the rows `in` marks,
 // which couple only to rows `in` marks (the others are diagonal, solved
 // directly: with x = rhs / diag there, as the callers start, their residual
-// is zero and conjugate gradients would leave them). The iterations run
-// over the marked rows only (on the dragon's top 40 % of the rows, its
-// patches' 28 %), three passes per iteration (products fused into the sums,
-// which use fixed blocks: the same result on any thread count, and the
-// same as iterating over every row). The stopping test is relative to the
-// whole right-hand side.
+// is zero and conjugate gradients would leave them). The iterations run on a
+// compact copy of the marked rows (on the dragon's top 40 % of the rows, its
+// patches' 28 %): numbered 0..m-1 in row order, with only their non-zero
+// couplings, so each pass streams through short dense arrays instead of
+// picking rows out of the whole surface's. Three passes per iteration
+// (products fused into the sums, which use fixed blocks: the same result on
+// any thread count, and the same as iterating over every row, since the rows
+// and couplings left out add exact zeros). The stopping test is relative to
+// the whole right-hand side.
 void solve_spd(const SurfaceGraph& g, const std::vector<uint8_t>& in, const std::vector<double>& diag,
                const std::vector<float>& coupling, const std::vector<double>& rhs, std::vector<double>& x) {
     const size_t n = x.size();
     const Rows rows = rows_of(in);
-    auto apply_row = [&](const std::vector<double>& y, size_t v) {
-        double s = diag[v] * y[v];
-        for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k) s -= coupling[k] * y[g.nb[k]];
+    const size_t m = rows.id.size();
+    parallel_rows(n, [&](size_t v) { if (!in[v]) x[v] = rhs[v] / diag[v]; });
+    const double b2 = block_sum(n, [&](size_t v) { return rhs[v] * rhs[v] / diag[v]; });
+    // The compact system: local diagonal, couplings (CSR in local numbers), right-hand side, start.
+    std::vector<uint32_t> local(n);  // read only at marked rows
+    parallel_rows(m, [&](size_t i) { local[rows.id[i]] = uint32_t(i); });
+    std::vector<uint32_t> start(m + 1, 0);
+    parallel_rows(m, [&](size_t i) {
+        uint32_t c = 0;
+        for (uint32_t k = g.nb_start[rows.id[i]]; k < g.nb_start[rows.id[i] + 1]; ++k) c += coupling[k] != 0.0f;
+        start[i + 1] = c;
+    });
+    for (size_t i = 0; i < m; ++i) start[i + 1] += start[i];
+    std::vector<uint32_t> col(start[m]);
+    std::vector<float> w(start[m]);
+    std::vector<double> d(m), b(m), xl(m), r(m), z(m), p(m), q(m);
+    parallel_rows(m, [&](size_t i) {
+        const uint32_t v = rows.id[i];
+        uint32_t j = start[i];
+        for (uint32_t k = g.nb_start[v]; k < g.nb_start[v + 1]; ++k)
+            if (coupling[k] != 0.0f) col[j] = local[g.nb[k]], w[j] = coupling[k], ++j;
+        d[i] = diag[v], b[i] = rhs[v], xl[i] = x[v];
+    });
+    auto apply_row = [&](const std::vector<double>& y, size_t i) {
+        double s = d[i] * y[i];
+        for (uint32_t k = start[i]; k < start[i + 1]; ++k) s -= w[k] * y[col[k]];
         return s;
     };
-    parallel_rows(n, [&](size_t v) { if (!in[v]) x[v] = rhs[v] / diag[v]; });
-    // Zero outside the marked rows, where a marked row's product reads them.
-    std::vector<double> r(n, 0.0), z(n, 0.0), p(n, 0.0), q(n, 0.0);
-    rows_each(rows, [&](size_t v) { r[v] = rhs[v] - apply_row(x, v), z[v] = r[v] / diag[v], p[v] = z[v]; });
-    double rz = rows_sum(rows, [&](size_t v) { return r[v] * z[v]; });
-    const double b2 = block_sum(n, [&](size_t v) { return rhs[v] * rhs[v] / diag[v]; });
+    parallel_rows(m, [&](size_t i) { r[i] = b[i] - apply_row(xl, i), z[i] = r[i] / d[i], p[i] = z[i]; });
+    double rz = rows_sum(rows, [&](size_t i) { return std::pair(r[i], z[i]); });
     for (int it = 0; it < 1000 && rz > 1e-16 * b2; ++it) {
-        const double pq = rows_sum(rows, [&](size_t v) { return p[v] * (q[v] = apply_row(p, v)); });
+        const double pq = rows_sum(rows, [&](size_t i) { return std::pair(p[i], q[i] = apply_row(p, i)); });
         if (!(pq > 0)) break;
         const double alpha = rz / pq;
-        const double rz2 = rows_sum(rows, [&](size_t v) {
-            x[v] += alpha * p[v], r[v] -= alpha * q[v], z[v] = r[v] / diag[v];
-            return r[v] * z[v];
+        const double rz2 = rows_sum(rows, [&](size_t i) {
+            xl[i] += alpha * p[i], r[i] -= alpha * q[i], z[i] = r[i] / d[i];
+            return std::pair(r[i], z[i]);
         });
         const double beta = rz2 / rz;
         rz = rz2;
-        rows_each(rows, [&](size_t v) { p[v] = z[v] + beta * p[v]; });
+        parallel_rows(m, [&](size_t i) { p[i] = z[i] + beta * p[i]; });
     }
+    parallel_rows(m, [&](size_t i) { x[rows.id[i]] = xl[i]; });
 }
 
 void smooth_top(CoveredSurface& c, const SurfaceGraph& g, double length) {
@@ -472,7 +499,7 @@ void apply_cohesion(std::vector<CoveredSurface>& surfaces, const CoverSettings& 
     for (size_t si = 0; si < surfaces.size(); ++si) {
         CoveredSurface& c = surfaces[si];
         if (c.positions.empty()) continue;
-        const SurfaceGraph g = build_graph(c);
+        const SurfaceGraph g = build_neighbours(c);
         if (length > 0) smooth_top(c, g, length);
         const double scale = std::max(s.depth, 3 * spacing);
         // Flecks are judged by the depth itself (a fleck is smaller than the depth across).

@@ -17,7 +17,7 @@ uint32_t SurfaceGraph::surface_of(uint32_t v) const {
 
 namespace {
 
-SurfaceGraph build(const std::vector<const CoveredSurface*>& list) {
+SurfaceGraph build(const std::vector<const CoveredSurface*>& list, bool full) {
     struct View {
         const std::vector<const CoveredSurface*>& l;
         size_t size() const { return l.size(); }
@@ -42,15 +42,14 @@ SurfaceGraph build(const std::vector<const CoveredSurface*>& list) {
     for (size_t k = 0; k < g.tris.size(); ++k) count[g.tris[k] + 1] += 2, tcount[g.tris[k] + 1]++;
     for (uint32_t v = 0; v < nv; ++v) count[v + 1] += count[v], tcount[v + 1] += tcount[v];
     std::vector<uint32_t> raw(count[nv]), fill(count.begin(), count.end() - 1);
-    g.tri_start = tcount;
-    g.tri.resize(tcount[nv]);
     std::vector<uint32_t> tfill(tcount.begin(), tcount.end() - 1);
+    if (full) g.tri_start = std::move(tcount), g.tri.resize(g.tri_start[nv]);
     for (size_t t = 0; t < nt; ++t) {
         const uint32_t* v = &g.tris[3 * t];
         for (int e = 0; e < 3; ++e) {
             raw[fill[v[e]]++] = v[(e + 1) % 3];
             raw[fill[v[e]]++] = v[(e + 2) % 3];
-            g.tri[tfill[v[e]]++] = uint32_t(t);
+            if (full) g.tri[tfill[v[e]]++] = uint32_t(t);
         }
     }
     // Sort and count repeats per row (each row is small).
@@ -83,6 +82,7 @@ SurfaceGraph build(const std::vector<const CoveredSurface*>& list) {
                 free_edge[g.nb_start[v] + k] = once[count[v] + k];
             }
     });
+    if (!full) return g;
     // Outward horizontal direction at free-boundary vertices: away from the
     // opposite vertex of each free edge's triangle, in the triangle's plane.
     g.boundary_out.assign(nv, glm::dvec2(0));
@@ -128,9 +128,11 @@ SurfaceGraph build(const std::vector<const CoveredSurface*>& list) {
 SurfaceGraph build_graph(const std::vector<CoveredSurface>& surfaces) {
     std::vector<const CoveredSurface*> l;
     for (const auto& c : surfaces) l.push_back(&c);
-    return build(l);
+    return build(l, true);
 }
 
-SurfaceGraph build_graph(const CoveredSurface& surface) { return build({&surface}); }
+SurfaceGraph build_graph(const CoveredSurface& surface) { return build({&surface}, true); }
+
+SurfaceGraph build_neighbours(const CoveredSurface& surface) { return build({&surface}, false); }
 
 }  // namespace snowfx::plugin::cover

@@ -21,5 +21,9 @@ struct SurfaceGraph {
 
 SurfaceGraph build_graph(const std::vector<CoveredSurface>& surfaces);
 SurfaceGraph build_graph(const CoveredSurface& surface);
+// The same without the free-boundary directions and free-edge marks
+// (boundary_out and free_edge left empty): the rows cohesion reads, at a
+// quarter of the cost.
+SurfaceGraph build_neighbours(const CoveredSurface& surface);
 
 }  // namespace snowfx::plugin::cover
