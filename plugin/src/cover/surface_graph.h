@@ -21,9 +21,9 @@ struct SurfaceGraph {
 
 SurfaceGraph build_graph(const std::vector<CoveredSurface>& surfaces);
 SurfaceGraph build_graph(const CoveredSurface& surface);
-// The same without the free-boundary directions and free-edge marks
-// (boundary_out and free_edge left empty): the rows cohesion reads, at a
-// quarter of the cost.
+// The same without the incident triangles, the free-boundary directions and
+// the free-edge marks (tri_start, tri, boundary_out and free_edge left
+// empty): the rows cohesion reads, at a quarter of the cost.
 SurfaceGraph build_neighbours(const CoveredSurface& surface);
 
 }  // namespace snowfx::plugin::cover
