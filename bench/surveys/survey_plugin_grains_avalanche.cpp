@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 using namespace snowfx::plugin::grains;
@@ -41,6 +42,7 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                   {"in_solver", "1", "0/1: the projection also runs in the solver while it settles"},
                   {"project", "1", "0/1: project the packed pile (0: measure the carved pile as it is; the reference)"},
                   {"profile", "0", "1: print the projected pile's radial profile (highest grain top per 2 r bin, all azimuths)"},
+                  {"deposit", "0", "1: print the moved grains' deposit (contacts, local packing) against the unmoved grains', and which grains the settle moves"},
                   {"threads", "1", "oneTBB threads"}});
 
 namespace {
@@ -61,6 +63,46 @@ struct Stats {
         return std::sqrt(s / double(v.size() - 1) / double(v.size()));
     }
 };
+
+// The deposit the projection leaves: for the moved grains and for the
+// unmoved ones, split into column tops (the highest grain of each 2 r
+// square column: the surface) and buried grains, the mean count of grains
+// touching (centres within 2.1 r) and the local packing fraction (grain
+// volume whose centres lie within 4 r, over that sphere's volume, the
+// grain itself included; a buried grain of a bulk at packing φ reads about
+// φ, a surface grain about half of it).
+void print_deposit(const std::vector<glm::vec3>& x, float r, const std::vector<uint8_t>& moved) {
+    const float cell = 2 * r;
+    std::vector<uint8_t> is_top(x.size(), 0);
+    {
+        std::unordered_map<int64_t, size_t> top;
+        for (size_t i = 0; i < x.size(); ++i) {
+            const int64_t k = (int64_t(std::floor(x[i].x / cell)) << 32) ^ int64_t(uint32_t(int(std::floor(x[i].z / cell))));
+            auto [it, fresh] = top.emplace(k, i);
+            if (!fresh && x[i].y > x[it->second].y) it->second = i;
+        }
+        for (auto& kv : top) is_top[kv.second] = 1;
+    }
+    double contacts[2][2] = {}, packing[2][2] = {};
+    size_t count[2][2] = {};
+    const float touch = 2.1f * r, shell = 4 * r;
+    for (size_t i = 0; i < x.size(); ++i) {
+        int c = 0, in = 0;
+        for (size_t j = 0; j < x.size(); ++j) {
+            const float d = glm::length(x[j] - x[i]);
+            if (j != i && d < touch) ++c;
+            if (d < shell) ++in;
+        }
+        const int m = moved[i] ? 1 : 0, t = is_top[i];
+        contacts[m][t] += c, packing[m][t] += double(in) * r * r * r / (double(shell) * shell * shell), ++count[m][t];
+    }
+    for (int m = 0; m < 2; ++m)
+        for (int t = 0; t < 2; ++t)
+            if (count[m][t] > 0)
+                std::printf("    deposit: %s %s grains: %zu, contacts %.2f, packing %.3f\n", m ? "moved" : "unmoved",
+                            t ? "top" : "buried", count[m][t], contacts[m][t] / double(count[m][t]),
+                            packing[m][t] / double(count[m][t]));
+}
 
 // The generator's settings at the preset, the projection in the solver
 // (at the preset's angle and the survey's cell and baseline) or not.
@@ -156,6 +198,13 @@ int run(snowfx::bench::Run& b) {
                         shape.name().c_str(), int(seed), x.size(), a0.mean_deg, a0.peak,
                         glm::degrees(std::atan(steep0)), out.converged ? "converged" : "NOT converged", out.passes,
                         out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)), fa0, fa1);
+            std::vector<uint8_t> moved(x.size(), 0);
+            for (uint32_t i : out.moved_ids) moved[i] = 1;
+            const bool deposit = b.integer("deposit") != 0;
+            if (deposit) {
+                std::printf("\n");
+                print_deposit(x, r, moved);
+            }
             if (settle_s > 0) {
                 GrainSolver solver(pile_settings(b, preset), std::make_shared<PlaneSdf>(up, 0.0f));
                 for (const glm::vec3& p : x) solver.add_grain(p, r);
@@ -166,10 +215,29 @@ int run(snowfx::bench::Run& b) {
                     solver.restore(std::move(st));
                 }
                 double t = 0;
+                size_t avalanched = 0;
                 while (t < settle_s) {
                     const SubstepStats st = solver.substep(dt);
                     t += dt;
+                    avalanched += st.avalanched;
                     if (st.sleeping >= 0.99 * double(solver.size()) && t > 0.1) break;
+                }
+                if (deposit) {
+                    // Which grains the settle moved (by more than a radius,
+                    // and how far they went down), moved by the projection or not.
+                    size_t shifted[2] = {}, total[2] = {};
+                    double drop[2] = {};
+                    for (size_t i = 0; i < x.size(); ++i) {
+                        const glm::vec3 d = solver.positions()[i] - x[i];
+                        ++total[moved[i]];
+                        if (glm::length(d) > r) ++shifted[moved[i]], drop[moved[i]] -= d.y;
+                    }
+                    for (int m = 0; m < 2; ++m)
+                        std::printf("    settle: %s grains shifted > r: %zu of %zu (mean drop %.4f m)\n",
+                                    m ? "moved" : "unmoved", shifted[m], total[m],
+                                    shifted[m] ? drop[m] / double(shifted[m]) : 0.0);
+                    std::printf("    settle: %zu further projection moves in the solver\n", avalanched);
+                    print_deposit(solver.positions(), r, moved);
                 }
                 const grains_test::PileAngle a2 = grains_test::pile_angle(solver.positions(), r);
                 const double fa2 = grains_test::flank_angle(solver.positions(), r).mean_deg;

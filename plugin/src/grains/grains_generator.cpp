@@ -120,6 +120,10 @@ std::vector<ParamDef> grains_params() {
         ParamRow::number("rolling_resistance", F, d.rolling_resistance, 0, 10, "",
                      "Rolling resistance (repose 'custom'): friction of a contact a grain could roll over."),
         ParamRow::number("cohesion", F, d.cohesion, 0, 1, "", "Wet-snow cohesion, 0..1 (repose 'custom')."),
+        ParamRow::number("avalanche", B, 0, 0, 1, "",
+                     "The avalanche projection (grains/surface_avalanche.h) at the repose preset's angle: the "
+                     "pile's surface is projected to no steeper than it while the grains settle. Off by default: "
+                     "piles do not yet end at the angle from every initial shape (docs/grains.md, pile angles); no effect with repose 'custom'."),
         ParamRow::number("frames", I, 48, 0, 1e6, "", "Frames simulated before output."),
         ParamRow::number("substeps", I, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
         ParamRow::number("iterations", I, d.iterations, 1, 1000, "", "Constraint iterations per substep."),
@@ -204,6 +208,7 @@ SolverSettings solver_settings(const Params& p) {
         s.cohesion = float(p.get_float("cohesion"));
     } else {
         apply(repose_preset(p.get_string("repose")), s);
+        if (p.get_bool("avalanche")) s.avalanche_angle = glm::radians(repose_preset(p.get_string("repose")).angle_deg);
     }
     s.iterations = int(p.get_int("iterations"));
     s.damping = float(p.get_float("damping"));
