@@ -105,10 +105,13 @@ Steep unstable_edges(const std::vector<cover::CoveredSurface>& surfaces, const s
     return r;
 }
 
-// Mass (kg) on samples under a fully blocked fall cone beyond the drip line
-// (the tests' measure, tests/plugin_cover/blocked_sky_measure.h).
-double blocked_sky_kg(const cover::Coverage& cov, double density) {
-    return snowfx::test::under_blocked_sky(cov.surfaces, cov.sample_spacing, density).kg;
+// Snow on samples under a fully blocked fall cone beyond the drip line, by
+// route and straight-up ray (the tests' measure, tests/plugin_cover/blocked_sky_measure.h).
+snowfx::test::UnderBlockedSky blocked_sky(const cover::Coverage& cov, const std::vector<InputMesh>& meshes, double density,
+                                          double scene_scale) {
+    core::RayScene rays;
+    cover::build_occluder_scene(rays, cov.surfaces, meshes);
+    return snowfx::test::under_blocked_sky(cov.surfaces, cov.sample_spacing, density, &rays, 1e-5 * scene_scale);
 }
 
 // Edges of the cover meshes without a twin, or used twice in one direction,
@@ -201,6 +204,7 @@ int cover_scan(Run& b, const std::string& which) {
         mesh_defects(cov, s.depth, open, doubled, zero);
         size_t samples = 0;
         for (const auto& x : cov.surfaces) samples += x.positions.size();
+        const snowfx::test::UnderBlockedSky sky = blocked_sky(cov, scene, s.density, glm::length(hi - lo));
         std::printf("%s stability %-3s: %zu samples (%zu on the %s), cover %.2f s (%.2f s on 1 thread, x%.2f), peak RSS %.0f MB; "
                     "deposited %.4f kg = retained %.4f + landed %.4f + left %.4f (error %.1e relative); "
                     "snow under a blocked sky %.5f kg; cover mesh: %zu open edges, %zu used twice in one direction, %zu zero-area "
@@ -210,9 +214,15 @@ int cover_scan(Run& b, const std::string& which) {
                     "leaves those), %zu breaking it (largest excess %.4f m)\n",
                     which.c_str(), stability ? "on" : "off", samples, c.positions.size(), which.c_str(), total_s, one_thread_s,
                     one_thread_s / total_s, peak_rss_mb(), cov.mass_deposited_kg, cov.mass_retained_kg, cov.mass_landed_kg,
-                    cov.mass_left_kg, std::abs(err) / cov.mass_deposited_kg, blocked_sky_kg(cov, s.density), open, doubled, zero,
+                    cov.mass_left_kg, std::abs(err) / cov.mass_deposited_kg, sky.kg, open, doubled, zero,
                     deepest, c.positions[at].x, c.positions[at].y, c.positions[at].z, deepest_thick, over5, steep.edges, steep.worst, steep.blocked_sky, steep.clearance, steep.wall,
                     steep.breaks, steep.worst_break);
+        std::printf("    under a blocked sky: %.5f kg against the rule, %.5f kg fell from open sky onto samples open straight up "
+                    "(allowed); by route, straight up open / blocked:",
+                    sky.forbidden_kg, sky.allowed_kg);
+        for (size_t r = 0; r < cover::kSnowRoutes; ++r)
+            std::printf(" %s %.5f / %.5f;", cover::route_name(cover::SnowRoute(r)), sky.by_route[1][r], sky.by_route[0][r]);
+        std::printf(" no route %.5f\n", sky.unrouted);
         const uint64_t hash = cover_hash(cov, s.depth);
         std::printf("    snow hash %016llx (1 thread: %s)\n", (unsigned long long)hash,
                     hash == one_thread_hash ? "the same" : "DIFFERENT");
@@ -224,7 +234,8 @@ int cover_scan(Run& b, const std::string& which) {
         b.figure(k + "cover, 1 thread", one_thread_s, "s");
         b.figure(k + "peak RSS so far", peak_rss_mb(), "MB");
         b.figure(k + "mass balance error (relative)", std::abs(err) / cov.mass_deposited_kg, "");
-        b.figure(k + "snow under a blocked sky", blocked_sky_kg(cov, s.density), "kg");
+        b.figure(k + "snow under a blocked sky", sky.kg, "kg");
+        b.figure(k + "snow under a blocked sky against the rule", sky.forbidden_kg, "kg");
         b.figure(k + "holding edges breaking the repose rule", double(steep.breaks), "");
         b.figure(k + "1 and 2 threads give the same snow", hash == one_thread_hash ? 1.0 : 0.0, "");
         std::fflush(stdout);

@@ -6,6 +6,7 @@
 #include "abi/generator.h"
 #include "core/ray_scene.h"
 #include "cover/settings.h"
+#include "cover/snow_route.h"
 
 namespace snowfx::plugin::cover {
 
@@ -31,6 +32,9 @@ struct CoveredSurface {
     // where that mesh asks (mark_inside); 0 elsewhere.
     std::vector<uint8_t> inside;
     double landed_kg = 0;            // snow on this target that fell on another one first
+    // Samples with exposure 0 that the settling put loose snow on, with the
+    // route it came by (snow_route.h); empty without stability.
+    std::vector<RoutedSnow> dark_routes;
 };
 
 // Mass balance: deposited = retained + landed + left (to rounding).

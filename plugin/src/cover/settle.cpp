@@ -61,8 +61,6 @@
 // then a FIFO), so the result does not depend on the thread count.
 #include "cover/settler.h"
 
-#include "cover/clearance.h"
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -144,6 +142,10 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
     for (size_t si = 0; si < surfaces_.size(); ++si)
         for (size_t v = 0; v < loose_kg[si].size(); ++v)
             if (loose_kg[si][v] > 0) loose_[g_.node_of[g_.offset[si] + v]] += loose_kg[si][v];
+    route_kg_.assign(loose_.size(), {});
+    for (uint32_t i = 0; i < loose_.size(); ++i)
+        if (dark_[i]) route_kg_[i][size_t(SnowRoute::stayed)] = loose_[i];
+    for (auto& c : surfaces_) c.dark_routes.clear();
     precompute_falls();
     for (uint32_t i = 0; i < loose_.size(); ++i) touched(i);
 
@@ -179,6 +181,7 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
     size_t next_landing = 0;
     std::vector<Landing> here;
     std::vector<uint32_t> members;
+    std::vector<double> before;
     Settled out;
     std::vector<double> foreign(surfaces_.size(), 0.0);
     for (size_t i = 0; i < g_.size(); ++i) {
@@ -189,14 +192,19 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
         for (; next_landing < landings_.size() && landings_[next_landing].first == i; ++next_landing)
             here.push_back({landings_[next_landing].second.vertex - o, landings_[next_landing].second.kg});
         if (!(loose_[i] > 0) || !(g_.area[i] > 0)) continue;
-        if (kind_[i] == kSheltered && !here.empty()) {
-            members.assign(g_.member.begin() + g_.member_start[i], g_.member.begin() + g_.member_start[i + 1]);
-            for (uint32_t& v : members) v -= o;
-            pile_at_landings(c, members, here, loose_[i], slope_, density_);
-            continue;
+        members.assign(g_.member.begin() + g_.member_start[i], g_.member.begin() + g_.member_start[i + 1]);
+        for (uint32_t& v : members) v -= o;
+        if (dark_[i]) {
+            before.clear();
+            for (uint32_t v : members) before.push_back(c.thickness[v]);
         }
-        const double dt = loose_[i] / (density_ * g_.area[i]);
-        for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1]; ++k) c.thickness[g_.member[k] - o] += dt;
+        if (kind_[i] == kSheltered && !here.empty()) {
+            pile_at_landings(c, members, here, loose_[i], slope_, density_);
+        } else {
+            const double dt = loose_[i] / (density_ * g_.area[i]);
+            for (uint32_t v : members) c.thickness[v] += dt;
+        }
+        if (dark_[i]) record_routes(c, i, members, before);
     }
     for (size_t si = 0; si < surfaces_.size(); ++si) surfaces_[si].landed_kg += foreign[si], out.landed_kg += foreign[si];
     out.left_kg = left_;
@@ -205,17 +213,40 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
 
 double Settler::clearance(const glm::vec3& q) const { return clearance_above(scene_, q, lift_); }
 
-void Settler::move(uint32_t a, uint32_t b, double m) {
+void Settler::move(uint32_t a, uint32_t b, double m, SnowRoute route) {
     const double f = loose_[a] > 0 ? foreign_[a] * std::min(1.0, m / loose_[a]) : 0.0;
+    if (dark_[a]) take_routes(a, m);
     loose_[a] = std::max(0.0, loose_[a] - m);  // rounding only: m <= loose by construction
     foreign_[a] = std::max(0.0, foreign_[a] - f);
     loose_[b] += m;
     foreign_[b] += g_.surface[a] == g_.surface[b] ? f : m;
+    if (dark_[b]) route_kg_[b][size_t(route)] += m;
     touched(b);
+}
+
+void Settler::take_routes(uint32_t a, double m) {
+    const double keep = loose_[a] > 0 ? std::max(0.0, 1.0 - m / loose_[a]) : 0.0;
+    for (double& r : route_kg_[a]) r *= keep;
+}
+
+void Settler::record_routes(CoveredSurface& c, uint32_t i, const std::vector<uint32_t>& members,
+                            const std::vector<double>& before) {
+    double routed = 0;
+    for (double r : route_kg_[i]) routed += r;
+    for (size_t j = 0; j < members.size(); ++j) {
+        const double kg = (c.thickness[members[j]] - before[j]) * c.area[members[j]] * density_;
+        if (!(kg > 0)) continue;
+        RoutedSnow rs;
+        rs.vertex = members[j];
+        for (size_t r = 0; r < kSnowRoutes; ++r) rs.kg[r] = routed > 0 ? kg * route_kg_[i][r] / routed : 0.0;
+        if (!(routed > 0)) rs.kg[size_t(SnowRoute::stayed)] = kg;
+        c.dark_routes.push_back(rs);
+    }
 }
 
 void Settler::leave(uint32_t a, double m) {
     const double f = loose_[a] > 0 ? foreign_[a] * std::min(1.0, m / loose_[a]) : 0.0;
+    if (dark_[a]) take_routes(a, m);
     loose_[a] = std::max(0.0, loose_[a] - m);
     foreign_[a] = std::max(0.0, foreign_[a] - f);
     left_ += m;

@@ -19,10 +19,6 @@ glm::dvec2 Settler::outward(uint32_t u) const {
     return g_.boundary_out[u];
 }
 
-bool Settler::under_cover(const glm::vec3& q) const {
-    return scene_.intersect(q, glm::vec3(0, 1, 0), 0.0f, 1e30f).hit;
-}
-
 int64_t Settler::landing(uint32_t u, glm::dvec2 out, bool dynamic) const {
     return landing_from(u, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out), dynamic);
 }
@@ -30,7 +26,7 @@ int64_t Settler::landing(uint32_t u, glm::dvec2 out, bool dynamic) const {
 int64_t Settler::landing_from(uint32_t u, const glm::vec3& origin, bool dynamic) const {
     glm::vec3 o = origin;
     for (int tries = 0; tries < 8; ++tries) {
-        core::RayHit h = scene_.intersect(o, glm::vec3(0, -1, 0), 0.0f, 1e30f);
+        const core::RayHit h = scene_.intersect(o, glm::vec3(0, -1, 0), 0.0f, 1e30f);
         if (!h.hit || h.geometry >= surfaces_.size()) return kLeft;
         const uint32_t first = g_.offset[h.geometry];
         const bool same = h.geometry == g_.surface[u];
@@ -106,9 +102,9 @@ void Settler::fall(uint32_t u, glm::dvec2 out, double m, bool cached) {
     deliver(u, to, m, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out), out);
 }
 
-void Settler::land(uint32_t u, uint32_t n, uint32_t f, double m) {
+void Settler::land(uint32_t u, uint32_t n, uint32_t f, double m, SnowRoute route) {
     if (kind_[n] == kSheltered) landings_.push_back({n, Landing{f, m}});
-    move(u, n, m);
+    move(u, n, m, route);
 }
 
 void Settler::overflow(uint32_t u, double m) {
@@ -117,7 +113,7 @@ void Settler::overflow(uint32_t u, double m) {
         if (kind_[w] != kHolding || full(w) || !(top(w) < top(u))) continue;
         const double room = std::min(k_[w] * (cap_[w] - top(w)), k_[w] * (top(u) - top(w)));
         const double part = std::clamp(room, 0.0, std::min(m, loose_[u]));
-        if (part > 0) move(u, w, part), m -= part;
+        if (part > 0) move(u, w, part, SnowRoute::excess), m -= part;
     }
     if (m > 0) leave(u, std::min(m, loose_[u]));
 }
@@ -130,14 +126,16 @@ void Settler::deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, 
     for (int step = 0;; ++step) {
         if (f < 0) return leave(u, m);
         const uint32_t n = g_.node_of[f];
-        if (kind_[n] != kSheltered) return land(u, n, uint32_t(f), m);
+        // An open patch's routes are not kept (nothing asks them): no ray.
+        if (kind_[n] != kSheltered && !dark_[n]) return land(u, n, uint32_t(f), m, SnowRoute::fell_from_sky);
         if (slid < 0) slid = under_cover(origin) ? 1 : 0;
-        if (!slid) return land(u, n, uint32_t(f), m);
+        if (!slid) return land(u, n, uint32_t(f), m, SnowRoute::fell_from_sky);
+        if (kind_[n] != kSheltered) return land(u, n, uint32_t(f), m, SnowRoute::fell_from_shelter);
         glm::dvec2 dir = glm::length(out) > 0.5 ? out : outward(n);
         if (!(glm::length(dir) > 0.5)) dir = outward(u);
         if (step + 1 >= kPassOn || !(glm::length(dir) > 0.5)) {
             unplaced_ += m;
-            return land(u, n, uint32_t(f), m);
+            return land(u, n, uint32_t(f), m, SnowRoute::fell_from_shelter);
         }
         const glm::vec3 q = surfaces_[g_.surface[n]].positions[f - g_.offset[g_.surface[n]]];
         height = std::max(height, float(top(n) + lift_));
@@ -177,12 +175,12 @@ void Settler::route(uint32_t u) {
             for (auto& [w, part] : parts_)
                 if (kind_[w] != kHolding) part += capped_rest * part / uncapped;
         for (const auto& [w, part] : parts_)
-            if (part > 0) move(u, w, std::min(part, loose_[u]));
+            if (part > 0) move(u, w, std::min(part, loose_[u]), SnowRoute::slid);
         // With a surface below to take the rest, what is left is rounding.
         if (uncapped > 0 && loose_[u] > 0)
             for (auto it = parts_.rbegin(); it != parts_.rend(); ++it)
                 if (kind_[it->first] != kHolding) {
-                    move(u, it->first, loose_[u]);
+                    move(u, it->first, loose_[u], SnowRoute::slid);
                     break;
                 }
     }

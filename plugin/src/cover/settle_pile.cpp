@@ -43,7 +43,7 @@ void Settler::settle(uint32_t v) {
         // rest (a crevice full to the brim) falls.
         const double room = low == v ? 0.0 : kind_[low] == kHolding ? k_[low] * (cap_[low] - top(low)) : m;
         const double taken = std::clamp(room, 0.0, m);
-        if (taken > 0) move(v, low, taken);
+        if (taken > 0) move(v, low, taken, SnowRoute::excess);
         if (m - taken > 0) fall(v, glm::dvec2(0), m - taken, false);
         touched(v);
     }
@@ -77,7 +77,7 @@ void Settler::relax_edge(uint32_t v, uint32_t w, double d) {
     }
     m = std::min({m, loose_[v], k_[v] * (top(v) - hfix_[v])});
     if (negligible(m)) return;
-    move(v, w, m);
+    move(v, w, m, SnowRoute::spread);
     touched(v);
 }
 
@@ -115,7 +115,7 @@ void Settler::relax_triangle(uint32_t t) {
     for (int i = 0; i < 3; ++i) {
         if (!(dm[i] < 0)) continue;
         for (int j = 0; j < 3; ++j)
-            if (dm[j] > 0) move(v[i], v[j], -dm[i] * (dm[j] / gain));
+            if (dm[j] > 0) move(v[i], v[j], -dm[i] * (dm[j] / gain), SnowRoute::spread);
     }
     for (int i = 0; i < 3; ++i) touched(v[i]);
 }

@@ -6,12 +6,15 @@
 // state). Private to those three files.
 #pragma once
 
+#include "cover/clearance.h"
 #include "cover/cluster_graph.h"
 #include "cover/coverage.h"
 #include "cover/fall_landing.h"
+#include "cover/snow_route.h"
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <limits>
@@ -57,9 +60,14 @@ private:
     double clearance(const glm::vec3& q) const;
 
     // Moves m (kg) of loose snow from a to b, with its share of foreign snow;
-    // all of it is foreign once it has changed targets.
-    void move(uint32_t a, uint32_t b, double m);
+    // all of it is foreign once it has changed targets. On a patch under a
+    // blocked sky it counts as having come by `route` (snow_route.h).
+    void move(uint32_t a, uint32_t b, double m, SnowRoute route);
     void leave(uint32_t a, double m);
+    // m (kg) leaves a patch under a blocked sky: each route keeps its share of the rest.
+    void take_routes(uint32_t a, double m);
+    // The snow just laid on patch i's members (thickness now minus `before`), by i's routes.
+    void record_routes(CoveredSurface& c, uint32_t i, const std::vector<uint32_t>& members, const std::vector<double>& before);
 
     // Vertex i changed: it and its resting neighbours with loose snow may be unstable.
     void touched(uint32_t i);
@@ -75,7 +83,7 @@ private:
     glm::dvec2 outward(uint32_t u) const;
     // Is there anything straight above point q (the fall then starts under
     // the host: the snow got there along its underside, not from the sky)?
-    bool under_cover(const glm::vec3& q) const;
+    bool under_cover(const glm::vec3& q) const { return scene_.intersect(q, glm::vec3(0, 1, 0), 0.0f, 1e30f).hit; }
 
     // Where snow falling from u lands (a fine vertex, global id), or kLeft.
     // `dynamic`: also refuse full vertices and, on u's own target, snow tops
@@ -111,7 +119,7 @@ private:
 
     // A fall from u comes to rest on node n at fine vertex f (global id):
     // on a sheltered node where it landed (fall_landing.h).
-    void land(uint32_t u, uint32_t n, uint32_t f, double m);
+    void land(uint32_t u, uint32_t n, uint32_t f, double m, SnowRoute route);
 
     // Snow a full resting node cannot hold (it stands up to the overhang
     // above it, and nothing lower beside it has room: a crevice full to the
@@ -131,7 +139,8 @@ private:
     // spacing beyond f along the fall (or f's own outward direction) and falls
     // again from there, until it lands where it may rest or leaves the scene.
     // Where none turns up in kPassOn steps it stays where it last landed
-    // (counted: unplaced_).
+    // (counted: unplaced_). On a patch under a blocked sky the landing counts
+    // as a fall from open sky only when it did not slide in first.
     void deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, glm::dvec2 out);
 
     // --- 1. routing ----------------------------------------------------------------
@@ -161,6 +170,8 @@ private:
     std::vector<uint8_t> kind_, dark_, queued_, in_heap_;  // dark_: the whole fall cone blocked
     std::vector<double> k_, hfix_, cap_, loose_, foreign_;
     std::vector<int64_t> land_;
+    // Per patch under a blocked sky (dark_), its loose snow (kg) by the route it came by.
+    std::vector<std::array<double, kSnowRoutes>> route_kg_;
     std::priority_queue<std::pair<float, uint32_t>> heap_;  // highest first; ties: larger index first
     std::deque<uint32_t> fifo_;
     std::vector<std::pair<uint32_t, double>> parts_;
