@@ -128,6 +128,22 @@ inline std::vector<Shape> overhang_shapes(glm::vec3 at, double yaw = 0) {
 }
 
 
+// A bell on a short stem over a target ground: a 60-degree conical roof
+// over a wall that leans out 2.8 degrees from the vertical as it goes down
+// (faces 87.2 degrees from the horizontal: free, past the 87 at which
+// faces carry snow), 1.5 m tall, its flat underside 2 cm over the ground.
+// Snow sliding off the roof falls from the eave half a spacing out and
+// meets the leaning wall ~0.3 m lower; a fall ray that went on into the
+// solid came out of the underside onto the ground ~6 cm inside the rim,
+// where the whole fall cone and the sky straight up are blocked (the
+// dragon's falls through its own body, issue 25).
+inline std::vector<InputMesh> bell() {
+    const double top = 0.5 - 1.5 * std::tan(2.8 * snowfx::common::kPi / 180.0);
+    const double cone = std::tan(60 * snowfx::common::kPi / 180.0);
+    return {plane(3, 6), revolve({{0, 0}, {0.05, 0}, {0.05, 0.02}, {0.5, 0.02}, {top, 1.52}, {0, 1.52 + top * cone}}, 48,
+                                 {0, 0}, "bell", 2)};
+}
+
 // A table top under a low flat roof (an occluder) with a skylight crossed by
 // a bar, on four posts over a target ground. The table's samples under the
 // skylight see the sky; those under the bar and the skylight's edges see it

@@ -54,7 +54,16 @@ std::string describe(const UnderBlockedSky& u) {
     char b[160];
     std::snprintf(b, sizeof b, "%zu of %zu samples under a blocked sky beyond the drip line hold %.3g kg", u.snowy,
                   u.samples, u.kg);
-    return b;
+    std::string out = b;
+    for (int open = 1; open >= 0; --open)
+        for (size_t r = 0; r < plugin::cover::kSnowRoutes; ++r)
+            if (u.by_route[open][r] > 0) {
+                std::snprintf(b, sizeof b, "; %.3g kg %s (straight up %s)", u.by_route[open][r],
+                              plugin::cover::route_name(plugin::cover::SnowRoute(r)), open ? "open" : "blocked");
+                out += b;
+            }
+    if (u.unrouted > 0) std::snprintf(b, sizeof b, "; %.3g kg with no route", u.unrouted), out += b;
+    return out;
 }
 
 // The surfaces of `scene` with their exposure (occlusion), before any
@@ -194,4 +203,89 @@ TEST(CoverBlockedSky, SnowSlidInUnderAShelterIsNotBuriedThere) {
         const UnderBlockedSky u = under_blocked_sky(pr.surfaces, pr.spacing, s.density);
         EXPECT_EQ(u.kg, 0.0) << describe(u);
     }
+}
+
+// A fall does not pass through the host. The bell (overhang_scenes.h): snow
+// sliding off its roof falls from the eave and meets the wall below, which
+// leans out past the 87 degrees at which faces carry snow; the fall ray went
+// on into the solid, out of the underside and onto the ground under the
+// bell, where the fall cone and the sky straight up are blocked. Default
+// settings, at the origin and at 1e4 m, four yaws: no snow there, the roof's
+// snow lands on the ground outside, balance to 1e-9. (On main, 54efabd, the
+// bell holds snow there in every case.)
+TEST(CoverBlockedSky, AFallDoesNotPassThroughTheHost) {
+    for (glm::vec3 at : kPlaces)
+        for (double yaw : kYawsDeg) {
+            const std::string where = "yaw " + std::to_string(int(yaw)) + (at.x != 0 ? ", at 1e4 m" : ", at the origin");
+            SCOPED_TRACE(where);
+            std::vector<InputMesh> scene = bell();
+            place(scene, at, yaw * kDeg);
+            const CoverSettings s = fall_settings();
+            const Coverage cov = compute_coverage(scene, s, nullptr);
+            EXPECT_LT(balance_error(cov), 1e-9);
+            EXPECT_GT(cov.mass_landed_kg, 0.01 * cov.mass_deposited_kg) << "the roof sheds onto the ground";
+            plugin::core::RayScene rays;
+            plugin::cover::build_occluder_scene(rays, cov.surfaces, scene);
+            const UnderBlockedSky u = under_blocked_sky(cov.surfaces, cov.sample_spacing, s.density, &rays, 1e-5 * 3.0);
+            std::printf("[ figures  ] bell, %s: %s (%.3g kg against the rule); landed %.4g of %.4g kg, balance error %.2g\n",
+                        where.c_str(), describe(u).c_str(), u.forbidden_kg, cov.mass_landed_kg, cov.mass_deposited_kg,
+                        balance_error(cov));
+            EXPECT_GT(u.samples, 100u) << "the bell shelters the ground under it";
+            EXPECT_EQ(u.snowy, 0u) << describe(u);
+        }
+}
+
+// The settler's vertical rays pass faces they graze (cover/clearance.h). A
+// wall (one vertical sheet, 1 m by 1 m) stands 0.5 m over a ground, in the
+// xy plane, in the yz plane and turned 37 degrees about the vertical, at
+// the origin and at 1e4 m. From points in the wall's plane under its foot
+// line the sky straight up is open (nothing but the sheet, edge-on, stands
+// above them), and from points in its plane over its top the ray down meets
+// the ground, not the sheet. A horizontal sheet (the xz plane) over the same
+// points does cover them (the rule passes only grazed faces).
+TEST(CoverBlockedSky, VerticalRaysPassAWallTheyGraze) {
+    using plugin::cover::covered_above;
+    using plugin::cover::vertical_ray;
+    for (glm::vec3 at : kPlaces)
+        for (double yaw_deg : {0.0, 90.0, 37.0}) {
+            const std::string where = "wall at yaw " + std::to_string(int(yaw_deg)) + (at.x != 0 ? ", at 1e4 m" : ", at the origin");
+            SCOPED_TRACE(where);
+            const double yaw = yaw_deg * kDeg;
+            const glm::dvec3 along(std::cos(yaw), 0, std::sin(yaw));  // the wall's horizontal direction
+            auto world = [&](double a, double y) { return glm::vec3(glm::dvec3(at) + a * along + glm::dvec3(0, y, 0)); };
+            InputMesh wall;
+            wall.positions = {world(-0.5, 0.5), world(0.5, 0.5), world(-0.5, 1.5), world(0.5, 1.5)};
+            wall.indices = {0, 1, 2, 1, 3, 2};
+            wall = finish(wall, "wall", 2);
+            wall.flags = SNOWFX_MESH_OCCLUDER;
+            std::vector<InputMesh> ground = {plane(3, 6)};
+            place(ground, at, 0.0);
+            ground[0].flags = SNOWFX_MESH_OCCLUDER;
+            plugin::core::RayScene rays;
+            plugin::cover::build_occluder_scene(rays, {}, {ground[0], wall});
+            size_t covered = 0, met_wall = 0, missed_ground = 0;
+            const int n = 200;
+            for (int k = 0; k < n; ++k) {
+                const double a = -0.45 + 0.9 * k / (n - 1);
+                covered += covered_above(rays, world(a, 0.5 - 0.3 * k / n));  // under the foot line, up to it
+                const plugin::core::RayHit down = vertical_ray(rays, world(a, 1.5 + 0.3 * k / n), -1.0f);
+                met_wall += down.hit && down.geometry == 1;
+                missed_ground += !down.hit || down.geometry != 0 || std::abs(down.t - (1.5f + 0.3f * k / n)) > 1e-3f;
+            }
+            EXPECT_EQ(covered, 0u) << "points in the wall's plane under it counted as under cover";
+            EXPECT_EQ(met_wall, 0u) << "rays down the wall's plane stopped on the wall";
+            EXPECT_EQ(missed_ground, 0u);
+            // A horizontal sheet over the same points covers them.
+            InputMesh roof;
+            roof.positions = {at + glm::vec3(-0.6f, 0.8f, -0.6f), at + glm::vec3(0.6f, 0.8f, -0.6f),
+                              at + glm::vec3(-0.6f, 0.8f, 0.6f), at + glm::vec3(0.6f, 0.8f, 0.6f)};
+            roof.indices = {0, 2, 1, 1, 2, 3};
+            roof = finish(roof, "roof", 3);
+            roof.flags = SNOWFX_MESH_OCCLUDER;
+            plugin::core::RayScene roofed;
+            plugin::cover::build_occluder_scene(roofed, {}, {ground[0], wall, roof});
+            size_t open = 0;
+            for (int k = 0; k < n; ++k) open += !covered_above(roofed, world(-0.45 + 0.9 * k / (n - 1), 0.5 - 0.3 * k / n));
+            EXPECT_EQ(open, 0u) << "a horizontal sheet above does cover";
+        }
 }

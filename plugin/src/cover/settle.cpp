@@ -173,7 +173,7 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
         ctx_->log(SNOWFX_LOG_INFO, "cover: stability routed " + std::to_string(pops) + " vertices, " +
                                        std::to_string(steps_) + " piling steps, " + std::to_string(falls_) +
                                        " falls; " + std::to_string(buried_) + " steep vertices buried by settled snow; " +
-                                       std::to_string(unplaced_) + " kg that slid in under a shelter found no open place");
+                                       std::to_string(unplaced_) + " kg that slid in under a shelter found no open place (it left the scene)");
     // Each node's loose snow, spread evenly over its vertices; on a
     // sheltered node, as repose cones around where the falls landed.
     std::stable_sort(landings_.begin(), landings_.end(),

@@ -20,13 +20,13 @@ glm::dvec2 Settler::outward(uint32_t u) const {
 }
 
 int64_t Settler::landing(uint32_t u, glm::dvec2 out, bool dynamic) const {
-    return landing_from(u, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out), dynamic);
+    return landing_from(u, fall_origin(kind_[u] == kFree ? from_[u] : p_[u], out), out, dynamic);
 }
 
-int64_t Settler::landing_from(uint32_t u, const glm::vec3& origin, bool dynamic) const {
+int64_t Settler::landing_from(uint32_t u, const glm::vec3& origin, glm::dvec2 out, bool dynamic) const {
     glm::vec3 o = origin;
-    for (int tries = 0; tries < 8; ++tries) {
-        const core::RayHit h = scene_.intersect(o, glm::vec3(0, -1, 0), 0.0f, 1e30f);
+    for (int tries = 0; tries < 16; ++tries) {
+        const core::RayHit h = vertical_ray(scene_, o, -1.0f);
         if (!h.hit || h.geometry >= surfaces_.size()) return kLeft;
         const uint32_t first = g_.offset[h.geometry];
         const bool same = h.geometry == g_.surface[u];
@@ -42,11 +42,24 @@ int64_t Settler::landing_from(uint32_t u, const glm::vec3& origin, bool dynamic)
             // snow would bury it): every move on one surface goes downhill,
             // so snow cannot cycle between an edge and the pile below it.
             if (dynamic && (full(i) || (same && !(level(i) < origin.y)))) continue;
-            if (best < 0 || w[k] > w[best]) best = k;
+            // A triangle across the drip line: the open side first (the fall
+            // hit the ground at the drip line, to a spacing; a sheltered
+            // vertex would lay its repose cone in under the overhang).
+            const bool open = !dark_[i], best_open = best >= 0 && !dark_[g_.node_of[first + t[best]]];
+            if (best < 0 || (open && !best_open) || (open == best_open && w[k] > w[best])) best = k;
         }
         if (best >= 0) return int64_t(first + t[best]);
-        // Only the surface around u itself, or nothing that takes snow: go on below it.
-        o.y -= h.t + float(lift_);
+        const glm::vec3 n = h.geometric_normal;
+        if (!(n.y > 0)) {  // seen from behind: the ray started inside a solid; go on out of it
+            o.y -= h.t + float(lift_);
+            continue;
+        }
+        // Met from above, and nothing on it takes the snow: on downhill along it.
+        glm::dvec2 dir(n.x, n.z);
+        if (glm::length(dir) > 1e-3 * glm::length(glm::dvec3(n))) dir = glm::normalize(dir);
+        else if (glm::length(out) > 0.5) dir = out;
+        else return kLeft;
+        o = glm::vec3(o.x + float(dir.x * spacing_), o.y - h.t + float(lift_), o.z + float(dir.y * spacing_));
     }
     return kLeft;
 }
@@ -135,12 +148,12 @@ void Settler::deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, 
         if (!(glm::length(dir) > 0.5)) dir = outward(u);
         if (step + 1 >= kPassOn || !(glm::length(dir) > 0.5)) {
             unplaced_ += m;
-            return land(u, n, uint32_t(f), m, SnowRoute::fell_from_shelter);
+            return leave(u, m);
         }
         const glm::vec3 q = surfaces_[g_.surface[n]].positions[f - g_.offset[g_.surface[n]]];
         height = std::max(height, float(top(n) + lift_));
         out = dir;
-        f = landing_from(u, glm::vec3(q.x + float(dir.x * spacing_), height, q.z + float(dir.y * spacing_)), true);
+        f = landing_from(u, glm::vec3(q.x + float(dir.x * spacing_), height, q.z + float(dir.y * spacing_)), dir, true);
     }
 }
 

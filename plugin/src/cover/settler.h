@@ -83,13 +83,19 @@ private:
     glm::dvec2 outward(uint32_t u) const;
     // Is there anything straight above point q (the fall then starts under
     // the host: the snow got there along its underside, not from the sky)?
-    bool under_cover(const glm::vec3& q) const { return scene_.intersect(q, glm::vec3(0, 1, 0), 0.0f, 1e30f).hit; }
+    bool under_cover(const glm::vec3& q) const { return covered_above(scene_, q); }
 
     // Where snow falling from u lands (a fine vertex, global id), or kLeft.
     // `dynamic`: also refuse full vertices and, on u's own target, snow tops
     // standing above the start (the state of the piles at this moment).
+    // A face the fall meets from above whose vertices all refuse the snow
+    // (not lower than u, a wall, full) is not passed through: the host is
+    // solid, so the snow goes on downhill along that face (or along `out`
+    // on a level one), a spacing further, and falls again from there (issue
+    // 25: rays through the dragon's body put 0.0254 kg on the ground and the
+    // lower coils under it, where the sky is blocked straight up).
     int64_t landing(uint32_t u, glm::dvec2 out, bool dynamic) const;
-    int64_t landing_from(uint32_t u, const glm::vec3& origin, bool dynamic) const;
+    int64_t landing_from(uint32_t u, const glm::vec3& origin, glm::dvec2 out, bool dynamic) const;
 
     // Where a fall from point q leaves along `out` starts. Beyond an edge, just
     // above it: a base edge resting on the ground lands on it. Straight below
@@ -138,9 +144,11 @@ private:
     // it did not fall from the sky): it passes on a
     // spacing beyond f along the fall (or f's own outward direction) and falls
     // again from there, until it lands where it may rest or leaves the scene.
-    // Where none turns up in kPassOn steps it stays where it last landed
-    // (counted: unplaced_). On a patch under a blocked sky the landing counts
-    // as a fall from open sky only when it did not slide in first.
+    // Where none turns up in kPassOn steps it has no place on the targets
+    // and leaves the scene (counted: unplaced_), as a full patch's excess
+    // does (overflow); resting where it last landed broke the rule (issue 25:
+    // 0.0057 kg under the dragon). On a patch under a blocked sky a landing
+    // counts as a fall from open sky only when it did not slide in first.
     void deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, glm::dvec2 out);
 
     // --- 1. routing ----------------------------------------------------------------
