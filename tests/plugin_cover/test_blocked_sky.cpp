@@ -242,7 +242,11 @@ TEST(CoverBlockedSky, AFallDoesNotPassThroughTheHost) {
 // line the sky straight up is open (nothing but the sheet, edge-on, stands
 // above them), and from points in its plane over its top the ray down meets
 // the ground, not the sheet. A horizontal sheet (the xz plane) over the same
-// points does cover them (the rule passes only grazed faces).
+// points does cover them (the rule passes only grazed faces). Note: this
+// Embree build does not report these edge-on hits (the test also passes
+// with the rule taken out), so it checks the helper's answers, not the
+// grazing case of issue 25 (a tilted table's walls), which no test here
+// reproduces yet.
 TEST(CoverBlockedSky, VerticalRaysPassAWallTheyGraze) {
     using plugin::cover::covered_above;
     using plugin::cover::vertical_ray;
