@@ -76,7 +76,7 @@ Settler::Settler(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, c
     : surfaces_(surfaces), scene_(scene), ctx_(ctx), g_(g), slope_(std::tan(glm::radians(s.repose_deg))),
       density_(s.density), spacing_(spacing), lift_(1e-5 * scene_scale) {
     const size_t nn = g_.size();
-    p_.resize(nn), spill_.resize(nn), dark_.resize(nn), from_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
+    p_.resize(nn), spill_.resize(nn), dark_.resize(nn), up_open_.assign(nn, 0), from_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
     loose_.assign(nn, 0.0);
     foreign_.assign(nn, 0.0);
     queued_.assign(nn, 0);
@@ -109,6 +109,13 @@ Settler::Settler(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, c
             else if (!(open > 0) || !(unmasked > 0)) kind_[i] = kSheltered;
             else kind_[i] = kHolding;
             dark_[i] = !(open > 0);  // nodes are all open or all dark (cluster_graph.h)
+            if (dark_[i] && kind_[i] == kShedding) {
+                // The patch is about the depth across: open straight up only if every member is.
+                bool all_open = true;
+                for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1] && all_open; ++k)
+                    all_open = std::isinf(clearance(c.positions[g_.member[k] - o]));
+                up_open_[i] = all_open;
+            }
         }
     });
     // A free node's fall direction: its own normal's horizontal part plus
@@ -258,7 +265,7 @@ void Settler::touched(uint32_t i) {
 }
 
 void Settler::queue(uint32_t i) {
-    if (negligible(loose_[i])) return;
+    if (negligible(loose_[i]) && !must_move(i)) return;
     if (rests(i)) {
         if (!queued_[i]) queued_[i] = 1, fifo_.push_back(i);
     } else if (kind_[i] != kBlocked && !in_heap_[i]) {

@@ -159,7 +159,7 @@ void Settler::deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, 
 
 void Settler::route(uint32_t u) {
     const double m = loose_[u];
-    if (negligible(m) || rests(u) || kind_[u] == kBlocked) return;
+    if ((negligible(m) && !must_move(u)) || rests(u) || kind_[u] == kBlocked) return;
     if (kind_[u] == kFree) return fall(u, outward(u), m, true);
     const double y = p_[u].y;
     // Receivers: lower surfaces (take anything) and lower snow tops (up to y).

@@ -54,6 +54,9 @@ private:
     // Can loose snow next to it slide or spread onto it?
     bool takes(uint32_t i) const { return (kind_[i] == kHolding && !full(i)) || kind_[i] == kShedding || kind_[i] == kFree; }
     bool negligible(double m) const { return !(m > min_move_); }
+    // Snow on a patch under a blocked sky that does not rest there (shedding
+    // or free) moves on however little it is: the rule lets none stay there.
+    bool must_move(uint32_t i) const { return dark_[i] && !rests(i) && kind_[i] != kBlocked && loose_[i] > 0; }
 
     // Height of free space above a point: to the first surface above, or the
     // point itself when that surface is seen from behind (inside a solid).
@@ -72,7 +75,16 @@ private:
     // Vertex i changed: it and its resting neighbours with loose snow may be unstable.
     void touched(uint32_t i);
     void queue(uint32_t i);
-    bool can_bury(uint32_t u) const { return kind_[u] == kShedding && cap_[u] > p_[u].y; }
+    // A shedding patch may be buried (a pocket filled by the snow around it)
+    // if it faces free space; under a blocked sky only if it is open straight
+    // up (issue 25): a pyramid's foot line in the ground reads exposure 0 (its
+    // occlusion rays graze the junction) yet is open above, and the snow
+    // sliding to it piles there; a pocket under the dragon's coils is not
+    // (any member of the patch blocked straight up),
+    // and snow there falls on instead of taking spread snow like a floor.
+    bool can_bury(uint32_t u) const {
+        return kind_[u] == kShedding && cap_[u] > p_[u].y && (!dark_[u] || up_open_[u]);
+    }
     void bury(uint32_t u);
 
     // --- falling ------------------------------------------------------------------
@@ -176,6 +188,7 @@ private:
     std::vector<glm::vec3> p_, spill_, from_, normal_;  // from_: where a free node's snow falls from
     std::vector<glm::dvec2> free_out_;                  // a free node's fall direction (outward)
     std::vector<uint8_t> kind_, dark_, queued_, in_heap_;  // dark_: the whole fall cone blocked
+    std::vector<uint8_t> up_open_;  // a shedding patch under a blocked sky whose every member is open straight up
     std::vector<double> k_, hfix_, cap_, loose_, foreign_;
     std::vector<int64_t> land_;
     // Per patch under a blocked sky (dark_), its loose snow (kg) by the route it came by.
