@@ -14,6 +14,7 @@
 // down a steep ramp in under a roof (it used to be buried on the ramp's last
 // patch under the roof, "the way down leads in under a shelter"). Each keeps
 // deposited = retained + landed + left to 1e-9.
+#include "ascii_ply.h"
 #include "cover_scenes.h"
 #include "overhang_scenes.h"
 #include "blocked_sky_measure.h"
@@ -22,6 +23,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <unordered_map>
 
 using namespace snowfx;
@@ -292,4 +294,32 @@ TEST(CoverBlockedSky, VerticalRaysPassAWallTheyGraze) {
             for (int k = 0; k < n; ++k) open += !covered_above(roofed, world(-0.45 + 0.9 * k / (n - 1), 0.5 - 0.3 * k / n));
             EXPECT_EQ(open, 0u) << "a horizontal sheet above does cover";
         }
+}
+
+// The dragon of scenes/dragon.json (the scan, its transform, the ground in
+// the same generator, the scene's cover parameters, as
+// bench_plugin_cover_settle): no snow against the rule under a blocked sky
+// beyond a spacing of the drip line, balance to 1e-9. Needs assets/.
+TEST(CoverBlockedSky, NoSnowAgainstTheRuleUnderTheDragon) {
+    const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
+    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing: run scripts/fetch-assets.sh";
+    InputMesh dragon;
+    std::string why;
+    ASSERT_TRUE(read_ascii_ply(path, dragon, why)) << why;
+    for (auto& p : dragon.positions) p = p * 10.0f + glm::vec3(0.06f, -0.52f, 0.04f);
+    dragon = finish(std::move(dragon), "dragon", 2);
+    CoverSettings s;
+    s.depth = 0.04, s.sample_spacing = 0.012, s.rays = 24, s.spread_deg = 8, s.far_spacing = 0.15;
+    const std::vector<InputMesh> scene = {dragon, plane(14, 1, 0, "ground", 1)};
+    const Coverage cov = compute_coverage(scene, s, nullptr);
+    EXPECT_LT(balance_error(cov), 1e-9);
+    plugin::core::RayScene rays;
+    plugin::cover::build_occluder_scene(rays, cov.surfaces, scene);
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const auto& m : scene)
+        for (const auto& q : m.positions) lo = glm::min(lo, glm::dvec3(q)), hi = glm::max(hi, glm::dvec3(q));
+    const UnderBlockedSky u = under_blocked_sky(cov.surfaces, cov.sample_spacing, s.density, &rays, 1e-5 * glm::length(hi - lo));
+    std::printf("[ figures  ] dragon: %s (%.3g kg against the rule, %.3g allowed)\n", describe(u).c_str(), u.forbidden_kg, u.allowed_kg);
+    EXPECT_GT(u.samples, 1000u) << "the dragon shelters something";
+    EXPECT_EQ(u.forbidden_kg, 0.0) << describe(u);
 }
