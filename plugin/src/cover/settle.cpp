@@ -42,7 +42,10 @@
 //      giver's height; a free one lets it fall. What is left, with no lower
 //      neighbour that takes it: buried if the snow around stands as high (a
 //      pocket fills up), else it falls; under a blocked sky (it slid there)
-//      it is not buried for leading in under a shelter: it falls on.
+//      it is not buried for leading in under a shelter: it falls on; and
+//      it is buried at all only if open straight up (a foot line in the
+//      ground, not a pocket under an overhang). Snow there never stays as
+//      a residue too small to move: it moves on.
 //   2. Piling (a FIFO), each time the routing front has come down a spacing:
 //      every holding vertex with loose snow is brought to the stable state:
 //      excess above a holding neighbour's repose line is shared between the
