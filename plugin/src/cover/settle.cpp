@@ -42,7 +42,10 @@
 //      giver's height; a free one lets it fall. What is left, with no lower
 //      neighbour that takes it: buried if the snow around stands as high (a
 //      pocket fills up), else it falls; under a blocked sky (it slid there)
-//      it is not buried for leading in under a shelter: it falls on.
+//      it is not buried for leading in under a shelter: it falls on; and
+//      it is buried at all only if open straight up (a foot line in the
+//      ground, not a pocket under an overhang). Snow there never stays as
+//      a residue too small to move: it moves on.
 //   2. Piling (a FIFO), each time the routing front has come down a spacing:
 //      every holding vertex with loose snow is brought to the stable state:
 //      excess above a holding neighbour's repose line is shared between the
@@ -61,8 +64,6 @@
 // then a FIFO), so the result does not depend on the thread count.
 #include "cover/settler.h"
 
-#include "cover/clearance.h"
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -78,7 +79,7 @@ Settler::Settler(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, c
     : surfaces_(surfaces), scene_(scene), ctx_(ctx), g_(g), slope_(std::tan(glm::radians(s.repose_deg))),
       density_(s.density), spacing_(spacing), lift_(1e-5 * scene_scale) {
     const size_t nn = g_.size();
-    p_.resize(nn), spill_.resize(nn), dark_.resize(nn), from_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
+    p_.resize(nn), spill_.resize(nn), dark_.resize(nn), up_open_.assign(nn, 0), from_.resize(nn), normal_.resize(nn), kind_.resize(nn), k_.resize(nn), hfix_.resize(nn), cap_.resize(nn);
     loose_.assign(nn, 0.0);
     foreign_.assign(nn, 0.0);
     queued_.assign(nn, 0);
@@ -111,6 +112,13 @@ Settler::Settler(const ClusterGraph& g, std::vector<CoveredSurface>& surfaces, c
             else if (!(open > 0) || !(unmasked > 0)) kind_[i] = kSheltered;
             else kind_[i] = kHolding;
             dark_[i] = !(open > 0);  // nodes are all open or all dark (cluster_graph.h)
+            if (dark_[i] && kind_[i] == kShedding) {
+                // The patch is about the depth across: open straight up only if every member is.
+                bool all_open = true;
+                for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1] && all_open; ++k)
+                    all_open = std::isinf(clearance(c.positions[g_.member[k] - o]));
+                up_open_[i] = all_open;
+            }
         }
     });
     // A free node's fall direction: its own normal's horizontal part plus
@@ -144,6 +152,10 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
     for (size_t si = 0; si < surfaces_.size(); ++si)
         for (size_t v = 0; v < loose_kg[si].size(); ++v)
             if (loose_kg[si][v] > 0) loose_[g_.node_of[g_.offset[si] + v]] += loose_kg[si][v];
+    route_kg_.assign(loose_.size(), {});
+    for (uint32_t i = 0; i < loose_.size(); ++i)
+        if (dark_[i]) route_kg_[i][size_t(SnowRoute::stayed)] = loose_[i];
+    for (auto& c : surfaces_) c.dark_routes.clear();
     precompute_falls();
     for (uint32_t i = 0; i < loose_.size(); ++i) touched(i);
 
@@ -171,7 +183,7 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
         ctx_->log(SNOWFX_LOG_INFO, "cover: stability routed " + std::to_string(pops) + " vertices, " +
                                        std::to_string(steps_) + " piling steps, " + std::to_string(falls_) +
                                        " falls; " + std::to_string(buried_) + " steep vertices buried by settled snow; " +
-                                       std::to_string(unplaced_) + " kg that slid in under a shelter found no open place");
+                                       std::to_string(unplaced_) + " kg that slid in under a shelter found no open place (it left the scene)");
     // Each node's loose snow, spread evenly over its vertices; on a
     // sheltered node, as repose cones around where the falls landed.
     std::stable_sort(landings_.begin(), landings_.end(),
@@ -179,6 +191,7 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
     size_t next_landing = 0;
     std::vector<Landing> here;
     std::vector<uint32_t> members;
+    std::vector<double> before;
     Settled out;
     std::vector<double> foreign(surfaces_.size(), 0.0);
     for (size_t i = 0; i < g_.size(); ++i) {
@@ -189,14 +202,19 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
         for (; next_landing < landings_.size() && landings_[next_landing].first == i; ++next_landing)
             here.push_back({landings_[next_landing].second.vertex - o, landings_[next_landing].second.kg});
         if (!(loose_[i] > 0) || !(g_.area[i] > 0)) continue;
-        if (kind_[i] == kSheltered && !here.empty()) {
-            members.assign(g_.member.begin() + g_.member_start[i], g_.member.begin() + g_.member_start[i + 1]);
-            for (uint32_t& v : members) v -= o;
-            pile_at_landings(c, members, here, loose_[i], slope_, density_);
-            continue;
+        members.assign(g_.member.begin() + g_.member_start[i], g_.member.begin() + g_.member_start[i + 1]);
+        for (uint32_t& v : members) v -= o;
+        if (dark_[i]) {
+            before.clear();
+            for (uint32_t v : members) before.push_back(c.thickness[v]);
         }
-        const double dt = loose_[i] / (density_ * g_.area[i]);
-        for (uint32_t k = g_.member_start[i]; k < g_.member_start[i + 1]; ++k) c.thickness[g_.member[k] - o] += dt;
+        if (kind_[i] == kSheltered && !here.empty()) {
+            pile_at_landings(c, members, here, loose_[i], slope_, density_);
+        } else {
+            const double dt = loose_[i] / (density_ * g_.area[i]);
+            for (uint32_t v : members) c.thickness[v] += dt;
+        }
+        if (dark_[i]) record_routes(c, i, members, before);
     }
     for (size_t si = 0; si < surfaces_.size(); ++si) surfaces_[si].landed_kg += foreign[si], out.landed_kg += foreign[si];
     out.left_kg = left_;
@@ -205,17 +223,40 @@ Settled Settler::run(const std::vector<std::vector<double>>& loose_kg) {
 
 double Settler::clearance(const glm::vec3& q) const { return clearance_above(scene_, q, lift_); }
 
-void Settler::move(uint32_t a, uint32_t b, double m) {
+void Settler::move(uint32_t a, uint32_t b, double m, SnowRoute route) {
     const double f = loose_[a] > 0 ? foreign_[a] * std::min(1.0, m / loose_[a]) : 0.0;
+    if (dark_[a]) take_routes(a, m);
     loose_[a] = std::max(0.0, loose_[a] - m);  // rounding only: m <= loose by construction
     foreign_[a] = std::max(0.0, foreign_[a] - f);
     loose_[b] += m;
     foreign_[b] += g_.surface[a] == g_.surface[b] ? f : m;
+    if (dark_[b]) route_kg_[b][size_t(route)] += m;
     touched(b);
+}
+
+void Settler::take_routes(uint32_t a, double m) {
+    const double keep = loose_[a] > 0 ? std::max(0.0, 1.0 - m / loose_[a]) : 0.0;
+    for (double& r : route_kg_[a]) r *= keep;
+}
+
+void Settler::record_routes(CoveredSurface& c, uint32_t i, const std::vector<uint32_t>& members,
+                            const std::vector<double>& before) {
+    double routed = 0;
+    for (double r : route_kg_[i]) routed += r;
+    for (size_t j = 0; j < members.size(); ++j) {
+        const double kg = (c.thickness[members[j]] - before[j]) * c.area[members[j]] * density_;
+        if (!(kg > 0)) continue;
+        RoutedSnow rs;
+        rs.vertex = members[j];
+        for (size_t r = 0; r < kSnowRoutes; ++r) rs.kg[r] = routed > 0 ? kg * route_kg_[i][r] / routed : 0.0;
+        if (!(routed > 0)) rs.kg[size_t(SnowRoute::stayed)] = kg;
+        c.dark_routes.push_back(rs);
+    }
 }
 
 void Settler::leave(uint32_t a, double m) {
     const double f = loose_[a] > 0 ? foreign_[a] * std::min(1.0, m / loose_[a]) : 0.0;
+    if (dark_[a]) take_routes(a, m);
     loose_[a] = std::max(0.0, loose_[a] - m);
     foreign_[a] = std::max(0.0, foreign_[a] - f);
     left_ += m;
@@ -227,7 +268,7 @@ void Settler::touched(uint32_t i) {
 }
 
 void Settler::queue(uint32_t i) {
-    if (negligible(loose_[i])) return;
+    if (negligible(loose_[i]) && !must_move(i)) return;
     if (rests(i)) {
         if (!queued_[i]) queued_[i] = 1, fifo_.push_back(i);
     } else if (kind_[i] != kBlocked && !in_heap_[i]) {

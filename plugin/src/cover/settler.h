@@ -6,12 +6,15 @@
 // state). Private to those three files.
 #pragma once
 
+#include "cover/clearance.h"
 #include "cover/cluster_graph.h"
 #include "cover/coverage.h"
 #include "cover/fall_landing.h"
+#include "cover/snow_route.h"
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <limits>
@@ -51,20 +54,37 @@ private:
     // Can loose snow next to it slide or spread onto it?
     bool takes(uint32_t i) const { return (kind_[i] == kHolding && !full(i)) || kind_[i] == kShedding || kind_[i] == kFree; }
     bool negligible(double m) const { return !(m > min_move_); }
+    // Snow on a patch under a blocked sky that does not rest there (shedding
+    // or free) moves on however little it is: the rule lets none stay there.
+    bool must_move(uint32_t i) const { return dark_[i] && !rests(i) && kind_[i] != kBlocked && loose_[i] > 0; }
 
     // Height of free space above a point: to the first surface above, or the
     // point itself when that surface is seen from behind (inside a solid).
     double clearance(const glm::vec3& q) const;
 
     // Moves m (kg) of loose snow from a to b, with its share of foreign snow;
-    // all of it is foreign once it has changed targets.
-    void move(uint32_t a, uint32_t b, double m);
+    // all of it is foreign once it has changed targets. On a patch under a
+    // blocked sky it counts as having come by `route` (snow_route.h).
+    void move(uint32_t a, uint32_t b, double m, SnowRoute route);
     void leave(uint32_t a, double m);
+    // m (kg) leaves a patch under a blocked sky: each route keeps its share of the rest.
+    void take_routes(uint32_t a, double m);
+    // The snow just laid on patch i's members (thickness now minus `before`), by i's routes.
+    void record_routes(CoveredSurface& c, uint32_t i, const std::vector<uint32_t>& members, const std::vector<double>& before);
 
     // Vertex i changed: it and its resting neighbours with loose snow may be unstable.
     void touched(uint32_t i);
     void queue(uint32_t i);
-    bool can_bury(uint32_t u) const { return kind_[u] == kShedding && cap_[u] > p_[u].y; }
+    // A shedding patch may be buried (a pocket filled by the snow around it)
+    // if it faces free space; under a blocked sky only if it is open straight
+    // up (issue 25): a pyramid's foot line in the ground reads exposure 0 (its
+    // occlusion rays graze the junction) yet is open above, and the snow
+    // sliding to it piles there; a pocket under the dragon's coils is not
+    // (any member of the patch blocked straight up),
+    // and snow there falls on instead of taking spread snow like a floor.
+    bool can_bury(uint32_t u) const {
+        return kind_[u] == kShedding && cap_[u] > p_[u].y && (!dark_[u] || up_open_[u]);
+    }
     void bury(uint32_t u);
 
     // --- falling ------------------------------------------------------------------
@@ -75,13 +95,19 @@ private:
     glm::dvec2 outward(uint32_t u) const;
     // Is there anything straight above point q (the fall then starts under
     // the host: the snow got there along its underside, not from the sky)?
-    bool under_cover(const glm::vec3& q) const;
+    bool under_cover(const glm::vec3& q) const { return covered_above(scene_, q); }
 
     // Where snow falling from u lands (a fine vertex, global id), or kLeft.
     // `dynamic`: also refuse full vertices and, on u's own target, snow tops
     // standing above the start (the state of the piles at this moment).
+    // A face the fall meets from above whose vertices all refuse the snow
+    // (not lower than u, a wall, full) is not passed through: the host is
+    // solid, so the snow goes on downhill along that face (or along `out`
+    // on a level one), a spacing further, and falls again from there (issue
+    // 25: rays through the dragon's body put 0.0254 kg on the ground and the
+    // lower coils under it, where the sky is blocked straight up).
     int64_t landing(uint32_t u, glm::dvec2 out, bool dynamic) const;
-    int64_t landing_from(uint32_t u, const glm::vec3& origin, bool dynamic) const;
+    int64_t landing_from(uint32_t u, const glm::vec3& origin, glm::dvec2 out, bool dynamic) const;
 
     // Where a fall from point q leaves along `out` starts. Beyond an edge, just
     // above it: a base edge resting on the ground lands on it. Straight below
@@ -111,7 +137,7 @@ private:
 
     // A fall from u comes to rest on node n at fine vertex f (global id):
     // on a sheltered node where it landed (fall_landing.h).
-    void land(uint32_t u, uint32_t n, uint32_t f, double m);
+    void land(uint32_t u, uint32_t n, uint32_t f, double m, SnowRoute route);
 
     // Snow a full resting node cannot hold (it stands up to the overhang
     // above it, and nothing lower beside it has room: a crevice full to the
@@ -130,8 +156,11 @@ private:
     // it did not fall from the sky): it passes on a
     // spacing beyond f along the fall (or f's own outward direction) and falls
     // again from there, until it lands where it may rest or leaves the scene.
-    // Where none turns up in kPassOn steps it stays where it last landed
-    // (counted: unplaced_).
+    // Where none turns up in kPassOn steps it has no place on the targets
+    // and leaves the scene (counted: unplaced_), as a full patch's excess
+    // does (overflow); resting where it last landed broke the rule (issue 25:
+    // 0.0057 kg under the dragon). On a patch under a blocked sky a landing
+    // counts as a fall from open sky only when it did not slide in first.
     void deliver(uint32_t u, int64_t f, double m, const glm::vec3& origin, glm::dvec2 out);
 
     // --- 1. routing ----------------------------------------------------------------
@@ -159,8 +188,11 @@ private:
     std::vector<glm::vec3> p_, spill_, from_, normal_;  // from_: where a free node's snow falls from
     std::vector<glm::dvec2> free_out_;                  // a free node's fall direction (outward)
     std::vector<uint8_t> kind_, dark_, queued_, in_heap_;  // dark_: the whole fall cone blocked
+    std::vector<uint8_t> up_open_;  // a shedding patch under a blocked sky whose every member is open straight up
     std::vector<double> k_, hfix_, cap_, loose_, foreign_;
     std::vector<int64_t> land_;
+    // Per patch under a blocked sky (dark_), its loose snow (kg) by the route it came by.
+    std::vector<std::array<double, kSnowRoutes>> route_kg_;
     std::priority_queue<std::pair<float, uint32_t>> heap_;  // highest first; ties: larger index first
     std::deque<uint32_t> fifo_;
     std::vector<std::pair<uint32_t, double>> parts_;
