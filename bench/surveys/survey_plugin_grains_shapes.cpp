@@ -1,4 +1,4 @@
-// The pile-angle survey behind docs/grains.md: piles of each repose preset
+// The pile-angle survey behind docs/grains-piles.md: piles of each repose preset
 // from several initial shapes (a poured stream, steep cones, a collapsing
 // column; tests/plugin_grains/pile_shapes.h), settled at the generator's
 // defaults until the grains sleep. Prints per pile the flank angle, the

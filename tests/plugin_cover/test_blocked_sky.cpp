@@ -14,7 +14,7 @@
 // down a steep ramp in under a roof (it used to be buried on the ramp's last
 // patch under the roof, "the way down leads in under a shelter"). Each keeps
 // deposited = retained + landed + left to 1e-9.
-#include "ascii_ply.h"
+#include "scene_dragon.h"
 #include "cover_scenes.h"
 #include "overhang_scenes.h"
 #include "blocked_sky_measure.h"
@@ -301,13 +301,9 @@ TEST(CoverBlockedSky, VerticalRaysPassAWallTheyGraze) {
 // bench_plugin_cover_settle): no snow against the rule under a blocked sky
 // beyond a spacing of the drip line, balance to 1e-9. Needs assets/.
 TEST(CoverBlockedSky, NoSnowAgainstTheRuleUnderTheDragon) {
-    const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing: run scripts/fetch-assets.sh";
     InputMesh dragon;
     std::string why;
-    ASSERT_TRUE(read_ascii_ply(path, dragon, why)) << why;
-    for (auto& p : dragon.positions) p = p * 10.0f + glm::vec3(0.06f, -0.52f, 0.04f);
-    dragon = finish(std::move(dragon), "dragon", 2);
+    ASSERT_TRUE(scene_dragon(dragon, why)) << why;
     CoverSettings s;
     s.depth = 0.04, s.sample_spacing = 0.012, s.rays = 24, s.spread_deg = 8, s.far_spacing = 0.15;
     const std::vector<InputMesh> scene = {dragon, plane(14, 1, 0, "ground", 1)};

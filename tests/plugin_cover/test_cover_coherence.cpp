@@ -24,7 +24,7 @@
 // stray fleck on a flank of the dragon's coil, 20 cm across at 4 cm: a stray
 // bit of snow; several on one face read as a texture), i.e. 1 / (25 depth^2)
 // per m^2 = 25 m^-2 at 4 cm.
-#include "ascii_ply.h"
+#include "scene_dragon.h"
 #include "cover_scenes.h"
 #include "snowfx/common/constants.h"
 
@@ -320,13 +320,9 @@ TEST(CoverCoherence, RoughHostsShowNoSpeckleOnSteepFaces) {
 // The Stanford dragon of scenes/dragon.json (the scan, its transform, the
 // ground in the same generator and the scene's parameters).
 TEST(CoverCoherence, DragonFlanksShowNoSpeckle) {
-    const std::string path = std::string(SNOWFX_ASSETS_DIR) + "/stanford-dragon/dragon_vrip.ply";
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing: run scripts/fetch-assets.sh";
     InputMesh dragon;
     std::string why;
-    ASSERT_TRUE(read_ascii_ply(path, dragon, why)) << why;
-    for (auto& p : dragon.positions) p = p * 10.0f + glm::vec3(0.06f, -0.52f, 0.04f);
-    dragon = finish(std::move(dragon), "dragon", 2);
+    ASSERT_TRUE(scene_dragon(dragon, why)) << why;
     CoverSettings s = scene_settings();
     s.rays = 24, s.spread_deg = 8, s.far_spacing = 0.15;
     const auto cov = compute_coverage({dragon, plane(14, 1, 0, "ground", 1)}, s, nullptr);

@@ -4,7 +4,7 @@
 // cone or a packed column (height = 2 radius) settle within 4 s and none
 // keeps a flank steeper than the angle. This is the limit's guarantee, not
 // issue 26 part 4's requirement (the flank at the angle from every shape,
-// at default settings), which is not met: docs/grains.md, "Pile angles".
+// at default settings), which is not met: docs/grains-piles.md and docs/grains-projection.md.
 //
 // Flank: grain_scenes.h pile_angle (per azimuthal sector, a least-squares
 // line through the top profile between 20 % and 80 % of the peak; the mean

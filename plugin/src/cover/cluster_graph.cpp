@@ -15,7 +15,7 @@ namespace snowfx::plugin::cover {
 double retention_radius(const CoverSettings& s, double spacing) {
     // The cohesion length L = top_smoothing * depth (half the depth by
     // default): a patch about the depth across, the scale the layer bridges
-    // (docs/cover.md, "Retention at the depth scale").
+    // (docs/cover-stability.md, "Retention at the depth scale").
     return std::max(0.5 * spacing, s.cohesion * s.depth);
 }
 

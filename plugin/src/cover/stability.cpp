@@ -36,7 +36,7 @@ Settled apply_stability(std::vector<CoveredSurface>& surfaces, const core::RaySc
     for (size_t si = 0; si < surfaces.size(); ++si) loose_kg[si].assign(surfaces[si].positions.size(), 0.0);
     // One graph for both steps: the patch that decides what stays also moves
     // what does not (settling over the finer 6 mm nodes cost the dragon 1.8 s
-    // more for the same retained layer; docs/cover.md, "Speed and memory").
+    // more for the same retained layer; docs/cover-speed.md).
     const ClusterGraph g = build_clusters(surfaces, retention_radius(s, spacing));
     tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t n = r.begin(); n != r.end(); ++n) {

@@ -125,7 +125,7 @@ std::vector<ParamDef> grains_params() {
         ParamRow::number("avalanche", B, 0, 0, 1, "",
                      "The avalanche projection (grains/surface_avalanche.h) at the repose preset's angle: the "
                      "pile's surface is projected to no steeper than it while the grains settle. Off by default: "
-                     "piles do not yet end at the angle from every initial shape (docs/grains.md, pile angles); no effect with repose 'custom'."),
+                     "piles do not yet end at the angle from every initial shape (docs/grains-projection.md); no effect with repose 'custom'."),
         ParamRow::number("frames", I, 48, 0, 1e6, "", "Frames simulated before output."),
         ParamRow::number("substeps", I, 20, 1, 10000, "", "PBD substeps per frame (>= 1)."),
         ParamRow::number("iterations", I, d.iterations, 1, 1000, "", "Constraint iterations per substep."),

@@ -22,7 +22,7 @@
 // the pile (interlocked spheres hold a one-grain layer on the one below it),
 // and slide_cohesion false breaks the failing layer's cohesive bonds (a
 // sheared layer does not stick; with them a packed column stood).
-// What the settings do (docs/grains.md, "Pile angles"): frictionless, the
+// What the settings do (docs/grains-piles.md): frictionless, the
 // cones erode but poured piles run out below the angle and a 30° layer
 // creeps where the noisy estimate reads a few grains as steep; with μk
 // (0.6) the layer holds (95-98 % kept) but the cones keep their shape, and

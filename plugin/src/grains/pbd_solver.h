@@ -54,7 +54,7 @@
 // in contact or near anything (piles, clumps and streams falling together,
 // grains about to land) move at most r per substep, i.e. r / dt; a dense
 // flow of small grains needs more substeps to move faster (dt < r / v).
-// What free flight gains on the dragon is measured in docs/grains.md ("Speed").
+// What free flight gains on the dragon is measured in docs/grains-speed.md.
 //
 // Host collision: at the start of a substep one distance query per grain
 // decides whether the grain can reach the host before the substep ends (a
