@@ -36,6 +36,7 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                   {"n", "2000", "grains per pile"},
                   {"cell", "4", "the projection's column width, radii"},
                   {"baseline", "3", "columns over which the projection measures a slope"},
+                  {"pocket", "0", "the projection's pocket reach, radii, frozen and in the solver (0: a moved grain stays where it first touches)"},
                   {"height", "surface", "the frozen projection's column height: surface (where a dropped grain rests; what the solver's projection uses) or mass (volume at packing 0.6)"},
                   {"settle_s", "3", "longest settle after the projection, simulated seconds (0: none)"},
                   {"asleep", "0", "0/1: the projected grains start asleep"},
@@ -113,6 +114,7 @@ SolverSettings pile_settings(snowfx::bench::Run& b, const ReposePreset& preset) 
         s.avalanche_angle = glm::radians(float(preset.angle_deg));
         s.avalanche_cell = float(b.number("cell"));
         s.avalanche_baseline = int(b.integer("baseline"));
+        s.avalanche_pocket = float(b.number("pocket"));
     } else {
         s.avalanche_angle = 0;
     }
@@ -168,6 +170,7 @@ int run(snowfx::bench::Run& b) {
             a.rest_speed = 1.0f;
             a.max_passes = 1 << 16;
             a.height = height;
+            a.pocket_reach = float(b.number("pocket")) * r;
             const grains_test::PileAngle a0 = grains_test::pile_angle(x, r);
             const float steep0 = steepest_surface_slope(x, rad, v, &ground, up, a);
             const double fa0 = grains_test::flank_angle(x, r).mean_deg;

@@ -83,6 +83,23 @@ TEST(GrainsGenerator, FusedByDefaultPointsOnRequest) {
     EXPECT_EQ(double(points.out.points[0].xyzr.size()), stat(fused.out, "grain_count"));
 }
 
+// The parameter "avalanche" reaches the solver: the block's 90° sides are
+// far steeper than any preset holds, so with the projection on it moves
+// grains (stat avalanche_moves), with it off none; under repose "custom"
+// (no preset angle) it has no effect.
+TEST(GrainsGenerator, AvalancheParameterTurnsTheProjectionOnAndOff) {
+    auto moves = [](std::vector<snowfx_param_value> extra) {
+        std::vector<snowfx_param_value> p = {num("grain_radius", 0.004), num("frames", 12, SNOWFX_PARAM_INT)};
+        p.insert(p.end(), extra.begin(), extra.end());
+        auto r = run(p);
+        EXPECT_EQ(r.error, "");
+        return stat(r.out, "avalanche_moves");
+    };
+    EXPECT_GT(moves({num("avalanche", 1, SNOWFX_PARAM_BOOL)}), 0.0);
+    EXPECT_EQ(moves({num("avalanche", 0, SNOWFX_PARAM_BOOL)}), 0.0);
+    EXPECT_EQ(moves({text("repose", "custom"), num("avalanche", 1, SNOWFX_PARAM_BOOL)}), 0.0);
+}
+
 TEST(GrainsGenerator, BadParametersAreRejectedNamingTheParameter) {
     auto expect = [](std::vector<snowfx_param_value> p, const std::string& name) {
         auto r = run(p);

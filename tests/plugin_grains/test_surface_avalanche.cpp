@@ -19,6 +19,7 @@
 #include <glm/glm.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,26 @@ float ulp_at(const Frame& f) {
     return std::nextafter(m, 2 * m) - m;
 }
 
-void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what, AvalancheSettings::Height height) {
-    SCOPED_TRACE(std::string(what) + (height == AvalancheSettings::Height::mass ? ", mass" : ", surface") + " heights, up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y) + " " +
+// How a moved grain rests: the grains it touches (centres within 2 r plus
+// a hundredth of a radius and the rounding) lower than it along up, or the
+// ground. Returns the moved grains on fewer than three such supports and
+// not on the ground.
+size_t loosely_held(const Frame& f, const std::vector<glm::vec3>& x, const std::vector<uint32_t>& moved, float tol) {
+    size_t loose = 0;
+    for (uint32_t i : moved) {
+        const float hi = glm::dot(x[i] - f.origin, f.up);
+        if (hi < kR + tol) continue;  // on the ground
+        int below = 0;
+        for (size_t j = 0; j < x.size(); ++j)
+            if (j != i && glm::length(x[j] - x[i]) < 2 * kR + tol && glm::dot(x[j] - f.origin, f.up) < hi) ++below;
+        loose += below < 3;
+    }
+    return loose;
+}
+
+size_t check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what, AvalancheSettings::Height height,
+                        float pocket = 0) {
+    SCOPED_TRACE(std::string(what) + (height == AvalancheSettings::Height::mass ? ", mass" : ", surface") + " heights, pocket " + std::to_string(pocket) + ", up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y) + " " +
                  std::to_string(f.up.z) + ", origin " + std::to_string(f.origin.x));
     const PlaneSdf ground(f.up, glm::dot(f.up, f.origin));
     const std::vector<float> r(x.size(), kR);
@@ -67,6 +86,7 @@ void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what
     s.cell = 4 * kR;
     s.rest_speed = 0.3f;
     s.height = height;
+    s.pocket_reach = pocket;
     // One grain's share of a column's height at the projection's packing
     // (0.6): the rounding of its stop rule, over the shortest distance.
     const float share = 4.18879f * kR * kR * kR / (0.6f * s.cell * s.cell);
@@ -76,12 +96,18 @@ void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what
     const float ulp = ulp_at(f);
     const float bound = s.tan_angle + share / s.cell + ulp / s.cell;
     const float before = steepest_surface_slope(x, r, v, &ground, f.up, s);
-    ASSERT_GT(before, 2 * bound) << "the test pile is not over-steep";
+    if (!(before > 2 * bound)) {
+        ADD_FAILURE() << "the test pile is not over-steep: " << before;
+        return 0;
+    }
     const size_t n = x.size();
     const AvalancheResult out = avalanche_surface(x, r, v, &ground, f.up, s);
     EXPECT_TRUE(out.converged) << out.passes << " passes";
     EXPECT_GT(out.moved, 0u);
-    ASSERT_EQ(x.size(), n);
+    if (x.size() != n) {
+        ADD_FAILURE() << "grains " << n << " -> " << x.size();
+        return 0;
+    }
     const float after = steepest_surface_slope(x, r, v, &ground, f.up, s);
     EXPECT_LE(after, bound * 1.001f) << "steepest column slope " << glm::degrees(std::atan(after)) << " deg, bound "
                                      << glm::degrees(std::atan(bound)) << " deg";
@@ -100,6 +126,10 @@ void check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what
                         std::to_string(glm::dot(x[i], f.up)) + ", " + std::to_string(glm::dot(x[j], f.up)) + " m up)";
     }
     EXPECT_LT(worst, 0.01f * kR + std::sqrt(3.0f) * ulp) << "deepest overlap " << worst << " m, " << where << "; " << out.moved << " moved";
+    const size_t loose = loosely_held(f, x, out.moved_ids, 0.02f * kR + std::sqrt(3.0f) * ulp);
+    std::printf("%s, pocket %.3f m, origin %.0f: %zu of %zu moved grains on fewer than three supports\n", what, pocket,
+                double(f.origin.x), loose, out.moved_ids.size());
+    return loose;
 }
 
 TEST(SurfaceAvalanche, ProjectsOverSteepPilesToTheAngleInAnyFrame) {
@@ -116,6 +146,28 @@ TEST(SurfaceAvalanche, ProjectsOverSteepPilesToTheAngleInAnyFrame) {
             const float t = std::tan(glm::radians(80.0f));
             check_projection(f, lattice(f, 40, R, [&](float h) { return R - h / t; }), "cone 80", height);
         }
+}
+
+// With the pocket search (pocket_reach a radius, the solver's setting) the
+// guarantee holds as before, and the moved grains pack: fewer rest on one
+// or two grains than where they first touch.
+TEST(SurfaceAvalanche, MovedGrainsRollIntoPocketsWithTheGuaranteeKept) {
+    const Frame frames[4] = {{glm::vec3(0.0f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
+                             {glm::vec3(100.0f, -3.0f, 57.0f), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)},
+                             {glm::vec3(1e4f, 0.0f, -1e4f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
+                             {glm::vec3(-37.0f, 1e4f, 1e4f), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}};
+    const auto surface = AvalancheSettings::Height::surface;
+    for (const Frame& f : frames) {
+        const float R = 8 * kR, t = std::tan(glm::radians(80.0f));
+        const auto column = lattice(f, 16, R, [&](float) { return R; });
+        const auto cone = lattice(f, 40, R, [&](float h) { return R - h / t; });
+        const size_t first_column = check_projection(f, column, "column", surface);
+        const size_t pocket_column = check_projection(f, column, "column", surface, kR);
+        const size_t first_cone = check_projection(f, cone, "cone 80", surface);
+        const size_t pocket_cone = check_projection(f, cone, "cone 80", surface, kR);
+        EXPECT_LT(pocket_column, first_column);
+        EXPECT_LT(pocket_cone, first_cone);
+    }
 }
 
 }  // namespace

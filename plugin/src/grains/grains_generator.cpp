@@ -37,7 +37,8 @@
 // grain_count, grains_seeded (or poured), grains_lost, pour_late (grains the
 // pour could not place by its end), seed_overlap (worst overlap left by the
 // relaxation, fraction of the contact distance), seeds_asleep (seeds started
-// asleep, grain_start.h), sleeping_fraction,
+// asleep, grain_start.h), sleeping_fraction, avalanche_moves (grains the
+// avalanche projection moved, over every substep; 0 with it off),
 // simulated_time_s, settled_time_s (end of the first frame with at least
 // 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
 #include "grains/grains_generator.h"
@@ -210,7 +211,11 @@ SolverSettings solver_settings(const Params& p) {
         s.cohesion = float(p.get_float("cohesion"));
     } else {
         apply(repose_preset(p.get_string("repose")), s);
-        if (p.get_bool("avalanche")) s.avalanche_angle = glm::radians(repose_preset(p.get_string("repose")).angle_deg);
+        if (p.get_bool("avalanche")) {
+            // The projection as surveyed (docs/grains-projection.md): slopes over three columns.
+            s.avalanche_angle = glm::radians(repose_preset(p.get_string("repose")).angle_deg);
+            s.avalanche_baseline = 3;
+        }
     }
     s.iterations = int(p.get_int("iterations"));
     s.damping = float(p.get_float("damping"));
@@ -401,6 +406,7 @@ void seed_solver(const Context& ctx, const RunSettings& rs, Start& st, GrainSolv
 struct SettleResult {
     size_t lost = 0;      // grains removed past the host's box
     double settled = -1;  // s: end of the first frame with kSettledFraction asleep (-1: never)
+    size_t avalanched = 0;  // grain moves of the avalanche projection, every substep
     SubstepStats last;    // the last substep's
 };
 
@@ -419,6 +425,7 @@ SettleResult settle_frames(const Context& ctx, const RunSettings& rs, const Star
             ctx.check_cancel();
             if (st.pour) st.pour->emit(solver, (double(f) * rs.substeps + k + 1) * dt);
             res.last = solver.substep(float(dt));
+            res.avalanched += res.last.avalanched;
         }
         res.lost += solver.remove_outside(keep_lo, keep_hi);
         const bool pouring = st.pour && st.pour->emitted() < st.pour->total();
@@ -472,6 +479,7 @@ void push_stats(const RunSettings& rs, const Context& ctx, const Start& st, cons
     out.stats.push_back({"grains_lost", double(res.lost), ""});
     out.stats.push_back(
         {"sleeping_fraction", count ? double(res.last.sleeping) / double(count) : 0.0, ""});
+    out.stats.push_back({"avalanche_moves", double(res.avalanched), ""});
     out.stats.push_back({"simulated_time_s", rs.frames / ctx.fps(), "s"});
     out.stats.push_back({"settled_time_s", res.settled, "s"});
     out.stats.push_back({"max_speed", double(res.last.max_speed), "m/s"});

@@ -24,6 +24,9 @@ size_t GrainSolver::avalanche() {
     // Heights where a dropped grain comes to rest: the surface the grain
     // tops make, loose deposits included (surface_avalanche.h).
     a.height = AvalancheSettings::Height::surface;
+    // A moved grain may roll into the pocket under where it lands
+    // (surface_avalanche.h), packed where the stop rule put it.
+    a.pocket_reach = s_.avalanche_pocket * r_max_;
     // Grains faster than the speed of a fall through one radius are in
     // flight or flowing, not the pile's surface.
     a.rest_speed = std::sqrt(2 * g * r_max_);

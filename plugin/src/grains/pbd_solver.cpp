@@ -73,6 +73,8 @@ void validate(const SolverSettings& s) {
             s.avalanche_cell);
     require(s.avalanche_baseline >= 1 && s.avalanche_baseline <= 16, "avalanche_baseline", "an integer in [1, 16]",
             float(s.avalanche_baseline));
+    require(finite(s.avalanche_pocket) && s.avalanche_pocket >= 0 && s.avalanche_pocket < 2, "avalanche_pocket",
+            "a finite number in [0, 2) (radii)", s.avalanche_pocket);
 }
 
 GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host)

@@ -169,6 +169,7 @@ struct SolverSettings {
     float avalanche_cell = 4.0f;            // > 0: the height map's column width, in largest radii
     int avalanche_baseline = 1;             // >= 1: columns over which a slope is measured
     bool avalanche_deposit = false;         // true: a moved grain is deposited asleep (its neighbours stay)
+    float avalanche_pocket = 0.0f;          // >= 0: a moved grain rolls into a pocket within this many radii (0: none)
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting

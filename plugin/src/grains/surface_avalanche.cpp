@@ -13,6 +13,9 @@ constexpr float kNone = -std::numeric_limits<float>::infinity();
 // The eight neighbours, axis ones first (ties go to them).
 constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
 constexpr int kDz[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+// The eight directions as unit vectors across up.
+const glm::vec2 kGrid[8] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {0.70710678f, 0.70710678f}, {0.70710678f, -0.70710678f},
+                            {-0.70710678f, 0.70710678f}, {-0.70710678f, -0.70710678f}};
 // Steps of a distance-field march down to the host.
 constexpr int kMarch = 64;
 // Bulk packing fraction of a settled pile of spheres (random packing,
@@ -265,14 +268,19 @@ public:
             const float land = landing(at, g, to, y_old);
             if (land != kNone && (y == kNone || land < y)) y = land, across = at;
         }
-        if (y == kNone || y > y_old - 0.5f * rg) return false;
+        if (y == kNone) return false;
+        int dest = n;
+        if (s_.pocket_reach > 0) dest = roll_into_pocket(g, n, y_old, across, y);
+        if (y > y_old - 0.5f * rg) return false;
         x_[g] = across + up_ * y;
         if (y_old >= from.floor) from.volume -= grain_volume(g);
-        if (to.floor != kNone && y >= to.floor) to.volume += grain_volume(g);
         from.rest.pop_back();
         from.all.erase(std::find(from.all.begin(), from.all.end(), g));
-        to.all.push_back(g);
-        auto& rest = to.rest;
+        Column& in = cols_[size_t(dest)];
+        if (!in.floor_done) height(dest);  // a neighbour the grain rolled into: its floor, if not yet found
+        if (in.floor != kNone && y >= in.floor) in.volume += grain_volume(g);
+        in.all.push_back(g);
+        auto& rest = in.rest;
         const float hg = top(g);
         auto at = std::upper_bound(rest.begin(), rest.end(), g, [&](uint32_t a, uint32_t b) {
             const float ha = hg, hb = top(b);
@@ -280,8 +288,75 @@ public:
         });
         rest.insert(at, g);
         add_neighbours(n);
+        if (dest != n) add_neighbours(dest), surface_changed(dest);
         surface_changed(c), surface_changed(n);
         return true;
+    }
+
+    // Rolls a dropped grain from where it first touched (`across`, height
+    // y) down into the pocket under it: a pattern search on the landing
+    // height over spots across up within pocket_reach of the first touch,
+    // steps from half the reach down to a hundredth of a radius. Directions:
+    // the grid's eight, away from each grain it touches (rolling off one
+    // sphere) and both ways along the groove of each pair it touches. A
+    // minimum is a pocket of three grains or the host. The reach (about a
+    // radius) keeps the grain where the stop rule put it: a search over the
+    // whole column ends at its downhill edge, which carries material past
+    // the column chosen and flattens the pile (docs/grains-projection.md).
+    // Returns the column the grain's centre then lies in (n or a neighbour).
+    int roll_into_pocket(uint32_t g, int n, float y_old, glm::vec3& across, float& y) {
+        const Column& to = cols_[size_t(n)];
+        const float rg = r_[g];
+        const glm::vec3 start = across;
+        int at_col = n;
+        std::vector<glm::vec2> dirs, touch;
+        for (float step = 0.5f * s_.pocket_reach; step > 0.01f * rg;) {
+            touch.clear();
+            const glm::vec3 p = across + up_ * y;
+            const Column& here = cols_[size_t(at_col)];
+            for (int dz = -1; dz <= 1; ++dz)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int m = find(here.ix + dx, here.iz + dz);
+                    if (m < 0) continue;
+                    for (uint32_t j : cols_[size_t(m)].all) {
+                        if (j == g) continue;
+                        const glm::vec3 d = x_[j] - p;
+                        const glm::vec2 q(glm::dot(d, e1_), glm::dot(d, e2_));
+                        const float h = glm::dot(d, up_), rr = rg + r_[j] + 0.02f * rg;
+                        if (q.x * q.x + q.y * q.y + h * h < rr * rr) touch.push_back(q);
+                    }
+                }
+            dirs.assign(std::begin(kGrid), std::end(kGrid));
+            for (size_t a = 0; a < touch.size(); ++a) {
+                if (glm::length(touch[a]) > 0) dirs.push_back(-glm::normalize(touch[a]));
+                for (size_t b = a + 1; b < touch.size(); ++b) {
+                    const glm::vec2 u = touch[b] - touch[a];
+                    if (!(glm::length(u) > 0)) continue;
+                    const glm::vec2 w = glm::normalize(glm::vec2(-u.y, u.x));
+                    dirs.push_back(w), dirs.push_back(-w);
+                }
+            }
+            bool better = false;
+            for (const glm::vec2& d : dirs) {
+                const glm::vec3 off = across - start + e1_ * (d.x * step) + e2_ * (d.y * step);
+                const float oa = glm::dot(off, e1_), ob = glm::dot(off, e2_);
+                if (oa * oa + ob * ob > s_.pocket_reach * s_.pocket_reach) continue;
+                const glm::vec3 at = across + e1_ * (d.x * step) + e2_ * (d.y * step);
+                // The column it lies in: n or a neighbour (the reach is under
+                // half a column), whose 3 x 3 holds every grain within reach.
+                const int ix = int(std::floor(glm::dot(at, e1_) / s_.cell)), iz = int(std::floor(glm::dot(at, e2_) / s_.cell));
+                if (std::abs(ix - to.ix) > 1 || std::abs(iz - to.iz) > 1) continue;
+                const int m = find(ix, iz);
+                if (m < 0) continue;
+                const float land = landing(at, g, cols_[size_t(m)], y_old);
+                if (land != kNone && land < y) {
+                    y = land, across = at, at_col = m, better = true;
+                    break;
+                }
+            }
+            if (!better) step *= 0.5f;
+        }
+        return at_col;
     }
 
     // The height grain g comes to rest at, dropped at `at` (across up) from

@@ -68,6 +68,12 @@ struct AvalancheSettings {
     // averaged over nine spots across it (surface: what a look at the
     // grain tops sees, loose deposits included).
     enum class Height { mass, surface } height = Height::mass;
+    // > 0: a dropped grain rolls on from where it first touched into the
+    // lowest pocket within this distance across up (m; about a radius), so it
+    // rests on three grains or the host where the stop rule put it, packed,
+    // not balanced on one or two (which the settle then slumps). 0: it stays
+    // where it first touched.
+    float pocket_reach = 0;
 };
 
 struct AvalancheResult {
