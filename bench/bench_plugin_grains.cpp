@@ -64,6 +64,8 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"buried_depth", "3", "start=rest: radii under the column's top a grain starts asleep"},
                   {"buried_slope", "30", "start=rest: the steepest floor, deg, a grain starts asleep on"},
                   {"heights", "", "a file for the settled surface: per 8 mm x-z cell the highest grain top"},
+                  {"profile", "off", "start=rest: per slope of the seed's floor and depth, awake substeps, first sleep, moved, fell off; wall per active grain"},
+                  {"credit", "on", "start=rest: the grains above the buried ones on faces that hold start with a full sleep clock"},
                   {"motion", "off", "print how many grains move (per substep early on, per frame later)"},
                   {"solver", "gauss_seidel", "gauss_seidel or jacobi"},
                   {"iterations", "", "solver iterations per substep (default: the solver's)"},
@@ -74,6 +76,8 @@ namespace {
 bool g_gauss_seidel = true;
 int g_iterations = 0;
 bool g_motion = false;  // option motion
+bool g_profile = false; // option profile
+bool g_credit = true;   // option credit
 bool g_rest = false;     // option start=rest
 float g_packing = 0.55f; // option packing
 std::string g_heights;   // option heights
@@ -174,6 +178,14 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     // Each grain's seed (a fresh run only): where the fallen ones came from.
     std::vector<glm::vec3> seed_at, fallen_from;
     std::vector<uint32_t> origin;
+    // Option profile, per seed: the floor's slope bin (5 deg; 18: not the
+    // host), depth class (0: < 1 r, 1: 1-3 r, 2: >= 3 r under the compacted
+    // top), started asleep, awake substeps, first substep asleep, fell off.
+    std::vector<int> p_bin, p_depth, p_first;
+    std::vector<uint32_t> p_awake;
+    std::vector<uint8_t> p_start, p_fell;
+    std::vector<glm::vec3> p_x0;
+    double p_active_sum = 0;
     if (!checkpoint.empty() && std::filesystem::exists(checkpoint)) {
         GrainState state;
         const std::string err = snowfx::bench::read_checkpoint(checkpoint, state, c);
@@ -203,7 +215,26 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         t0 = Clock::now();
         const float overlap = solver->relax_overlaps(64, 8);
         if (g_rest) {  // the buried grains start asleep
-            const size_t n = start_buried_asleep(*solver, columns, g_packing, g_buried_depth, g_buried_slope);
+            const StartAtRest start = start_at_rest(*solver, columns, g_packing, g_buried_depth, g_buried_slope, g_credit);
+            const size_t n = start.asleep;
+            std::printf("  start at rest: %zu grains above them on faces that hold start with a full sleep clock\n",
+                        start.credited);
+            if (g_profile) {
+                const auto& xs = solver->positions();
+                const size_t n0 = xs.size();
+                p_bin.resize(n0), p_depth.resize(n0), p_first.assign(n0, -1), p_awake.assign(n0, 0);
+                p_start.assign(solver->asleep().begin(), solver->asleep().end()), p_fell.assign(n0, 0);
+                p_x0 = xs;
+                const float f = std::clamp(kSeedPacking / g_packing, 0.0f, 1.0f);
+                for (size_t i = 0; i < n0; ++i) {
+                    const SeedColumn& c = columns[i];
+                    const float deg = glm::degrees(c.floor_slope);
+                    p_bin[i] = !c.closed || deg > 90.5f ? 18 : std::min(17, int(deg / 5));
+                    const float top = c.floor + radius + f * std::max(0.0f, c.top - c.floor - 2 * radius) + radius;
+                    const float depth = (top - xs[i].y) / radius;
+                    p_depth[i] = depth < 1 ? 0 : depth < 3 ? 1 : 2;
+                }
+            }
             std::printf("  start at rest: compacted to packing %.2f, %zu grains (%.1f %%) start asleep\n", g_packing, n,
                         100.0 * double(n) / double(solver->size()));
         }
@@ -224,6 +255,14 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         for (int k = 0; k < substeps_per_frame; ++k, ++c.substeps) {
             if (g_motion) before = solver->positions();
             st = solver->substep(dt);
+            if (g_profile && !p_bin.empty()) {
+                p_active_sum += double(st.active);
+                for (size_t i = 0; i < solver->size(); ++i) {
+                    const uint32_t o = origin[i];
+                    if (!solver->asleep()[i]) ++p_awake[o];
+                    else if (p_first[o] < 0) p_first[o] = int(c.substeps);
+                }
+            }
             if (g_motion) print_motion(*solver, before, c.substeps, radius, st, out.half_asleep, seconds_since(t0));
         }
         c.simulated += substeps_per_frame * dt;
@@ -232,7 +271,10 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
             for (size_t i = 0; i < solver->size(); ++i) {
                 const glm::vec3 p = solver->positions()[i];
                 if (glm::any(glm::lessThan(p, keep_lo)) || glm::any(glm::greaterThan(p, keep_hi)))
+                {
                     fallen_from.push_back(seed_at[origin[i]]);
+                    if (!p_fell.empty()) p_fell[origin[i]] = 1;
+                }
                 else
                     origin[k++] = origin[i];
             }
@@ -242,6 +284,12 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         c.wall = wall0 + seconds_since(t0);
         c.cpu = cpu0 + process_cpu_seconds() - cpu_start;
         out.sleeping = double(st.sleeping) / double(std::max<size_t>(1, solver->size()));
+        if (g_profile) {
+            static double last_wall = 0;
+            std::printf("      frame wall %.3f s, %.2f us per active grain-substep\n", c.wall - last_wall,
+                        1e6 * (c.wall - last_wall) / std::max(1.0, p_active_sum));
+            last_wall = c.wall, p_active_sum = 0;
+        }
         std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, active %zu (woken %zu) in the last substep, "
                     "wall %.1f s\n",
                     c.simulated, st.max_speed, 100.0 * out.sleeping, st.active, st.woken, c.wall);
@@ -275,6 +323,41 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
                 "relaxing; %zu segment%s): %s\n",
                 out.grains, out.lost, out.simulated, out.substeps, out.wall, out.cpu, out.relax_wall, out.segments,
                 out.segments == 1 ? "" : "s", out.settled > 0 ? "settled (>= 99 % asleep)" : "not settled");
+    if (g_profile && !p_bin.empty()) {
+        // Per (slope bin, depth class): seeds, started asleep, share of all
+        // awake grain-substeps, median first substep asleep of those that
+        // started awake, held (end < 0.5 r from the start, not fallen), fell off.
+        std::vector<glm::vec3> end_x(p_bin.size(), glm::vec3(1e30f));
+        for (size_t i = 0; i < solver->size(); ++i) end_x[origin[i]] = solver->positions()[i];
+        double total_awake = 0;
+        for (uint32_t a : p_awake) total_awake += a;
+        std::printf("  profile (slope of the floor x depth under the top): seeds, start asleep, awake grain-substeps share,"
+                    " median first sleep (started awake), held < 0.5 r, moved > 2 r, fell off\n");
+        const char* dn[3] = {"< 1 r", "1-3 r", ">= 3 r"};
+        for (int b = 0; b < 19; ++b)
+            for (int d = 0; d < 3; ++d) {
+                size_t n = 0, st0 = 0, held = 0, moved = 0, fell = 0;
+                double aw = 0;
+                std::vector<int> firsts;
+                for (size_t s = 0; s < p_bin.size(); ++s) {
+                    if (p_bin[s] != b || p_depth[s] != d) continue;
+                    ++n, st0 += p_start[s], aw += p_awake[s], fell += p_fell[s];
+                    if (!p_start[s]) firsts.push_back(p_first[s] < 0 ? 1 << 30 : p_first[s]);
+                    if (!p_fell[s] && end_x[s].x < 1e29f) {
+                        const float m = glm::length(end_x[s] - p_x0[s]) / radius;
+                        held += m < 0.5f, moved += m > 2.0f;
+                    }
+                }
+                if (!n) continue;
+                std::sort(firsts.begin(), firsts.end());
+                const int med = firsts.empty() ? -1 : firsts[firsts.size() / 2];
+                std::printf("    %s %6s: %6zu seeds, asleep %5.1f %%, awake share %5.1f %%, first sleep %4d, held %5.1f %%,"
+                            " moved %5.1f %%, fell %5.1f %%\n",
+                            b == 18 ? "air/overhang" : (std::to_string(5 * b) + "-" + std::to_string(5 * b + 5) + " deg").c_str(),
+                            dn[d], n, 100.0 * st0 / n, 100.0 * aw / std::max(1.0, total_awake), med,
+                            100.0 * held / n, 100.0 * moved / n, 100.0 * fell / n);
+            }
+    }
     if (slope_host && !seed_at.empty()) print_fall_origins(*slope_host, seed_at, fallen_from);
     // FNV-1a over the positions' bits: two builds settle identically when these agree.
     uint64_t h = 1469598103934665603ull;
@@ -352,6 +435,8 @@ int run(Run& opt) {
     g_gauss_seidel = opt.text("solver") == "gauss_seidel";
     if (opt.given("iterations")) g_iterations = int(opt.integer("iterations"));
     g_motion = opt.yes("motion");
+    g_profile = opt.yes("profile");
+    g_credit = opt.yes("credit");
     if (opt.text("start") != "loose" && opt.text("start") != "rest") throw Error("option start: expected loose or rest");
     g_rest = opt.text("start") == "rest";
     g_packing = float(opt.number("packing"));

@@ -107,7 +107,8 @@ TEST(GrainStart, OnlyGrainsBuriedOnAFaceThatHoldsStartAsleep) {
             GrainSolver solver(s, host);
             for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
             solver.relax_overlaps(64, 8);
-            const size_t asleep = start_buried_asleep(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+            const StartAtRest start = start_at_rest(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+            const size_t asleep = start.asleep;
             const float f = kSeedPacking / kStartPacking;
             for (size_t i = 0; i < solver.size(); ++i) {
                 if (!solver.asleep()[i]) continue;
@@ -119,7 +120,15 @@ TEST(GrainStart, OnlyGrainsBuriedOnAFaceThatHoldsStartAsleep) {
             }
             if (deg > 35) {
                 EXPECT_EQ(asleep, 0u) << deg << " deg at " << at.x << "," << at.y << "," << at.z;
+                EXPECT_EQ(start.credited, 0u) << deg << " deg at " << at.x << "," << at.y << "," << at.z;
             } else {
+                // Every other grain whose column stands on the 10° face
+                // starts with a full clock (the slab's edge columns stand
+                // on its steep side faces and do not).
+                size_t on_face = 0;
+                for (const SeedColumn& c : columns) on_face += c.closed && c.floor_slope <= kBuriedSlope;
+                EXPECT_EQ(start.asleep + start.credited, on_face) << at.x << "," << at.y << "," << at.z;
+                EXPECT_GT(on_face, solver.size() * 9 / 10) << at.x << "," << at.y << "," << at.z;
                 // The interior columns are about 12 r f + 2 r tall: a
                 // third or more of their grains lie 3 r under the top.
                 EXPECT_GT(asleep, solver.size() / 5) << deg << " deg at " << at.x << "," << at.y << "," << at.z;
@@ -141,7 +150,7 @@ TEST(GrainStart, TheStartIsTheSameOnAnyThreadCount) {
         GrainSolver solver(default_settings(), host);
         for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
         solver.relax_overlaps(64, 8);
-        start_buried_asleep(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+        start_at_rest(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
         for (int k = 0; k < 40; ++k) solver.substep(1.0f / 480);
         x.push_back(solver.positions());
         asleep.push_back(solver.asleep());
@@ -161,7 +170,7 @@ struct Surface {
     size_t asleep_substeps = 0, active = 0;  // grain-substeps the solve worked on
 };
 
-Surface settle_layer(const glm::vec3& at, bool rest) {
+Surface settle_layer(const glm::vec3& at, bool rest, bool credit = true) {
     const BoxSdf region = layer(at);
     const glm::vec3 lo = at - glm::vec3(21 * kR, 0, 21 * kR), hi = at + glm::vec3(21 * kR, 13 * kR, 21 * kR);
     auto seeds = seed_grains(region, lo, hi, kR, 11);
@@ -171,7 +180,7 @@ Surface settle_layer(const glm::vec3& at, bool rest) {
     GrainSolver solver(default_settings(), host);
     for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
     solver.relax_overlaps(64, 8);
-    if (rest) start_buried_asleep(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+    if (rest) start_at_rest(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope, credit);
     Surface out;
     for (int k = 0; k < 480; ++k) {  // 1 s
         const SubstepStats st = solver.substep(1.0f / 480);
@@ -206,11 +215,49 @@ Surface settle_layer(const glm::vec3& at, bool rest) {
 // 0.54 of the loose start's.
 TEST(GrainStart, ALayerStartedAtRestSettlesToTheLooseFillsSurface) {
     for (const glm::vec3& at : {glm::vec3(0.0f), glm::vec3(1e4f, 0, 0), glm::vec3(0, 0, -1e4f)}) {
-        const Surface loose = settle_layer(at, false), rest = settle_layer(at, true);
-        const double se = std::hypot(loose.se, rest.se);
-        EXPECT_NEAR(rest.mean, loose.mean, 0.5 * kR + 3 * se)
-            << "at " << at.x << "," << at.z << ": loose surface " << loose.mean / kR << " r, rest " << rest.mean / kR
-            << " r";
-        EXPECT_LT(double(rest.active), 0.8 * double(loose.active)) << "at " << at.x << "," << at.z;
+        const Surface loose = settle_layer(at, false);
+        for (bool credit : {false, true}) {
+            const Surface rest = settle_layer(at, true, credit);
+            const double se = std::hypot(loose.se, rest.se);
+            EXPECT_NEAR(rest.mean, loose.mean, 0.5 * kR + 3 * se)
+                << "at " << at.x << "," << at.z << (credit ? " (top credited)" : "") << ": loose surface "
+                << loose.mean / kR << " r, rest " << rest.mean / kR << " r";
+            EXPECT_LT(double(rest.active), 0.8 * double(loose.active)) << "at " << at.x << "," << at.z;
+        }
+    }
+}
+
+// The credit leaves the decision to the solver's sleep rule: on the ground,
+// a credited grain resting on the layer sleeps at the end of its first
+// substep; one credited in the air (touching nothing) does not, and falls;
+// a grain not credited waits out the sleep time. At the origin and 1e4 m.
+TEST(GrainStart, ACreditedGrainSleepsAtItsFirstSubstepOnlyInContact) {
+    for (const glm::vec3& at : kPlaces) {
+        const glm::vec3 base = at;
+        const auto host = std::make_shared<PlaneSdf>(glm::vec3(0, 1, 0), at.y);
+        GrainSolver solver(default_settings(), host);
+        solver.add_grain(base + glm::vec3(0, kR, 0), kR);            // on the ground
+        solver.add_grain(base + glm::vec3(0, 3 * kR, 0), kR);        // on the first
+        solver.add_grain(base + glm::vec3(10 * kR, 4 * kR, 0), kR);  // 3 r above the ground: in the air
+        solver.add_grain(base + glm::vec3(-10 * kR, kR, 0), kR);     // on the ground, not credited
+        std::vector<SeedColumn> columns(4);
+        for (int k = 0; k < 3; ++k) columns[k].closed = true, columns[k].floor = at.y, columns[k].top = at.y + 40 * kR;
+        // Nothing buried: the column tops are far above every grain but the
+        // depth asked for is beyond them.
+        const StartAtRest start = start_at_rest(solver, columns, kStartPacking, 1e3f, kBuriedSlope);
+        EXPECT_EQ(start.asleep, 0u);
+        EXPECT_EQ(start.credited, 3u);
+        solver.substep(1.0f / 480);
+        EXPECT_EQ(solver.asleep()[0], 1) << at.x << "," << at.y << "," << at.z;
+        EXPECT_EQ(solver.asleep()[1], 1) << at.x << "," << at.y << "," << at.z;
+        EXPECT_EQ(solver.asleep()[2], 0) << at.x << "," << at.y << "," << at.z;
+        EXPECT_EQ(solver.asleep()[3], 0) << at.x << "," << at.y << "," << at.z;
+        for (int k = 0; k < 60; ++k) solver.substep(1.0f / 480);
+        // The one in the air fell onto the ground (2 r down) and is still
+        // waiting out its clock, as is the one not credited.
+        // (Float spacing at 1e4 m is about 1 mm: two of them allowed.)
+        EXPECT_NEAR(solver.positions()[2].y - at.y, kR, 0.05f * kR + 2 * std::abs(at.y) * 1.2e-7f);
+        EXPECT_EQ(solver.asleep()[2], 0);
+        EXPECT_EQ(solver.asleep()[3], 0);
     }
 }

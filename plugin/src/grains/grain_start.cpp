@@ -77,20 +77,36 @@ std::vector<uint8_t> buried_seeds(const std::vector<SeedColumn>& columns, const 
     return out;
 }
 
-size_t start_buried_asleep(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
-                           float depth_radii, float max_slope) {
+StartAtRest start_at_rest(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
+                          float depth_radii, float max_slope, bool credit_top) {
     GrainState state = solver.state();
     const auto buried = buried_seeds(columns, state.x, state.r, packing, depth_radii, max_slope);
-    size_t n = 0;
+    StartAtRest out;
     for (size_t i = 0; i < buried.size(); ++i) {
-        if (!buried[i]) continue;
-        // Asleep, its sleep clock full and its ball around where it rests.
-        state.asleep[i] = 1, state.slow[i] = solver.settings().sleep_time, state.anchor[i] = state.x[i];
-        state.v[i] = glm::vec3(0.0f), state.omega[i] = glm::vec3(0.0f);
-        ++n;
+        if (buried[i]) {
+            // Asleep, its sleep clock full and its ball around where it rests.
+            state.asleep[i] = 1, state.slow[i] = solver.settings().sleep_time, state.anchor[i] = state.x[i];
+            state.v[i] = glm::vec3(0.0f), state.omega[i] = glm::vec3(0.0f);
+            ++out.asleep;
+            continue;
+        }
+        // Above the buried ones, on a face that holds: awake, its sleep clock
+        // full and its ball where it rests, so the solver's own test decides
+        // at the end of its first substep: asleep if that substep found it
+        // in contact and still in its ball, the clock started again if not.
+        const SeedColumn& c = columns[i];
+        if (credit_top && i < columns.size() && c.closed && c.floor_slope <= max_slope) {
+            state.slow[i] = solver.settings().sleep_time, state.anchor[i] = state.x[i];
+            ++out.credited;
+        }
     }
     solver.restore(std::move(state));
-    return n;
+    return out;
+}
+
+size_t start_buried_asleep(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
+                           float depth_radii, float max_slope) {
+    return start_at_rest(solver, columns, packing, depth_radii, max_slope, false).asleep;
 }
 
 }  // namespace snowfx::plugin::grains

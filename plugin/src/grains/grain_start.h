@@ -65,9 +65,22 @@ std::vector<SeedColumn> compact_seeds(const HostSdf& region, const HostSdf* host
 std::vector<uint8_t> buried_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec3>& positions,
                                   const std::vector<float>& radii, float packing, float depth_radii, float max_slope);
 
-// Puts the solver's grains that buried_seeds marks to sleep where they are;
-// returns how many. The solver holds the
-// compacted seeds, in the columns' order, relaxed.
+struct StartAtRest {
+    size_t asleep = 0;    // buried: asleep from the start
+    size_t credited = 0;  // above them on a face that holds: awake with a full sleep clock
+};
+
+// The generator's start. The solver holds the compacted seeds, in the
+// columns' order, relaxed. Puts the grains that buried_seeds marks to sleep
+// where they are; with credit_top, every other grain whose column stands on
+// a face no steeper than max_slope starts awake with its sleep clock full
+// and its ball where it rests: it falls asleep at the end of its first
+// substep if the solver finds it in contact and inside its ball then, and
+// has to wait out the sleep time like any other grain if not.
+StartAtRest start_at_rest(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
+                          float depth_radii, float max_slope, bool credit_top = true);
+
+// start_at_rest without the credit: the buried grains asleep; returns how many.
 size_t start_buried_asleep(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
                            float depth_radii, float max_slope);
 

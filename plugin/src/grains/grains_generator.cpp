@@ -37,7 +37,8 @@
 // grain_count, grains_seeded (or poured), grains_lost, pour_late (grains the
 // pour could not place by its end), seed_overlap (worst overlap left by the
 // relaxation, fraction of the contact distance), seeds_asleep (seeds started
-// asleep, grain_start.h), sleeping_fraction,
+// asleep, grain_start.h), seeds_credited (started awake with a full sleep
+// clock, grain_start.h), sleeping_fraction,
 // simulated_time_s, settled_time_s (end of the first frame with at least
 // 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
 #include "grains/grains_generator.h"
@@ -393,8 +394,9 @@ void seed_solver(const Context& ctx, const RunSettings& rs, Start& st, GrainSolv
     ctx.progress("grains: relaxing the seeds", 0.0);
     const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
     out.stats.push_back({"seed_overlap", double(overlap), ""});
-    const size_t asleep = start_buried_asleep(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
-    out.stats.push_back({"seeds_asleep", double(asleep), "grains"});
+    const StartAtRest start = start_at_rest(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+    out.stats.push_back({"seeds_asleep", double(start.asleep), "grains"});
+    out.stats.push_back({"seeds_credited", double(start.credited), "grains"});
 }
 
 // How the frames went.
