@@ -94,8 +94,7 @@ StartAtRest start_at_rest(GrainSolver& solver, const std::vector<SeedColumn>& co
         // full and its ball where it rests, so the solver's own test decides
         // at the end of its first substep: asleep if that substep found it
         // in contact and still in its ball, the clock started again if not.
-        const SeedColumn& c = columns[i];
-        if (credit_top && i < columns.size() && c.closed && c.floor_slope <= max_slope) {
+        if (credit_top && i < columns.size() && columns[i].closed && columns[i].floor_slope <= max_slope) {
             state.slow[i] = solver.settings().sleep_time, state.anchor[i] = state.x[i];
             ++out.credited;
         }
