@@ -143,6 +143,7 @@ int run(snowfx::bench::Run& b) {
             throw snowfx::bench::Error("option shapes: \"" + name + "\" is not pour, emit, a packed cone or column");
         Stats start, projected, settled, peak_p, peak_s;
         Stats f_start, f_projected, f_settled;  // flank_angle (the top surface grains' fit)
+        Stats f_map;                            // the same fit to the projection's own height map
         const bool poured = shape.kind == grains_test::PileShape::Pour || shape.kind == grains_test::PileShape::Emit;
         for (int k = 0; k < seeds && poured; ++k) {
             // A poured pile has no start to project: poured at the preset's
@@ -179,8 +180,14 @@ int run(snowfx::bench::Run& b) {
             const float steep1 = steepest_surface_slope(x, rad, v, &ground, up, a);
             const grains_test::PileAngle a1 = grains_test::pile_angle(x, r);
             const double fa1 = grains_test::flank_angle(x, r).mean_deg;
+            // The projection's own surface: its columns' heights, fitted as
+            // flank_angle fits the top grains (what the stop rule holds at
+            // the angle, against what the grains show).
+            std::vector<glm::dvec3> map_tops;
+            for (const glm::vec3& c : surface_columns(x, rad, v, &ground, up, a)) map_tops.push_back(glm::dvec3(c));
+            const double fmap = grains_test::flank_fit(map_tops).mean_deg;
             start.add(a0.mean_deg), projected.add(a1.mean_deg), peak_p.add(a1.peak);
-            f_start.add(fa0), f_projected.add(fa1);
+            f_start.add(fa0), f_projected.add(fa1), f_map.add(fmap);
             if (b.integer("profile") != 0) {
                 // Highest grain top and grain count per radial bin of 2 r,
                 // over all azimuths: the shape pile_angle's sectors see.
@@ -197,10 +204,10 @@ int run(snowfx::bench::Run& b) {
             }
             std::printf("  %s seed %d: %zu grains; start %.1f deg (peak %.3f m, steepest column %.1f deg); projected "
                         "(%s, %d passes, %zu moves): %.1f deg (peak %.3f m, steepest column %.1f deg); top grains "
-                        "%.1f -> %.1f deg",
+                        "%.1f -> %.1f deg (height map %.1f deg)",
                         shape.name().c_str(), int(seed), x.size(), a0.mean_deg, a0.peak,
                         glm::degrees(std::atan(steep0)), out.converged ? "converged" : "NOT converged", out.passes,
-                        out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)), fa0, fa1);
+                        out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)), fa0, fa1, fmap);
             std::vector<uint8_t> moved(x.size(), 0);
             for (uint32_t i : out.moved_ids) moved[i] = 1;
             const bool deposit = b.integer("deposit") != 0;
@@ -255,9 +262,9 @@ int run(snowfx::bench::Run& b) {
                     start.mean(), start.se(), projected.mean(), projected.se(), peak_p.mean(), settled.mean(),
                     settled.se(), peak_s.mean(), preset.angle_deg);
         std::printf("%s %s top grains (flank_angle): start %.2f +- %.2f, projected %.2f +- %.2f, settled %.2f +- %.2f "
-                    "deg\n",
+                    "deg; the projection's height map %.2f +- %.2f deg\n",
                     preset.name.c_str(), shape.name().c_str(), f_start.mean(), f_start.se(), f_projected.mean(),
-                    f_projected.se(), f_settled.mean(), f_settled.se());
+                    f_projected.se(), f_settled.mean(), f_settled.se(), f_map.mean(), f_map.se());
         b.figure(shape.name() + ": flank after the projection", projected.mean(), "deg");
         b.figure(shape.name() + ": flank after the settle", settled.mean(), "deg");
         b.figure(shape.name() + ": top grains' flank after the settle", f_settled.mean(), "deg");

@@ -225,50 +225,54 @@ inline std::vector<double> surface_slopes(const std::vector<glm::vec3>& pos, flo
     return out;
 }
 
-// Flank angle of a pile around the y axis, fitted to its top surface
-// grains: the highest grain top in each square column of side 2 r (columns
-// of one area everywhere, so the top grain sits as far below the true
-// surface at the foot as near the apex; pile_angle's radial bins within a
-// sector grow with the radius, so their highest top reads the surface
-// better at the foot than near the apex, which flattens the fit: a carved
-// 42° cone read 38.7° there). In each of `sectors` azimuthal sectors (by
-// the top grain's azimuth), a least-squares line top = a - tan θ ρ through
-// those grains, ρ their centre's distance from the axis, over the flank:
-// tops between 20 % and 80 % of the peak (the top fifth is the rounded or
-// truncated apex, the bottom fifth the toe, where grains lie on the ground
-// beyond the cone), the band taken on the fitted line (below). Mean over
-// sectors and its standard error.
-inline PileAngle flank_angle(const std::vector<glm::vec3>& pos, float r, int sectors = 8) {
+// Where a pile stands: its axis through `centre` along `up` (the ground's
+// normal). Far from the origin the grains' positions are taken relative to
+// the centre (exact in float within a factor two of it), so the fit sees
+// the pile's shape, not the rounding of 1e4 m coordinates.
+struct PileFrame {
+    glm::vec3 centre{0.0f};
+    glm::vec3 up{0, 1, 0};
+    // The directions across up (e1, e2): with up along y, x and z.
+    glm::vec3 e1() const {
+        const glm::vec3 a = std::abs(up.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
+        return glm::normalize(glm::cross(up, a));
+    }
+    glm::vec3 e2() const { return glm::cross(e1(), up); }
+    // Height along up and the across-up offset (e1, e2) of p: (e1, up, e2).
+    glm::vec3 local(const glm::vec3& p) const {
+        const glm::vec3 d = p - centre, a = e1(), b = e2();
+        return glm::vec3(glm::dot(d, a), glm::dot(d, up), glm::dot(d, b));
+    }
+    // The point at local (e1, up, e2) coordinates l (a pile built around the
+    // y axis at the origin, placed in this frame).
+    glm::vec3 world(const glm::vec3& l) const { return centre + e1() * l.x + up * l.y + e2() * l.z; }
+};
+
+// Flank angle of surface points (local (e1, height, e2) of a PileFrame):
+// in each of `sectors` azimuthal sectors, a least-squares line
+// height = a - tan θ ρ, ρ the distance from the axis, over the flank:
+// heights between 20 % and 80 % of the peak (the top fifth is the rounded
+// or truncated apex, the bottom fifth the toe, where grains lie on the
+// ground beyond the cone), the band taken on the fitted line (below).
+// Mean over sectors and its standard error.
+inline PileAngle flank_fit(const std::vector<glm::dvec3>& tops, int sectors = 8) {
     PileAngle out;
     out.sectors = sectors;
-    if (pos.empty()) return out;
-    const float cell = 2 * r;
-    glm::vec2 lo(1e30f), hi(-1e30f);
+    if (tops.empty()) return out;
     double peak = 0;
-    for (auto& p : pos) {
-        lo = glm::min(lo, glm::vec2(p.x, p.z)), hi = glm::max(hi, glm::vec2(p.x, p.z));
-        peak = std::max(peak, double(p.y + r));
-    }
+    for (const glm::dvec3& q : tops) peak = std::max(peak, q.y);
     out.peak = peak;
-    const int nx = int((hi.x - lo.x) / cell) + 1, nz = int((hi.y - lo.y) / cell) + 1;
-    std::vector<int> top(size_t(nx) * size_t(nz), -1);
-    for (size_t i = 0; i < pos.size(); ++i) {
-        const int ix = std::min(nx - 1, int((pos[i].x - lo.x) / cell)), iz = std::min(nz - 1, int((pos[i].z - lo.y) / cell));
-        int& t = top[size_t(iz) * size_t(nx) + size_t(ix)];
-        if (t < 0 || pos[i].y > pos[size_t(t)].y) t = int(i);
-    }
-    // Per sector: the top grains' (ρ, top), then the line through those on
-    // the flank. The flank is chosen by the fitted line's height at a grain's
-    // ρ, not by its own top (after a first fit by the tops): a band on the
-    // fitted variable cuts the scatter about the line unevenly at its ends
-    // and flattens the slope (truncation on the response), a band on ρ does not.
+    // Per sector: the points' (ρ, height), then the line through those on
+    // the flank. The flank is chosen by the fitted line's height at a point's
+    // ρ, not by its own height (after a first fit by the heights): a band on
+    // the fitted variable cuts the scatter about the line unevenly at its
+    // ends and flattens the slope (truncation on the response), a band on ρ
+    // does not.
     std::vector<std::vector<glm::dvec2>> pts(static_cast<size_t>(sectors));
-    for (int t : top) {
-        if (t < 0) continue;
-        const glm::vec3& p = pos[size_t(t)];
-        const double a = std::atan2(double(p.z), double(p.x)) + snowfx::common::kPi;
+    for (const glm::dvec3& q : tops) {
+        const double a = std::atan2(q.z, q.x) + snowfx::common::kPi;
         const size_t s = size_t(std::min(sectors - 1, int(a / (2 * snowfx::common::kPi) * sectors)));
-        pts[s].push_back(glm::dvec2(std::hypot(double(p.x), double(p.z)), double(p.y + r)));
+        pts[s].push_back(glm::dvec2(std::hypot(q.x, q.z), q.y));
     }
     std::vector<double> angles;
     for (const auto& sec : pts) {
@@ -298,6 +302,36 @@ inline PileAngle flank_angle(const std::vector<glm::vec3>& pos, float r, int sec
     out.mean_deg = m;
     out.stderr_deg = angles.size() > 1 ? std::sqrt(v / double(angles.size() - 1) / double(angles.size())) : 0.0;
     return out;
+}
+
+// Flank angle of a pile (axis through frame.centre along frame.up),
+// fitted to its top surface grains: the highest grain top in each square
+// column of side 2 r across up (columns of one area everywhere, so the top
+// grain sits as far below the true surface at the foot as near the apex;
+// pile_angle's radial bins within a sector grow with the radius, so their
+// highest top reads the surface better at the foot than near the apex,
+// which flattens the fit: a carved 42° cone read 38.7° there), at its
+// centre's distance from the axis, by flank_fit.
+inline PileAngle flank_angle(const std::vector<glm::vec3>& pos, float r, const PileFrame& frame = {}, int sectors = 8) {
+    if (pos.empty()) return flank_fit({}, sectors);
+    const float cell = 2 * r;
+    std::vector<glm::vec3> q(pos.size());
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (size_t i = 0; i < pos.size(); ++i) {
+        q[i] = frame.local(pos[i]);
+        lo = glm::min(lo, glm::vec2(q[i].x, q[i].z)), hi = glm::max(hi, glm::vec2(q[i].x, q[i].z));
+    }
+    const int nx = int((hi.x - lo.x) / cell) + 1, nz = int((hi.y - lo.y) / cell) + 1;
+    std::vector<int> top(size_t(nx) * size_t(nz), -1);
+    for (size_t i = 0; i < q.size(); ++i) {
+        const int ix = std::min(nx - 1, int((q[i].x - lo.x) / cell)), iz = std::min(nz - 1, int((q[i].z - lo.y) / cell));
+        int& t = top[size_t(iz) * size_t(nx) + size_t(ix)];
+        if (t < 0 || q[i].y > q[size_t(t)].y) t = int(i);
+    }
+    std::vector<glm::dvec3> tops;
+    for (int t : top)
+        if (t >= 0) tops.push_back(glm::dvec3(q[size_t(t)].x, double(q[size_t(t)].y + r), q[size_t(t)].z));
+    return flank_fit(tops, sectors);
 }
 
 // Surface grains asleep on a local slope steeper than `max_deg`.

@@ -131,16 +131,11 @@ public:
             const glm::vec3 at = centre(col) + e1_ * (float(p % 3 - 1) * s_.cell / 3) +
                                  e2_ * (float(p / 3 - 1) * s_.cell / 3);
             float y = col.floor + rp;
-            for (int dz = -1; dz <= 1; ++dz)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int m = find(col.ix + dx, col.iz + dz);
-                    if (m < 0) continue;
-                    for (uint32_t j : cols_[size_t(m)].rest) {
-                        const glm::vec3 d = x_[j] - at;
-                        const float a = glm::dot(d, e1_), b = glm::dot(d, e2_), q2 = a * a + b * b, rr = rp + r_[j];
-                        if (q2 < rr * rr) y = std::max(y, glm::dot(x_[j], up_) + std::sqrt(rr * rr - q2));
-                    }
-                }
+            for_each_around(col, &Column::rest, [&](uint32_t j) {
+                const glm::vec3 d = x_[j] - at;
+                const float a = glm::dot(d, e1_), b = glm::dot(d, e2_), q2 = a * a + b * b, rr = rp + r_[j];
+                if (q2 < rr * rr) y = std::max(y, glm::dot(x_[j], up_) + std::sqrt(rr * rr - q2));
+            });
             sum += double(y + rp);
         }
         return float(sum / 9);
@@ -269,18 +264,15 @@ public:
             if (land != kNone && (y == kNone || land < y)) y = land, across = at;
         }
         if (y == kNone) return false;
-        int dest = n;
-        if (s_.pocket_reach > 0) dest = roll_into_pocket(g, n, y_old, across, y);
+        if (s_.pocket_reach > 0) roll_into_pocket(g, n, y_old, across, y);
         if (y > y_old - 0.5f * rg) return false;
         x_[g] = across + up_ * y;
         if (y_old >= from.floor) from.volume -= grain_volume(g);
         from.rest.pop_back();
         from.all.erase(std::find(from.all.begin(), from.all.end(), g));
-        Column& in = cols_[size_t(dest)];
-        if (!in.floor_done) height(dest);  // a neighbour the grain rolled into: its floor, if not yet found
-        if (in.floor != kNone && y >= in.floor) in.volume += grain_volume(g);
-        in.all.push_back(g);
-        auto& rest = in.rest;
+        if (to.floor != kNone && y >= to.floor) to.volume += grain_volume(g);
+        to.all.push_back(g);
+        auto& rest = to.rest;
         const float hg = top(g);
         auto at = std::upper_bound(rest.begin(), rest.end(), g, [&](uint32_t a, uint32_t b) {
             const float ha = hg, hb = top(b);
@@ -288,7 +280,6 @@ public:
         });
         rest.insert(at, g);
         add_neighbours(n);
-        if (dest != n) add_neighbours(dest), surface_changed(dest);
         surface_changed(c), surface_changed(n);
         return true;
     }
@@ -299,33 +290,29 @@ public:
     // steps from half the reach down to a hundredth of a radius. Directions:
     // the grid's eight, away from each grain it touches (rolling off one
     // sphere) and both ways along the groove of each pair it touches. A
-    // minimum is a pocket of three grains or the host. The reach (about a
-    // radius) keeps the grain where the stop rule put it: a search over the
-    // whole column ends at its downhill edge, which carries material past
-    // the column chosen and flattens the pile (docs/grains-projection.md).
-    // Returns the column the grain's centre then lies in (n or a neighbour).
-    int roll_into_pocket(uint32_t g, int n, float y_old, glm::vec3& across, float& y) {
+    // minimum is a pocket of three grains or the host. The grain stays in
+    // column n, the one the stop rule chose: a roll across into a neighbour
+    // (on a slope, mostly the lower one) carries material past the column
+    // that takes it, and the projected flank ends under the angle
+    // (docs/grains-projection.md: 37 % of a column's moves crossed, and the
+    // projection's own height map stood at 40.3-41.5° against 41.7-42.5°
+    // without the search); the reach (about a radius) keeps it from running
+    // to the column's downhill edge.
+    void roll_into_pocket(uint32_t g, int n, float y_old, glm::vec3& across, float& y) {
         const Column& to = cols_[size_t(n)];
         const float rg = r_[g];
         const glm::vec3 start = across;
-        int at_col = n;
         std::vector<glm::vec2> dirs, touch;
         for (float step = 0.5f * s_.pocket_reach; step > 0.01f * rg;) {
             touch.clear();
             const glm::vec3 p = across + up_ * y;
-            const Column& here = cols_[size_t(at_col)];
-            for (int dz = -1; dz <= 1; ++dz)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int m = find(here.ix + dx, here.iz + dz);
-                    if (m < 0) continue;
-                    for (uint32_t j : cols_[size_t(m)].all) {
-                        if (j == g) continue;
-                        const glm::vec3 d = x_[j] - p;
-                        const glm::vec2 q(glm::dot(d, e1_), glm::dot(d, e2_));
-                        const float h = glm::dot(d, up_), rr = rg + r_[j] + 0.02f * rg;
-                        if (q.x * q.x + q.y * q.y + h * h < rr * rr) touch.push_back(q);
-                    }
-                }
+            for_each_around(to, &Column::all, [&](uint32_t j) {
+                if (j == g) return;
+                const glm::vec3 d = x_[j] - p;
+                const glm::vec2 q(glm::dot(d, e1_), glm::dot(d, e2_));
+                const float h = glm::dot(d, up_), rr = rg + r_[j] + 0.02f * rg;
+                if (q.x * q.x + q.y * q.y + h * h < rr * rr) touch.push_back(q);
+            });
             dirs.assign(std::begin(kGrid), std::end(kGrid));
             for (size_t a = 0; a < touch.size(); ++a) {
                 if (glm::length(touch[a]) > 0) dirs.push_back(-glm::normalize(touch[a]));
@@ -342,21 +329,29 @@ public:
                 const float oa = glm::dot(off, e1_), ob = glm::dot(off, e2_);
                 if (oa * oa + ob * ob > s_.pocket_reach * s_.pocket_reach) continue;
                 const glm::vec3 at = across + e1_ * (d.x * step) + e2_ * (d.y * step);
-                // The column it lies in: n or a neighbour (the reach is under
-                // half a column), whose 3 x 3 holds every grain within reach.
                 const int ix = int(std::floor(glm::dot(at, e1_) / s_.cell)), iz = int(std::floor(glm::dot(at, e2_) / s_.cell));
-                if (std::abs(ix - to.ix) > 1 || std::abs(iz - to.iz) > 1) continue;
-                const int m = find(ix, iz);
-                if (m < 0) continue;
-                const float land = landing(at, g, cols_[size_t(m)], y_old);
+                if (ix != to.ix || iz != to.iz) continue;
+                const float land = landing(at, g, to, y_old);
                 if (land != kNone && land < y) {
-                    y = land, across = at, at_col = m, better = true;
+                    y = land, across = at, better = true;
                     break;
                 }
             }
             if (!better) step *= 0.5f;
         }
-        return at_col;
+    }
+
+    // Calls f(j) for each grain j of the list `which` (rest or all) of the
+    // 3 x 3 columns around column c: every grain within a column's width of
+    // a point in c.
+    template <class F>
+    void for_each_around(const Column& c, std::vector<uint32_t> Column::*which, F&& f) const {
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int m = find(c.ix + dx, c.iz + dz);
+                if (m >= 0)
+                    for (uint32_t j : cols_[size_t(m)].*which) f(j);
+            }
     }
 
     // The height grain g comes to rest at, dropped at `at` (across up) from
@@ -365,19 +360,14 @@ public:
     float landing(const glm::vec3& at, uint32_t g, const Column& to, float y_old) const {
         const float rg = r_[g];
         float y = kNone;
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int m = find(to.ix + dx, to.iz + dz);
-                if (m < 0) continue;
-                for (uint32_t j : cols_[size_t(m)].all) {
-                    if (j == g) continue;
-                    // Offset across up from its components (not |d|² - (d·up)²,
-                    // which cancels catastrophically far from the origin).
-                    const glm::vec3 d = x_[j] - at;
-                    const float a = glm::dot(d, e1_), b = glm::dot(d, e2_), q2 = a * a + b * b, rr = rg + r_[j];
-                    if (q2 < rr * rr) y = std::max(y, glm::dot(x_[j], up_) + std::sqrt(rr * rr - q2));
-                }
-            }
+        for_each_around(to, &Column::all, [&](uint32_t j) {
+            if (j == g) return;
+            // Offset across up from its components (not |d|² - (d·up)²,
+            // which cancels catastrophically far from the origin).
+            const glm::vec3 d = x_[j] - at;
+            const float a = glm::dot(d, e1_), b = glm::dot(d, e2_), q2 = a * a + b * b, rr = rg + r_[j];
+            if (q2 < rr * rr) y = std::max(y, glm::dot(x_[j], up_) + std::sqrt(rr * rr - q2));
+        });
         if (host_) y = std::max(y, march_down(at + up_ * y_old, rg));
         return y;
     }
@@ -402,9 +392,11 @@ private:
         const int ix = cols_[size_t(c)].ix, iz = cols_[size_t(c)].iz;
         for (int k = 0; k < 8; ++k) add(ix + kDx[k], iz + kDz[k]);
     }
+public:
     glm::vec3 centre(const Column& c) const {
         return e1_ * ((float(c.ix) + 0.5f) * s_.cell) + e2_ * ((float(c.iz) + 0.5f) * s_.cell);
     }
+private:
     // Marches from p down (against up) to where the host is within `lift`
     // of it, by distance-field steps (a distance never exceeds the vertical
     // distance to the surface below). Returns that height along up, or kNone
@@ -520,6 +512,20 @@ float steepest_surface_slope(const std::vector<glm::vec3>& x, const std::vector<
         worst = std::max(worst, slope);
     }
     return worst;
+}
+
+std::vector<glm::vec3> surface_columns(const std::vector<glm::vec3>& x, const std::vector<float>& r,
+                                       const std::vector<glm::vec3>& v, const HostSdf* host, const glm::vec3& up,
+                                       const AvalancheSettings& s) {
+    std::vector<glm::vec3> copy = x;
+    HeightMap map(copy, r, v, host, up, s);
+    std::vector<glm::vec3> out;
+    for (int c = 0; c < int(map.size()); ++c) {
+        if (map.col(c).rest.empty()) continue;
+        const float h = map.height(c);
+        if (h != kNone) out.push_back(map.centre(map.col(c)) + up * h);
+    }
+    return out;
 }
 
 }  // namespace snowfx::plugin::grains

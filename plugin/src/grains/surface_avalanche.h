@@ -69,10 +69,10 @@ struct AvalancheSettings {
     // grain tops sees, loose deposits included).
     enum class Height { mass, surface } height = Height::mass;
     // > 0: a dropped grain rolls on from where it first touched into the
-    // lowest pocket within this distance across up (m; about a radius), so it
-    // rests on three grains or the host where the stop rule put it, packed,
-    // not balanced on one or two (which the settle then slumps). 0: it stays
-    // where it first touched.
+    // lowest pocket within this distance across up (m; about a radius) and
+    // inside the column the stop rule chose, so it rests on three grains or
+    // the host where the stop rule put it, packed, not balanced on one or two
+    // (which the settle then slumps). 0: it stays where it first touched.
     float pocket_reach = 0;
 };
 
@@ -96,5 +96,11 @@ AvalancheResult avalanche_surface(std::vector<glm::vec3>& x, const std::vector<f
 float steepest_surface_slope(const std::vector<glm::vec3>& x, const std::vector<float>& r,
                              const std::vector<glm::vec3>& v, const HostSdf* host, const glm::vec3& up,
                              const AvalancheSettings& settings);
+
+// The same height map's occupied columns, for surveys: each column's
+// centre across up lifted to its height (world coordinates).
+std::vector<glm::vec3> surface_columns(const std::vector<glm::vec3>& x, const std::vector<float>& r,
+                                       const std::vector<glm::vec3>& v, const HostSdf* host, const glm::vec3& up,
+                                       const AvalancheSettings& settings);
 
 }  // namespace snowfx::plugin::grains
