@@ -28,6 +28,7 @@
 #include "grains/pbd_solver.h"
 #include "grains/grains_generator.h"
 #include "grains/repose.h"
+#include "grains/seed_hold.h"
 #include "mold/mold.h"
 #include "scan_input.h"
 #include "snowfx/common/constants.h"
@@ -65,6 +66,7 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"buried_slope", "30", "start=rest: the steepest floor, deg, a grain starts asleep on"},
                   {"heights", "", "a file for the settled surface: per 8 mm x-z cell the highest grain top"},
                   {"profile", "off", "start=rest: per slope of the seed's floor and depth, awake substeps, first sleep, moved, fell off; wall per active grain"},
+                  {"hold", "on", "start=rest: seed only where the preset holds (seed_hold.h; off: every seed, main before; with profile, the fate of the seeds the rule would drop)"},
                   {"credit", "on", "start=rest: the grains above the buried ones on faces that hold start with a full sleep clock"},
                   {"motion", "off", "print how many grains move (per substep early on, per frame later)"},
                   {"solver", "gauss_seidel", "gauss_seidel or jacobi"},
@@ -78,6 +80,7 @@ int g_iterations = 0;
 bool g_motion = false;  // option motion
 bool g_profile = false; // option profile
 bool g_credit = true;   // option credit
+bool g_hold = true;     // option hold
 bool g_rest = false;     // option start=rest
 float g_packing = 0.55f; // option packing
 std::string g_heights;   // option heights
@@ -183,7 +186,7 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     // top), started asleep, awake substeps, first substep asleep, fell off.
     std::vector<int> p_bin, p_depth, p_first;
     std::vector<uint32_t> p_awake;
-    std::vector<uint8_t> p_start, p_fell;
+    std::vector<uint8_t> p_start, p_fell, p_unheld;
     std::vector<glm::vec3> p_x0;
     double p_active_sum = 0;
     if (!checkpoint.empty() && std::filesystem::exists(checkpoint)) {
@@ -204,7 +207,17 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     } else {
         auto seeds = seed_grains(region, lo, hi, radius, 1);
         std::vector<SeedColumn> columns;
-        if (g_rest) columns = compact_seeds(region, host.get(), seeds, g_packing);
+        std::vector<uint8_t> unheld;  // hold=off: the seeds the rule would drop
+        if (g_rest) {
+            columns = compact_seeds(region, host.get(), seeds, g_packing);
+            const SeedHold hold = hold_seeds(columns, seeds, g_packing, glm::radians(repose_preset(kDefaultRepose).angle_deg));
+            std::printf("  hold: %zu of %zu seeds (%.1f %%, %.3g m^3 of grains) stand where the preset cannot hold "
+                        "them%s\n",
+                        hold.dropped, seeds.size(), 100.0 * double(hold.dropped) / double(std::max<size_t>(1, seeds.size())),
+                        hold.dropped_m3, g_hold ? ": not seeded" : " (hold=off: seeded)");
+            if (g_hold) drop_unheld(hold, seeds, columns);
+            else for (uint8_t h : hold.held) unheld.push_back(!h);
+        }
         std::printf("  seeding: %zu grains of radius %.3f mm in %.2f s\n", seeds.size(), radius * 1e3,
                     seconds_since(t0));
         solver->reserve(seeds.size());
@@ -225,13 +238,12 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
                 p_bin.resize(n0), p_depth.resize(n0), p_first.assign(n0, -1), p_awake.assign(n0, 0);
                 p_start.assign(solver->asleep().begin(), solver->asleep().end()), p_fell.assign(n0, 0);
                 p_x0 = xs;
-                const float f = std::clamp(kSeedPacking / g_packing, 0.0f, 1.0f);
+                p_unheld = unheld;
                 for (size_t i = 0; i < n0; ++i) {
                     const SeedColumn& c = columns[i];
                     const float deg = glm::degrees(c.floor_slope);
                     p_bin[i] = !c.closed || deg > 90.5f ? 18 : std::min(17, int(deg / 5));
-                    const float top = c.floor + radius + f * std::max(0.0f, c.top - c.floor - 2 * radius) + radius;
-                    const float depth = (top - xs[i].y) / radius;
+                    const float depth = (compacted_top(c, radius, g_packing) - xs[i].y) / radius;
                     p_depth[i] = depth < 1 ? 0 : depth < 3 ? 1 : 2;
                 }
             }
@@ -358,6 +370,30 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
                             100.0 * held / n, 100.0 * moved / n, 100.0 * fell / n);
             }
     }
+    if (g_profile && !p_unheld.empty()) {
+        // hold=off: what main's settle did with the seeds the rule drops, against the others.
+        std::vector<glm::vec3> end_x(p_bin.size(), glm::vec3(1e30f));
+        for (size_t i = 0; i < solver->size(); ++i) end_x[origin[i]] = solver->positions()[i];
+        double total_awake = 0;
+        for (uint32_t a : p_awake) total_awake += a;
+        for (int u = 1; u >= 0; --u) {
+            size_t n = 0, held = 0, moved = 0, fell = 0;
+            double aw = 0;
+            for (size_t k = 0; k < p_unheld.size(); ++k) {
+                if (p_unheld[k] != u) continue;
+                ++n, aw += p_awake[k], fell += p_fell[k];
+                if (!p_fell[k] && end_x[k].x < 1e29f) {
+                    const float m = glm::length(end_x[k] - p_x0[k]) / radius;
+                    held += m < 0.5f, moved += m > 2.0f;
+                }
+            }
+            std::printf("  %s: %zu seeds, awake share %.1f %%, held < 0.5 r %.1f %%, moved > 2 r %.1f %%, fell %.1f %%, "
+                        "fell or moved > 2 r %.1f %%\n",
+                        u ? "seeds the hold rule drops" : "seeds it keeps", n, 100.0 * aw / std::max(1.0, total_awake),
+                        100.0 * held / std::max<size_t>(1, n), 100.0 * moved / std::max<size_t>(1, n),
+                        100.0 * fell / std::max<size_t>(1, n), 100.0 * (moved + fell) / std::max<size_t>(1, n));
+        }
+    }
     if (slope_host && !seed_at.empty()) print_fall_origins(*slope_host, seed_at, fallen_from);
     // FNV-1a over the positions' bits: two builds settle identically when these agree.
     uint64_t h = 1469598103934665603ull;
@@ -437,6 +473,7 @@ int run(Run& opt) {
     g_motion = opt.yes("motion");
     g_profile = opt.yes("profile");
     g_credit = opt.yes("credit");
+    g_hold = opt.yes("hold");
     if (opt.text("start") != "loose" && opt.text("start") != "rest") throw Error("option start: expected loose or rest");
     g_rest = opt.text("start") == "rest";
     g_packing = float(opt.number("packing"));

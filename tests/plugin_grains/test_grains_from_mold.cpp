@@ -53,13 +53,15 @@ Run run(std::vector<snowfx_param_value> params) {
 // π/6 (2/2.2)³ ≈ 0.39 of V − S r. Only the ~S / s² cells the shrunk
 // surface cuts are random (plus Steiner's curvature term and the level
 // set's voxelisation): the count is allowed 3 √(S / s²) from the prediction.
+// The seeding's count is the grains plus the seeds the preset could not
+// hold where the cover put them (seeds_unheld, grains/seed_hold.h).
 TEST(GrainsFromMold, CountFollowsRadiusAndMoldVolume) {
     const float r = 0.005f;
     auto run_ = run({num("grain_radius", r), num("frames", 0, SNOWFX_PARAM_INT), num("depth", 0.06),
                      num("rays", 16, SNOWFX_PARAM_INT), num("voxel_size", 0.005)});
     ASSERT_EQ(run_.error, "");
     const double V = stat(run_.out, "snow_volume_m3"), S = stat(run_.out, "snow_area_m2");
-    const double N = stat(run_.out, "grain_count");
+    const double N = stat(run_.out, "grain_count") + stat(run_.out, "seeds_unheld");
     const double s = snowfx::plugin::grains::kSeedSpacing * r;
     const double expected = (V - S * r) / (s * s * s);
     const double tolerance = 3 * std::sqrt(S / (s * s));
@@ -102,9 +104,12 @@ TEST(GrainsFromMold, GrainsSettleOnTheCoveredObject) {
 // With a repose preset the cover's angle-of-repose step takes the preset's
 // angle (granular 42°) instead of its own snow_type's (fluffy 50° by
 // default): on the ball a face's tilt is its polar angle from the top, so
-// the mold, and the grains seeded in it, end near 42° instead of 50°.
+// the mold, and the grains seeded in it, end near 42° instead of 50°. With
+// the cover at 50° the seeds past 42° are there but not made (the preset
+// cannot hold them, grains/seed_hold.h): counted in seeds_unheld.
 TEST(GrainsFromMold, ReposePresetIsTheCoversAngle) {
     const float r = 0.005f;
+    double unheld = 0;  // the last run's seeds_unheld
     auto seeded = [&](std::vector<snowfx_param_value> extra) {
         std::vector<snowfx_param_value> p = {num("grain_radius", r), num("frames", 0, SNOWFX_PARAM_INT),
                                              num("depth", 0.05), num("rays", 16, SNOWFX_PARAM_INT),
@@ -112,13 +117,17 @@ TEST(GrainsFromMold, ReposePresetIsTheCoversAngle) {
         p.insert(p.end(), extra.begin(), extra.end());
         grains_test::Run run_ = run(p);
         EXPECT_EQ(run_.error, "");
+        unheld = stat(run_.out, "seeds_unheld");
         std::vector<double> polar;  // degrees from the top, per grain
         if (run_.out.points.size() == 1)
             for (auto& g : run_.out.points[0].xyzr)
                 polar.push_back(glm::degrees(std::acos(glm::normalize(glm::vec3(g) - kCentre).y)));
         return polar;
     };
-    const std::vector<double> preset = seeded({}), steep = seeded({num("repose_angle", 50)});
+    const std::vector<double> preset = seeded({});
+    const double preset_unheld = unheld;
+    const std::vector<double> steep = seeded({num("repose_angle", 50)});
+    const double steep_unheld = unheld;
     auto beyond = [](const std::vector<double>& v, double deg) {
         return double(std::count_if(v.begin(), v.end(), [&](double a) { return a > deg; }));
     };
@@ -127,10 +136,16 @@ TEST(GrainsFromMold, ReposePresetIsTheCoversAngle) {
     // A grain centre sits about a radius above the face it rests on: allow
     // one grain's angular size as seen from the ball's centre.
     const double edge = 42 + glm::degrees(double(r) / (kRadius + 0.025));
-    std::printf("grains beyond %.1f deg: preset %.0f of %zu, cover at 50 deg %.0f of %zu (beyond 50 deg: %.0f)\n", edge,
-                beyond(preset, edge), preset.size(), beyond(steep, edge), steep.size(), beyond(steep, 50));
+    std::printf("grains beyond %.1f deg: preset %.0f of %zu (%.0f seeds unheld), cover at 50 deg %.0f of %zu (beyond "
+                "50 deg: %.0f; %.0f seeds unheld)\n",
+                edge, beyond(preset, edge), preset.size(), preset_unheld, beyond(steep, edge), steep.size(),
+                beyond(steep, 50), steep_unheld);
     EXPECT_LE(beyond(preset, edge), 0.01 * double(preset.size())) << "the cover kept snow steeper than the preset's 42°";
-    EXPECT_GE(beyond(steep, edge), 0.05 * double(steep.size())) << "with the cover at 50° the snow should reach past 42°";
+    EXPECT_LE(beyond(steep, edge), 0.01 * double(steep.size())) << "grains seeded where the preset cannot hold them";
+    // The cover did put snow past 42°: the seeds there are counted, not made.
+    EXPECT_GE(beyond(steep, edge) + steep_unheld, 0.05 * double(steep.size() + steep_unheld))
+        << "with the cover at 50° the snow should reach past 42°";
+    EXPECT_GT(steep_unheld, preset_unheld);
 }
 
 TEST(GrainsFromMold, BadInputIsRejected) {

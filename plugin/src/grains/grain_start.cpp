@@ -25,62 +25,71 @@ float to_boundary(const HostSdf& region, const glm::vec3& p, const glm::vec3& di
 
 }  // namespace
 
-SeedColumn seed_column(const HostSdf& region, const HostSdf* host, const glm::vec3& p, float radius) {
+SeedColumn seed_column(const HostSdf& region, const HostSdf* host, const glm::vec3& p, float radius,
+                       const glm::vec3& up) {
     SeedColumn c;
     const float least = 0.05f * radius;
-    const float down = to_boundary(region, p, glm::vec3(0, -1, 0), least);
-    const float up = to_boundary(region, p, glm::vec3(0, 1, 0), least);
-    if (down < 0 || up < 0) return c;
-    c.floor = p.y - down, c.top = p.y + up;
+    const float below = to_boundary(region, p, -up, least);
+    const float above = to_boundary(region, p, up, least);
+    if (below < 0 || above < 0) return c;
+    const float h = glm::dot(p, up);
+    c.floor = h - below, c.top = h + above;
     // The floor's slope is the host's there; a floor that is not the host
     // (air under the region) holds nothing: slope π.
     c.floor_slope = 3.1415927f;
-    const glm::vec3 at(p.x, c.floor, p.z);
+    const glm::vec3 at = p - below * up;
     if (host && std::abs(host->distance(at)) <= radius) {
         const glm::vec3 n = host->normal(at);
         const float len = glm::length(n);
-        if (len > 0.5f) c.floor_slope = std::acos(std::clamp(n.y / len, -1.0f, 1.0f));
+        if (len > 0.5f) c.floor_slope = std::acos(std::clamp(glm::dot(n, up) / len, -1.0f, 1.0f));
     }
     c.closed = true;
     return c;
 }
 
+float compacted_top(const SeedColumn& c, float r, float packing) {
+    const float f = std::clamp(kSeedPacking / packing, 0.0f, 1.0f);
+    return c.floor + r + f * std::max(0.0f, c.top - c.floor - 2 * r) + r;
+}
+
 std::vector<SeedColumn> compact_seeds(const HostSdf& region, const HostSdf* host, std::vector<glm::vec4>& grains,
-                                      float packing) {
+                                      float packing, const glm::vec3& up) {
     std::vector<SeedColumn> cols(grains.size());
     const float f = std::clamp(kSeedPacking / packing, 0.0f, 1.0f);
     tbb::parallel_for(size_t(0), grains.size(), [&](size_t i) {
         glm::vec4& g = grains[i];
         const float r = g.w;
-        cols[i] = seed_column(region, host, glm::vec3(g), r);
+        const glm::vec3 p(g);
+        cols[i] = seed_column(region, host, p, r, up);
         if (!cols[i].closed) return;
         // The seeds' centres span [floor + r, top - r]; keep each grain's
-        // height above floor + r, scaled by f.
-        const float base = cols[i].floor + r;
-        g.y = base + f * std::max(0.0f, g.y - base);
+        // height above floor + r, scaled by f. Along +y (the generator's
+        // up) only y changes, bit for bit as before.
+        const float base = cols[i].floor + r, h = glm::dot(p, up);
+        const float to = base + f * std::max(0.0f, h - base);
+        if (up == kUp) g.y = to;
+        else g = glm::vec4(p + (to - h) * up, r);
     });
     return cols;
 }
 
 std::vector<uint8_t> buried_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec3>& positions,
-                                  const std::vector<float>& radii, float packing, float depth_radii, float max_slope) {
+                                  const std::vector<float>& radii, float packing, float depth_radii, float max_slope,
+                                  const glm::vec3& up) {
     std::vector<uint8_t> out(positions.size(), 0);
-    const float f = std::clamp(kSeedPacking / packing, 0.0f, 1.0f);
     for (size_t i = 0; i < positions.size() && i < columns.size(); ++i) {
         const SeedColumn& c = columns[i];
         if (!c.closed || c.floor_slope > max_slope) continue;
         const float r = radii[i];
-        // The compacted column's surface: its highest centre plus r.
-        const float surface = c.floor + r + f * std::max(0.0f, c.top - c.floor - 2 * r) + r;
-        out[i] = surface - positions[i].y >= depth_radii * r;
+        out[i] = compacted_top(c, r, packing) - glm::dot(positions[i], up) >= depth_radii * r;
     }
     return out;
 }
 
 StartAtRest start_at_rest(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
-                          float depth_radii, float max_slope, bool credit_top) {
+                          float depth_radii, float max_slope, bool credit_top, const glm::vec3& up) {
     GrainState state = solver.state();
-    const auto buried = buried_seeds(columns, state.x, state.r, packing, depth_radii, max_slope);
+    const auto buried = buried_seeds(columns, state.x, state.r, packing, depth_radii, max_slope, up);
     StartAtRest out;
     for (size_t i = 0; i < buried.size(); ++i) {
         if (buried[i]) {
@@ -104,8 +113,8 @@ StartAtRest start_at_rest(GrainSolver& solver, const std::vector<SeedColumn>& co
 }
 
 size_t start_buried_asleep(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
-                           float depth_radii, float max_slope) {
-    return start_at_rest(solver, columns, packing, depth_radii, max_slope, false).asleep;
+                           float depth_radii, float max_slope, const glm::vec3& up) {
+    return start_at_rest(solver, columns, packing, depth_radii, max_slope, false, up).asleep;
 }
 
 }  // namespace snowfx::plugin::grains

@@ -43,27 +43,37 @@ constexpr float kStartPacking = 0.55f;
 constexpr float kBuriedDepth = 3.0f;                        // radii
 constexpr float kBuriedSlope = 30.0f * 3.14159265f / 180;  // rad
 
+// `up` (a unit vector, against gravity; the generator's is +y) sets what
+// "vertical" means: every height below is along it.
+constexpr glm::vec3 kUp{0.0f, 1.0f, 0.0f};
+
 struct SeedColumn {
-    float floor = 0, top = 0;  // m: the region's boundary straight below and above the grain
+    float floor = 0, top = 0;  // m, heights along up: the region's boundary straight below and above the grain
     float floor_slope = 0;     // rad from horizontal: the host's face at the floor (π: the floor is not the host)
     bool closed = false;       // both ends found (false: the grain is left where it was)
 };
 
 // The column of `region` through p (p inside); radius sets the trace's step
 // and how near the floor the host must be (host null: no floor holds).
-SeedColumn seed_column(const HostSdf& region, const HostSdf* host, const glm::vec3& p, float radius);
+SeedColumn seed_column(const HostSdf& region, const HostSdf* host, const glm::vec3& p, float radius,
+                       const glm::vec3& up = kUp);
+
+// The compacted column's surface (height along up): its highest centre, the
+// fill's span [floor + r, top - r] scaled by kSeedPacking / packing, plus r.
+float compacted_top(const SeedColumn& column, float radius, float packing);
 
 // Moves the grains (x, y, z, r) down their columns to `packing`
 // (kSeedPacking < packing); returns each grain's column (found before the
 // move). Deterministic whatever the thread count (one grain per task).
 std::vector<SeedColumn> compact_seeds(const HostSdf& region, const HostSdf* host, std::vector<glm::vec4>& grains,
-                                      float packing);
+                                      float packing, const glm::vec3& up = kUp);
 
 // 1 for each grain at `positions` (after compact_seeds and the relaxation)
 // at least depth_radii of its radius under its column's compacted surface,
 // on a floor no steeper than max_slope (rad).
 std::vector<uint8_t> buried_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec3>& positions,
-                                  const std::vector<float>& radii, float packing, float depth_radii, float max_slope);
+                                  const std::vector<float>& radii, float packing, float depth_radii, float max_slope,
+                                  const glm::vec3& up = kUp);
 
 struct StartAtRest {
     size_t asleep = 0;    // buried: asleep from the start
@@ -78,10 +88,10 @@ struct StartAtRest {
 // substep if the solver finds it in contact and inside its ball then, and
 // has to wait out the sleep time like any other grain if not.
 StartAtRest start_at_rest(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
-                          float depth_radii, float max_slope, bool credit_top = true);
+                          float depth_radii, float max_slope, bool credit_top = true, const glm::vec3& up = kUp);
 
 // start_at_rest without the credit: the buried grains asleep; returns how many.
 size_t start_buried_asleep(GrainSolver& solver, const std::vector<SeedColumn>& columns, float packing,
-                           float depth_radii, float max_slope);
+                           float depth_radii, float max_slope, const glm::vec3& up = kUp);
 
 }  // namespace snowfx::plugin::grains

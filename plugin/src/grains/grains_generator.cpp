@@ -38,7 +38,9 @@
 // pour could not place by its end), seed_overlap (worst overlap left by the
 // relaxation, fraction of the contact distance), seeds_asleep (seeds started
 // asleep, grain_start.h), seeds_credited (started awake with a full sleep
-// clock, grain_start.h), sleeping_fraction, avalanche_moves (grains the
+// clock, grain_start.h), seeds_unheld and seeds_unheld_kg (seeds not made
+// where the preset cannot hold them, and their mass as ice, seed_hold.h;
+// none with repose custom), sleeping_fraction, avalanche_moves (grains the
 // avalanche projection moved, over every substep; 0 with it off),
 // simulated_time_s, settled_time_s (end of the first frame with at least
 // 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
@@ -53,6 +55,7 @@
 #include "grains/host_collision.h"
 #include "grains/mold_region.h"
 #include "grains/repose.h"
+#include "grains/seed_hold.h"
 #include "mold/mold.h"
 #include "snowfx/common/constants.h"
 #include "snowfx/common/snow_types.h"
@@ -89,6 +92,7 @@ constexpr int kRelaxPasses = 64, kRelaxIterations = 8;
 constexpr double kSettledFraction = 0.99;
 // Bulk packing of a settled pile (the pour's extent estimate only).
 constexpr double kPilePacking = 0.6;
+constexpr double kIceDensity = 917;  // kg/m³: a grain is a sphere of ice (the unheld seeds' mass)
 
 // Snow types the grains have a repose preset for (fluffy's 50 degrees is beyond
 // what the solver's piles hold: grains/repose.h).
@@ -392,14 +396,23 @@ void seed_solver(const Context& ctx, const RunSettings& rs, Start& st, GrainSolv
     st.seeds = seed_grains(*st.region, st.lo, st.hi, rs.radius, ctx.seed(), size_t(rs.max_grains));
     ctx.log(SNOWFX_LOG_INFO,
             "grains: seeded " + std::to_string(st.seeds.size()) + " grains of radius " + str(rs.radius));
-    // At a settled layer's packing, the buried grains asleep (grain_start.h).
-    const std::vector<SeedColumn> columns = compact_seeds(*st.region, st.host.get(), st.seeds, kStartPacking);
+    // At a settled layer's packing, only where the preset holds (seed_hold.h), the buried grains asleep
+    // (grain_start.h).
+    const float g = glm::length(rs.solver.gravity);
+    const glm::vec3 up = g > 0 ? -rs.solver.gravity / g : kUp;
+    std::vector<SeedColumn> columns = compact_seeds(*st.region, st.host.get(), st.seeds, kStartPacking, up);
+    if (rs.repose_deg > 0) {
+        const SeedHold hold = hold_seeds(columns, st.seeds, kStartPacking, glm::radians(rs.repose_deg), up);
+        drop_unheld(hold, st.seeds, columns);
+        out.stats.push_back({"seeds_unheld", double(hold.dropped), "grains"});
+        out.stats.push_back({"seeds_unheld_kg", kIceDensity * hold.dropped_m3, "kg"});
+    }
     solver.reserve(st.seeds.size());
     for (auto& g : st.seeds) solver.add_grain(glm::vec3(g), g.w);
     ctx.progress("grains: relaxing the seeds", 0.0);
     const float overlap = solver.relax_overlaps(kRelaxPasses, kRelaxIterations);
     out.stats.push_back({"seed_overlap", double(overlap), ""});
-    const StartAtRest start = start_at_rest(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope);
+    const StartAtRest start = start_at_rest(solver, columns, kStartPacking, kBuriedDepth, kBuriedSlope, true, up);
     out.stats.push_back({"seeds_asleep", double(start.asleep), "grains"});
     out.stats.push_back({"seeds_credited", double(start.credited), "grains"});
 }

@@ -1,0 +1,185 @@
+// Seeds only where the preset holds them (grains/seed_hold.h): on a face no
+// steeper than the angle every seed is kept, on a steeper face none, and in
+// a concave corner (a steep wall rising from a floor that holds) only the
+// wedge leaning on the floor's snow; with up along each axis, at the origin
+// and 1e4 m away; the same on 1 and 2 threads.
+#include "grains/grain_seeding.h"
+#include "grains/grain_start.h"
+#include "grains/host_collision.h"
+#include "grains/seed_hold.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+using namespace snowfx::plugin::grains;
+
+namespace {
+
+constexpr float kR = 0.005f;
+const float kAngle = glm::radians(42.0f);  // the granular preset's
+
+// A frame: up, one horizontal axis e ("across", the way the faces tilt), and w.
+struct Frame {
+    glm::vec3 up, e, w, at;
+};
+
+std::vector<Frame> frames() {
+    std::vector<Frame> out;
+    const glm::vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+    for (const glm::vec3 at : {glm::vec3(0.0f), glm::vec3(1e4f, 0, 0), glm::vec3(0, 1e4f, 0), glm::vec3(0, 0, -1e4f)}) {
+        out.push_back({x, y, z, at});
+        out.push_back({y, x, -z, at});
+        out.push_back({z, x, y, at});
+    }
+    return out;
+}
+
+// The host: the floor h < 0 (h along up) for s < 0 (s along e), and for
+// s > 0 a face rising at `wall` (rad) from the corner at s = 0 (a concave
+// corner); with only_wall, the face's plane alone (one tilted face). The
+// snow: the layer within 12 r of the host, 20 r to either side of the
+// corner along e and w. Distances exact for the half-spaces; the layer's a
+// lower bound (max of them), enough for sphere tracing.
+struct Corner final : HostSdf {
+    Frame f;
+    glm::vec3 n;  // the face's outward normal
+    bool only_wall;
+    Corner(const Frame& fr, float wall, bool only) : f(fr), only_wall(only) {
+        n = std::cos(wall) * f.up - std::sin(wall) * f.e;
+    }
+    float distance(const glm::vec3& p) const override {
+        const glm::vec3 q = p - f.at;
+        const float face = glm::dot(n, q);
+        return only_wall ? face : std::min(glm::dot(f.up, q), face);
+    }
+    glm::vec3 normal(const glm::vec3& p) const override {
+        const glm::vec3 q = p - f.at;
+        if (only_wall || glm::dot(n, q) < glm::dot(f.up, q)) return n;
+        return f.up;
+    }
+};
+
+struct Layer final : HostSdf {
+    const Corner& host;
+    explicit Layer(const Corner& h) : host(h) {}
+    float distance(const glm::vec3& p) const override {
+        const float hd = host.distance(p);
+        const glm::vec3 q = p - host.f.at;
+        return std::max({-hd, hd - 12 * kR, std::abs(glm::dot(host.f.e, q)) - 20 * kR,
+                         std::abs(glm::dot(host.f.w, q)) - 20 * kR});
+    }
+    glm::vec3 normal(const glm::vec3&) const override { return glm::vec3(0.0f); }
+};
+
+struct Case {
+    std::vector<glm::vec4> seeds;
+    std::vector<SeedColumn> columns;
+    SeedHold hold;
+};
+
+Case run(const Corner& host, uint64_t seed = 5) {
+    const Layer region(host);
+    Case c;
+    const glm::vec3 lo = host.f.at - glm::vec3(50 * kR), hi = host.f.at + glm::vec3(50 * kR);
+    c.seeds = seed_grains(region, lo, hi, kR, seed);
+    c.columns = compact_seeds(region, &host, c.seeds, kStartPacking, host.f.up);
+    c.hold = hold_seeds(c.columns, c.seeds, kStartPacking, kAngle, host.f.up);
+    return c;
+}
+
+std::string where(const Frame& f) {
+    return "up (" + std::to_string(f.up.x) + "," + std::to_string(f.up.y) + "," + std::to_string(f.up.z) + ") at (" +
+           std::to_string(f.at.x) + "," + std::to_string(f.at.y) + "," + std::to_string(f.at.z) + ")";
+}
+
+}  // namespace
+
+// One tilted face: at 30° and 40° (up to the angle) every seed standing on
+// it is kept; at 45° and 60° none is (nothing that holds is near).
+TEST(SeedHold, AFaceKeepsItsSeedsOnlyUpToTheAngle) {
+    for (const Frame& f : frames())
+        for (float deg : {30.0f, 40.0f, 45.0f, 60.0f}) {
+            const Corner host(f, glm::radians(deg), true);
+            const Case c = run(host);
+            ASSERT_GT(c.seeds.size(), 1000u) << where(f);
+            size_t on_face = 0, kept_on_face = 0;
+            for (size_t i = 0; i < c.seeds.size(); ++i) {
+                const SeedColumn& col = c.columns[i];
+                if (!col.closed || col.floor_slope > 0.5f * 3.14159265f) continue;  // the layer's ends
+                ++on_face;
+                kept_on_face += c.hold.held[i];
+                EXPECT_NEAR(col.floor_slope, glm::radians(deg), 1e-3f) << where(f);
+            }
+            ASSERT_GT(on_face, c.seeds.size() * 8 / 10) << where(f) << ", " << deg << " deg";
+            if (deg <= 42) {
+                EXPECT_EQ(kept_on_face, on_face) << where(f) << ", " << deg << " deg";
+            } else {
+                EXPECT_EQ(kept_on_face, 0u) << where(f) << ", " << deg << " deg";
+                EXPECT_EQ(c.hold.dropped, c.seeds.size()) << where(f) << ", " << deg << " deg";
+            }
+            // The dropped volume is the dropped grains'.
+            const double v = 4.0 / 3.0 * 3.14159265358979 * kR * kR * kR;
+            EXPECT_NEAR(c.hold.dropped_m3, double(c.hold.dropped) * v, 1e-6 * c.hold.dropped_m3 + 1e-15);
+        }
+}
+
+// A 60° wall rising from a flat floor: every seed over the floor is kept;
+// over the wall only a wedge next to the corner, within the reach across
+// and under the floor's snow raised by the angle; every seed farther up the
+// wall is dropped. On main's code (no rule) every seed is kept and the
+// last expectations fail.
+TEST(SeedHold, ACornerKeepsTheWedgeLeaningOnTheFloorsSnow) {
+    for (const Frame& f : frames()) {
+        const Corner host(f, glm::radians(60.0f), false);
+        const Case c = run(host);
+        ASSERT_GT(c.seeds.size(), 1000u) << where(f);
+        const float ulp = std::max(1e-6f, 4e-7f * glm::length(f.at));
+        size_t wedge = 0, far_up = 0, floor_seeds = 0;
+        for (size_t i = 0; i < c.seeds.size(); ++i) {
+            const glm::vec3 q = glm::vec3(c.seeds[i]) - f.at;
+            const float s = glm::dot(f.e, q);
+            const SeedColumn& col = c.columns[i];
+            if (!col.closed) continue;
+            if (col.floor_slope <= kAngle) {  // over the floor
+                ++floor_seeds;
+                EXPECT_TRUE(c.hold.held[i]) << where(f) << ", seed " << i;
+                continue;
+            }
+            if (col.floor_slope > 0.5f * 3.14159265f) continue;  // the layer's ends
+            // Over the wall: leaning on floor columns (s <= ~0) within the reach.
+            if (c.hold.held[i]) {
+                ++wedge;
+                EXPECT_LE(s, kHoldReach * kR + 2 * ulp) << where(f) << ", seed " << i;
+            }
+            if (s > (kHoldReach + 1) * kR) {
+                ++far_up;
+                EXPECT_FALSE(c.hold.held[i]) << where(f) << ", seed " << i << " at s = " << s / kR << " r";
+            }
+        }
+        EXPECT_GT(floor_seeds, 300u) << where(f);
+        EXPECT_GT(wedge, 10u) << where(f);
+        EXPECT_GT(far_up, 300u) << where(f);
+        EXPECT_GE(c.hold.dropped, far_up) << where(f);
+    }
+}
+
+// The rule's result does not depend on the thread count.
+TEST(SeedHold, TheSameOnAnyThreadCount) {
+    const Corner host(frames()[4], glm::radians(60.0f), false);
+    Case one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        one = run(host);
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        two = run(host);
+    }
+    EXPECT_EQ(one.hold.held, two.hold.held);
+    EXPECT_EQ(one.hold.dropped, two.hold.dropped);
+}
