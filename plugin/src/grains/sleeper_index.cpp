@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "snowfx/common/hash.h"
+
 #include <algorithm>
 
 namespace snowfx::plugin::grains {
@@ -19,7 +21,45 @@ void SleeperIndex::reset(float cell) {
     cell_ = cell;
     inv_ = 1.0f / cell;
     count_ = 0;
-    cells_.clear();
+    slot_key_.assign(1024, kEmpty);
+    slot_cell_.assign(1024, 0);
+    grains_.clear();
+    taken_.reset();
+    taken_size_ = 0;
+    gathers_ = 0;
+}
+
+int64_t SleeperIndex::find(uint64_t k) const {
+    if (slot_key_.empty()) return -1;
+    const size_t mask = slot_key_.size() - 1;
+    for (size_t s = common::mix64(k) & mask;; s = (s + 1) & mask) {
+        if (slot_key_[s] == k) return slot_cell_[s];
+        if (slot_key_[s] == kEmpty) return -1;
+    }
+}
+
+void SleeperIndex::grow() {
+    std::vector<uint64_t> keys(std::max<size_t>(1024, 2 * slot_key_.size()), kEmpty);
+    std::vector<uint32_t> cells(keys.size(), 0);
+    const size_t mask = keys.size() - 1;
+    for (size_t o = 0; o < slot_key_.size(); ++o) {
+        if (slot_key_[o] == kEmpty) continue;
+        size_t s = common::mix64(slot_key_[o]) & mask;
+        while (keys[s] != kEmpty) s = (s + 1) & mask;
+        keys[s] = slot_key_[o], cells[s] = slot_cell_[o];
+    }
+    slot_key_.swap(keys), slot_cell_.swap(cells);
+}
+
+uint32_t SleeperIndex::find_or_add(uint64_t k) {
+    if (2 * (grains_.size() + 1) > slot_key_.size()) grow();  // load at most one half
+    const size_t mask = slot_key_.size() - 1;
+    size_t s = common::mix64(k) & mask;
+    for (; slot_key_[s] != kEmpty; s = (s + 1) & mask)
+        if (slot_key_[s] == k) return slot_cell_[s];
+    slot_key_[s] = k, slot_cell_[s] = uint32_t(grains_.size());
+    grains_.emplace_back();
+    return slot_cell_[s];
 }
 
 uint64_t SleeperIndex::key(const glm::ivec3& c) {
@@ -30,32 +70,37 @@ uint64_t SleeperIndex::key(const glm::ivec3& c) {
 uint64_t SleeperIndex::key(const glm::vec3& x) const { return key(cell_of(x)); }
 
 void SleeperIndex::insert(uint32_t grain, const glm::vec3& x) {
-    cells_[key(x)].grains.push_back(grain);
+    grains_[find_or_add(key(x))].push_back(grain);
     ++count_;
 }
 
 void SleeperIndex::erase(uint32_t grain, const glm::vec3& x) {
-    auto it = cells_.find(key(x));
-    if (it == cells_.end()) return;
-    auto& v = it->second.grains;
+    const int64_t c = find(key(x));
+    if (c < 0) return;
+    auto& v = grains_[size_t(c)];
     auto g = std::find(v.begin(), v.end(), grain);
     if (g == v.end()) return;
     *g = v.back();
     v.pop_back();
     --count_;
-    if (v.empty()) cells_.erase(it);
 }
 
 void SleeperIndex::gather(uint64_t k, std::vector<uint32_t>& out) const {
-    auto it = cells_.find(k);
-    if (it != cells_.end()) out.insert(out.end(), it->second.grains.begin(), it->second.grains.end());
+    const int64_t c = find(k);
+    if (c >= 0) out.insert(out.end(), grains_[size_t(c)].begin(), grains_[size_t(c)].end());
 }
 
 void SleeperIndex::gather_around(const std::vector<uint64_t>& centres, std::vector<uint32_t>& out) const {
     out.clear();
     if (count_ == 0 || centres.empty()) return;
+    if (taken_size_ < grains_.size()) {  // cells were added: new stamps (all clear)
+        taken_size_ = grains_.capacity();
+        taken_.reset(new std::atomic<uint32_t>[taken_size_]);
+        for (size_t c = 0; c < taken_size_; ++c) taken_[c].store(0, std::memory_order_relaxed);
+        gathers_ = 0;
+    }
     if (++gathers_ == 0) {  // the stamps wrapped: clear them
-        for (auto& kv : cells_) kv.second.taken.store(0, std::memory_order_relaxed);
+        for (size_t c = 0; c < taken_size_; ++c) taken_[c].store(0, std::memory_order_relaxed);
         gathers_ = 1;
     }
     const uint32_t stamp = gathers_;
@@ -71,10 +116,15 @@ void SleeperIndex::gather_around(const std::vector<uint64_t>& centres, std::vect
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dz = -1; dz <= 1; ++dz) {
-                        auto it = cells_.find(key(glm::ivec3(x + dx, y + dy, z + dz)));
-                        if (it == cells_.end()) continue;
-                        if (it->second.taken.exchange(stamp, std::memory_order_relaxed) == stamp) continue;
-                        mine.insert(mine.end(), it->second.grains.begin(), it->second.grains.end());
+                        const int64_t cell = find(key(glm::ivec3(x + dx, y + dy, z + dz)));
+                        if (cell < 0) continue;
+                        const std::vector<uint32_t>& g = grains_[size_t(cell)];
+                        if (g.empty()) continue;
+                        std::atomic<uint32_t>& t = taken_[size_t(cell)];
+                        if (t.load(std::memory_order_relaxed) == stamp ||
+                            t.exchange(stamp, std::memory_order_relaxed) == stamp)
+                            continue;
+                        mine.insert(mine.end(), g.begin(), g.end());
                     }
         }
     });

@@ -7,12 +7,19 @@
 // coordinate, wrapped: cells 2^21 apart share a key, which only adds far
 // sleepers to a gather, never drops a near one). A cell's list is unordered;
 // gather_around returns grain order.
+//
+// The cells sit in a flat open-addressing table (linear probing, keys
+// mixed by common::mix64): a gather looks up 27 cells around every awake
+// grain's cell each substep, and std::unordered_map's node chase and
+// modulo made that a fifth of the 30k dragon settle's CPU. A cell that
+// empties keeps its slot (reset() clears them all): gathering it adds
+// nothing.
 #pragma once
 
 #include <glm/glm.hpp>
 #include <atomic>
 #include <cstdint>
-#include <unordered_map>
+#include <memory>
 #include <vector>
 
 namespace snowfx::plugin::grains {
@@ -40,14 +47,21 @@ public:
     void gather_around(const std::vector<uint64_t>& centres, std::vector<uint32_t>& out) const;
 
 private:
-    struct Cell {
-        std::vector<uint32_t> grains;
-        mutable std::atomic<uint32_t> taken{0};  // the gather that last took it
-    };
+    static constexpr uint64_t kEmpty = ~uint64_t(0);  // no key has its top bit set
+    // The cell of key k (its index in grains_), or -1.
+    int64_t find(uint64_t k) const;
+    // The cell of key k, made if new.
+    uint32_t find_or_add(uint64_t k);
+    void grow();
+
     float cell_ = 0, inv_ = 0;
     size_t count_ = 0;
     mutable uint32_t gathers_ = 0;
-    std::unordered_map<uint64_t, Cell> cells_;
+    std::vector<uint64_t> slot_key_;   // the table: a power of two of slots, kEmpty or a key
+    std::vector<uint32_t> slot_cell_;  // its cell
+    std::vector<std::vector<uint32_t>> grains_;          // per cell, its sleepers
+    mutable std::unique_ptr<std::atomic<uint32_t>[]> taken_;  // per cell, the gather that last took it
+    mutable size_t taken_size_ = 0;
 };
 
 }  // namespace snowfx::plugin::grains
