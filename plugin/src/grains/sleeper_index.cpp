@@ -107,15 +107,24 @@ void SleeperIndex::gather_around(const std::vector<uint64_t>& centres, std::vect
     tbb::enumerable_thread_specific<std::vector<uint32_t>> found;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, centres.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
         std::vector<uint32_t>& mine = found.local();
+        uint64_t last = kEmpty;
         for (size_t c = r.begin(); c < r.end(); ++c) {
             const uint64_t k = centres[c];
             // Neighbours in the keys' own wrapped coordinates, so a step
             // across the wrap stays in its field.
             const int x = int((k >> 42) & kMask) - kBias, y = int((k >> 21) & kMask) - kBias,
                       z = int(k & kMask) - kBias;
+            // The centres are sorted: after the cell just below along z
+            // (same x, y) only the layer dz = +1 is new to this task; the
+            // rest it looked up already (taken, empty or absent: the index
+            // does not change during a gather), so the set is the same.
+            const bool follows = last != kEmpty && k == key(glm::ivec3(int((last >> 42) & kMask) - kBias,
+                                                                       int((last >> 21) & kMask) - kBias,
+                                                                       int(last & kMask) - kBias + 1));
+            last = k;
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
-                    for (int dz = -1; dz <= 1; ++dz) {
+                    for (int dz = follows ? 1 : -1; dz <= 1; ++dz) {
                         const int64_t cell = find(key(glm::ivec3(x + dx, y + dy, z + dz)));
                         if (cell < 0) continue;
                         const std::vector<uint32_t>& g = grains_[size_t(cell)];
