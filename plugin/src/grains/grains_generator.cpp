@@ -40,7 +40,7 @@
 // asleep, grain_start.h), seeds_credited (started awake with a full sleep
 // clock, grain_start.h), seeds_unheld and seeds_unheld_kg (seeds not made
 // where the preset cannot hold them, and their mass as ice, seed_hold.h;
-// none with repose custom), sleeping_fraction, avalanche_moves (grains the
+// 0 with repose custom or no host), sleeping_fraction, avalanche_moves (grains the
 // avalanche projection moved, over every substep; 0 with it off),
 // simulated_time_s, settled_time_s (end of the first frame with at least
 // 99 % of the grains asleep, or -1), max_speed, grain_volume_m3.
@@ -396,17 +396,18 @@ void seed_solver(const Context& ctx, const RunSettings& rs, Start& st, GrainSolv
     st.seeds = seed_grains(*st.region, st.lo, st.hi, rs.radius, ctx.seed(), size_t(rs.max_grains));
     ctx.log(SNOWFX_LOG_INFO,
             "grains: seeded " + std::to_string(st.seeds.size()) + " grains of radius " + str(rs.radius));
-    // At a settled layer's packing, only where the preset holds (seed_hold.h), the buried grains asleep
-    // (grain_start.h).
-    const float g = glm::length(rs.solver.gravity);
-    const glm::vec3 up = g > 0 ? -rs.solver.gravity / g : kUp;
+    // At a settled layer's packing, only where the preset holds (seed_hold.h; a preset's angle and a host to
+    // stand on needed), the buried grains asleep (grain_start.h).
+    const float g_len = glm::length(rs.solver.gravity);
+    const glm::vec3 up = g_len > 0 ? -rs.solver.gravity / g_len : kUp;
     std::vector<SeedColumn> columns = compact_seeds(*st.region, st.host.get(), st.seeds, kStartPacking, up);
-    if (rs.repose_deg > 0) {
-        const SeedHold hold = hold_seeds(columns, st.seeds, kStartPacking, glm::radians(rs.repose_deg), up);
+    SeedHold hold;
+    if (rs.repose_deg > 0 && st.host) {
+        hold = hold_seeds(columns, st.seeds, kStartPacking, glm::radians(rs.repose_deg), up);
         drop_unheld(hold, st.seeds, columns);
-        out.stats.push_back({"seeds_unheld", double(hold.dropped), "grains"});
-        out.stats.push_back({"seeds_unheld_kg", kIceDensity * hold.dropped_m3, "kg"});
     }
+    out.stats.push_back({"seeds_unheld", double(hold.dropped), "grains"});
+    out.stats.push_back({"seeds_unheld_kg", kIceDensity * hold.dropped_m3, "kg"});
     solver.reserve(st.seeds.size());
     for (auto& g : st.seeds) solver.add_grain(glm::vec3(g), g.w);
     ctx.progress("grains: relaxing the seeds", 0.0);

@@ -6,11 +6,11 @@
 // angle of repose cannot stand: the pile's angle is the steepest free
 // surface the grains keep, and the host's friction is the grains' own, so a
 // face steeper than it holds a layer no better than a flank holds itself
-// (Nedderman 1992, "Statics and kinematics of granular materials", ch. 2:
-// a cohesionless layer on an incline slides once the incline passes its
-// angle of internal friction). On the 30k dragon, of the seeds on faces
-// steeper than the granular preset's 42°, 65–75 % fell off or moved more
-// than 2 r during main's settle (docs/grains-speed.md): they are not kept.
+// (the infinite-slope argument, Nedderman 1992, "Statics and kinematics of
+// granular materials": a layer on an incline steeper than its friction
+// angle cannot stand). On the 30k dragon 92 % of the seeds this rule drops
+// fell off or moved more than 2 r during main's settle, against 22 % of the
+// others (docs/grains-speed.md): they are not made.
 //
 // The rule, per seed (after compact_seeds, heights along `up`):
 //  - held when its column's floor is the host at a slope no steeper than
