@@ -19,7 +19,11 @@
 //   replay's CPU time fitted as per frame + per camera sample + per ray
 //   (least squares): how much of a ray's cost is per-sample work;
 //   --classes: the replay's ns per ray for camera, other closest-hit and shadow
-//   rays apart (to set beside a profile of the render's Embree calls).
+//   rays apart (to set beside a profile of the render's Embree calls);
+//   --ab NAME: the change under test's A and B in one frame, its tiles in a
+//   checkerboard, the median and spread of the B/A CPU times over frame
+//   pairs, NAME "aa" the noise floor (bench_render_ab.h).
+#include "bench_render_ab.h"
 #include "bench_render_scene.h"
 #include "harness/harness.h"
 #include "render/api.h"
@@ -57,7 +61,9 @@ SNOWFX_BENCHMARK("bench_render", Kind::speed,
                   {"images", "", "also render preview PNGs into this folder"},
                   {"render_only", "0", "only the path-tracer render on this many threads (for perf; SNOWFX_PERF_CTL=<fifo> gates the profile)"},
                   {"fit", "off", "1 thread: render and replay CPU fitted as per frame + per sample + per ray over max_depth 0..8, 1..4 spp"},
-                  {"classes", "off", "replay's ns per ray for camera, other closest-hit and shadow rays apart"}});
+                  {"classes", "off", "replay's ns per ray for camera, other closest-hit and shadow rays apart"},
+                  {"ab", "", "A/B of the switch under test (render::kAbSwitch), or aa: tiles of A and B in a checkerboard, B/A CPU time"},
+                  {"ab_pairs", "8", "--ab: checkerboard frame pairs (colours swapped) per thread count"}});
 
 namespace {
 
@@ -313,6 +319,11 @@ int run(Run& opt) {
                     "%.3f s, %ld minor page faults after the first tile)\n",
                     render_only, rays / secs / 1e6, double(f.width) * f.height * spp / secs / 1e6, spp, secs, build, cpu,
                     faults);
+        return 0;
+    }
+    if (!opt.text("ab").empty()) {
+        ab_compare(opt, opt.text("ab"), int(opt.integer("ab_pairs")),
+                   [&](int threads) { return render_bench(b, spp, threads); });
         return 0;
     }
 

@@ -44,6 +44,9 @@ const PathResult kNoResult{};
 }  // namespace
 
 std::vector<RecordedRay>* g_ray_log = nullptr;
+const char* const kAbSwitch = "";
+AbTest g_ab;
+thread_local int t_ab_variant = 0;
 
 void PathStages::trace(int n, const Ray* camera_rays, const bool* active, Sampler* const* samplers, bool camera_blocks,
                         PathResult* results) {

@@ -17,6 +17,7 @@
 #include "render/frame_scene.h"
 #include "render/sampling/sampler.h"
 
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -36,6 +37,27 @@ struct PathResult {
 // renders only.
 struct RecordedRay { Ray ray; bool shadow; };
 extern std::vector<RecordedRay>* g_ray_log;
+
+// Benchmark hook (bench_render --ab NAME): the switch of the one change under
+// test, so that both versions run in one binary and in one frame
+// (docs/renderer.md, "Comparing two versions"). kAbSwitch names it ("" when
+// no change is under test); the change's code reads t_ab_variant, the
+// variant the calling render thread runs (0: A, the code as it was; 1: B).
+// Per tile the frame sets it from g_ab: every tile runs frame_variant, or,
+// with checkerboard, tiles with tile x + tile y even run frame_variant and
+// the others the other one, each tile's thread CPU time added to ns[its
+// variant]; a_only runs A whatever the tile's label (an A/A run: the noise
+// floor). Set g_ab between frames only. A switch lives only while its change
+// is under test.
+struct AbTest {
+    int frame_variant = 0;
+    bool checkerboard = false;
+    bool a_only = false;
+    std::atomic<uint64_t> ns[2] = {0, 0};
+};
+extern const char* const kAbSwitch;
+extern AbTest g_ab;
+extern thread_local int t_ab_variant;
 
 struct PathStages;
 

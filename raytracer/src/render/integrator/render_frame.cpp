@@ -50,6 +50,8 @@
 #include <xmmintrin.h>
 #include <pmmintrin.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -266,6 +268,13 @@ Film snapshot(const FrameState& st) {
     return snap;
 }
 
+// This thread's CPU time (ns): bench_render --ab times tiles with it.
+uint64_t thread_cpu_ns() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return uint64_t(t.tv_sec) * 1000000000u + uint64_t(t.tv_nsec);
+}
+
 // Renders tiles of the frame: one tile workspace (path tracer included)
 // per thread, reused across its tiles.
 class TileRenderer {
@@ -286,10 +295,16 @@ public:
             local_work->tracer.set_pixel_spread(camera_.pixel_spread());
         }
         TileWork& w = *local_work;
+        // bench_render --ab (integrator.h): the variant this tile runs, its time.
+        const bool ab_tiles = g_ab.checkerboard;
+        const int ab_label = g_ab.frame_variant ^ (ab_tiles ? (tx + tile / st_.tiles_x) & 1 : 0);
+        t_ab_variant = g_ab.a_only ? 0 : ab_label;
+        const uint64_t ab_ns0 = ab_tiles ? thread_cpu_ns() : 0;
         uint64_t tile_inf = 0, tile_rays = 0;
         if (!sample_passes(w, x0, y0, x1, y1, &tile_inf, &tile_rays)) return;  // incomplete: none is written
         uint64_t tile_nan = 0;
         const size_t tile_pixels = write_pixels(w, tx, x0, y0, x1, y1, &tile_nan);
+        if (ab_tiles) g_ab.ns[ab_label] += thread_cpu_ns() - ab_ns0;
         st_.nan_count += tile_nan;
         st_.inf_count += tile_inf;
         st_.rays += tile_rays;
