@@ -265,6 +265,46 @@ TEST(BsdfSampling, SampleManyIsSampleLaneByLane) {
     }
 }
 
+// Next-event estimation evaluates a batch's BSDFs with one eval_pdf_many()
+// call per material (a rough coat runs eight lanes per SIMD instruction):
+// every lane must get exactly what eval_pdf() gives it alone, whatever its
+// position in the batch (150 lanes: whole vectors and a part one), on both
+// sides of the surface, with wi on the other side, at grazing wo.z = 0 and
+// wi = -wo (no half vector), for smooth and rough coats and every material.
+TEST(BsdfSampling, EvalPdfManyIsEvalPdfLaneByLane) {
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<float> U(0, 1);
+    for (const std::string& type : registered_material_types()) {
+        for (double roughness : {0.0, 0.09, 0.3, 1.0}) {
+            auto m = make(type, [&](ParamSet& p) {
+                if (p.has("roughness")) p.set("roughness", roughness);
+            });
+            const int n = 150;
+            std::vector<SurfaceHit> hits(n);
+            std::vector<const SurfaceHit*> refs(n);
+            std::vector<glm::vec3> wo(n), wi(n), f(n);
+            std::vector<float> pdf(n, -1);
+            for (int k = 0; k < n; ++k) {
+                refs[k] = &hits[k];
+                wo[k] = k % 50 == 7 ? glm::vec3(1, 0, 0) : dir(2 * U(rng) - 1, 6.28f * U(rng));
+                wi[k] = k % 50 == 13 ? -wo[k] : dir(2 * U(rng) - 1, 6.28f * U(rng));
+            }
+            m->eval_pdf_many(n, refs.data(), wo.data(), wi.data(), f.data(), pdf.data());
+            int nonzero = 0;
+            for (int k = 0; k < n; ++k) {
+                float pdf_alone = -1;
+                const glm::vec3 f_alone = m->eval_pdf(hits[k], wo[k], wi[k], &pdf_alone);
+                EXPECT_TRUE(std::memcmp(&f[k], &f_alone, sizeof f_alone) == 0 &&
+                            std::memcmp(&pdf[k], &pdf_alone, sizeof pdf_alone) == 0)
+                    << type << " roughness " << roughness << " lane " << k << ": f " << f[k].x << " vs " << f_alone.x
+                    << ", pdf " << pdf[k] << " vs " << pdf_alone;
+                nonzero += pdf_alone > 0;
+            }
+            if (type == "diffuse" || type == "coated_diffuse") EXPECT_GT(nonzero, n / 4) << type;
+        }
+    }
+}
+
 // The kernels eval()/pdf() run for one lane and sample_many() for eight are
 // one template each (microfacet.h, simd8.h): a float call and an f8 lane
 // give the same bits, over the whole range of their arguments (both sides of

@@ -9,9 +9,10 @@
 //       MIS and the AOVs of the first hit; then next-event estimation for
 //       the paths that do it: their light dimensions drawn all at once
 //       (sampler_batch.h), then all light samples, light by light
-//       (Light::sample_many), then the BSDF's value and density each
-//       (Material::eval_pdf), the shadow ray and its MIS-weighted
-//       contribution queued;
+//       (Light::sample_many), then the BSDF's values and densities,
+//       material by material (Material::eval_pdf_many: a rough coat eight
+//       lanes at a time), the shadow ray and its MIS-weighted contribution
+//       queued;
 //   (c) occlude: all queued shadow rays (the first hits' sun rays as
 //       16-ray packets), unoccluded contributions added;
 //   (d) scatter: the BSDF dimensions drawn all at once, then all BSDF

@@ -69,6 +69,9 @@ struct PathStages {
     std::vector<glm::vec2> batch_u;
     std::vector<LightSample*> batch_out;
     std::vector<int> escaped;                               // shade_escapes(): lanes whose ray left the scene
+    std::vector<glm::vec3> nee_wi, batch_wi, batch_f;       // eval_light_bsdfs(): per NEE lane, grouped by material
+    std::vector<float> batch_pdf;
+    std::vector<int> nee_group, nee_slot, nee_end;
     std::vector<glm::vec3> escape_dir, escape_Le;
     std::vector<float> escape_pdf;
     std::vector<BSDFSample> bsdf_samples;    // sample_bsdfs(): per live lane, grouped by material
@@ -100,7 +103,9 @@ struct PathStages {
     void shade_escapes();
     bool shade(PathState& ps, int depth);
     void sample_lights();
-    void shade_light(PathState& ps, const LightSample& ls, float p_select);
+    void eval_light_bsdfs();
+    void shade_light(PathState& ps, const LightSample& ls, float p_select, const glm::vec3& wi_l,
+                     const glm::vec3& f_bsdf, float bsdf_pdf);
     float haze_transmittance(const Ray& r) const;
 
     // (d): the next directions (stage_scatter.cpp).

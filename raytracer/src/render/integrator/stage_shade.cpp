@@ -1,8 +1,8 @@
 // The wavefront's shading stage (b): escaped paths collect the infinite
 // lights, a hit collects its emission (with MIS) and the first hit its AOVs,
 // each vertex gets its shading frame; then next-event estimation, the light
-// samples grouped by light, the BSDF's value and density per lane, and the
-// shadow rays queued for (c). Radiance is added in a lone path's order.
+// samples grouped by light, the BSDF's values and densities grouped by
+// material, and the shadow rays queued for (c). Radiance is added in a lone path's order.
 #include "render/integrator/lane_groups.h"
 #include "render/integrator/path_math.h"
 #include "render/integrator/path_stages.h"
@@ -104,7 +104,8 @@ bool PathStages::shade(PathState& ps, int depth) {
 // dimensions (u2: light choice and sample), in two passes: first every lane's light sample,
 // light by light (Light::sample_many: a baked sky overlaps its lanes'
 // texel reads), each lane's as a lone path's; then the BSDF
-// evaluations; the shadow rays are queued for (c).
+// evaluations, material by material (eval_light_bsdfs()); the shadow rays
+// are queued for (c) in lane order.
 void PathStages::sample_lights() {
     const size_t n = nee_lanes.size(), n_lights = fs.lights.size();
     light_samples.resize(n);
@@ -142,16 +143,67 @@ void PathStages::sample_lights() {
         }
         begin = end;
     }
-    for (size_t j = 0; j < n; ++j)
-        if (light_samples[j].pdf > 0) shade_light(paths[size_t(nee_lanes[j])], light_samples[j], chosen_pmf[j]);
+    eval_light_bsdfs();
+    for (size_t j = 0; j < n; ++j) {
+        if (!(light_samples[j].pdf > 0)) continue;
+        const size_t k = size_t(nee_slot[j]);
+        shade_light(paths[size_t(nee_lanes[j])], light_samples[j], chosen_pmf[j], nee_wi[j], batch_f[k], batch_pdf[k]);
+    }
 }
 
-// (b) The BSDF side of a light sample ls chosen with probability p_select.
-void PathStages::shade_light(PathState& ps, const LightSample& ls, float p_select) {
+// (b) The BSDF's value and density towards each light sample of nee_lanes
+// (wi in the lane's frame into nee_wi), the lanes grouped by material (a
+// counting sort, lane order kept in a group), each group one
+// Material::eval_pdf_many call (a rough coat runs eight lanes at a time);
+// lanes at a subsurface exit (their lobe is not one of the frame's
+// materials) one by one. Lane j's are batch_f, batch_pdf[nee_slot[j]].
+void PathStages::eval_light_bsdfs() {
+    const size_t n = nee_lanes.size(), n_mat = fs.materials.size();
+    const int lone = int(n_mat), none = int(n_mat) + 1;
+    nee_wi.resize(n);
+    nee_group.resize(n);
+    for (size_t j = 0; j < n; ++j) {
+        const PathState& ps = paths[size_t(nee_lanes[j])];
+        if (!(light_samples[j].pdf > 0)) { nee_group[j] = none; continue; }
+        nee_wi[j] = ps.frame.to_local(light_samples[j].wi);
+        const size_t m = size_t(ps.hit.material);
+        nee_group[j] = m < n_mat && fs.materials[m].get() == ps.mat ? int(m) : lone;
+    }
+    group_lanes(nee_group, n_mat + 1, &nee_slot, &nee_end);
+    batch_refs.resize(n);
+    batch_wo.resize(n);
+    batch_wi.resize(n);
+    batch_f.resize(n);
+    batch_pdf.resize(n);
+    for (size_t j = 0; j < n; ++j) {
+        const PathState& ps = paths[size_t(nee_lanes[j])];
+        const size_t k = size_t(nee_slot[j]);
+        batch_refs[k] = &ps.hit;
+        batch_wo[k] = ps.wo_l;
+        batch_wi[k] = nee_wi[j];
+    }
+    for (size_t g = 0, begin = 0; g < n_mat; ++g) {
+        const size_t end = size_t(nee_end[g]);
+        if (end > begin)
+            fs.materials[g]->eval_pdf_many(int(end - begin), &batch_refs[begin], &batch_wo[begin], &batch_wi[begin],
+                                           &batch_f[begin], &batch_pdf[begin]);
+        begin = end;
+    }
+    for (size_t j = 0; j < n; ++j) {
+        if (nee_group[j] != lone) continue;
+        const PathState& ps = paths[size_t(nee_lanes[j])];
+        const size_t k = size_t(nee_slot[j]);
+        batch_f[k] = ps.mat->eval_pdf(ps.hit, ps.wo_l, nee_wi[j], &batch_pdf[k]);
+    }
+}
+
+// (b) The BSDF side of a light sample ls chosen with probability p_select:
+// the BSDF's value f_bsdf and density bsdf_pdf towards wi_l (ls.wi in the
+// lane's frame), from eval_light_bsdfs().
+void PathStages::shade_light(PathState& ps, const LightSample& ls, float p_select, const glm::vec3& wi_l,
+                             const glm::vec3& f_bsdf, float bsdf_pdf) {
     const SurfaceHit& hit = ps.hit;
-    const glm::vec3 wi_l = ps.frame.to_local(ls.wi);
-    float bsdf_pdf;  // with the value: one call shares their work (and its misses)
-    glm::vec3 f = ps.mat->eval_pdf(hit, ps.wo_l, wi_l, &bsdf_pdf) * std::abs(wi_l.z);
+    glm::vec3 f = f_bsdf * std::abs(wi_l.z);
     // Shading and geometric normals must agree on the side of wi (no leaks).
     const bool reflect_geo = dot(ls.wi, hit.ng) * ps.wo_side > 0;
     const bool reflect_sh = wi_l.z * ps.wo_l.z > 0;

@@ -66,6 +66,14 @@ public:
                              const glm::vec2* u, BSDFSample* out, uint8_t* ok) const {
         for (int k = 0; k < n; ++k) ok[k] = sample(*hits[k], wo[k], uc[k], u[k], &out[k]);
     }
+    // eval_pdf() for n lanes at once (a batch's next-event estimates grouped
+    // by material): lane k's hits[k], wo[k], wi[k] into f[k], pdf[k], bit for
+    // bit what eval_pdf() gives it alone. A rough coat overrides it to run
+    // eight lanes per SIMD instruction.
+    virtual void eval_pdf_many(int n, const SurfaceHit* const* hits, const glm::vec3* wo, const glm::vec3* wi,
+                               glm::vec3* f, float* pdf) const {
+        for (int k = 0; k < n; ++k) f[k] = eval_pdf(*hits[k], wo[k], wi[k], &pdf[k]);
+    }
     // Reflectance-like colour for the albedo AOV.
     virtual glm::vec3 albedo(const SurfaceHit& h) const = 0;
     // True if every lobe is a delta (NEE pointless).

@@ -129,6 +129,47 @@ void rough_sample(CoatSample<F>& S, const GGX& ggx, float eta) {
     S.pdf = p;
 }
 
+// A rough coat's eval_pdf() for one lane (F = float) or eight (simd::f8):
+// in wo, wi (local) and per channel ρ and the base's denominator; out f and
+// the density (0 when wo and wi are on opposite sides). The operations of
+// eval_pdf() / eval_pdf_upper() in their order, each product that feeds a
+// sum spelled as GCC contracts it there, so every lane gets eval_pdf()'s
+// value bit for bit (BsdfSampling.EvalPdfManyIsEvalPdfLaneByLane).
+template <class F>
+struct CoatEval {
+    F wox, woy, woz, wix, wiy, wiz, rho[3], den[3];
+    F f[3], pdf;
+};
+
+template <class F>
+void rough_eval(CoatEval<F>& E, const GGX& ggx, float eta) {
+    using simd::broadcast;
+    using simd::fmadd;
+    const F zero = broadcast<F>(0.0f), one = broadcast<F>(1.0f);
+    const auto same = E.woz * E.wiz > 0.0f;  // same_hemisphere
+    const F flip = simd::select(E.woz < 0.0f, broadcast<F>(-1.0f), one);
+    const F ox = E.wox * flip, oy = E.woy * flip, oz = E.woz * flip;
+    const F ix = E.wix * flip, iy = E.wiy * flip, iz = E.wiz * flip;
+    const F Fo = fresnel_dielectric(oz, eta);
+    const F ps = simd::min(simd::max(Fo, broadcast<F>(0.05f)), broadcast<F>(0.95f));  // p_specular
+    const F p_base = (1.0f - ps) * iz * kInvPi;
+    const F tr = (1.0f - fresnel_dielectric(iz, eta)) * (1.0f - Fo);
+    const F mx0 = ox + ix, my0 = oy + iy, mz0 = oz + iz;
+    const F h2 = fmadd(mz0, mz0, fmadd(my0, my0, mx0 * mx0));
+    const auto half = h2 > 0.0f;
+    const F il = 1.0f / simd::sqrt(h2);
+    const F mx = mx0 * il, my = my0 * il, mz = mz0 * il;
+    const F D = ggx.D(mz), lo = ggx.lambda(oz);
+    const F p = simd::select(half, fmadd(ps, D / (4.0f * oz * (1.0f + lo)), p_base), p_base);
+    const F fs = D * fresnel_dielectric(fmadd(oz, mz, fmadd(oy, my, ox * mx)), eta) /
+                 (4.0f * oz * iz * (1.0f + lo + ggx.lambda(iz)));
+    for (int c = 0; c < 3; ++c) {
+        const F fd = E.rho[c] * tr / E.den[c];
+        E.f[c] = simd::select(same, simd::select(half, fd + fs, fd), zero);
+    }
+    E.pdf = simd::select(same, p, zero);
+}
+
 class CoatedDiffuse : public Material {
 public:
     CoatedDiffuse(std::shared_ptr<const Texture> c, float eta, float alpha)
@@ -212,6 +253,26 @@ public:
                 s.pdf = c.pdf[l];
                 s.specular = false;
                 ok[base + l] = uint8_t(c.ok[l] != 0);
+            }
+        });
+    }
+    void eval_pdf_many(int n, const SurfaceHit* const* hits, const glm::vec3* wo, const glm::vec3* wi, glm::vec3* f,
+                       float* pdf) const override {
+        if (ggx_.effectively_smooth()) { Material::eval_pdf_many(n, hits, wo, wi, f, pdf); return; }
+        // Eight lanes at a time; the last group's padding repeats its last lane.
+        simd::for_chunks<8>(n, [&](int base, int m, int) {
+            CoatEval<simd::f8> e;
+            for (int l = 0; l < 8; ++l) {
+                const int i = base + std::min(l, m - 1);
+                e.wox[l] = wo[i].x; e.woy[l] = wo[i].y; e.woz[l] = wo[i].z;
+                e.wix[l] = wi[i].x; e.wiy[l] = wi[i].y; e.wiz[l] = wi[i].z;
+                const glm::vec3 rho = color_(*hits[i]);
+                for (int ch = 0; ch < 3; ++ch) { e.rho[ch][l] = rho[ch]; e.den[ch][l] = base_den(rho[ch]); }
+            }
+            rough_eval(e, ggx_, eta_);
+            for (int l = 0; l < m; ++l) {
+                f[base + l] = {e.f[0][l], e.f[1][l], e.f[2][l]};
+                pdf[base + l] = e.pdf[l];
             }
         });
     }

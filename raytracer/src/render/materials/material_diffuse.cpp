@@ -47,6 +47,11 @@ public:
         *pdf_out = same ? abs_cos_theta(wi) * kInvPi : 0;
         return same ? color_(h) * kInvPi : glm::vec3(0);
     }
+    // eval_pdf() lane by lane, without a virtual call per lane.
+    void eval_pdf_many(int n, const SurfaceHit* const* hits, const glm::vec3* wo, const glm::vec3* wi, glm::vec3* f,
+                       float* pdf) const override {
+        for (int k = 0; k < n; ++k) f[k] = Diffuse::eval_pdf(*hits[k], wo[k], wi[k], &pdf[k]);
+    }
     bool sample(const SurfaceHit& h, const glm::vec3& wo, float, glm::vec2 u, BSDFSample* s) const override {
         sample_cosine(u.x, u.y, wo.z, &s->wi.x, &s->wi.y, &s->wi.z, &s->pdf);
         if (!(s->pdf > 0)) return false;
