@@ -186,8 +186,41 @@ void triangle_hit(const TriangleMesh& m, uint32_t prim, float u, float v, const 
     triangle_hit_at(m, c, prim, u, v, &xf, h);
 }
 
+// triangle_hit_at's case of a static mesh without vertex normals or uvs
+// (the dragon, a ground), read straight from the record: without the
+// corners copied to a TriangleCorners on the stack and read back, and the
+// branches for normals, uvs and transforms, a render takes 1.8-2.0 % less
+// time (bench_render --ab, docs/renderer.md). Its roundings are those GCC
+// gives triangle_hit_at (the products rounded, since their absolute values
+// reuse them; the bound's last product-sum fused), spelled out with
+// contraction off so the compiler cannot choose others: images did not
+// change by a bit.
+namespace {
+
+__attribute__((optimize("fp-contract=off"))) void flat_triangle_hit(const HitTriangle& t, float u, float v,
+                                                                     SurfaceHit* h) {
+    const float b0 = 1 - u - v;
+    const glm::vec3 q0 = b0 * t.p0, q1 = u * t.p1, q2 = v * t.p2;
+    h->p = q0 + q1 + q2;
+    const glm::vec3 s = glm::abs(q0) + glm::abs(q1) + glm::abs(q2);
+    const float g = gamma(7);
+    h->p_error = {std::fma(g, s.x, t.plane_error), std::fma(g, s.y, t.plane_error), std::fma(g, s.z, t.plane_error)};
+}
+
+}  // namespace
+
 void triangle_hit(const RenderObject& o, uint32_t prim, float u, float v, SurfaceHit* h) {
     const HitTriangle& t = o.hit_triangles[prim];
+    if (o.world_normals.empty() && o.mesh->uvs.empty()) {
+        flat_triangle_hit(t, u, v, h);
+        h->ng = t.ng;
+        h->ns = t.ng;
+        h->uv = glm::vec2(u, v);
+        h->prim_id = prim;
+        h->mesh = o.mesh;
+        h->bary = {u, v};
+        return;
+    }
     const TriangleCorners c{t.i0, t.i1, t.i2, t.p0, t.p1, t.p2,
                             o.world_normals.empty() ? nullptr : o.world_normals.data(), &t.ng, t.plane_error};
     triangle_hit_at(*o.mesh, c, prim, u, v, nullptr, h);
