@@ -2,7 +2,7 @@
 // On this VM two binaries timed one after the other cannot show a 10 %
 // change (the machine's speed drifts by tens of % over minutes), and whole
 // frames of A and B alternated in one process still differ by ±5-10 % pair
-// to pair (its speed changes within seconds: docs/renderer.md, "Comparing
+// to pair (its speed changes within seconds: docs/ray-rate.md, "Comparing
 // two versions"). Here both versions are in one binary behind the switch
 // render::kAbSwitch names (the change under test reads
 // render::t_ab_variant), and the tiles of each frame alternate between them

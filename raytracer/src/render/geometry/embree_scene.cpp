@@ -190,7 +190,7 @@ void triangle_hit(const TriangleMesh& m, uint32_t prim, float u, float v, const 
 // (the dragon, a ground), read straight from the record: without the
 // corners copied to a TriangleCorners on the stack and read back, and the
 // branches for normals, uvs and transforms, a render takes 1.8-2.0 % less
-// time (bench_render --ab, docs/renderer.md). Its roundings are those GCC
+// time (bench_render --ab, docs/ray-rate.md). Its roundings are those GCC
 // gives triangle_hit_at (the products rounded, since their absolute values
 // reuse them; the bound's last product-sum fused), spelled out with
 // contraction off so the compiler cannot choose others: images did not

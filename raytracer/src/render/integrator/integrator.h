@@ -40,7 +40,7 @@ extern std::vector<RecordedRay>* g_ray_log;
 
 // Benchmark hook (bench_render --ab NAME): the switch of the one change under
 // test, so that both versions run in one binary and in one frame
-// (docs/renderer.md, "Comparing two versions"). kAbSwitch names it ("" when
+// (docs/ray-rate.md, "Comparing two versions"). kAbSwitch names it ("" when
 // no change is under test); the change's code reads t_ab_variant, the
 // variant the calling render thread runs (0: A, the code as it was; 1: B).
 // Per tile the frame sets it from g_ab: every tile runs frame_variant, or,
