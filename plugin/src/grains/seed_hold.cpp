@@ -2,6 +2,7 @@
 #include "grains/seed_hold.h"
 
 #include "grains/spatial_hash.h"
+#include "snowfx/common/constants.h"
 
 #include <tbb/parallel_for.h>
 
@@ -37,7 +38,7 @@ SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<gl
             if (out.held[i] || i >= columns.size()) return;
             const SeedColumn& ci = columns[i];
             // On the host (not over air, not under an overhang).
-            if (!ci.closed || ci.floor_slope > 0.5f * 3.14159265f) return;
+            if (!ci.closed || ci.floor_slope > float(common::kHalfPi)) return;
             const glm::vec3 p(grains[i]);
             const float top_i = glm::dot(p, up) + grains[i].w;
             bool found = false;
@@ -62,7 +63,7 @@ SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<gl
         if (!out.held[i]) {
             ++out.dropped;
             const double r = grains[i].w;
-            out.dropped_m3 += 4.0 / 3.0 * 3.14159265358979 * r * r * r;
+            out.dropped_m3 += 4.0 / 3.0 * common::kPi * r * r * r;
         }
     return out;
 }

@@ -15,6 +15,10 @@ namespace snowfx::plugin::grains {
 namespace {
 constexpr uint64_t kMask = 0x1fffffu;
 constexpr int kBias = 1 << 20;
+// A key's cell, in the keys' own wrapped coordinates (key()'s inverse there).
+glm::ivec3 cell_of_key(uint64_t k) {
+    return {int((k >> 42) & kMask) - kBias, int((k >> 21) & kMask) - kBias, int(k & kMask) - kBias};
+}
 }  // namespace
 
 void SleeperIndex::reset(float cell) {
@@ -112,15 +116,13 @@ void SleeperIndex::gather_around(const std::vector<uint64_t>& centres, std::vect
             const uint64_t k = centres[c];
             // Neighbours in the keys' own wrapped coordinates, so a step
             // across the wrap stays in its field.
-            const int x = int((k >> 42) & kMask) - kBias, y = int((k >> 21) & kMask) - kBias,
-                      z = int(k & kMask) - kBias;
+            const glm::ivec3 at = cell_of_key(k);
+            const int x = at.x, y = at.y, z = at.z;
             // The centres are sorted: after the cell just below along z
             // (same x, y) only the layer dz = +1 is new to this task; the
             // rest it looked up already (taken, empty or absent: the index
             // does not change during a gather), so the set is the same.
-            const bool follows = last != kEmpty && k == key(glm::ivec3(int((last >> 42) & kMask) - kBias,
-                                                                       int((last >> 21) & kMask) - kBias,
-                                                                       int(last & kMask) - kBias + 1));
+            const bool follows = last != kEmpty && k == key(cell_of_key(last) + glm::ivec3(0, 0, 1));
             last = k;
             for (int dx = -1; dx <= 1; ++dx)
                 for (int dy = -1; dy <= 1; ++dy)
