@@ -74,7 +74,7 @@ TEST(LightStratification, RemappedChoiceIsTheBinAndUniformWithin) {
 // Unbiased (within 4 standard errors of the analytic radiance) at every sun
 // elevation, and at 64 samples the true error variance is well below
 // independent sampling's (a light chosen by an independent dimension gave
-// a ratio near 1: docs/peer-comparison.md).
+// a ratio near 1: docs/peer-noise-sources.md).
 TEST(LightStratification, SunAndSkyUnbiasedAndBetterThanIndependent) {
     for (double elevation : {10.0, 28.0, 60.0, 85.0}) {
         const TestScene t = sun_and_sky(elevation);

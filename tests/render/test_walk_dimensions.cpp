@@ -4,7 +4,7 @@
 // the walk's exit) are then the same in every sample of a pixel, so they
 // stay stratified over the pixel's samples. A walk drawing the sampler per
 // step would shift them by its length and turn them into plain random
-// numbers (docs/peer-comparison.md, "Why the noise fell faster in Cycles at
+// numbers (docs/peer-noise-sources.md, "Why the noise fell faster in Cycles at
 // low spp").
 #include "render/frame_scene.h"
 #include "render/integrator/integrator.h"

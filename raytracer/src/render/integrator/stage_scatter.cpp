@@ -168,7 +168,7 @@ bool PathStages::scatter(PathState& ps, int depth, const BSDFSample& bs, bool sa
 // dragon's bronze (albedo 0.32) one time in three and triples the light it
 // gathers later, mostly from the bright snow: on the covered dragon the
 // square root keeps 57 % of them for 1 % more rays and lowers the bronze's
-// variance by a quarter (docs/peer-comparison.md).
+// variance by a quarter (docs/peer-noise-sources.md, "Where the variance was").
 void PathStages::roulette() {
     gather_samplers(roulette_lanes);
     draw_1d(int(roulette_lanes.size()), draw_samplers.data(), u1.data());

@@ -115,7 +115,7 @@ void PathStages::sample_lights() {
         // The light is chosen by the light sample's first coordinate,
         // rescaled within the light's share (Distribution1D::sample_bin_remap):
         // each light's samples are then a stratified 2D set (measured:
-        // docs/peer-comparison.md, "Why snowfx's noise fell slower").
+        // docs/peer-noise-sources.md, "Why snowfx's noise fell slower").
         const int chosen = fs.light_selection->sample_bin_remap(&u2[j].x);
         chosen_pmf[j] = fs.light_pmf[size_t(chosen)];
         chosen_light[j] = chosen_pmf[j] > 0 ? chosen : int(n_lights);  // last: no light to sample

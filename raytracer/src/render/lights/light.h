@@ -64,7 +64,7 @@ public:
     // estimation leaves it to BSDF sampling, which finds it with a density
     // proportional to the BSDF's (a light sample would be uniform over the
     // sphere), and gives its light samples to the other lights (on the
-    // covered dragon: docs/peer-comparison.md). With no other light it is
+    // covered dragon: docs/peer-noise-sources.md). With no other light it is
     // sampled all the same (all weights 0: uniform selection).
     virtual float power(float scene_radius) const = 0;
     virtual bool is_delta() const { return false; }

@@ -85,7 +85,7 @@ public:
     // Its irradiance E over the bounding sphere's 4π R², as a sky's πL is
     // (light.h): pbrt-v4's π R² E weighs the sun a quarter as much against a
     // sky, and on a covered dragon under a 28° sun sampled the sky twice as
-    // often as the sun (docs/peer-comparison.md: 1.5-1.9x less variance there).
+    // often as the sun (docs/peer-noise-sources.md: 1.5-1.9x less variance there).
     float power(float R) const override { return 4 * kPi * R * R * luminance(irradiance_); }
 
 private:
