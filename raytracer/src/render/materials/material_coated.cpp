@@ -62,7 +62,7 @@ struct CoatSample {
 // The lobe chosen by uc against p_specular(F(θo)), the coat's visible
 // normal (GGX::sample_wm) or the base's cosine direction from one
 // concentric-disk point, then the value and density of both lobes
-// (eval_pdf_upper). Both lobes are computed and one selected: the lobe
+// (as rough_eval). Both lobes are computed and one selected: the lobe
 // choice is random per lane. Written once over F: sample() runs it with
 // float, sample_many() with simd::f8, so both agree by construction.
 template <class F>
@@ -105,7 +105,7 @@ void rough_sample(CoatSample<F>& S, const GGX& ggx, float eta) {
     const F ix = simd::select(coat, fmadd(om2, mx, -ox), px), iy = simd::select(coat, fmadd(om2, my, -oy), py);
     const F iz = simd::select(coat, fmadd(om2, mz, -oz), dz);
 
-    // Value and density of both lobes (eval_pdf_upper).
+    // Value and density of both lobes (as rough_eval).
     const F tr = (1.0f - fresnel_dielectric(iz, eta)) * (1.0f - Fo);
     const F hx2 = ox + ix, hy2 = oy + iy, hz2 = oz + iz;
     const F h2 = dot3(hx2, hy2, hz2, hx2, hy2, hz2);
@@ -129,12 +129,13 @@ void rough_sample(CoatSample<F>& S, const GGX& ggx, float eta) {
     S.pdf = p;
 }
 
-// A rough coat's eval_pdf() for one lane (F = float) or eight (simd::f8):
-// in wo, wi (local) and per channel ρ and the base's denominator; out f and
-// the density (0 when wo and wi are on opposite sides). The operations of
-// eval_pdf() / eval_pdf_upper() in their order, each product that feeds a
-// sum spelled as GCC contracts it there, so every lane gets eval_pdf()'s
-// value bit for bit (BsdfSampling.EvalPdfManyIsEvalPdfLaneByLane).
+// A rough coat's eval_pdf(): eval_pdf() runs it for one lane (F = float),
+// eval_pdf_many() for eight (simd::f8), so both agree by construction
+// (BsdfSampling.EvalPdfManyIsEvalPdfLaneByLane checks it). In wo, wi (local)
+// and per channel ρ and the base's denominator; out f and the density (0
+// when wo and wi are on opposite sides). Its operations are those of the
+// scalar code it replaced, products that feed a sum spelled as GCC had
+// contracted them there, so images did not change.
 template <class F>
 struct CoatEval {
     F wox, woy, woz, wix, wiy, wiz, rho[3], den[3];
@@ -180,11 +181,21 @@ public:
         return eval_pdf(h, wo0, wi0, &unused);
     }
     glm::vec3 eval_pdf(const SurfaceHit& h, const glm::vec3& wo0, const glm::vec3& wi0, float* pdf_out) const override {
+        if (!ggx_.effectively_smooth()) {  // a rough coat: one lane of eval_pdf_many's kernel
+            CoatEval<float> e;
+            e.wox = wo0.x; e.woy = wo0.y; e.woz = wo0.z;
+            e.wix = wi0.x; e.wiy = wi0.y; e.wiz = wi0.z;
+            const glm::vec3 rho = color_(h);
+            for (int ch = 0; ch < 3; ++ch) { e.rho[ch] = rho[ch]; e.den[ch] = base_den(rho[ch]); }
+            rough_eval(e, ggx_, eta_);
+            *pdf_out = e.pdf;
+            return {e.f[0], e.f[1], e.f[2]};
+        }
         *pdf_out = 0;
         if (!same_hemisphere(wo0, wi0)) return glm::vec3(0);
         const glm::vec3 wo = wo0.z < 0 ? -wo0 : wo0, wi = wo0.z < 0 ? -wi0 : wi0;
         const float Fo = fresnel_dielectric(wo.z, eta_);
-        return eval_pdf_upper(h, wo, wi, Fo, p_specular(Fo), pdf_out);
+        return smooth_eval_pdf_upper(h, wi, Fo, p_specular(Fo), pdf_out);
     }
     float pdf(const SurfaceHit&, const glm::vec3& wo0, const glm::vec3& wi0) const override {
         if (!same_hemisphere(wo0, wi0)) return 0;
@@ -224,7 +235,7 @@ public:
         wi = sample_cosine_hemisphere(u);
         if (wi.z <= 0) return false;
         s->wi = wi * flip;
-        s->f = eval_pdf_upper(h, wo, wi, Fo, ps, &s->pdf);  // = eval, pdf(h, wo, wi): wo, wi both above
+        s->f = smooth_eval_pdf_upper(h, wi, Fo, ps, &s->pdf);  // = eval, pdf(h, wo, wi): wo, wi both above
         if (s->pdf <= 0) return false;
         s->weight = s->f * wi.z / s->pdf;
         s->specular = false;
@@ -286,24 +297,12 @@ private:
     // The diffuse base's denominator π η² (1 - ρ F_dr,int) of one channel.
     // One function for both paths, its product-sum spelled out (no contraction choice).
     float base_den(float rho) const { return kPi * eta_ * eta_ * simd::fmadd(-rho, fdr_int_, 1.0f); }
-    // eval and pdf with wo, wi both in the upper hemisphere. Value and density
-    // at once: the half vector, D and Λ(wo) are shared by the coat's value
-    // and density (Λ: G = 1 / (1 + Λo + Λi), G1 = 1 / (1 + Λo); the density
-    // D_visible / (4 wo·wm) = G1 D / (4 cos θo), as spec_pdf).
-    glm::vec3 eval_pdf_upper(const SurfaceHit& h, const glm::vec3& wo, const glm::vec3& wi, float Fo, float ps,
-                             float* pdf) const {
-        float p = (1 - ps) * wi.z * kInvPi;
-        glm::vec3 f = diffuse(h, wi, Fo);
-        glm::vec3 wm = wo + wi;
-        if (!ggx_.effectively_smooth() && glm::dot(wm, wm) > 0) {
-            wm = glm::normalize(wm);
-            const float D = ggx_.D(wm), lo = ggx_.lambda(wo);
-            p += ps * (D / (4 * wo.z * (1 + lo)));
-            f += glm::vec3(D * fresnel_dielectric(simd::dot3(wo.x, wo.y, wo.z, wm.x, wm.y, wm.z), eta_) /
-                           (4 * wo.z * wi.z * (1 + lo + ggx_.lambda(wi))));
-        }
-        *pdf = p;
-        return f;
+    // A smooth coat's eval and pdf with wo, wi both in the upper hemisphere:
+    // the diffuse base alone (the mirror lobe is a delta, never evaluated).
+    // A rough coat's are rough_eval's (eval_pdf above).
+    glm::vec3 smooth_eval_pdf_upper(const SurfaceHit& h, const glm::vec3& wi, float Fo, float ps, float* pdf) const {
+        *pdf = (1 - ps) * wi.z * kInvPi;
+        return diffuse(h, wi, Fo);
     }
     float pdf_upper(const glm::vec3& wo, const glm::vec3& wi, float ps) const {
         float p = (1 - ps) * wi.z * kInvPi;
