@@ -1,5 +1,6 @@
 #include "render/camera/camera.h"
 
+#include "render/perf/simd8.h"
 #include "snowfx/common/constants.h"
 
 #include <cmath>
@@ -43,6 +44,22 @@ Camera::Camera(const CameraDesc& d, int width, int height) {
     aperture_ = d.type == "thin_lens" ? float(d.aperture) : 0.0f;
     focus_ = d.focus_distance > 0 ? float(d.focus_distance) : float(glm::length(d.look_at - d.position));
     shutter_ = float(d.shutter_close - d.shutter_open);
+}
+
+// generate()'s pinhole branch for eight rays at a time (pinhole_dir over f8).
+void Camera::generate_many(int n, const float* film_x, const float* film_y, const float* time_u, Ray* out) const {
+    const float tmax = Ray().tmax;
+    for (int k = 0; k < n; k += 8) {
+        simd::f8 nx, ny, nz;
+        pinhole_dir(simd::load(film_x + k), simd::load(film_y + k), &nx, &ny, &nz);
+        for (int l = 0; l < 8; ++l) {
+            Ray& r = out[k + l];
+            r.o = origin_;
+            r.d = {nx[l], ny[l], nz[l]};
+            r.tmax = tmax;
+            r.time = shutter_ > 0 ? time_u[k + l] : 0.0f;
+        }
+    }
 }
 
 }  // namespace snowfx::render

@@ -16,6 +16,7 @@
 #pragma once
 
 #include "render/geometry/hit.h"
+#include "render/perf/simd8.h"
 #include "render/sampling/sampling.h"
 #include "scene/scene.h"
 
@@ -33,6 +34,14 @@ public:
     // the caller's array (out of line it went through a stack copy whose
     // reload stalled on store forwarding, ~0.5 % of a render).
     Ray generate(glm::vec2 film, glm::vec2 lens, float time_u) const;
+    // generate() of n film points at once, n a multiple of 8, for a pinhole
+    // (perspective without a lens: batches_rays()): eight rays at a time in
+    // SIMD, the square root and divide of each normalisation eight-wide
+    // instead of one long latency chain per ray. Both run pinhole_dir(), so
+    // every ray is generate()'s bit for bit (CameraBatch tests). time_u: per
+    // ray, read only with a shutter interval.
+    bool batches_rays() const { return projection_ == Projection::Perspective && aperture_ <= 0; }
+    void generate_many(int n, const float* film_x, const float* film_y, const float* time_u, Ray* out) const;
     bool has_motion() const { return shutter_ > 0; }
     // generate() reads `lens` only for a thin lens, `time_u` only with a shutter interval.
     bool has_lens() const { return aperture_ > 0; }
@@ -44,6 +53,27 @@ public:
     float pixel_spread() const { return projection_ == Projection::Orthographic ? 0.0f : std::abs(sy_scale_); }
 
 private:
+    // The unit direction of a perspective ray through film point (X, Y),
+    // written once over F (float, or simd::f8 for eight rays): sx = X·sx_scale
+    // + sx_offset, d = sy·up + (sx·right + forward), d · (1 / sqrt(d·d)), every
+    // product that feeds a sum one fused multiply-add (the contractions GCC
+    // had chosen for the scalar code, so images did not change; left to the
+    // compiler, copies inlined in different places could round differently).
+    template <class F>
+    void pinhole_dir(F X, F Y, F* dx, F* dy, F* dz) const {
+        using simd::broadcast;
+        using simd::fmadd;
+        const F sx = fmadd(X, broadcast<F>(sx_scale_), broadcast<F>(sx_offset_));
+        const F sy = fmadd(Y, broadcast<F>(sy_scale_), broadcast<F>(sy_offset_));
+        const F x = fmadd(sy, broadcast<F>(up_.x), fmadd(sx, broadcast<F>(right_.x), broadcast<F>(forward_.x)));
+        const F y = fmadd(sy, broadcast<F>(up_.y), fmadd(sx, broadcast<F>(right_.y), broadcast<F>(forward_.y)));
+        const F z = fmadd(sy, broadcast<F>(up_.z), fmadd(sx, broadcast<F>(right_.z), broadcast<F>(forward_.z)));
+        const F inv = 1.0f / simd::sqrt(simd::dot3(x, y, z, x, y, z));
+        *dx = x * inv;
+        *dy = y * inv;
+        *dz = z * inv;
+    }
+
     Projection projection_ = Projection::Perspective;
     glm::vec3 origin_, forward_, right_, up_;
     float aperture_, focus_;
@@ -71,7 +101,8 @@ inline Ray Camera::generate(glm::vec2 film, glm::vec2 lens, float time_u) const 
         r.d = glm::normalize(st * (std::sin(sx) * right_ + std::cos(sx) * forward_) + ct * up_);
         return r;
     }
-    glm::vec3 dir = glm::normalize(forward_ + sx * right_ + sy * up_);
+    glm::vec3 dir;
+    pinhole_dir(film.x, film.y, &dir.x, &dir.y, &dir.z);
     r.o = origin_;
     if (aperture_ > 0) {
         const glm::vec3 focus_point = origin_ + dir * (focus_ / glm::dot(dir, forward_));

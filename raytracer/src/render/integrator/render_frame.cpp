@@ -172,6 +172,9 @@ struct TileWork {
     PathResult results[kLanes];
     Sampler* active_samplers[kLanes];
     glm::vec2 filter_u[kLanes];
+    // Per lane, the camera ray's film point and time (Camera::generate_many);
+    // inactive lanes keep old values, their rays are not traced.
+    float film_x[kLanes] = {}, film_y[kLanes] = {}, time_u[kLanes] = {};
 };
 
 
@@ -338,6 +341,8 @@ private:
                 w.active_samplers[n_active++] = w.samplers[lane];
             }
             draw_2d(n_active, w.active_samplers, w.filter_u);
+            // A pinhole's rays eight at a time after the loop (Camera::generate_many).
+            const bool batch_rays = camera_.batches_rays();
             for (int lane = 0, j = 0; lane < kLanes; ++lane) {
                 if (!w.active[lane]) continue;
                 const int slot = w.lane_slot[lane];
@@ -354,9 +359,17 @@ private:
                 float time = 0;
                 if (camera_.has_motion()) time = sampler.get_third(0);
                 sampler.skip(1);
-                w.camera_rays[lane] =
-                    camera_.generate(glm::vec2(x0 + slot % kTile + 0.5f, y0 + slot / kTile + 0.5f) + off, lens, time);
+                const glm::vec2 film = glm::vec2(x0 + slot % kTile + 0.5f, y0 + slot / kTile + 0.5f) + off;
+                if (batch_rays) {
+                    w.film_x[lane] = film.x;
+                    w.film_y[lane] = film.y;
+                    w.time_u[lane] = time;
+                } else {
+                    w.camera_rays[lane] = camera_.generate(film, lens, time);
+                }
             }
+            static_assert(kLanes % 8 == 0);
+            if (batch_rays) camera_.generate_many(kLanes, w.film_x, w.film_y, w.time_u, w.camera_rays);
             w.tracer.trace(kLanes, w.camera_rays, w.active, w.samplers, true, w.results);
             for (int lane = 0; lane < kLanes; ++lane) {
                 if (!w.active[lane]) continue;
