@@ -44,6 +44,11 @@ SNOWFX_BENCHMARK("survey_plugin_grains_avalanche", Kind::survey,
                   {"project", "1", "0/1: project the packed pile (0: measure the carved pile as it is; the reference)"},
                   {"profile", "0", "1: print the projected pile's radial profile (highest grain top per 2 r bin, all azimuths)"},
                   {"deposit", "0", "1: print the moved grains' deposit (contacts, local packing) against the unmoved grains', and which grains the settle moves"},
+                  {"passes", "512", "the most passes of one projection in the solver"},
+                  {"every", "24", "substeps between projections in the solver"},
+                  {"relax", "0", "rounds of the deposit's relaxation after the frozen projection: the moved grains alone settle (the rest asleep, no projection) for relax_s, then the projection runs again (0: none)"},
+                  {"relax_passes", "0", "> 0: the frozen projection stops after this many passes before each relaxation round, so the deposit is relaxed as it is built (0: to convergence)"},
+                  {"relax_s", "0.1", "simulated seconds of each relaxation round"},
                   {"threads", "1", "oneTBB threads"}});
 
 namespace {
@@ -115,6 +120,8 @@ SolverSettings pile_settings(snowfx::bench::Run& b, const ReposePreset& preset) 
         s.avalanche_cell = float(b.number("cell"));
         s.avalanche_baseline = int(b.integer("baseline"));
         s.avalanche_pocket = float(b.number("pocket"));
+        s.avalanche_passes = int(b.integer("passes"));
+        s.avalanche_every = int(b.integer("every"));
     } else {
         s.avalanche_angle = 0;
     }
@@ -175,9 +182,44 @@ int run(snowfx::bench::Run& b) {
             const grains_test::PileAngle a0 = grains_test::pile_angle(x, r);
             const float steep0 = steepest_surface_slope(x, rad, v, &ground, up, a);
             const double fa0 = grains_test::flank_angle(x, r).mean_deg;
-            const AvalancheResult out =
+            const int relax_passes = int(b.integer("relax_passes"));
+            if (relax_passes > 0) a.max_passes = relax_passes;
+            AvalancheResult out =
                 b.integer("project") != 0 ? avalanche_surface(x, rad, v, &ground, up, a) : AvalancheResult{};
             const float steep1 = steepest_surface_slope(x, rad, v, &ground, up, a);
+            std::vector<uint8_t> ever(x.size(), 0);
+            for (uint32_t i : out.moved_ids) ever[i] = 1;
+            for (int round = 0; round < int(b.integer("relax")) && b.integer("project") != 0; ++round) {
+                SolverSettings rs = pile_settings(b, preset);
+                rs.avalanche_angle = 0;
+                GrainSolver relax(rs, std::make_shared<PlaneSdf>(up, 0.0f));
+                for (const glm::vec3& p : x) relax.add_grain(p, r);
+                GrainState st = relax.state();
+                for (size_t i = 0; i < x.size(); ++i) st.asleep[i] = ever[i] ? 0 : 1;
+                st.anchor = st.x;
+                relax.restore(std::move(st));
+                const int steps = int(std::lround(b.number("relax_s") / dt));
+                for (int k = 0; k < steps; ++k) relax.substep(dt);
+                double shift = 0, sink = 0;
+                size_t awake_unmoved = 0;
+                for (size_t i = 0; i < x.size(); ++i) {
+                    const glm::vec3 d = relax.positions()[i] - x[i];
+                    shift = std::max(shift, double(glm::length(d)));
+                    if (ever[i]) sink -= d.y;
+                    else awake_unmoved += glm::length(d) > 0;
+                }
+                x = relax.positions();
+                const AvalancheResult again = avalanche_surface(x, rad, v, &ground, up, a);
+                for (uint32_t i : again.moved_ids) ever[i] = 1;
+                std::printf("    relax round %d: largest shift %.4f m, moved grains sank %.4f m on average, unmoved "
+                            "grains shifted %zu; projection again: %zu moves (%s); top grains %.2f deg\n",
+                            round + 1, shift, sink / double(std::max<size_t>(1, out.moved_ids.size())), awake_unmoved,
+                            again.moved, again.converged ? "converged" : "NOT converged",
+                            grains_test::flank_angle(x, r).mean_deg);
+                out.moved += again.moved, out.passes += again.passes, out.converged = again.converged;
+                if (again.moved == 0) break;
+            }
+            a.max_passes = 1 << 16;
             const grains_test::PileAngle a1 = grains_test::pile_angle(x, r);
             const double fa1 = grains_test::flank_angle(x, r).mean_deg;
             // The projection's own surface: its columns' heights, fitted as
@@ -208,8 +250,7 @@ int run(snowfx::bench::Run& b) {
                         shape.name().c_str(), int(seed), x.size(), a0.mean_deg, a0.peak,
                         glm::degrees(std::atan(steep0)), out.converged ? "converged" : "NOT converged", out.passes,
                         out.moved, a1.mean_deg, a1.peak, glm::degrees(std::atan(steep1)), fa0, fa1, fmap);
-            std::vector<uint8_t> moved(x.size(), 0);
-            for (uint32_t i : out.moved_ids) moved[i] = 1;
+            const std::vector<uint8_t>& moved = ever;
             const bool deposit = b.integer("deposit") != 0;
             if (deposit) {
                 std::printf("\n");

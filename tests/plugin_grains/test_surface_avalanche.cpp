@@ -170,4 +170,54 @@ TEST(SurfaceAvalanche, MovedGrainsRollIntoPocketsWithTheGuaranteeKept) {
     }
 }
 
+// The pocket search keeps a moved grain inside the column the stop rule
+// chose (surface_avalanche.h, roll_into_pocket): a roll across into a
+// neighbour, mostly a lower one on a slope, carried material past the
+// column that takes it and left the projected flank under the angle
+// (docs/grains-projection.md: 37 % of a packed column's pocketed grains
+// crossed). Every move, pocket on and off, in every frame: the spot a grain
+// was dropped at lies inside its chosen column across up (within half a
+// cell of its centre along both across-up axes, plus the rounding of the
+// two positions). Fails on the search without the column check (stop 44's):
+// then hundreds of moves per pile end in a neighbour.
+TEST(SurfaceAvalanche, PocketedGrainsRestInTheColumnTheStopRuleChose) {
+    const Frame frames[4] = {{glm::vec3(0.0f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
+                             {glm::vec3(100.0f, -3.0f, 57.0f), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)},
+                             {glm::vec3(1e4f, 0.0f, -1e4f), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0)},
+                             {glm::vec3(-37.0f, 1e4f, 1e4f), glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}};
+    for (const Frame& f : frames)
+        for (const float pocket : {0.0f, kR}) {
+            const float R = 8 * kR, t = std::tan(glm::radians(80.0f));
+            for (int shape = 0; shape < 2; ++shape) {
+                std::vector<glm::vec3> x = shape == 0 ? lattice(f, 16, R, [&](float) { return R; })
+                                                      : lattice(f, 40, R, [&](float h) { return R - h / t; });
+                const PlaneSdf ground(f.up, glm::dot(f.up, f.origin));
+                const std::vector<float> r(x.size(), kR);
+                const std::vector<glm::vec3> v(x.size(), glm::vec3(0.0f));
+                AvalancheSettings s;
+                s.tan_angle = std::tan(glm::radians(42.0f));
+                s.cell = 4 * kR;
+                s.rest_speed = 0.3f;
+                s.baseline = 3;
+                s.height = AvalancheSettings::Height::surface;
+                s.pocket_reach = pocket;
+                const AvalancheResult out = avalanche_surface(x, r, v, &ground, f.up, s);
+                const float tol = 2 * ulp_at(f);
+                size_t outside = 0;
+                for (const AvalancheMove& m : out.moves) {
+                    const glm::vec3 d = m.dropped - m.column;
+                    outside += std::abs(glm::dot(d, f.e1)) > 0.5f * s.cell + tol ||
+                               std::abs(glm::dot(d, f.e2)) > 0.5f * s.cell + tol;
+                }
+                std::printf("%s, pocket %.3f m, up %.0f %.0f %.0f, origin %.0f: %zu of %zu moves ended outside their column\n",
+                            shape == 0 ? "column" : "cone 80", double(pocket), double(f.up.x), double(f.up.y),
+                            double(f.up.z), double(f.origin.x), outside, out.moves.size());
+                EXPECT_EQ(out.moves.size(), out.moved);
+                EXPECT_GT(out.moved, 0u);
+                EXPECT_EQ(outside, 0u) << (shape == 0 ? "column" : "cone 80") << ", pocket " << pocket << ", up "
+                                       << f.up.x << " " << f.up.y << " " << f.up.z << ", origin " << f.origin.x;
+            }
+        }
+}
+
 }  // namespace

@@ -21,6 +21,7 @@ size_t GrainSolver::avalanche() {
     a.tan_angle = std::tan(s_.avalanche_angle);
     a.cell = s_.avalanche_cell * r_max_;
     a.baseline = s_.avalanche_baseline;
+    a.max_passes = s_.avalanche_passes;
     // Heights where a dropped grain comes to rest: the surface the grain
     // tops make, loose deposits included (surface_avalanche.h).
     a.height = AvalancheSettings::Height::surface;

@@ -75,6 +75,7 @@ void validate(const SolverSettings& s) {
             float(s.avalanche_baseline));
     require(finite(s.avalanche_pocket) && s.avalanche_pocket >= 0 && s.avalanche_pocket < 2, "avalanche_pocket",
             "a finite number in [0, 2) (radii)", s.avalanche_pocket);
+    require(s.avalanche_passes >= 1, "avalanche_passes", "an integer >= 1", float(s.avalanche_passes));
 }
 
 GrainSolver::GrainSolver(const SolverSettings& settings, std::shared_ptr<const HostSdf> host)

@@ -170,6 +170,8 @@ struct SolverSettings {
     int avalanche_baseline = 1;             // >= 1: columns over which a slope is measured
     bool avalanche_deposit = false;         // true: a moved grain is deposited asleep (its neighbours stay)
     float avalanche_pocket = 0.0f;          // >= 0: a moved grain rolls into a pocket within this many radii (0: none)
+    int avalanche_passes = 512;             // >= 1: the most passes of one projection (fewer: the contacts settle
+                                            // the deposit between them, pbd_avalanche.cpp)
 };
 
 // Throws plugin::InvalidArgument naming the first bad setting

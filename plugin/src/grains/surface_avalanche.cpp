@@ -257,16 +257,30 @@ public:
                                  e2_ * ((float((h >> 16) & 0xffff) / 65535.0f - 0.5f) * 0.5f * rg);
         float y = kNone;
         glm::vec3 across(0.0f);
+        bool held = false;
         for (int p = 0; p < 9; ++p) {
-            const glm::vec3 at = centre(to) + jitter + e1_ * (float(p % 3 - 1) * s_.cell / 3) +
-                                 e2_ * (float(p / 3 - 1) * s_.cell / 3);
-            const float land = landing(at, g, to, y_old);
-            if (land != kNone && (y == kNone || land < y)) y = land, across = at;
+            glm::vec3 at = centre(to) + jitter + e1_ * (float(p % 3 - 1) * s_.cell / 3) +
+                           e2_ * (float(p / 3 - 1) * s_.cell / 3);
+            float land = landing(at, g, to, y_old);
+            if (land == kNone) continue;
+            if (s_.pocket_reach <= 0) {
+                if (y == kNone || land < y) y = land, across = at;
+                continue;
+            }
+            // With the pocket search: from each spot the grain rolls into
+            // the pocket under it; the lowest pocket that holds it (three
+            // grains under it, or the host) is taken, else the lowest spot.
+            // A roll stopped by the reach or the column's edge leaves the
+            // grain on one or two grains, which the settle then slumps
+            // (docs/grains-projection-deposit.md).
+            roll_into_pocket(g, n, y_old, at, land);
+            const bool in_pocket = holds(g, to, at + up_ * land);
+            if (y == kNone || (in_pocket && !held) || (in_pocket == held && land < y)) y = land, across = at, held = in_pocket;
         }
         if (y == kNone) return false;
-        if (s_.pocket_reach > 0) roll_into_pocket(g, n, y_old, across, y);
         if (y > y_old - 0.5f * rg) return false;
         x_[g] = across + up_ * y;
+        moves_.push_back({g, x_[g], centre(to)});
         if (y_old >= from.floor) from.volume -= grain_volume(g);
         from.rest.pop_back();
         from.all.erase(std::find(from.all.begin(), from.all.end(), g));
@@ -339,6 +353,26 @@ public:
             }
             if (!better) step *= 0.5f;
         }
+    }
+
+    // Whether grain g at p is held where it is: it touches three grains
+    // lower than it (a pocket) or the host. Touching: within a fiftieth of
+    // a radius, plus the rounding of two stored positions (far from the
+    // origin a coordinate is rounded to half an ulp: 0.49 mm at 1e4 m, a
+    // twentieth of a 1 cm grain, more than the fiftieth).
+    bool holds(uint32_t g, const Column& to, const glm::vec3& p) const {
+        const float rg = r_[g];
+        const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
+        const float tol = 0.02f * rg + 2 * (std::nextafter(m, 2 * m) - m);
+        if (host_ && host_->distance(p) < 1.05f * rg + tol) return true;
+        int below = 0;
+        for_each_around(to, &Column::all, [&](uint32_t j) {
+            if (j == g) return;
+            const glm::vec3 d = x_[j] - p;
+            const float a = glm::dot(d, e1_), b = glm::dot(d, e2_), h = glm::dot(d, up_), rr = rg + r_[j] + tol;
+            if (h < 0 && a * a + b * b + h * h < rr * rr) ++below;
+        });
+        return below >= 3;
     }
 
     // Calls f(j) for each grain j of the list `which` (rest or all) of the
@@ -422,6 +456,9 @@ private:
     float r_max_ = 0;
     std::vector<Column> cols_;
     std::unordered_map<uint64_t, int> index_;
+
+public:
+    std::vector<AvalancheMove> moves_;  // every move made (AvalancheResult::moves)
 };
 
 }  // namespace
@@ -487,6 +524,7 @@ AvalancheResult avalanche_surface(std::vector<glm::vec3>& x, const std::vector<f
         // radius): nothing more moves, not converged.
         if (changed.empty()) break;
     }
+    out.moves = std::move(map.moves_);
     for (size_t c = 0; c < touched.size(); ++c)
         if (touched[c])
             for (uint32_t g : map.col(int(c)).all) out.disturbed.push_back(g);

@@ -72,8 +72,20 @@ struct AvalancheSettings {
     // lowest pocket within this distance across up (m; about a radius) and
     // inside the column the stop rule chose, so it rests on three grains or
     // the host where the stop rule put it, packed, not balanced on one or two
-    // (which the settle then slumps). 0: it stays where it first touched.
+    // (which the settle then slumps). It rolls from each of the nine spots
+    // and takes the lowest pocket that holds it (three grains under it, or
+    // the host), else the lowest spot. 0: it stays where it first touched
+    // the lowest of the nine spots.
     float pocket_reach = 0;
+};
+
+// One grain move: where the grain was dropped, and the centre across up of
+// the column the stop rule chose for it (its component along up is zero),
+// so a caller can check the grain came to rest inside that column.
+struct AvalancheMove {
+    uint32_t grain = 0;
+    glm::vec3 dropped{0.0f};
+    glm::vec3 column{0.0f};
 };
 
 struct AvalancheResult {
@@ -82,6 +94,7 @@ struct AvalancheResult {
     bool converged = false;           // no column over-steep at the end
     std::vector<uint32_t> moved_ids;  // grains moved (sorted, unique)
     std::vector<uint32_t> disturbed;  // grains in the columns around every source and destination (sorted, unique)
+    std::vector<AvalancheMove> moves; // every move, in the order made
 };
 
 // Projects the surface of the grains (positions x, radii r, velocities v;
