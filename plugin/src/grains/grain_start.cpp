@@ -47,15 +47,17 @@ SeedColumn seed_column(const HostSdf& region, const HostSdf* host, const glm::ve
     return c;
 }
 
+float compaction_factor(float packing) { return std::clamp(kSeedPacking / packing, 0.0f, 1.0f); }
+
 float compacted_top(const SeedColumn& c, float r, float packing) {
-    const float f = std::clamp(kSeedPacking / packing, 0.0f, 1.0f);
+    const float f = compaction_factor(packing);
     return c.floor + r + f * std::max(0.0f, c.top - c.floor - 2 * r) + r;
 }
 
 std::vector<SeedColumn> compact_seeds(const HostSdf& region, const HostSdf* host, std::vector<glm::vec4>& grains,
                                       float packing, const glm::vec3& up) {
     std::vector<SeedColumn> cols(grains.size());
-    const float f = std::clamp(kSeedPacking / packing, 0.0f, 1.0f);
+    const float f = compaction_factor(packing);
     tbb::parallel_for(size_t(0), grains.size(), [&](size_t i) {
         glm::vec4& g = grains[i];
         const float r = g.w;

@@ -58,6 +58,10 @@ struct SeedColumn {
 SeedColumn seed_column(const HostSdf& region, const HostSdf* host, const glm::vec3& p, float radius,
                        const glm::vec3& up = kUp);
 
+// How compaction scales a column's fill: kSeedPacking / packing, within [0, 1]
+// (a packing below the seeds' own leaves them where they are).
+float compaction_factor(float packing);
+
 // The compacted column's surface (height along up): its highest centre, the
 // fill's span [floor + r, top - r] scaled by kSeedPacking / packing, plus r.
 float compacted_top(const SeedColumn& column, float radius, float packing);
