@@ -118,9 +118,27 @@ static float trilinear(const LevelSetSdf::Impl& impl, const glm::vec3& p, glm::v
     const openvdb::Coord o(int(std::floor(c.x())), int(std::floor(c.y())), int(std::floor(c.z())));
     const float fx = float(c.x() - o.x()), fy = float(c.y() - o.y()), fz = float(c.z() - o.z());
     float v[2][2][2];
-    for (int dx = 0; dx < 2; ++dx)
-        for (int dy = 0; dy < 2; ++dy)
-            for (int dz = 0; dz < 2; ++dz) v[dx][dy][dz] = acc.getValue(o.offsetBy(dx, dy, dz));
+    // The cell's eight voxels usually lie in one leaf (8^3 voxels): one
+    // descent of the tree finds it and the values are read from its buffer,
+    // the same values getValue returns (a leaf stores every voxel, active or
+    // not). Else (a leaf's edge, a tile or the background) one getValue each.
+    using Leaf = openvdb::FloatGrid::TreeType::LeafNodeType;
+    constexpr int kEdge = int(Leaf::DIM) - 1;
+    const Leaf* leaf = (o.x() & kEdge) < kEdge && (o.y() & kEdge) < kEdge && (o.z() & kEdge) < kEdge
+                           ? acc.probeConstLeaf(o)
+                           : nullptr;
+    if (leaf) {
+        const openvdb::Index at = Leaf::coordToOffset(o);
+        for (int dx = 0; dx < 2; ++dx)
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dz = 0; dz < 2; ++dz)
+                    v[dx][dy][dz] = leaf->getValue(at + (openvdb::Index(dx) << (2 * Leaf::LOG2DIM)) +
+                                                   (openvdb::Index(dy) << Leaf::LOG2DIM) + openvdb::Index(dz));
+    } else {
+        for (int dx = 0; dx < 2; ++dx)
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dz = 0; dz < 2; ++dz) v[dx][dy][dz] = acc.getValue(o.offsetBy(dx, dy, dz));
+    }
     auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
     // Along z, then y, then x.
     float e[2][2];
