@@ -67,6 +67,7 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"heights", "", "a file for the settled surface: per 8 mm x-z cell the highest grain top"},
                   {"profile", "off", "start=rest: per slope of the seed's floor and depth, awake substeps, first sleep, moved, fell off; wall per active grain"},
                   {"hold", "on", "start=rest: seed only where the preset holds (seed_hold.h; off: every seed, main before; with profile, the fate of the seeds the rule would drop)"},
+                  {"hold_face", "kinetic", "start=rest: the rule's face angle: kinetic (atan of the kinetic friction, the generator's) or pile (the preset's angle of repose, main before)"},
                   {"credit", "on", "start=rest: the grains above the buried ones on faces that hold start with a full sleep clock"},
                   {"motion", "off", "print how many grains move (per substep early on, per frame later)"},
                   {"solver", "gauss_seidel", "gauss_seidel or jacobi"},
@@ -81,6 +82,7 @@ bool g_motion = false;  // option motion
 bool g_profile = false; // option profile
 bool g_credit = true;   // option credit
 bool g_hold = true;     // option hold
+bool g_hold_pile = false;  // option hold_face pile
 bool g_rest = false;     // option start=rest
 float g_packing = 0.55f; // option packing
 std::string g_heights;   // option heights
@@ -210,7 +212,12 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         std::vector<uint8_t> unheld;  // hold=off: the seeds the rule would drop
         if (g_rest) {
             columns = compact_seeds(region, host.get(), seeds, g_packing);
-            const SeedHold hold = hold_seeds(columns, seeds, g_packing, glm::radians(repose_preset(kDefaultRepose).angle_deg));
+            const ReposePreset& preset = repose_preset(kDefaultRepose);
+            const float pile = glm::radians(preset.angle_deg);
+            const HoldAngles angles = g_hold_pile ? HoldAngles{pile, pile} : hold_angles(pile, preset.kinetic_friction);
+            std::printf("  hold: faces up to %.1f deg, wedges at %.1f deg\n", glm::degrees(angles.face),
+                        glm::degrees(angles.wedge));
+            const SeedHold hold = hold_seeds(columns, seeds, g_packing, angles);
             std::printf("  hold: %zu of %zu seeds (%.1f %%, %.3g m^3 of grains) stand where the preset cannot hold "
                         "them%s\n",
                         hold.dropped, seeds.size(), 100.0 * double(hold.dropped) / double(std::max<size_t>(1, seeds.size())),
@@ -261,6 +268,7 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     const float dt = 1.0f / (24.0f * substeps_per_frame);
     t0 = Clock::now();
     const double wall0 = c.wall, cpu_start = process_cpu_seconds(), cpu0 = c.cpu;
+    double p_last_wall = wall0;  // option profile: the wall at the last frame's end
     SubstepStats st;
     std::vector<glm::vec3> before;
     while (seconds_since(t0) < max_wall) {
@@ -297,10 +305,9 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         c.cpu = cpu0 + process_cpu_seconds() - cpu_start;
         out.sleeping = double(st.sleeping) / double(std::max<size_t>(1, solver->size()));
         if (g_profile) {
-            static double last_wall = 0;
-            std::printf("      frame wall %.3f s, %.2f us per active grain-substep\n", c.wall - last_wall,
-                        1e6 * (c.wall - last_wall) / std::max(1.0, p_active_sum));
-            last_wall = c.wall, p_active_sum = 0;
+            std::printf("      frame wall %.3f s, %.2f us per active grain-substep\n", c.wall - p_last_wall,
+                        1e6 * (c.wall - p_last_wall) / std::max(1.0, p_active_sum));
+            p_last_wall = c.wall, p_active_sum = 0;
         }
         std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, active %zu (woken %zu) in the last substep, "
                     "wall %.1f s\n",
@@ -474,6 +481,9 @@ int run(Run& opt) {
     g_profile = opt.yes("profile");
     g_credit = opt.yes("credit");
     g_hold = opt.yes("hold");
+    if (opt.text("hold_face") != "kinetic" && opt.text("hold_face") != "pile")
+        throw Error("option hold_face: expected kinetic or pile");
+    g_hold_pile = opt.text("hold_face") == "pile";
     if (opt.text("start") != "loose" && opt.text("start") != "rest") throw Error("option start: expected loose or rest");
     g_rest = opt.text("start") == "rest";
     g_packing = float(opt.number("packing"));

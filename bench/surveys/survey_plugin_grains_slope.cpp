@@ -12,8 +12,11 @@
 // fastest grain in the first 10 substeps, and the downhill creep measured
 // from 0.25 s on, after the loose seeded fill has compacted (a grain that
 // drops by h moves h sin θ "downhill" without sliding).
+// thickness=T1,T2,...: instead, the angle a layer holds against its depth
+// (thick_layer below; seed_hold.h's face angle rests on it).
 #include "../tests/plugin_grains/grain_scenes.h"
 #include "grains/grain_seeding.h"
+#include "grains/grain_start.h"
 #include "grains/host_collision.h"
 #include "grains/pbd_solver.h"
 #include "grains/repose.h"
@@ -26,7 +29,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <vector>
 
 using namespace snowfx::plugin::grains;
 using grains_test::SlabSdf;
@@ -39,7 +44,11 @@ SNOWFX_BENCHMARK("survey_plugin_grains_slope", Kind::survey,
                   {"stacking", "0.3", "stacking"},
                   {"rolling", "", "rolling resistance (default: the preset's)"},
                   {"hosts", "both", "both: plane and level set; plane: the analytic plane only"},
-                  {"solver", "gauss_seidel", "gauss_seidel or jacobi"}});
+                  {"solver", "gauss_seidel", "gauss_seidel or jacobi"},
+                  {"thickness", "", "comma list of compacted layer thicknesses, radii: the thick-layer survey instead (plane host)"},
+                  {"angles", "25,30,35,40", "thickness survey: comma list of slopes, deg"},
+                  {"radius", "0.001", "thickness survey: grain radius, m"},
+                  {"half", "30", "thickness survey: the patch's half side, radii"}});
 
 namespace {
 
@@ -97,6 +106,71 @@ double kept_fraction(const std::shared_ptr<const HostSdf>& host, float deg, int 
     return double(kept) / double(solver.size());
 }
 
+std::vector<float> number_list(const std::string& text, const std::string& option) {
+    std::vector<float> out;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        char* end = nullptr;
+        const float v = std::strtof(item.c_str(), &end);
+        if (item.empty() || *end || !(v > 0)) throw snowfx::bench::Error("option " + option + ": expected a comma list of numbers > 0");
+        out.push_back(v);
+    }
+    return out;
+}
+
+// Thick layers (option thickness): a patch 2 half x 2 half radii of a layer
+// seeded loose so that, compacted to the generator's packing 0.55, it is
+// `thickness` radii thick; on a plane tilted by deg. The patch's edges slump
+// whatever the slope (a free face), so what is measured is the base of its
+// centre: the grains within half / 3 of the patch's centre across the slope
+// and within 3 r of the plane, and their downhill creep from 0.25 s (after
+// the fill has compacted) to the end. A layer the slope holds keeps its base
+// (the infinite-slope picture: a layer fails by sliding on a plane parallel
+// to the slope, its base the most loaded, Nedderman 1992 §2); one that does
+// not slides as a block.
+void thick_layer(float deg, float thickness, float radius, float half, const SolverSettings& s, float seconds) {
+    const float r = radius, a = glm::radians(deg);
+    const glm::vec3 n(std::sin(a), std::cos(a), 0), u(std::cos(a), -std::sin(a), 0);
+    const float loose = 2 + (thickness - 2) / compaction_factor(0.55f);  // seeded span, radii
+    SlabSdf slab(n, u, loose * r, half * r);
+    const float box = 2 * (half + loose) * r;
+    auto seeds = seed_grains(slab, glm::vec3(-box), glm::vec3(box), r, 7);
+    auto plane = std::make_shared<PlaneSdf>(n, 0.0f);
+    GrainSolver solver(s, plane);
+    for (auto& g : seeds) solver.add_grain(glm::vec3(g), g.w);
+    solver.relax_overlaps(64, 8);
+    const float dt = 1.0f / 480;
+    const int steps = int(seconds / dt), compact_steps = int(0.25f / dt);
+    std::vector<glm::vec3> compacted;
+    SubstepStats st;
+    for (int k = 0; k < steps; ++k) {
+        st = solver.substep(dt);
+        if (k + 1 == compact_steps) compacted = solver.positions();
+    }
+    if (compacted.empty()) compacted = solver.positions();
+    // The centre's base, and the centre's thickness after compaction (the
+    // 95th percentile of its grains' tops above the plane).
+    std::vector<float> creep, tops;
+    const float centre = half / 3 * r;
+    for (size_t i = 0; i < solver.size(); ++i) {
+        const glm::vec3 c = compacted[i];
+        if (std::abs(glm::dot(c, u)) > centre || std::abs(c.z) > centre) continue;
+        tops.push_back(glm::dot(c, n) / r + 1);
+        if (glm::dot(c, n) < 3 * r) creep.push_back(glm::dot(solver.positions()[i] - c, u) / r);
+    }
+    if (creep.empty() || tops.empty()) throw snowfx::bench::Error("thickness survey: no grain at the patch's centre");
+    std::sort(creep.begin(), creep.end());
+    std::sort(tops.begin(), tops.end());
+    const size_t held = size_t(std::count_if(creep.begin(), creep.end(), [](float c) { return c < 2; }));
+    std::printf("thickness %5.1f r (compacted centre %5.1f r), slope %4.1f deg: %zu grains, base of the centre %zu grains: "
+                "creep median %.2f r, 90th percentile %.2f r, %.1f %% < 2 r; %.1f %% of all asleep\n",
+                thickness, tops[tops.size() * 95 / 100], deg, solver.size(), creep.size(), creep[creep.size() / 2],
+                creep[creep.size() * 9 / 10], 100.0 * double(held) / double(creep.size()),
+                100.0 * double(st.sleeping) / double(solver.size()));
+    std::fflush(stdout);
+}
+
 }  // namespace
 
 int run(snowfx::bench::Run& b) {
@@ -117,6 +191,15 @@ int run(snowfx::bench::Run& b) {
     std::printf("preset %s: mu_s %.2f mu_k %.2f mu_r %.2f cohesion %.2f, %d %s iterations, stacking %.2f; %.1f s settle\n",
                 preset.c_str(), s.static_friction, s.kinetic_friction, s.rolling_resistance, s.cohesion, s.iterations,
                 s.gauss_seidel ? "Gauss-Seidel" : "Jacobi", s.stacking, seconds);
+    if (b.given("thickness")) {
+        const auto thicknesses = number_list(b.text("thickness"), "thickness");
+        const auto angles = number_list(b.text("angles"), "angles");
+        const float radius = float(b.number("radius")), half = float(b.number("half"));
+        if (!(radius > 0) || !(half >= 6)) throw Error("option radius: expected > 0; half: >= 6 radii");
+        for (float t : thicknesses)
+            for (float deg : angles) thick_layer(deg, t, radius, half, s, seconds);
+        return 0;
+    }
     const bool level_sets = b.text("hosts") == "both";
     for (float deg : {20.0f, 30.0f, 40.0f, 50.0f, 60.0f}) {
         std::vector<glm::vec3> pos;

@@ -1,11 +1,13 @@
 // Seeds only where the preset holds them (grains/seed_hold.h): on a face no
-// steeper than the angle every seed is kept, on a steeper face none, and in
+// steeper than the angle every seed is kept, on a steeper face none (the
+// generator's face angle: atan μk), and in
 // a concave corner (a steep wall rising from a floor that holds) only the
 // wedge leaning on the floor's snow; with up along each axis, at the origin
 // and 1e4 m away; the same on 1 and 2 threads.
 #include "grains/grain_seeding.h"
 #include "grains/grain_start.h"
 #include "grains/host_collision.h"
+#include "grains/repose.h"
 #include "grains/seed_hold.h"
 
 #include <gtest/gtest.h>
@@ -126,6 +128,41 @@ TEST(SeedHold, AFaceKeepsItsSeedsOnlyUpToTheAngle) {
             const double v = 4.0 / 3.0 * 3.14159265358979 * kR * kR * kR;
             EXPECT_NEAR(c.hold.dropped_m3, double(c.hold.dropped) * v, 1e-6 * c.hold.dropped_m3 + 1e-15);
         }
+}
+
+// The generator's rule with the granular preset's angles: a face keeps its
+// seeds up to the kinetic friction angle atan μk (31° for μk 0.6), not up to
+// the pile's 42°: at 25° and 30° every seed standing on the face is kept,
+// at 33°, 37° and 41° none (a layer there slides: survey_plugin_grains_slope
+// thickness=5,10,20,40, docs/grains-speed.md). On main's rule (the pile's
+// angle for the face) the seeds at 33-41° are kept and this fails.
+TEST(SeedHold, AFaceKeepsItsSeedsOnlyUpToTheKineticFrictionAngle) {
+    const ReposePreset& granular = repose_preset("granular");
+    const HoldAngles angles = hold_angles(glm::radians(granular.angle_deg), granular.kinetic_friction);
+    EXPECT_NEAR(glm::degrees(angles.face), glm::degrees(std::atan(granular.kinetic_friction)), 1e-4);
+    ASSERT_EQ(angles.wedge, glm::radians(granular.angle_deg));
+    for (const Frame& f : frames())
+        for (float deg : {25.0f, 30.0f, 33.0f, 37.0f, 41.0f}) {
+            const Corner host(f, glm::radians(deg), true);
+            const Layer region(host);
+            const glm::vec3 lo = host.f.at - glm::vec3(50 * kR), hi = host.f.at + glm::vec3(50 * kR);
+            std::vector<glm::vec4> seeds = seed_grains(region, lo, hi, kR, 5);
+            const std::vector<SeedColumn> columns = compact_seeds(region, &host, seeds, kStartPacking, f.up);
+            const SeedHold hold = hold_seeds(columns, seeds, kStartPacking, angles, f.up);
+            size_t on_face = 0, kept = 0;
+            for (size_t i = 0; i < seeds.size(); ++i) {
+                if (!columns[i].closed || columns[i].floor_slope > 0.5f * 3.14159265f) continue;  // the ends
+                ++on_face;
+                kept += hold.held[i];
+            }
+            ASSERT_GT(on_face, seeds.size() * 8 / 10) << where(f) << ", " << deg << " deg";
+            if (glm::radians(deg) <= std::atan(granular.kinetic_friction))
+                EXPECT_EQ(kept, on_face) << where(f) << ", " << deg << " deg";
+            else
+                EXPECT_EQ(kept, 0u) << where(f) << ", " << deg << " deg";
+        }
+    // Never steeper than the pile: a preset whose atan μk exceeds its angle.
+    EXPECT_EQ(hold_angles(glm::radians(30.0f), 1.0f).face, glm::radians(30.0f));
 }
 
 // A 60° wall rising from a flat floor: every seed over the floor is kept;

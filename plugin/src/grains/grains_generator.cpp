@@ -403,7 +403,8 @@ void seed_solver(const Context& ctx, const RunSettings& rs, Start& st, GrainSolv
     std::vector<SeedColumn> columns = compact_seeds(*st.region, st.host.get(), st.seeds, kStartPacking, up);
     SeedHold hold;
     if (rs.repose_deg > 0 && st.host) {
-        hold = hold_seeds(columns, st.seeds, kStartPacking, glm::radians(rs.repose_deg), up);
+        const HoldAngles angles = hold_angles(glm::radians(rs.repose_deg), rs.solver.kinetic_friction);
+        hold = hold_seeds(columns, st.seeds, kStartPacking, angles, up);
         drop_unheld(hold, st.seeds, columns);
     }
     out.stats.push_back({"seeds_unheld", double(hold.dropped), "grains"});

@@ -6,12 +6,17 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace snowfx::plugin::grains {
 
+HoldAngles hold_angles(float pile_angle, float kinetic_friction) {
+    return {std::min(pile_angle, std::atan(std::max(0.0f, kinetic_friction))), pile_angle};
+}
+
 SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec4>& grains, float packing,
-                    float max_slope, const glm::vec3& up) {
+                    const HoldAngles& angles, const glm::vec3& up) {
     const size_t n = grains.size();
     SeedHold out;
     out.held.assign(n, 0);
@@ -21,7 +26,7 @@ SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<gl
     float r_max = 0;
     for (size_t i = 0; i < n; ++i) {
         r_max = std::max(r_max, grains[i].w);
-        if (i < columns.size() && columns[i].closed && columns[i].floor_slope <= max_slope) {
+        if (i < columns.size() && columns[i].closed && columns[i].floor_slope <= angles.face) {
             out.held[i] = 1;
             base.emplace_back(grains[i]);
             base_id.push_back(uint32_t(i));
@@ -29,7 +34,7 @@ SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<gl
     }
     // Leaning on them at no more than the angle: a search within the reach
     // (one cell of the grid around the seed's covers it).
-    const float reach = kHoldReach * r_max, tan_a = std::tan(max_slope);
+    const float reach = kHoldReach * r_max, tan_a = std::tan(angles.wedge);
     if (!base.empty() && reach > 0) {
         SpatialHash grid;
         grid.build(base, reach);

@@ -12,15 +12,27 @@
 // fell off or moved more than 2 r during main's settle, against 22 % of the
 // others (docs/grains-speed.md): they are not made.
 //
+// A layer on a face holds less than a pile's flank: the pile's angle is
+// the grains' interlocking, a layer on a face stands on the host contact's
+// friction alone. Infinite slope (Nedderman 1992 §2; Craig, "Soil
+// mechanics", the infinite slope): a layer of depth h, unit weight γ and
+// cohesion c slides on its base when tan θ > tan φ + c / (γ h cos²θ). The
+// grains' cohesion term is small against that: in the thick-layer survey
+// (survey_plugin_grains_slope thickness=..., docs/grains-speed.md) layers of
+// 5, 10, 20 and 40 r of the granular preset at r = 1 mm held 30° and slid
+// at 35° alike, so the depth does not enter. A layer set moving (the fill
+// compacts as it settles) stops only below the kinetic friction angle
+// atan μk (31° for μk 0.6): that is the face angle (hold_angles).
+//
 // The rule, per seed (after compact_seeds, heights along `up`):
 //  - held when its column's floor is the host at a slope no steeper than
-//    max_slope (the preset's angle of repose);
+//    the face angle (HoldAngles::face);
 //  - also held when it stands on the host (a face up to 90°) and leans on
 //    held snow as a pile would: some held grain j within kHoldReach radii
 //    across up whose column's floor is no higher than this one's (a concave
 //    corner: the steep face rises from the floor that holds) and whose
-//    column's compacted top, raised by the angle over the distance across,
-//    reaches this grain's top (top_i <= top_j + d_ij tan(max_slope)). This
+//    column's compacted top, raised by the pile's angle over the distance
+//    across, reaches this grain's top (top_i <= top_j + d_ij tan(wedge)). This
 //    keeps the wedge of snow in a corner or a bowl, not the snow over a
 //    convex edge or down a dome's flank (there the floors that hold are
 //    higher);
@@ -45,10 +57,25 @@ struct SeedHold {
     double dropped_m3 = 0;      // their grains' volume
 };
 
+// The rule's two angles (rad): the steepest face a layer keeps, and the
+// wedge's slope in a corner (a pile's flank: the preset's angle of repose).
+struct HoldAngles {
+    float face, wedge;
+};
+
+// A preset's: the face no steeper than the kinetic friction angle atan μk
+// nor the pile's angle; the wedge at the pile's angle (rad).
+HoldAngles hold_angles(float pile_angle, float kinetic_friction);
+
 // The seeds (x, y, z, r) in their columns (compact_seeds's at `packing`,
-// same order); max_slope in rad.
+// same order).
 SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec4>& grains, float packing,
-                    float max_slope, const glm::vec3& up = kUp);
+                    const HoldAngles& angles, const glm::vec3& up = kUp);
+// Both angles max_slope (rad).
+inline SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec4>& grains,
+                           float packing, float max_slope, const glm::vec3& up = kUp) {
+    return hold_seeds(columns, grains, packing, HoldAngles{max_slope, max_slope}, up);
+}
 
 // Removes the seeds (and their columns) that `hold` does not keep, in order.
 void drop_unheld(const SeedHold& hold, std::vector<glm::vec4>& grains, std::vector<SeedColumn>& columns);
