@@ -5,6 +5,8 @@
 
 #include "generator_run.h"
 #include "grains/grain_seeding.h"
+#include "grains/repose.h"
+#include "grains/seed_hold.h"
 
 #include <gtest/gtest.h>
 
@@ -101,12 +103,13 @@ TEST(GrainsFromMold, GrainsSettleOnTheCoveredObject) {
     EXPECT_LT(mean_dy, 0.0) << "grains should settle down";
 }
 
-// With a repose preset the cover's angle-of-repose step takes the preset's
-// angle (granular 42°) instead of its own snow_type's (fluffy 50° by
-// default): on the ball a face's tilt is its polar angle from the top, so
-// the mold, and the grains seeded in it, end near 42° instead of 50°. With
-// the cover at 50° the seeds past 42° are there but not made (the preset
-// cannot hold them, grains/seed_hold.h): counted in seeds_unheld.
+// With a repose preset the cover's angle-of-repose step takes the angle the
+// grains hold on a face + the cover's 5° taper (granular: atan μk 31° + 5°,
+// grains/seed_hold.h cover_repose_deg) instead of its own snow_type's
+// (fluffy 50° by default): on the ball a face's tilt is its polar angle from
+// the top, so the mold, and the grains seeded in it, end near 36° instead of
+// 50°. With the cover at 50° the seeds past 42° are there but not made (the
+// preset cannot hold them): counted in seeds_unheld.
 TEST(GrainsFromMold, ReposePresetIsTheCoversAngle) {
     const float r = 0.005f;
     double unheld = 0;  // the last run's seeds_unheld
@@ -131,16 +134,22 @@ TEST(GrainsFromMold, ReposePresetIsTheCoversAngle) {
     auto beyond = [](const std::vector<double>& v, double deg) {
         return double(std::count_if(v.begin(), v.end(), [&](double a) { return a > deg; }));
     };
-    ASSERT_GT(preset.size(), 500u);
-    ASSERT_GT(steep.size(), 500u);
+    ASSERT_GT(preset.size(), 400u);
+    ASSERT_GT(steep.size(), 400u);
     // A grain centre sits about a radius above the face it rests on: allow
     // one grain's angular size as seen from the ball's centre.
-    const double edge = 42 + glm::degrees(double(r) / (kRadius + 0.025));
+    const double size_deg = glm::degrees(double(r) / (kRadius + 0.025));
+    const grains::ReposePreset& granular = grains::repose_preset("granular");
+    const double cover_deg =
+        grains::cover_repose_deg(grains::hold_angles(glm::radians(granular.angle_deg), granular.kinetic_friction));
+    const double edge = 42 + size_deg;
     std::printf("grains beyond %.1f deg: preset %.0f of %zu (%.0f seeds unheld), cover at 50 deg %.0f of %zu (beyond "
                 "50 deg: %.0f; %.0f seeds unheld)\n",
                 edge, beyond(preset, edge), preset.size(), preset_unheld, beyond(steep, edge), steep.size(),
                 beyond(steep, 50), steep_unheld);
-    EXPECT_LE(beyond(preset, edge), 0.01 * double(preset.size())) << "the cover kept snow steeper than the preset's 42°";
+    EXPECT_NEAR(cover_deg, 36.0, 0.1);
+    EXPECT_LE(beyond(preset, cover_deg + size_deg), 0.01 * double(preset.size()))
+        << "the cover kept snow steeper than its angle, " << cover_deg << "°";
     EXPECT_LE(beyond(steep, edge), 0.01 * double(steep.size())) << "grains seeded where the preset cannot hold them";
     // The cover did put snow past 42°: the seeds there are counted, not made.
     EXPECT_GE(beyond(steep, edge) + steep_unheld, 0.05 * double(steep.size() + steep_unheld))

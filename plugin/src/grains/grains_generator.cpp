@@ -110,8 +110,9 @@ std::vector<ParamDef> grains_params() {
     static const std::string repose_values = "custom" + presets;
     const std::string repose_doc = "A dry snow's repose preset (" + common::snow_type_angles(has_repose_preset) +
                                    " deg): friction and cohesion measured so that a poured pile stands at that "
-                                   "angle; with source 'mold' also the cover's repose angle unless repose_angle is "
-                                   "set. 'custom': the friction settings as given.";
+                                   "angle; with source 'mold' the cover's repose angle is 5 deg above atan(kinetic friction), the "
+                                   "steepest face the grains keep seeds on (its full deposit ends there), unless "
+                                   "repose_angle is set. 'custom': the friction settings as given.";
     return {
         ParamRow::choice("source", "mesh", "mold|mesh|pour",
                    "Snow: 'mold' builds cover + mold on the TARGET meshes and fills it with grains; 'mesh': the "
@@ -301,7 +302,10 @@ void make_host(const std::vector<glm::vec3>& pos, const std::vector<uint32_t>& i
 // volume; the host is the TARGET and OCCLUDER meshes.
 Start start_from_mold(const Context& ctx, const Params& p, const RunSettings& rs, Output& out) {
     cover::CoverSettings cs = cover::cover_settings(p, ctx.seed());
-    if (rs.repose_deg > 0 && !(p.get_float("repose_angle") > 0)) cs.repose_deg = rs.repose_deg;
+    // The cover's full deposit ends at the grains' face angle (seed_hold.h): the mold is not laid where the
+    // grains cannot stay.
+    if (rs.repose_deg > 0 && !(p.get_float("repose_angle") > 0))
+        cs.repose_deg = cover_repose_deg(hold_angles(glm::radians(rs.repose_deg), rs.solver.kinetic_friction));
     mold::MoldSettings ms = mold::mold_settings(p, ctx.seed());
     if (!std::any_of(ctx.meshes().begin(), ctx.meshes().end(),
                      [](const InputMesh& m) { return (m.flags & SNOWFX_MESH_TARGET) != 0; }))

@@ -67,6 +67,15 @@ struct HoldAngles {
 // nor the pile's angle; the wedge at the pile's angle (rad).
 HoldAngles hold_angles(float pile_angle, float kinetic_friction);
 
+// The cover's angle of repose (deg) for a mold the grains fill (source
+// 'mold'): the cover keeps its full deposit on faces up to its angle − 5°
+// and tapers to a dusting at its angle (cover/stability.cpp), so at the
+// face angle + 5° its full deposit ends where the faces stop holding seeds.
+constexpr float kCoverTaperDeg = 5.0f;
+inline double cover_repose_deg(const HoldAngles& angles) {
+    return glm::degrees(double(angles.face)) + kCoverTaperDeg;
+}
+
 // The seeds (x, y, z, r) in their columns (compact_seeds's at `packing`,
 // same order).
 SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<glm::vec4>& grains, float packing,
