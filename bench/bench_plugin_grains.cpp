@@ -21,6 +21,7 @@
 // (side and top) are written to png_dir.
 #include "../tests/plugin_grains/splat_png.h"
 #include "grain_checkpoint.h"
+#include "grains/grain_count.h"
 #include "grains/grain_seeding.h"
 #include "grains/grain_start.h"
 #include "grains/host_collision.h"
@@ -55,7 +56,9 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"max_wall", "600", "wall-time cap of the dragon settle, s"},
                   {"png_dir", ".", "folder of the settled grains' side and top splats"},
                   {"stability", "on", "the cover's stability pass"},
-                  {"cover_repose", "", "the cover's angle of repose, deg (default: the grains' preset's, as the generator)"},
+                  {"cover_repose", "", "the cover's angle of repose, deg (default: as the generator, cover_angle)"},
+                  {"cover_angle", "hold", "the cover's angle unless cover_repose: hold (the face angle the grains hold + 5 deg, the generator's) or pile (the preset's angle of repose, main before)"},
+                  {"radius", "made", "made: the radius whose grains made (after the hold rule) number target_grains (grain_count.h); volume: the mold's volume holds target_grains seeds (main before)"},
                   {"throughput", "on", "the throughput figures first"},
                   {"throughput_1m", "on", "throughput at 1M grains too (off: 100k only)"},
                   {"settle", "on", "the dragon settle (off: throughput only)"},
@@ -530,9 +533,15 @@ int run(Run& opt) {
     cs.depth = 0.03;
     cs.rays = 16;
     cs.stability = stability;
-    // As the generator does for source "mold": the cover keeps only slopes
-    // the grains' preset holds.
-    cs.repose_deg = repose_preset(kDefaultRepose).angle_deg;
+    // As the generator does for source "mold": the cover's full deposit
+    // ends at the face angle the grains hold (seed_hold.h cover_repose_deg;
+    // cover_angle=pile: the preset's angle, main before).
+    if (opt.text("cover_angle") != "hold" && opt.text("cover_angle") != "pile")
+        throw Error("option cover_angle: expected hold or pile");
+    const ReposePreset& preset = repose_preset(kDefaultRepose);
+    const float pile = glm::radians(preset.angle_deg);
+    const HoldAngles angles = g_hold_pile ? HoldAngles{pile, pile} : hold_angles(pile, preset.kinetic_friction);
+    cs.repose_deg = opt.text("cover_angle") == "pile" ? double(preset.angle_deg) : cover_repose_deg(angles);
     if (opt.given("cover_repose")) cs.repose_deg = opt.number("cover_repose");
     cover::Coverage cov = cover::compute_coverage(meshes, cs, nullptr);
     mold::MoldSettings ms;
@@ -541,17 +550,33 @@ int run(Run& opt) {
     std::printf("dragon: %zu triangles; cover (stability %s, repose %.1f deg) + mold (voxel 4 mm) in %.1f s: snow "
                 "volume %.5f m3\n",
                 dragon.indices.size() / 3, stability ? "on" : "off", cs.repose_deg, seconds_since(t0), mr.volume_m3);
-    // N = f V / (4/3 pi r^3), f the lattice's packing fraction.
-    const double fraction = snowfx::common::kPi / 6 * std::pow(2 / double(kSeedSpacing), 3);
-    const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * snowfx::common::kPi * target)));
+    // The radius whose grains made (the seeds the hold rule keeps) number
+    // the target (grain_count.h; radius=volume: every seed counted, main
+    // before).
+    glm::vec3 slo, shi;
+    mr.snow->bounds(slo, shi);
+    auto region_sdf = mold_region(*mr.snow);
+    const HostSdf& region = *region_sdf;
+    float radius = radius_for_seeds(mr.volume_m3, target);
+    if (opt.text("radius") == "made" && g_rest && g_hold) {
+        t0 = Clock::now();
+        // The hold rule's host: the dragon's level set at a voxel of twice
+        // the volume's radius (1/8 of the settle host's cost: 19 s at 1M).
+        const LevelSetSdf count_host(dragon.positions, dragon.indices, 2 * radius, 6.0f);
+        const GrainCount n =
+            radius_for_grains(region, &count_host, slo, shi, mr.volume_m3, target, 1, &angles, g_packing);
+        std::printf("radius for %.0f grains made: %.3f mm (the volume's: %.3f mm), %zu of %zu seeds held, %d "
+                    "seeding%s, %.1f s\n",
+                    target, n.radius * 1e3, radius * 1e3, n.made, n.seeded, n.passes, n.passes == 1 ? "" : "s",
+                    seconds_since(t0));
+        radius = n.radius;
+    } else if (opt.text("radius") != "volume" && opt.text("radius") != "made") {
+        throw Error("option radius: expected made or volume");
+    }
     t0 = Clock::now();
     // The host as the solver's own level set (lock-free reads).
     auto host = std::make_shared<LevelSetSdf>(dragon.positions, dragon.indices, radius, 6.0f);
-    glm::vec3 slo, shi;
-    mr.snow->bounds(slo, shi);
     std::printf("host level set (voxel %.2f mm) in %.1f s\n", radius * 1e3, seconds_since(t0));
-    auto region_sdf = mold_region(*mr.snow);
-    const HostSdf& region = *region_sdf;
 
     std::printf("dragon settle at radius %.3f mm (target %.0f grains):\n", radius * 1e3, target);
     GrainSolver* solver = nullptr;
