@@ -21,6 +21,7 @@
 // (side and top) are written to png_dir.
 #include "../tests/plugin_grains/splat_png.h"
 #include "grain_checkpoint.h"
+#include "grains/grain_count.h"
 #include "grains/grain_seeding.h"
 #include "grains/grain_start.h"
 #include "grains/host_collision.h"
@@ -55,7 +56,9 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"max_wall", "600", "wall-time cap of the dragon settle, s"},
                   {"png_dir", ".", "folder of the settled grains' side and top splats"},
                   {"stability", "on", "the cover's stability pass"},
-                  {"cover_repose", "", "the cover's angle of repose, deg (default: the grains' preset's, as the generator)"},
+                  {"cover_repose", "", "the cover's angle of repose, deg (default: as the generator, cover_angle)"},
+                  {"cover_angle", "hold", "the cover's angle unless cover_repose: hold (the face angle the grains hold + 5 deg, the generator's) or pile (the preset's angle of repose, main before)"},
+                  {"radius", "made", "made: the radius whose grains made (after the hold rule) number target_grains (grain_count.h); volume: the mold's volume holds target_grains seeds (main before)"},
                   {"throughput", "on", "the throughput figures first"},
                   {"throughput_1m", "on", "throughput at 1M grains too (off: 100k only)"},
                   {"settle", "on", "the dragon settle (off: throughput only)"},
@@ -67,6 +70,7 @@ SNOWFX_BENCHMARK("bench_plugin_grains", Kind::speed,
                   {"heights", "", "a file for the settled surface: per 8 mm x-z cell the highest grain top"},
                   {"profile", "off", "start=rest: per slope of the seed's floor and depth, awake substeps, first sleep, moved, fell off; wall per active grain"},
                   {"hold", "on", "start=rest: seed only where the preset holds (seed_hold.h; off: every seed, main before; with profile, the fate of the seeds the rule would drop)"},
+                  {"hold_face", "kinetic", "start=rest: the rule's face angle: kinetic (atan of the kinetic friction, the generator's) or pile (the preset's angle of repose, main before)"},
                   {"credit", "on", "start=rest: the grains above the buried ones on faces that hold start with a full sleep clock"},
                   {"motion", "off", "print how many grains move (per substep early on, per frame later)"},
                   {"solver", "gauss_seidel", "gauss_seidel or jacobi"},
@@ -81,6 +85,7 @@ bool g_motion = false;  // option motion
 bool g_profile = false; // option profile
 bool g_credit = true;   // option credit
 bool g_hold = true;     // option hold
+bool g_hold_pile = false;  // option hold_face pile
 bool g_rest = false;     // option start=rest
 float g_packing = 0.55f; // option packing
 std::string g_heights;   // option heights
@@ -210,7 +215,12 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         std::vector<uint8_t> unheld;  // hold=off: the seeds the rule would drop
         if (g_rest) {
             columns = compact_seeds(region, host.get(), seeds, g_packing);
-            const SeedHold hold = hold_seeds(columns, seeds, g_packing, glm::radians(repose_preset(kDefaultRepose).angle_deg));
+            const ReposePreset& preset = repose_preset(kDefaultRepose);
+            const float pile = glm::radians(preset.angle_deg);
+            const HoldAngles angles = g_hold_pile ? HoldAngles{pile, pile} : hold_angles(pile, preset.kinetic_friction);
+            std::printf("  hold: faces up to %.1f deg, wedges at %.1f deg\n", glm::degrees(angles.face),
+                        glm::degrees(angles.wedge));
+            const SeedHold hold = hold_seeds(columns, seeds, g_packing, angles);
             std::printf("  hold: %zu of %zu seeds (%.1f %%, %.3g m^3 of grains) stand where the preset cannot hold "
                         "them%s\n",
                         hold.dropped, seeds.size(), 100.0 * double(hold.dropped) / double(std::max<size_t>(1, seeds.size())),
@@ -261,6 +271,7 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
     const float dt = 1.0f / (24.0f * substeps_per_frame);
     t0 = Clock::now();
     const double wall0 = c.wall, cpu_start = process_cpu_seconds(), cpu0 = c.cpu;
+    double p_last_wall = wall0;  // option profile: the wall at the last frame's end
     SubstepStats st;
     std::vector<glm::vec3> before;
     while (seconds_since(t0) < max_wall) {
@@ -297,10 +308,9 @@ static Settle settle(const HostSdf& region, const glm::vec3& lo, const glm::vec3
         c.cpu = cpu0 + process_cpu_seconds() - cpu_start;
         out.sleeping = double(st.sleeping) / double(std::max<size_t>(1, solver->size()));
         if (g_profile) {
-            static double last_wall = 0;
-            std::printf("      frame wall %.3f s, %.2f us per active grain-substep\n", c.wall - last_wall,
-                        1e6 * (c.wall - last_wall) / std::max(1.0, p_active_sum));
-            last_wall = c.wall, p_active_sum = 0;
+            std::printf("      frame wall %.3f s, %.2f us per active grain-substep\n", c.wall - p_last_wall,
+                        1e6 * (c.wall - p_last_wall) / std::max(1.0, p_active_sum));
+            p_last_wall = c.wall, p_active_sum = 0;
         }
         std::printf("    t %.3f s: max speed %.3f m/s, sleeping %.1f %%, active %zu (woken %zu) in the last substep, "
                     "wall %.1f s\n",
@@ -474,6 +484,9 @@ int run(Run& opt) {
     g_profile = opt.yes("profile");
     g_credit = opt.yes("credit");
     g_hold = opt.yes("hold");
+    if (opt.text("hold_face") != "kinetic" && opt.text("hold_face") != "pile")
+        throw Error("option hold_face: expected kinetic or pile");
+    g_hold_pile = opt.text("hold_face") == "pile";
     if (opt.text("start") != "loose" && opt.text("start") != "rest") throw Error("option start: expected loose or rest");
     g_rest = opt.text("start") == "rest";
     g_packing = float(opt.number("packing"));
@@ -520,9 +533,15 @@ int run(Run& opt) {
     cs.depth = 0.03;
     cs.rays = 16;
     cs.stability = stability;
-    // As the generator does for source "mold": the cover keeps only slopes
-    // the grains' preset holds.
-    cs.repose_deg = repose_preset(kDefaultRepose).angle_deg;
+    // As the generator does for source "mold": the cover's full deposit
+    // ends at the face angle the grains hold (seed_hold.h cover_repose_deg;
+    // cover_angle=pile: the preset's angle, main before).
+    if (opt.text("cover_angle") != "hold" && opt.text("cover_angle") != "pile")
+        throw Error("option cover_angle: expected hold or pile");
+    const ReposePreset& preset = repose_preset(kDefaultRepose);
+    const float pile = glm::radians(preset.angle_deg);
+    const HoldAngles angles = g_hold_pile ? HoldAngles{pile, pile} : hold_angles(pile, preset.kinetic_friction);
+    cs.repose_deg = opt.text("cover_angle") == "pile" ? double(preset.angle_deg) : cover_repose_deg(angles);
     if (opt.given("cover_repose")) cs.repose_deg = opt.number("cover_repose");
     cover::Coverage cov = cover::compute_coverage(meshes, cs, nullptr);
     mold::MoldSettings ms;
@@ -531,17 +550,33 @@ int run(Run& opt) {
     std::printf("dragon: %zu triangles; cover (stability %s, repose %.1f deg) + mold (voxel 4 mm) in %.1f s: snow "
                 "volume %.5f m3\n",
                 dragon.indices.size() / 3, stability ? "on" : "off", cs.repose_deg, seconds_since(t0), mr.volume_m3);
-    // N = f V / (4/3 pi r^3), f the lattice's packing fraction.
-    const double fraction = snowfx::common::kPi / 6 * std::pow(2 / double(kSeedSpacing), 3);
-    const float radius = float(std::cbrt(fraction * mr.volume_m3 / (4.0 / 3.0 * snowfx::common::kPi * target)));
+    // The radius whose grains made (the seeds the hold rule keeps) number
+    // the target (grain_count.h; radius=volume: every seed counted, main
+    // before).
+    glm::vec3 slo, shi;
+    mr.snow->bounds(slo, shi);
+    auto region_sdf = mold_region(*mr.snow);
+    const HostSdf& region = *region_sdf;
+    float radius = radius_for_seeds(mr.volume_m3, target);
+    if (opt.text("radius") == "made" && g_rest && g_hold) {
+        t0 = Clock::now();
+        // The hold rule's host: the dragon's level set at a voxel of twice
+        // the volume's radius (1/8 of the settle host's cost: 19 s at 1M).
+        const LevelSetSdf count_host(dragon.positions, dragon.indices, 2 * radius, 6.0f);
+        const GrainCount n =
+            radius_for_grains(region, &count_host, slo, shi, mr.volume_m3, target, 1, &angles, g_packing);
+        std::printf("radius for %.0f grains made: %.3f mm (the volume's: %.3f mm), %zu of %zu seeds held, %d "
+                    "seeding%s, %.1f s\n",
+                    target, n.radius * 1e3, radius * 1e3, n.made, n.seeded, n.passes, n.passes == 1 ? "" : "s",
+                    seconds_since(t0));
+        radius = n.radius;
+    } else if (opt.text("radius") != "volume" && opt.text("radius") != "made") {
+        throw Error("option radius: expected made or volume");
+    }
     t0 = Clock::now();
     // The host as the solver's own level set (lock-free reads).
     auto host = std::make_shared<LevelSetSdf>(dragon.positions, dragon.indices, radius, 6.0f);
-    glm::vec3 slo, shi;
-    mr.snow->bounds(slo, shi);
     std::printf("host level set (voxel %.2f mm) in %.1f s\n", radius * 1e3, seconds_since(t0));
-    auto region_sdf = mold_region(*mr.snow);
-    const HostSdf& region = *region_sdf;
 
     std::printf("dragon settle at radius %.3f mm (target %.0f grains):\n", radius * 1e3, target);
     GrainSolver* solver = nullptr;
