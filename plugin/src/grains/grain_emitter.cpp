@@ -2,6 +2,7 @@
 #include "grains/grain_emitter.h"
 
 #include "abi/generator.h"
+#include "grains/sphere_volume.h"
 #include "snowfx/common/constants.h"
 #include "snowfx/common/hash.h"
 
@@ -48,7 +49,7 @@ void validate(const EmitterSettings& e, const char* prefix) {
 GrainEmitter::GrainEmitter(const EmitterSettings& settings) : s_(settings) {
     validate(s_);
     const double r = s_.grain_radius;
-    per_second_ = double(s_.rate) / (4.0 / 3.0 * common::kPi * r * r * r);
+    per_second_ = double(s_.rate) / sphere_volume(r);
 }
 
 size_t GrainEmitter::due(double t_end) const {

@@ -56,6 +56,7 @@
 #include "grains/mold_region.h"
 #include "grains/repose.h"
 #include "grains/seed_hold.h"
+#include "grains/sphere_volume.h"
 #include "mold/mold.h"
 #include "snowfx/common/constants.h"
 #include "snowfx/common/snow_types.h"
@@ -489,7 +490,7 @@ void push_stats(const RunSettings& rs, const Context& ctx, const Start& st, cons
                 const SettleResult& res, Output& out) {
     const size_t count = solver.size();
     double volume = 0;
-    for (float r : solver.radii()) volume += 4.0 / 3.0 * common::kPi * double(r) * r * r;
+    for (float r : solver.radii()) volume += sphere_volume(double(r));
     out.stats.push_back({"grain_count", double(count), ""});
     if (st.pour) {
         out.stats.push_back({"grains_poured", double(st.pour->emitted()), ""});

@@ -2,6 +2,7 @@
 #include "grains/seed_hold.h"
 
 #include "grains/spatial_hash.h"
+#include "grains/sphere_volume.h"
 #include "snowfx/common/constants.h"
 
 #include <tbb/parallel_for.h>
@@ -68,7 +69,7 @@ SeedHold hold_seeds(const std::vector<SeedColumn>& columns, const std::vector<gl
         if (!out.held[i]) {
             ++out.dropped;
             const double r = grains[i].w;
-            out.dropped_m3 += 4.0 / 3.0 * common::kPi * r * r * r;
+            out.dropped_m3 += sphere_volume(r);
         }
     return out;
 }

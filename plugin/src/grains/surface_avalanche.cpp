@@ -1,6 +1,8 @@
 // The avalanche projection (surface_avalanche.h).
 #include "grains/surface_avalanche.h"
 
+#include "grains/sphere_volume.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -88,7 +90,7 @@ public:
     int neighbour(int c, int k) const { return find(cols_[size_t(c)].ix + kDx[k], cols_[size_t(c)].iz + kDz[k]); }
     float distance_to(int k) const { return s_.cell * (k < 4 ? 1.0f : std::sqrt(2.0f)); }
 
-    float grain_volume(uint32_t i) const { return 4.18879f * r_[i] * r_[i] * r_[i]; }
+    float grain_volume(uint32_t i) const { return sphere_volume(r_[i]); }
     // The height a grain adds to a column (its volume spread over the
     // column at the bulk packing).
     float layer(uint32_t i) const { return grain_volume(i) / (kPacking * s_.cell * s_.cell); }
