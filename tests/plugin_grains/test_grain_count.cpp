@@ -7,6 +7,7 @@
 // seeds are dropped: the test checks that too, so the host does tell them
 // apart: main's choice, the volume's radius, makes < 80 % of the target and
 // fails the 2 % asked.
+#include "corner_host.h"
 #include "grains/grain_count.h"
 #include "grains/grain_seeding.h"
 #include "grains/grain_start.h"
@@ -26,49 +27,9 @@ namespace {
 
 constexpr float kDepth = 0.06f, kHalf = 0.2f;  // m: the snow's depth, and half its extent along e and w
 
-struct Frame {
-    glm::vec3 up, e, w, at;
-};
-
-std::vector<Frame> frames() {
-    std::vector<Frame> out;
-    const glm::vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
-    for (const glm::vec3 at : {glm::vec3(0.0f), glm::vec3(1e4f, 0, 0), glm::vec3(0, 1e4f, 0), glm::vec3(0, 0, -1e4f)}) {
-        out.push_back({x, y, z, at});
-        out.push_back({y, x, -z, at});
-        out.push_back({z, x, y, at});
-    }
-    return out;
-}
-
-// The host: the floor (h < 0 along up) for s < 0 along e, and a face rising
-// at `wall` for s > 0 (a concave corner at s = 0).
-struct Corner final : HostSdf {
-    Frame f;
-    glm::vec3 n;
-    Corner(const Frame& fr, float wall) : f(fr), n(std::cos(wall) * fr.up - std::sin(wall) * fr.e) {}
-    float distance(const glm::vec3& p) const override {
-        const glm::vec3 q = p - f.at;
-        return std::min(glm::dot(f.up, q), glm::dot(n, q));
-    }
-    glm::vec3 normal(const glm::vec3& p) const override {
-        const glm::vec3 q = p - f.at;
-        return glm::dot(n, q) < glm::dot(f.up, q) ? n : f.up;
-    }
-};
-
-// The snow: kDepth over the host, |s|, |w| < kHalf.
-struct Layer final : HostSdf {
-    const Corner& host;
-    explicit Layer(const Corner& h) : host(h) {}
-    float distance(const glm::vec3& p) const override {
-        const float hd = host.distance(p);
-        const glm::vec3 q = p - host.f.at;
-        return std::max({-hd, hd - kDepth, std::abs(glm::dot(host.f.e, q)) - kHalf,
-                         std::abs(glm::dot(host.f.w, q)) - kHalf});
-    }
-    glm::vec3 normal(const glm::vec3&) const override { return glm::vec3(0.0f); }
-};
+using corner_host::Corner;
+using corner_host::Frame;
+using corner_host::Layer;
 
 std::string where(const Frame& f, double target) {
     return "up (" + std::to_string(f.up.x) + "," + std::to_string(f.up.y) + "," + std::to_string(f.up.z) + ") at (" +
@@ -96,10 +57,10 @@ TEST(GrainCount, TheGrainsMadeNumberTheTargetOnAHostWithSteepFaces) {
     // up) kDepth / cos(wall) over the face's, 2 kHalf wide (the corner's
     // sliver aside): the first guess only.
     const double volume = 2.0 * kHalf * kHalf * kDepth * (1 + 1 / std::cos(double(wall)));
-    for (const Frame& f : frames())
+    for (const Frame& f : corner_host::corner_frames())
         for (double target : {8000.0, 20000.0}) {
             const Corner host(f, wall);
-            const Layer region(host);
+            const Layer region(host, kDepth, kHalf);
             const glm::vec3 lo = f.at - glm::vec3(2 * kHalf), hi = f.at + glm::vec3(2 * kHalf);
             const GrainCount n =
                 radius_for_grains(region, &host, lo, hi, volume, target, 1, &angles, kStartPacking, f.up, 0.02, 4);
@@ -118,9 +79,9 @@ TEST(GrainCount, TheGrainsMadeNumberTheTargetOnAHostWithSteepFaces) {
 // With no rule (no angles) the seeds are the grains made: the count is the
 // target's on a flat floor too, and the radius the same however far away.
 TEST(GrainCount, WithoutTheRuleTheSeedsNumberTheTarget) {
-    for (const Frame& f : frames()) {
+    for (const Frame& f : corner_host::corner_frames()) {
         const Corner host(f, 0.0f);  // both halves flat
-        const Layer region(host);
+        const Layer region(host, kDepth, kHalf);
         const glm::vec3 lo = f.at - glm::vec3(2 * kHalf), hi = f.at + glm::vec3(2 * kHalf);
         const double volume = 4.0 * kHalf * kHalf * kDepth;
         const GrainCount n = radius_for_grains(region, &host, lo, hi, volume, 10000, 1, nullptr, kStartPacking, f.up);

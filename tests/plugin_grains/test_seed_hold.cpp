@@ -4,6 +4,7 @@
 // a concave corner (a steep wall rising from a floor that holds) only the
 // wedge leaning on the floor's snow; with up along each axis, at the origin
 // and 1e4 m away; the same on 1 and 2 threads.
+#include "corner_host.h"
 #include "grains/grain_seeding.h"
 #include "grains/grain_start.h"
 #include "grains/host_collision.h"
@@ -25,58 +26,13 @@ namespace {
 constexpr float kR = 0.005f;
 const float kAngle = glm::radians(42.0f);  // the granular preset's
 
-// A frame: up, one horizontal axis e ("across", the way the faces tilt), and w.
-struct Frame {
-    glm::vec3 up, e, w, at;
-};
+using corner_host::Corner;
+using corner_host::Frame;
+using corner_host::Layer;
 
-std::vector<Frame> frames() {
-    std::vector<Frame> out;
-    const glm::vec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
-    for (const glm::vec3 at : {glm::vec3(0.0f), glm::vec3(1e4f, 0, 0), glm::vec3(0, 1e4f, 0), glm::vec3(0, 0, -1e4f)}) {
-        out.push_back({x, y, z, at});
-        out.push_back({y, x, -z, at});
-        out.push_back({z, x, y, at});
-    }
-    return out;
-}
-
-// The host: the floor h < 0 (h along up) for s < 0 (s along e), and for
-// s > 0 a face rising at `wall` (rad) from the corner at s = 0 (a concave
-// corner); with only_wall, the face's plane alone (one tilted face). The
-// snow: the layer within 12 r of the host, 20 r to either side of the
-// corner along e and w. Distances exact for the half-spaces; the layer's a
-// lower bound (max of them), enough for sphere tracing.
-struct Corner final : HostSdf {
-    Frame f;
-    glm::vec3 n;  // the face's outward normal
-    bool only_wall;
-    Corner(const Frame& fr, float wall, bool only) : f(fr), only_wall(only) {
-        n = std::cos(wall) * f.up - std::sin(wall) * f.e;
-    }
-    float distance(const glm::vec3& p) const override {
-        const glm::vec3 q = p - f.at;
-        const float face = glm::dot(n, q);
-        return only_wall ? face : std::min(glm::dot(f.up, q), face);
-    }
-    glm::vec3 normal(const glm::vec3& p) const override {
-        const glm::vec3 q = p - f.at;
-        if (only_wall || glm::dot(n, q) < glm::dot(f.up, q)) return n;
-        return f.up;
-    }
-};
-
-struct Layer final : HostSdf {
-    const Corner& host;
-    explicit Layer(const Corner& h) : host(h) {}
-    float distance(const glm::vec3& p) const override {
-        const float hd = host.distance(p);
-        const glm::vec3 q = p - host.f.at;
-        return std::max({-hd, hd - 12 * kR, std::abs(glm::dot(host.f.e, q)) - 20 * kR,
-                         std::abs(glm::dot(host.f.w, q)) - 20 * kR});
-    }
-    glm::vec3 normal(const glm::vec3&) const override { return glm::vec3(0.0f); }
-};
+// The snow: the layer within 12 r of the host, 20 r to either side of the
+// corner along e and w.
+constexpr float kLayerDepth = 12 * kR, kLayerHalf = 20 * kR;
 
 struct Case {
     std::vector<glm::vec4> seeds;
@@ -85,7 +41,7 @@ struct Case {
 };
 
 Case run(const Corner& host, uint64_t seed = 5) {
-    const Layer region(host);
+    const Layer region(host, kLayerDepth, kLayerHalf);
     Case c;
     const glm::vec3 lo = host.f.at - glm::vec3(50 * kR), hi = host.f.at + glm::vec3(50 * kR);
     c.seeds = seed_grains(region, lo, hi, kR, seed);
@@ -104,7 +60,7 @@ std::string where(const Frame& f) {
 // One tilted face: at 30° and 40° (up to the angle) every seed standing on
 // it is kept; at 45° and 60° none is (nothing that holds is near).
 TEST(SeedHold, AFaceKeepsItsSeedsOnlyUpToTheAngle) {
-    for (const Frame& f : frames())
+    for (const Frame& f : corner_host::corner_frames())
         for (float deg : {30.0f, 40.0f, 45.0f, 60.0f}) {
             const Corner host(f, glm::radians(deg), true);
             const Case c = run(host);
@@ -141,10 +97,10 @@ TEST(SeedHold, AFaceKeepsItsSeedsOnlyUpToTheKineticFrictionAngle) {
     const HoldAngles angles = hold_angles(glm::radians(granular.angle_deg), granular.kinetic_friction);
     EXPECT_NEAR(glm::degrees(angles.face), glm::degrees(std::atan(granular.kinetic_friction)), 1e-4);
     ASSERT_EQ(angles.wedge, glm::radians(granular.angle_deg));
-    for (const Frame& f : frames())
+    for (const Frame& f : corner_host::corner_frames())
         for (float deg : {25.0f, 30.0f, 33.0f, 37.0f, 41.0f}) {
             const Corner host(f, glm::radians(deg), true);
-            const Layer region(host);
+            const Layer region(host, kLayerDepth, kLayerHalf);
             const glm::vec3 lo = host.f.at - glm::vec3(50 * kR), hi = host.f.at + glm::vec3(50 * kR);
             std::vector<glm::vec4> seeds = seed_grains(region, lo, hi, kR, 5);
             const std::vector<SeedColumn> columns = compact_seeds(region, &host, seeds, kStartPacking, f.up);
@@ -171,7 +127,7 @@ TEST(SeedHold, AFaceKeepsItsSeedsOnlyUpToTheKineticFrictionAngle) {
 // wall is dropped. On main's code (no rule) every seed is kept and the
 // last expectations fail.
 TEST(SeedHold, ACornerKeepsTheWedgeLeaningOnTheFloorsSnow) {
-    for (const Frame& f : frames()) {
+    for (const Frame& f : corner_host::corner_frames()) {
         const Corner host(f, glm::radians(60.0f), false);
         const Case c = run(host);
         ASSERT_GT(c.seeds.size(), 1000u) << where(f);
@@ -207,7 +163,7 @@ TEST(SeedHold, ACornerKeepsTheWedgeLeaningOnTheFloorsSnow) {
 
 // The rule's result does not depend on the thread count.
 TEST(SeedHold, TheSameOnAnyThreadCount) {
-    const Corner host(frames()[4], glm::radians(60.0f), false);
+    const Corner host(corner_host::corner_frames()[4], glm::radians(60.0f), false);
     Case one, two;
     {
         tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);

@@ -74,6 +74,18 @@ size_t loosely_held(const Frame& f, const std::vector<glm::vec3>& x, const std::
     return loose;
 }
 
+// The projection's settings for the lattice piles: the granular preset's
+// 42°, columns four radii wide, grains at rest below 0.3 m/s.
+AvalancheSettings lattice_settings(AvalancheSettings::Height height, float pocket) {
+    AvalancheSettings s;
+    s.tan_angle = std::tan(glm::radians(42.0f));
+    s.cell = 4 * kR;
+    s.rest_speed = 0.3f;
+    s.height = height;
+    s.pocket_reach = pocket;
+    return s;
+}
+
 size_t check_projection(const Frame& f, std::vector<glm::vec3> x, const char* what, AvalancheSettings::Height height,
                         float pocket = 0) {
     SCOPED_TRACE(std::string(what) + (height == AvalancheSettings::Height::mass ? ", mass" : ", surface") + " heights, pocket " + std::to_string(pocket) + ", up " + std::to_string(f.up.x) + " " + std::to_string(f.up.y) + " " +
@@ -81,12 +93,7 @@ size_t check_projection(const Frame& f, std::vector<glm::vec3> x, const char* wh
     const PlaneSdf ground(f.up, glm::dot(f.up, f.origin));
     const std::vector<float> r(x.size(), kR);
     const std::vector<glm::vec3> v(x.size(), glm::vec3(0.0f));
-    AvalancheSettings s;
-    s.tan_angle = std::tan(glm::radians(42.0f));
-    s.cell = 4 * kR;
-    s.rest_speed = 0.3f;
-    s.height = height;
-    s.pocket_reach = pocket;
+    const AvalancheSettings s = lattice_settings(height, pocket);
     // One grain's share of a column's height at the projection's packing
     // (0.6): the rounding of its stop rule, over the shortest distance.
     const float share = 4.18879f * kR * kR * kR / (0.6f * s.cell * s.cell);
@@ -194,13 +201,8 @@ TEST(SurfaceAvalanche, PocketedGrainsRestInTheColumnTheStopRuleChose) {
                 const PlaneSdf ground(f.up, glm::dot(f.up, f.origin));
                 const std::vector<float> r(x.size(), kR);
                 const std::vector<glm::vec3> v(x.size(), glm::vec3(0.0f));
-                AvalancheSettings s;
-                s.tan_angle = std::tan(glm::radians(42.0f));
-                s.cell = 4 * kR;
-                s.rest_speed = 0.3f;
+                AvalancheSettings s = lattice_settings(AvalancheSettings::Height::surface, pocket);
                 s.baseline = 3;
-                s.height = AvalancheSettings::Height::surface;
-                s.pocket_reach = pocket;
                 const AvalancheResult out = avalanche_surface(x, r, v, &ground, f.up, s);
                 const float tol = 2 * ulp_at(f);
                 size_t outside = 0;
