@@ -7,6 +7,10 @@
 
 namespace snowfx::plugin::cover {
 
+// Stability keeps the full deposit on faces up to repose_deg minus this and
+// tapers it to the dusting at repose_deg (stability.cpp).
+inline constexpr double kReposeTaperDeg = 5.0;
+
 struct CoverSettings {
     double depth = 0.1;                    // h0: depth on an open surface facing the fall (m)
     glm::dvec3 fall_direction{0, -1, 0};   // unit, the direction snow falls in

@@ -25,11 +25,11 @@ Settled apply_stability(std::vector<CoveredSurface>& surfaces, const core::RaySc
         for (auto& c : surfaces) c.thickness = c.deposit;
         return {};
     }
-    const double stable_deg = s.repose_deg - 5.0;
+    const double stable_deg = s.repose_deg - kReposeTaperDeg;
     auto retained = [&](double tilt) {
         if (tilt <= stable_deg) return 1.0;
         if (tilt >= s.repose_deg) return s.dusting;
-        double x = (tilt - stable_deg) / 5.0;
+        double x = (tilt - stable_deg) / kReposeTaperDeg;
         return 1.0 + x * (s.dusting - 1.0);
     };
     std::vector<std::vector<double>> loose_kg(surfaces.size());

@@ -41,6 +41,7 @@
 // Deterministic whatever the thread count (one seed per task).
 #pragma once
 
+#include "cover/settings.h"
 #include "grains/grain_start.h"
 
 #include <glm/glm.hpp>
@@ -71,9 +72,8 @@ HoldAngles hold_angles(float pile_angle, float kinetic_friction);
 // 'mold'): the cover keeps its full deposit on faces up to its angle − 5°
 // and tapers to a dusting at its angle (cover/stability.cpp), so at the
 // face angle + 5° its full deposit ends where the faces stop holding seeds.
-constexpr float kCoverTaperDeg = 5.0f;
 inline double cover_repose_deg(const HoldAngles& angles) {
-    return glm::degrees(double(angles.face)) + kCoverTaperDeg;
+    return glm::degrees(double(angles.face)) + cover::kReposeTaperDeg;
 }
 
 // The seeds (x, y, z, r) in their columns (compact_seeds's at `packing`,
